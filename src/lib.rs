@@ -1,0 +1,25 @@
+//! # lvwind
+//!
+//! Flies a flexible launch vehicle up through a detailed, measured wind profile and shows
+//! what the structure does: rigid-body pitch-plane motion, free-free bending modes,
+//! spring-mass propellant slosh, a gimbaled engine under an attitude-and-rate autopilot,
+//! quasi-steady aerodynamics and the US Standard Atmosphere 1976; the bending moment along
+//! the vehicle; Rerun recordings of it all.
+//!
+//! The model follows the NASA Langley study of launch-vehicle responses to smoke-trail
+//! wind profiles; see `docs/` for the derivation of every term and the verification cases.
+//!
+//! Three nouns and one verb: an environment ([`atmosphere`], [`wind::WindProfile`]), a
+//! vehicle, and a flight that produces a trajectory. Everything the command line does is a
+//! public function here.
+
+pub mod atmosphere;
+pub mod cli;
+pub mod error;
+pub mod fsutil;
+pub mod report;
+pub mod units;
+pub mod vehicle;
+pub mod wind;
+
+pub use error::{Error, Result};

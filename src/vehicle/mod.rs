@@ -1,0 +1,3 @@
+//! The vehicle model.
+pub mod slosh;
+pub mod structure;

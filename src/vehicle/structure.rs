@@ -1,0 +1,736 @@
+//! Free-free Euler-Bernoulli bending modes of a launch vehicle modelled as a beam.
+//!
+//! Conventions: SI units. Station `s` (m) runs along the body from the gimbal
+//! (aft end, `s = 0`) to the nose (`s = L`). `u(s)` is the lateral deflection (m),
+//! `u'(s)` the slope (rad), `u''(s)` the curvature (1/m).
+//!
+//! Discretisation: Hermite-cubic beam elements with two DOF per node (deflection,
+//! rotation), stored interleaved `[u_0, u'_0, u_1, u'_1, ...]`, and consistent mass
+//! matrices. Point masses enter through the element shape functions at their
+//! station (`m N^T N`, rotary inertia `J N'^T N'`), so they need not sit on a node.
+//! The modes solve `K phi = omega^2 M phi`; the two rigid-body modes are dropped.
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use thiserror::Error;
+
+/// Rigid-body eigenvalues must satisfy `|omega^2| <= RIGID_TOL * omega_1^2` (or round-off).
+const RIGID_TOL: f64 = 1e-6;
+
+/// A concentrated mass on the beam.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointMass {
+    /// Station `s` of the mass (m), within `[0, L]`.
+    pub s: f64,
+    /// Mass `m` (kg), `>= 0`.
+    pub mass: f64,
+    /// Pitch rotary inertia `J` about its own centre (kg m^2), `>= 0`.
+    pub rotary_inertia: f64,
+}
+
+impl PointMass {
+    /// Point mass `mass` (kg) at station `s` (m) with pitch rotary inertia `rotary_inertia` (kg m^2).
+    pub const fn new(s: f64, mass: f64, rotary_inertia: f64) -> Self {
+        Self {
+            s,
+            mass,
+            rotary_inertia,
+        }
+    }
+}
+
+/// Beam discretisation: nodes at stations `node_s` (m, strictly increasing,
+/// `node_s[0] = 0`), per-element (between node `j` and `j + 1`) properties, and
+/// point masses at arbitrary stations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Beam {
+    /// Node stations `s_j` (m).
+    pub node_s: Vec<f64>,
+    /// Mass per unit length `rho A` of each element (kg/m), `> 0`.
+    pub mass_per_length: Vec<f64>,
+    /// Bending stiffness `EI` of each element (N m^2), `> 0`.
+    pub ei: Vec<f64>,
+    /// Point masses (any stations in `[0, L]`).
+    pub point_masses: Vec<PointMass>,
+}
+
+/// Invalid beam input or a failed modal solution.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StructureError {
+    /// Fewer than 2 elements (`node_s.len() - 1`).
+    #[error("beam needs at least 2 elements, got {n_elements}")]
+    TooFewElements { n_elements: usize },
+    /// A per-element vector does not have one entry per element.
+    #[error("{quantity} has {actual} entries, expected {expected} (one per element)")]
+    LengthMismatch {
+        quantity: &'static str,
+        expected: usize,
+        actual: usize,
+    },
+    /// `node_s[0]` (m) is not 0.
+    #[error("node_s[0] = {value} m, the first node must be at s = 0")]
+    FirstStationNotZero { value: f64 },
+    /// A node station (m) is non-finite or not above its predecessor.
+    #[error("node_s[{index}] = {value} m must be finite and > node_s[{}] = {previous} m", index - 1)]
+    NonIncreasingStation {
+        index: usize,
+        value: f64,
+        previous: f64,
+    },
+    /// `mass_per_length` (kg/m) or `ei` (N m^2) of an element is not finite and > 0.
+    #[error("{quantity}[{index}] = {value} must be finite and > 0")]
+    InvalidElementProperty {
+        quantity: &'static str,
+        index: usize,
+        value: f64,
+    },
+    /// A point-mass station (m) lies outside `[0, L]`.
+    #[error("point_masses[{index}].s = {s} m is outside the beam [0, {length}] m")]
+    PointMassOutOfRange { index: usize, s: f64, length: f64 },
+    /// A point mass (kg) or rotary inertia (kg m^2) is negative or non-finite.
+    #[error("point_masses[{index}].{quantity} = {value} must be finite and >= 0")]
+    InvalidPointMass {
+        index: usize,
+        quantity: &'static str,
+        value: f64,
+    },
+    /// The Cholesky factorisation of the mass matrix failed.
+    #[error("mass matrix is not positive definite (Cholesky failed)")]
+    MassNotPositiveDefinite,
+    /// More elastic modes requested than the model has (`2 n_nodes - 2`).
+    #[error("requested {requested} elastic modes, the model has only {available}")]
+    TooManyModes { requested: usize, available: usize },
+    /// The third-lowest eigenvalue (rad^2/s^2) is not positive.
+    #[error("first elastic eigenvalue omega^2 = {omega_sq} rad^2/s^2 is not positive")]
+    NoPositiveElasticFrequency { omega_sq: f64 },
+    /// Rigid-body eigenvalues (rad^2/s^2) are not clearly below the first elastic one.
+    #[error(
+        "rigid-body omega^2 = {rigid:?} rad^2/s^2 not separated from the first elastic \
+         omega^2 = {first_elastic} rad^2/s^2 (round-off level {noise}); nearly a mechanism?"
+    )]
+    RigidModesNotSeparated {
+        rigid: [f64; 2],
+        first_elastic: f64,
+        noise: f64,
+    },
+}
+
+impl Beam {
+    /// Uniform beam of `length` (m), `mass_per_length` (kg/m) and bending stiffness
+    /// `ei` (N m^2), split into `n_elements` equal elements, without point masses.
+    pub fn uniform(length: f64, mass_per_length: f64, ei: f64, n_elements: usize) -> Beam {
+        let n = n_elements.max(1) as f64;
+        Beam {
+            node_s: (0..=n_elements).map(|j| length * (j as f64 / n)).collect(),
+            mass_per_length: vec![mass_per_length; n_elements],
+            ei: vec![ei; n_elements],
+            point_masses: Vec::new(),
+        }
+    }
+
+    /// Beam length `L` (m): the station of the last node.
+    pub fn length(&self) -> f64 {
+        self.node_s.last().copied().unwrap_or(0.0)
+    }
+
+    /// Total mass (kg): distributed plus point masses.
+    pub fn total_mass(&self) -> f64 {
+        let distributed: f64 = self
+            .node_s
+            .windows(2)
+            .zip(&self.mass_per_length)
+            .map(|(w, m)| m * (w[1] - w[0]))
+            .sum();
+        distributed + self.point_masses.iter().map(|p| p.mass).sum::<f64>()
+    }
+
+    /// Checks all input conditions listed in [`StructureError`].
+    pub fn validate(&self) -> Result<(), StructureError> {
+        let n_el = self.node_s.len().saturating_sub(1);
+        if n_el < 2 {
+            return Err(StructureError::TooFewElements { n_elements: n_el });
+        }
+        for (quantity, v) in [("mass_per_length", &self.mass_per_length), ("ei", &self.ei)] {
+            if v.len() != n_el {
+                let (expected, actual) = (n_el, v.len());
+                return Err(StructureError::LengthMismatch {
+                    quantity,
+                    expected,
+                    actual,
+                });
+            }
+        }
+        if self.node_s[0] != 0.0 {
+            return Err(StructureError::FirstStationNotZero {
+                value: self.node_s[0],
+            });
+        }
+        for (j, w) in self.node_s.windows(2).enumerate() {
+            if !(w[1] > w[0] && w[1].is_finite()) {
+                let (value, previous) = (w[1], w[0]);
+                return Err(StructureError::NonIncreasingStation {
+                    index: j + 1,
+                    value,
+                    previous,
+                });
+            }
+        }
+        for (quantity, v) in [("mass_per_length", &self.mass_per_length), ("ei", &self.ei)] {
+            if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !valid_positive(**x))
+            {
+                return Err(StructureError::InvalidElementProperty {
+                    quantity,
+                    index,
+                    value,
+                });
+            }
+        }
+        let length = self.length();
+        for (index, p) in self.point_masses.iter().enumerate() {
+            if !(0.0..=length).contains(&p.s) {
+                return Err(StructureError::PointMassOutOfRange {
+                    index,
+                    s: p.s,
+                    length,
+                });
+            }
+            for (quantity, value) in [("mass", p.mass), ("rotary_inertia", p.rotary_inertia)] {
+                if !(value >= 0.0 && value.is_finite()) {
+                    return Err(StructureError::InvalidPointMass {
+                        index,
+                        quantity,
+                        value,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn valid_positive(x: f64) -> bool {
+    x > 0.0 && x.is_finite()
+}
+
+/// Hermite cubic shape functions at `xi = (s - s_e) / l` of an element of length `l`:
+/// `[N, dN/ds, d2N/ds2]` for DOF order `[u_a, u'_a, u_b, u'_b]`.
+fn hermite(xi: f64, l: f64) -> [[f64; 4]; 3] {
+    let (x2, x3) = (xi * xi, xi * xi * xi);
+    [
+        [
+            1.0 - 3.0 * x2 + 2.0 * x3,
+            l * (xi - 2.0 * x2 + x3),
+            3.0 * x2 - 2.0 * x3,
+            l * (x3 - x2),
+        ],
+        [
+            6.0 * (x2 - xi) / l,
+            1.0 - 4.0 * xi + 3.0 * x2,
+            6.0 * (xi - x2) / l,
+            3.0 * x2 - 2.0 * xi,
+        ],
+        [
+            (12.0 * xi - 6.0) / (l * l),
+            (6.0 * xi - 4.0) / l,
+            (6.0 - 12.0 * xi) / (l * l),
+            (6.0 * xi - 2.0) / l,
+        ],
+    ]
+}
+
+/// Element index and local coordinate `xi` in `[0, 1]` of station `s` (clamped to `[0, L]`).
+fn locate(node_s: &[f64], s: f64) -> (usize, f64) {
+    let n_el = node_s.len() - 1;
+    let s = s.clamp(0.0, node_s[n_el]);
+    let e = node_s.partition_point(|&x| x <= s).clamp(1, n_el) - 1;
+    (e, (s - node_s[e]) / (node_s[e + 1] - node_s[e]))
+}
+
+/// Assembles the global stiffness `K` and consistent mass `M` matrices of a valid beam.
+fn assemble(beam: &Beam) -> (DMatrix<f64>, DMatrix<f64>) {
+    let ndof = 2 * beam.node_s.len();
+    let mut k = DMatrix::zeros(ndof, ndof);
+    let mut m = DMatrix::zeros(ndof, ndof);
+    for (e, w) in beam.node_s.windows(2).enumerate() {
+        let l = w[1] - w[0];
+        let (kc, mc) = (beam.ei[e] / l.powi(3), beam.mass_per_length[e] * l / 420.0);
+        let ke = [
+            [12.0, 6.0 * l, -12.0, 6.0 * l],
+            [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
+            [-12.0, -6.0 * l, 12.0, -6.0 * l],
+            [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
+        ];
+        let me = [
+            [156.0, 22.0 * l, 54.0, -13.0 * l],
+            [22.0 * l, 4.0 * l * l, 13.0 * l, -3.0 * l * l],
+            [54.0, 13.0 * l, 156.0, -22.0 * l],
+            [-13.0 * l, -3.0 * l * l, -22.0 * l, 4.0 * l * l],
+        ];
+        for a in 0..4 {
+            for b in 0..4 {
+                k[(2 * e + a, 2 * e + b)] += kc * ke[a][b];
+                m[(2 * e + a, 2 * e + b)] += mc * me[a][b];
+            }
+        }
+    }
+    for p in &beam.point_masses {
+        let (e, xi) = locate(&beam.node_s, p.s);
+        let [n, dn, _] = hermite(xi, beam.node_s[e + 1] - beam.node_s[e]);
+        for a in 0..4 {
+            for b in 0..4 {
+                m[(2 * e + a, 2 * e + b)] +=
+                    p.mass * n[a] * n[b] + p.rotary_inertia * dn[a] * dn[b];
+            }
+        }
+    }
+    (k, m)
+}
+
+/// Rigid translation `u = 1` and rigid rotation about station `pivot` (`u = s - pivot`).
+fn rigid_vectors(node_s: &[f64], pivot: f64) -> [DVector<f64>; 2] {
+    let n = 2 * node_s.len();
+    let t = DVector::from_fn(n, |i, _| if i % 2 == 0 { 1.0 } else { 0.0 });
+    let r = DVector::from_fn(n, |i, _| {
+        if i % 2 == 0 {
+            node_s[i / 2] - pivot
+        } else {
+            1.0
+        }
+    });
+    [t, r]
+}
+
+/// The lowest elastic free-free bending modes of a [`Beam`], sorted by ascending frequency.
+///
+/// Each mode shape is normalised so that its nose deflection is `phi_i(L) = 1`, i.e. the
+/// modal coordinate `q_i` is the nose deflection in metres. (If `|phi_i(L)|` were below
+/// `1e-8` of the largest nodal deflection, which does not happen for free-free modes, the
+/// largest-magnitude nodal deflection is set to `+1` instead.) Shapes are exactly
+/// M-orthogonal (to round-off) to rigid translation and rotation. Accessors taking a mode
+/// index `i` (0-based, lowest first) panic if `i >= len()`.
+#[derive(Debug, Clone)]
+pub struct FreeFreeModes {
+    node_s: Vec<f64>,
+    omega: Vec<f64>,
+    generalized_mass: Vec<f64>,
+    vectors: Vec<DVector<f64>>,
+}
+
+/// Computes the `n_modes` lowest elastic free-free modes of `beam`.
+///
+/// Solves `K phi = omega^2 M phi` via Cholesky `M = L L^T` and the symmetric eigenproblem
+/// of `L^-1 K L^-T`; drops the two rigid-body modes after checking that both have
+/// `|omega^2| <= max(1e-6 omega_1^2, 16 eps omega_max^2)` (the latter is the solver's
+/// round-off, which dominates beyond a few hundred elements) and that
+/// `omega_1^2 >= 100 max(...)`; otherwise [`StructureError::RigidModesNotSeparated`].
+pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, StructureError> {
+    beam.validate()?;
+    let (k, m) = assemble(beam);
+    let ndof = m.nrows();
+    if n_modes > ndof - 2 {
+        return Err(StructureError::TooManyModes {
+            requested: n_modes,
+            available: ndof - 2,
+        });
+    }
+    let chol = m
+        .clone()
+        .cholesky()
+        .ok_or(StructureError::MassNotPositiveDefinite)?;
+    let l = chol.l();
+    let not_pd = || StructureError::MassNotPositiveDefinite;
+    let y = l.solve_lower_triangular(&k).ok_or_else(not_pd)?; // L^-1 K
+    let c = l
+        .solve_lower_triangular(&y.transpose())
+        .ok_or_else(not_pd)?; // L^-1 K L^-T
+    let eig = SymmetricEigen::new((&c + c.transpose()) * 0.5);
+    let mut order: Vec<usize> = (0..ndof).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let lambda = |j: usize| eig.eigenvalues[order[j]];
+    let first_elastic = lambda(2);
+    if first_elastic.is_nan() || first_elastic <= 0.0 {
+        return Err(StructureError::NoPositiveElasticFrequency {
+            omega_sq: first_elastic,
+        });
+    }
+    // Rigid eigenvalues must vanish relative to omega_1^2 or to the solver's round-off, and
+    // omega_1^2 must stand well above that round-off.
+    let noise = 16.0 * f64::EPSILON * lambda(ndof - 1);
+    let tol = (RIGID_TOL * first_elastic).max(noise);
+    let rigid = [lambda(0), lambda(1)];
+    if rigid.iter().any(|r| r.abs() > tol) || first_elastic < 100.0 * tol {
+        return Err(StructureError::RigidModesNotSeparated {
+            rigid,
+            first_elastic,
+            noise,
+        });
+    }
+    // M-orthonormal rigid basis (Gram-Schmidt), to purge round-off rigid content.
+    let m_norm = |v: &DVector<f64>| v.dot(&(&m * v)).sqrt();
+    let [t, r] = rigid_vectors(&beam.node_s, 0.0);
+    let e1 = &t / m_norm(&t);
+    let r = &r - &e1 * e1.dot(&(&m * &r));
+    let e2 = &r / m_norm(&r);
+
+    let n_nodes = beam.node_s.len();
+    let mut modes = FreeFreeModes {
+        node_s: beam.node_s.clone(),
+        omega: Vec::with_capacity(n_modes),
+        generalized_mass: Vec::with_capacity(n_modes),
+        vectors: Vec::with_capacity(n_modes),
+    };
+    for &col in &order[2..2 + n_modes] {
+        let z = eig.eigenvectors.column(col).into_owned();
+        let mut phi = l.tr_solve_lower_triangular(&z).ok_or_else(not_pd)?; // L^-T z
+        for e in [&e1, &e2] {
+            let proj = e.dot(&(&m * &phi));
+            phi.axpy(-proj, e, 1.0);
+        }
+        let tip = phi[2 * (n_nodes - 1)];
+        let peak = (0..n_nodes)
+            .map(|i| phi[2 * i])
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(1.0);
+        let scale = if tip.abs() >= 1e-8 * peak.abs() {
+            tip
+        } else {
+            peak
+        };
+        phi /= scale;
+        modes.generalized_mass.push(phi.dot(&(&m * &phi)));
+        modes.omega.push(eig.eigenvalues[col].sqrt());
+        modes.vectors.push(phi);
+    }
+    Ok(modes)
+}
+
+impl FreeFreeModes {
+    /// Number of elastic modes held.
+    pub fn len(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// True if no elastic mode is held.
+    pub fn is_empty(&self) -> bool {
+        self.omega.is_empty()
+    }
+
+    /// Natural frequency `omega_i` (rad/s) of elastic mode `i`.
+    pub fn frequency_rad_s(&self, i: usize) -> f64 {
+        self.omega[i]
+    }
+
+    /// Generalised mass `M_i = phi_i^T M phi_i` (kg) with the FE mass matrix, for the
+    /// normalisation `phi_i(L) = 1`.
+    pub fn generalized_mass(&self, i: usize) -> f64 {
+        self.generalized_mass[i]
+    }
+
+    /// Mode shape `phi_i(s)` (m per m of nose deflection); `s` (m) is clamped to `[0, L]`.
+    pub fn shape(&self, i: usize, s: f64) -> f64 {
+        self.eval(i, s, 0)
+    }
+
+    /// Mode slope `phi_i'(s)` (1/m); `s` (m) is clamped to `[0, L]`.
+    pub fn slope(&self, i: usize, s: f64) -> f64 {
+        self.eval(i, s, 1)
+    }
+
+    /// Mode curvature `phi_i''(s)` (1/m^2), linear within each element; `s` (m) is
+    /// clamped to `[0, L]`. At a node the value of the element above it is returned.
+    pub fn curvature(&self, i: usize, s: f64) -> f64 {
+        self.eval(i, s, 2)
+    }
+
+    /// Node stations `s_j` (m) of the discretisation.
+    pub fn node_s(&self) -> &[f64] {
+        &self.node_s
+    }
+
+    /// Nodal DOF vector of mode `i`: `[u_0 (m), u'_0 (rad), u_1, u'_1, ...]` per unit nose deflection.
+    pub fn nodal_vector(&self, i: usize) -> &[f64] {
+        self.vectors[i].as_slice()
+    }
+
+    fn eval(&self, i: usize, s: f64, derivative: usize) -> f64 {
+        let (e, xi) = locate(&self.node_s, s);
+        let basis = hermite(xi, self.node_s[e + 1] - self.node_s[e])[derivative];
+        (0..4).map(|a| basis[a] * self.vectors[i][2 * e + a]).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // Roots of cos(x) cosh(x) = 1 (free-free beam), to 9 digits.
+    const BETA_L: [f64; 3] = [4.730_040_745, 7.853_204_624, 10.995_607_838];
+    const L: f64 = 10.0;
+    const MPL: f64 = 3.0;
+    const EI: f64 = 2.0e5;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs()
+    }
+
+    fn uniform_modes(n_el: usize) -> FreeFreeModes {
+        free_free_modes(&Beam::uniform(L, MPL, EI, n_el), 3).unwrap()
+    }
+
+    /// Analytic free-free mode `(phi, phi'')` at `x`, normalised so that `phi(L) = 1`.
+    fn analytic(beta_l: f64, x: f64) -> (f64, f64) {
+        let b = beta_l / L;
+        let raw = |x: f64| {
+            let sigma = (beta_l.cosh() - beta_l.cos()) / (beta_l.sinh() - beta_l.sin());
+            let (bx_ch, bx_c, bx_sh, bx_s) =
+                ((b * x).cosh(), (b * x).cos(), (b * x).sinh(), (b * x).sin());
+            (
+                bx_ch + bx_c - sigma * (bx_sh + bx_s),
+                b * b * (bx_ch - bx_c - sigma * (bx_sh - bx_s)),
+            )
+        };
+        let tip = raw(L).0;
+        let (p, c) = raw(x);
+        (p / tip, c / tip)
+    }
+
+    #[test]
+    fn uniform_frequencies_match_analytic() {
+        let modes = uniform_modes(40);
+        let w1 = modes.frequency_rad_s(0);
+        for (i, bl) in BETA_L.iter().enumerate() {
+            let w = modes.frequency_rad_s(i);
+            let bl_fe = (w * (MPL * L.powi(4) / EI).sqrt()).sqrt();
+            println!(
+                "beta{} L = {bl_fe:.6} (error {:.2e} %)",
+                i + 1,
+                100.0 * rel(bl_fe, *bl)
+            );
+            assert!(rel(bl_fe, *bl) < 5e-3);
+        }
+        for (i, ratio) in [(1, 2.7565), (2, 5.4039)] {
+            let r = modes.frequency_rad_s(i) / w1;
+            println!(
+                "omega{}/omega1 = {r:.5} (error {:.2e} %)",
+                i + 1,
+                100.0 * rel(r, ratio)
+            );
+            assert!(rel(r, ratio) < 5e-3);
+        }
+        // Shape and curvature against the analytic mode functions.
+        for (i, &bl) in BETA_L.iter().enumerate() {
+            let kmax = (0..=200)
+                .map(|j| analytic(bl, L * j as f64 / 200.0).1.abs())
+                .fold(0.0, f64::max);
+            let (mut es, mut ec) = (0.0_f64, 0.0_f64);
+            for j in 0..=200 {
+                let s = L * j as f64 / 200.0;
+                let (p, c) = analytic(bl, s);
+                es = es.max((modes.shape(i, s) - p).abs());
+                ec = ec.max((modes.curvature(i, s) - c).abs() / kmax);
+            }
+            println!(
+                "mode {}: max |phi - phi_exact| = {es:.2e}, max curvature error / max = {ec:.2e}",
+                i + 1
+            );
+            assert!(es < 1e-3 && ec < 0.03);
+        }
+    }
+
+    #[test]
+    fn mode1_nodes_at_analytic_stations() {
+        let modes = uniform_modes(40);
+        let f = |s: f64| modes.shape(0, s);
+        let mut roots = Vec::new();
+        let n = 1000;
+        for j in 0..n {
+            let (mut a, mut b) = (L * j as f64 / n as f64, L * (j + 1) as f64 / n as f64);
+            if f(a).signum() == f(b).signum() {
+                continue;
+            }
+            for _ in 0..60 {
+                let mid = 0.5 * (a + b);
+                if f(mid).signum() == f(a).signum() {
+                    a = mid
+                } else {
+                    b = mid
+                }
+            }
+            roots.push(0.5 * (a + b) / L);
+        }
+        println!("mode 1 nodes at s/L = {roots:?}");
+        assert_eq!(roots.len(), 2);
+        // Exact: s/L = 0.224160 and 0.775840.
+        for (r, exact) in roots.iter().zip([0.224_160, 0.775_840]) {
+            assert!((r - exact).abs() < 5e-3);
+        }
+    }
+
+    #[test]
+    fn orthogonality_to_rigid_and_between_modes() {
+        let mut beam = Beam::uniform(L, MPL, EI, 40);
+        beam.point_masses = vec![PointMass::new(3.3, 20.0, 4.0), PointMass::new(L, 5.0, 0.0)];
+        let modes = free_free_modes(&beam, 4).unwrap();
+        let (_, m) = assemble(&beam);
+        let mi = |v: &DVector<f64>, w: &DVector<f64>| v.dot(&(&m * w));
+        let phis: Vec<DVector<f64>> = (0..4)
+            .map(|i| DVector::from_column_slice(modes.nodal_vector(i)))
+            .collect();
+        let mut worst = 0.0_f64;
+        // Relative measure: |r^T M phi| / sqrt((r^T M r)(phi^T M phi)), an M-cosine.
+        for pivot in [0.0, 4.2, L, -7.0] {
+            for r in rigid_vectors(&beam.node_s, pivot) {
+                for phi in &phis {
+                    worst = worst.max(mi(&r, phi).abs() / (mi(&r, &r) * mi(phi, phi)).sqrt());
+                }
+            }
+        }
+        for i in 0..4 {
+            for j in 0..i {
+                let c = mi(&phis[i], &phis[j]).abs();
+                worst =
+                    worst.max(c / (modes.generalized_mass(i) * modes.generalized_mass(j)).sqrt());
+            }
+            assert!(rel(mi(&phis[i], &phis[i]), modes.generalized_mass(i)) < 1e-12);
+            assert!((modes.shape(i, L) - 1.0).abs() < 1e-12);
+        }
+        println!("worst M-cosine (rigid and inter-modal) = {worst:.2e}");
+        assert!(worst < 1e-9);
+    }
+
+    #[test]
+    fn generalized_mass_of_uniform_mode1() {
+        // Analytic: integral of phi^2 = L with phi(L) = 2, so M_1 = m L / 4 at phi(L) = 1.
+        let modes = uniform_modes(40);
+        let exact = MPL * L / 4.0;
+        let e = rel(modes.generalized_mass(0), exact);
+        println!(
+            "M_1 = {} kg vs {exact} kg (error {:.2e} %)",
+            modes.generalized_mass(0),
+            100.0 * e
+        );
+        assert!(e < 5e-3);
+    }
+
+    #[test]
+    fn three_masses_on_nearly_massless_beam() {
+        // Massless free-free beam, masses m at both ends and M at mid-span: the symmetric
+        // mode is a spring k = 48 EI / L^3 (simply-supported, central load) between M and
+        // the pair 2m, so omega^2 = k (1 / M + 1 / (2 m)). Odd element count puts M mid-element.
+        let (m_end, m_mid) = (50.0, 80.0);
+        let mut beam = Beam::uniform(L, 1e-3 * (2.0 * m_end + m_mid) / L, EI, 21);
+        beam.point_masses = [(0.0, m_end), (L / 2.0, m_mid), (L, m_end)]
+            .map(|(s, mass)| PointMass::new(s, mass, 0.0))
+            .to_vec();
+        let modes = free_free_modes(&beam, 1).unwrap();
+        let exact = (48.0 * EI / L.powi(3) * (1.0 / m_mid + 0.5 / m_end)).sqrt();
+        let e = rel(modes.frequency_rad_s(0), exact);
+        println!(
+            "three-mass omega = {} vs {exact} rad/s (error {:.2e} %)",
+            modes.frequency_rad_s(0),
+            100.0 * e
+        );
+        assert!(e < 5e-3);
+    }
+
+    #[test]
+    fn point_mass_assembly_is_exact_for_rigid_motion() {
+        // Consistent mass integrates rigid motions exactly: r^T M r = total mass, and the
+        // rotation about s = 0 gives int(rho A s^2) + sum(m s^2 + J), wherever the masses sit.
+        let mut beam = Beam::uniform(L, MPL, EI, 7);
+        beam.point_masses = vec![
+            PointMass::new(1.234, 10.0, 2.5),
+            PointMass::new(8.0, 3.0, 7.0),
+        ];
+        let (_, m) = assemble(&beam);
+        let [t, r] = rigid_vectors(&beam.node_s, 0.0);
+        let pitch = MPL * L.powi(3) / 3.0 + 10.0 * 1.234_f64.powi(2) + 2.5 + 3.0 * 64.0 + 7.0;
+        assert!(rel(t.dot(&(&m * &t)), beam.total_mass()) < 1e-13);
+        assert!(rel(r.dot(&(&m * &r)), pitch) < 1e-13);
+        let first_moment = MPL * L * L / 2.0 + 10.0 * 1.234 + 3.0 * 8.0;
+        assert!(rel(t.dot(&(&m * &r)), first_moment) < 1e-13);
+    }
+
+    #[test]
+    fn free_end_moment_and_slope() {
+        let modes = uniform_modes(40);
+        for i in 0..3 {
+            let kmax = (0..=400)
+                .map(|j| modes.curvature(i, L * j as f64 / 400.0).abs())
+                .fold(0.0, f64::max);
+            let ends = modes
+                .curvature(i, 0.0)
+                .abs()
+                .max(modes.curvature(i, L).abs());
+            println!(
+                "mode {}: |EI phi''| at ends / max = {:.2e}",
+                i + 1,
+                ends / kmax
+            );
+            assert!(ends / kmax < 0.03);
+            let h = 1e-5;
+            for s in [0.01, 1.37, 5.0, 7.77, 9.99] {
+                let fd = (modes.shape(i, s + h) - modes.shape(i, s - h)) / (2.0 * h);
+                assert!((modes.slope(i, s) - fd).abs() < 1e-7 * (1.0 + fd.abs()));
+            }
+        }
+    }
+
+    #[test]
+    fn converges_with_mesh() {
+        let (w20, w80) = (
+            uniform_modes(20).frequency_rad_s(0),
+            uniform_modes(80).frequency_rad_s(0),
+        );
+        println!(
+            "omega1: 20 el {w20}, 80 el {w80} (diff {:.2e} %)",
+            100.0 * rel(w20, w80)
+        );
+        assert!(rel(w20, w80) < 1e-3);
+    }
+
+    #[test]
+    fn input_errors() {
+        use StructureError as E;
+        const fn pm(s: f64, mass: f64, j: f64) -> PointMass {
+            PointMass::new(s, mass, j)
+        }
+        const INF: f64 = f64::INFINITY;
+        type Case = (fn(&mut Beam), usize, StructureError);
+        #[rustfmt::skip]
+        let cases: [Case; 12] = [
+            (|b| b.node_s.truncate(2), 1, E::TooFewElements { n_elements: 1 }),
+            (|b| b.ei.truncate(3), 1, E::LengthMismatch { quantity: "ei", expected: 4, actual: 3 }),
+            (|b| b.mass_per_length.push(1.0), 1,
+                E::LengthMismatch { quantity: "mass_per_length", expected: 4, actual: 5 }),
+            (|b| b.node_s[0] = 0.5, 1, E::FirstStationNotZero { value: 0.5 }),
+            (|b| b.node_s[2] = 2.5, 1,
+                E::NonIncreasingStation { index: 2, value: 2.5, previous: 2.5 }),
+            (|b| b.node_s[4] = INF, 1,
+                E::NonIncreasingStation { index: 4, value: INF, previous: 7.5 }),
+            (|b| b.ei[3] = 0.0, 1, E::InvalidElementProperty { quantity: "ei", index: 3, value: 0.0 }),
+            (|b| b.mass_per_length[1] = -INF, 1,
+                E::InvalidElementProperty { quantity: "mass_per_length", index: 1, value: -INF }),
+            (|b| b.point_masses = vec![pm(1.0, 1.0, 0.0), pm(10.1, 1.0, 0.0)], 1,
+                E::PointMassOutOfRange { index: 1, s: 10.1, length: L }),
+            (|b| b.point_masses.push(pm(1.0, -1.0, 0.0)), 1,
+                E::InvalidPointMass { index: 0, quantity: "mass", value: -1.0 }),
+            (|b| b.point_masses.push(pm(1.0, 1.0, -2.0)), 1,
+                E::InvalidPointMass { index: 0, quantity: "rotary_inertia", value: -2.0 }),
+            (|_| {}, 9, E::TooManyModes { requested: 9, available: 8 }),
+        ];
+        for (mutate, n, expected) in cases {
+            let mut beam = Beam::uniform(L, MPL, EI, 4);
+            mutate(&mut beam);
+            assert_eq!(free_free_modes(&beam, n).unwrap_err(), expected);
+        }
+        let mut beam = Beam::uniform(L, MPL, EI, 4);
+        assert_eq!(free_free_modes(&beam, 8).unwrap().len(), 8);
+        // A near-hinge (EI 1e-12 of the rest) gives a third near-zero eigenvalue.
+        beam.ei[2] *= 1e-12;
+        let err = free_free_modes(&beam, 1).unwrap_err();
+        assert!(matches!(err, E::RigidModesNotSeparated { .. }), "{err}");
+        beam.ei[2] = f64::NAN;
+        let msg = free_free_modes(&beam, 1).unwrap_err().to_string();
+        assert_eq!(msg, "ei[2] = NaN must be finite and > 0");
+    }
+}

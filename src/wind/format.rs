@@ -1,0 +1,480 @@
+//! The wind profile file format (CSV with `#` metadata lines), its loader and writer.
+//!
+//! ```text
+//! # name: trail-c
+//! # site: NASA Wallops Station, Virginia
+//! # date: ...
+//! # source: ...
+//! # method: ...
+//! altitude_ft,speed_ft_s,direction_deg
+//! 13000,110.25,268.4
+//! ...
+//! ```
+//! Lines beginning with `#` are comments; those of the form `# key: value` with the keys
+//! `name`, `site`, `date`, `source`, `method` are the metadata. The first other line is
+//! the header: each column name is a quantity and its unit:
+//!
+//! | quantity | column names |
+//! |---|---|
+//! | geometric altitude | `altitude_ft`, `altitude_m` |
+//! | wind speed | `speed_ft_s`, `speed_m_s`, `speed_kt` |
+//! | direction the wind blows **from** (meteorological), degrees | `direction_deg` |
+//! | east / north components (toward), instead of speed and direction | `u_ft_s`, `v_ft_s`, `u_m_s`, `v_m_s`, `u_kt`, `v_kt` |
+//!
+//! Every row needs a value in every column. Altitudes must be >= 0 and strictly
+//! increasing, speeds >= 0, directions in [0, 360], every value finite, at least two rows.
+
+use super::{components_from_direction, direction_from_components, ProfileMetadata, WindProfile};
+use crate::units::{FT, KNOT};
+use std::fmt;
+use std::path::Path;
+
+/// An error in a profile file, naming the file and (where there is one) the line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileError {
+    /// The file, as given by the user.
+    pub path: String,
+    /// The 1-based line number of the problem, if it is on a line.
+    pub line: Option<u64>,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl fmt::Display for ProfileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.path, l, self.message),
+            None => write!(f, "{}: {}", self.path, self.message),
+        }
+    }
+}
+
+impl std::error::Error for ProfileError {}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Column {
+    Altitude,
+    Speed,
+    Direction,
+    East,
+    North,
+}
+
+impl Column {
+    fn what(self) -> &'static str {
+        match self {
+            Column::Altitude => "altitude",
+            Column::Speed => "speed",
+            Column::Direction => "direction",
+            Column::East => "u (east component)",
+            Column::North => "v (north component)",
+        }
+    }
+}
+
+/// Parses one header name into its quantity and the factor to SI.
+fn parse_column(name: &str) -> Result<(Column, f64), String> {
+    let lower = name.trim().to_ascii_lowercase();
+    let (quantity, unit) = match lower.split_once('_') {
+        Some((q, u)) => (q, u),
+        None => (lower.as_str(), ""),
+    };
+    let speed_unit = |u: &str| match u {
+        "ft_s" | "fps" => Some(FT),
+        "m_s" => Some(1.0),
+        "kt" | "kts" | "knots" => Some(KNOT),
+        _ => None,
+    };
+    let col = match quantity {
+        "altitude" | "alt" | "height" => Column::Altitude,
+        "speed" => Column::Speed,
+        "direction" | "dir" => Column::Direction,
+        "u" | "east" => Column::East,
+        "v" | "north" => Column::North,
+        _ => {
+            return Err(format!(
+                "unknown column '{name}' (known: altitude_ft|m, speed_ft_s|m_s|kt, direction_deg, u_<unit>, v_<unit>)"
+            ))
+        }
+    };
+    if unit.is_empty() {
+        return Err(format!(
+            "column '{name}' does not declare its unit (for example {}_{})",
+            quantity,
+            if col == Column::Altitude {
+                "ft"
+            } else if col == Column::Direction {
+                "deg"
+            } else {
+                "ft_s"
+            }
+        ));
+    }
+    let factor = match col {
+        Column::Altitude => match unit {
+            "ft" => Some(FT),
+            "m" => Some(1.0),
+            _ => None,
+        },
+        Column::Direction => match unit {
+            "deg" | "degrees" => Some(1.0),
+            _ => None,
+        },
+        _ => speed_unit(unit),
+    };
+    let allowed = match col {
+        Column::Altitude => "ft or m",
+        Column::Direction => "deg",
+        _ => "ft_s, m_s or kt",
+    };
+    factor.map(|f| (col, f)).ok_or_else(|| {
+        format!(
+            "column '{name}': unknown {} unit '{unit}' (use {allowed})",
+            col.what()
+        )
+    })
+}
+
+/// Loads a profile file from `path`.
+///
+/// Every problem is a [`ProfileError`] naming the file and the line: unreadable file,
+/// missing or unknown columns or units, malformed numbers, non-finite values, negative
+/// speeds or altitudes, directions outside [0, 360], altitudes not strictly increasing,
+/// fewer than two rows.
+pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| ProfileError {
+        path: shown.clone(),
+        line: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|b| **b == b'\n')
+            .count() as u64;
+        ProfileError {
+            path: shown.clone(),
+            line: Some(line),
+            message: "the file is not UTF-8 text".into(),
+        }
+    })?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    parse_profile(&text, &shown, &stem)
+}
+
+/// Parses the text of a profile file; `path` is only used in messages and `default_name`
+/// names the profile when it has no `# name:` line.
+pub fn parse_profile(
+    text: &str,
+    path: &str,
+    default_name: &str,
+) -> Result<WindProfile, ProfileError> {
+    let err = |line: Option<u64>, message: String| ProfileError {
+        path: path.to_string(),
+        line,
+        message,
+    };
+    let mut meta = ProfileMetadata {
+        name: default_name.to_string(),
+        ..Default::default()
+    };
+    for line in text.lines() {
+        if let Some(rest) = line.trim_start().strip_prefix('#') {
+            if let Some((k, v)) = rest.split_once(':') {
+                let v = v.trim().to_string();
+                match k.trim().to_ascii_lowercase().as_str() {
+                    "name" if !v.is_empty() => meta.name = v,
+                    "site" => meta.site = Some(v),
+                    "date" => meta.date = Some(v),
+                    "source" => meta.source = Some(v),
+                    "method" => meta.method = Some(v),
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    // Records with their 1-based line numbers: the csv reader, fed one line at a time
+    // (its own line count skips comment lines), so quoting still works.
+    let mut records = text.lines().enumerate().filter_map(|(i, raw)| {
+        let t = raw.trim();
+        if t.is_empty() || t.starts_with('#') {
+            return None;
+        }
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .trim(csv::Trim::All)
+            .from_reader(t.as_bytes());
+        let rec = r
+            .records()
+            .next()
+            .unwrap_or_else(|| Ok(csv::StringRecord::new()));
+        Some((i as u64 + 1, rec.map_err(|e| e.to_string())))
+    });
+
+    // The header: the first non-comment, non-blank line.
+    let (header, header_line) = match records.next() {
+        None => {
+            return Err(err(
+                None,
+                "no header row (the file has no data lines)".into(),
+            ))
+        }
+        Some((l, Err(e))) => return Err(err(Some(l), format!("unreadable CSV: {e}"))),
+        Some((l, Ok(r))) => (r, l),
+    };
+    let mut columns: Vec<(Column, f64, String)> = Vec::new();
+    for name in header.iter() {
+        let (col, factor) = parse_column(name).map_err(|m| err(Some(header_line), m))?;
+        if let Some((_, _, other)) = columns.iter().find(|(c, _, _)| *c == col) {
+            return Err(err(
+                Some(header_line),
+                format!("duplicate {} column: '{other}' and '{name}'", col.what()),
+            ));
+        }
+        columns.push((col, factor, name.to_string()));
+    }
+    let has = |c: Column| columns.iter().any(|(x, _, _)| *x == c);
+    let missing = |what: &str| err(Some(header_line), format!("missing column: {what}"));
+    if !has(Column::Altitude) {
+        return Err(missing("altitude (altitude_ft or altitude_m)"));
+    }
+    let polar = has(Column::Speed) || has(Column::Direction);
+    let cartesian = has(Column::East) || has(Column::North);
+    if polar && cartesian {
+        return Err(err(
+            Some(header_line),
+            "both speed/direction and u/v columns: give one pair or the other".into(),
+        ));
+    }
+    if !polar && !cartesian {
+        return Err(missing(
+            "the wind (speed_<unit> with direction_deg, or u_<unit> with v_<unit>)",
+        ));
+    }
+    if polar && !has(Column::Speed) {
+        return Err(missing("speed (speed_ft_s, speed_m_s or speed_kt)"));
+    }
+    if polar && !has(Column::Direction) {
+        return Err(missing("direction_deg (the direction the wind blows from)"));
+    }
+    if cartesian && !has(Column::East) {
+        return Err(missing("u (east component, e.g. u_ft_s)"));
+    }
+    if cartesian && !has(Column::North) {
+        return Err(missing("v (north component, e.g. v_ft_s)"));
+    }
+
+    let (mut alt, mut east, mut north, mut speed) = (vec![], vec![], vec![], vec![]);
+    let mut last_line = header_line;
+    let mut prev_line = header_line;
+    for (line, rec) in records {
+        let rec = rec.map_err(|e| err(Some(line), format!("unreadable CSV: {e}")))?;
+        if rec.len() != columns.len() {
+            return Err(err(
+                Some(line),
+                format!(
+                    "the row has {} fields but the header has {}",
+                    rec.len(),
+                    columns.len()
+                ),
+            ));
+        }
+        let mut v = [f64::NAN; 5];
+        for ((col, factor, name), field) in columns.iter().zip(rec.iter()) {
+            if field.is_empty() {
+                return Err(err(Some(line), format!("missing value in column {name}")));
+            }
+            let x: f64 = field.parse().map_err(|_| {
+                err(
+                    Some(line),
+                    format!("'{field}' in column {name} is not a number"),
+                )
+            })?;
+            if !x.is_finite() {
+                return Err(err(Some(line), format!("{name} = {field} is not finite")));
+            }
+            let ok = match col {
+                Column::Altitude => x >= 0.0,
+                Column::Speed => x >= 0.0,
+                Column::Direction => (0.0..=360.0).contains(&x),
+                _ => true,
+            };
+            if !ok {
+                let why = match col {
+                    Column::Altitude => "an altitude must not be negative",
+                    Column::Speed => "a speed must not be negative",
+                    _ => "a direction must be within 0 to 360 degrees",
+                };
+                return Err(err(Some(line), format!("{name} = {field}: {why}")));
+            }
+            v[*col as usize] = x * factor;
+        }
+        let h = v[Column::Altitude as usize];
+        if let Some(&hp) = alt.last() {
+            if h <= hp {
+                return Err(err(
+                    Some(line),
+                    format!(
+                        "altitude {} does not increase (line {prev_line} has {}): altitudes must be strictly increasing",
+                        rec.get(columns.iter().position(|c| c.0 == Column::Altitude).unwrap()).unwrap_or(""),
+                        fmt_altitude_like(hp, &columns)
+                    ),
+                ));
+            }
+        }
+        let (e, n, s) = if polar {
+            let s = v[Column::Speed as usize];
+            let (e, n) = components_from_direction(s, v[Column::Direction as usize]);
+            (e, n, s)
+        } else {
+            let (e, n) = (v[Column::East as usize], v[Column::North as usize]);
+            (e, n, e.hypot(n))
+        };
+        alt.push(h);
+        east.push(e);
+        north.push(n);
+        speed.push(s);
+        prev_line = line;
+        last_line = line;
+    }
+    if alt.len() < 2 {
+        return Err(err(
+            Some(last_line),
+            format!("{} data row(s): a profile needs at least two", alt.len()),
+        ));
+    }
+    WindProfile::from_parts(meta, alt, east, north, speed).map_err(|e| err(None, e.to_string()))
+}
+
+/// Formats an SI altitude back in the unit of the file's altitude column.
+fn fmt_altitude_like(h_m: f64, columns: &[(Column, f64, String)]) -> String {
+    let f = columns
+        .iter()
+        .find(|c| c.0 == Column::Altitude)
+        .map(|c| c.1)
+        .unwrap_or(1.0);
+    format!("{}", h_m / f)
+}
+
+/// Writes `profile` as a profile file at `path`, in ft and ft/s or m and m/s, with its
+/// metadata; the file appears under its name only when completely written.
+pub fn write_profile(
+    profile: &WindProfile,
+    path: &Path,
+    units: crate::units::UnitSystem,
+) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let (lf, ln, sn) = match units {
+        crate::units::UnitSystem::Us => (FT, "altitude_ft", "speed_ft_s"),
+        crate::units::UnitSystem::Si => (1.0, "altitude_m", "speed_m_s"),
+    };
+    let m = &profile.metadata;
+    let mut out = String::new();
+    let _ = writeln!(out, "# name: {}", m.name);
+    for (k, v) in [
+        ("site", &m.site),
+        ("date", &m.date),
+        ("source", &m.source),
+        ("method", &m.method),
+    ] {
+        if let Some(v) = v {
+            let _ = writeln!(out, "# {k}: {v}");
+        }
+    }
+    let _ = writeln!(out, "{ln},{sn},direction_deg");
+    for i in 0..profile.len() {
+        let (e, n) = (profile.east_m_s()[i], profile.north_m_s()[i]);
+        let _ = writeln!(
+            out,
+            "{:.3},{:.4},{:.2}",
+            profile.altitudes_m()[i] / lf,
+            profile.speeds_m_s()[i] / lf,
+            direction_from_components(e, n)
+        );
+    }
+    crate::fsutil::write_atomic(path, out.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "# name: t\n# site: here\n# method: by hand\naltitude_ft,speed_ft_s,direction_deg\n1000,10,270\n# a comment\n2000,20,270\n3000,30,270\n";
+
+    fn parse(t: &str) -> Result<WindProfile, ProfileError> {
+        parse_profile(t, "x.csv", "x")
+    }
+
+    #[test]
+    fn reads_metadata_units_and_values() {
+        let p = parse(GOOD).unwrap();
+        assert_eq!(p.metadata.name, "t");
+        assert_eq!(p.metadata.site.as_deref(), Some("here"));
+        assert_eq!(p.len(), 3);
+        assert!((p.altitudes_m()[1] - 2000.0 * FT).abs() < 1e-9);
+        assert!((p.east_m_s()[2] - 30.0 * FT).abs() < 1e-9);
+        let q = parse("altitude_m,u_kt,v_kt\n0,0,0\n100,3,4\n").unwrap();
+        assert!((q.speeds_m_s()[1] - 5.0 * KNOT).abs() < 1e-12);
+    }
+
+    #[test]
+    fn line_numbers_count_comment_lines() {
+        let bad = GOOD.replace("2000,20,270", "2000,-20,270");
+        let e = parse(&bad).unwrap_err();
+        assert_eq!(e.line, Some(7), "{e}");
+        assert!(e.message.contains("negative"), "{e}");
+    }
+
+    #[test]
+    fn each_fault_is_named_with_its_line() {
+        let cases: [(&str, u64, &str); 8] = [
+            (
+                "altitude_km,speed_ft_s,direction_deg\n1,2,3\n2,3,4\n",
+                1,
+                "unit",
+            ),
+            ("altitude_ft,speed_ft_s\n1,2\n2,3\n", 1, "direction"),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,3\n1,3,4\n",
+                3,
+                "increas",
+            ),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,3\n2,abc,4\n",
+                3,
+                "not a number",
+            ),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,3\n2,NaN,4\n",
+                3,
+                "finite",
+            ),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,3\n2,3\n",
+                3,
+                "fields",
+            ),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,400\n2,3,4\n",
+                2,
+                "direction",
+            ),
+            (
+                "altitude_ft,speed_ft_s,direction_deg\n1,2,3\n",
+                2,
+                "at least two",
+            ),
+        ];
+        for (text, line, word) in cases {
+            let e = parse(text).unwrap_err();
+            assert_eq!(e.line, Some(line), "{text:?}: {e}");
+            assert!(e.to_string().contains(word), "{text:?}: {e}");
+            assert!(e.to_string().starts_with("x.csv:"), "{e}");
+        }
+    }
+}
