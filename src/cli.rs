@@ -26,6 +26,116 @@ pub enum Command {
     Profile(ProfileArgs),
     /// Superpose a 1-cosine gust on a profile and write the result as a profile file.
     Gust(GustArgs),
+    /// Fly the vehicle through a wind profile and write the results (the default command).
+    Run(RunArgs),
+    /// Show a vehicle's mass properties, bending modes, slosh and aerodynamics against time.
+    Vehicle(VehicleArgs),
+}
+
+/// How the profile's vector wind becomes the in-plane wind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum WindModeArg {
+    /// The vector magnitude as a tailwind (the seed paper's choice).
+    Magnitude,
+    /// The component along --azimuth, tailwind positive.
+    Azimuth,
+}
+
+/// Options of `lvwind run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Vehicle file (default: the embedded assets/booster.toml).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Wind profile file (default: profiles/trail-c.csv).
+    #[arg(long)]
+    pub profile: Option<PathBuf>,
+    /// Fly in calm air (no profile).
+    #[arg(long, conflicts_with = "profile")]
+    pub calm: bool,
+    /// Wind mode.
+    #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
+    pub wind_mode: WindModeArg,
+    /// Flight azimuth for --wind-mode azimuth (degrees from north; 90 = east).
+    #[arg(long, default_value_t = 90.0)]
+    pub azimuth: f64,
+    /// Factor on the wind (-1 flies it as a headwind).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub wind_scale: f64,
+    /// Fly only the rigid vehicle (elastic and slosh freedoms frozen).
+    #[arg(long)]
+    pub rigid: bool,
+    /// Skip the rigid comparison flight (no dynamic amplification).
+    #[arg(long)]
+    pub no_compare: bool,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    pub rtol: f64,
+    /// Absolute tolerance, as a fraction of each state's typical size.
+    #[arg(long, default_value_t = 1e-6)]
+    pub atol: f64,
+    /// Largest integration step (s).
+    #[arg(long, default_value_t = 0.05)]
+    pub max_step: f64,
+    /// Output sample rate (Hz).
+    #[arg(long, default_value_t = 100.0)]
+    pub sample_rate: f64,
+    /// Longest flight (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub time_limit: f64,
+    /// Above the top of the profile: end the flight, or hold the last wind.
+    #[arg(long, value_enum, default_value_t = crate::flight::AboveProfileTop::End)]
+    pub above_top: crate::flight::AboveProfileTop,
+    /// Output directory.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Unit system of the printed summary.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+}
+
+impl Default for RunArgs {
+    fn default() -> Self {
+        RunArgs::parse_from(["run"])
+    }
+}
+
+#[derive(Parser)]
+struct RunOnly {
+    #[command(flatten)]
+    args: RunArgs,
+}
+
+impl RunArgs {
+    fn parse_from<I: IntoIterator<Item = &'static str>>(it: I) -> RunArgs {
+        RunOnly::parse_from(it).args
+    }
+}
+
+/// Options of `lvwind vehicle`.
+#[derive(Debug, Args)]
+pub struct VehicleArgs {
+    /// The vehicle file (default: the embedded assets/booster.toml).
+    pub file: Option<PathBuf>,
+    /// Times (s), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![0.0, 30.0, 60.0, 90.0])]
+    pub at: Vec<f64>,
+    /// Axial specific force for the slosh frequencies (m/s^2, or ft/s^2 with --units us);
+    /// default the lift-off value T_sl / m0.
+    #[arg(long)]
+    pub axial_accel: Option<f64>,
+    /// Print the mode shapes at the stations at the first --at time instead.
+    #[arg(long)]
+    pub modes: bool,
+    /// Print the attitude program instead.
+    #[arg(long)]
+    pub pitch_program: bool,
+    /// Unit system.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+    /// JSON output.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options of `lvwind atmosphere`.
@@ -95,17 +205,9 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Atmosphere(a)) => atmosphere(a),
         Some(Command::Profile(a)) => profile(a),
         Some(Command::Gust(a)) => gust(a),
-        None => {
-            // Until the flight exists the main job is the analysis of the default profile.
-            profile(ProfileArgs {
-                files: vec![default_profile_path()],
-                layers: None,
-                compare: None,
-                bands: None,
-                units: UnitSystem::Si,
-                json: false,
-            })
-        }
+        Some(Command::Vehicle(a)) => vehicle(a),
+        Some(Command::Run(a)) => run_flight(&a),
+        None => run_flight(&RunArgs::default()),
     }
 }
 
@@ -215,5 +317,199 @@ fn gust(a: GustArgs) -> Result<()> {
     wind::format::write_profile(&q, &a.out, a.units)
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;
     println!("wrote {} ({} points)", a.out.display(), q.len());
+    Ok(())
+}
+
+/// Loads the vehicle at `path`, or the embedded default.
+pub fn load_vehicle(path: Option<&std::path::Path>) -> Result<crate::vehicle::Vehicle> {
+    match path {
+        Some(p) => crate::vehicle::Vehicle::load(p).map_err(|e| Error::Input(e.to_string())),
+        None => Ok(crate::vehicle::Vehicle::default_booster()),
+    }
+}
+
+fn vehicle(a: VehicleArgs) -> Result<()> {
+    let v = load_vehicle(a.file.as_deref())?;
+    for &t in &a.at {
+        if !(t.is_finite() && t >= 0.0 && t <= v.burn_time_s) {
+            return Err(Error::Input(format!(
+                "--at: {t} s is outside the burn, 0 to {:.1} s",
+                v.burn_time_s
+            )));
+        }
+    }
+    if a.pitch_program {
+        let p = &v.pitch_program;
+        if a.json {
+            let rows: Vec<_> = p
+                .xs()
+                .iter()
+                .zip(p.ys())
+                .map(|(t, th)| serde_json::json!({"time_s": t, "attitude_deg": th.to_degrees()}))
+                .collect();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&rows).expect("serializable")
+            );
+        } else {
+            println!(
+                "# attitude command theta_c against time (zero-lift program of {})",
+                v.name
+            );
+            println!(
+                "time_s = [{}]",
+                p.xs()
+                    .iter()
+                    .map(|t| format!("{t:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            println!(
+                "attitude_deg = [{}]",
+                p.ys()
+                    .iter()
+                    .map(|t| format!("{:.4}", t.to_degrees()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        return Ok(());
+    }
+    if a.modes {
+        let t = a.at.first().copied().unwrap_or(0.0);
+        let s = crate::vehicle::mass::Snapshot::compute(&v, t)
+            .map_err(|e| Error::Run(e.to_string()))?;
+        let beam = v.beam(t);
+        let modes = crate::vehicle::structure::free_free_modes(&beam, s.modes)
+            .map_err(|e| Error::Run(e.to_string()))?;
+        if a.json {
+            let st: Vec<_> = v.grid.edges.iter().map(|&x| serde_json::json!({
+                "station_m": x,
+                "shape": (0..modes.len()).map(|i| modes.shape(i, x)).collect::<Vec<_>>(),
+                "slope_per_m": (0..modes.len()).map(|i| modes.slope(i, x)).collect::<Vec<_>>(),
+            })).collect();
+            println!("{}", serde_json::to_string_pretty(&serde_json::json!({"time_s": t, "frequency_hz": (0..modes.len()).map(|i| s.frequency_hz(i)).collect::<Vec<_>>(), "generalized_mass_kg": s.generalized_mass_kg, "stations": st})).expect("serializable"));
+        } else {
+            println!("free-free bending modes at t = {t:.1} s (normalized to 1 at the nose)");
+            print!("{:>10}", format!("s, {}", a.units.label(Quantity::Length)));
+            for i in 0..modes.len() {
+                print!(
+                    "  {:>9}",
+                    format!("phi{} ({:.2} Hz)", i + 1, s.frequency_hz(i))
+                );
+            }
+            println!();
+            for &x in v.grid.edges.iter().step_by(2) {
+                print!("{:>10.2}", a.units.from_si(Quantity::Length, x));
+                for i in 0..modes.len() {
+                    print!("  {:>16.4}", modes.shape(i, x));
+                }
+                println!();
+            }
+        }
+        return Ok(());
+    }
+    let ax = a
+        .axial_accel
+        .map(|x| a.units.to_si(Quantity::Acceleration, x));
+    let rows = report::vehicle_rows(&v, &a.at, ax);
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({"name": v.name, "liftoff_thrust_to_weight": v.liftoff_thrust_to_weight(), "burn_time_s": v.burn_time_s, "rows": rows})).expect("serializable"));
+    } else {
+        print!("{}", report::format_vehicle(&v, &rows, a.units));
+    }
+    Ok(())
+}
+
+/// The flight options of `a`.
+pub fn flight_options(a: &RunArgs, flexible: bool) -> crate::flight::FlightOptions {
+    use crate::wind::WindMode;
+    let mut o = crate::flight::FlightOptions::default();
+    o.model.wind_mode = match a.wind_mode {
+        WindModeArg::Magnitude => WindMode::Magnitude,
+        WindModeArg::Azimuth => WindMode::Azimuth {
+            azimuth_deg: a.azimuth,
+        },
+    };
+    o.model.wind_scale = a.wind_scale;
+    o.model.flexible = flexible;
+    o.relative_tolerance = a.rtol;
+    o.absolute_tolerance = a.atol;
+    o.max_step_s = a.max_step;
+    o.sample_rate_hz = a.sample_rate;
+    o.time_limit_s = a.time_limit;
+    o.above_profile_top = a.above_top;
+    o
+}
+
+/// The result of `lvwind run`: the flight, its rigid comparison, the summary.
+pub struct RunResult {
+    /// The flight as asked (flexible unless --rigid).
+    pub trajectory: crate::flight::Trajectory,
+    /// The rigid comparison, when flown.
+    pub rigid: Option<crate::flight::Trajectory>,
+    /// The summary.
+    pub summary: crate::summary::FlightSummary,
+}
+
+/// Flies what `a` asks for (loading the vehicle and the profile) and returns the result.
+pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
+    let v = load_vehicle(a.vehicle.as_deref())?;
+    let profile = if a.calm {
+        None
+    } else {
+        let path = a.profile.clone().unwrap_or_else(default_profile_path);
+        Some(wind::load_profile(&path)?)
+    };
+    if !a.wind_scale.is_finite() || !a.azimuth.is_finite() {
+        return Err(Error::Input(
+            "--wind-scale and --azimuth must be finite".into(),
+        ));
+    }
+    let fly = |flexible: bool| {
+        crate::flight::fly(&v, profile.as_ref(), &flight_options(a, flexible)).map_err(
+            |e| match e {
+                crate::flight::FlightError::Options(m) => Error::Input(m),
+                e => Error::Run(format!(
+                    "{}: {e}",
+                    if flexible {
+                        "flexible flight"
+                    } else {
+                        "rigid flight"
+                    }
+                )),
+            },
+        )
+    };
+    let trajectory = fly(!a.rigid)?;
+    let rigid = if a.rigid || a.no_compare {
+        None
+    } else {
+        Some(fly(false)?)
+    };
+    let summary = crate::summary::summarize(&trajectory, rigid.as_ref());
+    Ok(RunResult {
+        trajectory,
+        rigid,
+        summary,
+    })
+}
+
+fn run_flight(a: &RunArgs) -> Result<()> {
+    let r = execute_run(a)?;
+    crate::summary::write_outputs(&a.out, &r.trajectory, r.rigid.as_ref(), &r.summary).map_err(
+        |e| {
+            Error::Run(format!(
+                "{}: cannot write the outputs: {e}",
+                a.out.display()
+            ))
+        },
+    )?;
+    print!("{}", report::format_summary(&r.summary, a.units));
+    println!(
+        "wrote {} and {}",
+        a.out.join("timeseries.csv").display(),
+        a.out.join("summary.json").display()
+    );
     Ok(())
 }

@@ -15,9 +15,16 @@
 
 pub mod atmosphere;
 pub mod cli;
+pub mod control;
+pub mod dynamics;
 pub mod error;
+pub mod flight;
 pub mod fsutil;
+pub mod integrate;
+pub mod loads;
 pub mod report;
+pub mod summary;
+pub mod table;
 pub mod units;
 pub mod vehicle;
 pub mod wind;

@@ -272,6 +272,11 @@ pub fn parse_profile(
     let (mut alt, mut east, mut north, mut speed) = (vec![], vec![], vec![], vec![]);
     let mut last_line = header_line;
     let mut prev_line = header_line;
+    let altitude_index = columns
+        .iter()
+        .position(|c| c.0 == Column::Altitude)
+        .expect("checked above");
+    let mut prev_altitude = String::new();
     for (line, rec) in records {
         let rec = rec.map_err(|e| err(Some(line), format!("unreadable CSV: {e}")))?;
         if rec.len() != columns.len() {
@@ -317,12 +322,12 @@ pub fn parse_profile(
         let h = v[Column::Altitude as usize];
         if let Some(&hp) = alt.last() {
             if h <= hp {
+                let _ = hp;
                 return Err(err(
                     Some(line),
                     format!(
-                        "altitude {} does not increase (line {prev_line} has {}): altitudes must be strictly increasing",
-                        rec.get(columns.iter().position(|c| c.0 == Column::Altitude).unwrap()).unwrap_or(""),
-                        fmt_altitude_like(hp, &columns)
+                        "altitude {} does not increase (line {prev_line} has {prev_altitude}): altitudes must be strictly increasing",
+                        rec.get(altitude_index).unwrap_or(""),
                     ),
                 ));
             }
@@ -341,6 +346,7 @@ pub fn parse_profile(
         speed.push(s);
         prev_line = line;
         last_line = line;
+        prev_altitude = rec.get(altitude_index).unwrap_or("").to_string();
     }
     if alt.len() < 2 {
         return Err(err(
@@ -349,16 +355,6 @@ pub fn parse_profile(
         ));
     }
     WindProfile::from_parts(meta, alt, east, north, speed).map_err(|e| err(None, e.to_string()))
-}
-
-/// Formats an SI altitude back in the unit of the file's altitude column.
-fn fmt_altitude_like(h_m: f64, columns: &[(Column, f64, String)]) -> String {
-    let f = columns
-        .iter()
-        .find(|c| c.0 == Column::Altitude)
-        .map(|c| c.1)
-        .unwrap_or(1.0);
-    format!("{}", h_m / f)
 }
 
 /// Writes `profile` as a profile file at `path`, in ft and ft/s or m and m/s, with its
@@ -391,7 +387,7 @@ pub fn write_profile(
         let (e, n) = (profile.east_m_s()[i], profile.north_m_s()[i]);
         let _ = writeln!(
             out,
-            "{:.3},{:.4},{:.2}",
+            "{:.4},{:.4},{:.2}",
             profile.altitudes_m()[i] / lf,
             profile.speeds_m_s()[i] / lf,
             direction_from_components(e, n)

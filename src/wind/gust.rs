@@ -74,7 +74,8 @@ pub fn superpose(
         }
     }
     hs.sort_by(f64::total_cmp);
-    hs.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    // merge points closer than 1 cm, so that written files (0.1 mm resolution) stay increasing
+    hs.dedup_by(|a, b| (*a - *b).abs() < 0.01);
     let (mut e, mut no, mut s) = (vec![], vec![], vec![]);
     for &h in &hs {
         let w = profile.sample(h);

@@ -1,0 +1,321 @@
+//! Adaptive Runge-Kutta integration: the Dormand-Prince 5(4) embedded pair (fifth-order
+//! solution, fourth-order error estimate, first-same-as-last), f64 throughout, with
+//! relative and absolute tolerances, minimum and maximum steps. Generic over any
+//! [`OdeSystem`]; nothing here knows about launch vehicles.
+//!
+//! [`Integrator::advance_to`] integrates exactly to a requested time (the last step is
+//! shortened to land on it), so output at a fixed sample rate needs no interpolation.
+
+/// A system of first-order ordinary differential equations x' = f(t, x).
+pub trait OdeSystem {
+    /// Length of the state vector.
+    fn dimension(&self) -> usize;
+    /// Writes f(t, x) into `dx`.
+    fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]);
+}
+
+/// Step-size control settings.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub relative: f64,
+    /// Absolute tolerance of each component (same units as the component).
+    pub absolute: Vec<f64>,
+    /// Smallest step allowed (s); needing a smaller one is an error.
+    pub min_step_s: f64,
+    /// Largest step allowed (s).
+    pub max_step_s: f64,
+}
+
+/// Why integration stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    /// The error estimate could not be met with the minimum step.
+    #[error("the step size fell below the minimum {min_step_s:e} s at t = {time_s:.4} s (state component {component} changing too fast)")]
+    StepTooSmall {
+        /// Time (s).
+        time_s: f64,
+        /// Minimum step (s).
+        min_step_s: f64,
+        /// The component with the largest error.
+        component: usize,
+    },
+    /// A state component became NaN or infinite.
+    #[error("state component {component} became non-finite at t = {time_s:.4} s")]
+    NonFinite {
+        /// Time (s).
+        time_s: f64,
+        /// The component.
+        component: usize,
+    },
+}
+
+/// Counters of the work done.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct IntegrationStats {
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Derivative evaluations.
+    pub evaluations: usize,
+}
+
+// Dormand-Prince coefficients (Hairer, Norsett & Wanner, Solving ODEs I, table 5.2).
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Fifth-order minus fourth-order weights: the error estimate.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// A Dormand-Prince integrator with its work buffers and current step size.
+#[derive(Debug, Clone)]
+pub struct Integrator {
+    tol: Tolerances,
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
+    next: Vec<f64>,
+    step: f64,
+    fsal_valid: bool,
+    /// Work counters.
+    pub stats: IntegrationStats,
+}
+
+impl Integrator {
+    /// An integrator for systems of dimension `dim` with tolerances `tol` and first step `h0`.
+    pub fn new(dim: usize, tol: Tolerances, h0: f64) -> Integrator {
+        assert_eq!(
+            tol.absolute.len(),
+            dim,
+            "one absolute tolerance per component"
+        );
+        let z = vec![0.0; dim];
+        let step = h0.clamp(tol.min_step_s, tol.max_step_s);
+        Integrator {
+            tol,
+            k: std::array::from_fn(|_| z.clone()),
+            tmp: z.clone(),
+            next: z.clone(),
+            step,
+            fsal_valid: false,
+            stats: IntegrationStats::default(),
+        }
+    }
+
+    /// Forgets the stored derivative: call after changing the state or the system between
+    /// calls to [`Integrator::advance_to`].
+    pub fn reset(&mut self) {
+        self.fsal_valid = false;
+    }
+
+    /// The step size the next step will try (s).
+    pub fn step_size(&self) -> f64 {
+        self.step
+    }
+
+    /// Integrates `x` from `*t` to `t_end` in adaptive steps, landing exactly on `t_end`.
+    pub fn advance_to<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        x: &mut [f64],
+        t_end: f64,
+    ) -> Result<(), IntegrationError> {
+        let n = x.len();
+        while *t < t_end {
+            if !self.fsal_valid {
+                sys.derivative(*t, x, &mut self.k[0]);
+                self.stats.evaluations += 1;
+                self.fsal_valid = true;
+            }
+            let remaining = t_end - *t;
+            let last = self.step >= remaining * (1.0 - 1e-12);
+            let h = if last { remaining } else { self.step };
+            for s in 1..7 {
+                for i in 0..n {
+                    let mut acc = x[i];
+                    for (j, a) in A[s].iter().enumerate().take(s) {
+                        acc += h * a * self.k[j][i];
+                    }
+                    self.tmp[i] = acc;
+                }
+                if s == 6 {
+                    self.next.copy_from_slice(&self.tmp);
+                }
+                let (head, tail) = self.k.split_at_mut(s);
+                let _ = head;
+                sys.derivative(*t + C[s] * h, &self.tmp, &mut tail[0]);
+                self.stats.evaluations += 1;
+            }
+            // error norm (RMS of the scaled error)
+            let mut sum = 0.0;
+            let mut worst = (0.0, 0usize);
+            for i in 0..n {
+                let mut e = 0.0;
+                for j in 0..7 {
+                    e += E[j] * self.k[j][i];
+                }
+                e *= h;
+                let sc =
+                    self.tol.absolute[i] + self.tol.relative * x[i].abs().max(self.next[i].abs());
+                let r = e / sc;
+                if !r.is_finite() || !self.next[i].is_finite() {
+                    return Err(IntegrationError::NonFinite {
+                        time_s: *t,
+                        component: i,
+                    });
+                }
+                if r.abs() > worst.0 {
+                    worst = (r.abs(), i);
+                }
+                sum += r * r;
+            }
+            let err = (sum / n as f64).sqrt();
+            let factor = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
+            if err <= 1.0 {
+                *t = if last { t_end } else { *t + h };
+                x.copy_from_slice(&self.next);
+                self.k.swap(0, 6); // first same as last
+                self.stats.accepted_steps += 1;
+                if !last || factor < 1.0 {
+                    self.step = (h * factor).clamp(self.tol.min_step_s, self.tol.max_step_s);
+                }
+            } else {
+                self.stats.rejected_steps += 1;
+                if h <= self.tol.min_step_s * (1.0 + 1e-9) {
+                    return Err(IntegrationError::StepTooSmall {
+                        time_s: *t,
+                        min_step_s: self.tol.min_step_s,
+                        component: worst.1,
+                    });
+                }
+                self.step = (h * factor.min(1.0)).max(self.tol.min_step_s);
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Oscillator(f64);
+    impl OdeSystem for Oscillator {
+        fn dimension(&self) -> usize {
+            2
+        }
+        fn derivative(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+            dx[0] = x[1];
+            dx[1] = -self.0 * self.0 * x[0];
+        }
+    }
+
+    fn tol(rel: f64) -> Tolerances {
+        Tolerances {
+            relative: rel,
+            absolute: vec![rel; 2],
+            min_step_s: 1e-10,
+            max_step_s: 1.0,
+        }
+    }
+
+    #[test]
+    fn harmonic_oscillator_matches_the_analytic_solution() {
+        let w = 3.0;
+        for rel in [1e-6, 1e-9] {
+            let mut it = Integrator::new(2, tol(rel), 1e-3);
+            let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
+            for k in 1..=100 {
+                it.advance_to(&Oscillator(w), &mut t, &mut x, k as f64 * 0.1)
+                    .unwrap();
+                assert_eq!(t, k as f64 * 0.1);
+            }
+            let err = (x[0] - (w * t).cos()).abs();
+            assert!(err < 100.0 * rel, "rel {rel}: error {err}");
+        }
+    }
+
+    #[test]
+    fn fifth_order_convergence_with_fixed_steps() {
+        // with huge tolerances every step is accepted at max_step: the error falls ~ h^5
+        let run = |h: f64| {
+            let t0 = Tolerances {
+                relative: 1e9,
+                absolute: vec![1e9; 2],
+                min_step_s: h,
+                max_step_s: h,
+            };
+            let mut it = Integrator::new(2, t0, h);
+            let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
+            it.advance_to(&Oscillator(1.0), &mut t, &mut x, 2.0)
+                .unwrap();
+            (x[0] - 2f64.cos()).abs()
+        };
+        let (e1, e2) = (run(0.1), run(0.05));
+        let order = (e1 / e2).log2();
+        assert!(order > 4.6 && order < 5.6, "observed order {order}");
+    }
+
+    #[test]
+    fn reports_non_finite_states() {
+        struct Blow;
+        impl OdeSystem for Blow {
+            fn dimension(&self) -> usize {
+                1
+            }
+            fn derivative(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+                dx[0] = x[0] * x[0];
+            }
+        }
+        let t0 = Tolerances {
+            relative: 1e-6,
+            absolute: vec![1e-6],
+            min_step_s: 1e-6,
+            max_step_s: 0.1,
+        };
+        let mut it = Integrator::new(1, t0, 1e-3);
+        let (mut t, mut x) = (0.0, vec![1.0]);
+        assert!(it.advance_to(&Blow, &mut t, &mut x, 2.0).is_err());
+    }
+}
