@@ -28,6 +28,8 @@ pub enum Command {
     Gust(GustArgs),
     /// Fly the vehicle through a wind profile and write the results (the default command).
     Run(RunArgs),
+    /// Fly trails C to G and print the seed paper's Table I beside lvwind's values.
+    Table(TableArgs),
     /// Show a vehicle's mass properties, bending modes, slosh and aerodynamics against time.
     Vehicle(VehicleArgs),
 }
@@ -110,6 +112,20 @@ impl RunArgs {
     fn parse_from<I: IntoIterator<Item = &'static str>>(it: I) -> RunArgs {
         RunOnly::parse_from(it).args
     }
+}
+
+/// Options of `lvwind table`.
+#[derive(Debug, Args)]
+pub struct TableArgs {
+    /// Vehicle file (default: the embedded booster).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Directory holding trail-c.csv ... trail-g.csv (default: the shipped profiles/).
+    #[arg(long)]
+    pub profiles: Option<PathBuf>,
+    /// JSON output.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options of `lvwind vehicle`.
@@ -207,6 +223,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Gust(a)) => gust(a),
         Some(Command::Vehicle(a)) => vehicle(a),
         Some(Command::Run(a)) => run_flight(&a),
+        Some(Command::Table(a)) => table(a),
         None => run_flight(&RunArgs::default()),
     }
 }
@@ -511,5 +528,71 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         a.out.join("timeseries.csv").display(),
         a.out.join("summary.json").display()
     );
+    Ok(())
+}
+
+/// Flies trails C to G from `dir` with `vehicle` (flexible and rigid) and returns the rows
+/// of the seed paper's Table I beside the program's values.
+pub fn table_rows(
+    vehicle: &crate::vehicle::Vehicle,
+    dir: &std::path::Path,
+) -> Result<Vec<report::TableRow>> {
+    use crate::units::{FT, FT_LBF};
+    let mut rows = Vec::new();
+    for (letter, t, layer, shear, bm) in report::TABLE_I {
+        let path = dir.join(format!("trail-{}.csv", letter.to_ascii_lowercase()));
+        let p = wind::load_profile(&path)?;
+        let fly = |flexible: bool| {
+            let mut o = crate::flight::FlightOptions::default();
+            o.model.flexible = flexible;
+            crate::flight::fly(vehicle, Some(&p), &o)
+                .map_err(|e| Error::Run(format!("trail {letter}: {e}")))
+        };
+        let (flex, rigid) = (fly(true)?, fly(false)?);
+        let s = crate::summary::summarize(&flex, Some(&rigid));
+        let l = wind::analysis::max_shear(&p, (layer.1 - layer.0) * FT).ok_or_else(|| {
+            Error::Input(format!(
+                "{}: thinner than the paper's layer",
+                path.display()
+            ))
+        })?;
+        rows.push(report::TableRow {
+            trail: letter.into(),
+            paper_time_s: t,
+            paper_layer_ft: layer,
+            paper_shear_per_s: shear,
+            paper_bending_moment_ft_lb: bm,
+            time_s: s.peak_bending_moment_n_m.time_s,
+            altitude_ft: s.peak_bending_moment_n_m.altitude_m / FT,
+            layer_ft: (l.bottom_m / FT, l.top_m / FT),
+            shear_per_s: l.shear_per_s,
+            bending_moment_ft_lb: s.peak_bending_moment_n_m.value / FT_LBF,
+            rigid_bending_moment_ft_lb: s
+                .rigid_peak_bending_moment_n_m
+                .map(|r| r.value / FT_LBF)
+                .unwrap_or(0.0),
+            dynamic_amplification: s.dynamic_amplification.unwrap_or(0.0),
+        });
+    }
+    Ok(rows)
+}
+
+fn table(a: TableArgs) -> Result<()> {
+    let v = load_vehicle(a.vehicle.as_deref())?;
+    let dir = a.profiles.clone().unwrap_or_else(|| {
+        default_profile_path()
+            .parent()
+            .expect("profiles dir")
+            .to_path_buf()
+    });
+    let rows = table_rows(&v, &dir)?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("serializable")
+        );
+    } else {
+        print!("{}", report::format_table(&rows));
+    }
     Ok(())
 }

@@ -81,6 +81,8 @@ pub struct ModelOptions {
     pub thrust: bool,
     /// Autopilot on (off: the gimbal command is zero).
     pub control: bool,
+    /// Fly in a vacuum: zero ambient pressure and density (for verification).
+    pub vacuum: bool,
     /// Axial specific force used for the slosh springs when thrust is off (m/s^2); `None`
     /// uses the actual one. For verification only.
     pub slosh_accel_override: Option<f64>,
@@ -96,6 +98,7 @@ impl Default for ModelOptions {
             aerodynamics: true,
             thrust: true,
             control: true,
+            vacuum: false,
             slosh_accel_override: None,
         }
     }
@@ -364,7 +367,12 @@ impl<'a> Model<'a> {
 
         // atmosphere and wind at the reference point
         let h = x[StateLayout::Z];
-        let atm = atmosphere::state(h.clamp(0.0, atmosphere::TOP_GEOMETRIC_M)).expect("clamped");
+        let mut atm =
+            atmosphere::state(h.clamp(0.0, atmosphere::TOP_GEOMETRIC_M)).expect("clamped");
+        if self.options.vacuum {
+            atm.pressure_pa = 0.0;
+            atm.density_kg_m3 = 0.0;
+        }
         let g = self.options.gravity.at(h);
         let w = self.wind_at(h);
         let ua = u - w * cth;

@@ -561,3 +561,77 @@ pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> S
     );
     o
 }
+
+/// The seed paper's Table I: trail, time (s), altitude range (ft), shear (1/s), bending
+/// moment (ft-lb).
+pub const TABLE_I: [(&str, f64, (f64, f64), f64, f64); 5] = [
+    ("C", 64.0, (22_000.0, 27_000.0), 0.021, -0.55e6),
+    ("D", 76.0, (37_000.0, 40_000.0), 0.013, -0.30e6),
+    ("E", 58.0, (19_000.0, 20_000.0), 0.020, -0.48e6),
+    ("F", 75.0, (37_000.0, 39_000.0), 0.027, 0.31e6),
+    ("G", 78.0, (32_000.0, 35_000.0), 0.017, 0.53e6),
+];
+
+/// One row of `lvwind table`: the paper's values beside the program's.
+#[derive(Debug, Clone, Serialize)]
+pub struct TableRow {
+    /// Trail letter.
+    pub trail: String,
+    /// Paper: time of the peak (s).
+    pub paper_time_s: f64,
+    /// Paper: altitude range of the shear layer (ft).
+    pub paper_layer_ft: (f64, f64),
+    /// Paper: shear (1/s).
+    pub paper_shear_per_s: f64,
+    /// Paper: bending moment (ft-lb).
+    pub paper_bending_moment_ft_lb: f64,
+    /// Program: time of the peak bending moment (s).
+    pub time_s: f64,
+    /// Program: altitude of the peak (ft).
+    pub altitude_ft: f64,
+    /// Program: the profile's strongest layer at the paper's thickness (ft).
+    pub layer_ft: (f64, f64),
+    /// Program: its shear (1/s).
+    pub shear_per_s: f64,
+    /// Program: peak bending moment at the station (ft-lb).
+    pub bending_moment_ft_lb: f64,
+    /// Program: the rigid vehicle's peak (ft-lb).
+    pub rigid_bending_moment_ft_lb: f64,
+    /// Program: dynamic amplification.
+    pub dynamic_amplification: f64,
+}
+
+/// The table as text, in the paper's units.
+pub fn format_table(rows: &[TableRow]) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "Table I: maximum wind shear and bending moment at 0.3 L forward of the gimbal (paper | lvwind)");
+    let _ = writeln!(
+        o,
+        "{:<6} {:>13} {:>23} {:>15} {:>25} {:>10} {:>8}",
+        "trail",
+        "time, s",
+        "altitude range, kft",
+        "shear, 1/s",
+        "bending moment, ft-lb",
+        "ratio",
+        "amplif."
+    );
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{:<6} {:>5.0} | {:>5.1} {:>9} | {:>9} {:>6.3} | {:>6.4} {:>11.2e} | {:>11.2e} {:>10.2} {:>7.1}%",
+            r.trail,
+            r.paper_time_s,
+            r.time_s,
+            format!("{:.0}-{:.0}", r.paper_layer_ft.0 / 1000.0, r.paper_layer_ft.1 / 1000.0),
+            format!("{:.1}-{:.1}", r.layer_ft.0 / 1000.0, r.layer_ft.1 / 1000.0),
+            r.paper_shear_per_s,
+            r.shear_per_s,
+            r.paper_bending_moment_ft_lb,
+            r.bending_moment_ft_lb,
+            r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb,
+            100.0 * r.dynamic_amplification
+        );
+    }
+    o
+}
