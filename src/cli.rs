@@ -550,6 +550,18 @@ pub fn table_rows(
         };
         let (flex, rigid) = (fly(true)?, fly(false)?);
         let s = crate::summary::summarize(&flex, Some(&rigid));
+        // the paper lists the peak of one sign (F and G: "about +-300,000 / +-500,000"):
+        // compare the peak of the paper's sign, and show the other
+        let signed = |sign: f64| {
+            flex.samples.iter().fold(crate::summary::Peak { value: 0.0, time_s: 0.0, altitude_m: 0.0 }, |b, x| {
+                if x.bending_moment_n_m * sign > b.value * sign {
+                    crate::summary::Peak { value: x.bending_moment_n_m, time_s: x.time_s, altitude_m: x.altitude_m }
+                } else {
+                    b
+                }
+            })
+        };
+        let (same_sign, opposite) = (signed(bm.signum()), signed(-bm.signum()));
         let l = wind::analysis::max_shear(&p, (layer.1 - layer.0) * FT).ok_or_else(|| {
             Error::Input(format!(
                 "{}: thinner than the paper's layer",
@@ -562,11 +574,12 @@ pub fn table_rows(
             paper_layer_ft: layer,
             paper_shear_per_s: shear,
             paper_bending_moment_ft_lb: bm,
-            time_s: s.peak_bending_moment_n_m.time_s,
-            altitude_ft: s.peak_bending_moment_n_m.altitude_m / FT,
+            time_s: same_sign.time_s,
+            altitude_ft: same_sign.altitude_m / FT,
             layer_ft: (l.bottom_m / FT, l.top_m / FT),
             shear_per_s: l.shear_per_s,
-            bending_moment_ft_lb: s.peak_bending_moment_n_m.value / FT_LBF,
+            bending_moment_ft_lb: same_sign.value / FT_LBF,
+            opposite_bending_moment_ft_lb: opposite.value / FT_LBF,
             rigid_bending_moment_ft_lb: s
                 .rigid_peak_bending_moment_n_m
                 .map(|r| r.value / FT_LBF)

@@ -593,8 +593,10 @@ pub struct TableRow {
     pub layer_ft: (f64, f64),
     /// Program: its shear (1/s).
     pub shear_per_s: f64,
-    /// Program: peak bending moment at the station (ft-lb).
+    /// Program: peak bending moment at the station of the paper's sign (ft-lb).
     pub bending_moment_ft_lb: f64,
+    /// Program: peak of the other sign (ft-lb).
+    pub opposite_bending_moment_ft_lb: f64,
     /// Program: the rigid vehicle's peak (ft-lb).
     pub rigid_bending_moment_ft_lb: f64,
     /// Program: dynamic amplification.
@@ -614,12 +616,13 @@ pub fn format_table(rows: &[TableRow]) -> String {
         "shear, 1/s",
         "bending moment, ft-lb",
         "ratio",
-        "amplif."
+        "amplif.",
+        "other sign"
     );
     for r in rows {
         let _ = writeln!(
             o,
-            "{:<6} {:>5.0} | {:>5.1} {:>9} | {:>9} {:>6.3} | {:>6.4} {:>11.2e} | {:>11.2e} {:>10.2} {:>7.1}%",
+            "{:<6} {:>5.0} | {:>5.1} {:>9} | {:>9} {:>6.3} | {:>6.4} {:>11.2e} | {:>11.2e} {:>10.2} {:>7.1}% {:>12.2e}",
             r.trail,
             r.paper_time_s,
             r.time_s,
@@ -630,7 +633,8 @@ pub fn format_table(rows: &[TableRow]) -> String {
             r.paper_bending_moment_ft_lb,
             r.bending_moment_ft_lb,
             r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb,
-            100.0 * r.dynamic_amplification
+            100.0 * r.dynamic_amplification,
+            r.opposite_bending_moment_ft_lb
         );
     }
     o
