@@ -553,13 +553,24 @@ pub fn table_rows(
         // the paper lists the peak of one sign (F and G: "about +-300,000 / +-500,000"):
         // compare the peak of the paper's sign, and show the other
         let signed = |sign: f64| {
-            flex.samples.iter().fold(crate::summary::Peak { value: 0.0, time_s: 0.0, altitude_m: 0.0 }, |b, x| {
-                if x.bending_moment_n_m * sign > b.value * sign {
-                    crate::summary::Peak { value: x.bending_moment_n_m, time_s: x.time_s, altitude_m: x.altitude_m }
-                } else {
-                    b
-                }
-            })
+            flex.samples.iter().fold(
+                crate::summary::Peak {
+                    value: 0.0,
+                    time_s: 0.0,
+                    altitude_m: 0.0,
+                },
+                |b, x| {
+                    if x.bending_moment_n_m * sign > b.value * sign {
+                        crate::summary::Peak {
+                            value: x.bending_moment_n_m,
+                            time_s: x.time_s,
+                            altitude_m: x.altitude_m,
+                        }
+                    } else {
+                        b
+                    }
+                },
+            )
         };
         let (same_sign, opposite) = (signed(bm.signum()), signed(-bm.signum()));
         let l = wind::analysis::max_shear(&p, (layer.1 - layer.0) * FT).ok_or_else(|| {

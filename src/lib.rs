@@ -13,6 +13,11 @@
 //! vehicle, and a flight that produces a trajectory. Everything the command line does is a
 //! public function here.
 
+// Numerical kernels index parallel arrays (modes, tanks, segments) by the same index.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is deliberate: it rejects NaN as well as non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod atmosphere;
 pub mod cli;
 pub mod control;

@@ -562,9 +562,13 @@ pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> S
     o
 }
 
+/// One row of the seed paper's Table I: trail, time (s), altitude range (ft), shear (1/s),
+/// bending moment (ft-lb).
+pub type TableIEntry = (&'static str, f64, (f64, f64), f64, f64);
+
 /// The seed paper's Table I: trail, time (s), altitude range (ft), shear (1/s), bending
 /// moment (ft-lb).
-pub const TABLE_I: [(&str, f64, (f64, f64), f64, f64); 5] = [
+pub const TABLE_I: [TableIEntry; 5] = [
     ("C", 64.0, (22_000.0, 27_000.0), 0.021, -0.55e6),
     ("D", 76.0, (37_000.0, 40_000.0), 0.013, -0.30e6),
     ("E", 58.0, (19_000.0, 20_000.0), 0.020, -0.48e6),

@@ -58,7 +58,7 @@ pub struct WindSample {
 }
 
 /// How the vector wind is reduced to the in-plane wind the pitch-plane vehicle sees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 #[serde(tag = "mode", rename_all = "lowercase")]
 pub enum WindMode {
     /// The component along the flight azimuth (degrees clockwise from north), tailwind positive.
@@ -67,13 +67,8 @@ pub enum WindMode {
         azimuth_deg: f64,
     },
     /// The seed paper's choice: the magnitude of the wind vector, applied as a tailwind.
+    #[default]
     Magnitude,
-}
-
-impl Default for WindMode {
-    fn default() -> Self {
-        WindMode::Magnitude
-    }
 }
 
 impl WindMode {
