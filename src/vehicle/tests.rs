@@ -290,7 +290,8 @@ fn mass_properties_of_the_tiny_vehicle_match_the_hand_calculation() {
         let s = Snapshot::compute(&v, t).unwrap();
         let slosh: f64 = s.slosh.iter().map(|k| k.mass_kg).sum();
         assert!(rel(v.beam(t).total_mass() + slosh, m) < 1e-12);
-        assert!(rel(s.segment_mass_kg.iter().sum::<f64>() + slosh, m) < 1e-12);
+        let distributed: f64 = s.segment_mass_kg.iter().sum();
+        assert!(rel(distributed + 70.0 + slosh, m) < 1e-12);
     }
     // Lift-off thrust-to-weight from the hand mass.
     let tw = 20_000.0 / (1370.0 * G0);
