@@ -22,6 +22,9 @@ use std::path::Path;
 
 /// Most bending modes a vehicle may keep.
 pub const MAX_MODES: usize = 5;
+/// Lowest first bending frequency a vehicle may have (Hz): below it the structure is too
+/// weak for the quasi-static aerodynamics and the small-deflection model.
+pub const MIN_FIRST_BENDING_HZ: f64 = 0.1;
 /// Most tanks (slosh modes) a vehicle may have.
 pub const MAX_TANKS: usize = 4;
 
@@ -834,6 +837,10 @@ impl Vehicle {
             let s = mass::Snapshot::compute(self, t).map_err(|e| {
                 verr(path, "structure.bending_stiffness_n_m2", format!("the free-free modes at t = {t:.1} s cannot be computed: {e} (a structure too weak or too inconsistent to have positive bending frequencies)"))
             })?;
+            let f1 = s.frequency_hz(0);
+            if !(f1 >= MIN_FIRST_BENDING_HZ) {
+                return Err(verr(path, "structure.bending_stiffness_n_m2", format!("the first bending frequency at t = {t:.1} s is {f1:.3e} Hz: a structure this weak cannot be flown (the allowed minimum is {MIN_FIRST_BENDING_HZ} Hz)")));
+            }
             snaps.push(s);
         }
         self.snapshots = snaps;

@@ -370,12 +370,14 @@ fn tanks_drain_linearly_from_the_top_and_never_below_empty() {
             assert_eq!(k.propellant_mass(-5.0), k.initial_mass_kg);
         }
 
-        // The liquid column stands on the tank bottom: the non-sloshing propellant per
-        // length is fixed / h over [bottom, bottom + h] and zero from the surface to the top.
+        // The liquid column stands on the tank bottom: each tank's non-sloshing propellant
+        // is spread uniformly over [bottom, bottom + h], none from the surface to the top.
+        // Every grid segment's mass per length is the structure plus these columns.
         let times = [0.0, 0.3, 0.6, 0.9, 1.0].map(|f| f * v.burn_time_s);
         for t in times {
             let s = Snapshot::compute(&v, t).unwrap();
             let per_length = v.beam_mass_per_length(t);
+            let mut columns = Vec::new();
             for (k, sl) in v.tanks.iter().zip(&s.slosh) {
                 let h = k.depth(t);
                 let m = k.propellant_mass(t);
@@ -386,39 +388,34 @@ fn tanks_drain_linearly_from_the_top_and_never_below_empty() {
                     assert!(rel(sl.station_m, lo + a.slosh_height_m) < 1e-12);
                     assert!(sl.station_m > lo && sl.station_m < hi);
                 }
-                let mut in_column = 0.0;
-                for (j, w) in v.grid.edges.windows(2).enumerate() {
-                    let (sa, sb) = (w[0], w[1]);
-                    if sb <= k.bottom_station_m || sa >= k.top_station_m {
-                        continue;
+                columns.push((lo, hi, a.fixed_mass_kg));
+            }
+            let mut held = vec![0.0; columns.len()];
+            for (j, w) in v.grid.edges.windows(2).enumerate() {
+                let (sa, sb) = (w[0], w[1]);
+                let liquid = per_length[j] - structure_moment(&v, sa, sb, 0) / (sb - sa);
+                let mut expected = 0.0;
+                for (c, &(lo, hi, fixed)) in columns.iter().enumerate() {
+                    let overlap = (sb.min(hi) - sa.max(lo)).max(0.0);
+                    if overlap > 0.0 {
+                        expected += fixed * overlap / (hi - lo) / (sb - sa);
+                        held[c] += fixed * overlap / (hi - lo);
                     }
-                    let liquid = per_length[j] - structure_moment(&v, sa, sb, 0) / (sb - sa);
-                    let scale = per_length[j];
-                    let eps = 1e-9 * (sb - sa);
-                    if sa >= lo - eps && sb <= hi + eps {
-                        assert!(
-                            (liquid - a.fixed_mass_kg / h).abs() <= 1e-9 * scale,
-                            "{}: t = {t}, segment [{sa}, {sb}] {liquid} vs {}",
-                            k.name,
-                            a.fixed_mass_kg / h
-                        );
-                    } else if sa >= hi - eps && sb <= k.top_station_m + eps {
-                        assert!(
-                            liquid.abs() <= 1e-9 * scale,
-                            "{}: t = {t}, empty segment [{sa}, {sb}] holds {liquid} kg/m",
-                            k.name
-                        );
-                    }
-                    in_column += liquid * (sb - sa);
                 }
-                // No two tanks share a segment in these grids: the segments over the tank
-                // hold exactly its fixed mass.
                 assert!(
-                    (in_column - a.fixed_mass_kg).abs() <= 1e-9 * k.initial_mass_kg,
-                    "{}: t = {t}: {in_column} vs {}",
-                    k.name,
-                    a.fixed_mass_kg
+                    (liquid - expected).abs() <= 1e-9 * per_length[j],
+                    "t = {t}, segment [{sa}, {sb}]: {liquid} kg/m of liquid, expected {expected}"
                 );
+                // Between a tank's surface and its top there is no liquid.
+                for (k, &(_, hi, _)) in v.tanks.iter().zip(&columns) {
+                    let eps = 1e-9 * (sb - sa);
+                    if sa >= hi - eps && sb <= k.top_station_m + eps {
+                        assert!(liquid.abs() <= 1e-9 * per_length[j], "{}: t = {t}", k.name);
+                    }
+                }
+            }
+            for (c, &(_, _, fixed)) in columns.iter().enumerate() {
+                assert!((held[c] - fixed).abs() <= 1e-9 * (1.0 + fixed));
             }
         }
         // Long after burnout only the dry mass is left.
