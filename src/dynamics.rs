@@ -73,6 +73,11 @@ pub struct ModelOptions {
     pub wind_scale: f64,
     /// Bending modes and slosh free (true) or frozen (the rigid comparison).
     pub flexible: bool,
+    /// With `flexible`: the bending modes free (false freezes them alone).
+    pub bending: bool,
+    /// With `flexible`: the slosh masses free (false freezes them alone, at their neutral
+    /// positions).
+    pub slosh: bool,
     /// Gravity model.
     pub gravity: Gravity,
     /// Aerodynamic forces on.
@@ -94,6 +99,8 @@ impl Default for ModelOptions {
             wind_mode: WindMode::Magnitude,
             wind_scale: 1.0,
             flexible: true,
+            bending: true,
+            slosh: true,
             gravity: Gravity::InverseSquare,
             aerodynamics: true,
             thrust: true,
@@ -312,10 +319,15 @@ impl<'a> Model<'a> {
         wind: Option<&'a WindProfile>,
         options: ModelOptions,
     ) -> Model<'a> {
-        let (modes, slosh) = if options.flexible {
-            (vehicle.modal_damping.len(), vehicle.tanks.len())
+        let modes = if options.flexible && options.bending {
+            vehicle.modal_damping.len()
         } else {
-            (0, 0)
+            0
+        };
+        let slosh = if options.flexible && options.slosh {
+            vehicle.tanks.len()
+        } else {
+            0
         };
         Model {
             vehicle,
