@@ -35,6 +35,39 @@ pub const MAX_DOF: usize = 3 + MAX_MODES + MAX_TANKS;
 type Mat = SMatrix<f64, MAX_DOF, MAX_DOF>;
 type Vect = SVector<f64, MAX_DOF>;
 
+/// Solves the leading `dim` x `dim` block of the symmetric positive-definite system
+/// `a x = rhs` by Cholesky factorization (nalgebra) at the smallest fixed size that holds
+/// it, so that a rigid or a three-mode vehicle does not pay for the largest one. A matrix
+/// that is not positive definite (it cannot be, physically) gives NaN accelerations, which
+/// the integrator reports.
+fn solve_mass_matrix(a: &Mat, rhs: &Vect, dim: usize) -> [f64; MAX_DOF] {
+    fn solve<const N: usize>(a: &Mat, rhs: &Vect) -> [f64; MAX_DOF] {
+        let m: SMatrix<f64, N, N> = a.fixed_view::<N, N>(0, 0).into_owned();
+        let b: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
+        let mut out = [0.0; MAX_DOF];
+        match m.cholesky() {
+            Some(ch) => {
+                let x = ch.solve(&b);
+                out[..N].copy_from_slice(x.as_slice());
+            }
+            None => out[..N].fill(f64::NAN),
+        }
+        out
+    }
+    match dim {
+        3 => solve::<3>(a, rhs),
+        4 => solve::<4>(a, rhs),
+        5 => solve::<5>(a, rhs),
+        6 => solve::<6>(a, rhs),
+        7 => solve::<7>(a, rhs),
+        8 => solve::<8>(a, rhs),
+        9 => solve::<9>(a, rhs),
+        10 => solve::<10>(a, rhs),
+        11 => solve::<11>(a, rhs),
+        _ => solve::<MAX_DOF>(a, rhs),
+    }
+}
+
 /// Mean Earth radius for the inverse-square gravity (m).
 pub const EARTH_RADIUS_M: f64 = 6_371_008.8;
 
@@ -578,14 +611,7 @@ impl<'a> Model<'a> {
                 - mk * u * thd
                 + thd * thd * mk * y[k];
         }
-        let sol = match a.cholesky() {
-            Some(ch) => ch.solve(&rhs),
-            None => Vect::from_element(f64::NAN),
-        };
-        let mut accel = [0.0; MAX_DOF];
-        for r in 0..dim {
-            accel[r] = sol[r];
-        }
+        let accel = solve_mass_matrix(&a, &rhs, dim);
 
         // kinematics
         dx[StateLayout::X] = u * cth - vv * sth;

@@ -323,32 +323,45 @@ pub fn fly(
     };
     let mut samples = Vec::with_capacity((end_time * o.sample_rate_hz) as usize + 2);
     samples.push(sample(&model, t, &x).0);
-    let mut k: u64 = 0;
-    let stop = loop {
-        k += 1;
-        let target = (k as f64 * dt).min(end_time);
+    // Adaptive steps of their own size; the samples are read off the dense output.
+    let tv = vehicle.control.vertical_until_s;
+    let mut xs = vec![0.0; x.len()];
+    let mut k: u64 = 1;
+    let stop = 'flight: loop {
         // land exactly on the pitch-over start: the program has a corner there
-        let tv = vehicle.control.vertical_until_s;
-        if t < tv && target > tv {
-            integ.advance_to(&model, &mut t, &mut x, tv)?;
-            integ.reset();
-        }
-        integ.advance_to(&model, &mut t, &mut x, target)?;
-        let (s, ev) = sample(&model, t, &x);
-        check_divergence(vehicle, &lay, &x, &ev, t)?;
-        let z = s.altitude_m;
-        samples.push(s);
-        if let Some(top) = top {
-            if z >= top {
-                break StopReason::ProfileTop;
+        let limit = if t < tv && tv < end_time {
+            tv
+        } else {
+            end_time
+        };
+        integ.step(&model, &mut t, &mut x, limit)?;
+        loop {
+            let ts = (k as f64 * dt).min(end_time);
+            if ts > t + 1e-12 {
+                break;
             }
-        }
-        if t >= end_time - 1e-12 {
-            break if o.model.thrust && t >= vehicle.burn_time_s - 1e-9 {
-                StopReason::Burnout
+            if (ts - t).abs() <= 1e-12 {
+                xs.copy_from_slice(&x);
             } else {
-                StopReason::TimeLimit
-            };
+                integ.interpolate(ts, &mut xs);
+            }
+            let (s, ev) = sample(&model, ts, &xs);
+            check_divergence(vehicle, &lay, &xs, &ev, ts)?;
+            let z = s.altitude_m;
+            samples.push(s);
+            k += 1;
+            if let Some(top) = top {
+                if z >= top {
+                    break 'flight StopReason::ProfileTop;
+                }
+            }
+            if ts >= end_time - 1e-12 {
+                break 'flight if o.model.thrust && ts >= vehicle.burn_time_s - 1e-9 {
+                    StopReason::Burnout
+                } else {
+                    StopReason::TimeLimit
+                };
+            }
         }
     };
     Ok(Trajectory {

@@ -104,6 +104,21 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+/// Exponent of the previous error in the PI step-size controller.
+const PI_BETA: f64 = 0.04;
+
+/// Dense-output weights of the Dormand-Prince pair (Hairer's DOPRI5, CONTD5): a
+/// fourth-order continuous extension over each accepted step.
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
 /// A Dormand-Prince integrator with its work buffers and current step size.
 #[derive(Debug, Clone)]
 pub struct Integrator {
@@ -113,6 +128,10 @@ pub struct Integrator {
     next: Vec<f64>,
     step: f64,
     fsal_valid: bool,
+    /// Dense-output coefficients of the last accepted step, and its start and length.
+    rcont: [Vec<f64>; 5],
+    last_step: (f64, f64),
+    err_old: f64,
     /// Work counters.
     pub stats: IntegrationStats,
 }
@@ -134,6 +153,9 @@ impl Integrator {
             next: z.clone(),
             step,
             fsal_valid: false,
+            rcont: std::array::from_fn(|_| z.clone()),
+            last_step: (0.0, 0.0),
+            err_old: 1e-4,
             stats: IntegrationStats::default(),
         }
     }
@@ -156,6 +178,46 @@ impl Integrator {
         t: &mut f64,
         x: &mut [f64],
         t_end: f64,
+    ) -> Result<(), IntegrationError> {
+        self.advance(sys, t, x, t_end, false)
+    }
+
+    /// Takes one accepted adaptive step from `*t`, not beyond `t_limit` (rejected tries are
+    /// repeated with smaller steps); afterwards [`Integrator::interpolate`] gives the state
+    /// anywhere inside the step.
+    pub fn step<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        x: &mut [f64],
+        t_limit: f64,
+    ) -> Result<(), IntegrationError> {
+        self.advance(sys, t, x, t_limit, true)
+    }
+
+    /// The state at time `t` inside the last accepted step, by the fourth-order continuous
+    /// extension of the Dormand-Prince pair, written into `out`.
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        let (t0, h) = self.last_step;
+        let th = if h > 0.0 {
+            ((t - t0) / h).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let th1 = 1.0 - th;
+        let r = &self.rcont;
+        for i in 0..out.len() {
+            out[i] = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        }
+    }
+
+    fn advance<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        x: &mut [f64],
+        t_end: f64,
+        dense_single_step: bool,
     ) -> Result<(), IntegrationError> {
         let n = x.len();
         while *t < t_end {
@@ -207,15 +269,42 @@ impl Integrator {
                 sum += r * r;
             }
             let err = (sum / n as f64).sqrt();
-            let factor = if err == 0.0 {
-                5.0
+            // PI step-size control with Lund stabilization (Hairer & Wanner, DOPRI5:
+            // beta = 0.04): it damps the step-size oscillation at the stability boundary
+            // that a plain controller shows on the stiff bending and actuator modes.
+            let err11 = err.max(1e-10).powf(0.2 - 0.75 * PI_BETA);
+            let factor = if err <= 1.0 {
+                (0.9 / (err11 / self.err_old.powf(PI_BETA))).clamp(0.2, 10.0)
             } else {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+                (0.9 / err11).clamp(0.2, 1.0)
             };
             if err <= 1.0 {
+                // dense output of this step (before k[0] is replaced by the FSAL value)
+                for i in 0..n {
+                    let ydiff = self.next[i] - x[i];
+                    let bspl = h * self.k[0][i] - ydiff;
+                    self.rcont[0][i] = x[i];
+                    self.rcont[1][i] = ydiff;
+                    self.rcont[2][i] = bspl;
+                    self.rcont[3][i] = ydiff - h * self.k[6][i] - bspl;
+                    let mut d = 0.0;
+                    for j in 0..7 {
+                        d += D[j] * self.k[j][i];
+                    }
+                    self.rcont[4][i] = h * d;
+                }
+                self.last_step = (*t, h);
                 *t = if last { t_end } else { *t + h };
                 x.copy_from_slice(&self.next);
                 self.k.swap(0, 6); // first same as last
+                self.err_old = err.max(1e-4);
+                if dense_single_step {
+                    self.stats.accepted_steps += 1;
+                    if !last || factor < 1.0 {
+                        self.step = (h * factor).clamp(self.tol.min_step_s, self.tol.max_step_s);
+                    }
+                    return Ok(());
+                }
                 self.stats.accepted_steps += 1;
                 if !last || factor < 1.0 {
                     self.step = (h * factor).clamp(self.tol.min_step_s, self.tol.max_step_s);
@@ -295,6 +384,46 @@ mod tests {
         let (e1, e2) = (run(0.1), run(0.05));
         let order = (e1 / e2).log2();
         assert!(order > 4.6 && order < 5.6, "observed order {order}");
+    }
+
+    #[test]
+    fn dense_output_is_fourth_order_accurate_inside_steps() {
+        // large fixed steps, compared with the analytic solution at interior points
+        let run = |h: f64| {
+            let t0 = Tolerances {
+                relative: 1e9,
+                absolute: vec![1e9; 2],
+                min_step_s: h,
+                max_step_s: h,
+            };
+            let mut it = Integrator::new(2, t0, h);
+            let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
+            let mut worst: f64 = 0.0;
+            let mut out = vec![0.0; 2];
+            while t < 2.0 - 1e-12 {
+                it.step(&Oscillator(1.0), &mut t, &mut x, 2.0).unwrap();
+                for f in [0.25, 0.5, 0.75] {
+                    let tt = t - h + f * h;
+                    it.interpolate(tt, &mut out);
+                    worst = worst
+                        .max((out[0] - tt.cos()).abs())
+                        .max((out[1] + tt.sin()).abs());
+                }
+                it.interpolate(t, &mut out);
+                assert!(
+                    (out[0] - x[0]).abs() < 1e-14,
+                    "the interpolant ends on the step"
+                );
+            }
+            worst
+        };
+        let (e1, e2) = (run(0.2), run(0.1));
+        let order = (e1 / e2).log2();
+        assert!(
+            order > 3.6,
+            "dense output order {order} (errors {e1:e}, {e2:e})"
+        );
+        assert!(e2 < 1e-5, "{e2:e}");
     }
 
     #[test]

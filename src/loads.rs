@@ -59,7 +59,9 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
     let aero_on = model.options.aerodynamics && ev.airspeed_m_s > 1e-6;
 
     // (station, lateral force) items and (station, couple) items
-    let mut items: Vec<(f64, f64, f64)> = Vec::with_capacity(g.len() + 8);
+    let mut seg_force = Vec::with_capacity(g.len());
+    // concentrated items: (station, lateral force, couple)
+    let mut items: Vec<(f64, f64, f64)> = Vec::with_capacity(8);
     for j in 0..g.len() {
         let s = g.mids[j];
         let mut phi = [0.0; MAX_MODES];
@@ -82,7 +84,7 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
             0.0
         };
         let mj = lerp(sa.segment_mass_kg[j], sb.segment_mass_kg[j], f);
-        items.push((s, normal - mj * (ay + gc), 0.0));
+        seg_force.push(normal - mj * (ay + gc));
     }
     for (pi, pm) in v.point_masses.iter().enumerate() {
         let mut ay = lat0 + thdd * (pm.station_m - xcg);
@@ -112,24 +114,23 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
             items.push((s2, -m2 * (lat0 + thdd * (s2 - xcg) + gc), 0.0));
         }
     }
-    items.sort_by(|a, b| b.0.total_cmp(&a.0));
-
-    let mut fs = vec![0.0; g.edges.len()];
-    let (mut force, mut first, mut couples) = (0.0, 0.0, 0.0);
-    let mut it = items.iter().peekable();
-    for e in (0..g.edges.len()).rev() {
+    // sweep from the nose: segment j lies between edges j and j+1, its force at its midpoint
+    let ne = g.edges.len();
+    let mut fs = vec![0.0; ne];
+    let (mut force, mut first) = (0.0, 0.0);
+    for e in (0..ne).rev() {
+        if e < g.len() {
+            force += seg_force[e];
+            first += g.mids[e] * seg_force[e];
+        }
         let sb_ = g.edges[e];
-        while let Some(&&(s, fo, c)) = it.peek() {
+        let mut m = first - sb_ * force;
+        for &(s, fo, c) in &items {
             if s > sb_ {
-                force += fo;
-                first += s * fo;
-                couples += c;
-                it.next();
-            } else {
-                break;
+                m += (s - sb_) * fo + c;
             }
         }
-        fs[e] = first - sb_ * force + couples;
+        fs[e] = m;
     }
 
     let md = (0..g.edges.len())

@@ -198,22 +198,28 @@ pub fn parse_profile(
         }
     }
 
-    // Records with their 1-based line numbers: the csv reader, fed one line at a time
-    // (its own line count skips comment lines), so quoting still works.
+    // Records with their 1-based line numbers (the csv reader's own line count skips
+    // comment lines, so lines are numbered here).
     let mut records = text.lines().enumerate().filter_map(|(i, raw)| {
         let t = raw.trim();
         if t.is_empty() || t.starts_with('#') {
             return None;
         }
-        let mut r = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .trim(csv::Trim::All)
-            .from_reader(t.as_bytes());
-        let rec = r
-            .records()
-            .next()
-            .unwrap_or_else(|| Ok(csv::StringRecord::new()));
-        Some((i as u64 + 1, rec.map_err(|e| e.to_string())))
+        // Plain lines (the usual case) split on commas; a line with quotes goes through the
+        // csv reader, which is far slower to set up.
+        let rec = if t.contains('"') {
+            let mut r = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .trim(csv::Trim::All)
+                .from_reader(t.as_bytes());
+            r.records()
+                .next()
+                .unwrap_or_else(|| Ok(csv::StringRecord::new()))
+                .map_err(|e| e.to_string())
+        } else {
+            Ok(t.split(',').map(str::trim).collect::<csv::StringRecord>())
+        };
+        Some((i as u64 + 1, rec))
     });
 
     // The header: the first non-comment, non-blank line.
