@@ -94,6 +94,23 @@ pub struct RunArgs {
     /// Unit system of the printed summary.
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
+    /// Write the Rerun recording here instead of OUT/flight.rrd.
+    #[arg(long, value_name = "PATH", conflicts_with = "no_record")]
+    pub save: Option<PathBuf>,
+    /// Do not write the Rerun recording file.
+    #[arg(long)]
+    pub no_record: bool,
+    /// Spawn a Rerun viewer (`rerun` on PATH) and stream the recording to it.
+    #[arg(long)]
+    pub spawn: bool,
+    /// Stream the recording to a running Rerun viewer.
+    #[arg(long, value_name = "URL", num_args = 0..=1,
+          default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
+    pub connect: Option<String>,
+    /// Magnification of the bending deflection and slosh displacement in the recording's
+    /// vehicle view.
+    #[arg(long, default_value_t = 20.0)]
+    pub deflection_scale: f64,
 }
 
 impl Default for RunArgs {
@@ -513,6 +530,26 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
 }
 
 fn run_flight(a: &RunArgs) -> Result<()> {
+    use crate::record;
+    let record_options = record::RecordOptions {
+        deflection_scale: a.deflection_scale,
+        ..record::RecordOptions::default()
+    };
+    if !(a.deflection_scale.is_finite() && a.deflection_scale >= 0.0) {
+        return Err(Error::Input(format!(
+            "--deflection-scale: {} must be finite and not negative",
+            a.deflection_scale
+        )));
+    }
+    let dest = record::Destinations {
+        save: if a.no_record {
+            None
+        } else {
+            Some(a.save.clone().unwrap_or_else(|| a.out.join("flight.rrd")))
+        },
+        spawn: a.spawn,
+        connect: a.connect.clone(),
+    };
     let r = execute_run(a)?;
     crate::summary::write_outputs(&a.out, &r.trajectory, r.rigid.as_ref(), &r.summary).map_err(
         |e| {
@@ -528,6 +565,37 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         a.out.join("timeseries.csv").display(),
         a.out.join("summary.json").display()
     );
+    if !dest.is_empty() {
+        // the vehicle and the profile again (execute_run keeps only the flights)
+        let vehicle = load_vehicle(a.vehicle.as_deref())?;
+        let profile = if a.calm {
+            None
+        } else {
+            let path = a.profile.clone().unwrap_or_else(default_profile_path);
+            Some(wind::load_profile(&path)?)
+        };
+        let start = std::time::Instant::now();
+        record::write_recording(
+            &dest,
+            &vehicle,
+            profile.as_ref(),
+            &r.trajectory,
+            r.rigid.as_ref(),
+            &record_options,
+        )
+        .map_err(|e| Error::Run(e.to_string()))?;
+        let took = start.elapsed().as_secs_f64();
+        if let Some(p) = &dest.save {
+            let mb = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
+            println!(
+                "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
+                p.display()
+            );
+        }
+        if dest.spawn || dest.connect.is_some() {
+            println!("streamed the recording to the viewer");
+        }
+    }
     Ok(())
 }
 

@@ -27,6 +27,7 @@ pub mod flight;
 pub mod fsutil;
 pub mod integrate;
 pub mod loads;
+pub mod record;
 pub mod report;
 pub mod summary;
 pub mod table;

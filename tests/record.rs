@@ -1,0 +1,465 @@
+//! The Rerun recording of `lvwind run`: read back with Rerun's own decoder (the entity
+//! paths, the number of samples, scalars equal to the CSV values at the same times, the
+//! blueprint), written atomically, and accepted by the official CLI (`rerun rrd verify`,
+//! `rerun rrd print -v` from the `rerun-sdk==0.36.3` Python package that `.ci/run` installs).
+
+use lvwind::record::{self, paths, RecordOptions, TIMELINE};
+use lvwind::vehicle::Vehicle;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use std::collections::{BTreeMap, BTreeSet};
+use std::ffi::OsStr;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("lvwind-record-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn lvwind<I, S>(args: I) -> std::process::Output
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let out = Command::new(env!("CARGO_BIN_EXE_lvwind"))
+        .args(args)
+        .output()
+        .expect("cannot start lvwind");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "lvwind panicked:\n{stderr}");
+    out
+}
+
+/// The default flight (`lvwind run`, 100 Hz, with the rigid comparison), flown once for
+/// all the tests of this file, into its own directory.
+fn default_run() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = temp_dir("default");
+        let out = lvwind([OsStr::new("run"), OsStr::new("--out"), dir.as_os_str()]);
+        assert!(
+            out.status.success(),
+            "lvwind run failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("flight.rrd"), "{stdout}");
+        dir
+    })
+}
+
+/// A decoded recording: the chunks of the recording store, and the entity paths of the
+/// blueprint store.
+struct Decoded {
+    chunks: Vec<Chunk>,
+    blueprint_entities: BTreeSet<String>,
+}
+
+fn decode(path: &Path) -> Decoded {
+    let file = std::fs::File::open(path).unwrap();
+    let mut chunks = Vec::new();
+    let mut blueprint_entities = BTreeSet::new();
+    for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("a valid message") {
+            let chunk = Chunk::from_arrow_msg(&arrow).expect("a valid chunk");
+            if store.is_blueprint() {
+                blueprint_entities.insert(chunk.entity_path().to_string());
+            } else {
+                chunks.push(chunk);
+            }
+        }
+    }
+    Decoded {
+        chunks,
+        blueprint_entities,
+    }
+}
+
+impl Decoded {
+    fn entities(&self) -> BTreeSet<String> {
+        self.chunks
+            .iter()
+            .map(|c| c.entity_path().to_string())
+            .collect()
+    }
+
+    /// The temporal chunks of `entity`.
+    fn temporal(&self, entity: &str) -> Vec<&Chunk> {
+        let want = format!("/{entity}");
+        self.chunks
+            .iter()
+            .filter(|c| c.entity_path().to_string() == want && !c.is_static())
+            .collect()
+    }
+
+    fn rows(&self, entity: &str) -> usize {
+        self.temporal(entity).iter().map(|c| c.num_rows()).sum()
+    }
+
+    /// The scalar series of `entity`: flight time (ns) to value.
+    fn scalars(&self, entity: &str) -> BTreeMap<i64, f64> {
+        let component = rerun::Scalars::descriptor_scalars().component;
+        let mut out = BTreeMap::new();
+        for c in self.temporal(entity) {
+            let times = c
+                .timelines()
+                .get(&rerun::TimelineName::from(TIMELINE))
+                .expect("the flight_time timeline")
+                .times_raw()
+                .to_vec();
+            let values: Vec<&[f64]> = c.iter_slices::<f64>(component).collect();
+            assert_eq!(times.len(), values.len());
+            for (t, v) in times.into_iter().zip(values) {
+                assert_eq!(v.len(), 1, "{entity}: one scalar a row");
+                out.insert(t, v[0]);
+            }
+        }
+        out
+    }
+}
+
+/// The CSV written beside the recording: column name to values.
+fn csv(path: &Path) -> BTreeMap<String, Vec<Option<f64>>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols: BTreeMap<String, Vec<Option<f64>>> =
+        names.iter().map(|n| (n.clone(), Vec::new())).collect();
+    for line in lines {
+        for (n, v) in names.iter().zip(line.split(',')) {
+            cols.get_mut(n).unwrap().push(v.parse().ok());
+        }
+    }
+    cols
+}
+
+/// The nanoseconds of a time in seconds, as `rerun::TimeColumn::new_duration_secs` does.
+fn nanos(t: f64) -> i64 {
+    (1e9 * t).round() as i64
+}
+
+#[test]
+fn the_recording_reads_back_with_rerun_s_decoder() {
+    let dir = default_run();
+    let rrd = dir.join("flight.rrd");
+    let d = decode(&rrd);
+    let table = csv(&dir.join("timeseries.csv"));
+    let n = table["time_s"].len();
+    assert!(
+        n > 8_000,
+        "a full flight at 100 Hz has ~9,000 samples, got {n}"
+    );
+
+    // every entity the recording promises
+    let vehicle = Vehicle::default_booster();
+    let mut expected: Vec<String> = [
+        paths::CENTRELINE,
+        paths::OUTLINE,
+        paths::OUTLINE_UNDEFORMED,
+        paths::SLOSH,
+        paths::THRUST,
+        paths::AIR_VELOCITY,
+        paths::WIND,
+        paths::STATIONS,
+        paths::TRAJECTORY,
+        paths::WORLD_VEHICLE,
+        paths::WIND_PROFILE,
+        paths::WIND_PROFILE_ARROWS,
+        paths::WIND_PROFILE_MARK,
+        paths::ALTITUDE_MARK,
+        paths::MOMENT_FLEXIBLE,
+        paths::MOMENT_RIGID,
+        paths::MOMENT_ENVELOPE,
+        paths::MOMENT_AXES,
+        paths::MOMENT_LABELS,
+        paths::MOMENT_AT_STATION,
+        paths::ALTITUDE,
+        paths::MACH,
+        paths::DYNAMIC_PRESSURE,
+        paths::ALPHA,
+        paths::ALPHA_WIND,
+        paths::ALPHA_TOTAL,
+        paths::Q_ALPHA,
+        paths::BENDING_MOMENT_FLEXIBLE,
+        paths::BENDING_MOMENT_MODAL,
+        paths::BENDING_MOMENT_RIGID,
+        paths::THETA,
+        paths::THETA_COMMAND,
+        paths::GIMBAL_ANGLE,
+        paths::GIMBAL_COMMAND,
+        paths::WIND_AT_VEHICLE,
+        paths::ABOUT,
+    ]
+    .iter()
+    .map(|p| p.to_string())
+    .collect();
+    let modes = vehicle.modal_damping.len();
+    expected.extend((0..modes).map(paths::mode));
+    expected.extend((0..vehicle.tanks.len()).map(paths::slosh));
+    let entities = d.entities();
+    for e in &expected {
+        assert!(
+            entities.contains(&format!("/{e}")),
+            "missing entity {e}; the recording has {entities:?}"
+        );
+    }
+
+    // one row a sample on every per-sample entity of the flexible flight
+    for e in [
+        paths::CENTRELINE,
+        paths::OUTLINE,
+        paths::SLOSH,
+        paths::THRUST,
+        paths::AIR_VELOCITY,
+        paths::WIND,
+        paths::WORLD_VEHICLE,
+        paths::WIND_PROFILE_MARK,
+        paths::MOMENT_FLEXIBLE,
+        paths::ALTITUDE,
+        paths::BENDING_MOMENT_FLEXIBLE,
+        paths::GIMBAL_ANGLE,
+        paths::WIND_AT_VEHICLE,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .chain((0..modes).map(paths::mode))
+    {
+        assert_eq!(d.rows(&e), n, "{e}: rows");
+    }
+
+    // the centreline: one segment per beam element at every sample
+    let strips = rerun::LineStrips3D::descriptor_strips().component;
+    for c in d.temporal(paths::CENTRELINE) {
+        for offsets in c.iter_component_offsets(strips) {
+            assert_eq!(offsets.len, vehicle.grid.edges.len() - 1);
+        }
+    }
+
+    // scalars equal the CSV at the same times
+    for (entity, column) in [
+        (paths::ALTITUDE, "altitude_m"),
+        (paths::BENDING_MOMENT_FLEXIBLE, "bending_moment_n_m"),
+        (paths::BENDING_MOMENT_MODAL, "bending_moment_modal_n_m"),
+        (paths::WIND_AT_VEHICLE, "wind_m_s"),
+        (paths::BENDING_MOMENT_RIGID, "bending_moment_rigid_n_m"),
+    ] {
+        let series = d.scalars(entity);
+        let mut compared = 0;
+        for (t, v) in table["time_s"].iter().zip(&table[column]) {
+            let (Some(t), Some(v)) = (t, v) else { continue };
+            let got = series
+                .get(&nanos(*t))
+                .unwrap_or_else(|| panic!("{entity}: no value at t = {t} s"));
+            assert_eq!(got, v, "{entity} at t = {t} s: recording vs CSV {column}");
+            compared += 1;
+        }
+        assert!(compared > 8_000, "{entity}: compared only {compared} rows");
+    }
+    // the modal coordinate in mm equals the CSV's metres times 1000
+    let q1 = d.scalars(&paths::mode(0));
+    for (t, v) in table["time_s"].iter().zip(&table["modal_q1_m"]) {
+        let (Some(t), Some(v)) = (t, v) else { continue };
+        assert_eq!(q1[&nanos(*t)], 1e3 * v);
+    }
+
+    // the layout travels with the recording
+    assert!(
+        d.blueprint_entities.iter().any(|e| e == "/viewport"),
+        "no blueprint viewport: {:?}",
+        d.blueprint_entities
+    );
+    assert!(
+        d.blueprint_entities.iter().any(|e| e.starts_with("/view/")),
+        "no blueprint views"
+    );
+
+    // nothing half-written beside it
+    let names: BTreeSet<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        ["flight.rrd", "summary.json", "timeseries.csv"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    );
+}
+
+#[test]
+fn the_file_is_within_its_budget() {
+    let size = std::fs::metadata(default_run().join("flight.rrd"))
+        .unwrap()
+        .len();
+    assert!(size < 50_000_000, "flight.rrd is {size} bytes");
+}
+
+#[test]
+fn save_and_no_record_choose_the_file() {
+    let dir = temp_dir("options");
+    let other = dir.join("elsewhere.rrd");
+    let args = |extra: &[&OsStr]| {
+        let mut a: Vec<&OsStr> = vec![
+            OsStr::new("run"),
+            OsStr::new("--sample-rate"),
+            OsStr::new("10"),
+            OsStr::new("--no-compare"),
+            OsStr::new("--out"),
+            dir.as_os_str(),
+        ];
+        a.extend_from_slice(extra);
+        lvwind(a)
+    };
+    let out = args(&[OsStr::new("--save"), other.as_os_str()]);
+    assert!(out.status.success());
+    assert!(other.exists() && !dir.join("flight.rrd").exists());
+    std::fs::remove_file(&other).unwrap();
+    let out = args(&[OsStr::new("--no-record")]);
+    assert!(out.status.success());
+    assert!(!other.exists() && !dir.join("flight.rrd").exists());
+    let out = args(&[OsStr::new("--deflection-scale"), OsStr::new("nan")]);
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn short_flight() -> (Vehicle, lvwind::flight::Trajectory) {
+    let v = Vehicle::default_booster();
+    let o = lvwind::flight::FlightOptions {
+        time_limit_s: 2.0,
+        sample_rate_hz: 20.0,
+        ..Default::default()
+    };
+    let t = lvwind::flight::fly(&v, None, &o).unwrap();
+    (v, t)
+}
+
+#[test]
+fn a_failed_recording_leaves_no_file() {
+    let dir = temp_dir("atomic");
+    let (v, mut t) = short_flight();
+    let path = dir.join("flight.rrd");
+    // a complete one first
+    record::save_recording(&path, &v, None, &t, None, &RecordOptions::default()).unwrap();
+    assert!(path.exists());
+    std::fs::remove_file(&path).unwrap();
+    // a failure after the file was opened: nothing under the final name, no temporary
+    t.samples.clear();
+    let e = record::save_recording(&path, &v, None, &t, None, &RecordOptions::default());
+    assert!(e.is_err());
+    // bad options
+    let (_, t) = short_flight();
+    let bad = RecordOptions {
+        deflection_scale: f64::NAN,
+        ..RecordOptions::default()
+    };
+    assert!(record::save_recording(&path, &v, None, &t, None, &bad).is_err());
+    // a directory that does not exist
+    let missing = dir.join("no-such-dir").join("flight.rrd");
+    assert!(
+        record::save_recording(&missing, &v, None, &t, None, &RecordOptions::default()).is_err()
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The `rerun` CLI of the pinned Python package: `LVWIND_RERUN_CLI`, else `.venv/bin/rerun`
+/// of the checkout, else `rerun` on PATH.
+fn rerun_cli() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("LVWIND_RERUN_CLI") {
+        return Some(PathBuf::from(p));
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/rerun");
+    if venv.exists() {
+        return Some(venv);
+    }
+    let on_path = Command::new("rerun").arg("--version").output();
+    on_path
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|_| PathBuf::from("rerun"))
+}
+
+fn cli_or_skip(test: &str) -> Option<PathBuf> {
+    match rerun_cli() {
+        Some(p) => {
+            let v = Command::new(&p)
+                .arg("--version")
+                .output()
+                .expect("run rerun");
+            let version = String::from_utf8_lossy(&v.stdout);
+            assert!(
+                version.contains("0.36.3"),
+                "{}: the rerun CLI must be 0.36.3, it says {version}",
+                p.display()
+            );
+            Some(p)
+        }
+        None if std::env::var("CI").as_deref() == Ok("true") => {
+            panic!(
+                "{test}: CI=true but no rerun CLI (.ci/run installs rerun-sdk==0.36.3 into .venv)"
+            )
+        }
+        None => {
+            eprintln!(
+                "note: {test} skipped: no rerun CLI (pip install rerun-sdk==0.36.3, or set LVWIND_RERUN_CLI)"
+            );
+            None
+        }
+    }
+}
+
+#[test]
+fn the_official_cli_verifies_and_prints_the_recording() {
+    let Some(cli) = cli_or_skip("the_official_cli_verifies_and_prints_the_recording") else {
+        return;
+    };
+    let rrd = default_run().join("flight.rrd");
+    let out = Command::new(&cli)
+        .args([OsStr::new("rrd"), OsStr::new("verify"), rrd.as_os_str()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "rerun rrd verify failed:\n{stderr}");
+    assert!(stderr.contains("verified without error"), "{stderr}");
+
+    let out = Command::new(&cli)
+        .args([
+            OsStr::new("rrd"),
+            OsStr::new("print"),
+            OsStr::new("-v"),
+            rrd.as_os_str(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "rerun rrd print -v failed");
+    let text = String::from_utf8_lossy(&out.stdout);
+    for (entity, archetype) in [
+        (paths::CENTRELINE, "LineStrips3D"),
+        (paths::OUTLINE, "LineStrips3D"),
+        (paths::SLOSH, "Points3D"),
+        (paths::THRUST, "Arrows3D"),
+        (paths::WIND, "Arrows3D"),
+        (paths::AIR_VELOCITY, "Arrows3D"),
+        (paths::WIND_PROFILE, "LineStrips3D"),
+        (paths::TRAJECTORY, "LineStrips3D"),
+        (paths::MOMENT_FLEXIBLE, "LineStrips2D"),
+        (paths::MOMENT_ENVELOPE, "LineStrips2D"),
+        (paths::BENDING_MOMENT_FLEXIBLE, "Scalars"),
+        (paths::BENDING_MOMENT_RIGID, "Scalars"),
+        (paths::GIMBAL_ANGLE, "Scalars"),
+        (paths::ABOUT, "TextDocument"),
+    ] {
+        let needle = format!("/{entity}@{archetype}:");
+        assert!(
+            text.contains(&needle),
+            "rerun rrd print -v shows no {needle}"
+        );
+    }
+    assert!(text.contains("Blueprint"), "no blueprint store");
+}
