@@ -32,6 +32,11 @@ pub enum Command {
     Table(TableArgs),
     /// Show a vehicle's mass properties, bending modes, slosh and aerodynamics against time.
     Vehicle(VehicleArgs),
+    /// Fly many wind profiles in parallel: one row of peak loads per flight, statistics,
+    /// shards (`batch merge` combines them).
+    Batch(BatchArgs),
+    /// Generate synthetic wind profiles from a documented stochastic model.
+    Synth(SynthArgs),
 }
 
 /// How the profile's vector wind becomes the in-plane wind.
@@ -241,6 +246,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Vehicle(a)) => vehicle(a),
         Some(Command::Run(a)) => run_flight(&a),
         Some(Command::Table(a)) => table(a),
+        Some(Command::Batch(a)) => batch(a),
+        Some(Command::Synth(a)) => synth(a),
         None => run_flight(&RunArgs::default()),
     }
 }
@@ -686,5 +693,304 @@ fn table(a: TableArgs) -> Result<()> {
     } else {
         print!("{}", report::format_table(&rows));
     }
+    Ok(())
+}
+
+/// Options of `lvwind batch`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct BatchArgs {
+    /// `merge`: combine the outputs of shards (or of disjoint batches).
+    #[command(subcommand)]
+    pub action: Option<BatchAction>,
+    /// Profile files, or directories (every *.csv file directly inside).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Vehicle file (default: the embedded assets/booster.toml).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Also fly each profile with the rigid vehicle, for the dynamic amplification.
+    #[arg(long)]
+    pub rigid_compare: bool,
+    /// Write and print the statistics of the peaks (stats.txt, stats.json, stats.rrd).
+    #[arg(long)]
+    pub stats: bool,
+    /// Histogram bins of the statistics.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub bins: u32,
+    /// Fly only shard I of N (0-based): the profiles at positions p with p mod N = I of the
+    /// sorted list.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<crate::ensemble::Shard>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Output directory: batch.csv, batch.json (shard.json, stats.*).
+    #[arg(long, default_value = "out/batch")]
+    pub out: PathBuf,
+    /// Wind mode.
+    #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
+    pub wind_mode: WindModeArg,
+    /// Flight azimuth for --wind-mode azimuth (degrees from north; 90 = east).
+    #[arg(long, default_value_t = 90.0)]
+    pub azimuth: f64,
+    /// Factor on the wind (-1 flies it as a headwind).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub wind_scale: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    pub rtol: f64,
+    /// Absolute tolerance, as a fraction of each state's typical size.
+    #[arg(long, default_value_t = 1e-6)]
+    pub atol: f64,
+    /// Largest integration step (s).
+    #[arg(long, default_value_t = 0.05)]
+    pub max_step: f64,
+    /// Output sample rate (Hz); the peaks are taken over the samples.
+    #[arg(long, default_value_t = 100.0)]
+    pub sample_rate: f64,
+    /// Longest flight (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub time_limit: f64,
+    /// Above the top of the profile: end the flight, or hold the last wind.
+    #[arg(long, value_enum, default_value_t = crate::flight::AboveProfileTop::End)]
+    pub above_top: crate::flight::AboveProfileTop,
+    /// Unit system of the printed statistics (the CSV and JSON files are SI).
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+}
+
+/// The subcommands of `lvwind batch`.
+#[derive(Debug, Subcommand)]
+pub enum BatchAction {
+    /// Combine the outputs of the shards of a batch into the files one run would write.
+    Merge(MergeArgs),
+}
+
+/// Options of `lvwind batch merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Batch output directories (or their batch.csv files).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "out/batch-merged")]
+    pub out: PathBuf,
+    /// Write and print the statistics.
+    #[arg(long)]
+    pub stats: bool,
+    /// Histogram bins of the statistics.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub bins: u32,
+    /// Unit system of the printed statistics.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+}
+
+/// Options of `lvwind synth`.
+#[derive(Debug, Args)]
+pub struct SynthArgs {
+    /// Number of profiles.
+    #[arg(long)]
+    pub count: u64,
+    /// Seed of the random numbers: the same seed gives the same profiles.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Index of the first profile (to extend a set: the profile of a given seed and index
+    /// is always the same).
+    #[arg(long, default_value_t = 0)]
+    pub first: u64,
+    /// Output directory (files synth-00000.csv, ...).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Model file (default: the embedded assets/synth-winter.toml).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Units of the written files.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Us)]
+    pub units: UnitSystem,
+}
+
+fn batch(a: BatchArgs) -> Result<()> {
+    use crate::ensemble::{self, output};
+    if let Some(BatchAction::Merge(m)) = a.action {
+        return batch_merge(m);
+    }
+    if !a.wind_scale.is_finite() || !a.azimuth.is_finite() {
+        return Err(Error::Input(
+            "--wind-scale and --azimuth must be finite".into(),
+        ));
+    }
+    // the run options of the batch, so that `flight_options` makes the flights' options
+    let r = RunArgs {
+        vehicle: a.vehicle.clone(),
+        wind_mode: a.wind_mode,
+        azimuth: a.azimuth,
+        wind_scale: a.wind_scale,
+        rtol: a.rtol,
+        atol: a.atol,
+        max_step: a.max_step,
+        sample_rate: a.sample_rate,
+        time_limit: a.time_limit,
+        above_top: a.above_top,
+        ..RunArgs::default()
+    };
+    let mut settings = std::collections::BTreeMap::new();
+    for (k, v) in [
+        ("wind_mode", format!("{:?}", a.wind_mode).to_lowercase()),
+        ("azimuth_deg", a.azimuth.to_string()),
+        ("wind_scale", a.wind_scale.to_string()),
+        ("relative_tolerance", a.rtol.to_string()),
+        ("absolute_tolerance", a.atol.to_string()),
+        ("max_step_s", a.max_step.to_string()),
+        ("sample_rate_hz", a.sample_rate.to_string()),
+        ("time_limit_s", a.time_limit.to_string()),
+        ("above_top", format!("{:?}", a.above_top).to_lowercase()),
+    ] {
+        settings.insert(k.to_string(), v);
+    }
+    let all = ensemble::collect_profiles(&a.inputs)?;
+    let total = all.len();
+    let paths = match a.shard {
+        Some(s) => s.select(all),
+        None => all,
+    };
+    let vehicle = load_vehicle(a.vehicle.as_deref())?;
+    let header = output::BatchHeader {
+        format: output::FORMAT.into(),
+        vehicle: vehicle.name.clone(),
+        rigid_compare: a.rigid_compare,
+        settings: settings.clone(),
+    };
+    let bs = ensemble::BatchSettings {
+        flight: flight_options(&r, true),
+        rigid: a.rigid_compare.then(|| flight_options(&r, false)),
+        description: settings,
+    };
+    let threads = ensemble::thread_count(a.jobs);
+    let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = indicatif::ProgressBar::new(paths.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} flights, eta {eta}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        );
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let start = std::time::Instant::now();
+    let rows = ensemble::fly_all(&vehicle, &paths, &bs, a.jobs, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let took = start.elapsed().as_secs_f64();
+    let shard = a.shard.map(|shard| output::ShardRecord {
+        shard,
+        total_profiles: total,
+    });
+    let o = ensemble::Outputs {
+        dir: a.out.clone(),
+        stats: a.stats,
+        bins: a.bins as usize,
+        units: a.units,
+    };
+    let text = ensemble::write_outputs(&header, &rows, shard, &o)?;
+    let failed = rows.iter().filter(|r| !r.ok()).count();
+    println!(
+        "flew {} profiles{} in {took:.1} s on {threads} thread(s) ({:.1} flights/s); {failed} failed",
+        rows.len(),
+        a.shard
+            .map(|s| format!(" (shard {s} of {total})"))
+            .unwrap_or_default(),
+        rows.len() as f64 / took.max(1e-9),
+    );
+    finish_batch(&o, text, &rows)
+}
+
+fn finish_batch(
+    o: &crate::ensemble::Outputs,
+    text: Option<String>,
+    rows: &[crate::ensemble::FlightRow],
+) -> Result<()> {
+    if let Some(t) = text {
+        print!("{t}");
+        println!(
+            "wrote {}, {}, {}, {} and {}",
+            o.dir.join("batch.csv").display(),
+            o.dir.join("batch.json").display(),
+            o.dir.join("stats.txt").display(),
+            o.dir.join("stats.json").display(),
+            o.dir.join("stats.rrd").display()
+        );
+    } else {
+        println!(
+            "wrote {} and {}",
+            o.dir.join("batch.csv").display(),
+            o.dir.join("batch.json").display()
+        );
+    }
+    match crate::ensemble::failures(rows) {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+fn batch_merge(m: MergeArgs) -> Result<()> {
+    use crate::ensemble::{self, output};
+    let parts = m
+        .inputs
+        .iter()
+        .map(|p| output::read_batch(p))
+        .collect::<Result<Vec<_>>>()?;
+    let n = parts.len();
+    let (header, rows) = output::merge(parts)?;
+    let o = ensemble::Outputs {
+        dir: m.out.clone(),
+        stats: m.stats,
+        bins: m.bins as usize,
+        units: m.units,
+    };
+    let text = ensemble::write_outputs(&header, &rows, None, &o)?;
+    println!(
+        "merged {n} batch output(s): {} flights, {} failed",
+        rows.len(),
+        rows.iter().filter(|r| !r.ok()).count()
+    );
+    finish_batch(&o, text, &rows)
+}
+
+fn synth(a: SynthArgs) -> Result<()> {
+    use crate::synth::{self, SynthModel};
+    let model = match &a.model {
+        Some(p) => SynthModel::load(p).map_err(|e| Error::Input(e.to_string()))?,
+        None => SynthModel::default_winter(),
+    };
+    if a.count == 0 {
+        return Err(Error::Input("--count: give at least one profile".into()));
+    }
+    let end = a
+        .first
+        .checked_add(a.count)
+        .ok_or_else(|| Error::Input("--first + --count overflows".into()))?;
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| Error::Run(format!("{}: cannot create: {e}", a.out.display())))?;
+    let spectrum = model.spectrum();
+    use rayon::prelude::*;
+    (a.first..end).into_par_iter().try_for_each(|i| {
+        let p = synth::generate_with(&model, &spectrum, a.seed, i);
+        let path = a.out.join(synth::file_name(i, end));
+        wind::format::write_profile(&p.profile, &path, a.units)
+            .map_err(|e| Error::Run(format!("{}: cannot write: {e}", path.display())))
+    })?;
+    println!(
+        "wrote {} profiles ({} to {}) in {} (model '{}', seed {})",
+        a.count,
+        synth::file_name(a.first, end),
+        synth::file_name(end - 1, end),
+        a.out.display(),
+        model.name,
+        a.seed
+    );
     Ok(())
 }

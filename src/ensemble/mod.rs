@@ -1,0 +1,329 @@
+//! Ensembles: fly one vehicle through many wind profiles in parallel and summarize the
+//! peak loads of each flight, one row per flight; statistics over the rows
+//! ([`stats`]); the row files, shards and their merge ([`output`]).
+//!
+//! The vehicle is prepared once (its mass snapshots and beam modes) and shared by all the
+//! flights; each flight is [`crate::flight::fly`] with the same options, summarized with
+//! [`crate::summary::summarize`]. A flight that fails (an unreadable or malformed profile,
+//! a diverging state, an integration that cannot meet its tolerance, even a panic) gives a
+//! row with the reason, and the others go on.
+//!
+//! # Order and determinism
+//!
+//! The profiles are sorted by their path as text (as given on the command line, joined
+//! with the file names of the directories given), and the rows are in that order whatever
+//! the number of threads. Shard I of N (0-based) is the profiles at positions p with
+//! p mod N = I of that sorted list: each shard is a deterministic slice, and the union of
+//! the N shards is the whole list. Numbers in `batch.csv` and `batch.json` are written with
+//! the shortest decimal that reads back as the same `f64`, so a merge of shards reads back
+//! exactly the values a single run holds and writes the same bytes.
+
+pub mod output;
+pub mod stats;
+
+use crate::flight::{fly, FlightError, FlightOptions, StopReason};
+use crate::vehicle::Vehicle;
+use crate::{Error, Result};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A deterministic slice of a batch: the `index`-th (0-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// Which slice, 0 to count - 1.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Shard, String> {
+        let bad = || format!("'{s}': give I/N with 0 <= I < N, for example 0/4");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl Shard {
+    /// The items at positions p with p mod count == index.
+    pub fn select<T>(&self, items: Vec<T>) -> Vec<T> {
+        items
+            .into_iter()
+            .enumerate()
+            .filter(|(p, _)| p % self.count == self.index)
+            .map(|(_, x)| x)
+            .collect()
+    }
+}
+
+/// The sort key of a profile path: its text.
+pub fn path_key(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// The profile files of `inputs`: each file as given, and every `*.csv` file directly in
+/// each directory; sorted by their path as text, without duplicates.
+///
+/// A path that does not exist is kept as a file (its flight fails with the reason); a
+/// directory that cannot be listed, or no profile at all, is an input error.
+pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for input in inputs {
+        if input.is_dir() {
+            let entries = std::fs::read_dir(input).map_err(|e| {
+                Error::Input(format!(
+                    "{}: cannot list the directory: {e}",
+                    input.display()
+                ))
+            })?;
+            let mut n = 0;
+            for entry in entries {
+                let entry = entry.map_err(|e| {
+                    Error::Input(format!(
+                        "{}: cannot list the directory: {e}",
+                        input.display()
+                    ))
+                })?;
+                let path = input.join(entry.file_name());
+                let is_csv = path
+                    .extension()
+                    .is_some_and(|x| x.eq_ignore_ascii_case("csv"));
+                if is_csv && path.is_file() {
+                    out.push(path);
+                    n += 1;
+                }
+            }
+            if n == 0 {
+                return Err(Error::Input(format!(
+                    "{}: the directory holds no *.csv profile",
+                    input.display()
+                )));
+            }
+        } else {
+            out.push(input.clone());
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::Input("no profiles given".into()));
+    }
+    let mut keyed: Vec<(String, PathBuf)> = out.into_iter().map(|p| (path_key(&p), p)).collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0));
+    keyed.dedup_by(|a, b| a.0 == b.0);
+    Ok(keyed.into_iter().map(|(_, p)| p).collect())
+}
+
+/// What every flight of a batch shares.
+#[derive(Debug, Clone)]
+pub struct BatchSettings {
+    /// Options of the flight (flexible unless the caller says otherwise).
+    pub flight: FlightOptions,
+    /// Options of the rigid comparison flight, when asked for (`--rigid-compare`).
+    pub rigid: Option<FlightOptions>,
+    /// The settings in words, written into `batch.json` and compared by a merge.
+    pub description: BTreeMap<String, String>,
+}
+
+/// The peaks of one flight, SI; each signed value is the one of largest magnitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FlightPeaks {
+    /// Why the flight ended.
+    pub stop: StopReason,
+    /// Final time (s).
+    pub final_time_s: f64,
+    /// Peak bending moment at the load station (N m).
+    pub peak_bending_moment_n_m: f64,
+    /// Its time (s).
+    pub peak_bending_moment_time_s: f64,
+    /// Its altitude (m).
+    pub peak_bending_moment_altitude_m: f64,
+    /// Peak q alpha (Pa rad).
+    pub peak_q_alpha_pa_rad: f64,
+    /// Its time (s).
+    pub peak_q_alpha_time_s: f64,
+    /// Peak gimbal angle (rad).
+    pub peak_gimbal_rad: f64,
+    /// Peak total angle of attack (rad).
+    pub peak_alpha_total_rad: f64,
+    /// Peak bending moment of the rigid comparison (N m), with `--rigid-compare`.
+    pub rigid_peak_bending_moment_n_m: Option<f64>,
+    /// Dynamic amplification |M_flex| / |M_rigid| - 1, with `--rigid-compare`.
+    pub dynamic_amplification: Option<f64>,
+}
+
+/// One flight of a batch: its profile and its peaks, or why it failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightRow {
+    /// The profile's path, as text.
+    pub profile: String,
+    /// The peaks, or the reason of the failure.
+    pub result: std::result::Result<FlightPeaks, String>,
+}
+
+impl FlightRow {
+    /// Whether the flight succeeded.
+    pub fn ok(&self) -> bool {
+        self.result.is_ok()
+    }
+}
+
+fn describe(e: &FlightError, which: &str) -> String {
+    match e {
+        FlightError::Options(m) => format!("bad flight option: {m}"),
+        e => format!("{which} flight: {e}"),
+    }
+}
+
+/// Flies `vehicle` through the profile at `path` with `settings`; never panics.
+pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> FlightRow {
+    let profile = path_key(path);
+    let run = || -> std::result::Result<FlightPeaks, String> {
+        let p = crate::wind::load_profile(path).map_err(|e| format!("bad profile: {e}"))?;
+        let t = fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
+        let r = match &settings.rigid {
+            Some(o) => Some(fly(vehicle, Some(&p), o).map_err(|e| describe(&e, "rigid"))?),
+            None => None,
+        };
+        let s = crate::summary::summarize(&t, r.as_ref());
+        Ok(FlightPeaks {
+            stop: s.stop,
+            final_time_s: s.final_time_s,
+            peak_bending_moment_n_m: s.peak_bending_moment_n_m.value,
+            peak_bending_moment_time_s: s.peak_bending_moment_n_m.time_s,
+            peak_bending_moment_altitude_m: s.peak_bending_moment_n_m.altitude_m,
+            peak_q_alpha_pa_rad: s.peak_q_alpha_pa_rad.value,
+            peak_q_alpha_time_s: s.peak_q_alpha_pa_rad.time_s,
+            peak_gimbal_rad: s.peak_gimbal_rad.value,
+            peak_alpha_total_rad: s.peak_alpha_total_rad.value,
+            rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
+            dynamic_amplification: s.dynamic_amplification,
+        })
+    };
+    let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let m = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".into());
+            Err(format!("internal error (a bug in lvwind): {m}"))
+        }
+    };
+    FlightRow { profile, result }
+}
+
+/// Flies every profile of `paths` in parallel on `jobs` threads (0: one per core) and
+/// returns the rows in the order of `paths`. `progress` is told of each finished flight.
+pub fn fly_all(
+    vehicle: &Vehicle,
+    paths: &[PathBuf],
+    settings: &BatchSettings,
+    jobs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<FlightRow>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))?;
+    Ok(pool.install(|| {
+        paths
+            .par_iter()
+            .map(|p| {
+                let row = fly_profile(vehicle, p, settings);
+                progress();
+                row
+            })
+            .collect()
+    }))
+}
+
+/// The number of threads `fly_all` uses for `jobs`.
+pub fn thread_count(jobs: usize) -> usize {
+    if jobs > 0 {
+        jobs
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}
+
+/// What to write after the flights of a batch (or a merge).
+#[derive(Debug, Clone)]
+pub struct Outputs {
+    /// The output directory.
+    pub dir: PathBuf,
+    /// Write `stats.txt`, `stats.json` and `stats.rrd`.
+    pub stats: bool,
+    /// Histogram bins.
+    pub bins: usize,
+    /// Units of `stats.txt` (and of the recording).
+    pub units: crate::units::UnitSystem,
+}
+
+/// Writes the batch files and, when asked, the statistics into `o.dir` (removing the
+/// statistics files of an earlier run otherwise); returns the statistics text.
+pub fn write_outputs(
+    header: &output::BatchHeader,
+    rows: &[FlightRow],
+    shard: Option<output::ShardRecord>,
+    o: &Outputs,
+) -> Result<Option<String>> {
+    output::write_batch(&o.dir, header, rows, shard)?;
+    let names = ["stats.txt", "stats.json", "stats.rrd"];
+    if !o.stats {
+        for n in names {
+            let p = o.dir.join(n);
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| {
+                    Error::Run(format!("{}: cannot remove a stale file: {e}", p.display()))
+                })?;
+            }
+        }
+        return Ok(None);
+    }
+    let s = stats::batch_stats(rows, o.bins);
+    let text = stats::format_stats(&s, o.units);
+    let write = |name: &str, bytes: &[u8]| {
+        let p = o.dir.join(name);
+        crate::fsutil::write_atomic(&p, bytes)
+            .map_err(|e| Error::Run(format!("{}: cannot write: {e}", p.display())))
+    };
+    write(names[0], text.as_bytes())?;
+    write(names[1], stats::stats_json(&s).as_bytes())?;
+    stats::write_recording(&s, o.units, &o.dir.join(names[2])).map_err(Error::Run)?;
+    Ok(Some(text))
+}
+
+/// The error that names the failed flights of `rows` (at most 20 by name), if any failed.
+pub fn failures(rows: &[FlightRow]) -> Option<Error> {
+    let failed: Vec<&FlightRow> = rows.iter().filter(|r| !r.ok()).collect();
+    if failed.is_empty() {
+        return None;
+    }
+    let mut m = format!("{} of {} flights failed:", failed.len(), rows.len());
+    for r in failed.iter().take(20) {
+        let why = r.result.as_ref().err().map_or("", |s| s.as_str());
+        m.push_str(&format!("\n  {}: {why}", r.profile));
+    }
+    if failed.len() > 20 {
+        m.push_str(&format!(
+            "\n  and {} more (see batch.csv)",
+            failed.len() - 20
+        ));
+    }
+    Some(Error::Run(m))
+}

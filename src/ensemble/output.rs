@@ -1,0 +1,505 @@
+//! The files of a batch, and the merge of shards.
+//!
+//! A batch directory holds
+//! * `batch.csv`: one row per flight (columns [`COLUMNS`], SI, units in the names; a failed
+//!   flight has `status` = `failed`, the reason in `error` and empty numbers);
+//! * `batch.json`: the same rows, with the vehicle and the settings of the batch;
+//! * `shard.json`, for a run with `--shard I/N`: the shard and the number of profiles of the
+//!   whole batch, so that a merge can tell whether every shard is there;
+//! * with `--stats`: `stats.txt`, `stats.json` and `stats.rrd` (see [`super::stats`]).
+//!
+//! Every number is written as the shortest decimal that reads back as the same `f64`
+//! (Rust's `Display` in the CSV, `serde_json` in the JSON), and a merge reads the rows back
+//! from `batch.csv` with Rust's exact parser, so that the merge of the shards writes the
+//! same bytes as one run over the whole batch.
+
+use super::{FlightPeaks, FlightRow, Shard};
+use crate::flight::StopReason;
+use crate::fsutil::write_atomic;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The columns of `batch.csv`.
+pub const COLUMNS: [&str; 14] = [
+    "profile",
+    "status",
+    "error",
+    "stop",
+    "final_time_s",
+    "peak_bending_moment_n_m",
+    "peak_bending_moment_time_s",
+    "peak_bending_moment_altitude_m",
+    "peak_q_alpha_pa_rad",
+    "peak_q_alpha_time_s",
+    "peak_gimbal_rad",
+    "peak_alpha_total_rad",
+    "rigid_peak_bending_moment_n_m",
+    "dynamic_amplification",
+];
+
+/// The format tag of `batch.json`.
+pub const FORMAT: &str = "lvwind-batch 1";
+
+/// What a batch was flown with: the same for every shard of one batch.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BatchHeader {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// Whether each flight has its rigid comparison.
+    pub rigid_compare: bool,
+    /// The flight settings, in words.
+    pub settings: BTreeMap<String, String>,
+}
+
+/// `shard.json`: which shard a directory holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardRecord {
+    /// The shard.
+    #[serde(flatten)]
+    pub shard: Shard,
+    /// The number of profiles of the whole batch, before slicing.
+    pub total_profiles: usize,
+}
+
+fn stop_name(s: StopReason) -> &'static str {
+    match s {
+        StopReason::Burnout => "burnout",
+        StopReason::ProfileTop => "profile-top",
+        StopReason::TimeLimit => "time-limit",
+    }
+}
+
+fn parse_stop(s: &str) -> Option<StopReason> {
+    [
+        StopReason::Burnout,
+        StopReason::ProfileTop,
+        StopReason::TimeLimit,
+    ]
+    .into_iter()
+    .find(|x| stop_name(*x) == s)
+}
+
+fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_default()
+}
+
+/// The rows as the text of `batch.csv`.
+pub fn rows_csv(rows: &[FlightRow]) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    w.write_record(COLUMNS).expect("writing to memory");
+    for r in rows {
+        let rec: Vec<String> = match &r.result {
+            Ok(p) => vec![
+                r.profile.clone(),
+                "ok".into(),
+                String::new(),
+                stop_name(p.stop).into(),
+                num(p.final_time_s),
+                num(p.peak_bending_moment_n_m),
+                num(p.peak_bending_moment_time_s),
+                num(p.peak_bending_moment_altitude_m),
+                num(p.peak_q_alpha_pa_rad),
+                num(p.peak_q_alpha_time_s),
+                num(p.peak_gimbal_rad),
+                num(p.peak_alpha_total_rad),
+                opt(p.rigid_peak_bending_moment_n_m),
+                opt(p.dynamic_amplification),
+            ],
+            Err(e) => {
+                let mut v = vec![r.profile.clone(), "failed".into(), e.clone()];
+                v.resize(COLUMNS.len(), String::new());
+                v
+            }
+        };
+        w.write_record(&rec).expect("writing to memory");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
+}
+
+/// Parses the text of a `batch.csv`; `path` names it in errors.
+pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
+    let err = |line: u64, m: String| Error::Input(format!("{path}:{line}: {m}"));
+    let mut rd = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(text.as_bytes());
+    let header = rd
+        .headers()
+        .map_err(|e| err(1, format!("unreadable CSV: {e}")))?
+        .clone();
+    if header.iter().ne(COLUMNS) {
+        return Err(err(
+            1,
+            format!(
+                "not an lvwind batch.csv: the columns must be {}",
+                COLUMNS.join(",")
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    for rec in rd.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            err(line, format!("unreadable CSV: {e}"))
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let field = |i: usize| rec.get(i).unwrap_or("");
+        let number = |i: usize| -> Result<f64> {
+            field(i).parse::<f64>().map_err(|_| {
+                err(
+                    line,
+                    format!("{} = '{}' is not a number", COLUMNS[i], field(i)),
+                )
+            })
+        };
+        let optional = |i: usize| -> Result<Option<f64>> {
+            if field(i).is_empty() {
+                Ok(None)
+            } else {
+                number(i).map(Some)
+            }
+        };
+        let result = match field(1) {
+            "ok" => Ok(FlightPeaks {
+                stop: parse_stop(field(3)).ok_or_else(|| {
+                    err(line, format!("stop = '{}' is not a stop reason", field(3)))
+                })?,
+                final_time_s: number(4)?,
+                peak_bending_moment_n_m: number(5)?,
+                peak_bending_moment_time_s: number(6)?,
+                peak_bending_moment_altitude_m: number(7)?,
+                peak_q_alpha_pa_rad: number(8)?,
+                peak_q_alpha_time_s: number(9)?,
+                peak_gimbal_rad: number(10)?,
+                peak_alpha_total_rad: number(11)?,
+                rigid_peak_bending_moment_n_m: optional(12)?,
+                dynamic_amplification: optional(13)?,
+            }),
+            "failed" => Err(field(2).to_string()),
+            s => {
+                return Err(err(
+                    line,
+                    format!("status = '{s}': must be 'ok' or 'failed'"),
+                ))
+            }
+        };
+        rows.push(FlightRow {
+            profile: field(0).to_string(),
+            result,
+        });
+    }
+    Ok(rows)
+}
+
+#[derive(Serialize)]
+struct JsonRow<'a> {
+    profile: &'a str,
+    status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<&'a str>,
+    #[serde(flatten)]
+    peaks: Option<&'a FlightPeaks>,
+}
+
+#[derive(Serialize)]
+struct BatchJson<'a> {
+    #[serde(flatten)]
+    header: &'a BatchHeader,
+    flights: usize,
+    failed: usize,
+    rows: Vec<JsonRow<'a>>,
+}
+
+/// The text of `batch.json`.
+pub fn batch_json(header: &BatchHeader, rows: &[FlightRow]) -> String {
+    let j = BatchJson {
+        header,
+        flights: rows.len(),
+        failed: rows.iter().filter(|r| !r.ok()).count(),
+        rows: rows
+            .iter()
+            .map(|r| JsonRow {
+                profile: &r.profile,
+                status: if r.ok() { "ok" } else { "failed" },
+                error: r.result.as_ref().err().map(|s| s.as_str()),
+                peaks: r.result.as_ref().ok(),
+            })
+            .collect(),
+    };
+    let mut s = serde_json::to_string_pretty(&j).expect("serializable");
+    s.push('\n');
+    s
+}
+
+fn write_err(path: &Path, e: std::io::Error) -> Error {
+    Error::Run(format!("{}: cannot write: {e}", path.display()))
+}
+
+/// Writes `batch.csv`, `batch.json` and (for a shard) `shard.json` into `dir`, creating it;
+/// a `shard.json` left from an earlier run is removed when this is not a shard.
+pub fn write_batch(
+    dir: &Path,
+    header: &BatchHeader,
+    rows: &[FlightRow],
+    shard: Option<ShardRecord>,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
+    let p = dir.join("batch.csv");
+    write_atomic(&p, rows_csv(rows).as_bytes()).map_err(|e| write_err(&p, e))?;
+    let p = dir.join("batch.json");
+    write_atomic(&p, batch_json(header, rows).as_bytes()).map_err(|e| write_err(&p, e))?;
+    let p = dir.join("shard.json");
+    match shard {
+        Some(s) => {
+            let mut t = serde_json::to_string_pretty(&s).expect("serializable");
+            t.push('\n');
+            write_atomic(&p, t.as_bytes()).map_err(|e| write_err(&p, e))?;
+        }
+        None => {
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| write_err(&p, e))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One batch read back from its files.
+#[derive(Debug, Clone)]
+pub struct BatchFiles {
+    /// Where it was read from.
+    pub source: String,
+    /// Its header (from `batch.json`).
+    pub header: BatchHeader,
+    /// Its rows (from `batch.csv`).
+    pub rows: Vec<FlightRow>,
+    /// Its shard (from `shard.json`), if it is one.
+    pub shard: Option<ShardRecord>,
+}
+
+/// Reads the batch in `input`: a batch directory, or its `batch.csv` (with `batch.json` and
+/// any `shard.json` beside it).
+pub fn read_batch(input: &Path) -> Result<BatchFiles> {
+    let (dir, csv_path) = if input.is_dir() {
+        (input.to_path_buf(), input.join("batch.csv"))
+    } else {
+        (
+            input
+                .parent()
+                .map(Path::to_path_buf)
+                .unwrap_or_else(|| PathBuf::from(".")),
+            input.to_path_buf(),
+        )
+    };
+    let read = |p: &Path| {
+        std::fs::read_to_string(p)
+            .map_err(|e| Error::Input(format!("{}: cannot read: {e}", p.display())))
+    };
+    let rows = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
+    let json_path = dir.join("batch.json");
+    let header: BatchHeader = serde_json::from_str(&read(&json_path)?).map_err(|e| {
+        Error::Input(format!(
+            "{}: not an lvwind batch.json: {e}",
+            json_path.display()
+        ))
+    })?;
+    if header.format != FORMAT {
+        return Err(Error::Input(format!(
+            "{}: format '{}', expected '{FORMAT}'",
+            json_path.display(),
+            header.format
+        )));
+    }
+    let shard_path = dir.join("shard.json");
+    let shard = if shard_path.exists() {
+        let s: ShardRecord = serde_json::from_str(&read(&shard_path)?).map_err(|e| {
+            Error::Input(format!(
+                "{}: not an lvwind shard.json: {e}",
+                shard_path.display()
+            ))
+        })?;
+        if s.shard.count == 0 || s.shard.index >= s.shard.count {
+            return Err(Error::Input(format!(
+                "{}: shard {} is not I/N with I < N",
+                shard_path.display(),
+                s.shard
+            )));
+        }
+        Some(s)
+    } else {
+        None
+    };
+    Ok(BatchFiles {
+        source: input.display().to_string(),
+        header,
+        rows,
+        shard,
+    })
+}
+
+/// Merges batches (the shards of one batch, or disjoint batches flown with the same
+/// settings) into one: the union of the rows, sorted by profile path.
+///
+/// Errors: settings that differ, a profile in two inputs, and for shards a missing or
+/// repeated shard or a count of rows that is not the whole batch.
+pub fn merge(parts: Vec<BatchFiles>) -> Result<(BatchHeader, Vec<FlightRow>)> {
+    let first = parts
+        .first()
+        .ok_or_else(|| Error::Input("merge: no inputs".into()))?;
+    let header = first.header.clone();
+    for p in &parts[1..] {
+        if p.header != header {
+            let what = if p.header.vehicle != header.vehicle {
+                format!("vehicle '{}' vs '{}'", p.header.vehicle, header.vehicle)
+            } else if p.header.rigid_compare != header.rigid_compare {
+                "--rigid-compare in one and not the other".to_string()
+            } else {
+                let keys: Vec<&String> = header
+                    .settings
+                    .keys()
+                    .chain(p.header.settings.keys())
+                    .filter(|k| header.settings.get(*k) != p.header.settings.get(*k))
+                    .collect();
+                format!(
+                    "settings differ: {}",
+                    keys.first().map_or("format".to_string(), |k| format!(
+                        "{k} = {} vs {}",
+                        p.header.settings.get(*k).map_or("(none)", |s| s),
+                        header.settings.get(*k).map_or("(none)", |s| s)
+                    ))
+                )
+            };
+            return Err(Error::Input(format!(
+                "merge: {} and {} were not flown alike: {what}",
+                p.source, first.source
+            )));
+        }
+    }
+    let sharded = parts.iter().filter(|p| p.shard.is_some()).count();
+    let mut expected_total = None;
+    if sharded > 0 {
+        if sharded != parts.len() {
+            return Err(Error::Input(
+                "merge: some inputs are shards (they have a shard.json) and some are not".into(),
+            ));
+        }
+        let s0 = first.shard.expect("checked");
+        let mut seen = vec![None::<&str>; s0.shard.count];
+        for p in &parts {
+            let s = p.shard.expect("checked");
+            if s.shard.count != s0.shard.count || s.total_profiles != s0.total_profiles {
+                return Err(Error::Input(format!(
+                    "merge: {} is shard {} of a batch of {} profiles, {} is shard {} of {} profiles",
+                    p.source, s.shard, s.total_profiles, first.source, s0.shard, s0.total_profiles
+                )));
+            }
+            if let Some(other) = seen[s.shard.index] {
+                return Err(Error::Input(format!(
+                    "merge: shard {} is given twice ({other} and {})",
+                    s.shard, p.source
+                )));
+            }
+            seen[s.shard.index] = Some(&p.source);
+        }
+        let missing: Vec<String> = seen
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.is_none())
+            .map(|(i, _)| format!("{i}/{}", s0.shard.count))
+            .collect();
+        if !missing.is_empty() {
+            return Err(Error::Input(format!(
+                "merge: missing shard(s) {}",
+                missing.join(", ")
+            )));
+        }
+        expected_total = Some(s0.total_profiles);
+    }
+    let mut rows: Vec<(String, FlightRow)> = Vec::new();
+    let mut from: BTreeMap<String, String> = BTreeMap::new();
+    for p in parts {
+        for r in p.rows {
+            if let Some(other) = from.insert(r.profile.clone(), p.source.clone()) {
+                return Err(Error::Input(format!(
+                    "merge: profile {} is in both {other} and {}",
+                    r.profile, p.source
+                )));
+            }
+            rows.push((r.profile.clone(), r));
+        }
+    }
+    if let Some(n) = expected_total {
+        if rows.len() != n {
+            return Err(Error::Input(format!(
+                "merge: the shards hold {} rows, the batch had {n} profiles",
+                rows.len()
+            )));
+        }
+    }
+    rows.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok((header, rows.into_iter().map(|(_, r)| r).collect()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(name: &str, ok: bool) -> FlightRow {
+        FlightRow {
+            profile: name.into(),
+            result: if ok {
+                Ok(FlightPeaks {
+                    stop: StopReason::ProfileTop,
+                    final_time_s: 92.93,
+                    peak_bending_moment_n_m: -563_091.123_456_789_1,
+                    peak_bending_moment_time_s: 65.5,
+                    peak_bending_moment_altitude_m: 8_565.000_000_000_1,
+                    peak_q_alpha_pa_rad: -3615.2e-3,
+                    peak_q_alpha_time_s: 65.2,
+                    peak_gimbal_rad: 1.0 / 3.0,
+                    peak_alpha_total_rad: 1e-7,
+                    rigid_peak_bending_moment_n_m: None,
+                    dynamic_amplification: Some(-0.006),
+                })
+            } else {
+                Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())
+            },
+        }
+    }
+
+    #[test]
+    fn csv_round_trips_exactly() {
+        let rows = vec![row("a, b.csv", true), row("c.csv", false)];
+        let text = rows_csv(&rows);
+        let back = parse_rows_csv(&text, "batch.csv").unwrap();
+        assert_eq!(back, rows);
+        assert_eq!(rows_csv(&back), text);
+    }
+
+    #[test]
+    fn shard_slices_cover_the_list_once() {
+        let items: Vec<usize> = (0..10).collect();
+        let mut all: Vec<usize> = (0..3)
+            .flat_map(|i| Shard { index: i, count: 3 }.select(items.clone()))
+            .collect();
+        all.sort();
+        assert_eq!(all, items);
+        assert_eq!(Shard { index: 1, count: 3 }.select(items), vec![1, 4, 7]);
+        assert!("3/3".parse::<Shard>().is_err());
+        assert!("1/0".parse::<Shard>().is_err());
+        assert!("x".parse::<Shard>().is_err());
+        assert_eq!(
+            "2/4".parse::<Shard>().unwrap(),
+            Shard { index: 2, count: 4 }
+        );
+    }
+}

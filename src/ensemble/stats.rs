@@ -1,0 +1,436 @@
+//! Statistics of a batch's peak loads: mean, standard deviation, percentiles, maximum,
+//! histogram and exceedance of each peak quantity over the flights that succeeded.
+//!
+//! * Each quantity is the magnitude of the flight's signed peak (the dynamic amplification,
+//!   a signed ratio, is taken as it is).
+//! * The standard deviation is the sample one (divisor n - 1; 0 for one flight).
+//! * The p-th percentile is the linear interpolation between order statistics
+//!   x_(1) <= ... <= x_(n) at the rank 1 + (n - 1) p (Hyndman and Fan's type 7, the
+//!   default of NumPy and R).
+//! * The histogram has `bins` equal bins from the smallest to the largest value (the last
+//!   bin includes the largest); the exceedance of a bin is the fraction of the flights whose
+//!   value is at least the bin's lower edge, P(X >= x).
+//!
+//! The statistics are computed from the values sorted in increasing order, so they do not
+//! depend on the order of the rows, and the printed text uses fixed formats.
+
+use super::{FlightPeaks, FlightRow};
+use crate::units::{Quantity, UnitSystem};
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// A peak quantity of the statistics.
+#[derive(Debug, Clone, Copy)]
+pub struct PeakQuantity {
+    /// Key (SI, unit in the name), as in `stats.json` and the recording's entity paths.
+    pub key: &'static str,
+    /// Words, for the printed tables.
+    pub label: &'static str,
+    kind: Kind,
+    value: fn(&FlightPeaks) -> Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Moment,
+    QAlpha,
+    Angle,
+    Fraction,
+}
+
+/// The quantities, in the order of the tables.
+pub const QUANTITIES: [PeakQuantity; 5] = [
+    PeakQuantity {
+        key: "peak_bending_moment_n_m",
+        label: "peak bending moment at the station",
+        kind: Kind::Moment,
+        value: |p| Some(p.peak_bending_moment_n_m.abs()),
+    },
+    PeakQuantity {
+        key: "peak_q_alpha_pa_rad",
+        label: "max q-alpha",
+        kind: Kind::QAlpha,
+        value: |p| Some(p.peak_q_alpha_pa_rad.abs()),
+    },
+    PeakQuantity {
+        key: "peak_gimbal_rad",
+        label: "peak gimbal angle",
+        kind: Kind::Angle,
+        value: |p| Some(p.peak_gimbal_rad.abs()),
+    },
+    PeakQuantity {
+        key: "peak_alpha_total_rad",
+        label: "peak total angle of attack",
+        kind: Kind::Angle,
+        value: |p| Some(p.peak_alpha_total_rad.abs()),
+    },
+    PeakQuantity {
+        key: "dynamic_amplification",
+        label: "dynamic amplification",
+        kind: Kind::Fraction,
+        value: |p| p.dynamic_amplification,
+    },
+];
+
+impl PeakQuantity {
+    /// The printed unit and the factor from SI.
+    fn unit(&self, units: UnitSystem) -> (String, f64) {
+        match self.kind {
+            Kind::Moment => (
+                units.label(Quantity::Moment).into(),
+                units.factor(Quantity::Moment),
+            ),
+            Kind::QAlpha => (
+                format!("{} deg", units.label(Quantity::Pressure)),
+                units.factor(Quantity::Pressure) * 180.0 / std::f64::consts::PI,
+            ),
+            Kind::Angle => ("deg".into(), 180.0 / std::f64::consts::PI),
+            Kind::Fraction => ("%".into(), 100.0),
+        }
+    }
+
+    /// Decimals of the printed values.
+    fn decimals(&self, units: UnitSystem) -> usize {
+        match (self.kind, units) {
+            (Kind::Moment, _) | (Kind::QAlpha, UnitSystem::Si) => 0,
+            (Kind::QAlpha, UnitSystem::Us) => 1,
+            (Kind::Angle, _) => 3,
+            (Kind::Fraction, _) => 2,
+        }
+    }
+}
+
+/// One bin of a histogram.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bin {
+    /// Lower edge (SI).
+    pub low: f64,
+    /// Upper edge (SI).
+    pub high: f64,
+    /// Flights in the bin.
+    pub count: usize,
+    /// Fraction of the flights with a value >= `low`.
+    pub exceedance_fraction: f64,
+}
+
+/// The statistics of one quantity.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QuantityStats {
+    /// Its key.
+    pub quantity: &'static str,
+    /// Flights with a value.
+    pub flights: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub std: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Median.
+    pub p50: f64,
+    /// 90th percentile.
+    pub p90: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Largest value.
+    pub max: f64,
+    /// Histogram and exceedance.
+    pub histogram: Vec<Bin>,
+}
+
+/// The statistics of a batch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BatchStats {
+    /// Flights in the batch.
+    pub flights: usize,
+    /// Flights that failed (not in the statistics).
+    pub failed: usize,
+    /// How the percentiles are defined.
+    pub percentile_definition: &'static str,
+    /// One entry per quantity that has values.
+    pub quantities: Vec<QuantityStats>,
+}
+
+/// The percentile definition, in words.
+pub const PERCENTILE_DEFINITION: &str =
+    "linear interpolation between order statistics at rank 1 + (n - 1) p (Hyndman-Fan type 7)";
+
+/// The p-quantile (0 <= p <= 1) of sorted values by linear interpolation between order
+/// statistics (type 7).
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let n = sorted.len();
+    if n == 1 {
+        return sorted[0];
+    }
+    let h = (n - 1) as f64 * p;
+    let lo = h.floor() as usize;
+    if lo + 1 >= n {
+        return sorted[n - 1];
+    }
+    sorted[lo] + (h - lo as f64) * (sorted[lo + 1] - sorted[lo])
+}
+
+/// The statistics of `values` (any order, at least one) with `bins` histogram bins.
+pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> QuantityStats {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let std = if n > 1 {
+        (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+    } else {
+        0.0
+    };
+    let (min, max) = (v[0], v[n - 1]);
+    let nb = if max > min { bins.max(1) } else { 1 };
+    let width = (max - min) / nb as f64;
+    let edge = |i: usize| {
+        if i == nb {
+            max
+        } else {
+            min + width * i as f64
+        }
+    };
+    let mut histogram = Vec::with_capacity(nb);
+    for i in 0..nb {
+        let (low, high) = (edge(i), edge(i + 1));
+        let from = v.partition_point(|x| *x < low);
+        let to = if i + 1 == nb {
+            n
+        } else {
+            v.partition_point(|x| *x < high)
+        };
+        histogram.push(Bin {
+            low,
+            high,
+            count: to - from,
+            exceedance_fraction: (n - from) as f64 / n as f64,
+        });
+    }
+    QuantityStats {
+        quantity,
+        flights: n,
+        mean,
+        std,
+        min,
+        p50: percentile(&v, 0.5),
+        p90: percentile(&v, 0.9),
+        p95: percentile(&v, 0.95),
+        p99: percentile(&v, 0.99),
+        max,
+        histogram,
+    }
+}
+
+/// The statistics of the successful rows of a batch.
+pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
+    let ok: Vec<&FlightPeaks> = rows.iter().filter_map(|r| r.result.as_ref().ok()).collect();
+    let quantities = QUANTITIES
+        .iter()
+        .filter_map(|q| {
+            let values: Vec<f64> = ok.iter().filter_map(|p| (q.value)(p)).collect();
+            (!values.is_empty()).then(|| describe(q.key, &values, bins))
+        })
+        .collect();
+    BatchStats {
+        flights: rows.len(),
+        failed: rows.len() - ok.len(),
+        percentile_definition: PERCENTILE_DEFINITION,
+        quantities,
+    }
+}
+
+fn quantity(key: &str) -> &'static PeakQuantity {
+    QUANTITIES
+        .iter()
+        .find(|q| q.key == key)
+        .expect("a known quantity")
+}
+
+/// The statistics as the text of `stats.txt` (and of the terminal), in `units`.
+pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "ensemble statistics of {} flights ({} failed, not counted); peaks by magnitude",
+        s.flights, s.failed
+    );
+    if s.quantities.is_empty() {
+        let _ = writeln!(o, "no flight succeeded: no statistics");
+        return o;
+    }
+    let _ = writeln!(
+        o,
+        "{:<36} {:>9} {:>6} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "quantity", "unit", "n", "mean", "std", "p50", "p90", "p95", "p99", "max"
+    );
+    for q in &s.quantities {
+        let pq = quantity(q.quantity);
+        let (unit, f) = pq.unit(units);
+        let d = pq.decimals(units);
+        let _ = writeln!(
+            o,
+            "{:<36} {:>9} {:>6} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$}",
+            pq.label,
+            unit,
+            q.flights,
+            q.mean * f,
+            q.std * f,
+            q.p50 * f,
+            q.p90 * f,
+            q.p95 * f,
+            q.p99 * f,
+            q.max * f,
+        );
+    }
+    let _ = writeln!(
+        o,
+        "std: sample (n - 1); percentiles: {}",
+        s.percentile_definition
+    );
+    for q in &s.quantities {
+        let pq = quantity(q.quantity);
+        let (unit, f) = pq.unit(units);
+        let d = pq.decimals(units);
+        let _ = writeln!(o, "\nhistogram and exceedance of the {} ({unit})", pq.label);
+        let _ = writeln!(
+            o,
+            "{:>14} {:>14} {:>8} {:>11}  ",
+            "from", "to", "flights", "P(X>=from)"
+        );
+        let peak = q
+            .histogram
+            .iter()
+            .map(|b| b.count)
+            .max()
+            .unwrap_or(1)
+            .max(1);
+        for b in &q.histogram {
+            let bar = "#".repeat((b.count * 30).div_ceil(peak));
+            let _ = writeln!(
+                o,
+                "{:>14.d$} {:>14.d$} {:>8} {:>11.4}  {bar}",
+                b.low * f,
+                b.high * f,
+                b.count,
+                b.exceedance_fraction,
+            );
+        }
+    }
+    o
+}
+
+/// The statistics as the text of `stats.json` (SI).
+pub fn stats_json(s: &BatchStats) -> String {
+    let mut t = serde_json::to_string_pretty(s).expect("serializable");
+    t.push('\n');
+    t
+}
+
+/// The entity paths of the batch recording, named in one place.
+pub mod entity {
+    /// The statistics table (a text document).
+    pub const TABLE: &str = "batch/stats";
+    /// The histogram of quantity `key` (a bar chart over the bin centres).
+    pub fn histogram(key: &str) -> String {
+        format!("batch/histogram/{key}")
+    }
+    /// The exceedance curve of quantity `key` (scalars on the `bin` timeline).
+    pub fn exceedance(key: &str) -> String {
+        format!("batch/exceedance/{key}")
+    }
+    /// The timeline of the exceedance curves: the bin's index, lower edge first.
+    pub const BIN_TIMELINE: &str = "bin";
+}
+
+/// Writes the histograms and exceedance curves of `s` as a Rerun recording at `path`
+/// (atomically: a temporary sibling renamed when complete). Values in `units`.
+pub fn write_recording(
+    s: &BatchStats,
+    units: UnitSystem,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    let tmp = crate::fsutil::temporary_sibling(path);
+    let result = (|| -> Result<(), Box<dyn std::error::Error>> {
+        let rec = rerun::RecordingStreamBuilder::new("lvwind-batch").save(&tmp)?;
+        rec.log_static(
+            entity::TABLE,
+            &rerun::TextDocument::new(format!("```\n{}```\n", format_stats(s, units)))
+                .with_media_type(rerun::MediaType::markdown()),
+        )?;
+        for q in &s.quantities {
+            let pq = quantity(q.quantity);
+            let (_, f) = pq.unit(units);
+            let centres: Vec<f64> = q
+                .histogram
+                .iter()
+                .map(|b| 0.5 * (b.low + b.high) * f)
+                .collect();
+            let widths: Vec<f32> = q
+                .histogram
+                .iter()
+                .map(|b| ((b.high - b.low) * f) as f32)
+                .collect();
+            let counts: Vec<u64> = q.histogram.iter().map(|b| b.count as u64).collect();
+            rec.log_static(
+                entity::histogram(q.quantity),
+                &rerun::BarChart::new(counts.as_slice())
+                    .with_abscissa(centres.as_slice())
+                    .with_widths(widths),
+            )?;
+            for (i, b) in q.histogram.iter().enumerate() {
+                rec.set_time_sequence(entity::BIN_TIMELINE, i as i64);
+                rec.log(
+                    entity::exceedance(q.quantity),
+                    &rerun::Scalars::new([b.exceedance_fraction]),
+                )?;
+            }
+        }
+        rec.flush_blocking()?;
+        // the file sink writes its footer when it is finalized
+        rec.finalize_deferred_sinks();
+        drop(rec);
+        std::fs::rename(&tmp, path)?;
+        Ok(())
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: cannot write the recording: {e}", path.display())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(percentile(&v, 0.5), 3.0);
+        assert_eq!(percentile(&v, 0.0), 1.0);
+        assert_eq!(percentile(&v, 1.0), 5.0);
+        assert!((percentile(&v, 0.9) - 4.6).abs() < 1e-12);
+        // numpy.percentile([1, 2, 3, 4, 5, 6, 7, 8, 9, 10], 95) = 9.55
+        let w: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert!((percentile(&w, 0.95) - 9.55).abs() < 1e-12);
+        assert_eq!(percentile(&[7.0], 0.99), 7.0);
+    }
+
+    #[test]
+    fn describe_counts_every_value_once() {
+        let v: Vec<f64> = (0..101).map(|i| (i as f64).sqrt()).collect();
+        let s = describe("x", &v, 10);
+        assert_eq!(s.histogram.iter().map(|b| b.count).sum::<usize>(), 101);
+        assert_eq!(s.histogram[0].exceedance_fraction, 1.0);
+        assert_eq!(s.max, 10.0);
+        assert_eq!(s.min, 0.0);
+        assert!((s.mean - v.iter().sum::<f64>() / 101.0).abs() < 1e-12);
+        let sd = (v.iter().map(|x| (x - s.mean).powi(2)).sum::<f64>() / 100.0).sqrt();
+        assert!((s.std - sd).abs() < 1e-12);
+        let one = describe("x", &[3.0, 3.0], 10);
+        assert_eq!(one.histogram.len(), 1);
+        assert_eq!(one.histogram[0].count, 2);
+    }
+}
