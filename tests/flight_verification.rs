@@ -319,3 +319,20 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
         assert!(s.bending_moment_distribution_n_m.last().unwrap().abs() < 1e-6 * pk);
     }
 }
+
+#[test]
+fn the_booster_flies_the_one_percent_design_wind() {
+    // The design requirement behind the gimbal limit: the synthetic 1 % profile (300 ft/s
+    // at 35,000 ft, 0.045 1/s below the peak) is flown, flexible and rigid, within the
+    // gimbal's deflection limit and the model's 30-degree angle-of-attack bound.
+    let v = booster();
+    let p = trail("design-1pct.csv");
+    for flexible in [true, false] {
+        let mut o = FlightOptions::default();
+        o.model.flexible = flexible;
+        let t = fly(&v, Some(&p), &o).unwrap_or_else(|e| panic!("flexible {flexible}: {e}"));
+        let g = peak(&t, |s| s.gimbal_rad).abs();
+        assert!(g <= v.control.max_gimbal_rad + 1e-12, "gimbal {g}");
+        assert_eq!(t.stop, lvwind::flight::StopReason::ProfileTop);
+    }
+}
