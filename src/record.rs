@@ -202,7 +202,7 @@ impl Default for RecordOptions {
         RecordOptions {
             deflection_scale: 20.0,
             gimbal_angle_scale: 10.0,
-            air_velocity_arrow_m: 12.0,
+            air_velocity_arrow_m: 8.0,
             wind_arrow_s: 0.15,
             thrust_arrow_m: 10.0,
         }
@@ -539,9 +539,11 @@ fn send_series(rec: &RecordingStream, s: &Series<'_>) -> Result<(), RecordError>
             .with_widths([1.5]),
     )?;
     let values: Vec<f64> = s.samples.iter().map(|x| (s.value)(x)).collect();
-    send_rows(rec, &s.path, s.samples, |r| {
-        Ok(Scalars::new(values[r].iter().copied()).columns_of_unit_batches()?)
-    })?;
+    rec.send_columns(
+        s.path.as_str(),
+        [time_column(s.samples)],
+        Scalars::new(values).columns_of_unit_batches()?,
+    )?;
     Ok(())
 }
 
@@ -1297,7 +1299,13 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
         .with_time_panel(
             TimePanel::new()
                 .with_timeline(TIMELINE)
-                .with_state(rerun::blueprint::components::PanelState::Collapsed),
+                .with_state(rerun::blueprint::components::PanelState::Collapsed)
+                .with_time_selection(
+                    rerun::time::TimeInt::new_temporal(0)
+                        ..=rerun::time::TimeInt::new_temporal(
+                            (1e9 * flight.samples.last().map_or(0.0, |s| s.time_s)).round() as i64,
+                        ),
+                ),
         )
         .with_blueprint_panel(
             BlueprintPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
@@ -1305,6 +1313,139 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
         .with_selection_panel(
             SelectionPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
         )
+}
+
+/// Sends the default layout ([`blueprint`]) to `rec`, active at once.
+///
+/// The layout is built with the SDK's blueprint API. Three view properties that the Rust
+/// SDK's view builders do not expose (the Python SDK's `axis_x`, `plot_legend` and
+/// `eye_controls`) are then added to its messages, as the blueprint archetypes the viewer
+/// reads at `view/<id>/<Archetype>`: every time-series view shows the whole flight (the
+/// viewer's default is a window of about a minute around the time cursor, which a file
+/// opens at the end of the flight) with its legend at the top left, and the two 3-D views
+/// look at their scenes square-on (the vehicle from the side, nose up; the trajectory
+/// across the pitch plane, downrange to the right).
+pub fn send_blueprint(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    options: &RecordOptions,
+) -> Result<(), RecordError> {
+    use rerun::blueprint::components::{Corner2D, Eye3DKind};
+    use rerun::blueprint::BlueprintActivation;
+    use rerun::datatypes::{TimeRange, TimeRangeBoundary};
+    use rerun::external::re_sdk_types::blueprint::archetypes::{
+        EyeControls3D, PlotLegend, TimeAxis, ViewBlueprint,
+    };
+    use rerun::log::{Chunk, LogMsg};
+    let (mem, storage) = RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
+    blueprint(flight, options).send(&mem, BlueprintActivation::default())?;
+    let msgs = storage.take();
+    drop(mem);
+    let mut store = None;
+    // (view path, class, origin)
+    let mut views: Vec<(String, String, String)> = Vec::new();
+    let class = ViewBlueprint::descriptor_class_identifier().component;
+    let origin = ViewBlueprint::descriptor_space_origin().component;
+    for m in &msgs {
+        if let LogMsg::ArrowMsg(id, arrow) = m {
+            if !id.is_blueprint() {
+                continue;
+            }
+            store = Some(id.clone());
+            let chunk = Chunk::from_arrow_msg(arrow).map_err(|e| {
+                RecordError::Options(format!("the SDK's blueprint cannot be read back: {e}"))
+            })?;
+            let first = |c| {
+                chunk
+                    .iter_slices::<String>(c)
+                    .flat_map(|v| v.into_iter().map(|x| x.to_string()))
+                    .next()
+            };
+            if let Some(cl) = first(class) {
+                let o = first(origin).unwrap_or_default();
+                views.push((chunk.entity_path().to_string(), cl, o));
+            }
+        }
+    }
+    let Some(store) = store else {
+        return Err(RecordError::Options(
+            "the SDK made an empty blueprint".into(),
+        ));
+    };
+    let (props, props_storage) = RecordingStreamBuilder::new(APPLICATION_ID)
+        .recording_id(store.recording_id().clone())
+        .blueprint()
+        .memory()?;
+    props.set_time_sequence("blueprint", 0);
+    let whole = TimeRange {
+        start: TimeRangeBoundary::Infinite,
+        end: TimeRangeBoundary::Infinite,
+    };
+    let (len, r) = (vehicle.length_m as f32, 0.5 * vehicle.diameter_m as f32);
+    let (xmax, zmax) = flight.samples.iter().fold((1.0f32, 1.0f32), |(x, z), s| {
+        (x.max(s.downrange_m as f32), z.max(s.altitude_m as f32))
+    });
+    for (path, class, origin) in &views {
+        let path = path.trim_start_matches('/');
+        let origin = origin.trim_start_matches('/');
+        match class.as_str() {
+            "TimeSeries" => {
+                props.log(
+                    format!("{path}/TimeAxis"),
+                    &TimeAxis::new().with_view_range(whole),
+                )?;
+                props.log(
+                    format!("{path}/PlotLegend"),
+                    &PlotLegend::new().with_corner(Corner2D::LeftTop),
+                )?;
+            }
+            "3D" if origin == paths::VEHICLE => {
+                // body axes: x up, y left, z toward the viewer
+                let centre = [0.47 * len, -r, 0.0];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], centre[1], 1.7 * len])
+                        .with_eye_up([1.0, 0.0, 0.0]),
+                )?;
+            }
+            "3D" if origin == paths::WORLD => {
+                let centre = [0.3 * xmax, 0.0, 0.5 * zmax];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], -1.6 * zmax, centre[2]])
+                        .with_eye_up([0.0, 0.0, 1.0]),
+                )?;
+            }
+            _ => {}
+        }
+    }
+    let extra = props_storage.take();
+    drop(props);
+    let mut out = Vec::with_capacity(msgs.len() + extra.len());
+    let mut activation = None;
+    for m in msgs {
+        match m {
+            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
+            m if m.store_id().is_blueprint() => out.push(m),
+            _ => {}
+        }
+    }
+    out.extend(
+        extra
+            .into_iter()
+            .filter(|m| matches!(m, LogMsg::ArrowMsg(id, _) if id.is_blueprint())),
+    );
+    let activation = activation
+        .ok_or_else(|| RecordError::Options("the SDK's blueprint has no activation".into()))?;
+    rec.send_blueprint(out, activation);
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1360,8 +1501,8 @@ pub fn write_recording(
         );
         let rec = RecordingStreamBuilder::new(APPLICATION_ID)
             .recording_name(name)
-            .with_blueprint(blueprint(flight, options))
             .set_sinks(sinks)?;
+        send_blueprint(&rec, vehicle, flight, options)?;
         let summary = record_flight(&rec, vehicle, profile, flight, rigid, options)?;
         let flushed = rec.flush_with_timeout(Duration::from_secs(60));
         rec.finalize_deferred_sinks();
@@ -1427,4 +1568,76 @@ fn finish_file(tmp: &Path, path: &Path) -> Result<(), RecordError> {
     }
     f.sync_all().map_err(|e| err(e.to_string()))?;
     std::fs::rename(tmp, path).map_err(|e| err(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edge_shapes_match_the_snapshots() {
+        let v = Vehicle::default_booster();
+        let shapes = EdgeShapes::compute(&v).unwrap();
+        let n = v.grid.edges.len();
+        for snap in &v.snapshots {
+            let phi = shapes.at(&v, snap.time_s);
+            assert_eq!(phi.len(), snap.modes);
+            for i in 0..snap.modes {
+                // normalized to 1 at the nose, and the gimbal value the flight uses
+                assert!((phi[i][n - 1] - 1.0).abs() < 1e-9);
+                assert!((phi[i][0] - snap.gimbal[i][0]).abs() < 1e-9);
+                // the mean of two neighbouring edges is close to the stored midpoint value
+                for j in 0..n - 1 {
+                    let mean = 0.5 * (phi[i][j] + phi[i][j + 1]);
+                    assert!(
+                        (mean - snap.phi_mid[i][j]).abs() < 0.02,
+                        "mode {i} segment {j}: {mean} vs {}",
+                        snap.phi_mid[i][j]
+                    );
+                }
+            }
+        }
+        // between snapshots: linear in time, as the flight interpolates
+        let (a, b) = (&v.snapshots[1], &v.snapshots[2]);
+        let t = 0.25 * a.time_s + 0.75 * b.time_s;
+        let (pa, pb, pt) = (
+            shapes.at(&v, a.time_s),
+            shapes.at(&v, b.time_s),
+            shapes.at(&v, t),
+        );
+        for j in 0..n {
+            let want = 0.25 * pa[0][j] + 0.75 * pb[0][j];
+            assert!((pt[0][j] - want).abs() < 1e-12);
+        }
+        // the deflection is the modal sum
+        let q = [0.1, -0.02, 0.005];
+        let u = shapes.deflection(&v, t, &q[..a.modes]);
+        let want: f64 = (0..a.modes).map(|i| pt[i][n - 1] * q[i]).sum();
+        assert!((u[n - 1] - want).abs() < 1e-12);
+    }
+
+    #[test]
+    fn colours_scales_and_outline() {
+        assert_eq!(moment_color(0.0), Color::from_rgb(215, 215, 215));
+        assert_eq!(moment_color(-1.0), Color::from_rgb(40, 100, 235));
+        assert_eq!(moment_color(2.0), Color::from_rgb(235, 45, 35));
+        assert_eq!(moment_color(f64::NAN), moment_color(0.0));
+        assert_eq!(nice_step(5.0), 1.0);
+        assert_eq!(nice_step(4.0 * 1.37e6), 1e6);
+        assert_eq!(moment_text(-1.37e6), "-1.37 MN m");
+        let v = Vehicle::default_booster();
+        let st = outline_stations(&v);
+        let cone_base = v.length_m - v.nose_cone_length_m;
+        assert!(st.iter().any(|s| (s.0 - cone_base).abs() < 1e-9));
+        assert_eq!(st.last().unwrap().0, v.length_m);
+        let s: Vec<f64> = st.iter().map(|x| x.0).collect();
+        let o = outline(&v, &s, &vec![0.0; s.len()]);
+        // closed, as wide as the vehicle, pointed at the nose
+        assert_eq!(o.first(), o.last());
+        let half = 0.5 * v.diameter_m as f32;
+        assert!(o.iter().all(|p| p[1].abs() <= half + 1e-5));
+        assert!(o
+            .iter()
+            .any(|p| (p[0] - v.length_m as f32).abs() < 1e-4 && p[1].abs() < 1e-5));
+    }
 }

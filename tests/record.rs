@@ -276,6 +276,16 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
         d.blueprint_entities.iter().any(|e| e.starts_with("/view/")),
         "no blueprint views"
     );
+    // the time-series views show the whole flight
+    assert!(
+        d.blueprint_entities
+            .iter()
+            .filter(|e| e.ends_with("/TimeAxis"))
+            .count()
+            >= 5,
+        "no time-axis properties: {:?}",
+        d.blueprint_entities
+    );
 
     // nothing half-written beside it
     let names: BTreeSet<String> = std::fs::read_dir(dir)
