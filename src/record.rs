@@ -4,7 +4,7 @@
 //! Everything here consumes a flown [`Trajectory`] after the fact; nothing is logged from
 //! inside the integrator. [`record_flight`] logs a trajectory into any
 //! [`rerun::RecordingStream`]; [`write_recording`] builds the stream (file, spawned viewer,
-//! running viewer), sends the default layout ([`blueprint`]) with it and, for a file, writes
+//! running viewer), sends the default layout ([`blueprint`], by [`send_blueprint`]) with it and, for a file, writes
 //! it atomically; [`save_recording`] is the file-only case.
 //!
 //! # What is recorded
@@ -17,11 +17,13 @@
 //!   on screen; y is x turned +90 degrees (docs/equations.md), to the *left* on screen, so at
 //!   lift-off downrange is to the right. Lengths are in metres. The frame turns with the
 //!   vehicle: the rigid attitude shows in the direction of the wind arrow, not in the body.
-//!   - the deformed centreline u(s) = sum_i phi_i(s) q_i at the 61 grid edges, drawn as one
+//!   - the deformed centreline u(s) = sum_i phi_i(s) q_i at the grid edges (61 for the
+//!     booster), the shapes from [`EdgeShapes`], drawn as one
 //!     segment per beam element coloured by the local bending moment (blue negative, red
 //!     positive, full colour at the flight's peak |M|), with the lateral deflection
 //!     multiplied by [`RecordOptions::deflection_scale`];
-//!   - the outline (cylinder and nose cone) bent with the centreline, and the undeformed
+//!   - the outline (cylinder and nose cone) bent with the centreline (at every other grid
+//!     edge and the cone base), and the undeformed
 //!     outline as a faint reference;
 //!   - the slosh masses at s_k, y_k = sum_i phi_i(s_k) q_i + xi_k (magnified like the
 //!     deflection), their radii growing as the cube root of the slosh mass;
@@ -291,7 +293,7 @@ pub struct RecordSummary {
 /// snapshots ([`Vehicle::snapshot_pair`]).
 #[derive(Debug, Clone)]
 pub struct EdgeShapes {
-    /// phi_i(s_j) per snapshot: [snapshot][mode][edge].
+    /// phi_i(s_j) per snapshot, indexed `[snapshot][mode][edge]`.
     shapes: Vec<Vec<Vec<f64>>>,
 }
 
@@ -317,7 +319,7 @@ impl EdgeShapes {
         Ok(EdgeShapes { shapes })
     }
 
-    /// phi_i at the grid edges at time `t` (linear between snapshots), [mode][edge].
+    /// phi_i at the grid edges at time `t` (linear between snapshots), indexed `[mode][edge]`.
     pub fn at(&self, vehicle: &Vehicle, t: f64) -> Vec<Vec<f64>> {
         let (a, b, f) = vehicle.snapshot_pair(t);
         let index = |x: &crate::vehicle::mass::Snapshot| {
@@ -536,7 +538,11 @@ fn send_series(rec: &RecordingStream, s: &Series<'_>) -> Result<(), RecordError>
         &SeriesLines::new()
             .with_names([s.name.as_str()])
             .with_colors([s.color])
-            .with_widths([1.5]),
+            .with_widths([if s.path == paths::BENDING_MOMENT_FLEXIBLE {
+                3.0
+            } else {
+                1.5
+            }]),
     )?;
     let values: Vec<f64> = s.samples.iter().map(|x| (s.value)(x)).collect();
     rec.send_columns(
