@@ -9,6 +9,7 @@ use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::{BTreeMap, BTreeSet};
 use std::ffi::OsStr;
+use std::os::unix::process::CommandExt as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -472,4 +473,109 @@ fn the_official_cli_verifies_and_prints_the_recording() {
         );
     }
     assert!(text.contains("Blueprint"), "no blueprint store");
+}
+
+/// Decodes the messages of a stream that may end mid-message (a receiver still writing),
+/// keeping the recording chunks read before the end.
+fn decode_partial(path: &Path) -> Vec<Chunk> {
+    let file = std::fs::File::open(path).unwrap();
+    let mut chunks = Vec::new();
+    for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        match msg {
+            Ok(LogMsg::ArrowMsg(store, arrow)) if store.is_recording() => {
+                chunks.push(Chunk::from_arrow_msg(&arrow).expect("a valid chunk"))
+            }
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    chunks
+}
+
+/// A receiver process group, stopped when dropped (also when the test fails).
+struct Receiver(std::process::Child);
+
+impl Drop for Receiver {
+    fn drop(&mut self) {
+        let _ = Command::new("kill")
+            .args(["-KILL", "--", &format!("-{}", self.0.id())])
+            .status();
+        let _ = self.0.wait();
+    }
+}
+
+#[test]
+fn connect_streams_to_a_running_viewer() {
+    let Some(cli) = cli_or_skip("connect_streams_to_a_running_viewer") else {
+        return;
+    };
+    let dir = temp_dir("connect");
+    let received = dir.join("received.rrd");
+    let port = 19_300 + (std::process::id() % 500) as u16;
+    // a headless receiver: the official CLI saving what it is sent
+    let receiver = Command::new(&cli)
+        .args([OsStr::new("--port"), OsStr::new(&port.to_string())])
+        .args([OsStr::new("--save"), received.as_os_str()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        // its own process group: the pip-installed `rerun` is a Python wrapper that starts
+        // the real binary as a child, and both must be stopped
+        .process_group(0)
+        .spawn()
+        .expect("start the rerun receiver");
+    let receiver = Receiver(receiver);
+    let url = format!("rerun+http://127.0.0.1:{port}/proxy");
+    let listening = (0..100).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        std::net::TcpStream::connect(("127.0.0.1", port)).is_ok()
+    });
+    let out = listening.then(|| {
+        lvwind([
+            OsStr::new("run"),
+            OsStr::new("--sample-rate"),
+            OsStr::new("10"),
+            OsStr::new("--no-compare"),
+            OsStr::new("--no-record"),
+            OsStr::new("--connect"),
+            OsStr::new(&url),
+            OsStr::new("--out"),
+            dir.join("out").as_os_str(),
+        ])
+    });
+    // wait until the receiver's file stops growing, then stop it
+    let mut last = 0;
+    for _ in 0..50 {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let len = std::fs::metadata(&received).map(|m| m.len()).unwrap_or(0);
+        if len > 0 && len == last {
+            break;
+        }
+        last = len;
+    }
+    drop(receiver);
+    assert!(listening, "the receiver did not listen on port {port}");
+    let out = out.unwrap();
+    assert!(
+        out.status.success(),
+        "lvwind run --connect failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.join("out").join("flight.rrd").exists());
+    let chunks = decode_partial(&received);
+    let rows = |entity: &str| -> usize {
+        let want = format!("/{entity}");
+        chunks
+            .iter()
+            .filter(|c| c.entity_path().to_string() == want && !c.is_static())
+            .map(|c| c.num_rows())
+            .sum()
+    };
+    let samples = std::fs::read_to_string(dir.join("out").join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(rows(paths::ALTITUDE), samples, "streamed altitude rows");
+    assert_eq!(rows(paths::CENTRELINE), samples, "streamed centreline rows");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
