@@ -3,58 +3,13 @@
 //! shard/merge identity, failures that are named while the rest of the batch finishes,
 //! and the shear statistics of the synthetic profiles against the model they claim.
 
-use std::ffi::OsStr;
+mod common;
+use common::{lvwind_in, ok};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One international foot, m.
 const FT: f64 = 0.3048;
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-/// Runs `lvwind` in `dir` with `args`; asserts that it did not panic.
-fn lvwind_in<I, S>(dir: &Path, args: I) -> Run
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<OsStr>,
-{
-    let args: Vec<_> = args
-        .into_iter()
-        .map(|a| a.as_ref().to_os_string())
-        .collect();
-    let out = Command::new(env!("CARGO_BIN_EXE_lvwind"))
-        .current_dir(dir)
-        .args(&args)
-        .output()
-        .expect("cannot start lvwind");
-    let run = Run {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    };
-    assert!(
-        !run.stderr.contains("panicked"),
-        "lvwind {args:?} panicked:\n{}",
-        run.stderr
-    );
-    run
-}
-
-fn ok(run: Run, what: &str) -> String {
-    assert_eq!(
-        run.code,
-        Some(0),
-        "{what}: exit code {:?}, stderr:\n{}",
-        run.code,
-        run.stderr
-    );
-    run.stdout
-}
 
 /// A fresh empty temporary directory.
 fn temp_dir(tag: &str) -> PathBuf {

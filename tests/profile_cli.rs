@@ -3,123 +3,20 @@
 //! difference table, the profile loader's error messages for malformed files, and the
 //! gust writer's output files.
 
+mod common;
+use common::{lvwind, ok, one_line_error, TempDir};
 use serde_json::Value;
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One international foot, m.
 const FT: f64 = 0.3048;
-
-/// What one run of the binary did.
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-/// Runs `lvwind` with `args`; asserts that it did not panic, whatever else it did.
-fn lvwind<I, S>(args: I) -> Run
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<OsStr>,
-{
-    let args: Vec<_> = args
-        .into_iter()
-        .map(|a| a.as_ref().to_os_string())
-        .collect();
-    let out = Command::new(env!("CARGO_BIN_EXE_lvwind"))
-        .args(&args)
-        .output()
-        .expect("cannot start lvwind");
-    let run = Run {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    };
-    assert!(
-        !run.stderr.contains("panicked"),
-        "lvwind {args:?} panicked:\n{}",
-        run.stderr
-    );
-    run
-}
-
-/// Asserts that `run` succeeded and returns its stdout.
-fn ok(run: Run, what: &str) -> String {
-    assert_eq!(
-        run.code,
-        Some(0),
-        "{what}: exit code {:?}, stderr:\n{}",
-        run.code,
-        run.stderr
-    );
-    run.stdout
-}
-
-/// Asserts that `run` failed with exactly one line on stderr and returns that line.
-fn one_line_error(run: &Run, what: &str) -> String {
-    let lines: Vec<&str> = run.stderr.lines().collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "{what}: stderr should be one line, got:\n{}",
-        run.stderr
-    );
-    assert!(run.stderr.ends_with('\n'), "{what}: {:?}", run.stderr);
-    lines[0].to_string()
-}
 
 /// A shipped profile file.
 fn shipped(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("profiles")
         .join(name)
-}
-
-/// A fresh directory under the system temporary directory, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        static COUNTER: AtomicUsize = AtomicUsize::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::SeqCst);
-        let dir = std::env::temp_dir().join(format!(
-            "lvwind-profile-cli-{}-{n}-{tag}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("cannot create the temporary directory");
-        TempDir(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    /// Writes `bytes` to `name` in the directory and returns the path.
-    fn write(&self, name: &str, bytes: &[u8]) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, bytes).expect("cannot write a temporary file");
-        p
-    }
-
-    /// The names of the files in the directory.
-    fn entries(&self) -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir(&self.0)
-            .expect("cannot list the temporary directory")
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 fn parse_json(stdout: &str, what: &str) -> Value {
