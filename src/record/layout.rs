@@ -1,0 +1,210 @@
+//! The default layout of the recording (the blueprint) and how it is sent.
+
+use super::{paths, RecordError, RecordOptions, APPLICATION_ID, TIMELINE};
+use crate::flight::Trajectory;
+use crate::vehicle::Vehicle;
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, Tabs,
+    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+};
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+/// The default layout: the vehicle in body axes beside the bending moment along the body
+/// and the environment, then the key time series, one plot per group: loads (the bending
+/// moment at the load station, flexible and rigid), control (gimbal angle and command),
+/// bending modes, slosh, and tabs with the angles of attack, q alpha, attitude, wind,
+/// altitude, Mach and dynamic pressure.
+pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
+    let vehicle = Spatial3DView::new(format!(
+        "vehicle, body axes (deflection x{})",
+        options.deflection_scale
+    ))
+    .with_origin(paths::VEHICLE);
+    let along =
+        Spatial2DView::new("bending moment along the body").with_origin(paths::LOADS_ALONG_BODY);
+    let world = Spatial3DView::new("trajectory and wind profile").with_origin(paths::WORLD);
+    let about = TextDocumentView::new("about").with_origin(paths::ABOUT);
+    let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
+    let plots = Vertical::new([
+        ts(
+            &format!(
+                "loads: bending moment at {:.1} m (N m)",
+                flight.load_station_m
+            ),
+            paths::BENDING_MOMENT,
+        )
+        .into(),
+        ts("control: gimbal angle (deg)", paths::GIMBAL).into(),
+        ts("bending modes: q_i (mm at the nose)", paths::MODES).into(),
+        ts("slosh: xi_k (mm)", paths::SLOSH_PLOTS).into(),
+        Tabs::new([
+            ts("angles of attack (deg)", paths::ANGLES_OF_ATTACK).into(),
+            ts("q alpha (Pa deg)", paths::Q_ALPHA).into(),
+            ts("wind at the vehicle (m/s)", paths::WIND_AT_VEHICLE).into(),
+            ts("attitude (deg)", paths::ATTITUDE).into(),
+            ts("altitude (m)", paths::ALTITUDE).into(),
+            ts("Mach", paths::MACH).into(),
+            ts("dynamic pressure (Pa)", paths::DYNAMIC_PRESSURE).into(),
+        ])
+        .into(),
+    ]);
+    let left = Horizontal::new([
+        vehicle.into(),
+        Vertical::new([along.into(), Tabs::new([world.into(), about.into()]).into()])
+            .with_row_shares([0.6, 0.4])
+            .into(),
+    ])
+    .with_column_shares([0.5, 0.5]);
+    Blueprint::new(Horizontal::new([left.into(), plots.into()]).with_column_shares([0.55, 0.45]))
+        .with_auto_views(false)
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(TIMELINE)
+                .with_state(rerun::blueprint::components::PanelState::Collapsed)
+                .with_time_selection(
+                    rerun::time::TimeInt::new_temporal(0)
+                        ..=rerun::time::TimeInt::new_temporal(
+                            (1e9 * flight.samples.last().map_or(0.0, |s| s.time_s)).round() as i64,
+                        ),
+                ),
+        )
+        .with_blueprint_panel(
+            BlueprintPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+        )
+        .with_selection_panel(
+            SelectionPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+        )
+}
+
+/// Sends the default layout ([`blueprint`]) to `rec`, active at once.
+///
+/// The layout is built with the SDK's blueprint API. Three view properties that the Rust
+/// SDK's view builders do not expose (the Python SDK's `axis_x`, `plot_legend` and
+/// `eye_controls`) are then added to its messages, as the blueprint archetypes the viewer
+/// reads at `view/<id>/<Archetype>`: every time-series view shows the whole flight (the
+/// viewer's default is a window of about a minute around the time cursor, which a file
+/// opens at the end of the flight) with its legend at the top left, and the two 3-D views
+/// look at their scenes square-on (the vehicle from the side, nose up; the trajectory
+/// across the pitch plane, downrange to the right).
+pub fn send_blueprint(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    options: &RecordOptions,
+) -> Result<(), RecordError> {
+    use rerun::blueprint::components::{Corner2D, Eye3DKind};
+    use rerun::blueprint::BlueprintActivation;
+    use rerun::datatypes::{TimeRange, TimeRangeBoundary};
+    use rerun::external::re_sdk_types::blueprint::archetypes::{
+        EyeControls3D, PlotLegend, TimeAxis, ViewBlueprint,
+    };
+    use rerun::log::{Chunk, LogMsg};
+    let (mem, storage) = RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
+    blueprint(flight, options).send(&mem, BlueprintActivation::default())?;
+    let msgs = storage.take();
+    drop(mem);
+    let mut store = None;
+    // (view path, class, origin)
+    let mut views: Vec<(String, String, String)> = Vec::new();
+    let class = ViewBlueprint::descriptor_class_identifier().component;
+    let origin = ViewBlueprint::descriptor_space_origin().component;
+    for m in &msgs {
+        if let LogMsg::ArrowMsg(id, arrow) = m {
+            if !id.is_blueprint() {
+                continue;
+            }
+            store = Some(id.clone());
+            let chunk = Chunk::from_arrow_msg(arrow).map_err(|e| {
+                RecordError::Options(format!("the SDK's blueprint cannot be read back: {e}"))
+            })?;
+            let first = |c| {
+                chunk
+                    .iter_slices::<String>(c)
+                    .flat_map(|v| v.into_iter().map(|x| x.to_string()))
+                    .next()
+            };
+            if let Some(cl) = first(class) {
+                let o = first(origin).unwrap_or_default();
+                views.push((chunk.entity_path().to_string(), cl, o));
+            }
+        }
+    }
+    let Some(store) = store else {
+        return Err(RecordError::Options(
+            "the SDK made an empty blueprint".into(),
+        ));
+    };
+    let (props, props_storage) = RecordingStreamBuilder::new(APPLICATION_ID)
+        .recording_id(store.recording_id().clone())
+        .blueprint()
+        .memory()?;
+    props.set_time_sequence("blueprint", 0);
+    let whole = TimeRange {
+        start: TimeRangeBoundary::Infinite,
+        end: TimeRangeBoundary::Infinite,
+    };
+    let (len, r) = (vehicle.length_m as f32, 0.5 * vehicle.diameter_m as f32);
+    let (xmax, zmax) = flight.samples.iter().fold((1.0f32, 1.0f32), |(x, z), s| {
+        (x.max(s.downrange_m as f32), z.max(s.altitude_m as f32))
+    });
+    for (path, class, origin) in &views {
+        let path = path.trim_start_matches('/');
+        let origin = origin.trim_start_matches('/');
+        match class.as_str() {
+            "TimeSeries" => {
+                props.log(
+                    format!("{path}/TimeAxis"),
+                    &TimeAxis::new().with_view_range(whole),
+                )?;
+                props.log(
+                    format!("{path}/PlotLegend"),
+                    &PlotLegend::new().with_corner(Corner2D::LeftTop),
+                )?;
+            }
+            "3D" if origin == paths::VEHICLE => {
+                // body axes: x up, y left, z toward the viewer
+                let centre = [0.47 * len, -r, 0.0];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], centre[1], 1.7 * len])
+                        .with_eye_up([1.0, 0.0, 0.0]),
+                )?;
+            }
+            "3D" if origin == paths::WORLD => {
+                let centre = [0.3 * xmax, 0.0, 0.5 * zmax];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], -1.6 * zmax, centre[2]])
+                        .with_eye_up([0.0, 0.0, 1.0]),
+                )?;
+            }
+            _ => {}
+        }
+    }
+    let extra = props_storage.take();
+    drop(props);
+    let mut out = Vec::with_capacity(msgs.len() + extra.len());
+    let mut activation = None;
+    for m in msgs {
+        match m {
+            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
+            m if m.store_id().is_blueprint() => out.push(m),
+            _ => {}
+        }
+    }
+    out.extend(
+        extra
+            .into_iter()
+            .filter(|m| matches!(m, LogMsg::ArrowMsg(id, _) if id.is_blueprint())),
+    );
+    let activation = activation
+        .ok_or_else(|| RecordError::Options("the SDK's blueprint has no activation".into()))?;
+    rec.send_blueprint(out, activation);
+    Ok(())
+}

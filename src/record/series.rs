@@ -1,0 +1,242 @@
+//! The time series (`plots/...`) and the chunked sending of per-sample columns.
+
+use super::{paths, RecordError, TIMELINE};
+use crate::flight::{Sample, Trajectory};
+use crate::vehicle::Vehicle;
+use rerun::{Color, RecordingStream, Scalars, SeriesLines, TimeColumn};
+
+pub(super) fn time_column(samples: &[Sample]) -> TimeColumn {
+    TimeColumn::new_duration_secs(TIMELINE, samples.iter().map(|s| s.time_s))
+}
+
+/// Rows per chunk of the per-sample columns. One chunk per entity is fastest to write, but
+/// the official checker (`rerun rrd verify`) takes a time quadratic in a chunk's rows for
+/// list components (over ten minutes for 9,000 rows of line strips); chunks of this size keep it to
+/// seconds and add about a tenth of a second to writing a 9,000-sample flight.
+pub const CHUNK_ROWS: usize = 128;
+
+/// Sends per-sample columns of `path` in chunks of [`CHUNK_ROWS`] rows: `build` makes the
+/// component columns of a range of samples.
+pub(super) fn send_rows<I>(
+    rec: &RecordingStream,
+    path: &str,
+    samples: &[Sample],
+    build: impl Fn(std::ops::Range<usize>) -> Result<I, RecordError>,
+) -> Result<(), RecordError>
+where
+    I: IntoIterator<Item = rerun::SerializedComponentColumn>,
+{
+    let n = samples.len();
+    let mut start = 0;
+    while start < n {
+        let r = start..(start + CHUNK_ROWS).min(n);
+        rec.send_columns(path, [time_column(&samples[r.clone()])], build(r.clone())?)?;
+        start = r.end;
+    }
+    Ok(())
+}
+
+/// One time series: an entity, a name with its unit, a colour.
+struct Series<'a> {
+    path: String,
+    name: String,
+    color: Color,
+    samples: &'a [Sample],
+    value: Box<dyn Fn(&Sample) -> f64 + 'a>,
+}
+
+fn rgb(c: u32) -> Color {
+    Color::from_rgb((c >> 16) as u8, (c >> 8) as u8, c as u8)
+}
+
+const PALETTE: [u32; 6] = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b];
+
+fn send_series(rec: &RecordingStream, s: &Series<'_>) -> Result<(), RecordError> {
+    rec.log_static(
+        s.path.as_str(),
+        &SeriesLines::new()
+            .with_names([s.name.as_str()])
+            .with_colors([s.color])
+            .with_widths([if s.path == paths::BENDING_MOMENT_FLEXIBLE {
+                3.0
+            } else {
+                1.5
+            }]),
+    )?;
+    let values: Vec<f64> = s.samples.iter().map(|x| (s.value)(x)).collect();
+    rec.send_columns(
+        s.path.as_str(),
+        [time_column(s.samples)],
+        Scalars::new(values).columns_of_unit_batches()?,
+    )?;
+    Ok(())
+}
+
+fn time_series<'a>(
+    vehicle: &Vehicle,
+    flight: &'a Trajectory,
+    rigid: Option<&'a Trajectory>,
+) -> Vec<Series<'a>> {
+    let f = &flight.samples;
+    let deg = |x: f64| x.to_degrees();
+    let station = flight.load_station_m;
+    let mut v: Vec<Series<'a>> = Vec::new();
+    let mut add = |path: &str,
+                   name: String,
+                   color: u32,
+                   samples: &'a [Sample],
+                   value: Box<dyn Fn(&Sample) -> f64 + 'a>| {
+        v.push(Series {
+            path: path.to_string(),
+            name,
+            color: rgb(color),
+            samples,
+            value,
+        })
+    };
+    add(
+        paths::ALTITUDE,
+        "altitude (m)".into(),
+        0x1f77b4,
+        f,
+        Box::new(|s| s.altitude_m),
+    );
+    add(
+        paths::MACH,
+        "Mach number".into(),
+        0x2ca02c,
+        f,
+        Box::new(|s| s.mach),
+    );
+    add(
+        paths::DYNAMIC_PRESSURE,
+        "dynamic pressure q (Pa)".into(),
+        0x9467bd,
+        f,
+        Box::new(|s| s.dynamic_pressure_pa),
+    );
+    add(
+        paths::ALPHA,
+        "alpha, rigid (deg)".into(),
+        0x1f77b4,
+        f,
+        Box::new(move |s| deg(s.alpha_rad)),
+    );
+    add(
+        paths::ALPHA_WIND,
+        "alpha_w, wind-induced (deg)".into(),
+        0xff7f0e,
+        f,
+        Box::new(move |s| deg(s.alpha_wind_rad)),
+    );
+    add(
+        paths::ALPHA_TOTAL,
+        "alpha total (deg)".into(),
+        0x7f7f7f,
+        f,
+        Box::new(move |s| deg(s.alpha_total_rad)),
+    );
+    add(
+        paths::Q_ALPHA,
+        "q alpha total (Pa deg)".into(),
+        0xd62728,
+        f,
+        Box::new(move |s| s.dynamic_pressure_pa * deg(s.alpha_total_rad)),
+    );
+    add(
+        paths::BENDING_MOMENT_FLEXIBLE,
+        format!("M at {station:.1} m, flexible (N m)"),
+        0xd62728,
+        f,
+        Box::new(|s| s.bending_moment_n_m),
+    );
+    add(
+        paths::BENDING_MOMENT_MODAL,
+        format!("M at {station:.1} m, mode-displacement check (N m)"),
+        0xff9896,
+        f,
+        Box::new(|s| s.bending_moment_modal_n_m),
+    );
+    if let Some(r) = rigid {
+        add(
+            paths::BENDING_MOMENT_RIGID,
+            format!("M at {station:.1} m, rigid (N m)"),
+            0x1f77b4,
+            &r.samples,
+            Box::new(|s| s.bending_moment_n_m),
+        );
+    }
+    add(
+        paths::THETA,
+        "theta (deg)".into(),
+        0x1f77b4,
+        f,
+        Box::new(move |s| deg(s.theta_rad)),
+    );
+    add(
+        paths::THETA_COMMAND,
+        "theta_c, command (deg)".into(),
+        0x7f7f7f,
+        f,
+        Box::new(move |s| deg(s.theta_command_rad)),
+    );
+    add(
+        paths::GIMBAL_ANGLE,
+        "gimbal angle delta (deg)".into(),
+        0xff7f0e,
+        f,
+        Box::new(move |s| deg(s.gimbal_rad)),
+    );
+    add(
+        paths::GIMBAL_COMMAND,
+        "autopilot command beta_c (deg)".into(),
+        0x7f7f7f,
+        f,
+        Box::new(move |s| deg(s.gimbal_command_rad)),
+    );
+    for i in 0..flight.modes {
+        let hz = vehicle.snapshots[0].frequency_hz(i);
+        add(
+            &paths::mode(i),
+            format!("q{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
+            PALETTE[i % PALETTE.len()],
+            f,
+            Box::new(move |s| 1e3 * s.modal_m[i]),
+        );
+    }
+    for k in 0..flight.slosh {
+        let name = vehicle
+            .tanks
+            .get(k)
+            .map(|t| t.name.as_str())
+            .unwrap_or("tank");
+        add(
+            &paths::slosh(k),
+            format!("xi{} (mm), {name}", k + 1),
+            PALETTE[(k + 1) % PALETTE.len()],
+            f,
+            Box::new(move |s| 1e3 * s.slosh_m[k]),
+        );
+    }
+    add(
+        paths::WIND_AT_VEHICLE,
+        "in-plane wind at the vehicle W (m/s, tailwind +)".into(),
+        0x17becf,
+        f,
+        Box::new(|s| s.wind_m_s),
+    );
+    v
+}
+
+/// Logs every time series of `flight` (and the rigid comparison's bending moment).
+pub(super) fn log_time_series(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    rigid: Option<&Trajectory>,
+) -> Result<(), RecordError> {
+    for s in time_series(vehicle, flight, rigid) {
+        send_series(rec, &s)?;
+    }
+    Ok(())
+}
