@@ -48,18 +48,9 @@ pub enum WindModeArg {
     Azimuth,
 }
 
-/// Options of `lvwind run`.
+/// The options of a flight shared by `lvwind run` and `lvwind batch`.
 #[derive(Debug, Clone, Args)]
-pub struct RunArgs {
-    /// Vehicle file (default: the embedded assets/booster.toml).
-    #[arg(long)]
-    pub vehicle: Option<PathBuf>,
-    /// Wind profile file (default: profiles/trail-c.csv).
-    #[arg(long)]
-    pub profile: Option<PathBuf>,
-    /// Fly in calm air (no profile).
-    #[arg(long, conflicts_with = "profile")]
-    pub calm: bool,
+pub struct FlightArgs {
     /// Wind mode.
     #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
     pub wind_mode: WindModeArg,
@@ -69,12 +60,6 @@ pub struct RunArgs {
     /// Factor on the wind (-1 flies it as a headwind).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub wind_scale: f64,
-    /// Fly only the rigid vehicle (elastic and slosh freedoms frozen).
-    #[arg(long)]
-    pub rigid: bool,
-    /// Skip the rigid comparison flight (no dynamic amplification).
-    #[arg(long)]
-    pub no_compare: bool,
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
@@ -93,6 +78,29 @@ pub struct RunArgs {
     /// Above the top of the profile: end the flight, or hold the last wind.
     #[arg(long, value_enum, default_value_t = crate::flight::AboveProfileTop::End)]
     pub above_top: crate::flight::AboveProfileTop,
+}
+
+/// Options of `lvwind run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Vehicle file (default: the embedded assets/booster.toml).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Wind profile file (default: profiles/trail-c.csv).
+    #[arg(long)]
+    pub profile: Option<PathBuf>,
+    /// Fly in calm air (no profile).
+    #[arg(long, conflicts_with = "profile")]
+    pub calm: bool,
+    /// How the flight is flown: wind mode, tolerances, sample rate, stops.
+    #[command(flatten)]
+    pub flight: FlightArgs,
+    /// Fly only the rigid vehicle (elastic and slosh freedoms frozen).
+    #[arg(long)]
+    pub rigid: bool,
+    /// Skip the rigid comparison flight (no dynamic amplification).
+    #[arg(long)]
+    pub no_compare: bool,
     /// Output directory.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -463,7 +471,7 @@ fn vehicle(a: VehicleArgs) -> Result<()> {
 }
 
 /// The flight options of `a`.
-pub fn flight_options(a: &RunArgs, flexible: bool) -> crate::flight::FlightOptions {
+pub fn flight_options(a: &FlightArgs, flexible: bool) -> crate::flight::FlightOptions {
     use crate::wind::WindMode;
     let mut o = crate::flight::FlightOptions::default();
     o.model.wind_mode = match a.wind_mode {
@@ -502,13 +510,13 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
         let path = a.profile.clone().unwrap_or_else(default_profile_path);
         Some(wind::load_profile(&path)?)
     };
-    if !a.wind_scale.is_finite() || !a.azimuth.is_finite() {
+    if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
         return Err(Error::Input(
             "--wind-scale and --azimuth must be finite".into(),
         ));
     }
     let fly = |flexible: bool| {
-        crate::flight::fly(&v, profile.as_ref(), &flight_options(a, flexible)).map_err(
+        crate::flight::fly(&v, profile.as_ref(), &flight_options(&a.flight, flexible)).map_err(
             |e| match e {
                 crate::flight::FlightError::Options(m) => Error::Input(m),
                 e => Error::Run(format!(
@@ -728,33 +736,9 @@ pub struct BatchArgs {
     /// Output directory: batch.csv, batch.json (shard.json, stats.*).
     #[arg(long, default_value = "out/batch")]
     pub out: PathBuf,
-    /// Wind mode.
-    #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
-    pub wind_mode: WindModeArg,
-    /// Flight azimuth for --wind-mode azimuth (degrees from north; 90 = east).
-    #[arg(long, default_value_t = 90.0)]
-    pub azimuth: f64,
-    /// Factor on the wind (-1 flies it as a headwind).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub wind_scale: f64,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
-    pub rtol: f64,
-    /// Absolute tolerance, as a fraction of each state's typical size.
-    #[arg(long, default_value_t = 1e-6)]
-    pub atol: f64,
-    /// Largest integration step (s).
-    #[arg(long, default_value_t = 0.05)]
-    pub max_step: f64,
-    /// Output sample rate (Hz); the peaks are taken over the samples.
-    #[arg(long, default_value_t = 100.0)]
-    pub sample_rate: f64,
-    /// Longest flight (s).
-    #[arg(long, default_value_t = 300.0)]
-    pub time_limit: f64,
-    /// Above the top of the profile: end the flight, or hold the last wind.
-    #[arg(long, value_enum, default_value_t = crate::flight::AboveProfileTop::End)]
-    pub above_top: crate::flight::AboveProfileTop,
+    /// How each flight is flown: wind mode, tolerances, sample rate, stops.
+    #[command(flatten)]
+    pub flight: FlightArgs,
     /// Unit system of the printed statistics (the CSV and JSON files are SI).
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
@@ -816,36 +800,23 @@ fn batch(a: BatchArgs) -> Result<()> {
     if let Some(BatchAction::Merge(m)) = a.action {
         return batch_merge(m);
     }
-    if !a.wind_scale.is_finite() || !a.azimuth.is_finite() {
+    if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
         return Err(Error::Input(
             "--wind-scale and --azimuth must be finite".into(),
         ));
     }
-    // the run options of the batch, so that `flight_options` makes the flights' options
-    let r = RunArgs {
-        vehicle: a.vehicle.clone(),
-        wind_mode: a.wind_mode,
-        azimuth: a.azimuth,
-        wind_scale: a.wind_scale,
-        rtol: a.rtol,
-        atol: a.atol,
-        max_step: a.max_step,
-        sample_rate: a.sample_rate,
-        time_limit: a.time_limit,
-        above_top: a.above_top,
-        ..RunArgs::default()
-    };
+    let f = &a.flight;
     let mut settings = std::collections::BTreeMap::new();
     for (k, v) in [
-        ("wind_mode", format!("{:?}", a.wind_mode).to_lowercase()),
-        ("azimuth_deg", a.azimuth.to_string()),
-        ("wind_scale", a.wind_scale.to_string()),
-        ("relative_tolerance", a.rtol.to_string()),
-        ("absolute_tolerance", a.atol.to_string()),
-        ("max_step_s", a.max_step.to_string()),
-        ("sample_rate_hz", a.sample_rate.to_string()),
-        ("time_limit_s", a.time_limit.to_string()),
-        ("above_top", format!("{:?}", a.above_top).to_lowercase()),
+        ("wind_mode", format!("{:?}", f.wind_mode).to_lowercase()),
+        ("azimuth_deg", f.azimuth.to_string()),
+        ("wind_scale", f.wind_scale.to_string()),
+        ("relative_tolerance", f.rtol.to_string()),
+        ("absolute_tolerance", f.atol.to_string()),
+        ("max_step_s", f.max_step.to_string()),
+        ("sample_rate_hz", f.sample_rate.to_string()),
+        ("time_limit_s", f.time_limit.to_string()),
+        ("above_top", format!("{:?}", f.above_top).to_lowercase()),
     ] {
         settings.insert(k.to_string(), v);
     }
@@ -863,8 +834,8 @@ fn batch(a: BatchArgs) -> Result<()> {
         settings: settings.clone(),
     };
     let bs = ensemble::BatchSettings {
-        flight: flight_options(&r, true),
-        rigid: a.rigid_compare.then(|| flight_options(&r, false)),
+        flight: flight_options(f, true),
+        rigid: a.rigid_compare.then(|| flight_options(f, false)),
         description: settings,
     };
     let threads = ensemble::thread_count(a.jobs);
