@@ -556,6 +556,9 @@ fn run_flight(a: &RunArgs) -> Result<()> {
             a.deflection_scale
         )));
     }
+    if let Some(url) = &a.connect {
+        record::check_viewer_url(url).map_err(|e| Error::Input(format!("--connect {e}")))?;
+    }
     let dest = record::Destinations {
         save: if a.no_record {
             None

@@ -60,7 +60,7 @@ mod write;
 pub use geometry::{moment_color, EdgeShapes};
 pub use layout::{blueprint, send_blueprint};
 pub use series::CHUNK_ROWS;
-pub use write::{save_recording, write_recording};
+pub use write::{check_viewer_url, save_recording, write_recording};
 
 use crate::flight::Trajectory;
 use crate::vehicle::structure::StructureError;

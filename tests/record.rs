@@ -335,6 +335,16 @@ fn save_and_no_record_choose_the_file() {
     assert!(!other.exists() && !dir.join("flight.rrd").exists());
     let out = args(&[OsStr::new("--deflection-scale"), OsStr::new("nan")]);
     assert_eq!(out.status.code(), Some(2));
+    // a URL that is no viewer's address: bad input, found before the flight
+    std::fs::remove_file(dir.join("timeseries.csv")).unwrap();
+    let out = args(&[OsStr::new("--connect"), OsStr::new("http://127.0.0.1:9876")]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("--connect http://127.0.0.1:9876: not a viewer's address"),
+        "{stderr}"
+    );
+    assert!(!dir.join("timeseries.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -41,8 +41,16 @@ pub fn write_recording(
             sinks.push(Box::new(sink));
         }
         if dest.spawn {
-            let info = rerun::spawn(&rerun::SpawnOptions::default())
-                .map_err(|e| RecordError::Viewer(format!("cannot spawn a viewer: {e}")))?;
+            let info = rerun::spawn(&rerun::SpawnOptions::default()).map_err(|e| {
+                // the SDK's message runs over several lines: keep the first
+                let e = e.to_string();
+                let first = e.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+                RecordError::Viewer(format!(
+                    "cannot spawn a viewer: {} (the viewer is the `rerun` of \
+                         `pip install rerun-sdk==0.36.3`, on PATH)",
+                    first.trim()
+                ))
+            })?;
             sinks.push(Box::new(grpc_sink(&format!(
                 "rerun+http://127.0.0.1:{}/proxy",
                 info.port
@@ -107,13 +115,30 @@ pub fn save_recording(
 }
 
 fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {
+    Ok(GrpcSink::new(proxy_uri(url)?))
+}
+
+fn proxy_uri(url: &str) -> Result<rerun::external::re_uri::ProxyUri, RecordError> {
     use rerun::external::re_uri::RedapUri;
     match url.parse::<RedapUri>() {
-        Ok(RedapUri::Proxy(uri)) => Ok(GrpcSink::new(uri)),
+        Ok(RedapUri::Proxy(uri)) => Ok(uri),
         Ok(_) => Err(RecordError::Viewer(format!(
             "{url}: not a viewer's proxy address (rerun+http://HOST:PORT/proxy)"
         ))),
-        Err(e) => Err(RecordError::Viewer(format!("{url}: {e}"))),
+        Err(e) => Err(RecordError::Viewer(format!(
+            "{url}: not a viewer's address ({e}); the form is rerun+http://HOST:PORT/proxy"
+        ))),
+    }
+}
+
+/// Checks that `url` is a viewer's address (`rerun+http://HOST:PORT/proxy`), without
+/// connecting: for checking a command line before the flight. The error says what is
+/// wrong, naming the URL.
+pub fn check_viewer_url(url: &str) -> Result<(), String> {
+    match proxy_uri(url) {
+        Ok(_) => Ok(()),
+        Err(RecordError::Viewer(m)) => Err(m),
+        Err(e) => Err(e.to_string()),
     }
 }
 
