@@ -86,7 +86,7 @@ pub struct RunArgs {
     /// Vehicle file (default: the embedded assets/booster.toml).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Wind profile file (default: profiles/trail-c.csv).
+    /// Wind profile file (default: trail C, profiles/trail-c.csv, embedded in the program).
     #[arg(long)]
     pub profile: Option<PathBuf>,
     /// Fly in calm air (no profile).
@@ -150,7 +150,8 @@ pub struct TableArgs {
     /// Vehicle file (default: the embedded booster).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Directory holding trail-c.csv ... trail-g.csv (default: the shipped profiles/).
+    /// Directory holding trail-c.csv ... trail-g.csv (default: the shipped profiles,
+    /// embedded in the program).
     #[arg(long)]
     pub profiles: Option<PathBuf>,
     /// JSON output.
@@ -260,9 +261,12 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The default profile, trail C, shipped in `profiles/`.
-pub fn default_profile_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("profiles/trail-c.csv")
+/// The profile file at `path`, or, without one, the embedded default (trail C).
+pub fn load_profile_or_default(path: Option<&std::path::Path>) -> Result<wind::WindProfile> {
+    match path {
+        Some(p) => Ok(wind::load_profile(p)?),
+        None => Ok(wind::shipped_profile(wind::DEFAULT_PROFILE).expect("shipped")?),
+    }
 }
 
 fn positive_lengths(values: &[f64], what: &str, units: UnitSystem) -> Result<Vec<f64>> {
@@ -493,6 +497,10 @@ pub fn flight_options(a: &FlightArgs, flexible: bool) -> crate::flight::FlightOp
 
 /// The result of `lvwind run`: the flight, its rigid comparison, the summary.
 pub struct RunResult {
+    /// The vehicle flown.
+    pub vehicle: crate::vehicle::Vehicle,
+    /// The wind profile flown (None: calm air).
+    pub profile: Option<wind::WindProfile>,
     /// The flight as asked (flexible unless --rigid).
     pub trajectory: crate::flight::Trajectory,
     /// The rigid comparison, when flown.
@@ -507,8 +515,7 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     let profile = if a.calm {
         None
     } else {
-        let path = a.profile.clone().unwrap_or_else(default_profile_path);
-        Some(wind::load_profile(&path)?)
+        Some(load_profile_or_default(a.profile.as_deref())?)
     };
     if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
         return Err(Error::Input(
@@ -538,6 +545,8 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     };
     let summary = crate::summary::summarize(&trajectory, rigid.as_ref());
     Ok(RunResult {
+        vehicle: v,
+        profile,
         trajectory,
         rigid,
         summary,
@@ -584,19 +593,11 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         a.out.join("summary.json").display()
     );
     if !dest.is_empty() {
-        // the vehicle and the profile again (execute_run keeps only the flights)
-        let vehicle = load_vehicle(a.vehicle.as_deref())?;
-        let profile = if a.calm {
-            None
-        } else {
-            let path = a.profile.clone().unwrap_or_else(default_profile_path);
-            Some(wind::load_profile(&path)?)
-        };
         let start = std::time::Instant::now();
         record::write_recording(
             &dest,
-            &vehicle,
-            profile.as_ref(),
+            &r.vehicle,
+            r.profile.as_ref(),
             &r.trajectory,
             r.rigid.as_ref(),
             &record_options,
@@ -621,13 +622,17 @@ fn run_flight(a: &RunArgs) -> Result<()> {
 /// of the seed paper's Table I beside the program's values.
 pub fn table_rows(
     vehicle: &crate::vehicle::Vehicle,
-    dir: &std::path::Path,
+    dir: Option<&std::path::Path>,
 ) -> Result<Vec<report::TableRow>> {
     use crate::units::{FT, FT_LBF};
     let mut rows = Vec::new();
     for (letter, t, layer, shear, bm) in report::TABLE_I {
-        let path = dir.join(format!("trail-{}.csv", letter.to_ascii_lowercase()));
-        let p = wind::load_profile(&path)?;
+        let name = format!("trail-{}.csv", letter.to_ascii_lowercase());
+        let path = dir.map_or_else(|| PathBuf::from("profiles").join(&name), |d| d.join(&name));
+        let p = match dir {
+            Some(_) => wind::load_profile(&path)?,
+            None => wind::shipped_profile(&name).expect("shipped")?,
+        };
         let fly = |flexible: bool| {
             let mut o = crate::flight::FlightOptions::default();
             o.model.flexible = flexible;
@@ -689,13 +694,7 @@ pub fn table_rows(
 
 fn table(a: TableArgs) -> Result<()> {
     let v = load_vehicle(a.vehicle.as_deref())?;
-    let dir = a.profiles.clone().unwrap_or_else(|| {
-        default_profile_path()
-            .parent()
-            .expect("profiles dir")
-            .to_path_buf()
-    });
-    let rows = table_rows(&v, &dir)?;
+    let rows = table_rows(&v, a.profiles.as_deref())?;
     if a.json {
         println!(
             "{}",

@@ -14,6 +14,37 @@ pub mod gust;
 
 pub use format::{load_profile, parse_profile, ProfileError};
 
+/// The profiles shipped in `profiles/`, embedded in the program so that it runs from any
+/// directory: (file name, text).
+pub const SHIPPED_PROFILES: [(&str, &str); 8] = [
+    ("trail-a.csv", include_str!("../../profiles/trail-a.csv")),
+    ("trail-b.csv", include_str!("../../profiles/trail-b.csv")),
+    ("trail-c.csv", include_str!("../../profiles/trail-c.csv")),
+    ("trail-d.csv", include_str!("../../profiles/trail-d.csv")),
+    ("trail-e.csv", include_str!("../../profiles/trail-e.csv")),
+    ("trail-f.csv", include_str!("../../profiles/trail-f.csv")),
+    ("trail-g.csv", include_str!("../../profiles/trail-g.csv")),
+    (
+        "design-1pct.csv",
+        include_str!("../../profiles/design-1pct.csv"),
+    ),
+];
+
+/// The default profile of a flight: trail C, the seed paper's.
+pub const DEFAULT_PROFILE: &str = "trail-c.csv";
+
+/// The embedded copy of the shipped profile `file_name` (for example `trail-c.csv`), named
+/// `profiles/<file_name>` in messages; `None` for a name that is not shipped.
+pub fn shipped_profile(file_name: &str) -> Option<Result<WindProfile, ProfileError>> {
+    SHIPPED_PROFILES
+        .iter()
+        .find(|(n, _)| *n == file_name)
+        .map(|(n, text)| {
+            let stem = n.trim_end_matches(".csv");
+            parse_profile(text, &format!("profiles/{n}"), stem)
+        })
+}
+
 use serde::Serialize;
 
 /// The descriptive metadata of a profile file (its `# key: value` comment lines).
@@ -335,6 +366,20 @@ mod tests {
         assert!((p.in_plane(2000.0, WindMode::Magnitude) - 30.0).abs() < 1e-12);
         let r = p.reversed();
         assert!((r.in_plane(2000.0, east) + 30.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_embedded_profiles_are_the_shipped_files() {
+        for (name, _) in SHIPPED_PROFILES {
+            let embedded = shipped_profile(name).unwrap().unwrap();
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("profiles")
+                .join(name);
+            let file = load_profile(&path).unwrap();
+            assert_eq!(embedded.altitudes_m(), file.altitudes_m(), "{name}");
+            assert_eq!(embedded.speeds_m_s(), file.speeds_m_s(), "{name}");
+        }
+        assert!(shipped_profile("nothing.csv").is_none());
     }
 
     #[test]
