@@ -430,26 +430,22 @@ fn vehicle(a: VehicleArgs) -> Result<()> {
     }
     if a.modes {
         let t = a.at.first().copied().unwrap_or(0.0);
-        let s = crate::vehicle::mass::Snapshot::compute(&v, t)
+        // one eigenproblem: the modes of the beam at t give the shapes, frequencies and masses
+        let modes = crate::vehicle::structure::free_free_modes(&v.beam(t), v.modal_damping.len())
             .map_err(|e| Error::Run(e.to_string()))?;
-        let beam = v.beam(t);
-        let modes = crate::vehicle::structure::free_free_modes(&beam, s.modes)
-            .map_err(|e| Error::Run(e.to_string()))?;
+        let hz = |i: usize| modes.frequency_rad_s(i) / (2.0 * std::f64::consts::PI);
         if a.json {
             let st: Vec<_> = v.grid.edges.iter().map(|&x| serde_json::json!({
                 "station_m": x,
                 "shape": (0..modes.len()).map(|i| modes.shape(i, x)).collect::<Vec<_>>(),
                 "slope_per_m": (0..modes.len()).map(|i| modes.slope(i, x)).collect::<Vec<_>>(),
             })).collect();
-            println!("{}", serde_json::to_string_pretty(&serde_json::json!({"time_s": t, "frequency_hz": (0..modes.len()).map(|i| s.frequency_hz(i)).collect::<Vec<_>>(), "generalized_mass_kg": s.generalized_mass_kg, "stations": st})).expect("serializable"));
+            println!("{}", serde_json::to_string_pretty(&serde_json::json!({"time_s": t, "frequency_hz": (0..modes.len()).map(hz).collect::<Vec<_>>(), "generalized_mass_kg": (0..modes.len()).map(|i| modes.generalized_mass(i)).collect::<Vec<_>>(), "stations": st})).expect("serializable"));
         } else {
             println!("free-free bending modes at t = {t:.1} s (normalized to 1 at the nose)");
             print!("{:>10}", format!("s, {}", a.units.label(Quantity::Length)));
             for i in 0..modes.len() {
-                print!(
-                    "  {:>9}",
-                    format!("phi{} ({:.2} Hz)", i + 1, s.frequency_hz(i))
-                );
+                print!("  {:>9}", format!("phi{} ({:.2} Hz)", i + 1, hz(i)));
             }
             println!();
             for &x in v.grid.edges.iter().step_by(2) {

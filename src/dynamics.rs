@@ -233,7 +233,8 @@ pub struct Properties {
     pub weight: f64,
 }
 
-fn lerp(a: f64, b: f64, f: f64) -> f64 {
+/// (1 - f) a + f b: the interpolation between snapshots.
+pub(crate) fn lerp(a: f64, b: f64, f: f64) -> f64 {
     a + f * (b - a)
 }
 

@@ -298,16 +298,12 @@ impl Integrator {
                 x.copy_from_slice(&self.next);
                 self.k.swap(0, 6); // first same as last
                 self.err_old = err.max(1e-4);
-                if dense_single_step {
-                    self.stats.accepted_steps += 1;
-                    if !last || factor < 1.0 {
-                        self.step = (h * factor).clamp(self.tol.min_step_s, self.tol.max_step_s);
-                    }
-                    return Ok(());
-                }
                 self.stats.accepted_steps += 1;
                 if !last || factor < 1.0 {
                     self.step = (h * factor).clamp(self.tol.min_step_s, self.tol.max_step_s);
+                }
+                if dense_single_step {
+                    return Ok(());
                 }
             } else {
                 self.stats.rejected_steps += 1;
@@ -365,17 +361,22 @@ mod tests {
         }
     }
 
+    /// An integrator whose tolerances are so loose that every step is accepted at `h`.
+    fn fixed_step(h: f64) -> Integrator {
+        let t0 = Tolerances {
+            relative: 1e9,
+            absolute: vec![1e9; 2],
+            min_step_s: h,
+            max_step_s: h,
+        };
+        Integrator::new(2, t0, h)
+    }
+
     #[test]
     fn fifth_order_convergence_with_fixed_steps() {
         // with huge tolerances every step is accepted at max_step: the error falls ~ h^5
         let run = |h: f64| {
-            let t0 = Tolerances {
-                relative: 1e9,
-                absolute: vec![1e9; 2],
-                min_step_s: h,
-                max_step_s: h,
-            };
-            let mut it = Integrator::new(2, t0, h);
+            let mut it = fixed_step(h);
             let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
             it.advance_to(&Oscillator(1.0), &mut t, &mut x, 2.0)
                 .unwrap();
@@ -390,13 +391,7 @@ mod tests {
     fn dense_output_is_fourth_order_accurate_inside_steps() {
         // large fixed steps, compared with the analytic solution at interior points
         let run = |h: f64| {
-            let t0 = Tolerances {
-                relative: 1e9,
-                absolute: vec![1e9; 2],
-                min_step_s: h,
-                max_step_s: h,
-            };
-            let mut it = Integrator::new(2, t0, h);
+            let mut it = fixed_step(h);
             let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
             let mut worst: f64 = 0.0;
             let mut out = vec![0.0; 2];

@@ -13,7 +13,7 @@
 //! station (it bends the nose toward +y; EI u'' > 0). The mode-displacement sum
 //! BM(s) = sum q_i EI(s) phi_i''(s) converges much more slowly with the number of modes.
 
-use crate::dynamics::{Evaluation, Model, StateLayout};
+use crate::dynamics::{lerp, Evaluation, Model, StateLayout};
 use crate::vehicle::MAX_MODES;
 
 /// The bending moment at every segment edge, two ways.
@@ -23,10 +23,6 @@ pub struct BendingMoments {
     pub force_summation_n_m: Vec<f64>,
     /// By the mode-displacement sum (N m), at the grid edges.
     pub mode_displacement_n_m: Vec<f64>,
-}
-
-fn lerp(a: f64, b: f64, f: f64) -> f64 {
-    a + f * (b - a)
 }
 
 /// The bending-moment distribution of `model` at state `x`, given the evaluation `ev` of

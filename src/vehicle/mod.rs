@@ -796,7 +796,7 @@ impl Vehicle {
             kick,
         };
 
-        let mut v = Vehicle {
+        let v = Vehicle {
             name: d.name.clone(),
             description: d.description.clone(),
             length_m: len,
@@ -818,12 +818,10 @@ impl Vehicle {
             grid: mass::Grid::new(len, s.elements, &aero),
             snapshots: Vec::new(),
         };
-        let w0 = v.mass_properties(0.0).mass_kg * G0;
-        let tw = propulsion_thrust_sl(&v) / w0;
+        let tw = v.liftoff_thrust_to_weight();
         if tw <= 1.0 {
             return Err(verr(path, "propulsion.sea_level_thrust_n", format!("lift-off thrust-to-weight ratio is {tw:.3}: it must exceed 1 for the vehicle to rise")));
         }
-        v.snapshots.clear();
         Ok(v)
     }
 
@@ -852,7 +850,7 @@ impl Vehicle {
 
     /// Lift-off thrust-to-weight ratio T_sl / (m0 g0).
     pub fn liftoff_thrust_to_weight(&self) -> f64 {
-        propulsion_thrust_sl(self) / (self.mass_properties(0.0).mass_kg * G0)
+        self.propulsion.sea_level_thrust_n / (self.mass_properties(0.0).mass_kg * G0)
     }
 
     /// Reference area S = pi D^2 / 4 (m^2).
@@ -875,10 +873,6 @@ impl Vehicle {
         let (a, b) = (&s[j - 1], &s[j]);
         (a, b, (t - a.time_s) / (b.time_s - a.time_s))
     }
-}
-
-fn propulsion_thrust_sl(v: &Vehicle) -> f64 {
-    v.propulsion.sea_level_thrust_n
 }
 
 #[cfg(test)]
