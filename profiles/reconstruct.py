@@ -74,23 +74,27 @@ SPECS = {
                  "stronger fluctuations near 40,000 ft."),
     "trail-f": dict(
         lo=10000, hi=60000, smooth=300, seed=6, fig="figure 4 and table I",
-        speed=[(10000, 30), (20000, 60), (30000, 95), (35000, 110), (37000, 152), (39000, 93),
-               (40000, 99), (44000, 108), (50000, 90), (55000, 80), (60000, 72)],
+        speed=[(10000, 15), (20000, 30), (30000, 45), (35000, 55), (37000, 105), (39000, 50),
+               (40000, 38), (44000, 45), (50000, 40), (60000, 35)],
         dirs=[(10000, 258), (35000, 270), (60000, 264)],
         gusts=[(10000, 60000, 12, 2.0)],
-        features="Imposed: a double shear layer between 35,000 and 40,000 ft (rise to ~150 ft/s at "
-                 "37,000 ft, then a 0.027 1/s decrease over 37,000-39,000 ft)."),
+        features="Imposed: a double shear layer between 35,000 and 40,000 ft (a rise from ~55 to "
+                 "~105 ft/s over 35,000-37,000 ft, then a 0.027 1/s decrease over 37,000-39,000 ft "
+                 "to ~40 ft/s) in light winds; the text gives no speeds for F, and light winds "
+                 "below and above the layer are what let a vehicle swing through the +-2 deg, "
+                 "+-300,000 ft-lb the paper reports for it."),
     "trail-g": dict(
         lo=8000, hi=60000, smooth=150, seed=7, fig="figure 4 and table I",
         speed=[(8000, 50), (10600, 55), (11000, 85), (14400, 89), (14900, 119), (18300, 123),
                (18600, 148), (22200, 152), (22800, 184), (26300, 188), (26700, 218), (30000, 230),
-               (32000, 249), (35000, 301), (38000, 263), (42000, 216), (47000, 181),
-               (52000, 161), (56000, 150), (60000, 135)],
+               (32000, 249), (35000, 301), (38000, 255), (41000, 206), (45000, 150),
+               (50000, 130), (60000, 120)],
         dirs=[(8000, 265), (30000, 275), (60000, 270)],
         gusts=[(8000, 60000, 12, 2.0)],
         features="Imposed: five near-step increases (25-32 ft/s over 300-600 ft) between 10,000 and "
                  "30,000 ft, 0.017 1/s over 32,000-35,000 ft to a 300 ft/s peak at 35,000 ft, and "
-                 "a large shear reversal above it."),
+                 "a large shear reversal above it (about 0.015 1/s, half the AFCRL 0.045 1/s or "
+                 "less as the text says, down to 150 ft/s at 45,000 ft)."),
 }
 TABLE1 = {"trail-c": (5000, 22000, 27000, 0.021), "trail-d": (3000, 37000, 40000, 0.013),
           "trail-e": (1000, 19000, 20000, 0.020), "trail-f": (2000, 37000, 39000, 0.027),
