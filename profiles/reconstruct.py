@@ -74,15 +74,15 @@ SPECS = {
                  "stronger fluctuations near 40,000 ft."),
     "trail-f": dict(
         lo=10000, hi=60000, smooth=300, seed=6, fig="figure 4 and table I",
-        speed=[(10000, 15), (20000, 30), (30000, 45), (35000, 55), (37000, 105), (39000, 50),
-               (40000, 38), (44000, 45), (50000, 40), (60000, 35)],
+        speed=[(10000, 20), (20000, 45), (30000, 80), (35000, 95), (37000, 125), (39000, 72),
+               (40000, 48), (44000, 40), (50000, 38), (60000, 35)],
         dirs=[(10000, 258), (35000, 270), (60000, 264)],
         gusts=[(10000, 60000, 12, 2.0)],
-        features="Imposed: a double shear layer between 35,000 and 40,000 ft (a rise from ~55 to "
-                 "~105 ft/s over 35,000-37,000 ft, then a 0.027 1/s decrease over 37,000-39,000 ft "
-                 "to ~40 ft/s) in light winds; the text gives no speeds for F, and light winds "
-                 "below and above the layer are what let a vehicle swing through the +-2 deg, "
-                 "+-300,000 ft-lb the paper reports for it."),
+        features="Imposed: a double shear layer between 35,000 and 40,000 ft (a rise from ~95 to "
+                 "~125 ft/s over 35,000-37,000 ft, a 0.027 1/s decrease over 37,000-39,000 ft and "
+                 "a further fall to ~45 ft/s at 40,000 ft), light winds above; the text gives no "
+                 "speeds for F, and a wind that ends the layer well below where it began is what "
+                 "lets a vehicle swing through the +-2 deg, +-300,000 ft-lb the paper reports."),
     "trail-g": dict(
         lo=8000, hi=60000, smooth=150, seed=7, fig="figure 4 and table I",
         speed=[(8000, 50), (10600, 55), (11000, 85), (14400, 89), (14900, 119), (18300, 123),

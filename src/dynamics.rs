@@ -319,8 +319,19 @@ pub struct Evaluation {
     pub thrust_n: f64,
     /// Axial force (drag) D (N).
     pub drag_n: f64,
-    /// Total aerodynamic normal force (N).
+    /// Total aerodynamic normal force N = int n ds (N, along +y).
     pub normal_force_n: f64,
+    /// Aerodynamic pitching moment about the CG, int (s - x_cg) n ds (N m, nose up positive).
+    pub aerodynamic_moment_n_m: f64,
+    /// Generalized aerodynamic force of each mode, Q_i = int phi_i n ds (N).
+    pub aerodynamic_generalized_force_n: [f64; MAX_MODES],
+    /// Thrust direction angle psi = delta - sigma_g below the body axis (rad): the gimbal
+    /// angle less the structure's slope at the gimbal.
+    pub thrust_angle_rad: f64,
+    /// Lateral thrust -T sin(psi) (N, along +y).
+    pub thrust_lateral_n: f64,
+    /// Pitching moment of the thrust about the CG, x_cg T sin(psi) - u_g T cos(psi) (N m).
+    pub thrust_moment_n_m: f64,
     /// Axial specific force a_x = (T cos - D)/m (m/s^2).
     pub axial_specific_force_m_s2: f64,
     /// Gravity g (m/s^2).
@@ -479,7 +490,7 @@ impl<'a> Model<'a> {
         } else {
             0.0
         };
-        let psi = delta + sigma;
+        let psi = delta - sigma;
         let (sps, cps) = psi.sin_cos();
 
         // aerodynamics through the influence coefficients
@@ -510,8 +521,8 @@ impl<'a> Model<'a> {
                     let gsl = lerp(ca.g[l][1], cb.g[l][1], f);
                     let fl = lerp(ca.f[l][0], cb.f[l][0], f);
                     let fsl = lerp(ca.f[l][1], cb.f[l][1], f);
-                    nn -= q(l) * gl + qd(l) * fl * inv_v;
-                    mm -= q(l) * (gsl - xcg * gl) + qd(l) * (fsl - xcg * fl) * inv_v;
+                    nn += q(l) * gl - qd(l) * fl * inv_v;
+                    mm += q(l) * (gsl - xcg * gl) - qd(l) * (fsl - xcg * fl) * inv_v;
                 }
                 normal += qs * coef * nn;
                 moment += qs * coef * mm;
@@ -520,8 +531,8 @@ impl<'a> Model<'a> {
                     let fsi = lerp(ca.f[i][1], cb.f[i][1], f);
                     let mut qi = alpha_t * fi - thd * (fsi - xcg * fi) * inv_v;
                     for l in 0..n {
-                        qi -= q(l) * lerp(ca.fg[i][l], cb.fg[i][l], f)
-                            + qd(l) * lerp(ca.ff[i][l], cb.ff[i][l], f) * inv_v;
+                        qi += q(l) * lerp(ca.fg[i][l], cb.fg[i][l], f)
+                            - qd(l) * lerp(ca.ff[i][l], cb.ff[i][l], f) * inv_v;
                     }
                     q_aero[i] += qs * coef * qi;
                 }
@@ -645,6 +656,11 @@ impl<'a> Model<'a> {
             thrust_n: thrust,
             drag_n: drag,
             normal_force_n: normal,
+            aerodynamic_moment_n_m: moment,
+            aerodynamic_generalized_force_n: q_aero,
+            thrust_angle_rad: psi,
+            thrust_lateral_n: -thrust * sps,
+            thrust_moment_n_m: xcg * thrust * sps - ug * thrust * cps,
             axial_specific_force_m_s2: ax,
             gravity_m_s2: g,
             control: ControlOutput {
@@ -692,5 +708,166 @@ impl crate::integrate::OdeSystem for Model<'_> {
     }
     fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.evaluate(t, x, dx);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::mass::AeroCoefficients;
+
+    /// Snapshot time used by the tests: a tabulated time, so nothing is interpolated.
+    const T: f64 = 60.0;
+
+    /// The booster with its first mode replaced, in every snapshot, by a rigid rotation
+    /// about the CG: phi_1(s) = s - x_cg, phi_1' = 1. A deflection q_1 = eps of this "mode"
+    /// is the body turned by eps, so it must act exactly as theta + eps does.
+    fn booster_with_a_rotation_mode() -> Vehicle {
+        let mut v = Vehicle::default_booster();
+        let g = v.grid.clone();
+        for s in &mut v.snapshots {
+            let xcg = s.mass.cg_station_m;
+            s.phi_mid[0] = g.mids.iter().map(|&x| x - xcg).collect();
+            s.slope_mid[0] = vec![1.0; g.mids.len()];
+            s.gimbal[0] = [-xcg, 1.0];
+            s.slope_attitude_sensor[0] = 1.0;
+            s.slope_rate_sensor[0] = 1.0;
+            s.aero = [
+                AeroCoefficients::compute(&g.cone_weight, &g.mids, &s.phi_mid, &s.slope_mid),
+                AeroCoefficients::compute(&g.cylinder_weight, &g.mids, &s.phi_mid, &s.slope_mid),
+            ];
+        }
+        v
+    }
+
+    /// A state in flight at 8 km: 300 m/s along the body, 12 m/s across it (alpha = -2.3 deg).
+    fn flying_state(model: &Model, theta: f64, u: f64, v: f64) -> Vec<f64> {
+        let mut x = model.initial_state();
+        x[StateLayout::Z] = 8000.0;
+        x[StateLayout::U] = u;
+        x[StateLayout::V] = v;
+        x[StateLayout::THETA] = theta;
+        x
+    }
+
+    #[test]
+    fn a_deflection_that_is_a_rigid_rotation_acts_as_the_same_rotation_of_the_body() {
+        let veh = booster_with_a_rotation_mode();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let (theta, u, v, eps) = (1.0_f64, 300.0_f64, 12.0_f64, 1e-4_f64);
+        // A: body at theta, "mode" deflected by eps. B: body at theta + eps, undeformed,
+        // with the same inertial velocity (its body components turned by -eps).
+        let mut xa = flying_state(&model, theta, u, v);
+        xa[model.layout.q(0)] = eps;
+        let (se, ce) = eps.sin_cos();
+        let xb = flying_state(&model, theta + eps, u * ce + v * se, -u * se + v * ce);
+        let mut dx = vec![0.0; xa.len()];
+        let a = model.evaluate(T, &xa, &mut dx);
+        let b = model.evaluate(T, &xb, &mut dx);
+        assert!(a.thrust_n > 1e6 && a.normal_force_n.abs() > 1e4);
+        // the angle of attack of B is that of A plus eps
+        assert!((b.alpha_total_rad - a.alpha_total_rad - eps).abs() < 1e-12);
+        // aerodynamics: the local angle of attack of A carries + phi' q
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+        assert!(
+            rel(a.normal_force_n, b.normal_force_n) < 1e-6,
+            "normal force {} (deflected) vs {} (rotated)",
+            a.normal_force_n,
+            b.normal_force_n
+        );
+        assert!(
+            rel(a.aerodynamic_moment_n_m, b.aerodynamic_moment_n_m) < 1e-6,
+            "aerodynamic moment {} vs {}",
+            a.aerodynamic_moment_n_m,
+            b.aerodynamic_moment_n_m
+        );
+        // thrust: the engine turns with the tail, so the inertial thrust direction
+        // theta - psi is the same, and the thrust line still passes through the CG
+        assert!(((theta - a.thrust_angle_rad) - (theta + eps - b.thrust_angle_rad)).abs() < 1e-15);
+        let lever = a.props.cg_m * a.thrust_n;
+        assert!(
+            a.thrust_moment_n_m.abs() < 1e-7 * lever,
+            "thrust moment {} N m",
+            a.thrust_moment_n_m
+        );
+        // sensors: the gyros see the rotation
+        assert!((a.control.sensed_attitude_rad - b.control.sensed_attitude_rad).abs() < 1e-15);
+    }
+
+    #[test]
+    fn normal_force_and_moments_match_the_segment_sums_by_hand() {
+        let veh = Vehicle::default_booster();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let mut x = flying_state(&model, 1.0, 300.0, 12.0);
+        let lay = model.layout;
+        let (q, qd) = ([0.03, -0.004, 0.001], [0.2, 0.05, -0.02]);
+        for i in 0..3 {
+            x[lay.q(i)] = q[i];
+            x[lay.q_dot(i)] = qd[i];
+        }
+        x[StateLayout::THETA_DOT] = 0.01;
+        let mut dx = vec![0.0; x.len()];
+        let ev = model.evaluate(T, &x, &mut dx);
+        let snap = veh
+            .snapshots
+            .iter()
+            .find(|s| s.time_s == T)
+            .expect("a snapshot at 60 s");
+        // by hand: n_j = q S (C_cone w_cone_j + C_cyl w_cyl_j) alpha_j with
+        // alpha_j = alpha_t + sum phi_i'(s_j) q_i - (theta' (s_j - x_cg) + sum phi_i(s_j) q_i') / V
+        let g = &veh.grid;
+        let xcg = snap.mass.cg_station_m;
+        let qs = ev.dynamic_pressure_pa * veh.reference_area_m2();
+        let (c_cone, c_cyl) = (ev.normal_force_slopes[0], ev.normal_force_slopes[1]);
+        let (mut n_sum, mut m_sum) = (0.0, 0.0);
+        let mut gen = [0.0; 3];
+        for j in 0..g.len() {
+            let s = g.mids[j];
+            let mut alpha = ev.alpha_total_rad - 0.01 * (s - xcg) / ev.airspeed_m_s;
+            for i in 0..3 {
+                alpha += snap.slope_mid[i][j] * q[i] - snap.phi_mid[i][j] * qd[i] / ev.airspeed_m_s;
+            }
+            let n = qs * (c_cone * g.cone_weight[j] + c_cyl * g.cylinder_weight[j]) * alpha;
+            n_sum += n;
+            m_sum += (s - xcg) * n;
+            for i in 0..3 {
+                gen[i] += snap.phi_mid[i][j] * n;
+            }
+        }
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "{what}: {got} vs {want} by hand"
+            )
+        };
+        close(ev.normal_force_n, n_sum, "normal force");
+        close(ev.aerodynamic_moment_n_m, m_sum, "aerodynamic moment");
+        for i in 0..3 {
+            close(
+                ev.aerodynamic_generalized_force_n[i],
+                gen[i],
+                "generalized force",
+            );
+        }
+        // thrust at the gimbal: psi = delta - sigma_g, lateral -T sin psi, moment about the CG
+        // x_cg T sin psi - u_g T cos psi (u_g, sigma_g the deflection and slope at s = 0)
+        let (ug, sigma): (f64, f64) = (0..3)
+            .map(|i| (snap.gimbal[i][0] * q[i], snap.gimbal[i][1] * q[i]))
+            .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let psi = ev.control.gimbal_rad - sigma;
+        close(ev.thrust_angle_rad, psi, "thrust angle");
+        close(
+            ev.thrust_lateral_n,
+            -ev.thrust_n * psi.sin(),
+            "lateral thrust",
+        );
+        close(
+            ev.thrust_moment_n_m,
+            xcg * ev.thrust_n * psi.sin() - ug * ev.thrust_n * psi.cos(),
+            "thrust moment",
+        );
+        // thrust at this altitude: T_vac - p A_e
+        let p = crate::atmosphere::state(8000.0).unwrap().pressure_pa;
+        close(ev.thrust_n, veh.propulsion.thrust(p), "thrust");
     }
 }

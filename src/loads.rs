@@ -70,7 +70,7 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
         let mut alpha = ev.alpha_total_rad - thd * (s - xcg) * inv_v;
         for i in 0..n {
             ay += phi[i] * qdd(i);
-            alpha -= slope[i] * q(i) + phi[i] * qd(i) * inv_v;
+            alpha += slope[i] * q(i) - phi[i] * qd(i) * inv_v;
         }
         let normal = if aero_on {
             qs * (ev.normal_force_slopes[0] * g.cone_weight[j]

@@ -28,7 +28,7 @@
 //!   - the slosh masses at s_k, y_k = sum_i phi_i(s_k) q_i + xi_k (magnified like the
 //!     deflection), their radii growing as the cube root of the slosh mass;
 //!   - the thrust as an arrow whose tip is the gimbal, along T (cos psi, -sin psi) with
-//!     psi = delta + sigma, the gimbal angle delta multiplied by
+//!     psi = delta - sigma, the gimbal angle delta multiplied by
 //!     [`RecordOptions::gimbal_angle_scale`] and the elastic slope sigma at the gimbal by the
 //!     deflection scale (so the thrust line stays true to the drawn centreline); its length
 //!     is proportional to the thrust;

@@ -5,6 +5,7 @@
 use lvwind::dynamics::{Gravity, Model, ModelOptions, StateLayout};
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::integrate::{Integrator, Tolerances};
+use lvwind::table::Table;
 use lvwind::units::G0;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{components_from_direction, load_profile, ProfileMetadata, WindProfile};
@@ -184,12 +185,14 @@ fn ramp_profile(top_m: f64, top_speed: f64) -> WindProfile {
 }
 
 /// Peak wind-induced bending moments (flexible, rigid) of a flight through a slow ramp of
-/// wind: the moment minus that of the same vehicle in calm air, sample by sample.
-fn ramp_increments(v: &Vehicle, top_speed: f64) -> (f64, f64) {
+/// wind: the moment minus that of the same vehicle in calm air, sample by sample. With
+/// `slosh` false the slosh masses are frozen in the flexible flight (bending alone).
+fn ramp_increments(v: &Vehicle, top_speed: f64, slosh: bool) -> (f64, f64) {
     let p = ramp_profile(18_000.0, top_speed);
     let increment = |flexible: bool| {
         let mut o = FlightOptions::default();
         o.model.flexible = flexible;
+        o.model.slosh = slosh;
         o.time_limit_s = 85.0;
         let (w, c) = (fly(v, Some(&p), &o).unwrap(), fly(v, None, &o).unwrap());
         w.samples
@@ -201,24 +204,59 @@ fn ramp_increments(v: &Vehicle, top_speed: f64) -> (f64, f64) {
     (increment(true), increment(false))
 }
 
+/// The booster with its bending stiffness multiplied by `k` (and re-prepared).
+fn stiffened(k: f64) -> Vehicle {
+    let mut v = booster();
+    let ei = &v.bending_stiffness;
+    v.bending_stiffness =
+        Table::new(ei.xs().to_vec(), ei.ys().iter().map(|y| y * k).collect()).unwrap();
+    v.prepare("booster, stiffened").unwrap();
+    v
+}
+
 #[test]
 fn quasi_static_limit_flexible_equals_rigid() {
     // A wind growing very slowly excites no dynamics: the flexible/rigid ratio of the
     // wind-induced moment must not depend on how slowly it grows.
     let v = booster();
-    let (bf, br) = ramp_increments(&v, 36.0); // 0.002 1/s
-    let (bf2, br2) = ramp_increments(&v, 18.0); // 0.001 1/s
+    let (bf, br) = ramp_increments(&v, 36.0, true); // 0.002 1/s
+    let (bf2, br2) = ramp_increments(&v, 18.0, true); // 0.001 1/s
     let (r1, r2) = (bf / br, bf2 / br2);
     eprintln!("flexible/rigid wind-induced moment: {r1:.5} at 0.002 1/s, {r2:.5} at 0.001 1/s");
     assert!(
         (r1 - r2).abs() < 0.005,
         "flexible/rigid {r1} at 0.002 1/s but {r2} at 0.001 1/s"
     );
-    // What remains is a static offset, the same at both rates (measured 1.054 and 1.050):
-    // the elastic deflection adds local angle of attack at the nose and the displaced slosh
-    // masses move their loads (`examples`-style decomposition in docs/verification.md).
-    // MODEL.md's 2 % presumes these are negligible; for this vehicle they are about 5 %.
-    assert!((r1 - 1.0).abs() < 0.08, "flexible {bf} vs rigid {br}");
+    // What remains is static aeroelasticity (measured 1.095 for this 2 Hz booster): the
+    // bent vehicle carries more angle of attack at the nose and turns its thrust with the
+    // tail. A static deflection is proportional to the compliance, so the offset of the
+    // bending alone (slosh frozen) must fall as 1/EI when the structure is stiffened, and
+    // for a vehicle ten times stiffer the flexible and rigid moments agree within MODEL.md's
+    // 2 %.
+    let offset = |v: &Vehicle| {
+        let (f, r) = ramp_increments(v, 36.0, false);
+        f / r - 1.0
+    };
+    let (e1, e4, e10) = (
+        offset(&v),
+        offset(&stiffened(4.0)),
+        offset(&stiffened(10.0)),
+    );
+    eprintln!("bending-only offset: {e1:.5} (EI), {e4:.5} (4 EI), {e10:.5} (10 EI)");
+    assert!(e1 > 0.0, "the elastic offset {e1} should add load");
+    for (k, e) in [(4.0, e4), (10.0, e10)] {
+        let scale = e1 / e;
+        assert!(
+            (scale / k - 1.0).abs() < 0.15,
+            "stiffness x{k}: the offset fell by {scale:.2}, not by about {k}"
+        );
+    }
+    let stiff = stiffened(10.0);
+    let (sf, sr) = ramp_increments(&stiff, 36.0, true);
+    assert!(
+        (sf / sr - 1.0).abs() < 0.02,
+        "ten times stiffer: flexible {sf} vs rigid {sr}"
+    );
 }
 
 #[test]
@@ -334,5 +372,83 @@ fn the_booster_flies_the_one_percent_design_wind() {
         let g = peak(&t, |s| s.gimbal_rad).abs();
         assert!(g <= v.control.max_gimbal_rad + 1e-12, "gimbal {g}");
         assert_eq!(t.stop, lvwind::flight::StopReason::ProfileTop);
+    }
+}
+
+#[test]
+fn trail_e_trajectory_matches_the_seed_paper() {
+    // Figure 6 and the text of the seed paper, within 10 %: about 1,000 ft at 15 s, Mach 1
+    // near 61 s, peak q about 740 psf near 78 s, about 54,000 ft at 85 s; and a peak gimbal
+    // angle of a few degrees (the paper: 3 deg).
+    use lvwind::units::{FT, PSF};
+    let v = booster();
+    let f = fly(&v, Some(&trail("trail-e.csv")), &FlightOptions::default()).unwrap();
+    let s = lvwind::summary::summarize(&f, None);
+    let within = |got: f64, want: f64, what: &str| {
+        assert!(
+            (got / want - 1.0).abs() <= 0.10,
+            "{what}: {got:.1} against the paper's {want}"
+        )
+    };
+    within(
+        s.altitude_at_15_s_m.unwrap() / FT,
+        1_000.0,
+        "altitude at 15 s (ft)",
+    );
+    within(s.mach_one_time_s.unwrap(), 61.0, "Mach 1 (s)");
+    within(
+        s.peak_dynamic_pressure_pa.value / PSF,
+        740.0,
+        "peak q (psf)",
+    );
+    within(
+        s.peak_dynamic_pressure_pa.time_s,
+        78.0,
+        "time of peak q (s)",
+    );
+    within(
+        s.altitude_at_85_s_m.unwrap() / FT,
+        54_000.0,
+        "altitude at 85 s (ft)",
+    );
+    let gimbal = s.peak_gimbal_rad.value.abs().to_degrees();
+    assert!((1.0..=6.0).contains(&gimbal), "peak gimbal {gimbal:.2} deg");
+}
+
+#[test]
+fn table_i_is_reproduced_within_30_percent() {
+    // The seed paper's Table I: bending moment at 0.3 L for trails C to G, the same sign,
+    // within 30 %, the peak within 5 s of the paper's time, and a dynamic amplification
+    // against the rigid flight between 0 and 40 % (the paper: 3 to 30 %).
+    let v = booster();
+    for r in lvwind::cli::table_rows(&v, None).unwrap() {
+        let ratio = r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb;
+        eprintln!(
+            "{}: {:.3e} ft-lb at {:.1} s (paper {:.2e} at {} s), ratio {ratio:.2}, amplification {:+.1} %",
+            r.trail,
+            r.bending_moment_ft_lb,
+            r.time_s,
+            r.paper_bending_moment_ft_lb,
+            r.paper_time_s,
+            100.0 * r.dynamic_amplification
+        );
+        assert!(
+            (0.7..=1.3).contains(&ratio),
+            "trail {}: ratio {ratio:.3}",
+            r.trail
+        );
+        assert!(
+            (r.time_s - r.paper_time_s).abs() <= 5.0,
+            "trail {}: peak at {:.1} s, paper {} s",
+            r.trail,
+            r.time_s,
+            r.paper_time_s
+        );
+        assert!(
+            (0.0..=0.4).contains(&r.dynamic_amplification),
+            "trail {}: amplification {:.3}",
+            r.trail,
+            r.dynamic_amplification
+        );
     }
 }

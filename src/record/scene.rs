@@ -164,11 +164,12 @@ pub(super) fn log_vehicle(
                 (slosh_r0 * (s.slosh_mass_kg[k] / m_max).max(0.0).cbrt()) as f32,
             ));
         }
-        // thrust: T (cos psi, -sin psi), psi = delta + sigma, drawn magnified
+        // thrust: T (cos psi, -sin psi), psi = delta - sigma (the engine turns with the
+        // tail: the slope sigma turns it toward +y), drawn magnified
         let sigma: f64 = (0..flight.modes)
             .map(|i| lerp_snap(vehicle, t, |x| x.gimbal[i][1]) * s.modal_m[i])
             .sum();
-        let psi = o.gimbal_angle_scale * s.gimbal_rad + a * sigma;
+        let psi = o.gimbal_angle_scale * s.gimbal_rad - a * sigma;
         let l = o.thrust_arrow_m * (s.thrust_n / t_max).max(0.0);
         let d = [l * psi.cos(), -l * psi.sin()];
         thrust.0.push([(-d[0]) as f32, (y[0] - d[1]) as f32, 0.0]);

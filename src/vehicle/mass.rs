@@ -225,7 +225,12 @@ pub struct AeroCoefficients {
 }
 
 impl AeroCoefficients {
-    fn compute(w: &[f64], s: &[f64], phi: &[Vec<f64>], slope: &[Vec<f64>]) -> AeroCoefficients {
+    pub(crate) fn compute(
+        w: &[f64],
+        s: &[f64],
+        phi: &[Vec<f64>],
+        slope: &[Vec<f64>],
+    ) -> AeroCoefficients {
         let mut c = AeroCoefficients::default();
         for j in 0..w.len() {
             let (wj, sj) = (w[j], s[j]);
