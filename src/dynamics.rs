@@ -492,6 +492,10 @@ impl<'a> Model<'a> {
         };
         let psi = delta - sigma;
         let (sps, cps) = psi.sin_cos();
+        // lateral thrust at the gimbal and its moment about the CG (the axial thrust acts at
+        // the gimbal's elastic deflection u_g)
+        let thrust_lateral = -thrust * sps;
+        let thrust_moment = xcg * thrust * sps - ug * thrust * cps;
 
         // aerodynamics through the influence coefficients
         let (mut normal, mut moment, mut drag) = (0.0, 0.0, 0.0);
@@ -588,12 +592,10 @@ impl<'a> Model<'a> {
         }
 
         let fx = thrust * cps - drag - m * g * sth;
-        let fy = -thrust * sps + normal - m * g * cth;
+        let fy = thrust_lateral + normal - m * g * cth;
         rhs[0] = fx + m * thd * vv + 2.0 * thd * s1d;
         rhs[1] = fy - thd * (m * u - thd * s1);
-        rhs[2] = moment + xcg * thrust * sps - ug * thrust * cps + g * sth * s1
-            - thd * j2d
-            - thd * s1 * vv;
+        rhs[2] = moment + thrust_moment + g * sth * s1 - thd * j2d - thd * s1 * vv;
         for i in 0..n {
             let (wi, zi, mi) = (p.omega[i], p.zeta[i], p.gen_mass[i]);
             let mut sum_phi = 0.0;
@@ -605,7 +607,7 @@ impl<'a> Model<'a> {
                 sum_phi_y += mk * p.slosh_phi[k][i] * y[k];
                 couple += p.slosh_slope[k][i] * mk * ax * y[k];
             }
-            rhs[3 + i] = q_aero[i] - thrust * sps * p.gimbal[i][0] + couple
+            rhs[3 + i] = q_aero[i] + thrust_lateral * p.gimbal[i][0] + couple
                 - g * cth * sum_phi
                 - mi * (2.0 * zi * wi * qd(i) + wi * wi * q(i))
                 - u * thd * sum_phi
@@ -659,8 +661,8 @@ impl<'a> Model<'a> {
             aerodynamic_moment_n_m: moment,
             aerodynamic_generalized_force_n: q_aero,
             thrust_angle_rad: psi,
-            thrust_lateral_n: -thrust * sps,
-            thrust_moment_n_m: xcg * thrust * sps - ug * thrust * cps,
+            thrust_lateral_n: thrust_lateral,
+            thrust_moment_n_m: thrust_moment,
             axial_specific_force_m_s2: ax,
             gravity_m_s2: g,
             control: ControlOutput {
