@@ -8,6 +8,9 @@ use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
+mod lessons;
+pub use lessons::{CompareArgs, ComparisonOutput, DemoArgs};
+
 /// lvwind: fly a flexible launch vehicle through a detailed wind profile.
 #[derive(Debug, Parser)]
 #[command(name = "lvwind", version, about, long_about = None)]
@@ -37,6 +40,11 @@ pub enum Command {
     Batch(BatchArgs),
     /// Generate synthetic wind profiles from a documented stochastic model.
     Synth(SynthArgs),
+    /// Fly several cases (profiles, vehicles, `--set` overrides, switches) into one
+    /// recording, their series overlaid and their vehicles side by side.
+    Compare(lessons::CompareArgs),
+    /// Built-in teaching demos, each a comparison with its explanation (`--list`).
+    Demo(lessons::DemoArgs),
 }
 
 /// How the profile's vector wind becomes the in-plane wind.
@@ -257,6 +265,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Table(a)) => table(a),
         Some(Command::Batch(a)) => batch(a),
         Some(Command::Synth(a)) => synth(a),
+        Some(Command::Compare(a)) => lessons::compare(a),
+        Some(Command::Demo(a)) => lessons::demo(a),
         None => run_flight(&RunArgs::default()),
     }
 }

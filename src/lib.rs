@@ -20,7 +20,9 @@
 
 pub mod atmosphere;
 pub mod cli;
+pub mod compare;
 pub mod control;
+pub mod demo;
 pub mod dynamics;
 pub mod ensemble;
 pub mod error;

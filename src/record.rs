@@ -51,6 +51,7 @@
 //!   slosh coordinates (millimetres), angles in degrees, the rest SI.
 //! - `about`: a short text that says all this in the viewer.
 
+pub mod compare;
 mod geometry;
 mod layout;
 mod scene;
@@ -58,9 +59,9 @@ mod series;
 mod write;
 
 pub use geometry::{moment_color, EdgeShapes};
-pub use layout::{blueprint, send_blueprint};
+pub use layout::{blueprint, send_blueprint, send_layout};
 pub use series::CHUNK_ROWS;
-pub use write::{check_viewer_url, save_recording, write_recording};
+pub use write::{check_viewer_url, save_recording, write_recording, write_stream};
 
 use crate::flight::Trajectory;
 use crate::vehicle::structure::StructureError;

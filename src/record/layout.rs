@@ -92,6 +92,19 @@ pub fn send_blueprint(
     flight: &Trajectory,
     options: &RecordOptions,
 ) -> Result<(), RecordError> {
+    send_layout(rec, blueprint(flight, options), vehicle, flight)
+}
+
+/// Sends the layout `bp` to `rec`, active at once, with the view properties that
+/// [`send_blueprint`] describes: whole-flight time axes (the flight's time span, from
+/// `flight`), legends top left, and square-on cameras for every vehicle view (a 3-D view
+/// whose origin is `vehicle` or ends in `/vehicle`, sized by `vehicle`) and the world view.
+pub fn send_layout(
+    rec: &RecordingStream,
+    bp: Blueprint,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+) -> Result<(), RecordError> {
     use rerun::blueprint::components::{Corner2D, Eye3DKind};
     use rerun::blueprint::BlueprintActivation;
     use rerun::datatypes::{TimeRange, TimeRangeBoundary};
@@ -100,7 +113,7 @@ pub fn send_blueprint(
     };
     use rerun::log::{Chunk, LogMsg};
     let (mem, storage) = RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
-    blueprint(flight, options).send(&mem, BlueprintActivation::default())?;
+    bp.send(&mem, BlueprintActivation::default())?;
     let msgs = storage.take();
     drop(mem);
     let mut store = None;
@@ -161,7 +174,7 @@ pub fn send_blueprint(
                     &PlotLegend::new().with_corner(Corner2D::LeftTop),
                 )?;
             }
-            "3D" if origin == paths::VEHICLE => {
+            "3D" if origin == paths::VEHICLE || origin.ends_with("/vehicle") => {
                 // body axes: x up, y left, z toward the viewer
                 let centre = [0.47 * len, -r, 0.0];
                 props.log(

@@ -30,6 +30,25 @@ pub fn write_recording(
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
     options.check()?;
+    let name = format!(
+        "{} through {}",
+        flight.vehicle,
+        flight.profile.as_deref().unwrap_or("calm air")
+    );
+    write_stream(dest, &name, |rec| {
+        send_blueprint(rec, vehicle, flight, options)?;
+        record_flight(rec, vehicle, profile, flight, rigid, options)
+    })
+}
+
+/// Builds one [`rerun::RecordingStream`] named `name` for `dest`, lets `log` fill it (the
+/// blueprint first), flushes and closes it; the file destination is written atomically as
+/// [`write_recording`] describes. Every recording lvwind makes goes through here.
+pub fn write_stream<T>(
+    dest: &Destinations,
+    name: &str,
+    log: impl FnOnce(&rerun::RecordingStream) -> Result<T, RecordError>,
+) -> Result<T, RecordError> {
     let tmp = dest.save.as_deref().map(temporary_sibling);
     let result = (|| {
         let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
@@ -64,16 +83,10 @@ pub fn write_recording(
                 "no destination for the recording".into(),
             ));
         }
-        let name = format!(
-            "{} through {}",
-            flight.vehicle,
-            flight.profile.as_deref().unwrap_or("calm air")
-        );
         let rec = RecordingStreamBuilder::new(APPLICATION_ID)
             .recording_name(name)
             .set_sinks(sinks)?;
-        send_blueprint(&rec, vehicle, flight, options)?;
-        let summary = record_flight(&rec, vehicle, profile, flight, rigid, options)?;
+        let summary = log(&rec)?;
         let flushed = rec.flush_with_timeout(Duration::from_secs(60));
         rec.finalize_deferred_sinks();
         drop(rec);

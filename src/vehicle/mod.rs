@@ -198,6 +198,9 @@ pub struct Vehicle {
     pub snapshots: Vec<mass::Snapshot>,
 }
 
+/// The definition of the default vehicle, `assets/booster.toml`, as embedded in the program.
+pub const DEFAULT_BOOSTER_TOML: &str = include_str!("../../assets/booster.toml");
+
 fn verr(path: &str, key: impl Into<String>, message: impl Into<String>) -> VehicleError {
     VehicleError {
         path: path.to_string(),
@@ -290,11 +293,8 @@ impl Vehicle {
 
     /// The default vehicle, `assets/booster.toml`, embedded in the program.
     pub fn default_booster() -> Vehicle {
-        Vehicle::from_toml(
-            include_str!("../../assets/booster.toml"),
-            "assets/booster.toml",
-        )
-        .expect("the embedded default vehicle is valid")
+        Vehicle::from_toml(DEFAULT_BOOSTER_TOML, "assets/booster.toml")
+            .expect("the embedded default vehicle is valid")
     }
 
     /// Parses, validates and prepares a vehicle from TOML text; `path` names it in errors.

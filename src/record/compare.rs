@@ -1,0 +1,405 @@
+//! The recording of a comparison: several flights in one file, each case a labelled entity
+//! subtree `cases/<label>/...`, its time series overlaid with the other cases' in the same
+//! plots (one colour per case, the same in every view), its vehicle in a view of its own
+//! beside the others, every case's wind profile in one view, and the lesson's text.
+//!
+//! What each case holds (all on the [`TIMELINE`], one row per sample):
+//! - `cases/<label>/plots/<quantity>`: the series of [`QUANTITIES`] (bending moment at the
+//!   load station, modal and slosh coordinates, gimbal angle, angle of attack, wind,
+//!   dynamic pressure, altitude), each named `<label>: <quantity> (<unit>)`;
+//! - `cases/<label>/vehicle/...`: the deformed centreline (deflection magnified by the
+//!   comparison's deflection scale, in the case's colour), the undeformed one (static) and
+//!   the slosh masses at their displaced positions, in body axes as in a single flight's
+//!   recording;
+//! - `wind_profiles/<label>`: the in-plane wind flown against altitude (km) (static) and the
+//!   vehicle's current point on it.
+
+use super::geometry::{lerp_snap, EdgeShapes};
+use super::series::{send_rows, time_column};
+use super::{send_layout, write_stream, Destinations, RecordError, TIMELINE};
+use crate::flight::{Sample, Trajectory};
+use crate::vehicle::Vehicle;
+use crate::wind::WindProfile;
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, Tabs,
+    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+};
+use rerun::{
+    Color, LineStrips2D, LineStrips3D, Points2D, Points3D, Radius, RecordingStream, Scalars,
+    SeriesLines, TextDocument, ViewCoordinates,
+};
+
+/// Root of the cases.
+pub const CASES: &str = "cases";
+/// The lesson's text (markdown).
+pub const LESSON: &str = "lesson";
+/// Root of the wind profiles of all cases.
+pub const WIND_PROFILES: &str = "wind_profiles";
+
+/// One case to record.
+#[derive(Debug, Clone, Copy)]
+pub struct CaseRecord<'a> {
+    /// The label (letters, digits, `-`, `_`).
+    pub label: &'a str,
+    /// The vehicle flown.
+    pub vehicle: &'a Vehicle,
+    /// The wind profile flown (None: calm air).
+    pub profile: Option<&'a WindProfile>,
+    /// The flight.
+    pub flight: &'a Trajectory,
+}
+
+/// What the comparison is about: its title, the text shown beside it, and the stretch of
+/// flight time to look at (the time panel opens with it selected).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lesson {
+    /// The title (the recording's name).
+    pub title: String,
+    /// The explanation, markdown.
+    pub markdown: String,
+    /// The stretch of flight time the lesson is about (s).
+    pub focus_s: Option<(f64, f64)>,
+}
+
+/// A time series of a comparison: key (the entity name), title, how to read it off a sample.
+pub type Quantity = (&'static str, &'static str, fn(&Sample) -> f64);
+
+/// The series recorded for every case: `cases/<label>/plots/<key>`.
+pub const QUANTITIES: [Quantity; 11] = [
+    (
+        "bending_moment",
+        "bending moment at the load station (N m)",
+        |s| s.bending_moment_n_m,
+    ),
+    ("q1", "first bending mode q1 (mm at the nose)", |s| {
+        1e3 * s.modal_m[0]
+    }),
+    ("q2", "second bending mode q2 (mm at the nose)", |s| {
+        1e3 * s.modal_m[1]
+    }),
+    ("q3", "third bending mode q3 (mm at the nose)", |s| {
+        1e3 * s.modal_m[2]
+    }),
+    ("xi1", "slosh xi1, first tank (mm)", |s| 1e3 * s.slosh_m[0]),
+    ("xi2", "slosh xi2, second tank (mm)", |s| 1e3 * s.slosh_m[1]),
+    ("gimbal", "gimbal angle (deg)", |s| {
+        s.gimbal_rad.to_degrees()
+    }),
+    ("alpha_total", "total angle of attack (deg)", |s| {
+        s.alpha_total_rad.to_degrees()
+    }),
+    ("wind", "in-plane wind at the vehicle (m/s)", |s| s.wind_m_s),
+    ("dynamic_pressure", "dynamic pressure (Pa)", |s| {
+        s.dynamic_pressure_pa
+    }),
+    ("altitude", "altitude (m)", |s| s.altitude_m),
+];
+
+/// The entity path of series `key` of case `label`.
+pub fn series_path(label: &str, key: &str) -> String {
+    format!("{CASES}/{label}/plots/{key}")
+}
+
+/// The entity path of the vehicle of case `label`.
+pub fn vehicle_path(label: &str) -> String {
+    format!("{CASES}/{label}/vehicle")
+}
+
+/// The colour of the `i`-th case (the same in every view).
+pub fn case_color(i: usize) -> Color {
+    const PALETTE: [[u8; 3]; 8] = [
+        [214, 39, 40],
+        [31, 119, 180],
+        [44, 160, 44],
+        [255, 127, 14],
+        [148, 103, 189],
+        [140, 86, 75],
+        [227, 119, 194],
+        [23, 190, 207],
+    ];
+    let [r, g, b] = PALETTE[i % PALETTE.len()];
+    Color::from_rgb(r, g, b)
+}
+
+/// Writes `cases` into one recording at `dest` (atomically for a file, as
+/// [`super::write_recording`] does), with the comparison's layout and the lesson's text;
+/// `deflection_scale` magnifies the drawn elastic deflection and slosh displacement.
+pub fn write_comparison(
+    dest: &Destinations,
+    cases: &[CaseRecord<'_>],
+    lesson: &Lesson,
+    deflection_scale: f64,
+) -> Result<(), RecordError> {
+    let Some(first) = cases.first() else {
+        return Err(RecordError::Options("a comparison needs a case".into()));
+    };
+    if !(deflection_scale.is_finite() && deflection_scale >= 0.0) {
+        return Err(RecordError::Options(format!(
+            "the deflection scale must be finite and not negative: {deflection_scale}"
+        )));
+    }
+    if let Some(c) = cases.iter().find(|c| c.flight.samples.is_empty()) {
+        return Err(RecordError::Options(format!(
+            "case {}: the trajectory has no samples",
+            c.label
+        )));
+    }
+    write_stream(dest, &lesson.title, |rec| {
+        // the longest flight sets the time axes
+        let longest = cases
+            .iter()
+            .map(|c| c.flight)
+            .max_by(|a, b| last_time(a).total_cmp(&last_time(b)))
+            .unwrap_or(first.flight);
+        send_layout(rec, blueprint(cases, lesson), first.vehicle, longest)?;
+        log_comparison(rec, cases, lesson, deflection_scale)
+    })
+}
+
+fn last_time(t: &Trajectory) -> f64 {
+    t.samples.last().map_or(0.0, |s| s.time_s)
+}
+
+/// Logs `cases` and the lesson into `rec` (no layout; see [`write_comparison`]).
+pub fn log_comparison(
+    rec: &RecordingStream,
+    cases: &[CaseRecord<'_>],
+    lesson: &Lesson,
+    deflection_scale: f64,
+) -> Result<(), RecordError> {
+    rec.log_static(
+        LESSON,
+        &TextDocument::from_markdown(lesson.markdown.clone()),
+    )?;
+    for (i, c) in cases.iter().enumerate() {
+        let color = case_color(i);
+        log_series(rec, c, color)?;
+        log_wind_profile(rec, c, color)?;
+    }
+    for (i, c) in cases.iter().enumerate() {
+        log_vehicle(rec, c, case_color(i), deflection_scale)?;
+    }
+    Ok(())
+}
+
+fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result<(), RecordError> {
+    let f = c.flight;
+    for (key, title, value) in QUANTITIES {
+        let used = match key {
+            "q1" => f.modes >= 1,
+            "q2" => f.modes >= 2,
+            "q3" => f.modes >= 3,
+            "xi1" => f.slosh >= 1,
+            "xi2" => f.slosh >= 2,
+            _ => true,
+        };
+        if !used {
+            continue;
+        }
+        let path = series_path(c.label, key);
+        rec.log_static(
+            path.as_str(),
+            &SeriesLines::new()
+                .with_names([format!("{}: {title}", c.label)])
+                .with_colors([color])
+                .with_widths([2.0]),
+        )?;
+        let values: Vec<f64> = f.samples.iter().map(value).collect();
+        rec.send_columns(
+            path.as_str(),
+            [time_column(&f.samples)],
+            Scalars::new(values).columns_of_unit_batches()?,
+        )?;
+    }
+    Ok(())
+}
+
+fn log_wind_profile(
+    rec: &RecordingStream,
+    c: &CaseRecord<'_>,
+    color: Color,
+) -> Result<(), RecordError> {
+    let path = format!("{WIND_PROFILES}/{}", c.label);
+    let model = &c.flight.options.model;
+    let top = c
+        .flight
+        .samples
+        .iter()
+        .fold(0.0f64, |m, s| m.max(s.altitude_m));
+    let line: Vec<[f32; 2]> = match c.profile {
+        Some(p) => {
+            let n = 2000;
+            (0..=n)
+                .map(|j| {
+                    let h = top * j as f64 / n as f64;
+                    let w = model.wind_scale * p.in_plane(h, model.wind_mode);
+                    [w as f32, (h / 1e3) as f32]
+                })
+                .collect()
+        }
+        None => vec![[0.0, 0.0], [0.0, (top / 1e3) as f32]],
+    };
+    rec.log_static(
+        path.as_str(),
+        &LineStrips2D::new([line])
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(1.5)])
+            .with_labels([c.label]),
+    )?;
+    let mark = format!("{path}/at_vehicle");
+    rec.log_static(
+        mark.as_str(),
+        &Points2D::update_fields()
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(6.0)]),
+    )?;
+    let samples = &c.flight.samples;
+    send_rows(rec, &mark, samples, |r| {
+        Ok(Points2D::new(
+            samples[r]
+                .iter()
+                .map(|s| [s.wind_m_s as f32, (s.altitude_m / 1e3) as f32]),
+        )
+        .columns_of_unit_batches()?)
+    })
+}
+
+fn log_vehicle(
+    rec: &RecordingStream,
+    c: &CaseRecord<'_>,
+    color: Color,
+    scale: f64,
+) -> Result<(), RecordError> {
+    let root = vehicle_path(c.label);
+    let (v, f) = (c.vehicle, c.flight);
+    rec.log_static(root.as_str(), &ViewCoordinates::ULB())?;
+    let edges = &v.grid.edges;
+    let shapes = EdgeShapes::compute(v)?;
+    let straight: Vec<[f32; 3]> = edges.iter().map(|&s| [s as f32, 0.0, 0.0]).collect();
+    rec.log_static(
+        format!("{root}/centreline_undeformed"),
+        &LineStrips3D::new([straight])
+            .with_colors([Color::from_unmultiplied_rgba(160, 160, 160, 120)])
+            .with_radii([Radius::new_ui_points(1.0)]),
+    )?;
+    let (nk, n) = (f.slosh, f.modes);
+    let mut lines = Vec::with_capacity(f.samples.len());
+    let mut slosh = Vec::with_capacity(f.samples.len() * nk);
+    for s in &f.samples {
+        let u = shapes.deflection(v, s.time_s, &s.modal_m[..n]);
+        lines.push(
+            edges
+                .iter()
+                .zip(&u)
+                .map(|(&e, &y)| [e as f32, (scale * y) as f32, 0.0])
+                .collect::<Vec<_>>(),
+        );
+        for k in 0..nk {
+            let phi: f64 = (0..n)
+                .map(|i| lerp_snap(v, s.time_s, |x| x.slosh[k].phi[i]) * s.modal_m[i])
+                .sum();
+            slosh.push([
+                s.slosh_station_m[k] as f32,
+                (scale * (phi + s.slosh_m[k])) as f32,
+                0.0,
+            ]);
+        }
+    }
+    let centreline = format!("{root}/centreline");
+    rec.log_static(
+        centreline.as_str(),
+        &LineStrips3D::update_fields()
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(3.0)])
+            .with_labels([c.label]),
+    )?;
+    send_rows(rec, &centreline, &f.samples, |r| {
+        Ok(LineStrips3D::new(lines[r].iter()).columns_of_unit_batches()?)
+    })?;
+    if nk > 0 {
+        let path = format!("{root}/slosh");
+        let r0 = 0.5 * v.tanks.iter().map(|t| t.radius_m).fold(0.0, f64::max);
+        rec.log_static(
+            path.as_str(),
+            &Points3D::update_fields()
+                .with_colors([color])
+                .with_radii([Radius::new_scene_units(r0 as f32)]),
+        )?;
+        send_rows(rec, &path, &f.samples, |r| {
+            Ok(
+                Points3D::new(slosh[r.start * nk..r.end * nk].iter().copied())
+                    .columns(std::iter::repeat_n(nk, r.len()))?,
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The comparison's layout: the lesson and the wind profiles on the left; the bending
+/// moment, the first mode and the slosh of every case overlaid in the middle (the other
+/// series in tabs below); the vehicles side by side on the right. The time panel opens with
+/// the lesson's stretch of flight selected.
+pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson) -> Blueprint {
+    let overlay = |name: &str, keys: &[&str]| {
+        TimeSeriesView::new(name).with_contents(cases.iter().flat_map(|c| {
+            keys.iter()
+                .map(|k| format!("+ /{}", series_path(c.label, k)))
+                .collect::<Vec<_>>()
+        }))
+    };
+    let title = |key: &str| {
+        QUANTITIES
+            .iter()
+            .find(|q| q.0 == key)
+            .map_or(key.to_string(), |q| q.1.to_string())
+    };
+    let plots = Vertical::new([
+        overlay(&title("bending_moment"), &["bending_moment"]).into(),
+        overlay(&title("q1"), &["q1"]).into(),
+        overlay("slosh xi1, xi2 (mm)", &["xi1", "xi2"]).into(),
+        Tabs::new(
+            [
+                "gimbal",
+                "alpha_total",
+                "wind",
+                "dynamic_pressure",
+                "altitude",
+                "q2",
+                "q3",
+            ]
+            .map(|k| overlay(&title(k), &[k]).into()),
+        )
+        .into(),
+    ]);
+    let left = Vertical::new([
+        TextDocumentView::new("lesson").with_origin(LESSON).into(),
+        Spatial2DView::new("wind profiles: in-plane wind (m/s) against altitude (km)")
+            .with_origin(WIND_PROFILES)
+            .into(),
+    ])
+    .with_row_shares([0.5, 0.5]);
+    let vehicles = Horizontal::new(cases.iter().map(|c| {
+        Spatial3DView::new(format!("{} (body axes)", c.label))
+            .with_origin(vehicle_path(c.label))
+            .into()
+    }));
+    let mut time = TimePanel::new()
+        .with_timeline(TIMELINE)
+        .with_state(rerun::blueprint::components::PanelState::Expanded);
+    if let Some((a, b)) = lesson.focus_s {
+        let ns = |t: f64| rerun::time::TimeInt::new_temporal((1e9 * t.max(0.0)).round() as i64);
+        time = time.with_time_selection(ns(a)..=ns(b.max(a)));
+    }
+    Blueprint::new(
+        Horizontal::new([left.into(), plots.into(), vehicles.into()])
+            .with_column_shares([0.25, 0.45, 0.3]),
+    )
+    .with_auto_views(false)
+    .with_time_panel(time)
+    .with_blueprint_panel(
+        BlueprintPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+    )
+    .with_selection_panel(
+        SelectionPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+    )
+}
