@@ -1,6 +1,8 @@
 //! What the integration tests share: running the real binary and temporary directories.
 #![allow(dead_code)] // each test file uses its own part of this module
 
+pub mod rrd;
+
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::Command;
