@@ -171,6 +171,15 @@ pub fn oscillation_about_running_mean(
     out
 }
 
+/// The end of the longest flight of `results` (s).
+fn end_time(results: &[CaseResult]) -> f64 {
+    results
+        .iter()
+        .filter_map(|r| r.trajectory.samples.last())
+        .map(|s| s.time_s)
+        .fold(0.0, f64::max)
+}
+
 /// The first bending frequency f1 (Hz) of `flight`'s vehicle at time `t`.
 fn first_mode_hz(v: &crate::vehicle::Vehicle, t: f64) -> f64 {
     properties(v, t).0.omega[0] / (2.0 * PI)
@@ -525,6 +534,7 @@ fn sensor_station(demo: Demo, base: &FlightOptions) -> Result<DemoRun> {
         growth.push(g);
     }
     let gyro = results[0].case.vehicle.control.attitude_sensor_station_m;
+    let end = end_time(&results);
     let markdown = format!(
         "# Where the gyros sit decides whether mode 1 is stable\n\n\
          The same booster twice: **shipped**, its attitude and rate gyros at {gyro:.1} m \
@@ -545,7 +555,7 @@ fn sensor_station(demo: Demo, base: &FlightOptions) -> Result<DemoRun> {
         lesson: Lesson {
             title: "lvwind demo: sensor-station".into(),
             markdown,
-            focus_s: Some((after - 5.0, f64::MAX)),
+            focus_s: Some((after - 5.0, end)),
         },
         figures,
     })

@@ -6,11 +6,12 @@
 //! What each case holds (all on the [`TIMELINE`], one row per sample):
 //! - `cases/<label>/plots/<quantity>`: the series of [`QUANTITIES`] (bending moment at the
 //!   load station, modal and slosh coordinates, gimbal angle, angle of attack, wind,
-//!   dynamic pressure, altitude), each named `<label>: <quantity> (<unit>)`;
+//!   dynamic pressure, altitude), each named by its case's label (the plot's title names
+//!   the quantity and its unit);
 //! - `cases/<label>/vehicle/...`: the deformed centreline (deflection magnified by the
 //!   comparison's deflection scale, in the case's colour), the undeformed one (static) and
 //!   the slosh masses at their displaced positions, in body axes as in a single flight's
-//!   recording;
+//!   recording, at [`VEHICLE_RATE_HZ`];
 //! - `wind_profiles/<label>`: the in-plane wind flown against altitude (km) (static) and the
 //!   vehicle's current point on it.
 
@@ -35,6 +36,11 @@ pub const CASES: &str = "cases";
 pub const LESSON: &str = "lesson";
 /// Root of the wind profiles of all cases.
 pub const WIND_PROFILES: &str = "wind_profiles";
+
+/// The most vehicle drawings a second of flight gets (Hz): enough for the first bending
+/// mode (about 2.4 Hz, ten drawings a cycle) and the slosh (under 1.5 Hz); the time series
+/// keep every sample of the flight.
+pub const VEHICLE_RATE_HZ: f64 = 25.0;
 
 /// One case to record.
 #[derive(Debug, Clone, Copy)]
@@ -151,7 +157,12 @@ pub fn write_comparison(
             .map(|c| c.flight)
             .max_by(|a, b| last_time(a).total_cmp(&last_time(b)))
             .unwrap_or(first.flight);
-        send_layout(rec, blueprint(cases, lesson), first.vehicle, longest)?;
+        send_layout(
+            rec,
+            blueprint(cases, lesson, deflection_scale),
+            first.vehicle,
+            longest,
+        )?;
         log_comparison(rec, cases, lesson, deflection_scale)
     })
 }
@@ -184,7 +195,7 @@ pub fn log_comparison(
 
 fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result<(), RecordError> {
     let f = c.flight;
-    for (key, title, value) in QUANTITIES {
+    for (key, _, value) in QUANTITIES {
         let used = match key {
             "q1" => f.modes >= 1,
             "q2" => f.modes >= 2,
@@ -197,10 +208,16 @@ fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result
             continue;
         }
         let path = series_path(c.label, key);
+        // the two slosh coordinates share a plot: named apart, the second one lighter
+        let (name, color) = match key {
+            "xi1" => (format!("{} xi1", c.label), color),
+            "xi2" => (format!("{} xi2", c.label), lighter(color)),
+            _ => (c.label.to_string(), color),
+        };
         rec.log_static(
             path.as_str(),
             &SeriesLines::new()
-                .with_names([format!("{}: {title}", c.label)])
+                .with_names([name])
                 .with_colors([color])
                 .with_widths([2.0]),
         )?;
@@ -212,6 +229,13 @@ fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result
         )?;
     }
     Ok(())
+}
+
+/// `c` halfway to white.
+fn lighter(c: Color) -> Color {
+    let [r, g, b, _] = c.to_array();
+    let half = |x: u8| ((x as u16 + 255) / 2) as u8;
+    Color::from_rgb(half(r), half(g), half(b))
 }
 
 fn log_wind_profile(
@@ -283,9 +307,14 @@ fn log_vehicle(
             .with_radii([Radius::new_ui_points(1.0)]),
     )?;
     let (nk, n) = (f.slosh, f.modes);
-    let mut lines = Vec::with_capacity(f.samples.len());
-    let mut slosh = Vec::with_capacity(f.samples.len() * nk);
-    for s in &f.samples {
+    // the vehicle at [`VEHICLE_RATE_HZ`] at most (the plots keep every sample)
+    let stride = (f.options.sample_rate_hz / VEHICLE_RATE_HZ)
+        .round()
+        .max(1.0) as usize;
+    let samples: Vec<Sample> = f.samples.iter().step_by(stride).cloned().collect();
+    let mut lines = Vec::with_capacity(samples.len());
+    let mut slosh = Vec::with_capacity(samples.len() * nk);
+    for s in &samples {
         let u = shapes.deflection(v, s.time_s, &s.modal_m[..n]);
         lines.push(
             edges
@@ -313,7 +342,7 @@ fn log_vehicle(
             .with_radii([Radius::new_ui_points(3.0)])
             .with_labels([c.label]),
     )?;
-    send_rows(rec, &centreline, &f.samples, |r| {
+    send_rows(rec, &centreline, &samples, |r| {
         Ok(LineStrips3D::new(lines[r].iter()).columns_of_unit_batches()?)
     })?;
     if nk > 0 {
@@ -325,7 +354,7 @@ fn log_vehicle(
                 .with_colors([color])
                 .with_radii([Radius::new_scene_units(r0 as f32)]),
         )?;
-        send_rows(rec, &path, &f.samples, |r| {
+        send_rows(rec, &path, &samples, |r| {
             Ok(
                 Points3D::new(slosh[r.start * nk..r.end * nk].iter().copied())
                     .columns(std::iter::repeat_n(nk, r.len()))?,
@@ -339,7 +368,7 @@ fn log_vehicle(
 /// moment, the first mode and the slosh of every case overlaid in the middle (the other
 /// series in tabs below); the vehicles side by side on the right. The time panel opens with
 /// the lesson's stretch of flight selected.
-pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson) -> Blueprint {
+pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f64) -> Blueprint {
     let overlay = |name: &str, keys: &[&str]| {
         TimeSeriesView::new(name).with_contents(cases.iter().flat_map(|c| {
             keys.iter()
@@ -379,7 +408,7 @@ pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson) -> Blueprint {
     ])
     .with_row_shares([0.5, 0.5]);
     let vehicles = Horizontal::new(cases.iter().map(|c| {
-        Spatial3DView::new(format!("{} (body axes)", c.label))
+        Spatial3DView::new(format!("{} (deflection x{deflection_scale})", c.label))
             .with_origin(vehicle_path(c.label))
             .into()
     }));
