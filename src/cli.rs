@@ -501,6 +501,9 @@ pub struct RunResult {
     pub trajectory: crate::flight::Trajectory,
     /// The rigid comparison, when flown.
     pub rigid: Option<crate::flight::Trajectory>,
+    /// The static-aeroelastic reference, flown with the rigid comparison (the flight then
+    /// carries the decomposition of its load).
+    pub static_elastic: Option<crate::flight::Trajectory>,
     /// The summary.
     pub summary: crate::summary::FlightSummary,
 }
@@ -518,26 +521,38 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
             "--wind-scale and --azimuth must be finite".into(),
         ));
     }
+    let fly_with = |o: &crate::flight::FlightOptions, what: &str| {
+        crate::flight::fly(&v, profile.as_ref(), o).map_err(|e| match e {
+            crate::flight::FlightError::Options(m) => Error::Input(m),
+            e => Error::Run(format!("{what}: {e}")),
+        })
+    };
     let fly = |flexible: bool| {
-        crate::flight::fly(&v, profile.as_ref(), &flight_options(&a.flight, flexible)).map_err(
-            |e| match e {
-                crate::flight::FlightError::Options(m) => Error::Input(m),
-                e => Error::Run(format!(
-                    "{}: {e}",
-                    if flexible {
-                        "flexible flight"
-                    } else {
-                        "rigid flight"
-                    }
-                )),
+        fly_with(
+            &flight_options(&a.flight, flexible),
+            if flexible {
+                "flexible flight"
+            } else {
+                "rigid flight"
             },
         )
     };
-    let trajectory = fly(!a.rigid)?;
+    let mut trajectory = fly(!a.rigid)?;
     let rigid = if a.rigid || a.no_compare {
         None
     } else {
         Some(fly(false)?)
+    };
+    let static_elastic = match &rigid {
+        Some(r) => {
+            let s = fly_with(
+                &crate::decomposition::static_elastic_options(&flight_options(&a.flight, true)),
+                "static-aeroelastic reference flight",
+            )?;
+            crate::decomposition::attach(&mut trajectory, &s, r).map_err(Error::Run)?;
+            Some(s)
+        }
+        None => None,
     };
     let summary = crate::summary::summarize(&trajectory, rigid.as_ref());
     Ok(RunResult {
@@ -545,6 +560,7 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
         profile,
         trajectory,
         rigid,
+        static_elastic,
         summary,
     })
 }
@@ -635,8 +651,23 @@ pub fn table_rows(
             crate::flight::fly(vehicle, Some(&p), &o)
                 .map_err(|e| Error::Run(format!("trail {letter}: {e}")))
         };
-        let (flex, rigid) = (fly(true)?, fly(false)?);
+        let (mut flex, rigid) = (fly(true)?, fly(false)?);
+        let stat = {
+            let o = crate::decomposition::static_elastic_options(
+                &crate::flight::FlightOptions::default(),
+            );
+            crate::flight::fly(vehicle, Some(&p), &o)
+                .map_err(|e| Error::Run(format!("trail {letter}: static-elastic: {e}")))?
+        };
+        crate::decomposition::attach(&mut flex, &stat, &rigid)
+            .map_err(|e| Error::Run(format!("trail {letter}: {e}")))?;
         let s = crate::summary::summarize(&flex, Some(&rigid));
+        let d = flex.decomposition.as_ref().expect("attached");
+        let paper = report::PAPER_ELASTIC_FIGURES
+            .iter()
+            .find(|x| x.0 == letter)
+            .copied()
+            .unwrap_or((letter, None, "-"));
         // the paper lists the peak of one sign (F and G: "about +-300,000 / +-500,000"):
         // compare the peak of the paper's sign, and show the other
         let signed = |sign: f64| {
@@ -683,6 +714,17 @@ pub fn table_rows(
                 .map(|r| r.value / FT_LBF)
                 .unwrap_or(0.0),
             dynamic_amplification: s.dynamic_amplification.unwrap_or(0.0),
+            static_aeroelastic_factor: d.static_aeroelastic_factor,
+            dynamic_amplification_factor: d.dynamic_amplification,
+            dynamic_fraction_at_peak: if d.peak.parts.flexible_n_m != 0.0 {
+                d.peak.parts.dynamic_increment_n_m / d.peak.parts.flexible_n_m
+            } else {
+                0.0
+            },
+            local_dynamic_amplification: paper
+                .1
+                .and_then(|t| d.local_dynamic_amplification(t, 1.0)),
+            paper_elastic_figure: paper.2.into(),
         });
     }
     Ok(rows)

@@ -15,7 +15,7 @@
 //! - mode i: M_i (q_i'' + 2 z_i w_i q_i' + w_i^2 q_i) + sum m_k phi_ik (v' + d_k theta'' + y_k'')
 //!   = Q_i - u theta' sum m_k phi_ik + theta'^2 (M_i q_i + sum m_k phi_ik y_k)
 //! - slosh k: m_k (v' + d_k theta'' + y_k'') + c_k xi_k' + k_k xi_k
-//!   = -m_k g cos(theta) - m_k u theta' + theta'^2 m_k y_k
+//!   = -m_k g cos(theta) - m_k u theta' + theta'^2 m_k y_k + m_k a_x sum phi_i'(s_k) q_i
 //!
 //! The terms in S1, J2 and theta'^2 are the exact rotational kinematics of the modelled
 //! points: with them, total momentum and energy are conserved to round-off when the
@@ -111,6 +111,12 @@ pub struct ModelOptions {
     /// With `flexible`: the slosh masses free (false freezes them alone, at their neutral
     /// positions).
     pub slosh: bool,
+    /// With `flexible`: the static-aeroelastic reference. The free bending modes and slosh
+    /// masses are held in static equilibrium at every instant under the instantaneous
+    /// loads (modal inertia and damping dropped, K q = Q(q) solved each evaluation) instead
+    /// of integrated; see [`crate::static_elastic`]. [`crate::flight::fly`] honours it;
+    /// [`Model::evaluate`] itself always evaluates the dynamic equations.
+    pub static_aeroelastic: bool,
     /// Gravity model.
     pub gravity: Gravity,
     /// Aerodynamic forces on.
@@ -134,6 +140,7 @@ impl Default for ModelOptions {
             flexible: true,
             bending: true,
             slosh: true,
+            static_aeroelastic: false,
             gravity: Gravity::InverseSquare,
             aerodynamics: true,
             thrust: true,
@@ -231,6 +238,8 @@ pub struct Properties {
     pub slosh_slope: [[f64; MAX_MODES]; MAX_TANKS],
     /// Interpolation: the two snapshots' indices and the weight of the second.
     pub weight: f64,
+    /// Number of tanks (slosh masses), free or frozen.
+    pub riding_tanks: usize,
 }
 
 /// (1 - f) a + f b: the interpolation between snapshots.
@@ -259,6 +268,7 @@ pub fn properties(v: &Vehicle, t: f64) -> (Properties, &Snapshot, &Snapshot) {
         slosh_phi: [[0.0; MAX_MODES]; MAX_TANKS],
         slosh_slope: [[0.0; MAX_MODES]; MAX_TANKS],
         weight: f,
+        riding_tanks: a.slosh.len(),
     };
     for i in 0..n {
         p.omega[i] = lerp(a.frequency_rad_s[i], b.frequency_rad_s[i], f);
@@ -451,11 +461,16 @@ impl<'a> Model<'a> {
             ug += p.gimbal[i][0] * q(i);
             sigma += p.gimbal[i][1] * q(i);
         }
+        // the slosh masses that move with the modes: the free ones, and with the bending free
+        // and the slosh frozen, the frozen ones riding with the structure (xi_k = 0)
+        let nt = if n > 0 { p.riding_tanks } else { ns };
         let mut y = [0.0; MAX_TANKS];
         let mut yd = [0.0; MAX_TANKS];
-        for k in 0..ns {
-            y[k] = x[lay.xi(k)];
-            yd[k] = x[lay.xi_dot(k)];
+        for k in 0..nt {
+            if k < ns {
+                y[k] = x[lay.xi(k)];
+                yd[k] = x[lay.xi_dot(k)];
+            }
             for i in 0..n {
                 y[k] += p.slosh_phi[k][i] * q(i);
                 yd[k] += p.slosh_phi[k][i] * qd(i);
@@ -552,10 +567,10 @@ impl<'a> Model<'a> {
             a[(r, r)] = 1.0;
         }
         let mut rhs = Vect::zeros();
-        let s1: f64 = (0..ns).map(|k| p.slosh_mass[k] * y[k]).sum();
-        let s1d: f64 = (0..ns).map(|k| p.slosh_mass[k] * yd[k]).sum();
-        let mut j2: f64 = (0..ns).map(|k| p.slosh_mass[k] * y[k] * y[k]).sum();
-        let mut j2d: f64 = (0..ns).map(|k| 2.0 * p.slosh_mass[k] * y[k] * yd[k]).sum();
+        let s1: f64 = (0..nt).map(|k| p.slosh_mass[k] * y[k]).sum();
+        let s1d: f64 = (0..nt).map(|k| p.slosh_mass[k] * yd[k]).sum();
+        let mut j2: f64 = (0..nt).map(|k| p.slosh_mass[k] * y[k] * y[k]).sum();
+        let mut j2d: f64 = (0..nt).map(|k| 2.0 * p.slosh_mass[k] * y[k] * yd[k]).sum();
         for i in 0..n {
             j2 += p.gen_mass[i] * q(i) * q(i);
             j2d += 2.0 * p.gen_mass[i] * q(i) * qd(i);
@@ -565,23 +580,28 @@ impl<'a> Model<'a> {
         a[(2, 0)] = -s1;
         a[(1, 1)] = m;
         a[(2, 2)] = i0 + j2;
-        for k in 0..ns {
+        for k in 0..nt {
             let mk = p.slosh_mass[k];
             let dk = p.slosh_station[k] - xcg;
             let r = 3 + n + k;
-            a[(1, r)] = mk;
-            a[(r, 1)] = mk;
-            a[(2, r)] = mk * dk;
-            a[(r, 2)] = mk * dk;
-            a[(r, r)] = mk.max(1e-9);
+            let free = k < ns;
+            if free {
+                a[(1, r)] = mk;
+                a[(r, 1)] = mk;
+                a[(2, r)] = mk * dk;
+                a[(r, 2)] = mk * dk;
+                a[(r, r)] = mk.max(1e-9);
+            }
             for i in 0..n {
                 let ph = p.slosh_phi[k][i];
                 a[(1, 3 + i)] += mk * ph;
                 a[(3 + i, 1)] += mk * ph;
                 a[(2, 3 + i)] += mk * dk * ph;
                 a[(3 + i, 2)] += mk * dk * ph;
-                a[(3 + i, r)] = mk * ph;
-                a[(r, 3 + i)] = mk * ph;
+                if free {
+                    a[(3 + i, r)] = mk * ph;
+                    a[(r, 3 + i)] = mk * ph;
+                }
                 for l in 0..n {
                     a[(3 + i, 3 + l)] += mk * ph * p.slosh_phi[k][l];
                 }
@@ -601,7 +621,7 @@ impl<'a> Model<'a> {
             let mut sum_phi = 0.0;
             let mut sum_phi_y = 0.0;
             let mut couple = 0.0;
-            for k in 0..ns {
+            for k in 0..nt {
                 let mk = p.slosh_mass[k];
                 sum_phi += mk * p.slosh_phi[k][i];
                 sum_phi_y += mk * p.slosh_phi[k][i] * y[k];
@@ -619,7 +639,11 @@ impl<'a> Model<'a> {
             let wk = wk2.sqrt();
             let xi = x[lay.xi(k)];
             let xid = x[lay.xi_dot(k)];
-            rhs[3 + n + k] = -2.0 * p.slosh_zeta[k] * wk * mk * xid
+            // the axial specific force's component along the tilted tank's lateral
+            // direction, m_k a_x sigma_k: the reciprocal of the couple m_k a_x phi_i'(s_k) xi_k
+            // on the modes (docs/equations.md, "Slosh coupling")
+            let sigma_k: f64 = (0..n).map(|i| p.slosh_slope[k][i] * q(i)).sum();
+            rhs[3 + n + k] = -2.0 * p.slosh_zeta[k] * wk * mk * xid + mk * ax * sigma_k
                 - mk * wk2 * xi
                 - mk * g * cth
                 - mk * u * thd

@@ -128,6 +128,10 @@ pub struct Sample {
     pub bending_moment_modal_n_m: f64,
     /// Bending moment by force summation at every grid edge (N m).
     pub bending_moment_distribution_n_m: Vec<f64>,
+    /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
+    /// to their tanks (N m, [`crate::static_elastic::slosh_relative_moment`]); zero with the
+    /// slosh frozen.
+    pub slosh_relative_moment_n_m: f64,
 }
 
 /// A flown trajectory.
@@ -153,6 +157,10 @@ pub struct Trajectory {
     pub load_stations_m: Vec<f64>,
     /// The load station of [`Sample::bending_moment_n_m`] (m).
     pub load_station_m: f64,
+    /// The decomposition of the load station's moment into rigid, static-aeroelastic,
+    /// dynamic and slosh parts, when the references were flown and attached
+    /// ([`crate::decomposition::attach`]); `fly` leaves it `None`.
+    pub decomposition: Option<crate::decomposition::Decomposition>,
 }
 
 /// A flight that could not be completed.
@@ -264,6 +272,12 @@ pub fn sample(model: &Model, t: f64, x: &[f64]) -> (Sample, Evaluation) {
         bending_moment_n_m: at(&bm.force_summation_n_m),
         bending_moment_modal_n_m: at(&bm.mode_displacement_n_m),
         bending_moment_distribution_n_m: bm.force_summation_n_m,
+        slosh_relative_moment_n_m: crate::static_elastic::slosh_relative_moment(
+            model,
+            &ev,
+            x,
+            v.load_station_m,
+        ),
     };
     (s, ev)
 }
@@ -299,17 +313,19 @@ pub fn fly(
             "the time limit must be positive".into(),
         ));
     }
-    let model = Model::new(vehicle, profile, o.model);
-    let lay = model.layout;
-    let scales = model.state_scales();
+    // the integrated equations: the model itself, or the rigid states of the
+    // static-aeroelastic reference with its elastic coordinates solved statically
+    let system = crate::static_elastic::FlightSystem::new(Model::new(vehicle, profile, o.model));
+    let lay = system.model.layout;
+    let scales = system.state_scales();
     let tol = Tolerances {
         relative: o.relative_tolerance,
         absolute: scales.iter().map(|s| s * o.absolute_tolerance).collect(),
         min_step_s: o.min_step_s,
         max_step_s: o.max_step_s,
     };
-    let mut integ = Integrator::new(lay.len(), tol, 1e-3);
-    let mut x = model.initial_state();
+    let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3);
+    let mut x = system.initial_state();
     let mut t = 0.0;
     let dt = 1.0 / o.sample_rate_hz;
     let end_time = if o.model.thrust {
@@ -322,7 +338,7 @@ pub fn fly(
         _ => None,
     };
     let mut samples = Vec::with_capacity((end_time * o.sample_rate_hz) as usize + 2);
-    samples.push(sample(&model, t, &x).0);
+    samples.push(system.sample(t, &x).0);
     // Adaptive steps of their own size; the samples are read off the dense output.
     let tv = vehicle.control.vertical_until_s;
     let mut xs = vec![0.0; x.len()];
@@ -334,7 +350,7 @@ pub fn fly(
         } else {
             end_time
         };
-        integ.step(&model, &mut t, &mut x, limit)?;
+        integ.step(&system, &mut t, &mut x, limit)?;
         loop {
             let ts = (k as f64 * dt).min(end_time);
             if ts > t + 1e-12 {
@@ -345,8 +361,8 @@ pub fn fly(
             } else {
                 integ.interpolate(ts, &mut xs);
             }
-            let (s, ev) = sample(&model, ts, &xs);
-            check_divergence(vehicle, &lay, &xs, &ev, ts)?;
+            let (s, ev, full) = system.sample(ts, &xs);
+            check_divergence(vehicle, &lay, &full, &ev, ts)?;
             let z = s.altitude_m;
             samples.push(s);
             k += 1;
@@ -375,6 +391,7 @@ pub fn fly(
         stats: integ.stats,
         load_stations_m: vehicle.grid.edges.clone(),
         load_station_m: vehicle.load_station_m,
+        decomposition: None,
     })
 }
 

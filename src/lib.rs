@@ -21,6 +21,7 @@
 pub mod atmosphere;
 pub mod cli;
 pub mod control;
+pub mod decomposition;
 pub mod dynamics;
 pub mod ensemble;
 pub mod error;
@@ -30,6 +31,7 @@ pub mod integrate;
 pub mod loads;
 pub mod record;
 pub mod report;
+pub mod static_elastic;
 pub mod summary;
 pub mod synth;
 pub mod table;

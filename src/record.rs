@@ -152,6 +152,21 @@ pub mod paths {
     pub const BENDING_MOMENT_MODAL: &str = "plots/loads/bending_moment/mode_displacement";
     /// Bending moment at the load station, rigid comparison (N m).
     pub const BENDING_MOMENT_RIGID: &str = "plots/loads/bending_moment/rigid";
+    /// Bending moment at the load station, static-aeroelastic reference (N m).
+    pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/static_elastic";
+    /// The dynamic increment at the load station, M_flex - M_static-elastic, and its
+    /// envelope (N m).
+    pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
+    /// The dynamic increment M_flex - M_static-elastic (N m).
+    pub const DYNAMIC_INCREMENT_VALUE: &str = "plots/loads/dynamic_increment/value";
+    /// Its envelope, + (N m).
+    pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: &str =
+        "plots/loads/dynamic_increment/envelope_upper";
+    /// Its envelope, - (N m).
+    pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: &str =
+        "plots/loads/dynamic_increment/envelope_lower";
+    /// The slosh contribution to the station moment (N m).
+    pub const SLOSH_MOMENT: &str = "plots/loads/dynamic_increment/slosh";
     /// Attitude.
     pub const ATTITUDE: &str = "plots/control/attitude";
     /// Attitude theta (deg).

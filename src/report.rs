@@ -528,10 +528,41 @@ pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> S
     if let (Some(r), Some(amp)) = (s.rigid_peak_bending_moment_n_m, s.dynamic_amplification) {
         let _ = writeln!(
             o,
-            "  rigid vehicle: {} {mu} at {:.1} s; dynamic amplification {:+.1} %",
+            "  rigid vehicle: {} {mu} at {:.1} s; flexible/rigid {:+.1} % (static and dynamic)",
             mo(r.value),
             r.time_s,
             100.0 * amp
+        );
+    }
+    if let Some(d) = &s.decomposition {
+        let p = &d.peak;
+        let _ = writeln!(
+            o,
+            "  static-aeroelastic reference: {} {mu} at {:.1} s; static aeroelastic factor {:.4}, dynamic amplification {:.4}",
+            mo(d.peak_static_elastic_n_m.value),
+            d.peak_static_elastic_n_m.time_s,
+            d.static_aeroelastic_factor,
+            d.dynamic_amplification
+        );
+        let _ = writeln!(
+            o,
+            "  the peak at {:.1} s: rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %) {mu}",
+            p.parts.time_s,
+            mo(p.parts.rigid_n_m),
+            100.0 * p.rigid_fraction,
+            mo(p.parts.static_aeroelastic_increment_n_m),
+            100.0 * p.static_aeroelastic_fraction,
+            mo(p.parts.dynamic_modal_increment_n_m),
+            100.0 * p.dynamic_modal_fraction,
+            mo(p.parts.slosh_n_m),
+            100.0 * p.slosh_fraction
+        );
+        let _ = writeln!(
+            o,
+            "  dynamic increment (flexible - static-elastic): peak {} {mu} at {:.1} s ({:.1} % of the peak)",
+            mo(d.peak_dynamic_increment_n_m.value),
+            d.peak_dynamic_increment_n_m.time_s,
+            100.0 * d.peak_dynamic_increment_fraction
         );
     }
     if !s.peak_modal_m.is_empty() {
@@ -603,9 +634,32 @@ pub struct TableRow {
     pub opposite_bending_moment_ft_lb: f64,
     /// Program: the rigid vehicle's peak (ft-lb).
     pub rigid_bending_moment_ft_lb: f64,
-    /// Program: dynamic amplification.
+    /// Program: flexible/rigid less one, peak|M_flex| / peak|M_rigid| - 1 (the whole
+    /// elastic increment, static and dynamic; the name is historical).
     pub dynamic_amplification: f64,
+    /// Program: static aeroelastic factor peak|M_static-elastic| / peak|M_rigid|.
+    pub static_aeroelastic_factor: f64,
+    /// Program: dynamic amplification peak|M_flex| / peak|M_static-elastic|.
+    pub dynamic_amplification_factor: f64,
+    /// Program: the dynamic increment M_flex - M_static-elastic at the flexible peak, as a
+    /// fraction of the peak.
+    pub dynamic_fraction_at_peak: f64,
+    /// Program: the local dynamic amplification max|M_flex| / max|M_static-elastic| within
+    /// 1 s of the time the paper quotes a figure for (D 82 s, E 80 s), if it does.
+    pub local_dynamic_amplification: Option<f64>,
+    /// The paper's figure of the elastic response for this trail, in its words.
+    pub paper_elastic_figure: String,
 }
+
+/// The seed paper's statements on the elastic response per trail: (trail, time the
+/// statement refers to (s), what it says).
+pub const PAPER_ELASTIC_FIGURES: [(&str, Option<f64>, &str); 5] = [
+    ("C", None, "-"),
+    ("D", Some(82.0), "8-10 % amplif., after max load"),
+    ("E", Some(80.0), "about 30 % locally at 80 s"),
+    ("F", None, "-"),
+    ("G", None, "elastic modes about 3 % of peak"),
+];
 
 /// The table as text, in the paper's units.
 pub fn format_table(rows: &[TableRow]) -> String {
@@ -639,6 +693,29 @@ pub fn format_table(rows: &[TableRow]) -> String {
             r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb,
             100.0 * r.dynamic_amplification,
             r.opposite_bending_moment_ft_lb
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\nWhere the load comes from (flexible/rigid = static aeroelastic factor x dynamic amplification)"
+    );
+    let _ = writeln!(
+        o,
+        "{:<6} {:>13} {:>13} {:>13} {:>15} {:>14}   paper",
+        "trail", "flex/rigid", "static fact.", "dyn. amplif.", "dyn. at peak", "dyn. local"
+    );
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "{:<6} {:>13.4} {:>13.4} {:>13.4} {:>14.1}% {:>14}   {}",
+            r.trail,
+            1.0 + r.dynamic_amplification,
+            r.static_aeroelastic_factor,
+            r.dynamic_amplification_factor,
+            100.0 * r.dynamic_fraction_at_peak,
+            r.local_dynamic_amplification
+                .map_or("-".into(), |x| format!("{x:.4}")),
+            r.paper_elastic_figure
         );
     }
     o

@@ -76,7 +76,10 @@ pub struct FlightSummary {
     pub peak_slosh_m: Vec<f64>,
     /// Peak of the bending moment anywhere along the body (N m) and its station (m).
     pub envelope_peak_n_m: (f64, f64),
-    /// Dynamic amplification peak|BM_flexible| / peak|BM_rigid| - 1 (with a rigid run).
+    /// Flexible over rigid less one, peak|BM_flexible| / peak|BM_rigid| - 1 (with a rigid
+    /// run): the whole elastic increment, static and dynamic. Named before the
+    /// static-aeroelastic reference existed and kept for compatibility; it is mostly the
+    /// static offset. The dynamic part alone is `decomposition.dynamic_amplification`.
     pub dynamic_amplification: Option<f64>,
     /// Peak bending moment of the rigid comparison (N m).
     pub rigid_peak_bending_moment_n_m: Option<Peak>,
@@ -84,6 +87,9 @@ pub struct FlightSummary {
     pub integration_steps: usize,
     /// Derivative evaluations.
     pub derivative_evaluations: usize,
+    /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
+    /// references were flown ([`crate::decomposition`]).
+    pub decomposition: Option<crate::decomposition::Decomposition>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -165,6 +171,7 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         rigid_peak_bending_moment_n_m: rigid_bm,
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,
+        decomposition: t.decomposition.clone(),
     }
 }
 
@@ -183,6 +190,10 @@ pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
     o.push_str(",bending_moment_n_m,bending_moment_modal_n_m");
     if rigid.is_some() {
         o.push_str(",bending_moment_rigid_n_m");
+    }
+    let dec = t.decomposition.as_ref();
+    if dec.is_some() {
+        o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
     }
     o.push('\n');
     for (j, s) in t.samples.iter().enumerate() {
@@ -225,6 +236,23 @@ pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
                     let _ = write!(o, ",{}", rs.bending_moment_n_m);
                 }
                 _ => o.push(','),
+            }
+        }
+        if let Some(d) = dec {
+            match d.series.get(j) {
+                Some(p) => {
+                    let _ = write!(
+                        o,
+                        ",{},{},{},{},{},{}",
+                        p.static_elastic_n_m,
+                        p.static_aeroelastic_increment_n_m,
+                        p.dynamic_modal_increment_n_m,
+                        p.slosh_n_m,
+                        p.dynamic_increment_n_m,
+                        d.dynamic_increment_envelope_n_m[j]
+                    );
+                }
+                None => o.push_str(",,,,,,"),
             }
         }
         o.push('\n');

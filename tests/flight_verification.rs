@@ -184,24 +184,47 @@ fn ramp_profile(top_m: f64, top_speed: f64) -> WindProfile {
     .unwrap()
 }
 
-/// Peak wind-induced bending moments (flexible, rigid) of a flight through a slow ramp of
-/// wind: the moment minus that of the same vehicle in calm air, sample by sample. With
-/// `slosh` false the slosh masses are frozen in the flexible flight (bending alone).
-fn ramp_increments(v: &Vehicle, top_speed: f64, slosh: bool) -> (f64, f64) {
-    let p = ramp_profile(18_000.0, top_speed);
-    let increment = |flexible: bool| {
-        let mut o = FlightOptions::default();
-        o.model.flexible = flexible;
-        o.model.slosh = slosh;
-        o.time_limit_s = 85.0;
-        let (w, c) = (fly(v, Some(&p), &o).unwrap(), fly(v, None, &o).unwrap());
-        w.samples
-            .iter()
-            .zip(&c.samples)
-            .map(|(a, b)| a.bending_moment_n_m - b.bending_moment_n_m)
-            .fold(0.0, |m: f64, x| if x.abs() > m.abs() { x } else { m })
-    };
-    (increment(true), increment(false))
+/// The static aeroelastic factor and the dynamic amplification of a flight through `p`
+/// (the peaks of the flexible flight, its static-aeroelastic reference and its rigid
+/// comparison at the load station), to 85 s. With `slosh` false the slosh masses are
+/// frozen in the flexible flights (bending alone).
+fn factors(v: &Vehicle, p: &WindProfile, slosh: bool) -> (f64, f64) {
+    let mut o = FlightOptions::default();
+    o.model.slosh = slosh;
+    o.time_limit_s = 85.0;
+    let (f, _, _) = lvwind::decomposition::fly_decomposed(v, Some(p), &o).unwrap();
+    let d = f.decomposition.unwrap();
+    (d.static_aeroelastic_factor, d.dynamic_amplification)
+}
+
+/// A wind growing linearly from `speed_bottom` at `bottom_m` to `speed_top` at `top_m`,
+/// constant below and above, to 18 km.
+fn ramp_between(bottom_m: f64, top_m: f64, speed_bottom: f64, speed_top: f64) -> WindProfile {
+    let mut h = vec![0.0, bottom_m];
+    let n = 200;
+    for i in 1..=n {
+        h.push(bottom_m + (top_m - bottom_m) * i as f64 / n as f64);
+    }
+    if top_m < 18_000.0 {
+        h.push(18_000.0);
+    }
+    let (e, no): (Vec<f64>, Vec<f64>) = h
+        .iter()
+        .map(|&z| {
+            let w = ((z - bottom_m) / (top_m - bottom_m)).clamp(0.0, 1.0);
+            components_from_direction(speed_bottom + w * (speed_top - speed_bottom), 270.0)
+        })
+        .unzip();
+    WindProfile::from_components(
+        ProfileMetadata {
+            name: "ramp".into(),
+            ..Default::default()
+        },
+        h,
+        e,
+        no,
+    )
+    .unwrap()
 }
 
 /// The booster with its bending stiffness multiplied by `k` (and re-prepared).
@@ -215,34 +238,44 @@ fn stiffened(k: f64) -> Vehicle {
 }
 
 #[test]
-fn quasi_static_limit_flexible_equals_rigid() {
-    // A wind growing very slowly excites no dynamics: the flexible/rigid ratio of the
-    // wind-induced moment must not depend on how slowly it grows.
+fn quasi_static_limit_flexible_equals_static_elastic() {
+    // The same 36 m/s of wind change at two time scales: grown over 18 km (0.002 1/s, some
+    // 50 s of flight) and over 30 m at 9 km (about 0.1 s, a fraction of the first mode's
+    // 0.45 s period). The slow one excites no dynamics: the flexible flight's peak equals
+    // its static-aeroelastic reference's within 1 %, while the static factor keeps the
+    // bent vehicle's extra load (about 1.10). The fast one rings the first mode: a clearly
+    // larger dynamic amplification, so this comparison can fail.
     let v = booster();
-    let (bf, br) = ramp_increments(&v, 36.0, true); // 0.002 1/s
-    let (bf2, br2) = ramp_increments(&v, 18.0, true); // 0.001 1/s
-    let (r1, r2) = (bf / br, bf2 / br2);
-    eprintln!("flexible/rigid wind-induced moment: {r1:.5} at 0.002 1/s, {r2:.5} at 0.001 1/s");
-    assert!(
-        (r1 - r2).abs() < 0.005,
-        "flexible/rigid {r1} at 0.002 1/s but {r2} at 0.001 1/s"
+    let slow = ramp_profile(18_000.0, 36.0);
+    let fast = ramp_between(9_000.0, 9_030.0, 0.0, 36.0);
+    let (saf, da) = factors(&v, &slow, true);
+    let (saf_fast, da_fast) = factors(&v, &fast, true);
+    eprintln!(
+        "slow ramp: static factor {saf:.4}, dynamic amplification {da:.4}; \
+         fast ramp: {saf_fast:.4}, {da_fast:.4}"
     );
-    // What remains is static aeroelasticity (measured 1.095 for this 2 Hz booster): the
-    // bent vehicle carries more angle of attack at the nose and turns its thrust with the
-    // tail. A static deflection is proportional to the compliance, so the offset of the
-    // bending alone (slosh frozen) must fall as 1/EI when the structure is stiffened, and
-    // for a vehicle ten times stiffer the flexible and rigid moments agree within MODEL.md's
-    // 2 %.
-    let offset = |v: &Vehicle| {
-        let (f, r) = ramp_increments(v, 36.0, false);
-        f / r - 1.0
-    };
+    assert!(
+        (da - 1.0).abs() < 0.01,
+        "slowly varying wind: dynamic amplification {da}"
+    );
+    assert!(
+        (1.05..1.15).contains(&saf),
+        "slowly varying wind: static aeroelastic factor {saf}, not near 1.10"
+    );
+    assert!(
+        da_fast - 1.0 > 0.03 && da_fast - 1.0 > 3.0 * (da - 1.0).abs(),
+        "a 36 m/s change over 30 m: dynamic amplification {da_fast} (slow {da})"
+    );
+    // The static offset is a static deflection, proportional to the compliance: for the
+    // bending alone (slosh frozen) it falls as 1/EI when the structure is stiffened, and a
+    // vehicle ten times stiffer is within MODEL.md's 2 % of rigid.
+    let offset = |v: &Vehicle| factors(v, &slow, false).0 - 1.0;
     let (e1, e4, e10) = (
         offset(&v),
         offset(&stiffened(4.0)),
         offset(&stiffened(10.0)),
     );
-    eprintln!("bending-only offset: {e1:.5} (EI), {e4:.5} (4 EI), {e10:.5} (10 EI)");
+    eprintln!("bending-only static offset: {e1:.5} (EI), {e4:.5} (4 EI), {e10:.5} (10 EI)");
     assert!(e1 > 0.0, "the elastic offset {e1} should add load");
     for (k, e) in [(4.0, e4), (10.0, e10)] {
         let scale = e1 / e;
@@ -251,12 +284,7 @@ fn quasi_static_limit_flexible_equals_rigid() {
             "stiffness x{k}: the offset fell by {scale:.2}, not by about {k}"
         );
     }
-    let stiff = stiffened(10.0);
-    let (sf, sr) = ramp_increments(&stiff, 36.0, true);
-    assert!(
-        (sf / sr - 1.0).abs() < 0.02,
-        "ten times stiffer: flexible {sf} vs rigid {sr}"
-    );
+    assert!(e10.abs() < 0.02, "ten times stiffer: static offset {e10}");
 }
 
 #[test]

@@ -161,8 +161,18 @@ pub struct FlightPeaks {
     pub peak_alpha_total_rad: f64,
     /// Peak bending moment of the rigid comparison (N m), with `--rigid-compare`.
     pub rigid_peak_bending_moment_n_m: Option<f64>,
-    /// Dynamic amplification |M_flex| / |M_rigid| - 1, with `--rigid-compare`.
+    /// Flexible over rigid less one, |M_flex| / |M_rigid| - 1, with `--rigid-compare`: the
+    /// whole elastic increment, static and dynamic (the name is historical).
     pub dynamic_amplification: Option<f64>,
+    /// Peak bending moment of the static-aeroelastic reference (N m), with `--rigid-compare`.
+    pub static_elastic_peak_bending_moment_n_m: Option<f64>,
+    /// Static aeroelastic factor |M_static-elastic| / |M_rigid|, with `--rigid-compare`.
+    pub static_aeroelastic_factor: Option<f64>,
+    /// Dynamic amplification |M_flex| / |M_static-elastic|, with `--rigid-compare`.
+    pub dynamic_amplification_factor: Option<f64>,
+    /// Peak of the dynamic increment M_flex - M_static-elastic at the station (N m), with
+    /// `--rigid-compare`.
+    pub peak_dynamic_increment_n_m: Option<f64>,
 }
 
 /// One flight of a batch: its profile and its peaks, or why it failed.
@@ -193,11 +203,18 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
     let profile = path_key(path);
     let run = || -> std::result::Result<FlightPeaks, String> {
         let p = crate::wind::load_profile(path).map_err(|e| format!("bad profile: {e}"))?;
-        let t = fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
+        let mut t =
+            fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
         let r = match &settings.rigid {
             Some(o) => Some(fly(vehicle, Some(&p), o).map_err(|e| describe(&e, "rigid"))?),
             None => None,
         };
+        if let Some(r) = &r {
+            // with the rigid comparison, the static-aeroelastic reference and the decomposition
+            let so = crate::decomposition::static_elastic_options(&settings.flight);
+            let st = fly(vehicle, Some(&p), &so).map_err(|e| describe(&e, "static-elastic"))?;
+            crate::decomposition::attach(&mut t, &st, r)?;
+        }
         let s = crate::summary::summarize(&t, r.as_ref());
         Ok(FlightPeaks {
             stop: s.stop,
@@ -211,6 +228,19 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
             peak_alpha_total_rad: s.peak_alpha_total_rad.value,
             rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
             dynamic_amplification: s.dynamic_amplification,
+            static_elastic_peak_bending_moment_n_m: s
+                .decomposition
+                .as_ref()
+                .map(|d| d.peak_static_elastic_n_m.value),
+            static_aeroelastic_factor: s
+                .decomposition
+                .as_ref()
+                .map(|d| d.static_aeroelastic_factor),
+            dynamic_amplification_factor: s.decomposition.as_ref().map(|d| d.dynamic_amplification),
+            peak_dynamic_increment_n_m: s
+                .decomposition
+                .as_ref()
+                .map(|d| d.peak_dynamic_increment_n_m.value),
         })
     };
     let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {

@@ -22,7 +22,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The columns of `batch.csv`.
-pub const COLUMNS: [&str; 14] = [
+pub const COLUMNS: [&str; 18] = [
     "profile",
     "status",
     "error",
@@ -37,6 +37,10 @@ pub const COLUMNS: [&str; 14] = [
     "peak_alpha_total_rad",
     "rigid_peak_bending_moment_n_m",
     "dynamic_amplification",
+    "static_elastic_peak_bending_moment_n_m",
+    "static_aeroelastic_factor",
+    "dynamic_amplification_factor",
+    "peak_dynamic_increment_n_m",
 ];
 
 /// The format tag of `batch.json`.
@@ -114,6 +118,10 @@ pub fn rows_csv(rows: &[FlightRow]) -> String {
                 num(p.peak_alpha_total_rad),
                 opt(p.rigid_peak_bending_moment_n_m),
                 opt(p.dynamic_amplification),
+                opt(p.static_elastic_peak_bending_moment_n_m),
+                opt(p.static_aeroelastic_factor),
+                opt(p.dynamic_amplification_factor),
+                opt(p.peak_dynamic_increment_n_m),
             ],
             Err(e) => {
                 let mut v = vec![r.profile.clone(), "failed".into(), e.clone()];
@@ -183,6 +191,10 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                 peak_alpha_total_rad: number(11)?,
                 rigid_peak_bending_moment_n_m: optional(12)?,
                 dynamic_amplification: optional(13)?,
+                static_elastic_peak_bending_moment_n_m: optional(14)?,
+                static_aeroelastic_factor: optional(15)?,
+                dynamic_amplification_factor: optional(16)?,
+                peak_dynamic_increment_n_m: optional(17)?,
             }),
             "failed" => Err(field(2).to_string()),
             s => {
@@ -469,6 +481,10 @@ mod tests {
                     peak_alpha_total_rad: 1e-7,
                     rigid_peak_bending_moment_n_m: None,
                     dynamic_amplification: Some(-0.006),
+                    static_elastic_peak_bending_moment_n_m: Some(-512_000.25),
+                    static_aeroelastic_factor: Some(1.0987654321),
+                    dynamic_amplification_factor: None,
+                    peak_dynamic_increment_n_m: Some(1e-3),
                 })
             } else {
                 Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())

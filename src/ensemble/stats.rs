@@ -39,7 +39,7 @@ enum Kind {
 }
 
 /// The quantities, in the order of the tables.
-pub const QUANTITIES: [PeakQuantity; 5] = [
+pub const QUANTITIES: [PeakQuantity; 7] = [
     PeakQuantity {
         key: "peak_bending_moment_n_m",
         label: "peak bending moment at the station",
@@ -66,9 +66,21 @@ pub const QUANTITIES: [PeakQuantity; 5] = [
     },
     PeakQuantity {
         key: "dynamic_amplification",
-        label: "dynamic amplification",
+        label: "flexible/rigid - 1 (static and dynamic)",
         kind: Kind::Fraction,
         value: |p| p.dynamic_amplification,
+    },
+    PeakQuantity {
+        key: "static_aeroelastic_factor",
+        label: "static aeroelastic factor - 1",
+        kind: Kind::Fraction,
+        value: |p| p.static_aeroelastic_factor.map(|x| x - 1.0),
+    },
+    PeakQuantity {
+        key: "dynamic_amplification_factor",
+        label: "dynamic amplification - 1",
+        kind: Kind::Fraction,
+        value: |p| p.dynamic_amplification_factor.map(|x| x - 1.0),
     },
 ];
 

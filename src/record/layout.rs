@@ -38,6 +38,11 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
         ts("bending modes: q_i (mm at the nose)", paths::MODES).into(),
         ts("slosh: xi_k (mm)", paths::SLOSH_PLOTS).into(),
         Tabs::new([
+            ts(
+                "loads: dynamic increment M_flex - M_static-elastic (N m)",
+                paths::DYNAMIC_INCREMENT,
+            )
+            .into(),
             ts("angles of attack (deg)", paths::ANGLES_OF_ATTACK).into(),
             ts("q alpha (Pa deg)", paths::Q_ALPHA).into(),
             ts("wind at the vehicle (m/s)", paths::WIND_AT_VEHICLE).into(),

@@ -166,6 +166,47 @@ fn time_series<'a>(
             Box::new(|s| s.bending_moment_n_m),
         );
     }
+    if let Some(d) = &flight.decomposition {
+        // the decomposition's series, one value per common sample
+        let n = d.series.len();
+        let fs = &f[..n.min(f.len())];
+        let at = move |s: &Sample| fs.partition_point(|x| x.time_s < s.time_s).min(n - 1);
+        add(
+            paths::BENDING_MOMENT_STATIC_ELASTIC,
+            format!("M at {station:.1} m, static-aeroelastic reference (N m)"),
+            0x2ca02c,
+            fs,
+            Box::new(move |s| d.series[at(s)].static_elastic_n_m),
+        );
+        add(
+            paths::DYNAMIC_INCREMENT_VALUE,
+            "dynamic increment M_flex - M_static-elastic (N m)".into(),
+            0xd62728,
+            fs,
+            Box::new(move |s| d.series[at(s)].dynamic_increment_n_m),
+        );
+        add(
+            paths::DYNAMIC_INCREMENT_ENVELOPE_UPPER,
+            "its envelope, + (N m)".into(),
+            0x7f7f7f,
+            fs,
+            Box::new(move |s| d.dynamic_increment_envelope_n_m[at(s)]),
+        );
+        add(
+            paths::DYNAMIC_INCREMENT_ENVELOPE_LOWER,
+            "its envelope, - (N m)".into(),
+            0x7f7f7f,
+            fs,
+            Box::new(move |s| -d.dynamic_increment_envelope_n_m[at(s)]),
+        );
+        add(
+            paths::SLOSH_MOMENT,
+            "slosh contribution (N m)".into(),
+            0x9467bd,
+            fs,
+            Box::new(move |s| d.series[at(s)].slosh_n_m),
+        );
+    }
     add(
         paths::THETA,
         "theta (deg)".into(),

@@ -1,0 +1,333 @@
+//! Where the load comes from: the bending moment at the load station of a flexible flight
+//! split into the moment of the rigid vehicle, the static-aeroelastic increment, the dynamic
+//! (modal) increment and the slosh contribution, from three flights of the same vehicle
+//! through the same wind: the flexible flight, its static-aeroelastic reference (elastic and
+//! slosh freedoms in static equilibrium, [`crate::static_elastic`]) and the rigid
+//! comparison (both frozen).
+//!
+//! With M_f, M_s, M_r the station moments of the three flights at the same time and S_f,
+//! S_s the parts of M_f and M_s carried by the slosh masses' motion relative to their tanks
+//! ([`crate::flight::Sample::slosh_relative_moment_n_m`]; S_r = 0):
+//!
+//! - rigid: M_r;
+//! - static-aeroelastic increment: M_s - S_s - M_r (the bent vehicle's extra aerodynamic
+//!   and thrust load, in equilibrium);
+//! - dynamic (modal) increment: (M_f - M_s) - (S_f - S_s) (the bending modes' vibration);
+//! - slosh contribution: S_f (the liquid's relative motion, static and dynamic);
+//!
+//! which add up to M_f exactly. The dynamic increment of the whole response is
+//! M_f - M_s (modal and slosh dynamics together). Two ratios of peaks (each flight's own
+//! peak |M| at the station): the static-aeroelastic factor peak|M_s| / peak|M_r| and the
+//! dynamic amplification peak|M_f| / peak|M_s|. `docs/equations.md` relates them to the
+//! seed paper's figures.
+
+use crate::flight::{Sample, Trajectory};
+use crate::summary::Peak;
+use serde::Serialize;
+
+/// The parts of the station moment at one instant (N m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Parts {
+    /// Time t (s).
+    pub time_s: f64,
+    /// Flexible flight's moment M_f (N m).
+    pub flexible_n_m: f64,
+    /// Static-aeroelastic reference's moment M_s (N m).
+    pub static_elastic_n_m: f64,
+    /// Rigid comparison's moment M_r (N m).
+    pub rigid_n_m: f64,
+    /// Static-aeroelastic increment M_s - S_s - M_r (N m).
+    pub static_aeroelastic_increment_n_m: f64,
+    /// Dynamic (modal) increment (M_f - M_s) - (S_f - S_s) (N m).
+    pub dynamic_modal_increment_n_m: f64,
+    /// Slosh contribution S_f (N m).
+    pub slosh_n_m: f64,
+    /// Dynamic increment of the whole response M_f - M_s (N m).
+    pub dynamic_increment_n_m: f64,
+}
+
+impl Parts {
+    /// The parts at one instant from the three flights' samples at that instant.
+    pub fn of(flexible: &Sample, static_elastic: &Sample, rigid: &Sample) -> Parts {
+        let (mf, ms, mr) = (
+            flexible.bending_moment_n_m,
+            static_elastic.bending_moment_n_m,
+            rigid.bending_moment_n_m,
+        );
+        let (sf, ss) = (
+            flexible.slosh_relative_moment_n_m,
+            static_elastic.slosh_relative_moment_n_m,
+        );
+        Parts {
+            time_s: flexible.time_s,
+            flexible_n_m: mf,
+            static_elastic_n_m: ms,
+            rigid_n_m: mr,
+            static_aeroelastic_increment_n_m: ms - ss - mr,
+            dynamic_modal_increment_n_m: (mf - ms) - (sf - ss),
+            slosh_n_m: sf,
+            dynamic_increment_n_m: mf - ms,
+        }
+    }
+
+    /// The sum rigid + static increment + dynamic (modal) increment + slosh (N m): M_f.
+    pub fn sum_n_m(&self) -> f64 {
+        self.rigid_n_m
+            + self.static_aeroelastic_increment_n_m
+            + self.dynamic_modal_increment_n_m
+            + self.slosh_n_m
+    }
+}
+
+/// The decomposition of the flexible flight's peak, at its time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PeakParts {
+    /// Altitude of the flexible flight at the peak (m).
+    pub altitude_m: f64,
+    /// The parts at the peak's time.
+    pub parts: Parts,
+    /// Rigid part as a fraction of M_f.
+    pub rigid_fraction: f64,
+    /// Static-aeroelastic increment as a fraction of M_f.
+    pub static_aeroelastic_fraction: f64,
+    /// Dynamic (modal) increment as a fraction of M_f.
+    pub dynamic_modal_fraction: f64,
+    /// Slosh contribution as a fraction of M_f.
+    pub slosh_fraction: f64,
+}
+
+/// The decomposition of a flexible flight's station moment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Decomposition {
+    /// The load station (m from the gimbal).
+    pub load_station_m: f64,
+    /// Static-aeroelastic factor peak|M_s| / peak|M_r|.
+    pub static_aeroelastic_factor: f64,
+    /// Dynamic amplification peak|M_f| / peak|M_s|.
+    pub dynamic_amplification: f64,
+    /// Peak of the flexible flight's moment (N m).
+    pub peak_flexible_n_m: Peak,
+    /// Peak of the static-aeroelastic reference's moment (N m).
+    pub peak_static_elastic_n_m: Peak,
+    /// Peak of the rigid comparison's moment (N m).
+    pub peak_rigid_n_m: Peak,
+    /// The flexible peak decomposed.
+    pub peak: PeakParts,
+    /// Peak of the dynamic increment M_f - M_s (N m) and its time and altitude.
+    pub peak_dynamic_increment_n_m: Peak,
+    /// That peak as a fraction of peak|M_f|.
+    pub peak_dynamic_increment_fraction: f64,
+    /// Samples compared (the three flights' common samples).
+    pub samples: usize,
+    /// The parts at every common sample (not in JSON: timeseries.csv carries them).
+    #[serde(skip)]
+    pub series: Vec<Parts>,
+    /// The envelope of |M_f - M_s| at every common sample (N m): its largest magnitude
+    /// within half a first-mode period either side (not in JSON).
+    #[serde(skip)]
+    pub dynamic_increment_envelope_n_m: Vec<f64>,
+}
+
+fn peak_of(samples: &[Sample], n: usize) -> Peak {
+    let mut best = Peak {
+        value: 0.0,
+        time_s: 0.0,
+        altitude_m: 0.0,
+    };
+    for s in &samples[..n] {
+        if s.bending_moment_n_m.abs() > best.value.abs() {
+            best = Peak {
+                value: s.bending_moment_n_m,
+                time_s: s.time_s,
+                altitude_m: s.altitude_m,
+            };
+        }
+    }
+    best
+}
+
+/// The envelope of `values` at `times`: at each sample the largest |value| within
+/// `half_width(j)` seconds either side.
+pub fn envelope(times: &[f64], values: &[f64], half_width: impl Fn(usize) -> f64) -> Vec<f64> {
+    let n = times.len();
+    (0..n)
+        .map(|j| {
+            let hw = half_width(j);
+            let mut m = values[j].abs();
+            let mut i = j;
+            while i > 0 && times[j] - times[i - 1] <= hw {
+                i -= 1;
+                m = m.max(values[i].abs());
+            }
+            let mut i = j;
+            while i + 1 < n && times[i + 1] - times[j] <= hw {
+                i += 1;
+                m = m.max(values[i].abs());
+            }
+            m
+        })
+        .collect()
+}
+
+/// Decomposes the station moment of `flexible` with its static-aeroelastic reference and
+/// its rigid comparison (same vehicle, wind and sample times). The three are compared over
+/// their common samples (a flight that reached the profile's top a sample earlier ends the
+/// comparison there). Errors name what does not match.
+pub fn decompose(
+    flexible: &Trajectory,
+    static_elastic: &Trajectory,
+    rigid: &Trajectory,
+) -> Result<Decomposition, String> {
+    if (flexible.load_station_m - static_elastic.load_station_m).abs() > 1e-9
+        || (flexible.load_station_m - rigid.load_station_m).abs() > 1e-9
+    {
+        return Err("the three flights have different load stations".into());
+    }
+    let (f, s, r) = (&flexible.samples, &static_elastic.samples, &rigid.samples);
+    let n = f
+        .iter()
+        .zip(s)
+        .zip(r)
+        .take_while(|((a, b), c)| {
+            (a.time_s - b.time_s).abs() < 1e-9 && (a.time_s - c.time_s).abs() < 1e-9
+        })
+        .count();
+    if n == 0 {
+        return Err("the three flights have no common sample times".into());
+    }
+    let series: Vec<Parts> = (0..n).map(|j| Parts::of(&f[j], &s[j], &r[j])).collect();
+    let times: Vec<f64> = series.iter().map(|p| p.time_s).collect();
+    let dynamic: Vec<f64> = series.iter().map(|p| p.dynamic_increment_n_m).collect();
+    let env = envelope(&times, &dynamic, |j| {
+        let f1 = f[j].bending_frequency_hz[0];
+        if f1 > 0.0 {
+            0.5 / f1
+        } else {
+            0.25
+        }
+    });
+    let (pf, ps, pr) = (peak_of(f, n), peak_of(s, n), peak_of(r, n));
+    let jp = f[..n]
+        .iter()
+        .position(|x| x.time_s == pf.time_s)
+        .unwrap_or(0);
+    let at = series[jp];
+    let frac = |x: f64| {
+        if at.flexible_n_m != 0.0 {
+            x / at.flexible_n_m
+        } else {
+            0.0
+        }
+    };
+    let mut pd = Peak {
+        value: 0.0,
+        time_s: 0.0,
+        altitude_m: 0.0,
+    };
+    for (j, p) in series.iter().enumerate() {
+        if p.dynamic_increment_n_m.abs() > pd.value.abs() {
+            pd = Peak {
+                value: p.dynamic_increment_n_m,
+                time_s: p.time_s,
+                altitude_m: f[j].altitude_m,
+            };
+        }
+    }
+    let ratio = |a: f64, b: f64| if b != 0.0 { a.abs() / b.abs() } else { 0.0 };
+    Ok(Decomposition {
+        load_station_m: flexible.load_station_m,
+        static_aeroelastic_factor: ratio(ps.value, pr.value),
+        dynamic_amplification: ratio(pf.value, ps.value),
+        peak_flexible_n_m: pf,
+        peak_static_elastic_n_m: ps,
+        peak_rigid_n_m: pr,
+        peak: PeakParts {
+            altitude_m: f[jp].altitude_m,
+            parts: at,
+            rigid_fraction: frac(at.rigid_n_m),
+            static_aeroelastic_fraction: frac(at.static_aeroelastic_increment_n_m),
+            dynamic_modal_fraction: frac(at.dynamic_modal_increment_n_m),
+            slosh_fraction: frac(at.slosh_n_m),
+        },
+        peak_dynamic_increment_n_m: pd,
+        peak_dynamic_increment_fraction: ratio(pd.value, pf.value),
+        samples: n,
+        series,
+        dynamic_increment_envelope_n_m: env,
+    })
+}
+
+/// Decomposes `flexible` (see [`decompose`]) and stores the result in its
+/// [`Trajectory::decomposition`], where the summary, timeseries.csv and the recording find it.
+pub fn attach(
+    flexible: &mut Trajectory,
+    static_elastic: &Trajectory,
+    rigid: &Trajectory,
+) -> Result<(), String> {
+    flexible.decomposition = Some(decompose(flexible, static_elastic, rigid)?);
+    Ok(())
+}
+
+impl Decomposition {
+    /// The local dynamic amplification around time `t` (s): max|M_f| / max|M_s| over the
+    /// samples within `half_window_s` of `t` (`None` if no sample is there).
+    pub fn local_dynamic_amplification(&self, t: f64, half_window_s: f64) -> Option<f64> {
+        let w: Vec<&Parts> = self
+            .series
+            .iter()
+            .filter(|p| (p.time_s - t).abs() <= half_window_s)
+            .collect();
+        let mf = w
+            .iter()
+            .map(|p| p.flexible_n_m.abs())
+            .fold(None, |a: Option<f64>, x| Some(a.map_or(x, |a| a.max(x))))?;
+        let ms = w
+            .iter()
+            .map(|p| p.static_elastic_n_m.abs())
+            .fold(0.0, f64::max);
+        (ms > 0.0).then_some(mf / ms)
+    }
+
+    /// The largest relative error of the sum rigid + increments + slosh against M_f over
+    /// the samples, relative to max(|M_f|, 1e-9 peak|M_f|) at each (a consistency check).
+    pub fn largest_sum_error(&self) -> f64 {
+        let floor = 1e-9 * self.peak_flexible_n_m.value.abs();
+        self.series
+            .iter()
+            .map(|p| (p.sum_n_m() - p.flexible_n_m).abs() / p.flexible_n_m.abs().max(floor))
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The flight options of the static-aeroelastic reference of a flight flown with `o`: the
+/// same with the elastic freedoms held in static equilibrium.
+pub fn static_elastic_options(o: &crate::flight::FlightOptions) -> crate::flight::FlightOptions {
+    let mut s = o.clone();
+    s.model.flexible = true;
+    s.model.static_aeroelastic = true;
+    s
+}
+
+/// The flight options of the rigid comparison of a flight flown with `o`.
+pub fn rigid_options(o: &crate::flight::FlightOptions) -> crate::flight::FlightOptions {
+    let mut r = o.clone();
+    r.model.flexible = false;
+    r.model.static_aeroelastic = false;
+    r
+}
+
+/// Flies `vehicle` through `profile` with `options` (flexible), its static-aeroelastic
+/// reference and its rigid comparison, and returns (flexible with its decomposition
+/// attached, static-elastic, rigid).
+pub fn fly_decomposed(
+    vehicle: &crate::vehicle::Vehicle,
+    profile: Option<&crate::wind::WindProfile>,
+    options: &crate::flight::FlightOptions,
+) -> Result<(Trajectory, Trajectory, Trajectory), crate::flight::FlightError> {
+    let fly = crate::flight::fly;
+    let mut f = fly(vehicle, profile, options)?;
+    let s = fly(vehicle, profile, &static_elastic_options(options))?;
+    let r = fly(vehicle, profile, &rigid_options(options))?;
+    attach(&mut f, &s, &r).map_err(crate::flight::FlightError::Options)?;
+    Ok((f, s, r))
+}

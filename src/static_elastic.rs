@@ -1,0 +1,218 @@
+//! The static-aeroelastic reference flight: the same vehicle with its bending modes and slosh
+//! masses held in static equilibrium at every instant under the instantaneous loads.
+//!
+//! The elastic coordinates are *residualized*: the modal inertia and damping (and the
+//! slosh masses' relative inertia and damping) are dropped, and at every evaluation of the
+//! derivative the elastic coordinates z = (q_1..q_n, xi_1..xi_m) are solved from the
+//! stiffness equations K z = Q(z), with the generalized forces Q taken from the full model:
+//! the aerodynamic forces at the deflected shape (the aerodynamic stiffness), the thrust
+//! turning with the tail and acting at the gimbal's deflection, the slosh couples, gravity
+//! and the d'Alembert loads of the rigid-body accelerations (which depend on z too).
+//!
+//! The condition is exact in terms of the flexible model's own equations: the full mass
+//! matrix A times the accelerations equals the right-hand side; the elastic accelerations
+//! vanish (q'' = 0, xi'' = 0) exactly when the elastic rows of the right-hand side equal the
+//! coupling of the elastic rows to the rigid accelerations, i.e. when the elastic freedoms
+//! are in equilibrium in the accelerating body frame. So z solves E(z) = 0, E the elastic
+//! accelerations the flexible model computes at the state (rigid state, z, z' = 0). E is
+//! affine in z up to second-order terms (sin psi, S1, J2), so one Newton step from z = 0
+//! with a finite-difference Jacobian lands on the solution; further steps are taken while
+//! the correction exceeds 1e-10 of the solution (at most four).
+//!
+//! The integrated state is the rigid one (position, velocity, attitude, rate, controller);
+//! the gyros see the static elastic slope, as they would on the flexible vehicle.
+
+use crate::dynamics::{Evaluation, Model, StateLayout};
+use crate::flight::Sample;
+use crate::integrate::OdeSystem;
+use crate::vehicle::{MAX_MODES, MAX_TANKS};
+use nalgebra::{SMatrix, SVector};
+
+/// Largest number of elastic coordinates (modes and slosh masses).
+const MAX_ELASTIC: usize = MAX_MODES + MAX_TANKS;
+/// Longest full state vector.
+const MAX_STATE: usize = 6 + 2 * MAX_ELASTIC + crate::control::CONTROL_STATES;
+
+type ElasticMat = SMatrix<f64, MAX_ELASTIC, MAX_ELASTIC>;
+type ElasticVec = SVector<f64, MAX_ELASTIC>;
+
+/// The equations a flight integrates: the model as it is (flexible or rigid), or, for the
+/// static-aeroelastic reference ([`crate::dynamics::ModelOptions::static_aeroelastic`]), the
+/// rigid-body and controller states with the elastic freedoms solved statically.
+#[derive(Debug, Clone)]
+pub struct FlightSystem<'a> {
+    /// The full model (its layout holds the elastic coordinates).
+    pub model: Model<'a>,
+    /// Whether the elastic coordinates are held in static equilibrium.
+    pub static_elastic: bool,
+    /// The layout of the integrated state.
+    pub integrated: StateLayout,
+}
+
+impl<'a> FlightSystem<'a> {
+    /// The system for `model`: static-elastic when its options ask for it (flexible and
+    /// `static_aeroelastic`) and it has elastic coordinates.
+    pub fn new(model: Model<'a>) -> FlightSystem<'a> {
+        let o = model.options;
+        let static_elastic =
+            o.flexible && o.static_aeroelastic && model.layout.modes + model.layout.slosh > 0;
+        let integrated = if static_elastic {
+            StateLayout { modes: 0, slosh: 0 }
+        } else {
+            model.layout
+        };
+        FlightSystem {
+            model,
+            static_elastic,
+            integrated,
+        }
+    }
+
+    /// The integrated state at lift-off.
+    pub fn initial_state(&self) -> Vec<f64> {
+        self.reduce(&self.model.initial_state())
+    }
+
+    /// Typical magnitudes of the integrated state components.
+    pub fn state_scales(&self) -> Vec<f64> {
+        self.reduce(&self.model.state_scales())
+    }
+
+    /// The integrated part of a full state.
+    fn reduce(&self, full: &[f64]) -> Vec<f64> {
+        if !self.static_elastic {
+            return full.to_vec();
+        }
+        let (f, r) = (self.model.layout, self.integrated);
+        let mut out = vec![0.0; r.len()];
+        out[..6].copy_from_slice(&full[..6]);
+        out[r.control()..].copy_from_slice(&full[f.control()..f.len()]);
+        out
+    }
+
+    /// The full state (elastic coordinates included) at integrated state `x`, time `t`:
+    /// `x` itself for a dynamic flight; for the static-elastic one, the rigid and controller
+    /// states of `x` with the elastic coordinates in static equilibrium and their rates zero.
+    pub fn full_state(&self, t: f64, x: &[f64]) -> Vec<f64> {
+        if !self.static_elastic {
+            return x.to_vec();
+        }
+        let mut full = vec![0.0; self.model.layout.len()];
+        let mut dx = [0.0; MAX_STATE];
+        self.solve(t, x, &mut full, &mut dx[..self.model.layout.len()]);
+        full
+    }
+
+    /// Writes the full state of integrated state `x` into `full` (the static solution) and
+    /// the full derivative there into `dx`; returns the evaluation.
+    fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation {
+        let (f, r) = (self.model.layout, self.integrated);
+        full.fill(0.0);
+        full[..6].copy_from_slice(&x[..6]);
+        full[f.control()..f.len()].copy_from_slice(&x[r.control()..r.len()]);
+        let ne = f.modes + f.slosh;
+        let coord = |j: usize| {
+            if j < f.modes {
+                f.q(j)
+            } else {
+                f.xi(j - f.modes)
+            }
+        };
+        let elastic = |ev: &Evaluation| {
+            let mut e = ElasticVec::zeros();
+            for j in 0..ne {
+                e[j] = ev.accel[3 + j];
+            }
+            e
+        };
+        let e0 = elastic(&self.model.evaluate(t, full, dx));
+        // the Jacobian dE/dz by finite differences (E is affine in z to second order)
+        const H: f64 = 1e-3;
+        let mut jac = ElasticMat::identity();
+        for j in 0..ne {
+            full[coord(j)] = H;
+            let ej = elastic(&self.model.evaluate(t, full, dx));
+            full[coord(j)] = 0.0;
+            for i in 0..ne {
+                jac[(i, j)] = (ej[i] - e0[i]) / H;
+            }
+        }
+        let lu = jac.lu();
+        let mut z = ElasticVec::zeros();
+        let mut e = e0;
+        let mut ev = None;
+        for _ in 0..4 {
+            let dz = match lu.solve(&(-e)) {
+                Some(d) if d.iter().all(|v| v.is_finite()) => d,
+                _ => break,
+            };
+            z += dz;
+            for j in 0..ne {
+                full[coord(j)] = z[j];
+            }
+            let now = self.model.evaluate(t, full, dx);
+            e = elastic(&now);
+            ev = Some(now);
+            if dz.amax() <= 1e-10 * z.amax().max(1e-9) {
+                break;
+            }
+        }
+        match ev {
+            Some(ev) => ev,
+            None => {
+                // no static equilibrium (a singular stiffness, e.g. slosh with no axial
+                // acceleration): the undeformed vehicle
+                for j in 0..ne {
+                    full[coord(j)] = 0.0;
+                }
+                self.model.evaluate(t, full, dx)
+            }
+        }
+    }
+
+    /// The sample at integrated state `x`, its evaluation and the full state.
+    pub fn sample(&self, t: f64, x: &[f64]) -> (Sample, Evaluation, Vec<f64>) {
+        let full = self.full_state(t, x);
+        let (s, ev) = crate::flight::sample(&self.model, t, &full);
+        (s, ev, full)
+    }
+}
+
+impl OdeSystem for FlightSystem<'_> {
+    fn dimension(&self) -> usize {
+        self.integrated.len()
+    }
+    fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        if !self.static_elastic {
+            self.model.evaluate(t, x, dx);
+            return;
+        }
+        let (f, r) = (self.model.layout, self.integrated);
+        let mut full = [0.0; MAX_STATE];
+        let mut dfull = [0.0; MAX_STATE];
+        self.solve(t, x, &mut full[..f.len()], &mut dfull[..f.len()]);
+        dx[..6].copy_from_slice(&dfull[..6]);
+        dx[r.control()..r.len()].copy_from_slice(&dfull[f.control()..f.len()]);
+    }
+}
+
+/// The part of the bending moment at station `station_m` carried by the slosh masses'
+/// motion relative to their tanks (N m): over the free slosh masses ahead of the station,
+/// -(s_k - s_b) m_k xi_k'' + m_k a_x xi_k, the inertia of the liquid's relative acceleration
+/// and the axial couple of its relative displacement. It is what the force-summation moment
+/// (src/loads.rs) would lose if the liquid rode with the tank wall at the same structural
+/// motion; zero when the slosh is frozen.
+pub fn slosh_relative_moment(model: &Model, ev: &Evaluation, x: &[f64], station_m: f64) -> f64 {
+    let lay = model.layout;
+    let (n, ns) = (lay.modes, lay.slosh);
+    let p = &ev.props;
+    let mut m = 0.0;
+    for k in 0..ns {
+        let (mk, sk) = (p.slosh_mass[k], p.slosh_station[k]);
+        if sk > station_m {
+            let xidd = ev.accel[3 + n + k];
+            m += -(sk - station_m) * mk * xidd + mk * ev.axial_specific_force_m_s2 * x[lay.xi(k)];
+        }
+    }
+    m
+}
