@@ -15,9 +15,12 @@
 //! coupling of the elastic rows to the rigid accelerations, i.e. when the elastic freedoms
 //! are in equilibrium in the accelerating body frame. So z solves E(z) = 0, E the elastic
 //! accelerations the flexible model computes at the state (rigid state, z, z' = 0). E is
-//! affine in z up to second-order terms (sin psi, S1, J2), so one Newton step from z = 0
-//! with a finite-difference Jacobian lands on the solution; further steps are taken while
-//! the correction exceeds 1e-10 of the solution (at most four).
+//! affine in z up to second-order terms (sin psi, S1, J2), and its Jacobian changes only
+//! with the flight condition, so Newton's method started from the previous call's solution
+//! with a Jacobian (finite differences) at most [`JACOBIAN_AGE_S`] old converges in two or
+//! three evaluations, to [`RELATIVE_TOLERANCE`] of the solution. The system keeps that
+//! solution and the Jacobian's factors between calls (a starting point only: the result is
+//! the converged static solution wherever the iteration started).
 //!
 //! The integrated state is the rigid one (position, velocity, attitude, rate, controller);
 //! the gyros see the static elastic slope, as they would on the flexible vehicle.
@@ -35,6 +38,21 @@ const MAX_STATE: usize = 6 + 2 * MAX_ELASTIC + crate::control::CONTROL_STATES;
 
 type ElasticMat = SMatrix<f64, MAX_ELASTIC, MAX_ELASTIC>;
 type ElasticVec = SVector<f64, MAX_ELASTIC>;
+type ElasticDim = nalgebra::Const<MAX_ELASTIC>;
+
+/// Longest flight time (s) a Jacobian of the static equations is reused over.
+pub const JACOBIAN_AGE_S: f64 = 0.1;
+/// Convergence of the static solve: the last Newton correction relative to the solution.
+pub const RELATIVE_TOLERANCE: f64 = 1e-6;
+
+/// The previous static solution and the factors of a recent Jacobian: the starting point
+/// of the next solve.
+#[derive(Debug, Clone)]
+struct Cache {
+    z: ElasticVec,
+    lu: Option<nalgebra::LU<f64, ElasticDim, ElasticDim>>,
+    jacobian_time_s: f64,
+}
 
 /// The equations a flight integrates: the model as it is (flexible or rigid), or, for the
 /// static-aeroelastic reference ([`crate::dynamics::ModelOptions::static_aeroelastic`]), the
@@ -47,6 +65,8 @@ pub struct FlightSystem<'a> {
     pub static_elastic: bool,
     /// The layout of the integrated state.
     pub integrated: StateLayout,
+    /// The last static solution and Jacobian (the starting point of the next solve).
+    cache: std::cell::RefCell<Cache>,
 }
 
 impl<'a> FlightSystem<'a> {
@@ -65,6 +85,11 @@ impl<'a> FlightSystem<'a> {
             model,
             static_elastic,
             integrated,
+            cache: std::cell::RefCell::new(Cache {
+                z: ElasticVec::zeros(),
+                lu: None,
+                jacobian_time_s: f64::NEG_INFINITY,
+            }),
         }
     }
 
@@ -105,6 +130,14 @@ impl<'a> FlightSystem<'a> {
 
     /// Writes the full state of integrated state `x` into `full` (the static solution) and
     /// the full derivative there into `dx`; returns the evaluation.
+    ///
+    /// Newton's method on E(z) = 0 from the previous call's solution, with the Jacobian of
+    /// an earlier call (E is affine in z to second order and its Jacobian changes only with
+    /// the flight condition): recomputed by finite differences at the first call, when it
+    /// is older than [`JACOBIAN_AGE_S`] of flight time, and whenever three steps have not
+    /// converged. Converged: the last correction below [`RELATIVE_TOLERANCE`] of z (and
+    /// 1e-12 m). The solution does not depend on where the iteration started beyond that
+    /// tolerance.
     fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation {
         let (f, r) = (self.model.layout, self.integrated);
         full.fill(0.0);
@@ -125,49 +158,83 @@ impl<'a> FlightSystem<'a> {
             }
             e
         };
-        let e0 = elastic(&self.model.evaluate(t, full, dx));
-        // the Jacobian dE/dz by finite differences (E is affine in z to second order)
-        const H: f64 = 1e-3;
-        let mut jac = ElasticMat::identity();
-        for j in 0..ne {
-            full[coord(j)] = H;
-            let ej = elastic(&self.model.evaluate(t, full, dx));
-            full[coord(j)] = 0.0;
-            for i in 0..ne {
-                jac[(i, j)] = (ej[i] - e0[i]) / H;
-            }
+        let mut cache = self.cache.borrow_mut();
+        let mut z = cache.z;
+        if !z.iter().all(|v| v.is_finite()) {
+            z = ElasticVec::zeros();
         }
-        let lu = jac.lu();
-        let mut z = ElasticVec::zeros();
-        let mut e = e0;
-        let mut ev = None;
-        for _ in 0..4 {
-            let dz = match lu.solve(&(-e)) {
-                Some(d) if d.iter().all(|v| v.is_finite()) => d,
-                _ => break,
-            };
-            z += dz;
+        let set = |full: &mut [f64], z: &ElasticVec| {
             for j in 0..ne {
                 full[coord(j)] = z[j];
             }
-            let now = self.model.evaluate(t, full, dx);
-            e = elastic(&now);
-            ev = Some(now);
-            if dz.amax() <= 1e-10 * z.amax().max(1e-9) {
+        };
+        set(full, &z);
+        let mut ev = self.model.evaluate(t, full, dx);
+        let mut e = elastic(&ev);
+        let stale = |c: &Cache| c.lu.is_none() || (t - c.jacobian_time_s).abs() > JACOBIAN_AGE_S;
+        if stale(&cache) {
+            cache.lu = self.jacobian(t, full, dx, &z, &e, ne, &coord, &elastic);
+            cache.jacobian_time_s = t;
+        }
+        let mut fresh = cache.jacobian_time_s == t;
+        let mut iterations = 0;
+        loop {
+            let dz = match cache.lu.as_ref().and_then(|lu| lu.solve(&(-e))) {
+                Some(d) if d.iter().all(|v| v.is_finite()) => d,
+                _ => {
+                    // no static equilibrium (a singular stiffness, e.g. slosh with no
+                    // axial acceleration): the undeformed vehicle
+                    cache.z = ElasticVec::zeros();
+                    cache.lu = None;
+                    set(full, &ElasticVec::zeros());
+                    return self.model.evaluate(t, full, dx);
+                }
+            };
+            if dz.amax() <= RELATIVE_TOLERANCE * z.amax() + 1e-12 {
                 break;
             }
-        }
-        match ev {
-            Some(ev) => ev,
-            None => {
-                // no static equilibrium (a singular stiffness, e.g. slosh with no axial
-                // acceleration): the undeformed vehicle
-                for j in 0..ne {
-                    full[coord(j)] = 0.0;
+            z += dz;
+            set(full, &z);
+            ev = self.model.evaluate(t, full, dx);
+            e = elastic(&ev);
+            iterations += 1;
+            if iterations % 3 == 0 {
+                if fresh || iterations > 12 {
+                    break;
                 }
-                self.model.evaluate(t, full, dx)
+                cache.lu = self.jacobian(t, full, dx, &z, &e, ne, &coord, &elastic);
+                cache.jacobian_time_s = t;
+                fresh = true;
             }
         }
+        cache.z = z;
+        ev
+    }
+
+    /// The LU factors of dE/dz at `z` (where E = `e`), by forward differences of 1 mm.
+    #[allow(clippy::too_many_arguments)]
+    fn jacobian(
+        &self,
+        t: f64,
+        full: &mut [f64],
+        dx: &mut [f64],
+        z: &ElasticVec,
+        e: &ElasticVec,
+        ne: usize,
+        coord: &dyn Fn(usize) -> usize,
+        elastic: &dyn Fn(&Evaluation) -> ElasticVec,
+    ) -> Option<nalgebra::LU<f64, ElasticDim, ElasticDim>> {
+        const H: f64 = 1e-3;
+        let mut jac = ElasticMat::identity();
+        for j in 0..ne {
+            full[coord(j)] = z[j] + H;
+            let ej = elastic(&self.model.evaluate(t, full, dx));
+            full[coord(j)] = z[j];
+            for i in 0..ne {
+                jac[(i, j)] = (ej[i] - e[i]) / H;
+            }
+        }
+        Some(jac.lu())
     }
 
     /// The sample at integrated state `x`, its evaluation and the full state.
