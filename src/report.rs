@@ -674,7 +674,7 @@ pub fn format_table(rows: &[TableRow]) -> String {
         "shear, 1/s",
         "bending moment, ft-lb",
         "ratio",
-        "amplif.",
+        "flex/rig",
         "other sign"
     );
     for r in rows {

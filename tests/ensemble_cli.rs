@@ -321,7 +321,26 @@ fn four_shards_merge_into_the_single_run() {
     // with --rigid-compare the rows carry the amplification
     let stats = String::from_utf8(read(&d.join("merged/stats.txt"))).unwrap();
     assert!(stats.contains("dynamic amplification"), "{stats}");
+    assert!(stats.contains("static aeroelastic factor"), "{stats}");
     assert!(stats.contains("ft-lb"), "{stats}");
+    // and the decomposition: the static factor and the dynamic amplification of each flight,
+    // whose product is the flexible/rigid ratio
+    let csv = String::from_utf8(read(&d.join("merged/batch.csv"))).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (ca, cs, cd) = (
+        col("dynamic_amplification"),
+        col("static_aeroelastic_factor"),
+        col("dynamic_amplification_factor"),
+    );
+    for line in csv.lines().skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .map(|x| x.parse::<f64>().unwrap_or(f64::NAN))
+            .collect();
+        assert!((f[cs] * f[cd] - (1.0 + f[ca])).abs() < 1e-9, "{line}");
+        assert!(f[cs] > 1.0, "{line}");
+    }
     // a missing shard, a shard twice, and batches flown differently are refused
     let r = lvwind_in(
         &d,
