@@ -3,6 +3,9 @@
 //! the vehicle's mode data, the resonance of a sinusoidal wind whose encounter frequency
 //! sits on the first mode, and the three flights' own moments sample by sample.
 
+// the sums index parallel arrays (modes, tanks, segments) by the same index, as the library does
+#![allow(clippy::needless_range_loop)]
+
 use lvwind::decomposition::{self, fly_decomposed};
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
 use lvwind::vehicle::mass::Snapshot;
