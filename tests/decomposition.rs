@@ -242,8 +242,8 @@ fn amplification(v: &Vehicle, p: &WindProfile) -> (f64, f64) {
 #[test]
 fn a_sinusoid_on_the_first_mode_amplifies_more_than_a_long_one_and_a_smooth_jet() {
     // 15 ft/s between 25,000 and 50,000 ft: at 500 ft (152 m) the vehicle, climbing at
-    // about 330 m/s near max q, meets it at about 2.2 Hz, the first mode; at 4,000 ft at
-    // about 0.3 Hz, far below it.
+    // 367 m/s at max q (75 s, 39,000 ft), meets it at 2.41 Hz, on the first mode (2.39 Hz
+    // at 75 s); at 4,000 ft at 0.30 Hz, far below it.
     let ft = lvwind::units::FT;
     let v = Vehicle::default_booster();
     let (a500, s500) = amplification(
