@@ -283,3 +283,85 @@ pub fn slosh_relative_moment(model: &Model, ev: &Evaluation, x: &[f64], station_
     }
     m
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::ModelOptions;
+    use crate::vehicle::Vehicle;
+
+    /// A rigid-layout state in flight: 8 km, 300 m/s along the body, 12 m/s across it.
+    fn flying(sys: &FlightSystem) -> Vec<f64> {
+        let mut x = sys.initial_state();
+        x[StateLayout::Z] = 8000.0;
+        x[StateLayout::U] = 300.0;
+        x[StateLayout::V] = 12.0;
+        x[StateLayout::THETA] = 1.0;
+        x
+    }
+
+    #[test]
+    fn the_static_solution_does_not_depend_on_where_the_iteration_started() {
+        let v = Vehicle::default_booster();
+        let o = ModelOptions {
+            static_aeroelastic: true,
+            ..ModelOptions::default()
+        };
+        let cold = FlightSystem::new(Model::new(&v, None, o));
+        assert!(cold.static_elastic);
+        assert_eq!(cold.integrated.len() + 10, cold.model.layout.len());
+        let x = flying(&cold);
+        let a = cold.full_state(60.0, &x);
+        // another system, warmed up at another state and time (its Jacobian 0.05 s old)
+        let warm = FlightSystem::new(Model::new(&v, None, o));
+        let mut y = x.clone();
+        y[StateLayout::V] = -20.0;
+        warm.full_state(59.95, &y);
+        let b = warm.full_state(60.0, &x);
+        let lay = cold.model.layout;
+        let idx: Vec<usize> = (0..3)
+            .map(|i| lay.q(i))
+            .chain((0..2).map(|k| lay.xi(k)))
+            .collect();
+        for &i in &idx {
+            assert!(
+                (a[i] - b[i]).abs() <= 1e-5 * a[i].abs(),
+                "component {i}: {} cold, {} warm",
+                a[i],
+                b[i]
+            );
+        }
+        // and it is an equilibrium: the flexible model's elastic accelerations vanish there
+        let mut dx = vec![0.0; a.len()];
+        let ev = cold.model.evaluate(60.0, &a, &mut dx);
+        let scale = a[lay.q(0)].abs() * (2.0 * std::f64::consts::PI * 2.26f64).powi(2);
+        for j in 0..5 {
+            assert!(
+                ev.accel[3 + j].abs() <= 1e-5 * scale,
+                "elastic acceleration {j}: {}",
+                ev.accel[3 + j]
+            );
+        }
+        // the rates of the elastic coordinates are zero
+        for i in 0..3 {
+            assert_eq!(a[lay.q_dot(i)], 0.0);
+        }
+    }
+
+    #[test]
+    fn without_the_option_the_system_is_the_model() {
+        let v = Vehicle::default_booster();
+        let sys = FlightSystem::new(Model::new(&v, None, ModelOptions::default()));
+        assert!(!sys.static_elastic);
+        assert_eq!(sys.integrated, sys.model.layout);
+        let mut x = sys.model.initial_state();
+        x[StateLayout::Z] = 8000.0;
+        x[StateLayout::U] = 300.0;
+        x[sys.model.layout.q(0)] = 0.01;
+        let (mut d1, mut d2) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        sys.derivative(60.0, &x, &mut d1);
+        sys.model.evaluate(60.0, &x, &mut d2);
+        assert_eq!(d1, d2);
+        assert_eq!(sys.full_state(60.0, &x), x);
+    }
+}
