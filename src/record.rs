@@ -48,7 +48,11 @@
 //!   station and labelled scales.
 //! - **Time series** (`plots/...`): one entity a series, sent as columns, each named, with
 //!   its unit, and coloured by a static `SeriesLines`. Lengths in metres except the modal and
-//!   slosh coordinates (millimetres), angles in degrees, the rest SI.
+//!   slosh coordinates (millimetres), angles in degrees, the rest SI. When the flight carries
+//!   its decomposition ([`crate::decomposition`]), the static-aeroelastic reference's moment
+//!   at the station beside the flexible and rigid ones, and the dynamic increment
+//!   M_flex - M_static-elastic with its envelope (+ and -) and the slosh contribution
+//!   (`plots/loads/dynamic_increment/...`, a tab of its own).
 //! - `about`: a short text that says all this in the viewer.
 
 pub mod compare;
@@ -153,6 +157,21 @@ pub mod paths {
     pub const BENDING_MOMENT_MODAL: &str = "plots/loads/bending_moment/mode_displacement";
     /// Bending moment at the load station, rigid comparison (N m).
     pub const BENDING_MOMENT_RIGID: &str = "plots/loads/bending_moment/rigid";
+    /// Bending moment at the load station, static-aeroelastic reference (N m).
+    pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/static_elastic";
+    /// The dynamic increment at the load station, M_flex - M_static-elastic, and its
+    /// envelope (N m).
+    pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
+    /// The dynamic increment M_flex - M_static-elastic (N m).
+    pub const DYNAMIC_INCREMENT_VALUE: &str = "plots/loads/dynamic_increment/value";
+    /// Its envelope, + (N m).
+    pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: &str =
+        "plots/loads/dynamic_increment/envelope_upper";
+    /// Its envelope, - (N m).
+    pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: &str =
+        "plots/loads/dynamic_increment/envelope_lower";
+    /// The slosh contribution to the station moment (N m).
+    pub const SLOSH_MOMENT: &str = "plots/loads/dynamic_increment/slosh";
     /// Attitude.
     pub const ATTITUDE: &str = "plots/control/attitude";
     /// Attitude theta (deg).
