@@ -37,6 +37,49 @@ pub enum Command {
     Batch(BatchArgs),
     /// Generate synthetic wind profiles from a documented stochastic model.
     Synth(SynthArgs),
+    /// Write any readable sounding (Wyoming TEXT:LIST, ARM netCDF-3, lvwind CSV) as an
+    /// lvwind CSV profile file.
+    Convert(ConvertArgs),
+}
+
+/// How a profile file is read: its format and the pad elevation.
+#[derive(Debug, Clone, Default, Args)]
+pub struct SoundingArgs {
+    /// Format of the profile file (default: detected from its content).
+    #[arg(long, value_enum)]
+    pub format: Option<crate::wind::readers::SoundingFormat>,
+    /// Elevation of the pad above mean sea level (m, geometric); altitudes above mean sea
+    /// level become altitudes above the pad (default: the file's own surface elevation).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub site_elevation: Option<f64>,
+    /// Drop the sounding's levels below M m above the pad: the wind is then ramped linearly
+    /// from zero at the pad to the first level kept (the seed paper's practice).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub ramp_below: Option<f64>,
+}
+
+impl SoundingArgs {
+    /// The load options these arguments give.
+    pub fn options(&self) -> crate::wind::readers::LoadOptions {
+        crate::wind::readers::LoadOptions {
+            format: self.format,
+            site_elevation_m: self.site_elevation,
+            ramp_below_m: self.ramp_below,
+        }
+    }
+}
+
+/// Options of `lvwind convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// The sounding to convert.
+    pub file: PathBuf,
+    /// Where to write the lvwind CSV file.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Format and pad elevation.
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
 }
 
 /// How the profile's vector wind becomes the in-plane wind.
@@ -78,6 +121,10 @@ pub struct FlightArgs {
     /// Above the top of the profile: end the flight, or hold the last wind.
     #[arg(long, value_enum, default_value_t = crate::flight::AboveProfileTop::End)]
     pub above_top: crate::flight::AboveProfileTop,
+    /// Atmosphere: US76, or the sounding's measured pressure and temperature (blended into
+    /// US76 above its top).
+    #[arg(long, value_enum, default_value_t = crate::wind::readers::air::AtmosphereModel::Standard)]
+    pub atmosphere: crate::wind::readers::air::AtmosphereModel,
 }
 
 /// Options of `lvwind run`.
@@ -92,6 +139,9 @@ pub struct RunArgs {
     /// Fly in calm air (no profile).
     #[arg(long, conflicts_with = "profile")]
     pub calm: bool,
+    /// Format and pad elevation of the --profile file.
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
     /// How the flight is flown: wind mode, tolerances, sample rate, stops.
     #[command(flatten)]
     pub flight: FlightArgs,
@@ -222,6 +272,9 @@ pub struct ProfileArgs {
     /// Print JSON (SI units, names carry the unit) instead of tables.
     #[arg(long)]
     pub json: bool,
+    /// Format and pad elevation of the files.
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
 }
 
 /// Options of `lvwind gust`.
@@ -244,6 +297,9 @@ pub struct GustArgs {
     /// Unit system of the options and of the written file.
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
+    /// Format and pad elevation of the profile file.
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
 }
 
 /// Runs the command line `cli`, printing its output; returns the error to report.
@@ -257,6 +313,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Table(a)) => table(a),
         Some(Command::Batch(a)) => batch(a),
         Some(Command::Synth(a)) => synth(a),
+        Some(Command::Convert(a)) => convert(a),
         None => run_flight(&RunArgs::default()),
     }
 }
@@ -267,6 +324,37 @@ pub fn load_profile_or_default(path: Option<&std::path::Path>) -> Result<wind::W
         Some(p) => Ok(wind::load_profile(p)?),
         None => Ok(wind::shipped_profile(wind::DEFAULT_PROFILE).expect("shipped")?),
     }
+}
+
+/// The profile file at `path` read with `how` (any format), with the report of the
+/// reading; without a path the embedded default (trail C) and no report.
+pub fn load_sounding_or_default(
+    path: Option<&std::path::Path>,
+    how: &SoundingArgs,
+) -> Result<(wind::WindProfile, Option<wind::readers::SoundingReport>)> {
+    match path {
+        Some(p) => {
+            let s = wind::readers::load_sounding(p, &how.options())?;
+            Ok((s.profile, Some(s.report)))
+        }
+        None => {
+            if how.format.is_some() || how.site_elevation.is_some() || how.ramp_below.is_some() {
+                return Err(Error::Input(
+                    "--format, --site-elevation and --ramp-below need a --profile file".into(),
+                ));
+            }
+            Ok((load_profile_or_default(None)?, None))
+        }
+    }
+}
+
+fn convert(a: ConvertArgs) -> Result<()> {
+    let s = wind::readers::load_sounding(&a.file, &a.sounding.options())?;
+    wind::readers::write_csv(&s, &a.out)
+        .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;
+    print!("{}", wind::readers::format_report(&s.report));
+    println!("wrote {} ({} levels)", a.out.display(), s.levels.len());
+    Ok(())
 }
 
 fn positive_lengths(values: &[f64], what: &str, units: UnitSystem) -> Result<Vec<f64>> {
@@ -303,8 +391,14 @@ fn profile(a: ProfileArgs) -> Result<()> {
     };
     let mut json = serde_json::Map::new();
     let mut summaries = Vec::new();
+    let mut reports = Vec::new();
     for f in &a.files {
-        let p = wind::load_profile(f)?;
+        let s = wind::readers::load_sounding(f, &a.sounding.options())?;
+        if !a.json && s.report.format != wind::readers::SoundingFormat::Csv {
+            print!("{}", wind::readers::format_report(&s.report));
+        }
+        let p = s.profile;
+        reports.push(s.report);
         summaries.push(report::summarize_profile(
             &f.display().to_string(),
             &p,
@@ -315,6 +409,12 @@ fn profile(a: ProfileArgs) -> Result<()> {
         for s in &summaries {
             println!("{}", report::format_profile_summary(s, a.units));
         }
+    }
+    if !reports.is_empty() {
+        json.insert(
+            "sources".into(),
+            serde_json::to_value(&reports).expect("serializable"),
+        );
     }
     if !summaries.is_empty() {
         json.insert(
@@ -337,7 +437,7 @@ fn profile(a: ProfileArgs) -> Result<()> {
         }
         let profiles = files
             .iter()
-            .map(|f| wind::load_profile(f))
+            .map(|f| wind::readers::load_sounding(f, &a.sounding.options()).map(|s| s.profile))
             .collect::<std::result::Result<Vec<_>, _>>()?;
         let c = report::compare_profiles(&profiles, &edges);
         if a.json {
@@ -359,7 +459,7 @@ fn profile(a: ProfileArgs) -> Result<()> {
 }
 
 fn gust(a: GustArgs) -> Result<()> {
-    let p = wind::load_profile(&a.profile)?;
+    let p = wind::readers::load_sounding(&a.profile, &a.sounding.options())?.profile;
     let g = gust::OneMinusCosineGust {
         amplitude_m_s: a.units.to_si(Quantity::Speed, a.amplitude),
         thickness_m: a.units.to_si(Quantity::Length, a.thickness),
@@ -488,6 +588,7 @@ pub fn flight_options(a: &FlightArgs, flexible: bool) -> crate::flight::FlightOp
     o.sample_rate_hz = a.sample_rate;
     o.time_limit_s = a.time_limit;
     o.above_profile_top = a.above_top;
+    o.model.atmosphere = a.atmosphere;
     o
 }
 
@@ -503,16 +604,27 @@ pub struct RunResult {
     pub rigid: Option<crate::flight::Trajectory>,
     /// The summary.
     pub summary: crate::summary::FlightSummary,
+    /// How the profile file was read (None: the embedded default or calm air).
+    pub sounding: Option<wind::readers::SoundingReport>,
 }
 
 /// Flies what `a` asks for (loading the vehicle and the profile) and returns the result.
 pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     let v = load_vehicle(a.vehicle.as_deref())?;
-    let profile = if a.calm {
-        None
+    let (profile, mut sounding) = if a.calm {
+        (None, None)
     } else {
-        Some(load_profile_or_default(a.profile.as_deref())?)
+        let (p, r) = load_sounding_or_default(a.profile.as_deref(), &a.sounding)?;
+        (Some(p), r)
     };
+    let atmosphere = wind::readers::describe_atmosphere(profile.as_ref(), a.flight.atmosphere)
+        .map_err(|m| match &a.profile {
+            Some(p) => Error::Input(format!("{}: {m}", p.display())),
+            None => Error::Input(m),
+        })?;
+    if let Some(r) = sounding.as_mut() {
+        r.atmosphere = Some(atmosphere);
+    }
     if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
         return Err(Error::Input(
             "--wind-scale and --azimuth must be finite".into(),
@@ -539,13 +651,15 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     } else {
         Some(fly(false)?)
     };
-    let summary = crate::summary::summarize(&trajectory, rigid.as_ref());
+    let mut summary = crate::summary::summarize(&trajectory, rigid.as_ref());
+    summary.sounding = sounding.clone();
     Ok(RunResult {
         vehicle: v,
         profile,
         trajectory,
         rigid,
         summary,
+        sounding,
     })
 }
 
@@ -582,6 +696,14 @@ fn run_flight(a: &RunArgs) -> Result<()> {
             ))
         },
     )?;
+    if let Some(s) = &r.sounding {
+        // lvwind CSV profiles are prepared files: their report only with the measured air
+        if s.format != wind::readers::SoundingFormat::Csv
+            || a.flight.atmosphere == wind::readers::air::AtmosphereModel::Sounding
+        {
+            print!("{}", wind::readers::format_report(s));
+        }
+    }
     print!("{}", report::format_summary(&r.summary, a.units));
     println!(
         "wrote {} and {}",
@@ -815,6 +937,7 @@ fn batch(a: BatchArgs) -> Result<()> {
         ("sample_rate_hz", f.sample_rate.to_string()),
         ("time_limit_s", f.time_limit.to_string()),
         ("above_top", format!("{:?}", f.above_top).to_lowercase()),
+        ("atmosphere", format!("{:?}", f.atmosphere).to_lowercase()),
     ] {
         settings.insert(k.to_string(), v);
     }

@@ -124,6 +124,9 @@ pub struct ModelOptions {
     /// Axial specific force used for the slosh springs when thrust is off (m/s^2); `None`
     /// uses the actual one. For verification only.
     pub slosh_accel_override: Option<f64>,
+    /// The atmosphere: US76, or the profile's measured air (`--atmosphere sounding`; a
+    /// profile without measured air flies through US76, which the commands refuse).
+    pub atmosphere: crate::wind::readers::air::AtmosphereModel,
 }
 
 impl Default for ModelOptions {
@@ -140,6 +143,7 @@ impl Default for ModelOptions {
             control: true,
             vacuum: false,
             slosh_accel_override: None,
+            atmosphere: crate::wind::readers::air::AtmosphereModel::Standard,
         }
     }
 }
@@ -426,6 +430,9 @@ impl<'a> Model<'a> {
         let h = x[StateLayout::Z];
         let mut atm =
             atmosphere::state(h.clamp(0.0, atmosphere::TOP_GEOMETRIC_M)).expect("clamped");
+        if let Some(air) = crate::wind::readers::air::measured(self.options.atmosphere, self.wind) {
+            atm = air.state(h);
+        }
         if self.options.vacuum {
             atm.pressure_pa = 0.0;
             atm.density_kg_m3 = 0.0;

@@ -84,6 +84,10 @@ pub struct FlightSummary {
     pub integration_steps: usize,
     /// Derivative evaluations.
     pub derivative_evaluations: usize,
+    /// How the profile file was read (format, levels dropped, altitude reference, quality
+    /// warnings, the atmosphere flown), when the flight's profile came from a file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sounding: Option<crate::wind::readers::SoundingReport>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -165,6 +169,7 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         rigid_peak_bending_moment_n_m: rigid_bm,
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,
+        sounding: None,
     }
 }
 

@@ -193,6 +193,8 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
     let profile = path_key(path);
     let run = || -> std::result::Result<FlightPeaks, String> {
         let p = crate::wind::load_profile(path).map_err(|e| format!("bad profile: {e}"))?;
+        crate::wind::readers::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
+            .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
         let t = fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
         let r = match &settings.rigid {
             Some(o) => Some(fly(vehicle, Some(&p), o).map_err(|e| describe(&e, "rigid"))?),

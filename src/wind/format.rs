@@ -21,8 +21,15 @@
 //! | direction the wind blows **from** (meteorological), degrees | `direction_deg` |
 //! | east / north components (toward), instead of speed and direction | `u_ft_s`, `v_ft_s`, `u_m_s`, `v_m_s`, `u_kt`, `v_kt` |
 //!
-//! Every row needs a value in every column. Altitudes must be >= 0 and strictly
-//! increasing, speeds >= 0, directions in [0, 360], every value finite, at least two rows.
+//! | pressure (optional) | `pressure_pa`, `pressure_hpa` |
+//! | temperature, dew point (optional) | `temperature_k`, `temperature_c`, `dewpoint_k`, `dewpoint_c` |
+//!
+//! Every row needs a value in every wind and altitude column; the optional thermodynamic
+//! columns may be blank (not measured at that level). Altitudes must be >= 0 and strictly
+//! increasing, speeds >= 0, directions in [0, 360], pressures and temperatures positive,
+//! every value finite, at least two rows. With pressure and temperature the profile carries
+//! its measured air for `--atmosphere sounding`; a `# site_elevation_m:` line gives the
+//! pad's elevation above mean sea level, where that air joins US76 above its top (0 without).
 
 use super::{components_from_direction, direction_from_components, ProfileMetadata, WindProfile};
 use crate::units::{FT, KNOT};
@@ -58,7 +65,13 @@ enum Column {
     Direction,
     East,
     North,
+    Pressure,
+    Temperature,
+    Dewpoint,
 }
+
+/// The factor of a Celsius column: the value is converted by adding 273.15 K.
+const CELSIUS: f64 = f64::INFINITY;
 
 impl Column {
     fn what(self) -> &'static str {
@@ -68,6 +81,9 @@ impl Column {
             Column::Direction => "direction",
             Column::East => "u (east component)",
             Column::North => "v (north component)",
+            Column::Pressure => "pressure",
+            Column::Temperature => "temperature",
+            Column::Dewpoint => "dew point",
         }
     }
 }
@@ -91,6 +107,9 @@ fn parse_column(name: &str) -> Result<(Column, f64), String> {
         "direction" | "dir" => Column::Direction,
         "u" | "east" => Column::East,
         "v" | "north" => Column::North,
+        "pressure" => Column::Pressure,
+        "temperature" => Column::Temperature,
+        "dewpoint" => Column::Dewpoint,
         _ => {
             return Err(format!(
                 "unknown column '{name}' (known: altitude_ft|m, speed_ft_s|m_s|kt, direction_deg, u_<unit>, v_<unit>)"
@@ -120,11 +139,23 @@ fn parse_column(name: &str) -> Result<(Column, f64), String> {
             "deg" | "degrees" => Some(1.0),
             _ => None,
         },
+        Column::Pressure => match unit {
+            "pa" => Some(1.0),
+            "hpa" | "mb" => Some(100.0),
+            _ => None,
+        },
+        Column::Temperature | Column::Dewpoint => match unit {
+            "k" => Some(1.0),
+            "c" => Some(CELSIUS),
+            _ => None,
+        },
         _ => speed_unit(unit),
     };
     let allowed = match col {
         Column::Altitude => "ft or m",
         Column::Direction => "deg",
+        Column::Pressure => "pa or hpa",
+        Column::Temperature | Column::Dewpoint => "k or c",
         _ => "ft_s, m_s or kt",
     };
     factor.map(|f| (col, f)).ok_or_else(|| {
@@ -135,13 +166,20 @@ fn parse_column(name: &str) -> Result<(Column, f64), String> {
     })
 }
 
-/// Loads a profile file from `path`.
+/// Loads a profile file from `path` in any format lvwind reads (lvwind CSV, University of
+/// Wyoming TEXT:LIST, ARM sondewnpn netCDF-3), detected from its content, with the pad
+/// elevation from the file: [`super::readers::load_sounding`] with default options.
 ///
 /// Every problem is a [`ProfileError`] naming the file and the line: unreadable file,
 /// missing or unknown columns or units, malformed numbers, non-finite values, negative
 /// speeds or altitudes, directions outside [0, 360], altitudes not strictly increasing,
 /// fewer than two rows.
 pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
+    super::readers::load_sounding(path, &super::readers::LoadOptions::default()).map(|s| s.profile)
+}
+
+/// Loads an lvwind CSV profile file from `path` (no format detection).
+pub fn load_csv_profile(path: &Path) -> Result<WindProfile, ProfileError> {
     let shown = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| ProfileError {
         path: shown.clone(),
@@ -182,7 +220,8 @@ pub fn parse_profile(
         name: default_name.to_string(),
         ..Default::default()
     };
-    for line in text.lines() {
+    let mut site_elevation_line: Option<(String, usize)> = None;
+    for (line_no, line) in text.lines().enumerate() {
         if let Some(rest) = line.trim_start().strip_prefix('#') {
             if let Some((k, v)) = rest.split_once(':') {
                 let v = v.trim().to_string();
@@ -192,6 +231,7 @@ pub fn parse_profile(
                     "date" => meta.date = Some(v),
                     "source" => meta.source = Some(v),
                     "method" => meta.method = Some(v),
+                    "site_elevation_m" => site_elevation_line = Some((v, line_no + 1)),
                     _ => {}
                 }
             }
@@ -276,6 +316,8 @@ pub fn parse_profile(
     }
 
     let (mut alt, mut east, mut north, mut speed) = (vec![], vec![], vec![], vec![]);
+    let thermo = has(Column::Pressure) || has(Column::Temperature) || has(Column::Dewpoint);
+    let mut air_levels: Vec<(Option<f64>, Option<f64>, Option<f64>)> = vec![];
     let mut last_line = header_line;
     let mut prev_line = header_line;
     let altitude_index = columns
@@ -295,8 +337,15 @@ pub fn parse_profile(
                 ),
             ));
         }
-        let mut v = [f64::NAN; 5];
+        let mut v = [f64::NAN; 8];
         for ((col, factor, name), field) in columns.iter().zip(rec.iter()) {
+            let optional = matches!(
+                col,
+                Column::Pressure | Column::Temperature | Column::Dewpoint
+            );
+            if field.is_empty() && optional {
+                continue;
+            }
             if field.is_empty() {
                 return Err(err(Some(line), format!("missing value in column {name}")));
             }
@@ -313,17 +362,33 @@ pub fn parse_profile(
                 Column::Altitude => x >= 0.0,
                 Column::Speed => x >= 0.0,
                 Column::Direction => (0.0..=360.0).contains(&x),
+                Column::Pressure => x > 0.0,
+                Column::Temperature | Column::Dewpoint => {
+                    if *factor == CELSIUS {
+                        x > -273.15
+                    } else {
+                        x > 0.0
+                    }
+                }
                 _ => true,
             };
             if !ok {
                 let why = match col {
                     Column::Altitude => "an altitude must not be negative",
                     Column::Speed => "a speed must not be negative",
+                    Column::Pressure => "a pressure must be positive",
+                    Column::Temperature | Column::Dewpoint => {
+                        "a temperature must be above absolute zero"
+                    }
                     _ => "a direction must be within 0 to 360 degrees",
                 };
                 return Err(err(Some(line), format!("{name} = {field}: {why}")));
             }
-            v[*col as usize] = x * factor;
+            v[*col as usize] = if *factor == CELSIUS {
+                x + 273.15
+            } else {
+                x * factor
+            };
         }
         let h = v[Column::Altitude as usize];
         if let Some(&hp) = alt.last() {
@@ -350,6 +415,14 @@ pub fn parse_profile(
         east.push(e);
         north.push(n);
         speed.push(s);
+        if thermo {
+            let get = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
+            air_levels.push((
+                get(Column::Pressure),
+                get(Column::Temperature),
+                get(Column::Dewpoint),
+            ));
+        }
         prev_line = line;
         last_line = line;
         prev_altitude = rec.get(altitude_index).unwrap_or("").to_string();
@@ -360,7 +433,41 @@ pub fn parse_profile(
             format!("{} data row(s): a profile needs at least two", alt.len()),
         ));
     }
-    WindProfile::from_parts(meta, alt, east, north, speed).map_err(|e| err(None, e.to_string()))
+    let profile = WindProfile::from_parts(meta, alt, east, north, speed)
+        .map_err(|e| err(None, e.to_string()))?;
+    if !thermo {
+        return Ok(profile);
+    }
+    let site_elevation_m = match site_elevation_line {
+        None => 0.0,
+        Some((v, l)) => v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                err(
+                    Some(l as u64),
+                    format!("# site_elevation_m: '{v}' is not a number of metres"),
+                )
+            })?,
+    };
+    let levels: Vec<super::readers::SoundingLevel> = air_levels
+        .iter()
+        .enumerate()
+        .map(|(i, &(p, t, td))| super::readers::SoundingLevel {
+            altitude_m: profile.altitudes_m()[i],
+            east_m_s: profile.east_m_s()[i],
+            north_m_s: profile.north_m_s()[i],
+            pressure_pa: p,
+            temperature_k: t,
+            dewpoint_k: td,
+        })
+        .collect();
+    Ok(super::readers::attach_air(
+        profile,
+        &levels,
+        site_elevation_m,
+    ))
 }
 
 /// Writes `profile` as a profile file at `path`, in ft and ft/s or m and m/s, with its

@@ -11,6 +11,7 @@
 pub mod analysis;
 pub mod format;
 pub mod gust;
+pub mod readers;
 
 pub use format::{load_profile, parse_profile, ProfileError};
 
@@ -75,6 +76,8 @@ pub struct WindProfile {
     north_m_s: Vec<f64>,
     /// Wind speed |W| at each point (m/s).
     speed_m_s: Vec<f64>,
+    /// The measured air of a sounding (pressure, temperature, humidity), if the file has it.
+    air: Option<std::sync::Arc<readers::air::ProfileAir>>,
 }
 
 /// The wind at one altitude.
@@ -213,6 +216,7 @@ impl WindProfile {
             east_m_s,
             north_m_s,
             speed_m_s,
+            air: None,
         })
     }
 
@@ -311,7 +315,37 @@ impl WindProfile {
             east_m_s: self.east_m_s.iter().map(|x| -x).collect(),
             north_m_s: self.north_m_s.iter().map(|x| -x).collect(),
             speed_m_s: self.speed_m_s.clone(),
+            air: self.air.clone(),
         }
+    }
+
+    /// The measured atmosphere of the sounding this profile was read from, if it had
+    /// pressure and temperature (see [`readers::air`]).
+    pub fn measured_air(&self) -> Option<&readers::air::MeasuredAtmosphere> {
+        self.air.as_deref().map(|a| &a.atmosphere)
+    }
+
+    /// Pressure p (Pa), temperature T (K) and dew point Td (K) measured at point `i`, where
+    /// the file gave them.
+    pub fn level_air(&self, i: usize) -> (Option<f64>, Option<f64>, Option<f64>) {
+        self.air
+            .as_deref()
+            .and_then(|a| a.levels.get(i).copied())
+            .unwrap_or((None, None, None))
+    }
+
+    /// The profile with the measured atmosphere `air` and the per-point measurements
+    /// `levels` (p Pa, T K, Td K, one per point) attached.
+    pub fn with_measured_air(
+        mut self,
+        air: readers::air::MeasuredAtmosphere,
+        levels: Vec<(Option<f64>, Option<f64>, Option<f64>)>,
+    ) -> WindProfile {
+        self.air = Some(std::sync::Arc::new(readers::air::ProfileAir {
+            atmosphere: air,
+            levels,
+        }));
+        self
     }
 }
 
