@@ -645,7 +645,14 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
             },
         )
     };
-    let trajectory = fly(!a.rigid)?;
+    let trajectory = fly(!a.rigid).map_err(|e| match (e, &sounding) {
+        // say what the sounding's reading warned of: a wind at the pad lifts off into it
+        (Error::Run(m), Some(r)) => match r.warnings.iter().find(|w| w.check == "surface-wind") {
+            Some(w) => Error::Run(format!("{m} ({}: {})", r.file, w.message)),
+            None => Error::Run(m),
+        },
+        (e, _) => e,
+    })?;
     let rigid = if a.rigid || a.no_compare {
         None
     } else {

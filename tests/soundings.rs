@@ -377,6 +377,14 @@ fn with_the_sounding_atmosphere_q_and_mach_come_from_the_files_pressure_and_temp
         let q = 0.5 * rho * x.airspeed_m_s * x.airspeed_m_s;
         let mach = x.airspeed_m_s / a;
         let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        println!(
+            "h {:.1} m: q flight {:.2} Pa, hand {q:.2} Pa ({:+.2e}); Mach flight {:.5}, hand {mach:.5} ({:+.2e})",
+            x.altitude_m,
+            x.dynamic_pressure_pa,
+            x.dynamic_pressure_pa / q - 1.0,
+            x.mach,
+            x.mach / mach - 1.0
+        );
         assert!(
             rel(x.dynamic_pressure_pa, q) < 0.005,
             "q at {:.0} m: flight {} Pa, by hand {q} Pa",
@@ -392,6 +400,7 @@ fn with_the_sounding_atmosphere_q_and_mach_come_from_the_files_pressure_and_temp
         // and the standard atmosphere would not pass: its q differs by more than 1 % here
         let std = lvwind::atmosphere::state(x.altitude_m).unwrap();
         let q_std = 0.5 * std.density_kg_m3 * x.airspeed_m_s * x.airspeed_m_s;
+        println!("   US76 would give q {q_std:.2} Pa ({:+.2} %)", 100.0 * (q_std / q - 1.0));
         assert!(rel(q_std, q) > 0.01, "US76 q {q_std} vs measured {q}");
     }
 }
