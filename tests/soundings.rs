@@ -400,7 +400,10 @@ fn with_the_sounding_atmosphere_q_and_mach_come_from_the_files_pressure_and_temp
         // and the standard atmosphere would not pass: its q differs by more than 1 % here
         let std = lvwind::atmosphere::state(x.altitude_m).unwrap();
         let q_std = 0.5 * std.density_kg_m3 * x.airspeed_m_s * x.airspeed_m_s;
-        println!("   US76 would give q {q_std:.2} Pa ({:+.2} %)", 100.0 * (q_std / q - 1.0));
+        println!(
+            "   US76 would give q {q_std:.2} Pa ({:+.2} %)",
+            100.0 * (q_std / q - 1.0)
+        );
         assert!(rel(q_std, q) > 0.01, "US76 q {q_std} vs measured {q}");
     }
 }
