@@ -349,9 +349,9 @@ fn malformed_files() -> Vec<Bad> {
     let mut v = vec![
         bad(
             "unknown-column",
-            "altitude_ft,speed_ft_s,direction_deg,temperature_k\n1000,10,270,250\n2000,20,270,249\n",
+            "altitude_ft,speed_ft_s,direction_deg,ozone_ppm\n1000,10,270,250\n2000,20,270,249\n",
             Some(1),
-            &["unknown column", "temperature_k"],
+            &["unknown column", "ozone_ppm"],
         ),
         bad(
             "unit-missing",
