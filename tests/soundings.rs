@@ -819,3 +819,85 @@ fn soundings_fly_through_run_profile_batch_and_gust() {
         Value::Bool(true)
     );
 }
+
+#[test]
+fn arm_levels_flagged_bad_or_blank_are_dropped_and_reported_indeterminate_ones_kept() {
+    let d = TempDir::new("arm-qc");
+    let p = d.path().join("qc.cdf");
+    let vars = vec![
+        (
+            "alt",
+            Data::F32(vec![300.0, 310.0, 320.0, 330.0, 340.0, 350.0]),
+            "m",
+        ),
+        (
+            "u_wind",
+            Data::F32(vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]),
+            "m/s",
+        ),
+        (
+            "v_wind",
+            Data::F32(vec![0.0, 1.0, 2.0, -9999.0, 3.0, 4.0]),
+            "m/s",
+        ),
+        // bit 4 (8) is assessed Indeterminate, bit 1 (1) Bad
+        ("qc_u_wind", Data::I32(vec![0, 8, 1, 0, 9, 0]), "unitless"),
+    ];
+    write_nc(
+        &p,
+        6,
+        &vars,
+        &[
+            ("qc_bit_1_assessment", "Bad"),
+            ("qc_bit_4_assessment", "Indeterminate"),
+        ],
+    );
+    let s = load_sounding(&p, &LoadOptions::default()).unwrap();
+    assert_eq!(s.report.levels_in_file, 6);
+    assert_eq!(s.report.levels_used, 3);
+    let dropped: Vec<(String, Vec<String>)> = s
+        .report
+        .dropped
+        .iter()
+        .map(|d| (d.reason.clone(), d.locations.clone()))
+        .collect();
+    assert_eq!(
+        dropped,
+        vec![
+            (
+                "flagged bad by qc_u_wind".to_string(),
+                vec!["record 2".to_string(), "record 4".to_string()]
+            ),
+            (
+                "blank u_wind/v_wind (missing value)".to_string(),
+                vec!["record 3".to_string()]
+            ),
+        ]
+    );
+    assert_eq!(s.profile.altitudes_m(), &[0.0, 10.0, 50.0]);
+    assert!(
+        s.report
+            .notes
+            .iter()
+            .any(|n| n.contains("qc_u_wind: 1 level(s) flagged Indeterminate only, kept")),
+        "{:?}",
+        s.report.notes
+    );
+    // no pressure or temperature: --atmosphere sounding is refused
+    let run = lvwind([
+        OsStr::new("run"),
+        OsStr::new("--profile"),
+        p.as_os_str(),
+        OsStr::new("--atmosphere"),
+        OsStr::new("sounding"),
+        OsStr::new("--no-record"),
+        OsStr::new("--out"),
+        d.path().join("o").as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(2));
+    let line = one_line_error(&run, "no air");
+    assert!(
+        line.contains("qc.cdf") && line.contains("no pressure and temperature"),
+        "{line}"
+    );
+}

@@ -858,3 +858,115 @@ pub fn level_wind(l: &SoundingLevel) -> (f64, f64) {
         l.east_m_s.hypot(l.north_m_s),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A raw sounding of levels (height m above the pad, u, v), one per line from line 1.
+    fn raw(levels: &[(f64, f64, f64)]) -> RawSounding {
+        RawSounding {
+            format: SoundingFormat::Wyoming,
+            metadata: ProfileMetadata::default(),
+            heights: HeightKind::GeometricAbovePad,
+            levels: levels
+                .iter()
+                .enumerate()
+                .map(|(i, &(h, u, v))| RawLevel {
+                    location: Location::Line(i as u64 + 1),
+                    height_m: h,
+                    east_m_s: u,
+                    north_m_s: v,
+                    pressure_pa: None,
+                    temperature_k: None,
+                    dewpoint_k: None,
+                })
+                .collect(),
+            levels_in_file: levels.len(),
+            dropped: vec![],
+            file_elevation: None,
+            notes: vec![],
+        }
+    }
+
+    fn checks(levels: &[(f64, f64, f64)]) -> Vec<(String, String)> {
+        finish(raw(levels), "t", &LoadOptions::default())
+            .unwrap()
+            .report
+            .warnings
+            .into_iter()
+            .map(|w| (w.check, w.location))
+            .collect()
+    }
+
+    #[test]
+    fn each_quality_check_fires_on_its_fault_and_not_on_smooth_data() {
+        // smooth: 20 m spacing, 0.3 m/s per level
+        let smooth: Vec<_> = (0..50)
+            .map(|i| (20.0 * i as f64, 0.3 * i as f64, 1.0))
+            .collect();
+        assert!(checks(&smooth).is_empty());
+        // a spike: 8 m/s away from two neighbours 20 m away that agree
+        let mut spiky = smooth.clone();
+        spiky[25].1 += 8.0;
+        assert_eq!(checks(&spiky), vec![("spike".into(), "line 26".into())]);
+        // the same jump spread over a 200 m layer is shear, not a spike
+        let mut sheared = smooth.clone();
+        for (k, l) in sheared.iter_mut().enumerate().skip(25) {
+            l.1 += 8.0 * ((k - 24) as f64 / 10.0).min(1.0);
+        }
+        assert!(checks(&sheared).is_empty(), "{:?}", checks(&sheared));
+        // a 600 m gap
+        let mut gappy = smooth.clone();
+        for l in gappy.iter_mut().skip(30) {
+            l.0 += 600.0;
+        }
+        assert_eq!(checks(&gappy), vec![("gap".into(), "line 31".into())]);
+        // a first level 150 m up
+        let high: Vec<_> = smooth.iter().map(|l| (l.0 + 150.0, l.1, l.2)).collect();
+        assert_eq!(checks(&high), vec![("first-level".into(), "line 1".into())]);
+        // 8 m/s at the pad
+        let windy: Vec<_> = smooth.iter().map(|l| (l.0, l.1 + 8.0, l.2)).collect();
+        assert_eq!(
+            checks(&windy),
+            vec![("surface-wind".into(), "line 1".into())]
+        );
+    }
+
+    #[test]
+    fn a_small_sink_is_dropped_a_large_one_refused() {
+        let mut l: Vec<_> = (0..10).map(|i| (100.0 * i as f64, 1.0, 1.0)).collect();
+        l[5].0 = 300.0; // 100 m below line 5's 400 m
+        let s = finish(raw(&l), "t", &LoadOptions::default()).unwrap();
+        assert_eq!(s.report.levels_used, 9);
+        assert_eq!(s.report.dropped[0].locations, vec!["line 6".to_string()]);
+        l[5].0 = 150.0; // 250 m below
+        let e = finish(raw(&l), "t", &LoadOptions::default()).unwrap_err();
+        assert_eq!(e.line, Some(6));
+        assert!(
+            e.message.contains("sank") && e.message.contains("line 5"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn geopotential_to_geometric() {
+        // z = r0 H / (r0 - H): the tropopause, 11,000 m', is 11,019.1 m geometric (US76
+        // table I)
+        assert!((geometric_from_geopotential(11_000.0) - 11_019.1).abs() < 0.05);
+        assert_eq!(geometric_from_geopotential(0.0), 0.0);
+    }
+
+    #[test]
+    fn the_format_is_detected_from_the_content() {
+        assert_eq!(detect_format(b"CDF\x01\0\0"), SoundingFormat::Arm);
+        assert_eq!(
+            detect_format(b"title\n   PRES   HGHT   TEMP\n"),
+            SoundingFormat::Wyoming
+        );
+        assert_eq!(
+            detect_format(b"altitude_m,u_m_s,v_m_s\n0,1,2\n"),
+            SoundingFormat::Csv
+        );
+    }
+}
