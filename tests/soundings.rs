@@ -901,3 +901,39 @@ fn arm_levels_flagged_bad_or_blank_are_dropped_and_reported_indeterminate_ones_k
         "{line}"
     );
 }
+
+#[test]
+fn the_wyoming_web_page_with_its_html_and_station_block_reads_too() {
+    // the TEXT:LIST page as the website serves it: the table inside <PRE>, the title in
+    // <H2>, and the station information block (with the station elevation) after it
+    let text = std::fs::read_to_string(real(WYOMING)).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let page = format!(
+        "<HTML>\n<TITLE>University of Wyoming - Radiosonde Data</TITLE>\n<BODY BGCOLOR=\"white\">\n<H2>{}</H2>\n<PRE>\n{}\n</PRE><H3>Station information and sounding indices</H3><PRE>\n                         Station identifier: OUN\n                             Station number: 72357\n                          Station elevation: 357.0\n</PRE>\n</BODY></HTML>\n",
+        lines[0],
+        lines[2..].join("\n")
+    );
+    let d = TempDir::new("wyoming-html");
+    let p = d.write("page.html", page);
+    let s = load_sounding(&p, &LoadOptions::default()).unwrap();
+    assert_eq!(s.report.format, SoundingFormat::Wyoming);
+    assert_eq!(s.report.levels_in_file, 71);
+    assert_eq!(s.profile.metadata.site.as_deref(), Some("72357 OUN Norman"));
+    let r = &s.report.altitude_reference;
+    // the station elevation, geopotential 357 m', converted like the heights
+    assert!(
+        (r.site_elevation_m - 357.020).abs() < 1e-3,
+        "{}",
+        r.site_elevation_m
+    );
+    assert!(r.source.contains("Station elevation"), "{}", r.source);
+    // the 345 m' surface row (line 11 of the page) lies below a 357 m' pad: dropped
+    assert!(
+        s.report
+            .dropped
+            .iter()
+            .any(|d| d.reason == "below the pad" && d.locations == vec!["line 11".to_string()]),
+        "{:?}",
+        s.report.dropped
+    );
+}

@@ -172,11 +172,12 @@ pub fn parse(text: &str, path: &str, default_name: &str) -> Result<RawSounding, 
     let c_temp = need("TEMP", "C")?;
     let c_dwpt = need("DWPT", "C")?;
 
-    // title: the first non-empty line above the header that is not a rule
-    let title = lines[..header_index]
-        .iter()
-        .map(|l| l.trim())
-        .find(|l| !l.is_empty() && !l.starts_with("---"))
+    // title: the line above the header naming the observations, else the first non-empty
+    // line above it that is not a rule
+    let above = || lines[..header_index].iter().map(|l| l.trim());
+    let title = above()
+        .find(|l| l.contains(" Observations at "))
+        .or_else(|| above().find(|l| !l.is_empty() && !l.starts_with("---")))
         .unwrap_or("");
     let (site, date) = match title.split_once(" Observations at ") {
         Some((s, d)) => (Some(s.trim().to_string()), Some(iso_date(d.trim()))),
