@@ -819,7 +819,7 @@ pub fn write_csv(s: &Sounding, path: &Path) -> std::io::Result<()> {
     let _ = writeln!(out, "# method: {}", method.replace('\n', " "));
     let _ = writeln!(
         out,
-        "# site_elevation_m: {}",
+        "# site_elevation_m: {:?}",
         r.altitude_reference.site_elevation_m
     );
     let thermo = s
@@ -834,9 +834,11 @@ pub fn write_csv(s: &Sounding, path: &Path) -> std::io::Result<()> {
     } else {
         let _ = writeln!(out, "altitude_m,u_m_s,v_m_s");
     }
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    // `{:?}` is the shortest text that reads back to the same f64 (with an exponent for
+    // tiny values, where `{}` would write every zero)
+    let opt = |x: Option<f64>| x.map(|v| format!("{v:?}")).unwrap_or_default();
     for l in &s.levels {
-        let _ = write!(out, "{},{},{}", l.altitude_m, l.east_m_s, l.north_m_s);
+        let _ = write!(out, "{:?},{:?},{:?}", l.altitude_m, l.east_m_s, l.north_m_s);
         if thermo {
             let _ = write!(
                 out,
