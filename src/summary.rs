@@ -90,6 +90,10 @@ pub struct FlightSummary {
     /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
     /// references were flown ([`crate::decomposition`]).
     pub decomposition: Option<crate::decomposition::Decomposition>,
+    /// How the profile file was read (format, levels dropped, altitude reference, quality
+    /// warnings, the atmosphere flown), when the flight's profile came from a file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sounding: Option<crate::wind::readers::SoundingReport>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -172,6 +176,7 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,
         decomposition: t.decomposition.clone(),
+        sounding: None,
     }
 }
 
