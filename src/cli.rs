@@ -37,6 +37,8 @@ pub enum Command {
     Batch(BatchArgs),
     /// Generate synthetic wind profiles from a documented stochastic model.
     Synth(SynthArgs),
+    /// Frozen-time linear analysis along the flight: eigenvalues, loop margins, wind to load.
+    Stability(crate::linear::command::StabilityArgs),
 }
 
 /// How the profile's vector wind becomes the in-plane wind.
@@ -257,6 +259,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Table(a)) => table(a),
         Some(Command::Batch(a)) => batch(a),
         Some(Command::Synth(a)) => synth(a),
+        Some(Command::Stability(a)) => crate::linear::command::stability(&a),
         None => run_flight(&RunArgs::default()),
     }
 }

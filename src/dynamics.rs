@@ -355,6 +355,13 @@ pub struct Model<'a> {
     pub options: ModelOptions,
     /// The state layout.
     pub layout: StateLayout,
+    /// A wind added to the profile's at every altitude (m/s, tailwind positive): the wind
+    /// input of the linear analysis ([`crate::linear`]). Zero in flight.
+    pub wind_offset_m_s: f64,
+    /// The loop opened at the actuator input: when set, the shaping filter is driven by
+    /// this command (rad) instead of the autopilot's, which is still computed and returned
+    /// in [`Evaluation::control`] ([`crate::linear`]). `None` in flight.
+    pub actuator_input_rad: Option<f64>,
 }
 
 impl<'a> Model<'a> {
@@ -379,6 +386,8 @@ impl<'a> Model<'a> {
             wind,
             options,
             layout: StateLayout { modes, slosh },
+            wind_offset_m_s: 0.0,
+            actuator_input_rad: None,
         }
     }
 
@@ -431,7 +440,7 @@ impl<'a> Model<'a> {
             atm.density_kg_m3 = 0.0;
         }
         let g = self.options.gravity.at(h);
-        let w = self.wind_at(h);
+        let w = self.wind_at(h) + self.wind_offset_m_s;
         let ua = u - w * cth;
         let va = vv + w * sth;
         let vair = ua.hypot(va);
@@ -480,7 +489,7 @@ impl<'a> Model<'a> {
         let delta = control::actuator_derivatives(
             cp,
             &x[c0..c0 + CONTROL_STATES],
-            beta_c,
+            self.actuator_input_rad.unwrap_or(beta_c),
             &mut dx[c0..c0 + CONTROL_STATES],
         );
 

@@ -27,6 +27,7 @@ pub mod error;
 pub mod flight;
 pub mod fsutil;
 pub mod integrate;
+pub mod linear;
 pub mod loads;
 pub mod record;
 pub mod report;

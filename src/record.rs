@@ -55,6 +55,7 @@ mod geometry;
 mod layout;
 mod scene;
 mod series;
+pub mod stability;
 mod write;
 
 pub use geometry::{moment_color, EdgeShapes};

@@ -1,0 +1,555 @@
+//! The analysis along the flight: at each chosen time, the closed-loop eigenvalues with
+//! their labels, the rigid loop's margins, the gain or phase stabilization of each bending
+//! and slosh mode, the wind-to-bending-moment frequency response (also against the
+//! altitude wavelength), and the check of the derivatives with a second step; the table,
+//! the JSON and the matrices as CSV.
+
+use super::modes::{self, Mode};
+use super::response::{self, Bode, Margins, ModeStabilization};
+use super::{
+    linearize, map_state, reference_states_within, LinearizeOptions, Loop, StateSpace, INPUT_WIND,
+    OUTPUT_LOAD_MOMENT, OUTPUT_MOMENT_ALONG_BODY,
+};
+use crate::dynamics::{Model, StateLayout};
+use crate::flight::{FlightError, FlightOptions};
+use crate::fsutil::write_atomic;
+use crate::vehicle::Vehicle;
+use crate::wind::WindProfile;
+use nalgebra::DMatrix;
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Settings of the analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AnalysisOptions {
+    /// The step of the linearization (epsilon of [`LinearizeOptions`]).
+    pub relative_step: f64,
+    /// The second step, for the check of the derivatives.
+    pub second_relative_step: f64,
+    /// Lowest frequency of the responses and of the margin search (Hz).
+    pub lowest_frequency_hz: f64,
+    /// Highest frequency (Hz).
+    pub highest_frequency_hz: f64,
+    /// Points of the Bode diagrams.
+    pub bode_points: usize,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        AnalysisOptions {
+            relative_step: 1e-5,
+            second_relative_step: 1e-4,
+            lowest_frequency_hz: 0.002,
+            highest_frequency_hz: 50.0,
+            bode_points: 400,
+        }
+    }
+}
+
+/// How closely two linearizations with different steps agree.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DerivativeCheck {
+    /// The step used.
+    pub relative_step: f64,
+    /// The second step.
+    pub second_relative_step: f64,
+    /// Largest |lambda_1 - lambda_2| / |lambda_1| over the closed-loop eigenvalues.
+    pub eigenvalue_relative_difference: f64,
+    /// Largest |A_1 - A_2| entry over the largest |A_1| entry of its row.
+    pub matrix_relative_difference: f64,
+}
+
+/// The wind-to-bending-moment frequency response at the load station.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindToMoment {
+    /// The load station (m).
+    pub station_m: f64,
+    /// The vertical speed used for the wavelengths (m/s).
+    pub vertical_speed_m_s: f64,
+    /// Frequency (Hz).
+    pub frequency_hz: Vec<f64>,
+    /// Altitude wavelength lambda = vertical speed / f (m): the thickness of a wind layer
+    /// cycle the vehicle crosses in one period.
+    pub wavelength_m: Vec<f64>,
+    /// |G| (N m per m/s).
+    pub magnitude_n_m_per_m_s: Vec<f64>,
+    /// arg G (deg, unwrapped).
+    pub phase_deg: Vec<f64>,
+    /// The static gain G(0) (N m per m/s).
+    pub static_n_m_per_m_s: f64,
+    /// The peak |G| (N m per m/s).
+    pub peak_n_m_per_m_s: f64,
+    /// Its frequency (Hz).
+    pub peak_frequency_hz: f64,
+    /// Its wavelength (m).
+    pub peak_wavelength_m: f64,
+    /// |G| at the peak frequency along the body, at each grid edge (N m per m/s).
+    pub along_body_at_peak_n_m_per_m_s: Vec<f64>,
+    /// The grid edges (m).
+    pub stations_m: Vec<f64>,
+}
+
+/// A matrix set for the JSON: names and rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Matrices {
+    /// Open or closed loop.
+    pub loop_: Loop,
+    /// State names.
+    pub states: Vec<String>,
+    /// Input names.
+    pub inputs: Vec<String>,
+    /// Output names.
+    pub outputs: Vec<String>,
+    /// A, row by row.
+    pub a: Vec<Vec<f64>>,
+    /// B.
+    pub b: Vec<Vec<f64>>,
+    /// C.
+    pub c: Vec<Vec<f64>>,
+    /// D.
+    pub d: Vec<Vec<f64>>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
+}
+
+impl Matrices {
+    /// The matrices of `ss`.
+    pub fn of(ss: &StateSpace) -> Matrices {
+        Matrices {
+            loop_: ss.loop_,
+            states: ss.state_names.clone(),
+            inputs: ss.input_names.clone(),
+            outputs: ss.output_names.clone(),
+            a: rows(&ss.a),
+            b: rows(&ss.b),
+            c: rows(&ss.c),
+            d: rows(&ss.d),
+        }
+    }
+}
+
+/// The analysis at one flight time.
+#[derive(Debug, Clone, Serialize)]
+pub struct TimeAnalysis {
+    /// Flight time t (s).
+    pub time_s: f64,
+    /// Altitude (m).
+    pub altitude_m: f64,
+    /// Airspeed (m/s).
+    pub airspeed_m_s: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure (Pa).
+    pub dynamic_pressure_pa: f64,
+    /// Vertical speed (m/s).
+    pub vertical_speed_m_s: f64,
+    /// Every closed-loop eigenvalue is in the left half plane.
+    pub stable: bool,
+    /// The closed-loop eigenvalues with their labels.
+    pub closed_loop_modes: Vec<Mode>,
+    /// The eigenvalues of the open loop (broken at the actuator input).
+    pub open_loop_modes: Vec<Mode>,
+    /// Margins of the rigid loop (bending and slosh frozen).
+    pub rigid_loop: Margins,
+    /// Crossings of the full (flexible) loop.
+    pub flexible_loop: Margins,
+    /// Gain or phase stabilization of each bending and slosh mode.
+    pub mode_stabilization: Vec<ModeStabilization>,
+    /// Wind to bending moment at the load station.
+    pub wind_to_moment: WindToMoment,
+    /// Bode diagram of the full loop L.
+    pub loop_bode: Bode,
+    /// Bode diagram of the rigid loop.
+    pub rigid_loop_bode: Bode,
+    /// The derivative check.
+    pub derivative_check: DerivativeCheck,
+    /// The closed-loop matrices.
+    pub closed_loop: Matrices,
+    /// The matrices of the loop open at the actuator input.
+    pub open_loop: Matrices,
+    /// The matrices of the rigid loop, open at the actuator input.
+    pub rigid_open_loop: Matrices,
+    /// The linear models (for the CSV export; not in the JSON).
+    #[serde(skip)]
+    pub models: [StateSpace; 3],
+}
+
+/// The analysis along one flight.
+#[derive(Debug, Clone, Serialize)]
+pub struct StabilityReport {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Profile name (None: calm air).
+    pub profile: Option<String>,
+    /// The settings.
+    pub options: AnalysisOptions,
+    /// One analysis per time.
+    pub times: Vec<TimeAnalysis>,
+}
+
+/// Largest |lambda_1 - lambda_2| / |lambda_1|, pairing each eigenvalue of `a` with the
+/// nearest of `b`; an eigenvalue smaller than 1e-8 of the largest (a free integrator, such
+/// as the lateral drift at rest) is measured against that instead of its own size.
+pub fn eigenvalue_difference(a: &[Mode], b: &[Mode]) -> f64 {
+    let floor = 1e-8 * a.iter().map(|m| m.eigenvalue().norm()).fold(0.0, f64::max);
+    a.iter()
+        .map(|m| {
+            let l = m.eigenvalue();
+            b.iter()
+                .map(|n| (n.eigenvalue() - l).norm())
+                .fold(f64::INFINITY, f64::min)
+                / l.norm().max(floor).max(1e-300)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Analyses `model` at the full state `x` and time `t`.
+pub fn analyse_state(
+    model: &Model,
+    x: &[f64],
+    t: f64,
+    options: &AnalysisOptions,
+) -> Result<TimeAnalysis, String> {
+    let lin = |eps: f64, m: &Model, x: &[f64]| {
+        linearize(
+            m,
+            x,
+            t,
+            &LinearizeOptions {
+                relative_step: eps,
+                loop_: Loop::OpenAtActuator,
+            },
+        )
+    };
+    let open = lin(options.relative_step, model, x);
+    let closed = open.close_loop();
+    let fail = || format!("t = {t} s: the eigenvalue iteration did not converge");
+    let cl_modes = modes::modes(&closed).ok_or_else(fail)?;
+    let ol_modes = modes::modes(&open).ok_or_else(fail)?;
+    // derivative check
+    let open2 = lin(options.second_relative_step, model, x);
+    let cl2 = modes::modes(&open2.close_loop()).ok_or_else(fail)?;
+    let mut mat_diff: f64 = 0.0;
+    for r in 0..open.a.nrows() {
+        let scale = open.a.row(r).amax().max(1e-300);
+        for c in 0..open.a.ncols() {
+            mat_diff = mat_diff.max((open.a[(r, c)] - open2.a[(r, c)]).abs() / scale);
+        }
+    }
+    let check = DerivativeCheck {
+        relative_step: options.relative_step,
+        second_relative_step: options.second_relative_step,
+        eigenvalue_relative_difference: eigenvalue_difference(&cl_modes, &cl2),
+        matrix_relative_difference: mat_diff,
+    };
+    // the rigid loop
+    let mut ro = model.options;
+    ro.flexible = false;
+    let rigid_model = Model::new(model.vehicle, model.wind, ro);
+    let xr = map_state(&model.layout, x, &rigid_model.layout);
+    let rigid_open = lin(options.relative_step, &rigid_model, &xr);
+    let (lo, hi) = (options.lowest_frequency_hz, options.highest_frequency_hz);
+    let rigid_loop = response::loop_margins(&rigid_open, lo, hi);
+    let flexible_loop = response::loop_margins(&open, lo, hi);
+    let stab = response::mode_stabilization(&open, &ol_modes);
+    let grid = response::log_grid(lo.max(0.005), hi.min(30.0), options.bode_points);
+    let loop_bode = response::bode(&grid, |w| response::loop_transfer(&open, w));
+    let rigid_loop_bode = response::bode(&grid, |w| response::loop_transfer(&rigid_open, w));
+    // wind to moment
+    let mut dx = vec![0.0; x.len()];
+    let ev = model.evaluate(t, x, &mut dx);
+    let vz = dx[StateLayout::Z];
+    let g = response::bode(&grid, |w| {
+        response::response(&closed, INPUT_WIND, OUTPUT_LOAD_MOMENT, w)
+    });
+    let (ip, peak) = g
+        .magnitude
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, v)| (i, *v))
+        .unwrap_or((0, 0.0));
+    let fpk = grid[ip];
+    let along = response::response_all(&closed, INPUT_WIND, 2.0 * PI * fpk)
+        .map(|y| {
+            y[OUTPUT_MOMENT_ALONG_BODY..]
+                .iter()
+                .map(|c| c.norm())
+                .collect()
+        })
+        .unwrap_or_default();
+    let wavelength = |f: f64| vz.abs() / f;
+    let wind_to_moment = WindToMoment {
+        station_m: model.vehicle.load_station_m,
+        vertical_speed_m_s: vz,
+        wavelength_m: grid.iter().map(|&f| wavelength(f)).collect(),
+        static_n_m_per_m_s: response::response(&closed, INPUT_WIND, OUTPUT_LOAD_MOMENT, 0.0).norm(),
+        peak_n_m_per_m_s: peak,
+        peak_frequency_hz: fpk,
+        peak_wavelength_m: wavelength(fpk),
+        along_body_at_peak_n_m_per_m_s: along,
+        stations_m: closed.moment_stations_m.clone(),
+        frequency_hz: g.frequency_hz,
+        magnitude_n_m_per_m_s: g.magnitude,
+        phase_deg: g.phase_deg,
+    };
+    Ok(TimeAnalysis {
+        time_s: t,
+        altitude_m: x[StateLayout::Z],
+        airspeed_m_s: ev.airspeed_m_s,
+        mach: ev.mach,
+        dynamic_pressure_pa: ev.dynamic_pressure_pa,
+        vertical_speed_m_s: vz,
+        stable: cl_modes.iter().all(|m| m.is_stable()),
+        closed_loop_modes: cl_modes,
+        open_loop_modes: ol_modes,
+        rigid_loop,
+        flexible_loop,
+        mode_stabilization: stab,
+        wind_to_moment,
+        loop_bode,
+        rigid_loop_bode,
+        derivative_check: check,
+        closed_loop: Matrices::of(&closed),
+        open_loop: Matrices::of(&open),
+        rigid_open_loop: Matrices::of(&rigid_open),
+        models: [closed, open, rigid_open],
+    })
+}
+
+/// Which flight times to analyse.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Times {
+    /// These times (each must lie inside the flight).
+    At(Vec<f64>),
+    /// Every so many seconds from lift-off to the end of the flight.
+    Every(f64),
+}
+
+/// Flies `vehicle` through `profile` with `flight` and analyses it at `times`.
+pub fn analyse(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    flight: &FlightOptions,
+    times: &Times,
+    options: &AnalysisOptions,
+) -> Result<StabilityReport, FlightError> {
+    let bad = |m: String| FlightError::Options(m);
+    if !(options.relative_step > 0.0 && options.relative_step < 0.1) {
+        return Err(bad(format!(
+            "the relative step {} must lie between 0 and 0.1",
+            options.relative_step
+        )));
+    }
+    let (list, strict) = match times {
+        Times::At(v) => {
+            if v.is_empty() {
+                return Err(bad("give at least one analysis time".into()));
+            }
+            (v.clone(), true)
+        }
+        Times::Every(s) => {
+            if !(*s >= 0.1) {
+                return Err(bad(format!(
+                    "--every {s}: the interval must be at least 0.1 s"
+                )));
+            }
+            let end = flight.time_limit_s.min(vehicle.burn_time_s);
+            let n = (end / s + 1e-9).floor() as usize;
+            ((0..=n).map(|i| i as f64 * s).collect(), false)
+        }
+    };
+    let states = reference_states_within(vehicle, profile, flight, &list, strict)?;
+    let model = Model::new(vehicle, profile, flight.model);
+    let mut out = Vec::with_capacity(states.len());
+    for (t, x) in &states {
+        out.push(analyse_state(&model, x, *t, options).map_err(FlightError::Options)?);
+    }
+    Ok(StabilityReport {
+        vehicle: vehicle.name.clone(),
+        profile: profile.map(|p| p.metadata.name.clone()),
+        options: *options,
+        times: out,
+    })
+}
+
+fn fmt_opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "-".into())
+}
+
+/// The plain table of a report, for the terminal.
+pub fn format_report(r: &StabilityReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "lvwind stability: {} through {}, frozen-time linearization",
+        r.vehicle,
+        r.profile.as_deref().unwrap_or("calm air")
+    );
+    for a in &r.times {
+        let _ = writeln!(
+            s,
+            "\nt = {:.1} s   h = {:.0} m   Mach {:.2}   q = {:.1} kPa   closed loop {}",
+            a.time_s,
+            a.altitude_m,
+            a.mach,
+            a.dynamic_pressure_pa / 1000.0,
+            if a.stable { "stable" } else { "UNSTABLE" }
+        );
+        let _ = writeln!(
+            s,
+            "  {:<14} {:>9} {:>9} {:>11} {:>11}",
+            "mode", "f (Hz)", "zeta", "Re (1/s)", "Im (rad/s)"
+        );
+        for m in &a.closed_loop_modes {
+            let _ = writeln!(
+                s,
+                "  {:<14} {:>9.3} {:>9.4} {:>11.4} {:>11.4}",
+                m.freedom.label(),
+                m.frequency_hz,
+                m.damping_ratio,
+                m.real_per_s,
+                m.imag_rad_s
+            );
+        }
+        let rl = &a.rigid_loop;
+        let _ = writeln!(
+            s,
+            "  rigid loop: phase margin {} at {} Hz; gain margin {} dB at {} Hz, {} dB at {} Hz",
+            fmt_opt(rl.phase_margin_deg, |v| format!("{v:.1} deg")),
+            fmt_opt(rl.gain_crossover_hz, |v| format!("{v:.3}")),
+            fmt_opt(rl.upper_gain_margin_db, |v| format!("{v:+.1}")),
+            fmt_opt(rl.upper_gain_margin_hz, |v| format!("{v:.3}")),
+            fmt_opt(rl.lower_gain_margin_db, |v| format!("{v:+.1}")),
+            fmt_opt(rl.lower_gain_margin_hz, |v| format!("{v:.3}")),
+        );
+        for m in &a.mode_stabilization {
+            let how = match m.stabilization {
+                response::Stabilization::Gain { margin_db } => {
+                    format!("gain stabilized, {margin_db:.1} dB below 0 dB")
+                }
+                response::Stabilization::Phase {
+                    phase_margin_deg,
+                    peak_gain_db,
+                } => format!(
+                    "phase stabilized, {phase_margin_deg:.1} deg from -180 (peak gain {peak_gain_db:+.1} dB)"
+                ),
+            };
+            let _ = writeln!(
+                s,
+                "  {} ({:.3} Hz open loop): {how}",
+                m.freedom.label(),
+                m.frequency_hz
+            );
+        }
+        let w = &a.wind_to_moment;
+        let _ = writeln!(
+            s,
+            "  wind -> bending moment at {:.2} m: static {:.3e} N m per m/s, peak {:.3e} at {:.3} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+            w.station_m,
+            w.static_n_m_per_m_s,
+            w.peak_n_m_per_m_s,
+            w.peak_frequency_hz,
+            w.peak_wavelength_m,
+            w.vertical_speed_m_s
+        );
+        let c = &a.derivative_check;
+        let _ = writeln!(
+            s,
+            "  derivatives: eigenvalues within {:.1e} relative, A within {:.1e}, steps {:.0e} and {:.0e}",
+            c.eigenvalue_relative_difference,
+            c.matrix_relative_difference,
+            c.relative_step,
+            c.second_relative_step
+        );
+    }
+    s
+}
+
+/// Writes the four matrices of `ss` as CSV files `A.csv`, `B.csv`, `C.csv`, `D.csv` in
+/// `dir`, each with one comment line (`#`) naming its rows and columns, and the names in
+/// `states.txt`, `inputs.txt`, `outputs.txt` (one a line). In Python:
+/// `A = numpy.loadtxt("A.csv", delimiter=",", ndmin=2)`. Plain writes: [`write_outputs`]
+/// makes the whole set appear at once.
+pub fn write_matrices(dir: &Path, ss: &StateSpace) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut written = Vec::new();
+    let loop_ = match ss.loop_ {
+        Loop::Closed => "closed loop",
+        Loop::OpenAtActuator => "loop open at the actuator input",
+    };
+    let mats = [
+        ("A", &ss.a, "d/dt of the states", "states"),
+        ("B", &ss.b, "d/dt of the states", "inputs"),
+        ("C", &ss.c, "outputs", "states"),
+        ("D", &ss.d, "outputs", "inputs"),
+    ];
+    for (name, m, r, c) in mats {
+        let mut text = format!(
+            "# {name} ({} x {}), {loop_}, t = {} s: rows {r}, columns {c} (see states.txt, inputs.txt, outputs.txt)\n",
+            m.nrows(),
+            m.ncols(),
+            ss.time_s
+        );
+        for row in 0..m.nrows() {
+            let line: Vec<String> = m.row(row).iter().map(|v| format!("{v:e}")).collect();
+            text.push_str(&line.join(","));
+            text.push('\n');
+        }
+        let p = dir.join(format!("{name}.csv"));
+        std::fs::write(&p, text.as_bytes())?;
+        written.push(p);
+    }
+    for (file, names) in [
+        ("states.txt", &ss.state_names),
+        ("inputs.txt", &ss.input_names),
+        ("outputs.txt", &ss.output_names),
+    ] {
+        let p = dir.join(file);
+        std::fs::write(&p, (names.join("\n") + "\n").as_bytes())?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
+/// The directory of the matrices of one analysis time under `out`:
+/// `OUT/matrices/t060.0/{closed,open,rigid-open}`.
+pub fn matrices_dir(out: &Path, time_s: f64) -> PathBuf {
+    out.join("matrices").join(format!("t{time_s:05.1}"))
+}
+
+/// Writes `stability.json` and the matrices of every time into `out`. The matrices are
+/// written into a temporary sibling directory that replaces `OUT/matrices` only when
+/// complete, and the JSON atomically ([`write_atomic`]): a failure leaves no partial set.
+pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
+    std::fs::create_dir_all(out)?;
+    let final_dir = out.join("matrices");
+    let tmp = crate::fsutil::temporary_sibling(&final_dir);
+    let result = (|| {
+        let _ = std::fs::remove_dir_all(&tmp);
+        for a in &r.times {
+            let d = matrices_dir(&tmp.join("x"), a.time_s);
+            // matrices_dir appends "matrices/tTTT.T" to its argument
+            for (sub, ss) in ["closed", "open", "rigid-open"].iter().zip(&a.models) {
+                write_matrices(&d.join(sub), ss)?;
+            }
+        }
+        let json = serde_json::to_string_pretty(r).map_err(std::io::Error::other)?;
+        if final_dir.exists() {
+            std::fs::remove_dir_all(&final_dir)?;
+        }
+        std::fs::rename(tmp.join("x").join("matrices"), &final_dir)?;
+        std::fs::remove_dir_all(&tmp)?;
+        write_atomic(&out.join("stability.json"), json.as_bytes())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}

@@ -1,0 +1,125 @@
+//! `lvwind stability`: the thin command over [`super::analysis`].
+
+use super::analysis::{self, AnalysisOptions, Times};
+use crate::cli::{flight_options, load_profile_or_default, load_vehicle, FlightArgs};
+use crate::flight::FlightError;
+use crate::{Error, Result};
+use std::path::PathBuf;
+
+/// Options of `lvwind stability`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct StabilityArgs {
+    /// Vehicle file (default: the embedded assets/booster.toml).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Wind profile file (default: trail C, embedded in the program).
+    #[arg(long)]
+    pub profile: Option<PathBuf>,
+    /// Fly in calm air (no profile).
+    #[arg(long, conflicts_with = "profile")]
+    pub calm: bool,
+    /// How the reference flight is flown: wind mode, tolerances, stops.
+    #[command(flatten)]
+    pub flight: FlightArgs,
+    /// Analysis times (s), comma-separated (default: --every 10).
+    #[arg(long, value_delimiter = ',', conflicts_with = "every")]
+    pub at: Vec<f64>,
+    /// Analyse every S seconds from lift-off to the end of the flight.
+    #[arg(long, value_name = "S")]
+    pub every: Option<f64>,
+    /// Relative step epsilon of the central differences.
+    #[arg(long, default_value_t = 1e-5)]
+    pub step: f64,
+    /// The second step, for the check of the derivatives.
+    #[arg(long, default_value_t = 1e-4)]
+    pub check_step: f64,
+    /// Print everything as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory: stability.json, matrices/, stability.rrd.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Do not write stability.rrd.
+    #[arg(long)]
+    pub no_record: bool,
+}
+
+/// Runs `lvwind stability`: flies the reference flight, analyses it, writes
+/// `OUT/stability.json`, `OUT/matrices/tTTT.T/{closed,open,rigid-open}/{A,B,C,D}.csv` and
+/// `OUT/stability.rrd`, and prints the table (or the JSON).
+pub fn stability(a: &StabilityArgs) -> Result<()> {
+    let v = load_vehicle(a.vehicle.as_deref())?;
+    let profile = if a.calm {
+        None
+    } else {
+        Some(load_profile_or_default(a.profile.as_deref())?)
+    };
+    if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
+        return Err(Error::Input(
+            "--wind-scale and --azimuth must be finite".into(),
+        ));
+    }
+    if let Some(t) = a.at.iter().find(|t| !t.is_finite()) {
+        return Err(Error::Input(format!("--at: {t} is not a time")));
+    }
+    if !(a.check_step > 0.0 && a.check_step < 0.1) || a.check_step == a.step {
+        return Err(Error::Input(format!(
+            "--check-step {}: must lie between 0 and 0.1 and differ from --step",
+            a.check_step
+        )));
+    }
+    let times = match (a.at.is_empty(), a.every) {
+        (false, _) => Times::At(a.at.clone()),
+        (true, Some(s)) => Times::Every(s),
+        (true, None) => Times::Every(10.0),
+    };
+    let options = AnalysisOptions {
+        relative_step: a.step,
+        second_relative_step: a.check_step,
+        ..AnalysisOptions::default()
+    };
+    let report = analysis::analyse(
+        &v,
+        profile.as_ref(),
+        &flight_options(&a.flight, true),
+        &times,
+        &options,
+    )
+    .map_err(|e| match e {
+        FlightError::Options(m) => Error::Input(m),
+        e => Error::Run(format!("reference flight: {e}")),
+    })?;
+    if report.times.is_empty() {
+        return Err(Error::Input(
+            "no analysis time lies inside the flight".into(),
+        ));
+    }
+    analysis::write_outputs(&a.out, &report).map_err(|e| {
+        Error::Run(format!(
+            "{}: cannot write the outputs: {e}",
+            a.out.display()
+        ))
+    })?;
+    let rrd = a.out.join("stability.rrd");
+    if !a.no_record {
+        crate::record::stability::save_stability_recording(&rrd, &report)
+            .map_err(|e| Error::Run(e.to_string()))?;
+    }
+    if a.json {
+        let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Run(e.to_string()))?;
+        println!("{json}");
+    } else {
+        print!("{}", analysis::format_report(&report));
+        println!(
+            "wrote {}, {}{}",
+            a.out.join("stability.json").display(),
+            a.out.join("matrices").display(),
+            if a.no_record {
+                String::new()
+            } else {
+                format!(" and {}", rrd.display())
+            }
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,405 @@
+//! `stability.rrd`: the frozen-time linear analysis along the flight in a Rerun recording.
+//!
+//! One timeline, [`super::TIMELINE`] (`flight_time`), one row per analysed time.
+//!
+//! - `eigenvalues/track` (static, a 2-D view of the s-plane, x = Re lambda (1/s),
+//!   up = Im lambda (rad/s); the 2-D view's y axis points down, so the points are logged at
+//!   (Re, -Im)): every closed-loop eigenvalue of every analysed time (upper half plane),
+//!   coloured by time from blue (lift-off) to red (the last time); `eigenvalues/current`:
+//!   the eigenvalues of the time at the cursor, labelled by their freedom;
+//!   `eigenvalues/axes`: the axes.
+//! - `margins/...` (time series): the rigid loop's phase margin (deg) and gain margins
+//!   (dB), and each bending and slosh mode's margin (dB when gain stabilized, deg when phase
+//!   stabilized); `modes/damping/...` and `modes/frequency/...`: the closed-loop damping
+//!   ratio and frequency (Hz) of each labelled mode.
+//! - `bode/loop_magnitude`, `bode/loop_phase`: the loop transfer function L at the actuator
+//!   input at the cursor's time, flexible and rigid, x = 100 log10(f / 1 Hz), up = |L| in dB
+//!   and arg L in degrees; `bode/wind_moment`: |G| from wind to bending moment at the load
+//!   station in dB re 1 N m per m/s against frequency, `bode/wind_moment_wavelength` against
+//!   the altitude wavelength, x = 100 log10(lambda / 1 m). Decade lines and labels are static.
+//! - `about`: what this is.
+
+use super::{RecordError, APPLICATION_ID, TIMELINE};
+use crate::linear::analysis::StabilityReport;
+use crate::linear::response::Stabilization;
+use rerun::blueprint::{
+    Blueprint, Horizontal, Spatial2DView, Tabs, TextDocumentView, TimeSeriesView, Vertical,
+};
+use rerun::{
+    Color, LineStrips2D, Points2D, Radius, RecordingStream, Scalars, SeriesLines, TextDocument,
+};
+use std::path::Path;
+
+/// The entity paths of `stability.rrd`.
+pub mod paths {
+    /// Root of the s-plane view.
+    pub const EIGENVALUES: &str = "eigenvalues";
+    /// Every eigenvalue of every time, coloured by time (static).
+    pub const TRACK: &str = "eigenvalues/track";
+    /// The eigenvalues of the current time, labelled.
+    pub const CURRENT: &str = "eigenvalues/current";
+    /// The axes of the s-plane (static).
+    pub const AXES: &str = "eigenvalues/axes";
+    /// Root of the margins against time.
+    pub const MARGINS: &str = "margins";
+    /// Root of the closed-loop damping ratios against time.
+    pub const DAMPING: &str = "modes/damping";
+    /// Root of the closed-loop frequencies against time.
+    pub const FREQUENCY: &str = "modes/frequency";
+    /// Loop magnitude (2-D).
+    pub const LOOP_MAGNITUDE: &str = "bode/loop_magnitude";
+    /// Loop phase (2-D).
+    pub const LOOP_PHASE: &str = "bode/loop_phase";
+    /// Wind to bending moment against frequency (2-D).
+    pub const WIND_MOMENT: &str = "bode/wind_moment";
+    /// Wind to bending moment against the altitude wavelength (2-D).
+    pub const WIND_MOMENT_WAVELENGTH: &str = "bode/wind_moment_wavelength";
+    /// The explanation.
+    pub const ABOUT: &str = "about";
+}
+
+/// Blue to red as `f` goes from 0 to 1.
+fn time_color(f: f64) -> Color {
+    let f = f.clamp(0.0, 1.0);
+    Color::from_rgb(
+        (40.0 + 200.0 * f) as u8,
+        (90.0 + 40.0 * (1.0 - (2.0 * f - 1.0).abs())) as u8,
+        (235.0 - 200.0 * f) as u8,
+    )
+}
+
+fn flex_color() -> Color {
+    Color::from_rgb(31, 119, 180)
+}
+fn rigid_color() -> Color {
+    Color::from_rgb(255, 127, 14)
+}
+fn grid_color() -> Color {
+    Color::from_rgb(110, 110, 110)
+}
+
+/// x of a frequency (Hz) or a wavelength (m) on the logarithmic axes.
+fn log_x(v: f64) -> f32 {
+    (100.0 * v.max(1e-12).log10()) as f32
+}
+
+/// The layout: the s-plane beside the Bode diagrams, the margins and damping below.
+pub fn stability_blueprint() -> Blueprint {
+    let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
+    let plane = Spatial2DView::new(
+        "closed-loop eigenvalues (x Re 1/s, up Im rad/s), blue = lift-off, red = last",
+    )
+    .with_origin(paths::EIGENVALUES);
+    let bode = Vertical::new([
+        Spatial2DView::new("loop |L| at the actuator input (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
+            .with_origin(paths::LOOP_MAGNITUDE)
+            .into(),
+        Spatial2DView::new("loop phase arg L (deg)")
+            .with_origin(paths::LOOP_PHASE)
+            .into(),
+        Tabs::new([
+            Spatial2DView::new("wind to bending moment at the load station (dB re 1 N m per m/s) against frequency")
+                .with_origin(paths::WIND_MOMENT)
+                .into(),
+            Spatial2DView::new("wind to bending moment against altitude wavelength (x 100 log10 lambda/m)")
+                .with_origin(paths::WIND_MOMENT_WAVELENGTH)
+                .into(),
+        ])
+        .into(),
+    ]);
+    let lower = Horizontal::new([
+        ts("margins against time (deg, dB)", paths::MARGINS).into(),
+        ts("closed-loop damping ratio", paths::DAMPING).into(),
+        Tabs::new([
+            ts("closed-loop frequency (Hz)", paths::FREQUENCY).into(),
+            TextDocumentView::new("about")
+                .with_origin(paths::ABOUT)
+                .into(),
+        ])
+        .into(),
+    ]);
+    let upper = Horizontal::new([plane.into(), bode.into()]).with_column_shares([0.5, 0.5]);
+    Blueprint::new(Vertical::new([upper.into(), lower.into()]).with_row_shares([0.62, 0.38]))
+        .with_auto_views(false)
+}
+
+fn label_path(root: &str, label: &str) -> String {
+    format!("{root}/{}", label.replace([' ', '/'], "_"))
+}
+
+/// Logs the analysis `r` into `rec`.
+pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<(), RecordError> {
+    let text = format!(
+        "# Frozen-time linear analysis\n\n{} through {}, {} times.\n\n\
+         **s-plane**: the closed-loop eigenvalues at every analysed time, coloured from blue \
+         (first) to red (last); the labelled points are those of the time at the cursor.\n\n\
+         **Bode**: the loop transfer function L = -beta_c / u_a with the loop broken at the \
+         actuator input (blue: flexible vehicle, orange: rigid loop); 0 dB and -180 deg are \
+         the grey lines; x = 100 log10(f / 1 Hz). Wind to bending moment at the load \
+         station in dB re 1 N m per m/s, against frequency and against the altitude \
+         wavelength (vertical speed / frequency).\n\n**Margins**: the rigid loop's phase \
+         margin (deg) and gain margins (dB), each bending and slosh mode's margin (gain \
+         stabilized: dB below 0 dB; phase stabilized: deg from -180).",
+        r.vehicle,
+        r.profile.as_deref().unwrap_or("calm air"),
+        r.times.len()
+    );
+    rec.log_static(paths::ABOUT, &TextDocument::from_markdown(text))?;
+    let n = r.times.len();
+    let tf = |i: usize| {
+        if n > 1 {
+            i as f64 / (n - 1) as f64
+        } else {
+            0.0
+        }
+    };
+    // the track
+    let mut pts = Vec::new();
+    let mut cols = Vec::new();
+    let (mut re_min, mut re_max, mut im_max) = (0.0f64, 0.0f64, 0.0f64);
+    for (i, a) in r.times.iter().enumerate() {
+        for m in &a.closed_loop_modes {
+            pts.push([m.real_per_s as f32, -m.imag_rad_s as f32]);
+            cols.push(time_color(tf(i)));
+            re_min = re_min.min(m.real_per_s);
+            re_max = re_max.max(m.real_per_s);
+            im_max = im_max.max(m.imag_rad_s);
+        }
+    }
+    rec.log_static(
+        paths::TRACK,
+        &Points2D::new(pts)
+            .with_colors(cols)
+            .with_radii([Radius::new_ui_points(2.5)]),
+    )?;
+    rec.log_static(
+        paths::AXES,
+        &LineStrips2D::new([
+            vec![[re_min as f32 - 1.0, 0.0], [re_max.max(1.0) as f32, 0.0]],
+            vec![[0.0, 1.0], [0.0, -im_max as f32 - 1.0]],
+        ])
+        .with_colors([grid_color()])
+        .with_radii([Radius::new_ui_points(1.0)]),
+    )?;
+    // decade lines of the Bode views
+    let decades = |lo: i32, hi: i32, y0: f32, y1: f32, unit: &str| {
+        let strips: Vec<Vec<[f32; 2]>> = (lo..=hi)
+            .map(|d| vec![[100.0 * d as f32, y0], [100.0 * d as f32, y1]])
+            .collect();
+        let labels: Vec<String> = (lo..=hi)
+            .map(|d| format!("{} {unit}", 10f64.powi(d)))
+            .collect();
+        (strips, labels)
+    };
+    for (path, lo, hi, y0, y1, unit, level) in [
+        (
+            paths::LOOP_MAGNITUDE,
+            -2,
+            1,
+            -60.0f32,
+            60.0f32,
+            "Hz",
+            0.0f32,
+        ),
+        (paths::LOOP_PHASE, -2, 1, -360.0, 360.0, "Hz", 180.0),
+        (paths::WIND_MOMENT, -2, 1, -160.0, -60.0, "Hz", f32::NAN),
+        (
+            paths::WIND_MOMENT_WAVELENGTH,
+            1,
+            5,
+            -160.0,
+            -60.0,
+            "m",
+            f32::NAN,
+        ),
+    ] {
+        let (mut strips, labels) = decades(lo, hi, y0, y1, unit);
+        let nlab = strips.len();
+        if level.is_finite() {
+            strips.push(vec![[100.0 * lo as f32, level], [100.0 * hi as f32, level]]);
+        }
+        let mut all_labels = labels;
+        all_labels.resize(strips.len(), String::new());
+        let _ = nlab;
+        rec.log_static(
+            format!("{path}/grid"),
+            &LineStrips2D::new(strips)
+                .with_colors([grid_color()])
+                .with_radii([Radius::new_ui_points(0.75)])
+                .with_labels(all_labels),
+        )?;
+    }
+    // series styles
+    let mut styled = std::collections::BTreeSet::new();
+    let mut style = |path: &str, name: &str, color: Color| -> Result<(), RecordError> {
+        if styled.insert(path.to_string()) {
+            rec.log_static(
+                path,
+                &SeriesLines::new().with_names([name]).with_colors([color]),
+            )?;
+        }
+        Ok(())
+    };
+    let palette = [
+        Color::from_rgb(31, 119, 180),
+        Color::from_rgb(255, 127, 14),
+        Color::from_rgb(44, 160, 44),
+        Color::from_rgb(214, 39, 40),
+        Color::from_rgb(148, 103, 189),
+        Color::from_rgb(140, 86, 75),
+        Color::from_rgb(227, 119, 194),
+        Color::from_rgb(127, 127, 127),
+        Color::from_rgb(188, 189, 34),
+    ];
+    let color_of = |label: &str| {
+        let h = label.bytes().fold(7usize, |h, b| h * 31 + b as usize);
+        palette[h % palette.len()]
+    };
+    for (i, a) in r.times.iter().enumerate() {
+        rec.set_duration_secs(TIMELINE, a.time_s);
+        let (p, l): (Vec<[f32; 2]>, Vec<String>) = a
+            .closed_loop_modes
+            .iter()
+            .map(|m| {
+                (
+                    [m.real_per_s as f32, -m.imag_rad_s as f32],
+                    format!(
+                        "{} {:.2} Hz z={:.3}",
+                        m.freedom.label(),
+                        m.frequency_hz,
+                        m.damping_ratio
+                    ),
+                )
+            })
+            .unzip();
+        rec.log(
+            paths::CURRENT,
+            &Points2D::new(p)
+                .with_labels(l)
+                .with_colors([time_color(tf(i))])
+                .with_radii([Radius::new_ui_points(5.0)]),
+        )?;
+        // margins
+        let rl = &a.rigid_loop;
+        for (name, v) in [
+            ("rigid loop phase margin (deg)", rl.phase_margin_deg),
+            ("rigid loop upper gain margin (dB)", rl.upper_gain_margin_db),
+            ("rigid loop lower gain margin (dB)", rl.lower_gain_margin_db),
+        ] {
+            if let Some(v) = v {
+                let path = label_path(paths::MARGINS, name);
+                style(&path, name, color_of(name))?;
+                rec.log(path.as_str(), &Scalars::new([v]))?;
+            }
+        }
+        for m in &a.mode_stabilization {
+            let (name, v) = match m.stabilization {
+                Stabilization::Gain { margin_db } => (
+                    format!("{} gain stabilized (dB)", m.freedom.label()),
+                    margin_db,
+                ),
+                Stabilization::Phase {
+                    phase_margin_deg, ..
+                } => (
+                    format!("{} phase stabilized (deg)", m.freedom.label()),
+                    phase_margin_deg,
+                ),
+            };
+            if v.is_finite() {
+                let path = label_path(paths::MARGINS, &name);
+                style(&path, &name, color_of(&name))?;
+                rec.log(path.as_str(), &Scalars::new([v]))?;
+            }
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for m in &a.closed_loop_modes {
+            let label = m.freedom.label();
+            if !seen.insert(label.clone()) {
+                continue;
+            }
+            let c = color_of(&label);
+            let pd = label_path(paths::DAMPING, &label);
+            style(&pd, &label, c)?;
+            rec.log(pd.as_str(), &Scalars::new([m.damping_ratio]))?;
+            let pf = label_path(paths::FREQUENCY, &label);
+            style(&pf, &label, c)?;
+            rec.log(pf.as_str(), &Scalars::new([m.frequency_hz]))?;
+        }
+        // Bode diagrams
+        let curve = |f: &[f64], y: &[f64]| -> Vec<[f32; 2]> {
+            f.iter()
+                .zip(y)
+                .filter(|(_, v)| v.is_finite())
+                .map(|(f, v)| [log_x(*f), -(*v as f32)])
+                .collect()
+        };
+        let (fb, rb) = (&a.loop_bode, &a.rigid_loop_bode);
+        rec.log(
+            paths::LOOP_MAGNITUDE.to_string() + "/curves",
+            &LineStrips2D::new([
+                curve(&fb.frequency_hz, &fb.magnitude_db),
+                curve(&rb.frequency_hz, &rb.magnitude_db),
+            ])
+            .with_colors([flex_color(), rigid_color()])
+            .with_radii([Radius::new_ui_points(1.5)]),
+        )?;
+        rec.log(
+            paths::LOOP_PHASE.to_string() + "/curves",
+            &LineStrips2D::new([
+                curve(&fb.frequency_hz, &fb.phase_deg),
+                curve(&rb.frequency_hz, &rb.phase_deg),
+            ])
+            .with_colors([flex_color(), rigid_color()])
+            .with_radii([Radius::new_ui_points(1.5)]),
+        )?;
+        let w = &a.wind_to_moment;
+        let db: Vec<f64> = w
+            .magnitude_n_m_per_m_s
+            .iter()
+            .map(|m| 20.0 * m.max(1e-30).log10())
+            .collect();
+        rec.log(
+            paths::WIND_MOMENT.to_string() + "/curve",
+            &LineStrips2D::new([curve(&w.frequency_hz, &db)])
+                .with_colors([flex_color()])
+                .with_radii([Radius::new_ui_points(1.5)]),
+        )?;
+        rec.log(
+            paths::WIND_MOMENT_WAVELENGTH.to_string() + "/curve",
+            &LineStrips2D::new([curve(&w.wavelength_m, &db)])
+                .with_colors([flex_color()])
+                .with_radii([Radius::new_ui_points(1.5)]),
+        )?;
+    }
+    Ok(())
+}
+
+/// Writes `r` to the file `path` as a Rerun recording with its blueprint, atomically (a
+/// temporary sibling renamed when complete; removed on failure).
+pub fn save_stability_recording(path: &Path, r: &StabilityReport) -> Result<(), RecordError> {
+    let tmp = crate::fsutil::temporary_sibling(path);
+    let result = (|| {
+        let rec = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+            .recording_name(format!(
+                "stability of {} through {}",
+                r.vehicle,
+                r.profile.as_deref().unwrap_or("calm air")
+            ))
+            .with_blueprint(stability_blueprint())
+            .save(&tmp)?;
+        record_stability(&rec, r)?;
+        rec.flush_blocking().map_err(|e| RecordError::File {
+            path: path.to_path_buf(),
+            message: format!("flush failed: {e}"),
+        })?;
+        drop(rec);
+        std::fs::rename(&tmp, path).map_err(|e| RecordError::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
