@@ -434,6 +434,15 @@ fn closing_the_loop_algebraically_equals_linearizing_the_closed_loop() {
     }
 }
 
+/// The `rerun` CLI: `LVWIND_RERUN_CLI`, else `.venv/bin/rerun` of the checkout.
+fn rerun_cli() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("LVWIND_RERUN_CLI") {
+        return Some(PathBuf::from(p));
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/rerun");
+    venv.exists().then_some(venv)
+}
+
 /// The Python with python-control: `LVWIND_PYTHON`, else the `python` beside
 /// `LVWIND_RERUN_CLI`, else `.venv/bin/python` of the checkout.
 fn python_with_control() -> Option<PathBuf> {
@@ -607,6 +616,41 @@ fn the_command_writes_the_table_json_matrices_and_recording() {
     assert_eq!(rows.len(), n);
     assert!(rows.iter().all(|r| r.split(',').count() == n));
     assert!(out.join("stability.rrd").exists());
+    // the official CLI reads the recording back: verified, with the analysis's entities
+    match rerun_cli() {
+        Some(cli) => {
+            let rrd = out.join("stability.rrd");
+            let v = Command::new(&cli)
+                .args(["rrd", "verify"])
+                .arg(&rrd)
+                .output()
+                .unwrap();
+            assert!(
+                v.status.success(),
+                "rerun rrd verify: {}",
+                String::from_utf8_lossy(&v.stderr)
+            );
+            let p = Command::new(&cli)
+                .args(["rrd", "print", "-v"])
+                .arg(&rrd)
+                .output()
+                .unwrap();
+            let text = String::from_utf8_lossy(&p.stdout);
+            for e in [
+                "/eigenvalues/track",
+                "/eigenvalues/current",
+                "/bode/loop_magnitude/curves",
+                "/bode/wind_moment_wavelength/curve",
+                "/margins/rigid_loop_phase_margin_deg",
+            ] {
+                assert!(text.contains(e), "{e} missing from the recording");
+            }
+        }
+        None if std::env::var("CI").as_deref() == Ok("true") => {
+            panic!("CI=true but no rerun CLI (.ci/run installs rerun-sdk==0.36.3 into .venv)")
+        }
+        None => eprintln!("note: recording check skipped: no rerun CLI (set LVWIND_RERUN_CLI)"),
+    }
     // the JSON on stdout parses and carries the eigenvalues
     let json = common::ok(
         common::lvwind([

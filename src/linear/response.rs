@@ -262,37 +262,49 @@ pub struct ModeStabilization {
 }
 
 /// For each oscillatory bending and slosh mode of the open loop (`open_modes`, from
-/// [`super::modes::modes`] of `open`), the loop's peak gain in the band 0.8 to 1.25 times
-/// the mode's damped frequency and whether it is gain or phase stabilized.
+/// [`super::modes::modes`] of `open`): the loop's peak gain near the mode's damped
+/// frequency f0 (within f0 (1 +- b), b = max(4 zeta, 0.02), zeta the open-loop mode's
+/// damping ratio: the resonance, apart from a neighbouring mode's), and whether it is gain
+/// stabilized (peak |L| < 1) or phase stabilized; for the latter, the gain crossings on
+/// either side of the peak (searched outward to 0.6 f0 and 1.6 f0) and the smallest
+/// |180 + arg L| there.
 pub fn mode_stabilization(open: &StateSpace, open_modes: &[Mode]) -> Vec<ModeStabilization> {
+    let lf = |f: f64| loop_transfer(open, 2.0 * PI * f);
     let mut out = Vec::new();
     for m in open_modes {
         if !matches!(m.freedom, Freedom::Bending(_) | Freedom::Slosh(_)) || m.imag_rad_s <= 0.0 {
             continue;
         }
         let f0 = m.damped_frequency_hz;
-        let grid = log_grid(0.8 * f0, 1.25 * f0, 301);
-        let vals: Vec<Complex<f64>> = grid
+        let b = (4.0 * m.damping_ratio.abs()).max(0.02);
+        let grid = log_grid(f0 * (1.0 - b), f0 * (1.0 + b), 201);
+        let (fp, peak) = grid
             .iter()
-            .map(|&f| loop_transfer(open, 2.0 * PI * f))
-            .collect();
-        let (ip, peak) = vals
-            .iter()
-            .enumerate()
+            .map(|&f| (f, lf(f)))
             .max_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))
-            .map(|(i, v)| (i, *v))
-            .unwrap_or((0, Complex::new(0.0, 0.0)));
+            .unwrap_or((f0, Complex::new(0.0, 0.0)));
         let stabilization = if peak.norm() < 1.0 {
             Stabilization::Gain {
                 margin_db: -20.0 * peak.norm().log10(),
             }
         } else {
-            let c = crossings(|w| loop_transfer(open, w), 0.8 * f0, 1.25 * f0, 301);
-            let pm = c
-                .gain_crossings
-                .iter()
-                .map(|c| c.margin.abs())
-                .fold(f64::INFINITY, f64::min);
+            // outward from the peak to where |L| falls through 1, on each side
+            let mut pm = f64::INFINITY;
+            for (limit, step) in [(0.6 * f0, 0.998f64), (1.6 * f0, 1.002f64)] {
+                let mut f = fp;
+                loop {
+                    let g = f * step;
+                    if (step < 1.0 && g < limit) || (step > 1.0 && g > limit) {
+                        break;
+                    }
+                    if lf(g).norm() < 1.0 {
+                        let c = bisect(f.min(g), f.max(g), |x| lf(x).norm().ln());
+                        pm = pm.min(phase_margin_of(lf(c)).abs());
+                        break;
+                    }
+                    f = g;
+                }
+            }
             Stabilization::Phase {
                 phase_margin_deg: pm,
                 peak_gain_db: 20.0 * peak.norm().log10(),
@@ -301,7 +313,7 @@ pub fn mode_stabilization(open: &StateSpace, open_modes: &[Mode]) -> Vec<ModeSta
         out.push(ModeStabilization {
             freedom: m.freedom,
             frequency_hz: f0,
-            peak_frequency_hz: grid[ip],
+            peak_frequency_hz: fp,
             peak_phase_deg: peak.arg().to_degrees(),
             stabilization,
         });

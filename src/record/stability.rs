@@ -123,8 +123,17 @@ pub fn stability_blueprint() -> Blueprint {
         .with_auto_views(false)
 }
 
+/// `root/label` with the label reduced to lower-case letters, digits and single `_`.
 fn label_path(root: &str, label: &str) -> String {
-    format!("{root}/{}", label.replace([' ', '/'], "_"))
+    let mut name = String::new();
+    for c in label.to_lowercase().chars() {
+        if c.is_ascii_alphanumeric() {
+            name.push(c);
+        } else if !name.ends_with('_') {
+            name.push('_');
+        }
+    }
+    format!("{root}/{}", name.trim_matches('_'))
 }
 
 /// Logs the analysis `r` into `rec`.
