@@ -368,6 +368,34 @@ fn gyros_aft_of_the_slope_node_destabilize_mode_one_late_in_flight_as_the_flight
         za < 0.002,
         "gyros at 16 m: mode 1 should be (nearly) unstable: {za}"
     );
+    // the loop says the same: mode 1 phase stabilized, with a positive margin on the shipped
+    // booster and a negative one (its loop arc covers -180 deg) with the gyros at 16 m
+    let margin = |v: &Vehicle| {
+        let model = Model::new(v, None, Default::default());
+        let a = analysis::analyse_state(
+            &model,
+            &calm_state(v, late),
+            late,
+            &AnalysisOptions::default(),
+        )
+        .unwrap();
+        let m = a
+            .mode_stabilization
+            .iter()
+            .find(|m| m.freedom == Freedom::Bending(0))
+            .unwrap();
+        match m.stabilization {
+            linear::response::Stabilization::Phase {
+                phase_margin_deg, ..
+            } => phase_margin_deg,
+            other => panic!("mode 1 is {other:?}"),
+        }
+    };
+    let (ms, ma) = (margin(&shipped), margin(&aft));
+    eprintln!(
+        "mode 1 phase stabilization at {late} s: shipped {ms:.1} deg, gyros at 16.0 m {ma:.1} deg"
+    );
+    assert!(ms > 20.0 && ma < 0.0, "{ms} {ma}");
     // the nonlinear calm flights: mode 1 grows for the gyros at 16 m, not for the shipped
     let peak_q1 = |v: &Vehicle| {
         let t = flight::fly(v, None, &FlightOptions::default());

@@ -149,7 +149,9 @@ pub struct TimeAnalysis {
     pub dynamic_pressure_pa: f64,
     /// Vertical speed (m/s).
     pub vertical_speed_m_s: f64,
-    /// Every closed-loop eigenvalue is in the left half plane.
+    /// No closed-loop eigenvalue lies in the right half plane (an eigenvalue within 1e-8 of
+    /// the largest's size of the imaginary axis counts as neutral: the free lateral drift
+    /// of the vehicle at rest on the pad).
     pub stable: bool,
     /// The closed-loop eigenvalues with their labels.
     pub closed_loop_modes: Vec<Mode>,
@@ -306,7 +308,13 @@ pub fn analyse_state(
         mach: ev.mach,
         dynamic_pressure_pa: ev.dynamic_pressure_pa,
         vertical_speed_m_s: vz,
-        stable: cl_modes.iter().all(|m| m.is_stable()),
+        stable: {
+            let rho = cl_modes
+                .iter()
+                .map(|m| m.eigenvalue().norm())
+                .fold(0.0, f64::max);
+            cl_modes.iter().all(|m| m.real_per_s <= 1e-8 * rho)
+        },
         closed_loop_modes: cl_modes,
         open_loop_modes: ol_modes,
         rigid_loop,

@@ -235,11 +235,14 @@ pub enum Stabilization {
         /// -20 log10 of the peak |L| near the mode (dB).
         margin_db: f64,
     },
-    /// The loop gain exceeds 1 around the mode; the mode is stable if the phase there keeps
-    /// away from -180 deg: `phase_margin_deg` is the smallest |PM| of the gain crossings
-    /// around the mode.
+    /// The loop gain exceeds 1 around the mode; the mode is stable if the arc of the loop
+    /// outside the unit circle keeps away from -180 deg.
     Phase {
-        /// Smallest |180 + arg L| at the gain crossings near the mode (deg).
+        /// How far the arc's phases (from one gain crossing, through the peak, to the other)
+        /// stay from -180 deg (deg); negative when the arc covers -180 deg (the loop
+        /// crosses the negative real axis beyond -1: the mode is destabilized), by the
+        /// distance to the nearer end. NaN if a crossing is not found within 0.6 to 1.6
+        /// times the mode's frequency.
         phase_margin_deg: f64,
         /// The peak loop gain near the mode (dB, positive).
         peak_gain_db: f64,
@@ -266,8 +269,8 @@ pub struct ModeStabilization {
 /// frequency f0 (within f0 (1 +- b), b = max(4 zeta, 0.02), zeta the open-loop mode's
 /// damping ratio: the resonance, apart from a neighbouring mode's), and whether it is gain
 /// stabilized (peak |L| < 1) or phase stabilized; for the latter, the gain crossings on
-/// either side of the peak (searched outward to 0.6 f0 and 1.6 f0) and the smallest
-/// |180 + arg L| there.
+/// either side of the peak (searched outward to 0.6 f0 and 1.6 f0) and the phase margin of
+/// the arc between them ([`Stabilization::Phase`]).
 pub fn mode_stabilization(open: &StateSpace, open_modes: &[Mode]) -> Vec<ModeStabilization> {
     let lf = |f: f64| loop_transfer(open, 2.0 * PI * f);
     let mut out = Vec::new();
@@ -288,23 +291,57 @@ pub fn mode_stabilization(open: &StateSpace, open_modes: &[Mode]) -> Vec<ModeSta
                 margin_db: -20.0 * peak.norm().log10(),
             }
         } else {
-            // outward from the peak to where |L| falls through 1, on each side
-            let mut pm = f64::INFINITY;
+            // outward from the peak to where |L| falls through 1, on each side, keeping the
+            // phase (unwrapped from the peak's) along the arc outside the unit circle
+            let p0 = peak.arg().to_degrees();
+            let (mut lo_ph, mut hi_ph) = (p0, p0);
+            let mut closed = true;
             for (limit, step) in [(0.6 * f0, 0.998f64), (1.6 * f0, 1.002f64)] {
                 let mut f = fp;
+                let mut prev = p0;
+                let mut found = false;
                 loop {
                     let g = f * step;
                     if (step < 1.0 && g < limit) || (step > 1.0 && g > limit) {
                         break;
                     }
-                    if lf(g).norm() < 1.0 {
-                        let c = bisect(f.min(g), f.max(g), |x| lf(x).norm().ln());
-                        pm = pm.min(phase_margin_of(lf(c)).abs());
+                    let v = lf(g);
+                    let at = if v.norm() < 1.0 {
+                        lf(bisect(f.min(g), f.max(g), |x| lf(x).norm().ln()))
+                    } else {
+                        v
+                    };
+                    let mut ph = at.arg().to_degrees();
+                    while ph - prev > 180.0 {
+                        ph -= 360.0;
+                    }
+                    while ph - prev < -180.0 {
+                        ph += 360.0;
+                    }
+                    prev = ph;
+                    lo_ph = lo_ph.min(ph);
+                    hi_ph = hi_ph.max(ph);
+                    if v.norm() < 1.0 {
+                        found = true;
                         break;
                     }
                     f = g;
                 }
+                closed &= found;
             }
+            // the arc outside the unit circle covers phases lo_ph..hi_ph: it crosses the
+            // negative real axis beyond -1 (destabilizing) if it covers -180 + 360 k
+            let k = ((lo_ph + 180.0) / 360.0).ceil();
+            let inside = -180.0 + 360.0 * k;
+            let pm = if !closed {
+                f64::NAN
+            } else if inside <= hi_ph {
+                -(inside - lo_ph).min(hi_ph - inside)
+            } else {
+                // nearest -180 + 360 k outside the interval
+                let below = inside - 360.0;
+                (lo_ph - below).min(inside - hi_ph)
+            };
             Stabilization::Phase {
                 phase_margin_deg: pm,
                 peak_gain_db: 20.0 * peak.norm().log10(),
