@@ -77,8 +77,9 @@ pub struct WindToMoment {
     pub magnitude_n_m_per_m_s: Vec<f64>,
     /// arg G (deg, unwrapped).
     pub phase_deg: Vec<f64>,
-    /// The static gain G(0) (N m per m/s).
-    pub static_n_m_per_m_s: f64,
+    /// |G| at the lowest frequency of the diagram (N m per m/s): the quasi-steady answer
+    /// (at zero frequency the lateral drift follows the wind and the load vanishes).
+    pub low_frequency_n_m_per_m_s: f64,
     /// The peak |G| (N m per m/s).
     pub peak_n_m_per_m_s: f64,
     /// Its frequency (Hz).
@@ -291,7 +292,7 @@ pub fn analyse_state(
         station_m: model.vehicle.load_station_m,
         vertical_speed_m_s: vz,
         wavelength_m: grid.iter().map(|&f| wavelength(f)).collect(),
-        static_n_m_per_m_s: response::response(&closed, INPUT_WIND, OUTPUT_LOAD_MOMENT, 0.0).norm(),
+        low_frequency_n_m_per_m_s: g.magnitude.first().copied().unwrap_or(0.0),
         peak_n_m_per_m_s: peak,
         peak_frequency_hz: fpk,
         peak_wavelength_m: wavelength(fpk),
@@ -457,16 +458,37 @@ pub fn format_report(r: &StabilityReport) -> String {
             );
         }
         let w = &a.wind_to_moment;
-        let _ = writeln!(
+        if !(w.peak_n_m_per_m_s > 0.0) {
+            let _ = writeln!(
+                s,
+                "  wind -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)"
+            );
+        } else {
+            let _ = writeln!(
             s,
-            "  wind -> bending moment at {:.2} m: static {:.3e} N m per m/s, peak {:.3e} at {:.3} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+            "  wind -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.3e} at {:.3} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
             w.station_m,
-            w.static_n_m_per_m_s,
+            w.low_frequency_n_m_per_m_s,
+            w.frequency_hz.first().copied().unwrap_or(0.0),
             w.peak_n_m_per_m_s,
             w.peak_frequency_hz,
             w.peak_wavelength_m,
             w.vertical_speed_m_s
         );
+            // |G| at a few frequencies, with their altitude wavelengths
+            let mut f_row = String::from("    f (Hz)        ");
+            let mut l_row = String::from("    wavelength (m)");
+            let mut g_row = String::from("    |G| (N m/(m/s))");
+            for f in [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0] {
+                let g =
+                    response::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f)
+                        .norm();
+                let _ = write!(f_row, " {f:>8}");
+                let _ = write!(l_row, " {:>8.0}", w.vertical_speed_m_s.abs() / f);
+                let _ = write!(g_row, " {g:>8.2e}");
+            }
+            let _ = writeln!(s, "{f_row}\n{l_row}\n{g_row}");
+        }
         let c = &a.derivative_check;
         let _ = writeln!(
             s,

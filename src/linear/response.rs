@@ -267,7 +267,8 @@ pub struct ModeStabilization {
 /// For each oscillatory bending and slosh mode of the open loop (`open_modes`, from
 /// [`super::modes::modes`] of `open`): the loop's peak gain near the mode's damped
 /// frequency f0 (within f0 (1 +- b), b = max(4 zeta, 0.02), zeta the open-loop mode's
-/// damping ratio: the resonance, apart from a neighbouring mode's), and whether it is gain
+/// damping ratio, but not past 0.45 of the way to a neighbouring oscillatory mode: the
+/// resonance, apart from a neighbouring mode's), and whether it is gain
 /// stabilized (peak |L| < 1) or phase stabilized; for the latter, the gain crossings on
 /// either side of the peak (searched outward to 0.6 f0 and 1.6 f0) and the phase margin of
 /// the arc between them ([`Stabilization::Phase`]).
@@ -279,7 +280,13 @@ pub fn mode_stabilization(open: &StateSpace, open_modes: &[Mode]) -> Vec<ModeSta
             continue;
         }
         let f0 = m.damped_frequency_hz;
-        let b = (4.0 * m.damping_ratio.abs()).max(0.02);
+        // not past halfway to a neighbouring oscillatory mode
+        let gap = open_modes
+            .iter()
+            .filter(|o| o.imag_rad_s > 0.0 && !std::ptr::eq(*o, m))
+            .map(|o| (o.damped_frequency_hz / f0 - 1.0).abs())
+            .fold(f64::INFINITY, f64::min);
+        let b = (4.0 * m.damping_ratio.abs()).max(0.02).min(0.45 * gap);
         let grid = log_grid(f0 * (1.0 - b), f0 * (1.0 + b), 201);
         let (fp, peak) = grid
             .iter()
