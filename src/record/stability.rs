@@ -3,9 +3,10 @@
 //! One timeline, [`super::TIMELINE`] (`flight_time`), one row per analysed time.
 //!
 //! - `eigenvalues/track` (static, a 2-D view of the s-plane, x = Re lambda (1/s),
-//!   up = Im lambda (rad/s); the 2-D view's y axis points down, so the points are logged at
-//!   (Re, -Im)): every closed-loop eigenvalue of every analysed time (upper half plane),
-//!   coloured by time from blue (lift-off) to red (the last time); `eigenvalues/current`:
+//!   up = Im lambda / 2 pi (Hz); the 2-D view's y axis points down, so the points are
+//!   logged at (Re, -Im / 2 pi)): every closed-loop eigenvalue of every analysed time (upper half plane),
+//!   coloured by time from blue (lift-off) to red (the last time), drawn with the damped
+//!   frequency Im lambda / 2 pi (Hz) upward; `eigenvalues/current`:
 //!   the eigenvalues of the time at the cursor, labelled by their freedom;
 //!   `eigenvalues/axes`: the axes.
 //! - `margins/...` (time series): the rigid loop's phase margin (deg) and gain margins
@@ -14,7 +15,7 @@
 //!   ratio and frequency (Hz) of each labelled mode.
 //! - `bode/loop_magnitude`, `bode/loop_phase`: the loop transfer function L at the actuator
 //!   input at the cursor's time, flexible and rigid, x = 100 log10(f / 1 Hz), up = |L| in dB
-//!   and arg L in degrees; `bode/wind_moment`: |G| from wind to bending moment at the load
+//!   and arg L / 4 in degrees (labelled lines at 0 dB, -180 deg, ...); `bode/wind_moment`: |G| from wind to bending moment at the load
 //!   station in dB re 1 N m per m/s against frequency, `bode/wind_moment_wavelength` against
 //!   the altitude wavelength, x = 100 log10(lambda / 1 m). Decade lines and labels are static.
 //! - `about`: what this is.
@@ -23,7 +24,8 @@ use super::{RecordError, APPLICATION_ID, TIMELINE};
 use crate::linear::analysis::StabilityReport;
 use crate::linear::response::Stabilization;
 use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial2DView, Tabs, TextDocumentView, TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Tabs, TextDocumentView,
+    TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{
     Color, LineStrips2D, Points2D, Radius, RecordingStream, Scalars, SeriesLines, TextDocument,
@@ -78,6 +80,9 @@ fn grid_color() -> Color {
     Color::from_rgb(110, 110, 110)
 }
 
+/// Drawing units per degree of phase in the loop-phase view.
+const PHASE_SCALE: f32 = 0.25;
+
 /// x of a frequency (Hz) or a wavelength (m) on the logarithmic axes.
 fn log_x(v: f64) -> f32 {
     (100.0 * v.max(1e-12).log10()) as f32
@@ -87,14 +92,14 @@ fn log_x(v: f64) -> f32 {
 pub fn stability_blueprint() -> Blueprint {
     let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
     let plane = Spatial2DView::new(
-        "closed-loop eigenvalues (x Re 1/s, up Im rad/s), blue = lift-off, red = last",
+        "closed-loop eigenvalues: x Re lambda (1/s), up Im lambda / 2 pi (Hz); blue first time, red last",
     )
     .with_origin(paths::EIGENVALUES);
     let bode = Vertical::new([
         Spatial2DView::new("loop |L| at the actuator input (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
             .with_origin(paths::LOOP_MAGNITUDE)
             .into(),
-        Spatial2DView::new("loop phase arg L (deg)")
+        Spatial2DView::new("loop phase arg L (deg, grey lines every 180)")
             .with_origin(paths::LOOP_PHASE)
             .into(),
         Tabs::new([
@@ -119,8 +124,12 @@ pub fn stability_blueprint() -> Blueprint {
         .into(),
     ]);
     let upper = Horizontal::new([plane.into(), bode.into()]).with_column_shares([0.5, 0.5]);
+    use rerun::blueprint::components::PanelState;
     Blueprint::new(Vertical::new([upper.into(), lower.into()]).with_row_shares([0.62, 0.38]))
         .with_auto_views(false)
+        .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 /// `root/label` with the label reduced to lower-case letters, digits and single `_`.
@@ -168,11 +177,11 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
     let (mut re_min, mut re_max, mut im_max) = (0.0f64, 0.0f64, 0.0f64);
     for (i, a) in r.times.iter().enumerate() {
         for m in &a.closed_loop_modes {
-            pts.push([m.real_per_s as f32, -m.imag_rad_s as f32]);
+            pts.push([m.real_per_s as f32, -(m.damped_frequency_hz as f32)]);
             cols.push(time_color(tf(i)));
             re_min = re_min.min(m.real_per_s);
             re_max = re_max.max(m.real_per_s);
-            im_max = im_max.max(m.imag_rad_s);
+            im_max = im_max.max(m.damped_frequency_hz);
         }
     }
     rec.log_static(
@@ -190,54 +199,78 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         .with_colors([grid_color()])
         .with_radii([Radius::new_ui_points(1.0)]),
     )?;
-    // decade lines of the Bode views
-    let decades = |lo: i32, hi: i32, y0: f32, y1: f32, unit: &str| {
-        let strips: Vec<Vec<[f32; 2]>> = (lo..=hi)
-            .map(|d| vec![[100.0 * d as f32, y0], [100.0 * d as f32, y1]])
-            .collect();
-        let labels: Vec<String> = (lo..=hi)
-            .map(|d| format!("{} {unit}", 10f64.powi(d)))
-            .collect();
-        (strips, labels)
-    };
-    for (path, lo, hi, y0, y1, unit, level) in [
-        (
-            paths::LOOP_MAGNITUDE,
-            -2,
-            1,
-            -60.0f32,
-            60.0f32,
-            "Hz",
-            0.0f32,
-        ),
-        (paths::LOOP_PHASE, -2, 1, -360.0, 360.0, "Hz", 180.0),
-        (paths::WIND_MOMENT, -2, 1, -160.0, -60.0, "Hz", f32::NAN),
-        (
-            paths::WIND_MOMENT_WAVELENGTH,
-            1,
-            5,
-            -160.0,
-            -60.0,
-            "m",
-            f32::NAN,
-        ),
-    ] {
-        let (mut strips, labels) = decades(lo, hi, y0, y1, unit);
-        let nlab = strips.len();
-        if level.is_finite() {
-            strips.push(vec![[100.0 * lo as f32, level], [100.0 * hi as f32, level]]);
+    // grids of the Bode views: decade lines (labelled) and level lines (labelled); phase is
+    // drawn at a quarter scale (45 units per 180 deg) to fit beside the magnitudes
+    let grid = |path: &str,
+                decades: (i32, i32),
+                unit: &str,
+                levels: &[(f32, String)],
+                y_span: (f32, f32)|
+     -> Result<(), RecordError> {
+        let (lo, hi) = decades;
+        let mut strips: Vec<Vec<[f32; 2]>> = Vec::new();
+        let mut labels: Vec<String> = Vec::new();
+        for d in lo..=hi {
+            strips.push(vec![
+                [100.0 * d as f32, y_span.0],
+                [100.0 * d as f32, y_span.1],
+            ]);
+            labels.push(format!("{} {unit}", 10f64.powi(d)));
         }
-        let mut all_labels = labels;
-        all_labels.resize(strips.len(), String::new());
-        let _ = nlab;
+        for (y, label) in levels {
+            strips.push(vec![[100.0 * lo as f32, *y], [100.0 * hi as f32, *y]]);
+            labels.push(label.clone());
+        }
         rec.log_static(
             format!("{path}/grid"),
             &LineStrips2D::new(strips)
                 .with_colors([grid_color()])
                 .with_radii([Radius::new_ui_points(0.75)])
-                .with_labels(all_labels),
+                .with_labels(labels),
         )?;
-    }
+        Ok(())
+    };
+    let db_levels = |v: &[i32]| -> Vec<(f32, String)> {
+        v.iter()
+            .map(|d| (-(*d as f32), format!("{d:+} dB")))
+            .collect()
+    };
+    grid(
+        paths::LOOP_MAGNITUDE,
+        (-2, 1),
+        "Hz",
+        &db_levels(&[-40, -20, 0, 20, 40]),
+        (-45.0, 45.0),
+    )?;
+    let phase_levels: Vec<(f32, String)> = [-540, -360, -180, 0, 180]
+        .iter()
+        .map(|p| (-(*p as f32) * PHASE_SCALE, format!("{p} deg")))
+        .collect();
+    grid(
+        paths::LOOP_PHASE,
+        (-2, 1),
+        "Hz",
+        &phase_levels,
+        (-50.0, 140.0),
+    )?;
+    let moment_levels: Vec<(f32, String)> = [3, 4, 5]
+        .iter()
+        .map(|e| (-(20.0 * *e as f32), format!("1e{e} N m per m/s")))
+        .collect();
+    grid(
+        paths::WIND_MOMENT,
+        (-2, 1),
+        "Hz",
+        &moment_levels,
+        (-110.0, -50.0),
+    )?;
+    grid(
+        paths::WIND_MOMENT_WAVELENGTH,
+        (1, 5),
+        "m",
+        &moment_levels,
+        (-110.0, -50.0),
+    )?;
     // series styles
     let mut styled = std::collections::BTreeSet::new();
     let mut style = |path: &str, name: &str, color: Color| -> Result<(), RecordError> {
@@ -260,9 +293,32 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         Color::from_rgb(127, 127, 127),
         Color::from_rgb(188, 189, 34),
     ];
+    // one colour per freedom (the margins' series take their mode's)
     let color_of = |label: &str| {
-        let h = label.bytes().fold(7usize, |h, b| h * 31 + b as usize);
-        palette[h % palette.len()]
+        let order = [
+            "rigid/drift",
+            "short period",
+            "bending 1",
+            "bending 2",
+            "bending 3",
+            "slosh 1",
+            "slosh 2",
+            "filter",
+            "actuator",
+        ];
+        let i = order
+            .iter()
+            .position(|o| label.starts_with(o))
+            .unwrap_or_else(|| {
+                if label.contains("phase margin") {
+                    0
+                } else if label.contains("upper") {
+                    1
+                } else {
+                    7
+                }
+            });
+        palette[i % palette.len()]
     };
     for (i, a) in r.times.iter().enumerate() {
         rec.set_duration_secs(TIMELINE, a.time_s);
@@ -271,7 +327,7 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
             .iter()
             .map(|m| {
                 (
-                    [m.real_per_s as f32, -m.imag_rad_s as f32],
+                    [m.real_per_s as f32, -(m.damped_frequency_hz as f32)],
                     format!(
                         "{} {:.2} Hz z={:.3}",
                         m.freedom.label(),
@@ -335,13 +391,14 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
             rec.log(pf.as_str(), &Scalars::new([m.frequency_hz]))?;
         }
         // Bode diagrams
-        let curve = |f: &[f64], y: &[f64]| -> Vec<[f32; 2]> {
+        let curve_scaled = |f: &[f64], y: &[f64], k: f32| -> Vec<[f32; 2]> {
             f.iter()
                 .zip(y)
                 .filter(|(_, v)| v.is_finite())
-                .map(|(f, v)| [log_x(*f), -(*v as f32)])
+                .map(|(f, v)| [log_x(*f), -(*v as f32) * k])
                 .collect()
         };
+        let curve = |f: &[f64], y: &[f64]| curve_scaled(f, y, 1.0);
         let (fb, rb) = (&a.loop_bode, &a.rigid_loop_bode);
         rec.log(
             paths::LOOP_MAGNITUDE.to_string() + "/curves",
@@ -355,8 +412,8 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         rec.log(
             paths::LOOP_PHASE.to_string() + "/curves",
             &LineStrips2D::new([
-                curve(&fb.frequency_hz, &fb.phase_deg),
-                curve(&rb.frequency_hz, &rb.phase_deg),
+                curve_scaled(&fb.frequency_hz, &fb.phase_deg, PHASE_SCALE),
+                curve_scaled(&rb.frequency_hz, &rb.phase_deg, PHASE_SCALE),
             ])
             .with_colors([flex_color(), rigid_color()])
             .with_radii([Radius::new_ui_points(1.5)]),
@@ -383,6 +440,90 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
     Ok(())
 }
 
+/// Sends [`stability_blueprint`] to `rec`, active at once, with two view properties the
+/// Rust view builders do not expose (as [`super::send_blueprint`] does for the flight):
+/// every time-series view shows all the analysed times (not the viewer's default window
+/// around the cursor) with its legend at the top left.
+pub fn send_stability_blueprint(rec: &RecordingStream) -> Result<(), RecordError> {
+    use rerun::blueprint::components::Corner2D;
+    use rerun::blueprint::BlueprintActivation;
+    use rerun::datatypes::{TimeRange, TimeRangeBoundary};
+    use rerun::external::re_sdk_types::blueprint::archetypes::{
+        PlotLegend, TimeAxis, ViewBlueprint,
+    };
+    use rerun::log::{Chunk, LogMsg};
+    let (mem, storage) = rerun::RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
+    stability_blueprint().send(&mem, BlueprintActivation::default())?;
+    let msgs = storage.take();
+    drop(mem);
+    let mut store = None;
+    let mut series_views: Vec<String> = Vec::new();
+    let class = ViewBlueprint::descriptor_class_identifier().component;
+    for m in &msgs {
+        if let LogMsg::ArrowMsg(id, arrow) = m {
+            if !id.is_blueprint() {
+                continue;
+            }
+            store = Some(id.clone());
+            let chunk = Chunk::from_arrow_msg(arrow).map_err(|e| {
+                RecordError::Options(format!("the SDK's blueprint cannot be read back: {e}"))
+            })?;
+            let is_series = chunk
+                .iter_slices::<String>(class)
+                .flat_map(|v| v.into_iter().map(|x| x.to_string()))
+                .any(|c| c == "TimeSeries");
+            if is_series {
+                series_views.push(chunk.entity_path().to_string());
+            }
+        }
+    }
+    let Some(store) = store else {
+        return Err(RecordError::Options(
+            "the SDK made an empty blueprint".into(),
+        ));
+    };
+    let (props, props_storage) = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
+        .recording_id(store.recording_id().clone())
+        .blueprint()
+        .memory()?;
+    props.set_time_sequence("blueprint", 0);
+    let whole = TimeRange {
+        start: TimeRangeBoundary::Infinite,
+        end: TimeRangeBoundary::Infinite,
+    };
+    for path in &series_views {
+        let path = path.trim_start_matches('/');
+        props.log(
+            format!("{path}/TimeAxis"),
+            &TimeAxis::new().with_view_range(whole),
+        )?;
+        props.log(
+            format!("{path}/PlotLegend"),
+            &PlotLegend::new().with_corner(Corner2D::LeftTop),
+        )?;
+    }
+    let extra = props_storage.take();
+    drop(props);
+    let mut out = Vec::with_capacity(msgs.len() + extra.len());
+    let mut activation = None;
+    for m in msgs {
+        match m {
+            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
+            m if m.store_id().is_blueprint() => out.push(m),
+            _ => {}
+        }
+    }
+    out.extend(
+        extra
+            .into_iter()
+            .filter(|m| matches!(m, LogMsg::ArrowMsg(id, _) if id.is_blueprint())),
+    );
+    let activation = activation
+        .ok_or_else(|| RecordError::Options("the SDK's blueprint has no activation".into()))?;
+    rec.send_blueprint(out, activation);
+    Ok(())
+}
+
 /// Writes `r` to the file `path` as a Rerun recording with its blueprint, atomically (a
 /// temporary sibling renamed when complete; removed on failure).
 pub fn save_stability_recording(path: &Path, r: &StabilityReport) -> Result<(), RecordError> {
@@ -394,8 +535,8 @@ pub fn save_stability_recording(path: &Path, r: &StabilityReport) -> Result<(), 
                 r.vehicle,
                 r.profile.as_deref().unwrap_or("calm air")
             ))
-            .with_blueprint(stability_blueprint())
             .save(&tmp)?;
+        send_stability_blueprint(&rec)?;
         record_stability(&rec, r)?;
         rec.flush_blocking().map_err(|e| RecordError::File {
             path: path.to_path_buf(),
