@@ -48,6 +48,8 @@ pub enum Command {
     /// Write any readable sounding (Wyoming TEXT:LIST, ARM netCDF-3, lvwind CSV) as an
     /// lvwind CSV profile file.
     Convert(ConvertArgs),
+    /// Frozen-time linear analysis along the flight: eigenvalues, loop margins, wind to load.
+    Stability(crate::linear::command::StabilityArgs),
 }
 
 /// How a profile file is read: its format and the pad elevation.
@@ -324,6 +326,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Compare(a)) => lessons::compare(a),
         Some(Command::Demo(a)) => lessons::demo(a),
         Some(Command::Convert(a)) => convert(a),
+        Some(Command::Stability(a)) => crate::linear::command::stability(&a),
         None => run_flight(&RunArgs::default()),
     }
 }
