@@ -124,6 +124,9 @@ pub struct RunArgs {
     /// vehicle view.
     #[arg(long, default_value_t = 20.0)]
     pub deflection_scale: f64,
+    /// Print the summary (with its shear layers and warnings) as JSON (SI) instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 impl Default for RunArgs {
@@ -539,7 +542,18 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     } else {
         Some(fly(false)?)
     };
-    let summary = crate::summary::summarize(&trajectory, rigid.as_ref());
+    let mut summary = crate::summary::summarize(&trajectory, rigid.as_ref());
+    summary.warnings =
+        crate::trust::assess(&v, &trajectory, &crate::trust::TrustCriteria::default());
+    summary.layers = profile.as_ref().map(|p| {
+        crate::layers::inspect(
+            p,
+            &trajectory,
+            None,
+            rigid.as_ref(),
+            &crate::layers::LayerOptions::default(),
+        )
+    });
     Ok(RunResult {
         vehicle: v,
         profile,
@@ -582,12 +596,23 @@ fn run_flight(a: &RunArgs) -> Result<()> {
             ))
         },
     )?;
-    print!("{}", report::format_summary(&r.summary, a.units));
-    println!(
-        "wrote {} and {}",
-        a.out.join("timeseries.csv").display(),
-        a.out.join("summary.json").display()
-    );
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&r.summary).expect("serializable")
+        );
+    } else {
+        print!("{}", report::format_summary(&r.summary, a.units));
+        if let Some(l) = &r.summary.layers {
+            print!("{}", crate::layers::format_inspection(l, a.units));
+        }
+        print!("{}", crate::trust::format_warnings(&r.summary.warnings));
+        println!(
+            "wrote {} and {}",
+            a.out.join("timeseries.csv").display(),
+            a.out.join("summary.json").display()
+        );
+    }
     if !dest.is_empty() {
         let start = std::time::Instant::now();
         record::write_recording(
@@ -600,18 +625,18 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         )
         .map_err(|e| Error::Run(e.to_string()))?;
         let took = start.elapsed().as_secs_f64();
-        if let Some(p) = &dest.save {
+        if let Some(p) = dest.save.as_ref().filter(|_| !a.json) {
             let mb = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
             println!(
                 "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
                 p.display()
             );
         }
-        if dest.spawn || dest.connect.is_some() {
+        if (dest.spawn || dest.connect.is_some()) && !a.json {
             println!("streamed the recording to the viewer");
         }
     }
-    Ok(())
+    crate::trust::exit_status(&r.summary.warnings)
 }
 
 /// Flies trails C to G from `dir` with `vehicle` (flexible and rigid) and returns the rows

@@ -49,10 +49,16 @@
 //! - **Time series** (`plots/...`): one entity a series, sent as columns, each named, with
 //!   its unit, and coloured by a static `SeriesLines`. Lengths in metres except the modal and
 //!   slosh coordinates (millimetres), angles in degrees, the rest SI.
+//! - **Shear layers and warnings** ([`marks`]): the profile's significant shear layers
+//!   ([`crate::layers`]) as thick strips on the wind profile of the environment view, a
+//!   marker at each crossing on the bending-moment and q1 plots, and a text log (`events`)
+//!   with one entry per crossing (its response) and per warning ([`crate::trust`]), at its
+//!   time, so that scrubbing to a layer shows what it did.
 //! - `about`: a short text that says all this in the viewer.
 
 mod geometry;
 mod layout;
+pub mod marks;
 mod scene;
 mod series;
 mod write;
@@ -110,6 +116,14 @@ pub mod paths {
     pub const WIND_PROFILE_MARK: &str = "world/wind_profile/at_vehicle";
     /// A line from the profile to the vehicle at its current altitude.
     pub const ALTITUDE_MARK: &str = "world/altitude_mark";
+    /// The significant shear layers on the wind profile (static).
+    pub const SHEAR_LAYERS: &str = "world/wind_profile/shear_layers";
+    /// Markers at the shear-layer crossings on the bending-moment plot (N m).
+    pub const BENDING_MOMENT_LAYERS: &str = "plots/loads/bending_moment/layer_crossings";
+    /// Markers at the shear-layer crossings on the modes plot (q1, mm).
+    pub const MODE_LAYERS: &str = "plots/modes/layer_crossings";
+    /// Text log of the shear-layer crossings and the warnings, at their times.
+    pub const EVENTS: &str = "events";
 
     /// Root of the bending moment along the body (2-D).
     pub const LOADS_ALONG_BODY: &str = "loads_along_body";
@@ -307,6 +321,7 @@ pub fn record_flight(
     scene::log_about(rec, vehicle, flight, rigid, options)?;
     series::log_time_series(rec, vehicle, flight, rigid)?;
     scene::log_world(rec, profile, flight)?;
+    marks::log_layers_and_warnings(rec, vehicle, profile, flight, rigid)?;
     scene::log_moment_along_body(rec, vehicle, flight, rigid)?;
     scene::log_vehicle(rec, vehicle, &shapes, flight, options)?;
     Ok(RecordSummary {

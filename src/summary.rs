@@ -84,6 +84,12 @@ pub struct FlightSummary {
     pub integration_steps: usize,
     /// Derivative evaluations.
     pub derivative_evaluations: usize,
+    /// Warnings: what the model cannot trust in this flight ([`crate::trust::assess`];
+    /// empty until the caller fills it in, as `lvwind run` does).
+    pub warnings: Vec<crate::trust::FlightWarning>,
+    /// The shear layers of the profile and the response to each
+    /// ([`crate::layers::inspect`]; None in calm air or until the caller fills it in).
+    pub layers: Option<crate::layers::LayerInspection>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -165,6 +171,8 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         rigid_peak_bending_moment_n_m: rigid_bm,
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,
+        warnings: Vec::new(),
+        layers: None,
     }
 }
 

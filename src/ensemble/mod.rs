@@ -172,12 +172,30 @@ pub struct FlightRow {
     pub profile: String,
     /// The peaks, or the reason of the failure.
     pub result: std::result::Result<FlightPeaks, String>,
+    /// The warnings of a flight that succeeded ([`crate::trust::assess`]), one line each.
+    pub warnings: Vec<String>,
+    /// Whether one of them makes the flight untrusted ([`crate::trust::FlightWarning::untrusted`]).
+    pub untrusted: bool,
 }
 
 impl FlightRow {
     /// Whether the flight succeeded.
     pub fn ok(&self) -> bool {
         self.result.is_ok()
+    }
+
+    /// The row's status: `failed`, `untrusted` (a warning the model cannot trust),
+    /// `warning` (warnings only) or `ok`.
+    pub fn status(&self) -> &'static str {
+        if self.result.is_err() {
+            "failed"
+        } else if self.untrusted {
+            "untrusted"
+        } else if !self.warnings.is_empty() {
+            "warning"
+        } else {
+            "ok"
+        }
     }
 }
 
@@ -191,7 +209,7 @@ fn describe(e: &FlightError, which: &str) -> String {
 /// Flies `vehicle` through the profile at `path` with `settings`; never panics.
 pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> FlightRow {
     let profile = path_key(path);
-    let run = || -> std::result::Result<FlightPeaks, String> {
+    let run = || -> std::result::Result<(FlightPeaks, Vec<crate::trust::FlightWarning>), String> {
         let p = crate::wind::load_profile(path).map_err(|e| format!("bad profile: {e}"))?;
         let t = fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
         let r = match &settings.rigid {
@@ -199,19 +217,23 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
             None => None,
         };
         let s = crate::summary::summarize(&t, r.as_ref());
-        Ok(FlightPeaks {
-            stop: s.stop,
-            final_time_s: s.final_time_s,
-            peak_bending_moment_n_m: s.peak_bending_moment_n_m.value,
-            peak_bending_moment_time_s: s.peak_bending_moment_n_m.time_s,
-            peak_bending_moment_altitude_m: s.peak_bending_moment_n_m.altitude_m,
-            peak_q_alpha_pa_rad: s.peak_q_alpha_pa_rad.value,
-            peak_q_alpha_time_s: s.peak_q_alpha_pa_rad.time_s,
-            peak_gimbal_rad: s.peak_gimbal_rad.value,
-            peak_alpha_total_rad: s.peak_alpha_total_rad.value,
-            rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
-            dynamic_amplification: s.dynamic_amplification,
-        })
+        let w = crate::trust::assess(vehicle, &t, &crate::trust::TrustCriteria::default());
+        Ok((
+            FlightPeaks {
+                stop: s.stop,
+                final_time_s: s.final_time_s,
+                peak_bending_moment_n_m: s.peak_bending_moment_n_m.value,
+                peak_bending_moment_time_s: s.peak_bending_moment_n_m.time_s,
+                peak_bending_moment_altitude_m: s.peak_bending_moment_n_m.altitude_m,
+                peak_q_alpha_pa_rad: s.peak_q_alpha_pa_rad.value,
+                peak_q_alpha_time_s: s.peak_q_alpha_pa_rad.time_s,
+                peak_gimbal_rad: s.peak_gimbal_rad.value,
+                peak_alpha_total_rad: s.peak_alpha_total_rad.value,
+                rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
+                dynamic_amplification: s.dynamic_amplification,
+            },
+            w,
+        ))
     };
     let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
         Ok(r) => r,
@@ -224,7 +246,16 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
             Err(format!("internal error (a bug in lvwind): {m}"))
         }
     };
-    FlightRow { profile, result }
+    let (result, warnings) = match result {
+        Ok((p, w)) => (Ok(p), w),
+        Err(e) => (Err(e), Vec::new()),
+    };
+    FlightRow {
+        profile,
+        result,
+        untrusted: crate::trust::untrusted(&warnings),
+        warnings: warnings.into_iter().map(|w| w.message).collect(),
+    }
 }
 
 /// Flies every profile of `paths` in parallel on `jobs` threads (0: one per core) and
@@ -308,8 +339,21 @@ pub fn write_outputs(
     Ok(Some(text))
 }
 
-/// The error that names the failed flights of `rows` (at most 20 by name), if any failed.
+/// The error that names the failed and untrusted flights of `rows` (at most 20 by name),
+/// if any.
 pub fn failures(rows: &[FlightRow]) -> Option<Error> {
+    let untrusted: Vec<&FlightRow> = rows.iter().filter(|r| r.untrusted).collect();
+    if rows.iter().all(|r| r.ok()) && !untrusted.is_empty() {
+        let mut m = format!(
+            "{} of {} flights are untrusted (see batch.csv):",
+            untrusted.len(),
+            rows.len()
+        );
+        for r in untrusted.iter().take(20) {
+            m.push_str(&format!("\n  {}: {}", r.profile, r.warnings.join("; ")));
+        }
+        return Some(Error::Run(m));
+    }
     let failed: Vec<&FlightRow> = rows.iter().filter(|r| !r.ok()).collect();
     if failed.is_empty() {
         return None;

@@ -39,6 +39,9 @@ pub const COLUMNS: [&str; 14] = [
     "dynamic_amplification",
 ];
 
+/// Between the warnings of a row in the `error` column of `batch.csv`.
+pub const WARNING_SEPARATOR: &str = " | ";
+
 /// The format tag of `batch.json`.
 pub const FORMAT: &str = "lvwind-batch 1";
 
@@ -101,8 +104,8 @@ pub fn rows_csv(rows: &[FlightRow]) -> String {
         let rec: Vec<String> = match &r.result {
             Ok(p) => vec![
                 r.profile.clone(),
-                "ok".into(),
-                String::new(),
+                r.status().into(),
+                r.warnings.join(WARNING_SEPARATOR),
                 stop_name(p.stop).into(),
                 num(p.final_time_s),
                 num(p.peak_bending_moment_n_m),
@@ -168,8 +171,9 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                 number(i).map(Some)
             }
         };
-        let result = match field(1) {
-            "ok" => Ok(FlightPeaks {
+        let status = field(1);
+        let result = match status {
+            "ok" | "warning" | "untrusted" => Ok(FlightPeaks {
                 stop: parse_stop(field(3)).ok_or_else(|| {
                     err(line, format!("stop = '{}' is not a stop reason", field(3)))
                 })?,
@@ -188,13 +192,22 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
             s => {
                 return Err(err(
                     line,
-                    format!("status = '{s}': must be 'ok' or 'failed'"),
+                    format!("status = '{s}': must be 'ok', 'warning', 'untrusted' or 'failed'"),
                 ))
             }
+        };
+        let warnings = match status {
+            "warning" | "untrusted" => field(2)
+                .split(WARNING_SEPARATOR)
+                .map(str::to_string)
+                .collect(),
+            _ => Vec::new(),
         };
         rows.push(FlightRow {
             profile: field(0).to_string(),
             result,
+            warnings,
+            untrusted: status == "untrusted",
         });
     }
     Ok(rows)
@@ -206,6 +219,8 @@ struct JsonRow<'a> {
     status: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<&'a str>,
+    #[serde(skip_serializing_if = "<[String]>::is_empty")]
+    warnings: &'a [String],
     #[serde(flatten)]
     peaks: Option<&'a FlightPeaks>,
 }
@@ -229,8 +244,9 @@ pub fn batch_json(header: &BatchHeader, rows: &[FlightRow]) -> String {
             .iter()
             .map(|r| JsonRow {
                 profile: &r.profile,
-                status: if r.ok() { "ok" } else { "failed" },
+                status: r.status(),
                 error: r.result.as_ref().err().map(|s| s.as_str()),
+                warnings: &r.warnings,
                 peaks: r.result.as_ref().ok(),
             })
             .collect(),
@@ -473,12 +489,22 @@ mod tests {
             } else {
                 Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())
             },
+            warnings: Vec::new(),
+            untrusted: false,
         }
     }
 
     #[test]
     fn csv_round_trips_exactly() {
-        let rows = vec![row("a, b.csv", true), row("c.csv", false)];
+        let mut warned = row("d.csv", true);
+        warned.warnings = vec![
+            "gimbal rate at its limit".into(),
+            "growing, oscillation".into(),
+        ];
+        warned.untrusted = true;
+        let mut limited = row("e.csv", true);
+        limited.warnings = vec!["gimbal rate at its limit".into()];
+        let rows = vec![row("a, b.csv", true), row("c.csv", false), warned, limited];
         let text = rows_csv(&rows);
         let back = parse_rows_csv(&text, "batch.csv").unwrap();
         assert_eq!(back, rows);

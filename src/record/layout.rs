@@ -5,7 +5,7 @@ use crate::flight::Trajectory;
 use crate::vehicle::Vehicle;
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, Tabs,
-    TextDocumentView, TimePanel, TimeSeriesView, Vertical,
+    TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
@@ -24,6 +24,7 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
         Spatial2DView::new("bending moment along the body").with_origin(paths::LOADS_ALONG_BODY);
     let world = Spatial3DView::new("trajectory and wind profile").with_origin(paths::WORLD);
     let about = TextDocumentView::new("about").with_origin(paths::ABOUT);
+    let events = TextLogView::new("shear layers and warnings").with_origin(paths::EVENTS);
     let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
     let plots = Vertical::new([
         ts(
@@ -50,9 +51,12 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
     ]);
     let left = Horizontal::new([
         vehicle.into(),
-        Vertical::new([along.into(), Tabs::new([world.into(), about.into()]).into()])
-            .with_row_shares([0.6, 0.4])
-            .into(),
+        Vertical::new([
+            along.into(),
+            Tabs::new([world.into(), events.into(), about.into()]).into(),
+        ])
+        .with_row_shares([0.6, 0.4])
+        .into(),
     ])
     .with_column_shares([0.5, 0.5]);
     Blueprint::new(Horizontal::new([left.into(), plots.into()]).with_column_shares([0.55, 0.45]))

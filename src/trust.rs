@@ -1,0 +1,456 @@
+//! Flights the model cannot trust: warnings read off a flown trajectory.
+//!
+//! Three things a flight can do that the model does not represent faithfully, each checked
+//! after the flight by [`assess`] and reported as a [`FlightWarning`] naming the time and
+//! the quantity:
+//!
+//! 1. **Sustained actuator saturation** ([`WarningKind::GimbalRateSaturation`],
+//!    [`WarningKind::GimbalDeflectionSaturation`]): the gimbal at its rate limit
+//!    (|d delta / dt| >= 98 % of the limit, the rate taken as the backward difference of
+//!    the sampled gimbal angle, exact on a rate-limited ramp) or at its deflection limit
+//!    (|delta| >= 99.9 % of it) for at least [`TrustCriteria::saturation_fraction`] of a
+//!    window of [`TrustCriteria::saturation_window_s`]. The autopilot is then no longer the
+//!    linear loop it was designed as, and the 3rd-order actuator with hard limits is a crude
+//!    model of a hydraulic servo at its flow limit. A warning; the exit code stays 0.
+//! 2. **Elastic deformation beyond the linear structural model**
+//!    ([`WarningKind::LargeElasticDeformation`]), two bounds:
+//!    * the elastic slope |u'(s)| = |sum phi_i'(s) q_i| anywhere on the body above
+//!      [`TrustCriteria::max_elastic_slope_rad`] (0.1 rad): the small-deflection model
+//!      writes sin(u') = u' and cos(u') = 1 in the local angle of attack, the thrust line and
+//!      the axial loads; at 0.1 rad those errors are 0.17 % and 0.5 % and grow as the square
+//!      of the slope;
+//!    * the extreme-fibre strain e = r |M(s)| / EI(s) (r = D / 2, the body radius, which
+//!      overstates it on the cone) above [`TrustCriteria::max_strain`] (0.3 %): the model's
+//!      constant EI is the linear-elastic stiffness; the aluminium alloys of tank skins
+//!      (2014-T6, 2219-T87: yield 350 to 400 MPa at E = 72 GPa) leave their linear range at
+//!      about 0.4 to 0.55 % strain, and a pressure-stabilized skin wrinkles before that.
+//!      For the booster (EI = 1.374e9 N m^2, r = 1.66 m) 0.3 % is a station moment of
+//!      2.5e6 N m, 4.5 times the largest of Table I.
+//!
+//!    The flight's loads are not to be trusted: exit code 1.
+//! 3. **A growing oscillation** ([`WarningKind::GrowingOscillation`]) of a bending mode
+//!    q_i or a slosh mass xi_k: the record is cut into consecutive windows of
+//!    [`TrustCriteria::oscillation_window_s`], the amplitude A_w of each is half the
+//!    peak-to-peak of the coordinate less its least-squares line over the window (the
+//!    quasi-static part), and the oscillation grows when A_w rises by at least
+//!    [`TrustCriteria::growth_per_window`] in each of [`TrustCriteria::growth_windows`]
+//!    successive windows and ends above [`TrustCriteria::modal_floor_m`] (bending, nose
+//!    deflection) or [`TrustCriteria::slosh_floor_m`] (slosh). A forced response to a
+//!    shear layer rises for a window or two and decays; an instability (a mode the loop
+//!    destabilizes, or a limit cycle building up) keeps growing. The warning gives the
+//!    onset, the growth rate sigma = ln(A_end / A_start) / (t_end - t_start) and the
+//!    amplitude reached. Exit code 1: the flight's loads are those of an unstable vehicle.
+
+use crate::flight::{Sample, Trajectory};
+use crate::vehicle::Vehicle;
+use serde::Serialize;
+
+/// The bounds of [`assess`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrustCriteria {
+    /// Window of the saturation test (s).
+    pub saturation_window_s: f64,
+    /// Fraction of that window at a limit that makes the saturation sustained.
+    pub saturation_fraction: f64,
+    /// Largest elastic slope a small-deflection model represents (rad).
+    pub max_elastic_slope_rad: f64,
+    /// Largest extreme-fibre strain of the linear-elastic structure.
+    pub max_strain: f64,
+    /// Window of the oscillation amplitude (s).
+    pub oscillation_window_s: f64,
+    /// Successive windows of growth that make a growing oscillation.
+    pub growth_windows: usize,
+    /// Growth per window that counts (1.2: 20 %).
+    pub growth_per_window: f64,
+    /// Smallest bending amplitude at the end of the growth (m at the nose).
+    pub modal_floor_m: f64,
+    /// Smallest slosh amplitude at the end of the growth (m).
+    pub slosh_floor_m: f64,
+}
+
+impl Default for TrustCriteria {
+    fn default() -> Self {
+        TrustCriteria {
+            saturation_window_s: 2.0,
+            saturation_fraction: 0.25,
+            max_elastic_slope_rad: 0.1,
+            max_strain: 0.003,
+            oscillation_window_s: 2.0,
+            growth_windows: 3,
+            growth_per_window: 1.2,
+            modal_floor_m: 0.01,
+            slosh_floor_m: 0.05,
+        }
+    }
+}
+
+/// What a warning is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarningKind {
+    /// The gimbal held at its rate limit.
+    GimbalRateSaturation,
+    /// The gimbal held at its deflection limit.
+    GimbalDeflectionSaturation,
+    /// Elastic slope or strain beyond the linear structural model.
+    LargeElasticDeformation,
+    /// A bending or slosh oscillation that keeps growing.
+    GrowingOscillation,
+}
+
+/// One warning: what, when, how much.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightWarning {
+    /// What it is about.
+    pub kind: WarningKind,
+    /// When it starts (s).
+    pub time_s: f64,
+    /// The quantity, in words, with its unit.
+    pub quantity: String,
+    /// The largest value it reached (in the quantity's unit).
+    pub value: f64,
+    /// The bound (same unit).
+    pub limit: f64,
+    /// Whether it makes the flight untrusted (exit code 1).
+    pub untrusted: bool,
+    /// One line for the user.
+    pub message: String,
+}
+
+/// The gimbal rate (rad/s) at each sample, the backward difference of the sampled angle
+/// (zero at the first sample).
+pub fn gimbal_rate_rad_s(samples: &[Sample]) -> Vec<f64> {
+    let mut r = vec![0.0; samples.len()];
+    for j in 1..samples.len() {
+        let dt = samples[j].time_s - samples[j - 1].time_s;
+        if dt > 0.0 {
+            r[j] = (samples[j].gimbal_rad - samples[j - 1].gimbal_rad) / dt;
+        }
+    }
+    r
+}
+
+/// The first window of `window_s` in which `flag` holds for at least `fraction` of the
+/// samples: (time of its first flagged sample, flagged time over the whole flight), or
+/// None.
+fn sustained(
+    samples: &[Sample],
+    flag: &[bool],
+    window_s: f64,
+    fraction: f64,
+) -> Option<(f64, f64)> {
+    let n = samples.len();
+    if n < 2 {
+        return None;
+    }
+    let dt = (samples[n - 1].time_s - samples[0].time_s) / (n - 1) as f64;
+    let w = ((window_s / dt).round() as usize).max(1);
+    let need = ((fraction * w as f64).ceil() as usize).max(1);
+    let total = flag.iter().filter(|f| **f).count() as f64 * dt;
+    let mut count = 0;
+    for j in 0..n {
+        if flag[j] {
+            count += 1;
+        }
+        if j >= w && flag[j - w] {
+            count -= 1;
+        }
+        if count >= need {
+            let start = j.saturating_sub(w - 1);
+            let first = (start..=j).find(|&i| flag[i]).unwrap_or(start);
+            return Some((samples[first].time_s, total));
+        }
+    }
+    None
+}
+
+/// The amplitude of each consecutive window of `window_s`: (window start, window end,
+/// half the peak-to-peak of x less its least-squares line).
+pub fn window_amplitudes(t: &[f64], x: &[f64], window_s: f64) -> Vec<(f64, f64, f64)> {
+    let mut out = Vec::new();
+    let n = t.len().min(x.len());
+    let mut i = 0;
+    while i < n {
+        let t0 = t[i];
+        let mut j = i;
+        while j < n && t[j] < t0 + window_s - 1e-9 {
+            j += 1;
+        }
+        if j - i >= 4 && t[j - 1] - t0 >= 0.9 * window_s - 1e-9 {
+            let (tw, xw) = (&t[i..j], &x[i..j]);
+            let m = tw.len() as f64;
+            let tm = tw.iter().sum::<f64>() / m;
+            let xm = xw.iter().sum::<f64>() / m;
+            let (mut sxt, mut stt) = (0.0, 0.0);
+            for k in 0..tw.len() {
+                sxt += (tw[k] - tm) * (xw[k] - xm);
+                stt += (tw[k] - tm) * (tw[k] - tm);
+            }
+            let b = if stt > 0.0 { sxt / stt } else { 0.0 };
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for k in 0..tw.len() {
+                let r = xw[k] - xm - b * (tw[k] - tm);
+                lo = lo.min(r);
+                hi = hi.max(r);
+            }
+            out.push((t0, tw[tw.len() - 1], 0.5 * (hi - lo)));
+        }
+        if j == i {
+            j += 1;
+        }
+        i = j;
+    }
+    out
+}
+
+/// The first growing oscillation of the amplitudes `a` (see the module documentation):
+/// (onset, end, starting amplitude, amplitude reached).
+fn growth(a: &[(f64, f64, f64)], c: &TrustCriteria, floor: f64) -> Option<(f64, f64, f64, f64)> {
+    let k = c.growth_windows.max(1);
+    if a.len() < k + 1 {
+        return None;
+    }
+    let mut run = 0;
+    for w in 1..a.len() {
+        if a[w].2 >= c.growth_per_window * a[w - 1].2 && a[w].2 > 0.0 {
+            run += 1;
+        } else {
+            run = 0;
+        }
+        if run >= k && a[w].2 >= floor {
+            // the end of the growth: go on while it still grows
+            let start = w - run;
+            let mut end = w;
+            while end + 1 < a.len() && a[end + 1].2 >= a[end].2 {
+                end += 1;
+            }
+            return Some((a[start].0, a[end].1, a[start].2, a[end].2));
+        }
+    }
+    None
+}
+
+/// The warnings of `flight` flown by `vehicle` under `c` (see the module documentation),
+/// by time.
+pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<FlightWarning> {
+    let s = &flight.samples;
+    let mut out = Vec::new();
+    if s.len() < 2 {
+        return out;
+    }
+    let ctl = &vehicle.control;
+    // 1. actuator saturation
+    let rate = gimbal_rate_rad_s(s);
+    let rlim = ctl.max_gimbal_rate_rad_s;
+    let rflag: Vec<bool> = rate.iter().map(|r| r.abs() >= 0.98 * rlim).collect();
+    if let Some((t, total)) = sustained(s, &rflag, c.saturation_window_s, c.saturation_fraction) {
+        let peak = rate.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        out.push(FlightWarning {
+            kind: WarningKind::GimbalRateSaturation,
+            time_s: t,
+            quantity: "gimbal rate (deg/s)".into(),
+            value: peak.to_degrees(),
+            limit: rlim.to_degrees(),
+            untrusted: false,
+            message: format!(
+                "gimbal rate at its {:.1} deg/s limit from {t:.1} s ({total:.1} s in all): the autopilot is rate-limited",
+                rlim.to_degrees()
+            ),
+        });
+    }
+    let dlim = ctl.max_gimbal_rad;
+    let dflag: Vec<bool> = s
+        .iter()
+        .map(|x| x.gimbal_rad.abs() >= 0.999 * dlim)
+        .collect();
+    if let Some((t, total)) = sustained(s, &dflag, c.saturation_window_s, c.saturation_fraction) {
+        out.push(FlightWarning {
+            kind: WarningKind::GimbalDeflectionSaturation,
+            time_s: t,
+            quantity: "gimbal angle (deg)".into(),
+            value: s.iter().fold(0.0f64, |m, x| m.max(x.gimbal_rad.abs())).to_degrees(),
+            limit: dlim.to_degrees(),
+            untrusted: false,
+            message: format!(
+                "gimbal at its {:.1} deg deflection limit from {t:.1} s ({total:.1} s in all): the autopilot has no authority left",
+                dlim.to_degrees()
+            ),
+        });
+    }
+    // 2. elastic deformation
+    let r = 0.5 * vehicle.diameter_m;
+    let mut slope_first: Option<(f64, f64)> = None;
+    let mut slope_max: (f64, f64) = (0.0, 0.0);
+    let mut strain_first: Option<(f64, f64, f64)> = None;
+    let mut strain_max: (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for x in s {
+        let (sa, sb, f) = vehicle.snapshot_pair(x.time_s);
+        for j in 0..vehicle.grid.len() {
+            let mut u1 = 0.0;
+            for i in 0..flight.modes {
+                let sl = (1.0 - f) * sa.slope_mid[i][j] + f * sb.slope_mid[i][j];
+                u1 += sl * x.modal_m[i];
+            }
+            if u1.abs() > slope_max.1 {
+                slope_max = (x.time_s, u1.abs());
+            }
+            if slope_first.is_none() && u1.abs() > c.max_elastic_slope_rad {
+                slope_first = Some((x.time_s, vehicle.grid.mids[j]));
+            }
+        }
+        for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
+            let ei = (1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e];
+            if !(ei > 0.0) {
+                continue;
+            }
+            let eps = r * m.abs() / ei;
+            let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
+            if eps > strain_max.1 {
+                strain_max = (x.time_s, eps, st);
+            }
+            if strain_first.is_none() && eps > c.max_strain {
+                strain_first = Some((x.time_s, eps, st));
+            }
+        }
+    }
+    if let Some((t, st)) = slope_first {
+        out.push(FlightWarning {
+            kind: WarningKind::LargeElasticDeformation,
+            time_s: t,
+            quantity: "elastic slope |u'| (rad)".into(),
+            value: slope_max.1,
+            limit: c.max_elastic_slope_rad,
+            untrusted: true,
+            message: format!(
+                "elastic slope above {:.2} rad at {t:.1} s (station {st:.1} m; up to {:.3} rad at {:.1} s): beyond the small-deflection model",
+                c.max_elastic_slope_rad, slope_max.1, slope_max.0
+            ),
+        });
+    }
+    if let Some((t, _, st)) = strain_first {
+        out.push(FlightWarning {
+            kind: WarningKind::LargeElasticDeformation,
+            time_s: t,
+            quantity: "extreme-fibre bending strain r |M| / EI (%)".into(),
+            value: 100.0 * strain_max.1,
+            limit: 100.0 * c.max_strain,
+            untrusted: true,
+            message: format!(
+                "bending strain above {:.2} % at {t:.1} s (station {st:.1} m; up to {:.2} % at {:.1} s, station {:.1} m): beyond the linear-elastic structure",
+                100.0 * c.max_strain,
+                100.0 * strain_max.1,
+                strain_max.0,
+                strain_max.2
+            ),
+        });
+    }
+    // 3. growing oscillations
+    let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
+    let mut coords: Vec<(String, Vec<f64>, f64)> = Vec::new();
+    for i in 0..flight.modes {
+        coords.push((
+            format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
+            s.iter().map(|x| x.modal_m[i]).collect(),
+            c.modal_floor_m,
+        ));
+    }
+    for k in 0..flight.slosh {
+        let name = vehicle.tanks.get(k).map_or("tank", |t| t.name.as_str());
+        coords.push((
+            format!("slosh mass {} (xi{}, m), {name}", k + 1, k + 1),
+            s.iter().map(|x| x.slosh_m[k]).collect(),
+            c.slosh_floor_m,
+        ));
+    }
+    for (name, x, floor) in coords {
+        let a = window_amplitudes(&t, &x, c.oscillation_window_s);
+        if let Some((t0, t1, a0, a1)) = growth(&a, c, floor) {
+            let sigma = if a0 > 0.0 && t1 > t0 {
+                (a1 / a0).ln() / (t1 - t0)
+            } else {
+                0.0
+            };
+            out.push(FlightWarning {
+                kind: WarningKind::GrowingOscillation,
+                time_s: t0,
+                quantity: format!("amplitude of {name}"),
+                value: a1,
+                limit: floor,
+                untrusted: true,
+                message: format!(
+                    "growing oscillation of {name} from {t0:.1} s: amplitude {a0:.3e} to {a1:.3e} by {t1:.1} s (growth rate {sigma:.2} 1/s)"
+                ),
+            });
+        }
+    }
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    out
+}
+
+/// True when a warning of `w` makes the flight untrusted (exit code 1).
+pub fn untrusted(w: &[FlightWarning]) -> bool {
+    w.iter().any(|x| x.untrusted)
+}
+
+/// The outcome of a flight with warnings `w`: an error naming the first untrusted warning
+/// and how many there are (exit code 1), or Ok when none makes the flight untrusted.
+pub fn exit_status(w: &[FlightWarning]) -> crate::Result<()> {
+    let bad: Vec<&FlightWarning> = w.iter().filter(|x| x.untrusted).collect();
+    match bad.first() {
+        None => Ok(()),
+        Some(first) => Err(crate::Error::Run(format!(
+            "the model cannot trust this flight ({} untrusted warning{}; outputs written): {}",
+            bad.len(),
+            if bad.len() == 1 { "" } else { "s" },
+            first.message
+        ))),
+    }
+}
+
+/// The warnings as text lines (empty when there are none).
+pub fn format_warnings(w: &[FlightWarning]) -> String {
+    let mut o = String::new();
+    for x in w {
+        o.push_str(&format!(
+            "  WARNING ({}): {}\n",
+            if x.untrusted { "untrusted" } else { "warning" },
+            x.message
+        ));
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_amplitude_of_a_growing_sine_gives_its_rate() {
+        // A e^{0.3 t} sin(2 pi 2 t) on a ramp: successive 2 s windows grow by e^0.6
+        let t: Vec<f64> = (0..=3000).map(|i| i as f64 * 0.01).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                0.01 * t + 1e-4 * (0.3 * t).exp() * (2.0 * std::f64::consts::PI * 2.0 * t).sin()
+            })
+            .collect();
+        let a = window_amplitudes(&t, &x, 2.0);
+        assert_eq!(a.len(), 15);
+        for w in a.windows(2) {
+            let r = (w[1].2 / w[0].2).ln() / 2.0;
+            assert!((r - 0.3).abs() < 0.03, "{r}");
+        }
+        let c = TrustCriteria::default();
+        let (t0, t1, a0, a1) = growth(&a, &c, 1e-3).unwrap();
+        assert_eq!(t0, 0.0);
+        assert!((t1 - 30.0).abs() < 0.02);
+        let sigma = (a1 / a0).ln() / (t1 - t0);
+        assert!((sigma - 0.3).abs() < 0.02, "{sigma}");
+        // a decaying one never grows
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| (-0.3 * t).exp() * (2.0 * std::f64::consts::PI * 2.0 * t).sin())
+            .collect();
+        assert!(growth(&window_amplitudes(&t, &y, 2.0), &c, 0.0).is_none());
+    }
+}

@@ -1,0 +1,269 @@
+//! Shear-layer inspection and untrustworthy-flight warnings, on real flights.
+//!
+//! Oracles: the seed paper's Table I (each trail's layer, altitude range and shear), the
+//! trajectory itself (the altitude at a crossing time, interpolated here independently of
+//! the library), and for the warnings the gyro-at-16-m vehicle whose mode-1 limit cycle was
+//! found by hand (issue 11: from about 110 s, 0.57 m of nose deflection) against the shipped
+//! booster, which the calm-flight survey of its gyro stations shows stable.
+
+mod common;
+
+use common::{lvwind, TempDir};
+use lvwind::flight::{fly, FlightOptions, Trajectory};
+use lvwind::layers::{inspect, LayerOptions};
+use lvwind::trust::{assess, TrustCriteria, WarningKind};
+use lvwind::units::FT;
+use lvwind::vehicle::Vehicle;
+use lvwind::wind::shipped_profile;
+
+fn flights(v: &Vehicle, name: &str) -> (lvwind::wind::WindProfile, Trajectory, Trajectory) {
+    let p = shipped_profile(name).unwrap().unwrap();
+    let fly_ = |flexible: bool| {
+        let mut o = FlightOptions::default();
+        o.model.flexible = flexible;
+        fly(v, Some(&p), &o).unwrap()
+    };
+    let (f, r) = (fly_(true), fly_(false));
+    (p, f, r)
+}
+
+/// The altitude of `t` at time `time`, linear between samples (written here, not taken
+/// from the library).
+fn altitude_at(t: &Trajectory, time: f64) -> f64 {
+    let s = &t.samples;
+    for w in s.windows(2) {
+        if w[0].time_s <= time && time <= w[1].time_s {
+            let f = (time - w[0].time_s) / (w[1].time_s - w[0].time_s);
+            return w[0].altitude_m + f * (w[1].altitude_m - w[0].altitude_m);
+        }
+    }
+    panic!("{time} s is outside the flight");
+}
+
+#[test]
+fn table_i_layers_are_listed_and_crossed_when_the_trajectory_says() {
+    let v = Vehicle::default_booster();
+    // trail, layer (ft), shear (1/s): Table I of the seed paper
+    let table = [
+        ("c", (22_000.0, 27_000.0), 0.021),
+        ("d", (37_000.0, 40_000.0), 0.013),
+        ("e", (19_000.0, 20_000.0), 0.020),
+        ("f", (37_000.0, 39_000.0), 0.027),
+        ("g", (32_000.0, 35_000.0), 0.017),
+    ];
+    for (trail, (lo, hi), shear) in table {
+        let (p, f, r) = flights(&v, &format!("trail-{trail}.csv"));
+        let i = inspect(&p, &f, None, Some(&r), &LayerOptions::default());
+        assert!(!i.layers.is_empty(), "trail {trail}: no layers");
+        // the layers do not overlap
+        for w in i.layers.windows(2) {
+            assert!(
+                w[0].layer.top_m <= w[1].layer.bottom_m + 1e-6,
+                "trail {trail}: overlap"
+            );
+        }
+        // Table I gives its ranges to the nearest 1,000 ft: half of that either side
+        let tol = 500.0 * FT;
+        let found = i
+            .layers
+            .iter()
+            .find(|l| l.layer.bottom_m >= lo * FT - tol && l.layer.top_m <= hi * FT + tol);
+        let Some(l) = found else {
+            panic!(
+                "trail {trail}: no layer inside {lo}-{hi} ft; layers {:?}",
+                i.layers
+                    .iter()
+                    .map(|l| (
+                        l.layer.bottom_m / FT,
+                        l.layer.top_m / FT,
+                        l.layer.shear_per_s
+                    ))
+                    .collect::<Vec<_>>()
+            )
+        };
+        // its shear at least the paper's (the paper's layer is inside, or the same, and a
+        // thinner layer inside shows a larger shear), and of the paper's size
+        assert!(
+            l.layer.shear_per_s >= 0.9 * shear && l.layer.shear_per_s <= 3.0 * shear,
+            "trail {trail}: shear {} vs Table I {shear}",
+            l.layer.shear_per_s
+        );
+        for l in &i.layers {
+            let Some(tc) = l.crossing_time_s else {
+                // not reached: the flight ended below it
+                assert!(f.samples.last().unwrap().altitude_m < l.altitude_m);
+                continue;
+            };
+            let h = altitude_at(&f, tc);
+            assert!(
+                (h - l.altitude_m).abs() < 0.5,
+                "trail {trail}: altitude {h} at the crossing {tc} s, layer at {}",
+                l.altitude_m
+            );
+            let (t0, t1) = l.window_s.unwrap();
+            assert!(t0 < tc && tc < t1);
+            // the vehicle is inside the layer's altitudes at the ends of its crossing
+            assert!(altitude_at(&f, (t0 + 2.0).min(tc)) <= l.layer.bottom_m + 1.0);
+            assert!(l.first_mode_peak_m.unwrap() > 0.0);
+            assert_eq!(l.slosh_peak_m.len(), 2);
+        }
+    }
+}
+
+fn gyro16_text() -> String {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/booster.toml"),
+    )
+    .unwrap();
+    let mut n = 0;
+    let out: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("attitude_sensor_station_m") || l.starts_with("rate_sensor_station_m")
+            {
+                n += 1;
+                format!("{} = 16.0", l.split('=').next().unwrap().trim())
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(n, 2);
+    out.join("\n")
+}
+
+#[test]
+fn gyros_at_16_m_limit_cycle_is_flagged_and_exits_1() {
+    let dir = TempDir::new("gyro16");
+    let vehicle = dir.write("gyro16.toml", gyro16_text());
+    let out = dir.path().join("out");
+    let run = lvwind([
+        "run".as_ref(),
+        "--calm".as_ref(),
+        "--no-compare".as_ref(),
+        "--no-record".as_ref(),
+        "--vehicle".as_ref(),
+        vehicle.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(1), "{}\n{}", run.stdout, run.stderr);
+    assert!(run.stdout.contains("ended: Burnout"), "{}", run.stdout);
+    assert!(run.stdout.contains("WARNING"), "{}", run.stdout);
+    assert!(run.stderr.contains("cannot trust"), "{}", run.stderr);
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    // the limit cycle, read off the flight itself: q1 over 0.3 m at the nose
+    let q1 = s["peak_modal_m"][0].as_f64().unwrap();
+    assert!(q1 > 0.3, "peak q1 {q1}");
+    // the first time |q1| passes 0.1 m, from the time history
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (it, iq) = (
+        head.iter().position(|c| *c == "time_s").unwrap(),
+        head.iter().position(|c| *c == "modal_q1_m").unwrap(),
+    );
+    let t_big = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
+        .find(|r| r[iq].abs() > 0.1)
+        .map(|r| r[it])
+        .unwrap();
+    assert!(
+        (90.0..130.0).contains(&t_big),
+        "q1 passes 0.1 m at {t_big} s"
+    );
+    let w = s["warnings"].as_array().unwrap();
+    let kinds: Vec<&str> = w.iter().map(|x| x["kind"].as_str().unwrap()).collect();
+    assert!(kinds.contains(&"growing-oscillation"), "{kinds:?}");
+    assert!(kinds.contains(&"gimbal-rate-saturation"), "{kinds:?}");
+    for x in w {
+        let t = x["time_s"].as_f64().unwrap();
+        assert!(x["quantity"].as_str().unwrap().len() > 3);
+        if x["kind"] == "growing-oscillation" && x["quantity"].as_str().unwrap().contains("q1") {
+            // the growth is caught before the oscillation is large
+            assert!(t < t_big, "onset {t} s, q1 > 0.1 m at {t_big} s");
+            assert!(t > 60.0, "onset {t} s");
+            assert_eq!(x["untrusted"], true);
+        }
+        if x["kind"] == "gimbal-rate-saturation" {
+            assert!((x["limit"].as_f64().unwrap() - 20.0).abs() < 1e-9);
+            assert!(t > 60.0 && t < t_big + 20.0, "saturation from {t} s");
+        }
+    }
+    assert!(w
+        .iter()
+        .any(|x| x["kind"] == "growing-oscillation"
+            && x["quantity"].as_str().unwrap().contains("q1")));
+}
+
+#[test]
+fn shipped_booster_through_trails_and_the_design_profile_has_no_warnings() {
+    let v = Vehicle::default_booster();
+    for name in [
+        "trail-c.csv",
+        "trail-d.csv",
+        "trail-e.csv",
+        "trail-f.csv",
+        "trail-g.csv",
+        "design-1pct.csv",
+    ] {
+        let p = shipped_profile(name).unwrap().unwrap();
+        let t = fly(&v, Some(&p), &FlightOptions::default()).unwrap();
+        let w = assess(&v, &t, &TrustCriteria::default());
+        assert!(w.is_empty(), "{name}: {w:#?}");
+    }
+    // and the same vehicle in calm air
+    let t = fly(&v, None, &FlightOptions::default()).unwrap();
+    assert!(assess(&v, &t, &TrustCriteria::default()).is_empty());
+}
+
+#[test]
+fn strain_bound_fires_at_its_moment_and_not_below() {
+    // the booster through trail C with the wind scaled until the station moment passes
+    // the 0.3 % strain moment eps EI / r; oracle: that moment, computed here
+    let v = Vehicle::default_booster();
+    let ei = v.snapshots[0].ei_edge[18];
+    let r = 0.5 * v.diameter_m;
+    let m_limit = 0.003 * ei / r;
+    let p = shipped_profile("trail-c.csv").unwrap().unwrap();
+    let mut o = FlightOptions::default();
+    o.model.wind_scale = 1.0;
+    let t = fly(&v, Some(&p), &o).unwrap();
+    let peak = t
+        .samples
+        .iter()
+        .flat_map(|s| s.bending_moment_distribution_n_m.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(peak < m_limit, "trail C peak {peak} above {m_limit}");
+    // a criterion set just below the flight's own peak strain fires; just above, not
+    let eps_peak = t
+        .samples
+        .iter()
+        .map(|s| {
+            let (sa, sb, f) = v.snapshot_pair(s.time_s);
+            s.bending_moment_distribution_n_m
+                .iter()
+                .enumerate()
+                .map(|(e, m)| r * m.abs() / ((1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e]))
+                .fold(0.0f64, f64::max)
+        })
+        .fold(0.0f64, f64::max);
+    let c = |eps: f64| TrustCriteria {
+        max_strain: eps,
+        ..TrustCriteria::default()
+    };
+    let below = assess(&v, &t, &c(0.99 * eps_peak));
+    assert!(
+        below
+            .iter()
+            .any(|w| w.kind == WarningKind::LargeElasticDeformation && w.untrusted),
+        "{below:#?}"
+    );
+    assert!(assess(&v, &t, &c(1.01 * eps_peak)).is_empty());
+}
