@@ -267,3 +267,104 @@ fn strain_bound_fires_at_its_moment_and_not_below() {
     );
     assert!(assess(&v, &t, &c(1.01 * eps_peak)).is_empty());
 }
+
+#[test]
+fn run_json_carries_the_layers_and_the_warnings_as_summary_json() {
+    let dir = TempDir::new("json");
+    let out = dir.path().join("out");
+    let run = lvwind([
+        "run".as_ref(),
+        "--profile".as_ref(),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("profiles/trail-e.csv")
+            .as_os_str(),
+        "--json".as_ref(),
+        "--no-record".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let printed: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON only");
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(printed, file);
+    assert_eq!(printed["warnings"].as_array().unwrap().len(), 0);
+    let l = &printed["layers"];
+    assert_eq!(l["reference"], "rigid");
+    assert_eq!(l["increment_column"], "increment (flex - rigid)");
+    // trail E's Table I layer, 19,000-20,000 ft, crossed before the paper's 58 s peak
+    let e = l["layers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| {
+            let b = x["layer"]["bottom_m"].as_f64().unwrap() / FT;
+            (18_500.0..20_500.0).contains(&b)
+        })
+        .expect("the 19-20 kft layer");
+    let tc = e["crossing_time_s"].as_f64().unwrap();
+    assert!((50.0..62.0).contains(&tc), "{tc}");
+    // and the text table names it
+    let text = lvwind([
+        "run".as_ref(),
+        "--profile".as_ref(),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("profiles/trail-e.csv")
+            .as_os_str(),
+        "--no-record".as_ref(),
+        "--units".as_ref(),
+        "us".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(text.stdout.contains("shear layers"), "{}", text.stdout);
+    assert!(text.stdout.contains("19100-20100"), "{}", text.stdout);
+}
+
+#[test]
+fn batch_rows_of_the_16_m_gyro_vehicle_are_untrusted_and_merge_back() {
+    let dir = TempDir::new("batch16");
+    let vehicle = dir.write("gyro16.toml", gyro16_text());
+    let out = dir.path().join("b");
+    let trail = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/trail-e.csv");
+    let run = lvwind([
+        "batch".as_ref(),
+        trail.as_os_str(),
+        "--vehicle".as_ref(),
+        vehicle.as_os_str(),
+        "--above-top".as_ref(),
+        "hold".as_ref(),
+        "--time-limit".as_ref(),
+        "150".as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("untrusted"), "{}", run.stderr);
+    let csv = std::fs::read_to_string(out.join("batch.csv")).unwrap();
+    let row = csv.lines().nth(1).unwrap();
+    assert!(row.contains(",untrusted,"), "{row}");
+    assert!(
+        row.contains("growing oscillation of bending mode 1"),
+        "{row}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("batch.json")).unwrap()).unwrap();
+    let r = &json["rows"][0];
+    assert_eq!(r["status"], "untrusted");
+    assert!(!r["warnings"].as_array().unwrap().is_empty());
+    assert!(r["peak_bending_moment_n_m"].as_f64().is_some());
+    let merged = dir.path().join("m");
+    let m = lvwind([
+        "batch".as_ref(),
+        "merge".as_ref(),
+        out.as_os_str(),
+        "--out".as_ref(),
+        merged.as_os_str(),
+    ]);
+    assert_eq!(m.code, Some(1));
+    assert_eq!(
+        std::fs::read_to_string(merged.join("batch.csv")).unwrap(),
+        csv
+    );
+}

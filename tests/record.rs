@@ -589,3 +589,54 @@ fn connect_streams_to_a_running_viewer() {
     assert_eq!(rows(paths::CENTRELINE), samples, "streamed centreline rows");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The shear layers in the recording of the default flight (trail C): each layer of
+/// summary.json drawn on the wind profile, a text-log entry at each crossing time and a
+/// marker there on the bending-moment and q1 plots with the flight's own values (the CSV).
+#[test]
+fn shear_layer_crossings_are_on_the_timeline() {
+    let dir = default_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let layers = summary["layers"]["layers"].as_array().unwrap();
+    let crossings: Vec<f64> = layers
+        .iter()
+        .filter_map(|l| l["crossing_time_s"].as_f64())
+        .collect();
+    assert!(crossings.len() >= 2, "{layers:?}");
+    let entities = d.entities();
+    assert!(entities.contains(&format!("/{}", paths::SHEAR_LAYERS)));
+    // the text log: one row per crossing (and per warning: none here), at the crossing times
+    let text = rerun::TextLog::descriptor_text().component;
+    let mut logged: Vec<(i64, String)> = Vec::new();
+    for c in d.temporal(paths::EVENTS) {
+        let times = c
+            .timelines()
+            .get(&rerun::TimelineName::from(TIMELINE))
+            .unwrap()
+            .times_raw()
+            .to_vec();
+        let texts: Vec<String> = c
+            .iter_slices::<String>(text)
+            .map(|v| v.into_iter().map(|s| s.to_string()).collect::<String>())
+            .collect();
+        logged.extend(times.into_iter().zip(texts));
+    }
+    assert_eq!(logged.len(), crossings.len(), "{logged:?}");
+    for (t, (lt, s)) in crossings.iter().zip(&logged) {
+        assert_eq!(*lt, nanos(*t));
+        assert!(s.contains("shear layer") && s.contains("crossed"), "{s}");
+    }
+    // the markers carry the flight's values at the sample at (or just after) the crossing
+    let table = csv(&dir.join("timeseries.csv"));
+    let times: Vec<f64> = table["time_s"].iter().map(|x| x.unwrap()).collect();
+    let bm = d.scalars(paths::BENDING_MOMENT_LAYERS);
+    let q1 = d.scalars(paths::MODE_LAYERS);
+    for t in &crossings {
+        let j = times.partition_point(|x| x < t);
+        let m = bm[&nanos(*t)];
+        assert_eq!(m, table["bending_moment_n_m"][j].unwrap());
+        assert!((q1[&nanos(*t)] - 1e3 * table["modal_q1_m"][j].unwrap()).abs() < 1e-9);
+    }
+}
