@@ -26,7 +26,9 @@
 //!   reference flight, M_flexible - M_reference (N m), the reference being the
 //!   static-elastic flight when one is given (the *dynamic* increment) or else the rigid one
 //!   (the flexible-minus-rigid increment, static aeroelastic offset included), see
-//!   [`IncrementReference`]; the peak |q1| (m at the nose); the dominant frequency (Hz,
+//!   [`IncrementReference`]; the peak |q1| (m at the nose); the peak of q1's ringing, its
+//!   oscillatory part at and above the mode-1 frequency ([`crate::trust::oscillatory_part`]);
+//!   the dominant frequency (Hz,
 //!   [`dominant_frequency_hz`]) of q1, less the static-elastic flight's q1 when that is
 //!   given (the dynamic part; without it q1 itself, whose slow quasi-static part, at the
 //!   frequency of the rigid-body and autopilot response, 0.2 to 0.5 Hz, then dominates
@@ -141,6 +143,10 @@ pub struct LayerResponse {
     pub peak_increment_time_s: Option<f64>,
     /// Peak |q1| in the window (m, nose deflection of mode 1).
     pub first_mode_peak_m: Option<f64>,
+    /// Peak of the oscillatory part of q1 in the window (m at the nose): q1 less its
+    /// moving average over one period of mode 1 ([`crate::trust::oscillatory_part`]), the
+    /// ringing of the mode without its quasi-static deflection.
+    pub first_mode_oscillation_m: Option<f64>,
     /// Dominant frequency of q1 in the window (Hz).
     pub dominant_frequency_hz: Option<f64>,
     /// Peak |xi_k| of each slosh mass in the window (m).
@@ -345,6 +351,14 @@ pub fn inspect(
         (None, None) => (IncrementReference::None, None),
     };
     let s = &flight.samples;
+    let ringing: Vec<f64> = if flight.modes > 0 {
+        let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
+        let q1: Vec<f64> = s.iter().map(|x| x.modal_m[0]).collect();
+        let f1: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[0]).collect();
+        crate::trust::oscillatory_part(&t, &q1, &f1)
+    } else {
+        Vec::new()
+    };
     let layers = significant_layers(profile, options)
         .into_iter()
         .map(|l| {
@@ -360,6 +374,7 @@ pub fn inspect(
                 peak_increment_n_m: None,
                 peak_increment_time_s: None,
                 first_mode_peak_m: None,
+                first_mode_oscillation_m: None,
                 dominant_frequency_hz: None,
                 slosh_peak_m: Vec::new(),
             };
@@ -389,6 +404,15 @@ pub fn inspect(
                 }
                 r.peak_increment_n_m = best.map(|b| b.0);
                 r.peak_increment_time_s = best.map(|b| b.1);
+            }
+            if !ringing.is_empty() {
+                r.first_mode_oscillation_m = Some(
+                    s.iter()
+                        .zip(&ringing)
+                        .filter(|(x, _)| x.time_s >= t0 && x.time_s <= t1)
+                        .map(|(_, h)| h.abs())
+                        .fold(0.0, f64::max),
+                );
             }
             if flight.modes > 0 && !win.is_empty() {
                 r.first_mode_peak_m =
@@ -436,7 +460,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
     );
     let _ = writeln!(
         o,
-        "    {:>19} {:>8} {:>8} {:>8} {:>7} {:>6} {:>24} {:>8} {:>7} {:>14}",
+        "    {:>19} {:>8} {:>8} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
         format!("layer, {lu}"),
         format!("dh, {lu}"),
         "shear,1/s",
@@ -445,6 +469,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
         "Mach",
         format!("{}, {mu}", i.increment_column),
         "|q1|, mm",
+        "ring, mm",
         "f, Hz",
         "|xi|, mm"
     );
@@ -453,7 +478,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
         let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
         let _ = writeln!(
             o,
-            "    {:>19} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>24} {:>8} {:>7} {:>14}",
+            "    {:>19} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
             format!("{:.0}-{:.0}", l(ly.bottom_m), l(ly.top_m)),
             l(ly.thickness_m),
             ly.shear_per_s,
@@ -468,6 +493,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
                 0
             )),
             opt(r.first_mode_peak_m, &|q| format!("{:.2}", 1e3 * q)),
+            opt(r.first_mode_oscillation_m, &|q| format!("{:.3}", 1e3 * q)),
             opt(r.dominant_frequency_hz, &|f| format!("{f:.2}")),
             if r.crossing_time_s.is_some() {
                 r.slosh_peak_m

@@ -29,10 +29,13 @@
 //!
 //!    The flight's loads are not to be trusted: exit code 1.
 //! 3. **A growing oscillation** ([`WarningKind::GrowingOscillation`]) of a bending mode
-//!    q_i or a slosh mass xi_k: the record is cut into consecutive windows of
+//!    q_i or a slosh mass xi_k: the coordinate's oscillatory part is kept
+//!    ([`oscillatory_part`]: the coordinate less its moving average over one period of the
+//!    mode's own frequency, which takes out the quasi-static part that follows the load),
+//!    the record is cut into consecutive windows of
 //!    [`TrustCriteria::oscillation_window_s`], the amplitude A_w of each is half the
-//!    peak-to-peak of the coordinate less its least-squares line over the window (the
-//!    quasi-static part), and the oscillation grows when A_w rises by at least
+//!    peak-to-peak of that part less its least-squares line over the window, and the
+//!    oscillation grows when A_w rises by at least
 //!    [`TrustCriteria::growth_per_window`] in each of [`TrustCriteria::growth_windows`]
 //!    successive windows and ends above [`TrustCriteria::modal_floor_m`] (bending, nose
 //!    deflection) or [`TrustCriteria::slosh_floor_m`] (slosh). A forced response to a
@@ -203,6 +206,46 @@ pub fn window_amplitudes(t: &[f64], x: &[f64], window_s: f64) -> Vec<(f64, f64, 
     out
 }
 
+/// The oscillatory part of `x` sampled at the uniform times `t`: x less its centred moving
+/// average over one period 1 / f_j of the oscillation expected at sample j (`freq_hz[j]`,
+/// Hz). The average of one period takes out a sinusoid of that frequency and keeps any
+/// motion much slower (a straight line exactly), so what is left is the oscillation at
+/// and above f_j; the quasi-static response, which follows the load, goes.
+pub fn oscillatory_part(t: &[f64], x: &[f64], freq_hz: &[f64]) -> Vec<f64> {
+    let n = t.len().min(x.len()).min(freq_hz.len());
+    if n < 2 {
+        return x[..n].to_vec();
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    let mut prefix = vec![0.0; n + 1];
+    for j in 0..n {
+        prefix[j + 1] = prefix[j] + x[j];
+    }
+    (0..n)
+        .map(|j| {
+            let f = freq_hz[j];
+            if !(f > 0.0) || !(dt > 0.0) {
+                return 0.0;
+            }
+            // a window of (2 m + 1 + 2 r) samples, one period: the m samples either side
+            // and the next ones weighted by the fraction r; near the ends it shrinks to
+            // stay centred
+            let hw = (0.5 / (f * dt) - 0.5).max(0.0);
+            let (mut m, mut r) = (hw.floor() as usize, hw - hw.floor());
+            let room = j.min(n - 1 - j);
+            if m >= room {
+                (m, r) = (room, 0.0);
+            }
+            let (a, b) = (j - m, j + m);
+            let mut sum = prefix[b + 1] - prefix[a];
+            if r > 0.0 {
+                sum += r * (x[a - 1] + x[b + 1]);
+            }
+            x[j] - sum / ((2 * m + 1) as f64 + 2.0 * r)
+        })
+        .collect()
+}
+
 /// The first growing oscillation of the amplitudes `a` (see the module documentation):
 /// (onset, end, starting amplitude, amplitude reached).
 fn growth(a: &[(f64, f64, f64)], c: &TrustCriteria, floor: f64) -> Option<(f64, f64, f64, f64)> {
@@ -348,17 +391,31 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
     let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
     let mut coords: Vec<(String, Vec<f64>, f64)> = Vec::new();
     for i in 0..flight.modes {
+        let q: Vec<f64> = s.iter().map(|x| x.modal_m[i]).collect();
+        let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
             format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
-            s.iter().map(|x| x.modal_m[i]).collect(),
+            oscillatory_part(&t, &q, &f),
             c.modal_floor_m,
         ));
     }
     for k in 0..flight.slosh {
         let name = vehicle.tanks.get(k).map_or("tank", |t| t.name.as_str());
+        let xi: Vec<f64> = s.iter().map(|x| x.slosh_m[k]).collect();
+        // w_k = sqrt(w_k^2 per unit axial specific force x (T - D) / m)
+        let f: Vec<f64> = s
+            .iter()
+            .map(|x| {
+                let (sa, sb, w) = vehicle.snapshot_pair(x.time_s);
+                let per = (1.0 - w) * sa.slosh[k].frequency_squared_per_accel
+                    + w * sb.slosh[k].frequency_squared_per_accel;
+                let ax = (x.thrust_n - x.drag_n) / x.mass_kg.max(1.0);
+                (per * ax).max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+            })
+            .collect();
         coords.push((
             format!("slosh mass {} (xi{}, m), {name}", k + 1, k + 1),
-            s.iter().map(|x| x.slosh_m[k]).collect(),
+            oscillatory_part(&t, &xi, &f),
             c.slosh_floor_m,
         ));
     }
@@ -423,6 +480,24 @@ pub fn format_warnings(w: &[FlightWarning]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn oscillatory_part_keeps_the_mode_and_drops_the_load() {
+        // 2 mm at 2.1 Hz on a quasi-static deflection of 80 mm rising and falling over 20 s
+        let pi = std::f64::consts::PI;
+        let t: Vec<f64> = (0..=4000).map(|i| i as f64 * 0.01).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.08 * (pi * t / 20.0).sin() + 0.002 * (2.0 * pi * 2.1 * t).cos())
+            .collect();
+        let f = vec![2.1; t.len()];
+        let h = oscillatory_part(&t, &x, &f);
+        // away from the ends: the 2 mm cosine within 1 %, the slow part gone
+        for j in 200..3800 {
+            let want = 0.002 * (2.0 * pi * 2.1 * t[j]).cos();
+            assert!((h[j] - want).abs() < 2e-5, "{} vs {want} at {}", h[j], t[j]);
+        }
+    }
 
     #[test]
     fn window_amplitude_of_a_growing_sine_gives_its_rate() {

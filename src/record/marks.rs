@@ -19,7 +19,8 @@ pub fn crossing_text(i: usize, r: &layers::LayerResponse, column: &str) -> Strin
     let mm = |x: Option<f64>| x.map_or("-".into(), |v| format!("{:.2} mm", 1e3 * v));
     format!(
         "shear layer {} crossed: {:.0}-{:.0} m ({:.0} m thick), shear {:.4} 1/s ({:+.1} m/s); \
-         q {:.0} Pa, Mach {:.2}; {column}: peak {} at {}; |q1| peak {}; dominant frequency {}; \
+         q {:.0} Pa, Mach {:.2}; {column}: peak {} at {}; |q1| peak {}, mode-1 ringing {}; \
+         dominant frequency {}; \
          slosh |xi| peak {}",
         i + 1,
         l.bottom_m,
@@ -34,6 +35,8 @@ pub fn crossing_text(i: usize, r: &layers::LayerResponse, column: &str) -> Strin
         r.peak_increment_time_s
             .map_or("-".into(), |t| format!("{t:.2} s")),
         mm(r.first_mode_peak_m),
+        r.first_mode_oscillation_m
+            .map_or("-".into(), |v| format!("{:.3} mm", 1e3 * v)),
         r.dominant_frequency_hz
             .map_or("-".into(), |f| format!("{f:.2} Hz")),
         r.slosh_peak_m
