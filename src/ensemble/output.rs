@@ -2,7 +2,9 @@
 //!
 //! A batch directory holds
 //! * `batch.csv`: one row per flight (columns [`COLUMNS`], SI, units in the names; a failed
-//!   flight has `status` = `failed`, the reason in `error` and empty numbers);
+//!   flight has `status` = `failed`, the reason in `error` and empty numbers; a flight with
+//!   warnings ([`crate::trust`]) has `status` = `warning` or `untrusted`, its numbers, and
+//!   its warnings in `error`, separated by [`WARNING_SEPARATOR`]);
 //! * `batch.json`: the same rows, with the vehicle and the settings of the batch;
 //! * `shard.json`, for a run with `--shard I/N`: the shard and the number of profiles of the
 //!   whole batch, so that a merge can tell whether every shard is there;

@@ -36,7 +36,11 @@ pub(super) fn log_about(
          vehicle now, {rigid}grey the envelope of the flight; the line marks the load station \
          ({station:.1} m).\n\n\
          **Trajectory and wind**: X downrange, Z up (m); the in-plane wind profile as flown \
-         beside the pad, the vehicle's altitude marked on it.\n\n\
+         beside the pad, the vehicle's altitude marked on it, the profile's significant \
+         shear layers in yellow.\n\n\
+         **Shear layers and warnings** (text log): one entry per layer crossing (its \
+         response) and per warning, at its time; the crossings are also yellow diamonds on \
+         the bending-moment and mode plots.\n\n\
          **Plots**: loads (bending moment at the load station), control (gimbal), bending \
          modes (q_i, mm at the nose), slosh (xi_k, mm), and tabs with the rest.",
         vehicle = vehicle.name,
