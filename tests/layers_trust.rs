@@ -368,3 +368,46 @@ fn batch_rows_of_the_16_m_gyro_vehicle_are_untrusted_and_merge_back() {
         csv
     );
 }
+
+#[test]
+fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_part() {
+    // a reference flight that differs from the flight by a known 2.2 Hz burst in the
+    // station moment and in q1 around trail E's layer: the inspection must give back the
+    // burst's amplitude as the peak increment and its frequency as the dominant one
+    let v = Vehicle::default_booster();
+    let (p, f, _) = flights(&v, "trail-e.csv");
+    let first = inspect(&p, &f, None, None, &LayerOptions::default());
+    assert_eq!(first.reference, lvwind::layers::IncrementReference::None);
+    let l = &first.layers[0];
+    assert!(l.peak_increment_n_m.is_none());
+    let tc = l.crossing_time_s.unwrap();
+    let pi = std::f64::consts::PI;
+    let (a_m, a_q, fb) = (40_000.0, 0.004, 2.2);
+    let burst = |t: f64| {
+        let x = (t - tc) / 1.5;
+        (-x * x).exp() * (2.0 * pi * fb * (t - tc) + 0.3).cos()
+    };
+    let mut st = f.clone();
+    for s in &mut st.samples {
+        s.bending_moment_n_m -= a_m * burst(s.time_s);
+        s.modal_m[0] -= a_q * burst(s.time_s);
+    }
+    let i = inspect(&p, &f, Some(&st), None, &LayerOptions::default());
+    assert_eq!(
+        i.reference,
+        lvwind::layers::IncrementReference::StaticElastic
+    );
+    assert_eq!(i.increment_column, "dynamic increment (flex - static)");
+    let r = &i.layers[0];
+    // the burst's largest sample
+    let want = f
+        .samples
+        .iter()
+        .map(|s| a_m * burst(s.time_s))
+        .fold(0.0f64, |m, x| if x.abs() > m.abs() { x } else { m });
+    assert!((r.peak_increment_n_m.unwrap() - want).abs() < 1e-6 * a_m);
+    let fd = r.dominant_frequency_hz.unwrap();
+    assert!((fd - fb).abs() < 0.05 * fb, "dominant {fd} Hz");
+    // without the reference, q1 itself: the quasi-static motion dominates
+    assert!(l.dominant_frequency_hz.unwrap() < 1.0);
+}
