@@ -495,7 +495,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
             opt(r.first_mode_peak_m, &|q| format!("{:.2}", 1e3 * q)),
             opt(r.first_mode_oscillation_m, &|q| format!("{:.3}", 1e3 * q)),
             opt(r.dominant_frequency_hz, &|f| format!("{f:.2}")),
-            if r.crossing_time_s.is_some() {
+            if r.crossing_time_s.is_some() && !r.slosh_peak_m.is_empty() {
                 r.slosh_peak_m
                     .iter()
                     .map(|x| format!("{:.1}", 1e3 * x))
