@@ -168,9 +168,9 @@ fn log_crossing_markers(
             path,
             &SeriesPoints::new()
                 .with_names([name])
-                .with_colors([Color::from_rgb(255, 215, 0)])
+                .with_colors([Color::from_rgb(20, 20, 20)])
                 .with_markers([MarkerShape::Diamond])
-                .with_marker_sizes([6.0]),
+                .with_marker_sizes([9.0]),
         )?;
         rec.send_columns(
             path,

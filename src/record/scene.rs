@@ -39,7 +39,7 @@ pub(super) fn log_about(
          beside the pad, the vehicle's altitude marked on it, the profile's significant \
          shear layers in yellow.\n\n\
          **Shear layers and warnings** (text log): one entry per layer crossing (its \
-         response) and per warning, at its time; the crossings are also yellow diamonds on \
+         response) and per warning, at its time; the crossings are also black diamonds on \
          the bending-moment and mode plots.\n\n\
          **Plots**: loads (bending moment at the load station), control (gimbal), bending \
          modes (q_i, mm at the nose), slosh (xi_k, mm), and tabs with the rest.",
