@@ -369,5 +369,11 @@ pub fn failures(rows: &[FlightRow]) -> Option<Error> {
             failed.len() - 20
         ));
     }
+    if !untrusted.is_empty() {
+        m.push_str(&format!(
+            "\n  and {} flight(s) the model cannot trust (status untrusted in batch.csv)",
+            untrusted.len()
+        ));
+    }
     Some(Error::Run(m))
 }
