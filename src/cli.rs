@@ -184,6 +184,9 @@ pub struct RunArgs {
     /// vehicle view.
     #[arg(long, default_value_t = 20.0)]
     pub deflection_scale: f64,
+    /// Print the summary (with its shear layers and warnings) as JSON (SI) instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 impl Default for RunArgs {
@@ -688,6 +691,17 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
     };
     let mut summary = crate::summary::summarize(&trajectory, rigid.as_ref());
     summary.sounding = sounding.clone();
+    summary.warnings =
+        crate::trust::assess(&v, &trajectory, &crate::trust::TrustCriteria::default());
+    summary.layers = profile.as_ref().map(|p| {
+        crate::layers::inspect(
+            p,
+            &trajectory,
+            static_elastic.as_ref(),
+            rigid.as_ref(),
+            &crate::layers::LayerOptions::default(),
+        )
+    });
     Ok(RunResult {
         vehicle: v,
         profile,
@@ -732,20 +746,31 @@ fn run_flight(a: &RunArgs) -> Result<()> {
             ))
         },
     )?;
-    if let Some(s) = &r.sounding {
-        // lvwind CSV profiles are prepared files: their report only with the measured air
-        if s.format != wind::readers::SoundingFormat::Csv
-            || a.flight.atmosphere == wind::readers::air::AtmosphereModel::Sounding
-        {
-            print!("{}", wind::readers::format_report(s));
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&r.summary).expect("serializable")
+        );
+    } else {
+        if let Some(s) = &r.sounding {
+            // lvwind CSV profiles are prepared files: their report only with the measured air
+            if s.format != wind::readers::SoundingFormat::Csv
+                || a.flight.atmosphere == wind::readers::air::AtmosphereModel::Sounding
+            {
+                print!("{}", wind::readers::format_report(s));
+            }
         }
+        print!("{}", report::format_summary(&r.summary, a.units));
+        if let Some(l) = &r.summary.layers {
+            print!("{}", crate::layers::format_inspection(l, a.units));
+        }
+        print!("{}", crate::trust::format_warnings(&r.summary.warnings));
+        println!(
+            "wrote {} and {}",
+            a.out.join("timeseries.csv").display(),
+            a.out.join("summary.json").display()
+        );
     }
-    print!("{}", report::format_summary(&r.summary, a.units));
-    println!(
-        "wrote {} and {}",
-        a.out.join("timeseries.csv").display(),
-        a.out.join("summary.json").display()
-    );
     if !dest.is_empty() {
         let start = std::time::Instant::now();
         record::write_recording(
@@ -758,18 +783,18 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         )
         .map_err(|e| Error::Run(e.to_string()))?;
         let took = start.elapsed().as_secs_f64();
-        if let Some(p) = &dest.save {
+        if let Some(p) = dest.save.as_ref().filter(|_| !a.json) {
             let mb = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
             println!(
                 "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
                 p.display()
             );
         }
-        if dest.spawn || dest.connect.is_some() {
+        if (dest.spawn || dest.connect.is_some()) && !a.json {
             println!("streamed the recording to the viewer");
         }
     }
-    Ok(())
+    crate::trust::exit_status(&r.summary.warnings)
 }
 
 /// Flies trails C to G from `dir` with `vehicle` (flexible and rigid) and returns the rows

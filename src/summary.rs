@@ -94,6 +94,12 @@ pub struct FlightSummary {
     /// warnings, the atmosphere flown), when the flight's profile came from a file.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sounding: Option<crate::wind::readers::SoundingReport>,
+    /// Warnings: what the model cannot trust in this flight ([`crate::trust::assess`];
+    /// empty until the caller fills it in, as `lvwind run` does).
+    pub warnings: Vec<crate::trust::FlightWarning>,
+    /// The shear layers of the profile and the response to each
+    /// ([`crate::layers::inspect`]; None in calm air or until the caller fills it in).
+    pub layers: Option<crate::layers::LayerInspection>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -177,6 +183,8 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         derivative_evaluations: t.stats.evaluations,
         decomposition: t.decomposition.clone(),
         sounding: None,
+        warnings: Vec::new(),
+        layers: None,
     }
 }
 
