@@ -44,6 +44,9 @@ pub struct CaseSpec {
     pub overrides: Vec<(String, String)>,
     /// Fly rigid (elastic and slosh freedoms frozen).
     pub rigid: bool,
+    /// Fly the static-aeroelastic reference (elastic and slosh freedoms in static
+    /// equilibrium at every instant, [`crate::static_elastic`]).
+    pub static_aeroelastic: bool,
     /// The slosh masses free (false freezes them).
     pub slosh: bool,
     /// The bending modes free (false freezes them).
@@ -62,6 +65,7 @@ impl CaseSpec {
             vehicle: None,
             overrides: Vec::new(),
             rigid: false,
+            static_aeroelastic: false,
             slosh: true,
             bending: true,
             wind_scale: 1.0,
@@ -71,8 +75,8 @@ impl CaseSpec {
 
 /// Reads a case from its command-line form `LABEL[:ITEM,ITEM,...]`, each item one of
 /// `profile=FILE`, `calm`, `vehicle=FILE`, `set.KEY=VALUE` (an override of the vehicle
-/// definition, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`, `no-slosh`,
-/// `no-bending`, `wind-scale=X`.
+/// definition, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`,
+/// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`.
 pub fn parse_case(text: &str) -> Result<CaseSpec> {
     let bad = |m: String| Error::Input(format!("--case {}: {m}", cut(text)));
     let (label, rest) = text.split_once(':').unwrap_or((text, ""));
@@ -86,6 +90,7 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
         match (key, value) {
             ("calm", None) => c.wind = CaseWind::Calm,
             ("rigid", None) => c.rigid = true,
+            ("static-aeroelastic", None) => c.static_aeroelastic = true,
             ("no-slosh", None) => c.slosh = false,
             ("no-bending", None) => c.bending = false,
             ("profile", Some(v)) if !v.is_empty() => c.wind = CaseWind::File(v.into()),
@@ -103,7 +108,8 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
             _ => {
                 return Err(bad(format!(
                     "unknown item '{}' (known: profile=FILE, calm, vehicle=FILE, \
-                     set.KEY=VALUE, rigid, no-slosh, no-bending, wind-scale=X)",
+                     set.KEY=VALUE, rigid, static-aeroelastic, no-slosh, no-bending, \
+                     wind-scale=X)",
                     cut(item)
                 )))
             }
@@ -242,6 +248,7 @@ pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>
         };
         let mut options = base.clone();
         options.model.flexible = !s.rigid;
+        options.model.static_aeroelastic = s.static_aeroelastic && !s.rigid;
         options.model.slosh = s.slosh;
         options.model.bending = s.bending;
         options.model.wind_scale *= s.wind_scale;
@@ -361,6 +368,8 @@ pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
             let m = &r.case.options.model;
             let response = if !m.flexible {
                 "rigid"
+            } else if m.static_aeroelastic {
+                "static-aeroelastic"
             } else {
                 match (m.bending, m.slosh) {
                     (true, true) => "flexible",

@@ -6,7 +6,7 @@
 //! | demo | cases | what it shows |
 //! |---|---|---|
 //! | `resonance` | smooth jet; + sinusoid tuned to mode 1; + same amplitude 8x longer | a wind whose encounter frequency is the first bending frequency drives mode 1 resonantly |
-//! | `shear-layer` | trail C rigid; trail C flexible | what the bending adds at a shear layer |
+//! | `shear-layer` | trail C rigid; static-aeroelastic; flexible | what the bending adds at a shear layer, statically and dynamically |
 //! | `sensor-station` | gyros at the shipped station; gyros at 16.0 m | a sensor at the wrong station destabilizes mode 1 |
 //! | `slosh` | 1-cosine gust tuned to the slosh frequency, slosh free; the same, slosh frozen; a detuned gust, slosh free | the slosh masses answer to gusts at their own frequency |
 //! | `repeatability` | trails A, B, C | smoke trails measured minutes apart give different loads |
@@ -40,7 +40,7 @@ pub const DEMOS: [Demo; 5] = [
     },
     Demo {
         name: "shear-layer",
-        summary: "trail C's shear layer at 22-27 kft flown rigid and flexible",
+        summary: "trail C's shear layer at 22-27 kft flown rigid, static-aeroelastic and flexible",
     },
     Demo {
         name: "sensor-station",
@@ -438,44 +438,80 @@ fn reference_wavelength_ft(flight: &Trajectory, t: f64, f1: f64) -> f64 {
     }
 }
 
-/// `shear-layer`: trail C (the embedded default) flown rigid and flexible; the focus is the
+/// `shear-layer`: trail C (the embedded default) flown rigid, static-aeroelastic (the
+/// elastic freedoms in static equilibrium at every instant) and flexible; the focus is the
 /// crossing of its Table I layer, 22,000 to 27,000 ft. The figures: each flight's peak
-/// station moment and the flexible/rigid ratio.
+/// station moment, the static aeroelastic factor (static-elastic / rigid), the dynamic
+/// amplification (flexible / static-elastic), and the largest dynamic increment
+/// |M_flexible - M_static-elastic| while the vehicle is in the layer.
 fn shear_layer(demo: Demo, base: &FlightOptions) -> Result<DemoRun> {
-    let trail = |label: &str, rigid: bool| {
+    let trail = |label: &str, rigid: bool, static_aeroelastic: bool| {
         let mut c = CaseSpec::new(label);
         c.rigid = rigid;
+        c.static_aeroelastic = static_aeroelastic;
         c
     };
-    let results = fly(&[trail("rigid", true), trail("flexible", false)], base)?;
+    let results = fly(
+        &[
+            trail("rigid", true, false),
+            trail("static-elastic", false, true),
+            trail("flexible", false, false),
+        ],
+        base,
+    )?;
     let (lo, hi) = (22_000.0 * FT, 27_000.0 * FT);
-    let t = &results[1].trajectory;
-    let focus = (
-        time_at_altitude(t, lo).unwrap_or(0.0) - 3.0,
-        time_at_altitude(t, hi).unwrap_or(0.0) + 3.0,
+    let t = &results[2].trajectory;
+    let (t0, t1) = (
+        time_at_altitude(t, lo).unwrap_or(0.0),
+        time_at_altitude(t, hi).unwrap_or(0.0),
     );
+    let focus = (t0 - 3.0, t1 + 3.0);
     let peak = |r: &CaseResult| r.summary.peak_bending_moment_n_m;
-    let (pr, pf) = (peak(&results[0]), peak(&results[1]));
-    let ratio = pf.value.abs() / pr.value.abs().max(1e-9);
+    let (pr, ps, pf) = (peak(&results[0]), peak(&results[1]), peak(&results[2]));
+    let static_factor = ps.value.abs() / pr.value.abs().max(1e-9);
+    let dynamic = pf.value.abs() / ps.value.abs().max(1e-9);
+    // the dynamic increment in the layer: flexible minus static-elastic at the same times
+    let reference = &results[1].trajectory.samples;
+    let increment = window(&t.samples, (t0, t1))
+        .iter()
+        .filter_map(|x| {
+            let j = reference.partition_point(|y| y.time_s < x.time_s - 1e-9);
+            reference
+                .get(j)
+                .filter(|y| (y.time_s - x.time_s).abs() < 1e-9)
+                .map(|y| (x.bending_moment_n_m - y.bending_moment_n_m).abs())
+        })
+        .fold(0.0, f64::max);
     let figures = vec![
         fig("peak station moment, rigid", pr.value, "N m"),
+        fig("peak station moment, static-elastic", ps.value, "N m"),
         fig("peak station moment, flexible", pf.value, "N m"),
-        fig("flexible / rigid", ratio, ""),
+        fig("static aeroelastic factor", static_factor, ""),
+        fig("dynamic amplification", dynamic, ""),
+        fig("largest dynamic increment in the layer", increment, "N m"),
     ];
     let markdown = format!(
         "# A shear layer: trail C at 22,000-27,000 ft\n\n\
          Trail C (the seed paper's Table I: a shear of 0.021 1/s over 22-27 kft, the peak \
-         moment -0.55e6 ft-lb at 64 s), flown by the **rigid** vehicle (bending and slosh \
-         frozen) and the **flexible** one.\n\n\
-         **What to look at**: the bending moment between {:.0} s and {:.0} s, where the \
+         moment -0.55e6 ft-lb at 64 s), flown three ways: **rigid** (bending and slosh \
+         frozen), **static-elastic** (the structure bent as it would be if the load were \
+         applied slowly: the elastic freedoms in static equilibrium at every instant) and \
+         **flexible** (the bending modes and the slosh free).\n\n\
+         **What to look at**: the bending moment between {t0:.0} s and {t1:.0} s, where the \
          vehicle crosses the layer; the wind plot shows the wind falling through it, the \
-         angle of attack swinging, the gimbal answering, and q1 following the load.\n\n\
-         **Measured in this recording**: peak station moment rigid {:.3e} N m at {:.1} s, \
-         flexible {:.3e} N m at {:.1} s: flexible/rigid {ratio:.3}. Most of that ratio is the \
-         static aeroelastic offset of this booster (the bent body carries more angle of \
-         attack and the thrust acts at the deflected gimbal), present in any slowly varying \
-         wind; the part that is dynamic is what the layer's detail adds on top.",
-        focus.0, focus.1, pr.value, pr.time_s, pf.value, pf.time_s
+         angle of attack swinging, the gimbal answering, and q1 following the load. The \
+         gap between rigid and static-elastic is the static aeroelastic offset of this \
+         booster (the bent body carries more angle of attack, and the thrust acts at the \
+         deflected gimbal), present in any slowly varying wind; the gap between \
+         static-elastic and flexible is the dynamic response to the layer's detail.\n\n\
+         **Measured in this recording**: peak station moment rigid {:.3e} N m, \
+         static-elastic {:.3e} N m, flexible {:.3e} N m: static aeroelastic factor \
+         {static_factor:.3}, dynamic amplification {dynamic:.3}; the largest dynamic \
+         increment in the layer is {increment:.0} N m ({:.1} % of the flexible peak).",
+        pr.value,
+        ps.value,
+        pf.value,
+        100.0 * increment / pf.value.abs().max(1e-9)
     );
     Ok(DemoRun {
         demo,

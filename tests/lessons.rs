@@ -107,7 +107,15 @@ fn the_shear_layer_demo_peaks_at_the_layer_crossing() {
         "{}",
         peak.altitude_m
     );
-    assert!(figure(&run, "flexible / rigid") > 1.0);
+    // the static aeroelastic factor of this booster is about 1.10 (docs/verification.md);
+    // the dynamic amplification of a smooth layer stays near 1
+    let sf = figure(&run, "static aeroelastic factor");
+    let da = figure(&run, "dynamic amplification");
+    assert!((1.05..1.15).contains(&sf), "static factor {sf}");
+    assert!((0.97..1.05).contains(&da), "dynamic amplification {da}");
+    // static-elastic x dynamic = flexible / rigid, from the three peaks
+    let p = |n: &str| figure(&run, &format!("peak station moment, {n}")).abs();
+    assert!((sf * da - p("flexible") / p("rigid")).abs() < 1e-12);
 }
 
 #[test]

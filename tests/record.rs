@@ -5,7 +5,7 @@
 
 mod common;
 use common::rrd::{cli_or_skip, csv, decode, nanos};
-use lvwind::record::{self, paths, RecordOptions};
+use lvwind::record::{self, paths, RecordOptions, TIMELINE};
 use lvwind::vehicle::Vehicle;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};

@@ -46,8 +46,8 @@ pub struct CompareArgs {
     /// A case, `LABEL[:ITEM,...]`, repeated (2 to 8 make a comparison). Items:
     /// `profile=FILE`, `calm`, `vehicle=FILE`, `set.KEY=VALUE` (override a key of the
     /// vehicle file, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`,
-    /// `no-slosh`, `no-bending`, `wind-scale=X`. Without `profile=` or `calm` a case flies
-    /// the default profile (trail C).
+    /// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`. Without `profile=`
+    /// or `calm` a case flies the default profile (trail C).
     #[arg(long = "case", value_name = "CASE", required = true)]
     pub cases: Vec<String>,
     /// How every case is flown (each case's items on top).
