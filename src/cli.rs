@@ -57,7 +57,7 @@ pub struct FlightArgs {
     /// Flight azimuth for --wind-mode azimuth (degrees from north; 90 = east).
     #[arg(long, default_value_t = 90.0)]
     pub azimuth: f64,
-    /// Factor on the wind (-1 flies it as a headwind).
+    /// Factor on the wind (-1 flies it as a headwind), -100 to 100.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub wind_scale: f64,
     /// Relative tolerance of the integrator.
@@ -66,13 +66,14 @@ pub struct FlightArgs {
     /// Absolute tolerance, as a fraction of each state's typical size.
     #[arg(long, default_value_t = 1e-6)]
     pub atol: f64,
-    /// Largest integration step (s).
+    /// Largest integration step (s), 1e-6 to 10.
     #[arg(long, default_value_t = 0.05)]
     pub max_step: f64,
-    /// Output sample rate (Hz).
+    /// Output sample rate (Hz), at most 10,000, and at most 1,000,000 samples
+    /// (--sample-rate x --time-limit).
     #[arg(long, default_value_t = 100.0)]
     pub sample_rate: f64,
-    /// Longest flight (s).
+    /// Longest flight (s), at most 3,600.
     #[arg(long, default_value_t = 300.0)]
     pub time_limit: f64,
     /// Above the top of the profile: end the flight, or hold the last wind.
@@ -124,6 +125,10 @@ pub struct RunArgs {
     /// vehicle view.
     #[arg(long, default_value_t = 20.0)]
     pub deflection_scale: f64,
+    /// Give up streaming to the viewer of --connect or --spawn after this many seconds
+    /// (the file recording is written first and is not affected); at most 3,600.
+    #[arg(long, value_name = "SECONDS", default_value_t = crate::limits::DEFAULT_VIEWER_TIMEOUT_S)]
+    pub viewer_timeout: f64,
 }
 
 impl Default for RunArgs {
@@ -191,7 +196,8 @@ pub struct AtmosphereArgs {
     /// Unit system of the table and of --step/--top.
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
-    /// Altitude step (m, or ft with --units us); default 2,000 m or 5,000 ft.
+    /// Altitude step (m, or ft with --units us); default 2,000 m or 5,000 ft; at most
+    /// 100,000 rows.
     #[arg(long)]
     pub step: Option<f64>,
     /// Top of the table (m, or ft with --units us); default 86,000 m or 280,000 ft.
@@ -291,6 +297,7 @@ fn atmosphere(a: AtmosphereArgs) -> Result<()> {
     };
     let step = positive_lengths(&[step], "--step", a.units)?[0];
     let top = a.units.to_si(Quantity::Length, top);
+    crate::limits::check_atmosphere(step, top)?;
     let rows = report::atmosphere_table(step, top)?;
     print!("{}", report::format_atmosphere(&rows, a.units));
     Ok(())
@@ -365,6 +372,7 @@ fn gust(a: GustArgs) -> Result<()> {
         thickness_m: a.units.to_si(Quantity::Length, a.thickness),
         centre_m: a.units.to_si(Quantity::Length, a.centre),
     };
+    crate::limits::check_gust(&p, &g)?;
     let q = gust::superpose(&p, &g)
         .map_err(|e| Error::Input(format!("{}: {e}", a.profile.display())))?;
     wind::format::write_profile(&q, &a.out, a.units)
@@ -372,6 +380,10 @@ fn gust(a: GustArgs) -> Result<()> {
     println!("wrote {} ({} points)", a.out.display(), q.len());
     Ok(())
 }
+
+/// The embedded default vehicle file, `assets/booster.toml` (its bytes are hashed into a
+/// batch's provenance).
+pub const DEFAULT_VEHICLE_TOML: &str = include_str!("../assets/booster.toml");
 
 /// Loads the vehicle at `path`, or the embedded default.
 pub fn load_vehicle(path: Option<&std::path::Path>) -> Result<crate::vehicle::Vehicle> {
@@ -461,6 +473,7 @@ fn vehicle(a: VehicleArgs) -> Result<()> {
     let ax = a
         .axial_accel
         .map(|x| a.units.to_si(Quantity::Acceleration, x));
+    crate::limits::check_axial_accel(ax)?;
     let rows = report::vehicle_rows(&v, &a.at, ax);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&serde_json::json!({"name": v.name, "liftoff_thrust_to_weight": v.liftoff_thrust_to_weight(), "burn_time_s": v.burn_time_s, "rows": rows})).expect("serializable"));
@@ -518,6 +531,7 @@ pub fn execute_run(a: &RunArgs) -> Result<RunResult> {
             "--wind-scale and --azimuth must be finite".into(),
         ));
     }
+    crate::limits::check_flight_args(&a.flight)?;
     let fly = |flexible: bool| {
         crate::flight::fly(&v, profile.as_ref(), &flight_options(&a.flight, flexible)).map_err(
             |e| match e {
@@ -564,32 +578,71 @@ fn run_flight(a: &RunArgs) -> Result<()> {
     if let Some(url) = &a.connect {
         record::check_viewer_url(url).map_err(|e| Error::Input(format!("--connect {e}")))?;
     }
-    let dest = record::Destinations {
-        save: if a.no_record {
-            None
-        } else {
-            Some(a.save.clone().unwrap_or_else(|| a.out.join("flight.rrd")))
+    let viewer_timeout = crate::limits::check_viewer_timeout(a.viewer_timeout)?;
+    crate::limits::check_flight_args(&a.flight)?;
+    // the whole set (CSV, JSON, recording) is staged and swapped into place together
+    let set = crate::output_set::OutputSet::begin(&a.out, &crate::output_set::RUN_OUTPUTS)?;
+    // --save inside --out is part of the set; it may not overwrite another of its files
+    let (save_staged, save_shown) = match (&a.save, a.no_record) {
+        (_, true) => (None, None),
+        (None, false) => (
+            Some(set.dir().join("flight.rrd")),
+            Some(a.out.join("flight.rrd")),
+        ),
+        (Some(p), false) => match set.name_inside(p) {
+            Some(n) if n == "timeseries.csv" || n == "summary.json" => {
+                return Err(Error::Input(format!(
+                    "--save {}: would overwrite the run's own {n}",
+                    p.display()
+                )))
+            }
+            Some(n) => (Some(set.dir().join(n)), Some(p.clone())),
+            None => (Some(p.clone()), Some(p.clone())),
         },
-        spawn: a.spawn,
-        connect: a.connect.clone(),
     };
     let r = execute_run(a)?;
-    crate::summary::write_outputs(&a.out, &r.trajectory, r.rigid.as_ref(), &r.summary).map_err(
-        |e| {
+    crate::summary::write_outputs(set.dir(), &r.trajectory, r.rigid.as_ref(), &r.summary)
+        .map_err(|e| {
             Error::Run(format!(
                 "{}: cannot write the outputs: {e}",
                 a.out.display()
             ))
-        },
-    )?;
+        })?;
+    let mut recorded = None;
+    if let Some(path) = &save_staged {
+        let start = std::time::Instant::now();
+        record::save_recording(
+            path,
+            &r.vehicle,
+            r.profile.as_ref(),
+            &r.trajectory,
+            r.rigid.as_ref(),
+            &record_options,
+        )
+        .map_err(|e| Error::Run(e.to_string()))?;
+        let mb = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
+        recorded = Some((mb, start.elapsed().as_secs_f64()));
+    }
+    set.commit()?;
     print!("{}", report::format_summary(&r.summary, a.units));
     println!(
         "wrote {} and {}",
         a.out.join("timeseries.csv").display(),
         a.out.join("summary.json").display()
     );
-    if !dest.is_empty() {
-        let start = std::time::Instant::now();
+    if let (Some((mb, took)), Some(p)) = (recorded, &save_shown) {
+        println!(
+            "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
+            p.display()
+        );
+    }
+    if a.spawn || a.connect.is_some() {
+        let dest = record::Destinations {
+            save: None,
+            spawn: a.spawn,
+            connect: a.connect.clone(),
+            viewer_timeout: Some(viewer_timeout),
+        };
         record::write_recording(
             &dest,
             &r.vehicle,
@@ -599,17 +652,7 @@ fn run_flight(a: &RunArgs) -> Result<()> {
             &record_options,
         )
         .map_err(|e| Error::Run(e.to_string()))?;
-        let took = start.elapsed().as_secs_f64();
-        if let Some(p) = &dest.save {
-            let mb = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
-            println!(
-                "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
-                p.display()
-            );
-        }
-        if dest.spawn || dest.connect.is_some() {
-            println!("streamed the recording to the viewer");
-        }
+        println!("streamed the recording to the viewer");
     }
     Ok(())
 }
@@ -728,7 +771,7 @@ pub struct BatchArgs {
     /// sorted list.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<crate::ensemble::Shard>,
-    /// Worker threads (0: one per core).
+    /// Worker threads (0: one per core); at most 256.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Output directory: batch.csv, batch.json (shard.json, stats.*).
@@ -772,7 +815,7 @@ pub struct MergeArgs {
 /// Options of `lvwind synth`.
 #[derive(Debug, Args)]
 pub struct SynthArgs {
-    /// Number of profiles.
+    /// Number of profiles, 1 to 1,000,000.
     #[arg(long)]
     pub count: u64,
     /// Seed of the random numbers: the same seed gives the same profiles.
@@ -803,6 +846,9 @@ fn batch(a: BatchArgs) -> Result<()> {
             "--wind-scale and --azimuth must be finite".into(),
         ));
     }
+    // bad options are exit code 2 before any flight, not a batch of failed rows
+    crate::limits::check_flight_args(&a.flight)?;
+    crate::limits::check_jobs(a.jobs)?;
     let f = &a.flight;
     let mut settings = std::collections::BTreeMap::new();
     for (k, v) in [
@@ -819,18 +865,44 @@ fn batch(a: BatchArgs) -> Result<()> {
         settings.insert(k.to_string(), v);
     }
     let all = ensemble::collect_profiles(&a.inputs)?;
+    // the same file under two spellings, or two files with the same bytes: flown once
+    let set = crate::provenance::dedupe_profiles(all);
+    for note in &set.duplicates {
+        eprintln!("lvwind: note: {note}");
+    }
+    let (all, hashes) = (set.paths, set.hashes);
+    let profile_set_sha256 = crate::provenance::set_hash(&hashes);
     let total = all.len();
     let paths = match a.shard {
         Some(s) => s.select(all),
         None => all,
     };
     let vehicle = load_vehicle(a.vehicle.as_deref())?;
+    let vehicle_sha256 = crate::input::sha256_hex(&match &a.vehicle {
+        Some(p) => crate::input::read_bytes(p)
+            .map_err(|e| Error::Input(format!("{}: {e}", p.display())))?,
+        None => DEFAULT_VEHICLE_TOML.as_bytes().to_vec(),
+    });
+    let provenance = crate::provenance::Provenance {
+        vehicle_sha256,
+        profile_set_sha256,
+        profiles_sha256: paths
+            .iter()
+            .filter_map(|p| {
+                let k = ensemble::path_key(p);
+                hashes.get(&k).map(|h| (k, h.clone()))
+            })
+            .collect(),
+    };
     let header = output::BatchHeader {
         format: output::FORMAT.into(),
         vehicle: vehicle.name.clone(),
         rigid_compare: a.rigid_compare,
         settings: settings.clone(),
+        provenance: Some(provenance),
     };
+    // the batch's files are staged and swapped into place together
+    let out_set = crate::output_set::OutputSet::begin(&a.out, &crate::output_set::BATCH_OUTPUTS)?;
     let bs = ensemble::BatchSettings {
         flight: flight_options(f, true),
         rigid: a.rigid_compare.then(|| flight_options(f, false)),
@@ -864,7 +936,12 @@ fn batch(a: BatchArgs) -> Result<()> {
         bins: a.bins as usize,
         units: a.units,
     };
-    let text = ensemble::write_outputs(&header, &rows, shard, &o)?;
+    let staged = ensemble::Outputs {
+        dir: out_set.dir().to_path_buf(),
+        ..o.clone()
+    };
+    let text = ensemble::write_outputs(&header, &rows, shard, &staged)?;
+    out_set.commit()?;
     let failed = rows.iter().filter(|r| !r.ok()).count();
     println!(
         "flew {} profiles{} in {took:.1} s on {threads} thread(s) ({:.1} flights/s); {failed} failed",
@@ -906,21 +983,27 @@ fn finish_batch(
 }
 
 fn batch_merge(m: MergeArgs) -> Result<()> {
-    use crate::ensemble::{self, output};
+    use crate::ensemble;
     let parts = m
         .inputs
         .iter()
-        .map(|p| output::read_batch(p))
+        .map(|p| ensemble::output::read_batch(p))
         .collect::<Result<Vec<_>>>()?;
     let n = parts.len();
-    let (header, rows) = output::merge(parts)?;
+    let (header, rows) = crate::provenance::merge_checked(parts)?;
     let o = ensemble::Outputs {
         dir: m.out.clone(),
         stats: m.stats,
         bins: m.bins as usize,
         units: m.units,
     };
-    let text = ensemble::write_outputs(&header, &rows, None, &o)?;
+    let out_set = crate::output_set::OutputSet::begin(&m.out, &crate::output_set::BATCH_OUTPUTS)?;
+    let staged = ensemble::Outputs {
+        dir: out_set.dir().to_path_buf(),
+        ..o.clone()
+    };
+    let text = ensemble::write_outputs(&header, &rows, None, &staged)?;
+    out_set.commit()?;
     println!(
         "merged {n} batch output(s): {} flights, {} failed",
         rows.len(),
@@ -938,6 +1021,7 @@ fn synth(a: SynthArgs) -> Result<()> {
     if a.count == 0 {
         return Err(Error::Input("--count: give at least one profile".into()));
     }
+    crate::limits::check_synth_count(a.count)?;
     let end = a
         .first
         .checked_add(a.count)

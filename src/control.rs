@@ -83,7 +83,8 @@ pub fn zero_lift_pitch_program(v: &Vehicle, kick_rad: f64, kick_duration_s: f64)
         }
     };
     let accel = |t: f64, s: [f64; 4]| -> [f64; 4] {
-        let z = s[1].clamp(0.0, atmosphere::TOP_GEOMETRIC_M);
+        // NaN (a vehicle file that cannot fly) is evaluated at the pad, not a panic
+        let z = if s[1].is_nan() { 0.0 } else { s[1] }.clamp(0.0, atmosphere::TOP_GEOMETRIC_M);
         let atm = atmosphere::state(z).expect("clamped");
         let (vx, vz) = (s[2], s[3]);
         let speed = vx.hypot(vz);

@@ -424,8 +424,11 @@ impl<'a> Model<'a> {
 
         // atmosphere and wind at the reference point
         let h = x[StateLayout::Z];
-        let mut atm =
-            atmosphere::state(h.clamp(0.0, atmosphere::TOP_GEOMETRIC_M)).expect("clamped");
+        // a NaN altitude (a diverged state) is evaluated at the pad: the derivative comes
+        // out NaN and the integrator stops the flight naming the freedom (no panic)
+        let h_atm = if h.is_nan() { 0.0 } else { h };
+        let mut atm = atmosphere::state(h_atm.clamp(0.0, atmosphere::TOP_GEOMETRIC_M))
+            .unwrap_or_else(|_| atmosphere::state(0.0).expect("sea level is in the table"));
         if self.options.vacuum {
             atm.pressure_pa = 0.0;
             atm.density_kg_m3 = 0.0;

@@ -178,6 +178,37 @@ pub enum FlightError {
     /// Bad options.
     #[error("bad flight option: {0}")]
     Options(String),
+    /// The integrator could not meet its tolerance with the smallest step.
+    #[error("the step size fell below the minimum {min_step_s:e} s at t = {time_s:.4} s ({state} changing too fast)")]
+    StepTooSmall {
+        /// Time (s).
+        time_s: f64,
+        /// Which state, in words.
+        state: String,
+        /// The minimum step (s).
+        min_step_s: f64,
+    },
+}
+
+/// The integrator's error with the state it names in words.
+fn named(lay: &crate::dynamics::StateLayout, e: IntegrationError) -> FlightError {
+    match e {
+        IntegrationError::NonFinite { time_s, component } => FlightError::Diverged {
+            time_s,
+            state: format!("{} (not a finite number)", state_name(lay, component)),
+            value: f64::NAN,
+            limit: f64::MAX,
+        },
+        IntegrationError::StepTooSmall {
+            time_s,
+            min_step_s,
+            component,
+        } => FlightError::StepTooSmall {
+            time_s,
+            state: state_name(lay, component),
+            min_step_s,
+        },
+    }
 }
 
 fn state_name(lay: &crate::dynamics::StateLayout, i: usize) -> String {
@@ -334,9 +365,26 @@ pub fn fly(
         } else {
             end_time
         };
-        integ.step(&model, &mut t, &mut x, limit)?;
+        let t0 = t;
+        integ
+            .step(&model, &mut t, &mut x, limit)
+            .map_err(|e| named(&lay, e))?;
+        // the profile-top stop as an event inside the step (independent of the sample rate)
+        let top_at = top.and_then(|top| {
+            crate::stop_event::crossing(&integ, (t0, t), x[StateLayout::Z], StateLayout::Z, top)
+        });
         loop {
             let ts = (k as f64 * dt).min(end_time);
+            if let Some(tc) = top_at {
+                if ts >= tc - 1e-12 {
+                    // the last sample is the crossing itself
+                    integ.interpolate(tc, &mut xs);
+                    let (s, ev) = sample(&model, tc, &xs);
+                    check_divergence(vehicle, &lay, &xs, &ev, tc)?;
+                    samples.push(s);
+                    break 'flight StopReason::ProfileTop;
+                }
+            }
             if ts > t + 1e-12 {
                 break;
             }

@@ -166,6 +166,11 @@ impl Integrator {
         self.fsal_valid = false;
     }
 
+    /// The dimension of the state vector.
+    pub fn dimension(&self) -> usize {
+        self.tmp.len()
+    }
+
     /// The step size the next step will try (s).
     pub fn step_size(&self) -> f64 {
         self.step

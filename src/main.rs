@@ -2,6 +2,7 @@
 //! (2 for bad input, 1 for a failure during the run).
 
 use clap::Parser;
+use std::io::Write;
 
 fn main() {
     // Rust ignores SIGPIPE, which turns `lvwind ... | head` into a panic on the closed pipe;
@@ -12,9 +13,52 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // SIGINT and SIGTERM remove the temporary files of an output set being written.
+    lvwind::output_set::install_signal_cleanup();
+    std::panic::set_hook(Box::new(panic_hook));
     let cli = lvwind::cli::Cli::parse();
     if let Err(e) = lvwind::cli::run(cli) {
-        eprintln!("lvwind: error: {e}");
+        let text = e.to_string();
+        // every input error is one line, with invisible characters shown
+        let text = match e.exit_code() {
+            2 => lvwind::input::shorten(&lvwind::input::one_line(&text)),
+            _ => text,
+        };
+        let _ = writeln!(std::io::stderr(), "lvwind: error: {text}");
+        lvwind::output_set::cleanup_now();
         std::process::exit(e.exit_code());
     }
+}
+
+/// One line instead of the default report: a failed write on stdout (a full disk, a closed
+/// terminal) ends the program with exit code 1; any other panic is a bug in lvwind, named
+/// on one line (a batch catches it per flight; elsewhere the exit code is 101).
+fn panic_hook(info: &std::panic::PanicHookInfo<'_>) {
+    let msg = info
+        .payload()
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| info.payload().downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown".into());
+    if let Some(rest) = msg.strip_prefix("failed printing to stdout: ") {
+        let _ = writeln!(
+            std::io::stderr(),
+            "lvwind: error: cannot write the output to stdout: {rest}"
+        );
+        lvwind::output_set::cleanup_now();
+        std::process::exit(1);
+    }
+    if msg.starts_with("failed printing to stderr") {
+        lvwind::output_set::cleanup_now();
+        std::process::exit(1);
+    }
+    let at = info
+        .location()
+        .map(|l| format!(" at {}:{}", l.file(), l.line()))
+        .unwrap_or_default();
+    let _ = writeln!(
+        std::io::stderr(),
+        "lvwind: internal error (a bug in lvwind): {}{at}",
+        lvwind::input::one_line(&msg)
+    );
 }

@@ -239,6 +239,9 @@ pub struct Destinations {
     pub spawn: bool,
     /// Stream to a running viewer at this URL (`rerun+http://127.0.0.1:9876/proxy`).
     pub connect: Option<String>,
+    /// Give up streaming to the viewer(s) after this long (None: 30 s); the file is
+    /// written first, on its own, and is not affected.
+    pub viewer_timeout: Option<std::time::Duration>,
 }
 
 impl Destinations {

@@ -180,7 +180,7 @@ impl SynthModel {
     /// Loads and validates a model file.
     pub fn load(path: &Path) -> Result<SynthModel, SynthModelError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SynthModelError {
+        let text = crate::input::read_text(path).map_err(|e| SynthModelError {
             path: shown.clone(),
             message: format!("cannot read the file: {e}"),
         })?;
@@ -193,7 +193,20 @@ impl SynthModel {
             path: path.to_string(),
             message,
         };
-        let m: SynthModel = toml::from_str(text).map_err(|e| err(e.to_string()))?;
+        let m: SynthModel = toml::from_str(text).map_err(|e| {
+            // one line, as the vehicle file's errors: the line and the message, no drawing
+            let line = e.span().map(|s| {
+                1 + text.as_bytes()[..s.start.min(text.len())]
+                    .iter()
+                    .filter(|b| **b == b'\n')
+                    .count()
+            });
+            let m = crate::input::shorten(&crate::input::one_line(e.message()));
+            err(match line {
+                Some(l) => format!("line {l}: {m}"),
+                None => m,
+            })
+        })?;
         m.validate().map_err(err)?;
         Ok(m)
     }
@@ -305,7 +318,7 @@ impl SynthModel {
                 p.spectral_bins
             ));
         }
-        Ok(())
+        crate::synth_bounds::check(self)
     }
 
     /// The altitudes of the grid (m).

@@ -53,6 +53,9 @@ pub struct BatchHeader {
     pub rigid_compare: bool,
     /// The flight settings, in words.
     pub settings: BTreeMap<String, String>,
+    /// Content hashes of the vehicle and the profiles ([`crate::provenance`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<crate::provenance::Provenance>,
 }
 
 /// `shard.json`: which shard a directory holds.
@@ -301,7 +304,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
         )
     };
     let read = |p: &Path| {
-        std::fs::read_to_string(p)
+        crate::input::read_text(p)
             .map_err(|e| Error::Input(format!("{}: cannot read: {e}", p.display())))
     };
     let rows = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;

@@ -30,72 +30,163 @@ pub fn write_recording(
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
     options.check()?;
-    let tmp = dest.save.as_deref().map(temporary_sibling);
+    if dest.is_empty() {
+        return Err(RecordError::Options(
+            "no destination for the recording".into(),
+        ));
+    }
+    let mut summary = None;
+    if let Some(path) = &dest.save {
+        // the file on its own stream: a viewer that does not answer cannot hold it up
+        summary = Some(write_file(path, vehicle, profile, flight, rigid, options)?);
+    }
+    if dest.spawn || dest.connect.is_some() {
+        summary = Some(stream_to_viewers(dest, vehicle, profile, flight, rigid, options)?);
+    }
+    Ok(summary.expect("a destination"))
+}
+
+fn record_to(
+    sinks: Vec<Box<dyn LogSink>>,
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    flight: &Trajectory,
+    rigid: Option<&Trajectory>,
+    options: &RecordOptions,
+    flush_timeout: Duration,
+) -> Result<(RecordSummary, Result<(), String>), RecordError> {
+    let name = format!(
+        "{} through {}",
+        flight.vehicle,
+        flight.profile.as_deref().unwrap_or("calm air")
+    );
+    let rec = RecordingStreamBuilder::new(APPLICATION_ID)
+        .recording_name(name)
+        .set_sinks(sinks)?;
+    send_blueprint(&rec, vehicle, flight, options)?;
+    let summary = record_flight(&rec, vehicle, profile, flight, rigid, options)?;
+    let flushed = rec.flush_with_timeout(flush_timeout);
+    rec.finalize_deferred_sinks();
+    drop(rec);
+    Ok((summary, flushed.map_err(|e| e.to_string())))
+}
+
+fn write_file(
+    path: &Path,
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    flight: &Trajectory,
+    rigid: Option<&Trajectory>,
+    options: &RecordOptions,
+) -> Result<RecordSummary, RecordError> {
+    let tmp = temporary_sibling(path);
+    crate::output_set::register_temporary(&tmp);
     let result = (|| {
-        let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
-        if let (Some(tmp), Some(path)) = (&tmp, &dest.save) {
-            let sink = FileSink::new(tmp).map_err(|e| RecordError::File {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            sinks.push(Box::new(sink));
-        }
-        if dest.spawn {
-            let info = rerun::spawn(&rerun::SpawnOptions::default()).map_err(|e| {
-                // the SDK's message runs over several lines: keep the first
-                let e = e.to_string();
-                let first = e.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
-                RecordError::Viewer(format!(
-                    "cannot spawn a viewer: {} (the viewer is the `rerun` of \
-                         `pip install rerun-sdk==0.36.3`, on PATH)",
-                    first.trim()
-                ))
-            })?;
-            sinks.push(Box::new(grpc_sink(&format!(
-                "rerun+http://127.0.0.1:{}/proxy",
-                info.port
-            ))?));
-        }
-        if let Some(url) = &dest.connect {
-            sinks.push(Box::new(grpc_sink(url)?));
-        }
-        if sinks.is_empty() {
-            return Err(RecordError::Options(
-                "no destination for the recording".into(),
-            ));
-        }
-        let name = format!(
-            "{} through {}",
-            flight.vehicle,
-            flight.profile.as_deref().unwrap_or("calm air")
-        );
-        let rec = RecordingStreamBuilder::new(APPLICATION_ID)
-            .recording_name(name)
-            .set_sinks(sinks)?;
-        send_blueprint(&rec, vehicle, flight, options)?;
-        let summary = record_flight(&rec, vehicle, profile, flight, rigid, options)?;
-        let flushed = rec.flush_with_timeout(Duration::from_secs(60));
-        rec.finalize_deferred_sinks();
-        drop(rec);
+        let sink = FileSink::new(&tmp).map_err(|e| RecordError::File {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let (summary, flushed) = record_to(
+            vec![Box::new(sink)],
+            vehicle,
+            profile,
+            flight,
+            rigid,
+            options,
+            Duration::from_secs(60),
+        )?;
         if let Err(e) = flushed {
-            if let Some(path) = &dest.save {
-                return Err(RecordError::File {
-                    path: path.clone(),
-                    message: format!("flush failed: {e}"),
-                });
-            }
+            return Err(RecordError::File {
+                path: path.to_path_buf(),
+                message: format!("flush failed: {e}"),
+            });
         }
-        if let (Some(tmp), Some(path)) = (&tmp, &dest.save) {
-            finish_file(tmp, path)?;
-        }
+        finish_file(&tmp, path)?;
         Ok(summary)
     })();
     if result.is_err() {
-        if let Some(tmp) = &tmp {
-            let _ = std::fs::remove_file(tmp);
-        }
+        let _ = std::fs::remove_file(&tmp);
     }
+    crate::output_set::unregister_temporary(&tmp);
     result
+}
+
+/// Streams to the spawned and/or connected viewer on a thread of its own, waiting at most
+/// the time-out: a viewer that is not listening makes the SDK block, not fail.
+fn stream_to_viewers(
+    dest: &Destinations,
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    flight: &Trajectory,
+    rigid: Option<&Trajectory>,
+    options: &RecordOptions,
+) -> Result<RecordSummary, RecordError> {
+    let timeout = dest
+        .viewer_timeout
+        .unwrap_or(Duration::from_secs_f64(crate::limits::DEFAULT_VIEWER_TIMEOUT_S));
+    let what = match (&dest.connect, dest.spawn) {
+        (Some(url), _) => url.clone(),
+        (None, _) => "the spawned viewer".to_string(),
+    };
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (dest, vehicle, profile, flight, rigid, options) = (
+        dest.clone(),
+        vehicle.clone(),
+        profile.cloned(),
+        flight.clone(),
+        rigid.cloned(),
+        options.clone(),
+    );
+    std::thread::Builder::new()
+        .name("lvwind-viewer".into())
+        .spawn(move || {
+            let r = (|| {
+                let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
+                if dest.spawn {
+                    let info = rerun::spawn(&rerun::SpawnOptions::default()).map_err(|e| {
+                        // the SDK's message runs over several lines: keep the first
+                        let e = e.to_string();
+                        let first = e.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+                        RecordError::Viewer(format!(
+                            "cannot spawn a viewer: {} (the viewer is the `rerun` of \
+                                 `pip install rerun-sdk==0.36.3`, on PATH)",
+                            first.trim()
+                        ))
+                    })?;
+                    sinks.push(Box::new(grpc_sink(&format!(
+                        "rerun+http://127.0.0.1:{}/proxy",
+                        info.port
+                    ))?));
+                }
+                if let Some(url) = &dest.connect {
+                    sinks.push(Box::new(grpc_sink(url)?));
+                }
+                let (summary, flushed) = record_to(
+                    sinks,
+                    &vehicle,
+                    profile.as_ref(),
+                    &flight,
+                    rigid.as_ref(),
+                    &options,
+                    timeout,
+                )?;
+                flushed.map_err(|e| RecordError::Viewer(format!("flush failed: {e}")))?;
+                Ok(summary)
+            })();
+            let _ = tx.send(r);
+        })
+        .map_err(|e| RecordError::Viewer(format!("cannot start the streaming thread: {e}")))?;
+    match rx.recv_timeout(timeout) {
+        Ok(r) => r.map_err(|e| match e {
+            RecordError::Viewer(m) => RecordError::Viewer(format!("{what}: {m}")),
+            e => e,
+        }),
+        // the thread stays blocked in the SDK; the program ends without waiting for it
+        Err(_) => Err(RecordError::Viewer(format!(
+            "{what}: no viewer took the recording within {:.0} s (is one listening? --viewer-timeout sets the wait; the files are written)",
+            timeout.as_secs_f64()
+        ))),
+    }
 }
 
 /// Records `flight` to the file `path` only, atomically; see [`write_recording`].

@@ -283,8 +283,13 @@ impl Vehicle {
     /// Loads and prepares the vehicle defined in the TOML file at `path`.
     pub fn load(path: &Path) -> Result<Vehicle, VehicleError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| verr(&shown, "file", format!("cannot read the vehicle file: {e}")))?;
+        let text = crate::input::read_text(path).map_err(|e| {
+            verr(
+                &shown,
+                e.line.map_or("file".into(), |l| format!("line {l}")),
+                format!("cannot read the vehicle file: {}", e.message),
+            )
+        })?;
         Vehicle::from_toml(&text, &shown)
     }
 

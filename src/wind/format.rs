@@ -143,27 +143,19 @@ fn parse_column(name: &str) -> Result<(Column, f64), String> {
 /// fewer than two rows.
 pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| ProfileError {
+    let text = crate::input::read_text(path).map_err(|e| ProfileError {
         path: shown.clone(),
-        line: None,
-        message: format!("cannot read the file: {e}"),
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
-            .iter()
-            .filter(|b| **b == b'\n')
-            .count() as u64;
-        ProfileError {
-            path: shown.clone(),
-            line: Some(line),
-            message: "the file is not UTF-8 text".into(),
-        }
+        line: e.line,
+        message: e.message,
     })?;
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    parse_profile(&text, &shown, &stem)
+    parse_profile(&text, &shown, &stem).map_err(|mut e| {
+        e.message = crate::input::shorten(&e.message);
+        e
+    })
 }
 
 /// Parses the text of a profile file; `path` is only used in messages and `default_name`

@@ -1,0 +1,172 @@
+//! The limits of lvwind's inputs: every option and file has a bounded cost, so that no
+//! input can make a command hang or exhaust memory. Each limit is an error naming the
+//! option (exit code 2) and is stated in `--help` and in the README.
+
+use crate::cli::FlightArgs;
+use crate::wind::gust::OneMinusCosineGust;
+use crate::wind::WindProfile;
+use crate::{Error, Result};
+
+/// Most worker threads of `lvwind batch --jobs`.
+pub const MAX_JOBS: usize = 256;
+/// Most profiles of one `lvwind synth --count`.
+pub const MAX_SYNTH_COUNT: u64 = 1_000_000;
+/// Most rows of `lvwind atmosphere` (top / step).
+pub const MAX_ATMOSPHERE_ROWS: f64 = 100_000.0;
+/// Highest output sample rate (Hz).
+pub const MAX_SAMPLE_RATE_HZ: f64 = 10_000.0;
+/// Longest flight (s) of `--time-limit`.
+pub const MAX_TIME_LIMIT_S: f64 = 3_600.0;
+/// Most output samples of one flight (`--sample-rate` x `--time-limit`): about 0.6 GB.
+pub const MAX_SAMPLES: f64 = 1_000_000.0;
+/// Range of `--max-step` (s).
+pub const MAX_STEP_RANGE_S: (f64, f64) = (1e-6, 10.0);
+/// Largest `--wind-scale` magnitude.
+pub const MAX_WIND_SCALE: f64 = 100.0;
+/// Largest gust amplitude |A| (m/s): about 490 ft/s, above any measured jet-stream speed.
+pub const MAX_GUST_AMPLITUDE_M_S: f64 = 150.0;
+/// Thinnest gust (m).
+pub const MIN_GUST_THICKNESS_M: f64 = 10.0;
+/// Default time-out of `--connect` and `--spawn` (s).
+pub const DEFAULT_VIEWER_TIMEOUT_S: f64 = 30.0;
+/// Longest `--viewer-timeout` (s).
+pub const MAX_VIEWER_TIMEOUT_S: f64 = 3_600.0;
+
+fn bad(m: String) -> Error {
+    Error::Input(m)
+}
+
+/// Checks the flight options of `run` and `batch` before any flight: finite values within
+/// the limits of this module, so that a bad option is exit code 2 before anything is flown.
+pub fn check_flight_args(a: &FlightArgs) -> Result<()> {
+    if !a.wind_scale.is_finite() || a.wind_scale.abs() > MAX_WIND_SCALE {
+        return Err(bad(format!(
+            "--wind-scale {}: must be finite, within -{MAX_WIND_SCALE} to {MAX_WIND_SCALE}",
+            a.wind_scale
+        )));
+    }
+    if !a.azimuth.is_finite() {
+        return Err(bad(format!("--azimuth {}: must be finite", a.azimuth)));
+    }
+    if !(a.rtol > 0.0 && a.rtol < 1.0) {
+        return Err(bad(format!(
+            "--rtol {}: must be within 0 to 1 (exclusive)",
+            a.rtol
+        )));
+    }
+    if !(a.atol > 0.0 && a.atol < 1.0) {
+        return Err(bad(format!(
+            "--atol {}: must be within 0 to 1 (exclusive)",
+            a.atol
+        )));
+    }
+    let (lo, hi) = MAX_STEP_RANGE_S;
+    if !(a.max_step >= lo && a.max_step <= hi) {
+        return Err(bad(format!(
+            "--max-step {}: must be within {lo:e} to {hi} s",
+            a.max_step
+        )));
+    }
+    if !(a.sample_rate > 0.0 && a.sample_rate <= MAX_SAMPLE_RATE_HZ) {
+        return Err(bad(format!(
+            "--sample-rate {}: must be within 0 (exclusive) to {MAX_SAMPLE_RATE_HZ} Hz",
+            a.sample_rate
+        )));
+    }
+    if !(a.time_limit > 0.0 && a.time_limit <= MAX_TIME_LIMIT_S) {
+        return Err(bad(format!(
+            "--time-limit {}: must be within 0 (exclusive) to {MAX_TIME_LIMIT_S} s",
+            a.time_limit
+        )));
+    }
+    let n = a.sample_rate * a.time_limit;
+    if n > MAX_SAMPLES {
+        return Err(bad(format!(
+            "--sample-rate {} x --time-limit {} = {n:.0} samples: at most {MAX_SAMPLES:.0} per flight",
+            a.sample_rate, a.time_limit
+        )));
+    }
+    Ok(())
+}
+
+/// Checks `--jobs` (0: one per core).
+pub fn check_jobs(jobs: usize) -> Result<()> {
+    if jobs > MAX_JOBS {
+        return Err(bad(format!(
+            "--jobs {jobs}: at most {MAX_JOBS} worker threads"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks `--count` of `synth`.
+pub fn check_synth_count(count: u64) -> Result<()> {
+    if count == 0 || count > MAX_SYNTH_COUNT {
+        return Err(bad(format!(
+            "--count {count}: give 1 to {MAX_SYNTH_COUNT} profiles"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks the step and top of `atmosphere` (SI): at most [`MAX_ATMOSPHERE_ROWS`] rows.
+pub fn check_atmosphere(step_m: f64, top_m: f64) -> Result<()> {
+    if !(top_m.is_finite() && top_m >= 0.0) {
+        return Err(bad(format!("--top {top_m} m: must be finite and >= 0")));
+    }
+    if top_m / step_m > MAX_ATMOSPHERE_ROWS {
+        return Err(bad(format!(
+            "--step: {step_m} m gives more than {MAX_ATMOSPHERE_ROWS:.0} rows up to {top_m} m; use a larger step"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`], a thickness of
+/// at least [`MIN_GUST_THICKNESS_M`], and the whole gust between the surface and the top of
+/// the profile (a gust does not extend a profile).
+pub fn check_gust(profile: &WindProfile, g: &OneMinusCosineGust) -> Result<()> {
+    if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
+        return Err(bad(format!(
+            "--amplitude: {} m/s is outside -{MAX_GUST_AMPLITUDE_M_S} to {MAX_GUST_AMPLITUDE_M_S} m/s",
+            g.amplitude_m_s
+        )));
+    }
+    if !(g.thickness_m.is_finite() && g.thickness_m >= MIN_GUST_THICKNESS_M) {
+        return Err(bad(format!(
+            "--thickness: {} m is not a thickness of at least {MIN_GUST_THICKNESS_M} m",
+            g.thickness_m
+        )));
+    }
+    let (lo, hi) = (
+        g.centre_m - 0.5 * g.thickness_m,
+        g.centre_m + 0.5 * g.thickness_m,
+    );
+    if !(lo >= 0.0 && hi <= profile.top_m()) {
+        return Err(bad(format!(
+            "--centre/--thickness: the gust spans {lo:.1} to {hi:.1} m, outside the profile's 0 to {:.1} m",
+            profile.top_m()
+        )));
+    }
+    Ok(())
+}
+
+/// Checks `--axial-accel` (SI): positive and finite.
+pub fn check_axial_accel(a: Option<f64>) -> Result<()> {
+    match a {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(bad(format!(
+            "--axial-accel {x}: must be a positive acceleration"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Checks `--viewer-timeout` (s).
+pub fn check_viewer_timeout(s: f64) -> Result<std::time::Duration> {
+    if !(s > 0.0 && s <= MAX_VIEWER_TIMEOUT_S) {
+        return Err(bad(format!(
+            "--viewer-timeout {s}: must be within 0 (exclusive) to {MAX_VIEWER_TIMEOUT_S} s"
+        )));
+    }
+    Ok(std::time::Duration::from_secs_f64(s))
+}

@@ -1,0 +1,396 @@
+//! The fuzz harness: property-based tests (proptest) that generate and mutate profile
+//! files, vehicle files and synthetic-wind models, and assert that
+//! * nothing panics;
+//! * a rejected file gets one line naming the problem (and, through the binary, exit code
+//!   2 with one line on stderr);
+//! * an accepted file flies (a short flight) or fails cleanly with an error; an accepted
+//!   synthetic-wind model writes profiles that lvwind reads back.
+//!
+//! The normal test run generates 2,200 inputs (1,000 profiles, 500 vehicles, 500 models,
+//! 200 through the binary); `cargo test --release --test fuzz -- --ignored` runs the long
+//! budget of 100,000 (the count and the time are printed).
+
+mod common;
+
+use lvwind::flight::{fly, FlightOptions};
+use lvwind::vehicle::Vehicle;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+static INPUTS: AtomicUsize = AtomicUsize::new(0);
+static ACCEPTED: AtomicUsize = AtomicUsize::new(0);
+
+/// One edit of a file's bytes.
+#[derive(Debug, Clone)]
+enum Mutation {
+    /// Replace the `n`-th number of the text with `text`.
+    Number(usize, String),
+    /// Delete line `n` (mod the count).
+    DeleteLine(usize),
+    /// Duplicate line `n`.
+    DuplicateLine(usize),
+    /// Swap two lines.
+    SwapLines(usize, usize),
+    /// Insert bytes at a position (mod the length).
+    Insert(usize, Vec<u8>),
+    /// Replace the byte at a position.
+    Replace(usize, u8),
+    /// Cut the file at a position.
+    Truncate(usize),
+}
+
+fn number_text() -> impl Strategy<Value = String> {
+    prop_oneof![
+        any::<f64>().prop_map(|x| format!("{x}")),
+        (-1e6f64..1e6).prop_map(|x| format!("{x}")),
+        (-10.0f64..10.0).prop_map(|x| format!("{x:.3}")),
+        (0u32..100_000).prop_map(|x| x.to_string()),
+        prop::sample::select(vec![
+            "0", "-0", "-1", "1e308", "1e999", "-1e308", "nan", "NaN", "inf", "-inf", "", "abc",
+            "1e-320", "0.0", "1_000", "+5", "0x10", "\"7\"", "true", "[]", "{}",
+        ])
+        .prop_map(String::from),
+    ]
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        4 => (any::<usize>(), number_text()).prop_map(|(n, t)| Mutation::Number(n, t)),
+        1 => any::<usize>().prop_map(Mutation::DeleteLine),
+        1 => any::<usize>().prop_map(Mutation::DuplicateLine),
+        1 => (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::SwapLines(a, b)),
+        1 => (
+            any::<usize>(),
+            prop_oneof![
+                prop::collection::vec(any::<u8>(), 1..4),
+                prop::sample::select(vec![
+                    b"\xEF\xBB\xBF".to_vec(),
+                    b"\xFF\xFE".to_vec(),
+                    b"\0".to_vec(),
+                    b"\r".to_vec(),
+                    b"\n".to_vec(),
+                    b",".to_vec(),
+                    b"#".to_vec(),
+                    b"=".to_vec(),
+                    b"[".to_vec(),
+                    "\u{200B}".as_bytes().to_vec(),
+                ]),
+            ]
+        )
+            .prop_map(|(p, b)| Mutation::Insert(p, b)),
+        1 => (any::<usize>(), any::<u8>()).prop_map(|(p, b)| Mutation::Replace(p, b)),
+        1 => any::<usize>().prop_map(Mutation::Truncate),
+    ]
+}
+
+/// Applies `ms` to `base`.
+fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
+    let mut b = base.to_vec();
+    for m in ms {
+        match m {
+            Mutation::Number(n, t) => {
+                // the spans of the numbers (digits with sign, dot and exponent)
+                let s = String::from_utf8_lossy(&b).into_owned();
+                let bytes = s.as_bytes();
+                let mut spans = Vec::new();
+                let mut i = 0;
+                while i < bytes.len() {
+                    if bytes[i].is_ascii_digit() {
+                        let mut j = i;
+                        while j < bytes.len()
+                            && (bytes[j].is_ascii_digit() || b".eE".contains(&bytes[j]))
+                        {
+                            j += 1;
+                        }
+                        let st = if i > 0 && bytes[i - 1] == b'-' { i - 1 } else { i };
+                        spans.push((st, j));
+                        i = j;
+                    } else {
+                        i += 1;
+                    }
+                }
+                if !spans.is_empty() {
+                    let (a, z) = spans[n % spans.len()];
+                    let mut out = bytes[..a].to_vec();
+                    out.extend_from_slice(t.as_bytes());
+                    out.extend_from_slice(&bytes[z..]);
+                    b = out;
+                }
+            }
+            Mutation::DeleteLine(n) | Mutation::DuplicateLine(n) => {
+                let mut lines: Vec<Vec<u8>> = b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
+                let k = n % lines.len();
+                if matches!(m, Mutation::DeleteLine(_)) {
+                    lines.remove(k);
+                } else {
+                    let l = lines[k].clone();
+                    lines.insert(k, l);
+                }
+                b = lines.join(&b'\n');
+            }
+            Mutation::SwapLines(x, y) => {
+                let mut lines: Vec<Vec<u8>> = b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
+                let n = lines.len();
+                lines.swap(x % n, y % n);
+                b = lines.join(&b'\n');
+            }
+            Mutation::Insert(p, ins) => {
+                let p = p % (b.len() + 1);
+                b.splice(p..p, ins.iter().copied());
+            }
+            Mutation::Replace(p, c) => {
+                if !b.is_empty() {
+                    let p = p % b.len();
+                    b[p] = *c;
+                }
+            }
+            Mutation::Truncate(p) => {
+                let p = p % (b.len() + 1);
+                b.truncate(p);
+            }
+        }
+    }
+    b
+}
+
+/// A message is one line, not empty, and bounded once shortened as the binary does.
+fn assert_one_line(msg: &str) {
+    let shown = lvwind::input::shorten(&lvwind::input::one_line(msg));
+    assert!(!shown.trim().is_empty());
+    assert!(!shown.contains('\n'), "{shown}");
+    assert!(shown.len() < 2000, "{} characters: {shown}", shown.len());
+}
+
+/// A short flight: a few seconds of the same physics.
+fn short_options() -> FlightOptions {
+    FlightOptions {
+        time_limit_s: 3.0,
+        sample_rate_hz: 10.0,
+        ..FlightOptions::default()
+    }
+}
+
+fn profile_base() -> impl Strategy<Value = Vec<u8>> {
+    // a valid profile: a random number of rows, increasing altitudes, a random header
+    (
+        prop::sample::select(vec![
+            "altitude_ft,speed_ft_s,direction_deg",
+            "altitude_m,speed_m_s,direction_deg",
+            "altitude_ft,speed_kt,direction_deg",
+            "altitude_m,u_m_s,v_m_s",
+            "altitude_ft,u_kt,v_kt",
+        ]),
+        prop::collection::vec((1.0f64..2000.0, 0.0f64..120.0, 0.0f64..360.0), 2..40),
+        any::<bool>(),
+    )
+        .prop_map(|(header, rows, meta)| {
+            let mut t = String::new();
+            if meta {
+                t.push_str("# name: fuzz\n# site: nowhere\n");
+            }
+            t.push_str(header);
+            t.push('\n');
+            let mut h = 0.0;
+            for (dh, s, d) in rows {
+                h += dh;
+                t.push_str(&format!("{h:.1},{s:.2},{d:.1}\n"));
+            }
+            t.into_bytes()
+        })
+}
+
+fn check_profile(bytes: &[u8], fly_it: bool) {
+    INPUTS.fetch_add(1, Ordering::Relaxed);
+    let text = match lvwind::input::decode_text(bytes) {
+        Ok(t) => t,
+        Err(e) => return assert_one_line(&e.to_string()),
+    };
+    match lvwind::wind::parse_profile(&text, "fuzz.csv", "fuzz") {
+        Err(e) => assert_one_line(&e.to_string()),
+        Ok(p) => {
+            ACCEPTED.fetch_add(1, Ordering::Relaxed);
+            if fly_it {
+                static V: std::sync::OnceLock<Vehicle> = std::sync::OnceLock::new();
+                let v = V.get_or_init(Vehicle::default_booster);
+                if let Err(e) = fly(v, Some(&p), &short_options()) {
+                    assert_one_line(&e.to_string());
+                }
+            }
+        }
+    }
+}
+
+fn check_vehicle(bytes: &[u8], fly_it: bool) {
+    INPUTS.fetch_add(1, Ordering::Relaxed);
+    let text = match lvwind::input::decode_text(bytes) {
+        Ok(t) => t,
+        Err(e) => return assert_one_line(&e.to_string()),
+    };
+    match Vehicle::from_toml(&text, "fuzz.toml") {
+        Err(e) => assert_one_line(&e.to_string()),
+        Ok(v) => {
+            ACCEPTED.fetch_add(1, Ordering::Relaxed);
+            if fly_it {
+                let o = FlightOptions {
+                    time_limit_s: 2.0,
+                    ..short_options()
+                };
+                if let Err(e) = fly(&v, None, &o) {
+                    assert_one_line(&e.to_string());
+                }
+            }
+        }
+    }
+}
+
+fn check_synth(bytes: &[u8], index: u64, dir: &std::path::Path) {
+    INPUTS.fetch_add(1, Ordering::Relaxed);
+    let text = match lvwind::input::decode_text(bytes) {
+        Ok(t) => t,
+        Err(e) => return assert_one_line(&e.to_string()),
+    };
+    match lvwind::synth::SynthModel::from_toml(&text, "fuzz.toml") {
+        Err(e) => assert_one_line(&e.to_string()),
+        Ok(m) => {
+            ACCEPTED.fetch_add(1, Ordering::Relaxed);
+            let g = lvwind::synth::generate(&m, 7, index);
+            let path = dir.join(format!("p-{index}.csv"));
+            for units in [
+                lvwind::units::UnitSystem::Us,
+                lvwind::units::UnitSystem::Si,
+            ] {
+                lvwind::wind::format::write_profile(&g.profile, &path, units).unwrap();
+                // every profile synth writes is one lvwind reads back
+                if let Err(e) = lvwind::wind::load_profile(&path) {
+                    panic!("model {text}\nwrote a profile lvwind rejects: {e}");
+                }
+            }
+        }
+    }
+}
+
+fn runner(cases: u32) -> TestRunner {
+    TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    })
+}
+
+fn run_profiles(cases: u32, fly_every: usize) {
+    let n = AtomicUsize::new(0);
+    runner(cases)
+        .run(
+            &(profile_base(), prop::collection::vec(mutation(), 0..5)),
+            |(base, ms)| {
+                let k = n.fetch_add(1, Ordering::Relaxed);
+                check_profile(&mutate(&base, &ms), k % fly_every == 0);
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+fn run_vehicles(cases: u32, fly_every: usize) {
+    let base = lvwind::cli::DEFAULT_VEHICLE_TOML.as_bytes().to_vec();
+    let n = AtomicUsize::new(0);
+    runner(cases)
+        .run(&prop::collection::vec(mutation(), 1..4), |ms| {
+            let k = n.fetch_add(1, Ordering::Relaxed);
+            check_vehicle(&mutate(&base, &ms), k % fly_every == 0);
+            Ok(())
+        })
+        .unwrap();
+}
+
+fn run_synth(cases: u32) {
+    let base = lvwind::synth::DEFAULT_MODEL_TOML.as_bytes().to_vec();
+    let d = common::TempDir::new("fuzz-synth");
+    runner(cases)
+        .run(
+            &(prop::collection::vec(mutation(), 1..4), 0u64..1000),
+            |(ms, i)| {
+                check_synth(&mutate(&base, &ms), i, d.path());
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+#[test]
+fn fuzz_profile_files() {
+    run_profiles(1000, 10);
+}
+
+#[test]
+fn fuzz_vehicle_files() {
+    run_vehicles(500, 10);
+}
+
+#[test]
+fn fuzz_synth_models() {
+    run_synth(500);
+}
+
+/// Through the binary: exit code 0 or 2, and on 2 exactly one line on stderr.
+#[test]
+fn fuzz_through_the_binary() {
+    let d = common::TempDir::new("fuzz-cli");
+    let vehicle = lvwind::cli::DEFAULT_VEHICLE_TOML.as_bytes().to_vec();
+    let k = AtomicUsize::new(0);
+    runner(200)
+        .run(
+            &(
+                profile_base(),
+                prop::collection::vec(mutation(), 0..4),
+                any::<bool>(),
+            ),
+            |(base, ms, as_vehicle)| {
+                let i = k.fetch_add(1, Ordering::Relaxed);
+                let (name, args) = if as_vehicle {
+                    let name = format!("v{i}.toml");
+                    d.write(&name, mutate(&vehicle, &ms[..ms.len().min(2)]));
+                    (name.clone(), vec!["vehicle".to_string(), name])
+                } else {
+                    let name = format!("p{i}.csv");
+                    d.write(&name, mutate(&base, &ms));
+                    (name.clone(), vec!["profile".to_string(), name])
+                };
+                let r = common::lvwind_in(d.path(), &args);
+                prop_assert!(
+                    matches!(r.code, Some(0) | Some(2)),
+                    "{args:?}: {:?} {}",
+                    r.code,
+                    r.stderr
+                );
+                if r.code == Some(2) {
+                    prop_assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+                    prop_assert!(r.stderr.contains(&name), "{}", r.stderr);
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+/// The long budget: 100,000 generated inputs (50,000 profiles, 25,000 vehicles, 25,000
+/// models), on two threads.
+#[test]
+#[ignore]
+fn fuzz_long_budget() {
+    let start = std::time::Instant::now();
+    let a = std::thread::spawn(|| run_profiles(50_000, 50));
+    let b = std::thread::spawn(|| {
+        run_vehicles(25_000, 50);
+        run_synth(25_000);
+    });
+    a.join().unwrap();
+    b.join().unwrap();
+    eprintln!(
+        "fuzz long budget: {} inputs ({} accepted) in {:.1} s, no panic",
+        INPUTS.load(Ordering::Relaxed),
+        ACCEPTED.load(Ordering::Relaxed),
+        start.elapsed().as_secs_f64()
+    );
+}
