@@ -16,7 +16,29 @@ fn main() {
     // SIGINT and SIGTERM remove the temporary files of an output set being written.
     lvwind::output_set::install_signal_cleanup();
     std::panic::set_hook(Box::new(panic_hook));
-    let cli = lvwind::cli::Cli::parse();
+    let cli = match lvwind::cli::Cli::try_parse() {
+        Ok(c) => c,
+        // --help and --version as clap prints them; a usage error on one line, exit 2
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            let text = e.to_string();
+            let line = text
+                .lines()
+                .map(str::trim)
+                .filter(|l| {
+                    !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+                })
+                .map(|l| l.strip_prefix("error: ").unwrap_or(l))
+                .collect::<Vec<_>>()
+                .join("; ");
+            let _ = writeln!(
+                std::io::stderr(),
+                "lvwind: error: {} (see lvwind --help)",
+                lvwind::input::shorten(&line)
+            );
+            std::process::exit(2);
+        }
+    };
     if let Err(e) = lvwind::cli::run(cli) {
         let text = e.to_string();
         // every input error is one line, with invisible characters shown
@@ -58,7 +80,7 @@ fn panic_hook(info: &std::panic::PanicHookInfo<'_>) {
         .unwrap_or_default();
     let _ = writeln!(
         std::io::stderr(),
-        "lvwind: internal error (a bug in lvwind): {}{at}",
+        "lvwind: internal error (a bug in lvwind, it panicked): {}{at}",
         lvwind::input::one_line(&msg)
     );
 }

@@ -196,7 +196,7 @@ fn unbounded_options_are_refused_with_their_limit() {
     // bad flight options in a batch: exit 2 before flying, not rows of failures
     let r = lvwind_in(d.path(), ["batch", p, "--rtol", "2"]);
     rejected(&r, &["--rtol"], "batch rtol");
-    let r = lvwind_in(d.path(), ["batch", p, "--time-limit", "-1"]);
+    let r = lvwind_in(d.path(), ["batch", p, "--time-limit=-1"]);
     rejected(&r, &["--time-limit"], "batch time limit");
     assert!(!d.path().join("out").exists());
 }
@@ -241,7 +241,7 @@ fn the_profile_top_stop_does_not_depend_on_the_sample_rate() {
     // a profile that ends at 3,000 m
     let mut text = String::from("altitude_m,speed_m_s,direction_deg\n");
     for i in 0..=30 {
-        text.push_str(&format!("{},{},270\n", i * 100, 10.0 + i as f64 * 0.5));
+        text.push_str(&format!("{},{},270\n", i * 100, i as f64 * 0.2));
     }
     d.write("low.csv", text);
     let stop = |rate: &str, out: &str| {
@@ -348,7 +348,7 @@ fn merge_refuses_shards_of_another_vehicle_or_another_profile_set() {
 #[test]
 fn honest_flags_for_vehicle_and_gust_options() {
     let d = TempDir::new("flags");
-    let r = lvwind_in(d.path(), ["vehicle", "--axial-accel", "-9.8"]);
+    let r = lvwind_in(d.path(), ["vehicle", "--axial-accel=-9.8"]);
     rejected(&r, &["--axial-accel"], "negative axial accel");
     let p = repo("profiles/trail-c.csv");
     let p = p.to_str().unwrap();

@@ -265,7 +265,8 @@ impl WindProfile {
             north_m_s: self.north_m_s[i],
             speed_m_s: self.speed_m_s[i],
         };
-        if h <= hs[0] {
+        // `!(h > ...)`: a NaN altitude (a diverged state) takes this branch, not an index
+        if !(h > hs[0]) {
             let f = if hs[0] > 0.0 {
                 (h / hs[0]).clamp(0.0, 1.0)
             } else {
