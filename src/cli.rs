@@ -601,13 +601,14 @@ fn run_flight(a: &RunArgs) -> Result<()> {
         },
     };
     let r = execute_run(a)?;
-    crate::summary::write_outputs(set.dir(), &r.trajectory, r.rigid.as_ref(), &r.summary)
-        .map_err(|e| {
+    crate::summary::write_outputs(set.dir(), &r.trajectory, r.rigid.as_ref(), &r.summary).map_err(
+        |e| {
             Error::Run(format!(
                 "{}: cannot write the outputs: {e}",
                 a.out.display()
             ))
-        })?;
+        },
+    )?;
     let mut recorded = None;
     if let Some(path) = &save_staged {
         let start = std::time::Instant::now();

@@ -231,7 +231,10 @@ pub fn shorten(s: &str) -> String {
             continue;
         }
         let invisible = ch.is_control()
-            || matches!(ch, '\u{FEFF}' | '\u{200B}'..='\u{200F}' | '\u{2028}' | '\u{2029}');
+            || matches!(
+                ch,
+                '\u{FEFF}' | '\u{200B}'..='\u{200F}' | '\u{2028}' | '\u{2029}'
+            );
         if invisible {
             out.push_str(&format!("<U+{:04X}>", ch as u32));
         } else {
@@ -276,7 +279,10 @@ mod tests {
         );
         assert_eq!(decode_text(b"a\r\nb\r\n").unwrap(), "a\r\nb\r\n");
         let e = decode_text(b"x\n\xC3(").unwrap_err();
-        assert!(e.to_string().starts_with("line 2: byte 0xC3 at column 1"), "{e}");
+        assert!(
+            e.to_string().starts_with("line 2: byte 0xC3 at column 1"),
+            "{e}"
+        );
     }
 
     #[test]

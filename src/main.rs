@@ -26,7 +26,9 @@ fn main() {
                 .lines()
                 .map(str::trim)
                 .filter(|l| {
-                    !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+                    !l.is_empty()
+                        && !l.starts_with("Usage:")
+                        && !l.starts_with("For more information")
                 })
                 .map(|l| l.strip_prefix("error: ").unwrap_or(l))
                 .collect::<Vec<_>>()

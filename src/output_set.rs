@@ -281,9 +281,8 @@ impl OutputSet {
                 )));
             }
         }
-        std::fs::create_dir_all(&parent).map_err(|e| {
-            Error::Run(format!("{}: cannot create: {e}", parent.display()))
-        })?;
+        std::fs::create_dir_all(&parent)
+            .map_err(|e| Error::Run(format!("{}: cannot create: {e}", parent.display())))?;
         let lock = OutputLock::acquire(out)?;
         let owned: Vec<String> = owned.iter().map(|s| s.to_string()).collect();
         recover_leftovers(out, &parent, &name, &owned);
@@ -324,9 +323,11 @@ impl OutputSet {
             _ => PathBuf::from("."),
         };
         let a = std::fs::canonicalize(&parent).ok()?;
-        let b = std::fs::canonicalize(&self.out)
-            .ok()
-            .or_else(|| std::fs::canonicalize(&self.parent).ok().map(|p| p.join(&self.name)))?;
+        let b = std::fs::canonicalize(&self.out).ok().or_else(|| {
+            std::fs::canonicalize(&self.parent)
+                .ok()
+                .map(|p| p.join(&self.name))
+        })?;
         (a == b).then_some(name)
     }
 
@@ -340,10 +341,13 @@ impl OutputSet {
         if let Ok(d) = std::fs::File::open(&self.stage) {
             let _ = d.sync_all();
         }
-        let old = self.parent.join(format!(".{}.lvwind-old-{}", self.name, std::process::id()));
+        let old = self
+            .parent
+            .join(format!(".{}.lvwind-old-{}", self.name, std::process::id()));
         let exists = std::fs::symlink_metadata(&self.out).is_ok();
         let old_at = if !exists {
-            std::fs::rename(&self.stage, &self.out).map_err(|e| err("move the new outputs into place", e))?;
+            std::fs::rename(&self.stage, &self.out)
+                .map_err(|e| err("move the new outputs into place", e))?;
             None
         } else if exchange(&self.stage, &self.out).is_ok() {
             // the stage path now holds the old set
@@ -401,7 +405,10 @@ fn carry_over(from: &Path, to: &Path, owned: &[String]) {
 /// Under the lock: the staging directories of dead runs on this `--out` give back their
 /// foreign entries and are removed; temporary files of dead runs inside `--out` are removed.
 fn recover_leftovers(out: &Path, parent: &Path, name: &str, owned: &[String]) {
-    let prefixes = [format!(".{name}.lvwind-new-"), format!(".{name}.lvwind-old-")];
+    let prefixes = [
+        format!(".{name}.lvwind-new-"),
+        format!(".{name}.lvwind-old-"),
+    ];
     if let Ok(entries) = std::fs::read_dir(parent) {
         for e in entries.flatten() {
             let n = e.file_name().to_string_lossy().into_owned();

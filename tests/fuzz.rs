@@ -6,7 +6,7 @@
 //! * an accepted file flies (a short flight) or fails cleanly with an error; an accepted
 //!   synthetic-wind model writes profiles that lvwind reads back.
 //!
-//! The normal test run generates 2,200 inputs (1,000 profiles, 500 vehicles, 500 models,
+//! The normal test run generates 2,200 inputs (1,200 profiles, 300 vehicles, 500 models,
 //! 200 through the binary); `cargo test --release --test fuzz -- --ignored` runs the long
 //! budget of 100,000 (the count and the time are printed).
 
@@ -103,7 +103,11 @@ fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
                         {
                             j += 1;
                         }
-                        let st = if i > 0 && bytes[i - 1] == b'-' { i - 1 } else { i };
+                        let st = if i > 0 && bytes[i - 1] == b'-' {
+                            i - 1
+                        } else {
+                            i
+                        };
                         spans.push((st, j));
                         i = j;
                     } else {
@@ -119,7 +123,8 @@ fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
                 }
             }
             Mutation::DeleteLine(n) | Mutation::DuplicateLine(n) => {
-                let mut lines: Vec<Vec<u8>> = b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
+                let mut lines: Vec<Vec<u8>> =
+                    b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
                 let k = n % lines.len();
                 if matches!(m, Mutation::DeleteLine(_)) {
                     lines.remove(k);
@@ -130,7 +135,8 @@ fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
                 b = lines.join(&b'\n');
             }
             Mutation::SwapLines(x, y) => {
-                let mut lines: Vec<Vec<u8>> = b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
+                let mut lines: Vec<Vec<u8>> =
+                    b.split(|c| *c == b'\n').map(|l| l.to_vec()).collect();
                 let n = lines.len();
                 lines.swap(x % n, y % n);
                 b = lines.join(&b'\n');
@@ -256,10 +262,7 @@ fn check_synth(bytes: &[u8], index: u64, dir: &std::path::Path) {
             ACCEPTED.fetch_add(1, Ordering::Relaxed);
             let g = lvwind::synth::generate(&m, 7, index);
             let path = dir.join(format!("p-{index}.csv"));
-            for units in [
-                lvwind::units::UnitSystem::Us,
-                lvwind::units::UnitSystem::Si,
-            ] {
+            for units in [lvwind::units::UnitSystem::Us, lvwind::units::UnitSystem::Si] {
                 lvwind::wind::format::write_profile(&g.profile, &path, units).unwrap();
                 // every profile synth writes is one lvwind reads back
                 if let Err(e) = lvwind::wind::load_profile(&path) {
@@ -320,12 +323,12 @@ fn run_synth(cases: u32) {
 
 #[test]
 fn fuzz_profile_files() {
-    run_profiles(1000, 10);
+    run_profiles(1200, 10);
 }
 
 #[test]
 fn fuzz_vehicle_files() {
-    run_vehicles(500, 10);
+    run_vehicles(300, 10);
 }
 
 #[test]
@@ -374,17 +377,17 @@ fn fuzz_through_the_binary() {
         .unwrap();
 }
 
-/// The long budget: 100,000 generated inputs (50,000 profiles, 25,000 vehicles, 25,000
-/// models), on two threads.
+/// The long budget: 100,000 generated inputs (70,000 profiles, 10,000 vehicles, 20,000
+/// models; a vehicle costs about 40 ms to prepare, a profile 0.4 ms), on two threads.
 #[test]
 #[ignore]
 fn fuzz_long_budget() {
     let start = std::time::Instant::now();
-    let a = std::thread::spawn(|| run_profiles(50_000, 50));
-    let b = std::thread::spawn(|| {
-        run_vehicles(25_000, 50);
-        run_synth(25_000);
+    let a = std::thread::spawn(|| {
+        run_profiles(70_000, 50);
+        run_synth(20_000);
     });
+    let b = std::thread::spawn(|| run_vehicles(10_000, 50));
     a.join().unwrap();
     b.join().unwrap();
     eprintln!(

@@ -34,17 +34,29 @@ fn a_nan_state_is_a_flight_failure_naming_the_time_and_the_freedom() {
     // the library path: a wind so strong that the state becomes non-finite (it used to
     // reach `.expect("clamped")` in the derivative)
     let v = lvwind::vehicle::Vehicle::default_booster();
-    let p = lvwind::wind::shipped_profile("trail-c.csv").unwrap().unwrap();
+    let p = lvwind::wind::shipped_profile("trail-c.csv")
+        .unwrap()
+        .unwrap();
     let mut o = lvwind::flight::FlightOptions::default();
     o.model.wind_scale = 1e50;
     let e = lvwind::flight::fly(&v, Some(&p), &o).unwrap_err();
     let m = e.to_string();
     assert!(m.contains("t = "), "{m}");
-    assert!(!m.contains("component"), "the freedom is named in words: {m}");
+    assert!(
+        !m.contains("component"),
+        "the freedom is named in words: {m}"
+    );
     assert!(
         [
-            "velocity", "altitude", "attitude", "pitch", "bending", "slosh", "downrange",
-            "controller", "angle"
+            "velocity",
+            "altitude",
+            "attitude",
+            "pitch",
+            "bending",
+            "slosh",
+            "downrange",
+            "controller",
+            "angle"
         ]
         .iter()
         .any(|w| m.contains(w)),
@@ -83,7 +95,15 @@ fn a_synth_model_with_extreme_values_is_refused_not_a_panic() {
     d.write("fine.toml", text);
     let r = lvwind_in(
         d.path(),
-        ["synth", "--count", "1", "--out", "o", "--model", "fine.toml"],
+        [
+            "synth",
+            "--count",
+            "1",
+            "--out",
+            "o",
+            "--model",
+            "fine.toml",
+        ],
     );
     rejected(&r, &["grid.step_ft"], "too fine a grid");
 }
@@ -118,7 +138,11 @@ fn a_closed_pipe_ends_quietly() {
         .unwrap();
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 // ---------------------------------------------------------------- hangs and limits
@@ -162,7 +186,10 @@ fn connect_without_a_viewer_times_out_naming_the_url_and_the_file_is_complete() 
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect::<Vec<_>>();
     assert!(entries.contains(&"flight.rrd".to_string()), "{entries:?}");
-    assert!(!entries.iter().any(|e| e.contains("partial")), "{entries:?}");
+    assert!(
+        !entries.iter().any(|e| e.contains("partial")),
+        "{entries:?}"
+    );
     let r = lvwind_in(d.path(), ["run", "--viewer-timeout", "0", "--no-record"]);
     rejected(&r, &["--viewer-timeout"], "zero time-out");
 }
@@ -319,7 +346,16 @@ fn merge_refuses_shards_of_another_vehicle_or_another_profile_set() {
     let changed = v.replacen("\n", "\n# a different file\n", 1);
     d.write("other.toml", changed);
     let fly = |shard: &str, out: &str, extra: &[&str]| {
-        let mut args = vec!["batch", "p", "--time-limit", "10", "--shard", shard, "--out", out];
+        let mut args = vec![
+            "batch",
+            "p",
+            "--time-limit",
+            "10",
+            "--shard",
+            shard,
+            "--out",
+            out,
+        ];
         args.extend_from_slice(extra);
         ok(lvwind_in(d.path(), &args), out);
     };
@@ -354,11 +390,25 @@ fn honest_flags_for_vehicle_and_gust_options() {
     let p = p.to_str().unwrap();
     for (args, word) in [
         (
-            vec!["--amplitude", "1e308", "--thickness", "300", "--centre", "9000"],
+            vec![
+                "--amplitude",
+                "1e308",
+                "--thickness",
+                "300",
+                "--centre",
+                "9000",
+            ],
             "--amplitude",
         ),
         (
-            vec!["--amplitude", "10", "--thickness", "1e10", "--centre", "9000"],
+            vec![
+                "--amplitude",
+                "10",
+                "--thickness",
+                "1e10",
+                "--centre",
+                "9000",
+            ],
             "profile",
         ),
         (
@@ -366,7 +416,14 @@ fn honest_flags_for_vehicle_and_gust_options() {
             "profile",
         ),
         (
-            vec!["--amplitude", "10", "--thickness", "0.001", "--centre", "9000"],
+            vec![
+                "--amplitude",
+                "10",
+                "--thickness",
+                "0.001",
+                "--centre",
+                "9000",
+            ],
             "--thickness",
         ),
     ] {
@@ -398,7 +455,10 @@ fn invisible_characters_are_named_and_a_bom_is_accepted() {
     d.write("nul.csv", "altitude_ft,sp\0eed_ft_s,direction_deg\n0,1,2\n");
     let r = lvwind_in(d.path(), ["profile", "nul.csv"]);
     rejected(&r, &["nul.csv:1", "NUL byte at column 15"], "NUL");
-    d.write("cr.csv", "altitude_ft,speed_ft_s,direction_deg\r0,1,2\r1000,1,2\r");
+    d.write(
+        "cr.csv",
+        "altitude_ft,speed_ft_s,direction_deg\r0,1,2\r1000,1,2\r",
+    );
     let r = lvwind_in(d.path(), ["profile", "cr.csv"]);
     rejected(&r, &["cr.csv:1", "carriage return"], "lone CR");
     let long = "x".repeat(10_000_000);
@@ -406,7 +466,10 @@ fn invisible_characters_are_named_and_a_bom_is_accepted() {
     let r = lvwind_in(d.path(), ["profile", "long.csv"]);
     rejected(&r, &["long.csv", "more characters"], "10 MB field");
     // a zero-width character inside a column name is shown
-    d.write("zw.csv", "altitude_ft,speed_ft_s\u{200B},direction_deg\n0,1,2\n1,2,3\n");
+    d.write(
+        "zw.csv",
+        "altitude_ft,speed_ft_s\u{200B},direction_deg\n0,1,2\n1,2,3\n",
+    );
     let r = lvwind_in(d.path(), ["profile", "zw.csv"]);
     rejected(&r, &["U+200B"], "zero-width space");
 }
@@ -455,7 +518,10 @@ fn temporaries(dir: &Path) -> Vec<String> {
 }
 
 fn read_set(dir: &Path, names: &[&str]) -> Vec<Option<Vec<u8>>> {
-    names.iter().map(|n| std::fs::read(dir.join(n)).ok()).collect()
+    names
+        .iter()
+        .map(|n| std::fs::read(dir.join(n)).ok())
+        .collect()
 }
 
 fn term_at(args: &[&str], dir: &Path, after: Duration) -> Option<i32> {
@@ -621,7 +687,11 @@ fn sigkill_leftovers_are_cleaned_by_the_next_run() {
     // a leftover of a dead run, as an older lvwind left them
     std::fs::write(d.path().join("o/.flight.rrd.partial-999999"), "x").unwrap();
     ok(lvwind_in(d.path(), args), "after the kills");
-    assert!(temporaries(d.path()).is_empty(), "{:?}", temporaries(d.path()));
+    assert!(
+        temporaries(d.path()).is_empty(),
+        "{:?}",
+        temporaries(d.path())
+    );
     assert_eq!(
         std::fs::read_to_string(d.path().join("o/mine.txt")).unwrap(),
         "keep"

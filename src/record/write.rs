@@ -41,7 +41,9 @@ pub fn write_recording(
         summary = Some(write_file(path, vehicle, profile, flight, rigid, options)?);
     }
     if dest.spawn || dest.connect.is_some() {
-        summary = Some(stream_to_viewers(dest, vehicle, profile, flight, rigid, options)?);
+        summary = Some(stream_to_viewers(
+            dest, vehicle, profile, flight, rigid, options,
+        )?);
     }
     Ok(summary.expect("a destination"))
 }
@@ -121,9 +123,9 @@ fn stream_to_viewers(
     rigid: Option<&Trajectory>,
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
-    let timeout = dest
-        .viewer_timeout
-        .unwrap_or(Duration::from_secs_f64(crate::limits::DEFAULT_VIEWER_TIMEOUT_S));
+    let timeout = dest.viewer_timeout.unwrap_or(Duration::from_secs_f64(
+        crate::limits::DEFAULT_VIEWER_TIMEOUT_S,
+    ));
     let what = match (&dest.connect, dest.spawn) {
         (Some(url), _) => url.clone(),
         (None, _) => "the spawned viewer".to_string(),
