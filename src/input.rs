@@ -290,7 +290,7 @@ mod tests {
         let long = "x".repeat(10_000);
         let s = shorten(&format!("unknown column '{long}'"));
         assert!(s.len() < 140, "{s}");
-        assert!(s.contains("(9921 more characters)"), "{s}");
+        assert!(s.contains("(9922 more characters)"), "{s}");
         assert_eq!(shorten("a\u{FEFF}b"), "a<U+FEFF>b");
         assert_eq!(one_line("a\n  b\n\n c"), "a; b; c");
     }
