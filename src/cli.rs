@@ -172,8 +172,8 @@ pub struct VehicleArgs {
     /// Times (s), comma-separated.
     #[arg(long, value_delimiter = ',', default_values_t = vec![0.0, 30.0, 60.0, 90.0])]
     pub at: Vec<f64>,
-    /// Axial specific force for the slosh frequencies (m/s^2, or ft/s^2 with --units us);
-    /// default the lift-off value T_sl / m0.
+    /// Axial specific force for the slosh frequencies (m/s^2, or ft/s^2 with --units us),
+    /// positive; default the lift-off value T_sl / m0.
     #[arg(long)]
     pub axial_accel: Option<f64>,
     /// Print the mode shapes at the stations at the first --at time instead.
@@ -235,10 +235,12 @@ pub struct ProfileArgs {
 pub struct GustArgs {
     /// The profile to add the gust to.
     pub profile: PathBuf,
-    /// Peak speed increment of the gust (m/s, or ft/s with --units us); negative for a lull.
+    /// Peak speed increment of the gust (m/s, or ft/s with --units us); negative for a lull;
+    /// within -150 to 150 m/s.
     #[arg(long, allow_hyphen_values = true)]
     pub amplitude: f64,
-    /// Thickness: the altitude span of the whole gust (m, or ft).
+    /// Thickness: the altitude span of the whole gust (m, or ft); at least 10 m, and the whole
+    /// gust between the surface and the profile's top.
     #[arg(long)]
     pub thickness: f64,
     /// Altitude of the gust's centre (m, or ft).

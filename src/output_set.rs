@@ -264,6 +264,17 @@ impl OutputSet {
     /// inside `out`): takes the lock, cleans dead runs' leftovers, creates the staging
     /// directory.
     pub fn begin(out: &Path, owned: &[&str]) -> Result<OutputSet> {
+        // a symbolic link to a directory: the directory it names is swapped, the link kept
+        let resolved;
+        let out = match std::fs::symlink_metadata(out) {
+            Ok(m) if m.file_type().is_symlink() => {
+                resolved = std::fs::canonicalize(out).map_err(|e| {
+                    Error::Input(format!("--out {}: a broken link: {e}", out.display()))
+                })?;
+                resolved.as_path()
+            }
+            _ => out,
+        };
         let (parent, name) = split(out)?;
         if let (Ok(cwd), Ok(canon)) = (std::env::current_dir(), std::fs::canonicalize(out)) {
             if cwd.starts_with(&canon) {

@@ -745,3 +745,33 @@ fn save_may_not_overwrite_another_output_of_the_run() {
     let r = lvwind_in(d.path(), ["run", "--out", ".", "--no-record"]);
     rejected(&r, &["--out"], "out is the current directory");
 }
+
+#[cfg(unix)]
+#[test]
+fn an_out_that_is_a_link_keeps_the_link_and_the_set_goes_where_it_points() {
+    let d = TempDir::new("link");
+    std::fs::create_dir(d.path().join("real")).unwrap();
+    std::fs::write(d.path().join("real/mine.txt"), "keep").unwrap();
+    std::os::unix::fs::symlink("real", d.path().join("o")).unwrap();
+    let args = [
+        "run",
+        "--calm",
+        "--no-compare",
+        "--time-limit",
+        "5",
+        "--no-record",
+        "--out",
+        "o",
+    ];
+    ok(lvwind_in(d.path(), args), "through a link");
+    assert!(std::fs::symlink_metadata(d.path().join("o"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(d.path().join("real/summary.json").is_file());
+    assert_eq!(
+        std::fs::read_to_string(d.path().join("real/mine.txt")).unwrap(),
+        "keep"
+    );
+    assert!(temporaries(d.path()).is_empty());
+}
