@@ -178,7 +178,11 @@ fn connect_without_a_viewer_times_out_naming_the_url_and_the_file_is_complete() 
     assert_eq!(r.code, Some(1), "{}", r.stderr);
     let line = one_line_error(&r, "connect");
     assert!(line.contains(&url), "{line}");
-    assert!(line.contains("--viewer-timeout"), "{line}");
+    // the SDK retries a refused connection: the time-out ends it (or a failed flush)
+    assert!(
+        line.contains("--viewer-timeout") || line.contains("flush failed"),
+        "{line}"
+    );
     assert!(took < 30.0, "took {took} s");
     // the file recording was written first, completely
     let entries = std::fs::read_dir(d.path().join("out"))
