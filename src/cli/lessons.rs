@@ -181,6 +181,7 @@ fn finish(
         },
         spawn: o.spawn,
         connect: o.connect.clone(),
+        ..Destinations::default()
     };
     if dest.is_empty() {
         return Ok(());

@@ -136,9 +136,9 @@ pub fn write_comparison(
     lesson: &Lesson,
     deflection_scale: f64,
 ) -> Result<(), RecordError> {
-    let Some(first) = cases.first() else {
+    if cases.is_empty() {
         return Err(RecordError::Options("a comparison needs a case".into()));
-    };
+    }
     if !(deflection_scale.is_finite() && deflection_scale >= 0.0) {
         return Err(RecordError::Options(format!(
             "the deflection scale must be finite and not negative: {deflection_scale}"
@@ -150,20 +150,42 @@ pub fn write_comparison(
             c.label
         )));
     }
-    write_stream(dest, &lesson.title, |rec| {
+    // owned copies: a viewer is fed from a thread of its own
+    let owned: Vec<(String, Vehicle, Option<WindProfile>, Trajectory)> = cases
+        .iter()
+        .map(|c| {
+            (
+                c.label.to_string(),
+                c.vehicle.clone(),
+                c.profile.cloned(),
+                c.flight.clone(),
+            )
+        })
+        .collect();
+    let lesson = lesson.clone();
+    write_stream(dest, &lesson.title.clone(), move |rec| {
+        let cases: Vec<CaseRecord<'_>> = owned
+            .iter()
+            .map(|(label, vehicle, profile, flight)| CaseRecord {
+                label,
+                vehicle,
+                profile: profile.as_ref(),
+                flight,
+            })
+            .collect();
         // the longest flight sets the time axes
         let longest = cases
             .iter()
             .map(|c| c.flight)
             .max_by(|a, b| last_time(a).total_cmp(&last_time(b)))
-            .unwrap_or(first.flight);
+            .expect("a case");
         send_layout(
             rec,
-            blueprint(cases, lesson, deflection_scale),
-            first.vehicle,
+            blueprint(&cases, &lesson, deflection_scale),
+            cases[0].vehicle,
             longest,
         )?;
-        log_comparison(rec, cases, lesson, deflection_scale)
+        log_comparison(rec, &cases, &lesson, deflection_scale)
     })
 }
 
