@@ -290,8 +290,9 @@ fn run_json_carries_the_layers_and_the_warnings_as_summary_json() {
     assert_eq!(printed, file);
     assert_eq!(printed["warnings"].as_array().unwrap().len(), 0);
     let l = &printed["layers"];
-    assert_eq!(l["reference"], "rigid");
-    assert_eq!(l["increment_column"], "increment (flex - rigid)");
+    // `lvwind run` flies the static-aeroelastic reference: the increments are dynamic
+    assert_eq!(l["reference"], "static-elastic");
+    assert_eq!(l["increment_column"], "dynamic increment (flex - static)");
     // trail E's Table I layer, 19,000-20,000 ft, crossed before the paper's 58 s peak
     let e = l["layers"]
         .as_array()

@@ -178,24 +178,6 @@ pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
     super::readers::load_sounding(path, &super::readers::LoadOptions::default()).map(|s| s.profile)
 }
 
-/// Loads an lvwind CSV profile file from `path` (no format detection).
-pub fn load_csv_profile(path: &Path) -> Result<WindProfile, ProfileError> {
-    let shown = path.display().to_string();
-    let text = crate::input::read_text(path).map_err(|e| ProfileError {
-        path: shown.clone(),
-        line: e.line,
-        message: e.message,
-    })?;
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    parse_profile(&text, &shown, &stem).map_err(|mut e| {
-        e.message = crate::input::shorten(&e.message);
-        e
-    })
-}
-
 /// Parses the text of a profile file; `path` is only used in messages and `default_name`
 /// names the profile when it has no `# name:` line.
 pub fn parse_profile(

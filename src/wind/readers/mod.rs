@@ -308,16 +308,12 @@ fn error(path: &str, location: Option<Location>, message: String) -> ProfileErro
 
 /// The text of a file's bytes, or an error naming the line of the first byte that is not UTF-8.
 pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError> {
-    String::from_utf8(bytes).map_err(|e| {
-        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
-            .iter()
-            .filter(|b| **b == b'\n')
-            .count() as u64;
-        ProfileError {
-            path: path.to_string(),
-            line: Some(line),
-            message: "the file is not UTF-8 text".into(),
-        }
+    // a UTF-8 byte-order mark is dropped; other encodings, NUL and control characters are
+    // named with their line and column ([`crate::input::decode_text`])
+    crate::input::decode_text(&bytes).map_err(|e| ProfileError {
+        path: path.to_string(),
+        line: e.line,
+        message: e.message,
     })
 }
 
@@ -328,10 +324,11 @@ pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError
 /// Every problem is a [`ProfileError`] naming the file and the line, record or variable.
 pub fn load_sounding(path: &Path, options: &LoadOptions) -> Result<Sounding, ProfileError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| ProfileError {
+    // regular files only, opened without blocking (a FIFO cannot hang a batch), size capped
+    let bytes = crate::input::read_bytes(path).map_err(|e| ProfileError {
         path: shown.clone(),
-        line: None,
-        message: format!("cannot read the file: {e}"),
+        line: e.line,
+        message: e.message,
     })?;
     let stem = path
         .file_stem()
@@ -384,7 +381,11 @@ pub fn read_sounding(
                 ));
             }
             let text = text_of(bytes, path)?;
-            let profile = super::format::parse_profile(&text, path, default_name)?;
+            let profile =
+                super::format::parse_profile(&text, path, default_name).map_err(|mut e| {
+                    e.message = crate::input::shorten(&e.message);
+                    e
+                })?;
             return Ok(csv_sounding(profile, path));
         }
         SoundingFormat::Wyoming => {
