@@ -180,10 +180,41 @@ mod tests {
     }
 
     #[test]
-    fn unit_dc_gain_within_limits() {
-        // the filter and actuator have unit static gain: a small step settles to itself
-        let (c, _) = settle(&params(), 0.01, 3.0);
-        assert!((c[3] - 0.01).abs() < 1e-6, "{}", c[3]);
+    fn filter_step_is_the_second_order_response_and_the_gain_is_one() {
+        // the shaping filter's unit step, analytically:
+        // 1 - exp(-z w t) (cos(wd t) + z / sqrt(1 - z^2) sin(wd t)), wd = w sqrt(1 - z^2)
+        let p = params();
+        let (w, z) = (p.filter_frequency_rad_s, p.filter_damping_ratio);
+        let wd = w * (1.0 - z * z).sqrt();
+        let step = 0.01;
+        let mut c = [0.0; CONTROL_STATES];
+        let dt = 1e-4;
+        let f = |c: &[f64; CONTROL_STATES]| {
+            let mut d = [0.0; CONTROL_STATES];
+            actuator_derivatives(&p, c, step, &mut d);
+            d
+        };
+        let mut worst: f64 = 0.0;
+        for k in 1..=20_000 {
+            let k1 = f(&c);
+            let add = |a: &[f64; CONTROL_STATES],
+                       b: &[f64; CONTROL_STATES],
+                       h: f64|
+             -> [f64; CONTROL_STATES] { std::array::from_fn(|i| a[i] + h * b[i]) };
+            let k2 = f(&add(&c, &k1, 0.5 * dt));
+            let k3 = f(&add(&c, &k2, 0.5 * dt));
+            let k4 = f(&add(&c, &k3, dt));
+            for i in 0..CONTROL_STATES {
+                c[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            let t = k as f64 * dt;
+            let want = 1.0
+                - (-z * w * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin());
+            worst = worst.max((c[0] / step - want).abs());
+        }
+        assert!(worst < 1e-8, "filter step off by {worst:e}");
+        // after 2 s the gimbal has settled on the command: unit static gain
+        assert!((c[3] / step - 1.0).abs() < 1e-6, "{}", c[3] / step);
     }
 
     #[test]

@@ -124,6 +124,13 @@ pub struct ModelOptions {
     /// Axial specific force used for the slosh springs when thrust is off (m/s^2); `None`
     /// uses the actual one. For verification only.
     pub slosh_accel_override: Option<f64>,
+    /// P-delta: the axial loads (axial inertia of every mass, drag on the nose cone) acting
+    /// at the elastic deflection, in the pitch and modal equations: the drag's moment
+    /// D u_D about the CG, and the geometric stiffness G_il = int P phi_i' phi_l' ds of
+    /// the compression P(s) on the modes (`pdelta`), with the slosh masses' axial loads
+    /// taken at their offset xi_k from the deflected tank. Off: the modal equations carry
+    /// only the thrust at the gimbal and the couples m_k a_x y_k, as before.
+    pub p_delta: bool,
 }
 
 impl Default for ModelOptions {
@@ -140,6 +147,7 @@ impl Default for ModelOptions {
             control: true,
             vacuum: false,
             slosh_accel_override: None,
+            p_delta: true,
         }
     }
 }
@@ -591,11 +599,33 @@ impl<'a> Model<'a> {
             a[(3 + i, 3 + i)] += p.gen_mass[i];
         }
 
+        // P-delta: the drag at the cone's elastic deflection u_D, and the geometric stiffness
+        let mut drag_moment = 0.0;
+        let mut geometric = [[0.0; MAX_MODES]; MAX_MODES];
+        if self.options.p_delta && n > 0 {
+            for i in 0..n {
+                drag_moment += drag * q(i) * lerp(sa.aero[0].f[i][0], sb.aero[0].f[i][0], f);
+            }
+            let mut slosh_loads = [(0.0, 0.0); MAX_TANKS];
+            for k in 0..v.tanks.len() {
+                slosh_loads[k] = (p.slosh_station[k], p.slosh_mass[k]);
+            }
+            geometric = crate::pdelta::geometric_stiffness(
+                v,
+                sa,
+                sb,
+                f,
+                n,
+                (ax, drag),
+                &slosh_loads[..v.tanks.len()],
+            );
+        }
+
         let fx = thrust * cps - drag - m * g * sth;
         let fy = thrust_lateral + normal - m * g * cth;
         rhs[0] = fx + m * thd * vv + 2.0 * thd * s1d;
         rhs[1] = fy - thd * (m * u - thd * s1);
-        rhs[2] = moment + thrust_moment + g * sth * s1 - thd * j2d - thd * s1 * vv;
+        rhs[2] = moment + thrust_moment + g * sth * s1 - thd * j2d - thd * s1 * vv + drag_moment;
         for i in 0..n {
             let (wi, zi, mi) = (p.omega[i], p.zeta[i], p.gen_mass[i]);
             let mut sum_phi = 0.0;
@@ -612,6 +642,21 @@ impl<'a> Model<'a> {
                 - mi * (2.0 * zi * wi * qd(i) + wi * wi * q(i))
                 - u * thd * sum_phi
                 + thd * thd * (mi * q(i) + sum_phi_y);
+            if self.options.p_delta {
+                // the compression through the bent beam; the slosh masses' axial loads at
+                // their offset from the deflected tank, xi_k (not y_k): their part at the
+                // tank's deflection is in the compression
+                for l in 0..n {
+                    rhs[3 + i] += geometric[i][l] * q(l);
+                }
+                for k in 0..ns {
+                    let mut uk = 0.0;
+                    for l in 0..n {
+                        uk += p.slosh_phi[k][l] * q(l);
+                    }
+                    rhs[3 + i] -= p.slosh_slope[k][i] * p.slosh_mass[k] * ax * uk;
+                }
+            }
         }
         for k in 0..ns {
             let mk = p.slosh_mass[k];
@@ -871,5 +916,31 @@ mod tests {
         // thrust at this altitude: T_vac - p A_e
         let p = crate::atmosphere::state(8000.0).unwrap().pressure_pa;
         close(ev.thrust_n, veh.propulsion.thrust(p), "thrust");
+    }
+    #[test]
+    fn rigid_normal_force_and_moment_are_the_slender_body_values() {
+        // Independent of the grid and the influence coefficients: a rigid body at alpha_t
+        // carries N = q S (C_cone + C_cyl) alpha_t, the cone's part at its area centroid
+        // (2/3 of the cone length behind the tip), the cylinder's at its middle.
+        let veh = Vehicle::default_booster();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let x = flying_state(&model, 1.0, 300.0, 12.0);
+        let mut dx = vec![0.0; x.len()];
+        let ev = model.evaluate(T, &x, &mut dx);
+        let qs = ev.dynamic_pressure_pa * veh.reference_area_m2();
+        let (c_cone, c_cyl) = (ev.normal_force_slopes[0], ev.normal_force_slopes[1]);
+        let alpha = ev.alpha_total_rad;
+        assert!((alpha - (-12.0f64).atan2(300.0)).abs() < 1e-15);
+        let n = qs * (c_cone + c_cyl) * alpha;
+        assert!((ev.normal_force_n / n - 1.0).abs() < 1e-12, "{} vs {n}", ev.normal_force_n);
+        let l = veh.length_m;
+        let c0 = veh.aero.cone_base_station_m;
+        let xcg = ev.props.cg_m;
+        let m = qs * alpha * (c_cone * (l - 2.0 / 3.0 * (l - c0) - xcg) + c_cyl * (0.5 * c0 - xcg));
+        assert!(
+            (ev.aerodynamic_moment_n_m / m - 1.0).abs() < 1e-3,
+            "moment {} vs {m}",
+            ev.aerodynamic_moment_n_m
+        );
     }
 }

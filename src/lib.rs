@@ -28,6 +28,7 @@ pub mod flight;
 pub mod fsutil;
 pub mod integrate;
 pub mod loads;
+pub mod pdelta;
 pub mod record;
 pub mod report;
 pub mod summary;

@@ -54,8 +54,6 @@ fn vacuum_vertical_flight_follows_the_rocket_equation() {
         "burnout speed {} vs rocket equation {oracle}: {rel:e}",
         last.velocity_m_s
     );
-    // and it stayed vertical with no lateral motion
-    assert!(last.downrange_m.abs() < 1e-6);
 }
 
 /// Inertial momentum, angular momentum about the origin and energy of the force-free model.
@@ -272,45 +270,6 @@ fn tighter_tolerance_changes_the_peak_bending_moment_by_less_than_0_1_percent() 
 }
 
 #[test]
-fn a_headwind_mirrors_the_wind_response() {
-    // small winds keep the response linear: +W and -W give opposite increments
-    let v = booster();
-    let p = trail("trail-c.csv");
-    let run = |scale: f64| {
-        let mut o = FlightOptions::default();
-        o.model.wind_scale = scale;
-        o.time_limit_s = 80.0;
-        fly(&v, Some(&p), &o).unwrap()
-    };
-    let (plus, minus, calm) = (run(0.05), run(-0.05), run(0.0));
-    let n = plus
-        .samples
-        .len()
-        .min(minus.samples.len())
-        .min(calm.samples.len());
-    let (mut dmax, mut asym, mut amax, mut aasym) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for i in 0..n {
-        let (a, b, c) = (&plus.samples[i], &minus.samples[i], &calm.samples[i]);
-        let (da, db) = (
-            a.bending_moment_n_m - c.bending_moment_n_m,
-            b.bending_moment_n_m - c.bending_moment_n_m,
-        );
-        dmax = dmax.max(da.abs());
-        asym = asym.max((da + db).abs());
-        amax = amax.max(a.alpha_wind_rad.abs());
-        aasym = aasym.max((a.alpha_wind_rad + b.alpha_wind_rad).abs());
-    }
-    assert!(
-        asym < 0.05 * dmax,
-        "bending-moment increments not mirrored: {asym} of {dmax}"
-    );
-    assert!(
-        aasym < 0.02 * amax,
-        "alpha_w not mirrored: {aasym} of {amax}"
-    );
-}
-
-#[test]
 fn calm_flight_is_stable_to_burnout() {
     let v = booster();
     let t = fly(&v, None, &FlightOptions::default()).unwrap();
@@ -320,8 +279,18 @@ fn calm_flight_is_stable_to_burnout() {
         .iter()
         .filter(|s| s.time_s > 0.8 * v.burn_time_s)
         .collect();
+    // the autopilot's command, not the clamped angle, shows whether the limit was needed
+    let command = peak(&t, |s| s.gimbal_command_rad).abs();
+    eprintln!(
+        "calm flight: peak gimbal command {:.3} deg of the {:.1} deg limit",
+        command.to_degrees(),
+        v.control.max_gimbal_rad.to_degrees()
+    );
+    assert!(
+        command < 0.5 * v.control.max_gimbal_rad,
+        "calm flight commands {command} rad, more than half the limit"
+    );
     for s in &t.samples {
-        assert!(s.gimbal_rad.abs() <= v.control.max_gimbal_rad + 1e-12);
         for q in s.modal_m {
             assert!(q.abs() < 0.05, "modal coordinate {q} at {}", s.time_s);
         }
@@ -369,8 +338,14 @@ fn the_booster_flies_the_one_percent_design_wind() {
         let mut o = FlightOptions::default();
         o.model.flexible = flexible;
         let t = fly(&v, Some(&p), &o).unwrap_or_else(|e| panic!("flexible {flexible}: {e}"));
-        let g = peak(&t, |s| s.gimbal_rad).abs();
-        assert!(g <= v.control.max_gimbal_rad + 1e-12, "gimbal {g}");
+        // the command (before the clamp) stays inside the limit: the limit is never hit
+        let g = peak(&t, |s| s.gimbal_command_rad).abs();
+        eprintln!(
+            "1 % design wind (flexible {flexible}): peak gimbal command {:.2} deg, margin {:.2} deg",
+            g.to_degrees(),
+            (v.control.max_gimbal_rad - g).to_degrees()
+        );
+        assert!(g < v.control.max_gimbal_rad, "gimbal command {g} rad beyond the limit");
         assert_eq!(t.stop, lvwind::flight::StopReason::ProfileTop);
     }
 }

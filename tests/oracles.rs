@@ -1,0 +1,752 @@
+//! Verification that can fail: each test states a law the equations must obey and checks
+//! the program against it with an oracle computed here, independently of the program's
+//! own intermediate values.
+//!
+//! - free-end balance: the loads summed from the nose vanish at the gimbal once the thrust
+//!   is applied where it acts (and nothing is left at the nose tip), rigid and flexible;
+//! - power balance: along a flight with every force on, the mechanical energy changes at the
+//!   rate the forces work, in total and for the elastic and slosh motion alone;
+//! - free decay: a small modal or slosh deflection at a frozen time oscillates at the
+//!   frequency and decays at the damping ratio that the modal analysis and the
+//!   spring-mass analog (with the body's reaction and the thrust) predict;
+//! - the shaping filter and actuator answer a step as their transfer functions do
+//!   (scipy.signal as the oracle).
+//!
+//! `docs/verification.md` lists the figures and the mutations each test catches.
+
+use lvwind::dynamics::{properties, Gravity, Model, ModelOptions, StateLayout};
+use lvwind::integrate::{Integrator, Tolerances};
+use lvwind::loads::bending_moments;
+use lvwind::vehicle::Vehicle;
+use lvwind::wind::{load_profile, WindProfile};
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn trail(name: &str) -> WindProfile {
+    load_profile(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("profiles")
+            .join(name),
+    )
+    .unwrap()
+}
+
+fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + f * (b - a)
+}
+
+/// The states of `model` at the times `times` (increasing, after the vertical rise), flown
+/// from lift-off with the flight's tolerances.
+fn states_at(model: &Model, times: &[f64]) -> Vec<(f64, Vec<f64>)> {
+    let tol = Tolerances {
+        relative: 1e-7,
+        absolute: model.state_scales().iter().map(|s| s * 1e-7).collect(),
+        min_step_s: 1e-8,
+        max_step_s: 0.05,
+    };
+    let mut it = Integrator::new(model.layout.len(), tol, 1e-3);
+    let mut x = model.initial_state();
+    let mut t = 0.0;
+    // the pitch program has a corner at the end of the vertical rise: land on it
+    it.advance_to(model, &mut t, &mut x, model.vehicle.control.vertical_until_s)
+        .unwrap();
+    times
+        .iter()
+        .map(|&tt| {
+            it.advance_to(model, &mut t, &mut x, tt).unwrap();
+            (t, x.clone())
+        })
+        .collect()
+}
+
+/// Sample times along the flight through a trail: every 0.5 s from 16 s to 84 s, off the
+/// snapshot times (every 5 s), where the interpolated properties have corners.
+fn flight_times() -> Vec<f64> {
+    (0..137).map(|k| 16.25 + 0.5 * k as f64).collect()
+}
+
+// ---------------------------------------------------------------------------------------
+// Free-end balance
+
+/// Worst free-end residuals along the flight through trail E: (|BM(0)| / peak |BM|,
+/// |V(0) - T sin psi| / peak |V|, the largest |BM| or |V| at the nose tip / the peaks).
+fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
+    let v = Vehicle::default_booster();
+    let p = trail("trail-e.csv");
+    let opts = ModelOptions {
+        flexible,
+        ..ModelOptions::default()
+    };
+    let model = Model::new(&v, Some(&p), opts);
+    let (mut pk_m, mut pk_v, mut m0, mut v0, mut tip) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut dx = vec![0.0; model.layout.len()];
+    for (t, x) in states_at(&model, &flight_times()) {
+        let ev = model.evaluate(t, &x, &mut dx);
+        let bm = bending_moments(&model, &ev, &x);
+        let (m, s) = (&bm.force_summation_n_m, &bm.shear_force_n);
+        pk_m = m.iter().fold(pk_m, |a, b| a.max(b.abs()));
+        pk_v = s.iter().fold(pk_v, |a, b| a.max(b.abs()));
+        // the thrust at the gimbal, T (cos psi, -sin psi): its lateral part closes the shear
+        m0 = m0.max(m[0].abs());
+        v0 = v0.max((s[0] + ev.thrust_lateral_n).abs());
+        tip = tip.max(m.last().unwrap().abs()).max(s.last().unwrap().abs());
+    }
+    eprintln!(
+        "free ends ({}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N",
+        if flexible { "flexible" } else { "rigid" },
+        m0,
+        v0
+    );
+    (m0 / pk_m, v0 / pk_v, tip / pk_m.min(pk_v))
+}
+
+#[test]
+fn loads_balance_at_both_free_ends_in_flexible_flight() {
+    let (m0, v0, tip) = free_end_residuals(true);
+    assert!(m0 < 0.01, "flexible: BM at the gimbal is {:.2} % of the peak", 100.0 * m0);
+    assert!(v0 < 0.01, "flexible: shear at the gimbal less the lateral thrust is {:.2} % of the peak", 100.0 * v0);
+    assert!(tip == 0.0, "flexible: load at the nose tip {tip:e}");
+}
+
+#[test]
+fn loads_balance_at_both_free_ends_in_rigid_flight() {
+    let (m0, v0, tip) = free_end_residuals(false);
+    assert!(m0 < 0.01, "rigid: BM at the gimbal is {:.2} % of the peak", 100.0 * m0);
+    assert!(v0 < 0.01, "rigid: shear at the gimbal less the lateral thrust is {:.2} % of the peak", 100.0 * v0);
+    assert!(tip == 0.0, "rigid: load at the nose tip {tip:e}");
+}
+
+// ---------------------------------------------------------------------------------------
+// Power balance
+
+/// The mechanical energy of the flight state, (total, elastic and slosh): the kinetic
+/// energy of every modelled mass point from its velocity (body-axis components, P at the
+/// CG, modes orthogonal to the rigid motions) plus the modal strain energy; and the part
+/// that moves relative to the body: 1/2 M_i q_i'^2 + 1/2 M_i w_i^2 q_i^2 + 1/2 m_k y_k'^2.
+fn energies(model: &Model, t: f64, x: &[f64]) -> (f64, f64) {
+    let v = model.vehicle;
+    let lay = model.layout;
+    let (p, _, _) = properties(v, t.min(v.burn_time_s));
+    let (u, vv, thd) = (x[StateLayout::U], x[StateLayout::V], x[StateLayout::THETA_DOT]);
+    let (mut s1, mut s1d, mut j2, mut cross, mut elastic) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..lay.modes {
+        let (q, qd) = (x[lay.q(i)], x[lay.q_dot(i)]);
+        j2 += p.gen_mass[i] * q * q;
+        elastic += 0.5 * p.gen_mass[i] * (qd * qd + p.omega[i] * p.omega[i] * q * q);
+    }
+    for k in 0..lay.slosh {
+        let mk = p.slosh_mass[k];
+        let dk = p.slosh_station[k] - p.cg_m;
+        let (mut y, mut yd) = (x[lay.xi(k)], x[lay.xi_dot(k)]);
+        for i in 0..lay.modes {
+            y += p.slosh_phi[k][i] * x[lay.q(i)];
+            yd += p.slosh_phi[k][i] * x[lay.q_dot(i)];
+        }
+        s1 += mk * y;
+        s1d += mk * yd;
+        j2 += mk * y * y;
+        cross += thd * mk * dk * yd;
+        elastic += 0.5 * mk * yd * yd;
+    }
+    let m = p.mass_kg;
+    let total = 0.5 * m * (u * u + vv * vv) - u * thd * s1 + vv * s1d + cross
+        + 0.5 * thd * thd * (p.inertia_kg_m2 + j2)
+        + elastic;
+    (total, elastic)
+}
+
+/// The power of every force on the flight state (t, x), each from its own force and the
+/// velocity of the point it acts on: (total, on the elastic and slosh motion relative to
+/// the body, the sum of the magnitudes of the terms of each).
+fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) {
+    let v = model.vehicle;
+    let lay = model.layout;
+    let (n, ns) = (lay.modes, lay.slosh);
+    let tp = t.min(v.burn_time_s);
+    let (p, sa, sb) = properties(v, tp);
+    let f = p.weight;
+    let mut scratch = vec![0.0; x.len()];
+    let ev = model.evaluate(t, x, &mut scratch);
+    let (u, vv, th, thd) = (
+        x[StateLayout::U],
+        x[StateLayout::V],
+        x[StateLayout::THETA],
+        x[StateLayout::THETA_DOT],
+    );
+    let (sth, cth) = th.sin_cos();
+    let xcg = p.cg_m;
+    let q = |i: usize| x[lay.q(i)];
+    let qd = |i: usize| x[lay.q_dot(i)];
+    let mut total = Vec::new();
+    let mut rel = Vec::new();
+
+    // thrust T (cos psi, -sin psi) at the gimbal, at (-x_cg, u_g) from P
+    let (ug, ugd) = (0..n).fold((0.0, 0.0), |a, i| {
+        (a.0 + p.gimbal[i][0] * q(i), a.1 + p.gimbal[i][0] * qd(i))
+    });
+    let (tx, ty) = (
+        ev.thrust_n * ev.thrust_angle_rad.cos(),
+        -ev.thrust_n * ev.thrust_angle_rad.sin(),
+    );
+    total.push(tx * (u - thd * ug) + ty * (vv - thd * xcg + ugd));
+    rel.push(ty * ugd);
+
+    // aerodynamic normal force n_j at each segment (segment sums, not the influence
+    // coefficients), drag spread over the cone at the elastic deflection
+    let g = &v.grid;
+    let qs = ev.dynamic_pressure_pa * v.reference_area_m2();
+    let va = ev.airspeed_m_s;
+    let (mut p_aero, mut p_aero_rel, mut p_drag) = (0.0, 0.0, 0.0);
+    for j in 0..g.len() {
+        let s = g.mids[j];
+        let (mut uj, mut ujd, mut sj) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            uj += lerp(sa.phi_mid[i][j], sb.phi_mid[i][j], f) * q(i);
+            ujd += lerp(sa.phi_mid[i][j], sb.phi_mid[i][j], f) * qd(i);
+            sj += lerp(sa.slope_mid[i][j], sb.slope_mid[i][j], f) * q(i);
+        }
+        let alpha = ev.alpha_total_rad + sj - (thd * (s - xcg) + ujd) / va;
+        let nj = qs
+            * (ev.normal_force_slopes[0] * g.cone_weight[j]
+                + ev.normal_force_slopes[1] * g.cylinder_weight[j])
+            * alpha;
+        p_aero += nj * (vv + thd * (s - xcg) + ujd);
+        p_aero_rel += nj * ujd;
+        p_drag += -ev.drag_n * g.cone_weight[j] * (u - thd * uj);
+    }
+    total.push(p_aero);
+    total.push(p_drag);
+    rel.push(p_aero_rel);
+
+    // gravity on all the mass: -g d/dt (m Z + cos(theta) S1) at fixed mass
+    let (mut s1, mut s1d) = (0.0, 0.0);
+    let mut y = [0.0; 4];
+    let mut yd = [0.0; 4];
+    for k in 0..ns {
+        y[k] = x[lay.xi(k)];
+        yd[k] = x[lay.xi_dot(k)];
+        for i in 0..n {
+            y[k] += p.slosh_phi[k][i] * q(i);
+            yd[k] += p.slosh_phi[k][i] * qd(i);
+        }
+        s1 += p.slosh_mass[k] * y[k];
+        s1d += p.slosh_mass[k] * yd[k];
+    }
+    let gr = ev.gravity_m_s2;
+    total.push(-gr * (p.mass_kg * (u * sth + vv * cth) - sth * thd * s1 + cth * s1d));
+
+    // structural damping of the modes
+    let damp: f64 = (0..n)
+        .map(|i| -2.0 * p.zeta[i] * p.omega[i] * p.gen_mass[i] * qd(i) * qd(i))
+        .sum();
+    total.push(damp);
+    rel.push(damp);
+
+    // slosh: spring w_k^2 = (w^2/a_x) a_x and damper 2 z w m_k on xi_k
+    let ax = ev.axial_specific_force_m_s2;
+    for k in 0..ns {
+        let mk = p.slosh_mass[k];
+        let w2 = p.slosh_fsq[k] * ax.max(0.0);
+        let (xi, xid) = (x[lay.xi(k)], x[lay.xi_dot(k)]);
+        let ps = -mk * w2 * xi * xid - 2.0 * p.slosh_zeta[k] * w2.sqrt() * mk * xid * xid;
+        total.push(ps);
+        rel.push(ps);
+    }
+
+    // the slosh masses' axial loads at their offset from the deflected tank: the couple
+    // m_k a_x xi_k on the beam at s_k (it turns with the slope there)
+    let mut p_couple = 0.0;
+    for k in 0..ns {
+        for i in 0..n {
+            p_couple += p.slosh_slope[k][i] * p.slosh_mass[k] * ax * x[lay.xi(k)] * qd(i);
+        }
+    }
+    total.push(p_couple);
+    rel.push(p_couple);
+
+    // the compression P(s) through the bending slope: int P u' u'' ds (P-delta), P(s) the
+    // axial load of every mass forward of s and the drag forward of s
+    let mut p_geo = 0.0;
+    if model.options.p_delta {
+        for j in 0..g.len() {
+            let mid = g.mids[j];
+            let mut ahead = 0.0;
+            let mut drag_ahead = 0.0;
+            for jj in 0..g.len() {
+                let w = if jj > j {
+                    1.0
+                } else if jj == j {
+                    0.5
+                } else {
+                    0.0
+                };
+                ahead += w * lerp(sa.segment_mass_kg[jj], sb.segment_mass_kg[jj], f);
+                drag_ahead += w * g.cone_weight[jj];
+            }
+            ahead += v
+                .point_masses
+                .iter()
+                .filter(|pm| pm.station_m > mid)
+                .map(|pm| pm.mass_kg)
+                .sum::<f64>();
+            for k in 0..v.tanks.len() {
+                if p.slosh_station[k] > mid {
+                    ahead += p.slosh_mass[k];
+                }
+            }
+            let compression = ax * ahead + ev.drag_n * drag_ahead;
+            let (mut sl, mut sld) = (0.0, 0.0);
+            for i in 0..n {
+                let ph = lerp(sa.slope_mid[i][j], sb.slope_mid[i][j], f);
+                sl += ph * q(i);
+                sld += ph * qd(i);
+            }
+            p_geo += compression * sl * sld * (g.edges[j + 1] - g.edges[j]);
+        }
+    }
+    total.push(p_geo);
+    rel.push(p_geo);
+
+    // the body's motion working on the elastic and slosh masses (the frame's lateral
+    // acceleration and gravity on the slosh masses, the centrifugal load on the modes)
+    let (vdot, thdd) = (dx[StateLayout::V], dx[StateLayout::THETA_DOT]);
+    for k in 0..ns {
+        let dk = p.slosh_station[k] - xcg;
+        let frame = vdot + thd * u + thdd * dk - thd * thd * y[k] + gr * cth;
+        rel.push(-p.slosh_mass[k] * yd[k] * frame);
+    }
+    rel.push(thd * thd * (0..n).map(|i| p.gen_mass[i] * q(i) * qd(i)).sum::<f64>());
+
+    let sum = |a: &[f64]| [a.iter().sum::<f64>(), a.iter().map(|x| x.abs()).sum::<f64>()];
+    (sum(&total), sum(&rel))
+}
+
+/// The rate of change of the energies along the flow at fixed time: the directional
+/// derivative of `energies` along dx (central difference; the elastic energy is quadratic,
+/// so that one is exact to round-off).
+fn energy_rates(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> (f64, f64) {
+    let h = 1e-4;
+    let shifted = |s: f64| -> Vec<f64> { x.iter().zip(dx).map(|(a, b)| a + s * h * b).collect() };
+    let (a, b) = (energies(model, t, &shifted(1.0)), energies(model, t, &shifted(-1.0)));
+    ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h))
+}
+
+/// Worst power-balance residuals along the flight through `profile` (total, elastic), each
+/// relative to the sum of the magnitudes of its power terms at that instant; and the
+/// largest mass-flow power (the explicit rate of the energy at a fixed state) relative to
+/// the thrust's power.
+fn power_balance(v: &Vehicle, profile: &str, times: &[f64]) -> (f64, f64, f64) {
+    let p = trail(profile);
+    let model = Model::new(v, Some(&p), ModelOptions::default());
+    let mut dx = vec![0.0; model.layout.len()];
+    let (mut worst_total, mut worst_rel, mut flow) = (0.0f64, 0.0f64, 0.0f64);
+    for (t, x) in states_at(&model, times) {
+        model.evaluate(t, &x, &mut dx);
+        let (de, de_rel) = energy_rates(&model, t, &x, &dx);
+        let (pt, pr) = powers(&model, t, &x, &dx);
+        worst_total = worst_total.max((de - pt[0]).abs() / pt[1]);
+        worst_rel = worst_rel.max((de_rel - pr[0]).abs() / pr[1]);
+        if std::env::var("LVWIND_DEBUG").is_ok() {
+            eprintln!("{t:.2}: total {:.3e} of {:.3e}; elastic {:.3e} of {:.3e} (de {:.4e} p {:.4e})", de - pt[0], pt[1], de_rel - pr[0], pr[1], de_rel, pr[0]);
+        }
+        // the mass-flow term: dE/dt = (forces' power) + dE/dt at fixed state (off the
+        // snapshot times, where the interpolated properties have corners)
+        if (t / v.snapshot_interval_s).fract().abs() < 1e-9 {
+            continue;
+        }
+        let h = 1e-3;
+        let et = (energies(&model, t + h, &x).0 - energies(&model, t - h, &x).0) / (2.0 * h);
+        flow = flow.max(et.abs() / pt[1]);
+    }
+    eprintln!(
+        "power balance through {profile}: total {worst_total:.2e}, elastic and slosh {worst_rel:.2e} (of the sum of |terms|); mass-flow power up to {flow:.2e} of it"
+    );
+    (worst_total, worst_rel, flow)
+}
+
+#[test]
+fn energy_changes_at_the_power_of_the_forces_along_a_flight() {
+    let v = Vehicle::default_booster();
+    // between snapshots: the derivative interpolates the aerodynamic influence coefficients
+    // (products of mode values) linearly, the oracle the mode values themselves, which
+    // differ by f (1 - f) of the products' changes over 5 s: a few 1e-7 of the elastic power
+    let (total, elastic, flow) = power_balance(&v, "trail-e.csv", &flight_times());
+    assert!(total < 1e-8, "total energy rate off by {total:e} of the power terms");
+    assert!(elastic < 1e-5, "elastic and slosh energy rate off by {elastic:e} of the power terms");
+    // the mass flow changes the energy too, as derived in docs/equations.md: it is not zero
+    assert!(flow > 1e-4, "mass-flow power {flow:e}");
+    // at the snapshot times nothing is interpolated: the balance holds to round-off
+    let snapshots: Vec<f64> = (4..=16).map(|k| 5.0 * k as f64).collect();
+    let (total, elastic, _) = power_balance(&v, "trail-e.csv", &snapshots);
+    assert!(total < 1e-9, "at the snapshots: total energy rate off by {total:e}");
+    assert!(elastic < 1e-9, "at the snapshots: elastic and slosh energy rate off by {elastic:e}");
+}
+
+// ---------------------------------------------------------------------------------------
+// Free decay
+
+/// The booster with its properties frozen at the snapshot at `t` (s).
+fn frozen_at(t: f64) -> Vehicle {
+    let mut v = Vehicle::default_booster();
+    let s = v
+        .snapshots
+        .iter()
+        .find(|s| s.time_s == t)
+        .expect("a snapshot at that time")
+        .clone();
+    v.snapshots = vec![s];
+    v
+}
+
+/// Peaks of a sampled signal (time, value), refined by a parabola through each local
+/// maximum and its neighbours.
+fn peaks(ts: &[f64], ys: &[f64]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for i in 1..ys.len() - 1 {
+        if ys[i] > ys[i - 1] && ys[i] >= ys[i + 1] && ys[i] > 0.0 {
+            let (a, b, c) = (ys[i - 1], ys[i], ys[i + 1]);
+            let d = 0.5 * (a - c) / (a - 2.0 * b + c);
+            let h = ts[i + 1] - ts[i];
+            out.push((ts[i] + d * h, b - 0.25 * (a - c) * d));
+        }
+    }
+    out
+}
+
+/// Damping ratio and undamped natural frequency (rad/s) from the peaks of a free decay:
+/// the logarithmic decrement over the peaks and the mean period.
+fn decay_fit(pk: &[(f64, f64)]) -> (f64, f64) {
+    let n = (pk.len() - 1) as f64;
+    let period = (pk.last().unwrap().0 - pk[0].0) / n;
+    let delta = (pk[0].1 / pk.last().unwrap().1).ln() / n;
+    let zeta = delta / (4.0 * PI * PI + delta * delta).sqrt();
+    (zeta, 2.0 * PI / period / (1.0 - zeta * zeta).sqrt())
+}
+
+/// Integrates `model` from `x` for `duration` s, sampling `index` of the state every `dt`.
+fn record(model: &Model, mut x: Vec<f64>, index: usize, duration: f64, dt: f64) -> (Vec<f64>, Vec<f64>) {
+    let tol = Tolerances {
+        relative: 1e-10,
+        absolute: model.state_scales().iter().map(|s| s * 1e-10).collect(),
+        min_step_s: 1e-9,
+        max_step_s: dt,
+    };
+    let mut it = Integrator::new(model.layout.len(), tol, 1e-4);
+    let mut t = 0.0;
+    let (mut ts, mut ys) = (vec![0.0], vec![x[index]]);
+    let steps = (duration / dt).round() as usize;
+    for k in 1..=steps {
+        it.advance_to(model, &mut t, &mut x, k as f64 * dt).unwrap();
+        ts.push(t);
+        ys.push(x[index]);
+    }
+    (ts, ys)
+}
+
+#[test]
+fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
+    // Structure alone at 60 s (no air, thrust, gravity, control; slosh frozen): each mode
+    // is a damped oscillator with the modal analysis's frequency and the input damping.
+    let v = frozen_at(60.0);
+    let opts = ModelOptions {
+        slosh: false,
+        gravity: Gravity::Off,
+        aerodynamics: false,
+        thrust: false,
+        control: false,
+        vacuum: true,
+        ..ModelOptions::default()
+    };
+    let model = Model::new(&v, None, opts);
+    let lay = model.layout;
+    let snap = &v.snapshots[0];
+    for i in 0..lay.modes {
+        let w = snap.frequency_rad_s[i];
+        let mut x = model.initial_state();
+        x[lay.q(i)] = 0.01;
+        let period = 2.0 * PI / w;
+        let (ts, ys) = record(&model, x, lay.q(i), 12.0 * period, period / 400.0);
+        let (zeta, wn) = decay_fit(&peaks(&ts, &ys));
+        let z0 = v.modal_damping[i];
+        eprintln!(
+            "mode {}: damping {zeta:.5} (input {z0}), {:.4} Hz (modal analysis {:.4} Hz)",
+            i + 1,
+            wn / (2.0 * PI),
+            w / (2.0 * PI)
+        );
+        assert!((zeta / z0 - 1.0).abs() < 0.02, "mode {}: damping ratio {zeta} vs {z0}", i + 1);
+        assert!((wn / w - 1.0).abs() < 0.02, "mode {}: frequency {wn} vs {w} rad/s", i + 1);
+    }
+}
+
+/// The coupled slosh modes of the two tanks on the free rigid body under the axial
+/// specific force `ax`: with the lateral and pitch reactions eliminated, M xi'' + C xi' +
+/// K xi = 0, M_kl = m_k delta_kl - m_k m_l / m - m_k d_k m_l d_l / I, K_kl = k_k delta_kl +
+/// m_k d_k a_x m_l / I (the slosh masses' axial inertia at their offsets turns the body),
+/// C = diag(2 z_k w_k m_k). Returns, for each mode, (undamped frequency rad/s, damping
+/// ratio, eigenvector of the undamped problem), from the eigenvalues of the first-order
+/// system.
+fn slosh_modes(v: &Vehicle, ax: f64) -> Vec<(f64, f64, [f64; 2])> {
+    use nalgebra::{Matrix2, Matrix4};
+    let s = &v.snapshots[0];
+    let (m, i0, xcg) = (s.mass.mass_kg, s.mass.pitch_inertia_kg_m2, s.mass.cg_station_m);
+    let mk = [s.slosh[0].mass_kg, s.slosh[1].mass_kg];
+    let dk = [s.slosh[0].station_m - xcg, s.slosh[1].station_m - xcg];
+    let kk = [
+        mk[0] * s.slosh[0].frequency_squared_per_accel * ax,
+        mk[1] * s.slosh[1].frequency_squared_per_accel * ax,
+    ];
+    let mass = Matrix2::from_fn(|a, b| {
+        (if a == b { mk[a] } else { 0.0 }) - mk[a] * mk[b] / m - mk[a] * dk[a] * mk[b] * dk[b] / i0
+    });
+    let stiff = Matrix2::from_fn(|a, b| (if a == b { kk[a] } else { 0.0 }) + mk[a] * dk[a] * ax * mk[b] / i0);
+    let damp = Matrix2::from_fn(|a, b| {
+        if a == b {
+            2.0 * s.slosh[a].damping_ratio * (kk[a] / mk[a]).sqrt() * mk[a]
+        } else {
+            0.0
+        }
+    });
+    let minv = mass.try_inverse().unwrap();
+    let (mk_, mc) = (minv * stiff, minv * damp);
+    let sys = Matrix4::from_fn(|r, c| match (r < 2, c < 2) {
+        (true, true) => 0.0,
+        (true, false) => {
+            if c - 2 == r {
+                1.0
+            } else {
+                0.0
+            }
+        }
+        (false, true) => -mk_[(r - 2, c)],
+        (false, false) => -mc[(r - 2, c - 2)],
+    });
+    let ev = sys.complex_eigenvalues();
+    // undamped problem for the mode shapes: eigenvalues of M^-1 K
+    let (a, b, c, d) = (mk_[(0, 0)], mk_[(0, 1)], mk_[(1, 0)], mk_[(1, 1)]);
+    let tr = a + d;
+    let disc = ((a - d) * (a - d) + 4.0 * b * c).sqrt();
+    let mut out = Vec::new();
+    for w2 in [0.5 * (tr - disc), 0.5 * (tr + disc)] {
+        // the damped pair nearest this frequency
+        let lam = ev
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .min_by(|x, y| {
+                (x.norm() - w2.sqrt())
+                    .abs()
+                    .partial_cmp(&(y.norm() - w2.sqrt()).abs())
+                    .unwrap()
+            })
+            .unwrap();
+        let shape = if b.abs() > 1e-12 * tr {
+            [b, w2 - a]
+        } else {
+            [w2 - d, c]
+        };
+        let norm = shape[0].hypot(shape[1]);
+        out.push((lam.norm(), -lam.re / lam.norm(), [shape[0] / norm, shape[1] / norm]));
+    }
+    out
+}
+
+/// Free slosh decay in vacuum flight at thrust `thrust_n` (N), bending frozen, control off:
+/// each coupled mode's measured (frequency, damping) against `slosh_modes`.
+fn slosh_decay(thrust_factor: f64) {
+    let mut v = frozen_at(60.0);
+    v.propulsion.vacuum_thrust_n *= thrust_factor;
+    let opts = ModelOptions {
+        bending: false,
+        gravity: Gravity::Off,
+        aerodynamics: false,
+        control: false,
+        vacuum: true,
+        ..ModelOptions::default()
+    };
+    let model = Model::new(&v, None, opts);
+    let lay = model.layout;
+    let ax = v.propulsion.vacuum_thrust_n / v.snapshots[0].mass.mass_kg;
+    for (w, z, shape) in slosh_modes(&v, ax) {
+        let mut x = model.initial_state();
+        x[lay.xi(0)] = 0.01 * shape[0];
+        x[lay.xi(1)] = 0.01 * shape[1];
+        let track = if shape[0].abs() > shape[1].abs() { 0 } else { 1 };
+        let sign = shape[track].signum();
+        let period = 2.0 * PI / w;
+        let (ts, ys) = record(&model, x, lay.xi(track), 6.0 * period, period / 400.0);
+        let ys: Vec<f64> = ys.iter().map(|y| sign * y).collect();
+        let (zeta, wn) = decay_fit(&peaks(&ts, &ys));
+        eprintln!(
+            "slosh at a_x = {ax:.2} m/s^2: {:.4} Hz (oracle {:.4} Hz), damping {zeta:.5} (oracle {z:.5})",
+            wn / (2.0 * PI),
+            w / (2.0 * PI)
+        );
+        assert!((wn / w - 1.0).abs() < 0.02, "a_x {ax}: slosh frequency {wn} vs {w} rad/s");
+        assert!((zeta / z - 1.0).abs() < 0.02, "a_x {ax}: slosh damping {zeta} vs {z}");
+    }
+}
+
+#[test]
+fn slosh_decays_at_the_frequency_the_thrust_sets() {
+    // w^2 is proportional to the axial acceleration: at full and at half thrust the
+    // frequencies are the analog's, with the body's reaction, within 2 %
+    slosh_decay(1.0);
+    slosh_decay(0.5);
+}
+
+// ---------------------------------------------------------------------------------------
+// Shaping filter and actuator against their transfer functions
+
+/// The unit-step responses of the shaping filter, w_f^2 / (s^2 + 2 z_f w_f s + w_f^2), and
+/// of the filter and actuator in series, with the actuator
+/// w_a^2 p / ((s + p)(s^2 + 2 z_a w_a s + w_a^2)), at times `ts`, by scipy.signal.step;
+/// None when Python or scipy is missing.
+fn scipy_step(c: &lvwind::vehicle::ControlParams, ts: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+    let script = r#"
+import sys, json
+import numpy as np
+from scipy import signal
+wf, zf, p, wa, za = map(float, sys.argv[1:6])
+t = np.array(json.loads(sys.stdin.read()))
+filt = signal.lti([wf * wf], [1.0, 2 * zf * wf, wf * wf])
+act_den = np.polymul([1.0, p], [1.0, 2 * za * wa, wa * wa])
+both = signal.lti([wf * wf * wa * wa * p], np.polymul([1.0, 2 * zf * wf, wf * wf], act_den))
+_, yf = signal.step(filt, T=t)
+_, yb = signal.step(both, T=t)
+print(json.dumps([list(yf), list(yb)]))
+"#;
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let python = std::env::var("LVWIND_PYTHON").unwrap_or_else(|_| "python3".into());
+    let mut child = Command::new(&python)
+        .arg("-c")
+        .arg(script)
+        .args(
+            [
+                c.filter_frequency_rad_s,
+                c.filter_damping_ratio,
+                c.actuator_pole_rad_s,
+                c.actuator_frequency_rad_s,
+                c.actuator_damping_ratio,
+            ]
+            .map(|x| x.to_string()),
+        )
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .ok()?;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(serde_json::to_string(ts).unwrap().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().ok()?;
+    if !out.status.success() {
+        eprintln!("{python}: {}", String::from_utf8_lossy(&out.stderr));
+        return None;
+    }
+    let v: (Vec<f64>, Vec<f64>) = serde_json::from_slice(&out.stdout).ok()?;
+    Some(v)
+}
+
+/// Overshoot (fraction of the final value) and 10-90 % rise time (s) of a unit step response.
+fn step_figures(ts: &[f64], ys: &[f64]) -> (f64, f64) {
+    let peak = ys.iter().cloned().fold(f64::MIN, f64::max);
+    let cross = |level: f64| {
+        let i = ys.iter().position(|&y| y >= level).unwrap();
+        let (t0, t1, y0, y1) = (ts[i - 1], ts[i], ys[i - 1], ys[i]);
+        t0 + (level - y0) / (y1 - y0) * (t1 - t0)
+    };
+    (peak - 1.0, cross(0.9) - cross(0.1))
+}
+
+#[test]
+fn filter_and_actuator_step_responses_match_their_transfer_functions() {
+    let v = Vehicle::default_booster();
+    let c = &v.control;
+    // a small step (1 mrad) stays clear of the rate and deflection limits
+    let step = 1e-3;
+    let dt = 1e-5;
+    let n = 150_000; // 1.5 s
+    let mut st = [0.0; lvwind::control::CONTROL_STATES];
+    let (mut ts, mut filt, mut gimbal) = (vec![0.0], vec![0.0], vec![0.0]);
+    let deriv = |s: &[f64; 5]| {
+        let mut d = [0.0; 5];
+        lvwind::control::actuator_derivatives(c, s, step, &mut d);
+        d
+    };
+    for k in 1..=n {
+        // classical Runge-Kutta
+        let k1 = deriv(&st);
+        let add = |a: &[f64; 5], b: &[f64; 5], h: f64| -> [f64; 5] {
+            std::array::from_fn(|i| a[i] + h * b[i])
+        };
+        let k2 = deriv(&add(&st, &k1, 0.5 * dt));
+        let k3 = deriv(&add(&st, &k2, 0.5 * dt));
+        let k4 = deriv(&add(&st, &k3, dt));
+        for i in 0..5 {
+            st[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if k % 100 == 0 {
+            ts.push(k as f64 * dt);
+            filt.push(st[0] / step);
+            gimbal.push(st[3] / step);
+        }
+    }
+    let Some((sf, sb)) = scipy_step(c, &ts) else {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "python3 with scipy is required under CI (see .ci/run)"
+        );
+        eprintln!("skipped: python3 with scipy not found (set LVWIND_PYTHON)");
+        return;
+    };
+    let worst = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let (ef, eb) = (worst(&filt, &sf), worst(&gimbal, &sb));
+    let (of, rf) = step_figures(&ts, &filt);
+    let (of0, rf0) = step_figures(&ts, &sf);
+    let (ob, rb) = step_figures(&ts, &gimbal);
+    let (ob0, rb0) = step_figures(&ts, &sb);
+    eprintln!(
+        "filter: overshoot {:.2} % (scipy {:.2} %), rise {:.4} s ({:.4} s), worst {ef:.1e}; with actuator: {:.2} % ({:.2} %), {:.4} s ({:.4} s), worst {eb:.1e}",
+        100.0 * of, 100.0 * of0, rf, rf0, 100.0 * ob, 100.0 * ob0, rb, rb0
+    );
+    // analytic for the second-order filter: overshoot exp(-pi z / sqrt(1 - z^2))
+    let z = c.filter_damping_ratio;
+    let os = (-PI * z / (1.0 - z * z).sqrt()).exp();
+    assert!((of / os - 1.0).abs() < 0.02, "filter overshoot {of} vs {os}");
+    assert!((of / of0 - 1.0).abs() < 0.02 && (rf / rf0 - 1.0).abs() < 0.02);
+    assert!((ob / ob0 - 1.0).abs() < 0.02, "gimbal overshoot {ob} vs {ob0}");
+    assert!((rb / rb0 - 1.0).abs() < 0.02, "gimbal rise time {rb} vs {rb0}");
+    assert!(ef < 1e-4 && eb < 1e-4, "step responses differ by {ef:e}, {eb:e}");
+    // and the unit static gain
+    assert!((gimbal.last().unwrap() - 1.0).abs() < 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------
+// The slosh analog against Abramson's tables (so that a change to the analog, which the
+// decay oracle above takes as given, is seen here)
+
+#[test]
+fn slosh_analog_matches_abramsons_tables() {
+    use lvwind::vehicle::slosh::cylinder_analog;
+    // NASA SP-106: h/R = 1: w^2 R / a = 1.7508, m_1/m = 0.4322; h/R = 2: 1.8389, 0.2270;
+    for (h, w2, frac) in [(1.0, 1.7508, 0.4322), (2.0, 1.8389, 0.2270)] {
+        for r in [1.0, 1.63] {
+            let a = cylinder_analog(r, h * r, 1000.0);
+            assert!((a.frequency_squared_per_accel * r - w2).abs() < 1e-4, "h/R {h}: {}", a.frequency_squared_per_accel * r);
+            assert!((a.slosh_mass_kg / 1000.0 - frac).abs() < 1e-4, "h/R {h}: {}", a.slosh_mass_kg);
+            assert!((a.fixed_mass_kg / 1000.0 - (1.0 - frac)).abs() < 1e-4);
+            // w^2 proportional to the axial acceleration, zero without one
+            let f = a.frequency_rad_s(20.0);
+            assert!((f * f - 20.0 * w2 / r).abs() < 1e-3 * f * f);
+            assert_eq!(a.frequency_rad_s(-1.0), 0.0);
+        }
+    }
+    // deep liquid: the slosh mass sits 2R/xi1 = 1.0863 R below the surface
+    let d = cylinder_analog(1.63, 16.3, 1000.0);
+    assert!(((16.3 - d.slosh_height_m) / 1.63 - 2.0 / 1.841184).abs() < 1e-6);
+    assert_eq!(cylinder_analog(1.0, 0.0, 0.0).slosh_mass_kg, 0.0);
+}
