@@ -116,6 +116,45 @@ fn loads_balance_at_both_free_ends_in_rigid_flight() {
     assert!(tip == 0.0, "rigid: load at the nose tip {tip:e}");
 }
 
+#[test]
+fn loads_and_modes_carry_the_same_modal_forces() {
+    // The force-summation moment and the mode-displacement moment EI u'' must have the same
+    // modal content: int BM phi_i'' ds is the generalized elastic force of mode i whichever
+    // route gives BM (by parts twice, both ends free). With the P-delta stiffness in the
+    // modal equations they agree to 1 % of the largest modal force; without it (the loads
+    // sum the axial loads at the deflection, the modes do not feel them) mode 1 is 8 % off.
+    // Point by point they differ more (up to 10 % of the peak at the load station), since
+    // three modes represent the moment's shape only roughly: see docs/verification.md.
+    let v = Vehicle::default_booster();
+    let p = trail("trail-e.csv");
+    let model = Model::new(&v, Some(&p), ModelOptions::default());
+    let lay = model.layout;
+    let g = &v.grid;
+    let mut dx = vec![0.0; lay.len()];
+    let mut worst: f64 = 0.0;
+    for (t, x) in states_at(&model, &[35.0, 45.0, 50.0, 57.0, 60.0, 65.0, 70.0, 75.0, 80.0]) {
+        let ev = model.evaluate(t, &x, &mut dx);
+        let bm = bending_moments(&model, &ev, &x);
+        let (sa, _, _) = v.snapshot_pair(t);
+        let project = |m: &[f64], i: usize| -> f64 {
+            (0..g.edges.len() - 1)
+                .map(|e| {
+                    0.5 * (g.edges[e + 1] - g.edges[e])
+                        * (m[e] * sa.curvature_edge[i][e] + m[e + 1] * sa.curvature_edge[i][e + 1])
+                })
+                .sum()
+        };
+        let fs: Vec<f64> = (0..lay.modes).map(|i| project(&bm.force_summation_n_m, i)).collect();
+        let md: Vec<f64> = (0..lay.modes).map(|i| project(&bm.mode_displacement_n_m, i)).collect();
+        let scale = md.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for i in 0..lay.modes {
+            worst = worst.max((fs[i] - md[i]).abs() / scale);
+        }
+    }
+    eprintln!("modal content of the force-summation vs the mode-displacement moment: {:.3} % of the largest", 100.0 * worst);
+    assert!(worst < 0.01, "modal forces differ by {:.2} %", 100.0 * worst);
+}
+
 // ---------------------------------------------------------------------------------------
 // Power balance
 
