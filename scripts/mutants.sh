@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics (docs/verification.md, "Mutation testing"): the
-# derivative (src/dynamics.rs), the P-delta stiffness (src/pdelta.rs), the loads
-# (src/loads.rs), the control law (src/control.rs: the filter and actuator) and the slosh
-# model (src/vehicle/slosh.rs), against the fast physics tests: tests/oracles.rs and the
-# library's unit tests of those modules. cargo-mutants is a dev tool, installed here, not a
-# dependency; CI does not run this.
+# derivative (Model::evaluate, the mass-matrix solve, the interpolated properties, gravity),
+# the P-delta stiffness, the loads (bending_moments), the control law (the shaping filter
+# and actuator, actuator_derivatives) and the slosh analog, against the fast oracle tests
+# (tests/oracles.rs). cargo-mutants is a dev tool, installed here, not a dependency; CI
+# does not run this.
 #
-# For a two-core machine: the mutants are built with the release profile in a copy of the
-# tree that reuses an already built target/ (so only lvwind itself recompiles), one at a
-# time. Usage: scripts/mutants.sh [SCRATCH_DIR] [extra cargo-mutants args...]
-# (default scratch /tmp/lvwind-mutants); the results land in SCRATCH_DIR/mutants.out.
+# For a two-core machine: the mutants are built with the release profile (the dependencies
+# as already built in target/; lvwind itself at opt-level 1 with incremental compilation,
+# so one mutant builds in about 20 s), one at a time (in place, so never in parallel), in a copy of the tree that keeps its
+# target/ between runs. All 892 mutants of those functions take about 10 hours; by default
+# one in SHARDS (round-robin over the list, so every function is sampled) is tried.
+#
+# Usage: scripts/mutants.sh [SCRATCH_DIR] [extra cargo-mutants args...]
+#   SHARDS=11 (default; SHARDS=1 tries them all). Results: SCRATCH_DIR/mutants.out/.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 scratch="${1:-/tmp/lvwind-mutants}"
 shift || true
+shards="${SHARDS:-11}"
 
 if ! cargo mutants --version >/dev/null 2>&1; then
   cargo install --locked cargo-mutants
@@ -30,15 +35,17 @@ for f in Cargo.toml Cargo.lock src tests benches assets profiles docs; do
 done
 
 cd "$scratch/tree"
+export CARGO_INCREMENTAL=1
 exec cargo mutants \
   --in-place \
   --profile release \
-  --jobs 1 \
+  --cargo-arg=--config=profile.release.package.lvwind.opt-level=1 \
   --baseline run \
-  --timeout 600 \
+  --timeout 180 \
   --output "$scratch" \
   --file src/dynamics.rs --file src/loads.rs --file src/pdelta.rs \
   --file src/control.rs --file src/vehicle/slosh.rs \
-  --re 'Model::evaluate|solve_mass_matrix|fn properties|Gravity::at|bending_moments|geometric_stiffness|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s' \
+  --re 'in (Model<.a>::evaluate|bending_moments|geometric_stiffness|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|solve_mass_matrix|Gravity::at|properties)$' \
+  --shard "1/$shards" --sharding round-robin \
   "$@" \
-  -- --test oracles --lib -- dynamics:: loads:: pdelta:: control:: slosh:: oracles
+  -- --test oracles

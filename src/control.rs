@@ -200,7 +200,9 @@ mod tests {
             let add = |a: &[f64; CONTROL_STATES],
                        b: &[f64; CONTROL_STATES],
                        h: f64|
-             -> [f64; CONTROL_STATES] { std::array::from_fn(|i| a[i] + h * b[i]) };
+             -> [f64; CONTROL_STATES] {
+                std::array::from_fn(|i| a[i] + h * b[i])
+            };
             let k2 = f(&add(&c, &k1, 0.5 * dt));
             let k3 = f(&add(&c, &k2, 0.5 * dt));
             let k4 = f(&add(&c, &k3, dt));

@@ -932,7 +932,11 @@ mod tests {
         let alpha = ev.alpha_total_rad;
         assert!((alpha - (-12.0f64).atan2(300.0)).abs() < 1e-15);
         let n = qs * (c_cone + c_cyl) * alpha;
-        assert!((ev.normal_force_n / n - 1.0).abs() < 1e-12, "{} vs {n}", ev.normal_force_n);
+        assert!(
+            (ev.normal_force_n / n - 1.0).abs() < 1e-12,
+            "{} vs {n}",
+            ev.normal_force_n
+        );
         let l = veh.length_m;
         let c0 = veh.aero.cone_base_station_m;
         let xcg = ev.props.cg_m;

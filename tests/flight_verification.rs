@@ -318,7 +318,10 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
         .iter()
         .map(|s| (s.bending_moment_n_m - s.bending_moment_modal_n_m).abs())
         .fold(0.0, f64::max);
-    eprintln!("force summation vs mode sum: {:.2} % of the peak", 100.0 * worst / pk);
+    eprintln!(
+        "force summation vs mode sum: {:.2} % of the peak",
+        100.0 * worst / pk
+    );
     assert!(
         worst < 0.12 * pk,
         "force summation and mode sum differ by {:.2} % of the peak",
@@ -348,7 +351,10 @@ fn the_booster_flies_the_one_percent_design_wind() {
             g.to_degrees(),
             (v.control.max_gimbal_rad - g).to_degrees()
         );
-        assert!(g < v.control.max_gimbal_rad, "gimbal command {g} rad beyond the limit");
+        assert!(
+            g < v.control.max_gimbal_rad,
+            "gimbal command {g} rad beyond the limit"
+        );
         assert_eq!(t.stop, lvwind::flight::StopReason::ProfileTop);
     }
 }
@@ -399,7 +405,12 @@ fn trail_e_trajectory_matches_the_seed_paper() {
     pinned(tq, 75.7, 1.0, "time of peak q (s)");
     pinned(alt85, 52_420.0, 0.05 * 52_420.0, "altitude at 85 s (ft)");
     pinned(gimbal, 1.72, 0.05 * 1.72, "peak gimbal (deg)");
-    pinned(bm, 362_986.0, 0.05 * 362_986.0, "peak bending moment (ft-lb)");
+    pinned(
+        bm,
+        362_986.0,
+        0.05 * 362_986.0,
+        "peak bending moment (ft-lb)",
+    );
 }
 
 #[test]

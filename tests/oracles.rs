@@ -48,8 +48,13 @@ fn states_at(model: &Model, times: &[f64]) -> Vec<(f64, Vec<f64>)> {
     let mut x = model.initial_state();
     let mut t = 0.0;
     // the pitch program has a corner at the end of the vertical rise: land on it
-    it.advance_to(model, &mut t, &mut x, model.vehicle.control.vertical_until_s)
-        .unwrap();
+    it.advance_to(
+        model,
+        &mut t,
+        &mut x,
+        model.vehicle.control.vertical_until_s,
+    )
+    .unwrap();
     times
         .iter()
         .map(|&tt| {
@@ -89,7 +94,9 @@ fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
         // the thrust at the gimbal, T (cos psi, -sin psi): its lateral part closes the shear
         m0 = m0.max(m[0].abs());
         v0 = v0.max((s[0] + ev.thrust_lateral_n).abs());
-        tip = tip.max(m.last().unwrap().abs()).max(s.last().unwrap().abs());
+        tip = tip
+            .max(m.last().unwrap().abs())
+            .max(s.last().unwrap().abs());
     }
     eprintln!(
         "free ends ({}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N",
@@ -103,16 +110,32 @@ fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
 #[test]
 fn loads_balance_at_both_free_ends_in_flexible_flight() {
     let (m0, v0, tip) = free_end_residuals(true);
-    assert!(m0 < 0.01, "flexible: BM at the gimbal is {:.2} % of the peak", 100.0 * m0);
-    assert!(v0 < 0.01, "flexible: shear at the gimbal less the lateral thrust is {:.2} % of the peak", 100.0 * v0);
+    assert!(
+        m0 < 0.01,
+        "flexible: BM at the gimbal is {:.2} % of the peak",
+        100.0 * m0
+    );
+    assert!(
+        v0 < 0.01,
+        "flexible: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
+        100.0 * v0
+    );
     assert!(tip == 0.0, "flexible: load at the nose tip {tip:e}");
 }
 
 #[test]
 fn loads_balance_at_both_free_ends_in_rigid_flight() {
     let (m0, v0, tip) = free_end_residuals(false);
-    assert!(m0 < 0.01, "rigid: BM at the gimbal is {:.2} % of the peak", 100.0 * m0);
-    assert!(v0 < 0.01, "rigid: shear at the gimbal less the lateral thrust is {:.2} % of the peak", 100.0 * v0);
+    assert!(
+        m0 < 0.01,
+        "rigid: BM at the gimbal is {:.2} % of the peak",
+        100.0 * m0
+    );
+    assert!(
+        v0 < 0.01,
+        "rigid: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
+        100.0 * v0
+    );
     assert!(tip == 0.0, "rigid: load at the nose tip {tip:e}");
 }
 
@@ -132,7 +155,10 @@ fn loads_and_modes_carry_the_same_modal_forces() {
     let g = &v.grid;
     let mut dx = vec![0.0; lay.len()];
     let mut worst: f64 = 0.0;
-    for (t, x) in states_at(&model, &[35.0, 45.0, 50.0, 57.0, 60.0, 65.0, 70.0, 75.0, 80.0]) {
+    for (t, x) in states_at(
+        &model,
+        &[35.0, 45.0, 50.0, 57.0, 60.0, 65.0, 70.0, 75.0, 80.0],
+    ) {
         let ev = model.evaluate(t, &x, &mut dx);
         let bm = bending_moments(&model, &ev, &x);
         let (sa, _, _) = v.snapshot_pair(t);
@@ -144,15 +170,23 @@ fn loads_and_modes_carry_the_same_modal_forces() {
                 })
                 .sum()
         };
-        let fs: Vec<f64> = (0..lay.modes).map(|i| project(&bm.force_summation_n_m, i)).collect();
-        let md: Vec<f64> = (0..lay.modes).map(|i| project(&bm.mode_displacement_n_m, i)).collect();
+        let fs: Vec<f64> = (0..lay.modes)
+            .map(|i| project(&bm.force_summation_n_m, i))
+            .collect();
+        let md: Vec<f64> = (0..lay.modes)
+            .map(|i| project(&bm.mode_displacement_n_m, i))
+            .collect();
         let scale = md.iter().fold(0.0f64, |a, b| a.max(b.abs()));
         for i in 0..lay.modes {
             worst = worst.max((fs[i] - md[i]).abs() / scale);
         }
     }
     eprintln!("modal content of the force-summation vs the mode-displacement moment: {:.3} % of the largest", 100.0 * worst);
-    assert!(worst < 0.01, "modal forces differ by {:.2} %", 100.0 * worst);
+    assert!(
+        worst < 0.01,
+        "modal forces differ by {:.2} %",
+        100.0 * worst
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -166,7 +200,11 @@ fn energies(model: &Model, t: f64, x: &[f64]) -> (f64, f64) {
     let v = model.vehicle;
     let lay = model.layout;
     let (p, _, _) = properties(v, t.min(v.burn_time_s));
-    let (u, vv, thd) = (x[StateLayout::U], x[StateLayout::V], x[StateLayout::THETA_DOT]);
+    let (u, vv, thd) = (
+        x[StateLayout::U],
+        x[StateLayout::V],
+        x[StateLayout::THETA_DOT],
+    );
     let (mut s1, mut s1d, mut j2, mut cross, mut elastic) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for i in 0..lay.modes {
         let (q, qd) = (x[lay.q(i)], x[lay.q_dot(i)]);
@@ -188,7 +226,9 @@ fn energies(model: &Model, t: f64, x: &[f64]) -> (f64, f64) {
         elastic += 0.5 * mk * yd * yd;
     }
     let m = p.mass_kg;
-    let total = 0.5 * m * (u * u + vv * vv) - u * thd * s1 + vv * s1d + cross
+    let total = 0.5 * m * (u * u + vv * vv) - u * thd * s1
+        + vv * s1d
+        + cross
         + 0.5 * thd * thd * (p.inertia_kg_m2 + j2)
         + elastic;
     (total, elastic)
@@ -356,7 +396,12 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
     }
     rel.push(thd * thd * (0..n).map(|i| p.gen_mass[i] * q(i) * qd(i)).sum::<f64>());
 
-    let sum = |a: &[f64]| [a.iter().sum::<f64>(), a.iter().map(|x| x.abs()).sum::<f64>()];
+    let sum = |a: &[f64]| {
+        [
+            a.iter().sum::<f64>(),
+            a.iter().map(|x| x.abs()).sum::<f64>(),
+        ]
+    };
     (sum(&total), sum(&rel))
 }
 
@@ -366,7 +411,10 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
 fn energy_rates(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> (f64, f64) {
     let h = 1e-4;
     let shifted = |s: f64| -> Vec<f64> { x.iter().zip(dx).map(|(a, b)| a + s * h * b).collect() };
-    let (a, b) = (energies(model, t, &shifted(1.0)), energies(model, t, &shifted(-1.0)));
+    let (a, b) = (
+        energies(model, t, &shifted(1.0)),
+        energies(model, t, &shifted(-1.0)),
+    );
     ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h))
 }
 
@@ -386,7 +434,15 @@ fn power_balance(v: &Vehicle, profile: &str, times: &[f64]) -> (f64, f64, f64) {
         worst_total = worst_total.max((de - pt[0]).abs() / pt[1]);
         worst_rel = worst_rel.max((de_rel - pr[0]).abs() / pr[1]);
         if std::env::var("LVWIND_DEBUG").is_ok() {
-            eprintln!("{t:.2}: total {:.3e} of {:.3e}; elastic {:.3e} of {:.3e} (de {:.4e} p {:.4e})", de - pt[0], pt[1], de_rel - pr[0], pr[1], de_rel, pr[0]);
+            eprintln!(
+                "{t:.2}: total {:.3e} of {:.3e}; elastic {:.3e} of {:.3e} (de {:.4e} p {:.4e})",
+                de - pt[0],
+                pt[1],
+                de_rel - pr[0],
+                pr[1],
+                de_rel,
+                pr[0]
+            );
         }
         // the mass-flow term: dE/dt = (forces' power) + dE/dt at fixed state (off the
         // snapshot times, where the interpolated properties have corners)
@@ -410,15 +466,27 @@ fn energy_changes_at_the_power_of_the_forces_along_a_flight() {
     // (products of mode values) linearly, the oracle the mode values themselves, which
     // differ by f (1 - f) of the products' changes over 5 s: a few 1e-7 of the elastic power
     let (total, elastic, flow) = power_balance(&v, "trail-e.csv", &flight_times());
-    assert!(total < 1e-8, "total energy rate off by {total:e} of the power terms");
-    assert!(elastic < 1e-5, "elastic and slosh energy rate off by {elastic:e} of the power terms");
+    assert!(
+        total < 1e-8,
+        "total energy rate off by {total:e} of the power terms"
+    );
+    assert!(
+        elastic < 1e-5,
+        "elastic and slosh energy rate off by {elastic:e} of the power terms"
+    );
     // the mass flow changes the energy too, as derived in docs/equations.md: it is not zero
     assert!(flow > 1e-4, "mass-flow power {flow:e}");
     // at the snapshot times nothing is interpolated: the balance holds to round-off
     let snapshots: Vec<f64> = (4..=16).map(|k| 5.0 * k as f64).collect();
     let (total, elastic, _) = power_balance(&v, "trail-e.csv", &snapshots);
-    assert!(total < 1e-9, "at the snapshots: total energy rate off by {total:e}");
-    assert!(elastic < 1e-9, "at the snapshots: elastic and slosh energy rate off by {elastic:e}");
+    assert!(
+        total < 1e-9,
+        "at the snapshots: total energy rate off by {total:e}"
+    );
+    assert!(
+        elastic < 1e-9,
+        "at the snapshots: elastic and slosh energy rate off by {elastic:e}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -463,7 +531,13 @@ fn decay_fit(pk: &[(f64, f64)]) -> (f64, f64) {
 }
 
 /// Integrates `model` from `x` for `duration` s, sampling `index` of the state every `dt`.
-fn record(model: &Model, mut x: Vec<f64>, index: usize, duration: f64, dt: f64) -> (Vec<f64>, Vec<f64>) {
+fn record(
+    model: &Model,
+    mut x: Vec<f64>,
+    index: usize,
+    duration: f64,
+    dt: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let tol = Tolerances {
         relative: 1e-10,
         absolute: model.state_scales().iter().map(|s| s * 1e-10).collect(),
@@ -513,8 +587,16 @@ fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
             wn / (2.0 * PI),
             w / (2.0 * PI)
         );
-        assert!((zeta / z0 - 1.0).abs() < 0.02, "mode {}: damping ratio {zeta} vs {z0}", i + 1);
-        assert!((wn / w - 1.0).abs() < 0.02, "mode {}: frequency {wn} vs {w} rad/s", i + 1);
+        assert!(
+            (zeta / z0 - 1.0).abs() < 0.02,
+            "mode {}: damping ratio {zeta} vs {z0}",
+            i + 1
+        );
+        assert!(
+            (wn / w - 1.0).abs() < 0.02,
+            "mode {}: frequency {wn} vs {w} rad/s",
+            i + 1
+        );
     }
 }
 
@@ -528,7 +610,11 @@ fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
 fn slosh_modes(v: &Vehicle, ax: f64) -> Vec<(f64, f64, [f64; 2])> {
     use nalgebra::{Matrix2, Matrix4};
     let s = &v.snapshots[0];
-    let (m, i0, xcg) = (s.mass.mass_kg, s.mass.pitch_inertia_kg_m2, s.mass.cg_station_m);
+    let (m, i0, xcg) = (
+        s.mass.mass_kg,
+        s.mass.pitch_inertia_kg_m2,
+        s.mass.cg_station_m,
+    );
     let mk = [s.slosh[0].mass_kg, s.slosh[1].mass_kg];
     let dk = [s.slosh[0].station_m - xcg, s.slosh[1].station_m - xcg];
     let kk = [
@@ -538,7 +624,9 @@ fn slosh_modes(v: &Vehicle, ax: f64) -> Vec<(f64, f64, [f64; 2])> {
     let mass = Matrix2::from_fn(|a, b| {
         (if a == b { mk[a] } else { 0.0 }) - mk[a] * mk[b] / m - mk[a] * dk[a] * mk[b] * dk[b] / i0
     });
-    let stiff = Matrix2::from_fn(|a, b| (if a == b { kk[a] } else { 0.0 }) + mk[a] * dk[a] * ax * mk[b] / i0);
+    let stiff = Matrix2::from_fn(|a, b| {
+        (if a == b { kk[a] } else { 0.0 }) + mk[a] * dk[a] * ax * mk[b] / i0
+    });
     let damp = Matrix2::from_fn(|a, b| {
         if a == b {
             2.0 * s.slosh[a].damping_ratio * (kk[a] / mk[a]).sqrt() * mk[a]
@@ -584,7 +672,11 @@ fn slosh_modes(v: &Vehicle, ax: f64) -> Vec<(f64, f64, [f64; 2])> {
             [w2 - d, c]
         };
         let norm = shape[0].hypot(shape[1]);
-        out.push((lam.norm(), -lam.re / lam.norm(), [shape[0] / norm, shape[1] / norm]));
+        out.push((
+            lam.norm(),
+            -lam.re / lam.norm(),
+            [shape[0] / norm, shape[1] / norm],
+        ));
     }
     out
 }
@@ -609,7 +701,11 @@ fn slosh_decay(thrust_factor: f64) {
         let mut x = model.initial_state();
         x[lay.xi(0)] = 0.01 * shape[0];
         x[lay.xi(1)] = 0.01 * shape[1];
-        let track = if shape[0].abs() > shape[1].abs() { 0 } else { 1 };
+        let track = if shape[0].abs() > shape[1].abs() {
+            0
+        } else {
+            1
+        };
         let sign = shape[track].signum();
         let period = 2.0 * PI / w;
         let (ts, ys) = record(&model, x, lay.xi(track), 6.0 * period, period / 400.0);
@@ -620,8 +716,14 @@ fn slosh_decay(thrust_factor: f64) {
             wn / (2.0 * PI),
             w / (2.0 * PI)
         );
-        assert!((wn / w - 1.0).abs() < 0.02, "a_x {ax}: slosh frequency {wn} vs {w} rad/s");
-        assert!((zeta / z - 1.0).abs() < 0.02, "a_x {ax}: slosh damping {zeta} vs {z}");
+        assert!(
+            (wn / w - 1.0).abs() < 0.02,
+            "a_x {ax}: slosh frequency {wn} vs {w} rad/s"
+        );
+        assert!(
+            (zeta / z - 1.0).abs() < 0.02,
+            "a_x {ax}: slosh damping {zeta} vs {z}"
+        );
     }
 }
 
@@ -742,7 +844,12 @@ fn filter_and_actuator_step_responses_match_their_transfer_functions() {
         eprintln!("skipped: python3 with scipy not found (set LVWIND_PYTHON)");
         return;
     };
-    let worst = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let worst = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
     let (ef, eb) = (worst(&filt, &sf), worst(&gimbal, &sb));
     let (of, rf) = step_figures(&ts, &filt);
     let (of0, rf0) = step_figures(&ts, &sf);
@@ -755,11 +862,23 @@ fn filter_and_actuator_step_responses_match_their_transfer_functions() {
     // analytic for the second-order filter: overshoot exp(-pi z / sqrt(1 - z^2))
     let z = c.filter_damping_ratio;
     let os = (-PI * z / (1.0 - z * z).sqrt()).exp();
-    assert!((of / os - 1.0).abs() < 0.02, "filter overshoot {of} vs {os}");
+    assert!(
+        (of / os - 1.0).abs() < 0.02,
+        "filter overshoot {of} vs {os}"
+    );
     assert!((of / of0 - 1.0).abs() < 0.02 && (rf / rf0 - 1.0).abs() < 0.02);
-    assert!((ob / ob0 - 1.0).abs() < 0.02, "gimbal overshoot {ob} vs {ob0}");
-    assert!((rb / rb0 - 1.0).abs() < 0.02, "gimbal rise time {rb} vs {rb0}");
-    assert!(ef < 1e-4 && eb < 1e-4, "step responses differ by {ef:e}, {eb:e}");
+    assert!(
+        (ob / ob0 - 1.0).abs() < 0.02,
+        "gimbal overshoot {ob} vs {ob0}"
+    );
+    assert!(
+        (rb / rb0 - 1.0).abs() < 0.02,
+        "gimbal rise time {rb} vs {rb0}"
+    );
+    assert!(
+        ef < 1e-4 && eb < 1e-4,
+        "step responses differ by {ef:e}, {eb:e}"
+    );
     // and the unit static gain
     assert!((gimbal.last().unwrap() - 1.0).abs() < 1e-3);
 }
@@ -775,8 +894,16 @@ fn slosh_analog_matches_abramsons_tables() {
     for (h, w2, frac) in [(1.0, 1.7508, 0.4322), (2.0, 1.8389, 0.2270)] {
         for r in [1.0, 1.63] {
             let a = cylinder_analog(r, h * r, 1000.0);
-            assert!((a.frequency_squared_per_accel * r - w2).abs() < 1e-4, "h/R {h}: {}", a.frequency_squared_per_accel * r);
-            assert!((a.slosh_mass_kg / 1000.0 - frac).abs() < 1e-4, "h/R {h}: {}", a.slosh_mass_kg);
+            assert!(
+                (a.frequency_squared_per_accel * r - w2).abs() < 1e-4,
+                "h/R {h}: {}",
+                a.frequency_squared_per_accel * r
+            );
+            assert!(
+                (a.slosh_mass_kg / 1000.0 - frac).abs() < 1e-4,
+                "h/R {h}: {}",
+                a.slosh_mass_kg
+            );
             assert!((a.fixed_mass_kg / 1000.0 - (1.0 - frac)).abs() < 1e-4);
             // w^2 proportional to the axial acceleration, zero without one
             let f = a.frequency_rad_s(20.0);

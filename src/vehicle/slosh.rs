@@ -89,7 +89,11 @@ mod tests {
         assert!((a.slosh_height_m - (10.0 - 2.0 / XI1)).abs() < 1e-6);
         // deep-tank limit of the mass fraction (tanh -> 1): 2 R / (xi1 (xi1^2 - 1) h)
         let deep = 2.0 / (XI1 * (XI1 * XI1 - 1.0) * 10.0);
-        assert!((a.slosh_mass_kg - deep).abs() < 1e-12, "{} vs {deep}", a.slosh_mass_kg);
+        assert!(
+            (a.slosh_mass_kg - deep).abs() < 1e-12,
+            "{} vs {deep}",
+            a.slosh_mass_kg
+        );
         assert!((a.fixed_mass_kg - (1.0 - deep)).abs() < 1e-12);
         assert_eq!(cylinder_analog(1.0, 0.0, 0.0).slosh_mass_kg, 0.0);
         assert_eq!(a.frequency_rad_s(-1.0), 0.0);
