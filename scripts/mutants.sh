@@ -40,6 +40,7 @@ exec cargo mutants \
   --in-place \
   --profile release \
   --cargo-arg=--config=profile.release.package.lvwind.opt-level=1 \
+  --cargo-arg=--test=oracles \
   --baseline run \
   --timeout 180 \
   --output "$scratch" \
@@ -47,5 +48,4 @@ exec cargo mutants \
   --file src/control.rs --file src/vehicle/slosh.rs \
   --re 'in (Model<.a>::evaluate|bending_moments|geometric_stiffness|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|solve_mass_matrix|Gravity::at|properties)$' \
   --shard "1/$shards" --sharding round-robin \
-  "$@" \
-  -- --test oracles
+  "$@"
