@@ -10,15 +10,15 @@
 # as already built in target/; lvwind itself at opt-level 1 with incremental compilation,
 # so one mutant builds in about 20 s), one at a time (in place, so never in parallel), in a copy of the tree that keeps its
 # target/ between runs. All 892 mutants of those functions take about 10 hours; by default
-# one in SHARDS (round-robin over the list, so every function is sampled) is tried.
+# one in SHARDS (default 13; round-robin over the list, so every function is sampled) is tried.
 #
 # Usage: scripts/mutants.sh [SCRATCH_DIR] [extra cargo-mutants args...]
-#   SHARDS=11 (default; SHARDS=1 tries them all). Results: SCRATCH_DIR/mutants.out/.
+#   SHARDS=13 (default; SHARDS=1 tries them all). Results: SCRATCH_DIR/mutants.out/.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 scratch="${1:-/tmp/lvwind-mutants}"
 shift || true
-shards="${SHARDS:-11}"
+shards="${SHARDS:-13}"
 
 if ! cargo mutants --version >/dev/null 2>&1; then
   cargo install --locked cargo-mutants

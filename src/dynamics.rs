@@ -17,6 +17,11 @@
 //! - slosh k: m_k (v' + d_k theta'' + y_k'') + c_k xi_k' + k_k xi_k
 //!   = -m_k g cos(theta) - m_k u theta' + theta'^2 m_k y_k
 //!
+//! With `ModelOptions::p_delta` (on by default) the modes also carry the geometric stiffness
+//! of the axial compression, + sum_l G_il q_l (`pdelta`), the slosh couple takes xi_k for
+//! y_k, and the pitch equation the drag's moment D u_D at the cone's deflection: the modal
+//! form of the P-delta moments that `loads` sums.
+//!
 //! The terms in S1, J2 and theta'^2 are the exact rotational kinematics of the modelled
 //! points: with them, total momentum and energy are conserved to round-off when the
 //! external forces are off (verification case 5); in flight they are negligible, and the

@@ -883,6 +883,51 @@ fn filter_and_actuator_step_responses_match_their_transfer_functions() {
     assert!((gimbal.last().unwrap() - 1.0).abs() < 1e-3);
 }
 
+#[test]
+fn the_gimbal_stops_at_its_deflection_limit_and_travels_at_its_rate_limit() {
+    // A 1 rad command: the gimbal runs at the rate limit (the linear response would ask for
+    // far more) and stops at the deflection limit, never beyond either; it gets there in
+    // about limit / rate.
+    let v = Vehicle::default_booster();
+    let c = &v.control;
+    let (lim, rate) = (c.max_gimbal_rad, c.max_gimbal_rate_rad_s);
+    let mut st = [0.0; lvwind::control::CONTROL_STATES];
+    let mut d = [0.0; lvwind::control::CONTROL_STATES];
+    let dt = 1e-5;
+    let (mut max_rate, mut max_angle, mut reached): (f64, f64, Option<f64>) = (0.0, 0.0, None);
+    for k in 1..=200_000 {
+        let gimbal = lvwind::control::actuator_derivatives(c, &st, 1.0, &mut d);
+        assert!(gimbal.abs() <= lim + 1e-12);
+        for i in 0..st.len() {
+            st[i] += dt * d[i];
+        }
+        max_rate = max_rate.max(d[3].abs());
+        max_angle = max_angle.max(st[3].abs());
+        if reached.is_none() && st[3] >= lim - 1e-6 {
+            reached = Some(k as f64 * dt);
+        }
+    }
+    let t = reached.expect("the gimbal reaches its limit");
+    eprintln!(
+        "limit {lim:.4} rad reached at {t:.3} s (limit / rate = {:.3} s)",
+        lim / rate
+    );
+    assert!(max_rate <= rate + 1e-12, "rate {max_rate} beyond {rate}");
+    assert!(
+        max_rate >= 0.999 * rate,
+        "the rate limit was never reached: {max_rate}"
+    );
+    assert!(
+        max_angle <= lim + rate * dt, // one Euler step past the stop at most
+        "deflection {max_angle} beyond {lim}"
+    );
+    assert!((st[3] - lim).abs() < 1e-6, "settled at {}", st[3]);
+    assert!(
+        t > lim / rate && t < lim / rate + 0.3,
+        "reached the limit at {t} s"
+    );
+}
+
 // ---------------------------------------------------------------------------------------
 // The slosh analog against Abramson's tables (so that a change to the analog, which the
 // decay oracle above takes as given, is seen here)
@@ -915,4 +960,275 @@ fn slosh_analog_matches_abramsons_tables() {
     let d = cylinder_analog(1.63, 16.3, 1000.0);
     assert!(((16.3 - d.slosh_height_m) / 1.63 - 2.0 / 1.841184).abs() < 1e-6);
     assert_eq!(cylinder_analog(1.0, 0.0, 0.0).slosh_mass_kg, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Environment terms of the derivative: gravity and the air-relative velocity
+
+#[test]
+fn gravity_falls_as_the_inverse_square_of_the_distance() {
+    // g = g0 at the surface; at 10 km the US76 tables give 9.7759 m/s^2 (their Earth radius
+    // 6356.766 km; lvwind's mean radius 6371.0088 km differs by 7e-6 there)
+    let g = Gravity::InverseSquare;
+    assert_eq!(g.at(0.0), lvwind::units::G0);
+    assert!((g.at(10_000.0) - 9.7759).abs() < 1e-4, "{}", g.at(10_000.0));
+    // the inverse square: g(h1) / g(h2) = ((Re + h2) / (Re + h1))^2
+    let re: f64 = 6_371_008.8;
+    let ratio = g.at(50_000.0) / g.at(20_000.0);
+    assert!((ratio - ((re + 20_000.0) / (re + 50_000.0)).powi(2)).abs() < 1e-12);
+    assert_eq!(Gravity::Constant.at(30_000.0), lvwind::units::G0);
+    assert_eq!(Gravity::Off.at(30_000.0), 0.0);
+}
+
+#[test]
+fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
+    // A uniform 40 m/s tailwind (along +X) and a body at 60 deg moving at (u, v) body axes:
+    // the air-relative velocity, by rotating the inertial velocity less the wind into the
+    // body axes here, gives the angle of attack, airspeed, Mach and dynamic pressure.
+    use lvwind::wind::{components_from_direction, ProfileMetadata};
+    let hs = vec![0.0, 20_000.0];
+    let (e, n): (Vec<f64>, Vec<f64>) = hs
+        .iter()
+        .map(|_| components_from_direction(40.0, 270.0))
+        .unzip();
+    let wind = WindProfile::from_components(ProfileMetadata::default(), hs, e, n).unwrap();
+    let v = Vehicle::default_booster();
+    let model = Model::new(&v, Some(&wind), ModelOptions::default());
+    let mut x = model.initial_state();
+    let (th, u, vb, h) = (60f64.to_radians(), 300.0, -8.0, 9_000.0);
+    x[StateLayout::Z] = h;
+    x[StateLayout::U] = u;
+    x[StateLayout::V] = vb;
+    x[StateLayout::THETA] = th;
+    let mut dx = vec![0.0; x.len()];
+    let ev = model.evaluate(60.0, &x, &mut dx);
+    assert!((ev.wind_m_s - 40.0).abs() < 1e-9, "wind {}", ev.wind_m_s);
+    let (ex, ey) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+    let vi = [u * ex[0] + vb * ey[0], u * ex[1] + vb * ey[1]];
+    let va = [vi[0] - 40.0, vi[1]];
+    let (ua, wa) = (va[0] * ex[0] + va[1] * ex[1], va[0] * ey[0] + va[1] * ey[1]);
+    let speed = ua.hypot(wa);
+    let atm = lvwind::atmosphere::state(h).unwrap();
+    assert!(
+        (ev.alpha_total_rad - (-wa).atan2(ua)).abs() < 1e-12,
+        "alpha {}",
+        ev.alpha_total_rad
+    );
+    assert!((ev.alpha_rad - (-vb).atan2(u)).abs() < 1e-12);
+    assert!((ev.airspeed_m_s - speed).abs() < 1e-9);
+    assert!((ev.mach - speed / atm.speed_of_sound_m_s).abs() < 1e-12);
+    assert!(
+        (ev.dynamic_pressure_pa / (0.5 * atm.density_kg_m3 * speed * speed) - 1.0).abs() < 1e-12
+    );
+    // drag q S C_A(M), C_A interpolated here in the booster file's table
+    let (ms, ca) = (
+        [0.0, 0.8, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0],
+        [0.30, 0.32, 0.45, 0.50, 0.45, 0.38, 0.30, 0.25],
+    );
+    let j = ms.iter().position(|&m| m > ev.mach).unwrap();
+    let c_a = ca[j - 1] + (ev.mach - ms[j - 1]) / (ms[j] - ms[j - 1]) * (ca[j] - ca[j - 1]);
+    let drag = ev.dynamic_pressure_pa * v.reference_area_m2() * c_a;
+    assert!(
+        (ev.drag_n / drag - 1.0).abs() < 1e-12,
+        "drag {} vs {drag}",
+        ev.drag_n
+    );
+    // the kinematics: dX/dt, dZ/dt are the inertial velocity (wind does not move the vehicle)
+    assert!((dx[StateLayout::X] - vi[0]).abs() < 1e-9 && (dx[StateLayout::Z] - vi[1]).abs() < 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------
+// The derivative's force terms (the same oracles as dynamics::tests, here so that the
+// mutation run, which builds only this test binary, sees them): a deflection that is a
+// rigid rotation acts as the rotation; the slender-body normal force and moment; the
+// influence coefficients against the segment sums
+
+mod derivative {
+    use super::*;
+    use lvwind::vehicle::mass::AeroCoefficients;
+
+    /// Snapshot time used by the tests: a tabulated time, so nothing is interpolated.
+    const T: f64 = 60.0;
+
+    /// The booster with its first mode replaced, in every snapshot, by a rigid rotation
+    /// about the CG: phi_1(s) = s - x_cg, phi_1' = 1. A deflection q_1 = eps of this "mode"
+    /// is the body turned by eps, so it must act exactly as theta + eps does.
+    fn booster_with_a_rotation_mode() -> Vehicle {
+        let mut v = Vehicle::default_booster();
+        let g = v.grid.clone();
+        for s in &mut v.snapshots {
+            let xcg = s.mass.cg_station_m;
+            s.phi_mid[0] = g.mids.iter().map(|&x| x - xcg).collect();
+            s.slope_mid[0] = vec![1.0; g.mids.len()];
+            s.gimbal[0] = [-xcg, 1.0];
+            s.slope_attitude_sensor[0] = 1.0;
+            s.slope_rate_sensor[0] = 1.0;
+            s.aero = [
+                AeroCoefficients::compute(&g.cone_weight, &g.mids, &s.phi_mid, &s.slope_mid),
+                AeroCoefficients::compute(&g.cylinder_weight, &g.mids, &s.phi_mid, &s.slope_mid),
+            ];
+        }
+        v
+    }
+
+    /// A state in flight at 8 km: 300 m/s along the body, 12 m/s across it (alpha = -2.3 deg).
+    fn flying_state(model: &Model, theta: f64, u: f64, v: f64) -> Vec<f64> {
+        let mut x = model.initial_state();
+        x[StateLayout::Z] = 8000.0;
+        x[StateLayout::U] = u;
+        x[StateLayout::V] = v;
+        x[StateLayout::THETA] = theta;
+        x
+    }
+
+    #[test]
+    fn derivative_a_deflection_that_is_a_rigid_rotation_acts_as_the_same_rotation_of_the_body() {
+        let veh = booster_with_a_rotation_mode();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let (theta, u, v, eps) = (1.0_f64, 300.0_f64, 12.0_f64, 1e-4_f64);
+        // A: body at theta, "mode" deflected by eps. B: body at theta + eps, undeformed,
+        // with the same inertial velocity (its body components turned by -eps).
+        let mut xa = flying_state(&model, theta, u, v);
+        xa[model.layout.q(0)] = eps;
+        let (se, ce) = eps.sin_cos();
+        let xb = flying_state(&model, theta + eps, u * ce + v * se, -u * se + v * ce);
+        let mut dx = vec![0.0; xa.len()];
+        let a = model.evaluate(T, &xa, &mut dx);
+        let b = model.evaluate(T, &xb, &mut dx);
+        assert!(a.thrust_n > 1e6 && a.normal_force_n.abs() > 1e4);
+        // the angle of attack of B is that of A plus eps
+        assert!((b.alpha_total_rad - a.alpha_total_rad - eps).abs() < 1e-12);
+        // aerodynamics: the local angle of attack of A carries + phi' q
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+        assert!(
+            rel(a.normal_force_n, b.normal_force_n) < 1e-6,
+            "normal force {} (deflected) vs {} (rotated)",
+            a.normal_force_n,
+            b.normal_force_n
+        );
+        assert!(
+            rel(a.aerodynamic_moment_n_m, b.aerodynamic_moment_n_m) < 1e-6,
+            "aerodynamic moment {} vs {}",
+            a.aerodynamic_moment_n_m,
+            b.aerodynamic_moment_n_m
+        );
+        // thrust: the engine turns with the tail, so the inertial thrust direction
+        // theta - psi is the same, and the thrust line still passes through the CG
+        assert!(((theta - a.thrust_angle_rad) - (theta + eps - b.thrust_angle_rad)).abs() < 1e-15);
+        let lever = a.props.cg_m * a.thrust_n;
+        assert!(
+            a.thrust_moment_n_m.abs() < 1e-7 * lever,
+            "thrust moment {} N m",
+            a.thrust_moment_n_m
+        );
+        // sensors: the gyros see the rotation
+        assert!((a.control.sensed_attitude_rad - b.control.sensed_attitude_rad).abs() < 1e-15);
+    }
+
+    #[test]
+    fn derivative_normal_force_and_moments_match_the_segment_sums_by_hand() {
+        let veh = Vehicle::default_booster();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let mut x = flying_state(&model, 1.0, 300.0, 12.0);
+        let lay = model.layout;
+        let (q, qd) = ([0.03, -0.004, 0.001], [0.2, 0.05, -0.02]);
+        for i in 0..3 {
+            x[lay.q(i)] = q[i];
+            x[lay.q_dot(i)] = qd[i];
+        }
+        x[StateLayout::THETA_DOT] = 0.01;
+        let mut dx = vec![0.0; x.len()];
+        let ev = model.evaluate(T, &x, &mut dx);
+        let snap = veh
+            .snapshots
+            .iter()
+            .find(|s| s.time_s == T)
+            .expect("a snapshot at 60 s");
+        // by hand: n_j = q S (C_cone w_cone_j + C_cyl w_cyl_j) alpha_j with
+        // alpha_j = alpha_t + sum phi_i'(s_j) q_i - (theta' (s_j - x_cg) + sum phi_i(s_j) q_i') / V
+        let g = &veh.grid;
+        let xcg = snap.mass.cg_station_m;
+        let qs = ev.dynamic_pressure_pa * veh.reference_area_m2();
+        let (c_cone, c_cyl) = (ev.normal_force_slopes[0], ev.normal_force_slopes[1]);
+        let (mut n_sum, mut m_sum) = (0.0, 0.0);
+        let mut gen = [0.0; 3];
+        for j in 0..g.len() {
+            let s = g.mids[j];
+            let mut alpha = ev.alpha_total_rad - 0.01 * (s - xcg) / ev.airspeed_m_s;
+            for i in 0..3 {
+                alpha += snap.slope_mid[i][j] * q[i] - snap.phi_mid[i][j] * qd[i] / ev.airspeed_m_s;
+            }
+            let n = qs * (c_cone * g.cone_weight[j] + c_cyl * g.cylinder_weight[j]) * alpha;
+            n_sum += n;
+            m_sum += (s - xcg) * n;
+            for i in 0..3 {
+                gen[i] += snap.phi_mid[i][j] * n;
+            }
+        }
+        let close = |got: f64, want: f64, what: &str| {
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "{what}: {got} vs {want} by hand"
+            )
+        };
+        close(ev.normal_force_n, n_sum, "normal force");
+        close(ev.aerodynamic_moment_n_m, m_sum, "aerodynamic moment");
+        for i in 0..3 {
+            close(
+                ev.aerodynamic_generalized_force_n[i],
+                gen[i],
+                "generalized force",
+            );
+        }
+        // thrust at the gimbal: psi = delta - sigma_g, lateral -T sin psi, moment about the CG
+        // x_cg T sin psi - u_g T cos psi (u_g, sigma_g the deflection and slope at s = 0)
+        let (ug, sigma): (f64, f64) = (0..3)
+            .map(|i| (snap.gimbal[i][0] * q[i], snap.gimbal[i][1] * q[i]))
+            .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let psi = ev.control.gimbal_rad - sigma;
+        close(ev.thrust_angle_rad, psi, "thrust angle");
+        close(
+            ev.thrust_lateral_n,
+            -ev.thrust_n * psi.sin(),
+            "lateral thrust",
+        );
+        close(
+            ev.thrust_moment_n_m,
+            xcg * ev.thrust_n * psi.sin() - ug * ev.thrust_n * psi.cos(),
+            "thrust moment",
+        );
+        // thrust at this altitude: T_vac - p A_e
+        let p = lvwind::atmosphere::state(8000.0).unwrap().pressure_pa;
+        close(ev.thrust_n, veh.propulsion.thrust(p), "thrust");
+    }
+    #[test]
+    fn derivative_rigid_normal_force_and_moment_are_the_slender_body_values() {
+        // Independent of the grid and the influence coefficients: a rigid body at alpha_t
+        // carries N = q S (C_cone + C_cyl) alpha_t, the cone's part at its area centroid
+        // (2/3 of the cone length behind the tip), the cylinder's at its middle.
+        let veh = Vehicle::default_booster();
+        let model = Model::new(&veh, None, ModelOptions::default());
+        let x = flying_state(&model, 1.0, 300.0, 12.0);
+        let mut dx = vec![0.0; x.len()];
+        let ev = model.evaluate(T, &x, &mut dx);
+        let qs = ev.dynamic_pressure_pa * veh.reference_area_m2();
+        let (c_cone, c_cyl) = (ev.normal_force_slopes[0], ev.normal_force_slopes[1]);
+        let alpha = ev.alpha_total_rad;
+        assert!((alpha - (-12.0f64).atan2(300.0)).abs() < 1e-15);
+        let n = qs * (c_cone + c_cyl) * alpha;
+        assert!(
+            (ev.normal_force_n / n - 1.0).abs() < 1e-12,
+            "{} vs {n}",
+            ev.normal_force_n
+        );
+        let l = veh.length_m;
+        let c0 = veh.aero.cone_base_station_m;
+        let xcg = ev.props.cg_m;
+        let m = qs * alpha * (c_cone * (l - 2.0 / 3.0 * (l - c0) - xcg) + c_cyl * (0.5 * c0 - xcg));
+        assert!(
+            (ev.aerodynamic_moment_n_m / m - 1.0).abs() < 1e-3,
+            "moment {} vs {m}",
+            ev.aerodynamic_moment_n_m
+        );
+    }
 }

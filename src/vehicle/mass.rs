@@ -225,12 +225,9 @@ pub struct AeroCoefficients {
 }
 
 impl AeroCoefficients {
-    pub(crate) fn compute(
-        w: &[f64],
-        s: &[f64],
-        phi: &[Vec<f64>],
-        slope: &[Vec<f64>],
-    ) -> AeroCoefficients {
+    /// The coefficients of the component whose weights per segment are `w`, at the segment
+    /// midpoints `s`, for the mode shapes `phi` and slopes `slope` there ([mode][segment]).
+    pub fn compute(w: &[f64], s: &[f64], phi: &[Vec<f64>], slope: &[Vec<f64>]) -> AeroCoefficients {
         let mut c = AeroCoefficients::default();
         for j in 0..w.len() {
             let (wj, sj) = (w[j], s[j]);
