@@ -29,9 +29,11 @@ if [[ ! -d "$scratch/tree/target" ]]; then
   mkdir -p "$scratch/tree"
   cp -a "$here/target" "$scratch/tree/"
 fi
+# fresh modification times (cp -r, not -a): an interrupted in-place run may have left a
+# mutant built from a newer file than the one copied back
 for f in Cargo.toml Cargo.lock src tests benches assets profiles docs; do
   rm -rf "${scratch:?}/tree/$f"
-  cp -a "$here/$f" "$scratch/tree/"
+  cp -r "$here/$f" "$scratch/tree/"
 done
 
 cd "$scratch/tree"
@@ -42,7 +44,7 @@ exec cargo mutants \
   --cargo-arg=--config=profile.release.package.lvwind.opt-level=1 \
   --cargo-arg=--test=oracles \
   --baseline run \
-  --timeout 180 \
+  --timeout 45 \
   --output "$scratch" \
   --file src/dynamics.rs --file src/loads.rs --file src/pdelta.rs \
   --file src/control.rs --file src/vehicle/slosh.rs \

@@ -14,6 +14,10 @@
 //!
 //! `docs/verification.md` lists the figures and the mutations each test catches.
 
+// The kernels here index parallel arrays (modes, tanks, segments) by one index, as the
+// library does.
+#![allow(clippy::needless_range_loop)]
+
 use lvwind::dynamics::{properties, Gravity, Model, ModelOptions, StateLayout};
 use lvwind::integrate::{Integrator, Tolerances};
 use lvwind::loads::bending_moments;
