@@ -144,6 +144,51 @@ fn loads_balance_at_both_free_ends_in_rigid_flight() {
 }
 
 #[test]
+fn with_the_p_delta_switch_off_the_gimbal_moment_is_the_drags_missing_moment() {
+    // With ModelOptions::p_delta off the pitch equation lacks the drag's moment D u_D at the
+    // cone's deflection (u_D = sum w_cone,j u_j) while the loads still sum it: BM(0) is then
+    // D u_D (the pitch acceleration short by D u_D / I, whose inertia about the gimbal is
+    // I theta''), to the summation's quadrature (0.05 % of the peak).
+    let v = Vehicle::default_booster();
+    let p = trail("trail-e.csv");
+    let opts = ModelOptions {
+        p_delta: false,
+        ..ModelOptions::default()
+    };
+    let model = Model::new(&v, Some(&p), opts);
+    let lay = model.layout;
+    let g = &v.grid;
+    let mut dx = vec![0.0; lay.len()];
+    let (mut pk, mut worst, mut largest) = (0.0f64, 0.0f64, 0.0f64);
+    for (t, x) in states_at(&model, &flight_times()) {
+        let ev = model.evaluate(t, &x, &mut dx);
+        let bm = bending_moments(&model, &ev, &x);
+        let (sa, sb, f) = v.snapshot_pair(t);
+        let mut ud = 0.0;
+        for j in 0..g.len() {
+            for i in 0..lay.modes {
+                ud += g.cone_weight[j] * lerp(sa.phi_mid[i][j], sb.phi_mid[i][j], f) * x[lay.q(i)];
+            }
+        }
+        let dm = ev.drag_n * ud;
+        pk = bm
+            .force_summation_n_m
+            .iter()
+            .fold(pk, |a, b| a.max(b.abs()));
+        worst = worst.max((bm.force_summation_n_m[0] - dm).abs());
+        largest = largest.max(dm.abs());
+    }
+    eprintln!(
+        "p_delta off: |BM(0) - D u_D| {worst:.3e}, |D u_D| up to {largest:.3e}, peak {pk:.3e} N m"
+    );
+    assert!(
+        largest > 2e-3 * pk,
+        "the drag's moment {largest:e} is too small to tell"
+    );
+    assert!(worst < 5e-4 * pk, "BM(0) is not D u_D: {worst:e} of {pk:e}");
+}
+
+#[test]
 fn loads_and_modes_carry_the_same_modal_forces() {
     // The force-summation moment and the mode-displacement moment EI u'' must have the same
     // modal content: int BM phi_i'' ds is the generalized elastic force of mode i whichever
@@ -552,10 +597,20 @@ fn record(
     let mut t = 0.0;
     let (mut ts, mut ys) = (vec![0.0], vec![x[index]]);
     let steps = (duration / dt).round() as usize;
+    let mut rigid: f64 = 0.0;
     for k in 1..=steps {
         it.advance_to(model, &mut t, &mut x, k as f64 * dt).unwrap();
         ts.push(t);
         ys.push(x[index]);
+        rigid = rigid
+            .max(x[StateLayout::U].abs())
+            .max(x[StateLayout::V].abs())
+            .max(x[StateLayout::THETA_DOT].abs() * model.vehicle.length_m);
+    }
+    if !model.options.thrust {
+        // without thrust (and with no air, gravity or slosh) a free-free mode moves no rigid
+        // freedom: the body stays at rest
+        assert!(rigid < 1e-9, "the body moved at {rigid:e} m/s");
     }
     (ts, ys)
 }
@@ -960,6 +1015,17 @@ fn slosh_analog_matches_abramsons_tables() {
             assert_eq!(a.frequency_rad_s(-1.0), 0.0);
         }
     }
+    // the slosh mass's height, Dodge (2000) for the upright cylinder: H_1 above the liquid's
+    // centre of gravity, H_1 = h/2 - (2R/xi1) tanh(xi1 h / 2R): h/R = 1: -0.28881 R (below
+    // the centre), h/R = 2: -0.03293 R, h/R = 4: +0.91512 R
+    for (hr, above_cg) in [(1.0, -0.28881), (2.0, -0.03293), (4.0, 0.91512)] {
+        let a = cylinder_analog(1.63, hr * 1.63, 1000.0);
+        let got = (a.slosh_height_m - 0.5 * hr * 1.63) / 1.63;
+        assert!(
+            (got - above_cg).abs() < 1e-4,
+            "h/R {hr}: slosh mass {got} R above the centre"
+        );
+    }
     // deep liquid: the slosh mass sits 2R/xi1 = 1.0863 R below the surface
     let d = cylinder_analog(1.63, 16.3, 1000.0);
     assert!(((16.3 - d.slosh_height_m) / 1.63 - 2.0 / 1.841184).abs() < 1e-6);
@@ -1235,4 +1301,115 @@ mod derivative {
             ev.aerodynamic_moment_n_m
         );
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// Forces off: momentum and energy conserved (MODEL.md case 5, as in flight_verification.rs,
+// here so that the mutation run sees the second-order kinematic terms S1, J2, theta'^2)
+
+/// Inertial momentum, angular momentum about the origin and energy of the force-free model.
+fn force_free_invariants(model: &Model, x: &[f64]) -> ([f64; 2], f64, f64) {
+    let v = model.vehicle;
+    let lay = model.layout;
+    let (p, _, _) = lvwind::dynamics::properties(v, 0.0);
+    let (u, vv, th, thd) = (
+        x[StateLayout::U],
+        x[StateLayout::V],
+        x[StateLayout::THETA],
+        x[StateLayout::THETA_DOT],
+    );
+    let (ex, ey) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+    let (mut s1, mut s1d, mut j2, mut hp_slosh, mut ke_slosh, mut pe) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut ke_modes = 0.0;
+    for i in 0..lay.modes {
+        j2 += p.gen_mass[i] * x[lay.q(i)].powi(2);
+        ke_modes += 0.5 * p.gen_mass[i] * x[lay.q_dot(i)].powi(2);
+        pe += 0.5 * p.gen_mass[i] * (p.omega[i] * x[lay.q(i)]).powi(2);
+    }
+    let ax = model.options.slosh_accel_override.unwrap();
+    for k in 0..lay.slosh {
+        let mk = p.slosh_mass[k];
+        let dk = p.slosh_station[k] - p.cg_m;
+        let (mut y, mut yd) = (x[lay.xi(k)], x[lay.xi_dot(k)]);
+        for i in 0..lay.modes {
+            y += p.slosh_phi[k][i] * x[lay.q(i)];
+            yd += p.slosh_phi[k][i] * x[lay.q_dot(i)];
+        }
+        s1 += mk * y;
+        s1d += mk * yd;
+        j2 += mk * y * y;
+        hp_slosh += mk * dk * yd;
+        ke_slosh += 0.5 * mk * yd * yd + thd * mk * dk * yd;
+        pe += 0.5 * mk * p.slosh_fsq[k] * ax * x[lay.xi(k)].powi(2);
+    }
+    let m = p.mass_kg;
+    let vp = [u * ex[0] + vv * ey[0], u * ex[1] + vv * ey[1]];
+    let vrel = [
+        s1d * ey[0] - thd * s1 * ex[0],
+        s1d * ey[1] - thd * s1 * ex[1],
+    ];
+    let mom = [m * vp[0] + vrel[0], m * vp[1] + vrel[1]];
+    let r = [x[StateLayout::X], x[StateLayout::Z]];
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let rrel = [s1 * ey[0], s1 * ey[1]];
+    let h = cross(r, mom) + cross(rrel, vp) + hp_slosh + thd * (p.inertia_kg_m2 + j2);
+    let e = 0.5 * m * (u * u + vv * vv) - u * thd * s1
+        + vv * s1d
+        + ke_modes
+        + ke_slosh
+        + 0.5 * thd * thd * (p.inertia_kg_m2 + j2)
+        + pe;
+    (mom, h, e)
+}
+
+#[test]
+fn force_free_vehicle_conserves_momentum_and_energy_oracle() {
+    let mut v = Vehicle::default_booster();
+    v.modal_damping.iter_mut().for_each(|z| *z = 0.0);
+    v.tanks.iter_mut().for_each(|k| k.slosh_damping_ratio = 0.0);
+    v.prepare("test").unwrap();
+    let opts = ModelOptions {
+        gravity: Gravity::Off,
+        aerodynamics: false,
+        thrust: false,
+        control: false,
+        slosh_accel_override: Some(12.0),
+        ..ModelOptions::default()
+    };
+    let model = Model::new(&v, None, opts);
+    let lay = model.layout;
+    let mut x = model.initial_state();
+    x[StateLayout::U] = 30.0;
+    x[StateLayout::V] = 0.5;
+    x[StateLayout::THETA_DOT] = 0.01;
+    x[lay.q_dot(0)] = 0.05;
+    x[lay.q_dot(1)] = -0.02;
+    x[lay.xi_dot(0)] = 0.3;
+    x[lay.xi_dot(1)] = -0.2;
+    x[lay.xi(1)] = 0.05;
+    let tol = Tolerances {
+        relative: 1e-12,
+        absolute: model.state_scales().iter().map(|s| s * 1e-12).collect(),
+        min_step_s: 1e-9,
+        max_step_s: 0.01,
+    };
+    let mut it = Integrator::new(lay.len(), tol, 1e-4);
+    let (p0, h0, e0) = force_free_invariants(&model, &x);
+    let mut t = 0.0;
+    let pn = p0[0].hypot(p0[1]);
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    for k in 1..=100 {
+        it.advance_to(&model, &mut t, &mut x, k as f64 * 0.1)
+            .unwrap();
+        let (p, h, e) = force_free_invariants(&model, &x);
+        worst.0 = worst.0.max((p[0] - p0[0]).hypot(p[1] - p0[1]) / pn);
+        worst.1 = worst.1.max((h - h0).abs() / h0.abs().max(pn * v.length_m));
+        worst.2 = worst.2.max((e - e0).abs() / e0);
+    }
+    assert!(worst.0 < 1e-9, "linear momentum drift {:e}", worst.0);
+    assert!(worst.1 < 1e-9, "angular momentum drift {:e}", worst.1);
+    assert!(worst.2 < 1e-7, "energy drift {:e}", worst.2);
+    // the modes and slosh really moved
+    assert!(x[lay.q(0)].abs() > 1e-4 && x[lay.xi(0)].abs() > 1e-3);
 }
