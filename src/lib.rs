@@ -36,6 +36,7 @@ pub mod limits;
 pub mod linear;
 pub mod loads;
 pub mod output_set;
+pub mod pdelta;
 pub mod provenance;
 pub mod record;
 pub mod report;

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Mutation testing of the physics (docs/verification.md, "Mutation testing"): the
+# derivative (Model::evaluate, the mass-matrix solve, the interpolated properties, gravity),
+# the P-delta stiffness, the loads (bending_moments), the control law (the shaping filter
+# and actuator, actuator_derivatives) and the slosh analog, against the fast oracle tests
+# (tests/oracles.rs). cargo-mutants is a dev tool, installed here, not a dependency; CI
+# does not run this.
+#
+# For a two-core machine: the mutants are built with the release profile (the dependencies
+# as already built in target/; lvwind itself at opt-level 1 with incremental compilation,
+# so one mutant builds in about 20 s), one at a time (in place, so never in parallel), in a copy of the tree that keeps its
+# target/ between runs. All 892 mutants of those functions take about 10 hours; by default
+# one in SHARDS (default 13; round-robin over the list, so every function is sampled) is tried.
+#
+# Usage: scripts/mutants.sh [SCRATCH_DIR] [extra cargo-mutants args...]
+#   SHARDS=13 (default; SHARDS=1 tries them all). Results: SCRATCH_DIR/mutants.out/.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+scratch="${1:-/tmp/lvwind-mutants}"
+shift || true
+shards="${SHARDS:-13}"
+
+if ! cargo mutants --version >/dev/null 2>&1; then
+  cargo install --locked cargo-mutants
+fi
+
+# a copy of the tree with its target/ (the first copy is the slow part; later runs reuse it)
+if [[ ! -d "$scratch/tree/target" ]]; then
+  mkdir -p "$scratch/tree"
+  cp -a "$here/target" "$scratch/tree/"
+fi
+# fresh modification times (cp -r, not -a): an interrupted in-place run may have left a
+# mutant built from a newer file than the one copied back
+for f in Cargo.toml Cargo.lock src tests benches assets profiles docs; do
+  rm -rf "${scratch:?}/tree/$f"
+  cp -r "$here/$f" "$scratch/tree/"
+done
+
+cd "$scratch/tree"
+export CARGO_INCREMENTAL=1
+exec cargo mutants \
+  --in-place \
+  --profile release \
+  --cargo-arg=--config=profile.release.package.lvwind.opt-level=1 \
+  --cargo-arg=--test=oracles \
+  --baseline run \
+  --timeout 45 \
+  --output "$scratch" \
+  --file src/dynamics.rs --file src/loads.rs --file src/pdelta.rs \
+  --file src/control.rs --file src/vehicle/slosh.rs \
+  --re 'in (Model<.a>::evaluate|bending_moments|geometric_stiffness|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|solve_mass_matrix|Gravity::at|properties)$' \
+  --shard "1/$shards" --sharding round-robin \
+  "$@"
