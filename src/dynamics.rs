@@ -693,7 +693,9 @@ impl<'a> Model<'a> {
                 for l in 0..n {
                     rhs[3 + i] += geometric[i][l] * q(l);
                 }
-                for k in 0..ns {
+                // (the frozen masses that ride with the structure too: at xi_k = 0 their
+                // whole couple is in the compression)
+                for k in 0..nt {
                     let mut uk = 0.0;
                     for l in 0..n {
                         uk += p.slosh_phi[k][l] * q(l);

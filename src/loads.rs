@@ -133,8 +133,8 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
             offset: up,
         });
     }
-    // slosh masses: free ones react through their springs; frozen ones at their neutral
-    // positions in the rigid frame, their axial load carried at the structure's deflection
+    // slosh masses: free ones react through their springs; frozen ones ride with the
+    // structure at their tank's deflection, their axial load carried there
     for k in 0..v.tanks.len() {
         let (mk, sk) = (p.slosh_mass[k], p.slosh_station[k]);
         let mut ay = lat0 + thdd * (sk - xcg);
@@ -157,13 +157,17 @@ pub fn bending_moments(model: &Model, ev: &Evaluation, x: &[f64]) -> BendingMome
                 lerp(a.mass_kg, b.mass_kg, f),
                 lerp(a.station_m, b.station_m, f),
             );
-            let mut y2 = 0.0;
+            // it rides with the structure (dynamics.rs keeps it in the modal equations):
+            // the tank wall's deflection and acceleration, xi_k = 0
+            let (mut y2, mut a2) = (0.0, lat0 + thdd * (s2 - xcg));
             for i in 0..n {
-                y2 += lerp(a.phi[i], b.phi[i], f) * q(i);
+                let ph = lerp(a.phi[i], b.phi[i], f);
+                y2 += ph * q(i);
+                a2 += ph * qdd(i);
             }
             items.push(Item {
                 station: s2,
-                lateral: -m2 * (lat0 + thdd * (s2 - xcg) + gc),
+                lateral: -m2 * (a2 + gc),
                 couple: 0.0,
                 axial: m2 * axl,
                 offset: y2,

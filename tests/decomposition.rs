@@ -129,7 +129,11 @@ fn direct_static_solve(v: &Vehicle, snap: &Snapshot, s: &Sample, reciprocal: boo
 fn static_reference_matches_a_direct_static_solve_at_three_frozen_times() {
     let v = Vehicle::default_booster();
     let p = trail("trail-e.csv");
-    let o = decomposition::static_elastic_options(&FlightOptions::default());
+    // the hand-assembled equations carry no P-delta (the geometric stiffness of the axial
+    // compression and the drag's moment, checked by tests/oracles.rs): switched off here, so
+    // that both sides solve the same statics
+    let mut o = decomposition::static_elastic_options(&FlightOptions::default());
+    o.model.p_delta = false;
     let t = lvwind::flight::fly(&v, Some(&p), &o).unwrap();
     assert_eq!(
         (t.modes, t.slosh),

@@ -32,16 +32,22 @@ fn the_resonant_wind_drives_the_first_mode_far_more_than_the_detuned_one() {
     // and the vehicle meets the resonant sinusoid at an altitude wavelength near 500 ft
     let f1 = figure(&run, "first bending frequency at max q");
     assert!((2.2..2.6).contains(&f1), "f1 {f1} Hz");
-    // q1 itself answers: its peak in the band is larger for the resonant wind
-    let q1 = |label: &str| {
-        run.flight(label)
-            .unwrap()
-            .samples
-            .iter()
-            .map(|s| s.modal_m[0].abs())
-            .fold(0.0, f64::max)
+    // q1 itself rings: its oscillation about its running mean over one mode-1 period is
+    // larger for the resonant wind (its whole-flight peak is the static deflection's)
+    let ring = |label: &str| {
+        lvwind::demo::oscillation_about_running_mean(
+            &run.flight(label).unwrap().samples,
+            |s| s.modal_m[0],
+            1.0 / f1,
+            run.lesson.focus_s.unwrap(),
+        )
     };
-    assert!(q1("resonant") > q1("detuned"));
+    assert!(
+        ring("resonant") > 2.0 * ring("detuned"),
+        "{} {}",
+        ring("resonant"),
+        ring("detuned")
+    );
 }
 
 #[test]

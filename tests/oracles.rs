@@ -79,13 +79,9 @@ fn flight_times() -> Vec<f64> {
 
 /// Worst free-end residuals along the flight through trail E: (|BM(0)| / peak |BM|,
 /// |V(0) - T sin psi| / peak |V|, the largest |BM| or |V| at the nose tip / the peaks).
-fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
+fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
     let v = Vehicle::default_booster();
     let p = trail("trail-e.csv");
-    let opts = ModelOptions {
-        flexible,
-        ..ModelOptions::default()
-    };
     let model = Model::new(&v, Some(&p), opts);
     let (mut pk_m, mut pk_v, mut m0, mut v0, mut tip) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     let mut dx = vec![0.0; model.layout.len()];
@@ -103,8 +99,7 @@ fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
             .max(s.last().unwrap().abs());
     }
     eprintln!(
-        "free ends ({}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N",
-        if flexible { "flexible" } else { "rigid" },
+        "free ends ({what}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N",
         m0,
         v0
     );
@@ -113,7 +108,7 @@ fn free_end_residuals(flexible: bool) -> (f64, f64, f64) {
 
 #[test]
 fn loads_balance_at_both_free_ends_in_flexible_flight() {
-    let (m0, v0, tip) = free_end_residuals(true);
+    let (m0, v0, tip) = free_end_residuals(ModelOptions::default(), "flexible");
     assert!(
         m0 < 0.01,
         "flexible: BM at the gimbal is {:.2} % of the peak",
@@ -128,8 +123,34 @@ fn loads_balance_at_both_free_ends_in_flexible_flight() {
 }
 
 #[test]
+fn loads_balance_at_both_free_ends_with_the_slosh_frozen_and_the_bending_free() {
+    // the frozen slosh masses ride with the bending structure (dynamics.rs): the loads must
+    // carry them with the tank wall's acceleration, or the gimbal moment does not close
+    let frozen = ModelOptions {
+        slosh: false,
+        ..ModelOptions::default()
+    };
+    let (m0, v0, tip) = free_end_residuals(frozen, "slosh frozen");
+    assert!(
+        m0 < 0.01,
+        "slosh frozen: BM at the gimbal is {:.2} % of the peak",
+        100.0 * m0
+    );
+    assert!(
+        v0 < 0.01,
+        "slosh frozen: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
+        100.0 * v0
+    );
+    assert!(tip == 0.0, "slosh frozen: load at the nose tip {tip:e}");
+}
+
+#[test]
 fn loads_balance_at_both_free_ends_in_rigid_flight() {
-    let (m0, v0, tip) = free_end_residuals(false);
+    let rigid = ModelOptions {
+        flexible: false,
+        ..ModelOptions::default()
+    };
+    let (m0, v0, tip) = free_end_residuals(rigid, "rigid");
     assert!(
         m0 < 0.01,
         "rigid: BM at the gimbal is {:.2} % of the peak",
@@ -389,6 +410,13 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
             p_couple += p.slosh_slope[k][i] * p.slosh_mass[k] * ax * x[lay.xi(k)] * qd(i);
         }
     }
+    // and its reciprocal on the slosh mass, m_k a_x sigma_k along the tilted tank's lateral
+    // direction (sigma_k the tank's slope): together the work of the potential
+    // -m_k a_x xi_k sigma_k (docs/equations.md, "Slosh coupling")
+    for k in 0..ns {
+        let sigma: f64 = (0..n).map(|i| p.slosh_slope[k][i] * q(i)).sum();
+        p_couple += p.slosh_mass[k] * ax * sigma * x[lay.xi_dot(k)];
+    }
     total.push(p_couple);
     rel.push(p_couple);
 
@@ -619,7 +647,13 @@ fn record(
 fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
     // Structure alone at 60 s (no air, thrust, gravity, control; slosh frozen): each mode
     // is a damped oscillator with the modal analysis's frequency and the input damping.
-    let v = frozen_at(60.0);
+    // The modal analysis is of the non-sloshing beam; a frozen slosh mass rides with the
+    // structure and lowers the frequencies (tests/slosh_coupling.rs checks that against the
+    // beam with the masses attached), so here the slosh masses are taken out.
+    let mut v = frozen_at(60.0);
+    for s in &mut v.snapshots[0].slosh {
+        s.mass_kg = 0.0;
+    }
     let opts = ModelOptions {
         slosh: false,
         gravity: Gravity::Off,
