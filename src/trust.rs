@@ -69,6 +69,11 @@ pub struct TrustCriteria {
     pub modal_floor_m: f64,
     /// Smallest slosh amplitude at the end of the growth (m).
     pub slosh_floor_m: f64,
+    /// Smallest peak dynamic pressure of a flight that is a load case (Pa): a flight that
+    /// never reaches it (a profile that ends a few hundred metres up, a time limit of a few
+    /// seconds) never meets the air loads the station moment is designed for, and its
+    /// figures (an "amplification" of -97 %) are not loads.
+    pub min_load_case_dynamic_pressure_pa: f64,
 }
 
 impl Default for TrustCriteria {
@@ -83,6 +88,7 @@ impl Default for TrustCriteria {
             growth_per_window: 1.2,
             modal_floor_m: 0.01,
             slosh_floor_m: 0.05,
+            min_load_case_dynamic_pressure_pa: 10_000.0,
         }
     }
 }
@@ -99,7 +105,14 @@ pub enum WarningKind {
     LargeElasticDeformation,
     /// A bending or slosh oscillation that keeps growing.
     GrowingOscillation,
+    /// A flight too short or too slow to be a load case (its peak dynamic pressure below
+    /// [`TrustCriteria::min_load_case_dynamic_pressure_pa`]): left out of batch statistics.
+    NotALoadCase,
 }
+
+/// How the message of a [`WarningKind::NotALoadCase`] warning begins (batch rows keep the
+/// messages only, and the statistics leave these rows out by it).
+pub const NOT_A_LOAD_CASE: &str = "not a load case";
 
 /// One warning: what, when, how much.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -282,6 +295,29 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
         return out;
     }
     let ctl = &vehicle.control;
+    // 0. a load case at all: the flight reaches the dynamic pressures of the loads
+    let (q_peak, q_at) = s.iter().fold((0.0f64, 0.0), |(m, t), x| {
+        if x.dynamic_pressure_pa > m {
+            (x.dynamic_pressure_pa, x.time_s)
+        } else {
+            (m, t)
+        }
+    });
+    if q_peak < c.min_load_case_dynamic_pressure_pa {
+        let end = s.last().map_or(0.0, |x| x.time_s);
+        out.push(FlightWarning {
+            kind: WarningKind::NotALoadCase,
+            time_s: q_at,
+            quantity: "peak dynamic pressure (Pa)".into(),
+            value: q_peak,
+            limit: c.min_load_case_dynamic_pressure_pa,
+            untrusted: false,
+            message: format!(
+                "{NOT_A_LOAD_CASE}: the flight ends at {end:.1} s with its dynamic pressure at most {q_peak:.0} Pa (below {:.0} Pa); its peaks are not design loads and batch statistics leave it out",
+                c.min_load_case_dynamic_pressure_pa
+            ),
+        });
+    }
     // 1. actuator saturation
     let rate = gimbal_rate_rad_s(s);
     let rlim = ctl.max_gimbal_rate_rad_s;

@@ -779,3 +779,52 @@ fn an_out_that_is_a_link_keeps_the_link_and_the_set_goes_where_it_points() {
     );
     assert!(temporaries(d.path()).is_empty());
 }
+
+#[test]
+fn a_flight_too_short_to_be_a_load_case_is_flagged_and_left_out_of_the_statistics() {
+    // a profile that ends 400 m up: the flight stops at its top after a few seconds, at a
+    // dynamic pressure of a few hundred pascals, and its "amplification" is no load figure
+    let d = TempDir::new("short");
+    std::fs::create_dir(d.path().join("p")).unwrap();
+    std::fs::copy(repo("profiles/trail-c.csv"), d.path().join("p/c.csv")).unwrap();
+    std::fs::write(
+        d.path().join("p/short.csv"),
+        "# name: short\naltitude_m,speed_m_s,direction_deg\n100,5,270\n400,8,270\n",
+    )
+    .unwrap();
+    let r = lvwind_in(
+        d.path(),
+        ["batch", "p", "--stats", "--rigid-compare", "--out", "out"],
+    );
+    ok(r.clone_run(), "batch with a short profile");
+    let csv = std::fs::read_to_string(d.path().join("out/batch.csv")).unwrap();
+    let short = csv.lines().find(|l| l.contains("short.csv")).unwrap();
+    assert!(
+        short.contains(",warning,") && short.contains("not a load case"),
+        "{short}"
+    );
+    let long = csv.lines().find(|l| l.contains("c.csv")).unwrap();
+    assert!(long.contains(",ok,"), "{long}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path().join("out/stats.json")).unwrap())
+            .unwrap();
+    assert_eq!(stats["flights"], 2);
+    assert_eq!(stats["not_load_cases"], 1);
+    for q in stats["quantities"].as_array().unwrap() {
+        assert_eq!(q["flights"], 1, "{q}");
+    }
+    // the same flight alone: a warning naming the dynamic pressure, exit 0
+    let run = lvwind_in(
+        d.path(),
+        [
+            "run",
+            "--profile",
+            "p/short.csv",
+            "--no-record",
+            "--out",
+            "one",
+        ],
+    );
+    let out = ok(run, "run short");
+    assert!(out.contains("not a load case"), "{out}");
+}

@@ -159,6 +159,9 @@ pub struct BatchStats {
     pub flights: usize,
     /// Flights that failed (not in the statistics).
     pub failed: usize,
+    /// Flights that flew but are not load cases ([`crate::trust::WarningKind::NotALoadCase`]:
+    /// not in the statistics).
+    pub not_load_cases: usize,
     /// How the percentiles are defined.
     pub percentile_definition: &'static str,
     /// One entry per quantity that has values.
@@ -236,9 +239,22 @@ pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> Quantity
     }
 }
 
-/// The statistics of the successful rows of a batch.
+/// The statistics of the successful rows of a batch that are load cases.
 pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
-    let ok: Vec<&FlightPeaks> = rows.iter().filter_map(|r| r.result.as_ref().ok()).collect();
+    let is_load_case = |r: &FlightRow| {
+        !r.warnings
+            .iter()
+            .any(|w| w.starts_with(crate::trust::NOT_A_LOAD_CASE))
+    };
+    let ok: Vec<&FlightPeaks> = rows
+        .iter()
+        .filter(|r| is_load_case(r))
+        .filter_map(|r| r.result.as_ref().ok())
+        .collect();
+    let not_load_cases = rows
+        .iter()
+        .filter(|r| r.result.is_ok() && !is_load_case(r))
+        .count();
     let quantities = QUANTITIES
         .iter()
         .filter_map(|q| {
@@ -248,7 +264,8 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
         .collect();
     BatchStats {
         flights: rows.len(),
-        failed: rows.len() - ok.len(),
+        failed: rows.len() - ok.len() - not_load_cases,
+        not_load_cases,
         percentile_definition: PERCENTILE_DEFINITION,
         quantities,
     }
@@ -266,8 +283,14 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "ensemble statistics of {} flights ({} failed, not counted); peaks by magnitude",
-        s.flights, s.failed
+        "ensemble statistics of {} flights ({} failed{}, not counted); peaks by magnitude",
+        s.flights,
+        s.failed,
+        if s.not_load_cases > 0 {
+            format!(", {} not load cases", s.not_load_cases)
+        } else {
+            String::new()
+        }
     );
     if s.quantities.is_empty() {
         let _ = writeln!(o, "no flight succeeded: no statistics");
