@@ -246,7 +246,7 @@ fn a_fifo_is_refused_before_reading_and_the_batch_goes_on() {
     // named explicitly (a directory listing only takes regular files)
     let r = lvwind_in(
         d.path(),
-        ["batch", "p/c.csv", "p/pipe.csv", "--time-limit", "20"],
+        ["batch", "p/c.csv", "p/pipe.csv"],
     );
     assert!(start.elapsed() < Duration::from_secs(60));
     assert_eq!(r.code, Some(1), "{}", r.stderr);
