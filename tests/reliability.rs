@@ -244,10 +244,7 @@ fn a_fifo_is_refused_before_reading_and_the_batch_goes_on() {
     assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
     let start = Instant::now();
     // named explicitly (a directory listing only takes regular files)
-    let r = lvwind_in(
-        d.path(),
-        ["batch", "p/c.csv", "p/pipe.csv"],
-    );
+    let r = lvwind_in(d.path(), ["batch", "p/c.csv", "p/pipe.csv"]);
     assert!(start.elapsed() < Duration::from_secs(60));
     assert_eq!(r.code, Some(1), "{}", r.stderr);
     let csv = std::fs::read_to_string(d.path().join("out/batch/batch.csv")).unwrap();
