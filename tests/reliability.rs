@@ -825,3 +825,79 @@ fn a_flight_too_short_to_be_a_load_case_is_flagged_and_left_out_of_the_statistic
     let out = ok(run, "run short");
     assert!(out.contains("not a load case"), "{out}");
 }
+
+/// A small tmpfs mounted at `dir` for the test's life (root only: the tests run as root
+/// here and in CI; elsewhere the test says it is skipped, and fails under CI=true).
+struct SmallDisk(PathBuf);
+
+impl SmallDisk {
+    fn mount(dir: &Path, size: &str) -> Option<SmallDisk> {
+        std::fs::create_dir_all(dir).unwrap();
+        let ok = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(dir)
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false);
+        ok.then(|| SmallDisk(dir.to_path_buf()))
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.0).status();
+    }
+}
+
+#[test]
+fn a_full_disk_leaves_the_old_batch_set_whole_and_no_temporary() {
+    let d = TempDir::new("fulldisk");
+    let Some(disk) = SmallDisk::mount(&d.path().join("disk"), "4m") else {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true but a tmpfs cannot be mounted (the test needs root)"
+        );
+        eprintln!("note: a_full_disk_... skipped: cannot mount a tmpfs (not root)");
+        return;
+    };
+    std::fs::create_dir(d.path().join("p")).unwrap();
+    for l in ["c", "d", "e"] {
+        std::fs::copy(
+            repo(&format!("profiles/trail-{l}.csv")),
+            d.path().join(format!("p/{l}.csv")),
+        )
+        .unwrap();
+    }
+    let out = disk.0.join("out");
+    let out_s = out.to_str().unwrap().to_string();
+    ok(
+        lvwind_in(
+            d.path(),
+            ["batch", "p/c.csv", "p/d.csv", "--stats", "--out", &out_s],
+        ),
+        "first batch",
+    );
+    let names = ["batch.csv", "batch.json", "stats.txt", "stats.json"];
+    let before = read_set(&out, &names);
+    assert!(before.iter().all(|f| f.is_some()), "the first set is whole");
+    // fill the disk to the last block
+    let mut fill = std::fs::File::create(disk.0.join("fill")).unwrap();
+    let block = vec![0u8; 4096];
+    while std::io::Write::write_all(&mut fill, &block).is_ok() {}
+    let _ = fill.sync_all();
+    drop(fill);
+    let r = lvwind_in(
+        d.path(),
+        [
+            "batch", "p/c.csv", "p/d.csv", "p/e.csv", "--stats", "--out", &out_s,
+        ],
+    );
+    assert_ne!(r.code, Some(0), "a batch onto a full disk cannot succeed");
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert_eq!(read_set(&out, &names), before, "the old set is untouched");
+    assert!(
+        temporaries(&disk.0).is_empty(),
+        "{:?}",
+        temporaries(&disk.0)
+    );
+}
