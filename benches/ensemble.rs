@@ -74,6 +74,7 @@ fn batch(c: &mut Criterion) {
         flight: FlightOptions::default(),
         rigid: None,
         description: Default::default(),
+        load: Default::default(),
     };
     let mut g = c.benchmark_group("batch");
     g.sample_size(10)

@@ -992,6 +992,9 @@ pub struct BatchArgs {
     #[arg(long, default_value = "out/batch")]
     pub out: PathBuf,
     /// How each flight is flown: wind mode, tolerances, sample rate, stops.
+    /// How each profile file is read: its format and the pad elevation (as for `run`).
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
     #[command(flatten)]
     pub flight: FlightArgs,
     /// Unit system of the printed statistics (the CSV and JSON files are SI).
@@ -1079,6 +1082,23 @@ fn batch(a: BatchArgs) -> Result<()> {
     ] {
         settings.insert(k.to_string(), v);
     }
+    // how the profiles were read, when not by default (a merge compares it too)
+    let load = a.sounding.options();
+    for (k, v) in [
+        (
+            "format",
+            load.format.map(|x| format!("{x:?}").to_lowercase()),
+        ),
+        (
+            "site_elevation_m",
+            load.site_elevation_m.map(|x| x.to_string()),
+        ),
+        ("ramp_below_m", load.ramp_below_m.map(|x| x.to_string())),
+    ] {
+        if let Some(v) = v {
+            settings.insert(k.to_string(), v);
+        }
+    }
     let all = ensemble::collect_profiles(&a.inputs)?;
     // the same file under two spellings, or two files with the same bytes: flown once
     let set = crate::provenance::dedupe_profiles(all);
@@ -1122,6 +1142,7 @@ fn batch(a: BatchArgs) -> Result<()> {
         flight: flight_options(f, true),
         rigid: a.rigid_compare.then(|| flight_options(f, false)),
         description: settings,
+        load,
     };
     let threads = ensemble::thread_count(a.jobs);
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) {

@@ -937,3 +937,71 @@ fn the_wyoming_web_page_with_its_html_and_station_block_reads_too() {
         s.report.dropped
     );
 }
+
+#[test]
+fn batch_reads_soundings_with_the_same_options_as_run() {
+    // both real files in one batch: formats detected, the ARM file's surface wind ramped
+    // below 100 m as `run --ramp-below 100` does, and the peak the same as run's
+    let dir = TempDir::new("batch-soundings");
+    let out = dir.path().join("b");
+    let arm = real("sgpsondewnpnC1.b1.20190101.053200.cdf");
+    let wyo = real("oun-20110522-12z-wyoming.txt");
+    ok(
+        lvwind([
+            OsStr::new("batch"),
+            arm.as_os_str(),
+            wyo.as_os_str(),
+            OsStr::new("--ramp-below"),
+            OsStr::new("100"),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ]),
+        "batch of soundings",
+    );
+    let csv = std::fs::read_to_string(out.join("batch.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "peak_bending_moment_n_m")
+        .expect("a peak column");
+    let row = csv.lines().find(|l| l.contains(".cdf")).unwrap();
+    assert!(row.contains(",ok,"), "{row}");
+    let batch_peak: f64 = row.split(',').nth(col).unwrap().parse().unwrap();
+    let one = dir.path().join("one");
+    ok(
+        lvwind([
+            OsStr::new("run"),
+            OsStr::new("--profile"),
+            arm.as_os_str(),
+            OsStr::new("--ramp-below"),
+            OsStr::new("100"),
+            OsStr::new("--no-record"),
+            OsStr::new("--out"),
+            one.as_os_str(),
+        ]),
+        "run of the ARM file",
+    );
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("summary.json")).unwrap()).unwrap();
+    let run_peak = s["peak_bending_moment_n_m"]["value"].as_f64().unwrap();
+    assert!(
+        (batch_peak - run_peak).abs() <= 1e-9 * run_peak.abs(),
+        "{batch_peak} {run_peak}"
+    );
+    // a forced format that does not fit is a bad profile in its row, named
+    let out2 = dir.path().join("c");
+    let r = lvwind([
+        OsStr::new("batch"),
+        wyo.as_os_str(),
+        OsStr::new("--format"),
+        OsStr::new("arm"),
+        OsStr::new("--out"),
+        out2.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    let csv = std::fs::read_to_string(out2.join("batch.csv")).unwrap();
+    assert!(
+        csv.contains("failed") && csv.contains("bad profile"),
+        "{csv}"
+    );
+}

@@ -136,6 +136,8 @@ pub struct BatchSettings {
     pub rigid: Option<FlightOptions>,
     /// The settings in words, written into `batch.json` and compared by a merge.
     pub description: BTreeMap<String, String>,
+    /// How each profile file is read (format, pad elevation, ramp below a height).
+    pub load: crate::wind::readers::LoadOptions,
 }
 
 /// The peaks of one flight, SI; each signed value is the one of largest magnitude.
@@ -220,7 +222,9 @@ fn describe(e: &FlightError, which: &str) -> String {
 pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> FlightRow {
     let profile = path_key(path);
     let run = || -> std::result::Result<(FlightPeaks, Vec<crate::trust::FlightWarning>), String> {
-        let p = crate::wind::load_profile(path).map_err(|e| format!("bad profile: {e}"))?;
+        let p = crate::wind::readers::load_sounding(path, &settings.load)
+            .map(|s| s.profile)
+            .map_err(|e| format!("bad profile: {e}"))?;
         crate::wind::readers::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
             .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
         let mut t =
