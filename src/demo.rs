@@ -732,7 +732,7 @@ fn repeatability(demo: Demo, base: &FlightOptions) -> Result<DemoRun> {
          moment, which is not: the detail the three measurements disagree on is what the \
          structure answers to.\n\n\
          **Measured in this recording**: peak station moment A {:.3e}, B {:.3e}, C {:.3e} N m; \
-         the largest difference is **{:.0} %** of the largest peak.",
+         the largest difference is **{:.1} %** of the largest peak.",
         peaks[0],
         peaks[1],
         peaks[2],

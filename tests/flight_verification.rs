@@ -2,9 +2,8 @@
 //! the rocket equation, conservation of momentum and energy, the quasi-static limit,
 //! convergence under a tighter tolerance, headwind/tailwind symmetry, stable calm flight.
 
-use lvwind::dynamics::{Gravity, Model, ModelOptions, StateLayout};
+use lvwind::dynamics::Gravity;
 use lvwind::flight::{fly, FlightOptions};
-use lvwind::integrate::{Integrator, Tolerances};
 use lvwind::table::Table;
 use lvwind::units::G0;
 use lvwind::vehicle::Vehicle;
@@ -56,112 +55,8 @@ fn vacuum_vertical_flight_follows_the_rocket_equation() {
     );
 }
 
-/// Inertial momentum, angular momentum about the origin and energy of the force-free model.
-fn invariants(model: &Model, x: &[f64]) -> ([f64; 2], f64, f64) {
-    let v = model.vehicle;
-    let lay = model.layout;
-    let (p, _, _) = lvwind::dynamics::properties(v, 0.0);
-    let (u, vv, th, thd) = (
-        x[StateLayout::U],
-        x[StateLayout::V],
-        x[StateLayout::THETA],
-        x[StateLayout::THETA_DOT],
-    );
-    let (ex, ey) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
-    let (mut s1, mut s1d, mut j2, mut hp_slosh, mut ke_slosh, mut pe) =
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    let mut ke_modes = 0.0;
-    for i in 0..lay.modes {
-        j2 += p.gen_mass[i] * x[lay.q(i)].powi(2);
-        ke_modes += 0.5 * p.gen_mass[i] * x[lay.q_dot(i)].powi(2);
-        pe += 0.5 * p.gen_mass[i] * (p.omega[i] * x[lay.q(i)]).powi(2);
-    }
-    let ax = model.options.slosh_accel_override.unwrap();
-    for k in 0..lay.slosh {
-        let mk = p.slosh_mass[k];
-        let dk = p.slosh_station[k] - p.cg_m;
-        let (mut y, mut yd) = (x[lay.xi(k)], x[lay.xi_dot(k)]);
-        for i in 0..lay.modes {
-            y += p.slosh_phi[k][i] * x[lay.q(i)];
-            yd += p.slosh_phi[k][i] * x[lay.q_dot(i)];
-        }
-        s1 += mk * y;
-        s1d += mk * yd;
-        j2 += mk * y * y;
-        hp_slosh += mk * dk * yd;
-        ke_slosh += 0.5 * mk * yd * yd + thd * mk * dk * yd;
-        pe += 0.5 * mk * p.slosh_fsq[k] * ax * x[lay.xi(k)].powi(2);
-    }
-    let m = p.mass_kg;
-    let vp = [u * ex[0] + vv * ey[0], u * ex[1] + vv * ey[1]];
-    let vrel = [
-        s1d * ey[0] - thd * s1 * ex[0],
-        s1d * ey[1] - thd * s1 * ex[1],
-    ];
-    let mom = [m * vp[0] + vrel[0], m * vp[1] + vrel[1]];
-    let r = [x[StateLayout::X], x[StateLayout::Z]];
-    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
-    let rrel = [s1 * ey[0], s1 * ey[1]];
-    let h = cross(r, mom) + cross(rrel, vp) + hp_slosh + thd * (p.inertia_kg_m2 + j2);
-    let e = 0.5 * m * (u * u + vv * vv) - u * thd * s1
-        + vv * s1d
-        + ke_modes
-        + ke_slosh
-        + 0.5 * thd * thd * (p.inertia_kg_m2 + j2)
-        + pe;
-    (mom, h, e)
-}
-
-#[test]
-fn force_free_vehicle_conserves_momentum_and_energy() {
-    let mut v = booster();
-    v.modal_damping.iter_mut().for_each(|z| *z = 0.0);
-    v.tanks.iter_mut().for_each(|k| k.slosh_damping_ratio = 0.0);
-    v.prepare("test").unwrap();
-    let opts = ModelOptions {
-        gravity: Gravity::Off,
-        aerodynamics: false,
-        thrust: false,
-        control: false,
-        slosh_accel_override: Some(12.0),
-        ..ModelOptions::default()
-    };
-    let model = Model::new(&v, None, opts);
-    let lay = model.layout;
-    let mut x = model.initial_state();
-    x[StateLayout::U] = 30.0;
-    x[StateLayout::V] = 0.5;
-    x[StateLayout::THETA_DOT] = 0.01;
-    x[lay.q_dot(0)] = 0.05;
-    x[lay.q_dot(1)] = -0.02;
-    x[lay.xi_dot(0)] = 0.3;
-    x[lay.xi_dot(1)] = -0.2;
-    x[lay.xi(1)] = 0.05;
-    let tol = Tolerances {
-        relative: 1e-12,
-        absolute: model.state_scales().iter().map(|s| s * 1e-12).collect(),
-        min_step_s: 1e-9,
-        max_step_s: 0.01,
-    };
-    let mut it = Integrator::new(lay.len(), tol, 1e-4);
-    let (p0, h0, e0) = invariants(&model, &x);
-    let mut t = 0.0;
-    let pn = p0[0].hypot(p0[1]);
-    let mut worst = (0.0f64, 0.0f64, 0.0f64);
-    for k in 1..=100 {
-        it.advance_to(&model, &mut t, &mut x, k as f64 * 0.1)
-            .unwrap();
-        let (p, h, e) = invariants(&model, &x);
-        worst.0 = worst.0.max((p[0] - p0[0]).hypot(p[1] - p0[1]) / pn);
-        worst.1 = worst.1.max((h - h0).abs() / h0.abs().max(pn * v.length_m));
-        worst.2 = worst.2.max((e - e0).abs() / e0);
-    }
-    assert!(worst.0 < 1e-9, "linear momentum drift {:e}", worst.0);
-    assert!(worst.1 < 1e-9, "angular momentum drift {:e}", worst.1);
-    assert!(worst.2 < 1e-7, "energy drift {:e}", worst.2);
-    // the modes and slosh really moved
-    assert!(x[lay.q(0)].abs() > 1e-4 && x[lay.xi(0)].abs() > 1e-3);
-}
+// MODEL.md case 5 (forces off: momentum and energy conserved) is in tests/oracles.rs,
+// `force_free_vehicle_conserves_momentum_and_energy_oracle`, where the mutation run sees it.
 
 fn ramp_profile(top_m: f64, top_speed: f64) -> WindProfile {
     let n = 200;

@@ -1142,8 +1142,8 @@ fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
 }
 
 // ---------------------------------------------------------------------------------------
-// The derivative's force terms (the same oracles as dynamics::tests, here so that the
-// mutation run, which builds only this test binary, sees them): a deflection that is a
+// The derivative's force terms (moved here from src/dynamics.rs so that the mutation run,
+// which builds only this test binary, sees them): a deflection that is a
 // rigid rotation acts as the rotation; the slender-body normal force and moment; the
 // influence coefficients against the segment sums
 
@@ -1338,8 +1338,9 @@ mod derivative {
 }
 
 // ---------------------------------------------------------------------------------------
-// Forces off: momentum and energy conserved (MODEL.md case 5, as in flight_verification.rs,
-// here so that the mutation run sees the second-order kinematic terms S1, J2, theta'^2)
+// Forces off: momentum and energy conserved (MODEL.md case 5; moved here from
+// flight_verification.rs so that the mutation run sees the second-order kinematic terms S1,
+// J2, theta'^2)
 
 /// Inertial momentum, angular momentum about the origin and energy of the force-free model.
 fn force_free_invariants(model: &Model, x: &[f64]) -> ([f64; 2], f64, f64) {
