@@ -106,20 +106,26 @@ fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
     (m0 / pk_m, v0 / pk_v, tip / pk_m.min(pk_v))
 }
 
-#[test]
-fn loads_balance_at_both_free_ends_in_flexible_flight() {
-    let (m0, v0, tip) = free_end_residuals(ModelOptions::default(), "flexible");
+/// Asserts that the loads of a flight with `opts` close at both free ends within 1 % of
+/// the peaks (exactly at the nose tip).
+fn assert_free_ends_balance(opts: ModelOptions, what: &str) {
+    let (m0, v0, tip) = free_end_residuals(opts, what);
     assert!(
         m0 < 0.01,
-        "flexible: BM at the gimbal is {:.2} % of the peak",
+        "{what}: BM at the gimbal is {:.2} % of the peak",
         100.0 * m0
     );
     assert!(
         v0 < 0.01,
-        "flexible: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
+        "{what}: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
         100.0 * v0
     );
-    assert!(tip == 0.0, "flexible: load at the nose tip {tip:e}");
+    assert!(tip == 0.0, "{what}: load at the nose tip {tip:e}");
+}
+
+#[test]
+fn loads_balance_at_both_free_ends_in_flexible_flight() {
+    assert_free_ends_balance(ModelOptions::default(), "flexible");
 }
 
 #[test]
@@ -130,18 +136,7 @@ fn loads_balance_at_both_free_ends_with_the_slosh_frozen_and_the_bending_free() 
         slosh: false,
         ..ModelOptions::default()
     };
-    let (m0, v0, tip) = free_end_residuals(frozen, "slosh frozen");
-    assert!(
-        m0 < 0.01,
-        "slosh frozen: BM at the gimbal is {:.2} % of the peak",
-        100.0 * m0
-    );
-    assert!(
-        v0 < 0.01,
-        "slosh frozen: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
-        100.0 * v0
-    );
-    assert!(tip == 0.0, "slosh frozen: load at the nose tip {tip:e}");
+    assert_free_ends_balance(frozen, "slosh frozen");
 }
 
 #[test]
@@ -150,18 +145,7 @@ fn loads_balance_at_both_free_ends_in_rigid_flight() {
         flexible: false,
         ..ModelOptions::default()
     };
-    let (m0, v0, tip) = free_end_residuals(rigid, "rigid");
-    assert!(
-        m0 < 0.01,
-        "rigid: BM at the gimbal is {:.2} % of the peak",
-        100.0 * m0
-    );
-    assert!(
-        v0 < 0.01,
-        "rigid: shear at the gimbal less the lateral thrust is {:.2} % of the peak",
-        100.0 * v0
-    );
-    assert!(tip == 0.0, "rigid: load at the nose tip {tip:e}");
+    assert_free_ends_balance(rigid, "rigid");
 }
 
 #[test]

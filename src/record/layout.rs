@@ -211,6 +211,18 @@ pub fn send_layout(
     }
     let extra = props_storage.take();
     drop(props);
+    send_with_properties(rec, msgs, extra)
+}
+
+/// Sends to `rec` the blueprint messages `msgs` that the SDK made (its activation
+/// command among them) with the view properties `extra` logged beside them into the same
+/// blueprint store: the last step of [`send_layout`] and of the stability recording's layout.
+pub(super) fn send_with_properties(
+    rec: &RecordingStream,
+    msgs: Vec<rerun::log::LogMsg>,
+    extra: Vec<rerun::log::LogMsg>,
+) -> Result<(), RecordError> {
+    use rerun::log::LogMsg;
     let mut out = Vec::with_capacity(msgs.len() + extra.len());
     let mut activation = None;
     for m in msgs {

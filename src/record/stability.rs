@@ -504,52 +504,24 @@ pub fn send_stability_blueprint(rec: &RecordingStream) -> Result<(), RecordError
     }
     let extra = props_storage.take();
     drop(props);
-    let mut out = Vec::with_capacity(msgs.len() + extra.len());
-    let mut activation = None;
-    for m in msgs {
-        match m {
-            LogMsg::BlueprintActivationCommand(cmd) => activation = Some(cmd),
-            m if m.store_id().is_blueprint() => out.push(m),
-            _ => {}
-        }
-    }
-    out.extend(
-        extra
-            .into_iter()
-            .filter(|m| matches!(m, LogMsg::ArrowMsg(id, _) if id.is_blueprint())),
-    );
-    let activation = activation
-        .ok_or_else(|| RecordError::Options("the SDK's blueprint has no activation".into()))?;
-    rec.send_blueprint(out, activation);
-    Ok(())
+    super::layout::send_with_properties(rec, msgs, extra)
 }
 
 /// Writes `r` to the file `path` as a Rerun recording with its blueprint, atomically (a
 /// temporary sibling renamed when complete; removed on failure).
 pub fn save_stability_recording(path: &Path, r: &StabilityReport) -> Result<(), RecordError> {
-    let tmp = crate::fsutil::temporary_sibling(path);
-    let result = (|| {
-        let rec = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
-            .recording_name(format!(
-                "stability of {} through {}",
-                r.vehicle,
-                r.profile.as_deref().unwrap_or("calm air")
-            ))
-            .save(&tmp)?;
-        send_stability_blueprint(&rec)?;
-        record_stability(&rec, r)?;
-        rec.flush_blocking().map_err(|e| RecordError::File {
-            path: path.to_path_buf(),
-            message: format!("flush failed: {e}"),
-        })?;
-        drop(rec);
-        std::fs::rename(&tmp, path).map_err(|e| RecordError::File {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let name = format!(
+        "stability of {} through {}",
+        r.vehicle,
+        r.profile.as_deref().unwrap_or("calm air")
+    );
+    let dest = super::Destinations {
+        save: Some(path.to_path_buf()),
+        ..super::Destinations::default()
+    };
+    let r = r.clone();
+    super::write_stream(&dest, &name, move |rec| {
+        send_stability_blueprint(rec)?;
+        record_stability(rec, &r)
+    })
 }
