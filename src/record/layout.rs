@@ -114,11 +114,58 @@ pub fn send_layout(
     vehicle: &Vehicle,
     flight: &Trajectory,
 ) -> Result<(), RecordError> {
-    use rerun::blueprint::components::{Corner2D, Eye3DKind};
+    use rerun::blueprint::components::Eye3DKind;
+    use rerun::external::re_sdk_types::blueprint::archetypes::EyeControls3D;
+    let (len, r) = (vehicle.length_m as f32, 0.5 * vehicle.diameter_m as f32);
+    let (xmax, zmax) = flight.samples.iter().fold((1.0f32, 1.0f32), |(x, z), s| {
+        (x.max(s.downrange_m as f32), z.max(s.altitude_m as f32))
+    });
+    send_with_view_properties(rec, bp, |props, path, class, origin| {
+        match class {
+            "3D" if origin == paths::VEHICLE || origin.ends_with("/vehicle") => {
+                // body axes: x up, y left, z toward the viewer
+                let centre = [0.47 * len, -r, 0.0];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], centre[1], 1.7 * len])
+                        .with_eye_up([1.0, 0.0, 0.0]),
+                )?;
+            }
+            "3D" if origin == paths::WORLD => {
+                let centre = [0.3 * xmax, 0.0, 0.5 * zmax];
+                props.log(
+                    format!("{path}/EyeControls3D"),
+                    &EyeControls3D::new()
+                        .with_kind(Eye3DKind::Orbital)
+                        .with_look_target(centre)
+                        .with_position([centre[0], -1.6 * zmax, centre[2]])
+                        .with_eye_up([0.0, 0.0, 1.0]),
+                )?;
+            }
+            _ => {}
+        }
+        Ok(())
+    })
+}
+
+/// Sends `bp` to `rec`, active at once, with view properties the Rust SDK's view builders
+/// do not expose, logged as the blueprint archetypes the viewer reads at
+/// `view/<id>/<Archetype>`: every time-series view shows its whole range with its legend
+/// at the top left, and `more(props, view path, view class, view origin)` logs whatever
+/// else a view needs (cameras). Used by [`send_layout`] and the stability recording.
+pub(super) fn send_with_view_properties(
+    rec: &RecordingStream,
+    bp: Blueprint,
+    more: impl Fn(&RecordingStream, &str, &str, &str) -> Result<(), RecordError>,
+) -> Result<(), RecordError> {
+    use rerun::blueprint::components::Corner2D;
     use rerun::blueprint::BlueprintActivation;
     use rerun::datatypes::{TimeRange, TimeRangeBoundary};
     use rerun::external::re_sdk_types::blueprint::archetypes::{
-        EyeControls3D, PlotLegend, TimeAxis, ViewBlueprint,
+        PlotLegend, TimeAxis, ViewBlueprint,
     };
     use rerun::log::{Chunk, LogMsg};
     let (mem, storage) = RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
@@ -165,49 +212,20 @@ pub fn send_layout(
         start: TimeRangeBoundary::Infinite,
         end: TimeRangeBoundary::Infinite,
     };
-    let (len, r) = (vehicle.length_m as f32, 0.5 * vehicle.diameter_m as f32);
-    let (xmax, zmax) = flight.samples.iter().fold((1.0f32, 1.0f32), |(x, z), s| {
-        (x.max(s.downrange_m as f32), z.max(s.altitude_m as f32))
-    });
     for (path, class, origin) in &views {
         let path = path.trim_start_matches('/');
         let origin = origin.trim_start_matches('/');
-        match class.as_str() {
-            "TimeSeries" => {
-                props.log(
-                    format!("{path}/TimeAxis"),
-                    &TimeAxis::new().with_view_range(whole),
-                )?;
-                props.log(
-                    format!("{path}/PlotLegend"),
-                    &PlotLegend::new().with_corner(Corner2D::LeftTop),
-                )?;
-            }
-            "3D" if origin == paths::VEHICLE || origin.ends_with("/vehicle") => {
-                // body axes: x up, y left, z toward the viewer
-                let centre = [0.47 * len, -r, 0.0];
-                props.log(
-                    format!("{path}/EyeControls3D"),
-                    &EyeControls3D::new()
-                        .with_kind(Eye3DKind::Orbital)
-                        .with_look_target(centre)
-                        .with_position([centre[0], centre[1], 1.7 * len])
-                        .with_eye_up([1.0, 0.0, 0.0]),
-                )?;
-            }
-            "3D" if origin == paths::WORLD => {
-                let centre = [0.3 * xmax, 0.0, 0.5 * zmax];
-                props.log(
-                    format!("{path}/EyeControls3D"),
-                    &EyeControls3D::new()
-                        .with_kind(Eye3DKind::Orbital)
-                        .with_look_target(centre)
-                        .with_position([centre[0], -1.6 * zmax, centre[2]])
-                        .with_eye_up([0.0, 0.0, 1.0]),
-                )?;
-            }
-            _ => {}
+        if class == "TimeSeries" {
+            props.log(
+                format!("{path}/TimeAxis"),
+                &TimeAxis::new().with_view_range(whole),
+            )?;
+            props.log(
+                format!("{path}/PlotLegend"),
+                &PlotLegend::new().with_corner(Corner2D::LeftTop),
+            )?;
         }
+        more(&props, path, class, origin)?;
     }
     let extra = props_storage.take();
     drop(props);
@@ -216,8 +234,8 @@ pub fn send_layout(
 
 /// Sends to `rec` the blueprint messages `msgs` that the SDK made (its activation
 /// command among them) with the view properties `extra` logged beside them into the same
-/// blueprint store: the last step of [`send_layout`] and of the stability recording's layout.
-pub(super) fn send_with_properties(
+/// blueprint store: the last step of [`send_with_view_properties`].
+fn send_with_properties(
     rec: &RecordingStream,
     msgs: Vec<rerun::log::LogMsg>,
     extra: Vec<rerun::log::LogMsg>,

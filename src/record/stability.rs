@@ -20,7 +20,7 @@
 //!   the altitude wavelength, x = 100 log10(lambda / 1 m). Decade lines and labels are static.
 //! - `about`: what this is.
 
-use super::{RecordError, APPLICATION_ID, TIMELINE};
+use super::{RecordError, TIMELINE};
 use crate::linear::analysis::StabilityReport;
 use crate::linear::response::Stabilization;
 use rerun::blueprint::{
@@ -445,66 +445,7 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
 /// every time-series view shows all the analysed times (not the viewer's default window
 /// around the cursor) with its legend at the top left.
 pub fn send_stability_blueprint(rec: &RecordingStream) -> Result<(), RecordError> {
-    use rerun::blueprint::components::Corner2D;
-    use rerun::blueprint::BlueprintActivation;
-    use rerun::datatypes::{TimeRange, TimeRangeBoundary};
-    use rerun::external::re_sdk_types::blueprint::archetypes::{
-        PlotLegend, TimeAxis, ViewBlueprint,
-    };
-    use rerun::log::{Chunk, LogMsg};
-    let (mem, storage) = rerun::RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
-    stability_blueprint().send(&mem, BlueprintActivation::default())?;
-    let msgs = storage.take();
-    drop(mem);
-    let mut store = None;
-    let mut series_views: Vec<String> = Vec::new();
-    let class = ViewBlueprint::descriptor_class_identifier().component;
-    for m in &msgs {
-        if let LogMsg::ArrowMsg(id, arrow) = m {
-            if !id.is_blueprint() {
-                continue;
-            }
-            store = Some(id.clone());
-            let chunk = Chunk::from_arrow_msg(arrow).map_err(|e| {
-                RecordError::Options(format!("the SDK's blueprint cannot be read back: {e}"))
-            })?;
-            let is_series = chunk
-                .iter_slices::<String>(class)
-                .flat_map(|v| v.into_iter().map(|x| x.to_string()))
-                .any(|c| c == "TimeSeries");
-            if is_series {
-                series_views.push(chunk.entity_path().to_string());
-            }
-        }
-    }
-    let Some(store) = store else {
-        return Err(RecordError::Options(
-            "the SDK made an empty blueprint".into(),
-        ));
-    };
-    let (props, props_storage) = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
-        .recording_id(store.recording_id().clone())
-        .blueprint()
-        .memory()?;
-    props.set_time_sequence("blueprint", 0);
-    let whole = TimeRange {
-        start: TimeRangeBoundary::Infinite,
-        end: TimeRangeBoundary::Infinite,
-    };
-    for path in &series_views {
-        let path = path.trim_start_matches('/');
-        props.log(
-            format!("{path}/TimeAxis"),
-            &TimeAxis::new().with_view_range(whole),
-        )?;
-        props.log(
-            format!("{path}/PlotLegend"),
-            &PlotLegend::new().with_corner(Corner2D::LeftTop),
-        )?;
-    }
-    let extra = props_storage.take();
-    drop(props);
-    super::layout::send_with_properties(rec, msgs, extra)
+    super::layout::send_with_view_properties(rec, stability_blueprint(), |_, _, _, _| Ok(()))
 }
 
 /// Writes `r` to the file `path` as a Rerun recording with its blueprint, atomically (a
