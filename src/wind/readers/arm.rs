@@ -370,15 +370,14 @@ pub fn parse(bytes: Vec<u8>, path: &str, default_name: &str) -> Result<RawSoundi
         if raw.file_elevation.is_none() {
             raw.file_elevation = Some((h, format!("the ARM launch level (alt at record {i})")));
         }
-        raw.levels.push(RawLevel {
-            location: Location::Record(i),
-            height_m: h,
-            east_m_s: u,
-            north_m_s: v,
-            pressure_pa: p.map(|p| p * 100.0),
-            temperature_k: t.map(|t| t + 273.15),
-            dewpoint_k: td.map(|t| t + 273.15),
-        });
+        raw.levels.push(RawLevel::from_met_units(
+            Location::Record(i),
+            h,
+            (u, v),
+            p,
+            t,
+            td,
+        ));
     }
     Ok(raw)
 }

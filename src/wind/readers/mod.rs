@@ -151,6 +151,29 @@ pub struct RawLevel {
     pub dewpoint_k: Option<f64>,
 }
 
+impl RawLevel {
+    /// A level from the meteorological units both published formats use: pressure in hPa,
+    /// temperature and dew point in degrees Celsius (converted to Pa and K here).
+    pub fn from_met_units(
+        location: Location,
+        height_m: f64,
+        (east_m_s, north_m_s): (f64, f64),
+        pressure_hpa: Option<f64>,
+        temperature_c: Option<f64>,
+        dewpoint_c: Option<f64>,
+    ) -> RawLevel {
+        RawLevel {
+            location,
+            height_m,
+            east_m_s,
+            north_m_s,
+            pressure_pa: pressure_hpa.map(|p| p * 100.0),
+            temperature_k: temperature_c.map(|t| t + 273.15),
+            dewpoint_k: dewpoint_c.map(|t| t + 273.15),
+        }
+    }
+}
+
 /// A sounding as a reader returns it, before the altitude reference and the checks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawSounding {

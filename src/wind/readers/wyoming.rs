@@ -317,15 +317,14 @@ pub fn parse(text: &str, path: &str, default_name: &str) -> Result<RawSounding, 
             ));
         }
         let (east, north) = components_from_direction(s * KNOT, d);
-        raw.levels.push(RawLevel {
-            location: Location::Line(ln),
-            height_m: h,
-            east_m_s: east,
-            north_m_s: north,
-            pressure_pa: pres.map(|p| p * 100.0),
-            temperature_k: temp.map(|t| t + 273.15),
-            dewpoint_k: dwpt.map(|t| t + 273.15),
-        });
+        raw.levels.push(RawLevel::from_met_units(
+            Location::Line(ln),
+            h,
+            (east, north),
+            pres,
+            temp,
+            dwpt,
+        ));
     }
     if raw.levels_in_file == 0 {
         return Err(err(
