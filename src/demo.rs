@@ -15,7 +15,6 @@
 //! how it is built.
 
 use crate::compare::{build_cases, fly_cases, CaseResult, CaseSpec, CaseWind};
-use crate::dynamics::properties;
 use crate::error::{Error, Result};
 use crate::flight::{FlightOptions, Sample, Trajectory};
 use crate::record::compare::Lesson;
@@ -182,7 +181,7 @@ fn end_time(results: &[CaseResult]) -> f64 {
 
 /// The first bending frequency f1 (Hz) of `flight`'s vehicle at time `t`.
 fn first_mode_hz(v: &crate::vehicle::Vehicle, t: f64) -> f64 {
-    properties(v, t).0.omega[0] / (2.0 * PI)
+    v.at(t).omega[0] / (2.0 * PI)
 }
 
 /// The time of the peak dynamic pressure of `flight`.
@@ -626,7 +625,7 @@ fn slosh(demo: Demo, base: &FlightOptions) -> Result<DemoRun> {
         _ => return Err(Error::Run("the calm flight does not reach the gust".into())),
     };
     let v = &calm[0].case.vehicle;
-    let fs = (properties(v, tc).0.slosh_fsq[0] * ax).sqrt() / (2.0 * PI);
+    let fs = (v.at(tc).slosh_fsq[0] * ax).sqrt() / (2.0 * PI);
     let tuned_thickness = climb / fs;
     let detuned_thickness = 4.5 * climb / fs;
     let tuned = calm_with_gust("tuned gust", centre, tuned_thickness, amp)?;

@@ -25,7 +25,7 @@
 //! The integrated state is the rigid one (position, velocity, attitude, rate, controller);
 //! the gyros see the static elastic slope, as they would on the flexible vehicle.
 
-use crate::dynamics::{Evaluation, Model, StateLayout};
+use crate::flight::{Evaluation, Model, StateLayout};
 use crate::flight::Sample;
 use crate::integrate::OdeSystem;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
@@ -55,7 +55,7 @@ struct Cache {
 }
 
 /// The equations a flight integrates: the model as it is (flexible or rigid), or, for the
-/// static-aeroelastic reference ([`crate::dynamics::ModelOptions::static_aeroelastic`]), the
+/// static-aeroelastic reference ([`crate::flight::ModelOptions::static_aeroelastic`]), the
 /// rigid-body and controller states with the elastic freedoms solved statically.
 #[derive(Debug, Clone)]
 pub struct FlightSystem<'a> {
@@ -138,7 +138,7 @@ impl<'a> FlightSystem<'a> {
     /// converged. Converged: the last correction below [`RELATIVE_TOLERANCE`] of z (and
     /// 1e-12 m). The solution does not depend on where the iteration started beyond that
     /// tolerance.
-    fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation {
+    fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (f, r) = (self.model.layout, self.integrated);
         full.fill(0.0);
         full[..6].copy_from_slice(&x[..6]);
@@ -238,7 +238,7 @@ impl<'a> FlightSystem<'a> {
     }
 
     /// The sample at integrated state `x`, its evaluation and the full state.
-    pub fn sample(&self, t: f64, x: &[f64]) -> (Sample, Evaluation, Vec<f64>) {
+    pub fn sample(&self, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>, Vec<f64>) {
         let full = self.full_state(t, x);
         let (s, ev) = crate::flight::sample(&self.model, t, &full);
         (s, ev, full)
@@ -269,16 +269,15 @@ impl OdeSystem for FlightSystem<'_> {
 /// and the axial couple of its relative displacement. It is what the force-summation moment
 /// (src/loads.rs) would lose if the liquid rode with the tank wall at the same structural
 /// motion; zero when the slosh is frozen.
-pub fn slosh_relative_moment(model: &Model, ev: &Evaluation, x: &[f64], station_m: f64) -> f64 {
-    let lay = model.layout;
-    let (n, ns) = (lay.modes, lay.slosh);
-    let p = &ev.props;
+pub fn slosh_relative_moment(ev: &Evaluation, station_m: f64) -> f64 {
+    let p = &ev.vehicle_at;
+    let xi_ddot = ev.elastic_accelerations().1;
     let mut m = 0.0;
-    for k in 0..ns {
+    for k in 0..ev.elastic.slosh {
         let (mk, sk) = (p.slosh_mass[k], p.slosh_station[k]);
         if sk > station_m {
-            let xidd = ev.accel[3 + n + k];
-            m += -(sk - station_m) * mk * xidd + mk * ev.axial_specific_force_m_s2 * x[lay.xi(k)];
+            m += -(sk - station_m) * mk * xi_ddot[k]
+                + mk * ev.axial_specific_force_m_s2 * ev.elastic.xi[k];
         }
     }
     m
@@ -287,7 +286,7 @@ pub fn slosh_relative_moment(model: &Model, ev: &Evaluation, x: &[f64], station_
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::ModelOptions;
+    use crate::flight::ModelOptions;
     use crate::vehicle::Vehicle;
 
     /// A rigid-layout state in flight: 8 km, 300 m/s along the body, 12 m/s across it.

@@ -2,7 +2,7 @@
 //! the rocket equation, conservation of momentum and energy, the quasi-static limit,
 //! convergence under a tighter tolerance, headwind/tailwind symmetry, stable calm flight.
 
-use lvwind::dynamics::Gravity;
+use lvwind::flight::Gravity;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::table::Table;
 use lvwind::units::G0;

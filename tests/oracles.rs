@@ -18,9 +18,9 @@
 // library does.
 #![allow(clippy::needless_range_loop)]
 
-use lvwind::dynamics::{properties, Gravity, Model, ModelOptions, StateLayout};
+use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
 use lvwind::integrate::{Integrator, Tolerances};
-use lvwind::loads::bending_moments;
+use lvwind::flight::loads::bending_moments;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, WindProfile};
 use std::f64::consts::PI;
@@ -87,7 +87,7 @@ fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
     let mut dx = vec![0.0; model.layout.len()];
     for (t, x) in states_at(&model, &flight_times()) {
         let ev = model.evaluate(t, &x, &mut dx);
-        let bm = bending_moments(&model, &ev, &x);
+        let bm = bending_moments(&ev);
         let (m, s) = (&bm.force_summation_n_m, &bm.shear_force_n);
         pk_m = m.iter().fold(pk_m, |a, b| a.max(b.abs()));
         pk_v = s.iter().fold(pk_v, |a, b| a.max(b.abs()));
@@ -167,7 +167,7 @@ fn with_the_p_delta_switch_off_the_gimbal_moment_is_the_drags_missing_moment() {
     let (mut pk, mut worst, mut largest) = (0.0f64, 0.0f64, 0.0f64);
     for (t, x) in states_at(&model, &flight_times()) {
         let ev = model.evaluate(t, &x, &mut dx);
-        let bm = bending_moments(&model, &ev, &x);
+        let bm = bending_moments(&ev);
         let (sa, sb, f) = v.snapshot_pair(t);
         let mut ud = 0.0;
         for j in 0..g.len() {
@@ -214,7 +214,7 @@ fn loads_and_modes_carry_the_same_modal_forces() {
         &[35.0, 45.0, 50.0, 57.0, 60.0, 65.0, 70.0, 75.0, 80.0],
     ) {
         let ev = model.evaluate(t, &x, &mut dx);
-        let bm = bending_moments(&model, &ev, &x);
+        let bm = bending_moments(&ev);
         let (sa, _, _) = v.snapshot_pair(t);
         let project = |m: &[f64], i: usize| -> f64 {
             (0..g.edges.len() - 1)
@@ -253,7 +253,7 @@ fn loads_and_modes_carry_the_same_modal_forces() {
 fn energies(model: &Model, t: f64, x: &[f64]) -> (f64, f64) {
     let v = model.vehicle;
     let lay = model.layout;
-    let (p, _, _) = properties(v, t.min(v.burn_time_s));
+    let p = v.at(t.min(v.burn_time_s));
     let (u, vv, thd) = (
         x[StateLayout::U],
         x[StateLayout::V],
@@ -296,7 +296,8 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
     let lay = model.layout;
     let (n, ns) = (lay.modes, lay.slosh);
     let tp = t.min(v.burn_time_s);
-    let (p, sa, sb) = properties(v, tp);
+    let p = v.at(tp);
+    let (sa, sb) = (p.before, p.after);
     let f = p.weight;
     let mut scratch = vec![0.0; x.len()];
     let ev = model.evaluate(t, x, &mut scratch);
@@ -1203,7 +1204,7 @@ mod derivative {
         // thrust: the engine turns with the tail, so the inertial thrust direction
         // theta - psi is the same, and the thrust line still passes through the CG
         assert!(((theta - a.thrust_angle_rad) - (theta + eps - b.thrust_angle_rad)).abs() < 1e-15);
-        let lever = a.props.cg_m * a.thrust_n;
+        let lever = a.vehicle_at.cg_m * a.thrust_n;
         assert!(
             a.thrust_moment_n_m.abs() < 1e-7 * lever,
             "thrust moment {} N m",
@@ -1311,7 +1312,7 @@ mod derivative {
         );
         let l = veh.length_m;
         let c0 = veh.aero.cone_base_station_m;
-        let xcg = ev.props.cg_m;
+        let xcg = ev.vehicle_at.cg_m;
         let m = qs * alpha * (c_cone * (l - 2.0 / 3.0 * (l - c0) - xcg) + c_cyl * (0.5 * c0 - xcg));
         assert!(
             (ev.aerodynamic_moment_n_m / m - 1.0).abs() < 1e-3,
@@ -1330,7 +1331,7 @@ mod derivative {
 fn force_free_invariants(model: &Model, x: &[f64]) -> ([f64; 2], f64, f64) {
     let v = model.vehicle;
     let lay = model.layout;
-    let (p, _, _) = lvwind::dynamics::properties(v, 0.0);
+    let p = v.at(0.0);
     let (u, vv, th, thd) = (
         x[StateLayout::U],
         x[StateLayout::V],

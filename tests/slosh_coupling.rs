@@ -4,7 +4,7 @@
 //! the modes with the slosh masses through the axial specific force is reciprocal
 //! (Maxwell-Betti: the coupling derives from a potential).
 
-use lvwind::dynamics::{Gravity, Model, ModelOptions, StateLayout};
+use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
 use lvwind::vehicle::structure::{free_free_modes, PointMass};
 use lvwind::vehicle::Vehicle;
 use nalgebra::DMatrix;
@@ -103,7 +103,7 @@ fn the_slosh_coupling_is_reciprocal() {
     // generalized forces on the elastic rows: F_e = A_e a (rates zero)
     let forces = |x: &[f64], dx: &mut [f64]| -> (Vec<f64>, f64, Vec<f64>) {
         let ev = model.evaluate(t, x, dx);
-        let p = ev.props;
+        let p = ev.vehicle_at;
         let a = ev.accel;
         let xcg = p.cg_m;
         let mut f = vec![0.0; n + ns];

@@ -4,7 +4,7 @@
 
 mod common;
 
-use lvwind::dynamics::{Model, StateLayout};
+use lvwind::flight::{Model, StateLayout};
 use lvwind::flight::{self, FlightOptions};
 use lvwind::integrate::{Integrator, OdeSystem, Tolerances};
 use lvwind::linear::analysis::{self, AnalysisOptions};
@@ -236,7 +236,7 @@ fn a_mode_one_free_response_of_the_frozen_nonlinear_model_matches_its_eigenvalue
         // the free response's poles; mode 1 is the one of the largest amplitude within 30 % of
         // the vehicle's own first bending frequency (the structure's, not the linearization's)
         let mut dx = vec![0.0; x.len()];
-        let f_structure = model.evaluate(t0, &x, &mut dx).props.omega[0] / (2.0 * PI);
+        let f_structure = model.evaluate(t0, &x, &mut dx).vehicle_at.omega[0] / (2.0 * PI);
         let poles = matrix_pencil(&d, dt, 24);
         let (f, zeta) = dominant_pole_near(&d, dt, &poles, f_structure);
         // the log decrement of the half peak-to-peak amplitudes, over the first cycles of

@@ -10,7 +10,7 @@ use super::{
     linearize, map_state, reference_states_within, LinearizeOptions, Loop, StateSpace, INPUT_WIND,
     OUTPUT_LOAD_MOMENT, OUTPUT_MOMENT_ALONG_BODY,
 };
-use crate::dynamics::{Model, StateLayout};
+use crate::flight::{Model, StateLayout};
 use crate::flight::{FlightError, FlightOptions};
 use crate::fsutil::write_atomic;
 use crate::vehicle::Vehicle;

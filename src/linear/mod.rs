@@ -38,8 +38,8 @@
 //! atan2(-v_a, u_a) has a corner at zero airspeed that a difference would straddle.
 //!
 //! The outputs come from the same evaluation: the gyros' readings and the gimbal angle from
-//! [`crate::dynamics::Evaluation::control`], the angle of attack, and the bending moment
-//! by force summation ([`crate::loads::bending_moments`]), which depends on the
+//! [`crate::flight::Evaluation::control`], the angle of attack, and the bending moment
+//! by force summation ([`crate::flight::loads::bending_moments`]), which depends on the
 //! accelerations and so on the wind directly (a D term).
 
 pub mod analysis;
@@ -48,10 +48,10 @@ pub mod modes;
 pub mod response;
 
 use crate::control::CONTROL_STATES;
-use crate::dynamics::{Model, StateLayout};
+use crate::flight::{Model, StateLayout};
 use crate::flight::{FlightError, FlightOptions};
 use crate::integrate::{Integrator, Tolerances};
-use crate::loads;
+use crate::flight::loads;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;
@@ -281,7 +281,7 @@ fn linear_states(lay: &StateLayout) -> Vec<(usize, String, Freedom)> {
 /// The outputs y of `model` at (t, x) (see the module documentation for the order).
 pub fn outputs(model: &Model, t: f64, x: &[f64], dx: &mut [f64]) -> Vec<f64> {
     let ev = model.evaluate(t, x, dx);
-    let bm = loads::bending_moments(model, &ev, x);
+    let bm = loads::bending_moments(&ev);
     let v = model.vehicle;
     let mut y = Vec::with_capacity(OUTPUT_MOMENT_ALONG_BODY + bm.force_summation_n_m.len());
     y.push(ev.control.sensed_attitude_rad);

@@ -10,6 +10,8 @@
 //! masses at their neutral positions.
 
 use super::aero::Aerodynamics;
+use super::at::IntervalTerms;
+use std::sync::OnceLock;
 use super::slosh::{cylinder_analog, SloshAnalog};
 use super::structure::{self, Beam, PointMass as BeamPoint};
 use super::{Vehicle, MAX_MODES};
@@ -253,7 +255,7 @@ impl AeroCoefficients {
 }
 
 /// Mass properties, modes and slosh at one time: what the flight interpolates.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Snapshot {
     /// Time of the snapshot (s).
     pub time_s: f64,
@@ -287,6 +289,12 @@ pub struct Snapshot {
     pub slosh: Vec<SloshSnapshot>,
     /// Aerodynamic influence coefficients: [cone, cylinder].
     pub aero: [AeroCoefficients; 2],
+    /// The beam's free-free modes themselves: shapes at any station.
+    pub beam_modes: structure::FreeFreeModes,
+    /// The precomputed terms of the interval to the next snapshot (made on first use).
+    next_interval: OnceLock<IntervalTerms>,
+    /// The same for this snapshot alone (the last one, or times outside the snapshots).
+    own_interval: OnceLock<IntervalTerms>,
 }
 
 impl Snapshot {
@@ -369,7 +377,22 @@ impl Snapshot {
                 .map(|p| (0..n).map(|i| modes.shape(i, p.station_m)).collect())
                 .collect(),
             slosh,
+            beam_modes: modes,
+            next_interval: OnceLock::new(),
+            own_interval: OnceLock::new(),
         })
+    }
+
+    /// The precomputed terms of the interval from this snapshot to `next` (this snapshot
+    /// itself, or the one after it) of vehicle `v`, computed on first use.
+    pub fn interval_terms(&self, next: &Snapshot, v: &Vehicle) -> &IntervalTerms {
+        if std::ptr::eq(self, next) {
+            self.own_interval
+                .get_or_init(|| IntervalTerms::compute(v, self, self))
+        } else {
+            self.next_interval
+                .get_or_init(|| IntervalTerms::compute(v, self, next))
+        }
     }
 
     /// Bending frequency of mode `i` in Hz.

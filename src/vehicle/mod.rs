@@ -8,6 +8,7 @@
 //! rate of change of mode shapes is neglected, as in the seed paper.
 
 pub mod aero;
+pub mod at;
 pub mod definition;
 pub mod mass;
 pub mod slosh;

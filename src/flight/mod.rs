@@ -2,9 +2,25 @@
 //! return a [`Trajectory`], a plain list of samples at a fixed rate. Nothing is printed or
 //! logged from inside the loop; everything else consumes the trajectory.
 
-use crate::dynamics::{Evaluation, Model, ModelOptions, StateLayout};
+pub mod aerodynamics;
+pub mod air;
+pub mod autopilot;
+pub mod bending;
+pub mod forces;
+pub mod kinematics;
+pub mod loads;
+pub mod mass_matrix;
+pub mod model;
+pub mod pdelta;
+pub mod rigid_body;
+pub mod slosh;
+pub mod state;
+pub mod thrust;
+
+pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
+pub use state::{AccelerationLayout, StateLayout, MAX_DOF};
+
 use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
-use crate::loads;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
 use serde::Serialize;
@@ -199,7 +215,7 @@ pub enum FlightError {
 }
 
 /// The integrator's error with the state it names in words.
-fn named(lay: &crate::dynamics::StateLayout, e: IntegrationError) -> FlightError {
+fn named(lay: &StateLayout, e: IntegrationError) -> FlightError {
     match e {
         IntegrationError::NonFinite { time_s, component } => FlightError::Diverged {
             time_s,
@@ -219,7 +235,7 @@ fn named(lay: &crate::dynamics::StateLayout, e: IntegrationError) -> FlightError
     }
 }
 
-fn state_name(lay: &crate::dynamics::StateLayout, i: usize) -> String {
+fn state_name(lay: &StateLayout, i: usize) -> String {
     let names = [
         "downrange X",
         "altitude Z",
@@ -250,19 +266,22 @@ fn state_name(lay: &crate::dynamics::StateLayout, i: usize) -> String {
     "controller state".into()
 }
 
+/// The longest state vector (every mode, every slosh mass, the controller).
+const MAX_STATE: usize = 6 + 2 * (crate::vehicle::MAX_MODES + crate::vehicle::MAX_TANKS)
+    + crate::control::CONTROL_STATES;
+
 /// Builds the sample at (t, x).
-pub fn sample(model: &Model, t: f64, x: &[f64]) -> (Sample, Evaluation) {
-    let mut dx = vec![0.0; x.len()];
-    let ev = model.evaluate(t, x, &mut dx);
+pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>) {
+    let mut dx = [0.0; MAX_STATE];
+    let ev = model.evaluate(t, x, &mut dx[..x.len()]);
     let lay = model.layout;
-    let bm = loads::bending_moments(model, &ev, x);
     let v = model.vehicle;
-    let at = |d: &[f64]| loads::at_station(&v.grid.edges, d, v.load_station_m);
+    let bm = loads::sample_loads(&ev, v.load_station_m);
     let mut modal = [0.0; MAX_MODES];
     let mut modal_rate = [0.0; MAX_MODES];
     let mut freq = [0.0; MAX_MODES];
     for i in 0..v.modal_damping.len() {
-        freq[i] = ev.props.omega[i] / (2.0 * std::f64::consts::PI);
+        freq[i] = ev.vehicle_at.omega[i] / (2.0 * std::f64::consts::PI);
     }
     for i in 0..lay.modes {
         modal[i] = x[lay.q(i)];
@@ -292,21 +311,19 @@ pub fn sample(model: &Model, t: f64, x: &[f64]) -> (Sample, Evaluation) {
         wind_m_s: ev.wind_m_s,
         thrust_n: ev.thrust_n,
         drag_n: ev.drag_n,
-        mass_kg: ev.props.mass_kg,
-        cg_station_m: ev.props.cg_m,
+        mass_kg: ev.vehicle_at.mass_kg,
+        cg_station_m: ev.vehicle_at.cg_m,
         modal_m: modal,
         modal_rate_m_s: modal_rate,
         slosh_m: slosh,
-        slosh_station_m: ev.props.slosh_station,
-        slosh_mass_kg: ev.props.slosh_mass,
+        slosh_station_m: ev.vehicle_at.slosh_station,
+        slosh_mass_kg: ev.vehicle_at.slosh_mass,
         bending_frequency_hz: freq,
-        bending_moment_n_m: at(&bm.force_summation_n_m),
-        bending_moment_modal_n_m: at(&bm.mode_displacement_n_m),
-        bending_moment_distribution_n_m: bm.force_summation_n_m,
+        bending_moment_n_m: bm.at_station_n_m,
+        bending_moment_modal_n_m: bm.modal_at_station_n_m,
+        bending_moment_distribution_n_m: bm.distribution_n_m,
         slosh_relative_moment_n_m: crate::static_elastic::slosh_relative_moment(
-            model,
             &ev,
-            x,
             v.load_station_m,
         ),
     };
@@ -445,7 +462,7 @@ pub fn fly(
 
 fn check_divergence(
     v: &Vehicle,
-    lay: &crate::dynamics::StateLayout,
+    lay: &StateLayout,
     x: &[f64],
     ev: &Evaluation,
     t: f64,
