@@ -276,7 +276,8 @@ fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64
 /// The dominant frequency (Hz) of the signal `x` sampled at the times `t` (uniform steps):
 /// the peak of the periodogram of x with its straight-line fit removed and a Hann window
 /// applied, searched between two cycles per record and the Nyquist frequency on a grid of
-/// a tenth of the record's resolution (the DFT is evaluated directly at each frequency).
+/// a tenth of the record's resolution (the DFT is evaluated directly at each frequency, the
+/// phasor advanced by rotation through the uniform step).
 /// None for fewer than 8 samples or a signal that is a straight line.
 pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
     let n = t.len().min(x.len());
@@ -319,11 +320,21 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
     let mut f = f_lo;
     while f <= f_hi {
         let w = 2.0 * pi * f;
+        // e^{i w (t_i - t_0)} by rotation through the uniform step (exact angles where a
+        // step is not uniform, as at a flight's last sample)
+        let (sd, cd) = (w * dt).sin_cos();
+        let (mut c, mut s) = (1.0, 0.0);
         let (mut re, mut im) = (0.0, 0.0);
         for i in 0..n {
-            let a = w * (t[i] - t[0]);
-            re += y[i] * a.cos();
-            im += y[i] * a.sin();
+            if i > 0 {
+                if ((t[i] - t[i - 1]) - dt).abs() <= 1e-9 * dt {
+                    (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                } else {
+                    (s, c) = (w * (t[i] - t[0])).sin_cos();
+                }
+            }
+            re += y[i] * c;
+            im += y[i] * s;
         }
         let power = re * re + im * im;
         if power > best.1 {

@@ -110,8 +110,9 @@ fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
     let qs = ev.dynamic_pressure_pa * at.vehicle.reference_area_m2();
     let inv_v = inverse_airspeed_of(ev.airspeed_m_s);
     let [c_cone, c_cyl] = ev.normal_force_slopes;
+    let terms = at.interval();
     for (j, out) in seg.iter_mut().enumerate() {
-        let s = at.segment(j);
+        let s = terms.segment(j, at.weight, at.modes);
         let lever = g.mids[j] - xcg;
         let ay = fld.lateral(ev, lever, &s.phi);
         let alpha = local_angle_of_attack(

@@ -110,30 +110,150 @@ pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> Mas
 /// rigid or a three-mode vehicle does not pay for the largest one. A matrix that is not
 /// positive definite (it cannot be, physically) gives NaN accelerations, which the
 /// integrator reports.
+///
+/// The factorization and the two triangular solves are written out on fixed-size arrays
+/// (only the lower triangle is read) in the order of operations of nalgebra's
+/// `Cholesky::new` and `Cholesky::solve`, whose results they reproduce bit for bit (a test
+/// checks it); written out they cost a third.
 pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
-    fn solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
+    match dim {
+        3 => cholesky_solve::<3>(a, rhs),
+        4 => cholesky_solve::<4>(a, rhs),
+        5 => cholesky_solve::<5>(a, rhs),
+        6 => cholesky_solve::<6>(a, rhs),
+        7 => cholesky_solve::<7>(a, rhs),
+        8 => cholesky_solve::<8>(a, rhs),
+        9 => cholesky_solve::<9>(a, rhs),
+        10 => cholesky_solve::<10>(a, rhs),
+        11 => cholesky_solve::<11>(a, rhs),
+        _ => cholesky_solve::<MAX_DOF>(a, rhs),
+    }
+}
+
+/// The dot product of `x` and `y` summed as nalgebra sums it: eight interleaved partial
+/// sums over whole blocks of eight, then the rest in order.
+#[inline]
+fn dot_in_blocks(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len();
+    let (mut res, mut acc, mut i) = (0.0, [0.0; 8], 0);
+    while n - i >= 8 {
+        for r in 0..8 {
+            acc[r] += x[i + r] * y[i + r];
+        }
+        i += 8;
+    }
+    res += acc[0] + acc[4];
+    res += acc[1] + acc[5];
+    res += acc[2] + acc[6];
+    res += acc[3] + acc[7];
+    for k in i..n {
+        res += x[k] * y[k];
+    }
+    res
+}
+
+/// Cholesky factorization L L^T of the leading N x N block of `a` and the solution of
+/// L L^T x = rhs; NaN when a pivot is not positive.
+fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
+    // column-major like nalgebra: l[c][r] holds element (r, c)
+    let mut l = [[0.0; N]; N];
+    for (c, col) in l.iter_mut().enumerate() {
+        for (r, v) in col.iter_mut().enumerate().skip(c) {
+            *v = a[(r, c)];
+        }
+    }
+    let mut out = [0.0; MAX_DOF];
+    for j in 0..N {
+        for k in 0..j {
+            let factor = -l[k][j];
+            for i in j..N {
+                l[j][i] = factor * l[k][i] + l[j][i];
+            }
+        }
+        let diag = l[j][j];
+        if !(diag > 0.0) {
+            out[..N].fill(f64::NAN);
+            return out;
+        }
+        let denom = diag.sqrt();
+        l[j][j] = denom;
+        for i in j + 1..N {
+            l[j][i] /= denom;
+        }
+    }
+    let mut b = [0.0; N];
+    b.copy_from_slice(&rhs.as_slice()[..N]);
+    for i in 0..N {
+        let coeff = b[i] / l[i][i];
+        b[i] = coeff;
+        for r in i + 1..N {
+            b[r] = -coeff * l[i][r] + b[r];
+        }
+    }
+    for i in (0..N).rev() {
+        let dot = dot_in_blocks(&l[i][i + 1..], &b[i + 1..]);
+        b[i] = (b[i] - dot) / l[i][i];
+    }
+    out[..N].copy_from_slice(&b);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// nalgebra's Cholesky solve of the same block: the oracle.
+    fn nalgebra_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
         let m: SMatrix<f64, N, N> = a.fixed_view::<N, N>(0, 0).into_owned();
         let b: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
         let mut out = [0.0; MAX_DOF];
         match m.cholesky() {
-            Some(ch) => {
-                let x = ch.solve(&b);
-                out[..N].copy_from_slice(x.as_slice());
-            }
+            Some(ch) => out[..N].copy_from_slice(ch.solve(&b).as_slice()),
             None => out[..N].fill(f64::NAN),
         }
         out
     }
-    match dim {
-        3 => solve::<3>(a, rhs),
-        4 => solve::<4>(a, rhs),
-        5 => solve::<5>(a, rhs),
-        6 => solve::<6>(a, rhs),
-        7 => solve::<7>(a, rhs),
-        8 => solve::<8>(a, rhs),
-        9 => solve::<9>(a, rhs),
-        10 => solve::<10>(a, rhs),
-        11 => solve::<11>(a, rhs),
-        _ => solve::<MAX_DOF>(a, rhs),
+
+    #[test]
+    fn the_written_out_solve_reproduces_nalgebra_bit_for_bit() {
+        // symmetric positive definite matrices of every size, with a spread of magnitudes
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for trial in 0..200 {
+            let mut g = MassMatrix::zeros();
+            for v in g.iter_mut() {
+                *v = next() * 10f64.powi((trial % 7) as i32 - 3);
+            }
+            let mut a = g * g.transpose();
+            for i in 0..MAX_DOF {
+                a[(i, i)] += 1e-3 + next().abs();
+            }
+            let mut rhs = DofVector::zeros();
+            for v in rhs.iter_mut() {
+                *v = next() * 1e4;
+            }
+            let check = |ours: [f64; MAX_DOF], theirs: [f64; MAX_DOF], n: usize| {
+                for i in 0..n {
+                    assert_eq!(ours[i].to_bits(), theirs[i].to_bits(), "size {n}, x[{i}]");
+                }
+            };
+            check(solve(&a, &rhs, 3), nalgebra_solve::<3>(&a, &rhs), 3);
+            check(solve(&a, &rhs, 6), nalgebra_solve::<6>(&a, &rhs), 6);
+            check(solve(&a, &rhs, 8), nalgebra_solve::<8>(&a, &rhs), 8);
+            check(solve(&a, &rhs, 10), nalgebra_solve::<10>(&a, &rhs), 10);
+            check(solve(&a, &rhs, 11), nalgebra_solve::<11>(&a, &rhs), 11);
+            check(
+                solve(&a, &rhs, MAX_DOF),
+                nalgebra_solve::<MAX_DOF>(&a, &rhs),
+                MAX_DOF,
+            );
+        }
+        // not positive definite: NaN, as nalgebra gives None
+        let mut a = MassMatrix::identity();
+        a[(1, 1)] = -1.0;
+        assert!(solve(&a, &DofVector::zeros(), 3)[1].is_nan());
     }
 }

@@ -151,17 +151,7 @@ impl<'v> VehicleAt<'v> {
     /// Grid segment `j`: its mass, mode shapes and slopes at the midpoint.
     #[inline]
     pub fn segment(&self, j: usize) -> SegmentAt {
-        let (a, b, f) = (self.before, self.after, self.weight);
-        let mut s = SegmentAt {
-            mass_kg: lerp(a.segment_mass_kg[j], b.segment_mass_kg[j], f),
-            phi: [0.0; MAX_MODES],
-            slope: [0.0; MAX_MODES],
-        };
-        for i in 0..self.modes {
-            s.phi[i] = lerp(a.phi_mid[i][j], b.phi_mid[i][j], f);
-            s.slope[i] = lerp(a.slope_mid[i][j], b.slope_mid[i][j], f);
-        }
-        s
+        self.interval().segment(j, self.weight, self.modes)
     }
 
     /// The mode shapes phi_i at point mass `p` of the vehicle's list.
@@ -245,6 +235,8 @@ pub struct IntervalTerms {
     /// Prefix sums over the segments below j of the slope products S_j ds_j (f^0..f^2),
     /// [j][power]: index j sums segments 0..j.
     pub prefix: Vec<[ModalMatrix; 3]>,
+    /// Each segment's values at a and their change from a to b, (v_a, v_b - v_a).
+    pub segments: Vec<(SegmentAt, SegmentAt)>,
 }
 
 impl IntervalTerms {
@@ -302,6 +294,44 @@ impl IntervalTerms {
             }
             t.prefix[j + 1] = next;
         }
+        t.segments = (0..ns).map(|j| segment_change(a, b, j)).collect();
         t
     }
+
+    /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the
+    /// same value as [`lerp`].
+    #[inline]
+    pub fn segment(&self, j: usize, f: f64, modes: usize) -> SegmentAt {
+        let (a, d) = &self.segments[j];
+        let mut s = SegmentAt {
+            mass_kg: a.mass_kg + f * d.mass_kg,
+            phi: [0.0; MAX_MODES],
+            slope: [0.0; MAX_MODES],
+        };
+        for i in 0..modes {
+            s.phi[i] = a.phi[i] + f * d.phi[i];
+            s.slope[i] = a.slope[i] + f * d.slope[i];
+        }
+        s
+    }
+}
+
+/// Segment `j`'s values at snapshot `a` and their change to `b`.
+fn segment_change(a: &Snapshot, b: &Snapshot, j: usize) -> (SegmentAt, SegmentAt) {
+    let mut at_a = SegmentAt {
+        mass_kg: a.segment_mass_kg[j],
+        phi: [0.0; MAX_MODES],
+        slope: [0.0; MAX_MODES],
+    };
+    let mut change = SegmentAt {
+        mass_kg: b.segment_mass_kg[j] - a.segment_mass_kg[j],
+        ..at_a
+    };
+    for i in 0..a.modes {
+        at_a.phi[i] = a.phi_mid[i][j];
+        at_a.slope[i] = a.slope_mid[i][j];
+        change.phi[i] = b.phi_mid[i][j] - a.phi_mid[i][j];
+        change.slope[i] = b.slope_mid[i][j] - a.slope_mid[i][j];
+    }
+    (at_a, change)
 }
