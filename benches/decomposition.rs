@@ -4,8 +4,8 @@
 //! The criterion of issue 11: the reference costs at most 1.5 times the pair.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lvwind::decomposition::{fly_decomposed, rigid_options, static_elastic_options};
 use lvwind::flight::{fly, FlightOptions};
+use lvwind::study::{fly_decomposed, rigid_options, static_elastic_options};
 use lvwind::vehicle::Vehicle;
 use std::hint::black_box;
 use std::path::Path;

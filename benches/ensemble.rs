@@ -6,8 +6,8 @@
 //! `target/criterion/`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use lvwind::ensemble::{self, BatchSettings};
 use lvwind::flight::{fly, FlightOptions};
+use lvwind::study::ensemble::{self, BatchSettings};
 use lvwind::synth::{self, SynthModel};
 use lvwind::vehicle::Vehicle;
 use std::hint::black_box;
@@ -72,7 +72,7 @@ fn batch(c: &mut Criterion) {
         .collect();
     let settings = BatchSettings {
         flight: FlightOptions::default(),
-        rigid: None,
+        rigid_compare: false,
         description: Default::default(),
         load: Default::default(),
     };

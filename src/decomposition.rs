@@ -19,7 +19,8 @@
 //! M_f - M_s (modal and slosh dynamics together). Two ratios of peaks (each flight's own
 //! peak |M| at the station): the static-aeroelastic factor peak|M_s| / peak|M_r| and the
 //! dynamic amplification peak|M_f| / peak|M_s|. `docs/equations.md` relates them to the
-//! seed paper's figures.
+//! seed paper's figures. The three flights are flown, and the decomposition attached, by
+//! [`crate::study::fly_with_references`].
 
 use crate::flight::{Sample, Trajectory};
 use crate::summary::Peak;
@@ -297,37 +298,4 @@ impl Decomposition {
             .map(|p| (p.sum_n_m() - p.flexible_n_m).abs() / p.flexible_n_m.abs().max(floor))
             .fold(0.0, f64::max)
     }
-}
-
-/// The flight options of the static-aeroelastic reference of a flight flown with `o`: the
-/// same with the elastic freedoms held in static equilibrium.
-pub fn static_elastic_options(o: &crate::flight::FlightOptions) -> crate::flight::FlightOptions {
-    let mut s = o.clone();
-    s.model.flexible = true;
-    s.model.static_aeroelastic = true;
-    s
-}
-
-/// The flight options of the rigid comparison of a flight flown with `o`.
-pub fn rigid_options(o: &crate::flight::FlightOptions) -> crate::flight::FlightOptions {
-    let mut r = o.clone();
-    r.model.flexible = false;
-    r.model.static_aeroelastic = false;
-    r
-}
-
-/// Flies `vehicle` through `profile` with `options` (flexible), its static-aeroelastic
-/// reference and its rigid comparison, and returns (flexible with its decomposition
-/// attached, static-elastic, rigid).
-pub fn fly_decomposed(
-    vehicle: &crate::vehicle::Vehicle,
-    profile: Option<&crate::wind::WindProfile>,
-    options: &crate::flight::FlightOptions,
-) -> Result<(Trajectory, Trajectory, Trajectory), crate::flight::FlightError> {
-    let fly = crate::flight::fly;
-    let mut f = fly(vehicle, profile, options)?;
-    let s = fly(vehicle, profile, &static_elastic_options(options))?;
-    let r = fly(vehicle, profile, &rigid_options(options))?;
-    attach(&mut f, &s, &r).map_err(crate::flight::FlightError::Options)?;
-    Ok((f, s, r))
 }

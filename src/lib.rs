@@ -10,8 +10,9 @@
 //! wind profiles; see `docs/` for the derivation of every term and the verification cases.
 //!
 //! Three nouns and one verb: an environment ([`atmosphere`], [`wind::WindProfile`]), a
-//! vehicle, and a flight that produces a trajectory. Everything the command line does is a
-//! public function here.
+//! vehicle, and a flight that produces a trajectory; a [`study`] flies a flight with its
+//! reference flights and summarizes it. Everything the command line (the binary's `cli`
+//! module) does is a public function here.
 
 // Numerical kernels index parallel arrays (modes, tanks, segments) by the same index.
 #![allow(clippy::needless_range_loop)]
@@ -19,13 +20,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod atmosphere;
-pub mod cli;
 pub mod compare;
 pub mod control;
 pub mod decomposition;
 pub mod demo;
 pub mod dynamics;
-pub mod ensemble;
 pub mod error;
 pub mod flight;
 pub mod fsutil;
@@ -42,6 +41,7 @@ pub mod record;
 pub mod report;
 pub mod static_elastic;
 pub mod stop_event;
+pub mod study;
 pub mod summary;
 pub mod synth;
 pub mod synth_bounds;

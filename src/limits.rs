@@ -1,8 +1,9 @@
 //! The limits of lvwind's inputs: every option and file has a bounded cost, so that no
 //! input can make a command hang or exhaust memory. Each limit is an error naming the
-//! option (exit code 2) and is stated in `--help` and in the README.
+//! option (exit code 2) and is stated in `--help` and in the README. The limits of a
+//! flight's options (`MAX_WIND_SCALE` to `MAX_SAMPLES`) are checked by the command line
+//! before any flight, where the flags are.
 
-use crate::cli::FlightArgs;
 use crate::wind::gust::OneMinusCosineGust;
 use crate::wind::WindProfile;
 use crate::{Error, Result};
@@ -34,59 +35,6 @@ pub const MAX_VIEWER_TIMEOUT_S: f64 = 3_600.0;
 
 fn bad(m: String) -> Error {
     Error::Input(m)
-}
-
-/// Checks the flight options of `run` and `batch` before any flight: finite values within
-/// the limits of this module, so that a bad option is exit code 2 before anything is flown.
-pub fn check_flight_args(a: &FlightArgs) -> Result<()> {
-    if !a.wind_scale.is_finite() || a.wind_scale.abs() > MAX_WIND_SCALE {
-        return Err(bad(format!(
-            "--wind-scale {}: must be finite, within -{MAX_WIND_SCALE} to {MAX_WIND_SCALE}",
-            a.wind_scale
-        )));
-    }
-    if !a.azimuth.is_finite() {
-        return Err(bad(format!("--azimuth {}: must be finite", a.azimuth)));
-    }
-    if !(a.rtol > 0.0 && a.rtol < 1.0) {
-        return Err(bad(format!(
-            "--rtol {}: must be within 0 to 1 (exclusive)",
-            a.rtol
-        )));
-    }
-    if !(a.atol > 0.0 && a.atol < 1.0) {
-        return Err(bad(format!(
-            "--atol {}: must be within 0 to 1 (exclusive)",
-            a.atol
-        )));
-    }
-    let (lo, hi) = MAX_STEP_RANGE_S;
-    if !(a.max_step >= lo && a.max_step <= hi) {
-        return Err(bad(format!(
-            "--max-step {}: must be within {lo:e} to {hi} s",
-            a.max_step
-        )));
-    }
-    if !(a.sample_rate > 0.0 && a.sample_rate <= MAX_SAMPLE_RATE_HZ) {
-        return Err(bad(format!(
-            "--sample-rate {}: must be within 0 (exclusive) to {MAX_SAMPLE_RATE_HZ} Hz",
-            a.sample_rate
-        )));
-    }
-    if !(a.time_limit > 0.0 && a.time_limit <= MAX_TIME_LIMIT_S) {
-        return Err(bad(format!(
-            "--time-limit {}: must be within 0 (exclusive) to {MAX_TIME_LIMIT_S} s",
-            a.time_limit
-        )));
-    }
-    let n = a.sample_rate * a.time_limit;
-    if n > MAX_SAMPLES {
-        return Err(bad(format!(
-            "--sample-rate {} x --time-limit {} = {n:.0} samples: at most {MAX_SAMPLES:.0} per flight",
-            a.sample_rate, a.time_limit
-        )));
-    }
-    Ok(())
 }
 
 /// Checks `--jobs` (0: one per core).

@@ -1,8 +1,13 @@
 //! The `lvwind` binary: parse the command line, call the library, map errors to exit codes
 //! (2 for bad input, 1 for a failure during the run).
 
+// `!(x > 0.0)` is deliberate: it rejects NaN as well as non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use clap::Parser;
 use std::io::Write;
+
+mod cli;
 
 fn main() {
     // Rust ignores SIGPIPE, which turns `lvwind ... | head` into a panic on the closed pipe;
@@ -16,7 +21,7 @@ fn main() {
     // SIGINT and SIGTERM remove the temporary files of an output set being written.
     lvwind::output_set::install_signal_cleanup();
     std::panic::set_hook(Box::new(panic_hook));
-    let cli = match lvwind::cli::Cli::try_parse() {
+    let cli = match cli::Cli::try_parse() {
         Ok(c) => c,
         // --help and --version as clap prints them; a usage error on one line, exit 2
         Err(e) if !e.use_stderr() => e.exit(),
@@ -41,7 +46,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    if let Err(e) = lvwind::cli::run(cli) {
+    if let Err(e) = cli::run(cli) {
         let text = e.to_string();
         // every input error is one line, with invisible characters shown
         let text = match e.exit_code() {

@@ -13,9 +13,9 @@
 //! merge refuses inputs whose vehicle hashes differ, shards whose profile sets differ, and
 //! a profile given with two different contents, naming the field.
 
-use crate::ensemble::output::{self, BatchFiles, BatchHeader};
-use crate::ensemble::FlightRow;
 use crate::input::sha256_hex;
+use crate::study::ensemble::output::{self, BatchFiles, BatchHeader};
+use crate::study::ensemble::FlightRow;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -55,7 +55,7 @@ pub fn dedupe_profiles(paths: Vec<PathBuf>) -> ProfileSet {
         duplicates: Vec::new(),
     };
     for p in paths {
-        let key = crate::ensemble::path_key(&p);
+        let key = crate::study::ensemble::path_key(&p);
         if let Ok(c) = std::fs::canonicalize(&p) {
             if let Some(first) = by_canon.get(&c) {
                 out.duplicates

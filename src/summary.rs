@@ -95,10 +95,11 @@ pub struct FlightSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sounding: Option<crate::wind::readers::SoundingReport>,
     /// Warnings: what the model cannot trust in this flight ([`crate::trust::assess`];
-    /// empty until the caller fills it in, as `lvwind run` does).
+    /// empty until the caller fills it in, as [`crate::study::study`] does).
     pub warnings: Vec<crate::trust::FlightWarning>,
     /// The shear layers of the profile and the response to each
-    /// ([`crate::layers::inspect`]; None in calm air or until the caller fills it in).
+    /// ([`crate::layers::inspect`]; None in calm air or until the caller fills it in, as
+    /// [`crate::study::study`] does when asked).
     pub layers: Option<crate::layers::LayerInspection>,
 }
 

@@ -6,8 +6,9 @@
 // the sums index parallel arrays (modes, tanks, segments) by the same index, as the library does
 #![allow(clippy::needless_range_loop)]
 
-use lvwind::decomposition::{self, fly_decomposed};
+use lvwind::decomposition;
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
+use lvwind::study::{self, fly_decomposed};
 use lvwind::vehicle::mass::Snapshot;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, ProfileMetadata, WindMode, WindProfile};
@@ -132,7 +133,7 @@ fn static_reference_matches_a_direct_static_solve_at_three_frozen_times() {
     // the hand-assembled equations carry no P-delta (the geometric stiffness of the axial
     // compression and the drag's moment, checked by tests/oracles.rs): switched off here, so
     // that both sides solve the same statics
-    let mut o = decomposition::static_elastic_options(&FlightOptions::default());
+    let mut o = study::static_elastic_options(&FlightOptions::default());
     o.model.p_delta = false;
     let t = lvwind::flight::fly(&v, Some(&p), &o).unwrap();
     assert_eq!(

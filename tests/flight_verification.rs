@@ -85,7 +85,7 @@ fn factors(v: &Vehicle, p: &WindProfile, slosh: bool) -> (f64, f64) {
     let mut o = FlightOptions::default();
     o.model.slosh = slosh;
     o.time_limit_s = 85.0;
-    let (f, _, _) = lvwind::decomposition::fly_decomposed(v, Some(p), &o).unwrap();
+    let (f, _, _) = lvwind::study::fly_decomposed(v, Some(p), &o).unwrap();
     let d = f.decomposition.unwrap();
     (d.static_aeroelastic_factor, d.dynamic_amplification)
 }
@@ -352,7 +352,7 @@ fn table_i_is_pinned() {
         ("G", 4.07e5, 80.6, 0.130),
     ];
     let v = booster();
-    let rows = lvwind::cli::table_rows(&v, None).unwrap();
+    let rows = lvwind::study::table_rows(&v, None).unwrap();
     assert_eq!(rows.len(), pins.len());
     for (r, (trail, bm, t, amp)) in rows.iter().zip(pins) {
         let ratio = r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb;

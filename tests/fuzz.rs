@@ -296,7 +296,7 @@ fn run_profiles(cases: u32, fly_every: usize) {
 }
 
 fn run_vehicles(cases: u32, fly_every: usize) {
-    let base = lvwind::cli::DEFAULT_VEHICLE_TOML.as_bytes().to_vec();
+    let base = lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec();
     let n = AtomicUsize::new(0);
     runner(cases)
         .run(&prop::collection::vec(mutation(), 1..4), |ms| {
@@ -340,7 +340,7 @@ fn fuzz_synth_models() {
 #[test]
 fn fuzz_through_the_binary() {
     let d = common::TempDir::new("fuzz-cli");
-    let vehicle = lvwind::cli::DEFAULT_VEHICLE_TOML.as_bytes().to_vec();
+    let vehicle = lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec();
     let k = AtomicUsize::new(0);
     runner(200)
         .run(

@@ -343,7 +343,7 @@ fn merge_refuses_shards_of_another_vehicle_or_another_profile_set() {
         .unwrap();
     }
     // the same name, another structure
-    let v = lvwind::cli::DEFAULT_VEHICLE_TOML;
+    let v = lvwind::vehicle::DEFAULT_BOOSTER_TOML;
     let changed = v.replacen("\n", "\n# a different file\n", 1);
     d.write("other.toml", changed);
     let fly = |shard: &str, out: &str, extra: &[&str]| {

@@ -417,7 +417,7 @@ fn gyros_aft_of_the_slope_node_destabilize_mode_one_late_in_flight_as_the_flight
 #[test]
 fn two_step_sizes_give_the_same_eigenvalues() {
     let v = Vehicle::default_booster();
-    let profile = lvwind::cli::load_profile_or_default(None).unwrap();
+    let profile = lvwind::wind::load_profile_or_default(None).unwrap();
     let opts = FlightOptions::default();
     let model = Model::new(&v, Some(&profile), opts.model);
     let times = [0.0, 30.0, 60.0, 76.0];

@@ -43,7 +43,6 @@
 //! accelerations and so on the wind directly (a D term).
 
 pub mod analysis;
-pub mod command;
 pub mod modes;
 pub mod response;
 

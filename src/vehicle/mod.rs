@@ -201,6 +201,15 @@ pub struct Vehicle {
 /// The definition of the default vehicle, `assets/booster.toml`, as embedded in the program.
 pub const DEFAULT_BOOSTER_TOML: &str = include_str!("../../assets/booster.toml");
 
+/// Loads and prepares the vehicle defined in the file at `path`, or without one the
+/// embedded default ([`DEFAULT_BOOSTER_TOML`]); a bad file is an input error.
+pub fn load_or_default(path: Option<&Path>) -> crate::Result<Vehicle> {
+    match path {
+        Some(p) => Vehicle::load(p).map_err(|e| crate::Error::Input(e.to_string())),
+        None => Ok(Vehicle::default_booster()),
+    }
+}
+
 fn verr(path: &str, key: impl Into<String>, message: impl Into<String>) -> VehicleError {
     VehicleError {
         path: path.to_string(),

@@ -46,6 +46,17 @@ pub fn shipped_profile(file_name: &str) -> Option<Result<WindProfile, ProfileErr
         })
 }
 
+/// The profile file at `path`, or without one the embedded default profile
+/// ([`DEFAULT_PROFILE`], trail C, named `profiles/trail-c.csv` in messages).
+pub fn load_profile_or_default(
+    path: Option<&std::path::Path>,
+) -> Result<WindProfile, ProfileError> {
+    match path {
+        Some(p) => load_profile(p),
+        None => shipped_profile(DEFAULT_PROFILE).expect("the default profile is shipped"),
+    }
+}
+
 use serde::Serialize;
 
 /// The descriptive metadata of a profile file (its `# key: value` comment lines).

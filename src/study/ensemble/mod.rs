@@ -3,8 +3,8 @@
 //! ([`stats`]); the row files, shards and their merge ([`output`]).
 //!
 //! The vehicle is prepared once (its mass snapshots and beam modes) and shared by all the
-//! flights; each flight is [`crate::flight::fly`] with the same options, summarized with
-//! [`crate::summary::summarize`]. A flight that fails (an unreadable or malformed profile,
+//! flights; each flight is a [`crate::study::study`] with the same options (with its
+//! references under `--rigid-compare`), its peaks and warnings a row. A flight that fails (an unreadable or malformed profile,
 //! a diverging state, an integration that cannot meet its tolerance, even a panic) gives a
 //! row with the reason, and the others go on.
 //!
@@ -21,7 +21,8 @@
 pub mod output;
 pub mod stats;
 
-use crate::flight::{fly, FlightError, FlightOptions, StopReason};
+use crate::flight::{FlightError, FlightOptions, StopReason};
+use crate::study::{Role, StudyError, StudyOptions};
 use crate::vehicle::Vehicle;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -132,8 +133,9 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
 pub struct BatchSettings {
     /// Options of the flight (flexible unless the caller says otherwise).
     pub flight: FlightOptions,
-    /// Options of the rigid comparison flight, when asked for (`--rigid-compare`).
-    pub rigid: Option<FlightOptions>,
+    /// Also fly the references of each flight (`--rigid-compare`): the rigid comparison
+    /// and the static-aeroelastic reference, for the decomposition of the load.
+    pub rigid_compare: bool,
     /// The settings in words, written into `batch.json` and compared by a merge.
     pub description: BTreeMap<String, String>,
     /// How each profile file is read (format, pad elevation, ramp below a height).
@@ -211,10 +213,43 @@ impl FlightRow {
     }
 }
 
-fn describe(e: &FlightError, which: &str) -> String {
+fn describe(e: &StudyError) -> String {
     match e {
-        FlightError::Options(m) => format!("bad flight option: {m}"),
-        e => format!("{which} flight: {e}"),
+        StudyError::Flight {
+            error: FlightError::Options(m),
+            ..
+        } => format!("bad flight option: {m}"),
+        StudyError::Flight { role, error } => {
+            let which = match role {
+                Role::Flight => "flexible",
+                Role::Rigid => "rigid",
+                Role::StaticElastic => "static-elastic",
+            };
+            format!("{which} flight: {error}")
+        }
+        StudyError::Decomposition(m) => m.clone(),
+    }
+}
+
+/// The peaks of the summary `s` of one flight.
+fn peaks(s: &crate::summary::FlightSummary) -> FlightPeaks {
+    let d = s.decomposition.as_ref();
+    FlightPeaks {
+        stop: s.stop,
+        final_time_s: s.final_time_s,
+        peak_bending_moment_n_m: s.peak_bending_moment_n_m.value,
+        peak_bending_moment_time_s: s.peak_bending_moment_n_m.time_s,
+        peak_bending_moment_altitude_m: s.peak_bending_moment_n_m.altitude_m,
+        peak_q_alpha_pa_rad: s.peak_q_alpha_pa_rad.value,
+        peak_q_alpha_time_s: s.peak_q_alpha_pa_rad.time_s,
+        peak_gimbal_rad: s.peak_gimbal_rad.value,
+        peak_alpha_total_rad: s.peak_alpha_total_rad.value,
+        rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
+        dynamic_amplification: s.dynamic_amplification,
+        static_elastic_peak_bending_moment_n_m: d.map(|d| d.peak_static_elastic_n_m.value),
+        static_aeroelastic_factor: d.map(|d| d.static_aeroelastic_factor),
+        dynamic_amplification_factor: d.map(|d| d.dynamic_amplification),
+        peak_dynamic_increment_n_m: d.map(|d| d.peak_dynamic_increment_n_m.value),
     }
 }
 
@@ -227,52 +262,9 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
             .map_err(|e| format!("bad profile: {e}"))?;
         crate::wind::readers::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
             .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
-        let mut t =
-            fly(vehicle, Some(&p), &settings.flight).map_err(|e| describe(&e, "flexible"))?;
-        let r = match &settings.rigid {
-            Some(o) => Some(fly(vehicle, Some(&p), o).map_err(|e| describe(&e, "rigid"))?),
-            None => None,
-        };
-        if let Some(r) = &r {
-            // with the rigid comparison, the static-aeroelastic reference and the decomposition
-            let so = crate::decomposition::static_elastic_options(&settings.flight);
-            let st = fly(vehicle, Some(&p), &so).map_err(|e| describe(&e, "static-elastic"))?;
-            crate::decomposition::attach(&mut t, &st, r)?;
-        }
-        let s = crate::summary::summarize(&t, r.as_ref());
-        let w = crate::trust::assess(vehicle, &t, &crate::trust::TrustCriteria::default());
-        Ok((
-            FlightPeaks {
-                stop: s.stop,
-                final_time_s: s.final_time_s,
-                peak_bending_moment_n_m: s.peak_bending_moment_n_m.value,
-                peak_bending_moment_time_s: s.peak_bending_moment_n_m.time_s,
-                peak_bending_moment_altitude_m: s.peak_bending_moment_n_m.altitude_m,
-                peak_q_alpha_pa_rad: s.peak_q_alpha_pa_rad.value,
-                peak_q_alpha_time_s: s.peak_q_alpha_pa_rad.time_s,
-                peak_gimbal_rad: s.peak_gimbal_rad.value,
-                peak_alpha_total_rad: s.peak_alpha_total_rad.value,
-                rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
-                dynamic_amplification: s.dynamic_amplification,
-                static_elastic_peak_bending_moment_n_m: s
-                    .decomposition
-                    .as_ref()
-                    .map(|d| d.peak_static_elastic_n_m.value),
-                static_aeroelastic_factor: s
-                    .decomposition
-                    .as_ref()
-                    .map(|d| d.static_aeroelastic_factor),
-                dynamic_amplification_factor: s
-                    .decomposition
-                    .as_ref()
-                    .map(|d| d.dynamic_amplification),
-                peak_dynamic_increment_n_m: s
-                    .decomposition
-                    .as_ref()
-                    .map(|d| d.peak_dynamic_increment_n_m.value),
-            },
-            w,
-        ))
+        let o = StudyOptions::new(settings.flight.clone(), settings.rigid_compare);
+        let s = crate::study::study(vehicle, Some(&p), &o).map_err(|e| describe(&e))?;
+        Ok((peaks(&s.summary), s.summary.warnings))
     };
     let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
         Ok(r) => r,

@@ -1,13 +1,15 @@
-//! `lvwind compare` and `lvwind demo`: several flights in one recording.
+//! `lvwind compare`: several flights in one recording (and the outputs `lvwind demo`
+//! shares).
 
-use super::{flight_options, FlightArgs};
-use crate::compare::{build_cases, case_rows, fly_cases, format_case_rows, parse_case, CaseResult};
-use crate::demo::{run_demo, DEMOS};
-use crate::record::compare::{write_comparison, CaseRecord, Lesson};
-use crate::record::{check_viewer_url, Destinations};
-use crate::units::UnitSystem;
-use crate::{Error, Result};
+use super::options::{FlightArgs, RecordingArgs};
 use clap::Args;
+use lvwind::compare::{
+    build_cases, case_rows, fly_cases, format_case_rows, parse_case, CaseResult,
+};
+use lvwind::record::compare::{write_comparison, CaseRecord, Lesson};
+use lvwind::record::Destinations;
+use lvwind::units::UnitSystem;
+use lvwind::{Error, Result};
 use std::path::{Path, PathBuf};
 
 /// Where a comparison's recording goes, and how it is drawn.
@@ -16,22 +18,9 @@ pub struct ComparisonOutput {
     /// Output directory (the recording and the JSON summary).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Write the Rerun recording here instead of OUT/<name>.rrd.
-    #[arg(long, value_name = "PATH", conflicts_with = "no_record")]
-    pub save: Option<PathBuf>,
-    /// Do not write the Rerun recording file.
-    #[arg(long)]
-    pub no_record: bool,
-    /// Spawn a Rerun viewer (`rerun` on PATH) and stream the recording to it.
-    #[arg(long)]
-    pub spawn: bool,
-    /// Stream the recording to a running Rerun viewer.
-    #[arg(long, value_name = "URL", num_args = 0..=1,
-          default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
-    pub connect: Option<String>,
-    /// Magnification of the bending deflection and slosh displacement in the vehicle views.
-    #[arg(long, default_value_t = 20.0)]
-    pub deflection_scale: f64,
+    /// The recording: --save, --no-record, --spawn, --connect, --deflection-scale.
+    #[command(flatten)]
+    pub recording: RecordingArgs,
     /// Unit system of the printed table.
     #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
     pub units: UnitSystem,
@@ -58,20 +47,7 @@ pub struct CompareArgs {
     pub output: ComparisonOutput,
 }
 
-/// Options of `lvwind demo`.
-#[derive(Debug, Args)]
-pub struct DemoArgs {
-    /// The demo (see --list).
-    pub name: Option<String>,
-    /// List the demos.
-    #[arg(long)]
-    pub list: bool,
-    /// Outputs.
-    #[command(flatten)]
-    pub output: ComparisonOutput,
-}
-
-/// `lvwind compare`: flies the cases and writes them into one recording.
+/// Flies the cases of `a` and writes them into one recording.
 pub fn compare(a: CompareArgs) -> Result<()> {
     check_output(&a.output)?;
     let specs = a
@@ -79,7 +55,7 @@ pub fn compare(a: CompareArgs) -> Result<()> {
         .iter()
         .map(|c| parse_case(c))
         .collect::<Result<Vec<_>>>()?;
-    let results = fly_cases(build_cases(&specs, &flight_options(&a.flight, true))?)?;
+    let results = fly_cases(build_cases(&specs, &a.flight.options(true))?)?;
     let labels: Vec<&str> = results.iter().map(|r| r.case.label.as_str()).collect();
     let lesson = Lesson {
         title: format!("lvwind compare: {}", labels.join(", ")),
@@ -102,51 +78,13 @@ pub fn compare(a: CompareArgs) -> Result<()> {
     finish(&a.output, "compare", &results, &lesson, None)
 }
 
-/// `lvwind demo`: lists the demos, or flies one into a recording.
-pub fn demo(a: DemoArgs) -> Result<()> {
-    let name = match (&a.name, a.list) {
-        (Some(n), false) => n,
-        _ => {
-            for d in DEMOS {
-                println!("{:<16} {}", d.name, d.summary);
-            }
-            return Ok(());
-        }
-    };
-    check_output(&a.output)?;
-    let run = run_demo(name, &crate::flight::FlightOptions::default())?;
-    let figures = serde_json::to_value(&run.figures).unwrap_or_default();
-    finish(
-        &a.output,
-        &format!("demo-{}", run.demo.name),
-        &run.results,
-        &run.lesson,
-        Some(figures),
-    )?;
-    if !a.output.json {
-        println!("{}:", run.demo.name);
-        for f in &run.figures {
-            println!("  {}: {:.4} {}", f.name, f.value, f.unit);
-        }
-    }
-    Ok(())
-}
-
-fn check_output(o: &ComparisonOutput) -> Result<()> {
-    if !(o.deflection_scale.is_finite() && o.deflection_scale >= 0.0) {
-        return Err(Error::Input(format!(
-            "--deflection-scale: {} must be finite and not negative",
-            o.deflection_scale
-        )));
-    }
-    if let Some(url) = &o.connect {
-        check_viewer_url(url).map_err(|e| Error::Input(format!("--connect {e}")))?;
-    }
-    Ok(())
+/// Checks the outputs' options before anything is flown.
+pub fn check_output(o: &ComparisonOutput) -> Result<()> {
+    o.recording.check()
 }
 
 /// Prints the table (or JSON), writes OUT/<stem>.json and the recording.
-fn finish(
+pub fn finish(
     o: &ComparisonOutput,
     stem: &str,
     results: &[CaseResult],
@@ -167,20 +105,21 @@ fn finish(
     std::fs::create_dir_all(&o.out)
         .map_err(|e| Error::Run(format!("{}: cannot create: {e}", o.out.display())))?;
     let json_path = o.out.join(format!("{stem}.json"));
-    crate::fsutil::write_atomic(&json_path, text.as_bytes())
+    lvwind::fsutil::write_atomic(&json_path, text.as_bytes())
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", json_path.display())))?;
     let dest = Destinations {
-        save: if o.no_record {
+        save: if o.recording.no_record {
             None
         } else {
             Some(
-                o.save
+                o.recording
+                    .save
                     .clone()
                     .unwrap_or_else(|| o.out.join(format!("{stem}.rrd"))),
             )
         },
-        spawn: o.spawn,
-        connect: o.connect.clone(),
+        spawn: o.recording.spawn,
+        connect: o.recording.connect.clone(),
         ..Destinations::default()
     };
     if dest.is_empty() {
@@ -196,7 +135,7 @@ fn finish(
         })
         .collect();
     let start = std::time::Instant::now();
-    write_comparison(&dest, &records, lesson, o.deflection_scale)
+    write_comparison(&dest, &records, lesson, o.recording.deflection_scale)
         .map_err(|e| Error::Run(e.to_string()))?;
     if !o.json {
         if let Some(p) = &dest.save {

@@ -1,23 +1,21 @@
-//! `lvwind stability`: the thin command over [`super::analysis`].
+//! `lvwind stability`: the thin command over [`lvwind::linear::analysis`].
 
-use super::analysis::{self, AnalysisOptions, Times};
-use crate::cli::{flight_options, load_profile_or_default, load_vehicle, FlightArgs};
-use crate::flight::FlightError;
-use crate::{Error, Result};
+use super::options::{FlightArgs, ProfileArg, VehicleArg};
+use lvwind::flight::FlightError;
+use lvwind::linear::analysis::{self, AnalysisOptions, Times};
+use lvwind::{Error, Result};
 use std::path::PathBuf;
 
 /// Options of `lvwind stability`.
 #[derive(Debug, Clone, clap::Args)]
+#[command(mut_arg("profile", |a| a.help("Wind profile file (default: trail C, embedded in the program)")))]
 pub struct StabilityArgs {
-    /// Vehicle file (default: the embedded assets/booster.toml).
-    #[arg(long)]
-    pub vehicle: Option<PathBuf>,
-    /// Wind profile file (default: trail C, embedded in the program).
-    #[arg(long)]
-    pub profile: Option<PathBuf>,
-    /// Fly in calm air (no profile).
-    #[arg(long, conflicts_with = "profile")]
-    pub calm: bool,
+    /// Which vehicle.
+    #[command(flatten)]
+    pub vehicle: VehicleArg,
+    /// Which wind.
+    #[command(flatten)]
+    pub wind: ProfileArg,
     /// How the reference flight is flown: wind mode, tolerances, stops.
     #[command(flatten)]
     pub flight: FlightArgs,
@@ -48,17 +46,15 @@ pub struct StabilityArgs {
 /// `OUT/stability.json`, `OUT/matrices/tTTT.T/{closed,open,rigid-open}/{A,B,C,D}.csv` and
 /// `OUT/stability.rrd`, and prints the table (or the JSON).
 pub fn stability(a: &StabilityArgs) -> Result<()> {
-    let v = load_vehicle(a.vehicle.as_deref())?;
-    let profile = if a.calm {
+    let v = a.vehicle.load()?;
+    let profile = if a.wind.calm {
         None
     } else {
-        Some(load_profile_or_default(a.profile.as_deref())?)
+        Some(lvwind::wind::load_profile_or_default(
+            a.wind.profile.as_deref(),
+        )?)
     };
-    if !a.flight.wind_scale.is_finite() || !a.flight.azimuth.is_finite() {
-        return Err(Error::Input(
-            "--wind-scale and --azimuth must be finite".into(),
-        ));
-    }
+    a.flight.check_finite()?;
     if let Some(t) = a.at.iter().find(|t| !t.is_finite()) {
         return Err(Error::Input(format!("--at: {t} is not a time")));
     }
@@ -81,7 +77,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     let report = analysis::analyse(
         &v,
         profile.as_ref(),
-        &flight_options(&a.flight, true),
+        &a.flight.options(true),
         &times,
         &options,
     )
@@ -102,7 +98,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     })?;
     let rrd = a.out.join("stability.rrd");
     if !a.no_record {
-        crate::record::stability::save_stability_recording(&rrd, &report)
+        lvwind::record::stability::save_stability_recording(&rrd, &report)
             .map_err(|e| Error::Run(e.to_string()))?;
     }
     if a.json {

@@ -1,0 +1,283 @@
+//! `lvwind run`: one flight with its references ([`lvwind::study::study`]), its files
+//! (timeseries.csv, summary.json, the recording) and its summary.
+
+use super::options::{FlightArgs, ProfileArg, RecordingArgs, SoundingArgs, VehicleArg};
+use clap::{Args, Parser};
+use lvwind::flight::FlightError;
+use lvwind::output_set::OutputSet;
+use lvwind::record::{self, RecordOptions};
+use lvwind::study::{Role, Study, StudyError, StudyOptions};
+use lvwind::units::UnitSystem;
+use lvwind::vehicle::Vehicle;
+use lvwind::wind::readers::{self, SoundingReport};
+use lvwind::wind::{self, WindProfile};
+use lvwind::{report, Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Options of `lvwind run`.
+#[derive(Debug, Clone, Args)]
+#[command(
+    mut_arg("save", |a| a.help("Write the Rerun recording here instead of OUT/flight.rrd")),
+    mut_arg("deflection_scale", |a| a.help(
+        "Magnification of the bending deflection and slosh displacement in the recording's \
+         vehicle view"
+    ))
+)]
+pub struct RunArgs {
+    /// Which vehicle.
+    #[command(flatten)]
+    pub vehicle: VehicleArg,
+    /// Which wind.
+    #[command(flatten)]
+    pub wind: ProfileArg,
+    /// Format and pad elevation of the --profile file.
+    #[command(flatten)]
+    pub sounding: SoundingArgs,
+    /// How the flight is flown: wind mode, tolerances, sample rate, stops.
+    #[command(flatten)]
+    pub flight: FlightArgs,
+    /// Fly only the rigid vehicle (elastic and slosh freedoms frozen).
+    #[arg(long)]
+    pub rigid: bool,
+    /// Skip the rigid comparison flight (no dynamic amplification).
+    #[arg(long)]
+    pub no_compare: bool,
+    /// Output directory.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Unit system of the printed summary.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+    /// The recording: --save, --no-record, --spawn, --connect, --deflection-scale.
+    #[command(flatten)]
+    pub recording: RecordingArgs,
+    /// Print the summary (with its shear layers and warnings) as JSON (SI) instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Give up streaming to the viewer of --connect or --spawn after this many seconds
+    /// (the file recording is written first and is not affected); at most 3,600.
+    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::limits::DEFAULT_VIEWER_TIMEOUT_S)]
+    pub viewer_timeout: f64,
+}
+
+impl Default for RunArgs {
+    /// The options of `lvwind` without a subcommand: `lvwind run` with every default.
+    fn default() -> Self {
+        RunOnly::parse_from(["run"]).args
+    }
+}
+
+#[derive(Parser)]
+struct RunOnly {
+    #[command(flatten)]
+    args: RunArgs,
+}
+
+/// What `lvwind run` flew.
+struct Flown {
+    vehicle: Vehicle,
+    /// None: calm air.
+    profile: Option<WindProfile>,
+    /// The flight, its references and its summary (with the sounding's report).
+    study: Study,
+}
+
+/// The profile file at `path` read with `how` (any format), with the report of the
+/// reading; without a path the embedded default (trail C) and no report.
+fn load_sounding_or_default(
+    path: Option<&Path>,
+    how: &SoundingArgs,
+) -> Result<(WindProfile, Option<SoundingReport>)> {
+    match path {
+        Some(p) => {
+            let s = readers::load_sounding(p, &how.options())?;
+            Ok((s.profile, Some(s.report)))
+        }
+        None if how.any() => Err(Error::Input(
+            "--format, --site-elevation and --ramp-below need a --profile file".into(),
+        )),
+        None => Ok((wind::load_profile_or_default(None)?, None)),
+    }
+}
+
+/// The error of a failed study of `lvwind run` (`rigid`: the flight asked for is rigid);
+/// a failed flight through a sounding that warned of a wind at the pad says so.
+fn run_error(e: StudyError, rigid: bool, sounding: Option<&SoundingReport>) -> Error {
+    let (role, error) = match e {
+        StudyError::Flight {
+            error: FlightError::Options(m),
+            ..
+        } => return Error::Input(m),
+        StudyError::Decomposition(m) => return Error::Run(m),
+        StudyError::Flight { role, error } => (role, error),
+    };
+    let m = match (role, rigid) {
+        (Role::Flight, false) => format!("flexible flight: {error}"),
+        (Role::Flight, true) | (Role::Rigid, _) => format!("rigid flight: {error}"),
+        (Role::StaticElastic, _) => format!("static-aeroelastic reference flight: {error}"),
+    };
+    let hint = sounding.filter(|_| role == Role::Flight).and_then(|r| {
+        r.warnings
+            .iter()
+            .find(|w| w.check == "surface-wind")
+            .map(|w| format!(" ({}: {})", r.file, w.message))
+    });
+    Error::Run(m + &hint.unwrap_or_default())
+}
+
+/// Loads the vehicle and the profile of `a` and flies the study it asks for.
+fn fly(a: &RunArgs) -> Result<Flown> {
+    let vehicle = a.vehicle.load()?;
+    let (profile, mut sounding) = if a.wind.calm {
+        (None, None)
+    } else {
+        let (p, r) = load_sounding_or_default(a.wind.profile.as_deref(), &a.sounding)?;
+        (Some(p), r)
+    };
+    let atmosphere = readers::describe_atmosphere(profile.as_ref(), a.flight.atmosphere).map_err(
+        |m| match &a.wind.profile {
+            Some(p) => Error::Input(format!("{}: {m}", p.display())),
+            None => Error::Input(m),
+        },
+    )?;
+    if let Some(r) = sounding.as_mut() {
+        r.atmosphere = Some(atmosphere);
+    }
+    let options = StudyOptions {
+        layers: Some(lvwind::layers::LayerOptions::default()),
+        ..StudyOptions::new(a.flight.options(!a.rigid), !(a.rigid || a.no_compare))
+    };
+    let mut study = lvwind::study::study(&vehicle, profile.as_ref(), &options)
+        .map_err(|e| run_error(e, a.rigid, sounding.as_ref()))?;
+    study.summary.sounding = sounding;
+    Ok(Flown {
+        vehicle,
+        profile,
+        study,
+    })
+}
+
+/// Where the recording is written while the output set is staged, and the path shown for
+/// it; None with --no-record. --save inside --out is part of the set and may not overwrite
+/// another of its files.
+fn recording_paths(a: &RunArgs, set: &OutputSet) -> Result<Option<(PathBuf, PathBuf)>> {
+    let r = &a.recording;
+    match (&r.save, r.no_record) {
+        (_, true) => Ok(None),
+        (None, false) => Ok(Some((
+            set.dir().join("flight.rrd"),
+            a.out.join("flight.rrd"),
+        ))),
+        (Some(p), false) => match set.name_inside(p) {
+            Some(n) if n == "timeseries.csv" || n == "summary.json" => Err(Error::Input(format!(
+                "--save {}: would overwrite the run's own {n}",
+                p.display()
+            ))),
+            Some(n) => Ok(Some((set.dir().join(n), p.clone()))),
+            None => Ok(Some((p.clone(), p.clone()))),
+        },
+    }
+}
+
+/// Writes the recording of `r` to `path`; returns its size (MB) and the time it took (s).
+fn save(path: &Path, r: &Flown, options: &RecordOptions) -> Result<(f64, f64)> {
+    let start = std::time::Instant::now();
+    record::save_recording(
+        path,
+        &r.vehicle,
+        r.profile.as_ref(),
+        &r.study.flight,
+        r.study.rigid(),
+        options,
+    )
+    .map_err(|e| Error::Run(e.to_string()))?;
+    let mb = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
+    Ok((mb, start.elapsed().as_secs_f64()))
+}
+
+/// Runs `lvwind run`: checks the options, flies, writes the output set (staged and swapped
+/// into place together), prints the summary and streams the recording to a viewer; the
+/// exit status says whether the model can trust the flight.
+pub fn run(a: &RunArgs) -> Result<()> {
+    a.recording.check()?;
+    let viewer_timeout = lvwind::limits::check_viewer_timeout(a.viewer_timeout)?;
+    a.flight.check()?;
+    let record_options = RecordOptions {
+        deflection_scale: a.recording.deflection_scale,
+        ..RecordOptions::default()
+    };
+    let set = OutputSet::begin(&a.out, &lvwind::output_set::RUN_OUTPUTS)?;
+    let paths = recording_paths(a, &set)?;
+    let r = fly(a)?;
+    let s = &r.study;
+    lvwind::summary::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(|e| {
+        Error::Run(format!(
+            "{}: cannot write the outputs: {e}",
+            a.out.display()
+        ))
+    })?;
+    let recorded = match &paths {
+        Some((staged, shown)) => Some((save(staged, &r, &record_options)?, shown)),
+        None => None,
+    };
+    set.commit()?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&s.summary).expect("serializable")
+        );
+    } else {
+        print_summary(a, s);
+        if let Some(((mb, took), p)) = recorded {
+            println!(
+                "wrote {} ({mb:.1} MB, recorded in {took:.2} s)",
+                p.display()
+            );
+        }
+    }
+    if a.recording.spawn || a.recording.connect.is_some() {
+        let dest = record::Destinations {
+            save: None,
+            spawn: a.recording.spawn,
+            connect: a.recording.connect.clone(),
+            viewer_timeout: Some(viewer_timeout),
+        };
+        let f = &r.study.flight;
+        record::write_recording(
+            &dest,
+            &r.vehicle,
+            r.profile.as_ref(),
+            f,
+            s.rigid(),
+            &record_options,
+        )
+        .map_err(|e| Error::Run(e.to_string()))?;
+        if !a.json {
+            println!("streamed the recording to the viewer");
+        }
+    }
+    lvwind::trust::exit_status(&s.summary.warnings)
+}
+
+/// The text summary: the sounding's report, the peaks, the shear layers, the warnings and
+/// the files written.
+fn print_summary(a: &RunArgs, s: &Study) {
+    if let Some(r) = &s.summary.sounding {
+        // lvwind CSV profiles are prepared files: their report only with the measured air
+        if r.format != readers::SoundingFormat::Csv
+            || a.flight.atmosphere == readers::air::AtmosphereModel::Sounding
+        {
+            print!("{}", readers::format_report(r));
+        }
+    }
+    print!("{}", report::format_summary(&s.summary, a.units));
+    if let Some(l) = &s.summary.layers {
+        print!("{}", lvwind::layers::format_inspection(l, a.units));
+    }
+    print!("{}", lvwind::trust::format_warnings(&s.summary.warnings));
+    println!(
+        "wrote {} and {}",
+        a.out.join("timeseries.csv").display(),
+        a.out.join("summary.json").display()
+    );
+}

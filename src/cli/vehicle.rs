@@ -1,0 +1,154 @@
+//! `lvwind vehicle`: a vehicle's mass properties, bending modes, slosh and aerodynamics
+//! against time, its mode shapes, or its attitude program.
+
+use clap::Args;
+use lvwind::report;
+use lvwind::units::{Quantity, UnitSystem};
+use lvwind::vehicle::Vehicle;
+use lvwind::{Error, Result};
+use std::path::PathBuf;
+
+/// Options of `lvwind vehicle`.
+#[derive(Debug, Args)]
+pub struct VehicleArgs {
+    /// The vehicle file (default: the embedded assets/booster.toml).
+    pub file: Option<PathBuf>,
+    /// Times (s), comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![0.0, 30.0, 60.0, 90.0])]
+    pub at: Vec<f64>,
+    /// Axial specific force for the slosh frequencies (m/s^2, or ft/s^2 with --units us),
+    /// positive; default the lift-off value T_sl / m0.
+    #[arg(long)]
+    pub axial_accel: Option<f64>,
+    /// Print the mode shapes at the stations at the first --at time instead.
+    #[arg(long)]
+    pub modes: bool,
+    /// Print the attitude program instead.
+    #[arg(long)]
+    pub pitch_program: bool,
+    /// Unit system.
+    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    pub units: UnitSystem,
+    /// JSON output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn json_text(v: &serde_json::Value) -> String {
+    serde_json::to_string_pretty(v).expect("serializable")
+}
+
+/// Prints what `a` asks for of the vehicle: the properties at the --at times (default),
+/// the mode shapes or the attitude program.
+pub fn vehicle(a: VehicleArgs) -> Result<()> {
+    let v = lvwind::vehicle::load_or_default(a.file.as_deref())?;
+    for &t in &a.at {
+        if !(t.is_finite() && t >= 0.0 && t <= v.burn_time_s) {
+            return Err(Error::Input(format!(
+                "--at: {t} s is outside the burn, 0 to {:.1} s",
+                v.burn_time_s
+            )));
+        }
+    }
+    if a.pitch_program {
+        print_pitch_program(&v, a.json);
+        return Ok(());
+    }
+    if a.modes {
+        return print_modes(&v, a.at.first().copied().unwrap_or(0.0), &a);
+    }
+    let ax = a
+        .axial_accel
+        .map(|x| a.units.to_si(Quantity::Acceleration, x));
+    lvwind::limits::check_axial_accel(ax)?;
+    let rows = report::vehicle_rows(&v, &a.at, ax);
+    if a.json {
+        println!(
+            "{}",
+            json_text(
+                &serde_json::json!({"name": v.name, "liftoff_thrust_to_weight": v.liftoff_thrust_to_weight(), "burn_time_s": v.burn_time_s, "rows": rows})
+            )
+        );
+    } else {
+        print!("{}", report::format_vehicle(&v, &rows, a.units));
+    }
+    Ok(())
+}
+
+/// The attitude command against time.
+fn print_pitch_program(v: &Vehicle, json: bool) {
+    let p = &v.pitch_program;
+    if json {
+        let rows: Vec<_> = p
+            .xs()
+            .iter()
+            .zip(p.ys())
+            .map(|(t, th)| serde_json::json!({"time_s": t, "attitude_deg": th.to_degrees()}))
+            .collect();
+        println!("{}", json_text(&serde_json::json!(rows)));
+        return;
+    }
+    println!(
+        "# attitude command theta_c against time (zero-lift program of {})",
+        v.name
+    );
+    println!(
+        "time_s = [{}]",
+        p.xs()
+            .iter()
+            .map(|t| format!("{t:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "attitude_deg = [{}]",
+        p.ys()
+            .iter()
+            .map(|t| format!("{:.4}", t.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+}
+
+/// The free-free mode shapes at the stations at time `t`.
+fn print_modes(v: &Vehicle, t: f64, a: &VehicleArgs) -> Result<()> {
+    // one eigenproblem: the modes of the beam at t give the shapes, frequencies and masses
+    let modes = lvwind::vehicle::structure::free_free_modes(&v.beam(t), v.modal_damping.len())
+        .map_err(|e| Error::Run(e.to_string()))?;
+    let hz = |i: usize| modes.frequency_rad_s(i) / (2.0 * std::f64::consts::PI);
+    if a.json {
+        let st: Vec<_> = v
+            .grid
+            .edges
+            .iter()
+            .map(|&x| {
+                serde_json::json!({
+                    "station_m": x,
+                    "shape": (0..modes.len()).map(|i| modes.shape(i, x)).collect::<Vec<_>>(),
+                    "slope_per_m": (0..modes.len()).map(|i| modes.slope(i, x)).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            json_text(
+                &serde_json::json!({"time_s": t, "frequency_hz": (0..modes.len()).map(hz).collect::<Vec<_>>(), "generalized_mass_kg": (0..modes.len()).map(|i| modes.generalized_mass(i)).collect::<Vec<_>>(), "stations": st})
+            )
+        );
+        return Ok(());
+    }
+    println!("free-free bending modes at t = {t:.1} s (normalized to 1 at the nose)");
+    print!("{:>10}", format!("s, {}", a.units.label(Quantity::Length)));
+    for i in 0..modes.len() {
+        print!("  {:>9}", format!("phi{} ({:.2} Hz)", i + 1, hz(i)));
+    }
+    println!();
+    for &x in v.grid.edges.iter().step_by(2) {
+        print!("{:>10.2}", a.units.from_si(Quantity::Length, x));
+        for i in 0..modes.len() {
+            print!("  {:>16.4}", modes.shape(i, x));
+        }
+        println!();
+    }
+    Ok(())
+}

@@ -1,0 +1,231 @@
+//! Studies: a flight flown with its reference flights and summarized, the one way every
+//! command and test asks for a load case.
+//!
+//! A study flies the flight asked for and, with its references, the rigid comparison (the
+//! elastic and slosh freedoms frozen) and the static-aeroelastic reference (the elastic
+//! freedoms held in static equilibrium), and attaches the decomposition of the load
+//! ([`crate::decomposition`]) to the flight. It then summarizes the flight
+//! ([`crate::summary::summarize`]), names what the model cannot trust in it
+//! ([`crate::trust::assess`]) and, when asked, inspects the shear layers of the profile and
+//! the response to each ([`crate::layers::inspect`]).
+//!
+//! [`study`] is used by `lvwind run`, by the seed paper's Table I ([`table`], trails C to G),
+//! by the ensemble ([`ensemble`], one study per profile) and by the tests.
+
+pub mod ensemble;
+pub mod table;
+
+pub use table::table_rows;
+
+use crate::flight::{FlightError, FlightOptions, Trajectory};
+use crate::layers::LayerOptions;
+use crate::summary::FlightSummary;
+use crate::trust::TrustCriteria;
+use crate::vehicle::Vehicle;
+use crate::wind::WindProfile;
+
+/// Which flight of a study: the flight asked for, or one of its references.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The flight asked for (flexible unless its options say otherwise).
+    Flight,
+    /// The rigid comparison: the same flight with the elastic and slosh freedoms frozen.
+    Rigid,
+    /// The static-aeroelastic reference: the elastic freedoms held in static equilibrium.
+    StaticElastic,
+}
+
+/// Why a study failed: one of its flights, or the decomposition of the load.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// A flight could not be completed.
+    #[error("{error}")]
+    Flight {
+        /// Which flight.
+        role: Role,
+        /// Why.
+        error: FlightError,
+    },
+    /// The flights could not be decomposed ([`crate::decomposition::decompose`]).
+    #[error("{0}")]
+    Decomposition(String),
+}
+
+impl From<StudyError> for FlightError {
+    /// The flight's own error; a failed decomposition as [`FlightError::Options`].
+    fn from(e: StudyError) -> FlightError {
+        match e {
+            StudyError::Flight { error, .. } => error,
+            StudyError::Decomposition(m) => FlightError::Options(m),
+        }
+    }
+}
+
+/// What a study flies and how it is summarized.
+#[derive(Debug, Clone)]
+pub struct StudyOptions {
+    /// Options of the flight asked for.
+    pub flight: FlightOptions,
+    /// Also fly the rigid comparison and the static-aeroelastic reference, and attach the
+    /// decomposition of the load to the flight.
+    pub references: bool,
+    /// The bounds of the trust warnings.
+    pub trust: TrustCriteria,
+    /// How the shear layers are inspected; None: no inspection (nor in calm air).
+    pub layers: Option<LayerOptions>,
+}
+
+impl StudyOptions {
+    /// A study of a flight flown with `flight`, with its references when `references`,
+    /// the default trust criteria and no layer inspection.
+    pub fn new(flight: FlightOptions, references: bool) -> StudyOptions {
+        StudyOptions {
+            flight,
+            references,
+            trust: TrustCriteria::default(),
+            layers: None,
+        }
+    }
+}
+
+/// The reference flights of a flight.
+#[derive(Debug, Clone)]
+pub struct References {
+    /// The rigid comparison.
+    pub rigid: Trajectory,
+    /// The static-aeroelastic reference.
+    pub static_elastic: Trajectory,
+}
+
+/// A flown and summarized study.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The flight asked for, with its decomposition when the references were flown.
+    pub flight: Trajectory,
+    /// Its reference flights, when asked for.
+    pub references: Option<References>,
+    /// The summary, with the rigid comparison's peak, the trust warnings and the layer
+    /// inspection filled in.
+    pub summary: FlightSummary,
+}
+
+impl Study {
+    /// The rigid comparison, when flown.
+    pub fn rigid(&self) -> Option<&Trajectory> {
+        self.references.as_ref().map(|r| &r.rigid)
+    }
+
+    /// The static-aeroelastic reference, when flown.
+    pub fn static_elastic(&self) -> Option<&Trajectory> {
+        self.references.as_ref().map(|r| &r.static_elastic)
+    }
+}
+
+/// The flight options of the static-aeroelastic reference of a flight flown with `o`: the
+/// same with the elastic freedoms held in static equilibrium.
+pub fn static_elastic_options(o: &FlightOptions) -> FlightOptions {
+    let mut s = o.clone();
+    s.model.flexible = true;
+    s.model.static_aeroelastic = true;
+    s
+}
+
+/// The flight options of the rigid comparison of a flight flown with `o`.
+pub fn rigid_options(o: &FlightOptions) -> FlightOptions {
+    let mut r = o.clone();
+    r.model.flexible = false;
+    r.model.static_aeroelastic = false;
+    r
+}
+
+/// Flies `vehicle` through `profile` (None: calm air) with `options` and, when
+/// `references`, its rigid comparison and its static-aeroelastic reference (in that order),
+/// attaching the decomposition of the load to the flight.
+pub fn fly_with_references(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    options: &FlightOptions,
+    references: bool,
+) -> Result<(Trajectory, Option<References>), StudyError> {
+    let mut flight = fly_as(vehicle, profile, options, Role::Flight)?;
+    let references = match references {
+        true => Some(fly_references(vehicle, profile, options, &mut flight)?),
+        false => None,
+    };
+    Ok((flight, references))
+}
+
+fn fly_as(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    options: &FlightOptions,
+    role: Role,
+) -> Result<Trajectory, StudyError> {
+    crate::flight::fly(vehicle, profile, options)
+        .map_err(|error| StudyError::Flight { role, error })
+}
+
+/// Flies the rigid comparison and the static-aeroelastic reference of `flight` (flown with
+/// `options`) and attaches the decomposition of its load to it.
+fn fly_references(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    options: &FlightOptions,
+    flight: &mut Trajectory,
+) -> Result<References, StudyError> {
+    let rigid = fly_as(vehicle, profile, &rigid_options(options), Role::Rigid)?;
+    let static_elastic = fly_as(
+        vehicle,
+        profile,
+        &static_elastic_options(options),
+        Role::StaticElastic,
+    )?;
+    crate::decomposition::attach(flight, &static_elastic, &rigid)
+        .map_err(StudyError::Decomposition)?;
+    Ok(References {
+        rigid,
+        static_elastic,
+    })
+}
+
+/// Flies the study `o` of `vehicle` through `profile` (None: calm air) and summarizes it:
+/// the peaks (with the rigid comparison's), the trust warnings and, with `o.layers` and a
+/// profile, the shear layers and the response to each.
+pub fn study(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    o: &StudyOptions,
+) -> Result<Study, StudyError> {
+    let (flight, references) = fly_with_references(vehicle, profile, &o.flight, o.references)?;
+    let rigid = references.as_ref().map(|r| &r.rigid);
+    let mut summary = crate::summary::summarize(&flight, rigid);
+    summary.warnings = crate::trust::assess(vehicle, &flight, &o.trust);
+    summary.layers = match (profile, &o.layers) {
+        (Some(p), Some(layers)) => Some(crate::layers::inspect(
+            p,
+            &flight,
+            references.as_ref().map(|r| &r.static_elastic),
+            rigid,
+            layers,
+        )),
+        _ => None,
+    };
+    Ok(Study {
+        flight,
+        references,
+        summary,
+    })
+}
+
+/// Flies `vehicle` through `profile` with `options` (flexible), its rigid comparison and
+/// its static-aeroelastic reference ([`fly_with_references`]), and returns (flexible with
+/// its decomposition attached, static-elastic, rigid).
+pub fn fly_decomposed(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    options: &FlightOptions,
+) -> Result<(Trajectory, Trajectory, Trajectory), FlightError> {
+    let mut f = fly_as(vehicle, profile, options, Role::Flight)?;
+    let r = fly_references(vehicle, profile, options, &mut f)?;
+    Ok((f, r.static_elastic, r.rigid))
+}
