@@ -148,9 +148,10 @@ pub fn fly_with_references(
     references: bool,
 ) -> Result<(Trajectory, Option<References>), StudyError> {
     let mut flight = fly_as(vehicle, profile, options, Role::Flight)?;
-    let references = match references {
-        true => Some(fly_references(vehicle, profile, options, &mut flight)?),
-        false => None,
+    let references = if references {
+        Some(fly_references(vehicle, profile, options, &mut flight)?)
+    } else {
+        None
     };
     Ok((flight, references))
 }
