@@ -210,68 +210,95 @@ pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
         o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
     }
     o.push('\n');
-    for (j, s) in t.samples.iter().enumerate() {
-        let _ = write!(
-            o,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            s.time_s,
-            s.altitude_m,
-            s.downrange_m,
-            s.mach,
-            s.dynamic_pressure_pa,
-            s.velocity_m_s,
-            s.airspeed_m_s,
-            s.alpha_rad,
-            s.alpha_wind_rad,
-            s.alpha_total_rad,
-            s.theta_rad,
-            s.theta_command_rad,
-            s.pitch_rate_rad_s,
-            s.gimbal_rad,
-            s.gimbal_command_rad,
-            s.wind_m_s,
-            s.thrust_n,
-            s.mass_kg
-        );
-        for i in 0..t.modes {
-            let _ = write!(o, ",{},{}", s.modal_m[i], s.modal_rate_m_s[i]);
-        }
-        for k in 0..t.slosh {
-            let _ = write!(o, ",{}", s.slosh_m[k]);
-        }
-        let _ = write!(
-            o,
-            ",{},{}",
-            s.bending_moment_n_m, s.bending_moment_modal_n_m
-        );
-        if let Some(r) = rigid {
-            match r.samples.get(j) {
-                Some(rs) if (rs.time_s - s.time_s).abs() < 1e-9 => {
-                    let _ = write!(o, ",{}", rs.bending_moment_n_m);
-                }
-                _ => o.push(','),
+    // the rows formatted in parallel, in blocks, and joined in order
+    use rayon::prelude::*;
+    const BLOCK: usize = 1024;
+    let blocks: Vec<String> = t
+        .samples
+        .par_chunks(BLOCK)
+        .enumerate()
+        .map(|(b, chunk)| {
+            let mut o = String::with_capacity(chunk.len() * 512);
+            for (i, s) in chunk.iter().enumerate() {
+                timeseries_row(&mut o, t, rigid, b * BLOCK + i, s);
             }
-        }
-        if let Some(d) = dec {
-            match d.series.get(j) {
-                Some(p) => {
-                    let _ = write!(
-                        o,
-                        ",{},{},{},{},{},{}",
-                        p.static_elastic_n_m,
-                        p.static_aeroelastic_increment_n_m,
-                        p.dynamic_modal_increment_n_m,
-                        p.slosh_n_m,
-                        p.dynamic_increment_n_m,
-                        d.dynamic_increment_envelope_n_m[j]
-                    );
-                }
-                None => o.push_str(",,,,,,"),
-            }
-        }
-        o.push('\n');
+            o
+        })
+        .collect();
+    for b in blocks {
+        o.push_str(&b);
     }
     o
+}
+
+/// Appends row `j` (sample `s`) of [`timeseries_csv`] to `o`.
+fn timeseries_row(
+    o: &mut String,
+    t: &Trajectory,
+    rigid: Option<&Trajectory>,
+    j: usize,
+    s: &crate::flight::Sample,
+) {
+    let dec = t.decomposition.as_ref();
+    let _ = write!(
+        o,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        s.time_s,
+        s.altitude_m,
+        s.downrange_m,
+        s.mach,
+        s.dynamic_pressure_pa,
+        s.velocity_m_s,
+        s.airspeed_m_s,
+        s.alpha_rad,
+        s.alpha_wind_rad,
+        s.alpha_total_rad,
+        s.theta_rad,
+        s.theta_command_rad,
+        s.pitch_rate_rad_s,
+        s.gimbal_rad,
+        s.gimbal_command_rad,
+        s.wind_m_s,
+        s.thrust_n,
+        s.mass_kg
+    );
+    for i in 0..t.modes {
+        let _ = write!(o, ",{},{}", s.modal_m[i], s.modal_rate_m_s[i]);
+    }
+    for k in 0..t.slosh {
+        let _ = write!(o, ",{}", s.slosh_m[k]);
+    }
+    let _ = write!(
+        o,
+        ",{},{}",
+        s.bending_moment_n_m, s.bending_moment_modal_n_m
+    );
+    if let Some(r) = rigid {
+        match r.samples.get(j) {
+            Some(rs) if (rs.time_s - s.time_s).abs() < 1e-9 => {
+                let _ = write!(o, ",{}", rs.bending_moment_n_m);
+            }
+            _ => o.push(','),
+        }
+    }
+    if let Some(d) = dec {
+        match d.series.get(j) {
+            Some(p) => {
+                let _ = write!(
+                    o,
+                    ",{},{},{},{},{},{}",
+                    p.static_elastic_n_m,
+                    p.static_aeroelastic_increment_n_m,
+                    p.dynamic_modal_increment_n_m,
+                    p.slosh_n_m,
+                    p.dynamic_increment_n_m,
+                    d.dynamic_increment_envelope_n_m[j]
+                );
+            }
+            None => o.push_str(",,,,,,"),
+        }
+    }
+    o.push('\n');
 }
 
 /// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing), atomically.

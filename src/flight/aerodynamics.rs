@@ -35,20 +35,19 @@ pub struct AeroLoads {
 }
 
 /// The local angle of attack alpha(s) (rad) at a station `lever_m` = s - x_cg from the CG
-/// where the modes have shapes `phi` and slopes `slope`, at pitch rate `theta_dot` and
-/// 1/V `inv_airspeed`, for the elastic state `el`.
-#[inline]
+/// where the first `modes` modes have shapes `phi` and slopes `slope`, at pitch rate
+/// `theta_dot` and 1/V `inv_airspeed`, with the modal coordinates and rates `(q, q_dot)`.
+#[inline(always)]
 pub fn local_angle_of_attack(
-    alpha_total_rad: f64,
-    theta_dot: f64,
-    inv_airspeed: f64,
+    (alpha_total_rad, theta_dot, inv_airspeed): (f64, f64, f64),
     lever_m: f64,
     (phi, slope): (&[f64; MAX_MODES], &[f64; MAX_MODES]),
-    el: &ElasticState,
+    (q, q_dot): (&[f64; MAX_MODES], &[f64; MAX_MODES]),
+    modes: usize,
 ) -> f64 {
     let mut alpha = alpha_total_rad - theta_dot * lever_m * inv_airspeed;
-    for i in 0..el.modes {
-        alpha += slope[i] * el.q[i] - phi[i] * el.q_dot[i] * inv_airspeed;
+    for i in 0..modes {
+        alpha += slope[i] * q[i] - phi[i] * q_dot[i] * inv_airspeed;
     }
     alpha
 }

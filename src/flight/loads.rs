@@ -27,6 +27,7 @@ use super::aerodynamics::{inverse_airspeed_of, local_angle_of_attack};
 use super::model::Evaluation;
 use super::state::AccelerationLayout;
 use crate::vehicle::at::VehicleAt;
+use crate::vehicle::MAX_MODES;
 
 /// The bending moment at every segment edge, two ways, and the shear force.
 #[derive(Debug, Clone, PartialEq)]
@@ -103,6 +104,19 @@ impl Field {
 /// The per-segment loads: lateral force, axial compressive load, deflection and slope at the
 /// midpoint, written into `seg` ([force, axial, u, slope] per segment).
 fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
+    // the mode count as a constant, so that the per-segment loops unroll
+    match ev.elastic.modes {
+        0 => segment_loads_n::<0>(ev, fld, seg),
+        1 => segment_loads_n::<1>(ev, fld, seg),
+        2 => segment_loads_n::<2>(ev, fld, seg),
+        3 => segment_loads_n::<3>(ev, fld, seg),
+        4 => segment_loads_n::<4>(ev, fld, seg),
+        _ => segment_loads_n::<MAX_MODES>(ev, fld, seg),
+    }
+}
+
+/// [`segment_loads`] with `N` free modes.
+fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
     let at = &ev.vehicle_at;
     let g = &at.vehicle.grid;
     let el = &ev.elastic;
@@ -111,20 +125,24 @@ fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
     let inv_v = inverse_airspeed_of(ev.airspeed_m_s);
     let [c_cone, c_cyl] = ev.normal_force_slopes;
     let terms = at.interval();
+    let qdd = ev.elastic_accelerations().0;
+    let (alpha_t, thd) = (ev.alpha_total_rad, ev.rigid.theta_dot);
     for (j, out) in seg.iter_mut().enumerate() {
-        let s = terms.segment(j, at.weight, at.modes);
+        let s = terms.segment(j, at.weight, N);
         let lever = g.mids[j] - xcg;
-        let ay = fld.lateral(ev, lever, &s.phi);
+        let mut ay = fld.lat0 + fld.thdd * lever;
         let alpha = local_angle_of_attack(
-            ev.alpha_total_rad,
-            ev.rigid.theta_dot,
-            inv_v,
+            (alpha_t, thd, inv_v),
             lever,
             (&s.phi, &s.slope),
-            el,
+            (&el.q, &el.q_dot),
+            N,
         );
         let (mut uj, mut sj) = (0.0, 0.0);
-        for i in 0..el.modes {
+        for i in 0..N {
+            ay += s.phi[i] * qdd[i];
+        }
+        for i in 0..N {
             uj += s.phi[i] * el.q[i];
             sj += s.slope[i] * el.q[i];
         }

@@ -21,6 +21,8 @@ pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
 pub use state::{AccelerationLayout, StateLayout, MAX_DOF};
 
 use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
+use crate::static_elastic::FlightSystem;
+use std::sync::atomic::{AtomicBool, Ordering};
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
 use serde::Serialize;
@@ -336,12 +338,99 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
 /// at the time limit. A state that grows beyond physical meaning (a nose deflection over
 /// a tenth of the length, a slosh mass outside its tank, an angle of attack over 30
 /// degrees) stops the flight with [`FlightError::Diverged`] naming it.
+///
+/// The integration and the samples (an evaluation and the loads at each output time, read
+/// off the dense output) run on two threads for a dynamic flight: the integrator sends each
+/// sample's time and state to the sampler in order, and the result, the samples and the
+/// first error in time order, is the same as one thread's. The static-aeroelastic reference
+/// samples on the integrating thread, since its static solve starts from the previous one.
 pub fn fly(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
     options: &FlightOptions,
 ) -> Result<Trajectory, FlightError> {
+    check_options(options)?;
     let o = options;
+    let model = Model::new(vehicle, profile, o.model);
+    let lay = model.layout;
+    let mut samples = Vec::with_capacity((o.time_limit_s.min(400.0) * o.sample_rate_hz) as usize);
+    let system = FlightSystem::new(model.clone());
+    let x0 = system.initial_state();
+    let (stop, stats) = if system.static_elastic {
+        // one system throughout: each static solve starts from the previous one
+        samples.push(system.sample(0.0, &x0).0);
+        let mut sink = |t: f64, x: &[f64]| {
+            let (s, ev, full) = system.sample(t, x);
+            check_divergence(vehicle, &lay, &full, &ev, t)?;
+            samples.push(s);
+            Ok(())
+        };
+        integrate(&system, o, profile, &mut sink, &AtomicBool::new(false))?
+    } else {
+        samples.push(sample(&model, 0.0, &x0).0);
+        fly_sampling_in_parallel(&model, o, profile, &mut samples)?
+    };
+    Ok(Trajectory {
+        vehicle: vehicle.name.clone(),
+        profile: profile.map(|p| p.metadata.name.clone()),
+        options: o.clone(),
+        modes: lay.modes,
+        slosh: lay.slosh,
+        samples,
+        stop,
+        stats,
+        load_stations_m: vehicle.grid.edges.clone(),
+        load_station_m: vehicle.load_station_m,
+        decomposition: None,
+    })
+}
+
+/// The integration on this thread and the samples on another (rayon), joined by a channel in
+/// time order; the samples are appended to `samples`.
+fn fly_sampling_in_parallel(
+    model: &Model,
+    o: &FlightOptions,
+    profile: Option<&WindProfile>,
+    samples: &mut Vec<Sample>,
+) -> Result<(StopReason, IntegrationStats), FlightError> {
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<(f64, Vec<f64>)>();
+    let (integrated, sampled) = rayon::join(
+        || {
+            let mut sink = |t: f64, x: &[f64]| {
+                // the receiver gone means the sampler stopped at an error of its own
+                tx.send((t, x.to_vec())).map_err(|_| sampler_stopped())
+            };
+            let system = FlightSystem::new(model.clone());
+            let r = integrate(&system, o, profile, &mut sink, &stop);
+            drop(tx);
+            r
+        },
+        || -> Result<(), FlightError> {
+            for (t, x) in rx {
+                let (s, ev) = sample(model, t, &x);
+                if let Err(e) = check_divergence(model.vehicle, &model.layout, &x, &ev, t) {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+                samples.push(s);
+            }
+            Ok(())
+        },
+    );
+    // a divergence found by the sampler comes before anything the integrator met later
+    sampled?;
+    integrated
+}
+
+/// The error the integrator's side sees once the sampler has stopped (never returned: the
+/// sampler's own error is).
+fn sampler_stopped() -> FlightError {
+    FlightError::Options("the sampler stopped".into())
+}
+
+/// Checks the options of a flight.
+fn check_options(o: &FlightOptions) -> Result<(), FlightError> {
     if !(o.sample_rate_hz > 0.0 && o.sample_rate_hz <= 10_000.0) {
         return Err(FlightError::Options(format!(
             "sample rate {} Hz is outside 0 to 10,000 Hz",
@@ -361,10 +450,21 @@ pub fn fly(
             "the time limit must be positive".into(),
         ));
     }
-    // the integrated equations: the model itself, or the rigid states of the
-    // static-aeroelastic reference with its elastic coordinates solved statically
-    let system = crate::static_elastic::FlightSystem::new(Model::new(vehicle, profile, o.model));
-    let lay = system.model.layout;
+    Ok(())
+}
+
+/// Integrates `system` from lift-off with the options `o` and hands the state at every
+/// output time after lift-off to `sink` (time, integrated state), in order, until a stop
+/// condition; returns why it stopped and the integrator's work. Stops early (with an error
+/// that the caller discards) when `abandon` is set.
+fn integrate(
+    system: &FlightSystem,
+    o: &FlightOptions,
+    profile: Option<&WindProfile>,
+    sink: &mut dyn FnMut(f64, &[f64]) -> Result<(), FlightError>,
+    abandon: &AtomicBool,
+) -> Result<(StopReason, IntegrationStats), FlightError> {
+    let vehicle = system.model.vehicle;
     let scales = system.state_scales();
     let tol = Tolerances {
         relative: o.relative_tolerance,
@@ -385,13 +485,14 @@ pub fn fly(
         (Some(p), AboveProfileTop::End) => Some(p.top_m()),
         _ => None,
     };
-    let mut samples = Vec::with_capacity((end_time * o.sample_rate_hz) as usize + 2);
-    samples.push(system.sample(t, &x).0);
     // Adaptive steps of their own size; the samples are read off the dense output.
     let tv = vehicle.control.vertical_until_s;
     let mut xs = vec![0.0; x.len()];
     let mut k: u64 = 1;
     let stop = 'flight: loop {
+        if abandon.load(Ordering::Relaxed) {
+            return Err(sampler_stopped());
+        }
         // land exactly on the pitch-over start: the program has a corner there
         let limit = if t < tv && tv < end_time {
             tv
@@ -400,7 +501,7 @@ pub fn fly(
         };
         let t0 = t;
         integ
-            .step(&system, &mut t, &mut x, limit)
+            .step(system, &mut t, &mut x, limit)
             .map_err(|e| named(&system.integrated, e))?;
         // the profile-top stop as an event inside the step (independent of the sample rate)
         let top_at = top.and_then(|top| {
@@ -412,9 +513,7 @@ pub fn fly(
                 if ts >= tc - 1e-12 {
                     // the last sample is the crossing itself
                     integ.interpolate(tc, &mut xs);
-                    let (s, ev, full) = system.sample(tc, &xs);
-                    check_divergence(vehicle, &lay, &full, &ev, tc)?;
-                    samples.push(s);
+                    sink(tc, &xs)?;
                     break 'flight StopReason::ProfileTop;
                 }
             }
@@ -426,10 +525,8 @@ pub fn fly(
             } else {
                 integ.interpolate(ts, &mut xs);
             }
-            let (s, ev, full) = system.sample(ts, &xs);
-            check_divergence(vehicle, &lay, &full, &ev, ts)?;
-            let z = s.altitude_m;
-            samples.push(s);
+            sink(ts, &xs)?;
+            let z = xs[StateLayout::Z];
             k += 1;
             if let Some(top) = top {
                 if z >= top {
@@ -445,19 +542,7 @@ pub fn fly(
             }
         }
     };
-    Ok(Trajectory {
-        vehicle: vehicle.name.clone(),
-        profile: profile.map(|p| p.metadata.name.clone()),
-        options: o.clone(),
-        modes: lay.modes,
-        slosh: lay.slosh,
-        samples,
-        stop,
-        stats: integ.stats,
-        load_stations_m: vehicle.grid.edges.clone(),
-        load_station_m: vehicle.load_station_m,
-        decomposition: None,
-    })
+    Ok((stop, integ.stats))
 }
 
 fn check_divergence(

@@ -139,19 +139,40 @@ pub fn rigid_options(o: &FlightOptions) -> FlightOptions {
 }
 
 /// Flies `vehicle` through `profile` (None: calm air) with `options` and, when
-/// `references`, its rigid comparison and its static-aeroelastic reference (in that order),
-/// attaching the decomposition of the load to the flight.
+/// `references`, its rigid comparison and its static-aeroelastic reference, attaching the
+/// decomposition of the load to the flight. The three flights are independent and fly in
+/// parallel (rayon); a failure is reported as the sequence flight, rigid, reference would
+/// meet it.
 pub fn fly_with_references(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
     options: &FlightOptions,
     references: bool,
 ) -> Result<(Trajectory, Option<References>), StudyError> {
-    let mut flight = fly_as(vehicle, profile, options, Role::Flight)?;
-    let references = if references {
-        Some(fly_references(vehicle, profile, options, &mut flight)?)
-    } else {
-        None
+    let fly_reference = |o: FlightOptions, role| {
+        references.then(|| fly_as(vehicle, profile, &o, role))
+    };
+    let ((flight, rigid), static_elastic) = rayon::join(
+        || {
+            rayon::join(
+                || fly_as(vehicle, profile, options, Role::Flight),
+                || fly_reference(rigid_options(options), Role::Rigid),
+            )
+        },
+        || fly_reference(static_elastic_options(options), Role::StaticElastic),
+    );
+    let mut flight = flight?;
+    let references = match (rigid, static_elastic) {
+        (Some(rigid), Some(static_elastic)) => {
+            let (rigid, static_elastic) = (rigid?, static_elastic?);
+            crate::decomposition::attach(&mut flight, &static_elastic, &rigid)
+                .map_err(StudyError::Decomposition)?;
+            Some(References {
+                rigid,
+                static_elastic,
+            })
+        }
+        _ => None,
     };
     Ok((flight, references))
 }
@@ -164,29 +185,6 @@ fn fly_as(
 ) -> Result<Trajectory, StudyError> {
     crate::flight::fly(vehicle, profile, options)
         .map_err(|error| StudyError::Flight { role, error })
-}
-
-/// Flies the rigid comparison and the static-aeroelastic reference of `flight` (flown with
-/// `options`) and attaches the decomposition of its load to it.
-fn fly_references(
-    vehicle: &Vehicle,
-    profile: Option<&WindProfile>,
-    options: &FlightOptions,
-    flight: &mut Trajectory,
-) -> Result<References, StudyError> {
-    let rigid = fly_as(vehicle, profile, &rigid_options(options), Role::Rigid)?;
-    let static_elastic = fly_as(
-        vehicle,
-        profile,
-        &static_elastic_options(options),
-        Role::StaticElastic,
-    )?;
-    crate::decomposition::attach(flight, &static_elastic, &rigid)
-        .map_err(StudyError::Decomposition)?;
-    Ok(References {
-        rigid,
-        static_elastic,
-    })
 }
 
 /// Flies the study `o` of `vehicle` through `profile` (None: calm air) and summarizes it:
@@ -226,7 +224,7 @@ pub fn fly_decomposed(
     profile: Option<&WindProfile>,
     options: &FlightOptions,
 ) -> Result<(Trajectory, Trajectory, Trajectory), FlightError> {
-    let mut f = fly_as(vehicle, profile, options, Role::Flight)?;
-    let r = fly_references(vehicle, profile, options, &mut f)?;
+    let (f, r) = fly_with_references(vehicle, profile, options, true)?;
+    let r = r.expect("references were asked for");
     Ok((f, r.static_elastic, r.rigid))
 }
