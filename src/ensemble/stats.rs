@@ -387,9 +387,8 @@ pub fn write_recording(
     units: UnitSystem,
     path: &std::path::Path,
 ) -> Result<(), String> {
-    let tmp = crate::fsutil::temporary_sibling(path);
-    let result = (|| -> Result<(), Box<dyn std::error::Error>> {
-        let rec = rerun::RecordingStreamBuilder::new("lvwind-batch").save(&tmp)?;
+    let fill = |tmp: &std::path::Path| -> Result<(), Box<dyn std::error::Error>> {
+        let rec = rerun::RecordingStreamBuilder::new("lvwind-batch").save(tmp)?;
         rec.log_static(
             entity::TABLE,
             &rerun::TextDocument::new(format!("```\n{}```\n", format_stats(s, units)))
@@ -427,13 +426,10 @@ pub fn write_recording(
         // the file sink writes its footer when it is finalized
         rec.finalize_deferred_sinks();
         drop(rec);
-        std::fs::rename(&tmp, path)?;
         Ok(())
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{}: cannot write the recording: {e}", path.display())
-    })
+    };
+    crate::fsutil::write_atomic_with(path, fill, |e| e.into())
+        .map_err(|e| format!("{}: cannot write the recording: {e}", path.display()))
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@ use super::{
     APPLICATION_ID,
 };
 use crate::flight::Trajectory;
-use crate::fsutil::temporary_sibling;
+use crate::fsutil::write_atomic_with;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rerun::sink::{FileSink, GrpcSink, LogSink};
@@ -17,8 +17,8 @@ use std::time::Duration;
 /// Records `flight` to `dest`: builds one [`rerun::RecordingStream`] with the default
 /// [`blueprint`](super::blueprint), logs with [`record_flight`], flushes and closes it.
 ///
-/// A file is written to a temporary sibling ([`temporary_sibling`]) and renamed to its final
-/// name only when the recording is complete (its footer written); on any failure the
+/// A file is written to a temporary sibling and renamed to its final name only when the
+/// recording is complete (its footer written), by [`write_atomic_with`]; on any failure the
 /// temporary file is removed and nothing appears under the final name. A viewer to spawn
 /// is the `rerun` program on PATH; a viewer that cannot be reached is reported by the Rerun
 /// SDK's log and does not fail the file.
@@ -105,29 +105,24 @@ fn record_to<T>(
 }
 
 fn write_file<T>(path: &Path, name: &str, log: &LogFn<T>) -> Result<T, RecordError> {
-    let tmp = temporary_sibling(path);
-    crate::output_set::register_temporary(&tmp);
-    let result = (|| {
-        let sink = FileSink::new(&tmp).map_err(|e| RecordError::File {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        let (summary, flushed) =
-            record_to(vec![Box::new(sink)], name, log, Duration::from_secs(60))?;
-        if let Err(e) = flushed {
-            return Err(RecordError::File {
-                path: path.to_path_buf(),
-                message: format!("flush failed: {e}"),
-            });
-        }
-        finish_file(&tmp, path)?;
-        Ok(summary)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    crate::output_set::unregister_temporary(&tmp);
-    result
+    let err = |message: String| RecordError::File {
+        path: path.to_path_buf(),
+        message,
+    };
+    write_atomic_with(
+        path,
+        |tmp| {
+            let sink = FileSink::new(tmp).map_err(|e| err(e.to_string()))?;
+            let (summary, flushed) =
+                record_to(vec![Box::new(sink)], name, log, Duration::from_secs(60))?;
+            if let Err(e) = flushed {
+                return Err(err(format!("flush failed: {e}")));
+            }
+            check_complete(tmp).map_err(&err)?;
+            Ok(summary)
+        },
+        |e| err(e.to_string()),
+    )
 }
 
 /// Streams to the spawned and/or connected viewer on a thread of its own, waiting at most
@@ -234,17 +229,12 @@ pub fn check_viewer_url(url: &str) -> Result<(), String> {
     }
 }
 
-/// Checks that the closed temporary file is a complete recording, syncs it and renames it.
-fn finish_file(tmp: &Path, path: &Path) -> Result<(), RecordError> {
-    let err = |message: String| RecordError::File {
-        path: path.to_path_buf(),
-        message,
-    };
-    let f = std::fs::File::open(tmp).map_err(|e| err(e.to_string()))?;
-    let len = f.metadata().map_err(|e| err(e.to_string()))?.len();
+/// Checks that the closed temporary file `tmp` is a complete recording (not empty); the
+/// message says what is wrong.
+fn check_complete(tmp: &Path) -> Result<(), String> {
+    let len = std::fs::metadata(tmp).map_err(|e| e.to_string())?.len();
     if len == 0 {
-        return Err(err("the recording came out empty".into()));
+        return Err("the recording came out empty".into());
     }
-    f.sync_all().map_err(|e| err(e.to_string()))?;
-    std::fs::rename(tmp, path).map_err(|e| err(e.to_string()))
+    Ok(())
 }
