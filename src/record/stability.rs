@@ -21,7 +21,7 @@
 //! - `about`: what this is.
 
 use super::{RecordError, TIMELINE};
-use crate::linear::analysis::StabilityReport;
+use crate::linear::analysis::{StabilityReport, TimeAnalysis};
 use crate::linear::response::Stabilization;
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Tabs, TextDocumentView,
@@ -145,8 +145,25 @@ fn label_path(root: &str, label: &str) -> String {
     format!("{root}/{}", name.trim_matches('_'))
 }
 
-/// Logs the analysis `r` into `rec`.
+/// Logs the analysis `r` into `rec`: the explanation, the static s-plane track and Bode
+/// grids, then at every analysed time its eigenvalues, margins, modes and Bode curves.
 pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<(), RecordError> {
+    log_stability_about(rec, r)?;
+    log_eigenvalue_track(rec, r)?;
+    log_bode_grids(rec)?;
+    let mut styles = SeriesStyles::default();
+    for (i, a) in r.times.iter().enumerate() {
+        rec.set_duration_secs(TIMELINE, a.time_s);
+        log_current_eigenvalues(rec, a, time_color(time_fraction(i, r.times.len())))?;
+        log_margins(rec, a, &mut styles)?;
+        log_mode_series(rec, a, &mut styles)?;
+        log_bode_curves(rec, a)?;
+    }
+    Ok(())
+}
+
+/// Logs the explanation of the recording (static).
+fn log_stability_about(rec: &RecordingStream, r: &StabilityReport) -> Result<(), RecordError> {
     let text = format!(
         "# Frozen-time linear analysis\n\n{} through {}, {} times.\n\n\
          **s-plane**: the closed-loop eigenvalues at every analysed time, coloured from blue \
@@ -163,22 +180,28 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         r.times.len()
     );
     rec.log_static(paths::ABOUT, &TextDocument::from_markdown(text))?;
-    let n = r.times.len();
-    let tf = |i: usize| {
-        if n > 1 {
-            i as f64 / (n - 1) as f64
-        } else {
-            0.0
-        }
-    };
-    // the track
+    Ok(())
+}
+
+/// Where the analysed time `i` of `n` stands from the first (0) to the last (1).
+fn time_fraction(i: usize, n: usize) -> f64 {
+    if n > 1 {
+        i as f64 / (n - 1) as f64
+    } else {
+        0.0
+    }
+}
+
+/// Logs the static s-plane track (every closed-loop eigenvalue of every time, coloured by
+/// time) and the axes around it.
+fn log_eigenvalue_track(rec: &RecordingStream, r: &StabilityReport) -> Result<(), RecordError> {
     let mut pts = Vec::new();
     let mut cols = Vec::new();
     let (mut re_min, mut re_max, mut im_max) = (0.0f64, 0.0f64, 0.0f64);
     for (i, a) in r.times.iter().enumerate() {
         for m in &a.closed_loop_modes {
             pts.push([m.real_per_s as f32, -(m.damped_frequency_hz as f32)]);
-            cols.push(time_color(tf(i)));
+            cols.push(time_color(time_fraction(i, r.times.len())));
             re_min = re_min.min(m.real_per_s);
             re_max = re_max.max(m.real_per_s);
             im_max = im_max.max(m.damped_frequency_hz);
@@ -199,54 +222,65 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         .with_colors([grid_color()])
         .with_radii([Radius::new_ui_points(1.0)]),
     )?;
-    // grids of the Bode views: decade lines (labelled) and level lines (labelled); phase is
-    // drawn at a quarter scale (45 units per 180 deg) to fit beside the magnitudes
-    let grid = |path: &str,
-                decades: (i32, i32),
-                unit: &str,
-                levels: &[(f32, String)],
-                y_span: (f32, f32)|
-     -> Result<(), RecordError> {
-        let (lo, hi) = decades;
-        let mut strips: Vec<Vec<[f32; 2]>> = Vec::new();
-        let mut labels: Vec<String> = Vec::new();
-        for d in lo..=hi {
-            strips.push(vec![
-                [100.0 * d as f32, y_span.0],
-                [100.0 * d as f32, y_span.1],
-            ]);
-            labels.push(format!("{} {unit}", 10f64.powi(d)));
-        }
-        for (y, label) in levels {
-            strips.push(vec![[100.0 * lo as f32, *y], [100.0 * hi as f32, *y]]);
-            labels.push(label.clone());
-        }
-        rec.log_static(
-            format!("{path}/grid"),
-            &LineStrips2D::new(strips)
-                .with_colors([grid_color()])
-                .with_radii([Radius::new_ui_points(0.75)])
-                .with_labels(labels),
-        )?;
-        Ok(())
-    };
-    let db_levels = |v: &[i32]| -> Vec<(f32, String)> {
-        v.iter()
-            .map(|d| (-(*d as f32), format!("{d:+} dB")))
-            .collect()
-    };
-    grid(
+    Ok(())
+}
+
+/// Logs the static grid of one Bode view under `path/grid`: a labelled line at every
+/// decade from `decades.0` to `decades.1` (in `unit`) spanning `y_span`, and the labelled
+/// level lines `levels` (drawing y, label).
+fn log_bode_grid(
+    rec: &RecordingStream,
+    path: &str,
+    decades: (i32, i32),
+    unit: &str,
+    levels: &[(f32, String)],
+    y_span: (f32, f32),
+) -> Result<(), RecordError> {
+    let (lo, hi) = decades;
+    let mut strips: Vec<Vec<[f32; 2]>> = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    for d in lo..=hi {
+        strips.push(vec![
+            [100.0 * d as f32, y_span.0],
+            [100.0 * d as f32, y_span.1],
+        ]);
+        labels.push(format!("{} {unit}", 10f64.powi(d)));
+    }
+    for (y, label) in levels {
+        strips.push(vec![[100.0 * lo as f32, *y], [100.0 * hi as f32, *y]]);
+        labels.push(label.clone());
+    }
+    rec.log_static(
+        format!("{path}/grid"),
+        &LineStrips2D::new(strips)
+            .with_colors([grid_color()])
+            .with_radii([Radius::new_ui_points(0.75)])
+            .with_labels(labels),
+    )?;
+    Ok(())
+}
+
+/// Logs the grids of the four Bode views: decade lines and level lines (labelled); phase
+/// is drawn at a quarter scale (45 units per 180 deg) to fit beside the magnitudes.
+fn log_bode_grids(rec: &RecordingStream) -> Result<(), RecordError> {
+    let db_levels: Vec<(f32, String)> = [-40, -20, 0, 20, 40]
+        .iter()
+        .map(|d| (-(*d as f32), format!("{d:+} dB")))
+        .collect();
+    log_bode_grid(
+        rec,
         paths::LOOP_MAGNITUDE,
         (-2, 1),
         "Hz",
-        &db_levels(&[-40, -20, 0, 20, 40]),
+        &db_levels,
         (-45.0, 45.0),
     )?;
     let phase_levels: Vec<(f32, String)> = [-540, -360, -180, 0, 180]
         .iter()
         .map(|p| (-(*p as f32) * PHASE_SCALE, format!("{p} deg")))
         .collect();
-    grid(
+    log_bode_grid(
+        rec,
         paths::LOOP_PHASE,
         (-2, 1),
         "Hz",
@@ -257,186 +291,260 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         .iter()
         .map(|e| (-(20.0 * *e as f32), format!("1e{e} N m per m/s")))
         .collect();
-    grid(
+    let moment_span = (-110.0, -50.0);
+    log_bode_grid(
+        rec,
         paths::WIND_MOMENT,
         (-2, 1),
         "Hz",
         &moment_levels,
-        (-110.0, -50.0),
+        moment_span,
     )?;
-    grid(
+    log_bode_grid(
+        rec,
         paths::WIND_MOMENT_WAVELENGTH,
         (1, 5),
         "m",
         &moment_levels,
-        (-110.0, -50.0),
-    )?;
-    // series styles
-    let mut styled = std::collections::BTreeSet::new();
-    let mut style = |path: &str, name: &str, color: Color| -> Result<(), RecordError> {
-        if styled.insert(path.to_string()) {
+        moment_span,
+    )
+}
+
+/// The series whose style (name and colour) has been logged: each once, when it first
+/// appears.
+#[derive(Default)]
+struct SeriesStyles {
+    styled: std::collections::BTreeSet<String>,
+}
+
+impl SeriesStyles {
+    /// Logs the style of the series at `path` (named `name`, in `color`) if it is not yet
+    /// styled.
+    fn style(
+        &mut self,
+        rec: &RecordingStream,
+        path: &str,
+        name: &str,
+        color: Color,
+    ) -> Result<(), RecordError> {
+        if self.styled.insert(path.to_string()) {
             rec.log_static(
                 path,
                 &SeriesLines::new().with_names([name]).with_colors([color]),
             )?;
         }
         Ok(())
-    };
-    let palette = [
-        Color::from_rgb(31, 119, 180),
-        Color::from_rgb(255, 127, 14),
-        Color::from_rgb(44, 160, 44),
-        Color::from_rgb(214, 39, 40),
-        Color::from_rgb(148, 103, 189),
-        Color::from_rgb(140, 86, 75),
-        Color::from_rgb(227, 119, 194),
-        Color::from_rgb(127, 127, 127),
-        Color::from_rgb(188, 189, 34),
-    ];
-    // one colour per freedom (the margins' series take their mode's)
-    let color_of = |label: &str| {
-        let order = [
-            "rigid/drift",
-            "short period",
-            "bending 1",
-            "bending 2",
-            "bending 3",
-            "slosh 1",
-            "slosh 2",
-            "filter",
-            "actuator",
-        ];
-        let i = order
-            .iter()
-            .position(|o| label.starts_with(o))
-            .unwrap_or_else(|| {
-                if label.contains("phase margin") {
-                    0
-                } else if label.contains("upper") {
-                    1
-                } else {
-                    7
-                }
-            });
-        palette[i % palette.len()]
-    };
-    for (i, a) in r.times.iter().enumerate() {
-        rec.set_duration_secs(TIMELINE, a.time_s);
-        let (p, l): (Vec<[f32; 2]>, Vec<String>) = a
-            .closed_loop_modes
-            .iter()
-            .map(|m| {
-                (
-                    [m.real_per_s as f32, -(m.damped_frequency_hz as f32)],
-                    format!(
-                        "{} {:.2} Hz z={:.3}",
-                        m.freedom.label(),
-                        m.frequency_hz,
-                        m.damping_ratio
-                    ),
-                )
-            })
-            .unzip();
-        rec.log(
-            paths::CURRENT,
-            &Points2D::new(p)
-                .with_labels(l)
-                .with_colors([time_color(tf(i))])
-                .with_radii([Radius::new_ui_points(5.0)]),
-        )?;
-        // margins
-        let rl = &a.rigid_loop;
-        for (name, v) in [
-            ("rigid loop phase margin (deg)", rl.phase_margin_deg),
-            ("rigid loop upper gain margin (dB)", rl.upper_gain_margin_db),
-            ("rigid loop lower gain margin (dB)", rl.lower_gain_margin_db),
-        ] {
-            if let Some(v) = v {
-                let path = label_path(paths::MARGINS, name);
-                style(&path, name, color_of(name))?;
-                rec.log(path.as_str(), &Scalars::new([v]))?;
-            }
-        }
-        for m in &a.mode_stabilization {
-            let (name, v) = match m.stabilization {
-                Stabilization::Gain { margin_db } => (
-                    format!("{} gain stabilized (dB)", m.freedom.label()),
-                    margin_db,
-                ),
-                Stabilization::Phase {
-                    phase_margin_deg, ..
-                } => (
-                    format!("{} phase stabilized (deg)", m.freedom.label()),
-                    phase_margin_deg,
-                ),
-            };
-            if v.is_finite() {
-                let path = label_path(paths::MARGINS, &name);
-                style(&path, &name, color_of(&name))?;
-                rec.log(path.as_str(), &Scalars::new([v]))?;
-            }
-        }
-        let mut seen = std::collections::BTreeSet::new();
-        for m in &a.closed_loop_modes {
-            let label = m.freedom.label();
-            if !seen.insert(label.clone()) {
-                continue;
-            }
-            let c = color_of(&label);
-            let pd = label_path(paths::DAMPING, &label);
-            style(&pd, &label, c)?;
-            rec.log(pd.as_str(), &Scalars::new([m.damping_ratio]))?;
-            let pf = label_path(paths::FREQUENCY, &label);
-            style(&pf, &label, c)?;
-            rec.log(pf.as_str(), &Scalars::new([m.frequency_hz]))?;
-        }
-        // Bode diagrams
-        let curve_scaled = |f: &[f64], y: &[f64], k: f32| -> Vec<[f32; 2]> {
-            f.iter()
-                .zip(y)
-                .filter(|(_, v)| v.is_finite())
-                .map(|(f, v)| [log_x(*f), -(*v as f32) * k])
-                .collect()
-        };
-        let curve = |f: &[f64], y: &[f64]| curve_scaled(f, y, 1.0);
-        let (fb, rb) = (&a.loop_bode, &a.rigid_loop_bode);
-        rec.log(
-            paths::LOOP_MAGNITUDE.to_string() + "/curves",
-            &LineStrips2D::new([
-                curve(&fb.frequency_hz, &fb.magnitude_db),
-                curve(&rb.frequency_hz, &rb.magnitude_db),
-            ])
-            .with_colors([flex_color(), rigid_color()])
-            .with_radii([Radius::new_ui_points(1.5)]),
-        )?;
-        rec.log(
-            paths::LOOP_PHASE.to_string() + "/curves",
-            &LineStrips2D::new([
-                curve_scaled(&fb.frequency_hz, &fb.phase_deg, PHASE_SCALE),
-                curve_scaled(&rb.frequency_hz, &rb.phase_deg, PHASE_SCALE),
-            ])
-            .with_colors([flex_color(), rigid_color()])
-            .with_radii([Radius::new_ui_points(1.5)]),
-        )?;
-        let w = &a.wind_to_moment;
-        let db: Vec<f64> = w
-            .magnitude_n_m_per_m_s
-            .iter()
-            .map(|m| 20.0 * m.max(1e-30).log10())
-            .collect();
-        rec.log(
-            paths::WIND_MOMENT.to_string() + "/curve",
-            &LineStrips2D::new([curve(&w.frequency_hz, &db)])
-                .with_colors([flex_color()])
-                .with_radii([Radius::new_ui_points(1.5)]),
-        )?;
-        rec.log(
-            paths::WIND_MOMENT_WAVELENGTH.to_string() + "/curve",
-            &LineStrips2D::new([curve(&w.wavelength_m, &db)])
-                .with_colors([flex_color()])
-                .with_radii([Radius::new_ui_points(1.5)]),
-        )?;
     }
+
+    /// Styles the series at `path` (colour of `name`'s freedom) and logs `value` into it.
+    fn log(
+        &mut self,
+        rec: &RecordingStream,
+        path: &str,
+        name: &str,
+        color: Color,
+        value: f64,
+    ) -> Result<(), RecordError> {
+        self.style(rec, path, name, color)?;
+        rec.log(path, &Scalars::new([value]))?;
+        Ok(())
+    }
+}
+
+/// The series colours, one per freedom.
+const PALETTE: [(u8, u8, u8); 9] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+];
+
+/// The colour of the series `label`: one colour per freedom (the margins' series take
+/// their mode's; the rigid loop's phase margin the first, its upper gain margin the
+/// second, anything else the eighth).
+fn color_of(label: &str) -> Color {
+    let order = [
+        "rigid/drift",
+        "short period",
+        "bending 1",
+        "bending 2",
+        "bending 3",
+        "slosh 1",
+        "slosh 2",
+        "filter",
+        "actuator",
+    ];
+    let i = order
+        .iter()
+        .position(|o| label.starts_with(o))
+        .unwrap_or_else(|| {
+            if label.contains("phase margin") {
+                0
+            } else if label.contains("upper") {
+                1
+            } else {
+                7
+            }
+        });
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    Color::from_rgb(r, g, b)
+}
+
+/// Logs the closed-loop eigenvalues of the analysed time `a`, labelled by their freedom,
+/// frequency and damping, in `color`.
+fn log_current_eigenvalues(
+    rec: &RecordingStream,
+    a: &TimeAnalysis,
+    color: Color,
+) -> Result<(), RecordError> {
+    let (p, l): (Vec<[f32; 2]>, Vec<String>) = a
+        .closed_loop_modes
+        .iter()
+        .map(|m| {
+            (
+                [m.real_per_s as f32, -(m.damped_frequency_hz as f32)],
+                format!(
+                    "{} {:.2} Hz z={:.3}",
+                    m.freedom.label(),
+                    m.frequency_hz,
+                    m.damping_ratio
+                ),
+            )
+        })
+        .unzip();
+    rec.log(
+        paths::CURRENT,
+        &Points2D::new(p)
+            .with_labels(l)
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(5.0)]),
+    )?;
+    Ok(())
+}
+
+/// Logs the margins of the analysed time `a`: the rigid loop's phase and gain margins
+/// (those that exist) and each mode's stabilization margin (where finite).
+fn log_margins(
+    rec: &RecordingStream,
+    a: &TimeAnalysis,
+    styles: &mut SeriesStyles,
+) -> Result<(), RecordError> {
+    let rl = &a.rigid_loop;
+    for (name, v) in [
+        ("rigid loop phase margin (deg)", rl.phase_margin_deg),
+        ("rigid loop upper gain margin (dB)", rl.upper_gain_margin_db),
+        ("rigid loop lower gain margin (dB)", rl.lower_gain_margin_db),
+    ] {
+        if let Some(v) = v {
+            let path = label_path(paths::MARGINS, name);
+            styles.log(rec, &path, name, color_of(name), v)?;
+        }
+    }
+    for m in &a.mode_stabilization {
+        let (name, v) = match m.stabilization {
+            Stabilization::Gain { margin_db } => (
+                format!("{} gain stabilized (dB)", m.freedom.label()),
+                margin_db,
+            ),
+            Stabilization::Phase {
+                phase_margin_deg, ..
+            } => (
+                format!("{} phase stabilized (deg)", m.freedom.label()),
+                phase_margin_deg,
+            ),
+        };
+        if v.is_finite() {
+            let path = label_path(paths::MARGINS, &name);
+            styles.log(rec, &path, &name, color_of(&name), v)?;
+        }
+    }
+    Ok(())
+}
+
+/// Logs the damping ratio and frequency of each labelled closed-loop mode of the analysed
+/// time `a` (the first mode of each label).
+fn log_mode_series(
+    rec: &RecordingStream,
+    a: &TimeAnalysis,
+    styles: &mut SeriesStyles,
+) -> Result<(), RecordError> {
+    let mut seen = std::collections::BTreeSet::new();
+    for m in &a.closed_loop_modes {
+        let label = m.freedom.label();
+        if !seen.insert(label.clone()) {
+            continue;
+        }
+        let c = color_of(&label);
+        let pd = label_path(paths::DAMPING, &label);
+        styles.log(rec, &pd, &label, c, m.damping_ratio)?;
+        let pf = label_path(paths::FREQUENCY, &label);
+        styles.log(rec, &pf, &label, c, m.frequency_hz)?;
+    }
+    Ok(())
+}
+
+/// The points of a Bode curve: x of each frequency `f`, up `-y k` (the view's y axis
+/// points down), the points whose `y` is not finite left out.
+fn bode_curve(f: &[f64], y: &[f64], k: f32) -> Vec<[f32; 2]> {
+    f.iter()
+        .zip(y)
+        .filter(|(_, v)| v.is_finite())
+        .map(|(f, v)| [log_x(*f), -(*v as f32) * k])
+        .collect()
+}
+
+/// Logs the Bode curves of the analysed time `a`: the loop's magnitude and phase (flexible
+/// and rigid) and the wind to bending moment against frequency and wavelength.
+fn log_bode_curves(
+    rec: &RecordingStream,
+    a: &TimeAnalysis,
+) -> Result<(), RecordError> {
+    let strips = |curves: Vec<Vec<[f32; 2]>>, colors: &[Color]| {
+        LineStrips2D::new(curves)
+            .with_colors(colors.to_vec())
+            .with_radii([Radius::new_ui_points(1.5)])
+    };
+    let both = [flex_color(), rigid_color()];
+    let (fb, rb) = (&a.loop_bode, &a.rigid_loop_bode);
+    rec.log(
+        paths::LOOP_MAGNITUDE.to_string() + "/curves",
+        &strips(
+            vec![
+                bode_curve(&fb.frequency_hz, &fb.magnitude_db, 1.0),
+                bode_curve(&rb.frequency_hz, &rb.magnitude_db, 1.0),
+            ],
+            &both,
+        ),
+    )?;
+    rec.log(
+        paths::LOOP_PHASE.to_string() + "/curves",
+        &strips(
+            vec![
+                bode_curve(&fb.frequency_hz, &fb.phase_deg, PHASE_SCALE),
+                bode_curve(&rb.frequency_hz, &rb.phase_deg, PHASE_SCALE),
+            ],
+            &both,
+        ),
+    )?;
+    let w = &a.wind_to_moment;
+    let db: Vec<f64> = w
+        .magnitude_n_m_per_m_s
+        .iter()
+        .map(|m| 20.0 * m.max(1e-30).log10())
+        .collect();
+    rec.log(
+        paths::WIND_MOMENT.to_string() + "/curve",
+        &strips(vec![bode_curve(&w.frequency_hz, &db, 1.0)], &[flex_color()]),
+    )?;
+    rec.log(
+        paths::WIND_MOMENT_WAVELENGTH.to_string() + "/curve",
+        &strips(vec![bode_curve(&w.wavelength_m, &db, 1.0)], &[flex_color()]),
+    )?;
     Ok(())
 }
 
