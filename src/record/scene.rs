@@ -62,6 +62,9 @@ pub(super) fn log_about(
     Ok(())
 }
 
+/// Logs the vehicle view: the static outline and marked stations, then at every sample
+/// the deformed centreline (coloured by the local bending moment), the outline, the
+/// slosh masses and the thrust, air-velocity and wind arrows.
 pub(super) fn log_vehicle(
     rec: &RecordingStream,
     vehicle: &Vehicle,
@@ -69,20 +72,30 @@ pub(super) fn log_vehicle(
     flight: &Trajectory,
     o: &RecordOptions,
 ) -> Result<(), RecordError> {
-    let samples = &flight.samples;
-    let n = samples.len();
-    let edges = &vehicle.grid.edges;
-    let ne = edges.len();
-    let a = o.deflection_scale;
-    let len = vehicle.length_m;
     rec.log_static(paths::VEHICLE, &ViewCoordinates::ULB())?;
-
-    // static: the undeformed outline and the marked stations
     let ost = outline_stations(vehicle);
     let os: Vec<f64> = ost.iter().map(|x| x.0).collect();
+    log_vehicle_statics(rec, vehicle, flight, &os)?;
+    let scales = FrameScales::of(vehicle, flight);
+    let mut frames = VehicleFrames::with_capacity(vehicle, flight);
+    for s in &flight.samples {
+        frames.push(vehicle, shapes, flight, o, &scales, (&ost, &os), s);
+    }
+    log_body_frames(rec, vehicle, flight, &frames)?;
+    log_arrow_frames(rec, flight, &frames, o)
+}
+
+/// Logs the static part of the vehicle view: the undeformed outline at the outline
+/// stations `os` and the marked stations (load station, gyros).
+fn log_vehicle_statics(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    os: &[f64],
+) -> Result<(), RecordError> {
     rec.log_static(
         paths::OUTLINE_UNDEFORMED,
-        &LineStrips3D::new([outline(vehicle, &os, &vec![0.0; os.len()])])
+        &LineStrips3D::new([outline(vehicle, os, &vec![0.0; os.len()])])
             .with_colors([Color::from_rgb(90, 90, 90)])
             .with_radii([Radius::new_ui_points(0.75)]),
     )?;
@@ -112,42 +125,113 @@ pub(super) fn log_vehicle(
         .with_colors([Color::from_rgb(160, 160, 160)])
         .with_radii([Radius::new_ui_points(3.0)]),
     )?;
+    Ok(())
+}
 
-    // per sample
-    let peak = samples
-        .iter()
-        .flat_map(|s| s.bending_moment_distribution_n_m.iter())
-        .fold(0.0f64, |m, x| m.max(x.abs()))
-        .max(1e-9);
-    let t_max = samples
-        .iter()
-        .fold(0.0f64, |m, s| m.max(s.thrust_n))
-        .max(1e-9);
-    let nk = flight.slosh;
-    let m_max = samples
-        .iter()
-        .flat_map(|s| s.slosh_mass_kg[..nk].iter())
-        .fold(0.0f64, |m, x| m.max(*x))
-        .max(1e-9);
-    let slosh_r0 = 0.6 * vehicle.tanks.iter().map(|t| t.radius_m).fold(0.0, f64::max);
+/// The flight's extremes that scale the vehicle view: the peak |bending moment| (full
+/// colour), the peak thrust (the longest arrow), the heaviest slosh mass (the largest
+/// sphere) and that sphere's radius.
+struct FrameScales {
+    /// The peak |M| over the flight and the body (N m).
+    peak_moment_n_m: f64,
+    /// The peak thrust (N).
+    peak_thrust_n: f64,
+    /// The heaviest slosh mass (kg).
+    peak_slosh_mass_kg: f64,
+    /// The radius of the heaviest slosh mass's sphere (m).
+    slosh_radius_m: f64,
+}
 
-    let mut segments: Vec<[[f32; 3]; 2]> = Vec::with_capacity(n * (ne - 1));
-    let mut seg_colors: Vec<Color> = Vec::with_capacity(n * (ne - 1));
-    let mut outlines: Vec<Vec<[f32; 3]>> = Vec::with_capacity(n);
-    let mut slosh_pos: Vec<[f32; 3]> = Vec::with_capacity(n * nk);
-    let mut slosh_radii: Vec<Radius> = Vec::with_capacity(n * nk);
-    let mut thrust = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let mut air = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let mut wind = (Vec::with_capacity(n), Vec::with_capacity(n));
-    let mut air_labels = Vec::with_capacity(n);
-    let mut wind_labels = Vec::with_capacity(n);
-    for s in samples {
+impl FrameScales {
+    /// The scales of `flight` of `vehicle`.
+    fn of(vehicle: &Vehicle, flight: &Trajectory) -> FrameScales {
+        let samples = &flight.samples;
+        let peak_moment_n_m = samples
+            .iter()
+            .flat_map(|s| s.bending_moment_distribution_n_m.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+            .max(1e-9);
+        let peak_thrust_n = samples
+            .iter()
+            .fold(0.0f64, |m, s| m.max(s.thrust_n))
+            .max(1e-9);
+        let peak_slosh_mass_kg = samples
+            .iter()
+            .flat_map(|s| s.slosh_mass_kg[..flight.slosh].iter())
+            .fold(0.0f64, |m, x| m.max(*x))
+            .max(1e-9);
+        let slosh_radius_m = 0.6 * vehicle.tanks.iter().map(|t| t.radius_m).fold(0.0, f64::max);
+        FrameScales {
+            peak_moment_n_m,
+            peak_thrust_n,
+            peak_slosh_mass_kg,
+            slosh_radius_m,
+        }
+    }
+}
+
+/// An arrow of the vehicle view at every sample: its origin and its vector.
+type ArrowFrames = (Vec<[f32; 3]>, Vec<[f32; 3]>);
+
+/// The vehicle view at every sample, ready to send as columns: the centreline segments
+/// and their colours (`edges - 1` a sample), the outlines, the slosh positions and radii
+/// (one per slosh mode a sample), the three arrows and the arrows' labels.
+struct VehicleFrames {
+    segments: Vec<[[f32; 3]; 2]>,
+    seg_colors: Vec<Color>,
+    outlines: Vec<Vec<[f32; 3]>>,
+    slosh_pos: Vec<[f32; 3]>,
+    slosh_radii: Vec<Radius>,
+    thrust: ArrowFrames,
+    air: ArrowFrames,
+    wind: ArrowFrames,
+    air_labels: Vec<String>,
+    wind_labels: Vec<String>,
+}
+
+impl VehicleFrames {
+    /// Empty frames with room for every sample of `flight`.
+    fn with_capacity(vehicle: &Vehicle, flight: &Trajectory) -> VehicleFrames {
+        let n = flight.samples.len();
+        let ne = vehicle.grid.edges.len();
+        let nk = flight.slosh;
+        VehicleFrames {
+            segments: Vec::with_capacity(n * (ne - 1)),
+            seg_colors: Vec::with_capacity(n * (ne - 1)),
+            outlines: Vec::with_capacity(n),
+            slosh_pos: Vec::with_capacity(n * nk),
+            slosh_radii: Vec::with_capacity(n * nk),
+            thrust: (Vec::with_capacity(n), Vec::with_capacity(n)),
+            air: (Vec::with_capacity(n), Vec::with_capacity(n)),
+            wind: (Vec::with_capacity(n), Vec::with_capacity(n)),
+            air_labels: Vec::with_capacity(n),
+            wind_labels: Vec::with_capacity(n),
+        }
+    }
+
+    /// Adds the sample `s`: the centreline deflected (magnified) by the modes, coloured by
+    /// the moment, the outline around it (`outline_at`: the outline stations and their
+    /// positions), the slosh masses and the arrows.
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        vehicle: &Vehicle,
+        shapes: &EdgeShapes,
+        flight: &Trajectory,
+        o: &RecordOptions,
+        scales: &FrameScales,
+        outline_at: (&[(f64, usize, f64)], &[f64]),
+        s: &crate::flight::Sample,
+    ) {
+        let edges = &vehicle.grid.edges;
+        let ne = edges.len();
+        let a = o.deflection_scale;
         let t = s.time_s;
         let u = shapes.deflection(vehicle, t, &s.modal_m[..flight.modes]);
         let y: Vec<f64> = u.iter().map(|x| a * x).collect();
         let m = &s.bending_moment_distribution_n_m;
         for j in 0..ne - 1 {
-            segments.push([
+            self.segments.push([
                 [edges[j] as f32, y[j] as f32, 0.0],
                 [edges[j + 1] as f32, y[j + 1] as f32, 0.0],
             ]);
@@ -155,31 +239,57 @@ pub(super) fn log_vehicle(
                 (Some(p), Some(q)) => 0.5 * (p + q),
                 _ => 0.0,
             };
-            seg_colors.push(moment_color(mj / peak));
+            self.seg_colors
+                .push(moment_color(mj / scales.peak_moment_n_m));
         }
-        outlines.push(outline(vehicle, &os, &interpolate_edges(&y, &ost)));
-        for k in 0..nk {
+        let (ost, os) = outline_at;
+        self.outlines
+            .push(outline(vehicle, os, &interpolate_edges(&y, ost)));
+        for k in 0..flight.slosh {
             let phi: f64 = (0..flight.modes)
                 .map(|i| lerp_snap(vehicle, t, |x| x.slosh[k].phi[i]) * s.modal_m[i])
                 .sum();
             let yk = phi + s.slosh_m[k];
-            slosh_pos.push([s.slosh_station_m[k] as f32, (a * yk) as f32, 0.0]);
-            slosh_radii.push(Radius::new_scene_units(
-                (slosh_r0 * (s.slosh_mass_kg[k] / m_max).max(0.0).cbrt()) as f32,
+            self.slosh_pos
+                .push([s.slosh_station_m[k] as f32, (a * yk) as f32, 0.0]);
+            self.slosh_radii.push(Radius::new_scene_units(
+                (scales.slosh_radius_m
+                    * (s.slosh_mass_kg[k] / scales.peak_slosh_mass_kg)
+                        .max(0.0)
+                        .cbrt()) as f32,
             ));
         }
+        self.push_arrows(vehicle, flight, o, scales, s, &y);
+    }
+
+    /// Adds the arrows of the sample `s` (centreline deflection `y`, magnified): the
+    /// thrust ending at the gimbal, the air-relative velocity from the nose, the wind
+    /// beside the body at the CG.
+    fn push_arrows(
+        &mut self,
+        vehicle: &Vehicle,
+        flight: &Trajectory,
+        o: &RecordOptions,
+        scales: &FrameScales,
+        s: &crate::flight::Sample,
+        y: &[f64],
+    ) {
+        let a = o.deflection_scale;
+        let t = s.time_s;
         // thrust: T (cos psi, -sin psi), psi = delta - sigma (the engine turns with the
         // tail: the slope sigma turns it toward +y), drawn magnified
         let sigma: f64 = (0..flight.modes)
             .map(|i| lerp_snap(vehicle, t, |x| x.gimbal[i][1]) * s.modal_m[i])
             .sum();
         let psi = o.gimbal_angle_scale * s.gimbal_rad - a * sigma;
-        let l = o.thrust_arrow_m * (s.thrust_n / t_max).max(0.0);
+        let l = o.thrust_arrow_m * (s.thrust_n / scales.peak_thrust_n).max(0.0);
         let d = [l * psi.cos(), -l * psi.sin()];
-        thrust.0.push([(-d[0]) as f32, (y[0] - d[1]) as f32, 0.0]);
-        thrust.1.push([d[0] as f32, d[1] as f32, 0.0]);
+        self.thrust
+            .0
+            .push([(-d[0]) as f32, (y[0] - d[1]) as f32, 0.0]);
+        self.thrust.1.push([d[0] as f32, d[1] as f32, 0.0]);
         // the air-relative velocity from the nose, the wind beside the body at the CG
-        let nose = [len, y[ne - 1]];
+        let nose = [vehicle.length_m, y[vehicle.grid.edges.len() - 1]];
         let la = if s.airspeed_m_s > 1e-3 {
             o.air_velocity_arrow_m
         } else {
@@ -188,27 +298,40 @@ pub(super) fn log_vehicle(
         let va = [la * s.alpha_total_rad.cos(), -la * s.alpha_total_rad.sin()];
         let kw = o.wind_arrow_s * s.wind_m_s;
         let w = [kw * s.theta_rad.cos(), -kw * s.theta_rad.sin()];
-        air.0.push([nose[0] as f32, nose[1] as f32, 0.0]);
-        air.1.push([va[0] as f32, va[1] as f32, 0.0]);
-        wind.0.push([s.cg_station_m as f32, (-2.0 * r) as f32, 0.0]);
-        wind.1.push([w[0] as f32, w[1] as f32, 0.0]);
-        air_labels.push(format!(
+        self.air.0.push([nose[0] as f32, nose[1] as f32, 0.0]);
+        self.air.1.push([va[0] as f32, va[1] as f32, 0.0]);
+        let r = 0.5 * vehicle.diameter_m;
+        self.wind
+            .0
+            .push([s.cg_station_m as f32, (-2.0 * r) as f32, 0.0]);
+        self.wind.1.push([w[0] as f32, w[1] as f32, 0.0]);
+        self.air_labels.push(format!(
             "air-relative {:.0} m/s, alpha {:+.2} deg",
             s.airspeed_m_s,
             s.alpha_total_rad.to_degrees()
         ));
-        wind_labels.push(format!("wind {:.1} m/s", s.wind_m_s));
+        self.wind_labels.push(format!("wind {:.1} m/s", s.wind_m_s));
     }
+}
 
+/// Sends the body's frames: the centreline segments with their colours, the outlines and
+/// (where there are slosh modes) the slosh masses, styled once.
+fn log_body_frames(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    f: &VehicleFrames,
+) -> Result<(), RecordError> {
+    let samples = &flight.samples;
     rec.log_static(
         paths::CENTRELINE,
         &LineStrips3D::update_fields().with_radii([Radius::new_ui_points(2.5)]),
     )?;
-    let m = ne - 1;
+    let m = vehicle.grid.edges.len() - 1;
     send_rows(rec, paths::CENTRELINE, samples, |r| {
         Ok(
-            LineStrips3D::new(segments[r.start * m..r.end * m].iter().copied())
-                .with_colors(seg_colors[r.start * m..r.end * m].iter().copied())
+            LineStrips3D::new(f.segments[r.start * m..r.end * m].iter().copied())
+                .with_colors(f.seg_colors[r.start * m..r.end * m].iter().copied())
                 .columns(std::iter::repeat_n(m, r.len()))?,
         )
     })?;
@@ -219,37 +342,51 @@ pub(super) fn log_vehicle(
             .with_colors([Color::from_rgb(200, 200, 200)]),
     )?;
     send_rows(rec, paths::OUTLINE, samples, |r| {
-        Ok(LineStrips3D::new(outlines[r].iter()).columns_of_unit_batches()?)
+        Ok(LineStrips3D::new(f.outlines[r].iter()).columns_of_unit_batches()?)
     })?;
-    if nk > 0 {
-        let colors: Vec<Color> = (0..nk)
-            .map(|k| match vehicle.tanks.get(k).map(|t| t.role) {
-                Some(crate::vehicle::definition::PropellantRole::Oxidizer) => {
-                    Color::from_rgb(120, 190, 255)
-                }
-                _ => Color::from_rgb(255, 170, 60),
-            })
-            .collect();
-        rec.log_static(
-            paths::SLOSH,
-            &Points3D::update_fields()
-                .with_colors(colors)
-                .with_labels((0..nk).map(|k| {
-                    vehicle
-                        .tanks
-                        .get(k)
-                        .map(|t| format!("slosh: {}", t.name))
-                        .unwrap_or_default()
-                })),
-        )?;
-        send_rows(rec, paths::SLOSH, samples, |r| {
-            Ok(
-                Points3D::new(slosh_pos[r.start * nk..r.end * nk].iter().copied())
-                    .with_radii(slosh_radii[r.start * nk..r.end * nk].iter().copied())
-                    .columns(std::iter::repeat_n(nk, r.len()))?,
-            )
-        })?;
+    let nk = flight.slosh;
+    if nk == 0 {
+        return Ok(());
     }
+    let colors: Vec<Color> = (0..nk)
+        .map(|k| match vehicle.tanks.get(k).map(|t| t.role) {
+            Some(crate::vehicle::definition::PropellantRole::Oxidizer) => {
+                Color::from_rgb(120, 190, 255)
+            }
+            _ => Color::from_rgb(255, 170, 60),
+        })
+        .collect();
+    rec.log_static(
+        paths::SLOSH,
+        &Points3D::update_fields()
+            .with_colors(colors)
+            .with_labels((0..nk).map(|k| {
+                vehicle
+                    .tanks
+                    .get(k)
+                    .map(|t| format!("slosh: {}", t.name))
+                    .unwrap_or_default()
+            })),
+    )?;
+    send_rows(rec, paths::SLOSH, samples, |r| {
+        Ok(
+            Points3D::new(f.slosh_pos[r.start * nk..r.end * nk].iter().copied())
+                .with_radii(f.slosh_radii[r.start * nk..r.end * nk].iter().copied())
+                .columns(std::iter::repeat_n(nk, r.len()))?,
+        )
+    })?;
+    Ok(())
+}
+
+/// Sends the arrows' frames: the thrust (labelled with the gimbal magnification), the
+/// air-relative velocity and the wind (labelled at every sample), styled once.
+fn log_arrow_frames(
+    rec: &RecordingStream,
+    flight: &Trajectory,
+    f: &VehicleFrames,
+    o: &RecordOptions,
+) -> Result<(), RecordError> {
+    let samples = &flight.samples;
     let arrow_style = |path: &str, color: Color, label: Option<String>| {
         let mut a = Arrows3D::update_fields()
             .with_colors([color])
@@ -265,27 +402,40 @@ pub(super) fn log_vehicle(
         Some(format!("thrust (gimbal angle x{})", o.gimbal_angle_scale)),
     )?;
     send_rows(rec, paths::THRUST, samples, |r| {
-        Ok(Arrows3D::from_vectors(thrust.1[r.clone()].iter().copied())
-            .with_origins(thrust.0[r].iter().copied())
-            .columns_of_unit_batches()?)
+        Ok(
+            Arrows3D::from_vectors(f.thrust.1[r.clone()].iter().copied())
+                .with_origins(f.thrust.0[r].iter().copied())
+                .columns_of_unit_batches()?,
+        )
     })?;
-    arrow_style(paths::AIR_VELOCITY, Color::from_rgb(80, 220, 120), None)?;
-    send_rows(rec, paths::AIR_VELOCITY, samples, |r| {
-        Ok(Arrows3D::from_vectors(air.1[r.clone()].iter().copied())
-            .with_origins(air.0[r.clone()].iter().copied())
-            .with_labels(air_labels[r].iter().map(String::as_str))
-            .columns_of_unit_batches()?)
-    })?;
-    arrow_style(paths::WIND, Color::from_rgb(40, 200, 255), None)?;
-    send_rows(rec, paths::WIND, samples, |r| {
-        Ok(Arrows3D::from_vectors(wind.1[r.clone()].iter().copied())
-            .with_origins(wind.0[r.clone()].iter().copied())
-            .with_labels(wind_labels[r].iter().map(String::as_str))
-            .columns_of_unit_batches()?)
-    })?;
+    let labelled = [
+        (
+            paths::AIR_VELOCITY,
+            Color::from_rgb(80, 220, 120),
+            &f.air,
+            &f.air_labels,
+        ),
+        (
+            paths::WIND,
+            Color::from_rgb(40, 200, 255),
+            &f.wind,
+            &f.wind_labels,
+        ),
+    ];
+    for (path, color, arrows, labels) in labelled {
+        arrow_style(path, color, None)?;
+        send_rows(rec, path, samples, |r| {
+            Ok(Arrows3D::from_vectors(arrows.1[r.clone()].iter().copied())
+                .with_origins(arrows.0[r.clone()].iter().copied())
+                .with_labels(labels[r].iter().map(String::as_str))
+                .columns_of_unit_batches()?)
+        })?;
+    }
     Ok(())
 }
 
+/// Logs the world view: the trajectory (static) with the vehicle on it at every sample
+/// and, when a profile is flown, the wind profile beside the pad ([`log_wind_profile`]).
 pub(super) fn log_world(
     rec: &RecordingStream,
     profile: Option<&WindProfile>,
@@ -313,10 +463,21 @@ pub(super) fn log_world(
     send_rows(rec, paths::WORLD_VEHICLE, samples, |r| {
         Ok(Points3D::new(path[r].iter().copied()).columns_of_unit_batches()?)
     })?;
-    let Some(p) = profile else {
-        return Ok(());
-    };
-    // the in-plane wind as flown, against altitude, beside the pad
+    match profile {
+        Some(p) => log_wind_profile(rec, p, flight),
+        None => Ok(()),
+    }
+}
+
+/// Logs the in-plane wind of `p` as flown (scaled, in the flight's wind mode) against
+/// altitude beside the pad: the profile line and its zero line, arrows along it (static),
+/// and at every sample the wind at the vehicle and a line to the vehicle's altitude.
+fn log_wind_profile(
+    rec: &RecordingStream,
+    p: &WindProfile,
+    flight: &Trajectory,
+) -> Result<(), RecordError> {
+    let samples = &flight.samples;
     let mode = flight.options.model.wind_mode;
     let scale = flight.options.model.wind_scale;
     let top = p.top_m();
@@ -366,6 +527,17 @@ pub(super) fn log_world(
             .with_colors([Color::from_rgb(40, 140, 200)])
             .with_radii([Radius::new_ui_points(1.0)]),
     )?;
+    log_wind_marks(rec, samples, k, x0)
+}
+
+/// Logs at every sample the wind at the vehicle on the wind profile (drawn at `k` metres
+/// per m/s from the profile's zero line at x = `x0`) and a line from there to the vehicle.
+fn log_wind_marks(
+    rec: &RecordingStream,
+    samples: &[crate::flight::Sample],
+    k: f64,
+    x0: f64,
+) -> Result<(), RecordError> {
     rec.log_static(
         paths::WIND_PROFILE_MARK,
         &Arrows3D::update_fields()
@@ -402,15 +574,34 @@ pub(super) fn log_world(
     Ok(())
 }
 
-pub(super) fn log_moment_along_body(
-    rec: &RecordingStream,
-    vehicle: &Vehicle,
-    flight: &Trajectory,
-    rigid: Option<&Trajectory>,
-) -> Result<(), RecordError> {
-    let st = &flight.load_stations_m;
-    let len = vehicle.length_m;
-    let nst = st.len();
+/// The bending-moment view's drawing: x = M k (the flight's peak spans half the length),
+/// y = -s (station up), at the load stations.
+struct MomentPlot<'a> {
+    /// Drawing units per N m.
+    k: f64,
+    /// The load stations (m).
+    stations: &'a [f64],
+}
+
+impl MomentPlot<'_> {
+    /// The point of moment `m` at station `s`.
+    fn pt(&self, m: f64, s: f64) -> [f32; 2] {
+        [(self.k * m) as f32, (-s) as f32]
+    }
+
+    /// The line of the moments `m` along the load stations.
+    fn strip(&self, m: &[f64]) -> Vec<[f32; 2]> {
+        m.iter()
+            .zip(self.stations)
+            .map(|(m, s)| self.pt(*m, *s))
+            .collect()
+    }
+}
+
+/// The envelope of the flight's bending moment at each load station: the highest and
+/// the lowest (infinite where no sample reaches the station).
+fn moment_envelope(flight: &Trajectory) -> (Vec<f64>, Vec<f64>) {
+    let nst = flight.load_stations_m.len();
     let mut hi = vec![f64::NEG_INFINITY; nst];
     let mut lo = vec![f64::INFINITY; nst];
     for s in &flight.samples {
@@ -424,17 +615,30 @@ pub(super) fn log_moment_along_body(
             lo[j] = lo[j].min(*m);
         }
     }
+    (hi, lo)
+}
+
+/// Logs the bending moment along the body: the flight's envelope and the axes (static),
+/// then at every sample the flexible (and rigid) vehicle's moment along the body and the
+/// moment at the load station.
+pub(super) fn log_moment_along_body(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    rigid: Option<&Trajectory>,
+) -> Result<(), RecordError> {
+    let len = vehicle.length_m;
+    let (hi, lo) = moment_envelope(flight);
     let peak = hi
         .iter()
         .chain(&lo)
         .filter(|x| x.is_finite())
         .fold(0.0f64, |m, x| m.max(x.abs()))
         .max(1.0);
-    // 2-D: x = M k (the flight's peak spans half the length), y = -s (station up)
-    let k = 0.5 * len / peak;
-    let pt = |m: f64, s: f64| [(k * m) as f32, (-s) as f32];
-    let strip =
-        |m: &[f64]| -> Vec<[f32; 2]> { m.iter().zip(st).map(|(m, s)| pt(*m, *s)).collect() };
+    let plot = MomentPlot {
+        k: 0.5 * len / peak,
+        stations: &flight.load_stations_m,
+    };
     let clean = |v: &[f64]| -> Vec<f64> {
         v.iter()
             .map(|x| if x.is_finite() { *x } else { 0.0 })
@@ -442,13 +646,45 @@ pub(super) fn log_moment_along_body(
     };
     rec.log_static(
         paths::MOMENT_ENVELOPE,
-        &LineStrips2D::new([strip(&clean(&hi)), strip(&clean(&lo))])
+        &LineStrips2D::new([plot.strip(&clean(&hi)), plot.strip(&clean(&lo))])
             .with_colors([Color::from_rgb(130, 130, 130)])
             .with_radii([Radius::new_ui_points(1.0)])
             .with_labels(["envelope", ""])
             .with_draw_order(1.0),
     )?;
-    // axes: the zero line, the moment scale, the load station
+    log_moment_axes(rec, &plot, len, peak, flight.load_station_m)?;
+    if let Some(r) = rigid {
+        log_moment_frames(
+            rec,
+            &plot,
+            paths::MOMENT_RIGID,
+            r,
+            Color::from_rgb(90, 150, 255),
+            2.0,
+        )?;
+    }
+    log_moment_frames(
+        rec,
+        &plot,
+        paths::MOMENT_FLEXIBLE,
+        flight,
+        Color::from_rgb(255, 140, 30),
+        3.0,
+    )?;
+    log_moment_at_station(rec, &plot, flight)
+}
+
+/// Logs the axes of the bending-moment view (static): the zero line, the moment scale
+/// with its ticks and labels up to `peak`, the load station `ls`, the nose (at `len`) and
+/// the gimbal.
+fn log_moment_axes(
+    rec: &RecordingStream,
+    plot: &MomentPlot,
+    len: f64,
+    peak: f64,
+    ls: f64,
+) -> Result<(), RecordError> {
+    let pt = |m: f64, s: f64| plot.pt(m, s);
     let step = nice_step(4.0 * peak);
     let nticks = (peak / step).floor() as i64;
     let mut axes = vec![vec![pt(0.0, 0.0), pt(0.0, len)]];
@@ -462,7 +698,6 @@ pub(super) fn log_moment_along_body(
         pt(-step * nticks as f64, 0.0),
         pt(step * nticks as f64, 0.0),
     ]);
-    let ls = flight.load_station_m;
     axes.push(vec![pt(-peak, ls), pt(peak, ls)]);
     labels.push((pt(peak, ls), format!("load station {ls:.1} m")));
     labels.push((pt(0.0, len), format!("nose, {len:.1} m")));
@@ -481,34 +716,44 @@ pub(super) fn log_moment_along_body(
             .with_colors([Color::from_rgb(170, 170, 170)])
             .with_radii([Radius::new_ui_points(1.5)]),
     )?;
-    let per_sample =
-        |path: &str, t: &Trajectory, color: Color, order: f32| -> Result<(), RecordError> {
-            rec.log_static(
-                path,
-                &LineStrips2D::update_fields()
-                    .with_colors([color])
-                    .with_radii([Radius::new_ui_points(2.0)])
-                    .with_draw_order(order),
-            )?;
-            send_rows(rec, path, &t.samples, |r| {
-                Ok(LineStrips2D::new(
-                    t.samples[r]
-                        .iter()
-                        .map(|s| strip(&s.bending_moment_distribution_n_m)),
-                )
-                .columns_of_unit_batches()?)
-            })?;
-            Ok(())
-        };
-    if let Some(r) = rigid {
-        per_sample(paths::MOMENT_RIGID, r, Color::from_rgb(90, 150, 255), 2.0)?;
-    }
-    per_sample(
-        paths::MOMENT_FLEXIBLE,
-        flight,
-        Color::from_rgb(255, 140, 30),
-        3.0,
+    Ok(())
+}
+
+/// Logs the moment along the body of `t` at every sample under `path`, in `color` at
+/// draw order `order` (styled once).
+fn log_moment_frames(
+    rec: &RecordingStream,
+    plot: &MomentPlot,
+    path: &str,
+    t: &Trajectory,
+    color: Color,
+    order: f32,
+) -> Result<(), RecordError> {
+    rec.log_static(
+        path,
+        &LineStrips2D::update_fields()
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(2.0)])
+            .with_draw_order(order),
     )?;
+    send_rows(rec, path, &t.samples, |r| {
+        Ok(LineStrips2D::new(
+            t.samples[r]
+                .iter()
+                .map(|s| plot.strip(&s.bending_moment_distribution_n_m)),
+        )
+        .columns_of_unit_batches()?)
+    })?;
+    Ok(())
+}
+
+/// Logs at every sample the flexible vehicle's moment at the load station, labelled.
+fn log_moment_at_station(
+    rec: &RecordingStream,
+    plot: &MomentPlot,
+    flight: &Trajectory,
+) -> Result<(), RecordError> {
+    let ls = flight.load_station_m;
     rec.log_static(
         paths::MOMENT_AT_STATION,
         &Points2D::update_fields()
@@ -519,7 +764,7 @@ pub(super) fn log_moment_along_body(
     send_rows(rec, paths::MOMENT_AT_STATION, &flight.samples, |r| {
         let s = &flight.samples[r];
         Ok(
-            Points2D::new(s.iter().map(|s| pt(s.bending_moment_n_m, ls)))
+            Points2D::new(s.iter().map(|s| plot.pt(s.bending_moment_n_m, ls)))
                 .with_labels(
                     s.iter()
                         .map(|s| format!("M = {}", moment_text(s.bending_moment_n_m))),

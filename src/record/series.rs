@@ -72,178 +72,214 @@ fn send_series(rec: &RecordingStream, s: &Series<'_>) -> Result<(), RecordError>
     Ok(())
 }
 
+/// A series of the flight's own samples that needs nothing but the sample: its entity,
+/// its name with the unit, its colour (0xRRGGBB) and its value.
+type SampleSeries = (&'static str, &'static str, u32, fn(&Sample) -> f64);
+
+/// The flight state's series: altitude, Mach number, dynamic pressure, the angles of
+/// attack and q alpha.
+const FLIGHT_STATE_SERIES: [SampleSeries; 7] = [
+    (paths::ALTITUDE, "altitude (m)", 0x1f77b4, |s| s.altitude_m),
+    (paths::MACH, "Mach number", 0x2ca02c, |s| s.mach),
+    (
+        paths::DYNAMIC_PRESSURE,
+        "dynamic pressure q (Pa)",
+        0x9467bd,
+        |s| s.dynamic_pressure_pa,
+    ),
+    (paths::ALPHA, "alpha, rigid (deg)", 0x1f77b4, |s| {
+        s.alpha_rad.to_degrees()
+    }),
+    (
+        paths::ALPHA_WIND,
+        "alpha_w, wind-induced (deg)",
+        0xff7f0e,
+        |s| s.alpha_wind_rad.to_degrees(),
+    ),
+    (paths::ALPHA_TOTAL, "alpha total (deg)", 0x7f7f7f, |s| {
+        s.alpha_total_rad.to_degrees()
+    }),
+    (paths::Q_ALPHA, "q alpha total (Pa deg)", 0xd62728, |s| {
+        s.dynamic_pressure_pa * s.alpha_total_rad.to_degrees()
+    }),
+];
+
+/// The attitude and control series: pitch attitude and its command, gimbal angle and the
+/// autopilot's command.
+const ATTITUDE_SERIES: [SampleSeries; 4] = [
+    (paths::THETA, "theta (deg)", 0x1f77b4, |s| {
+        s.theta_rad.to_degrees()
+    }),
+    (
+        paths::THETA_COMMAND,
+        "theta_c, command (deg)",
+        0x7f7f7f,
+        |s| s.theta_command_rad.to_degrees(),
+    ),
+    (
+        paths::GIMBAL_ANGLE,
+        "gimbal angle delta (deg)",
+        0xff7f0e,
+        |s| s.gimbal_rad.to_degrees(),
+    ),
+    (
+        paths::GIMBAL_COMMAND,
+        "autopilot command beta_c (deg)",
+        0x7f7f7f,
+        |s| s.gimbal_command_rad.to_degrees(),
+    ),
+];
+
+impl<'a> Series<'a> {
+    /// The series at `path` named `name`, in `color` (0xRRGGBB), of `value` at `samples`.
+    fn new(
+        path: &str,
+        name: String,
+        color: u32,
+        samples: &'a [Sample],
+        value: Box<dyn Fn(&Sample) -> f64 + 'a>,
+    ) -> Series<'a> {
+        Series {
+            path: path.to_string(),
+            name,
+            color: rgb(color),
+            samples,
+            value,
+        }
+    }
+
+    /// The series of `table` over `samples`.
+    fn of_table(
+        table: &'static [SampleSeries],
+        samples: &'a [Sample],
+    ) -> impl Iterator<Item = Series<'a>> {
+        table.iter().map(move |&(path, name, color, value)| {
+            Series::new(path, name.into(), color, samples, Box::new(value))
+        })
+    }
+}
+
+/// Every time series of the recording, in the order they are logged: the flight state,
+/// the bending moments, the decomposition's, the attitude and control, the modes, the
+/// slosh and the wind.
 fn time_series<'a>(
     vehicle: &Vehicle,
     flight: &'a Trajectory,
     rigid: Option<&'a Trajectory>,
 ) -> Vec<Series<'a>> {
     let f = &flight.samples;
-    let deg = |x: f64| x.to_degrees();
+    let mut v: Vec<Series<'a>> = Series::of_table(&FLIGHT_STATE_SERIES, f).collect();
+    v.extend(moment_series(flight, rigid));
+    v.extend(decomposition_series(flight));
+    v.extend(Series::of_table(&ATTITUDE_SERIES, f));
+    v.extend(elastic_series(vehicle, flight));
+    v.push(Series::new(
+        paths::WIND_AT_VEHICLE,
+        "in-plane wind at the vehicle W (m/s, tailwind +)".into(),
+        0x17becf,
+        f,
+        Box::new(|s| s.wind_m_s),
+    ));
+    v
+}
+
+/// The bending moment at the load station: the flexible vehicle's, its mode-displacement
+/// check and (with a comparison) the rigid vehicle's.
+fn moment_series<'a>(flight: &'a Trajectory, rigid: Option<&'a Trajectory>) -> Vec<Series<'a>> {
+    let f = &flight.samples;
     let station = flight.load_station_m;
-    let mut v: Vec<Series<'a>> = Vec::new();
-    let mut add = |path: &str,
-                   name: String,
-                   color: u32,
-                   samples: &'a [Sample],
-                   value: Box<dyn Fn(&Sample) -> f64 + 'a>| {
-        v.push(Series {
-            path: path.to_string(),
-            name,
-            color: rgb(color),
-            samples,
-            value,
-        })
-    };
-    add(
-        paths::ALTITUDE,
-        "altitude (m)".into(),
-        0x1f77b4,
-        f,
-        Box::new(|s| s.altitude_m),
-    );
-    add(
-        paths::MACH,
-        "Mach number".into(),
-        0x2ca02c,
-        f,
-        Box::new(|s| s.mach),
-    );
-    add(
-        paths::DYNAMIC_PRESSURE,
-        "dynamic pressure q (Pa)".into(),
-        0x9467bd,
-        f,
-        Box::new(|s| s.dynamic_pressure_pa),
-    );
-    add(
-        paths::ALPHA,
-        "alpha, rigid (deg)".into(),
-        0x1f77b4,
-        f,
-        Box::new(move |s| deg(s.alpha_rad)),
-    );
-    add(
-        paths::ALPHA_WIND,
-        "alpha_w, wind-induced (deg)".into(),
-        0xff7f0e,
-        f,
-        Box::new(move |s| deg(s.alpha_wind_rad)),
-    );
-    add(
-        paths::ALPHA_TOTAL,
-        "alpha total (deg)".into(),
-        0x7f7f7f,
-        f,
-        Box::new(move |s| deg(s.alpha_total_rad)),
-    );
-    add(
-        paths::Q_ALPHA,
-        "q alpha total (Pa deg)".into(),
-        0xd62728,
-        f,
-        Box::new(move |s| s.dynamic_pressure_pa * deg(s.alpha_total_rad)),
-    );
-    add(
-        paths::BENDING_MOMENT_FLEXIBLE,
-        format!("M at {station:.1} m, flexible (N m)"),
-        0xd62728,
-        f,
-        Box::new(|s| s.bending_moment_n_m),
-    );
-    add(
-        paths::BENDING_MOMENT_MODAL,
-        format!("M at {station:.1} m, mode-displacement check (N m)"),
-        0xff9896,
-        f,
-        Box::new(|s| s.bending_moment_modal_n_m),
-    );
+    let mut v = vec![
+        Series::new(
+            paths::BENDING_MOMENT_FLEXIBLE,
+            format!("M at {station:.1} m, flexible (N m)"),
+            0xd62728,
+            f,
+            Box::new(|s| s.bending_moment_n_m),
+        ),
+        Series::new(
+            paths::BENDING_MOMENT_MODAL,
+            format!("M at {station:.1} m, mode-displacement check (N m)"),
+            0xff9896,
+            f,
+            Box::new(|s| s.bending_moment_modal_n_m),
+        ),
+    ];
     if let Some(r) = rigid {
-        add(
+        v.push(Series::new(
             paths::BENDING_MOMENT_RIGID,
             format!("M at {station:.1} m, rigid (N m)"),
             0x1f77b4,
             &r.samples,
             Box::new(|s| s.bending_moment_n_m),
-        );
+        ));
     }
-    if let Some(d) = &flight.decomposition {
-        // the decomposition's series, one value per common sample
-        let n = d.series.len();
-        let fs = &f[..n.min(f.len())];
-        let at = move |s: &Sample| fs.partition_point(|x| x.time_s < s.time_s).min(n - 1);
-        add(
+    v
+}
+
+/// The decomposition's series (none without one), one value per common sample: the
+/// static-aeroelastic reference, the dynamic increment and its envelope, the slosh part.
+fn decomposition_series(flight: &Trajectory) -> Vec<Series<'_>> {
+    let Some(d) = &flight.decomposition else {
+        return Vec::new();
+    };
+    let f = &flight.samples;
+    let station = flight.load_station_m;
+    let n = d.series.len();
+    let fs = &f[..n.min(f.len())];
+    let at = move |s: &Sample| fs.partition_point(|x| x.time_s < s.time_s).min(n - 1);
+    vec![
+        Series::new(
             paths::BENDING_MOMENT_STATIC_ELASTIC,
             format!("M at {station:.1} m, static-aeroelastic reference (N m)"),
             0x2ca02c,
             fs,
             Box::new(move |s| d.series[at(s)].static_elastic_n_m),
-        );
-        add(
+        ),
+        Series::new(
             paths::DYNAMIC_INCREMENT_VALUE,
             "dynamic increment M_flex - M_static-elastic (N m)".into(),
             0xd62728,
             fs,
             Box::new(move |s| d.series[at(s)].dynamic_increment_n_m),
-        );
-        add(
+        ),
+        Series::new(
             paths::DYNAMIC_INCREMENT_ENVELOPE_UPPER,
             "its envelope, + (N m)".into(),
             0x7f7f7f,
             fs,
             Box::new(move |s| d.dynamic_increment_envelope_n_m[at(s)]),
-        );
-        add(
+        ),
+        Series::new(
             paths::DYNAMIC_INCREMENT_ENVELOPE_LOWER,
             "its envelope, - (N m)".into(),
             0x7f7f7f,
             fs,
             Box::new(move |s| -d.dynamic_increment_envelope_n_m[at(s)]),
-        );
-        add(
+        ),
+        Series::new(
             paths::SLOSH_MOMENT,
             "slosh contribution (N m)".into(),
             0x9467bd,
             fs,
             Box::new(move |s| d.series[at(s)].slosh_n_m),
-        );
-    }
-    add(
-        paths::THETA,
-        "theta (deg)".into(),
-        0x1f77b4,
-        f,
-        Box::new(move |s| deg(s.theta_rad)),
-    );
-    add(
-        paths::THETA_COMMAND,
-        "theta_c, command (deg)".into(),
-        0x7f7f7f,
-        f,
-        Box::new(move |s| deg(s.theta_command_rad)),
-    );
-    add(
-        paths::GIMBAL_ANGLE,
-        "gimbal angle delta (deg)".into(),
-        0xff7f0e,
-        f,
-        Box::new(move |s| deg(s.gimbal_rad)),
-    );
-    add(
-        paths::GIMBAL_COMMAND,
-        "autopilot command beta_c (deg)".into(),
-        0x7f7f7f,
-        f,
-        Box::new(move |s| deg(s.gimbal_command_rad)),
-    );
+        ),
+    ]
+}
+
+/// The bending modes (mm at the nose, named with their lift-off frequency) and the slosh
+/// modes (mm, named with their tank).
+fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'a>> {
+    let f = &flight.samples;
+    let mut v = Vec::new();
     for i in 0..flight.modes {
         let hz = vehicle.snapshots[0].frequency_hz(i);
-        add(
+        v.push(Series::new(
             &paths::mode(i),
             format!("q{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
             PALETTE[i % PALETTE.len()],
             f,
             Box::new(move |s| 1e3 * s.modal_m[i]),
-        );
+        ));
     }
     for k in 0..flight.slosh {
         let name = vehicle
@@ -251,21 +287,14 @@ fn time_series<'a>(
             .get(k)
             .map(|t| t.name.as_str())
             .unwrap_or("tank");
-        add(
+        v.push(Series::new(
             &paths::slosh(k),
             format!("xi{} (mm), {name}", k + 1),
             PALETTE[(k + 1) % PALETTE.len()],
             f,
             Box::new(move |s| 1e3 * s.slosh_m[k]),
-        );
+        ));
     }
-    add(
-        paths::WIND_AT_VEHICLE,
-        "in-plane wind at the vehicle W (m/s, tailwind +)".into(),
-        0x17becf,
-        f,
-        Box::new(|s| s.wind_m_s),
-    );
     v
 }
 

@@ -500,10 +500,7 @@ fn bode_curve(f: &[f64], y: &[f64], k: f32) -> Vec<[f32; 2]> {
 
 /// Logs the Bode curves of the analysed time `a`: the loop's magnitude and phase (flexible
 /// and rigid) and the wind to bending moment against frequency and wavelength.
-fn log_bode_curves(
-    rec: &RecordingStream,
-    a: &TimeAnalysis,
-) -> Result<(), RecordError> {
+fn log_bode_curves(rec: &RecordingStream, a: &TimeAnalysis) -> Result<(), RecordError> {
     let strips = |curves: Vec<Vec<[f32; 2]>>, colors: &[Color]| {
         LineStrips2D::new(curves)
             .with_colors(colors.to_vec())
