@@ -178,18 +178,18 @@ pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
     super::readers::load_sounding(path, &super::readers::LoadOptions::default()).map(|s| s.profile)
 }
 
-/// Parses the text of a profile file; `path` is only used in messages and `default_name`
-/// names the profile when it has no `# name:` line.
-pub fn parse_profile(
-    text: &str,
-    path: &str,
-    default_name: &str,
-) -> Result<WindProfile, ProfileError> {
-    let err = |line: Option<u64>, message: String| ProfileError {
+/// An error of the file `path` at `line`.
+fn error_at(path: &str, line: Option<u64>, message: String) -> ProfileError {
+    ProfileError {
         path: path.to_string(),
         line,
         message,
-    };
+    }
+}
+
+/// The metadata of the `# key: value` comment lines (the name `default_name` when there
+/// is no `# name:`), and the `# site_elevation_m:` value with its 1-based line.
+fn comment_metadata(text: &str, default_name: &str) -> (ProfileMetadata, Option<(String, usize)>) {
     let mut meta = ProfileMetadata {
         name: default_name.to_string(),
         ..Default::default()
@@ -211,10 +211,16 @@ pub fn parse_profile(
             }
         }
     }
+    (meta, site_elevation_line)
+}
 
-    // Records with their 1-based line numbers (the csv reader's own line count skips
-    // comment lines, so lines are numbered here).
-    let mut records = text.lines().enumerate().filter_map(|(i, raw)| {
+/// A record of the file with its 1-based line number, or why it cannot be read.
+type NumberedRecord = (u64, Result<csv::StringRecord, String>);
+
+/// The records of `text` with their 1-based line numbers, blank and comment lines left
+/// out (the csv reader's own line count skips comment lines, so lines are numbered here).
+fn csv_records(text: &str) -> impl Iterator<Item = NumberedRecord> + '_ {
+    text.lines().enumerate().filter_map(|(i, raw)| {
         let t = raw.trim();
         if t.is_empty() || t.starts_with('#') {
             return None;
@@ -234,32 +240,35 @@ pub fn parse_profile(
             Ok(t.split(',').map(str::trim).collect::<csv::StringRecord>())
         };
         Some((i as u64 + 1, rec))
-    });
+    })
+}
 
-    // The header: the first non-comment, non-blank line.
-    let (header, header_line) = match records.next() {
-        None => {
-            return Err(err(
-                None,
-                "no header row (the file has no data lines)".into(),
-            ))
-        }
-        Some((l, Err(e))) => return Err(err(Some(l), format!("unreadable CSV: {e}"))),
-        Some((l, Ok(r))) => (r, l),
-    };
-    let mut columns: Vec<(Column, f64, String)> = Vec::new();
+/// A column of the file: its quantity, its factor to SI ([`CELSIUS`] for Celsius) and
+/// its name in the header.
+type FileColumn = (Column, f64, String);
+
+/// Reads the header row `header` (at line `header_line`): its columns, checked for
+/// duplicates and for an altitude and one complete wind pair; and whether the wind is
+/// given as speed and direction (polar) rather than components.
+fn read_header(
+    header: &csv::StringRecord,
+    header_line: u64,
+    path: &str,
+) -> Result<(Vec<FileColumn>, bool), ProfileError> {
+    let err = |message: String| error_at(path, Some(header_line), message);
+    let mut columns: Vec<FileColumn> = Vec::new();
     for name in header.iter() {
-        let (col, factor) = parse_column(name).map_err(|m| err(Some(header_line), m))?;
+        let (col, factor) = parse_column(name).map_err(err)?;
         if let Some((_, _, other)) = columns.iter().find(|(c, _, _)| *c == col) {
-            return Err(err(
-                Some(header_line),
-                format!("duplicate {} column: '{other}' and '{name}'", col.what()),
-            ));
+            return Err(err(format!(
+                "duplicate {} column: '{other}' and '{name}'",
+                col.what()
+            )));
         }
         columns.push((col, factor, name.to_string()));
     }
     let has = |c: Column| columns.iter().any(|(x, _, _)| *x == c);
-    let missing = |what: &str| err(Some(header_line), format!("missing column: {what}"));
+    let missing = |what: &str| err(format!("missing column: {what}"));
     if !has(Column::Altitude) {
         return Err(missing("altitude (altitude_ft or altitude_m)"));
     }
@@ -267,7 +276,6 @@ pub fn parse_profile(
     let cartesian = has(Column::East) || has(Column::North);
     if polar && cartesian {
         return Err(err(
-            Some(header_line),
             "both speed/direction and u/v columns: give one pair or the other".into(),
         ));
     }
@@ -288,11 +296,92 @@ pub fn parse_profile(
     if cartesian && !has(Column::North) {
         return Err(missing("v (north component, e.g. v_ft_s)"));
     }
+    Ok((columns, polar))
+}
 
-    let (mut alt, mut east, mut north, mut speed) = (vec![], vec![], vec![], vec![]);
+/// The value of `field` in the column `(col, factor, name)`, in SI (None: a blank
+/// optional cell); an error naming the line for a blank needed cell, a malformed or
+/// non-finite number or a value out of its range.
+fn read_field(
+    (col, factor, name): &FileColumn,
+    field: &str,
+    err: impl Fn(String) -> ProfileError,
+) -> Result<Option<f64>, ProfileError> {
+    let optional = matches!(
+        col,
+        Column::Pressure | Column::Temperature | Column::Dewpoint
+    );
+    if field.is_empty() && optional {
+        return Ok(None);
+    }
+    if field.is_empty() {
+        return Err(err(format!("missing value in column {name}")));
+    }
+    let x: f64 = field
+        .parse()
+        .map_err(|_| err(format!("'{field}' in column {name} is not a number")))?;
+    if !x.is_finite() {
+        return Err(err(format!("{name} = {field} is not finite")));
+    }
+    let ok = match col {
+        Column::Altitude => x >= 0.0,
+        Column::Speed => x >= 0.0,
+        Column::Direction => (0.0..=360.0).contains(&x),
+        Column::Pressure => x > 0.0,
+        Column::Temperature | Column::Dewpoint => {
+            if *factor == CELSIUS {
+                x > -273.15
+            } else {
+                x > 0.0
+            }
+        }
+        _ => true,
+    };
+    if !ok {
+        let why = match col {
+            Column::Altitude => "an altitude must not be negative",
+            Column::Speed => "a speed must not be negative",
+            Column::Pressure => "a pressure must be positive",
+            Column::Temperature | Column::Dewpoint => "a temperature must be above absolute zero",
+            _ => "a direction must be within 0 to 360 degrees",
+        };
+        return Err(err(format!("{name} = {field}: {why}")));
+    }
+    Ok(Some(if *factor == CELSIUS {
+        x + 273.15
+    } else {
+        x * factor
+    }))
+}
+
+/// The data rows of a profile file, in SI: altitude, east and north components and speed,
+/// and (where the file has air columns) pressure, temperature and dew point.
+#[derive(Default)]
+struct ProfileRows {
+    alt: Vec<f64>,
+    east: Vec<f64>,
+    north: Vec<f64>,
+    speed: Vec<f64>,
+    air_levels: Vec<(Option<f64>, Option<f64>, Option<f64>)>,
+    /// The line of the last row (the header's when there is none).
+    last_line: u64,
+}
+
+/// Reads the data rows after the header (at `header_line`) of `columns` (`polar`: wind as
+/// speed and direction); altitudes must increase strictly.
+fn read_rows(
+    records: impl Iterator<Item = NumberedRecord>,
+    columns: &[FileColumn],
+    polar: bool,
+    header_line: u64,
+    path: &str,
+) -> Result<ProfileRows, ProfileError> {
+    let has = |c: Column| columns.iter().any(|(x, _, _)| *x == c);
     let thermo = has(Column::Pressure) || has(Column::Temperature) || has(Column::Dewpoint);
-    let mut air_levels: Vec<(Option<f64>, Option<f64>, Option<f64>)> = vec![];
-    let mut last_line = header_line;
+    let mut rows = ProfileRows {
+        last_line: header_line,
+        ..Default::default()
+    };
     let mut prev_line = header_line;
     let altitude_index = columns
         .iter()
@@ -300,81 +389,28 @@ pub fn parse_profile(
         .expect("checked above");
     let mut prev_altitude = String::new();
     for (line, rec) in records {
-        let rec = rec.map_err(|e| err(Some(line), format!("unreadable CSV: {e}")))?;
+        let err = |message: String| error_at(path, Some(line), message);
+        let rec = rec.map_err(|e| err(format!("unreadable CSV: {e}")))?;
         if rec.len() != columns.len() {
-            return Err(err(
-                Some(line),
-                format!(
-                    "the row has {} fields but the header has {}",
-                    rec.len(),
-                    columns.len()
-                ),
-            ));
+            return Err(err(format!(
+                "the row has {} fields but the header has {}",
+                rec.len(),
+                columns.len()
+            )));
         }
         let mut v = [f64::NAN; 8];
-        for ((col, factor, name), field) in columns.iter().zip(rec.iter()) {
-            let optional = matches!(
-                col,
-                Column::Pressure | Column::Temperature | Column::Dewpoint
-            );
-            if field.is_empty() && optional {
-                continue;
+        for (column, field) in columns.iter().zip(rec.iter()) {
+            if let Some(x) = read_field(column, field, err)? {
+                v[column.0 as usize] = x;
             }
-            if field.is_empty() {
-                return Err(err(Some(line), format!("missing value in column {name}")));
-            }
-            let x: f64 = field.parse().map_err(|_| {
-                err(
-                    Some(line),
-                    format!("'{field}' in column {name} is not a number"),
-                )
-            })?;
-            if !x.is_finite() {
-                return Err(err(Some(line), format!("{name} = {field} is not finite")));
-            }
-            let ok = match col {
-                Column::Altitude => x >= 0.0,
-                Column::Speed => x >= 0.0,
-                Column::Direction => (0.0..=360.0).contains(&x),
-                Column::Pressure => x > 0.0,
-                Column::Temperature | Column::Dewpoint => {
-                    if *factor == CELSIUS {
-                        x > -273.15
-                    } else {
-                        x > 0.0
-                    }
-                }
-                _ => true,
-            };
-            if !ok {
-                let why = match col {
-                    Column::Altitude => "an altitude must not be negative",
-                    Column::Speed => "a speed must not be negative",
-                    Column::Pressure => "a pressure must be positive",
-                    Column::Temperature | Column::Dewpoint => {
-                        "a temperature must be above absolute zero"
-                    }
-                    _ => "a direction must be within 0 to 360 degrees",
-                };
-                return Err(err(Some(line), format!("{name} = {field}: {why}")));
-            }
-            v[*col as usize] = if *factor == CELSIUS {
-                x + 273.15
-            } else {
-                x * factor
-            };
         }
         let h = v[Column::Altitude as usize];
-        if let Some(&hp) = alt.last() {
+        if let Some(&hp) = rows.alt.last() {
             if h <= hp {
-                let _ = hp;
-                return Err(err(
-                    Some(line),
-                    format!(
-                        "altitude {} does not increase (line {prev_line} has {prev_altitude}): altitudes must be strictly increasing",
-                        rec.get(altitude_index).unwrap_or(""),
-                    ),
-                ));
+                return Err(err(format!(
+                    "altitude {} does not increase (line {prev_line} has {prev_altitude}): altitudes must be strictly increasing",
+                    rec.get(altitude_index).unwrap_or(""),
+                )));
             }
         }
         let (e, n, s) = if polar {
@@ -385,33 +421,77 @@ pub fn parse_profile(
             let (e, n) = (v[Column::East as usize], v[Column::North as usize]);
             (e, n, e.hypot(n))
         };
-        alt.push(h);
-        east.push(e);
-        north.push(n);
-        speed.push(s);
+        rows.alt.push(h);
+        rows.east.push(e);
+        rows.north.push(n);
+        rows.speed.push(s);
         if thermo {
             let get = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
-            air_levels.push((
+            rows.air_levels.push((
                 get(Column::Pressure),
                 get(Column::Temperature),
                 get(Column::Dewpoint),
             ));
         }
         prev_line = line;
-        last_line = line;
+        rows.last_line = line;
         prev_altitude = rec.get(altitude_index).unwrap_or("").to_string();
     }
-    if alt.len() < 2 {
-        return Err(err(
-            Some(last_line),
-            format!("{} data row(s): a profile needs at least two", alt.len()),
+    Ok(rows)
+}
+
+/// Parses the text of a profile file; `path` is only used in messages and `default_name`
+/// names the profile when it has no `# name:` line.
+pub fn parse_profile(
+    text: &str,
+    path: &str,
+    default_name: &str,
+) -> Result<WindProfile, ProfileError> {
+    let (meta, site_elevation_line) = comment_metadata(text, default_name);
+    let mut records = csv_records(text);
+    // The header: the first non-comment, non-blank line.
+    let (header, header_line) = match records.next() {
+        None => {
+            return Err(error_at(
+                path,
+                None,
+                "no header row (the file has no data lines)".into(),
+            ))
+        }
+        Some((l, Err(e))) => return Err(error_at(path, Some(l), format!("unreadable CSV: {e}"))),
+        Some((l, Ok(r))) => (r, l),
+    };
+    let (columns, polar) = read_header(&header, header_line, path)?;
+    let rows = read_rows(records, &columns, polar, header_line, path)?;
+    if rows.alt.len() < 2 {
+        return Err(error_at(
+            path,
+            Some(rows.last_line),
+            format!(
+                "{} data row(s): a profile needs at least two",
+                rows.alt.len()
+            ),
         ));
     }
-    let profile = WindProfile::from_parts(meta, alt, east, north, speed)
-        .map_err(|e| err(None, e.to_string()))?;
+    let thermo = !rows.air_levels.is_empty();
+    let air_levels = rows.air_levels;
+    let profile = WindProfile::from_parts(meta, rows.alt, rows.east, rows.north, rows.speed)
+        .map_err(|e| error_at(path, None, e.to_string()))?;
     if !thermo {
         return Ok(profile);
     }
+    with_air(profile, &air_levels, site_elevation_line, path)
+}
+
+/// `profile` with the air of the file's rows `air_levels` (pressure, temperature, dew
+/// point at each level) attached, over the site elevation of `# site_elevation_m:` (its
+/// value and line; 0 m without one).
+fn with_air(
+    profile: WindProfile,
+    air_levels: &[(Option<f64>, Option<f64>, Option<f64>)],
+    site_elevation_line: Option<(String, usize)>,
+    path: &str,
+) -> Result<WindProfile, ProfileError> {
     let site_elevation_m = match site_elevation_line {
         None => 0.0,
         Some((v, l)) => v
@@ -419,7 +499,8 @@ pub fn parse_profile(
             .ok()
             .filter(|x| x.is_finite())
             .ok_or_else(|| {
-                err(
+                error_at(
+                    path,
                     Some(l as u64),
                     format!("# site_elevation_m: '{v}' is not a number of metres"),
                 )
