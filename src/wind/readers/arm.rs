@@ -215,13 +215,19 @@ impl Reader<'_> {
     }
 }
 
-/// Parses the bytes of an ARM `sondewnpn` netCDF-3 file; `path` names it in messages.
-pub fn parse(bytes: Vec<u8>, path: &str, default_name: &str) -> Result<RawSounding, ProfileError> {
-    let err = |message: String| ProfileError {
+/// An error of the file `path` (not on a line).
+fn file_error(path: &str, message: String) -> ProfileError {
+    ProfileError {
         path: path.to_string(),
         line: None,
         message,
-    };
+    }
+}
+
+/// Opens the bytes of a netCDF-3 file (classic or 64-bit offset); an error says what
+/// else it is (netCDF-4, CDF-5, not netCDF) or that its header is unreadable.
+fn open(bytes: Vec<u8>, path: &str) -> Result<Reader<'_>, ProfileError> {
+    let err = |message: String| file_error(path, message);
     if bytes.starts_with(b"\x89HDF") {
         return Err(err(
             "a netCDF-4 (HDF5) file: lvwind reads netCDF-3 (convert it with `nccopy -k classic`)"
@@ -253,67 +259,129 @@ pub fn parse(bytes: Vec<u8>, path: &str, default_name: &str) -> Result<RawSoundi
         }
         Err(_) => return Err(err("unreadable netCDF-3 header: the file is corrupt".into())),
     };
-    let mut r = Reader {
+    Ok(Reader {
         reader,
         path,
         file_len,
-    };
-    for (name, _, required) in VARIABLES {
-        if required && !r.ds().has_var(name) {
-            return Err(err(format!(
-                "variable '{name}' is missing (an ARM sondewnpn file has alt, u_wind and v_wind)"
-            )));
+    })
+}
+
+/// The variables of [`VARIABLES`] as read: at each level the value (NaN where missing),
+/// None for a variable the file does not have; its QC flags and the mask of the bits
+/// assessed bad, where it has a QC variable; notes on levels kept though flagged.
+struct ArmVariables {
+    /// Levels in the file.
+    n: usize,
+    values: Vec<Option<Vec<f64>>>,
+    bad: Vec<Option<(Vec<i64>, u64)>>,
+    notes: Vec<String>,
+}
+
+impl ArmVariables {
+    /// Reads every variable of [`VARIABLES`] (the required ones must be there) with its
+    /// unit checked and its QC flags.
+    fn read(r: &mut Reader<'_>, path: &str) -> Result<ArmVariables, ProfileError> {
+        let err = |message: String| file_error(path, message);
+        for (name, _, required) in VARIABLES {
+            if required && !r.ds().has_var(name) {
+                return Err(err(format!(
+                    "variable '{name}' is missing (an ARM sondewnpn file has alt, u_wind and v_wind)"
+                )));
+            }
         }
-    }
-    let alt = r.floats("alt", None)?;
-    let n = alt.len();
-    let mut values: Vec<Option<Vec<f64>>> = Vec::new();
-    let mut bad: Vec<Option<(Vec<i64>, u64)>> = Vec::new();
-    let mut notes = Vec::new();
-    for (name, unit_names, _) in VARIABLES {
-        if !r.ds().has_var(name) {
-            values.push(None);
-            bad.push(None);
-            continue;
-        }
-        let unit = r.text_attr(Some(name), "units").unwrap_or_default();
-        if !unit_names.contains(&unit.as_str()) {
-            return Err(err(format!(
-                "variable '{name}' is in '{unit}', expected {}",
-                unit_names.join(" or ")
-            )));
-        }
-        let mut v = if name == "alt" {
-            alt.clone()
-        } else {
-            r.floats(name, Some(n))?
+        let alt = r.floats("alt", None)?;
+        let n = alt.len();
+        let mut out = ArmVariables {
+            n,
+            values: Vec::new(),
+            bad: Vec::new(),
+            notes: Vec::new(),
         };
-        let missing = r.missing_value(name);
-        for x in v.iter_mut() {
-            if *x == missing || !x.is_finite() {
-                *x = f64::NAN;
+        for (name, unit_names, _) in VARIABLES {
+            if !r.ds().has_var(name) {
+                out.values.push(None);
+                out.bad.push(None);
+                continue;
             }
-        }
-        values.push(Some(v));
-        let qc = format!("qc_{name}");
-        if r.ds().has_var(&qc) {
-            let flags = r.flags(&qc, n)?;
-            let mask = r.bad_bits(&qc);
-            let indeterminate = flags
-                .iter()
-                .filter(|&&f| f != 0 && (f as u64) & mask == 0)
-                .count();
-            if indeterminate > 0 {
-                notes.push(format!(
-                    "{qc}: {indeterminate} level(s) flagged Indeterminate only, kept"
-                ));
+            let unit = r.text_attr(Some(name), "units").unwrap_or_default();
+            if !unit_names.contains(&unit.as_str()) {
+                return Err(err(format!(
+                    "variable '{name}' is in '{unit}', expected {}",
+                    unit_names.join(" or ")
+                )));
             }
-            bad.push(Some((flags, mask)));
-        } else {
-            bad.push(None);
+            let mut v = if name == "alt" {
+                alt.clone()
+            } else {
+                r.floats(name, Some(n))?
+            };
+            let missing = r.missing_value(name);
+            for x in v.iter_mut() {
+                if *x == missing || !x.is_finite() {
+                    *x = f64::NAN;
+                }
+            }
+            out.values.push(Some(v));
+            let qc = format!("qc_{name}");
+            let flags = if r.ds().has_var(&qc) {
+                Some(out.read_qc(r, &qc, n)?)
+            } else {
+                None
+            };
+            out.bad.push(flags);
         }
+        Ok(out)
     }
-    let val = |k: usize, i: usize| values[k].as_ref().map(|v| v[i]).filter(|x| x.is_finite());
+
+    /// Reads the QC variable `qc` (flags and the bad bits' mask), noting the levels
+    /// flagged Indeterminate only.
+    fn read_qc(
+        &mut self,
+        r: &mut Reader<'_>,
+        qc: &str,
+        n: usize,
+    ) -> Result<(Vec<i64>, u64), ProfileError> {
+        let flags = r.flags(qc, n)?;
+        let mask = r.bad_bits(qc);
+        let indeterminate = flags
+            .iter()
+            .filter(|&&f| f != 0 && (f as u64) & mask == 0)
+            .count();
+        if indeterminate > 0 {
+            self.notes.push(format!(
+                "{qc}: {indeterminate} level(s) flagged Indeterminate only, kept"
+            ));
+        }
+        Ok((flags, mask))
+    }
+
+    /// The value of variable `k` (in [`VARIABLES`]) at level `i`, if present and finite.
+    fn value(&self, k: usize, i: usize) -> Option<f64> {
+        self.values[k]
+            .as_ref()
+            .map(|v| v[i])
+            .filter(|x| x.is_finite())
+    }
+
+    /// The QC variable that flags level `i` bad, if any.
+    fn flagged_bad(&self, i: usize) -> Option<&'static str> {
+        VARIABLES
+            .iter()
+            .enumerate()
+            .find_map(|(k, (name, _, _))| match &self.bad[k] {
+                Some((flags, mask)) if flags[i] != 0 && (flags[i] as u64) & mask != 0 => {
+                    Some(*name)
+                }
+                _ => None,
+            })
+    }
+}
+
+/// Parses the bytes of an ARM `sondewnpn` netCDF-3 file; `path` names it in messages.
+pub fn parse(bytes: Vec<u8>, path: &str, default_name: &str) -> Result<RawSounding, ProfileError> {
+    let mut r = open(bytes, path)?;
+    let vars = ArmVariables::read(&mut r, path)?;
+    let n = vars.n;
     let mut raw = RawSounding {
         format: SoundingFormat::Arm,
         metadata: metadata(&mut r, default_name),
@@ -322,64 +390,74 @@ pub fn parse(bytes: Vec<u8>, path: &str, default_name: &str) -> Result<RawSoundi
         levels_in_file: n,
         dropped: vec![],
         file_elevation: None,
-        notes,
+        notes: vars.notes.clone(),
     };
-    'levels: for i in 0..n {
-        for (k, (name, _, _)) in VARIABLES.iter().enumerate() {
-            if let Some((flags, mask)) = &bad[k] {
-                if flags[i] != 0 && (flags[i] as u64) & mask != 0 {
-                    raw.dropped
-                        .push((Location::Record(i), format!("flagged bad by qc_{name}")));
-                    continue 'levels;
-                }
-            }
-        }
-        let (Some(h), Some(u), Some(v)) = (val(0, i), val(1, i), val(2, i)) else {
-            let blank = if val(0, i).is_none() {
-                "alt"
-            } else {
-                "u_wind/v_wind"
-            };
-            raw.dropped.push((
-                Location::Record(i),
-                format!("blank {blank} (missing value)"),
-            ));
-            continue;
-        };
-        let level_err = |m: String| err(format!("record {i}: {m}"));
-        if u.abs() > 150.0 || v.abs() > 150.0 {
-            return Err(level_err(format!(
-                "u_wind = {u}, v_wind = {v} m/s is not a wind (over 150 m/s)"
-            )));
-        }
-        let (p, t, td) = (val(3, i), val(4, i), val(5, i));
-        if let Some(p) = p {
-            if !(p > 0.0 && p <= 1100.0) {
-                return Err(level_err(format!(
-                    "pres = {p} hPa is outside 0 to 1,100 hPa"
-                )));
-            }
-        }
-        for (name, t) in [("tdry", t), ("dp", td)] {
-            if let Some(t) = t {
-                if !(-150.0..=60.0).contains(&t) {
-                    return Err(level_err(format!("{name} = {t} C is outside -150 to 60 C")));
-                }
-            }
-        }
-        if raw.file_elevation.is_none() {
-            raw.file_elevation = Some((h, format!("the ARM launch level (alt at record {i})")));
-        }
-        raw.levels.push(RawLevel::from_met_units(
-            Location::Record(i),
-            h,
-            (u, v),
-            p,
-            t,
-            td,
-        ));
+    for i in 0..n {
+        read_level(&vars, i, path, &mut raw)?;
     }
     Ok(raw)
+}
+
+/// Adds the level `i` of `vars` to `raw` (or to its dropped levels: flagged bad by a QC
+/// variable, or a blank height or wind); a wind, pressure or temperature out of range is
+/// an error naming the record. The first level kept is the launch level.
+fn read_level(
+    vars: &ArmVariables,
+    i: usize,
+    path: &str,
+    raw: &mut RawSounding,
+) -> Result<(), ProfileError> {
+    if let Some(name) = vars.flagged_bad(i) {
+        raw.dropped
+            .push((Location::Record(i), format!("flagged bad by qc_{name}")));
+        return Ok(());
+    }
+    let val = |k: usize| vars.value(k, i);
+    let (Some(h), Some(u), Some(v)) = (val(0), val(1), val(2)) else {
+        let blank = if val(0).is_none() {
+            "alt"
+        } else {
+            "u_wind/v_wind"
+        };
+        raw.dropped.push((
+            Location::Record(i),
+            format!("blank {blank} (missing value)"),
+        ));
+        return Ok(());
+    };
+    let level_err = |m: String| file_error(path, format!("record {i}: {m}"));
+    if u.abs() > 150.0 || v.abs() > 150.0 {
+        return Err(level_err(format!(
+            "u_wind = {u}, v_wind = {v} m/s is not a wind (over 150 m/s)"
+        )));
+    }
+    let (p, t, td) = (val(3), val(4), val(5));
+    if let Some(p) = p {
+        if !(p > 0.0 && p <= 1100.0) {
+            return Err(level_err(format!(
+                "pres = {p} hPa is outside 0 to 1,100 hPa"
+            )));
+        }
+    }
+    for (name, t) in [("tdry", t), ("dp", td)] {
+        if let Some(t) = t {
+            if !(-150.0..=60.0).contains(&t) {
+                return Err(level_err(format!("{name} = {t} C is outside -150 to 60 C")));
+            }
+        }
+    }
+    if raw.file_elevation.is_none() {
+        raw.file_elevation = Some((h, format!("the ARM launch level (alt at record {i})")));
+    }
+    raw.levels.push(RawLevel::from_met_units(
+        Location::Record(i),
+        h,
+        (u, v),
+        p,
+        t,
+        td,
+    ));
+    Ok(())
 }
 
 /// The profile's metadata from the file's global attributes, position and time.

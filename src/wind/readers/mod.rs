@@ -504,30 +504,27 @@ fn too_few(path: &str, n: usize, in_file: usize, dropped: &[(Location, String)])
     )
 }
 
-/// Applies the altitude reference, the ascending rule and the quality checks to a raw
-/// sounding (see the module documentation).
-pub fn finish(
-    raw: RawSounding,
-    path: &str,
-    options: &LoadOptions,
-) -> Result<Sounding, ProfileError> {
-    let geometric = |h: f64| match raw.heights {
+/// The geometric height of a height `h` of the kind `heights` (geopotential heights
+/// converted; the others as they are).
+fn geometric_height(heights: HeightKind, h: f64) -> f64 {
+    match heights {
         HeightKind::GeopotentialMsl => geometric_from_geopotential(h),
         _ => h,
-    };
-    if raw.levels.len() < 2 {
-        return Err(too_few(
-            path,
-            raw.levels.len(),
-            raw.levels_in_file,
-            &raw.dropped,
-        ));
     }
-    let (site_elevation_m, source) =
-        match (options.site_elevation_m, &raw.file_elevation) {
-            (Some(e), _) => (e, "--site-elevation".to_string()),
-            (None, Some((e, from))) => (geometric(*e), from.clone()),
-            (None, None) => match raw.heights {
+}
+
+/// The pad's elevation (geometric, m) and where it comes from: `--site-elevation`, else
+/// the file's, else 0 for heights above the pad; an error when none applies.
+fn site_elevation(
+    raw: &RawSounding,
+    path: &str,
+    options: &LoadOptions,
+) -> Result<(f64, String), ProfileError> {
+    Ok(match (options.site_elevation_m, &raw.file_elevation) {
+        (Some(e), _) => (e, "--site-elevation".to_string()),
+        (None, Some((e, from))) => (geometric_height(raw.heights, *e), from.clone()),
+        (None, None) => {
+            match raw.heights {
                 HeightKind::GeometricAbovePad => (0.0, "heights above the pad".to_string()),
                 _ => return Err(error(
                     path,
@@ -535,13 +532,26 @@ pub fn finish(
                     "the file gives no surface elevation: give the pad's with --site-elevation M"
                         .into(),
                 )),
-            },
-        };
-    let mut dropped = raw.dropped.clone();
+            }
+        }
+    })
+}
+
+/// The levels of one ascent above the pad: the raw levels at their height above the pad
+/// (`site_elevation_m` below them), those below the pad, below `--ramp-below` or not above
+/// the highest so far added to `dropped`; with the location of each level kept. A
+/// balloon that sinks more than [`MAX_SINK_M`] is an error.
+fn ascent_levels(
+    raw: &RawSounding,
+    path: &str,
+    options: &LoadOptions,
+    site_elevation_m: f64,
+    dropped: &mut Vec<(Location, String)>,
+) -> Result<(Vec<SoundingLevel>, Vec<Location>), ProfileError> {
     let mut levels: Vec<SoundingLevel> = Vec::with_capacity(raw.levels.len());
     let mut locations: Vec<Location> = Vec::with_capacity(raw.levels.len());
     for l in &raw.levels {
-        let h = geometric(l.height_m) - site_elevation_m;
+        let h = geometric_height(raw.heights, l.height_m) - site_elevation_m;
         if h < 0.0 {
             dropped.push((l.location, "below the pad".into()));
             continue;
@@ -587,10 +597,12 @@ pub fn finish(
         });
         locations.push(l.location);
     }
-    if levels.len() < 2 {
-        return Err(too_few(path, levels.len(), raw.levels_in_file, &dropped));
-    }
+    Ok((levels, locations))
+}
 
+/// The quality checks of the kept `levels` (at `locations`): a high first level, a
+/// strong wind at the pad, gaps and spikes (see the module documentation).
+fn quality_warnings(levels: &[SoundingLevel], locations: &[Location]) -> Vec<QualityWarning> {
     let mut warnings = Vec::new();
     if levels[0].altitude_m > MAX_FIRST_LEVEL_M {
         warnings.push(QualityWarning {
@@ -646,7 +658,31 @@ pub fn finish(
             });
         }
     }
+    warnings
+}
 
+/// Applies the altitude reference, the ascending rule and the quality checks to a raw
+/// sounding (see the module documentation).
+pub fn finish(
+    raw: RawSounding,
+    path: &str,
+    options: &LoadOptions,
+) -> Result<Sounding, ProfileError> {
+    if raw.levels.len() < 2 {
+        return Err(too_few(
+            path,
+            raw.levels.len(),
+            raw.levels_in_file,
+            &raw.dropped,
+        ));
+    }
+    let (site_elevation_m, source) = site_elevation(&raw, path, options)?;
+    let mut dropped = raw.dropped.clone();
+    let (levels, locations) = ascent_levels(&raw, path, options, site_elevation_m, &mut dropped)?;
+    if levels.len() < 2 {
+        return Err(too_few(path, levels.len(), raw.levels_in_file, &dropped));
+    }
+    let warnings = quality_warnings(&levels, &locations);
     let profile = WindProfile::from_components(
         raw.metadata.clone(),
         levels.iter().map(|l| l.altitude_m).collect(),
