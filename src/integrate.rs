@@ -216,6 +216,8 @@ impl Integrator {
         }
     }
 
+    /// Advances `x` from `*t` toward `t_end` in accepted adaptive steps (only one with
+    /// `dense_single_step`), landing exactly on `t_end`.
     fn advance<S: OdeSystem>(
         &mut self,
         sys: &S,
@@ -224,7 +226,6 @@ impl Integrator {
         t_end: f64,
         dense_single_step: bool,
     ) -> Result<(), IntegrationError> {
-        let n = x.len();
         while *t < t_end {
             if !self.fsal_valid {
                 sys.derivative(*t, x, &mut self.k[0]);
@@ -234,46 +235,8 @@ impl Integrator {
             let remaining = t_end - *t;
             let last = self.step >= remaining * (1.0 - 1e-12);
             let h = if last { remaining } else { self.step };
-            for s in 1..7 {
-                for i in 0..n {
-                    let mut acc = x[i];
-                    for (j, a) in A[s].iter().enumerate().take(s) {
-                        acc += h * a * self.k[j][i];
-                    }
-                    self.tmp[i] = acc;
-                }
-                if s == 6 {
-                    self.next.copy_from_slice(&self.tmp);
-                }
-                let (head, tail) = self.k.split_at_mut(s);
-                let _ = head;
-                sys.derivative(*t + C[s] * h, &self.tmp, &mut tail[0]);
-                self.stats.evaluations += 1;
-            }
-            // error norm (RMS of the scaled error)
-            let mut sum = 0.0;
-            let mut worst = (0.0, 0usize);
-            for i in 0..n {
-                let mut e = 0.0;
-                for j in 0..7 {
-                    e += E[j] * self.k[j][i];
-                }
-                e *= h;
-                let sc =
-                    self.tol.absolute[i] + self.tol.relative * x[i].abs().max(self.next[i].abs());
-                let r = e / sc;
-                if !r.is_finite() || !self.next[i].is_finite() {
-                    return Err(IntegrationError::NonFinite {
-                        time_s: *t,
-                        component: i,
-                    });
-                }
-                if r.abs() > worst.0 {
-                    worst = (r.abs(), i);
-                }
-                sum += r * r;
-            }
-            let err = (sum / n as f64).sqrt();
+            self.stages(sys, *t, x, h);
+            let (err, worst) = self.error_norm(*t, x, h)?;
             // PI step-size control with Lund stabilization (Hairer & Wanner, DOPRI5:
             // beta = 0.04): it damps the step-size oscillation at the stability boundary
             // that a plain controller shows on the stiff bending and actuator modes.
@@ -285,19 +248,7 @@ impl Integrator {
             };
             if err <= 1.0 {
                 // dense output of this step (before k[0] is replaced by the FSAL value)
-                for i in 0..n {
-                    let ydiff = self.next[i] - x[i];
-                    let bspl = h * self.k[0][i] - ydiff;
-                    self.rcont[0][i] = x[i];
-                    self.rcont[1][i] = ydiff;
-                    self.rcont[2][i] = bspl;
-                    self.rcont[3][i] = ydiff - h * self.k[6][i] - bspl;
-                    let mut d = 0.0;
-                    for j in 0..7 {
-                        d += D[j] * self.k[j][i];
-                    }
-                    self.rcont[4][i] = h * d;
-                }
+                self.store_dense_output(x, h);
                 self.last_step = (*t, h);
                 *t = if last { t_end } else { *t + h };
                 x.copy_from_slice(&self.next);
@@ -316,13 +267,85 @@ impl Integrator {
                     return Err(IntegrationError::StepTooSmall {
                         time_s: *t,
                         min_step_s: self.tol.min_step_s,
-                        component: worst.1,
+                        component: worst,
                     });
                 }
                 self.step = (h * factor.min(1.0)).max(self.tol.min_step_s);
             }
         }
         Ok(())
+    }
+
+    /// Evaluates the stages 2 to 7 of a step of size `h` from (`t`, `x`) into `k[1..7]`;
+    /// the fifth-order solution (the seventh stage's state) into `next`.
+    #[inline]
+    fn stages<S: OdeSystem>(&mut self, sys: &S, t: f64, x: &[f64], h: f64) {
+        let n = x.len();
+        for s in 1..7 {
+            for i in 0..n {
+                let mut acc = x[i];
+                for (j, a) in A[s].iter().enumerate().take(s) {
+                    acc += h * a * self.k[j][i];
+                }
+                self.tmp[i] = acc;
+            }
+            if s == 6 {
+                self.next.copy_from_slice(&self.tmp);
+            }
+            let (head, tail) = self.k.split_at_mut(s);
+            let _ = head;
+            sys.derivative(t + C[s] * h, &self.tmp, &mut tail[0]);
+            self.stats.evaluations += 1;
+        }
+    }
+
+    /// The error norm of the step of size `h` from `x` (RMS of the error scaled by the
+    /// tolerances) and the component with the largest scaled error; an error at `t` when
+    /// the error or the new state is not finite.
+    #[inline]
+    fn error_norm(&self, t: f64, x: &[f64], h: f64) -> Result<(f64, usize), IntegrationError> {
+        let n = x.len();
+        let mut sum = 0.0;
+        let mut worst = (0.0, 0usize);
+        for i in 0..n {
+            let mut e = 0.0;
+            for j in 0..7 {
+                e += E[j] * self.k[j][i];
+            }
+            e *= h;
+            let sc = self.tol.absolute[i] + self.tol.relative * x[i].abs().max(self.next[i].abs());
+            let r = e / sc;
+            if !r.is_finite() || !self.next[i].is_finite() {
+                return Err(IntegrationError::NonFinite {
+                    time_s: t,
+                    component: i,
+                });
+            }
+            if r.abs() > worst.0 {
+                worst = (r.abs(), i);
+            }
+            sum += r * r;
+        }
+        Ok(((sum / n as f64).sqrt(), worst.1))
+    }
+
+    /// Stores the coefficients of the continuous extension of the accepted step of size
+    /// `h` from `x` (to `next`) in `rcont`.
+    #[inline]
+    fn store_dense_output(&mut self, x: &[f64], h: f64) {
+        for i in 0..x.len() {
+            let ydiff = self.next[i] - x[i];
+            let bspl = h * self.k[0][i] - ydiff;
+            self.rcont[0][i] = x[i];
+            self.rcont[1][i] = ydiff;
+            self.rcont[2][i] = bspl;
+            self.rcont[3][i] = ydiff - h * self.k[6][i] - bspl;
+            let mut d = 0.0;
+            for j in 0..7 {
+                d += D[j] * self.k[j][i];
+            }
+            self.rcont[4][i] = h * d;
+        }
     }
 }
 

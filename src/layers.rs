@@ -368,92 +368,15 @@ pub fn inspect(
     } else {
         Vec::new()
     };
+    let references = LayerReferences {
+        attached,
+        increment_reference: refr,
+        static_elastic,
+        ringing,
+    };
     let layers = significant_layers(profile, options)
         .into_iter()
-        .map(|l| {
-            let h = l.altitude_m();
-            let tc = time_at_altitude(s, h);
-            let mut r = LayerResponse {
-                layer: l,
-                altitude_m: h,
-                crossing_time_s: tc,
-                dynamic_pressure_pa: None,
-                mach: None,
-                window_s: None,
-                peak_increment_n_m: None,
-                peak_increment_time_s: None,
-                first_mode_peak_m: None,
-                first_mode_oscillation_m: None,
-                dominant_frequency_hz: None,
-                slosh_peak_m: Vec::new(),
-            };
-            let Some(tc) = tc else {
-                return r;
-            };
-            r.dynamic_pressure_pa = at_time(s, tc, |x| x.dynamic_pressure_pa);
-            r.mach = at_time(s, tc, |x| x.mach);
-            let last = s.last().map_or(tc, |x| x.time_s);
-            let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - options.pad_s;
-            let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + options.pad_s;
-            let (t0, t1) = (t0.max(s[0].time_s), t1.min(last));
-            r.window_s = Some((t0, t1));
-            let win: Vec<&Sample> = s
-                .iter()
-                .filter(|x| x.time_s >= t0 && x.time_s <= t1)
-                .collect();
-            if let Some(d) = attached {
-                let mut best: Option<(f64, f64)> = None;
-                for p in d.series.iter().filter(|p| p.time_s >= t0 && p.time_s <= t1) {
-                    let x = p.dynamic_increment_n_m;
-                    if best.is_none_or(|b| x.abs() > b.0.abs()) {
-                        best = Some((x, p.time_s));
-                    }
-                }
-                r.peak_increment_n_m = best.map(|b| b.0);
-                r.peak_increment_time_s = best.map(|b| b.1);
-            } else if let Some(refr) = refr {
-                let mut best: Option<(f64, f64)> = None;
-                for x in &win {
-                    if let Some(m) = at_time(&refr.samples, x.time_s, |y| y.bending_moment_n_m) {
-                        let d = x.bending_moment_n_m - m;
-                        if best.is_none_or(|b| d.abs() > b.0.abs()) {
-                            best = Some((d, x.time_s));
-                        }
-                    }
-                }
-                r.peak_increment_n_m = best.map(|b| b.0);
-                r.peak_increment_time_s = best.map(|b| b.1);
-            }
-            if !ringing.is_empty() {
-                r.first_mode_oscillation_m = Some(
-                    s.iter()
-                        .zip(&ringing)
-                        .filter(|(x, _)| x.time_s >= t0 && x.time_s <= t1)
-                        .map(|(_, h)| h.abs())
-                        .fold(0.0, f64::max),
-                );
-            }
-            if flight.modes > 0 && !win.is_empty() {
-                r.first_mode_peak_m =
-                    Some(win.iter().map(|x| x.modal_m[0].abs()).fold(0.0, f64::max));
-                let tt: Vec<f64> = win.iter().map(|x| x.time_s).collect();
-                // with the static-elastic flight: its q1 (the static deflection) removed
-                let q1: Vec<f64> = win
-                    .iter()
-                    .map(|x| {
-                        x.modal_m[0]
-                            - static_elastic
-                                .and_then(|st| at_time(&st.samples, x.time_s, |y| y.modal_m[0]))
-                                .unwrap_or(0.0)
-                    })
-                    .collect();
-                r.dominant_frequency_hz = dominant_frequency_hz(&tt, &q1);
-            }
-            r.slosh_peak_m = (0..flight.slosh)
-                .map(|k| win.iter().map(|x| x.slosh_m[k].abs()).fold(0.0, f64::max))
-                .collect();
-            r
-        })
+        .map(|l| layer_response(l, flight, &references, options))
         .collect();
     LayerInspection {
         reference,
@@ -461,6 +384,120 @@ pub fn inspect(
         options: options.clone(),
         layers,
     }
+}
+
+/// What the responses to the layers are measured against: the decomposition the flight
+/// carries (when no static-elastic flight is given), the flight the increments are
+/// measured from otherwise, the static-elastic flight, and the oscillatory part of the
+/// first mode at every sample (empty without modes).
+struct LayerReferences<'a> {
+    attached: Option<&'a crate::decomposition::Decomposition>,
+    increment_reference: Option<&'a Trajectory>,
+    static_elastic: Option<&'a Trajectory>,
+    ringing: Vec<f64>,
+}
+
+/// The response of `flight` to the layer `l`: the flight state at its crossing and, in
+/// the window from its bottom to its top (padded), the peak load increment, the first
+/// mode's peak, oscillation and dominant frequency, and the slosh peaks.
+fn layer_response(
+    l: Layer,
+    flight: &Trajectory,
+    refs: &LayerReferences,
+    options: &LayerOptions,
+) -> LayerResponse {
+    let s = &flight.samples;
+    let h = l.altitude_m();
+    let tc = time_at_altitude(s, h);
+    let mut r = LayerResponse {
+        layer: l,
+        altitude_m: h,
+        crossing_time_s: tc,
+        dynamic_pressure_pa: None,
+        mach: None,
+        window_s: None,
+        peak_increment_n_m: None,
+        peak_increment_time_s: None,
+        first_mode_peak_m: None,
+        first_mode_oscillation_m: None,
+        dominant_frequency_hz: None,
+        slosh_peak_m: Vec::new(),
+    };
+    let Some(tc) = tc else {
+        return r;
+    };
+    r.dynamic_pressure_pa = at_time(s, tc, |x| x.dynamic_pressure_pa);
+    r.mach = at_time(s, tc, |x| x.mach);
+    let last = s.last().map_or(tc, |x| x.time_s);
+    let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - options.pad_s;
+    let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + options.pad_s;
+    let (t0, t1) = (t0.max(s[0].time_s), t1.min(last));
+    r.window_s = Some((t0, t1));
+    let win: Vec<&Sample> = s
+        .iter()
+        .filter(|x| x.time_s >= t0 && x.time_s <= t1)
+        .collect();
+    let best = peak_increment(refs, &win, (t0, t1));
+    r.peak_increment_n_m = best.map(|b| b.0);
+    r.peak_increment_time_s = best.map(|b| b.1);
+    if !refs.ringing.is_empty() {
+        r.first_mode_oscillation_m = Some(
+            s.iter()
+                .zip(&refs.ringing)
+                .filter(|(x, _)| x.time_s >= t0 && x.time_s <= t1)
+                .map(|(_, h)| h.abs())
+                .fold(0.0, f64::max),
+        );
+    }
+    if flight.modes > 0 && !win.is_empty() {
+        r.first_mode_peak_m = Some(win.iter().map(|x| x.modal_m[0].abs()).fold(0.0, f64::max));
+        let tt: Vec<f64> = win.iter().map(|x| x.time_s).collect();
+        // with the static-elastic flight: its q1 (the static deflection) removed
+        let q1: Vec<f64> = win
+            .iter()
+            .map(|x| {
+                x.modal_m[0]
+                    - refs
+                        .static_elastic
+                        .and_then(|st| at_time(&st.samples, x.time_s, |y| y.modal_m[0]))
+                        .unwrap_or(0.0)
+            })
+            .collect();
+        r.dominant_frequency_hz = dominant_frequency_hz(&tt, &q1);
+    }
+    r.slosh_peak_m = (0..flight.slosh)
+        .map(|k| win.iter().map(|x| x.slosh_m[k].abs()).fold(0.0, f64::max))
+        .collect();
+    r
+}
+
+/// The largest load increment (N m, signed) in the window `(t0, t1)` and its time: from
+/// the attached decomposition's dynamic increment, else the moment of the samples `win`
+/// less the reference flight's; None without a reference.
+fn peak_increment(
+    refs: &LayerReferences,
+    win: &[&Sample],
+    (t0, t1): (f64, f64),
+) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64)> = None;
+    if let Some(d) = refs.attached {
+        for p in d.series.iter().filter(|p| p.time_s >= t0 && p.time_s <= t1) {
+            let x = p.dynamic_increment_n_m;
+            if best.is_none_or(|b| x.abs() > b.0.abs()) {
+                best = Some((x, p.time_s));
+            }
+        }
+    } else if let Some(refr) = refs.increment_reference {
+        for x in win {
+            if let Some(m) = at_time(&refr.samples, x.time_s, |y| y.bending_moment_n_m) {
+                let d = x.bending_moment_n_m - m;
+                if best.is_none_or(|b| d.abs() > b.0.abs()) {
+                    best = Some((d, x.time_s));
+                }
+            }
+        }
+    }
+    best
 }
 
 /// The inspection as a text table, lengths in SI or the paper's US units.

@@ -211,17 +211,21 @@ impl SynthModel {
         Ok(m)
     }
 
+    /// Checks every value of the model: the grid, the base profile's distributions, the
+    /// perturbation, then the bounds of [`crate::synth_bounds::check`].
     fn validate(&self) -> Result<(), String> {
+        self.validate_grid()?;
+        self.validate_base()?;
+        self.validate_perturbation()?;
+        crate::synth_bounds::check(self)
+    }
+
+    /// Checks the grid: positive step and top, fine enough, a sensible number of steps,
+    /// the surface taper inside it.
+    fn validate_grid(&self) -> Result<(), String> {
         let g = &self.grid;
-        let finite_pos = |v: f64, key: &str| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{key} = {v}: must be a positive number"))
-            }
-        };
-        finite_pos(g.step_ft, "grid.step_ft")?;
-        finite_pos(g.top_ft, "grid.top_ft")?;
+        positive(g.step_ft, "grid.step_ft")?;
+        positive(g.top_ft, "grid.top_ft")?;
         if g.step_ft > 100.0 {
             return Err(format!(
                 "grid.step_ft = {}: the profiles must resolve 100 ft or finer",
@@ -243,6 +247,11 @@ impl SynthModel {
                 g.surface_taper_ft
             ));
         }
+        Ok(())
+    }
+
+    /// Checks the base profile's distributions: finite, ordered, within their ranges.
+    fn validate_base(&self) -> Result<(), String> {
         let b = &self.base;
         for (key, d, lowest) in [
             ("base.surface_speed_ft_s", b.surface_speed_ft_s, 0.0),
@@ -280,6 +289,12 @@ impl SynthModel {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Checks the perturbation: Hurst exponent, scales, RMS change, crosswind ratio and
+    /// spectral bins.
+    fn validate_perturbation(&self) -> Result<(), String> {
         let p = &self.perturbation;
         if !(p.hurst_exponent > 0.5 && p.hurst_exponent < 1.0) {
             return Err(format!(
@@ -287,7 +302,7 @@ impl SynthModel {
                 p.hurst_exponent
             ));
         }
-        finite_pos(
+        positive(
             p.reference_thickness_ft,
             "perturbation.reference_thickness_ft",
         )?;
@@ -299,7 +314,7 @@ impl SynthModel {
         }
         if !(p.outer_scale_ft.is_finite()
             && p.outer_scale_ft >= 10.0 * p.reference_thickness_ft
-            && p.outer_scale_ft >= 10.0 * g.step_ft)
+            && p.outer_scale_ft >= 10.0 * self.grid.step_ft)
         {
             return Err(format!(
                 "perturbation.outer_scale_ft = {}: must be at least 10 reference thicknesses and 10 grid steps",
@@ -318,7 +333,7 @@ impl SynthModel {
                 p.spectral_bins
             ));
         }
-        crate::synth_bounds::check(self)
+        Ok(())
     }
 
     /// The altitudes of the grid (m).
@@ -649,6 +664,15 @@ pub fn generate_with(
 pub fn file_name(index: u64, count: u64) -> String {
     let width = count.saturating_sub(1).to_string().len().max(5);
     format!("synth-{index:0width$}.csv")
+}
+
+/// Ok when `v` is a positive finite number; else the error naming `key`.
+fn positive(v: f64, key: &str) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{key} = {v}: must be a positive number"))
+    }
 }
 
 #[cfg(test)]

@@ -294,8 +294,17 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
     if s.len() < 2 {
         return out;
     }
-    let ctl = &vehicle.control;
-    // 0. a load case at all: the flight reaches the dynamic pressures of the loads
+    out.extend(load_case_warning(s, c));
+    out.extend(saturation_warnings(vehicle, s, c));
+    out.extend(deformation_warnings(vehicle, flight, c));
+    out.extend(oscillation_warnings(vehicle, flight, c));
+    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    out
+}
+
+/// 0. A load case at all: a warning when the flight does not reach the dynamic pressures
+/// of the loads.
+fn load_case_warning(s: &[Sample], c: &TrustCriteria) -> Option<FlightWarning> {
     let (q_peak, q_at) = s.iter().fold((0.0f64, 0.0), |(m, t), x| {
         if x.dynamic_pressure_pa > m {
             (x.dynamic_pressure_pa, x.time_s)
@@ -303,22 +312,28 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
             (m, t)
         }
     });
-    if q_peak < c.min_load_case_dynamic_pressure_pa {
-        let end = s.last().map_or(0.0, |x| x.time_s);
-        out.push(FlightWarning {
-            kind: WarningKind::NotALoadCase,
-            time_s: q_at,
-            quantity: "peak dynamic pressure (Pa)".into(),
-            value: q_peak,
-            limit: c.min_load_case_dynamic_pressure_pa,
-            untrusted: false,
-            message: format!(
-                "{NOT_A_LOAD_CASE}: the flight ends at {end:.1} s with its dynamic pressure at most {q_peak:.0} Pa (below {:.0} Pa); its peaks are not design loads and batch statistics leave it out",
-                c.min_load_case_dynamic_pressure_pa
-            ),
-        });
+    if q_peak >= c.min_load_case_dynamic_pressure_pa {
+        return None;
     }
-    // 1. actuator saturation
+    let end = s.last().map_or(0.0, |x| x.time_s);
+    Some(FlightWarning {
+        kind: WarningKind::NotALoadCase,
+        time_s: q_at,
+        quantity: "peak dynamic pressure (Pa)".into(),
+        value: q_peak,
+        limit: c.min_load_case_dynamic_pressure_pa,
+        untrusted: false,
+        message: format!(
+            "{NOT_A_LOAD_CASE}: the flight ends at {end:.1} s with its dynamic pressure at most {q_peak:.0} Pa (below {:.0} Pa); its peaks are not design loads and batch statistics leave it out",
+            c.min_load_case_dynamic_pressure_pa
+        ),
+    })
+}
+
+/// 1. Actuator saturation: the gimbal rate, then the gimbal angle, held at its limit.
+fn saturation_warnings(vehicle: &Vehicle, s: &[Sample], c: &TrustCriteria) -> Vec<FlightWarning> {
+    let ctl = &vehicle.control;
+    let mut out = Vec::new();
     let rate = gimbal_rate_rad_s(s);
     let rlim = ctl.max_gimbal_rate_rad_s;
     let rflag: Vec<bool> = rate.iter().map(|r| r.abs() >= 0.98 * rlim).collect();
@@ -356,82 +371,119 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
             ),
         });
     }
-    // 2. elastic deformation
-    let r = 0.5 * vehicle.diameter_m;
-    let mut slope_first: Option<(f64, f64)> = None;
-    let mut slope_max: (f64, f64) = (0.0, 0.0);
-    let mut strain_first: Option<(f64, f64, f64)> = None;
-    let mut strain_max: (f64, f64, f64) = (0.0, 0.0, 0.0);
-    for x in s {
-        let (sa, sb, f) = vehicle.snapshot_pair(x.time_s);
-        for j in 0..vehicle.grid.len() {
-            let mut u1 = 0.0;
-            for i in 0..flight.modes {
-                let sl = (1.0 - f) * sa.slope_mid[i][j] + f * sb.slope_mid[i][j];
-                u1 += sl * x.modal_m[i];
+    out
+}
+
+/// The elastic deformation over a flight: the first (time, station) where the elastic
+/// slope exceeds its limit and the largest (time, slope); the first (time, strain,
+/// station) where the extreme-fibre strain exceeds its limit and the largest.
+#[derive(Default)]
+struct Deformation {
+    slope_first: Option<(f64, f64)>,
+    slope_max: (f64, f64),
+    strain_first: Option<(f64, f64, f64)>,
+    strain_max: (f64, f64, f64),
+}
+
+impl Deformation {
+    /// Scans every sample of `flight`: the slope at each segment midpoint from the modes,
+    /// the strain r |M| / EI at each load station.
+    fn scan(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Deformation {
+        let r = 0.5 * vehicle.diameter_m;
+        let mut d = Deformation::default();
+        for x in &flight.samples {
+            let (sa, sb, f) = vehicle.snapshot_pair(x.time_s);
+            for j in 0..vehicle.grid.len() {
+                let mut u1 = 0.0;
+                for i in 0..flight.modes {
+                    let sl = (1.0 - f) * sa.slope_mid[i][j] + f * sb.slope_mid[i][j];
+                    u1 += sl * x.modal_m[i];
+                }
+                if u1.abs() > d.slope_max.1 {
+                    d.slope_max = (x.time_s, u1.abs());
+                }
+                if d.slope_first.is_none() && u1.abs() > c.max_elastic_slope_rad {
+                    d.slope_first = Some((x.time_s, vehicle.grid.mids[j]));
+                }
             }
-            if u1.abs() > slope_max.1 {
-                slope_max = (x.time_s, u1.abs());
-            }
-            if slope_first.is_none() && u1.abs() > c.max_elastic_slope_rad {
-                slope_first = Some((x.time_s, vehicle.grid.mids[j]));
+            for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
+                let ei = (1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e];
+                if !(ei > 0.0) {
+                    continue;
+                }
+                let eps = r * m.abs() / ei;
+                let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
+                if eps > d.strain_max.1 {
+                    d.strain_max = (x.time_s, eps, st);
+                }
+                if d.strain_first.is_none() && eps > c.max_strain {
+                    d.strain_first = Some((x.time_s, eps, st));
+                }
             }
         }
-        for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
-            let ei = (1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e];
-            if !(ei > 0.0) {
-                continue;
-            }
-            let eps = r * m.abs() / ei;
-            let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
-            if eps > strain_max.1 {
-                strain_max = (x.time_s, eps, st);
-            }
-            if strain_first.is_none() && eps > c.max_strain {
-                strain_first = Some((x.time_s, eps, st));
-            }
-        }
+        d
     }
-    if let Some((t, st)) = slope_first {
+}
+
+/// 2. Elastic deformation: the slope, then the strain, beyond the small-deflection and
+/// linear-elastic models.
+fn deformation_warnings(
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    c: &TrustCriteria,
+) -> Vec<FlightWarning> {
+    let d = Deformation::scan(vehicle, flight, c);
+    let mut out = Vec::new();
+    if let Some((t, st)) = d.slope_first {
         out.push(FlightWarning {
             kind: WarningKind::LargeElasticDeformation,
             time_s: t,
             quantity: "elastic slope |u'| (rad)".into(),
-            value: slope_max.1,
+            value: d.slope_max.1,
             limit: c.max_elastic_slope_rad,
             untrusted: true,
             message: format!(
                 "elastic slope above {:.2} rad at {t:.1} s (station {st:.1} m; up to {:.3} rad at {:.1} s): beyond the small-deflection model",
-                c.max_elastic_slope_rad, slope_max.1, slope_max.0
+                c.max_elastic_slope_rad, d.slope_max.1, d.slope_max.0
             ),
         });
     }
-    if let Some((t, _, st)) = strain_first {
+    if let Some((t, _, st)) = d.strain_first {
         out.push(FlightWarning {
             kind: WarningKind::LargeElasticDeformation,
             time_s: t,
             quantity: "extreme-fibre bending strain r |M| / EI (%)".into(),
-            value: 100.0 * strain_max.1,
+            value: 100.0 * d.strain_max.1,
             limit: 100.0 * c.max_strain,
             untrusted: true,
             message: format!(
                 "bending strain above {:.2} % at {t:.1} s (station {st:.1} m; up to {:.2} % at {:.1} s, station {:.1} m): beyond the linear-elastic structure",
                 100.0 * c.max_strain,
-                100.0 * strain_max.1,
-                strain_max.0,
-                strain_max.2
+                100.0 * d.strain_max.1,
+                d.strain_max.0,
+                d.strain_max.2
             ),
         });
     }
-    // 3. growing oscillations
-    let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
+    out
+}
+
+/// The coordinates watched for growing oscillations: each bending mode and each slosh
+/// mass, as (name, oscillatory part at the samples, amplitude floor).
+fn oscillating_coordinates(
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    c: &TrustCriteria,
+    t: &[f64],
+) -> Vec<(String, Vec<f64>, f64)> {
+    let s = &flight.samples;
     let mut coords: Vec<(String, Vec<f64>, f64)> = Vec::new();
     for i in 0..flight.modes {
         let q: Vec<f64> = s.iter().map(|x| x.modal_m[i]).collect();
         let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
             format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
-            oscillatory_part(&t, &q, &f),
+            oscillatory_part(t, &q, &f),
             c.modal_floor_m,
         ));
     }
@@ -451,11 +503,22 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
             .collect();
         coords.push((
             format!("slosh mass {} (xi{}, m), {name}", k + 1, k + 1),
-            oscillatory_part(&t, &xi, &f),
+            oscillatory_part(t, &xi, &f),
             c.slosh_floor_m,
         ));
     }
-    for (name, x, floor) in coords {
+    coords
+}
+
+/// 3. Growing oscillations: the first growth of each watched coordinate.
+fn oscillation_warnings(
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    c: &TrustCriteria,
+) -> Vec<FlightWarning> {
+    let t: Vec<f64> = flight.samples.iter().map(|x| x.time_s).collect();
+    let mut out = Vec::new();
+    for (name, x, floor) in oscillating_coordinates(vehicle, flight, c, &t) {
         let a = window_amplitudes(&t, &x, c.oscillation_window_s);
         if let Some((t0, t1, a0, a1)) = growth(&a, c, floor) {
             let sigma = if a0 > 0.0 && t1 > t0 {
@@ -476,7 +539,6 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
             });
         }
     }
-    out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     out
 }
 
