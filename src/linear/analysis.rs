@@ -212,32 +212,33 @@ pub fn eigenvalue_difference(a: &[Mode], b: &[Mode]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Analyses `model` at the full state `x` and time `t`.
-pub fn analyse_state(
+/// The linear model of `m` at the state `x` and time `t`, the loop open at the actuator,
+/// by central differences of relative step `eps`.
+fn linearize_open(m: &Model, x: &[f64], t: f64, eps: f64) -> StateSpace {
+    linearize(
+        m,
+        x,
+        t,
+        &LinearizeOptions {
+            relative_step: eps,
+            loop_: Loop::OpenAtActuator,
+        },
+    )
+}
+
+/// The check of the derivatives: the open loop `open` (at the options' relative step,
+/// closed-loop modes `cl_modes`) against a second linearization at the second step.
+fn derivative_check(
     model: &Model,
     x: &[f64],
     t: f64,
     options: &AnalysisOptions,
-) -> Result<TimeAnalysis, String> {
-    let lin = |eps: f64, m: &Model, x: &[f64]| {
-        linearize(
-            m,
-            x,
-            t,
-            &LinearizeOptions {
-                relative_step: eps,
-                loop_: Loop::OpenAtActuator,
-            },
-        )
-    };
-    let open = lin(options.relative_step, model, x);
-    let closed = open.close_loop();
-    let fail = || format!("t = {t} s: the eigenvalue iteration did not converge");
-    let cl_modes = modes::modes(&closed).ok_or_else(fail)?;
-    let ol_modes = modes::modes(&open).ok_or_else(fail)?;
-    // derivative check
-    let open2 = lin(options.second_relative_step, model, x);
-    let cl2 = modes::modes(&open2.close_loop()).ok_or_else(fail)?;
+    open: &StateSpace,
+    cl_modes: &[Mode],
+) -> Result<DerivativeCheck, String> {
+    let open2 = linearize_open(model, x, t, options.second_relative_step);
+    let cl2 = modes::modes(&open2.close_loop())
+        .ok_or_else(|| format!("t = {t} s: the eigenvalue iteration did not converge"))?;
     let mut mat_diff: f64 = 0.0;
     for r in 0..open.a.nrows() {
         let scale = open.a.row(r).amax().max(1e-300);
@@ -245,31 +246,20 @@ pub fn analyse_state(
             mat_diff = mat_diff.max((open.a[(r, c)] - open2.a[(r, c)]).abs() / scale);
         }
     }
-    let check = DerivativeCheck {
+    Ok(DerivativeCheck {
         relative_step: options.relative_step,
         second_relative_step: options.second_relative_step,
-        eigenvalue_relative_difference: eigenvalue_difference(&cl_modes, &cl2),
+        eigenvalue_relative_difference: eigenvalue_difference(cl_modes, &cl2),
         matrix_relative_difference: mat_diff,
-    };
-    // the rigid loop
-    let mut ro = model.options;
-    ro.flexible = false;
-    let rigid_model = Model::new(model.vehicle, model.wind, ro);
-    let xr = map_state(&model.layout, x, &rigid_model.layout);
-    let rigid_open = lin(options.relative_step, &rigid_model, &xr);
-    let (lo, hi) = (options.lowest_frequency_hz, options.highest_frequency_hz);
-    let rigid_loop = response::loop_margins(&rigid_open, lo, hi);
-    let flexible_loop = response::loop_margins(&open, lo, hi);
-    let stab = response::mode_stabilization(&open, &ol_modes);
-    let grid = response::log_grid(lo.max(0.005), hi.min(30.0), options.bode_points);
-    let loop_bode = response::bode(&grid, |w| response::loop_transfer(&open, w));
-    let rigid_loop_bode = response::bode(&grid, |w| response::loop_transfer(&rigid_open, w));
-    // wind to moment
-    let mut dx = vec![0.0; x.len()];
-    let ev = model.evaluate(t, x, &mut dx);
-    let vz = dx[StateLayout::Z];
-    let g = response::bode(&grid, |w| {
-        response::response(&closed, INPUT_WIND, OUTPUT_LOAD_MOMENT, w)
+    })
+}
+
+/// The wind-to-bending-moment response of the closed loop `closed` over the frequencies
+/// `grid` (Hz), at vertical speed `vz` (the wavelengths): at the load station of `model`,
+/// and along the body at the peak frequency.
+fn wind_to_moment(model: &Model, closed: &StateSpace, grid: &[f64], vz: f64) -> WindToMoment {
+    let g = response::bode(grid, |w| {
+        response::response(closed, INPUT_WIND, OUTPUT_LOAD_MOMENT, w)
     });
     let (ip, peak) = g
         .magnitude
@@ -279,7 +269,7 @@ pub fn analyse_state(
         .map(|(i, v)| (i, *v))
         .unwrap_or((0, 0.0));
     let fpk = grid[ip];
-    let along = response::response_all(&closed, INPUT_WIND, 2.0 * PI * fpk)
+    let along = response::response_all(closed, INPUT_WIND, 2.0 * PI * fpk)
         .map(|y| {
             y[OUTPUT_MOMENT_ALONG_BODY..]
                 .iter()
@@ -288,7 +278,7 @@ pub fn analyse_state(
         })
         .unwrap_or_default();
     let wavelength = |f: f64| vz.abs() / f;
-    let wind_to_moment = WindToMoment {
+    WindToMoment {
         station_m: model.vehicle.load_station_m,
         vertical_speed_m_s: vz,
         wavelength_m: grid.iter().map(|&f| wavelength(f)).collect(),
@@ -301,7 +291,48 @@ pub fn analyse_state(
         frequency_hz: g.frequency_hz,
         magnitude_n_m_per_m_s: g.magnitude,
         phase_deg: g.phase_deg,
-    };
+    }
+}
+
+/// True when no closed-loop mode grows (real parts at most 1e-8 of the spectral radius).
+fn closed_loop_stable(cl_modes: &[Mode]) -> bool {
+    let rho = cl_modes
+        .iter()
+        .map(|m| m.eigenvalue().norm())
+        .fold(0.0, f64::max);
+    cl_modes.iter().all(|m| m.real_per_s <= 1e-8 * rho)
+}
+
+/// Analyses `model` at the full state `x` and time `t`.
+pub fn analyse_state(
+    model: &Model,
+    x: &[f64],
+    t: f64,
+    options: &AnalysisOptions,
+) -> Result<TimeAnalysis, String> {
+    let open = linearize_open(model, x, t, options.relative_step);
+    let closed = open.close_loop();
+    let fail = || format!("t = {t} s: the eigenvalue iteration did not converge");
+    let cl_modes = modes::modes(&closed).ok_or_else(fail)?;
+    let ol_modes = modes::modes(&open).ok_or_else(fail)?;
+    let check = derivative_check(model, x, t, options, &open, &cl_modes)?;
+    // the rigid loop
+    let mut ro = model.options;
+    ro.flexible = false;
+    let rigid_model = Model::new(model.vehicle, model.wind, ro);
+    let xr = map_state(&model.layout, x, &rigid_model.layout);
+    let rigid_open = linearize_open(&rigid_model, &xr, t, options.relative_step);
+    let (lo, hi) = (options.lowest_frequency_hz, options.highest_frequency_hz);
+    let rigid_loop = response::loop_margins(&rigid_open, lo, hi);
+    let flexible_loop = response::loop_margins(&open, lo, hi);
+    let stab = response::mode_stabilization(&open, &ol_modes);
+    let grid = response::log_grid(lo.max(0.005), hi.min(30.0), options.bode_points);
+    let loop_bode = response::bode(&grid, |w| response::loop_transfer(&open, w));
+    let rigid_loop_bode = response::bode(&grid, |w| response::loop_transfer(&rigid_open, w));
+    let mut dx = vec![0.0; x.len()];
+    let ev = model.evaluate(t, x, &mut dx);
+    let vz = dx[StateLayout::Z];
+    let wind_to_moment = wind_to_moment(model, &closed, &grid, vz);
     Ok(TimeAnalysis {
         time_s: t,
         altitude_m: x[StateLayout::Z],
@@ -309,13 +340,7 @@ pub fn analyse_state(
         mach: ev.mach,
         dynamic_pressure_pa: ev.dynamic_pressure_pa,
         vertical_speed_m_s: vz,
-        stable: {
-            let rho = cl_modes
-                .iter()
-                .map(|m| m.eigenvalue().norm())
-                .fold(0.0, f64::max);
-            cl_modes.iter().all(|m| m.real_per_s <= 1e-8 * rho)
-        },
+        stable: closed_loop_stable(&cl_modes),
         closed_loop_modes: cl_modes,
         open_loop_modes: ol_modes,
         rigid_loop,
@@ -411,84 +436,9 @@ pub fn format_report(r: &StabilityReport) -> String {
             a.dynamic_pressure_pa / 1000.0,
             if a.stable { "stable" } else { "UNSTABLE" }
         );
-        let _ = writeln!(
-            s,
-            "  {:<14} {:>9} {:>9} {:>11} {:>11}",
-            "mode", "f (Hz)", "zeta", "Re (1/s)", "Im (rad/s)"
-        );
-        for m in &a.closed_loop_modes {
-            let _ = writeln!(
-                s,
-                "  {:<14} {:>9.3} {:>9.4} {:>11.4} {:>11.4}",
-                m.freedom.label(),
-                m.frequency_hz,
-                m.damping_ratio,
-                m.real_per_s,
-                m.imag_rad_s
-            );
-        }
-        let rl = &a.rigid_loop;
-        let _ = writeln!(
-            s,
-            "  rigid loop: phase margin {} at {} Hz; gain margin {} dB at {} Hz, {} dB at {} Hz",
-            fmt_opt(rl.phase_margin_deg, |v| format!("{v:.1} deg")),
-            fmt_opt(rl.gain_crossover_hz, |v| format!("{v:.3}")),
-            fmt_opt(rl.upper_gain_margin_db, |v| format!("{v:+.1}")),
-            fmt_opt(rl.upper_gain_margin_hz, |v| format!("{v:.3}")),
-            fmt_opt(rl.lower_gain_margin_db, |v| format!("{v:+.1}")),
-            fmt_opt(rl.lower_gain_margin_hz, |v| format!("{v:.3}")),
-        );
-        for m in &a.mode_stabilization {
-            let how = match m.stabilization {
-                response::Stabilization::Gain { margin_db } => {
-                    format!("gain stabilized, {margin_db:.1} dB below 0 dB")
-                }
-                response::Stabilization::Phase {
-                    phase_margin_deg,
-                    peak_gain_db,
-                } => format!(
-                    "phase stabilized, {phase_margin_deg:.1} deg from -180 (peak gain {peak_gain_db:+.1} dB)"
-                ),
-            };
-            let _ = writeln!(
-                s,
-                "  {} ({:.3} Hz open loop): {how}",
-                m.freedom.label(),
-                m.frequency_hz
-            );
-        }
-        let w = &a.wind_to_moment;
-        if !(w.peak_n_m_per_m_s > 0.0) {
-            let _ = writeln!(
-                s,
-                "  wind -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)"
-            );
-        } else {
-            let _ = writeln!(
-            s,
-            "  wind -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.3e} at {:.3} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
-            w.station_m,
-            w.low_frequency_n_m_per_m_s,
-            w.frequency_hz.first().copied().unwrap_or(0.0),
-            w.peak_n_m_per_m_s,
-            w.peak_frequency_hz,
-            w.peak_wavelength_m,
-            w.vertical_speed_m_s
-        );
-            // |G| at a few frequencies, with their altitude wavelengths
-            let mut f_row = String::from("    f (Hz)        ");
-            let mut l_row = String::from("    wavelength (m)");
-            let mut g_row = String::from("    |G| (N m/(m/s))");
-            for f in [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0] {
-                let g =
-                    response::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f)
-                        .norm();
-                let _ = write!(f_row, " {f:>8}");
-                let _ = write!(l_row, " {:>8.0}", w.vertical_speed_m_s.abs() / f);
-                let _ = write!(g_row, " {g:>8.2e}");
-            }
-            let _ = writeln!(s, "{f_row}\n{l_row}\n{g_row}");
-        }
+        write_modes(&mut s, a);
+        write_margins(&mut s, a);
+        write_wind_to_moment(&mut s, a);
         let c = &a.derivative_check;
         let _ = writeln!(
             s,
@@ -500,6 +450,96 @@ pub fn format_report(r: &StabilityReport) -> String {
         );
     }
     s
+}
+
+/// Writes the closed-loop modes of the analysed time `a` as a table.
+fn write_modes(s: &mut String, a: &TimeAnalysis) {
+    let _ = writeln!(
+        s,
+        "  {:<14} {:>9} {:>9} {:>11} {:>11}",
+        "mode", "f (Hz)", "zeta", "Re (1/s)", "Im (rad/s)"
+    );
+    for m in &a.closed_loop_modes {
+        let _ = writeln!(
+            s,
+            "  {:<14} {:>9.3} {:>9.4} {:>11.4} {:>11.4}",
+            m.freedom.label(),
+            m.frequency_hz,
+            m.damping_ratio,
+            m.real_per_s,
+            m.imag_rad_s
+        );
+    }
+}
+
+/// Writes the rigid loop's margins and each mode's stabilization at the analysed time `a`.
+fn write_margins(s: &mut String, a: &TimeAnalysis) {
+    let rl = &a.rigid_loop;
+    let _ = writeln!(
+        s,
+        "  rigid loop: phase margin {} at {} Hz; gain margin {} dB at {} Hz, {} dB at {} Hz",
+        fmt_opt(rl.phase_margin_deg, |v| format!("{v:.1} deg")),
+        fmt_opt(rl.gain_crossover_hz, |v| format!("{v:.3}")),
+        fmt_opt(rl.upper_gain_margin_db, |v| format!("{v:+.1}")),
+        fmt_opt(rl.upper_gain_margin_hz, |v| format!("{v:.3}")),
+        fmt_opt(rl.lower_gain_margin_db, |v| format!("{v:+.1}")),
+        fmt_opt(rl.lower_gain_margin_hz, |v| format!("{v:.3}")),
+    );
+    for m in &a.mode_stabilization {
+        let how = match m.stabilization {
+            response::Stabilization::Gain { margin_db } => {
+                format!("gain stabilized, {margin_db:.1} dB below 0 dB")
+            }
+            response::Stabilization::Phase {
+                phase_margin_deg,
+                peak_gain_db,
+            } => format!(
+                "phase stabilized, {phase_margin_deg:.1} deg from -180 (peak gain {peak_gain_db:+.1} dB)"
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "  {} ({:.3} Hz open loop): {how}",
+            m.freedom.label(),
+            m.frequency_hz
+        );
+    }
+}
+
+/// Writes the wind-to-bending-moment response at the analysed time `a`: the low-frequency
+/// gain and the peak, and |G| at a few frequencies with their altitude wavelengths.
+fn write_wind_to_moment(s: &mut String, a: &TimeAnalysis) {
+    let w = &a.wind_to_moment;
+    if !(w.peak_n_m_per_m_s > 0.0) {
+        let _ = writeln!(
+            s,
+            "  wind -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)"
+        );
+    } else {
+        let _ = writeln!(
+        s,
+        "  wind -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.3e} at {:.3} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+        w.station_m,
+        w.low_frequency_n_m_per_m_s,
+        w.frequency_hz.first().copied().unwrap_or(0.0),
+        w.peak_n_m_per_m_s,
+        w.peak_frequency_hz,
+        w.peak_wavelength_m,
+        w.vertical_speed_m_s
+    );
+        // |G| at a few frequencies, with their altitude wavelengths
+        let mut f_row = String::from("    f (Hz)        ");
+        let mut l_row = String::from("    wavelength (m)");
+        let mut g_row = String::from("    |G| (N m/(m/s))");
+        for f in [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0] {
+            let g = response::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f)
+                .norm();
+            let _ = write!(f_row, " {f:>8}");
+            let _ = write!(l_row, " {:>8.0}", w.vertical_speed_m_s.abs() / f);
+            let _ = write!(g_row, " {g:>8.2e}");
+        }
+        let _ = writeln!(s, "{f_row}\n{l_row}\n{g_row}");
+    }
 }
 
 /// Writes the four matrices of `ss` as CSV files `A.csv`, `B.csv`, `C.csv`, `D.csv` in
