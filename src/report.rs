@@ -446,6 +446,16 @@ pub fn format_vehicle(
     o
 }
 
+/// Writes the line of the peak angle `name` (rad, written in degrees) with its time.
+fn write_peak_angle(o: &mut String, name: &str, peak: &crate::summary::Peak) {
+    let _ = writeln!(
+        o,
+        "  {name}: {:+.2} deg at {:.1} s",
+        peak.value.to_degrees(),
+        peak.time_s
+    );
+}
+
 /// The flight summary as text.
 pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> String {
     let mut o = String::new();
@@ -484,12 +494,10 @@ pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> S
     if let Some(a) = s.altitude_at_85_s_m {
         let _ = writeln!(o, "  altitude at 85 s: {} {lu}", l(a));
     }
-    let a = s.peak_alpha_total_rad;
-    let _ = writeln!(
-        o,
-        "  peak total angle of attack: {:+.2} deg at {:.1} s",
-        a.value.to_degrees(),
-        a.time_s
+    write_peak_angle(
+        &mut o,
+        "peak total angle of attack",
+        &s.peak_alpha_total_rad,
     );
     let qa = s.peak_q_alpha_pa_rad;
     let _ = writeln!(
@@ -498,13 +506,7 @@ pub fn format_summary(s: &crate::summary::FlightSummary, units: UnitSystem) -> S
         units.from_si(Quantity::Pressure, qa.value) * 180.0 / std::f64::consts::PI,
         qa.time_s
     );
-    let g = s.peak_gimbal_rad;
-    let _ = writeln!(
-        o,
-        "  peak gimbal angle: {:+.2} deg at {:.1} s",
-        g.value.to_degrees(),
-        g.time_s
-    );
+    write_peak_angle(&mut o, "peak gimbal angle", &s.peak_gimbal_rad);
     let b = s.peak_bending_moment_n_m;
     let _ = writeln!(
         o,
