@@ -302,8 +302,8 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
     out
 }
 
-/// 0. A load case at all: a warning when the flight does not reach the dynamic pressures
-/// of the loads.
+/// Check 0, a load case at all: a warning when the flight does not reach the dynamic
+/// pressures of the loads.
 fn load_case_warning(s: &[Sample], c: &TrustCriteria) -> Option<FlightWarning> {
     let (q_peak, q_at) = s.iter().fold((0.0f64, 0.0), |(m, t), x| {
         if x.dynamic_pressure_pa > m {
@@ -330,7 +330,7 @@ fn load_case_warning(s: &[Sample], c: &TrustCriteria) -> Option<FlightWarning> {
     })
 }
 
-/// 1. Actuator saturation: the gimbal rate, then the gimbal angle, held at its limit.
+/// Check 1, actuator saturation: the gimbal rate, then the gimbal angle, held at its limit.
 fn saturation_warnings(vehicle: &Vehicle, s: &[Sample], c: &TrustCriteria) -> Vec<FlightWarning> {
     let ctl = &vehicle.control;
     let mut out = Vec::new();
@@ -425,8 +425,8 @@ impl Deformation {
     }
 }
 
-/// 2. Elastic deformation: the slope, then the strain, beyond the small-deflection and
-/// linear-elastic models.
+/// Check 2, elastic deformation: the slope, then the strain, beyond the small-deflection
+/// and linear-elastic models.
 fn deformation_warnings(
     vehicle: &Vehicle,
     flight: &Trajectory,
@@ -510,7 +510,7 @@ fn oscillating_coordinates(
     coords
 }
 
-/// 3. Growing oscillations: the first growth of each watched coordinate.
+/// Check 3, growing oscillations: the first growth of each watched coordinate.
 fn oscillation_warnings(
     vehicle: &Vehicle,
     flight: &Trajectory,

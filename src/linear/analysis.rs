@@ -601,6 +601,8 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     std::fs::create_dir_all(out)?;
     let final_dir = out.join("matrices");
     let tmp = crate::fsutil::temporary_sibling(&final_dir);
+    // removed on SIGINT/SIGTERM like the temporary file of an atomic write
+    crate::output_set::register_temporary(&tmp);
     let result = (|| {
         let _ = std::fs::remove_dir_all(&tmp);
         for a in &r.times {
@@ -621,5 +623,6 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
+    crate::output_set::unregister_temporary(&tmp);
     result
 }
