@@ -104,6 +104,8 @@ fn record_to<T>(
     Ok((summary, flushed.map_err(|e| e.to_string())))
 }
 
+/// Records to the file `path` on a stream of its own, named `name` and filled by `log`,
+/// atomically ([`write_atomic_with`]): the file appears only complete and not empty.
 fn write_file<T>(path: &Path, name: &str, log: &LogFn<T>) -> Result<T, RecordError> {
     let err = |message: String| RecordError::File {
         path: path.to_path_buf(),
