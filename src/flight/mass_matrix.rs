@@ -113,8 +113,9 @@ pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> Mas
 ///
 /// The factorization and the two triangular solves are written out on fixed-size arrays
 /// (only the lower triangle is read) in the order of operations of nalgebra's
-/// `Cholesky::new` and `Cholesky::solve`, whose results they reproduce bit for bit (a test
-/// checks it); written out they cost a third.
+/// `Cholesky::new` and `Cholesky::solve`, except that each pivot's reciprocal is taken once
+/// and multiplied (n divisions instead of n(n+5)/2): the solution agrees with nalgebra's to
+/// round-off (a test checks 1e-13 relative on 200 random systems of every size).
 pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
     match dim {
         3 => cholesky_solve::<3>(a, rhs),
@@ -163,6 +164,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         }
     }
     let mut out = [0.0; MAX_DOF];
+    let mut inv_diag = [0.0; N];
     for j in 0..N {
         for k in 0..j {
             let factor = -l[k][j];
@@ -176,15 +178,17 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
             return out;
         }
         let denom = diag.sqrt();
+        let inv = 1.0 / denom;
         l[j][j] = denom;
+        inv_diag[j] = inv;
         for i in j + 1..N {
-            l[j][i] /= denom;
+            l[j][i] *= inv;
         }
     }
     let mut b = [0.0; N];
     b.copy_from_slice(&rhs.as_slice()[..N]);
     for i in 0..N {
-        let coeff = b[i] / l[i][i];
+        let coeff = b[i] * inv_diag[i];
         b[i] = coeff;
         for r in i + 1..N {
             b[r] = -coeff * l[i][r] + b[r];
@@ -192,7 +196,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
     }
     for i in (0..N).rev() {
         let dot = dot_in_blocks(&l[i][i + 1..], &b[i + 1..]);
-        b[i] = (b[i] - dot) / l[i][i];
+        b[i] = (b[i] - dot) * inv_diag[i];
     }
     out[..N].copy_from_slice(&b);
     out
@@ -215,7 +219,7 @@ mod tests {
     }
 
     #[test]
-    fn the_written_out_solve_reproduces_nalgebra_bit_for_bit() {
+    fn the_written_out_solve_agrees_with_nalgebra_to_round_off() {
         // symmetric positive definite matrices of every size, with a spread of magnitudes
         let mut seed = 12345u64;
         let mut next = || {
@@ -236,8 +240,14 @@ mod tests {
                 *v = next() * 1e4;
             }
             let check = |ours: [f64; MAX_DOF], theirs: [f64; MAX_DOF], n: usize| {
+                let scale = theirs[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for i in 0..n {
-                    assert_eq!(ours[i].to_bits(), theirs[i].to_bits(), "size {n}, x[{i}]");
+                    assert!(
+                        (ours[i] - theirs[i]).abs() <= 1e-13 * scale,
+                        "size {n}, x[{i}]: {} ours, {} nalgebra",
+                        ours[i],
+                        theirs[i]
+                    );
                 }
             };
             check(solve(&a, &rhs, 3), nalgebra_solve::<3>(&a, &rhs), 3);

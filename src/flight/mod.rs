@@ -394,26 +394,42 @@ fn fly_sampling_in_parallel(
     samples: &mut Vec<Sample>,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
     let stop = AtomicBool::new(false);
-    let (tx, rx) = std::sync::mpsc::channel::<(f64, Vec<f64>)>();
+    // the states go over in batches (fewer hand-overs), each a flat run of (t, x) rows
+    const BATCH: usize = 32;
+    let width = 1 + model.layout.len();
+    let (tx, rx) = std::sync::mpsc::channel::<Vec<f64>>();
     let (integrated, sampled) = rayon::join(
         || {
+            let mut batch = Vec::with_capacity(BATCH * width);
             let mut sink = |t: f64, x: &[f64]| {
-                // the receiver gone means the sampler stopped at an error of its own
-                tx.send((t, x.to_vec())).map_err(|_| sampler_stopped())
+                batch.push(t);
+                batch.extend_from_slice(x);
+                if batch.len() >= BATCH * width {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH * width));
+                    // the receiver gone means the sampler stopped at an error of its own
+                    tx.send(full).map_err(|_| sampler_stopped())?;
+                }
+                Ok(())
             };
             let system = FlightSystem::new(model.clone());
             let r = integrate(&system, o, profile, &mut sink, &stop);
+            if !batch.is_empty() {
+                let _ = tx.send(batch);
+            }
             drop(tx);
             r
         },
         || -> Result<(), FlightError> {
-            for (t, x) in rx {
-                let (s, ev) = sample(model, t, &x);
-                if let Err(e) = check_divergence(model.vehicle, &model.layout, &x, &ev, t) {
-                    stop.store(true, Ordering::Relaxed);
-                    return Err(e);
+            for rows in rx {
+                for row in rows.chunks_exact(width) {
+                    let (t, x) = (row[0], &row[1..]);
+                    let (s, ev) = sample(model, t, x);
+                    if let Err(e) = check_divergence(model.vehicle, &model.layout, x, &ev, t) {
+                        stop.store(true, Ordering::Relaxed);
+                        return Err(e);
+                    }
+                    samples.push(s);
                 }
-                samples.push(s);
             }
             Ok(())
         },

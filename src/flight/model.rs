@@ -267,6 +267,7 @@ impl<'a> Model<'a> {
 
     /// Evaluates the equations at (t, x): fills `dx` with the state derivative and returns
     /// every derived quantity. Pure: no state is kept between calls.
+    #[inline]
     pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));

@@ -36,21 +36,26 @@ pub fn geometric_stiffness(
     }
     let (t, f, ax) = (at.interval(), at.weight, axial_specific_force);
     let mids = &at.vehicle.grid.mids;
-    for (i, row) in out.iter_mut().enumerate().take(modes) {
-        for (l, g) in row.iter_mut().enumerate().take(modes) {
-            let m = &t.mass;
-            let d = &t.drag;
-            *g = ax * (m[0][i][l] + f * (m[1][i][l] + f * (m[2][i][l] + f * m[3][i][l])))
+    // G is symmetric (its terms are, exactly): the upper triangle, mirrored
+    let (m, d) = (&t.mass, &t.drag);
+    for i in 0..modes {
+        for l in i..modes {
+            out[i][l] = ax * (m[0][i][l] + f * (m[1][i][l] + f * (m[2][i][l] + f * m[3][i][l])))
                 + drag * (d[0][i][l] + f * (d[1][i][l] + f * d[2][i][l]));
         }
     }
     for k in 0..at.vehicle.tanks.len() {
         let (sk, mk) = (at.slosh_station[k], at.slosh_mass[k]);
         let p = &t.prefix[mids.partition_point(|&m| m < sk)];
-        for (i, row) in out.iter_mut().enumerate().take(modes) {
-            for (l, g) in row.iter_mut().enumerate().take(modes) {
-                *g += ax * mk * (p[0][i][l] + f * (p[1][i][l] + f * p[2][i][l]));
+        for i in 0..modes {
+            for l in i..modes {
+                out[i][l] += ax * mk * (p[0][i][l] + f * (p[1][i][l] + f * p[2][i][l]));
             }
+        }
+    }
+    for i in 0..modes {
+        for l in 0..i {
+            out[i][l] = out[l][i];
         }
     }
     out
