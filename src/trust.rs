@@ -392,12 +392,12 @@ impl Deformation {
         let r = 0.5 * vehicle.diameter_m;
         let mut d = Deformation::default();
         for x in &flight.samples {
-            let (sa, sb, f) = vehicle.snapshot_pair(x.time_s);
+            let at = vehicle.at(x.time_s);
             for j in 0..vehicle.grid.len() {
+                let seg = at.segment(j);
                 let mut u1 = 0.0;
                 for i in 0..flight.modes {
-                    let sl = (1.0 - f) * sa.slope_mid[i][j] + f * sb.slope_mid[i][j];
-                    u1 += sl * x.modal_m[i];
+                    u1 += seg.slope[i] * x.modal_m[i];
                 }
                 if u1.abs() > d.slope_max.1 {
                     d.slope_max = (x.time_s, u1.abs());
@@ -407,7 +407,7 @@ impl Deformation {
                 }
             }
             for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
-                let ei = (1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e];
+                let ei = at.of(|s| s.ei_edge[e]);
                 if !(ei > 0.0) {
                     continue;
                 }
@@ -494,9 +494,7 @@ fn oscillating_coordinates(
         let f: Vec<f64> = s
             .iter()
             .map(|x| {
-                let (sa, sb, w) = vehicle.snapshot_pair(x.time_s);
-                let per = (1.0 - w) * sa.slosh[k].frequency_squared_per_accel
-                    + w * sb.slosh[k].frequency_squared_per_accel;
+                let per = vehicle.at(x.time_s).slosh_fsq[k];
                 let ax = (x.thrust_n - x.drag_n) / x.mass_kg.max(1.0);
                 (per * ax).max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
             })

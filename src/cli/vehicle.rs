@@ -110,11 +110,11 @@ fn print_pitch_program(v: &Vehicle, json: bool) {
     );
 }
 
-/// The free-free mode shapes at the stations at time `t`.
+/// The free-free mode shapes at the stations at time `t`, as the flight sees them: the
+/// snapshots' modes interpolated to `t` ([`Vehicle::at`]; no eigenproblem is solved).
 fn print_modes(v: &Vehicle, t: f64, a: &VehicleArgs) -> Result<()> {
-    // one eigenproblem: the modes of the beam at t give the shapes, frequencies and masses
-    let modes = lvwind::vehicle::structure::free_free_modes(&v.beam(t), v.modal_damping.len())
-        .map_err(|e| Error::Run(e.to_string()))?;
+    let at = v.at(t);
+    let modes = ModesAt(at);
     let hz = |i: usize| modes.frequency_rad_s(i) / (2.0 * std::f64::consts::PI);
     if a.json {
         let st: Vec<_> = v
@@ -151,4 +151,25 @@ fn print_modes(v: &Vehicle, t: f64, a: &VehicleArgs) -> Result<()> {
         println!();
     }
     Ok(())
+}
+
+/// The modes of a [`lvwind::vehicle::at::VehicleAt`] under the names the listing uses.
+struct ModesAt<'v>(lvwind::vehicle::at::VehicleAt<'v>);
+
+impl ModesAt<'_> {
+    fn len(&self) -> usize {
+        self.0.modes
+    }
+    fn frequency_rad_s(&self, i: usize) -> f64 {
+        self.0.omega[i]
+    }
+    fn generalized_mass(&self, i: usize) -> f64 {
+        self.0.gen_mass[i]
+    }
+    fn shape(&self, i: usize, s: f64) -> f64 {
+        self.0.shape(i, s)
+    }
+    fn slope(&self, i: usize, s: f64) -> f64 {
+        self.0.slope(i, s)
+    }
 }

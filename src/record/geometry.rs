@@ -1,14 +1,14 @@
 //! Geometry of the vehicle view: mode shapes at the grid edges, the outline, colours
 //! and scale marks.
 
-use crate::vehicle::structure::{free_free_modes, StructureError};
+use crate::vehicle::at::lerp;
+use crate::vehicle::structure::StructureError;
 use crate::vehicle::Vehicle;
 use rerun::Color;
 
-/// The mode shapes phi_i at the grid edges of every snapshot of a vehicle, recomputed once
-/// from the snapshot's beam with [`free_free_modes`] (the snapshots keep them at the segment
-/// midpoints only), and interpolated in time exactly as the flight interpolates the
-/// snapshots ([`Vehicle::snapshot_pair`]).
+/// The mode shapes phi_i at the grid edges of every snapshot of a vehicle, read once from
+/// the snapshots' own beam solutions, and interpolated in time exactly as the flight
+/// interpolates the snapshots ([`Vehicle::at`]).
 #[derive(Debug, Clone)]
 pub struct EdgeShapes {
     /// phi_i(s_j) per snapshot, indexed `[snapshot][mode][edge]`.
@@ -16,11 +16,12 @@ pub struct EdgeShapes {
 }
 
 impl EdgeShapes {
-    /// Computes the shapes of `vehicle`'s snapshots at its grid edges.
+    /// The shapes of `vehicle`'s snapshots at its grid edges (no eigenproblem is solved:
+    /// the error type stays for the callers' sake).
     pub fn compute(vehicle: &Vehicle) -> Result<EdgeShapes, StructureError> {
         let mut shapes = Vec::with_capacity(vehicle.snapshots.len());
         for snap in &vehicle.snapshots {
-            let modes = free_free_modes(&vehicle.beam(snap.time_s), snap.modes)?;
+            let modes = &snap.beam_modes;
             shapes.push(
                 (0..snap.modes)
                     .map(|i| {
@@ -54,7 +55,7 @@ impl EdgeShapes {
             .map(|(pa, pb)| {
                 pa.iter()
                     .zip(pb)
-                    .map(|(x, y)| (1.0 - f) * x + f * y)
+                    .map(|(x, y)| lerp(*x, *y, f))
                     .collect()
             })
             .collect()
@@ -74,14 +75,13 @@ impl EdgeShapes {
     }
 }
 
-/// Snapshot values interpolated at `t` the way the flight does: (1 - f) a + f b.
+/// Snapshot values interpolated at `t` the way the flight does ([`Vehicle::at`]).
 pub(super) fn lerp_snap(
     vehicle: &Vehicle,
     t: f64,
     f: impl Fn(&crate::vehicle::mass::Snapshot) -> f64,
 ) -> f64 {
-    let (a, b, w) = vehicle.snapshot_pair(t);
-    (1.0 - w) * f(a) + w * f(b)
+    vehicle.at(t).of(f)
 }
 
 /// Outline radius at station `s` (m): the cylinder, then the cone to the tip.
@@ -149,7 +149,7 @@ pub(super) fn interpolate_edges(values: &[f64], stations: &[(f64, usize, f64)]) 
             if f == 0.0 {
                 values[j]
             } else {
-                (1.0 - f) * values[j] + f * values[j + 1]
+                lerp(values[j], values[j + 1], f)
             }
         })
         .collect()
