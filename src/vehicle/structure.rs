@@ -315,11 +315,301 @@ pub struct FreeFreeModes {
     vectors: Vec<DVector<f64>>,
 }
 
+/// The lowest `p` eigenpairs of `K phi = lambda M phi` (ascending, M-normalised vectors)
+/// and the largest eigenvalue (rad^2/s^2), which sets the solver's round-off level.
+struct Eigenpairs {
+    values: Vec<f64>,
+    vectors: Vec<DVector<f64>>,
+    largest: f64,
+}
+
+/// Half-bandwidth of the assembled matrices: an element couples the 4 DOF of its 2 nodes.
+const BAND: usize = 3;
+/// Most subspace iterations before the dense solver takes over.
+const MAX_SUBSPACE_ITERATIONS: usize = 200;
+/// Convergence of a subspace iteration: the relative change of each elastic Ritz vector in
+/// one iteration. The vectors settle at a round-off floor near 1e-11 (the shifted matrix
+/// has a condition number near omega_max^2 / sigma); a change below this tolerance leaves
+/// an error of about the change times the convergence ratio, at most 0.1 here.
+const SUBSPACE_TOL: f64 = 1e-10;
+/// The largest change per iteration accepted as a round-off floor: a finer mesh has a larger
+/// omega_max^2 / sigma and a higher floor (about 1e-8 at 300 elements); the iteration stops
+/// there once the change no longer halves.
+const SUBSPACE_FLOOR: f64 = 1e-6;
+/// Power iterations for the largest eigenvalue (a round-off scale, needed to a few %).
+const POWER_ITERATIONS: usize = 40;
+
+/// The Cholesky factor `L` of a symmetric positive-definite band matrix (half-bandwidth
+/// [`BAND`]), row `i` holding `L[i][i - BAND ..= i]` (zero before the first column).
+struct BandCholesky {
+    rows: Vec<[f64; BAND + 1]>,
+}
+
+impl BandCholesky {
+    /// Factors `a`; `None` if `a` is not positive definite.
+    fn new(a: &BandMatrix) -> Option<BandCholesky> {
+        let n = a.rows.len();
+        let mut rows = vec![[0.0; BAND + 1]; n];
+        for i in 0..n {
+            for d in 0..=BAND {
+                // column j = i - BAND + d
+                let Some(j) = (i + d).checked_sub(BAND) else {
+                    continue;
+                };
+                let mut s = a.rows[i][d];
+                // sum over k < j of L[i][k] L[j][k], both within the band
+                for e in 0..d {
+                    let k = i + e - BAND;
+                    if k + BAND >= j {
+                        s -= rows[i][e] * rows[j][k + BAND - j];
+                    }
+                }
+                rows[i][d] = if d == BAND {
+                    if !(s > 0.0) {
+                        return None;
+                    }
+                    s.sqrt()
+                } else {
+                    s / rows[j][BAND]
+                };
+            }
+        }
+        Some(BandCholesky { rows })
+    }
+
+    /// Overwrites each column `b` of `x` with `A^-1 b` (`A = L L^T`).
+    fn solve_in_place(&self, x: &mut DMatrix<f64>) {
+        let n = self.rows.len();
+        for col in x.as_mut_slice().chunks_exact_mut(n) {
+            for i in 0..n {
+                let r = &self.rows[i];
+                let mut s = col[i];
+                for d in 0..BAND {
+                    if i + d >= BAND {
+                        s -= r[d] * col[i + d - BAND];
+                    }
+                }
+                col[i] = s / r[BAND];
+            }
+            for i in (0..n).rev() {
+                let mut s = col[i];
+                for d in 1..=BAND.min(n - 1 - i) {
+                    s -= self.rows[i + d][BAND - d] * col[i + d];
+                }
+                col[i] = s / self.rows[i][BAND];
+            }
+        }
+    }
+}
+
+/// A symmetric band matrix (half-bandwidth [`BAND`]), row `i` holding
+/// `a[i][i - BAND ..= i + BAND]` (zero outside the matrix).
+struct BandMatrix {
+    rows: Vec<[f64; 2 * BAND + 1]>,
+}
+
+impl BandMatrix {
+    /// The band of `a`.
+    fn new(a: &DMatrix<f64>) -> BandMatrix {
+        let n = a.nrows();
+        let rows = (0..n)
+            .map(|i| {
+                std::array::from_fn(|d| {
+                    let j = (i + d).wrapping_sub(BAND);
+                    if j < n {
+                        a[(i, j)]
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        BandMatrix { rows }
+    }
+
+    /// `a + f b`.
+    fn plus(&self, f: f64, b: &BandMatrix) -> BandMatrix {
+        let rows = self.rows.iter().zip(&b.rows);
+        BandMatrix {
+            rows: rows
+                .map(|(x, y)| std::array::from_fn(|d| x[d] + f * y[d]))
+                .collect(),
+        }
+    }
+
+    /// `y = a x` for one vector.
+    fn mul_into(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.rows.len();
+        for i in 0..n {
+            let r = &self.rows[i];
+            let mut s = 0.0;
+            for d in 0..=2 * BAND {
+                let j = (i + d).wrapping_sub(BAND);
+                if j < n {
+                    s += r[d] * x[j];
+                }
+            }
+            y[i] = s;
+        }
+    }
+
+    /// `a x`, column by column.
+    fn mul(&self, x: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = self.rows.len();
+        let mut y = DMatrix::zeros(n, x.ncols());
+        for (xc, yc) in x
+            .as_slice()
+            .chunks_exact(n)
+            .zip(y.as_mut_slice().chunks_exact_mut(n))
+        {
+            self.mul_into(xc, yc);
+        }
+        y
+    }
+
+    /// `a x` for one vector.
+    fn mul_vector(&self, x: &DVector<f64>) -> DVector<f64> {
+        let mut y = DVector::zeros(x.len());
+        self.mul_into(x.as_slice(), y.as_mut_slice());
+        y
+    }
+}
+
+/// The reference solver: Cholesky `M = L L^T` and the dense symmetric eigenproblem of
+/// `L^-1 K L^-T` (all `2 n_nodes` eigenpairs, of which the lowest `p` are kept).
+fn dense_eigenpairs(
+    k: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+    p: usize,
+) -> Result<Eigenpairs, StructureError> {
+    let not_pd = || StructureError::MassNotPositiveDefinite;
+    let chol = m.clone().cholesky().ok_or_else(not_pd)?;
+    let l = chol.l();
+    let y = l.solve_lower_triangular(k).ok_or_else(not_pd)?; // L^-1 K
+    let c = l
+        .solve_lower_triangular(&y.transpose())
+        .ok_or_else(not_pd)?; // L^-1 K L^-T
+    let eig = SymmetricEigen::new((&c + c.transpose()) * 0.5);
+    let mut order: Vec<usize> = (0..m.nrows()).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let vectors = order[..p]
+        .iter()
+        .map(|&col| l.tr_solve_lower_triangular(&eig.eigenvectors.column(col).into_owned()))
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(not_pd)?; // L^-T z
+    Ok(Eigenpairs {
+        values: order[..p].iter().map(|&j| eig.eigenvalues[j]).collect(),
+        vectors,
+        largest: eig.eigenvalues[*order.last().expect("ndof > 0")],
+    })
+}
+
+/// The largest eigenvalue of `K phi = lambda M phi` by power iteration on `M^-1 K` (the
+/// Rayleigh quotient, from below); `None` if `M` is not positive definite.
+fn largest_eigenvalue(kb: &BandMatrix, mb: &BandMatrix) -> Option<f64> {
+    let mc = BandCholesky::new(mb)?;
+    let n = kb.rows.len();
+    let mut x = DMatrix::from_fn(n, 1, |i, _| if (i / 2) % 2 == 0 { 1.0 } else { -1.0 });
+    let mut lambda = 0.0;
+    for _ in 0..POWER_ITERATIONS {
+        let mut y = kb.mul(&x);
+        lambda = x.dot(&y) / x.dot(&mb.mul(&x));
+        mc.solve_in_place(&mut y);
+        let norm = y.norm();
+        x = y / norm;
+    }
+    Some(lambda)
+}
+
+/// Smooth start vectors at the nodes `node_s`: rigid translation and rotation, then
+/// `cos(j pi s / L)` (deflection and slope) for j = 2, 3, ...
+fn start_vectors(node_s: &[f64], q: usize) -> DMatrix<f64> {
+    let len = node_s[node_s.len() - 1];
+    DMatrix::from_fn(2 * node_s.len(), q, |i, c| {
+        let (s, slope) = (node_s[i / 2], i % 2 == 1);
+        match (c, slope) {
+            (0, false) => 1.0,
+            (0, true) => 0.0,
+            (1, false) => s,
+            (1, true) => 1.0,
+            _ => {
+                let w = c as f64 * std::f64::consts::PI / len;
+                if slope {
+                    -w * (w * s).sin()
+                } else {
+                    (w * s).cos()
+                }
+            }
+        }
+    })
+}
+
+/// The lowest `p` eigenpairs by subspace iteration with shift-invert on the band matrices
+/// (Bathe): `q = min(2p, p + 8)` vectors, `Y = (K + sigma M)^-1 M X`, then Rayleigh-Ritz on
+/// `Y^T K Y` and `Y^T M Y`, until every elastic Ritz vector moves by less than
+/// [`SUBSPACE_TOL`] (relative) or settles on its round-off floor. `None` when the problem is too small for it to pay, or it
+/// does not converge (then the dense solver answers).
+fn subspace_eigenpairs(
+    k: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+    node_s: &[f64],
+    p: usize,
+) -> Option<Eigenpairs> {
+    let n = k.nrows();
+    let q = (2 * p).min(p + 8);
+    if 3 * q > n {
+        return None;
+    }
+    let (kb, mb) = (BandMatrix::new(k), BandMatrix::new(m));
+    let mut x = start_vectors(node_s, q);
+    // shift: a tenth of the Rayleigh quotient of the smoothest non-rigid start vector
+    let x2 = x.columns(2, 1).into_owned();
+    let sigma = 0.1 * x2.dot(&kb.mul(&x2)) / x2.dot(&mb.mul(&x2));
+    let shifted = BandCholesky::new(&kb.plus(sigma, &mb))?;
+    let mut previous: Option<DMatrix<f64>> = None;
+    let mut last_change = f64::INFINITY;
+    for _ in 0..MAX_SUBSPACE_ITERATIONS {
+        let mut y = mb.mul(&x);
+        shifted.solve_in_place(&mut y);
+        let kr = y.transpose() * kb.mul(&y);
+        let mr = y.transpose() * mb.mul(&y);
+        let l = mr.cholesky()?.l();
+        let c = l.solve_lower_triangular(&l.solve_lower_triangular(&kr)?.transpose())?;
+        let eig = SymmetricEigen::new((&c + c.transpose()) * 0.5);
+        let mut order: Vec<usize> = (0..q).collect();
+        order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+        let z = l.tr_solve_lower_triangular(&eig.eigenvectors.select_columns(&order))?;
+        x = y * z;
+        let values: Vec<f64> = order.iter().map(|&j| eig.eigenvalues[j]).collect();
+        let change = previous.as_ref().map_or(f64::INFINITY, |old| {
+            (2..p)
+                .map(|j| {
+                    let (a, b) = (x.column(j), old.column(j));
+                    (a - b).norm().min((a + b).norm()) / a.norm()
+                })
+                .fold(0.0, f64::max)
+        });
+        // converged, or settled on the round-off floor (no longer halving)
+        if change < SUBSPACE_TOL || (change < SUBSPACE_FLOOR && change > 0.5 * last_change) {
+            return Some(Eigenpairs {
+                values: values[..p].to_vec(),
+                vectors: (0..p).map(|j| x.column(j).into_owned()).collect(),
+                largest: largest_eigenvalue(&kb, &mb)?,
+            });
+        }
+        previous = Some(x.clone());
+        last_change = change;
+    }
+    None
+}
+
 /// Computes the `n_modes` lowest elastic free-free modes of `beam`.
 ///
-/// Solves `K phi = omega^2 M phi` via Cholesky `M = L L^T` and the symmetric eigenproblem
-/// of `L^-1 K L^-T`; drops the two rigid-body modes after checking that both have
-/// `|omega^2| <= max(1e-6 omega_1^2, 16 eps omega_max^2)` (the latter is the solver's
+/// Solves `K phi = omega^2 M phi` for the lowest `n_modes + 2` eigenpairs by subspace
+/// iteration with shift-invert on the band matrices (the dense symmetric eigenproblem of
+/// `L^-1 K L^-T`, `M = L L^T`, answers for beams too small for it, or if it did not
+/// converge); drops the two rigid-body modes after checking that both have
+/// `|omega^2| <= max(1e-6 omega_1^2, 16 eps omega_max^2)` (the latter is the dense solver's
 /// round-off, which dominates beyond a few hundred elements) and that
 /// `omega_1^2 >= 100 max(...)`; otherwise [`StructureError::RigidModesNotSeparated`].
 pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, StructureError> {
@@ -332,21 +622,42 @@ pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, Str
             available: ndof - 2,
         });
     }
-    let chol = m
-        .clone()
-        .cholesky()
-        .ok_or(StructureError::MassNotPositiveDefinite)?;
-    let l = chol.l();
-    let not_pd = || StructureError::MassNotPositiveDefinite;
-    let y = l.solve_lower_triangular(&k).ok_or_else(not_pd)?; // L^-1 K
-    let c = l
-        .solve_lower_triangular(&y.transpose())
-        .ok_or_else(not_pd)?; // L^-1 K L^-T
-    let eig = SymmetricEigen::new((&c + c.transpose()) * 0.5);
-    let mut order: Vec<usize> = (0..ndof).collect();
-    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-    let lambda = |j: usize| eig.eigenvalues[order[j]];
-    let first_elastic = lambda(2);
+    let eig = match subspace_eigenpairs(&k, &m, &beam.node_s, n_modes + 2) {
+        Some(e) => e,
+        None => dense_eigenpairs(&k, &m, n_modes + 2)?,
+    };
+    modes_from_eigenpairs(beam, &m, eig)
+}
+
+/// [`free_free_modes`] by the dense reference solver alone: the oracle of the tests.
+#[cfg(test)]
+pub(crate) fn free_free_modes_dense(
+    beam: &Beam,
+    n_modes: usize,
+) -> Result<FreeFreeModes, StructureError> {
+    beam.validate()?;
+    let (k, m) = assemble(beam);
+    let eig = dense_eigenpairs(&k, &m, n_modes + 2)?;
+    modes_from_eigenpairs(beam, &m, eig)
+}
+
+/// The Rayleigh quotients `phi^T K phi / phi^T M phi` (rad^2/s^2) of the mode vectors of
+/// `modes` on `beam`'s matrices: each eigenvalue to the square of its vector's error.
+#[cfg(test)]
+pub(crate) fn rayleigh_quotients(beam: &Beam, modes: &FreeFreeModes) -> Vec<f64> {
+    let (k, m) = assemble(beam);
+    let quotient = |v: &DVector<f64>| v.dot(&(&k * v)) / v.dot(&(&m * v));
+    modes.vectors.iter().map(quotient).collect()
+}
+
+/// Checks the rigid-body eigenvalues, purges round-off rigid content from the elastic
+/// vectors and normalises each to a unit nose deflection.
+fn modes_from_eigenpairs(
+    beam: &Beam,
+    m: &DMatrix<f64>,
+    eig: Eigenpairs,
+) -> Result<FreeFreeModes, StructureError> {
+    let first_elastic = eig.values[2];
     if first_elastic.is_nan() || first_elastic <= 0.0 {
         return Err(StructureError::NoPositiveElasticFrequency {
             omega_sq: first_elastic,
@@ -354,9 +665,9 @@ pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, Str
     }
     // Rigid eigenvalues must vanish relative to omega_1^2 or to the solver's round-off, and
     // omega_1^2 must stand well above that round-off.
-    let noise = 16.0 * f64::EPSILON * lambda(ndof - 1);
+    let noise = 16.0 * f64::EPSILON * eig.largest;
     let tol = (RIGID_TOL * first_elastic).max(noise);
-    let rigid = [lambda(0), lambda(1)];
+    let rigid = [eig.values[0], eig.values[1]];
     if rigid.iter().any(|r| r.abs() > tol) || first_elastic < 100.0 * tol {
         return Err(StructureError::RigidModesNotSeparated {
             rigid,
@@ -365,24 +676,24 @@ pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, Str
         });
     }
     // M-orthonormal rigid basis (Gram-Schmidt), to purge round-off rigid content.
-    let m_norm = |v: &DVector<f64>| v.dot(&(&m * v)).sqrt();
+    let mb = BandMatrix::new(m);
+    let m_norm = |v: &DVector<f64>| v.dot(&mb.mul_vector(v)).sqrt();
     let [t, r] = rigid_vectors(&beam.node_s, 0.0);
     let e1 = &t / m_norm(&t);
-    let r = &r - &e1 * e1.dot(&(&m * &r));
+    let r = &r - &e1 * e1.dot(&mb.mul_vector(&r));
     let e2 = &r / m_norm(&r);
 
     let n_nodes = beam.node_s.len();
+    let n_modes = eig.values.len() - 2;
     let mut modes = FreeFreeModes {
         node_s: beam.node_s.clone(),
         omega: Vec::with_capacity(n_modes),
         generalized_mass: Vec::with_capacity(n_modes),
         vectors: Vec::with_capacity(n_modes),
     };
-    for &col in &order[2..2 + n_modes] {
-        let z = eig.eigenvectors.column(col).into_owned();
-        let mut phi = l.tr_solve_lower_triangular(&z).ok_or_else(not_pd)?; // L^-T z
+    for (mut phi, &lambda) in eig.vectors.into_iter().zip(&eig.values).skip(2) {
         for e in [&e1, &e2] {
-            let proj = e.dot(&(&m * &phi));
+            let proj = e.dot(&mb.mul_vector(&phi));
             phi.axpy(-proj, e, 1.0);
         }
         let tip = phi[2 * (n_nodes - 1)];
@@ -396,8 +707,8 @@ pub fn free_free_modes(beam: &Beam, n_modes: usize) -> Result<FreeFreeModes, Str
             peak
         };
         phi /= scale;
-        modes.generalized_mass.push(phi.dot(&(&m * &phi)));
-        modes.omega.push(eig.eigenvalues[col].sqrt());
+        modes.generalized_mass.push(phi.dot(&mb.mul_vector(&phi)));
+        modes.omega.push(lambda.sqrt());
         modes.vectors.push(phi);
     }
     Ok(modes)

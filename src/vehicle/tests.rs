@@ -657,3 +657,117 @@ fn aerodynamic_influence_coefficients_are_the_direct_sums() {
     assert!(rel(cyl[1], c0 / 2.0) < 1e-12);
     assert!(rel(cyl[2], c0 * c0 / 3.0 - h * h / 12.0) < 1e-12);
 }
+
+/// Largest relative differences of two mode sets: (frequencies, generalized masses and
+/// the nodal vectors relative to each vector's largest entry).
+fn modes_difference(a: &FreeFreeModes, b: &FreeFreeModes) -> (f64, f64) {
+    assert_eq!(a.len(), b.len());
+    let (mut freq, mut rest) = (0.0_f64, 0.0_f64);
+    for i in 0..a.len() {
+        freq = freq.max(rel(a.frequency_rad_s(i), b.frequency_rad_s(i)));
+        rest = rest.max(rel(a.generalized_mass(i), b.generalized_mass(i)));
+        let (u, w) = (a.nodal_vector(i), b.nodal_vector(i));
+        let scale = w.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (x, y) in u.iter().zip(w) {
+            rest = rest.max((x - y).abs() / scale);
+        }
+    }
+    (freq, rest)
+}
+
+/// Compares the band solver with the dense one on `beam`: (frequencies against the dense
+/// vectors' Rayleigh quotients, frequencies against the dense eigenvalues, the rest).
+fn compare_solvers(beam: &Beam, n: usize) -> [f64; 3] {
+    let fast = structure::free_free_modes(beam, n).unwrap();
+    let dense = structure::free_free_modes_dense(beam, n).unwrap();
+    let rq = structure::rayleigh_quotients(beam, &dense);
+    let to_rq = (0..n)
+        .map(|i| rel(fast.frequency_rad_s(i), rq[i].sqrt()))
+        .fold(0.0, f64::max);
+    let (freq, rest) = modes_difference(&fast, &dense);
+    [to_rq, freq, rest]
+}
+
+#[test]
+fn the_band_solver_agrees_with_the_dense_eigenproblem_at_every_snapshot() {
+    // The subspace iteration on the band matrices against the full dense symmetric
+    // eigen-solve of the same K and M, for every snapshot of the booster (also with its
+    // largest allowed number of modes and elements) and for the tiny vehicle. The dense
+    // eigenvalues carry a round-off of about eps omega_max^2 / omega_i^2 (some 1e-9 here):
+    // the frequencies agree far better with the Rayleigh quotients of the dense vectors.
+    let booster = Vehicle::default_booster();
+    let mut fine = booster.clone();
+    fine.elements = 300;
+    fine.grid = super::mass::Grid::new(fine.length_m, 300, &fine.aero);
+    let mut cases: Vec<(&Vehicle, f64, usize)> = Vec::new();
+    let tiny = tiny();
+    for (v, n) in [(&booster, 3), (&booster, 5), (&tiny, 2)] {
+        cases.extend(v.snapshots.iter().map(|s| (v, s.time_s, n)));
+    }
+    cases.extend([0.0, 80.0, fine.burn_time_s].map(|t| (&fine, t, 5)));
+    let (mut worst, mut fine_worst) = ([0.0_f64; 3], [0.0_f64; 3]);
+    for (v, t, n) in cases {
+        let d = compare_solvers(&v.beam(t), n);
+        let e = v.elements;
+        // the dense round-off grows as omega_max^2: some 1e-6 at 300 elements
+        let dense_tol = if e == 300 { 1e-5 } else { 1e-8 };
+        assert!(
+            d[0] < 1e-8,
+            "{e} elements, t = {t} s, {n} modes: {:.2e}",
+            d[0]
+        );
+        assert!(
+            d[1] < dense_tol && d[2] < dense_tol,
+            "{e} elements, t = {t} s, {n} modes: {d:?}"
+        );
+        if e == 300 {
+            fine_worst = std::array::from_fn(|k| fine_worst[k].max(d[k]));
+        } else {
+            worst = std::array::from_fn(|k| worst[k].max(d[k]));
+        }
+    }
+    for (what, w) in [
+        ("the vehicles' own meshes", worst),
+        ("300 elements", fine_worst),
+    ] {
+        println!(
+            "band vs dense solver, {what}: largest relative differences: frequencies {:.2e} (to \
+             the dense vectors' Rayleigh quotients {:.2e}), generalized masses and shapes {:.2e}",
+            w[1], w[0], w[2]
+        );
+    }
+}
+#[test]
+#[ignore = "a timing, run by hand: cargo test --release --lib preparation_timing -- --ignored --nocapture"]
+fn preparation_timing() {
+    let runs = 20;
+    let t0 = std::time::Instant::now();
+    for _ in 0..runs {
+        std::hint::black_box(Vehicle::default_booster());
+    }
+    let whole = t0.elapsed().as_secs_f64() / runs as f64;
+    let v = Vehicle::default_booster();
+    let t0 = std::time::Instant::now();
+    for _ in 0..runs {
+        for s in &v.snapshots {
+            let beam = v.beam(s.time_s);
+            std::hint::black_box(structure::free_free_modes(&beam, 3).unwrap());
+        }
+    }
+    let band = t0.elapsed().as_secs_f64() / runs as f64;
+    let t0 = std::time::Instant::now();
+    for _ in 0..runs {
+        for s in &v.snapshots {
+            let beam = v.beam(s.time_s);
+            std::hint::black_box(structure::free_free_modes_dense(&beam, 3).unwrap());
+        }
+    }
+    let dense = t0.elapsed().as_secs_f64() / runs as f64;
+    println!(
+        "default_booster(): {:.2} ms; the {} eigenproblems: band {:.2} ms, dense {:.2} ms",
+        1e3 * whole,
+        v.snapshots.len(),
+        1e3 * band,
+        1e3 * dense
+    );
+}
