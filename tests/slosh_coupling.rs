@@ -53,11 +53,8 @@ fn a_frozen_slosh_mass_rides_with_the_structure() {
     let snap = &v.snapshots[0];
     let mut beam = v.beam(0.0);
     for s in &snap.slosh {
-        beam.point_masses.push(PointMass {
-            s: s.station_m,
-            mass: s.mass_kg,
-            rotary_inertia: 0.0,
-        });
+        beam.point_masses
+            .push(PointMass::new(s.station_m, s.mass_kg, 0.0));
     }
     let with_liquid = free_free_modes(&beam, 3).unwrap();
     let f_oracle = with_liquid.frequency_rad_s(0) / (2.0 * std::f64::consts::PI);

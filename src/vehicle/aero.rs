@@ -9,6 +9,7 @@
 //! table's end (held beyond).
 
 use super::definition::AerodynamicsDef;
+use super::definition::Range;
 use super::{verr, VehicleError};
 use crate::table::Table;
 
@@ -68,7 +69,8 @@ impl Aerodynamics {
             ("axial_force_coefficient", &a.axial_force_coefficient, 5.0),
         ] {
             for (i, &v) in vals.iter().enumerate() {
-                super::check_range(path, &format!("aerodynamics.{key}[{i}]"), v, 0.0, hi, "")?;
+                let k = format!("aerodynamics.{key}[{i}]");
+                Range::within(&k, 0.0, hi, "").check(path, v)?;
             }
         }
         if cone <= 0.0 && a.cone_normal_force_slope_per_rad.iter().any(|&c| c > 0.0) {

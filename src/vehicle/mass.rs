@@ -11,7 +11,7 @@
 
 use super::aero::Aerodynamics;
 use super::slosh::{cylinder_analog, SloshAnalog};
-use super::structure::{self, Beam, PointMass as BeamPoint};
+use super::structure::{self, Beam};
 use super::{Vehicle, MAX_MODES};
 
 /// The segments (beam elements) along the body: uniform, from the gimbal to the nose.
@@ -178,15 +178,7 @@ impl Vehicle {
             node_s: g.edges.clone(),
             mass_per_length: self.beam_mass_per_length(t),
             ei,
-            point_masses: self
-                .point_masses
-                .iter()
-                .map(|p| BeamPoint {
-                    s: p.station_m,
-                    mass: p.mass_kg,
-                    rotary_inertia: p.pitch_inertia_kg_m2,
-                })
-                .collect(),
+            point_masses: self.point_masses.clone(),
         }
     }
 }

@@ -13,12 +13,12 @@ pub mod mass;
 pub mod slosh;
 pub mod structure;
 
-use crate::atmosphere;
 use crate::table::Table;
 use crate::units::G0;
 use definition::{PropellantRole, VehicleFile};
 use std::fmt;
 use std::path::Path;
+pub use structure::PointMass;
 
 /// Most bending modes a vehicle may keep.
 pub const MAX_MODES: usize = 5;
@@ -46,19 +46,6 @@ impl fmt::Display for VehicleError {
 }
 
 impl std::error::Error for VehicleError {}
-
-/// A point mass, SI.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PointMass {
-    /// What it is.
-    pub name: String,
-    /// Station s (m).
-    pub station_m: f64,
-    /// Mass (kg).
-    pub mass_kg: f64,
-    /// Own pitch inertia about its centre (kg m^2).
-    pub pitch_inertia_kg_m2: f64,
-}
 
 /// A propellant tank, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -209,46 +196,6 @@ fn verr(path: &str, key: impl Into<String>, message: impl Into<String>) -> Vehic
     }
 }
 
-/// Checks that `v` is finite and within [lo, hi] (inclusive), naming `key`.
-fn check_range(
-    path: &str,
-    key: &str,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    unit: &str,
-) -> Result<(), VehicleError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(verr(
-            path,
-            key,
-            format!("{v} is outside the allowed range {lo} to {hi} {unit}"),
-        ))
-    }
-}
-
-/// Checks that `v` is finite and > lo (and <= hi), naming `key`.
-fn check_above(
-    path: &str,
-    key: &str,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    unit: &str,
-) -> Result<(), VehicleError> {
-    if v.is_finite() && v > lo && v <= hi {
-        Ok(())
-    } else {
-        Err(verr(
-            path,
-            key,
-            format!("{v} must be greater than {lo} and at most {hi} {unit}"),
-        ))
-    }
-}
-
 fn table(path: &str, xkey: &str, x: &[f64], ykey: &str, y: &[f64]) -> Result<Table, VehicleError> {
     if x.len() < 2 {
         return Err(verr(
@@ -317,521 +264,62 @@ impl Vehicle {
                 .unwrap_or_else(|| "file".into());
             verr(path, line, e.message().replace('\n', " "))
         })?;
-        let mut v = Vehicle::from_definition(&def, path)?;
-        v.prepare(path)?;
-        Ok(v)
+        Vehicle::from_definition(&def, path)
     }
 
-    /// Validates a parsed definition and converts it to SI (without the flight preparation).
+    /// Validates a parsed definition section by section, converts it to SI and prepares it
+    /// for flight (the snapshots and, for a generated program, the pitch program).
     pub fn from_definition(d: &VehicleFile, path: &str) -> Result<Vehicle, VehicleError> {
         let g = &d.geometry;
-        check_above(path, "geometry.length_m", g.length_m, 0.0, 500.0, "m")?;
-        check_above(
+        let cx = g.validate(path)?;
+        let structure = d.structure.convert(&cx)?;
+        let point_masses = (d.point_masses.iter().enumerate())
+            .map(|(i, p)| p.convert(i, &cx))
+            .collect::<Result<Vec<_>, _>>()?;
+        let propulsion = d.propulsion.convert(&cx)?;
+        let (tanks, burn_time) = definition::convert_tanks(&d.tanks, &propulsion, &cx)?;
+        let len = cx.length_m;
+        let aero = aero::Aerodynamics::new(
             path,
-            "geometry.diameter_m",
+            &d.aerodynamics,
+            len,
             g.diameter_m,
-            0.0,
-            0.5 * g.length_m,
-            "m (half the length)",
-        )?;
-        check_range(
-            path,
-            "geometry.nose_cone_length_m",
             g.nose_cone_length_m,
-            0.0,
-            0.9 * g.length_m,
-            "m (0.9 of the length)",
         )?;
-        let len = g.length_m;
-
-        let s = &d.structure;
-        let ms = table(
-            path,
-            "structure.station_m",
-            &s.station_m,
-            "structure.mass_per_length_kg_m",
-            &s.mass_per_length_kg_m,
-        )?;
-        let ei = table(
-            path,
-            "structure.station_m",
-            &s.station_m,
-            "structure.bending_stiffness_n_m2",
-            &s.bending_stiffness_n_m2,
-        )?;
-        if s.station_m[0] != 0.0 {
-            return Err(verr(
-                path,
-                "structure.station_m[0]",
-                format!("{} must be 0 (the gimbal)", s.station_m[0]),
-            ));
-        }
-        let last = *s.station_m.last().unwrap();
-        if (last - len).abs() > 1e-9 * len {
-            return Err(verr(
-                path,
-                format!("structure.station_m[{}]", s.station_m.len() - 1),
-                format!("{last} must equal geometry.length_m = {len}"),
-            ));
-        }
-        for (i, &m) in s.mass_per_length_kg_m.iter().enumerate() {
-            check_above(
-                path,
-                &format!("structure.mass_per_length_kg_m[{i}]"),
-                m,
-                0.0,
-                1e6,
-                "kg/m",
-            )?;
-        }
-        for (i, &e) in s.bending_stiffness_n_m2.iter().enumerate() {
-            check_above(
-                path,
-                &format!("structure.bending_stiffness_n_m2[{i}]"),
-                e,
-                0.0,
-                1e15,
-                "N m^2",
-            )?;
-        }
-        if !(1..=MAX_MODES).contains(&s.modes) {
-            return Err(verr(
-                path,
-                "structure.modes",
-                format!("{} is outside the allowed range 1 to {MAX_MODES}", s.modes),
-            ));
-        }
-        if s.damping_ratio.len() != s.modes {
-            return Err(verr(
-                path,
-                "structure.damping_ratio",
-                format!(
-                    "has {} entries; give one per mode ({})",
-                    s.damping_ratio.len(),
-                    s.modes
-                ),
-            ));
-        }
-        for (i, &z) in s.damping_ratio.iter().enumerate() {
-            check_range(
-                path,
-                &format!("structure.damping_ratio[{i}]"),
-                z,
-                0.0,
-                0.5,
-                "",
-            )?;
-        }
-        if !(40..=300).contains(&s.elements) {
-            return Err(verr(
-                path,
-                "structure.elements",
-                format!("{} is outside the allowed range 40 to 300", s.elements),
-            ));
-        }
-        check_range(
-            path,
-            "structure.snapshot_interval_s",
-            s.snapshot_interval_s,
-            0.5,
-            20.0,
-            "s",
-        )?;
-        check_above(
-            path,
-            "structure.load_station_fraction",
-            s.load_station_fraction,
-            0.0,
-            0.999,
-            "",
-        )?;
-
-        let mut point_masses = Vec::new();
-        for (i, p) in d.point_masses.iter().enumerate() {
-            let k = |f: &str| format!("point_mass[{i}] ({}).{f}", p.name);
-            check_range(
-                path,
-                &k("station_m"),
-                p.station_m,
-                0.0,
-                len,
-                "m (on the body)",
-            )?;
-            check_above(path, &k("mass_kg"), p.mass_kg, 0.0, 1e8, "kg")?;
-            check_range(
-                path,
-                &k("pitch_inertia_kg_m2"),
-                p.pitch_inertia_kg_m2,
-                0.0,
-                1e10,
-                "kg m^2",
-            )?;
-            point_masses.push(PointMass {
-                name: p.name.clone(),
-                station_m: p.station_m,
-                mass_kg: p.mass_kg,
-                pitch_inertia_kg_m2: p.pitch_inertia_kg_m2,
-            });
-        }
-
-        let pr = &d.propulsion;
-        check_above(
-            path,
-            "propulsion.sea_level_thrust_n",
-            pr.sea_level_thrust_n,
-            0.0,
-            1e9,
-            "N",
-        )?;
-        check_above(
-            path,
-            "propulsion.vacuum_specific_impulse_s",
-            pr.vacuum_specific_impulse_s,
-            50.0,
-            1000.0,
-            "s",
-        )?;
-        check_range(
-            path,
-            "propulsion.nozzle_exit_area_m2",
-            pr.nozzle_exit_area_m2,
-            0.0,
-            0.8 * std::f64::consts::PI * g.diameter_m * g.diameter_m,
-            "m^2 (the base area, 0.8 pi D^2)",
-        )?;
-        check_above(
-            path,
-            "propulsion.mixture_ratio",
-            pr.mixture_ratio,
-            0.0,
-            20.0,
-            "",
-        )?;
-        let vacuum_thrust = pr.sea_level_thrust_n
-            + atmosphere::state(0.0).expect("sea level").pressure_pa * pr.nozzle_exit_area_m2;
-        let mdot = vacuum_thrust / (pr.vacuum_specific_impulse_s * G0);
-        let propulsion = Propulsion {
-            sea_level_thrust_n: pr.sea_level_thrust_n,
-            vacuum_thrust_n: vacuum_thrust,
-            nozzle_exit_area_m2: pr.nozzle_exit_area_m2,
-            vacuum_specific_impulse_s: pr.vacuum_specific_impulse_s,
-            mass_flow_kg_s: mdot,
-            mixture_ratio: pr.mixture_ratio,
-        };
-
-        if d.tanks.is_empty() || d.tanks.len() > MAX_TANKS {
-            return Err(verr(
-                path,
-                "tank",
-                format!("{} tanks; give 1 to {MAX_TANKS}", d.tanks.len()),
-            ));
-        }
-        let role_total = |r: PropellantRole| {
-            d.tanks
-                .iter()
-                .filter(|t| t.role == r)
-                .map(|t| t.propellant_mass_kg)
-                .sum::<f64>()
-        };
-        let (ox_total, fu_total) = (
-            role_total(PropellantRole::Oxidizer),
-            role_total(PropellantRole::Fuel),
-        );
-        let ratio = pr.mixture_ratio;
-        let (ox_flow, fu_flow) = (mdot * ratio / (1.0 + ratio), mdot / (1.0 + ratio));
-        let mut tanks = Vec::new();
-        for (i, t) in d.tanks.iter().enumerate() {
-            let k = |f: &str| format!("tank[{i}] ({}).{f}", t.name);
-            check_range(
-                path,
-                &k("bottom_station_m"),
-                t.bottom_station_m,
-                0.0,
-                len,
-                "m (on the body)",
-            )?;
-            check_range(
-                path,
-                &k("top_station_m"),
-                t.top_station_m,
-                t.bottom_station_m,
-                len,
-                "m (above the bottom, on the body)",
-            )?;
-            if t.top_station_m <= t.bottom_station_m {
-                return Err(verr(
-                    path,
-                    k("top_station_m"),
-                    "must be above bottom_station_m",
-                ));
-            }
-            check_above(
-                path,
-                &k("radius_m"),
-                t.radius_m,
-                0.0,
-                0.5 * g.diameter_m,
-                "m (inside the body)",
-            )?;
-            check_above(
-                path,
-                &k("density_kg_m3"),
-                t.density_kg_m3,
-                0.0,
-                25_000.0,
-                "kg/m^3",
-            )?;
-            let capacity = t.density_kg_m3
-                * std::f64::consts::PI
-                * t.radius_m
-                * t.radius_m
-                * (t.top_station_m - t.bottom_station_m);
-            check_above(
-                path,
-                &k("propellant_mass_kg"),
-                t.propellant_mass_kg,
-                0.0,
-                capacity,
-                "kg (the tank's capacity)",
-            )?;
-            check_range(
-                path,
-                &k("slosh_damping_ratio"),
-                t.slosh_damping_ratio,
-                0.0,
-                0.5,
-                "",
-            )?;
-            for (j, o) in d.tanks.iter().enumerate().take(i) {
-                if t.bottom_station_m < o.top_station_m && o.bottom_station_m < t.top_station_m {
-                    return Err(verr(
-                        path,
-                        k("bottom_station_m"),
-                        format!("tank overlaps tank[{j}] ({})", o.name),
-                    ));
-                }
-            }
-            let (share_total, flow) = match t.role {
-                PropellantRole::Oxidizer => (ox_total, ox_flow),
-                PropellantRole::Fuel => (fu_total, fu_flow),
-            };
-            tanks.push(Tank {
-                name: t.name.clone(),
-                role: t.role,
-                bottom_station_m: t.bottom_station_m,
-                top_station_m: t.top_station_m,
-                radius_m: t.radius_m,
-                density_kg_m3: t.density_kg_m3,
-                initial_mass_kg: t.propellant_mass_kg,
-                flow_kg_s: flow * t.propellant_mass_kg / share_total,
-                slosh_damping_ratio: t.slosh_damping_ratio,
-            });
-        }
-        if ox_total == 0.0 || fu_total == 0.0 {
-            return Err(verr(
-                path,
-                "tank",
-                "needs at least one oxidizer and one fuel tank",
-            ));
-        }
-        let load_ratio = ox_total / fu_total;
-        if (load_ratio / ratio - 1.0).abs() > 0.1 {
-            return Err(verr(path, "propulsion.mixture_ratio", format!("{ratio} differs by more than 10 % from the loaded oxidizer/fuel ratio {load_ratio:.3}: one propellant would be left unburned")));
-        }
-        let burn_time = tanks
-            .iter()
-            .map(|t| t.initial_mass_kg / t.flow_kg_s)
-            .fold(f64::INFINITY, f64::min);
-
-        let a = &d.aerodynamics;
-        let aero = aero::Aerodynamics::new(path, a, len, g.diameter_m, g.nose_cone_length_m)?;
-
-        let c = &d.control;
-        let ck = |f: &str| format!("control.{f}");
-        check_range(
-            path,
-            &ck("attitude_gain"),
-            c.attitude_gain,
-            0.0,
-            50.0,
-            "rad/rad",
-        )?;
-        check_range(path, &ck("rate_gain_s"), c.rate_gain_s, 0.0, 50.0, "s")?;
-        check_range(
-            path,
-            &ck("attitude_sensor_station_m"),
-            c.attitude_sensor_station_m,
-            0.0,
-            len,
-            "m (on the body)",
-        )?;
-        check_range(
-            path,
-            &ck("rate_sensor_station_m"),
-            c.rate_sensor_station_m,
-            0.0,
-            len,
-            "m (on the body)",
-        )?;
-        check_above(
-            path,
-            &ck("filter_frequency_hz"),
-            c.filter_frequency_hz,
-            0.0,
-            100.0,
-            "Hz",
-        )?;
-        check_above(
-            path,
-            &ck("filter_damping_ratio"),
-            c.filter_damping_ratio,
-            0.0,
-            5.0,
-            "",
-        )?;
-        check_above(
-            path,
-            &ck("actuator_pole_rad_s"),
-            c.actuator_pole_rad_s,
-            0.0,
-            1000.0,
-            "rad/s",
-        )?;
-        check_above(
-            path,
-            &ck("actuator_frequency_hz"),
-            c.actuator_frequency_hz,
-            0.0,
-            200.0,
-            "Hz",
-        )?;
-        check_above(
-            path,
-            &ck("actuator_damping_ratio"),
-            c.actuator_damping_ratio,
-            0.0,
-            5.0,
-            "",
-        )?;
-        check_above(
-            path,
-            &ck("max_gimbal_deg"),
-            c.max_gimbal_deg,
-            0.0,
-            30.0,
-            "deg",
-        )?;
-        check_above(
-            path,
-            &ck("max_gimbal_rate_deg_s"),
-            c.max_gimbal_rate_deg_s,
-            0.0,
-            200.0,
-            "deg/s",
-        )?;
-        let pp = &c.pitch_program;
-        check_range(
-            path,
-            "control.pitch_program.vertical_until_s",
-            pp.vertical_until_s,
-            0.0,
-            burn_time,
-            "s (the burn time)",
-        )?;
-        let (kick, pitch_program) = match (
-            &pp.time_s,
-            &pp.attitude_deg,
-            pp.kick_deg,
-            pp.kick_duration_s,
-        ) {
-            (Some(t), Some(th), None, None) => {
-                let rad: Vec<f64> = th.iter().map(|d| d.to_radians()).collect();
-                for (i, d) in th.iter().enumerate() {
-                    check_range(
-                        path,
-                        &format!("control.pitch_program.attitude_deg[{i}]"),
-                        *d,
-                        0.0,
-                        90.0,
-                        "deg",
-                    )?;
-                }
-                (
-                    None,
-                    table(
-                        path,
-                        "control.pitch_program.time_s",
-                        t,
-                        "control.pitch_program.attitude_deg",
-                        &rad,
-                    )?,
-                )
-            }
-            (None, None, Some(k), Some(dur)) => {
-                check_range(path, "control.pitch_program.kick_deg", k, 0.0, 30.0, "deg")?;
-                check_above(
-                    path,
-                    "control.pitch_program.kick_duration_s",
-                    dur,
-                    0.0,
-                    60.0,
-                    "s",
-                )?;
-                let vertical =
-                    Table::new(vec![0.0], vec![std::f64::consts::FRAC_PI_2]).expect("one point");
-                (Some((k.to_radians(), dur)), vertical)
-            }
-            _ => {
-                return Err(verr(path, "control.pitch_program", "give either time_s and attitude_deg (a table) or kick_deg and kick_duration_s (a generated zero-lift program), not both or parts"));
-            }
-        };
-        let control = ControlParams {
-            attitude_gain: c.attitude_gain,
-            rate_gain_s: c.rate_gain_s,
-            attitude_sensor_station_m: c.attitude_sensor_station_m,
-            rate_sensor_station_m: c.rate_sensor_station_m,
-            filter_frequency_rad_s: 2.0 * std::f64::consts::PI * c.filter_frequency_hz,
-            filter_damping_ratio: c.filter_damping_ratio,
-            actuator_pole_rad_s: c.actuator_pole_rad_s,
-            actuator_frequency_rad_s: 2.0 * std::f64::consts::PI * c.actuator_frequency_hz,
-            actuator_damping_ratio: c.actuator_damping_ratio,
-            max_gimbal_rad: c.max_gimbal_deg.to_radians(),
-            max_gimbal_rate_rad_s: c.max_gimbal_rate_deg_s.to_radians(),
-            vertical_until_s: pp.vertical_until_s,
-            kick,
-        };
-
-        let v = Vehicle {
+        let (control, pitch_program) = d.control.convert(&cx, burn_time)?;
+        let mut v = Vehicle {
             name: d.name.clone(),
             description: d.description.clone(),
             length_m: len,
             diameter_m: g.diameter_m,
             nose_cone_length_m: g.nose_cone_length_m,
-            structure_mass: ms,
-            bending_stiffness: ei,
-            modal_damping: s.damping_ratio.clone(),
-            elements: s.elements,
+            structure_mass: structure.structure_mass,
+            bending_stiffness: structure.bending_stiffness,
+            modal_damping: structure.modal_damping,
+            elements: structure.elements,
             point_masses,
             tanks,
             propulsion,
-            aero: aero.clone(),
+            grid: mass::Grid::new(len, structure.elements, &aero),
+            aero,
             control,
             pitch_program,
             burn_time_s: burn_time,
-            load_station_m: s.load_station_fraction * len,
-            snapshot_interval_s: s.snapshot_interval_s,
-            grid: mass::Grid::new(len, s.elements, &aero),
+            load_station_m: structure.load_station_m,
+            snapshot_interval_s: structure.snapshot_interval_s,
             snapshots: Vec::new(),
         };
         let tw = v.liftoff_thrust_to_weight();
         if tw <= 1.0 {
             return Err(verr(path, "propulsion.sea_level_thrust_n", format!("lift-off thrust-to-weight ratio is {tw:.3}: it must exceed 1 for the vehicle to rise")));
         }
+        v.prepare(path)?;
         Ok(v)
     }
 
     /// Computes the snapshots (mass properties and modes) and, for a generated program, the
-    /// zero-lift pitch program. Called by the loaders; call again after changing the vehicle.
+    /// zero-lift pitch program. Every constructor does it; call it again after changing the
+    /// fields of a vehicle (its stiffness, damping, tanks...).
     pub fn prepare(&mut self, path: &str) -> Result<(), VehicleError> {
         let n = (self.burn_time_s / self.snapshot_interval_s).ceil() as usize;
         let mut snaps = Vec::with_capacity(n + 1);

@@ -16,24 +16,29 @@ use thiserror::Error;
 /// Rigid-body eigenvalues must satisfy `|omega^2| <= RIGID_TOL * omega_1^2` (or round-off).
 const RIGID_TOL: f64 = 1e-6;
 
-/// A concentrated mass on the beam.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A concentrated mass on the vehicle and its beam: engines, payload, instruments. The one
+/// point-mass type of lvwind: the vehicle definition's `[[point_mass]]` and the beam's.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PointMass {
-    /// Station `s` of the mass (m), within `[0, L]`.
-    pub s: f64,
-    /// Mass `m` (kg), `>= 0`.
-    pub mass: f64,
-    /// Pitch rotary inertia `J` about its own centre (kg m^2), `>= 0`.
-    pub rotary_inertia: f64,
+    /// What it is (may be empty).
+    pub name: String,
+    /// Station s of the mass (m), within `[0, L]`.
+    pub station_m: f64,
+    /// Mass m (kg), `>= 0`.
+    pub mass_kg: f64,
+    /// Own pitch inertia J about its centre (kg m^2), `>= 0`.
+    pub pitch_inertia_kg_m2: f64,
 }
 
 impl PointMass {
-    /// Point mass `mass` (kg) at station `s` (m) with pitch rotary inertia `rotary_inertia` (kg m^2).
-    pub const fn new(s: f64, mass: f64, rotary_inertia: f64) -> Self {
+    /// An unnamed point mass of `mass_kg` (kg) at station `station_m` (m) with its own
+    /// pitch inertia `pitch_inertia_kg_m2` (kg m^2).
+    pub const fn new(station_m: f64, mass_kg: f64, pitch_inertia_kg_m2: f64) -> Self {
         Self {
-            s,
-            mass,
-            rotary_inertia,
+            name: String::new(),
+            station_m,
+            mass_kg,
+            pitch_inertia_kg_m2,
         }
     }
 }
@@ -140,7 +145,7 @@ impl Beam {
             .zip(&self.mass_per_length)
             .map(|(w, m)| m * (w[1] - w[0]))
             .sum();
-        distributed + self.point_masses.iter().map(|p| p.mass).sum::<f64>()
+        distributed + self.point_masses.iter().map(|p| p.mass_kg).sum::<f64>()
     }
 
     /// Checks all input conditions listed in [`StructureError`].
@@ -186,14 +191,17 @@ impl Beam {
         }
         let length = self.length();
         for (index, p) in self.point_masses.iter().enumerate() {
-            if !(0.0..=length).contains(&p.s) {
+            if !(0.0..=length).contains(&p.station_m) {
                 return Err(StructureError::PointMassOutOfRange {
                     index,
-                    s: p.s,
+                    s: p.station_m,
                     length,
                 });
             }
-            for (quantity, value) in [("mass", p.mass), ("rotary_inertia", p.rotary_inertia)] {
+            for (quantity, value) in [
+                ("mass", p.mass_kg),
+                ("rotary_inertia", p.pitch_inertia_kg_m2),
+            ] {
                 if !(value >= 0.0 && value.is_finite()) {
                     return Err(StructureError::InvalidPointMass {
                         index,
@@ -273,12 +281,12 @@ fn assemble(beam: &Beam) -> (DMatrix<f64>, DMatrix<f64>) {
         }
     }
     for p in &beam.point_masses {
-        let (e, xi) = locate(&beam.node_s, p.s);
+        let (e, xi) = locate(&beam.node_s, p.station_m);
         let [n, dn, _] = hermite(xi, beam.node_s[e + 1] - beam.node_s[e]);
         for a in 0..4 {
             for b in 0..4 {
                 m[(2 * e + a, 2 * e + b)] +=
-                    p.mass * n[a] * n[b] + p.rotary_inertia * dn[a] * dn[b];
+                    p.mass_kg * n[a] * n[b] + p.pitch_inertia_kg_m2 * dn[a] * dn[b];
             }
         }
     }

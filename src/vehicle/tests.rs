@@ -492,8 +492,8 @@ impl MassProduct<'_> {
             .point_masses
             .iter()
             .map(|p| {
-                let (uu, wu) = (u(p.s), w(p.s));
-                p.mass * uu.0 * wu.0 + p.rotary_inertia * uu.1 * wu.1
+                let (uu, wu) = (u(p.station_m), w(p.station_m));
+                p.mass_kg * uu.0 * wu.0 + p.pitch_inertia_kg_m2 * uu.1 * wu.1
             })
             .sum();
         distributed + points
