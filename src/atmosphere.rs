@@ -12,8 +12,10 @@
 
 use thiserror::Error;
 
-/// Effective Earth radius for the geopotential conversion, r0 (m).
-pub const EARTH_RADIUS_M: f64 = 6_356_766.0;
+/// The standard's reference radius r0 for the geopotential conversion (m): 6,356.766 km,
+/// a parameter of US76 by definition (the standard's effective Earth radius at 45.5425 deg
+/// latitude, where the sea-level gravity is g0), not the Earth radius of the flight's gravity ([`crate::gravity::EARTH_RADIUS_M`]).
+pub const GEOPOTENTIAL_R0_M: f64 = 6_356_766.0;
 /// Sea-level standard gravity, g0 (m/s^2).
 pub const G0: f64 = crate::units::G0;
 /// Universal gas constant as used by the 1976 standard, R* (J/(kmol K)).
@@ -67,7 +69,7 @@ pub struct OutOfRange {
 
 /// Geopotential altitude H (m') of the geometric altitude `z_m` (m).
 pub fn geopotential_altitude(z_m: f64) -> f64 {
-    EARTH_RADIUS_M * z_m / (EARTH_RADIUS_M + z_m)
+    GEOPOTENTIAL_R0_M * z_m / (GEOPOTENTIAL_R0_M + z_m)
 }
 
 /// Base temperature and pressure of each layer, computed once from the sea-level values.
@@ -191,7 +193,7 @@ mod tests {
     fn pressure_is_continuous_at_layer_bases() {
         for (base, _) in LAYERS.iter().skip(1) {
             // geometric altitude of the geopotential base
-            let z = EARTH_RADIUS_M * base / (EARTH_RADIUS_M - base);
+            let z = GEOPOTENTIAL_R0_M * base / (GEOPOTENTIAL_R0_M - base);
             let below = state(z - 1e-3).unwrap();
             let above = state(z + 1e-3).unwrap();
             assert!(rel(below.pressure_pa, above.pressure_pa) < 1e-6);

@@ -1,5 +1,6 @@
-//! Control: the pitch program, and the attitude-and-rate autopilot with its shaping
-//! network and third-order gimbal actuator (figure 9 of the seed paper).
+//! Control: the attitude-and-rate autopilot with its shaping network and third-order gimbal
+//! actuator (figure 9 of the seed paper). The pitch program is generated in
+//! [`crate::guidance`].
 //!
 //! - Sensed attitude theta_f = theta + sum phi_i'(x_theta) q_i; sensed rate
 //!   theta_dot_f = theta_dot + sum phi_i'(x_rate) q_i_dot (the gyros see the local slope).
@@ -10,10 +11,7 @@
 //!   e' = p (b - e), then delta'' = w_a^2 (sat(e) - delta) - 2 z_a w_a delta'; the deflection
 //!   limit saturates the command and the hard stop, the rate limit holds delta' at its bound.
 
-use crate::atmosphere;
-use crate::table::Table;
-use crate::units::G0;
-use crate::vehicle::{ControlParams, Vehicle};
+use crate::vehicle::ControlParams;
 
 /// Number of controller states: filter output and rate, actuator lag, gimbal angle and rate.
 pub const CONTROL_STATES: usize = 5;
@@ -59,85 +57,6 @@ pub fn actuator_derivatives(p: &ControlParams, c: &[f64], beta_c: f64, dc: &mut 
     dc[3] = rate_out;
     dc[4] = ddd;
     d.clamp(-lim, lim)
-}
-
-/// Generates the attitude program of a zero-lift (gravity-turn) ascent for `v`: vertical
-/// until `vertical_until_s`, a linear kick of `kick_rad` over `kick_duration_s`, then the
-/// attitude follows the flight-path angle of a point-mass trajectory flown at zero angle of
-/// attack with the vehicle's thrust, mass flow and drag through the standard atmosphere
-/// without wind. Tabulated every 0.5 s to burnout.
-pub fn zero_lift_pitch_program(v: &Vehicle, kick_rad: f64, kick_duration_s: f64) -> Table {
-    let tv = v.control.vertical_until_s;
-    let s_ref = v.reference_area_m2();
-    let m0 = v.mass_properties(0.0).mass_kg;
-    let mdot = v.propulsion.mass_flow_kg_s;
-    let half_pi = std::f64::consts::FRAC_PI_2;
-    // state: x, z, vx, vz
-    let attitude = |t: f64, vx: f64, vz: f64| {
-        if t < tv {
-            half_pi
-        } else if t < tv + kick_duration_s {
-            half_pi - kick_rad * (t - tv) / kick_duration_s
-        } else {
-            vz.atan2(vx).min(half_pi - kick_rad)
-        }
-    };
-    let accel = |t: f64, s: [f64; 4]| -> [f64; 4] {
-        // NaN (a vehicle file that cannot fly) is evaluated at the pad, not a panic
-        let z = if s[1].is_nan() { 0.0 } else { s[1] }.clamp(0.0, atmosphere::TOP_GEOMETRIC_M);
-        let atm = atmosphere::state(z).expect("clamped");
-        let (vx, vz) = (s[2], s[3]);
-        let speed = vx.hypot(vz);
-        let th = attitude(t, vx, vz);
-        let mach = speed / atm.speed_of_sound_m_s;
-        let drag = 0.5 * atm.density_kg_m3 * speed * speed * s_ref * v.aero.coefficients(mach).2;
-        let m = m0 - mdot * t;
-        let thrust = v.propulsion.thrust(atm.pressure_pa);
-        let (dx, dz) = if speed > 1e-6 {
-            (vx / speed, vz / speed)
-        } else {
-            (0.0, 1.0)
-        };
-        let ax = (thrust * th.cos() - drag * dx) / m;
-        let az = (thrust * th.sin() - drag * dz) / m - G0;
-        [vx, vz, ax, az]
-    };
-    let dt: f64 = 0.01;
-    let mut s = [0.0; 4];
-    let mut t = 0.0;
-    let (mut ts, mut ths) = (vec![0.0], vec![half_pi]);
-    let end = v.burn_time_s;
-    let mut next = 0.5;
-    while t < end - 1e-9 {
-        let h = dt.min(end - t);
-        let k1 = accel(t, s);
-        let add = |a: [f64; 4], k: [f64; 4], f: f64| {
-            [
-                a[0] + f * k[0],
-                a[1] + f * k[1],
-                a[2] + f * k[2],
-                a[3] + f * k[3],
-            ]
-        };
-        let k2 = accel(t + 0.5 * h, add(s, k1, 0.5 * h));
-        let k3 = accel(t + 0.5 * h, add(s, k2, 0.5 * h));
-        let k4 = accel(t + h, add(s, k3, h));
-        for i in 0..4 {
-            s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        t += h;
-        if t >= next - 1e-9 || t >= end - 1e-9 {
-            ts.push(t);
-            ths.push(attitude(t, s[2], s[3]));
-            next += 0.5;
-        }
-    }
-    if tv > 0.0 && !ts.iter().any(|&x| (x - tv).abs() < 1e-9) {
-        let i = ts.partition_point(|&x| x < tv);
-        ts.insert(i, tv);
-        ths.insert(i, half_pi);
-    }
-    Table::new(ts, ths).expect("increasing times")
 }
 
 #[cfg(test)]

@@ -29,7 +29,6 @@
 
 use crate::atmosphere;
 use crate::control::{self, ControlOutput, CONTROL_STATES};
-use crate::units::G0;
 use crate::vehicle::mass::Snapshot;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::{WindMode, WindProfile};
@@ -73,34 +72,7 @@ fn solve_mass_matrix(a: &Mat, rhs: &Vect, dim: usize) -> [f64; MAX_DOF] {
     }
 }
 
-/// Mean Earth radius for the inverse-square gravity (m).
-pub const EARTH_RADIUS_M: f64 = 6_371_008.8;
-
-/// The gravity model.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Gravity {
-    /// g = g0 (Re / (Re + h))^2, Re = 6,371,008.8 m.
-    InverseSquare,
-    /// g = g0 = 9.80665 m/s^2.
-    Constant,
-    /// No gravity (for verification).
-    Off,
-}
-
-impl Gravity {
-    /// The gravitational acceleration g (m/s^2) at altitude `h` (m).
-    pub fn at(self, h: f64) -> f64 {
-        match self {
-            Gravity::InverseSquare => {
-                let r = EARTH_RADIUS_M / (EARTH_RADIUS_M + h.max(0.0));
-                G0 * r * r
-            }
-            Gravity::Constant => G0,
-            Gravity::Off => 0.0,
-        }
-    }
-}
+pub use crate::gravity::{Gravity, EARTH_RADIUS_M};
 
 /// Which physics the derivative includes.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

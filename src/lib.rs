@@ -29,6 +29,8 @@ pub mod ensemble;
 pub mod error;
 pub mod flight;
 pub mod fsutil;
+pub mod gravity;
+pub mod guidance;
 pub mod input;
 pub mod integrate;
 pub mod layers;

@@ -13,6 +13,7 @@ pub mod mass;
 pub mod slosh;
 pub mod structure;
 
+use crate::guidance::{zero_lift_pitch_program, PitchProgramInput};
 use crate::table::Table;
 use crate::units::G0;
 use definition::{PropellantRole, VehicleFile};
@@ -335,10 +336,33 @@ impl Vehicle {
             snaps.push(s);
         }
         self.snapshots = snaps;
-        if let Some((kick, duration)) = self.control.kick {
-            self.pitch_program = crate::control::zero_lift_pitch_program(self, kick, duration);
+        let generated = self
+            .pitch_program_input()
+            .map(|p| zero_lift_pitch_program(&p));
+        if let Some(program) = generated {
+            self.pitch_program = program.map_err(|e| {
+                verr(path, "control.pitch_program", format!("the zero-lift pitch program cannot be generated: {e} (a vehicle that cannot fly)"))
+            })?;
         }
         Ok(())
+    }
+
+    /// What [`crate::guidance`] needs to generate the zero-lift pitch program, for a
+    /// vehicle whose program is generated (`None` for an explicit table).
+    pub fn pitch_program_input(&self) -> Option<PitchProgramInput<'_>> {
+        let (kick_rad, kick_duration_s) = self.control.kick?;
+        Some(PitchProgramInput {
+            vertical_until_s: self.control.vertical_until_s,
+            kick_rad,
+            kick_duration_s,
+            burn_time_s: self.burn_time_s,
+            liftoff_mass_kg: self.mass_properties(0.0).mass_kg,
+            mass_flow_kg_s: self.propulsion.mass_flow_kg_s,
+            vacuum_thrust_n: self.propulsion.vacuum_thrust_n,
+            nozzle_exit_area_m2: self.propulsion.nozzle_exit_area_m2,
+            reference_area_m2: self.reference_area_m2(),
+            axial_force_coefficient: &self.aero.axial_force_coefficient,
+        })
     }
 
     /// Lift-off thrust-to-weight ratio T_sl / (m0 g0).

@@ -467,7 +467,7 @@ fn csv_sounding(profile: WindProfile, path: &str) -> Sounding {
 
 /// Geometric height z (m) of the geopotential height `h` (m'): z = r0 H / (r0 - H).
 pub fn geometric_from_geopotential(h: f64) -> f64 {
-    let r0 = crate::atmosphere::EARTH_RADIUS_M;
+    let r0 = crate::atmosphere::GEOPOTENTIAL_R0_M;
     r0 * h / (r0 - h)
 }
 
