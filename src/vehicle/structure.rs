@@ -385,12 +385,16 @@ impl BandCholesky {
         Some(BandCholesky { rows })
     }
 
-    /// Overwrites each column `b` of `x` with `A^-1 b` (`A = L L^T`).
+    /// Overwrites each column `b` of `x` with `A^-1 b` (`A = L L^T`). The columns are
+    /// substituted side by side, row by row, so that their dependency chains overlap.
     fn solve_in_place(&self, x: &mut DMatrix<f64>) {
         let n = self.rows.len();
-        for col in x.as_mut_slice().chunks_exact_mut(n) {
-            for i in 0..n {
-                let r = &self.rows[i];
+        let xs = x.as_mut_slice();
+        let q = xs.len() / n;
+        for i in 0..n {
+            let r = &self.rows[i];
+            for c in 0..q {
+                let col = &mut xs[c * n..(c + 1) * n];
                 let mut s = col[i];
                 for d in 0..BAND {
                     if i + d >= BAND {
@@ -399,7 +403,10 @@ impl BandCholesky {
                 }
                 col[i] = s / r[BAND];
             }
-            for i in (0..n).rev() {
+        }
+        for i in (0..n).rev() {
+            for c in 0..q {
+                let col = &mut xs[c * n..(c + 1) * n];
                 let mut s = col[i];
                 for d in 1..=BAND.min(n - 1 - i) {
                     s -= self.rows[i + d][BAND - d] * col[i + d];
@@ -451,10 +458,17 @@ impl BandMatrix {
         for i in 0..n {
             let r = &self.rows[i];
             let mut s = 0.0;
-            for d in 0..=2 * BAND {
-                let j = (i + d).wrapping_sub(BAND);
-                if j < n {
-                    s += r[d] * x[j];
+            if i >= BAND && i + BAND < n {
+                let xi = &x[i - BAND..=i + BAND];
+                for d in 0..=2 * BAND {
+                    s += r[d] * xi[d];
+                }
+            } else {
+                for d in 0..=2 * BAND {
+                    let j = (i + d).wrapping_sub(BAND);
+                    if j < n {
+                        s += r[d] * x[j];
+                    }
                 }
             }
             y[i] = s;
