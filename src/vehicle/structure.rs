@@ -344,7 +344,8 @@ const SUBSPACE_TOL: f64 = 1e-10;
 /// omega_max^2 / sigma and a higher floor (about 1e-8 at 300 elements); the iteration stops
 /// there once the change no longer halves.
 const SUBSPACE_FLOOR: f64 = 1e-6;
-/// Power iterations for the largest eigenvalue (a round-off scale, needed to a few %).
+/// Power iterations for the largest eigenvalue (a round-off scale; within 3e-7 of the dense
+/// solver's for the booster's meshes, 40 to 300 elements).
 const POWER_ITERATIONS: usize = 40;
 
 /// The Cholesky factor `L` of a symmetric positive-definite band matrix (half-bandwidth
@@ -670,6 +671,15 @@ pub(crate) fn rayleigh_quotients(beam: &Beam, modes: &FreeFreeModes) -> Vec<f64>
     let (k, m) = assemble(beam);
     let quotient = |v: &DVector<f64>| v.dot(&(&k * v)) / v.dot(&(&m * v));
     modes.vectors.iter().map(quotient).collect()
+}
+
+/// The largest eigenvalue of `beam` (rad^2/s^2) by the power iteration and by the dense
+/// solver: (estimate, exact).
+#[cfg(test)]
+pub(crate) fn largest_eigenvalue_both(beam: &Beam) -> (f64, f64) {
+    let (k, m) = assemble(beam);
+    let estimate = largest_eigenvalue(&BandMatrix::new(&k), &BandMatrix::new(&m)).unwrap();
+    (estimate, dense_eigenpairs(&k, &m, 2).unwrap().largest)
 }
 
 /// Checks the rigid-body eigenvalues, purges round-off rigid content from the elastic

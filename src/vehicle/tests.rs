@@ -706,7 +706,10 @@ fn the_band_solver_agrees_with_the_dense_eigenproblem_at_every_snapshot() {
     }
     cases.extend([0.0, 80.0, fine.burn_time_s].map(|t| (&fine, t, 5)));
     let (mut worst, mut fine_worst) = ([0.0_f64; 3], [0.0_f64; 3]);
+    let mut largest = 0.0_f64;
     for (v, t, n) in cases {
+        let (estimate, exact) = structure::largest_eigenvalue_both(&v.beam(t));
+        largest = largest.max(rel(estimate, exact));
         let d = compare_solvers(&v.beam(t), n);
         let e = v.elements;
         // the dense round-off grows as omega_max^2: some 1e-6 at 300 elements
@@ -726,6 +729,9 @@ fn the_band_solver_agrees_with_the_dense_eigenproblem_at_every_snapshot() {
             worst = std::array::from_fn(|k| worst[k].max(d[k]));
         }
     }
+    // the round-off level of the rigid-mode check: the power iteration's omega_max^2
+    println!("omega_max^2 by the power iteration within {largest:.2e} of the dense solver's");
+    assert!(largest < 1e-4);
     for (what, w) in [
         ("the vehicles' own meshes", worst),
         ("300 elements", fine_worst),
