@@ -345,7 +345,7 @@ const SUBSPACE_TOL: f64 = 1e-10;
 /// there once the change no longer halves.
 const SUBSPACE_FLOOR: f64 = 1e-6;
 /// Power iterations for the largest eigenvalue (a round-off scale; within 3e-7 of the dense
-/// solver's for the booster's meshes, 40 to 300 elements).
+/// solver's on every beam of the band-solver test: 40, 60 and 300 elements).
 const POWER_ITERATIONS: usize = 40;
 
 /// The Cholesky factor `L` of a symmetric positive-definite band matrix (half-bandwidth
