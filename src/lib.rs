@@ -27,6 +27,8 @@ pub mod demo;
 pub mod error;
 pub mod flight;
 pub mod fsutil;
+pub mod gravity;
+pub mod guidance;
 pub mod input;
 pub mod integrate;
 pub mod layers;
