@@ -45,7 +45,7 @@ pub struct CaseSpec {
     /// Fly rigid (elastic and slosh freedoms frozen).
     pub rigid: bool,
     /// Fly the static-aeroelastic reference (elastic and slosh freedoms in static
-    /// equilibrium at every instant, [`crate::static_elastic`]).
+    /// equilibrium at every instant, [`crate::flight::static_elastic`]).
     pub static_aeroelastic: bool,
     /// The slosh masses free (false freezes them).
     pub slosh: bool,

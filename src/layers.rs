@@ -348,7 +348,7 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
 /// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
 /// and the response to each. `static_elastic` is the same flight with the elastic freedoms
 /// in static equilibrium; without it the decomposition `flight` carries (if
-/// [`crate::decomposition::attach`] gave it one) serves, which holds the static-elastic
+/// [`crate::flight::decomposition::attach`] gave it one) serves, which holds the static-elastic
 /// moment at every sample; without either the increments are measured against `rigid`, and
 /// without that there are none (see [`IncrementReference`]).
 pub fn inspect(
@@ -402,7 +402,7 @@ pub fn inspect(
 /// measured from otherwise, the static-elastic flight, and the oscillatory part of the
 /// first mode at every sample (empty without modes).
 struct LayerReferences<'a> {
-    attached: Option<&'a crate::decomposition::Decomposition>,
+    attached: Option<&'a crate::flight::decomposition::Decomposition>,
     increment_reference: Option<&'a Trajectory>,
     static_elastic: Option<&'a Trajectory>,
     ringing: Vec<f64>,

@@ -49,7 +49,7 @@
 //! - **Time series** (`plots/...`): one entity a series, sent as columns, each named, with
 //!   its unit, and coloured by a static `SeriesLines`. Lengths in metres except the modal and
 //!   slosh coordinates (millimetres), angles in degrees, the rest SI. When the flight carries
-//!   its decomposition ([`crate::decomposition`]), the static-aeroelastic reference's moment
+//!   its decomposition ([`crate::flight::decomposition`]), the static-aeroelastic reference's moment
 //!   at the station beside the flexible and rigid ones, and the dynamic increment
 //!   M_flex - M_static-elastic with its envelope (+ and -) and the slosh contribution
 //!   (`plots/loads/dynamic_increment/...`, a tab of its own).

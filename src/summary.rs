@@ -6,34 +6,10 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// A peak of one quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Peak {
-    /// The signed value at the peak of its magnitude.
-    pub value: f64,
-    /// Time (s).
-    pub time_s: f64,
-    /// Altitude (m).
-    pub altitude_m: f64,
-}
+pub use crate::flight::peak::Peak;
 
 fn peak_by(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
-    let mut best = Peak {
-        value: 0.0,
-        time_s: 0.0,
-        altitude_m: 0.0,
-    };
-    for s in &t.samples {
-        let v = f(s);
-        if v.abs() > best.value.abs() {
-            best = Peak {
-                value: v,
-                time_s: s.time_s,
-                altitude_m: s.altitude_m,
-            };
-        }
-    }
-    best
+    crate::flight::peak::peak_by(&t.samples, f)
 }
 
 /// The flight's peaks and milestones, SI, names carrying their units.
@@ -88,8 +64,8 @@ pub struct FlightSummary {
     /// Derivative evaluations.
     pub derivative_evaluations: usize,
     /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
-    /// references were flown ([`crate::decomposition`]).
-    pub decomposition: Option<crate::decomposition::Decomposition>,
+    /// references were flown ([`crate::flight::decomposition`]).
+    pub decomposition: Option<crate::flight::decomposition::Decomposition>,
     /// How the profile file was read (format, levels dropped, altitude reference, quality
     /// warnings, the atmosphere flown), when the flight's profile came from a file.
     #[serde(skip_serializing_if = "Option::is_none")]

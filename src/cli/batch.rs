@@ -123,15 +123,15 @@ fn provenance(
     vehicle: &VehicleArg,
     paths: &[PathBuf],
     hashes: &BTreeMap<String, String>,
-) -> Result<lvwind::provenance::Provenance> {
+) -> Result<lvwind::study::ensemble::provenance::Provenance> {
     let vehicle_sha256 = lvwind::input::sha256_hex(&match &vehicle.vehicle {
         Some(p) => lvwind::input::read_bytes(p)
             .map_err(|e| Error::Input(format!("{}: {e}", p.display())))?,
         None => lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec(),
     });
-    Ok(lvwind::provenance::Provenance {
+    Ok(lvwind::study::ensemble::provenance::Provenance {
         vehicle_sha256,
-        profile_set_sha256: lvwind::provenance::set_hash(hashes),
+        profile_set_sha256: lvwind::study::ensemble::provenance::set_hash(hashes),
         profiles_sha256: paths
             .iter()
             .filter_map(|p| {
@@ -172,7 +172,7 @@ pub fn batch(a: BatchArgs) -> Result<()> {
     let settings = settings_in_words(&a.flight, &load);
     let all = ensemble::collect_profiles(&a.inputs)?;
     // the same file under two spellings, or two files with the same bytes: flown once
-    let set = lvwind::provenance::dedupe_profiles(all);
+    let set = lvwind::study::ensemble::provenance::dedupe_profiles(all);
     for note in &set.duplicates {
         eprintln!("lvwind: note: {note}");
     }
@@ -280,7 +280,7 @@ fn merge(m: MergeArgs) -> Result<()> {
         .map(|p| output::read_batch(p))
         .collect::<Result<Vec<_>>>()?;
     let n = parts.len();
-    let (header, rows) = lvwind::provenance::merge_checked(parts)?;
+    let (header, rows) = lvwind::study::ensemble::provenance::merge_checked(parts)?;
     let o = outputs(m.out.clone(), m.stats, m.bins, m.units);
     let out_set = OutputSet::begin(&m.out, &BATCH_OUTPUTS)?;
     let text = write_staged(&out_set, &o, &header, &rows, None)?;

@@ -6,22 +6,25 @@ pub mod aerodynamics;
 pub mod air;
 pub mod autopilot;
 pub mod bending;
+pub mod decomposition;
 pub mod forces;
 pub mod kinematics;
 pub mod loads;
 pub mod mass_matrix;
 pub mod model;
+pub mod peak;
 pub mod pdelta;
 pub mod rigid_body;
 pub mod slosh;
 pub mod state;
+pub mod static_elastic;
 pub mod thrust;
 
 pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
 pub use state::{AccelerationLayout, StateLayout, MAX_DOF};
 
 use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
-use crate::static_elastic::FlightSystem;
+use crate::flight::static_elastic::FlightSystem;
 use std::sync::atomic::{AtomicBool, Ordering};
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
@@ -147,7 +150,7 @@ pub struct Sample {
     /// Bending moment by force summation at every grid edge (N m).
     pub bending_moment_distribution_n_m: Vec<f64>,
     /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
-    /// to their tanks (N m, [`crate::static_elastic::slosh_relative_moment`]); zero with the
+    /// to their tanks (N m, [`crate::flight::static_elastic::slosh_relative_moment`]); zero with the
     /// slosh frozen.
     pub slosh_relative_moment_n_m: f64,
 }
@@ -177,8 +180,8 @@ pub struct Trajectory {
     pub load_station_m: f64,
     /// The decomposition of the load station's moment into rigid, static-aeroelastic,
     /// dynamic and slosh parts, when the references were flown and attached
-    /// ([`crate::decomposition::attach`]); `fly` leaves it `None`.
-    pub decomposition: Option<crate::decomposition::Decomposition>,
+    /// ([`crate::flight::decomposition::attach`]); `fly` leaves it `None`.
+    pub decomposition: Option<crate::flight::decomposition::Decomposition>,
 }
 
 /// A flight that could not be completed.
@@ -324,7 +327,7 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         bending_moment_n_m: bm.at_station_n_m,
         bending_moment_modal_n_m: bm.modal_at_station_n_m,
         bending_moment_distribution_n_m: bm.distribution_n_m,
-        slosh_relative_moment_n_m: crate::static_elastic::slosh_relative_moment(
+        slosh_relative_moment_n_m: crate::flight::static_elastic::slosh_relative_moment(
             &ev,
             v.load_station_m,
         ),

@@ -56,7 +56,7 @@ pub struct ModelOptions {
     /// With `flexible`: the static-aeroelastic reference. The free bending modes and slosh
     /// masses are held in static equilibrium at every instant under the instantaneous
     /// loads (modal inertia and damping dropped, K q = Q(q) solved each evaluation) instead
-    /// of integrated; see [`crate::static_elastic`]. [`crate::flight::fly`] honours it;
+    /// of integrated; see [`crate::flight::static_elastic`]. [`crate::flight::fly`] honours it;
     /// [`Model::evaluate`] itself always evaluates the dynamic equations.
     pub static_aeroelastic: bool,
     /// Gravity model.

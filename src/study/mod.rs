@@ -4,7 +4,7 @@
 //! A study flies the flight asked for and, with its references, the rigid comparison (the
 //! elastic and slosh freedoms frozen) and the static-aeroelastic reference (the elastic
 //! freedoms held in static equilibrium), and attaches the decomposition of the load
-//! ([`crate::decomposition`]) to the flight. It then summarizes the flight
+//! ([`crate::flight::decomposition`]) to the flight. It then summarizes the flight
 //! ([`crate::summary::summarize`]), names what the model cannot trust in it
 //! ([`crate::trust::assess`]) and, when asked, inspects the shear layers of the profile and
 //! the response to each ([`crate::layers::inspect`]).
@@ -46,7 +46,7 @@ pub enum StudyError {
         /// Why.
         error: FlightError,
     },
-    /// The flights could not be decomposed ([`crate::decomposition::decompose`]).
+    /// The flights could not be decomposed ([`crate::flight::decomposition::decompose`]).
     #[error("{0}")]
     Decomposition(String),
 }
@@ -165,7 +165,7 @@ pub fn fly_with_references(
     let references = match (rigid, static_elastic) {
         (Some(rigid), Some(static_elastic)) => {
             let (rigid, static_elastic) = (rigid?, static_elastic?);
-            crate::decomposition::attach(&mut flight, &static_elastic, &rigid)
+            crate::flight::decomposition::attach(&mut flight, &static_elastic, &rigid)
                 .map_err(StudyError::Decomposition)?;
             Some(References {
                 rigid,

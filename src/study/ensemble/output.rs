@@ -62,9 +62,9 @@ pub struct BatchHeader {
     pub rigid_compare: bool,
     /// The flight settings, in words.
     pub settings: BTreeMap<String, String>,
-    /// Content hashes of the vehicle and the profiles ([`crate::provenance`]).
+    /// Content hashes of the vehicle and the profiles ([`crate::study::ensemble::provenance`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub provenance: Option<crate::provenance::Provenance>,
+    pub provenance: Option<crate::study::ensemble::provenance::Provenance>,
 }
 
 /// `shard.json`: which shard a directory holds.

@@ -2,7 +2,7 @@
 //! split into the moment of the rigid vehicle, the static-aeroelastic increment, the dynamic
 //! (modal) increment and the slosh contribution, from three flights of the same vehicle
 //! through the same wind: the flexible flight, its static-aeroelastic reference (elastic and
-//! slosh freedoms in static equilibrium, [`crate::static_elastic`]) and the rigid
+//! slosh freedoms in static equilibrium, [`crate::flight::static_elastic`]) and the rigid
 //! comparison (both frozen).
 //!
 //! With M_f, M_s, M_r the station moments of the three flights at the same time and S_f,
@@ -23,7 +23,7 @@
 //! [`crate::study::fly_with_references`].
 
 use crate::flight::{Sample, Trajectory};
-use crate::summary::Peak;
+use super::peak::Peak;
 use serde::Serialize;
 
 /// The parts of the station moment at one instant (N m).
@@ -130,21 +130,7 @@ pub struct Decomposition {
 }
 
 fn peak_of(samples: &[Sample], n: usize) -> Peak {
-    let mut best = Peak {
-        value: 0.0,
-        time_s: 0.0,
-        altitude_m: 0.0,
-    };
-    for s in &samples[..n] {
-        if s.bending_moment_n_m.abs() > best.value.abs() {
-            best = Peak {
-                value: s.bending_moment_n_m,
-                time_s: s.time_s,
-                altitude_m: s.altitude_m,
-            };
-        }
-    }
-    best
+    super::peak::peak_by(&samples[..n], |s| s.bending_moment_n_m)
 }
 
 /// The envelope of `values` at `times`: at each sample the largest |value| within

@@ -66,6 +66,8 @@
 //! `powf`, `exp`) are per bin and per point of the base wind: platforms whose maths
 //! libraries round them alike give identical files.
 
+pub mod bounds;
+
 use crate::units::FT;
 use crate::wind::{components_from_direction, ProfileMetadata, WindProfile};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -75,7 +77,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 /// The default model, `assets/synth-winter.toml`, embedded.
-pub const DEFAULT_MODEL_TOML: &str = include_str!("../assets/synth-winter.toml");
+pub const DEFAULT_MODEL_TOML: &str = include_str!("../../assets/synth-winter.toml");
 
 /// A normal distribution truncated to [min, max] (drawn by rejection).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
@@ -212,12 +214,12 @@ impl SynthModel {
     }
 
     /// Checks every value of the model: the grid, the base profile's distributions, the
-    /// perturbation, then the bounds of [`crate::synth_bounds::check`].
+    /// perturbation, then the bounds of [`crate::synth::bounds::check`].
     fn validate(&self) -> Result<(), String> {
         self.validate_grid()?;
         self.validate_base()?;
         self.validate_perturbation()?;
-        crate::synth_bounds::check(self)
+        crate::synth::bounds::check(self)
     }
 
     /// Checks the grid: positive step and top, fine enough, a sensible number of steps,
