@@ -12,7 +12,7 @@
 use crate::atmosphere;
 use crate::gravity::Gravity;
 use crate::integrate::{IntegrationError, Integrator, OdeSystem, Tolerances};
-use crate::table::Table;
+use crate::interpolation::Table;
 
 /// What the pitch program needs to know of the vehicle, SI.
 #[derive(Debug, Clone, Copy)]

@@ -327,7 +327,7 @@ pub fn vehicle_rows(
         .iter()
         .map(|&t| {
             let t = t.clamp(0.0, v.burn_time_s);
-            let s = crate::vehicle::mass::Snapshot::compute(v, t)
+            let s = crate::vehicle::snapshot::Snapshot::compute(v, t)
                 .expect("the vehicle was prepared, so its modes exist");
             let cp = v.aero.centre_of_pressure(0.0);
             VehicleRow {

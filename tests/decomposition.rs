@@ -9,7 +9,7 @@
 use lvwind::flight::decomposition;
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
 use lvwind::study::{self, fly_decomposed};
-use lvwind::vehicle::mass::Snapshot;
+use lvwind::vehicle::snapshot::Snapshot;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, ProfileMetadata, WindMode, WindProfile};
 use nalgebra::{DMatrix, DVector};

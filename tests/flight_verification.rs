@@ -4,7 +4,7 @@
 
 use lvwind::flight::Gravity;
 use lvwind::flight::{fly, FlightOptions};
-use lvwind::table::Table;
+use lvwind::interpolation::Table;
 use lvwind::units::G0;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{components_from_direction, load_profile, ProfileMetadata, WindProfile};

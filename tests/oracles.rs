@@ -18,9 +18,9 @@
 // library does.
 #![allow(clippy::needless_range_loop)]
 
+use lvwind::flight::loads::bending_moments;
 use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
 use lvwind::integrate::{Integrator, Tolerances};
-use lvwind::flight::loads::bending_moments;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, WindProfile};
 use std::f64::consts::PI;
@@ -1134,7 +1134,7 @@ fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
 
 mod derivative {
     use super::*;
-    use lvwind::vehicle::mass::AeroCoefficients;
+    use lvwind::vehicle::snapshot::AeroCoefficients;
 
     /// Snapshot time used by the tests: a tabulated time, so nothing is interpolated.
     const T: f64 = 60.0;

@@ -4,8 +4,8 @@
 
 mod common;
 
-use lvwind::flight::{Model, StateLayout};
 use lvwind::flight::{self, FlightOptions};
+use lvwind::flight::{Model, StateLayout};
 use lvwind::integrate::{Integrator, OdeSystem, Tolerances};
 use lvwind::linear::analysis::{self, AnalysisOptions};
 use lvwind::linear::modes::{self, Mode};

@@ -22,8 +22,8 @@
 //! seed paper's figures. The three flights are flown, and the decomposition attached, by
 //! [`crate::study::fly_with_references`].
 
-use crate::flight::{Sample, Trajectory};
 use super::peak::Peak;
+use crate::flight::{Sample, Trajectory};
 use serde::Serialize;
 
 /// The parts of the station moment at one instant (N m).

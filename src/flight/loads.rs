@@ -289,8 +289,8 @@ pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     SampleLoads {
-        at_station_n_m: fs[j - 1] + w * (fs[j] - fs[j - 1]),
-        modal_at_station_n_m: m0 + w * (m1 - m0),
+        at_station_n_m: crate::interpolation::lerp(fs[j - 1], fs[j], w),
+        modal_at_station_n_m: crate::interpolation::lerp(m0, m1, w),
         distribution_n_m: fs,
     }
 }
@@ -305,5 +305,5 @@ fn station_weight(edges: &[f64], s: f64) -> (usize, f64) {
 /// The value of a distribution given at `edges` at station `s`, linearly interpolated.
 pub fn at_station(edges: &[f64], values: &[f64], s: f64) -> f64 {
     let (j, w) = station_weight(edges, s);
-    values[j - 1] + w * (values[j] - values[j - 1])
+    crate::interpolation::lerp(values[j - 1], values[j], w)
 }

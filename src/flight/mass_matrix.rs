@@ -170,7 +170,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         for k in 0..j {
             let factor = -l[k][j];
             for i in j..N {
-                l[j][i] = factor * l[k][i] + l[j][i];
+                l[j][i] += factor * l[k][i];
             }
         }
         let diag = l[j][j];
@@ -192,7 +192,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         let coeff = b[i] * inv_diag[i];
         b[i] = coeff;
         for r in i + 1..N {
-            b[r] = -coeff * l[i][r] + b[r];
+            b[r] += -coeff * l[i][r];
         }
     }
     for i in (0..N).rev() {
@@ -224,12 +224,14 @@ mod tests {
         // symmetric positive definite matrices of every size, with a spread of magnitudes
         let mut seed = 12345u64;
         let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         for trial in 0..200 {
             let mut g = MassMatrix::zeros();
-            let scale = 10f64.powi((trial % 7) as i32 - 3);
+            let scale = 10f64.powi(trial % 7 - 3);
             for v in g.iter_mut() {
                 *v = next() * scale;
             }

@@ -12,8 +12,8 @@ pub mod kinematics;
 pub mod loads;
 pub mod mass_matrix;
 pub mod model;
-pub mod peak;
 pub mod pdelta;
+pub mod peak;
 pub mod rigid_body;
 pub mod slosh;
 pub mod state;
@@ -23,12 +23,12 @@ pub mod thrust;
 pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
 pub use state::{AccelerationLayout, StateLayout, MAX_DOF};
 
-use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
 use crate::flight::static_elastic::FlightSystem;
-use std::sync::atomic::{AtomicBool, Ordering};
+use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What the flight does above the top of the wind profile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
@@ -272,7 +272,8 @@ fn state_name(lay: &StateLayout, i: usize) -> String {
 }
 
 /// The longest state vector (every mode, every slosh mass, the controller).
-const MAX_STATE: usize = 6 + 2 * (crate::vehicle::MAX_MODES + crate::vehicle::MAX_TANKS)
+const MAX_STATE: usize = 6
+    + 2 * (crate::vehicle::MAX_MODES + crate::vehicle::MAX_TANKS)
     + crate::control::CONTROL_STATES;
 
 /// Builds the sample at (t, x).
@@ -448,6 +449,9 @@ fn sampler_stopped() -> FlightError {
     FlightError::Options("the sampler stopped".into())
 }
 
+/// What receives the state at each output time: (time, integrated state).
+type SampleSink<'s> = dyn FnMut(f64, &[f64]) -> Result<(), FlightError> + 's;
+
 /// Checks the options of a flight.
 fn check_options(o: &FlightOptions) -> Result<(), FlightError> {
     if !(o.sample_rate_hz > 0.0 && o.sample_rate_hz <= 10_000.0) {
@@ -480,7 +484,7 @@ fn integrate(
     system: &FlightSystem,
     o: &FlightOptions,
     profile: Option<&WindProfile>,
-    sink: &mut dyn FnMut(f64, &[f64]) -> Result<(), FlightError>,
+    sink: &mut SampleSink,
     abandon: &AtomicBool,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
     let vehicle = system.model.vehicle;

@@ -260,9 +260,8 @@ impl<'a> Model<'a> {
         let sums = mass_matrix::inertia_sums(&at, &el);
         let a = mass_matrix::mass_matrix(&at, &el, &sums);
         let mut rhs = mass_matrix::DofVector::zeros();
-        rhs.as_mut_slice()[..3].copy_from_slice(&rigid_body::right_hand_side(
-            &at, &rigid, &sums, &forces,
-        ));
+        rhs.as_mut_slice()[..3]
+            .copy_from_slice(&rigid_body::right_hand_side(&at, &rigid, &sums, &forces));
         let (n, ns) = (lay.modes, lay.slosh);
         bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);

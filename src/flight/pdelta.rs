@@ -117,7 +117,10 @@ mod tests {
         for t in [0.0, 3.7, 41.2, 77.77, 119.0, v.burn_time_s, 1e4] {
             let at = v.at(t);
             let n = at.modes;
-            let (a, b) = (direct(&at, n, 23.5, 4.1e5), geometric_stiffness(&at, n, (23.5, 4.1e5)));
+            let (a, b) = (
+                direct(&at, n, 23.5, 4.1e5),
+                geometric_stiffness(&at, n, (23.5, 4.1e5)),
+            );
             for i in 0..n {
                 for l in 0..n {
                     let scale = a[i][i].abs().max(a[l][l].abs());

@@ -25,8 +25,8 @@
 //! The integrated state is the rigid one (position, velocity, attitude, rate, controller);
 //! the gyros see the static elastic slope, as they would on the flexible vehicle.
 
-use crate::flight::{Evaluation, Model, StateLayout};
 use crate::flight::Sample;
+use crate::flight::{Evaluation, Model, StateLayout};
 use crate::integrate::OdeSystem;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use nalgebra::{SMatrix, SVector};

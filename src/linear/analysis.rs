@@ -10,8 +10,8 @@ use super::{
     linearize, map_state, reference_states_within, LinearizeOptions, Loop, StateSpace, INPUT_WIND,
     OUTPUT_LOAD_MOMENT, OUTPUT_MOMENT_ALONG_BODY,
 };
-use crate::flight::{Model, StateLayout};
 use crate::flight::{FlightError, FlightOptions};
+use crate::flight::{Model, StateLayout};
 use crate::fsutil::write_atomic;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;

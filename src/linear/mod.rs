@@ -47,10 +47,10 @@ pub mod modes;
 pub mod response;
 
 use crate::control::CONTROL_STATES;
-use crate::flight::{Model, StateLayout};
-use crate::flight::{FlightError, FlightOptions};
-use crate::integrate::{Integrator, Tolerances};
 use crate::flight::loads;
+use crate::flight::{FlightError, FlightOptions};
+use crate::flight::{Model, StateLayout};
+use crate::integrate::{Integrator, Tolerances};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;

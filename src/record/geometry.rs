@@ -41,7 +41,7 @@ impl EdgeShapes {
     /// phi_i at the grid edges at time `t` (linear between snapshots), indexed `[mode][edge]`.
     pub fn at(&self, vehicle: &Vehicle, t: f64) -> Vec<Vec<f64>> {
         let (a, b, f) = vehicle.snapshot_pair(t);
-        let index = |x: &crate::vehicle::mass::Snapshot| {
+        let index = |x: &crate::vehicle::snapshot::Snapshot| {
             vehicle
                 .snapshots
                 .iter()
@@ -52,12 +52,7 @@ impl EdgeShapes {
         self.shapes[ia]
             .iter()
             .zip(&self.shapes[ib])
-            .map(|(pa, pb)| {
-                pa.iter()
-                    .zip(pb)
-                    .map(|(x, y)| lerp(*x, *y, f))
-                    .collect()
-            })
+            .map(|(pa, pb)| pa.iter().zip(pb).map(|(x, y)| lerp(*x, *y, f)).collect())
             .collect()
     }
 
@@ -79,7 +74,7 @@ impl EdgeShapes {
 pub(super) fn lerp_snap(
     vehicle: &Vehicle,
     t: f64,
-    f: impl Fn(&crate::vehicle::mass::Snapshot) -> f64,
+    f: impl Fn(&crate::vehicle::snapshot::Snapshot) -> f64,
 ) -> f64 {
     vehicle.at(t).of(f)
 }

@@ -149,9 +149,8 @@ pub fn fly_with_references(
     options: &FlightOptions,
     references: bool,
 ) -> Result<(Trajectory, Option<References>), StudyError> {
-    let fly_reference = |o: FlightOptions, role| {
-        references.then(|| fly_as(vehicle, profile, &o, role))
-    };
+    let fly_reference =
+        |o: FlightOptions, role| references.then(|| fly_as(vehicle, profile, &o, role));
     let ((flight, rigid), static_elastic) = rayon::join(
         || {
             rayon::join(

@@ -12,15 +12,10 @@
 //! such values, a polynomial in f whose coefficients [`IntervalTerms`] precomputes once per
 //! snapshot interval (on first use).
 
-use super::mass::{AeroCoefficients, Snapshot};
+use super::snapshot::{AeroCoefficients, Snapshot};
 use super::{Vehicle, MAX_MODES, MAX_TANKS};
 
-/// (1 - f) a + f b, written a + f (b - a): the interpolation between two values, the one
-/// the whole program uses (snapshots, tables).
-#[inline]
-pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
-    a + f * (b - a)
-}
+pub use crate::interpolation::lerp;
 
 /// A square matrix of modal coefficients [i][l] (the first `modes` rows and columns used).
 pub type ModalMatrix = [[f64; MAX_MODES]; MAX_MODES];
@@ -158,7 +153,11 @@ impl<'v> VehicleAt<'v> {
     pub fn point_phi(&self, p: usize) -> [f64; MAX_MODES] {
         let mut out = [0.0; MAX_MODES];
         for (i, o) in out.iter_mut().enumerate().take(self.modes) {
-            *o = lerp(self.before.phi_point[p][i], self.after.phi_point[p][i], self.weight);
+            *o = lerp(
+                self.before.phi_point[p][i],
+                self.after.phi_point[p][i],
+                self.weight,
+            );
         }
         out
     }

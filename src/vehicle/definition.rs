@@ -7,7 +7,7 @@
 use super::{table, verr, ControlParams, PointMass, Propulsion, Tank, VehicleError};
 use super::{MAX_MODES, MAX_TANKS};
 use crate::atmosphere;
-use crate::table::Table;
+use crate::interpolation::Table;
 use crate::units::G0;
 use serde::Deserialize;
 

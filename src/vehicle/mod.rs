@@ -10,12 +10,12 @@
 pub mod aero;
 pub mod at;
 pub mod definition;
-pub mod mass;
 pub mod slosh;
+pub mod snapshot;
 pub mod structure;
 
 use crate::guidance::{zero_lift_pitch_program, PitchProgramInput};
-use crate::table::Table;
+use crate::interpolation::Table;
 use crate::units::G0;
 use definition::{PropellantRole, VehicleFile};
 use std::fmt;
@@ -182,9 +182,9 @@ pub struct Vehicle {
     /// Snapshot interval (s).
     pub snapshot_interval_s: f64,
     /// The segments along the body used for aerodynamics, loads and the beam elements.
-    pub grid: mass::Grid,
+    pub grid: snapshot::Grid,
     /// Mass properties and modes at the snapshot times.
-    pub snapshots: Vec<mass::Snapshot>,
+    pub snapshots: Vec<snapshot::Snapshot>,
 }
 
 /// The definition of the default vehicle, `assets/booster.toml`, as embedded in the program.
@@ -311,7 +311,7 @@ impl Vehicle {
             point_masses,
             tanks,
             propulsion,
-            grid: mass::Grid::new(len, structure.elements, &aero),
+            grid: snapshot::Grid::new(len, structure.elements, &aero),
             aero,
             control,
             pitch_program,
@@ -336,7 +336,7 @@ impl Vehicle {
         let mut snaps = Vec::with_capacity(n + 1);
         for i in 0..=n {
             let t = (i as f64 * self.snapshot_interval_s).min(self.burn_time_s);
-            let s = mass::Snapshot::compute(self, t).map_err(|e| {
+            let s = snapshot::Snapshot::compute(self, t).map_err(|e| {
                 verr(path, "structure.bending_stiffness_n_m2", format!("the free-free modes at t = {t:.1} s cannot be computed: {e} (a structure too weak or too inconsistent to have positive bending frequencies)"))
             })?;
             let f1 = s.frequency_hz(0);
@@ -387,7 +387,7 @@ impl Vehicle {
 
     /// The two snapshots around time `t` and the weight of the second: values at t are
     /// (1 - f) a + f b. Times beyond the last snapshot use the last.
-    pub fn snapshot_pair(&self, t: f64) -> (&mass::Snapshot, &mass::Snapshot, f64) {
+    pub fn snapshot_pair(&self, t: f64) -> (&snapshot::Snapshot, &snapshot::Snapshot, f64) {
         let s = &self.snapshots;
         let n = s.len();
         if n == 1 || t <= s[0].time_s {

@@ -5,8 +5,8 @@
 //! of the beam's mass, and the aerodynamic influence coefficients as direct sums.
 
 use super::definition::PropellantRole;
-use super::mass::Snapshot;
 use super::slosh::cylinder_analog;
+use super::snapshot::Snapshot;
 use super::structure::{self, Beam, FreeFreeModes};
 use super::Vehicle;
 use std::f64::consts::PI;
@@ -698,7 +698,7 @@ fn the_band_solver_agrees_with_the_dense_eigenproblem_at_every_snapshot() {
     let booster = Vehicle::default_booster();
     let mut fine = booster.clone();
     fine.elements = 300;
-    fine.grid = super::mass::Grid::new(fine.length_m, 300, &fine.aero);
+    fine.grid = super::snapshot::Grid::new(fine.length_m, 300, &fine.aero);
     let mut cases: Vec<(&Vehicle, f64, usize)> = Vec::new();
     let tiny = tiny();
     for (v, n) in [(&booster, 3), (&booster, 5), (&tiny, 2)] {

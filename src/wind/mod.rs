@@ -301,7 +301,7 @@ impl WindProfile {
         let j = hs.partition_point(|&x| x <= h); // hs[j-1] <= h < hs[j]
         let (i0, i1) = (j - 1, j);
         let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
-        let lerp = |a: f64, b: f64| a + f * (b - a);
+        let lerp = |a: f64, b: f64| crate::interpolation::lerp(a, b, f);
         WindSample {
             east_m_s: lerp(self.east_m_s[i0], self.east_m_s[i1]),
             north_m_s: lerp(self.north_m_s[i0], self.north_m_s[i1]),

@@ -11,10 +11,10 @@
 
 use super::aero::Aerodynamics;
 use super::at::IntervalTerms;
-use std::sync::OnceLock;
 use super::slosh::{cylinder_analog, SloshAnalog};
 use super::structure::{self, Beam};
 use super::{Vehicle, MAX_MODES};
+use std::sync::OnceLock;
 
 /// The segments (beam elements) along the body: uniform, from the gimbal to the nose.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,5 +1,13 @@
-//! Piecewise-linear tables: the lookup used for every tabulated input (structure against
-//! station, coefficients against Mach number, attitude command against time).
+//! Interpolation: the one linear interpolation of the program ([`lerp`]), and the
+//! piecewise-linear tables used for every tabulated input (structure against station,
+//! coefficients against Mach number, attitude command against time).
+
+/// (1 - f) a + f b, written a + f (b - a): the interpolation between two values, the one
+/// the whole program uses (tables, snapshots, profiles, stations).
+#[inline]
+pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + f * (b - a)
+}
 
 /// A piecewise-linear function y(x) through points with strictly increasing x; constant
 /// beyond the ends (the caller validates the range where that matters).
@@ -41,7 +49,7 @@ impl Table {
         }
         let j = self.x.partition_point(|&v| v <= x);
         let (x0, x1, y0, y1) = (self.x[j - 1], self.x[j], self.y[j - 1], self.y[j]);
-        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        lerp(y0, y1, (x - x0) / (x1 - x0))
     }
 
     /// The moments int_a^b y(x) x^k dx for k = 0, 1, 2 (exact for the piecewise-linear y),
