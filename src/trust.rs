@@ -391,10 +391,17 @@ impl Deformation {
     fn scan(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Deformation {
         let r = 0.5 * vehicle.diameter_m;
         let mut d = Deformation::default();
+        // r / EI at each edge (EI is the structure's: the same in every snapshot)
+        let r_over_ei: Vec<f64> = vehicle.snapshots[0]
+            .ei_edge
+            .iter()
+            .map(|ei| if *ei > 0.0 { r / ei } else { f64::NAN })
+            .collect();
         for x in &flight.samples {
             let at = vehicle.at(x.time_s);
+            let terms = at.interval();
             for j in 0..vehicle.grid.len() {
-                let seg = at.segment(j);
+                let seg = terms.segment(j, at.weight, flight.modes);
                 let mut u1 = 0.0;
                 for i in 0..flight.modes {
                     u1 += seg.slope[i] * x.modal_m[i];
@@ -407,11 +414,11 @@ impl Deformation {
                 }
             }
             for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
-                let ei = at.of(|s| s.ei_edge[e]);
-                if !(ei > 0.0) {
+                let k = r_over_ei[e];
+                if k.is_nan() {
                     continue;
                 }
-                let eps = r * m.abs() / ei;
+                let eps = k * m.abs();
                 let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
                 if eps > d.strain_max.1 {
                     d.strain_max = (x.time_s, eps, st);

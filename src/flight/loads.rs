@@ -231,8 +231,12 @@ fn force_summation(ev: &Evaluation, moment: &mut [f64], mut shear: Option<&mut [
     segment_loads(ev, &fld, &mut seg);
     let mut items = Vec::with_capacity(at.vehicle.point_masses.len() + at.vehicle.tanks.len());
     concentrated_loads(ev, &fld, &mut items);
+    // from the nose down: each concentrated load joins the sums once the sweep passes it
+    items.sort_by(|a, b| b.station.total_cmp(&a.station));
     let ne = g.edges.len();
     let (mut force, mut first, mut axial, mut axial_u) = (0.0, 0.0, 0.0, 0.0);
+    let mut ahead = ItemSums::default();
+    let mut next_item = 0;
     for e in (0..ne).rev() {
         if e < g.len() {
             let [f, a, u, _] = seg[e];
@@ -242,18 +246,40 @@ fn force_summation(ev: &Evaluation, moment: &mut [f64], mut shear: Option<&mut [
             axial_u += a * u;
         }
         let (sb, ub) = (g.edges[e], edge_deflection(at, ev, &seg, e));
-        let mut m = first - sb * force + axial_u - ub * axial;
-        let mut vs = force;
-        for it in &items {
-            if it.station > sb {
-                m += (it.station - sb) * it.lateral + it.couple + it.axial * (it.offset - ub);
-                vs += it.lateral;
-            }
+        while next_item < items.len() && items[next_item].station > sb {
+            ahead.add(&items[next_item]);
+            next_item += 1;
         }
-        moment[e] = m;
+        moment[e] = first - sb * force + axial_u - ub * axial + ahead.moment(sb, ub);
         if let Some(s) = shear.as_deref_mut() {
-            s[e] = vs;
+            s[e] = force + ahead.lateral;
         }
+    }
+}
+
+/// The running sums of the concentrated loads ahead of a station: their moment about the
+/// deflected station (s_b, u_b) is sum s_k F_k - s_b sum F_k + sum C_k
+/// + sum P_k y_k - u_b sum P_k.
+#[derive(Debug, Default)]
+struct ItemSums {
+    lateral: f64,
+    station_lateral: f64,
+    couple: f64,
+    axial: f64,
+    axial_offset: f64,
+}
+
+impl ItemSums {
+    fn add(&mut self, it: &Item) {
+        self.lateral += it.lateral;
+        self.station_lateral += it.station * it.lateral;
+        self.couple += it.couple;
+        self.axial += it.axial;
+        self.axial_offset += it.axial * it.offset;
+    }
+
+    fn moment(&self, sb: f64, ub: f64) -> f64 {
+        self.station_lateral - sb * self.lateral + self.couple + self.axial_offset - ub * self.axial
     }
 }
 

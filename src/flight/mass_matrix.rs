@@ -119,6 +119,7 @@ pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> Mas
 /// systems of every size).
 pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
     match dim {
+        2 => cholesky_solve::<2>(a, rhs),
         3 => cholesky_solve::<3>(a, rhs),
         4 => cholesky_solve::<4>(a, rhs),
         5 => cholesky_solve::<5>(a, rhs),
@@ -130,6 +131,59 @@ pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
         11 => cholesky_solve::<11>(a, rhs),
         _ => cholesky_solve::<MAX_DOF>(a, rhs),
     }
+}
+
+/// Solves the mass-matrix system `a x = rhs` of `modes` bending modes and `slosh` free
+/// slosh masses by its structure: the slosh rows are diagonal in their own accelerations
+/// (a_kk xi_k'' + m_k (v' + d_k theta'' + sum phi_ik q_i'') = b_k) and the axial row couples
+/// only to theta'' (m u' - S1 theta'' = b_u), so both are eliminated exactly (a Schur
+/// complement) and the remaining (v', theta'', q'') block, 2 + n unknowns, is solved by
+/// [`solve`]'s Cholesky; u' and xi_k'' follow by back-substitution. The same solution as the
+/// full factorization to round-off (a test compares them on the booster's matrices).
+pub fn solve_structured(
+    a: &MassMatrix,
+    rhs: &DofVector,
+    modes: usize,
+    slosh: usize,
+) -> [f64; MAX_DOF] {
+    let ds = 3 + modes;
+    // the (v, theta, q) block and right-hand side, with the slosh rows eliminated
+    let mut block = MassMatrix::zeros();
+    let mut c = DofVector::zeros();
+    for i in 1..ds {
+        c[i - 1] = rhs[i];
+        for j in 1..=i {
+            block[(i - 1, j - 1)] = a[(i, j)];
+        }
+    }
+    for k in 0..slosh {
+        let r = ds + k;
+        let inv = 1.0 / a[(r, r)];
+        for i in 1..ds {
+            let w = a[(i, r)] * inv;
+            c[i - 1] -= w * rhs[r];
+            for j in 1..=i {
+                block[(i - 1, j - 1)] -= w * a[(j, r)];
+            }
+        }
+    }
+    // the axial row: u' = (b_u - a_u,theta theta'') / m
+    let (m, s) = (a[(0, 0)], a[(0, 2)]);
+    block[(1, 1)] -= s * s / m;
+    c[1] -= s * rhs[0] / m;
+    let y = solve(&block, &c, ds - 1);
+    let mut out = [0.0; MAX_DOF];
+    out[1..ds].copy_from_slice(&y[..ds - 1]);
+    out[0] = (rhs[0] - s * out[2]) / m;
+    for k in 0..slosh {
+        let r = ds + k;
+        let mut coupled = 0.0;
+        for i in 1..ds {
+            coupled += a[(i, r)] * out[i];
+        }
+        out[r] = (rhs[r] - coupled) / a[(r, r)];
+    }
+    out
 }
 
 /// The dot product of `x` and `y` summed as nalgebra sums it: eight interleaved partial
@@ -267,9 +321,51 @@ mod tests {
                 MAX_DOF,
             );
         }
-        // not positive definite: NaN, as nalgebra gives None
+        // not positive definite: NaN, as nalgebra gives None (the test below)
         let mut a = MassMatrix::identity();
         a[(1, 1)] = -1.0;
         assert!(solve(&a, &DofVector::zeros(), 3)[1].is_nan());
+    }
+
+    #[test]
+    fn the_structured_solve_equals_the_full_factorization_on_the_boosters_matrices() {
+        use crate::flight::state::{ElasticState, StateLayout};
+        use crate::vehicle::Vehicle;
+        let v = Vehicle::default_booster();
+        for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1)] {
+            let lay = StateLayout {
+                modes: n,
+                slosh: ns,
+            };
+            for t in [0.0, 33.3, 71.0, 120.0, 1e3] {
+                let at = v.at(t);
+                let mut x = vec![0.0; lay.len()];
+                let mut seed = 7u64;
+                for xi in x.iter_mut() {
+                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    *xi = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2;
+                }
+                let el = ElasticState::new(&lay, &at, &x);
+                let sums = inertia_sums(&at, &el);
+                let a = mass_matrix(&at, &el, &sums);
+                let mut rhs = DofVector::zeros();
+                for (i, r) in rhs.iter_mut().enumerate() {
+                    *r = 1e5 * ((i as f64) * 0.7).sin() + 3e3;
+                }
+                let dim = 3 + n + ns;
+                let full = nalgebra_solve::<MAX_DOF>(&a, &rhs);
+                let ours = solve_structured(&a, &rhs, n, ns);
+                // the rows beyond dim are the identity: the full solve gives rhs there
+                for i in 0..dim {
+                    let scale = full[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    assert!(
+                        (ours[i] - full[i]).abs() <= 1e-10 * scale,
+                        "n {n}, slosh {ns}, t {t}: x[{i}] {} structured, {} full",
+                        ours[i],
+                        full[i]
+                    );
+                }
+            }
+        }
     }
 }

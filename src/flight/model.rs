@@ -265,7 +265,7 @@ impl<'a> Model<'a> {
         let (n, ns) = (lay.modes, lay.slosh);
         bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
-        let accel = mass_matrix::solve(&a, &rhs, 3 + n + ns);
+        let accel = mass_matrix::solve_structured(&a, &rhs, n, ns);
         kinematics::state_derivative(&lay, &rigid, sc, x, &accel, dx);
         Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel)
     }

@@ -396,7 +396,15 @@ impl Vehicle {
         if t >= s[n - 1].time_s {
             return (&s[n - 1], &s[n - 1], 0.0);
         }
-        let j = s.partition_point(|x| x.time_s <= t);
+        // the snapshots are evenly spaced: start from the interval t falls in, and step to
+        // the first snapshot after t (what a binary search finds, without its scattered reads)
+        let mut j = ((t / self.snapshot_interval_s) as usize + 1).clamp(1, n - 1);
+        while j < n - 1 && s[j].time_s <= t {
+            j += 1;
+        }
+        while j > 1 && s[j - 1].time_s > t {
+            j -= 1;
+        }
         let (a, b) = (&s[j - 1], &s[j]);
         (a, b, (t - a.time_s) / (b.time_s - a.time_s))
     }
