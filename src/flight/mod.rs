@@ -344,10 +344,11 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
 /// degrees) stops the flight with [`FlightError::Diverged`] naming it.
 ///
 /// The integration and the samples (an evaluation and the loads at each output time, read
-/// off the dense output) run on two threads for a dynamic flight: the integrator sends each
-/// sample's time and state to the sampler in order, and the result, the samples and the
-/// first error in time order, is the same as one thread's. The static-aeroelastic reference
-/// samples on the integrating thread, since its static solve starts from the previous one.
+/// off the dense output) run on two threads: the integrator sends each sample's time and
+/// state to the sampler in order, and the result, the samples and the first error in time
+/// order, is the same as one thread's. (The static-aeroelastic reference's integrator and
+/// sampler each start their static solves from their own previous one: the solution is the
+/// same to the solve's tolerance, [`static_elastic::RELATIVE_TOLERANCE`].)
 pub fn fly(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
@@ -358,22 +359,7 @@ pub fn fly(
     let model = Model::new(vehicle, profile, o.model);
     let lay = model.layout;
     let mut samples = Vec::with_capacity((o.time_limit_s.min(400.0) * o.sample_rate_hz) as usize);
-    let system = FlightSystem::new(model.clone());
-    let x0 = system.initial_state();
-    let (stop, stats) = if system.static_elastic {
-        // one system throughout: each static solve starts from the previous one
-        samples.push(system.sample(0.0, &x0).0);
-        let mut sink = |t: f64, x: &[f64]| {
-            let (s, ev, full) = system.sample(t, x);
-            check_divergence(vehicle, &lay, &full, &ev, t)?;
-            samples.push(s);
-            Ok(())
-        };
-        integrate(&system, o, profile, &mut sink, &AtomicBool::new(false))?
-    } else {
-        samples.push(sample(&model, 0.0, &x0).0);
-        fly_sampling_in_parallel(&model, o, profile, &mut samples)?
-    };
+    let (stop, stats) = fly_sampling_in_parallel(&model, o, profile, &mut samples)?;
     Ok(Trajectory {
         vehicle: vehicle.name.clone(),
         profile: profile.map(|p| p.metadata.name.clone()),
@@ -400,7 +386,7 @@ fn fly_sampling_in_parallel(
     let stop = AtomicBool::new(false);
     // the states go over in batches (fewer hand-overs), each a flat run of (t, x) rows
     const BATCH: usize = 32;
-    let width = 1 + model.layout.len();
+    let width = 1 + FlightSystem::new(model.clone()).integrated.len();
     let (tx, rx) = std::sync::mpsc::channel::<Vec<f64>>();
     let (integrated, sampled) = rayon::join(
         || {
@@ -424,11 +410,15 @@ fn fly_sampling_in_parallel(
             r
         },
         || -> Result<(), FlightError> {
+            // the sampler's own system: a static-aeroelastic one starts each static solve
+            // from its previous sample's
+            let system = FlightSystem::new(model.clone());
+            samples.push(system.sample(0.0, &system.initial_state()).0);
             for rows in rx {
                 for row in rows.chunks_exact(width) {
                     let (t, x) = (row[0], &row[1..]);
-                    let (s, ev) = sample(model, t, x);
-                    if let Err(e) = check_divergence(model.vehicle, &model.layout, x, &ev, t) {
+                    let (s, ev, full) = system.sample(t, x);
+                    if let Err(e) = check_divergence(model.vehicle, &model.layout, &full, &ev, t) {
                         stop.store(true, Ordering::Relaxed);
                         return Err(e);
                     }
