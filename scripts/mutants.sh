@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics (docs/verification.md, "Mutation testing"): the
-# derivative (Model::evaluate, the mass-matrix solve, the interpolated properties, gravity),
-# the P-delta stiffness, the loads (bending_moments), the control law (the shaping filter
+# derivative (Model::evaluate and the term files of src/flight/, the mass-matrix solve, the
+# interpolated vehicle, gravity), the P-delta stiffness, the loads (force summation), the control law (the shaping filter
 # and actuator, actuator_derivatives) and the slosh analog, against the fast oracle tests
 # (tests/oracles.rs). cargo-mutants is a dev tool, installed here, not a dependency; CI
 # does not run this.
@@ -46,8 +46,8 @@ exec cargo mutants \
   --baseline run \
   --timeout 45 \
   --output "$scratch" \
-  --file src/dynamics.rs --file src/loads.rs --file src/pdelta.rs \
-  --file src/control.rs --file src/vehicle/slosh.rs \
-  --re 'in (Model<.a>::evaluate|bending_moments|geometric_stiffness|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|solve_mass_matrix|Gravity::at|properties)$' \
+  --file src/flight/model.rs --file src/flight/air.rs --file src/flight/autopilot.rs --file src/flight/thrust.rs --file src/flight/aerodynamics.rs --file src/flight/pdelta.rs --file src/flight/mass_matrix.rs --file src/flight/rigid_body.rs --file src/flight/bending.rs --file src/flight/slosh.rs --file src/flight/kinematics.rs --file src/flight/loads.rs --file src/flight/state.rs \
+  --file src/control.rs --file src/vehicle/slosh.rs --file src/vehicle/at.rs --file src/gravity.rs \
+  --re 'in (Model<.a>::evaluate|Model<.a>::forces|right_hand_side|air_data|autopilot|thrust_and_gimbal|aero_loads|local_angle_of_attack|geometric_stiffness|drag_moment|inertia_sums|mass_matrix|solve_structured|cholesky_solve|dot_in_blocks|state_derivative|ElasticState::new|force_summation|segment_loads_n|concentrated_loads|edge_deflection|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|Gravity::at|Vehicle::at|IntervalTerms::compute|IntervalTerms::segment)$' \
   --shard "1/$shards" --sharding round-robin \
   "$@"
