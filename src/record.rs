@@ -340,7 +340,7 @@ pub fn record_flight(
     if flight.samples.is_empty() {
         return Err(RecordError::Options("the trajectory has no samples".into()));
     }
-    let shapes = EdgeShapes::compute(vehicle)?;
+    let shapes = EdgeShapes::compute(vehicle);
     // the light data first: a viewer that streams the recording shows the plots at once
     scene::log_about(rec, vehicle, flight, rigid, options)?;
     series::log_time_series(rec, vehicle, flight, rigid)?;

@@ -501,7 +501,12 @@ fn oscillating_coordinates(
         let f: Vec<f64> = s
             .iter()
             .map(|x| {
-                let per = vehicle.at(x.time_s).slosh_fsq[k];
+                let (sa, sb, w) = vehicle.snapshot_pair(x.time_s);
+                let per = crate::interpolation::lerp(
+                    sa.slosh[k].frequency_squared_per_accel,
+                    sb.slosh[k].frequency_squared_per_accel,
+                    w,
+                );
                 let ax = (x.thrust_n - x.drag_n) / x.mass_kg.max(1.0);
                 (per * ax).max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
             })

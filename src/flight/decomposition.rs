@@ -129,7 +129,8 @@ pub struct Decomposition {
     pub dynamic_increment_envelope_n_m: Vec<f64>,
 }
 
-fn peak_of(samples: &[Sample], n: usize) -> Peak {
+/// The peak of the load-station moment over the first `n` samples.
+fn moment_peak(samples: &[Sample], n: usize) -> Peak {
     super::peak::peak_by(&samples[..n], |s| s.bending_moment_n_m)
 }
 
@@ -193,7 +194,7 @@ pub fn decompose(
             0.25
         }
     });
-    let (pf, ps, pr) = (peak_of(f, n), peak_of(s, n), peak_of(r, n));
+    let (pf, ps, pr) = (moment_peak(f, n), moment_peak(s, n), moment_peak(r, n));
     let jp = f[..n]
         .iter()
         .position(|x| x.time_s == pf.time_s)
@@ -206,20 +207,12 @@ pub fn decompose(
             0.0
         }
     };
-    let mut pd = Peak {
-        value: 0.0,
-        time_s: 0.0,
-        altitude_m: 0.0,
-    };
-    for (j, p) in series.iter().enumerate() {
-        if p.dynamic_increment_n_m.abs() > pd.value.abs() {
-            pd = Peak {
-                value: p.dynamic_increment_n_m,
-                time_s: p.time_s,
-                altitude_m: f[j].altitude_m,
-            };
-        }
-    }
+    let pd = super::peak::peak_of(
+        series
+            .iter()
+            .zip(f)
+            .map(|(p, s)| (p.dynamic_increment_n_m, p.time_s, s.altitude_m)),
+    );
     let ratio = |a: f64, b: f64| if b != 0.0 { a.abs() / b.abs() } else { 0.0 };
     Ok(Decomposition {
         load_station_m: flexible.load_station_m,

@@ -163,21 +163,16 @@ fn concentrated_loads(ev: &Evaluation, fld: &Field, items: &mut Vec<Item>) {
     let at = &ev.vehicle_at;
     let v = at.vehicle;
     let el = &ev.elastic;
-    let n = el.modes;
     let xcg = at.cg_m;
     for (pi, pm) in v.point_masses.iter().enumerate() {
         let phi = at.point_phi(pi);
         let ay = fld.lateral(ev, pm.station_m - xcg, &phi);
-        let mut up = 0.0;
-        for i in 0..n {
-            up += phi[i] * el.q[i];
-        }
         items.push(Item {
             station: pm.station_m,
             lateral: -pm.mass_kg * (ay + fld.gc),
             couple: -pm.pitch_inertia_kg_m2 * fld.thdd,
             axial: pm.mass_kg * fld.axl,
-            offset: up,
+            offset: el.modal_sum(&phi),
         });
     }
     let acc = ev.elastic_accelerations();
@@ -206,11 +201,7 @@ fn concentrated_loads(ev: &Evaluation, fld: &Field, items: &mut Vec<Item>) {
 fn edge_deflection(at: &VehicleAt, ev: &Evaluation, seg: &[[f64; 4]], e: usize) -> f64 {
     let g = &at.vehicle.grid;
     if e == 0 {
-        let mut u0 = 0.0;
-        for i in 0..ev.elastic.modes {
-            u0 += at.gimbal[i][0] * ev.elastic.q[i];
-        }
-        return u0;
+        return ev.elastic.gimbal_deflection_m;
     }
     let below = seg[e - 1][2] + seg[e - 1][3] * (g.edges[e] - g.mids[e - 1]);
     if e < g.len() {

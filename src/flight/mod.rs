@@ -21,7 +21,7 @@ pub mod static_elastic;
 pub mod thrust;
 
 pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
-pub use state::{AccelerationLayout, StateLayout, MAX_DOF};
+pub use state::{AccelerationLayout, StateLayout, MAX_DOF, MAX_STATE};
 
 use crate::flight::static_elastic::FlightSystem;
 use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
@@ -271,11 +271,6 @@ fn state_name(lay: &StateLayout, i: usize) -> String {
     "controller state".into()
 }
 
-/// The longest state vector (every mode, every slosh mass, the controller).
-const MAX_STATE: usize = 6
-    + 2 * (crate::vehicle::MAX_MODES + crate::vehicle::MAX_TANKS)
-    + crate::control::CONTROL_STATES;
-
 /// Builds the sample at (t, x).
 pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>) {
     let mut dx = [0.0; MAX_STATE];
@@ -383,13 +378,19 @@ fn fly_sampling_in_parallel(
     profile: Option<&WindProfile>,
     samples: &mut Vec<Sample>,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
-    let stop = AtomicBool::new(false);
+    let stop = &AtomicBool::new(false);
     // the states go over in batches (fewer hand-overs), each a flat run of (t, x) rows
     const BATCH: usize = 32;
-    let width = 1 + FlightSystem::new(model.clone()).integrated.len();
+    // the integrator's and the sampler's own systems (a static-aeroelastic one keeps the
+    // previous static solution of its side)
+    let (integrator, sampler) = (
+        FlightSystem::new(model.clone()),
+        FlightSystem::new(model.clone()),
+    );
+    let width = 1 + integrator.integrated.len();
     let (tx, rx) = std::sync::mpsc::channel::<Vec<f64>>();
     let (integrated, sampled) = rayon::join(
-        || {
+        move || {
             let mut batch = Vec::with_capacity(BATCH * width);
             let mut sink = |t: f64, x: &[f64]| {
                 batch.push(t);
@@ -401,18 +402,15 @@ fn fly_sampling_in_parallel(
                 }
                 Ok(())
             };
-            let system = FlightSystem::new(model.clone());
-            let r = integrate(&system, o, profile, &mut sink, &stop);
+            let r = integrate(&integrator, o, profile, &mut sink, stop);
             if !batch.is_empty() {
                 let _ = tx.send(batch);
             }
             drop(tx);
             r
         },
-        || -> Result<(), FlightError> {
-            // the sampler's own system: a static-aeroelastic one starts each static solve
-            // from its previous sample's
-            let system = FlightSystem::new(model.clone());
+        move || -> Result<(), FlightError> {
+            let system = sampler;
             samples.push(system.sample(0.0, &system.initial_state()).0);
             for rows in rx {
                 for row in rows.chunks_exact(width) {

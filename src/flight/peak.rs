@@ -17,18 +17,23 @@ pub struct Peak {
 /// The sample of `samples` where |`f`| is largest (the first of equal ones), with the value
 /// of `f` there; zero at t = 0 for no samples or a quantity that is zero throughout.
 pub fn peak_by(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Peak {
+    peak_of(samples.iter().map(|s| (f(s), s.time_s, s.altitude_m)))
+}
+
+/// The peak of |value| over `(value, time s, altitude m)` triples (the first of equal ones);
+/// zero at t = 0 for none or all zero.
+pub fn peak_of(values: impl IntoIterator<Item = (f64, f64, f64)>) -> Peak {
     let mut best = Peak {
         value: 0.0,
         time_s: 0.0,
         altitude_m: 0.0,
     };
-    for s in samples {
-        let v = f(s);
-        if v.abs() > best.value.abs() {
+    for (value, time_s, altitude_m) in values {
+        if value.abs() > best.value.abs() {
             best = Peak {
-                value: v,
-                time_s: s.time_s,
-                altitude_m: s.altitude_m,
+                value,
+                time_s,
+                altitude_m,
             };
         }
     }

@@ -8,6 +8,9 @@ use crate::vehicle::{MAX_MODES, MAX_TANKS};
 /// Largest number of acceleration unknowns: u', v', theta'', modes, slosh.
 pub const MAX_DOF: usize = 3 + MAX_MODES + MAX_TANKS;
 
+/// The longest state vector (every mode, every slosh mass, the controller).
+pub const MAX_STATE: usize = 6 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
+
 /// Where each quantity lives in the state vector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {

@@ -34,7 +34,7 @@ use nalgebra::{SMatrix, SVector};
 /// Largest number of elastic coordinates (modes and slosh masses).
 const MAX_ELASTIC: usize = MAX_MODES + MAX_TANKS;
 /// Longest full state vector.
-const MAX_STATE: usize = 6 + 2 * MAX_ELASTIC + crate::control::CONTROL_STATES;
+use super::state::MAX_STATE;
 
 type ElasticMat = SMatrix<f64, MAX_ELASTIC, MAX_ELASTIC>;
 type ElasticVec = SVector<f64, MAX_ELASTIC>;

@@ -320,7 +320,7 @@ fn log_vehicle(
     let (v, f) = (c.vehicle, c.flight);
     rec.log_static(root.as_str(), &ViewCoordinates::ULB())?;
     let edges = &v.grid.edges;
-    let shapes = EdgeShapes::compute(v)?;
+    let shapes = EdgeShapes::compute(v);
     let straight: Vec<[f32; 3]> = edges.iter().map(|&s| [s as f32, 0.0, 0.0]).collect();
     rec.log_static(
         format!("{root}/centreline_undeformed"),

@@ -2,7 +2,6 @@
 //! and scale marks.
 
 use crate::vehicle::at::lerp;
-use crate::vehicle::structure::StructureError;
 use crate::vehicle::Vehicle;
 use rerun::Color;
 
@@ -16,9 +15,9 @@ pub struct EdgeShapes {
 }
 
 impl EdgeShapes {
-    /// The shapes of `vehicle`'s snapshots at its grid edges (no eigenproblem is solved:
-    /// the error type stays for the callers' sake).
-    pub fn compute(vehicle: &Vehicle) -> Result<EdgeShapes, StructureError> {
+    /// The shapes of `vehicle`'s snapshots at its grid edges, read off each snapshot's beam
+    /// solution (no eigenproblem is solved).
+    pub fn compute(vehicle: &Vehicle) -> EdgeShapes {
         let mut shapes = Vec::with_capacity(vehicle.snapshots.len());
         for snap in &vehicle.snapshots {
             let modes = &snap.beam_modes;
@@ -35,7 +34,7 @@ impl EdgeShapes {
                     .collect(),
             );
         }
-        Ok(EdgeShapes { shapes })
+        EdgeShapes { shapes }
     }
 
     /// phi_i at the grid edges at time `t` (linear between snapshots), indexed `[mode][edge]`.
@@ -70,13 +69,15 @@ impl EdgeShapes {
     }
 }
 
-/// Snapshot values interpolated at `t` the way the flight does ([`Vehicle::at`]).
+/// Snapshot values interpolated at `t` the way the flight does ([`Vehicle::at`]), without
+/// interpolating the rest of the vehicle.
 pub(super) fn lerp_snap(
     vehicle: &Vehicle,
     t: f64,
     f: impl Fn(&crate::vehicle::snapshot::Snapshot) -> f64,
 ) -> f64 {
-    vehicle.at(t).of(f)
+    let (a, b, w) = vehicle.snapshot_pair(t);
+    lerp(f(a), f(b), w)
 }
 
 /// Outline radius at station `s` (m): the cylinder, then the cone to the tip.
@@ -207,7 +208,7 @@ mod tests {
     #[test]
     fn edge_shapes_match_the_snapshots() {
         let v = Vehicle::default_booster();
-        let shapes = EdgeShapes::compute(&v).unwrap();
+        let shapes = EdgeShapes::compute(&v);
         let n = v.grid.edges.len();
         for snap in &v.snapshots {
             let phi = shapes.at(&v, snap.time_s);

@@ -14,22 +14,12 @@ use std::path::{Path, PathBuf};
 /// The peak of the bending moment at the load station of one sign (`sign` 1 or -1): the
 /// sample where `sign` x M is largest (zero at lift-off if M never has that sign).
 fn signed_peak(samples: &[Sample], sign: f64) -> Peak {
-    let zero = Peak {
-        value: 0.0,
-        time_s: 0.0,
-        altitude_m: 0.0,
-    };
-    samples.iter().fold(zero, |b, x| {
-        if x.bending_moment_n_m * sign > b.value * sign {
-            Peak {
-                value: x.bending_moment_n_m,
-                time_s: x.time_s,
-                altitude_m: x.altitude_m,
-            }
-        } else {
-            b
-        }
-    })
+    // the magnitude fold over the moment's part of that sign, then the sign back
+    let p = crate::flight::peak::peak_by(samples, |x| (x.bending_moment_n_m * sign).max(0.0));
+    Peak {
+        value: p.value * sign,
+        ..p
+    }
 }
 
 /// The trail's profile: `dir/trail-x.csv`, or without a directory the embedded copy of
