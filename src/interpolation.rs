@@ -9,12 +9,67 @@ pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
     a + f * (b - a)
 }
 
+/// The index j of the interval of the strictly increasing `xs` that holds `x`,
+/// xs[j - 1] <= x < xs[j], for xs[0] < x < xs[last] (what `xs.partition_point(|v| v <= x)`
+/// finds). `mean_step` = (xs[last] - xs[0]) / (n - 1) gives the first guess, right at once
+/// on an evenly spaced grid (a pitch program, a synthetic profile); where the guess and its
+/// neighbours miss, a binary search finds it.
+#[inline]
+pub fn interval_index(xs: &[f64], x: f64, mean_step: f64) -> usize {
+    let n = xs.len();
+    let guess = ((x - xs[0]) / mean_step) as usize + 1;
+    for j in [guess, guess + 1, guess.wrapping_sub(1)] {
+        if (1..n).contains(&j) && xs[j - 1] <= x && x < xs[j] {
+            return j;
+        }
+    }
+    xs.partition_point(|&v| v <= x)
+}
+
+/// How many of the strictly increasing `xs` lie below `x` (what
+/// `xs.partition_point(|v| v < x)` finds), from the first guess of evenly spaced points
+/// `mean_step` apart, checked, with a binary search where the guess misses.
+#[inline]
+pub fn count_below(xs: &[f64], x: f64, mean_step: f64) -> usize {
+    let n = xs.len();
+    // x in (xs[g], xs[g + 1]] on an even grid: g + 1 below it (g when it is xs[g] itself)
+    let g = ((x - xs[0]) / mean_step).max(0.0) as usize;
+    for j in [g + 1, g] {
+        if j <= n && (j == 0 || xs[j - 1] < x) && (j == n || xs[j] >= x) {
+            return j;
+        }
+    }
+    xs.partition_point(|&v| v < x)
+}
+
+/// The mean spacing of the strictly increasing `xs` (1 for a single point), the first guess
+/// of [`interval_index`].
+pub fn mean_step(xs: &[f64]) -> f64 {
+    match xs {
+        [first, .., last] => (last - first) / (xs.len() - 1) as f64,
+        _ => 1.0,
+    }
+}
+
+/// Where a value falls among a table's abscissae ([`Table::locate`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Located {
+    /// At or before the first point.
+    First,
+    /// At or after the last point.
+    Last,
+    /// Inside the interval [x[j - 1], x[j]), at the weight f of x[j].
+    Inside(usize, f64),
+}
+
 /// A piecewise-linear function y(x) through points with strictly increasing x; constant
 /// beyond the ends (the caller validates the range where that matters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     x: Vec<f64>,
     y: Vec<f64>,
+    /// The mean spacing of x, the first guess of [`interval_index`].
+    step: f64,
 }
 
 impl Table {
@@ -25,7 +80,11 @@ impl Table {
             && x.len() == y.len()
             && x.iter().chain(&y).all(|v| v.is_finite())
             && x.windows(2).all(|w| w[1] > w[0]);
-        ok.then_some(Table { x, y })
+        ok.then(|| Table {
+            step: mean_step(&x),
+            x,
+            y,
+        })
     }
 
     /// The abscissae.
@@ -40,16 +99,33 @@ impl Table {
 
     /// y at `x`, linearly interpolated, held constant beyond the ends.
     pub fn eval(&self, x: f64) -> f64 {
+        self.at(self.locate(x))
+    }
+
+    /// Where `x` falls among the abscissae.
+    #[inline]
+    pub fn locate(&self, x: f64) -> Located {
         let n = self.x.len();
         if n == 1 || x <= self.x[0] {
-            return self.y[0];
+            return Located::First;
         }
         if x >= self.x[n - 1] {
-            return self.y[n - 1];
+            return Located::Last;
         }
-        let j = self.x.partition_point(|&v| v <= x);
-        let (x0, x1, y0, y1) = (self.x[j - 1], self.x[j], self.y[j - 1], self.y[j]);
-        lerp(y0, y1, (x - x0) / (x1 - x0))
+        let j = interval_index(&self.x, x, self.step);
+        let (x0, x1) = (self.x[j - 1], self.x[j]);
+        Located::Inside(j, (x - x0) / (x1 - x0))
+    }
+
+    /// y at the place `at` found by [`Table::locate`] on this table or on one with the same
+    /// abscissae (tables tabulated on one grid look the place up once).
+    #[inline]
+    pub fn at(&self, at: Located) -> f64 {
+        match at {
+            Located::First => self.y[0],
+            Located::Last => self.y[self.y.len() - 1],
+            Located::Inside(j, f) => lerp(self.y[j - 1], self.y[j], f),
+        }
     }
 
     /// The moments int_a^b y(x) x^k dx for k = 0, 1, 2 (exact for the piecewise-linear y),

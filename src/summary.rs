@@ -107,12 +107,11 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
             let f = (1.0 - w[0].mach) / (w[1].mach - w[0].mach);
             w[0].time_s + f * (w[1].time_s - w[0].time_s)
         });
+    // the envelope's peak: each sample's largest moment along the body, found by its loads
     let mut env = (0.0f64, 0.0);
     for s in &t.samples {
-        for (j, m) in s.bending_moment_distribution_n_m.iter().enumerate() {
-            if m.abs() > env.0.abs() {
-                env = (*m, t.load_stations_m[j]);
-            }
+        if s.peak_moment_along_body_n_m.abs() > env.0.abs() {
+            env = (s.peak_moment_along_body_n_m, s.peak_moment_along_body_station_m);
         }
     }
     let rigid_bm = rigid.map(|r| peak_by(r, |s| s.bending_moment_n_m));

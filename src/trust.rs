@@ -244,7 +244,9 @@ pub fn oscillatory_part(t: &[f64], x: &[f64], freq_hz: &[f64]) -> Vec<f64> {
             // and the next ones weighted by the fraction r; near the ends it shrinks to
             // stay centred
             let hw = (0.5 / (f * dt) - 0.5).max(0.0);
-            let (mut m, mut r) = (hw.floor() as usize, hw - hw.floor());
+            // hw >= 0: the integer part by truncation (no libm floor call per sample)
+            let whole = hw as usize;
+            let (mut m, mut r) = (whole, hw - whole as f64);
             let room = j.min(n - 1 - j);
             if m >= room {
                 (m, r) = (room, 0.0);
@@ -386,50 +388,71 @@ struct Deformation {
 }
 
 impl Deformation {
-    /// Scans every sample of `flight`: the slope at each segment midpoint from the modes,
-    /// the strain r |M| / EI at each load station.
+    /// Scans every sample of `flight`: its largest elastic slope (at the segment midpoints)
+    /// and strain r |M| / EI (at the grid edges), found by the loads of the sample.
     fn scan(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Deformation {
-        let r = 0.5 * vehicle.diameter_m;
         let mut d = Deformation::default();
-        // r / EI at each edge (EI is the structure's: the same in every snapshot)
-        let r_over_ei: Vec<f64> = vehicle.snapshots[0]
-            .ei_edge
-            .iter()
-            .map(|ei| if *ei > 0.0 { r / ei } else { f64::NAN })
-            .collect();
         for x in &flight.samples {
-            let at = vehicle.at(x.time_s);
-            let terms = at.interval();
-            for j in 0..vehicle.grid.len() {
-                let seg = terms.segment(j, at.weight, flight.modes);
-                let mut u1 = 0.0;
-                for i in 0..flight.modes {
-                    u1 += seg.slope[i] * x.modal_m[i];
-                }
-                if u1.abs() > d.slope_max.1 {
-                    d.slope_max = (x.time_s, u1.abs());
-                }
-                if d.slope_first.is_none() && u1.abs() > c.max_elastic_slope_rad {
-                    d.slope_first = Some((x.time_s, vehicle.grid.mids[j]));
-                }
+            // the largest slope and strain of the sample, found by its loads' sweep
+            let u1 = x.peak_elastic_slope_rad;
+            if u1 > d.slope_max.1 {
+                d.slope_max = (x.time_s, u1);
             }
-            for (e, m) in x.bending_moment_distribution_n_m.iter().enumerate() {
-                let k = r_over_ei[e];
-                if k.is_nan() {
-                    continue;
-                }
-                let eps = k * m.abs();
-                let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
-                if eps > d.strain_max.1 {
-                    d.strain_max = (x.time_s, eps, st);
-                }
-                if d.strain_first.is_none() && eps > c.max_strain {
-                    d.strain_first = Some((x.time_s, eps, st));
-                }
+            if d.slope_first.is_none() && u1 > c.max_elastic_slope_rad {
+                let st = first_station_above(vehicle, flight, x, c.max_elastic_slope_rad);
+                d.slope_first = Some((x.time_s, st));
+            }
+            let eps = x.peak_bending_strain;
+            if eps > d.strain_max.1 {
+                d.strain_max = (x.time_s, eps, x.peak_bending_strain_station_m);
+            }
+            if d.strain_first.is_none() && eps > c.max_strain {
+                d.strain_first = first_strain_above(vehicle, flight, x, c.max_strain);
             }
         }
         d
     }
+}
+
+/// The first segment midpoint from the gimbal (m) where the elastic slope
+/// |u'| = |sum phi_i'(s_j) q_i| of sample `x` of `flight` exceeds `limit` (rad), from the
+/// mode slopes of the vehicle at the sample's time as the flight took them.
+fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit: f64) -> f64 {
+    let at = vehicle.at(crate::flight::model::property_time(
+        vehicle,
+        &flight.options.model,
+        x.time_s,
+    ));
+    let terms = at.interval();
+    (0..vehicle.grid.len())
+        .find(|&j| {
+            let seg = terms.segment(j, at.weight, flight.modes);
+            let u1: f64 = (0..flight.modes).map(|i| seg.slope[i] * x.modal_m[i]).sum();
+            u1.abs() > limit
+        })
+        .map_or(x.peak_elastic_slope_station_m, |j| vehicle.grid.mids[j])
+}
+
+/// The first grid edge from the gimbal where the extreme-fibre strain r |M| / EI of sample
+/// `x` of `flight` exceeds `limit`: (time, strain, station).
+fn first_strain_above(
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    x: &Sample,
+    limit: f64,
+) -> Option<(f64, f64, f64)> {
+    // r / EI at each edge (EI is the structure's: the same in every snapshot)
+    let per_moment = &vehicle.snapshots[0].strain_per_moment_edge;
+    let moments = &x.bending_moment_distribution_n_m;
+    moments
+        .iter()
+        .zip(per_moment)
+        .enumerate()
+        .find(|(_, (m, k))| !k.is_nan() && *k * m.abs() > limit)
+        .map(|(e, (m, k))| {
+            let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
+            (x.time_s, k * m.abs(), st)
+        })
 }
 
 /// Check 2, elastic deformation: the slope, then the strain, beyond the small-deflection

@@ -86,23 +86,26 @@ pub fn aero_loads(
             continue;
         }
         let k = at.aero(c);
+        let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
         // moments about the CG: sum w (s - x)^k
-        let b1 = k.a[1] - xcg * k.a[0];
-        let b2 = k.a[2] - 2.0 * xcg * k.a[1] + xcg * xcg * k.a[0];
-        let mut nn = alpha_t * k.a[0] - thd * b1 * inv_v;
+        let b1 = a1 - xcg * a0;
+        let b2 = a2 - 2.0 * xcg * a1 + xcg * xcg * a0;
+        let mut nn = alpha_t * a0 - thd * b1 * inv_v;
         let mut mm = alpha_t * b1 - thd * b2 * inv_v;
+        let mut fk = [[0.0; 2]; MAX_MODES];
         for l in 0..n {
-            let (gl, gsl, fl, fsl) = (k.g[l][0], k.g[l][1], k.f[l][0], k.f[l][1]);
+            fk[l] = [k.f(l, 0), k.f(l, 1)];
+            let (gl, gsl, [fl, fsl]) = (k.g(l, 0), k.g(l, 1), fk[l]);
             nn += q[l] * gl - qd[l] * fl * inv_v;
             mm += q[l] * (gsl - xcg * gl) - qd[l] * (fsl - xcg * fl) * inv_v;
         }
         out.normal_n += qs * coef * nn;
         out.moment_n_m += qs * coef * mm;
         for i in 0..n {
-            let (fi, fsi) = (k.f[i][0], k.f[i][1]);
+            let [fi, fsi] = fk[i];
             let mut qi = alpha_t * fi - thd * (fsi - xcg * fi) * inv_v;
             for l in 0..n {
-                qi += q[l] * k.fg[i][l] - qd[l] * k.ff[i][l] * inv_v;
+                qi += q[l] * k.fg(i, l) - qd[l] * k.ff(i, l) * inv_v;
             }
             out.generalized_n[i] += qs * coef * qi;
         }

@@ -69,7 +69,8 @@ pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
         mach: vair / atm.speed_of_sound_m_s,
         dynamic_pressure_pa: 0.5 * atm.density_kg_m3 * vair * vair,
         alpha_total_rad: if vair > 1e-9 { (-va).atan2(ua) } else { 0.0 },
-        alpha_rad: if u.hypot(vv) > 1e-9 {
+        // |(u, v)| > 1e-9 m/s, without the square root
+        alpha_rad: if u * u + vv * vv > 1e-18 {
             (-vv).atan2(u)
         } else {
             0.0

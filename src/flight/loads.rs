@@ -26,7 +26,6 @@
 use super::aerodynamics::{inverse_airspeed_of, local_angle_of_attack};
 use super::model::Evaluation;
 use super::state::AccelerationLayout;
-use crate::vehicle::at::VehicleAt;
 use crate::vehicle::MAX_MODES;
 
 /// The bending moment at every segment edge, two ways, and the shear force.
@@ -51,6 +50,15 @@ pub struct SampleLoads {
     pub at_station_n_m: f64,
     /// By the mode-displacement sum at the load station (N m).
     pub modal_at_station_n_m: f64,
+    /// The largest elastic slope along the body, |u'(s_j)| = |sum phi_i'(s_j) q_i| at the
+    /// segment midpoints (rad), and its segment j (the first from the gimbal of equal ones).
+    pub peak_elastic_slope: (f64, usize),
+    /// The largest moment along the body by |M| (N m, signed) and its grid edge (the first
+    /// from the gimbal of equal ones).
+    pub peak_moment: (f64, usize),
+    /// The largest extreme-fibre strain r |M| / EI along the body and its grid edge (the
+    /// first of equal ones; edges without a positive EI left out).
+    pub peak_strain: (f64, usize),
 }
 
 /// One concentrated load of the summation: station s (m), lateral force (N), couple (N m),
@@ -101,9 +109,39 @@ impl Field {
     }
 }
 
+/// The per-segment loads of one evaluation, one value per segment in each column.
+#[derive(Debug, Default)]
+struct SegmentLoads {
+    /// Lateral force (N, +y).
+    force: Vec<f64>,
+    /// Axial compressive load (N).
+    axial: Vec<f64>,
+    /// Elastic deflection at the midpoint u_j (m).
+    deflection: Vec<f64>,
+    /// Elastic slope at the midpoint u'_j (rad).
+    slope: Vec<f64>,
+    /// Elastic deflection at the grid edges (m), one more than the segments.
+    edge_deflection: Vec<f64>,
+}
+
+impl SegmentLoads {
+    /// The columns sized for `n` segments (their values overwritten by [`segment_loads`]).
+    fn resize(&mut self, n: usize) {
+        for c in [
+            &mut self.force,
+            &mut self.axial,
+            &mut self.deflection,
+            &mut self.slope,
+        ] {
+            c.resize(n, 0.0);
+        }
+        self.edge_deflection.resize(n + 1, 0.0);
+    }
+}
+
 /// The per-segment loads: lateral force, axial compressive load, deflection and slope at the
-/// midpoint, written into `seg` ([force, axial, u, slope] per segment).
-fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
+/// midpoint, written into `seg`.
+fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
     // the mode count as a constant, so that the per-segment loops unroll
     match ev.elastic.modes {
         0 => segment_loads_n::<0>(ev, fld, seg),
@@ -115,8 +153,9 @@ fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
     }
 }
 
-/// [`segment_loads`] with `N` free modes.
-fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut [[f64; 4]]) {
+/// [`segment_loads`] with `N` free modes: segment by segment over the interval's columns
+/// (contiguous, so that the loop vectorizes).
+fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
     let at = &ev.vehicle_at;
     let g = &at.vehicle.grid;
     let el = &ev.elastic;
@@ -124,35 +163,52 @@ fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut [[f64
     let qs = ev.dynamic_pressure_pa * at.vehicle.reference_area_m2();
     let inv_v = inverse_airspeed_of(ev.airspeed_m_s);
     let [c_cone, c_cyl] = ev.normal_force_slopes;
-    let terms = at.interval();
+    let cols = &at.interval().segments;
+    let f = at.weight;
     let qdd = ev.elastic_accelerations().0;
     let (alpha_t, thd) = (ev.alpha_total_rad, ev.rigid.theta_dot);
-    for (j, out) in seg.iter_mut().enumerate() {
-        let s = terms.segment(j, at.weight, N);
-        let lever = g.mids[j] - xcg;
+    let n = g.len();
+    let (mids, cone, cyl) = (&g.mids[..n], &g.cone_weight[..n], &g.cylinder_weight[..n]);
+    let (m0, m1) = (&cols.mass[0][..n], &cols.mass[1][..n]);
+    let phi: [[&[f64]; 2]; N] = std::array::from_fn(|i| [&cols.phi[i][0][..n], &cols.phi[i][1][..n]]);
+    let slope: [[&[f64]; 2]; N] =
+        std::array::from_fn(|i| [&cols.slope[i][0][..n], &cols.slope[i][1][..n]]);
+    let out = (
+        &mut seg.force[..n],
+        &mut seg.axial[..n],
+        &mut seg.deflection[..n],
+        &mut seg.slope[..n],
+    );
+    for j in 0..n {
+        let mass = m0[j] + f * m1[j];
+        let mut phi_j = [0.0; MAX_MODES];
+        let mut slope_j = [0.0; MAX_MODES];
+        for i in 0..N {
+            phi_j[i] = phi[i][0][j] + f * phi[i][1][j];
+            slope_j[i] = slope[i][0][j] + f * slope[i][1][j];
+        }
+        let lever = mids[j] - xcg;
         let mut ay = fld.lat0 + fld.thdd * lever;
         let alpha = local_angle_of_attack(
             (alpha_t, thd, inv_v),
             lever,
-            (&s.phi, &s.slope),
+            (&phi_j, &slope_j),
             (&el.q, &el.q_dot),
             N,
         );
         let (mut uj, mut sj) = (0.0, 0.0);
         for i in 0..N {
-            ay += s.phi[i] * qdd[i];
+            ay += phi_j[i] * qdd[i];
         }
         for i in 0..N {
-            uj += s.phi[i] * el.q[i];
-            sj += s.slope[i] * el.q[i];
+            uj += phi_j[i] * el.q[i];
+            sj += slope_j[i] * el.q[i];
         }
-        let normal = qs * (c_cone * g.cone_weight[j] + c_cyl * g.cylinder_weight[j]) * alpha;
-        *out = [
-            normal - s.mass_kg * (ay + fld.gc),
-            s.mass_kg * fld.axl + ev.drag_n * g.cone_weight[j],
-            uj,
-            sj,
-        ];
+        let normal = qs * (c_cone * cone[j] + c_cyl * cyl[j]) * alpha;
+        out.0[j] = normal - mass * (ay + fld.gc);
+        out.1[j] = mass * fld.axl + ev.drag_n * cone[j];
+        out.2[j] = uj;
+        out.3[j] = sj;
     }
 }
 
@@ -196,32 +252,81 @@ fn concentrated_loads(ev: &Evaluation, fld: &Field, items: &mut Vec<Item>) {
     }
 }
 
-/// The elastic deflection at the grid edges: at the gimbal from the modes' values there,
-/// elsewhere the mean of the Taylor estimates from the two neighbouring midpoints.
-fn edge_deflection(at: &VehicleAt, ev: &Evaluation, seg: &[[f64; 4]], e: usize) -> f64 {
-    let g = &at.vehicle.grid;
-    if e == 0 {
-        return ev.elastic.gimbal_deflection_m;
+/// The elastic deflection at the grid edges, written into `seg.edge_deflection`: at the
+/// gimbal from the modes' values there, elsewhere the mean of the Taylor estimates from the
+/// two neighbouring midpoints (at the nose, from the one below).
+fn edge_deflections(ev: &Evaluation, seg: &mut SegmentLoads) {
+    let g = &ev.vehicle_at.vehicle.grid;
+    let n = g.len();
+    let (u, sl) = (&seg.deflection[..n], &seg.slope[..n]);
+    let (edges, mids) = (&g.edges[..n + 1], &g.mids[..n]);
+    let out = &mut seg.edge_deflection[..n + 1];
+    out[0] = ev.elastic.gimbal_deflection_m;
+    for e in 1..n {
+        let below = u[e - 1] + sl[e - 1] * (edges[e] - mids[e - 1]);
+        out[e] = 0.5 * (below + u[e] - sl[e] * (mids[e] - edges[e]));
     }
-    let below = seg[e - 1][2] + seg[e - 1][3] * (g.edges[e] - g.mids[e - 1]);
-    if e < g.len() {
-        0.5 * (below + seg[e][2] - seg[e][3] * (g.mids[e] - g.edges[e]))
-    } else {
-        below
+    if n > 0 {
+        out[n] = u[n - 1] + sl[n - 1] * (edges[n] - mids[n - 1]);
     }
+}
+
+/// The per-sample working arrays of [`force_summation`] (one set per thread, so that the
+/// 15,000 samples of a flight do not allocate them 15,000 times).
+#[derive(Default)]
+struct Scratch {
+    /// The per-segment loads.
+    segments: SegmentLoads,
+    /// The concentrated loads.
+    items: Vec<Item>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// The largest values along the body at one evaluation, each with its segment or edge (the
+/// first from the gimbal of equal ones).
+#[derive(Debug, Clone, Copy, Default)]
+struct Peaks {
+    /// |u'| at the midpoints (rad), segment.
+    slope: (f64, usize),
+    /// The moment by |M| (N m, signed), edge.
+    moment: (f64, usize),
+    /// The extreme-fibre strain r |M| / EI, edge (those without a positive EI left out).
+    strain: (f64, usize),
 }
 
 /// The force-summation bending moment and the shear at every grid edge, written into
 /// `moment` and `shear`, swept from the nose: segment j lies between edges j and j+1, its
-/// force at its midpoint.
-fn force_summation(ev: &Evaluation, moment: &mut [f64], mut shear: Option<&mut [f64]>) {
+/// force at its midpoint. Returns the largest slope, moment and strain along the body.
+fn force_summation(ev: &Evaluation, moment: &mut [f64], shear: Option<&mut [f64]>) -> Peaks {
+    SCRATCH.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        let Scratch { segments, items } = &mut *scratch;
+        segments.resize(ev.vehicle_at.vehicle.grid.len());
+        items.clear();
+        sweep(ev, moment, shear, segments, items)
+    })
+}
+
+/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty): the
+/// moments, the shear, and the largest moment and strain.
+fn sweep(
+    ev: &Evaluation,
+    moment: &mut [f64],
+    mut shear: Option<&mut [f64]>,
+    seg: &mut SegmentLoads,
+    items: &mut Vec<Item>,
+) -> Peaks {
     let at = &ev.vehicle_at;
+    let per_moment = &at.before.strain_per_moment_edge;
+    let mut peaks = Peaks::default();
     let g = &at.vehicle.grid;
     let fld = Field::of(ev);
-    let mut seg = vec![[0.0; 4]; g.len()];
-    segment_loads(ev, &fld, &mut seg);
-    let mut items = Vec::with_capacity(at.vehicle.point_masses.len() + at.vehicle.tanks.len());
-    concentrated_loads(ev, &fld, &mut items);
+    segment_loads(ev, &fld, seg);
+    edge_deflections(ev, seg);
+    concentrated_loads(ev, &fld, items);
     // from the nose down: each concentrated load joins the sums once the sweep passes it
     items.sort_by(|a, b| b.station.total_cmp(&a.station));
     let ne = g.edges.len();
@@ -230,13 +335,17 @@ fn force_summation(ev: &Evaluation, moment: &mut [f64], mut shear: Option<&mut [
     let mut next_item = 0;
     for e in (0..ne).rev() {
         if e < g.len() {
-            let [f, a, u, _] = seg[e];
+            let (f, a, u) = (seg.force[e], seg.axial[e], seg.deflection[e]);
             force += f;
             first += g.mids[e] * f;
             axial += a;
             axial_u += a * u;
+            // from the nose down, `>=` keeps the one nearest the gimbal of equal ones
+            if seg.slope[e].abs() >= peaks.slope.0 {
+                peaks.slope = (seg.slope[e].abs(), e);
+            }
         }
-        let (sb, ub) = (g.edges[e], edge_deflection(at, ev, &seg, e));
+        let (sb, ub) = (g.edges[e], seg.edge_deflection[e]);
         while next_item < items.len() && items[next_item].station > sb {
             ahead.add(&items[next_item]);
             next_item += 1;
@@ -246,6 +355,15 @@ fn force_summation(ev: &Evaluation, moment: &mut [f64], mut shear: Option<&mut [
             s[e] = force + ahead.lateral;
         }
     }
+    for (e, (m, k)) in moment.iter().zip(per_moment).enumerate() {
+        if m.abs() > peaks.moment.0.abs() {
+            peaks.moment = (*m, e);
+        }
+        if !k.is_nan() && k * m.abs() > peaks.strain.0 {
+            peaks.strain = (k * m.abs(), e);
+        }
+    }
+    peaks
 }
 
 /// The running sums of the concentrated loads ahead of a station: their moment about the
@@ -302,10 +420,13 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
     let mut fs = vec![0.0; edges.len()];
-    force_summation(ev, &mut fs, None);
+    let peaks = force_summation(ev, &mut fs, None);
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     SampleLoads {
+        peak_moment: peaks.moment,
+        peak_strain: peaks.strain,
+        peak_elastic_slope: peaks.slope,
         at_station_n_m: crate::interpolation::lerp(fs[j - 1], fs[j], w),
         modal_at_station_n_m: crate::interpolation::lerp(m0, m1, w),
         distribution_n_m: fs,

@@ -11,11 +11,14 @@
 //!   [ 0      m_k           m_k d_k     m_k phi_ik              m_k    ]
 //!
 //! The frozen slosh masses that ride with the bending structure keep their modal and rigid
-//! couplings but have no row of their own. The matrix is symmetric positive definite;
-//! Cholesky factorization (nalgebra) at the smallest fixed size that holds it solves it.
+//! couplings but have no row of their own. The matrix is symmetric positive definite; the
+//! flight builds it by its parts ([`mass_matrix_parts`]) and solves it by its structure
+//! ([`solve_structured`]: the slosh and axial rows eliminated, a Cholesky factorization of
+//! the rest).
 
 use super::state::{ElasticState, MAX_DOF};
 use crate::vehicle::at::VehicleAt;
+use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use nalgebra::{SMatrix, SVector};
 
 /// The mass matrix at its largest size.
@@ -57,52 +60,102 @@ pub fn inertia_sums(at: &VehicleAt, el: &ElasticState) -> InertiaSums {
     }
 }
 
-/// The mass matrix of the vehicle at `at` with the elastic state `el`; the rows beyond the
-/// unknowns hold the identity.
-pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrix {
+/// Largest (v', theta'', q'') block: 2 + the most modes.
+pub const MAX_BLOCK: usize = 2 + MAX_MODES;
+
+/// The mass matrix by its structure (see [`solve_structured`]): the symmetric
+/// (v', theta'', q_i'') block, the axial row, and the free slosh rows, each diagonal in its
+/// own acceleration.
+#[derive(Debug, Clone, Copy)]
+pub struct MassMatrixParts {
+    /// Number of bending modes n.
+    pub modes: usize,
+    /// Number of free slosh masses.
+    pub slosh: usize,
+    /// The (v', theta'', q_i'') block, [row][column] over (v, theta, q_1..q_n); the lower
+    /// triangle (column <= row) holds it.
+    pub block: [[f64; MAX_BLOCK]; MAX_BLOCK],
+    /// The axial row: the mass m and its coupling to theta'', -S1.
+    pub axial: (f64, f64),
+    /// Each free slosh row: its coupling to (v, theta, q_1..q_n), (m_k, m_k d_k, m_k phi_ik),
+    /// and its diagonal m_k.
+    pub slosh_rows: [([f64; MAX_BLOCK], f64); MAX_TANKS],
+}
+
+/// The mass matrix of the vehicle at `at` with the elastic state `el`, by its parts.
+pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrixParts {
     let (n, ns, nt) = (el.modes, el.slosh, el.riding);
-    let dim = 3 + n + ns;
-    let mut a = MassMatrix::zeros();
-    for r in dim..MAX_DOF {
-        a[(r, r)] = 1.0;
-    }
-    let m = at.mass_kg;
-    a[(0, 0)] = m;
-    a[(0, 2)] = -sums.s1;
-    a[(2, 0)] = -sums.s1;
-    a[(1, 1)] = m;
-    a[(2, 2)] = at.inertia_kg_m2 + sums.j2;
+    let mut p = MassMatrixParts {
+        modes: n,
+        slosh: ns,
+        block: [[0.0; MAX_BLOCK]; MAX_BLOCK],
+        axial: (at.mass_kg, -sums.s1),
+        slosh_rows: [([0.0; MAX_BLOCK], 0.0); MAX_TANKS],
+    };
+    let b = &mut p.block;
+    b[0][0] = at.mass_kg;
+    b[1][1] = at.inertia_kg_m2 + sums.j2;
     for k in 0..nt {
         let mk = at.slosh_mass[k];
         let dk = at.slosh_station[k] - at.cg_m;
-        let r = 3 + n + k;
         let free = k < ns;
         if free {
-            a[(1, r)] = mk;
-            a[(r, 1)] = mk;
-            a[(2, r)] = mk * dk;
-            a[(r, 2)] = mk * dk;
-            a[(r, r)] = mk.max(1e-9);
+            p.slosh_rows[k].0[0] = mk;
+            p.slosh_rows[k].0[1] = mk * dk;
+            p.slosh_rows[k].1 = mk.max(1e-9);
         }
         for i in 0..n {
             let ph = at.slosh_phi[k][i];
-            a[(1, 3 + i)] += mk * ph;
-            a[(3 + i, 1)] += mk * ph;
-            a[(2, 3 + i)] += mk * dk * ph;
-            a[(3 + i, 2)] += mk * dk * ph;
+            b[2 + i][0] += mk * ph;
+            b[2 + i][1] += mk * dk * ph;
             if free {
-                a[(3 + i, r)] = mk * ph;
-                a[(r, 3 + i)] = mk * ph;
+                p.slosh_rows[k].0[2 + i] = mk * ph;
             }
-            for l in 0..n {
-                a[(3 + i, 3 + l)] += mk * ph * at.slosh_phi[k][l];
+            for l in 0..=i {
+                b[2 + i][2 + l] += mk * ph * at.slosh_phi[k][l];
             }
         }
     }
     for i in 0..n {
-        a[(3 + i, 3 + i)] += at.gen_mass[i];
+        b[2 + i][2 + i] += at.gen_mass[i];
     }
-    a
+    p
+}
+
+impl MassMatrixParts {
+    /// The whole symmetric matrix over (u', v', theta'', q_i'', xi_k''); the rows beyond
+    /// the unknowns hold the identity.
+    pub fn full(&self) -> MassMatrix {
+        let (n, ns) = (self.modes, self.slosh);
+        let ds = 3 + n;
+        let mut a = MassMatrix::identity();
+        a[(0, 0)] = self.axial.0;
+        a[(0, 2)] = self.axial.1;
+        a[(2, 0)] = self.axial.1;
+        for i in 0..ds - 1 {
+            for j in 0..=i {
+                a[(1 + i, 1 + j)] = self.block[i][j];
+                a[(1 + j, 1 + i)] = self.block[i][j];
+            }
+        }
+        for k in 0..ns {
+            let (col, diag) = &self.slosh_rows[k];
+            let r = ds + k;
+            for i in 0..ds - 1 {
+                a[(1 + i, r)] = col[i];
+                a[(r, 1 + i)] = col[i];
+            }
+            a[(r, r)] = *diag;
+        }
+        a
+    }
+}
+
+/// The mass matrix of the vehicle at `at` with the elastic state `el` as one matrix (the
+/// rows beyond the unknowns hold the identity); the flight solves it by its parts
+/// ([`mass_matrix_parts`], [`solve_structured`]).
+pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrix {
+    mass_matrix_parts(at, el, sums).full()
 }
 
 /// Solves the leading `dim` x `dim` block of the symmetric positive-definite system
@@ -118,70 +171,75 @@ pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> Mas
 /// round-off (a test checks 1e-12 of the largest unknown on 200 well-conditioned random
 /// systems of every size).
 pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
+    let a = |r: usize, c: usize| a[(r, c)];
+    let rhs = rhs.as_slice();
+    let mut out = [0.0; MAX_DOF];
     match dim {
-        2 => cholesky_solve::<2>(a, rhs),
-        3 => cholesky_solve::<3>(a, rhs),
-        4 => cholesky_solve::<4>(a, rhs),
-        5 => cholesky_solve::<5>(a, rhs),
-        6 => cholesky_solve::<6>(a, rhs),
-        7 => cholesky_solve::<7>(a, rhs),
-        8 => cholesky_solve::<8>(a, rhs),
-        9 => cholesky_solve::<9>(a, rhs),
-        10 => cholesky_solve::<10>(a, rhs),
-        11 => cholesky_solve::<11>(a, rhs),
-        _ => cholesky_solve::<MAX_DOF>(a, rhs),
+        2 => cholesky_solve::<2>(a, rhs, &mut out),
+        3 => cholesky_solve::<3>(a, rhs, &mut out),
+        4 => cholesky_solve::<4>(a, rhs, &mut out),
+        5 => cholesky_solve::<5>(a, rhs, &mut out),
+        6 => cholesky_solve::<6>(a, rhs, &mut out),
+        7 => cholesky_solve::<7>(a, rhs, &mut out),
+        8 => cholesky_solve::<8>(a, rhs, &mut out),
+        9 => cholesky_solve::<9>(a, rhs, &mut out),
+        10 => cholesky_solve::<10>(a, rhs, &mut out),
+        11 => cholesky_solve::<11>(a, rhs, &mut out),
+        _ => cholesky_solve::<MAX_DOF>(a, rhs, &mut out),
     }
+    out
 }
 
-/// Solves the mass-matrix system `a x = rhs` of `modes` bending modes and `slosh` free
-/// slosh masses by its structure: the slosh rows are diagonal in their own accelerations
-/// (a_kk xi_k'' + m_k (v' + d_k theta'' + sum phi_ik q_i'') = b_k) and the axial row couples
-/// only to theta'' (m u' - S1 theta'' = b_u), so both are eliminated exactly (a Schur
-/// complement) and the remaining (v', theta'', q'') block, 2 + n unknowns, is solved by
-/// [`solve`]'s Cholesky; u' and xi_k'' follow by back-substitution. The same solution as the
-/// full factorization to round-off (a test compares them on the booster's matrices).
-pub fn solve_structured(
-    a: &MassMatrix,
-    rhs: &DofVector,
-    modes: usize,
-    slosh: usize,
-) -> [f64; MAX_DOF] {
-    let ds = 3 + modes;
+/// Solves the mass-matrix system `p x = rhs` by its structure: the slosh rows are diagonal
+/// in their own accelerations (a_kk xi_k'' + m_k (v' + d_k theta'' + sum phi_ik q_i'') = b_k)
+/// and the axial row couples only to theta'' (m u' - S1 theta'' = b_u), so both are
+/// eliminated exactly (a Schur complement) and the remaining (v', theta'', q'') block,
+/// 2 + n unknowns, is solved by the Cholesky factorization of [`solve`]; u' and xi_k''
+/// follow by back-substitution. The same solution as the full factorization to round-off
+/// (a test compares them on the booster's matrices).
+pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
+    let ds = 3 + p.modes;
+    let nb = ds - 1;
     // the (v, theta, q) block and right-hand side, with the slosh rows eliminated
-    let mut block = MassMatrix::zeros();
-    let mut c = DofVector::zeros();
-    for i in 1..ds {
-        c[i - 1] = rhs[i];
-        for j in 1..=i {
-            block[(i - 1, j - 1)] = a[(i, j)];
-        }
-    }
-    for k in 0..slosh {
+    let mut block = p.block;
+    let mut c = [0.0; MAX_BLOCK];
+    c[..nb].copy_from_slice(&rhs.as_slice()[1..ds]);
+    for k in 0..p.slosh {
+        let (col, diag) = &p.slosh_rows[k];
         let r = ds + k;
-        let inv = 1.0 / a[(r, r)];
-        for i in 1..ds {
-            let w = a[(i, r)] * inv;
-            c[i - 1] -= w * rhs[r];
-            for j in 1..=i {
-                block[(i - 1, j - 1)] -= w * a[(j, r)];
+        let inv = 1.0 / diag;
+        for i in 0..nb {
+            let w = col[i] * inv;
+            c[i] -= w * rhs[r];
+            for j in 0..=i {
+                block[i][j] -= w * col[j];
             }
         }
     }
     // the axial row: u' = (b_u - a_u,theta theta'') / m
-    let (m, s) = (a[(0, 0)], a[(0, 2)]);
-    block[(1, 1)] -= s * s / m;
+    let (m, s) = p.axial;
+    block[1][1] -= s * s / m;
     c[1] -= s * rhs[0] / m;
-    let y = solve(&block, &c, ds - 1);
     let mut out = [0.0; MAX_DOF];
-    out[1..ds].copy_from_slice(&y[..ds - 1]);
+    let y = &mut out[1..ds];
+    let a = |r: usize, col: usize| block[r][col];
+    match nb {
+        2 => cholesky_solve::<2>(a, &c, y),
+        3 => cholesky_solve::<3>(a, &c, y),
+        4 => cholesky_solve::<4>(a, &c, y),
+        5 => cholesky_solve::<5>(a, &c, y),
+        6 => cholesky_solve::<6>(a, &c, y),
+        _ => cholesky_solve::<MAX_BLOCK>(a, &c, y),
+    }
     out[0] = (rhs[0] - s * out[2]) / m;
-    for k in 0..slosh {
+    for k in 0..p.slosh {
+        let (col, diag) = &p.slosh_rows[k];
         let r = ds + k;
         let mut coupled = 0.0;
-        for i in 1..ds {
-            coupled += a[(i, r)] * out[i];
+        for i in 0..nb {
+            coupled += col[i] * out[1 + i];
         }
-        out[r] = (rhs[r] - coupled) / a[(r, r)];
+        out[r] = (rhs[r] - coupled) / diag;
     }
     out
 }
@@ -208,17 +266,18 @@ fn dot_in_blocks(x: &[f64], y: &[f64]) -> f64 {
     res
 }
 
-/// Cholesky factorization L L^T of the leading N x N block of `a` and the solution of
-/// L L^T x = rhs; NaN when a pivot is not positive.
-fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
+/// Cholesky factorization L L^T of the N x N matrix whose lower triangle `a(row, column)`
+/// gives, and the solution of L L^T x = rhs (the first N values of `rhs`) into the first N
+/// values of `out`; NaN when a pivot is not positive.
+#[inline(always)]
+fn cholesky_solve<const N: usize>(a: impl Fn(usize, usize) -> f64, rhs: &[f64], out: &mut [f64]) {
     // column-major like nalgebra: l[c][r] holds element (r, c)
     let mut l = [[0.0; N]; N];
     for (c, col) in l.iter_mut().enumerate() {
         for (r, v) in col.iter_mut().enumerate().skip(c) {
-            *v = a[(r, c)];
+            *v = a(r, c);
         }
     }
-    let mut out = [0.0; MAX_DOF];
     let mut inv_diag = [0.0; N];
     for j in 0..N {
         for k in 0..j {
@@ -230,7 +289,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         let diag = l[j][j];
         if !(diag > 0.0) {
             out[..N].fill(f64::NAN);
-            return out;
+            return;
         }
         let denom = diag.sqrt();
         let inv = 1.0 / denom;
@@ -241,7 +300,7 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         }
     }
     let mut b = [0.0; N];
-    b.copy_from_slice(&rhs.as_slice()[..N]);
+    b.copy_from_slice(&rhs[..N]);
     for i in 0..N {
         let coeff = b[i] * inv_diag[i];
         b[i] = coeff;
@@ -254,7 +313,6 @@ fn cholesky_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_
         b[i] = (b[i] - dot) * inv_diag[i];
     }
     out[..N].copy_from_slice(&b);
-    out
 }
 
 #[cfg(test)]
@@ -347,14 +405,15 @@ mod tests {
                 }
                 let el = ElasticState::new(&lay, &at, &x);
                 let sums = inertia_sums(&at, &el);
-                let a = mass_matrix(&at, &el, &sums);
+                let parts = mass_matrix_parts(&at, &el, &sums);
+                let a = parts.full();
                 let mut rhs = DofVector::zeros();
                 for (i, r) in rhs.iter_mut().enumerate() {
                     *r = 1e5 * ((i as f64) * 0.7).sin() + 3e3;
                 }
                 let dim = 3 + n + ns;
                 let full = nalgebra_solve::<MAX_DOF>(&a, &rhs);
-                let ours = solve_structured(&a, &rhs, n, ns);
+                let ours = solve_structured(&parts, &rhs);
                 // the rows beyond dim are the identity: the full solve gives rhs there
                 for i in 0..dim {
                     let scale = full[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -166,6 +166,17 @@ pub struct Evaluation<'v> {
     pub slosh_lateral_m: [f64; MAX_TANKS],
 }
 
+/// The time at which a flight of `vehicle` with `options` takes the vehicle's properties at
+/// time `t` (s): `t` until burnout and the burnout values after it; with the thrust off, the
+/// lift-off values throughout.
+pub fn property_time(vehicle: &Vehicle, options: &ModelOptions, t: f64) -> f64 {
+    if options.thrust {
+        t.min(vehicle.burn_time_s)
+    } else {
+        0.0
+    }
+}
+
 /// The equations of motion of one vehicle flying through one wind profile.
 #[derive(Debug, Clone)]
 pub struct Model<'a> {
@@ -222,11 +233,7 @@ impl<'a> Model<'a> {
 
     /// Time at which the vehicle properties are taken (frozen when thrust is off).
     pub fn property_time(&self, t: f64) -> f64 {
-        if self.options.thrust {
-            t.min(self.vehicle.burn_time_s)
-        } else {
-            0.0
-        }
+        property_time(self.vehicle, &self.options, t)
     }
 
     /// The in-plane wind (m/s) at altitude `h`.
@@ -258,14 +265,14 @@ impl<'a> Model<'a> {
         let aero = aero_loads(&at, &air, rigid.theta_dot, &el, o.aerodynamics);
         let forces = self.forces(&at, &el, &air, th, aero, sc);
         let sums = mass_matrix::inertia_sums(&at, &el);
-        let a = mass_matrix::mass_matrix(&at, &el, &sums);
+        let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
         let mut rhs = mass_matrix::DofVector::zeros();
         rhs.as_mut_slice()[..3]
             .copy_from_slice(&rigid_body::right_hand_side(&at, &rigid, &sums, &forces));
-        let (n, ns) = (lay.modes, lay.slosh);
+        let n = lay.modes;
         bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
-        let accel = mass_matrix::solve_structured(&a, &rhs, n, ns);
+        let accel = mass_matrix::solve_structured(&a, &rhs);
         kinematics::state_derivative(&lay, &rigid, sc, x, &accel, dx);
         Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel)
     }

@@ -44,9 +44,11 @@ pub fn geometric_stiffness(
                 + drag * (d[0][i][l] + f * (d[1][i][l] + f * d[2][i][l]));
         }
     }
+    let step = crate::interpolation::mean_step(mids);
     for k in 0..at.vehicle.tanks.len() {
         let (sk, mk) = (at.slosh_station[k], at.slosh_mass[k]);
-        let p = &t.prefix[mids.partition_point(|&m| m < sk)];
+        // the segments whose midpoints lie below the slosh mass
+        let p = &t.prefix[crate::interpolation::count_below(mids, sk, step)];
         for i in 0..modes {
             for l in i..modes {
                 out[i][l] += ax * mk * (p[0][i][l] + f * (p[1][i][l] + f * p[2][i][l]));

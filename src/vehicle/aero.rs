@@ -85,13 +85,21 @@ impl Aerodynamics {
         })
     }
 
-    /// (C_N_alpha,cone, C_N_alpha,cyl, C_A) at Mach `mach`.
+    /// (C_N_alpha,cone, C_N_alpha,cyl, C_A) at Mach `mach`. The three tables share the
+    /// definition's one Mach grid, so the place on it is found once (each table looks
+    /// itself up if they were given different grids).
     pub fn coefficients(&self, mach: f64) -> (f64, f64, f64) {
-        (
-            self.cone_normal_force_slope.eval(mach),
-            self.cylinder_normal_force_slope.eval(mach),
-            self.axial_force_coefficient.eval(mach),
-        )
+        let (cone, cyl, ca) = (
+            &self.cone_normal_force_slope,
+            &self.cylinder_normal_force_slope,
+            &self.axial_force_coefficient,
+        );
+        if cone.xs() == cyl.xs() && cone.xs() == ca.xs() {
+            let at = cone.locate(mach);
+            (cone.at(at), cyl.at(at), ca.at(at))
+        } else {
+            (cone.eval(mach), cyl.eval(mach), ca.eval(mach))
+        }
     }
 
     /// Share of the cone's C_N_alpha carried between stations a <= b (fraction of 1).

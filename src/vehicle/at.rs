@@ -67,6 +67,43 @@ pub struct VehicleAt<'v> {
     pub riding_tanks: usize,
 }
 
+/// The aerodynamic influence coefficients of one component at a time
+/// ([`AeroCoefficients`] of the two snapshots, each value interpolated when it is read).
+#[derive(Debug, Clone, Copy)]
+pub struct AeroAt<'v> {
+    before: &'v AeroCoefficients,
+    after: &'v AeroCoefficients,
+    weight: f64,
+}
+
+impl AeroAt<'_> {
+    /// sum w s^k (k = 0, 1, 2).
+    #[inline]
+    pub fn a(&self, k: usize) -> f64 {
+        lerp(self.before.a[k], self.after.a[k], self.weight)
+    }
+    /// sum w phi_i (k = 0) and sum w s phi_i (k = 1).
+    #[inline]
+    pub fn f(&self, i: usize, k: usize) -> f64 {
+        lerp(self.before.f[i][k], self.after.f[i][k], self.weight)
+    }
+    /// sum w phi_i' (k = 0) and sum w s phi_i' (k = 1).
+    #[inline]
+    pub fn g(&self, i: usize, k: usize) -> f64 {
+        lerp(self.before.g[i][k], self.after.g[i][k], self.weight)
+    }
+    /// sum w phi_i phi_l.
+    #[inline]
+    pub fn ff(&self, i: usize, l: usize) -> f64 {
+        lerp(self.before.ff[i][l], self.after.ff[i][l], self.weight)
+    }
+    /// sum w phi_i phi_l'.
+    #[inline]
+    pub fn fg(&self, i: usize, l: usize) -> f64 {
+        lerp(self.before.fg[i][l], self.after.fg[i][l], self.weight)
+    }
+}
+
 /// The values of one grid segment at a time.
 #[derive(Debug, Clone, Copy)]
 pub struct SegmentAt {
@@ -191,24 +228,15 @@ impl<'v> VehicleAt<'v> {
         )
     }
 
-    /// The aerodynamic influence coefficients of component `c` (0 the cone, 1 the cylinder).
-    pub fn aero(&self, c: usize) -> AeroCoefficients {
-        let (a, b, f) = (&self.before.aero[c], &self.after.aero[c], self.weight);
-        let mut out = AeroCoefficients::default();
-        for k in 0..3 {
-            out.a[k] = lerp(a.a[k], b.a[k], f);
+    /// The aerodynamic influence coefficients of component `c` (0 the cone, 1 the cylinder)
+    /// at this time, interpolated as they are read.
+    #[inline]
+    pub fn aero(&self, c: usize) -> AeroAt<'v> {
+        AeroAt {
+            before: &self.before.aero[c],
+            after: &self.after.aero[c],
+            weight: self.weight,
         }
-        for i in 0..self.modes {
-            for k in 0..2 {
-                out.f[i][k] = lerp(a.f[i][k], b.f[i][k], f);
-                out.g[i][k] = lerp(a.g[i][k], b.g[i][k], f);
-            }
-            for l in 0..self.modes {
-                out.ff[i][l] = lerp(a.ff[i][l], b.ff[i][l], f);
-                out.fg[i][l] = lerp(a.fg[i][l], b.fg[i][l], f);
-            }
-        }
-        out
     }
 
     /// The precomputed terms of this time's snapshot interval.
@@ -235,7 +263,38 @@ pub struct IntervalTerms {
     /// [j][power]: index j sums segments 0..j.
     pub prefix: Vec<[ModalMatrix; 3]>,
     /// Each segment's values at a and their change from a to b, (v_a, v_b - v_a).
-    pub segments: Vec<(SegmentAt, SegmentAt)>,
+    pub segments: SegmentColumns,
+}
+
+/// The segments' values at snapshot a and their change to b, quantity by quantity: each
+/// `[v_a, v_b - v_a]` pair holds one value per segment, so that a sweep over the segments
+/// reads contiguous memory.
+#[derive(Debug, Clone, Default)]
+pub struct SegmentColumns {
+    /// Distributed mass m_j (kg).
+    pub mass: [Vec<f64>; 2],
+    /// Mode shape at the midpoint phi_i(s_j), [i].
+    pub phi: [[Vec<f64>; 2]; MAX_MODES],
+    /// Mode slope at the midpoint phi_i'(s_j) (1/m), [i].
+    pub slope: [[Vec<f64>; 2]; MAX_MODES],
+}
+
+impl SegmentColumns {
+    /// The columns of the interval from snapshot `a` to `b`.
+    fn compute(a: &Snapshot, b: &Snapshot) -> SegmentColumns {
+        let change = |va: &[f64], vb: &[f64]| -> [Vec<f64>; 2] {
+            [va.to_vec(), vb.iter().zip(va).map(|(y, x)| y - x).collect()]
+        };
+        let mut c = SegmentColumns {
+            mass: change(&a.segment_mass_kg, &b.segment_mass_kg),
+            ..SegmentColumns::default()
+        };
+        for i in 0..a.modes {
+            c.phi[i] = change(&a.phi_mid[i], &b.phi_mid[i]);
+            c.slope[i] = change(&a.slope_mid[i], &b.slope_mid[i]);
+        }
+        c
+    }
 }
 
 impl IntervalTerms {
@@ -293,7 +352,7 @@ impl IntervalTerms {
             }
             t.prefix[j + 1] = next;
         }
-        t.segments = (0..ns).map(|j| segment_change(a, b, j)).collect();
+        t.segments = SegmentColumns::compute(a, b);
         t
     }
 
@@ -301,36 +360,16 @@ impl IntervalTerms {
     /// same value as [`lerp`].
     #[inline]
     pub fn segment(&self, j: usize, f: f64, modes: usize) -> SegmentAt {
-        let (a, d) = &self.segments[j];
+        let c = &self.segments;
         let mut s = SegmentAt {
-            mass_kg: a.mass_kg + f * d.mass_kg,
+            mass_kg: c.mass[0][j] + f * c.mass[1][j],
             phi: [0.0; MAX_MODES],
             slope: [0.0; MAX_MODES],
         };
         for i in 0..modes {
-            s.phi[i] = a.phi[i] + f * d.phi[i];
-            s.slope[i] = a.slope[i] + f * d.slope[i];
+            s.phi[i] = c.phi[i][0][j] + f * c.phi[i][1][j];
+            s.slope[i] = c.slope[i][0][j] + f * c.slope[i][1][j];
         }
         s
     }
-}
-
-/// Segment `j`'s values at snapshot `a` and their change to `b`.
-fn segment_change(a: &Snapshot, b: &Snapshot, j: usize) -> (SegmentAt, SegmentAt) {
-    let mut at_a = SegmentAt {
-        mass_kg: a.segment_mass_kg[j],
-        phi: [0.0; MAX_MODES],
-        slope: [0.0; MAX_MODES],
-    };
-    let mut change = SegmentAt {
-        mass_kg: b.segment_mass_kg[j] - a.segment_mass_kg[j],
-        ..at_a
-    };
-    for i in 0..a.modes {
-        at_a.phi[i] = a.phi_mid[i][j];
-        at_a.slope[i] = a.slope_mid[i][j];
-        change.phi[i] = b.phi_mid[i][j] - a.phi_mid[i][j];
-        change.slope[i] = b.slope_mid[i][j] - a.slope_mid[i][j];
-    }
-    (at_a, change)
 }

@@ -267,6 +267,9 @@ pub struct Snapshot {
     pub curvature_edge: Vec<Vec<f64>>,
     /// EI at the segment edges (N m^2).
     pub ei_edge: Vec<f64>,
+    /// The extreme-fibre strain per unit bending moment r / EI at the segment edges
+    /// (1/(N m), r = D / 2; NaN where EI is not positive).
+    pub strain_per_moment_edge: Vec<f64>,
     /// phi_i(0) and phi_i'(0): at the gimbal.
     pub gimbal: Vec<[f64; 2]>,
     /// phi_i' at the attitude gyro.
@@ -329,6 +332,11 @@ impl Snapshot {
             })
             .collect();
         let widths: Vec<f64> = g.edges.windows(2).map(|w| w[1] - w[0]).collect();
+        let ei_edge: Vec<f64> = g
+            .edges
+            .iter()
+            .map(|&s| v.bending_stiffness.eval(s))
+            .collect();
         let c = &v.control;
         Ok(Snapshot {
             time_s: t,
@@ -343,11 +351,17 @@ impl Snapshot {
             phi_mid,
             slope_mid,
             curvature_edge,
-            ei_edge: g
-                .edges
+            strain_per_moment_edge: ei_edge
                 .iter()
-                .map(|&s| v.bending_stiffness.eval(s))
+                .map(|ei| {
+                    if *ei > 0.0 {
+                        0.5 * v.diameter_m / ei
+                    } else {
+                        f64::NAN
+                    }
+                })
                 .collect(),
+            ei_edge,
             gimbal: (0..n)
                 .map(|i| [modes.shape(i, 0.0), modes.slope(i, 0.0)])
                 .collect(),

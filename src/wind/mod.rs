@@ -81,6 +81,9 @@ pub struct WindProfile {
     pub metadata: ProfileMetadata,
     /// Geometric altitude of each point, h (m), strictly increasing.
     altitude_m: Vec<f64>,
+    /// The mean spacing of the points (m), the first guess of the look-up
+    /// ([`crate::interpolation::interval_index`]).
+    altitude_step_m: f64,
     /// East component of the wind (toward east positive), u (m/s).
     east_m_s: Vec<f64>,
     /// North component of the wind (toward north positive), v (m/s).
@@ -223,6 +226,7 @@ impl WindProfile {
         }
         Ok(WindProfile {
             metadata,
+            altitude_step_m: crate::interpolation::mean_step(&altitude_m),
             altitude_m,
             east_m_s,
             north_m_s,
@@ -298,7 +302,7 @@ impl WindProfile {
         if h >= hs[n - 1] {
             return at(n - 1);
         }
-        let j = hs.partition_point(|&x| x <= h); // hs[j-1] <= h < hs[j]
+        let j = crate::interpolation::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
         let (i0, i1) = (j - 1, j);
         let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
         let lerp = |a: f64, b: f64| crate::interpolation::lerp(a, b, f);
@@ -324,6 +328,7 @@ impl WindProfile {
                 ..self.metadata.clone()
             },
             altitude_m: self.altitude_m.clone(),
+            altitude_step_m: self.altitude_step_m,
             east_m_s: self.east_m_s.iter().map(|x| -x).collect(),
             north_m_s: self.north_m_s.iter().map(|x| -x).collect(),
             speed_m_s: self.speed_m_s.clone(),
