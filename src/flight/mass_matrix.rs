@@ -63,54 +63,68 @@ pub fn inertia_sums(at: &VehicleAt, el: &ElasticState) -> InertiaSums {
 /// Largest (v', theta'', q'') block: 2 + the most modes.
 pub const MAX_BLOCK: usize = 2 + MAX_MODES;
 
-/// The mass matrix by its structure (see [`solve_structured`]): the symmetric
-/// (v', theta'', q_i'') block, the axial row, and the free slosh rows, each diagonal in its
-/// own acceleration.
+/// The mass matrix by its structure (see [`solve_structured`]). A free slosh mass m_k moves
+/// with the acceleration g_k . (v', theta'', q'') + xi_k'', g_k = (1, d_k, phi_1k .. phi_nk),
+/// so its kinetic energy adds m_k [g_k; 1] [g_k; 1]^T to the rows (v, theta, q, xi_k): the
+/// matrix is the block of the rest of the vehicle (everything but the free slosh masses),
+/// those rank-one terms, and the axial row.
 #[derive(Debug, Clone, Copy)]
 pub struct MassMatrixParts {
     /// Number of bending modes n.
     pub modes: usize,
     /// Number of free slosh masses.
     pub slosh: usize,
-    /// The (v', theta'', q_i'') block, [row][column] over (v, theta, q_1..q_n); the lower
-    /// triangle (column <= row) holds it.
-    pub block: [[f64; MAX_BLOCK]; MAX_BLOCK],
+    /// The rest of the vehicle's (v', theta'', q_i'') block, [row][column] over
+    /// (v, theta, q_1..q_n); the lower triangle (column <= row) holds it. Its modal rows
+    /// couple to v and theta (and to each other) only through the frozen slosh masses that
+    /// ride with the structure.
+    pub rest: [[f64; MAX_BLOCK]; MAX_BLOCK],
+    /// Whether any frozen slosh mass couples the modal rows (otherwise the modal part of
+    /// `rest` is the diagonal of the generalized masses).
+    pub modes_coupled: bool,
     /// The axial row: the mass m and its coupling to theta'', -S1.
     pub axial: (f64, f64),
-    /// Each free slosh row: its coupling to (v, theta, q_1..q_n), (m_k, m_k d_k, m_k phi_ik),
-    /// and its diagonal m_k.
+    /// Each free slosh mass: m_k g_k (its row's coupling to v, theta, q) and its diagonal
+    /// m_k (held at 1e-9 kg or more).
     pub slosh_rows: [([f64; MAX_BLOCK], f64); MAX_TANKS],
 }
 
 /// The mass matrix of the vehicle at `at` with the elastic state `el`, by its parts.
+#[inline(always)]
 pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrixParts {
     let (n, ns, nt) = (el.modes, el.slosh, el.riding);
     let mut p = MassMatrixParts {
         modes: n,
         slosh: ns,
-        block: [[0.0; MAX_BLOCK]; MAX_BLOCK],
+        rest: [[0.0; MAX_BLOCK]; MAX_BLOCK],
+        modes_coupled: n > 0 && nt > ns,
         axial: (at.mass_kg, -sums.s1),
         slosh_rows: [([0.0; MAX_BLOCK], 0.0); MAX_TANKS],
     };
-    let b = &mut p.block;
+    let b = &mut p.rest;
     b[0][0] = at.mass_kg;
     b[1][1] = at.inertia_kg_m2 + sums.j2;
     for k in 0..nt {
         let mk = at.slosh_mass[k];
         let dk = at.slosh_station[k] - at.cg_m;
-        let free = k < ns;
-        if free {
-            p.slosh_rows[k].0[0] = mk;
-            p.slosh_rows[k].0[1] = mk * dk;
-            p.slosh_rows[k].1 = mk.max(1e-9);
+        if k < ns {
+            // a free mass: its own row, and out of the rest
+            let row = &mut p.slosh_rows[k];
+            row.0[0] = mk;
+            row.0[1] = mk * dk;
+            for i in 0..n {
+                row.0[2 + i] = mk * at.slosh_phi[k][i];
+            }
+            row.1 = mk.max(1e-9);
+            b[0][0] -= mk;
+            b[1][0] -= mk * dk;
+            b[1][1] -= mk * dk * dk;
+            continue;
         }
         for i in 0..n {
             let ph = at.slosh_phi[k][i];
             b[2 + i][0] += mk * ph;
             b[2 + i][1] += mk * dk * ph;
-            if free {
-                p.slosh_rows[k].0[2 + i] = mk * ph;
-            }
             for l in 0..=i {
                 b[2 + i][2 + l] += mk * ph * at.slosh_phi[k][l];
             }
@@ -128,20 +142,28 @@ impl MassMatrixParts {
     pub fn full(&self) -> MassMatrix {
         let (n, ns) = (self.modes, self.slosh);
         let ds = 3 + n;
+        let nb = ds - 1;
         let mut a = MassMatrix::identity();
         a[(0, 0)] = self.axial.0;
         a[(0, 2)] = self.axial.1;
         a[(2, 0)] = self.axial.1;
-        for i in 0..ds - 1 {
+        for i in 0..nb {
             for j in 0..=i {
-                a[(1 + i, 1 + j)] = self.block[i][j];
-                a[(1 + j, 1 + i)] = self.block[i][j];
+                let mut v = self.rest[i][j];
+                for (col, _) in &self.slosh_rows[..ns] {
+                    // m_k g_i g_j = (m_k g_i) (m_k g_j) / m_k
+                    if col[0] != 0.0 {
+                        v += col[i] * col[j] / col[0];
+                    }
+                }
+                a[(1 + i, 1 + j)] = v;
+                a[(1 + j, 1 + i)] = v;
             }
         }
         for k in 0..ns {
             let (col, diag) = &self.slosh_rows[k];
             let r = ds + k;
-            for i in 0..ds - 1 {
+            for i in 0..nb {
                 a[(1 + i, r)] = col[i];
                 a[(r, 1 + i)] = col[i];
             }
@@ -190,56 +212,78 @@ pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
     out
 }
 
-/// Solves the mass-matrix system `p x = rhs` by its structure: the slosh rows are diagonal
-/// in their own accelerations (a_kk xi_k'' + m_k (v' + d_k theta'' + sum phi_ik q_i'') = b_k)
-/// and the axial row couples only to theta'' (m u' - S1 theta'' = b_u), so both are
-/// eliminated exactly (a Schur complement) and the remaining (v', theta'', q'') block,
-/// 2 + n unknowns, is solved by the Cholesky factorization of [`solve`]; u' and xi_k''
-/// follow by back-substitution. The same solution as the full factorization to round-off
-/// (a test compares them on the booster's matrices).
+/// Solves the mass-matrix system `p x = rhs` by its structure. Each free slosh row reads
+/// m_k (g_k . y + xi_k'') = b_k with y = (v', theta'', q''), so xi_k'' = b_k / m_k - g_k . y;
+/// put into the (v, theta, q) rows, the slosh masses' rank-one terms cancel exactly and
+/// leave the rest of the vehicle's block with the right-hand side b - sum_k g_k b_k. The
+/// axial row (m u' - S1 theta'' = b_u) is eliminated the same way (theta'' gains
+/// -S1^2 / m). What remains is solved by the Cholesky factorization of [`solve`], or, when
+/// no frozen slosh mass couples the modes (the flexible flight's case), as the 2 x 2
+/// (v, theta) system and n modal equations M_i q_i'' = c_i; u' and xi_k'' follow by
+/// back-substitution. The same solution as the full factorization to round-off (a test
+/// compares them on the booster's matrices).
 pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
     let ds = 3 + p.modes;
     let nb = ds - 1;
-    // the (v, theta, q) block and right-hand side, with the slosh rows eliminated
-    let mut block = p.block;
+    let block = &p.rest;
     let mut c = [0.0; MAX_BLOCK];
     c[..nb].copy_from_slice(&rhs.as_slice()[1..ds]);
+    // each slosh diagonal's reciprocal, taken once
+    let mut inv_diag = [0.0; MAX_TANKS];
     for k in 0..p.slosh {
         let (col, diag) = &p.slosh_rows[k];
-        let r = ds + k;
-        let inv = 1.0 / diag;
+        inv_diag[k] = 1.0 / diag;
+        let w = rhs[ds + k] * inv_diag[k];
         for i in 0..nb {
-            let w = col[i] * inv;
-            c[i] -= w * rhs[r];
-            for j in 0..=i {
-                block[i][j] -= w * col[j];
-            }
+            c[i] -= col[i] * w;
         }
     }
     // the axial row: u' = (b_u - a_u,theta theta'') / m
     let (m, s) = p.axial;
-    block[1][1] -= s * s / m;
-    c[1] -= s * rhs[0] / m;
+    let inv_m = 1.0 / m;
+    let theta_theta = block[1][1] - s * s * inv_m;
+    c[1] -= s * rhs[0] * inv_m;
     let mut out = [0.0; MAX_DOF];
-    let y = &mut out[1..ds];
-    let a = |r: usize, col: usize| block[r][col];
-    match nb {
-        2 => cholesky_solve::<2>(a, &c, y),
-        3 => cholesky_solve::<3>(a, &c, y),
-        4 => cholesky_solve::<4>(a, &c, y),
-        5 => cholesky_solve::<5>(a, &c, y),
-        6 => cholesky_solve::<6>(a, &c, y),
-        _ => cholesky_solve::<MAX_BLOCK>(a, &c, y),
+    if p.modes_coupled {
+        let y = &mut out[1..ds];
+        let a = |r: usize, col: usize| {
+            if (r, col) == (1, 1) {
+                theta_theta
+            } else {
+                block[r][col]
+            }
+        };
+        match nb {
+            2 => cholesky_solve::<2>(a, &c, y),
+            3 => cholesky_solve::<3>(a, &c, y),
+            4 => cholesky_solve::<4>(a, &c, y),
+            5 => cholesky_solve::<5>(a, &c, y),
+            6 => cholesky_solve::<6>(a, &c, y),
+            _ => cholesky_solve::<MAX_BLOCK>(a, &c, y),
+        }
+    } else {
+        let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
+        let det = a00 * a11 - a10 * a10;
+        let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
+        if !(a00 > 0.0 && det > 0.0 && modal_positive) {
+            out[..ds].fill(f64::NAN);
+            return out;
+        }
+        let inv_det = 1.0 / det;
+        out[1] = (c[0] * a11 - a10 * c[1]) * inv_det;
+        out[2] = (a00 * c[1] - a10 * c[0]) * inv_det;
+        for i in 0..p.modes {
+            out[3 + i] = c[2 + i] / block[2 + i][2 + i];
+        }
     }
-    out[0] = (rhs[0] - s * out[2]) / m;
+    out[0] = (rhs[0] - s * out[2]) * inv_m;
     for k in 0..p.slosh {
-        let (col, diag) = &p.slosh_rows[k];
-        let r = ds + k;
+        let (col, _) = &p.slosh_rows[k];
         let mut coupled = 0.0;
         for i in 0..nb {
             coupled += col[i] * out[1 + i];
         }
-        out[r] = (rhs[r] - coupled) / diag;
+        out[ds + k] = (rhs[ds + k] - coupled) * inv_diag[k];
     }
     out
 }
