@@ -28,7 +28,7 @@ pub enum CaseWind {
     /// A profile file.
     File(PathBuf),
     /// A profile built by the program (the demos' generated winds).
-    Profile(WindProfile),
+    Profile(Box<WindProfile>),
 }
 
 /// One case of a comparison, as asked for.
@@ -244,7 +244,7 @@ pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>
             ),
             CaseWind::Calm => None,
             CaseWind::File(p) => Some(wind::load_profile(p)?),
-            CaseWind::Profile(p) => Some(p.clone()),
+            CaseWind::Profile(p) => Some(p.as_ref().clone()),
         };
         let mut options = base.clone();
         options.model.flexible = !s.rigid;

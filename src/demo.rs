@@ -312,7 +312,7 @@ fn calm_with_gust(name: &str, centre: f64, thickness: f64, amplitude: f64) -> Re
 
 fn with_profile(label: &str, p: WindProfile) -> CaseSpec {
     let mut c = CaseSpec::new(label);
-    c.wind = CaseWind::Profile(p);
+    c.wind = CaseWind::Profile(Box::new(p));
     c
 }
 

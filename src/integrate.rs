@@ -282,12 +282,18 @@ impl Integrator {
     fn stages<S: OdeSystem>(&mut self, sys: &S, t: f64, x: &[f64], h: f64) {
         let n = x.len();
         for s in 1..7 {
-            for i in 0..n {
+            // h a_sj once per stage; the sum over j in the same order for every component
+            let mut ha = [0.0; 6];
+            for (j, a) in A[s].iter().enumerate().take(s) {
+                ha[j] = h * a;
+            }
+            let k = &self.k;
+            for (i, out) in self.tmp[..n].iter_mut().enumerate() {
                 let mut acc = x[i];
-                for (j, a) in A[s].iter().enumerate().take(s) {
-                    acc += h * a * self.k[j][i];
+                for j in 0..s {
+                    acc += ha[j] * k[j][i];
                 }
-                self.tmp[i] = acc;
+                *out = acc;
             }
             if s == 6 {
                 self.next.copy_from_slice(&self.tmp);

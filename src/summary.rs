@@ -107,13 +107,23 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
             let f = (1.0 - w[0].mach) / (w[1].mach - w[0].mach);
             w[0].time_s + f * (w[1].time_s - w[0].time_s)
         });
-    // the envelope's peak: each sample's largest moment along the body, found by its loads
-    let mut env = (0.0f64, 0.0);
+    // the envelope's peak: the sample with the largest moment along the body (found by its
+    // loads), then the first edge of that sample holding it
+    let mut top: Option<&crate::flight::Sample> = None;
     for s in &t.samples {
-        if s.peak_moment_along_body_n_m.abs() > env.0.abs() {
-            env = (s.peak_moment_along_body_n_m, s.peak_moment_along_body_station_m);
+        if s.peak_moment_along_body_n_m > top.map_or(0.0, |x| x.peak_moment_along_body_n_m) {
+            top = Some(s);
         }
     }
+    let env = top
+        .and_then(|s| {
+            let d = &s.bending_moment_distribution_n_m;
+            let e = d
+                .iter()
+                .position(|m| m.abs() == s.peak_moment_along_body_n_m)?;
+            Some((d[e], t.load_stations_m[e]))
+        })
+        .unwrap_or((0.0, 0.0));
     let rigid_bm = rigid.map(|r| peak_by(r, |s| s.bending_moment_n_m));
     let last = t.samples.last().expect("a flight has samples");
     FlightSummary {

@@ -404,7 +404,7 @@ impl Deformation {
             }
             let eps = x.peak_bending_strain;
             if eps > d.strain_max.1 {
-                d.strain_max = (x.time_s, eps, x.peak_bending_strain_station_m);
+                d.strain_max = (x.time_s, eps, strain_station(vehicle, flight, x, eps));
             }
             if d.strain_first.is_none() && eps > c.max_strain {
                 d.strain_first = first_strain_above(vehicle, flight, x, c.max_strain);
@@ -430,7 +430,19 @@ fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit
             let u1: f64 = (0..flight.modes).map(|i| seg.slope[i] * x.modal_m[i]).sum();
             u1.abs() > limit
         })
-        .map_or(x.peak_elastic_slope_station_m, |j| vehicle.grid.mids[j])
+        .map_or(vehicle.grid.mids[0], |j| vehicle.grid.mids[j])
+}
+
+/// The first grid edge of sample `x` of `flight` (m) where the extreme-fibre strain
+/// r |M| / EI is `strain` (the sample's largest).
+fn strain_station(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, strain: f64) -> f64 {
+    let per_moment = &vehicle.snapshots[0].strain_per_moment_edge;
+    x.bending_moment_distribution_n_m
+        .iter()
+        .zip(per_moment)
+        .position(|(m, k)| k * m.abs() == strain)
+        .and_then(|e| flight.load_stations_m.get(e).copied())
+        .unwrap_or(0.0)
 }
 
 /// The first grid edge from the gimbal where the extreme-fibre strain r |M| / EI of sample

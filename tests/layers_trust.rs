@@ -269,6 +269,74 @@ fn strain_bound_fires_at_its_moment_and_not_below() {
 }
 
 #[test]
+fn elastic_slope_bound_fires_at_the_flights_slope_and_not_above() {
+    // oracle: the elastic slope |sum phi_i'(s_j) q_i| at every segment midpoint of every
+    // sample, from the beam solutions' slopes interpolated to the sample's time (not from the
+    // flight's loads)
+    let v = Vehicle::default_booster();
+    let p = shipped_profile("trail-c.csv").unwrap().unwrap();
+    let t = fly(&v, Some(&p), &FlightOptions::default()).unwrap();
+    let slopes = |x: &lvwind::flight::Sample| -> Vec<f64> {
+        let at = v.at(x.time_s);
+        v.grid
+            .mids
+            .iter()
+            .map(|&s| {
+                (0..t.modes)
+                    .map(|i| at.slope(i, s) * x.modal_m[i])
+                    .sum::<f64>()
+                    .abs()
+            })
+            .collect()
+    };
+    let (mut peak, mut peak_time) = (0.0f64, 0.0);
+    for x in &t.samples {
+        let m = slopes(x).into_iter().fold(0.0f64, f64::max);
+        if m > peak {
+            (peak, peak_time) = (m, x.time_s);
+        }
+    }
+    assert!(
+        peak > 1e-4 && peak < 0.1,
+        "trail C's elastic slope {peak} rad"
+    );
+    let c = |limit: f64| TrustCriteria {
+        max_elastic_slope_rad: limit,
+        ..TrustCriteria::default()
+    };
+    let is_slope = |w: &&lvwind::trust::FlightWarning| {
+        w.kind == WarningKind::LargeElasticDeformation && w.quantity.contains("slope")
+    };
+    // just below the flight's largest slope: the warning, with that slope, from the first
+    // sample above the bound, at its first midpoint above it
+    let limit = 0.99 * peak;
+    let below = assess(&v, &t, &c(limit));
+    let w = below.iter().find(is_slope).expect("a slope warning");
+    assert!(w.untrusted);
+    assert!(
+        (w.value - peak).abs() <= 1e-9 * peak,
+        "{} vs {peak}",
+        w.value
+    );
+    let first = t
+        .samples
+        .iter()
+        .find(|x| slopes(x).iter().any(|u| *u > limit))
+        .unwrap();
+    assert_eq!(w.time_s, first.time_s);
+    assert!(w.time_s <= peak_time);
+    let j = slopes(first).iter().position(|u| *u > limit).unwrap();
+    assert!(
+        w.message
+            .contains(&format!("station {:.1} m", v.grid.mids[j])),
+        "{}",
+        w.message
+    );
+    // just above it: none
+    assert!(!assess(&v, &t, &c(1.01 * peak)).iter().any(|w| is_slope(&w)));
+}
+
+#[test]
 fn run_json_carries_the_layers_and_the_warnings_as_summary_json() {
     let dir = TempDir::new("json");
     let out = dir.path().join("out");

@@ -1103,7 +1103,7 @@ fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
         "alpha {}",
         ev.alpha_total_rad
     );
-    assert!((ev.alpha_rad - (-vb).atan2(u)).abs() < 1e-12);
+    assert!((ev.alpha_rad() - (-vb).atan2(u)).abs() < 1e-12);
     assert!((ev.airspeed_m_s - speed).abs() < 1e-9);
     assert!((ev.mach - speed / atm.speed_of_sound_m_s).abs() < 1e-12);
     assert!(

@@ -4,7 +4,8 @@
 //!
 //! With the in-plane wind W (tailwind positive, along +X) and the body axes at attitude
 //! theta: u_a = u - W cos(theta), v_a = v + W sin(theta), V_a = |(u_a, v_a)|,
-//! q = rho V_a^2 / 2, M = V_a / a, alpha_t = atan2(-v_a, u_a), alpha = atan2(-v, u).
+//! q = rho V_a^2 / 2, M = V_a / a, alpha_t = atan2(-v_a, u_a), alpha = atan2(-v, u)
+//! ([`rigid_angle_of_attack`]).
 
 use super::model::Model;
 use super::state::StateLayout;
@@ -33,8 +34,17 @@ pub struct AirData {
     pub dynamic_pressure_pa: f64,
     /// Total angle of attack alpha_t (rad).
     pub alpha_total_rad: f64,
-    /// Rigid angle of attack alpha (rad).
-    pub alpha_rad: f64,
+}
+
+/// The rigid angle of attack alpha = atan2(-v, u) (rad) of the body velocity (u, v) (m/s):
+/// the angle without the wind (zero at rest). Only the outputs read it.
+pub fn rigid_angle_of_attack(u: f64, v: f64) -> f64 {
+    // |(u, v)| > 1e-9 m/s, without the square root
+    if u * u + v * v > 1e-18 {
+        (-v).atan2(u)
+    } else {
+        0.0
+    }
 }
 
 /// The air data of `model` at state `x`, with sin/cos of the attitude `(sin, cos)`.
@@ -69,11 +79,5 @@ pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
         mach: vair / atm.speed_of_sound_m_s,
         dynamic_pressure_pa: 0.5 * atm.density_kg_m3 * vair * vair,
         alpha_total_rad: if vair > 1e-9 { (-va).atan2(ua) } else { 0.0 },
-        // |(u, v)| > 1e-9 m/s, without the square root
-        alpha_rad: if u * u + vv * vv > 1e-18 {
-            (-vv).atan2(u)
-        } else {
-            0.0
-        },
     }
 }

@@ -51,14 +51,13 @@ pub struct SampleLoads {
     /// By the mode-displacement sum at the load station (N m).
     pub modal_at_station_n_m: f64,
     /// The largest elastic slope along the body, |u'(s_j)| = |sum phi_i'(s_j) q_i| at the
-    /// segment midpoints (rad), and its segment j (the first from the gimbal of equal ones).
-    pub peak_elastic_slope: (f64, usize),
-    /// The largest moment along the body by |M| (N m, signed) and its grid edge (the first
-    /// from the gimbal of equal ones).
-    pub peak_moment: (f64, usize),
-    /// The largest extreme-fibre strain r |M| / EI along the body and its grid edge (the
-    /// first of equal ones; edges without a positive EI left out).
-    pub peak_strain: (f64, usize),
+    /// segment midpoints (rad).
+    pub peak_elastic_slope_rad: f64,
+    /// The largest bending moment along the body |M| (N m).
+    pub peak_moment_n_m: f64,
+    /// The largest extreme-fibre strain r |M| / EI along the body (edges without a
+    /// positive EI left out).
+    pub peak_strain: f64,
 }
 
 /// One concentrated load of the summation: station s (m), lateral force (N), couple (N m),
@@ -87,7 +86,7 @@ struct Field {
 impl Field {
     fn of(ev: &Evaluation) -> Field {
         let (r, acc) = (&ev.rigid, &ev.accel);
-        let (sth, cth) = r.theta.sin_cos();
+        let (sth, cth) = ev.sin_cos_theta;
         Field {
             lat0: acc[AccelerationLayout::V] + r.theta_dot * r.u,
             thdd: acc[AccelerationLayout::THETA],
@@ -142,6 +141,27 @@ impl SegmentLoads {
 /// The per-segment loads: lateral force, axial compressive load, deflection and slope at the
 /// midpoint, written into `seg`.
 fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        unsafe { segment_loads_avx2(ev, fld, seg) };
+        return;
+    }
+    segment_loads_any(ev, fld, seg);
+}
+
+/// [`segment_loads`] compiled for AVX2 (four segments a vector instead of two). The same
+/// operations on each segment in the same order (no fused multiply-adds): the same values
+/// to the bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn segment_loads_avx2(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
+    segment_loads_any(ev, fld, seg);
+}
+
+/// [`segment_loads`] for any processor.
+#[inline(always)]
+fn segment_loads_any(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
     // the mode count as a constant, so that the per-segment loops unroll
     match ev.elastic.modes {
         0 => segment_loads_n::<0>(ev, fld, seg),
@@ -155,6 +175,7 @@ fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
 
 /// [`segment_loads`] with `N` free modes: segment by segment over the interval's columns
 /// (contiguous, so that the loop vectorizes).
+#[inline(always)]
 fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
     let at = &ev.vehicle_at;
     let g = &at.vehicle.grid;
@@ -170,7 +191,8 @@ fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut Segme
     let n = g.len();
     let (mids, cone, cyl) = (&g.mids[..n], &g.cone_weight[..n], &g.cylinder_weight[..n]);
     let (m0, m1) = (&cols.mass[0][..n], &cols.mass[1][..n]);
-    let phi: [[&[f64]; 2]; N] = std::array::from_fn(|i| [&cols.phi[i][0][..n], &cols.phi[i][1][..n]]);
+    let phi: [[&[f64]; 2]; N] =
+        std::array::from_fn(|i| [&cols.phi[i][0][..n], &cols.phi[i][1][..n]]);
     let slope: [[&[f64]; 2]; N] =
         std::array::from_fn(|i| [&cols.slope[i][0][..n], &cols.slope[i][1][..n]]);
     let out = (
@@ -285,16 +307,16 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
-/// The largest values along the body at one evaluation, each with its segment or edge (the
-/// first from the gimbal of equal ones).
+/// The largest values along the body at one evaluation.
 #[derive(Debug, Clone, Copy, Default)]
 struct Peaks {
-    /// |u'| at the midpoints (rad), segment.
-    slope: (f64, usize),
-    /// The moment by |M| (N m, signed), edge.
-    moment: (f64, usize),
-    /// The extreme-fibre strain r |M| / EI, edge (those without a positive EI left out).
-    strain: (f64, usize),
+    /// |u'| at the midpoints (rad).
+    slope: f64,
+    /// |M| at the edges (N m).
+    moment: f64,
+    /// The extreme-fibre strain r |M| / EI at the edges (those without a positive EI left
+    /// out).
+    strain: f64,
 }
 
 /// The force-summation bending moment and the shear at every grid edge, written into
@@ -329,23 +351,24 @@ fn sweep(
     concentrated_loads(ev, &fld, items);
     // from the nose down: each concentrated load joins the sums once the sweep passes it
     items.sort_by(|a, b| b.station.total_cmp(&a.station));
-    let ne = g.edges.len();
+    let n = g.len();
+    let ne = n + 1;
+    let (edges, mids, ub) = (&g.edges[..ne], &g.mids[..n], &seg.edge_deflection[..ne]);
+    let (force_j, axial_j, u_j) = (&seg.force[..n], &seg.axial[..n], &seg.deflection[..n]);
+    let moment = &mut moment[..ne];
     let (mut force, mut first, mut axial, mut axial_u) = (0.0, 0.0, 0.0, 0.0);
     let mut ahead = ItemSums::default();
     let mut next_item = 0;
     for e in (0..ne).rev() {
-        if e < g.len() {
-            let (f, a, u) = (seg.force[e], seg.axial[e], seg.deflection[e]);
+        // segment e lies above edge e (the nose edge n has none)
+        if e < n {
+            let (f, a) = (force_j[e], axial_j[e]);
             force += f;
-            first += g.mids[e] * f;
+            first += mids[e] * f;
             axial += a;
-            axial_u += a * u;
-            // from the nose down, `>=` keeps the one nearest the gimbal of equal ones
-            if seg.slope[e].abs() >= peaks.slope.0 {
-                peaks.slope = (seg.slope[e].abs(), e);
-            }
+            axial_u += a * u_j[e];
         }
-        let (sb, ub) = (g.edges[e], seg.edge_deflection[e]);
+        let (sb, ub) = (edges[e], ub[e]);
         while next_item < items.len() && items[next_item].station > sb {
             ahead.add(&items[next_item]);
             next_item += 1;
@@ -355,15 +378,35 @@ fn sweep(
             s[e] = force + ahead.lateral;
         }
     }
-    for (e, (m, k)) in moment.iter().zip(per_moment).enumerate() {
-        if m.abs() > peaks.moment.0.abs() {
-            peaks.moment = (*m, e);
-        }
-        if !k.is_nan() && k * m.abs() > peaks.strain.0 {
-            peaks.strain = (k * m.abs(), e);
+    peaks.slope = largest_of(n, |j| seg.slope[j].abs());
+    peaks.moment = largest_of(ne, |e| moment[e].abs());
+    // edges without a positive EI (NaN r / EI) are passed over
+    peaks.strain = largest_of(ne, |e| per_moment[e] * moment[e].abs());
+    peaks
+}
+
+/// The largest of `value(0..n)` (zero when none is above zero; NaN values are passed
+/// over), kept in four running maxima in turn (no chain of compares through one).
+#[inline(always)]
+fn largest_of(n: usize, value: impl Fn(usize) -> f64) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let whole = n / 4 * 4;
+    for i in (0..whole).step_by(4) {
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            let v = value(i + l);
+            if v > *lane {
+                *lane = v;
+            }
         }
     }
-    peaks
+    for j in whole..n {
+        let v = value(j);
+        if v > lanes[0] {
+            lanes[0] = v;
+        }
+    }
+    let pick = |a: f64, b: f64| if b > a { b } else { a };
+    pick(pick(lanes[0], lanes[1]), pick(lanes[2], lanes[3]))
 }
 
 /// The running sums of the concentrated loads ahead of a station: their moment about the
@@ -424,9 +467,9 @@ pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     SampleLoads {
-        peak_moment: peaks.moment,
+        peak_moment_n_m: peaks.moment,
         peak_strain: peaks.strain,
-        peak_elastic_slope: peaks.slope,
+        peak_elastic_slope_rad: peaks.slope,
         at_station_n_m: crate::interpolation::lerp(fs[j - 1], fs[j], w),
         modal_at_station_n_m: crate::interpolation::lerp(m0, m1, w),
         distribution_n_m: fs,

@@ -152,20 +152,12 @@ pub struct Sample {
     /// The largest elastic slope along the body, |u'(s)| = |sum phi_i'(s) q_i| at the
     /// segment midpoints (rad; the small-deflection bound of [`crate::trust`]).
     pub peak_elastic_slope_rad: f64,
-    /// The segment midpoint of [`Sample::peak_elastic_slope_rad`] (m; the first from the
-    /// gimbal of equal ones).
-    pub peak_elastic_slope_station_m: f64,
-    /// The largest bending moment along the body by |M| (N m, signed: the sample's part of
-    /// the envelope).
+    /// The largest bending moment along the body |M| (N m, the sample's part of the
+    /// envelope; [`Sample::bending_moment_distribution_n_m`] says where).
     pub peak_moment_along_body_n_m: f64,
-    /// The grid edge of [`Sample::peak_moment_along_body_n_m`] (m; the first from the gimbal
-    /// of equal ones).
-    pub peak_moment_along_body_station_m: f64,
     /// The largest extreme-fibre bending strain r |M| / EI along the body (the
     /// linear-elastic bound of [`crate::trust`]).
     pub peak_bending_strain: f64,
-    /// The grid edge of [`Sample::peak_bending_strain`] (m).
-    pub peak_bending_strain_station_m: f64,
     /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
     /// to their tanks (N m, [`crate::flight::static_elastic::slosh_relative_moment`]); zero with the
     /// slosh frozen.
@@ -318,8 +310,8 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         airspeed_m_s: ev.airspeed_m_s,
         mach: ev.mach,
         dynamic_pressure_pa: ev.dynamic_pressure_pa,
-        alpha_rad: ev.alpha_rad,
-        alpha_wind_rad: ev.alpha_total_rad - ev.alpha_rad,
+        alpha_rad: ev.alpha_rad(),
+        alpha_wind_rad: ev.alpha_total_rad - ev.alpha_rad(),
         alpha_total_rad: ev.alpha_total_rad,
         theta_rad: x[StateLayout::THETA],
         theta_command_rad: ev.control.attitude_command_rad,
@@ -340,12 +332,9 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         bending_moment_n_m: bm.at_station_n_m,
         bending_moment_modal_n_m: bm.modal_at_station_n_m,
         bending_moment_distribution_n_m: bm.distribution_n_m,
-        peak_moment_along_body_n_m: bm.peak_moment.0,
-        peak_moment_along_body_station_m: v.grid.edges[bm.peak_moment.1],
-        peak_bending_strain: bm.peak_strain.0,
-        peak_bending_strain_station_m: v.grid.edges[bm.peak_strain.1],
-        peak_elastic_slope_rad: bm.peak_elastic_slope.0,
-        peak_elastic_slope_station_m: v.grid.mids.get(bm.peak_elastic_slope.1).copied().unwrap_or(0.0),
+        peak_moment_along_body_n_m: bm.peak_moment_n_m,
+        peak_bending_strain: bm.peak_strain,
+        peak_elastic_slope_rad: bm.peak_elastic_slope_rad,
         slosh_relative_moment_n_m: crate::flight::static_elastic::slosh_relative_moment(
             &ev,
             v.load_station_m,

@@ -132,8 +132,6 @@ pub struct Evaluation<'v> {
     pub density_kg_m3: f64,
     /// Total angle of attack alpha_t = atan2(-v_a, u_a) (rad).
     pub alpha_total_rad: f64,
-    /// Rigid angle of attack alpha = atan2(-v, u) (rad).
-    pub alpha_rad: f64,
     /// C_N_alpha of the cone and the cylinder at this Mach (1/rad).
     pub normal_force_slopes: [f64; 2],
     /// Thrust T (N).
@@ -157,6 +155,8 @@ pub struct Evaluation<'v> {
     pub axial_specific_force_m_s2: f64,
     /// Gravity g (m/s^2).
     pub gravity_m_s2: f64,
+    /// sin and cos of the attitude theta.
+    pub sin_cos_theta: (f64, f64),
     /// Control outputs.
     pub control: ControlOutput,
     /// Accelerations [u', v', theta'', q_i'', xi_k''] (unused entries zero), laid out by
@@ -248,6 +248,20 @@ impl<'a> Model<'a> {
     /// every derived quantity. Pure: no state is kept between calls.
     #[inline]
     pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+        self.evaluate_inline(t, x, dx)
+    }
+
+    /// The state derivative at (t, x) alone, into `dx`: [`Model::evaluate`] without the
+    /// record of the derived quantities (the integrator's call, made about 25,000 times a
+    /// flight; what only the record needs is then not computed).
+    #[inline]
+    pub fn rates(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.evaluate_inline(t, x, dx);
+    }
+
+    /// [`Model::evaluate`], inlined where it is called.
+    #[inline(always)]
+    fn evaluate_inline(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
         let rigid = RigidState {
@@ -343,7 +357,7 @@ impl crate::integrate::OdeSystem for Model<'_> {
         self.layout.len()
     }
     fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.evaluate(t, x, dx);
+        self.rates(t, x, dx);
     }
 }
 
@@ -352,6 +366,12 @@ impl crate::integrate::OdeSystem for Model<'_> {
 // (scripts/mutants.sh, which builds only that test binary) sees them.
 
 impl<'v> Evaluation<'v> {
+    /// Rigid angle of attack alpha = atan2(-v, u) (rad), from the body velocity
+    /// ([`super::air::rigid_angle_of_attack`]).
+    pub fn alpha_rad(&self) -> f64 {
+        super::air::rigid_angle_of_attack(self.rigid.u, self.rigid.v)
+    }
+
     /// The modal accelerations q_i'' and the free slosh masses' accelerations xi_k''.
     pub fn elastic_accelerations(&self) -> (&[f64], &[f64]) {
         let acc = super::state::AccelerationLayout {
@@ -389,7 +409,6 @@ impl<'v> Evaluation<'v> {
             dynamic_pressure_pa: air.dynamic_pressure_pa,
             density_kg_m3: air.density_kg_m3,
             alpha_total_rad: air.alpha_total_rad,
-            alpha_rad: air.alpha_rad,
             normal_force_slopes: f.aero.normal_force_slopes,
             thrust_n: f.thrust.thrust_n,
             drag_n: f.aero.drag_n,
@@ -401,6 +420,7 @@ impl<'v> Evaluation<'v> {
             thrust_moment_n_m: f.thrust.moment_n_m,
             axial_specific_force_m_s2: f.axial_specific_force_m_s2,
             gravity_m_s2: f.gravity_m_s2,
+            sin_cos_theta: f.sin_cos_theta,
             control,
             accel,
             slosh_lateral_m: el.y,

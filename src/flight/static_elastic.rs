@@ -237,11 +237,20 @@ impl<'a> FlightSystem<'a> {
         Some(jac.lu())
     }
 
-    /// The sample at integrated state `x`, its evaluation and the full state.
-    pub fn sample(&self, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>, Vec<f64>) {
+    /// The sample at integrated state `x`, its evaluation and the full state (`x` itself
+    /// unless the system is static-aeroelastic).
+    pub fn sample<'x>(
+        &self,
+        t: f64,
+        x: &'x [f64],
+    ) -> (Sample, Evaluation<'a>, std::borrow::Cow<'x, [f64]>) {
+        if !self.static_elastic {
+            let (s, ev) = crate::flight::sample(&self.model, t, x);
+            return (s, ev, std::borrow::Cow::Borrowed(x));
+        }
         let full = self.full_state(t, x);
         let (s, ev) = crate::flight::sample(&self.model, t, &full);
-        (s, ev, full)
+        (s, ev, std::borrow::Cow::Owned(full))
     }
 }
 
@@ -251,7 +260,7 @@ impl OdeSystem for FlightSystem<'_> {
     }
     fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         if !self.static_elastic {
-            self.model.evaluate(t, x, dx);
+            self.model.rates(t, x, dx);
             return;
         }
         let (f, r) = (self.model.layout, self.integrated);

@@ -118,6 +118,7 @@ pub struct SegmentAt {
 impl Vehicle {
     /// The vehicle at time `t` (s): the snapshots around it and their interpolation. Times
     /// before the first snapshot use the first, after the last the last.
+    #[inline]
     pub fn at(&self, t: f64) -> VehicleAt<'_> {
         let (a, b, f) = self.snapshot_pair(t);
         let n = a.modes;

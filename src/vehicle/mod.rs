@@ -387,6 +387,7 @@ impl Vehicle {
 
     /// The two snapshots around time `t` and the weight of the second: values at t are
     /// (1 - f) a + f b. Times beyond the last snapshot use the last.
+    #[inline]
     pub fn snapshot_pair(&self, t: f64) -> (&snapshot::Snapshot, &snapshot::Snapshot, f64) {
         let s = &self.snapshots;
         let n = s.len();
