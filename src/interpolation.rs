@@ -18,7 +18,7 @@ pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
 pub fn interval_index(xs: &[f64], x: f64, mean_step: f64) -> usize {
     let n = xs.len();
     let guess = ((x - xs[0]) / mean_step) as usize + 1;
-    for j in [guess, guess + 1, guess.wrapping_sub(1)] {
+    for j in [guess, guess + 1, guess - 1] {
         if (1..n).contains(&j) && xs[j - 1] <= x && x < xs[j] {
             return j;
         }

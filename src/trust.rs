@@ -392,6 +392,8 @@ impl Deformation {
     /// and strain r |M| / EI (at the grid edges), found by the loads of the sample.
     fn scan(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Deformation {
         let mut d = Deformation::default();
+        // the sample with the largest strain, whose station is found once at the end
+        let mut strain_top: Option<&Sample> = None;
         for x in &flight.samples {
             // the largest slope and strain of the sample, found by its loads' sweep
             let u1 = x.peak_elastic_slope_rad;
@@ -403,12 +405,17 @@ impl Deformation {
                 d.slope_first = Some((x.time_s, st));
             }
             let eps = x.peak_bending_strain;
-            if eps > d.strain_max.1 {
-                d.strain_max = (x.time_s, eps, strain_station(vehicle, flight, x, eps));
+            if eps > strain_top.map_or(0.0, |s| s.peak_bending_strain) {
+                strain_top = Some(x);
             }
             if d.strain_first.is_none() && eps > c.max_strain {
-                d.strain_first = first_strain_above(vehicle, flight, x, c.max_strain);
+                d.strain_first = first_strain_edge(vehicle, flight, x, |e| e > c.max_strain);
             }
+        }
+        if let Some(x) = strain_top {
+            let top = x.peak_bending_strain;
+            d.strain_max =
+                first_strain_edge(vehicle, flight, x, |e| e == top).unwrap_or((x.time_s, top, 0.0));
         }
         d
     }
@@ -433,37 +440,26 @@ fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit
         .map_or(vehicle.grid.mids[0], |j| vehicle.grid.mids[j])
 }
 
-/// The first grid edge of sample `x` of `flight` (m) where the extreme-fibre strain
-/// r |M| / EI is `strain` (the sample's largest).
-fn strain_station(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, strain: f64) -> f64 {
+/// The first grid edge from the gimbal where the extreme-fibre strain e = r |M| / EI of
+/// sample `x` of `flight` satisfies `holds(e)` (edges without a positive EI, whose r / EI
+/// is NaN, never do): (time, strain, station).
+fn first_strain_edge(
+    vehicle: &Vehicle,
+    flight: &Trajectory,
+    x: &Sample,
+    holds: impl Fn(f64) -> bool,
+) -> Option<(f64, f64, f64)> {
+    // r / EI at each edge (EI is the structure's: the same in every snapshot)
     let per_moment = &vehicle.snapshots[0].strain_per_moment_edge;
     x.bending_moment_distribution_n_m
         .iter()
         .zip(per_moment)
-        .position(|(m, k)| k * m.abs() == strain)
-        .and_then(|e| flight.load_stations_m.get(e).copied())
-        .unwrap_or(0.0)
-}
-
-/// The first grid edge from the gimbal where the extreme-fibre strain r |M| / EI of sample
-/// `x` of `flight` exceeds `limit`: (time, strain, station).
-fn first_strain_above(
-    vehicle: &Vehicle,
-    flight: &Trajectory,
-    x: &Sample,
-    limit: f64,
-) -> Option<(f64, f64, f64)> {
-    // r / EI at each edge (EI is the structure's: the same in every snapshot)
-    let per_moment = &vehicle.snapshots[0].strain_per_moment_edge;
-    let moments = &x.bending_moment_distribution_n_m;
-    moments
-        .iter()
-        .zip(per_moment)
+        .map(|(m, k)| k * m.abs())
         .enumerate()
-        .find(|(_, (m, k))| !k.is_nan() && *k * m.abs() > limit)
-        .map(|(e, (m, k))| {
-            let st = flight.load_stations_m.get(e).copied().unwrap_or(0.0);
-            (x.time_s, k * m.abs(), st)
+        .find(|(_, e)| holds(*e))
+        .map(|(i, e)| {
+            let st = flight.load_stations_m.get(i).copied().unwrap_or(0.0);
+            (x.time_s, e, st)
         })
 }
 

@@ -307,22 +307,10 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
-/// The largest values along the body at one evaluation.
-#[derive(Debug, Clone, Copy, Default)]
-struct Peaks {
-    /// |u'| at the midpoints (rad).
-    slope: f64,
-    /// |M| at the edges (N m).
-    moment: f64,
-    /// The extreme-fibre strain r |M| / EI at the edges (those without a positive EI left
-    /// out).
-    strain: f64,
-}
-
 /// The force-summation bending moment and the shear at every grid edge, written into
 /// `moment` and `shear`, swept from the nose: segment j lies between edges j and j+1, its
-/// force at its midpoint. Returns the largest slope, moment and strain along the body.
-fn force_summation(ev: &Evaluation, moment: &mut [f64], shear: Option<&mut [f64]>) -> Peaks {
+/// force at its midpoint. Returns the largest elastic slope |u'| at the midpoints (rad).
+fn force_summation(ev: &Evaluation, moment: &mut [f64], shear: Option<&mut [f64]>) -> f64 {
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
         let Scratch { segments, items } = &mut *scratch;
@@ -332,18 +320,15 @@ fn force_summation(ev: &Evaluation, moment: &mut [f64], shear: Option<&mut [f64]
     })
 }
 
-/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty): the
-/// moments, the shear, and the largest moment and strain.
+/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty).
 fn sweep(
     ev: &Evaluation,
     moment: &mut [f64],
     mut shear: Option<&mut [f64]>,
     seg: &mut SegmentLoads,
     items: &mut Vec<Item>,
-) -> Peaks {
+) -> f64 {
     let at = &ev.vehicle_at;
-    let per_moment = &at.before.strain_per_moment_edge;
-    let mut peaks = Peaks::default();
     let g = &at.vehicle.grid;
     let fld = Field::of(ev);
     segment_loads(ev, &fld, seg);
@@ -378,11 +363,7 @@ fn sweep(
             s[e] = force + ahead.lateral;
         }
     }
-    peaks.slope = largest_of(n, |j| seg.slope[j].abs());
-    peaks.moment = largest_of(ne, |e| moment[e].abs());
-    // edges without a positive EI (NaN r / EI) are passed over
-    peaks.strain = largest_of(ne, |e| per_moment[e] * moment[e].abs());
-    peaks
+    largest_of(n, |j| seg.slope[j].abs())
 }
 
 /// The largest of `value(0..n)` (zero when none is above zero; NaN values are passed
@@ -463,13 +444,15 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
     let mut fs = vec![0.0; edges.len()];
-    let peaks = force_summation(ev, &mut fs, None);
+    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None);
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
+    let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
     SampleLoads {
-        peak_moment_n_m: peaks.moment,
-        peak_strain: peaks.strain,
-        peak_elastic_slope_rad: peaks.slope,
+        peak_moment_n_m: largest_of(fs.len(), |e| fs[e].abs()),
+        // edges without a positive EI (NaN r / EI) are passed over
+        peak_strain: largest_of(fs.len(), |e| per_moment[e] * fs[e].abs()),
+        peak_elastic_slope_rad,
         at_station_n_m: crate::interpolation::lerp(fs[j - 1], fs[j], w),
         modal_at_station_n_m: crate::interpolation::lerp(m0, m1, w),
         distribution_n_m: fs,

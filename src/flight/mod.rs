@@ -76,6 +76,19 @@ impl Default for FlightOptions {
     }
 }
 
+impl FlightOptions {
+    /// The integrator's tolerances of these options for a state whose components have the
+    /// typical sizes `scales` (the absolute tolerance is per component, a fraction of each).
+    pub fn tolerances(&self, scales: &[f64]) -> Tolerances {
+        Tolerances {
+            relative: self.relative_tolerance,
+            absolute: scales.iter().map(|s| s * self.absolute_tolerance).collect(),
+            min_step_s: self.min_step_s,
+            max_step_s: self.max_step_s,
+        }
+    }
+}
+
 /// Why the flight ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -488,13 +501,7 @@ fn integrate(
     abandon: &AtomicBool,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
     let vehicle = system.model.vehicle;
-    let scales = system.state_scales();
-    let tol = Tolerances {
-        relative: o.relative_tolerance,
-        absolute: scales.iter().map(|s| s * o.absolute_tolerance).collect(),
-        min_step_s: o.min_step_s,
-        max_step_s: o.max_step_s,
-    };
+    let tol = o.tolerances(&system.state_scales());
     let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3);
     let mut x = system.initial_state();
     let mut t = 0.0;

@@ -44,7 +44,7 @@ pub fn geometric_stiffness(
                 + drag * (d[0][i][l] + f * (d[1][i][l] + f * d[2][i][l]));
         }
     }
-    let step = crate::interpolation::mean_step(mids);
+    let step = at.vehicle.grid.mid_step_m;
     for k in 0..at.vehicle.tanks.len() {
         let (sk, mk) = (at.slosh_station[k], at.slosh_mass[k]);
         // the segments whose midpoints lie below the slosh mass

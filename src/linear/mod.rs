@@ -50,7 +50,7 @@ use crate::control::CONTROL_STATES;
 use crate::flight::loads;
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
-use crate::integrate::{Integrator, Tolerances};
+use crate::integrate::Integrator;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;
@@ -470,13 +470,7 @@ pub fn reference_states_within(
         list.push(t);
     }
     list.sort_by(|a, b| a.total_cmp(b));
-    let scales = model.state_scales();
-    let tol = Tolerances {
-        relative: o.relative_tolerance,
-        absolute: scales.iter().map(|s| s * o.absolute_tolerance).collect(),
-        min_step_s: o.min_step_s,
-        max_step_s: o.max_step_s,
-    };
+    let tol = o.tolerances(&model.state_scales());
     let top = match (profile, o.above_profile_top) {
         (Some(p), crate::flight::AboveProfileTop::End) => Some(p.top_m()),
         _ => None,

@@ -27,13 +27,16 @@ pub struct Grid {
     pub cone_weight: Vec<f64>,
     /// Share of the cylinder's C_N_alpha on each segment.
     pub cylinder_weight: Vec<f64>,
+    /// The spacing of the midpoints (m), the first guess of a look-up among them
+    /// ([`crate::interpolation::count_below`]).
+    pub mid_step_m: f64,
 }
 
 impl Grid {
     /// `n` equal segments over [0, `length`], with the aerodynamic weights of `aero`.
     pub fn new(length: f64, n: usize, aero: &Aerodynamics) -> Grid {
         let edges: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
-        let mids = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+        let mids: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
         let cone_weight = edges
             .windows(2)
             .map(|w| aero.cone_share(w[0], w[1]))
@@ -44,6 +47,7 @@ impl Grid {
             .collect();
         Grid {
             edges,
+            mid_step_m: crate::interpolation::mean_step(&mids),
             mids,
             cone_weight,
             cylinder_weight,
