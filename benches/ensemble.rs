@@ -8,8 +8,8 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::study::ensemble::{self, BatchSettings};
-use lvwind::synth::{self, SynthModel};
 use lvwind::vehicle::Vehicle;
+use lvwind::wind::synth::{self, SynthModel};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -65,7 +65,7 @@ fn batch(c: &mut Criterion) {
         .map(|i| {
             let p = dir.join(synth::file_name(i, N));
             let g = synth::generate(&model, 1, i);
-            lvwind::wind::format::write_profile(&g.profile, &p, lvwind::units::UnitSystem::Us)
+            lvwind::wind::io::csv::write_profile(&g.profile, &p, lvwind::units::UnitSystem::Us)
                 .expect("writes");
             p
         })

@@ -5,7 +5,7 @@
 //! over 20 ms. The figures are in `target/criterion/soundings/`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lvwind::wind::readers::{load_sounding, LoadOptions};
+use lvwind::wind::io::{load_sounding, LoadOptions};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -19,29 +19,17 @@
 // `!(x > 0.0)` is deliberate: it rejects NaN as well as non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod atmosphere;
-pub mod compare;
+pub mod analysis;
 pub mod control;
-pub mod demo;
+pub mod environment;
 pub mod error;
 pub mod flight;
-pub mod fsutil;
-pub mod gravity;
-pub mod guidance;
-pub mod input;
-pub mod integrate;
-pub mod interpolation;
-pub mod layers;
-pub mod limits;
+pub mod io;
 pub mod linear;
-pub mod output_set;
+pub mod numerics;
 pub mod record;
 pub mod report;
-pub mod stop_event;
 pub mod study;
-pub mod summary;
-pub mod synth;
-pub mod trust;
 pub mod units;
 pub mod vehicle;
 pub mod wind;

@@ -6,7 +6,7 @@
 // the sums index parallel arrays (modes, tanks, segments) by the same index, as the library does
 #![allow(clippy::needless_range_loop)]
 
-use lvwind::flight::decomposition;
+use lvwind::analysis::decomposition;
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
 use lvwind::study::{self, fly_decomposed};
 use lvwind::vehicle::snapshot::Snapshot;

@@ -89,7 +89,7 @@ fn synth_is_deterministic_for_a_seed_at_50_ft() {
     // a bad model file is named with its key, exit 2
     std::fs::write(
         d.join("bad.toml"),
-        lvwind::synth::DEFAULT_MODEL_TOML.replace("step_ft = 50.0", "step_ft = 200.0"),
+        lvwind::wind::synth::DEFAULT_MODEL_TOML.replace("step_ft = 50.0", "step_ft = 200.0"),
     )
     .unwrap();
     let r = lvwind_in(
@@ -127,7 +127,7 @@ fn rms_change(series: &[Vec<f64>], lag: usize, from: usize, to: usize) -> f64 {
 
 #[test]
 fn synthetic_shear_follows_the_dh_power_law_of_the_model() {
-    use lvwind::synth::{generate, SynthModel};
+    use lvwind::wind::synth::{generate, SynthModel};
     let model = SynthModel::default_winter();
     let spectrum = model.spectrum();
     let hurst = model.perturbation.hurst_exponent;
@@ -138,7 +138,7 @@ fn synthetic_shear_follows_the_dh_power_law_of_the_model() {
         let g = generate(&model, 2024, i);
         // the speeds as a flight reads them: written to a profile file and loaded back
         let path = d.join(format!("p{i}.csv"));
-        lvwind::wind::format::write_profile(&g.profile, &path, lvwind::units::UnitSystem::Us)
+        lvwind::wind::io::csv::write_profile(&g.profile, &path, lvwind::units::UnitSystem::Us)
             .unwrap();
         let p = lvwind::wind::load_profile(&path).unwrap();
         speed.push(

@@ -162,7 +162,7 @@ fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
 
 /// A message is one line, not empty, and bounded once shortened as the binary does.
 fn assert_one_line(msg: &str) {
-    let shown = lvwind::input::shorten(&lvwind::input::one_line(msg));
+    let shown = lvwind::io::input::shorten(&lvwind::io::input::one_line(msg));
     assert!(!shown.trim().is_empty());
     assert!(!shown.contains('\n'), "{shown}");
     assert!(shown.len() < 2000, "{} characters: {shown}", shown.len());
@@ -208,7 +208,7 @@ fn profile_base() -> impl Strategy<Value = Vec<u8>> {
 
 fn check_profile(bytes: &[u8], fly_it: bool) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::input::decode_text(bytes) {
+    let text = match lvwind::io::input::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };
@@ -229,7 +229,7 @@ fn check_profile(bytes: &[u8], fly_it: bool) {
 
 fn check_vehicle(bytes: &[u8], fly_it: bool) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::input::decode_text(bytes) {
+    let text = match lvwind::io::input::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };
@@ -252,18 +252,18 @@ fn check_vehicle(bytes: &[u8], fly_it: bool) {
 
 fn check_synth(bytes: &[u8], index: u64, dir: &std::path::Path) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::input::decode_text(bytes) {
+    let text = match lvwind::io::input::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };
-    match lvwind::synth::SynthModel::from_toml(&text, "fuzz.toml") {
+    match lvwind::wind::synth::SynthModel::from_toml(&text, "fuzz.toml") {
         Err(e) => assert_one_line(&e.to_string()),
         Ok(m) => {
             ACCEPTED.fetch_add(1, Ordering::Relaxed);
-            let g = lvwind::synth::generate(&m, 7, index);
+            let g = lvwind::wind::synth::generate(&m, 7, index);
             let path = dir.join(format!("p-{index}.csv"));
             for units in [lvwind::units::UnitSystem::Us, lvwind::units::UnitSystem::Si] {
-                lvwind::wind::format::write_profile(&g.profile, &path, units).unwrap();
+                lvwind::wind::io::csv::write_profile(&g.profile, &path, units).unwrap();
                 // every profile synth writes is one lvwind reads back
                 if let Err(e) = lvwind::wind::load_profile(&path) {
                     panic!("model {text}\nwrote a profile lvwind rejects: {e}");
@@ -308,7 +308,7 @@ fn run_vehicles(cases: u32, fly_every: usize) {
 }
 
 fn run_synth(cases: u32) {
-    let base = lvwind::synth::DEFAULT_MODEL_TOML.as_bytes().to_vec();
+    let base = lvwind::wind::synth::DEFAULT_MODEL_TOML.as_bytes().to_vec();
     let d = common::TempDir::new("fuzz-synth");
     runner(cases)
         .run(

@@ -20,7 +20,7 @@
 
 use lvwind::flight::loads::bending_moments;
 use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
-use lvwind::integrate::{Integrator, Tolerances};
+use lvwind::numerics::integrate::{Integrator, Tolerances};
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, WindProfile};
 use std::f64::consts::PI;
@@ -1180,7 +1180,7 @@ fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
     let va = [vi[0] - 40.0, vi[1]];
     let (ua, wa) = (va[0] * ex[0] + va[1] * ex[1], va[0] * ey[0] + va[1] * ey[1]);
     let speed = ua.hypot(wa);
-    let atm = lvwind::atmosphere::state(h).unwrap();
+    let atm = lvwind::environment::atmosphere::state(h).unwrap();
     assert!(
         (ev.alpha_total_rad - (-wa).atan2(ua)).abs() < 1e-12,
         "alpha {}",
@@ -1370,7 +1370,9 @@ mod derivative {
             "thrust moment",
         );
         // thrust at this altitude: T_vac - p A_e
-        let p = lvwind::atmosphere::state(8000.0).unwrap().pressure_pa;
+        let p = lvwind::environment::atmosphere::state(8000.0)
+            .unwrap()
+            .pressure_pa;
         close(ev.thrust_n, veh.propulsion.thrust(p), "thrust");
     }
     #[test]

@@ -79,11 +79,11 @@ fn a_synth_model_with_extreme_values_is_refused_not_a_panic() {
     let d = TempDir::new("synth-panic");
     // finite and ordered, so it passed the old validation; the speeds overflowed to
     // infinity and `generate` panicked on the profile it could not build
-    let text = lvwind::synth::DEFAULT_MODEL_TOML.replace(
+    let text = lvwind::wind::synth::DEFAULT_MODEL_TOML.replace(
         "peak_speed_ft_s = { mean = 180.0, sd = 50.0, min = 60.0, max = 330.0 }",
         "peak_speed_ft_s = { mean = 1e300, sd = 50.0, min = 60.0, max = 1e308 }",
     );
-    assert_ne!(text, lvwind::synth::DEFAULT_MODEL_TOML);
+    assert_ne!(text, lvwind::wind::synth::DEFAULT_MODEL_TOML);
     d.write("m.toml", text);
     let r = lvwind_in(
         d.path(),
@@ -91,7 +91,8 @@ fn a_synth_model_with_extreme_values_is_refused_not_a_panic() {
     );
     rejected(&r, &["m.toml"], "extreme synth model");
     // a step too fine for the written files' 4 decimals: lvwind would reject its own files
-    let text = lvwind::synth::DEFAULT_MODEL_TOML.replace("step_ft = 50.0", "step_ft = 0.0001");
+    let text =
+        lvwind::wind::synth::DEFAULT_MODEL_TOML.replace("step_ft = 50.0", "step_ft = 0.0001");
     d.write("fine.toml", text);
     let r = lvwind_in(
         d.path(),

@@ -5,10 +5,10 @@
 
 mod common;
 use common::{lvwind, ok, one_line_error, TempDir};
+use lvwind::environment::sounding_air::AtmosphereModel;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::vehicle::Vehicle;
-use lvwind::wind::readers::air::AtmosphereModel;
-use lvwind::wind::readers::{load_sounding, LoadOptions, SoundingFormat};
+use lvwind::wind::io::{load_sounding, LoadOptions, SoundingFormat};
 use serde_json::Value;
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
@@ -22,14 +22,14 @@ fn real(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn read(name: &str) -> lvwind::wind::readers::Sounding {
+fn read(name: &str) -> lvwind::wind::io::Sounding {
     load_sounding(&real(name), &LoadOptions::default()).expect("the shipped file reads")
 }
 
 /// The ARM file as flown: its 10.3 m/s wind at the pad would put the vehicle beyond 30 deg
 /// of angle of attack at lift-off, so the levels below 100 m are dropped and the wind is
 /// ramped from zero at the pad (`--ramp-below 100`); the Wyoming file as read.
-fn read_for_flight(name: &str) -> lvwind::wind::readers::Sounding {
+fn read_for_flight(name: &str) -> lvwind::wind::io::Sounding {
     let o = LoadOptions {
         ramp_below_m: (name == ARM).then_some(100.0),
         ..Default::default()
@@ -398,7 +398,7 @@ fn with_the_sounding_atmosphere_q_and_mach_come_from_the_files_pressure_and_temp
             x.mach
         );
         // and the standard atmosphere would not pass: its q differs by more than 1 % here
-        let std = lvwind::atmosphere::state(x.altitude_m).unwrap();
+        let std = lvwind::environment::atmosphere::state(x.altitude_m).unwrap();
         let q_std = 0.5 * std.density_kg_m3 * x.airspeed_m_s * x.airspeed_m_s;
         println!(
             "   US76 would give q {q_std:.2} Pa ({:+.2} %)",

@@ -6,10 +6,10 @@ mod common;
 
 use lvwind::flight::{self, FlightOptions};
 use lvwind::flight::{Model, StateLayout};
-use lvwind::integrate::{Integrator, OdeSystem, Tolerances};
 use lvwind::linear::analysis::{self, AnalysisOptions};
 use lvwind::linear::modes::{self, Mode};
 use lvwind::linear::{self, Freedom, LinearizeOptions, Loop};
+use lvwind::numerics::integrate::{Integrator, OdeSystem, Tolerances};
 use lvwind::vehicle::Vehicle;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};

@@ -21,10 +21,10 @@ pub struct ConvertArgs {
 
 /// Reads the sounding of `a`, writes it as a CSV profile and prints the reading's report.
 pub fn convert(a: ConvertArgs) -> Result<()> {
-    let s = wind::readers::load_sounding(&a.file, &a.sounding.options())?;
-    wind::readers::write_csv(&s, &a.out)
+    let s = wind::io::load_sounding(&a.file, &a.sounding.options())?;
+    wind::io::write_csv(&s, &a.out)
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;
-    print!("{}", wind::readers::format_report(&s.report));
+    print!("{}", wind::io::format_report(&s.report));
     println!("wrote {} ({} levels)", a.out.display(), s.levels.len());
     Ok(())
 }

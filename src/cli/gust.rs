@@ -36,16 +36,16 @@ pub struct GustArgs {
 
 /// Writes the profile of `a` with its gust.
 pub fn gust(a: GustArgs) -> Result<()> {
-    let p = wind::readers::load_sounding(&a.profile, &a.sounding.options())?.profile;
+    let p = wind::io::load_sounding(&a.profile, &a.sounding.options())?.profile;
     let g = gust::OneMinusCosineGust {
         amplitude_m_s: a.units.to_si(Quantity::Speed, a.amplitude),
         thickness_m: a.units.to_si(Quantity::Length, a.thickness),
         centre_m: a.units.to_si(Quantity::Length, a.centre),
     };
-    lvwind::limits::check_gust(&p, &g)?;
+    lvwind::io::limits::check_gust(&p, &g)?;
     let q = gust::superpose(&p, &g)
         .map_err(|e| Error::Input(format!("{}: {e}", a.profile.display())))?;
-    wind::format::write_profile(&q, &a.out, a.units)
+    wind::io::csv::write_profile(&q, &a.out, a.units)
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;
     println!("wrote {} ({} points)", a.out.display(), q.len());
     Ok(())

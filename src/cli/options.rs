@@ -3,13 +3,13 @@
 //! goes.
 
 use clap::Args;
+use lvwind::environment::sounding_air::AtmosphereModel;
 use lvwind::flight::{AboveProfileTop, FlightOptions};
-use lvwind::limits::{
+use lvwind::io::limits::{
     MAX_SAMPLES, MAX_SAMPLE_RATE_HZ, MAX_STEP_RANGE_S, MAX_TIME_LIMIT_S, MAX_WIND_SCALE,
 };
 use lvwind::units::{Quantity, UnitSystem};
-use lvwind::wind::readers::air::AtmosphereModel;
-use lvwind::wind::readers::{LoadOptions, SoundingFormat};
+use lvwind::wind::io::{LoadOptions, SoundingFormat};
 use lvwind::{Error, Result};
 use std::path::PathBuf;
 
@@ -127,7 +127,7 @@ impl FlightArgs {
     }
 
     /// Checks the options before any flight: finite values within the limits of
-    /// [`lvwind::limits`], so that a bad option is exit code 2 before anything is flown.
+    /// [`lvwind::io::limits`], so that a bad option is exit code 2 before anything is flown.
     pub fn check(&self) -> Result<()> {
         if !self.wind_scale.is_finite() || self.wind_scale.abs() > MAX_WIND_SCALE {
             return Err(bad(format!(

@@ -46,9 +46,9 @@ pub fn profile(a: ProfileArgs) -> Result<()> {
     let mut summaries = Vec::new();
     let mut reports = Vec::new();
     for f in &a.files {
-        let s = wind::readers::load_sounding(f, &a.sounding.options())?;
-        if !a.json && s.report.format != wind::readers::SoundingFormat::Csv {
-            print!("{}", wind::readers::format_report(&s.report));
+        let s = wind::io::load_sounding(f, &a.sounding.options())?;
+        if !a.json && s.report.format != wind::io::SoundingFormat::Csv {
+            print!("{}", wind::io::format_report(&s.report));
         }
         let p = s.profile;
         reports.push(s.report);
@@ -90,7 +90,7 @@ pub fn profile(a: ProfileArgs) -> Result<()> {
         }
         let profiles = files
             .iter()
-            .map(|f| wind::readers::load_sounding(f, &a.sounding.options()).map(|s| s.profile))
+            .map(|f| wind::io::load_sounding(f, &a.sounding.options()).map(|s| s.profile))
             .collect::<std::result::Result<Vec<_>, _>>()?;
         let c = report::compare_profiles(&profiles, &edges);
         if a.json {

@@ -4,12 +4,12 @@
 use super::options::{FlightArgs, ProfileArg, RecordingArgs, SoundingArgs, VehicleArg};
 use clap::{Args, Parser};
 use lvwind::flight::FlightError;
-use lvwind::output_set::OutputSet;
+use lvwind::io::output_set::OutputSet;
 use lvwind::record::{self, RecordOptions};
 use lvwind::study::{Role, Study, StudyError, StudyOptions};
 use lvwind::units::UnitSystem;
 use lvwind::vehicle::Vehicle;
-use lvwind::wind::readers::{self, SoundingReport};
+use lvwind::wind::io::{self, SoundingReport};
 use lvwind::wind::{self, WindProfile};
 use lvwind::{report, Error, Result};
 use std::path::{Path, PathBuf};
@@ -56,7 +56,7 @@ pub struct RunArgs {
     pub json: bool,
     /// Give up streaming to the viewer of --connect or --spawn after this many seconds
     /// (the file recording is written first and is not affected); at most 3,600.
-    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::limits::DEFAULT_VIEWER_TIMEOUT_S)]
+    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::io::limits::DEFAULT_VIEWER_TIMEOUT_S)]
     pub viewer_timeout: f64,
 }
 
@@ -90,7 +90,7 @@ fn load_sounding_or_default(
 ) -> Result<(WindProfile, Option<SoundingReport>)> {
     match path {
         Some(p) => {
-            let s = readers::load_sounding(p, &how.options())?;
+            let s = io::load_sounding(p, &how.options())?;
             Ok((s.profile, Some(s.report)))
         }
         None if how.any() => Err(Error::Input(
@@ -134,17 +134,18 @@ fn fly(a: &RunArgs) -> Result<Flown> {
         let (p, r) = load_sounding_or_default(a.wind.profile.as_deref(), &a.sounding)?;
         (Some(p), r)
     };
-    let atmosphere = readers::describe_atmosphere(profile.as_ref(), a.flight.atmosphere).map_err(
-        |m| match &a.wind.profile {
-            Some(p) => Error::Input(format!("{}: {m}", p.display())),
-            None => Error::Input(m),
-        },
-    )?;
+    let atmosphere =
+        io::describe_atmosphere(profile.as_ref(), a.flight.atmosphere).map_err(|m| {
+            match &a.wind.profile {
+                Some(p) => Error::Input(format!("{}: {m}", p.display())),
+                None => Error::Input(m),
+            }
+        })?;
     if let Some(r) = sounding.as_mut() {
         r.atmosphere = Some(atmosphere);
     }
     let options = StudyOptions {
-        layers: Some(lvwind::layers::LayerOptions::default()),
+        layers: Some(lvwind::analysis::layers::LayerOptions::default()),
         // the attitude loop judged along the flight (not for a rigid flight: its flexible
         // loop is not flown)
         control_margins: (!a.rigid).then(lvwind::linear::response::MarginCriteria::default),
@@ -203,22 +204,24 @@ fn save(path: &Path, r: &Flown, options: &RecordOptions) -> Result<(f64, f64)> {
 /// exit status says whether the model can trust the flight.
 pub fn run(a: &RunArgs) -> Result<()> {
     a.recording.check()?;
-    let viewer_timeout = lvwind::limits::check_viewer_timeout(a.viewer_timeout)?;
+    let viewer_timeout = lvwind::io::limits::check_viewer_timeout(a.viewer_timeout)?;
     a.flight.check()?;
     let record_options = RecordOptions {
         deflection_scale: a.recording.deflection_scale,
         ..RecordOptions::default()
     };
-    let set = OutputSet::begin(&a.out, &lvwind::output_set::RUN_OUTPUTS)?;
+    let set = OutputSet::begin(&a.out, &lvwind::io::output_set::RUN_OUTPUTS)?;
     let paths = recording_paths(a, &set)?;
     let r = fly(a)?;
     let s = &r.study;
-    lvwind::summary::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(|e| {
-        Error::Run(format!(
-            "{}: cannot write the outputs: {e}",
-            a.out.display()
-        ))
-    })?;
+    lvwind::analysis::summary::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(
+        |e| {
+            Error::Run(format!(
+                "{}: cannot write the outputs: {e}",
+                a.out.display()
+            ))
+        },
+    )?;
     let recorded = match &paths {
         Some((staged, shown)) => Some((save(staged, &r, &record_options)?, shown)),
         None => None,
@@ -259,7 +262,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             println!("streamed the recording to the viewer");
         }
     }
-    lvwind::trust::exit_status(&s.summary.warnings)
+    lvwind::analysis::trust::exit_status(&s.summary.warnings)
 }
 
 /// The text summary: the sounding's report, the peaks, the shear layers, the warnings and
@@ -267,21 +270,27 @@ pub fn run(a: &RunArgs) -> Result<()> {
 fn print_summary(a: &RunArgs, s: &Study) {
     if let Some(r) = &s.summary.sounding {
         // lvwind CSV profiles are prepared files: their report only with the measured air
-        if r.format != readers::SoundingFormat::Csv
-            || a.flight.atmosphere == readers::air::AtmosphereModel::Sounding
+        if r.format != io::SoundingFormat::Csv
+            || a.flight.atmosphere == lvwind::environment::sounding_air::AtmosphereModel::Sounding
         {
-            print!("{}", readers::format_report(r));
+            print!("{}", io::format_report(r));
         }
     }
     print!("{}", report::format_summary(&s.summary, a.units));
     if let Some(l) = &s.summary.layers {
-        print!("{}", lvwind::layers::format_inspection(l, a.units));
+        print!(
+            "{}",
+            lvwind::analysis::layers::format_inspection(l, a.units)
+        );
     }
-    print!("{}", lvwind::trust::format_warnings(&s.summary.warnings));
+    print!(
+        "{}",
+        lvwind::analysis::trust::format_warnings(&s.summary.warnings)
+    );
     if let Some(c) = &s.summary.control_margins {
         print!(
             "{}",
-            lvwind::linear::report::format_shortfall_groups(
+            lvwind::report::stability::format_shortfall_groups(
                 &c.shortfalls,
                 &c.criteria,
                 c.times_s.len()

@@ -130,7 +130,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     } else {
         print!(
             "{}",
-            lvwind::linear::report::format_report(&report, a.verbose)
+            lvwind::report::stability::format_report(&report, a.verbose)
         );
         println!(
             "wrote {}, {}{}",

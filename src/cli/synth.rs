@@ -1,9 +1,9 @@
 //! `lvwind synth`: synthetic wind profiles from a documented stochastic model.
 
 use clap::Args;
-use lvwind::synth::{self, SynthModel};
 use lvwind::units::UnitSystem;
 use lvwind::wind;
+use lvwind::wind::synth::{self, SynthModel};
 use lvwind::{Error, Result};
 use std::path::PathBuf;
 
@@ -40,7 +40,7 @@ pub fn synth(a: SynthArgs) -> Result<()> {
     if a.count == 0 {
         return Err(Error::Input("--count: give at least one profile".into()));
     }
-    lvwind::limits::check_synth_count(a.count)?;
+    lvwind::io::limits::check_synth_count(a.count)?;
     let end = a
         .first
         .checked_add(a.count)
@@ -52,7 +52,7 @@ pub fn synth(a: SynthArgs) -> Result<()> {
     (a.first..end).into_par_iter().try_for_each(|i| {
         let p = synth::generate_with(&model, &spectrum, a.seed, i);
         let path = a.out.join(synth::file_name(i, end));
-        wind::format::write_profile(&p.profile, &path, a.units)
+        wind::io::csv::write_profile(&p.profile, &path, a.units)
             .map_err(|e| Error::Run(format!("{}: cannot write: {e}", path.display())))
     })?;
     println!(

@@ -60,7 +60,7 @@ pub fn vehicle(a: VehicleArgs) -> Result<()> {
     let ax = a
         .axial_accel
         .map(|x| a.units.to_si(Quantity::Acceleration, x));
-    lvwind::limits::check_axial_accel(ax)?;
+    lvwind::io::limits::check_axial_accel(ax)?;
     let rows = report::vehicle_rows(&v, &a.at, ax);
     if a.json {
         println!(

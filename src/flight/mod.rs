@@ -2,29 +2,17 @@
 //! return a [`Trajectory`], a plain list of samples at a fixed rate. Nothing is printed or
 //! logged from inside the loop; everything else consumes the trajectory.
 
-pub mod aerodynamics;
-pub mod air;
-pub mod autopilot;
-pub mod bending;
-pub mod decomposition;
-pub mod forces;
-pub mod kinematics;
 pub mod loads;
-pub mod mass_matrix;
 pub mod model;
-pub mod pdelta;
-pub mod peak;
-pub mod rigid_body;
-pub mod slosh;
 pub mod state;
 pub mod static_elastic;
-pub mod thrust;
+pub mod terms;
 
 pub use model::{Evaluation, Gravity, Model, ModelOptions, EARTH_RADIUS_M};
 pub use state::{AccelerationLayout, StateLayout, MAX_DOF, MAX_STATE};
 
 use crate::flight::static_elastic::FlightSystem;
-use crate::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
+use crate::numerics::integrate::{IntegrationError, IntegrationStats, Integrator, Tolerances};
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
 use serde::Serialize;
@@ -163,13 +151,13 @@ pub struct Sample {
     /// Bending moment by force summation at every grid edge (N m).
     pub bending_moment_distribution_n_m: Vec<f64>,
     /// The largest elastic slope along the body, |u'(s)| = |sum phi_i'(s) q_i| at the
-    /// segment midpoints (rad; the small-deflection bound of [`crate::trust`]).
+    /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::trust`]).
     pub peak_elastic_slope_rad: f64,
     /// The largest bending moment along the body |M| (N m, the sample's part of the
     /// envelope; [`Sample::bending_moment_distribution_n_m`] says where).
     pub peak_moment_along_body_n_m: f64,
     /// The largest extreme-fibre bending strain r |M| / EI along the body (the
-    /// linear-elastic bound of [`crate::trust`]).
+    /// linear-elastic bound of [`crate::analysis::trust`]).
     pub peak_bending_strain: f64,
     /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
     /// to their tanks (N m, [`crate::flight::static_elastic::slosh_relative_moment`]); zero with the
@@ -202,8 +190,8 @@ pub struct Trajectory {
     pub load_station_m: f64,
     /// The decomposition of the load station's moment into rigid, static-aeroelastic,
     /// dynamic and slosh parts, when the references were flown and attached
-    /// ([`crate::flight::decomposition::attach`]); `fly` leaves it `None`.
-    pub decomposition: Option<crate::flight::decomposition::Decomposition>,
+    /// ([`crate::analysis::decomposition::attach`]); `fly` leaves it `None`.
+    pub decomposition: Option<crate::analysis::decomposition::Decomposition>,
 }
 
 /// A flight that could not be completed.
@@ -535,7 +523,13 @@ fn integrate(
             .map_err(|e| named(&system.integrated, e))?;
         // the profile-top stop as an event inside the step (independent of the sample rate)
         let top_at = top.and_then(|top| {
-            crate::stop_event::crossing(&integ, (t0, t), x[StateLayout::Z], StateLayout::Z, top)
+            crate::numerics::events::crossing(
+                &integ,
+                (t0, t),
+                x[StateLayout::Z],
+                StateLayout::Z,
+                top,
+            )
         });
         loop {
             let ts = (k as f64 * dt).min(end_time);

@@ -27,17 +27,19 @@
 //! they are negligible, and the equations reduce to those of the seed paper's method
 //! (MODEL.md).
 
-use super::aerodynamics::{aero_loads, AeroLoads};
-use super::air::{air_data, AirData};
-use super::forces::Forces;
 use super::state::{ElasticState, RigidState, StateLayout, MAX_DOF};
-use super::{autopilot, bending, kinematics, mass_matrix, pdelta, rigid_body, slosh, thrust};
+use super::terms::aerodynamics::{aero_loads, AeroLoads};
+use super::terms::air::{air_data, AirData};
+use super::terms::forces::Forces;
+use super::terms::{
+    autopilot, bending, kinematics, mass_matrix, pdelta, rigid_body, slosh, thrust,
+};
 use crate::control::{ControlOutput, CONTROL_STATES};
 use crate::vehicle::at::VehicleAt;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::{WindMode, WindProfile};
 
-pub use crate::gravity::{Gravity, EARTH_RADIUS_M};
+pub use crate::environment::gravity::{Gravity, EARTH_RADIUS_M};
 
 /// Which physics the derivative includes.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -74,7 +76,7 @@ pub struct ModelOptions {
     pub slosh_accel_override: Option<f64>,
     /// The atmosphere: US76, or the profile's measured air (`--atmosphere sounding`; a
     /// profile without measured air flies through US76, which the commands refuse).
-    pub atmosphere: crate::wind::readers::air::AtmosphereModel,
+    pub atmosphere: crate::environment::sounding_air::AtmosphereModel,
     /// P-delta: the axial loads (axial inertia of every mass, drag on the nose cone) acting
     /// at the elastic deflection, in the pitch and modal equations: the drag's moment
     /// D u_D about the CG, and the geometric stiffness G_il = int P phi_i' phi_l' ds of
@@ -99,7 +101,7 @@ impl Default for ModelOptions {
             control: true,
             vacuum: false,
             slosh_accel_override: None,
-            atmosphere: crate::wind::readers::air::AtmosphereModel::Standard,
+            atmosphere: crate::environment::sounding_air::AtmosphereModel::Standard,
             p_delta: true,
         }
     }
@@ -352,7 +354,7 @@ impl<'a> Model<'a> {
     }
 }
 
-impl crate::integrate::OdeSystem for Model<'_> {
+impl crate::numerics::integrate::OdeSystem for Model<'_> {
     fn dimension(&self) -> usize {
         self.layout.len()
     }
@@ -367,9 +369,9 @@ impl crate::integrate::OdeSystem for Model<'_> {
 
 impl<'v> Evaluation<'v> {
     /// Rigid angle of attack alpha = atan2(-v, u) (rad), from the body velocity
-    /// ([`super::air::rigid_angle_of_attack`]).
+    /// ([`super::terms::air::rigid_angle_of_attack`]).
     pub fn alpha_rad(&self) -> f64 {
-        super::air::rigid_angle_of_attack(self.rigid.u, self.rigid.v)
+        super::terms::air::rigid_angle_of_attack(self.rigid.u, self.rigid.v)
     }
 
     /// The modal accelerations q_i'' and the free slosh masses' accelerations xi_k''.

@@ -14,7 +14,7 @@ use super::{
 };
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
-use crate::fsutil::write_atomic;
+use crate::io::atomic::write_atomic;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;
@@ -523,9 +523,9 @@ pub fn matrices_dir(out: &Path, time_s: f64) -> PathBuf {
 pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     std::fs::create_dir_all(out)?;
     let final_dir = out.join("matrices");
-    let tmp = crate::fsutil::temporary_sibling(&final_dir);
+    let tmp = crate::io::atomic::temporary_sibling(&final_dir);
     // removed on SIGINT/SIGTERM like the temporary file of an atomic write
-    crate::output_set::register_temporary(&tmp);
+    crate::io::output_set::register_temporary(&tmp);
     let result = (|| {
         let _ = std::fs::remove_dir_all(&tmp);
         for a in &r.times {
@@ -546,6 +546,6 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
-    crate::output_set::unregister_temporary(&tmp);
+    crate::io::output_set::unregister_temporary(&tmp);
     result
 }

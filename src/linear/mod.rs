@@ -46,7 +46,6 @@
 pub mod analysis;
 pub mod margins;
 pub mod modes;
-pub mod report;
 pub mod response;
 pub mod robustness;
 
@@ -54,7 +53,7 @@ use crate::control::CONTROL_STATES;
 use crate::flight::loads;
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
-use crate::integrate::Integrator;
+use crate::numerics::integrate::Integrator;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;

@@ -3,9 +3,9 @@
 //! moment and mode plots at its time, each warning as a text-log entry at its time.
 
 use super::{paths, RecordError, TIMELINE};
+use crate::analysis::layers::{self, LayerInspection};
+use crate::analysis::trust::{self, FlightWarning};
 use crate::flight::Trajectory;
-use crate::layers::{self, LayerInspection};
-use crate::trust::{self, FlightWarning};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rerun::{

@@ -5,7 +5,7 @@ use super::{
     APPLICATION_ID,
 };
 use crate::flight::Trajectory;
-use crate::fsutil::write_atomic_with;
+use crate::io::atomic::write_atomic_with;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rerun::sink::{FileSink, GrpcSink, LogSink};
@@ -135,7 +135,7 @@ fn stream_to_viewers<T: Send + 'static>(
     log: Arc<LogFn<T>>,
 ) -> Result<T, RecordError> {
     let timeout = dest.viewer_timeout.unwrap_or(Duration::from_secs_f64(
-        crate::limits::DEFAULT_VIEWER_TIMEOUT_S,
+        crate::io::limits::DEFAULT_VIEWER_TIMEOUT_S,
     ));
     let what = match (&dest.connect, dest.spawn) {
         (Some(url), _) => url.clone(),

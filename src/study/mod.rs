@@ -4,25 +4,27 @@
 //! A study flies the flight asked for and, with its references, the rigid comparison (the
 //! elastic and slosh freedoms frozen) and the static-aeroelastic reference (the elastic
 //! freedoms held in static equilibrium), and attaches the decomposition of the load
-//! ([`crate::flight::decomposition`]) to the flight. It then summarizes the flight
-//! ([`crate::summary::summarize`]), names what the model cannot trust in it
-//! ([`crate::trust::assess`]) and, when asked, inspects the shear layers of the profile and
-//! the response to each ([`crate::layers::inspect`]) and judges the attitude loop along the
+//! ([`crate::analysis::decomposition`]) to the flight. It then summarizes the flight
+//! ([`crate::analysis::summary::summarize`]), names what the model cannot trust in it
+//! ([`crate::analysis::trust::assess`]) and, when asked, inspects the shear layers of the profile and
+//! the response to each ([`crate::analysis::layers::inspect`]) and judges the attitude loop along the
 //! flight ([`crate::linear::margins::check_flight`]).
 //!
 //! [`study`] is used by `lvwind run`, by the seed paper's Table I ([`table`], trails C to G),
 //! by the ensemble ([`ensemble`], one study per profile) and by the tests.
 
+pub mod compare;
+pub mod demo;
 pub mod ensemble;
 pub mod table;
 
 pub use table::table_rows;
 
+use crate::analysis::layers::LayerOptions;
+use crate::analysis::summary::FlightSummary;
+use crate::analysis::trust::TrustCriteria;
 use crate::flight::{FlightError, FlightOptions, Trajectory};
-use crate::layers::LayerOptions;
 use crate::linear::response::MarginCriteria;
-use crate::summary::FlightSummary;
-use crate::trust::TrustCriteria;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 
@@ -48,7 +50,7 @@ pub enum StudyError {
         /// Why.
         error: FlightError,
     },
-    /// The flights could not be decomposed ([`crate::flight::decomposition::decompose`]).
+    /// The flights could not be decomposed ([`crate::analysis::decomposition::decompose`]).
     #[error("{0}")]
     Decomposition(String),
 }
@@ -173,7 +175,7 @@ pub fn fly_with_references(
     let references = match (rigid, static_elastic) {
         (Some(rigid), Some(static_elastic)) => {
             let (rigid, static_elastic) = (rigid?, static_elastic?);
-            crate::flight::decomposition::attach(&mut flight, &static_elastic, &rigid)
+            crate::analysis::decomposition::attach(&mut flight, &static_elastic, &rigid)
                 .map_err(StudyError::Decomposition)?;
             Some(References {
                 rigid,
@@ -222,10 +224,10 @@ pub fn study(
     );
     let (flight, references) = flown?;
     let rigid = references.as_ref().map(|r| &r.rigid);
-    let mut summary = crate::summary::summarize(&flight, rigid);
-    summary.warnings = crate::trust::assess(vehicle, &flight, &o.trust);
+    let mut summary = crate::analysis::summary::summarize(&flight, rigid);
+    summary.warnings = crate::analysis::trust::assess(vehicle, &flight, &o.trust);
     summary.layers = match (profile, &o.layers) {
-        (Some(p), Some(layers)) => Some(crate::layers::inspect(
+        (Some(p), Some(layers)) => Some(crate::analysis::layers::inspect(
             p,
             &flight,
             references.as_ref().map(|r| &r.static_elastic),

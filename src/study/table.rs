@@ -2,9 +2,9 @@
 //! set beside the paper's peak bending moments, times and shear layers.
 
 use super::{study, Role, StudyError, StudyOptions};
+use crate::analysis::summary::Peak;
 use crate::flight::{FlightOptions, Sample};
 use crate::report::{self, TableRow};
-use crate::summary::Peak;
 use crate::units::{FT, FT_LBF};
 use crate::vehicle::Vehicle;
 use crate::wind;
@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// sample where `sign` x M is largest (zero at lift-off if M never has that sign).
 fn signed_peak(samples: &[Sample], sign: f64) -> Peak {
     // the magnitude fold over the moment's part of that sign, then the sign back
-    let p = crate::flight::peak::peak_by(samples, |x| (x.bending_moment_n_m * sign).max(0.0));
+    let p = crate::analysis::peak::peak_by(samples, |x| (x.bending_moment_n_m * sign).max(0.0));
     Peak {
         value: p.value * sign,
         ..p

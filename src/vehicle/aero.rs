@@ -11,7 +11,7 @@
 use super::definition::AerodynamicsDef;
 use super::definition::Range;
 use super::{verr, VehicleError};
-use crate::interpolation::Table;
+use crate::numerics::interpolation::Table;
 
 /// The aerodynamic tables, SI.
 #[derive(Debug, Clone, PartialEq)]

@@ -15,7 +15,7 @@
 use super::snapshot::{AeroCoefficients, Snapshot};
 use super::{Vehicle, MAX_MODES, MAX_TANKS};
 
-pub use crate::interpolation::lerp;
+pub use crate::numerics::interpolation::lerp;
 
 /// A square matrix of modal coefficients `[i][l]` (the first `modes` rows and columns used).
 pub type ModalMatrix = [[f64; MAX_MODES]; MAX_MODES];

@@ -6,8 +6,8 @@
 
 use super::{table, verr, ControlParams, PointMass, Propulsion, Tank, VehicleError};
 use super::{MAX_MODES, MAX_TANKS};
-use crate::atmosphere;
-use crate::interpolation::Table;
+use crate::environment::atmosphere;
+use crate::numerics::interpolation::Table;
 use crate::units::G0;
 use serde::Deserialize;
 

@@ -14,8 +14,8 @@ pub mod slosh;
 pub mod snapshot;
 pub mod structure;
 
-use crate::guidance::{zero_lift_pitch_program, PitchProgramInput};
-use crate::interpolation::Table;
+use crate::control::guidance::{zero_lift_pitch_program, PitchProgramInput};
+use crate::numerics::interpolation::Table;
 use crate::units::G0;
 use definition::{PropellantRole, VehicleFile};
 use std::fmt;
@@ -244,7 +244,7 @@ impl Vehicle {
     /// Loads and prepares the vehicle defined in the TOML file at `path`.
     pub fn load(path: &Path) -> Result<Vehicle, VehicleError> {
         let shown = path.display().to_string();
-        let text = crate::input::read_text(path).map_err(|e| {
+        let text = crate::io::input::read_text(path).map_err(|e| {
             verr(
                 &shown,
                 e.line.map_or("file".into(), |l| format!("line {l}")),
@@ -357,7 +357,7 @@ impl Vehicle {
         Ok(())
     }
 
-    /// What [`crate::guidance`] needs to generate the zero-lift pitch program, for a
+    /// What [`crate::control::guidance`] needs to generate the zero-lift pitch program, for a
     /// vehicle whose program is generated (`None` for an explicit table).
     pub fn pitch_program_input(&self) -> Option<PitchProgramInput<'_>> {
         let (kick_rad, kick_duration_s) = self.control.kick?;

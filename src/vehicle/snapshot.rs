@@ -28,7 +28,7 @@ pub struct Grid {
     /// Share of the cylinder's C_N_alpha on each segment.
     pub cylinder_weight: Vec<f64>,
     /// The spacing of the midpoints (m), the first guess of a look-up among them
-    /// ([`crate::interpolation::count_below`]).
+    /// ([`crate::numerics::interpolation::count_below`]).
     pub mid_step_m: f64,
 }
 
@@ -47,7 +47,7 @@ impl Grid {
             .collect();
         Grid {
             edges,
-            mid_step_m: crate::interpolation::mean_step(&mids),
+            mid_step_m: crate::numerics::interpolation::mean_step(&mids),
             mids,
             cone_weight,
             cylinder_weight,

@@ -9,11 +9,11 @@
 //! the measured data end.
 
 pub mod analysis;
-pub mod format;
 pub mod gust;
-pub mod readers;
+pub mod io;
+pub mod synth;
 
-pub use format::{load_profile, parse_profile, ProfileError};
+pub use io::csv::{load_profile, parse_profile, ProfileError};
 
 /// The profiles shipped in `profiles/`, embedded in the program so that it runs from any
 /// directory: (file name, text).
@@ -82,7 +82,7 @@ pub struct WindProfile {
     /// Geometric altitude of each point, h (m), strictly increasing.
     altitude_m: Vec<f64>,
     /// The mean spacing of the points (m), the first guess of the look-up
-    /// ([`crate::interpolation::interval_index`]).
+    /// ([`crate::numerics::interpolation::interval_index`]).
     altitude_step_m: f64,
     /// East component of the wind (toward east positive), u (m/s).
     east_m_s: Vec<f64>,
@@ -91,7 +91,7 @@ pub struct WindProfile {
     /// Wind speed |W| at each point (m/s).
     speed_m_s: Vec<f64>,
     /// The measured air of a sounding (pressure, temperature, humidity), if the file has it.
-    air: Option<std::sync::Arc<readers::air::ProfileAir>>,
+    air: Option<std::sync::Arc<crate::environment::sounding_air::ProfileAir>>,
 }
 
 /// The wind at one altitude.
@@ -226,7 +226,7 @@ impl WindProfile {
         }
         Ok(WindProfile {
             metadata,
-            altitude_step_m: crate::interpolation::mean_step(&altitude_m),
+            altitude_step_m: crate::numerics::interpolation::mean_step(&altitude_m),
             altitude_m,
             east_m_s,
             north_m_s,
@@ -302,10 +302,10 @@ impl WindProfile {
         if h >= hs[n - 1] {
             return at(n - 1);
         }
-        let j = crate::interpolation::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
+        let j = crate::numerics::interpolation::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
         let (i0, i1) = (j - 1, j);
         let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
-        let lerp = |a: f64, b: f64| crate::interpolation::lerp(a, b, f);
+        let lerp = |a: f64, b: f64| crate::numerics::interpolation::lerp(a, b, f);
         WindSample {
             east_m_s: lerp(self.east_m_s[i0], self.east_m_s[i1]),
             north_m_s: lerp(self.north_m_s[i0], self.north_m_s[i1]),
@@ -337,8 +337,8 @@ impl WindProfile {
     }
 
     /// The measured atmosphere of the sounding this profile was read from, if it had
-    /// pressure and temperature (see [`readers::air`]).
-    pub fn measured_air(&self) -> Option<&readers::air::MeasuredAtmosphere> {
+    /// pressure and temperature (see [`crate::environment::sounding_air`]).
+    pub fn measured_air(&self) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
         self.air.as_deref().map(|a| &a.atmosphere)
     }
 
@@ -355,13 +355,15 @@ impl WindProfile {
     /// `levels` (p Pa, T K, Td K, one per point) attached.
     pub fn with_measured_air(
         mut self,
-        air: readers::air::MeasuredAtmosphere,
+        air: crate::environment::sounding_air::MeasuredAtmosphere,
         levels: Vec<(Option<f64>, Option<f64>, Option<f64>)>,
     ) -> WindProfile {
-        self.air = Some(std::sync::Arc::new(readers::air::ProfileAir {
-            atmosphere: air,
-            levels,
-        }));
+        self.air = Some(std::sync::Arc::new(
+            crate::environment::sounding_air::ProfileAir {
+                atmosphere: air,
+                levels,
+            },
+        ));
         self
     }
 }

@@ -141,7 +141,7 @@ pub struct BatchSettings {
     /// The settings in words, written into `batch.json` and compared by a merge.
     pub description: BTreeMap<String, String>,
     /// How each profile file is read (format, pad elevation, ramp below a height).
-    pub load: crate::wind::readers::LoadOptions,
+    pub load: crate::wind::io::LoadOptions,
 }
 
 /// The peaks of one flight, SI; each signed value is the one of largest magnitude.
@@ -188,9 +188,9 @@ pub struct FlightRow {
     pub profile: String,
     /// The peaks, or the reason of the failure.
     pub result: std::result::Result<FlightPeaks, String>,
-    /// The warnings of a flight that succeeded ([`crate::trust::assess`]), one line each.
+    /// The warnings of a flight that succeeded ([`crate::analysis::trust::assess`]), one line each.
     pub warnings: Vec<String>,
-    /// Whether one of them makes the flight untrusted ([`crate::trust::FlightWarning::untrusted`]).
+    /// Whether one of them makes the flight untrusted ([`crate::analysis::trust::FlightWarning::untrusted`]).
     pub untrusted: bool,
 }
 
@@ -234,7 +234,7 @@ fn describe(e: &StudyError) -> String {
 }
 
 /// The peaks of the summary `s` of one flight.
-fn peaks(s: &crate::summary::FlightSummary) -> FlightPeaks {
+fn peaks(s: &crate::analysis::summary::FlightSummary) -> FlightPeaks {
     let d = s.decomposition.as_ref();
     FlightPeaks {
         stop: s.stop,
@@ -258,11 +258,11 @@ fn peaks(s: &crate::summary::FlightSummary) -> FlightPeaks {
 /// Flies `vehicle` through the profile at `path` with `settings`; never panics.
 pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> FlightRow {
     let profile = path_key(path);
-    let run = || -> std::result::Result<(FlightPeaks, Vec<crate::trust::FlightWarning>), String> {
-        let p = crate::wind::readers::load_sounding(path, &settings.load)
+    let run = || -> std::result::Result<(FlightPeaks, Vec<crate::analysis::trust::FlightWarning>), String> {
+        let p = crate::wind::io::load_sounding(path, &settings.load)
             .map(|s| s.profile)
             .map_err(|e| format!("bad profile: {e}"))?;
-        crate::wind::readers::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
+        crate::wind::io::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
             .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
         let o = StudyOptions::new(settings.flight.clone(), settings.rigid_compare);
         let s = crate::study::study(vehicle, Some(&p), &o).map_err(|e| describe(&e))?;
@@ -286,7 +286,7 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
     FlightRow {
         profile,
         result,
-        untrusted: crate::trust::untrusted(&warnings),
+        untrusted: crate::analysis::trust::untrusted(&warnings),
         warnings: warnings.into_iter().map(|w| w.message).collect(),
     }
 }
@@ -363,7 +363,7 @@ pub fn write_outputs(
     let text = stats::format_stats(&s, o.units);
     let write = |name: &str, bytes: &[u8]| {
         let p = o.dir.join(name);
-        crate::fsutil::write_atomic(&p, bytes)
+        crate::io::atomic::write_atomic(&p, bytes)
             .map_err(|e| Error::Run(format!("{}: cannot write: {e}", p.display())))
     };
     write(names[0], text.as_bytes())?;

@@ -13,7 +13,7 @@
 //! merge refuses inputs whose vehicle hashes differ, shards whose profile sets differ, and
 //! a profile given with two different contents, naming the field.
 
-use crate::input::sha256_hex;
+use crate::io::input::sha256_hex;
 use crate::study::ensemble::output::{self, BatchFiles, BatchHeader};
 use crate::study::ensemble::FlightRow;
 use crate::{Error, Result};
@@ -64,7 +64,7 @@ pub fn dedupe_profiles(paths: Vec<PathBuf>) -> ProfileSet {
             }
             by_canon.insert(c, key.clone());
         }
-        if let Ok(bytes) = crate::input::read_bytes(&p) {
+        if let Ok(bytes) = crate::io::input::read_bytes(&p) {
             let h = sha256_hex(&bytes);
             if let Some(first) = by_hash.get(&h) {
                 out.duplicates

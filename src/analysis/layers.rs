@@ -1,0 +1,597 @@
+//! Shear-layer inspection: which shear layers of a wind profile the vehicle met, when, and
+//! what the structure did there.
+//!
+//! A profile's *significant shear layers* are found as `lvwind profile` finds its maximum
+//! shears ([`crate::wind::analysis`]): the shear of a layer of thickness dh is
+//! |V(h + dh) - V(h)| / dh (1/s), V the wind speed. For each thickness of
+//! [`LayerOptions::thicknesses_m`] (default the four of the seed paper's Table I: 1,000, 2,000,
+//! 3,000 and 5,000 ft) the layers are taken strongest first, each one not overlapping a
+//! stronger one of the same thickness, while their shear is at least
+//! [`LayerOptions::relative_threshold`] of that thickness's maximum (and at least
+//! [`LayerOptions::min_shear_per_s`], 0.005 1/s), up to
+//! [`LayerOptions::per_thickness`] of them. Layers of different thicknesses that overlap in
+//! altitude are one feature of the profile: the list keeps one row per feature, the layer
+//! whose shear is the largest fraction of its thickness's maximum (on a tie the thinner),
+//! so the strongest layer at every thickness is listed unless a thinner one at the same
+//! altitudes stands for it.
+//!
+//! For each layer, on the flight flown ([`inspect`]):
+//! * the crossing time t_c: when the vehicle's altitude passes the layer's mid-altitude
+//!   (h_bottom + h_top) / 2 (linear between samples), with the dynamic pressure q and the
+//!   Mach number there; `None` if the flight ended below it;
+//! * the response window [t(h_bottom) - pad, t(h_top) + pad], pad = [`LayerOptions::pad_s`]:
+//!   the time the vehicle spends in the layer, widened by the time the structure takes to
+//!   answer;
+//! * in the window: the peak increment of the bending moment at the load station over the
+//!   reference flight, M_flexible - M_reference (N m), the reference being the
+//!   static-elastic flight when one is given (the *dynamic* increment) or else the rigid one
+//!   (the flexible-minus-rigid increment, static aeroelastic offset included), see
+//!   [`IncrementReference`]; the peak |q1| (m at the nose); the peak of q1's ringing, its
+//!   oscillatory part at and above the mode-1 frequency ([`crate::analysis::trust::oscillatory_part`]);
+//!   the dominant frequency (Hz,
+//!   [`dominant_frequency_hz`]) of q1, less the static-elastic flight's q1 when that is
+//!   given (the dynamic part; without it q1 itself, whose slow quasi-static part, at the
+//!   frequency of the rigid-body and autopilot response, 0.2 to 0.5 Hz, then dominates
+//!   unless a mode rings); the peak |xi_k| of each slosh mass (m).
+
+use crate::flight::{Sample, Trajectory};
+use crate::units::FT;
+use crate::wind::WindProfile;
+use serde::Serialize;
+
+/// How the layers are found and the windows drawn.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayerOptions {
+    /// Layer thicknesses dh (m).
+    pub thicknesses_m: Vec<f64>,
+    /// Most layers kept per thickness.
+    pub per_thickness: usize,
+    /// Smallest shear kept, as a fraction of the thickness's maximum shear.
+    pub relative_threshold: f64,
+    /// Smallest shear kept at all (1/s).
+    pub min_shear_per_s: f64,
+    /// Widening of the response window on each side of the layer (s).
+    pub pad_s: f64,
+}
+
+impl Default for LayerOptions {
+    fn default() -> Self {
+        LayerOptions {
+            thicknesses_m: [1000.0, 2000.0, 3000.0, 5000.0]
+                .iter()
+                .map(|x| x * FT)
+                .collect(),
+            per_thickness: 3,
+            relative_threshold: 0.6,
+            min_shear_per_s: 0.005,
+            pad_s: 2.0,
+        }
+    }
+}
+
+/// A shear layer of a profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Layer {
+    /// Thickness dh (m).
+    pub thickness_m: f64,
+    /// Bottom h (m).
+    pub bottom_m: f64,
+    /// Top h + dh (m).
+    pub top_m: f64,
+    /// V(h + dh) - V(h) (m/s).
+    pub speed_change_m_s: f64,
+    /// Shear |dV| / dh (1/s).
+    pub shear_per_s: f64,
+    /// Shear as a fraction of the profile's largest at this thickness.
+    pub relative_shear: f64,
+}
+
+impl Layer {
+    /// Mid-altitude (h_bottom + h_top) / 2 (m).
+    pub fn altitude_m(&self) -> f64 {
+        0.5 * (self.bottom_m + self.top_m)
+    }
+
+    fn overlaps(&self, o: &Layer) -> bool {
+        self.bottom_m < o.top_m && o.bottom_m < self.top_m
+    }
+}
+
+/// What the bending-moment increment of a layer's response is measured against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IncrementReference {
+    /// The static-elastic flight (elastic freedoms in static equilibrium): the increment
+    /// is the dynamic one.
+    StaticElastic,
+    /// The rigid flight: the increment is flexible minus rigid, the static aeroelastic
+    /// offset included.
+    Rigid,
+    /// No reference flight: no increment.
+    None,
+}
+
+impl IncrementReference {
+    /// The column name of the increment, in words.
+    pub fn column(&self) -> &'static str {
+        match self {
+            IncrementReference::StaticElastic => "dynamic increment (flex - static)",
+            IncrementReference::Rigid => "increment (flex - rigid)",
+            IncrementReference::None => "increment (no reference)",
+        }
+    }
+}
+
+/// The response of the flight to one layer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayerResponse {
+    /// The layer.
+    pub layer: Layer,
+    /// Mid-altitude (m).
+    pub altitude_m: f64,
+    /// Time the vehicle passes the mid-altitude (s); None if it never got there.
+    pub crossing_time_s: Option<f64>,
+    /// Dynamic pressure q at the crossing (Pa).
+    pub dynamic_pressure_pa: Option<f64>,
+    /// Mach number at the crossing.
+    pub mach: Option<f64>,
+    /// The response window (s).
+    pub window_s: Option<(f64, f64)>,
+    /// Peak of M_flexible - M_reference at the load station in the window (N m, signed).
+    pub peak_increment_n_m: Option<f64>,
+    /// Its time (s).
+    pub peak_increment_time_s: Option<f64>,
+    /// Peak |q1| in the window (m, nose deflection of mode 1).
+    pub first_mode_peak_m: Option<f64>,
+    /// Peak of the oscillatory part of q1 in the window (m at the nose): q1 less its
+    /// moving average over one period of mode 1 ([`crate::analysis::trust::oscillatory_part`]), the
+    /// ringing of the mode without its quasi-static deflection.
+    pub first_mode_oscillation_m: Option<f64>,
+    /// Dominant frequency of q1 in the window (Hz).
+    pub dominant_frequency_hz: Option<f64>,
+    /// Peak |xi_k| of each slosh mass in the window (m).
+    pub slosh_peak_m: Vec<f64>,
+}
+
+/// The shear-layer inspection of a flight.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayerInspection {
+    /// What the increments are measured against.
+    pub reference: IncrementReference,
+    /// The column name of the increment.
+    pub increment_column: String,
+    /// The options used.
+    pub options: LayerOptions,
+    /// One row per layer, in the order the vehicle meets them (by altitude).
+    pub layers: Vec<LayerResponse>,
+}
+
+/// Every layer of thickness `dh` at the exact candidate bottoms of the piecewise-linear
+/// profile (its points and the points minus dh), as [`crate::wind::analysis::max_shear`].
+fn candidates(p: &WindProfile, dh: f64) -> Vec<Layer> {
+    let (lo, hi) = (p.bottom_m(), p.top_m());
+    if !(dh > 0.0) || hi - lo < dh {
+        return Vec::new();
+    }
+    let speed = |h: f64| p.sample(h).speed_m_s;
+    let mut hs: Vec<f64> = p
+        .altitudes_m()
+        .iter()
+        .flat_map(|&h| [h, h - dh])
+        .filter(|&h| h >= lo && h + dh <= hi + 1e-9 * hi.abs().max(1.0))
+        .collect();
+    hs.sort_by(f64::total_cmp);
+    hs.dedup();
+    hs.into_iter()
+        .map(|h| {
+            let dv = speed((h + dh).min(hi)) - speed(h);
+            Layer {
+                thickness_m: dh,
+                bottom_m: h,
+                top_m: h + dh,
+                speed_change_m_s: dv,
+                shear_per_s: dv.abs() / dh,
+                relative_shear: 0.0,
+            }
+        })
+        .collect()
+}
+
+/// The significant shear layers of `p` (see the module documentation), by altitude.
+pub fn significant_layers(p: &WindProfile, o: &LayerOptions) -> Vec<Layer> {
+    let mut all: Vec<Layer> = Vec::new();
+    for &dh in &o.thicknesses_m {
+        let mut c = candidates(p, dh);
+        let max = c.iter().map(|l| l.shear_per_s).fold(0.0, f64::max);
+        if !(max > 0.0) {
+            continue;
+        }
+        c.sort_by(|a, b| b.shear_per_s.total_cmp(&a.shear_per_s));
+        let mut kept: Vec<Layer> = Vec::new();
+        for mut l in c {
+            if kept.len() >= o.per_thickness
+                || l.shear_per_s < o.relative_threshold * max
+                || l.shear_per_s < o.min_shear_per_s
+            {
+                break;
+            }
+            if kept.iter().all(|k| !k.overlaps(&l)) {
+                l.relative_shear = l.shear_per_s / max;
+                kept.push(l);
+            }
+        }
+        all.extend(kept);
+    }
+    // one row per feature: the most exceptional layer at its own thickness, the thinner on
+    // a tie
+    all.sort_by(|a, b| {
+        b.relative_shear
+            .total_cmp(&a.relative_shear)
+            .then(a.thickness_m.total_cmp(&b.thickness_m))
+    });
+    let mut out: Vec<Layer> = Vec::new();
+    for l in all {
+        if out.iter().all(|k| !k.overlaps(&l)) {
+            out.push(l);
+        }
+    }
+    out.sort_by(|a, b| a.bottom_m.total_cmp(&b.bottom_m));
+    out
+}
+
+/// The first time (s) the altitude of `samples` reaches `h` (m), linear between samples;
+/// None if it never does.
+pub fn time_at_altitude(samples: &[Sample], h: f64) -> Option<f64> {
+    let first = samples.first()?;
+    if first.altitude_m >= h {
+        return Some(first.time_s);
+    }
+    samples
+        .windows(2)
+        .find(|w| w[0].altitude_m < h && w[1].altitude_m >= h)
+        .map(|w| {
+            let f = (h - w[0].altitude_m) / (w[1].altitude_m - w[0].altitude_m);
+            w[0].time_s + f * (w[1].time_s - w[0].time_s)
+        })
+}
+
+/// The value of `f` along `samples` at time `t`, linear between samples (None outside).
+fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64> {
+    let (first, last) = (samples.first()?, samples.last()?);
+    if t < first.time_s - 1e-9 || t > last.time_s + 1e-9 {
+        return None;
+    }
+    let j = samples.partition_point(|s| s.time_s < t);
+    if j == 0 {
+        return Some(f(first));
+    }
+    if j >= samples.len() {
+        return Some(f(last));
+    }
+    let (a, b) = (&samples[j - 1], &samples[j]);
+    let w = (t - a.time_s) / (b.time_s - a.time_s);
+    Some(f(a) + w * (f(b) - f(a)))
+}
+
+/// The dominant frequency (Hz) of the signal `x` sampled at the times `t` (uniform steps):
+/// the peak of the periodogram of x with its straight-line fit removed and a Hann window
+/// applied, searched between two cycles per record and the Nyquist frequency on a grid of
+/// a tenth of the record's resolution (the DFT is evaluated directly at each frequency, the
+/// phasor advanced by rotation through the uniform step).
+/// None for fewer than 8 samples or a signal that is a straight line.
+pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
+    let n = t.len().min(x.len());
+    if n < 8 {
+        return None;
+    }
+    let (t, x) = (&t[..n], &x[..n]);
+    let span = t[n - 1] - t[0];
+    if !(span > 0.0) {
+        return None;
+    }
+    let dt = span / (n - 1) as f64;
+    // least-squares line
+    let tm = t.iter().sum::<f64>() / n as f64;
+    let xm = x.iter().sum::<f64>() / n as f64;
+    let (mut sxt, mut stt) = (0.0, 0.0);
+    for i in 0..n {
+        sxt += (t[i] - tm) * (x[i] - xm);
+        stt += (t[i] - tm) * (t[i] - tm);
+    }
+    let slope = if stt > 0.0 { sxt / stt } else { 0.0 };
+    let pi = std::f64::consts::PI;
+    let y: Vec<f64> = (0..n)
+        .map(|i| {
+            let hann = 0.5 - 0.5 * (2.0 * pi * i as f64 / (n - 1) as f64).cos();
+            hann * (x[i] - xm - slope * (t[i] - tm))
+        })
+        .collect();
+    let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let size = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(scale > 1e-9 * size) || !(scale > 0.0) {
+        return None;
+    }
+    let (f_lo, f_hi) = (2.0 / span, 0.5 / dt);
+    if !(f_hi > f_lo) {
+        return None;
+    }
+    let df = 0.1 / span;
+    let mut best = (0.0, f64::NEG_INFINITY);
+    let mut f = f_lo;
+    while f <= f_hi {
+        let w = 2.0 * pi * f;
+        // e^{i w (t_i - t_0)} by rotation through the uniform step (exact angles where a
+        // step is not uniform, as at a flight's last sample)
+        let (sd, cd) = (w * dt).sin_cos();
+        let (mut c, mut s) = (1.0, 0.0);
+        let (mut re, mut im) = (0.0, 0.0);
+        for i in 0..n {
+            if i > 0 {
+                if ((t[i] - t[i - 1]) - dt).abs() <= 1e-9 * dt {
+                    (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                } else {
+                    (s, c) = (w * (t[i] - t[0])).sin_cos();
+                }
+            }
+            re += y[i] * c;
+            im += y[i] * s;
+        }
+        let power = re * re + im * im;
+        if power > best.1 {
+            best = (f, power);
+        }
+        f += df;
+    }
+    Some(best.0)
+}
+
+/// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
+/// and the response to each. `static_elastic` is the same flight with the elastic freedoms
+/// in static equilibrium; without it the decomposition `flight` carries (if
+/// [`crate::analysis::decomposition::attach`] gave it one) serves, which holds the static-elastic
+/// moment at every sample; without either the increments are measured against `rigid`, and
+/// without that there are none (see [`IncrementReference`]).
+pub fn inspect(
+    profile: &WindProfile,
+    flight: &Trajectory,
+    static_elastic: Option<&Trajectory>,
+    rigid: Option<&Trajectory>,
+    options: &LayerOptions,
+) -> LayerInspection {
+    // the static-elastic moment: the reference flight given, or the decomposition the
+    // flight carries (which holds it at every sample)
+    let attached = flight
+        .decomposition
+        .as_ref()
+        .filter(|_| static_elastic.is_none());
+    let (reference, refr) = match (static_elastic, attached, rigid) {
+        (Some(s), _, _) => (IncrementReference::StaticElastic, Some(s)),
+        (None, Some(_), _) => (IncrementReference::StaticElastic, None),
+        (None, None, Some(r)) => (IncrementReference::Rigid, Some(r)),
+        (None, None, None) => (IncrementReference::None, None),
+    };
+    let s = &flight.samples;
+    let ringing: Vec<f64> = if flight.modes > 0 {
+        let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
+        let q1: Vec<f64> = s.iter().map(|x| x.modal_m[0]).collect();
+        let f1: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[0]).collect();
+        crate::analysis::trust::oscillatory_part(&t, &q1, &f1)
+    } else {
+        Vec::new()
+    };
+    let references = LayerReferences {
+        attached,
+        increment_reference: refr,
+        static_elastic,
+        ringing,
+    };
+    let layers = significant_layers(profile, options)
+        .into_iter()
+        .map(|l| layer_response(l, flight, &references, options))
+        .collect();
+    LayerInspection {
+        reference,
+        increment_column: reference.column().to_string(),
+        options: options.clone(),
+        layers,
+    }
+}
+
+/// What the responses to the layers are measured against: the decomposition the flight
+/// carries (when no static-elastic flight is given), the flight the increments are
+/// measured from otherwise, the static-elastic flight, and the oscillatory part of the
+/// first mode at every sample (empty without modes).
+struct LayerReferences<'a> {
+    attached: Option<&'a crate::analysis::decomposition::Decomposition>,
+    increment_reference: Option<&'a Trajectory>,
+    static_elastic: Option<&'a Trajectory>,
+    ringing: Vec<f64>,
+}
+
+/// The response of `flight` to the layer `l`: the flight state at its crossing and, in
+/// the window from its bottom to its top (padded), the peak load increment, the first
+/// mode's peak, oscillation and dominant frequency, and the slosh peaks.
+fn layer_response(
+    l: Layer,
+    flight: &Trajectory,
+    refs: &LayerReferences,
+    options: &LayerOptions,
+) -> LayerResponse {
+    let s = &flight.samples;
+    let h = l.altitude_m();
+    let tc = time_at_altitude(s, h);
+    let mut r = LayerResponse {
+        layer: l,
+        altitude_m: h,
+        crossing_time_s: tc,
+        dynamic_pressure_pa: None,
+        mach: None,
+        window_s: None,
+        peak_increment_n_m: None,
+        peak_increment_time_s: None,
+        first_mode_peak_m: None,
+        first_mode_oscillation_m: None,
+        dominant_frequency_hz: None,
+        slosh_peak_m: Vec::new(),
+    };
+    let Some(tc) = tc else {
+        return r;
+    };
+    r.dynamic_pressure_pa = at_time(s, tc, |x| x.dynamic_pressure_pa);
+    r.mach = at_time(s, tc, |x| x.mach);
+    let last = s.last().map_or(tc, |x| x.time_s);
+    let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - options.pad_s;
+    let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + options.pad_s;
+    let (t0, t1) = (t0.max(s[0].time_s), t1.min(last));
+    r.window_s = Some((t0, t1));
+    let win: Vec<&Sample> = s
+        .iter()
+        .filter(|x| x.time_s >= t0 && x.time_s <= t1)
+        .collect();
+    let best = peak_increment(refs, &win, (t0, t1));
+    r.peak_increment_n_m = best.map(|b| b.0);
+    r.peak_increment_time_s = best.map(|b| b.1);
+    if !refs.ringing.is_empty() {
+        r.first_mode_oscillation_m = Some(
+            s.iter()
+                .zip(&refs.ringing)
+                .filter(|(x, _)| x.time_s >= t0 && x.time_s <= t1)
+                .map(|(_, h)| h.abs())
+                .fold(0.0, f64::max),
+        );
+    }
+    if flight.modes > 0 && !win.is_empty() {
+        r.first_mode_peak_m = Some(win.iter().map(|x| x.modal_m[0].abs()).fold(0.0, f64::max));
+        let tt: Vec<f64> = win.iter().map(|x| x.time_s).collect();
+        // with the static-elastic flight: its q1 (the static deflection) removed
+        let q1: Vec<f64> = win
+            .iter()
+            .map(|x| {
+                x.modal_m[0]
+                    - refs
+                        .static_elastic
+                        .and_then(|st| at_time(&st.samples, x.time_s, |y| y.modal_m[0]))
+                        .unwrap_or(0.0)
+            })
+            .collect();
+        r.dominant_frequency_hz = dominant_frequency_hz(&tt, &q1);
+    }
+    r.slosh_peak_m = (0..flight.slosh)
+        .map(|k| win.iter().map(|x| x.slosh_m[k].abs()).fold(0.0, f64::max))
+        .collect();
+    r
+}
+
+/// The largest load increment (N m, signed) in the window `(t0, t1)` and its time: from
+/// the attached decomposition's dynamic increment, else the moment of the samples `win`
+/// less the reference flight's; None without a reference.
+fn peak_increment(
+    refs: &LayerReferences,
+    win: &[&Sample],
+    (t0, t1): (f64, f64),
+) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64)> = None;
+    if let Some(d) = refs.attached {
+        for p in d.series.iter().filter(|p| p.time_s >= t0 && p.time_s <= t1) {
+            let x = p.dynamic_increment_n_m;
+            if best.is_none_or(|b| x.abs() > b.0.abs()) {
+                best = Some((x, p.time_s));
+            }
+        }
+    } else if let Some(refr) = refs.increment_reference {
+        for x in win {
+            if let Some(m) = at_time(&refr.samples, x.time_s, |y| y.bending_moment_n_m) {
+                let d = x.bending_moment_n_m - m;
+                if best.is_none_or(|b| d.abs() > b.0.abs()) {
+                    best = Some((d, x.time_s));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The inspection as a text table, lengths in SI or the paper's US units.
+pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -> String {
+    use crate::units::Quantity;
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let lu = units.label(Quantity::Length);
+    let mu = units.label(Quantity::Moment);
+    let pu = units.label(Quantity::Pressure);
+    let l = |x: f64| units.from_si(Quantity::Length, x);
+    let _ = writeln!(
+        o,
+        "  shear layers (response window: the layer +-{:.1} s; increment: {}):",
+        i.options.pad_s, i.increment_column
+    );
+    let _ = writeln!(
+        o,
+        "    {:>19} {:>8} {:>8} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+        format!("layer, {lu}"),
+        format!("dh, {lu}"),
+        "shear,1/s",
+        "cross, s",
+        format!("q, {pu}"),
+        "Mach",
+        format!("{}, {mu}", i.increment_column),
+        "|q1|, mm",
+        "ring, mm",
+        "f, Hz",
+        "|xi|, mm"
+    );
+    for r in &i.layers {
+        let ly = &r.layer;
+        let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
+        let _ = writeln!(
+            o,
+            "    {:>19} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+            format!("{:.0}-{:.0}", l(ly.bottom_m), l(ly.top_m)),
+            l(ly.thickness_m),
+            ly.shear_per_s,
+            opt(r.crossing_time_s, &|t| format!("{t:.1}")),
+            opt(r.dynamic_pressure_pa, &|q| format!(
+                "{:.0}",
+                units.from_si(Quantity::Pressure, q)
+            )),
+            opt(r.mach, &|m| format!("{m:.2}")),
+            opt(r.peak_increment_n_m, &|m| crate::report::grouped(
+                units.from_si(Quantity::Moment, m),
+                0
+            )),
+            opt(r.first_mode_peak_m, &|q| format!("{:.2}", 1e3 * q)),
+            opt(r.first_mode_oscillation_m, &|q| format!("{:.3}", 1e3 * q)),
+            opt(r.dominant_frequency_hz, &|f| format!("{f:.2}")),
+            if r.crossing_time_s.is_some() && !r.slosh_peak_m.is_empty() {
+                r.slosh_peak_m
+                    .iter()
+                    .map(|x| format!("{:.1}", 1e3 * x))
+                    .collect::<Vec<_>>()
+                    .join("/")
+            } else {
+                "-".into()
+            }
+        );
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dominant_frequency_of_a_sine_on_a_ramp() {
+        // 2.13 Hz at 3 mm on a 40 mm/s drift, 6 s at 100 Hz
+        let t: Vec<f64> = (0..=600).map(|i| 60.0 + i as f64 * 0.01).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.04 * (t - 60.0) + 0.003 * (2.0 * std::f64::consts::PI * 2.13 * t).sin())
+            .collect();
+        let f = dominant_frequency_hz(&t, &x).unwrap();
+        assert!((f - 2.13).abs() < 0.02, "{f}");
+        // a straight line has none
+        let line: Vec<f64> = t.iter().map(|t| 3.0 * t).collect();
+        assert!(dominant_frequency_hz(&t, &line).is_none());
+    }
+}

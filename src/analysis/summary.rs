@@ -1,0 +1,309 @@
+//! Flight summaries and the CSV time history: what `lvwind run` writes.
+
+use crate::flight::{StopReason, Trajectory};
+use crate::io::atomic::write_atomic;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub use crate::analysis::peak::Peak;
+
+fn peak_by(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
+    crate::analysis::peak::peak_by(&t.samples, f)
+}
+
+/// The flight's peaks and milestones, SI, names carrying their units.
+#[derive(Debug, Clone, Serialize)]
+pub struct FlightSummary {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Profile name.
+    pub profile: Option<String>,
+    /// Why it ended.
+    pub stop: StopReason,
+    /// Final time (s).
+    pub final_time_s: f64,
+    /// Final altitude (m).
+    pub final_altitude_m: f64,
+    /// Load station (m from the gimbal).
+    pub load_station_m: f64,
+    /// Peak bending moment at the load station, force summation (N m).
+    pub peak_bending_moment_n_m: Peak,
+    /// Largest difference between the force-summation and mode-displacement moments at the
+    /// station, relative to the peak (a check of the modal truncation).
+    pub mode_displacement_difference_fraction: f64,
+    /// Peak dynamic pressure (Pa).
+    pub peak_dynamic_pressure_pa: Peak,
+    /// Peak total angle of attack (rad).
+    pub peak_alpha_total_rad: Peak,
+    /// Peak q alpha (Pa rad).
+    pub peak_q_alpha_pa_rad: Peak,
+    /// Peak gimbal angle (rad).
+    pub peak_gimbal_rad: Peak,
+    /// Time of Mach 1 (s), if reached.
+    pub mach_one_time_s: Option<f64>,
+    /// Altitude at 15 s (m), if flown.
+    pub altitude_at_15_s_m: Option<f64>,
+    /// Altitude at 85 s (m), if flown.
+    pub altitude_at_85_s_m: Option<f64>,
+    /// Peak |q_i| of each mode (m).
+    pub peak_modal_m: Vec<f64>,
+    /// Peak |xi_k| of each slosh mass (m).
+    pub peak_slosh_m: Vec<f64>,
+    /// Peak of the bending moment anywhere along the body (N m) and its station (m).
+    pub envelope_peak_n_m: (f64, f64),
+    /// Flexible over rigid less one, peak|BM_flexible| / peak|BM_rigid| - 1 (with a rigid
+    /// run): the whole elastic increment, static and dynamic. Named before the
+    /// static-aeroelastic reference existed and kept for compatibility; it is mostly the
+    /// static offset. The dynamic part alone is `decomposition.dynamic_amplification`.
+    pub dynamic_amplification: Option<f64>,
+    /// Peak bending moment of the rigid comparison (N m).
+    pub rigid_peak_bending_moment_n_m: Option<Peak>,
+    /// Accepted integration steps.
+    pub integration_steps: usize,
+    /// Derivative evaluations.
+    pub derivative_evaluations: usize,
+    /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
+    /// references were flown ([`crate::analysis::decomposition`]).
+    pub decomposition: Option<crate::analysis::decomposition::Decomposition>,
+    /// How the profile file was read (format, levels dropped, altitude reference, quality
+    /// warnings, the atmosphere flown), when the flight's profile came from a file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sounding: Option<crate::wind::io::SoundingReport>,
+    /// Warnings: what the model cannot trust in this flight ([`crate::analysis::trust::assess`];
+    /// empty until the caller fills it in, as [`crate::study::study`] does).
+    pub warnings: Vec<crate::analysis::trust::FlightWarning>,
+    /// The shear layers of the profile and the response to each
+    /// ([`crate::analysis::layers::inspect`]; None in calm air or until the caller fills it in, as
+    /// [`crate::study::study`] does when asked).
+    pub layers: Option<crate::analysis::layers::LayerInspection>,
+    /// The attitude loop judged along the flight ([`crate::linear::margins::check_flight`]:
+    /// the rigid and flexible loops' margins and each mode's stabilization, every 10 s);
+    /// None until the caller fills it in, as [`crate::study::study`] does when asked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control_margins: Option<crate::linear::margins::ControlMargins>,
+}
+
+fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
+    let s = &t.samples;
+    let j = s.partition_point(|x| x.time_s < time);
+    if j == 0 || j >= s.len() {
+        return None;
+    }
+    let (a, b) = (&s[j - 1], &s[j]);
+    let w = (time - a.time_s) / (b.time_s - a.time_s);
+    Some(f(a) + w * (f(b) - f(a)))
+}
+
+/// Summarizes `t`; with `rigid` (the same flight with the elastic and slosh freedoms
+/// frozen) also the dynamic amplification.
+pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
+    let bm = peak_by(t, |s| s.bending_moment_n_m);
+    let diff = t
+        .samples
+        .iter()
+        .map(|s| (s.bending_moment_n_m - s.bending_moment_modal_n_m).abs())
+        .fold(0.0, f64::max);
+    let mach1 = t
+        .samples
+        .windows(2)
+        .find(|w| w[0].mach < 1.0 && w[1].mach >= 1.0)
+        .map(|w| {
+            let f = (1.0 - w[0].mach) / (w[1].mach - w[0].mach);
+            w[0].time_s + f * (w[1].time_s - w[0].time_s)
+        });
+    // the envelope's peak: the sample with the largest moment along the body (found by its
+    // loads), then the first edge of that sample holding it
+    let mut top: Option<&crate::flight::Sample> = None;
+    for s in &t.samples {
+        if s.peak_moment_along_body_n_m > top.map_or(0.0, |x| x.peak_moment_along_body_n_m) {
+            top = Some(s);
+        }
+    }
+    let env = top
+        .and_then(|s| {
+            let d = &s.bending_moment_distribution_n_m;
+            let e = d
+                .iter()
+                .position(|m| m.abs() == s.peak_moment_along_body_n_m)?;
+            Some((d[e], t.load_stations_m[e]))
+        })
+        .unwrap_or((0.0, 0.0));
+    let rigid_bm = rigid.map(|r| peak_by(r, |s| s.bending_moment_n_m));
+    let last = t.samples.last().expect("a flight has samples");
+    FlightSummary {
+        vehicle: t.vehicle.clone(),
+        profile: t.profile.clone(),
+        stop: t.stop,
+        final_time_s: last.time_s,
+        final_altitude_m: last.altitude_m,
+        load_station_m: t.load_station_m,
+        peak_bending_moment_n_m: bm,
+        mode_displacement_difference_fraction: if bm.value != 0.0 {
+            diff / bm.value.abs()
+        } else {
+            0.0
+        },
+        peak_dynamic_pressure_pa: peak_by(t, |s| s.dynamic_pressure_pa),
+        peak_alpha_total_rad: peak_by(t, |s| s.alpha_total_rad),
+        peak_q_alpha_pa_rad: peak_by(t, |s| s.dynamic_pressure_pa * s.alpha_total_rad),
+        peak_gimbal_rad: peak_by(t, |s| s.gimbal_rad),
+        mach_one_time_s: mach1,
+        altitude_at_15_s_m: value_at(t, 15.0, |s| s.altitude_m),
+        altitude_at_85_s_m: value_at(t, 85.0, |s| s.altitude_m),
+        peak_modal_m: (0..t.modes)
+            .map(|i| {
+                t.samples
+                    .iter()
+                    .map(|s| s.modal_m[i].abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect(),
+        peak_slosh_m: (0..t.slosh)
+            .map(|k| {
+                t.samples
+                    .iter()
+                    .map(|s| s.slosh_m[k].abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect(),
+        envelope_peak_n_m: env,
+        dynamic_amplification: rigid_bm.map(|r| bm.value.abs() / r.value.abs() - 1.0),
+        rigid_peak_bending_moment_n_m: rigid_bm,
+        integration_steps: t.stats.accepted_steps,
+        derivative_evaluations: t.stats.evaluations,
+        decomposition: t.decomposition.clone(),
+        sounding: None,
+        warnings: Vec::new(),
+        layers: None,
+        control_margins: None,
+    }
+}
+
+/// The time history as CSV text (SI, units in the column names). With `rigid`, the rigid
+/// comparison's bending moment at the station is added as a column (sampled at the same
+/// times; empty where the rigid flight ended earlier).
+pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
+    let mut o = String::new();
+    o.push_str("time_s,altitude_m,downrange_m,mach,dynamic_pressure_pa,velocity_m_s,airspeed_m_s,alpha_rad,alpha_wind_rad,alpha_total_rad,theta_rad,theta_command_rad,pitch_rate_rad_s,gimbal_angle_rad,gimbal_command_rad,wind_m_s,thrust_n,mass_kg");
+    for i in 0..t.modes {
+        let _ = write!(o, ",modal_q{}_m,modal_q{}_rate_m_s", i + 1, i + 1);
+    }
+    for k in 0..t.slosh {
+        let _ = write!(o, ",slosh_xi{}_m", k + 1);
+    }
+    o.push_str(",bending_moment_n_m,bending_moment_modal_n_m");
+    if rigid.is_some() {
+        o.push_str(",bending_moment_rigid_n_m");
+    }
+    let dec = t.decomposition.as_ref();
+    if dec.is_some() {
+        o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
+    }
+    o.push('\n');
+    // the rows formatted in parallel, in blocks, and joined in order
+    use rayon::prelude::*;
+    const BLOCK: usize = 1024;
+    let blocks: Vec<String> = t
+        .samples
+        .par_chunks(BLOCK)
+        .enumerate()
+        .map(|(b, chunk)| {
+            let mut o = String::with_capacity(chunk.len() * 512);
+            for (i, s) in chunk.iter().enumerate() {
+                timeseries_row(&mut o, t, rigid, b * BLOCK + i, s);
+            }
+            o
+        })
+        .collect();
+    for b in blocks {
+        o.push_str(&b);
+    }
+    o
+}
+
+/// Appends row `j` (sample `s`) of [`timeseries_csv`] to `o`.
+fn timeseries_row(
+    o: &mut String,
+    t: &Trajectory,
+    rigid: Option<&Trajectory>,
+    j: usize,
+    s: &crate::flight::Sample,
+) {
+    let dec = t.decomposition.as_ref();
+    let _ = write!(
+        o,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        s.time_s,
+        s.altitude_m,
+        s.downrange_m,
+        s.mach,
+        s.dynamic_pressure_pa,
+        s.velocity_m_s,
+        s.airspeed_m_s,
+        s.alpha_rad,
+        s.alpha_wind_rad,
+        s.alpha_total_rad,
+        s.theta_rad,
+        s.theta_command_rad,
+        s.pitch_rate_rad_s,
+        s.gimbal_rad,
+        s.gimbal_command_rad,
+        s.wind_m_s,
+        s.thrust_n,
+        s.mass_kg
+    );
+    for i in 0..t.modes {
+        let _ = write!(o, ",{},{}", s.modal_m[i], s.modal_rate_m_s[i]);
+    }
+    for k in 0..t.slosh {
+        let _ = write!(o, ",{}", s.slosh_m[k]);
+    }
+    let _ = write!(
+        o,
+        ",{},{}",
+        s.bending_moment_n_m, s.bending_moment_modal_n_m
+    );
+    if let Some(r) = rigid {
+        match r.samples.get(j) {
+            Some(rs) if (rs.time_s - s.time_s).abs() < 1e-9 => {
+                let _ = write!(o, ",{}", rs.bending_moment_n_m);
+            }
+            _ => o.push(','),
+        }
+    }
+    if let Some(d) = dec {
+        match d.series.get(j) {
+            Some(p) => {
+                let _ = write!(
+                    o,
+                    ",{},{},{},{},{},{}",
+                    p.static_elastic_n_m,
+                    p.static_aeroelastic_increment_n_m,
+                    p.dynamic_modal_increment_n_m,
+                    p.slosh_n_m,
+                    p.dynamic_increment_n_m,
+                    d.dynamic_increment_envelope_n_m[j]
+                );
+            }
+            None => o.push_str(",,,,,,"),
+        }
+    }
+    o.push('\n');
+}
+
+/// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing), atomically.
+pub fn write_outputs(
+    dir: &Path,
+    t: &Trajectory,
+    rigid: Option<&Trajectory>,
+    summary: &FlightSummary,
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    write_atomic(
+        &dir.join("timeseries.csv"),
+        timeseries_csv(t, rigid).as_bytes(),
+    )?;
+    let json = serde_json::to_string_pretty(summary).expect("serializable");
+    write_atomic(&dir.join("summary.json"), json.as_bytes())
+}

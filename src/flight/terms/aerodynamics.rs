@@ -1,0 +1,114 @@
+//! Quasi-steady aerodynamics: the normal force along the body, its resultant, moment and
+//! generalized forces, and the drag.
+//!
+//! The normal force per unit length is n(s) = q S C_N_alpha w(s) alpha(s), with w(s) the
+//! share of the cone's or the cylinder's slope per unit length and the local angle of attack
+//!
+//!   alpha(s) = alpha_t - theta' (s - x_cg) / V + sum_i (phi_i'(s) q_i - phi_i(s) q_i' / V)
+//!
+//! ([`local_angle_of_attack`]): the wind's and the rigid body's angle, the pitch rate's
+//! induced angle, and the structure's local slope and lateral velocity. The derivative needs
+//! only its integrals, N = int n ds, M = int (s - x_cg) n ds and Q_i = int phi_i n ds, which
+//! are the same formula summed over the segments through the influence coefficients
+//! ([`crate::vehicle::snapshot::AeroCoefficients`], sums of w s^k phi phi' fixed per snapshot);
+//! the loads ([`super::loads`]) sum it segment by segment. The drag D = q S C_A acts along the
+//! axis, on the nose cone.
+
+use super::air::AirData;
+use crate::flight::state::ElasticState;
+use crate::vehicle::at::VehicleAt;
+use crate::vehicle::MAX_MODES;
+
+/// The aerodynamic forces at one evaluation.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AeroLoads {
+    /// C_N_alpha of the cone and the cylinder at this Mach (1/rad).
+    pub normal_force_slopes: [f64; 2],
+    /// Drag D (N).
+    pub drag_n: f64,
+    /// Total normal force N (N, along +y).
+    pub normal_n: f64,
+    /// Pitching moment about the CG (N m).
+    pub moment_n_m: f64,
+    /// Generalized force of each mode Q_i (N).
+    pub generalized_n: [f64; MAX_MODES],
+}
+
+/// The local angle of attack alpha(s) (rad) at a station `lever_m` = s - x_cg from the CG
+/// where the first `modes` modes have shapes `phi` and slopes `slope`, at pitch rate
+/// `theta_dot` and 1/V `inv_airspeed`, with the modal coordinates and rates `(q, q_dot)`.
+#[inline(always)]
+pub fn local_angle_of_attack(
+    (alpha_total_rad, theta_dot, inv_airspeed): (f64, f64, f64),
+    lever_m: f64,
+    (phi, slope): (&[f64; MAX_MODES], &[f64; MAX_MODES]),
+    (q, q_dot): (&[f64; MAX_MODES], &[f64; MAX_MODES]),
+    modes: usize,
+) -> f64 {
+    let mut alpha = alpha_total_rad - theta_dot * lever_m * inv_airspeed;
+    for i in 0..modes {
+        alpha += slope[i] * q[i] - phi[i] * q_dot[i] * inv_airspeed;
+    }
+    alpha
+}
+
+/// 1 / V as the aerodynamics use it, for the airspeed `airspeed_m_s` (V held at 1 m/s or
+/// more).
+#[inline]
+pub fn inverse_airspeed_of(airspeed_m_s: f64) -> f64 {
+    1.0 / airspeed_m_s.max(1.0)
+}
+
+/// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate
+/// `theta_dot`; zero with `aerodynamics_on` false or no airspeed.
+pub fn aero_loads(
+    at: &VehicleAt,
+    air: &AirData,
+    theta_dot: f64,
+    el: &ElasticState,
+    aerodynamics_on: bool,
+) -> AeroLoads {
+    let mut out = AeroLoads::default();
+    if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
+        return out;
+    }
+    let v = at.vehicle;
+    let (n, xcg, thd, alpha_t) = (el.modes, at.cg_m, theta_dot, air.alpha_total_rad);
+    let (q, qd) = (&el.q, &el.q_dot);
+    let (c_cone, c_cyl, c_a) = v.aero.coefficients(air.mach);
+    out.normal_force_slopes = [c_cone, c_cyl];
+    let qbar = air.dynamic_pressure_pa;
+    out.drag_n = qbar * v.reference_area_m2() * c_a;
+    let qs = qbar * v.reference_area_m2();
+    let inv_v = inverse_airspeed_of(air.airspeed_m_s);
+    for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
+        if coef == 0.0 {
+            continue;
+        }
+        let k = at.aero(c);
+        let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
+        // moments about the CG: sum w (s - x)^k
+        let b1 = a1 - xcg * a0;
+        let b2 = a2 - 2.0 * xcg * a1 + xcg * xcg * a0;
+        let mut nn = alpha_t * a0 - thd * b1 * inv_v;
+        let mut mm = alpha_t * b1 - thd * b2 * inv_v;
+        let mut fk = [[0.0; 2]; MAX_MODES];
+        for l in 0..n {
+            fk[l] = [k.f(l, 0), k.f(l, 1)];
+            let (gl, gsl, [fl, fsl]) = (k.g(l, 0), k.g(l, 1), fk[l]);
+            nn += q[l] * gl - qd[l] * fl * inv_v;
+            mm += q[l] * (gsl - xcg * gl) - qd[l] * (fsl - xcg * fl) * inv_v;
+        }
+        out.normal_n += qs * coef * nn;
+        out.moment_n_m += qs * coef * mm;
+        for i in 0..n {
+            let [fi, fsi] = fk[i];
+            let mut qi = alpha_t * fi - thd * (fsi - xcg * fi) * inv_v;
+            for l in 0..n {
+                qi += q[l] * k.fg(i, l) - qd[l] * k.ff(i, l) * inv_v;
+            }
+            out.generalized_n[i] += qs * coef * qi;
+        }
+    }
+    out
+}

@@ -1,0 +1,474 @@
+//! The mass matrix: the Hessian of the kinetic energy in the accelerations
+//! (u', v', theta'', q_i'', xi_k''), and its solution.
+//!
+//! With y_k = sum phi_i(s_k) q_i + xi_k the slosh masses' lateral positions, d_k = s_k - x_cg,
+//! S1 = sum m_k y_k and J2 = sum M_i q_i^2 + sum m_k y_k^2:
+//!
+//!   [ m      0            -S1          0                       0      ]
+//!   [ 0      m             0           sum m_k phi_ik          m_k    ]
+//!   [ -S1    0             I + J2      sum m_k d_k phi_ik      m_k d_k]
+//!   [ 0   sum m_k phi_ik  sum m_k d_k phi_ik  M_i d_il + sum m_k phi_ik phi_lk   m_k phi_ik ]
+//!   [ 0      m_k           m_k d_k     m_k phi_ik              m_k    ]
+//!
+//! The frozen slosh masses that ride with the bending structure keep their modal and rigid
+//! couplings but have no row of their own. The matrix is symmetric positive definite; the
+//! flight builds it by its parts ([`mass_matrix_parts`]) and solves it by its structure
+//! ([`solve_structured`]: the slosh and axial rows eliminated, a Cholesky factorization of
+//! the rest).
+
+use crate::flight::state::{ElasticState, MAX_DOF};
+use crate::vehicle::at::VehicleAt;
+use crate::vehicle::{MAX_MODES, MAX_TANKS};
+use nalgebra::{SMatrix, SVector};
+
+/// The mass matrix at its largest size.
+pub type MassMatrix = SMatrix<f64, MAX_DOF, MAX_DOF>;
+/// A right-hand side or a solution at the largest size.
+pub type DofVector = SVector<f64, MAX_DOF>;
+
+/// The slosh masses' first and second moments about the deflected centreline and their
+/// rates: S1 = sum m_k y_k, S1', J2 = sum M_i q_i^2 + sum m_k y_k^2, J2'.
+#[derive(Debug, Clone, Copy)]
+pub struct InertiaSums {
+    /// S1 (kg m).
+    pub s1: f64,
+    /// S1' (kg m/s).
+    pub s1_dot: f64,
+    /// J2 (kg m^2).
+    pub j2: f64,
+    /// J2' (kg m^2/s).
+    pub j2_dot: f64,
+}
+
+/// The sums S1, J2 and their rates of the elastic state `el` on the vehicle at `at`.
+pub fn inertia_sums(at: &VehicleAt, el: &ElasticState) -> InertiaSums {
+    let (nt, y, yd) = (el.riding, &el.y, &el.y_dot);
+    let m = &at.slosh_mass;
+    let s1: f64 = (0..nt).map(|k| m[k] * y[k]).sum();
+    let s1d: f64 = (0..nt).map(|k| m[k] * yd[k]).sum();
+    let mut j2: f64 = (0..nt).map(|k| m[k] * y[k] * y[k]).sum();
+    let mut j2d: f64 = (0..nt).map(|k| 2.0 * m[k] * y[k] * yd[k]).sum();
+    for i in 0..el.modes {
+        j2 += at.gen_mass[i] * el.q[i] * el.q[i];
+        j2d += 2.0 * at.gen_mass[i] * el.q[i] * el.q_dot[i];
+    }
+    InertiaSums {
+        s1,
+        s1_dot: s1d,
+        j2,
+        j2_dot: j2d,
+    }
+}
+
+/// Largest (v', theta'', q'') block: 2 + the most modes.
+pub const MAX_BLOCK: usize = 2 + MAX_MODES;
+
+/// The mass matrix by its structure (see [`solve_structured`]). A free slosh mass m_k moves
+/// with the acceleration g_k . (v', theta'', q'') + xi_k'', g_k = (1, d_k, phi_1k .. phi_nk),
+/// so its kinetic energy adds m_k [g_k; 1] [g_k; 1]^T to the rows (v, theta, q, xi_k): the
+/// matrix is the block of the rest of the vehicle (everything but the free slosh masses),
+/// those rank-one terms, and the axial row.
+#[derive(Debug, Clone, Copy)]
+pub struct MassMatrixParts {
+    /// Number of bending modes n.
+    pub modes: usize,
+    /// Number of free slosh masses.
+    pub slosh: usize,
+    /// The rest of the vehicle's (v', theta'', q_i'') block, [row][column] over
+    /// (v, theta, q_1..q_n); the lower triangle (column <= row) holds it. Its modal rows
+    /// couple to v and theta (and to each other) only through the frozen slosh masses that
+    /// ride with the structure.
+    pub rest: [[f64; MAX_BLOCK]; MAX_BLOCK],
+    /// Whether any frozen slosh mass couples the modal rows (otherwise the modal part of
+    /// `rest` is the diagonal of the generalized masses).
+    pub modes_coupled: bool,
+    /// The axial row: the mass m and its coupling to theta'', -S1.
+    pub axial: (f64, f64),
+    /// Each free slosh mass: m_k g_k (its row's coupling to v, theta, q) and its diagonal
+    /// m_k (held at 1e-9 kg or more).
+    pub slosh_rows: [([f64; MAX_BLOCK], f64); MAX_TANKS],
+}
+
+/// The mass matrix of the vehicle at `at` with the elastic state `el`, by its parts.
+#[inline(always)]
+pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrixParts {
+    let (n, ns, nt) = (el.modes, el.slosh, el.riding);
+    let mut p = MassMatrixParts {
+        modes: n,
+        slosh: ns,
+        rest: [[0.0; MAX_BLOCK]; MAX_BLOCK],
+        modes_coupled: n > 0 && nt > ns,
+        axial: (at.mass_kg, -sums.s1),
+        slosh_rows: [([0.0; MAX_BLOCK], 0.0); MAX_TANKS],
+    };
+    let b = &mut p.rest;
+    b[0][0] = at.mass_kg;
+    b[1][1] = at.inertia_kg_m2 + sums.j2;
+    for k in 0..nt {
+        let mk = at.slosh_mass[k];
+        let dk = at.slosh_station[k] - at.cg_m;
+        if k < ns {
+            // a free mass: its own row, and out of the rest
+            let row = &mut p.slosh_rows[k];
+            row.0[0] = mk;
+            row.0[1] = mk * dk;
+            for i in 0..n {
+                row.0[2 + i] = mk * at.slosh_phi[k][i];
+            }
+            row.1 = mk.max(1e-9);
+            b[0][0] -= mk;
+            b[1][0] -= mk * dk;
+            b[1][1] -= mk * dk * dk;
+            continue;
+        }
+        for i in 0..n {
+            let ph = at.slosh_phi[k][i];
+            b[2 + i][0] += mk * ph;
+            b[2 + i][1] += mk * dk * ph;
+            for l in 0..=i {
+                b[2 + i][2 + l] += mk * ph * at.slosh_phi[k][l];
+            }
+        }
+    }
+    for i in 0..n {
+        b[2 + i][2 + i] += at.gen_mass[i];
+    }
+    p
+}
+
+impl MassMatrixParts {
+    /// The whole symmetric matrix over (u', v', theta'', q_i'', xi_k''); the rows beyond
+    /// the unknowns hold the identity.
+    pub fn full(&self) -> MassMatrix {
+        let (n, ns) = (self.modes, self.slosh);
+        let ds = 3 + n;
+        let nb = ds - 1;
+        let mut a = MassMatrix::identity();
+        a[(0, 0)] = self.axial.0;
+        a[(0, 2)] = self.axial.1;
+        a[(2, 0)] = self.axial.1;
+        for i in 0..nb {
+            for j in 0..=i {
+                let mut v = self.rest[i][j];
+                for (col, _) in &self.slosh_rows[..ns] {
+                    // m_k g_i g_j = (m_k g_i) (m_k g_j) / m_k
+                    if col[0] != 0.0 {
+                        v += col[i] * col[j] / col[0];
+                    }
+                }
+                a[(1 + i, 1 + j)] = v;
+                a[(1 + j, 1 + i)] = v;
+            }
+        }
+        for k in 0..ns {
+            let (col, diag) = &self.slosh_rows[k];
+            let r = ds + k;
+            for i in 0..nb {
+                a[(1 + i, r)] = col[i];
+                a[(r, 1 + i)] = col[i];
+            }
+            a[(r, r)] = *diag;
+        }
+        a
+    }
+}
+
+/// The mass matrix of the vehicle at `at` with the elastic state `el` as one matrix (the
+/// rows beyond the unknowns hold the identity); the flight solves it by its parts
+/// ([`mass_matrix_parts`], [`solve_structured`]).
+pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrix {
+    mass_matrix_parts(at, el, sums).full()
+}
+
+/// Solves the leading `dim` x `dim` block of the symmetric positive-definite system
+/// `a x = rhs` by Cholesky factorization at the smallest fixed size that holds it, so that a
+/// rigid or a three-mode vehicle does not pay for the largest one. A matrix that is not
+/// positive definite (it cannot be, physically) gives NaN accelerations, which the
+/// integrator reports.
+///
+/// The factorization and the two triangular solves are written out on fixed-size arrays
+/// (only the lower triangle is read) in the order of operations of nalgebra's
+/// `Cholesky::new` and `Cholesky::solve`, except that each pivot's reciprocal is taken once
+/// and multiplied (n divisions instead of n(n+5)/2): the solution agrees with nalgebra's to
+/// round-off (a test checks 1e-12 of the largest unknown on 200 well-conditioned random
+/// systems of every size).
+pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
+    let a = |r: usize, c: usize| a[(r, c)];
+    let rhs = rhs.as_slice();
+    let mut out = [0.0; MAX_DOF];
+    match dim {
+        2 => cholesky_solve::<2>(a, rhs, &mut out),
+        3 => cholesky_solve::<3>(a, rhs, &mut out),
+        4 => cholesky_solve::<4>(a, rhs, &mut out),
+        5 => cholesky_solve::<5>(a, rhs, &mut out),
+        6 => cholesky_solve::<6>(a, rhs, &mut out),
+        7 => cholesky_solve::<7>(a, rhs, &mut out),
+        8 => cholesky_solve::<8>(a, rhs, &mut out),
+        9 => cholesky_solve::<9>(a, rhs, &mut out),
+        10 => cholesky_solve::<10>(a, rhs, &mut out),
+        11 => cholesky_solve::<11>(a, rhs, &mut out),
+        _ => cholesky_solve::<MAX_DOF>(a, rhs, &mut out),
+    }
+    out
+}
+
+/// Solves the mass-matrix system `p x = rhs` by its structure. Each free slosh row reads
+/// m_k (g_k . y + xi_k'') = b_k with y = (v', theta'', q''), so xi_k'' = b_k / m_k - g_k . y;
+/// put into the (v, theta, q) rows, the slosh masses' rank-one terms cancel exactly and
+/// leave the rest of the vehicle's block with the right-hand side b - sum_k g_k b_k. The
+/// axial row (m u' - S1 theta'' = b_u) is eliminated the same way (theta'' gains
+/// -S1^2 / m). What remains is solved by the Cholesky factorization of [`solve`], or, when
+/// no frozen slosh mass couples the modes (the flexible flight's case), as the 2 x 2
+/// (v, theta) system and n modal equations M_i q_i'' = c_i; u' and xi_k'' follow by
+/// back-substitution. The same solution as the full factorization to round-off (a test
+/// compares them on the booster's matrices).
+pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
+    let ds = 3 + p.modes;
+    let nb = ds - 1;
+    let block = &p.rest;
+    let mut c = [0.0; MAX_BLOCK];
+    c[..nb].copy_from_slice(&rhs.as_slice()[1..ds]);
+    // each slosh diagonal's reciprocal, taken once
+    let mut inv_diag = [0.0; MAX_TANKS];
+    for k in 0..p.slosh {
+        let (col, diag) = &p.slosh_rows[k];
+        inv_diag[k] = 1.0 / diag;
+        let w = rhs[ds + k] * inv_diag[k];
+        for i in 0..nb {
+            c[i] -= col[i] * w;
+        }
+    }
+    // the axial row: u' = (b_u - a_u,theta theta'') / m
+    let (m, s) = p.axial;
+    let inv_m = 1.0 / m;
+    let theta_theta = block[1][1] - s * s * inv_m;
+    c[1] -= s * rhs[0] * inv_m;
+    let mut out = [0.0; MAX_DOF];
+    if p.modes_coupled {
+        let y = &mut out[1..ds];
+        let a = |r: usize, col: usize| {
+            if (r, col) == (1, 1) {
+                theta_theta
+            } else {
+                block[r][col]
+            }
+        };
+        match nb {
+            2 => cholesky_solve::<2>(a, &c, y),
+            3 => cholesky_solve::<3>(a, &c, y),
+            4 => cholesky_solve::<4>(a, &c, y),
+            5 => cholesky_solve::<5>(a, &c, y),
+            6 => cholesky_solve::<6>(a, &c, y),
+            _ => cholesky_solve::<MAX_BLOCK>(a, &c, y),
+        }
+    } else {
+        let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
+        let det = a00 * a11 - a10 * a10;
+        let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
+        if !(a00 > 0.0 && det > 0.0 && modal_positive) {
+            out[..ds].fill(f64::NAN);
+            return out;
+        }
+        let inv_det = 1.0 / det;
+        out[1] = (c[0] * a11 - a10 * c[1]) * inv_det;
+        out[2] = (a00 * c[1] - a10 * c[0]) * inv_det;
+        for i in 0..p.modes {
+            out[3 + i] = c[2 + i] / block[2 + i][2 + i];
+        }
+    }
+    out[0] = (rhs[0] - s * out[2]) * inv_m;
+    for k in 0..p.slosh {
+        let (col, _) = &p.slosh_rows[k];
+        let mut coupled = 0.0;
+        for i in 0..nb {
+            coupled += col[i] * out[1 + i];
+        }
+        out[ds + k] = (rhs[ds + k] - coupled) * inv_diag[k];
+    }
+    out
+}
+
+/// The dot product of `x` and `y` summed as nalgebra sums it: eight interleaved partial
+/// sums over whole blocks of eight, then the rest in order.
+#[inline]
+fn dot_in_blocks(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len();
+    let (mut res, mut acc, mut i) = (0.0, [0.0; 8], 0);
+    while n - i >= 8 {
+        for r in 0..8 {
+            acc[r] += x[i + r] * y[i + r];
+        }
+        i += 8;
+    }
+    res += acc[0] + acc[4];
+    res += acc[1] + acc[5];
+    res += acc[2] + acc[6];
+    res += acc[3] + acc[7];
+    for k in i..n {
+        res += x[k] * y[k];
+    }
+    res
+}
+
+/// Cholesky factorization L L^T of the N x N matrix whose lower triangle `a(row, column)`
+/// gives, and the solution of L L^T x = rhs (the first N values of `rhs`) into the first N
+/// values of `out`; NaN when a pivot is not positive.
+#[inline(always)]
+fn cholesky_solve<const N: usize>(a: impl Fn(usize, usize) -> f64, rhs: &[f64], out: &mut [f64]) {
+    // column-major like nalgebra: l[c][r] holds element (r, c)
+    let mut l = [[0.0; N]; N];
+    for (c, col) in l.iter_mut().enumerate() {
+        for (r, v) in col.iter_mut().enumerate().skip(c) {
+            *v = a(r, c);
+        }
+    }
+    let mut inv_diag = [0.0; N];
+    for j in 0..N {
+        for k in 0..j {
+            let factor = -l[k][j];
+            for i in j..N {
+                l[j][i] += factor * l[k][i];
+            }
+        }
+        let diag = l[j][j];
+        if !(diag > 0.0) {
+            out[..N].fill(f64::NAN);
+            return;
+        }
+        let denom = diag.sqrt();
+        let inv = 1.0 / denom;
+        l[j][j] = denom;
+        inv_diag[j] = inv;
+        for i in j + 1..N {
+            l[j][i] *= inv;
+        }
+    }
+    let mut b = [0.0; N];
+    b.copy_from_slice(&rhs[..N]);
+    for i in 0..N {
+        let coeff = b[i] * inv_diag[i];
+        b[i] = coeff;
+        for r in i + 1..N {
+            b[r] += -coeff * l[i][r];
+        }
+    }
+    for i in (0..N).rev() {
+        let dot = dot_in_blocks(&l[i][i + 1..], &b[i + 1..]);
+        b[i] = (b[i] - dot) * inv_diag[i];
+    }
+    out[..N].copy_from_slice(&b);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// nalgebra's Cholesky solve of the same block: the oracle.
+    fn nalgebra_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
+        let m: SMatrix<f64, N, N> = a.fixed_view::<N, N>(0, 0).into_owned();
+        let b: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
+        let mut out = [0.0; MAX_DOF];
+        match m.cholesky() {
+            Some(ch) => out[..N].copy_from_slice(ch.solve(&b).as_slice()),
+            None => out[..N].fill(f64::NAN),
+        }
+        out
+    }
+
+    #[test]
+    fn the_written_out_solve_agrees_with_nalgebra_to_round_off() {
+        // symmetric positive definite matrices of every size, with a spread of magnitudes
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for trial in 0..200 {
+            let mut g = MassMatrix::zeros();
+            let scale = 10f64.powi(trial % 7 - 3);
+            for v in g.iter_mut() {
+                *v = next() * scale;
+            }
+            // well conditioned (as a mass matrix is: the diagonal dominates), so that the
+            // two orders of operations agree to a few ulps
+            let mut a = g * g.transpose();
+            for i in 0..MAX_DOF {
+                a[(i, i)] += (0.5 + next().abs()) * scale * scale * MAX_DOF as f64;
+            }
+            let mut rhs = DofVector::zeros();
+            for v in rhs.iter_mut() {
+                *v = next() * 1e4;
+            }
+            let check = |ours: [f64; MAX_DOF], theirs: [f64; MAX_DOF], n: usize| {
+                let scale = theirs[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in 0..n {
+                    assert!(
+                        (ours[i] - theirs[i]).abs() <= 1e-12 * scale,
+                        "size {n}, x[{i}]: {} ours, {} nalgebra",
+                        ours[i],
+                        theirs[i]
+                    );
+                }
+            };
+            check(solve(&a, &rhs, 3), nalgebra_solve::<3>(&a, &rhs), 3);
+            check(solve(&a, &rhs, 6), nalgebra_solve::<6>(&a, &rhs), 6);
+            check(solve(&a, &rhs, 8), nalgebra_solve::<8>(&a, &rhs), 8);
+            check(solve(&a, &rhs, 10), nalgebra_solve::<10>(&a, &rhs), 10);
+            check(solve(&a, &rhs, 11), nalgebra_solve::<11>(&a, &rhs), 11);
+            check(
+                solve(&a, &rhs, MAX_DOF),
+                nalgebra_solve::<MAX_DOF>(&a, &rhs),
+                MAX_DOF,
+            );
+        }
+        // not positive definite: NaN, as nalgebra gives None (the test below)
+        let mut a = MassMatrix::identity();
+        a[(1, 1)] = -1.0;
+        assert!(solve(&a, &DofVector::zeros(), 3)[1].is_nan());
+    }
+
+    #[test]
+    fn the_structured_solve_equals_the_full_factorization_on_the_boosters_matrices() {
+        use crate::flight::state::{ElasticState, StateLayout};
+        use crate::vehicle::Vehicle;
+        let v = Vehicle::default_booster();
+        for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1)] {
+            let lay = StateLayout {
+                modes: n,
+                slosh: ns,
+            };
+            for t in [0.0, 33.3, 71.0, 120.0, 1e3] {
+                let at = v.at(t);
+                let mut x = vec![0.0; lay.len()];
+                let mut seed = 7u64;
+                for xi in x.iter_mut() {
+                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    *xi = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2;
+                }
+                let el = ElasticState::new(&lay, &at, &x);
+                let sums = inertia_sums(&at, &el);
+                let parts = mass_matrix_parts(&at, &el, &sums);
+                let a = parts.full();
+                let mut rhs = DofVector::zeros();
+                for (i, r) in rhs.iter_mut().enumerate() {
+                    *r = 1e5 * ((i as f64) * 0.7).sin() + 3e3;
+                }
+                let dim = 3 + n + ns;
+                let full = nalgebra_solve::<MAX_DOF>(&a, &rhs);
+                let ours = solve_structured(&parts, &rhs);
+                // the rows beyond dim are the identity: the full solve gives rhs there
+                for i in 0..dim {
+                    let scale = full[..dim].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    assert!(
+                        (ours[i] - full[i]).abs() <= 1e-10 * scale,
+                        "n {n}, slosh {ns}, t {t}: x[{i}] {} structured, {} full",
+                        ours[i],
+                        full[i]
+                    );
+                }
+            }
+        }
+    }
+}

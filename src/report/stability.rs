@@ -1,0 +1,377 @@
+//! The printed report of `lvwind stability`: one summary table over the analysed times
+//! (the rigid and flexible loops' margins, each mode's closed-loop frequency and damping,
+//! the worst mode), the criteria the loops fall short of, and with `verbose` the details of
+//! each time (eigenvalues, every crossing with what it belongs to, each mode's
+//! stabilization, the wind-to-moment response, the derivative check).
+
+use crate::linear::analysis::{StabilityReport, TimeAnalysis};
+use crate::linear::response::{self, Crossing, Margins, ModeStabilization, Stabilization};
+use crate::linear::{Freedom, INPUT_WIND, OUTPUT_LOAD_MOMENT};
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+
+/// A value or "none" (a margin that does not exist: no crossing of that kind).
+fn fmt_opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| "none".into())
+}
+
+/// The bending and slosh freedoms of the report's closed-loop modes, in order.
+fn flexible_freedoms(r: &StabilityReport) -> Vec<Freedom> {
+    let mut f: Vec<Freedom> = r
+        .times
+        .iter()
+        .flat_map(|a| a.closed_loop_modes.iter().map(|m| m.freedom))
+        .filter(|f| matches!(f, Freedom::Bending(_) | Freedom::Slosh(_)))
+        .collect();
+    f.sort();
+    f.dedup();
+    f
+}
+
+/// How close a mode's stabilization comes to its criteria, as a fraction of them (1: just
+/// meets; below 1: falls short): the attenuation over G for a gain-stabilized mode, the
+/// arc's distance from -180 deg over Phi for a phase-stabilized one, the better of the two
+/// for one that is neither.
+fn criterion_fraction(m: &ModeStabilization, g: f64, p: f64) -> f64 {
+    match m.stabilization {
+        Stabilization::Gain { attenuation_db } => attenuation_db / g,
+        Stabilization::Phase { phase_margin_deg } => phase_margin_deg / p,
+        Stabilization::Insufficient {
+            attenuation_db,
+            phase_margin_deg,
+        } => (attenuation_db / g).max(phase_margin_deg / p),
+    }
+}
+
+/// The worst mode of `a` (the one nearest to or furthest below its criteria), in words.
+fn worst_mode(a: &TimeAnalysis, g: f64, p: f64) -> String {
+    a.mode_stabilization
+        .iter()
+        .min_by(|x, y| criterion_fraction(x, g, p).total_cmp(&criterion_fraction(y, g, p)))
+        .map_or_else(
+            || "-".into(),
+            |m| {
+                let how = match m.stabilization {
+                    Stabilization::Gain { .. } => "gain stab.",
+                    Stabilization::Phase { .. } => "phase stab.",
+                    Stabilization::Insufficient { .. } => "FAILS",
+                };
+                format!("{} {how}", m.freedom.label())
+            },
+        )
+}
+
+/// The summary table: one row per analysed time.
+fn write_summary_table(s: &mut String, r: &StabilityReport) {
+    let c = &r.options.criteria;
+    let freedoms = flexible_freedoms(r);
+    let _ = write!(
+        s,
+        "\n{:>6} {:>6}  {:<22}  {:<22}  closed-loop modes: f (Hz) / damping ratio\n{:>6} {:>6}  {:>6} {:>7} {:>7}  {:>6} {:>7} {:>7} ",
+        "t", "q", "rigid loop", "flexible loop", "s", "kPa", "PM deg", "GM+ dB", "GM- dB", "PM deg", "GM+ dB", "GM- dB"
+    );
+    for f in &freedoms {
+        let _ = write!(s, " {:>11}", f.label());
+    }
+    let _ = writeln!(s, "  worst mode");
+    for a in &r.times {
+        let m = |l: &Margins| {
+            format!(
+                "{:>6} {:>7} {:>7}",
+                fmt_opt(l.phase_margin_deg, |v| format!("{v:.1}")),
+                fmt_opt(l.upper_gain_margin_db, |v| format!("{v:+.1}")),
+                fmt_opt(l.lower_gain_margin_db, |v| format!("{v:+.1}")),
+            )
+        };
+        let _ = write!(
+            s,
+            "{:>6.1} {:>6.1}  {}  {} ",
+            a.time_s,
+            a.dynamic_pressure_pa / 1000.0,
+            m(&a.rigid_loop),
+            m(&a.flexible_loop)
+        );
+        for f in &freedoms {
+            let cell = crate::linear::modes::find(&a.closed_loop_modes, *f).map_or_else(
+                || "-".to_string(),
+                |m| format!("{:.2}/{:.3}", m.frequency_hz, m.damping_ratio),
+            );
+            let _ = write!(s, " {cell:>11}");
+        }
+        let _ = writeln!(
+            s,
+            "  {}",
+            worst_mode(a, c.gain_margin_db, c.phase_margin_deg)
+        );
+    }
+}
+
+/// The shortfalls of the whole report, one line per criterion and what it belongs to: at
+/// how many of the analysed times it fails, and the worst case with its time.
+fn write_shortfalls(s: &mut String, r: &StabilityReport) {
+    let groups =
+        crate::linear::margins::group_shortfalls(r.times.iter().map(|a| a.shortfalls.as_slice()));
+    s.push_str(&format_shortfall_groups(
+        &groups,
+        &r.options.criteria,
+        r.times.len(),
+    ));
+}
+
+/// The grouped shortfalls of `n` analysed times judged by `c` as text: a warning line with
+/// the criteria and one line per group, or the line saying that the loop meets them all.
+pub fn format_shortfall_groups(
+    groups: &[crate::linear::margins::ShortfallGroup],
+    c: &crate::linear::response::MarginCriteria,
+    n: usize,
+) -> String {
+    let mut s = String::new();
+    let (g, p) = (c.gain_margin_db, c.phase_margin_deg);
+    if groups.is_empty() {
+        let _ = writeln!(
+            s,
+            "\ncontrol margins: the loop meets the criteria at all {n} analysed times ({g:.0} dB of gain margin and {p:.0} deg of phase margin at every crossing of the rigid and flexible loops; every bending and slosh mode gain stabilized by {g:.0} dB or phase stabilized by {p:.0} deg)"
+        );
+        return s;
+    }
+    let _ = writeln!(
+        s,
+        "\nWARNING (control margins): the loop falls short of the criteria ({g:.0} dB of gain margin and {p:.0} deg of phase margin at every crossing; each bending and slosh mode gain stabilized by {g:.0} dB or phase stabilized by {p:.0} deg):"
+    );
+    for x in groups {
+        let _ = writeln!(
+            s,
+            "  {}, {}: at {} of {} times; the worst {}",
+            x.belongs_to, x.quantity, x.times, x.of, x.worst.message
+        );
+    }
+    s
+}
+
+/// The report for the terminal: the summary table over the analysed times, the criteria
+/// the loop falls short of, and with `verbose` the details of each time.
+pub fn format_report(r: &StabilityReport, verbose: bool) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "lvwind stability: {} through {}, frozen-time linearization",
+        r.vehicle,
+        r.profile.as_deref().unwrap_or("calm air")
+    );
+    write_summary_table(&mut s, r);
+    if verbose {
+        for a in &r.times {
+            write_details(&mut s, a);
+        }
+    }
+    write_shortfalls(&mut s, r);
+    if let Some(rows) = &r.robustness {
+        write_robustness(&mut s, rows);
+    }
+    s
+}
+
+/// The robustness table: for each parameter and direction, the smallest dispersion that
+/// breaks a criterion the nominal vehicle meets, and what it breaks.
+fn write_robustness(s: &mut String, rows: &[crate::linear::robustness::RobustnessRow]) {
+    let _ = writeln!(
+        s,
+        "\nrobustness: the smallest dispersion (one parameter at a time) that breaks a criterion the nominal vehicle meets at these times"
+    );
+    let _ = writeln!(
+        s,
+        "  {:<20} {:<8} {:<10} what breaks (the worst case)",
+        "parameter", "way", "breaks at"
+    );
+    for r in rows {
+        let tried = r.levels_tried.last().cloned().unwrap_or_else(|| "-".into());
+        match &r.breaks_at {
+            None => {
+                let _ = writeln!(
+                    s,
+                    "  {:<20} {:<8} {:<10} nothing up to {tried}",
+                    r.parameter.label(),
+                    r.direction,
+                    "-"
+                );
+            }
+            Some(level) => {
+                for (i, g) in r.broken.iter().enumerate() {
+                    let (p, d, l) = if i == 0 {
+                        (r.parameter.label(), r.direction.as_str(), level.as_str())
+                    } else {
+                        ("", "", "")
+                    };
+                    let _ = writeln!(
+                        s,
+                        "  {p:<20} {d:<8} {l:<10} {}, {}: {}",
+                        g.belongs_to, g.quantity, g.worst.message
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The details of the analysed time `a`.
+fn write_details(s: &mut String, a: &TimeAnalysis) {
+    let _ = writeln!(
+        s,
+        "\nt = {:.1} s   h = {:.0} m   Mach {:.2}   q = {:.1} kPa   closed loop {}",
+        a.time_s,
+        a.altitude_m,
+        a.mach,
+        a.dynamic_pressure_pa / 1000.0,
+        if a.stable { "stable" } else { "UNSTABLE" }
+    );
+    write_modes(s, a);
+    write_margins(s, a);
+    write_wind_to_moment(s, a);
+    let c = &a.derivative_check;
+    let _ = writeln!(
+        s,
+        "  derivatives: eigenvalues within {:.1e} relative, A within {:.1e}, steps {:.0e} and {:.0e}",
+        c.eigenvalue_relative_difference,
+        c.matrix_relative_difference,
+        c.relative_step,
+        c.second_relative_step
+    );
+    for x in &a.shortfalls {
+        let _ = writeln!(s, "  ! {}", x.message);
+    }
+}
+
+/// Writes the closed-loop modes of the analysed time `a` as a table.
+fn write_modes(s: &mut String, a: &TimeAnalysis) {
+    let _ = writeln!(
+        s,
+        "  {:<14} {:>9} {:>9} {:>11} {:>11} {:>13}",
+        "mode", "f (Hz)", "zeta", "Re (1/s)", "Im (rad/s)", "participation"
+    );
+    for m in &a.closed_loop_modes {
+        let _ = writeln!(
+            s,
+            "  {:<14} {:>9.3} {:>9.4} {:>11.4} {:>11.4} {:>13.2}",
+            m.freedom.label(),
+            m.frequency_hz,
+            m.damping_ratio,
+            m.real_per_s,
+            m.imag_rad_s,
+            m.participation
+        );
+    }
+}
+
+/// The crossings of a loop as text: "PM 33.1 deg at 0.512 Hz (rigid body); ...".
+fn crossing_list(list: &[Crossing], unit: &str, signed: bool) -> String {
+    if list.is_empty() {
+        return "none".into();
+    }
+    list.iter()
+        .map(|c| {
+            let v = if signed {
+                format!("{:+.2}", c.margin)
+            } else {
+                format!("{:.1}", c.margin)
+            };
+            format!(
+                "{v} {unit} at {:.3} Hz ({})",
+                c.frequency_hz,
+                c.belongs_to_label()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Writes the rigid and flexible loops' margins and each mode's stabilization at the
+/// analysed time `a`.
+fn write_margins(s: &mut String, a: &TimeAnalysis) {
+    for (name, l) in [
+        ("rigid loop", &a.rigid_loop),
+        ("flexible loop", &a.flexible_loop),
+    ] {
+        let at = |v: Option<f64>, f: Option<f64>, unit: &str, signed: bool| match (v, f) {
+            (Some(v), Some(f)) if signed => format!("{v:+.2} {unit} at {f:.3} Hz"),
+            (Some(v), Some(f)) => format!("{v:.1} {unit} at {f:.3} Hz"),
+            _ => "none".into(),
+        };
+        let _ = writeln!(
+            s,
+            "  {name}: phase margin {}; gain margin up {}, down {}",
+            at(l.phase_margin_deg, l.gain_crossover_hz, "deg", false),
+            at(l.upper_gain_margin_db, l.upper_gain_margin_hz, "dB", true),
+            at(l.lower_gain_margin_db, l.lower_gain_margin_hz, "dB", true),
+        );
+    }
+    let fl = &a.flexible_loop;
+    let _ = writeln!(
+        s,
+        "    gain crossings: {}\n    phase crossings: {}",
+        crossing_list(&fl.gain_crossings, "deg", false),
+        crossing_list(&fl.phase_crossings, "dB", true)
+    );
+    for m in &a.mode_stabilization {
+        let how = match m.stabilization {
+            Stabilization::Gain { attenuation_db } => {
+                format!("gain stabilized, {attenuation_db:.1} dB of attenuation")
+            }
+            Stabilization::Phase { phase_margin_deg } => format!(
+                "phase stabilized, within the gain criterion its phase keeps {phase_margin_deg:.1} deg from -180"
+            ),
+            Stabilization::Insufficient {
+                attenuation_db,
+                phase_margin_deg,
+            } => format!(
+                "NEITHER gain stabilized ({attenuation_db:.1} dB of attenuation) nor phase stabilized (within the gain criterion its phase comes {phase_margin_deg:.1} deg from -180)"
+            ),
+        };
+        let classic = fmt_opt(m.phase_margin_deg, |v| format!("{v:.1} deg from -180"));
+        let _ = writeln!(
+            s,
+            "  {} ({:.3} Hz open loop): loop {:+.2} dB at {:.1} deg at its peak, {:.4} Hz; outside the unit circle {classic}; {how}{}",
+            m.freedom.label(),
+            m.frequency_hz,
+            m.peak_gain_db,
+            m.peak_phase_deg,
+            m.peak_frequency_hz,
+            if m.arc_closed { "" } else { " (arc open within 0.6 to 1.6 f)" }
+        );
+    }
+}
+
+/// Writes the wind-to-bending-moment response at the analysed time `a`: the low-frequency
+/// gain and the peak, and |G| at a few frequencies with their altitude wavelengths.
+fn write_wind_to_moment(s: &mut String, a: &TimeAnalysis) {
+    let w = &a.wind_to_moment;
+    if !(w.peak_n_m_per_m_s > 0.0) {
+        let _ = writeln!(
+            s,
+            "  wind -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)"
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "  wind -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.4e} at {:.4} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+        w.station_m,
+        w.low_frequency_n_m_per_m_s,
+        w.frequency_hz.first().copied().unwrap_or(0.0),
+        w.peak_n_m_per_m_s,
+        w.peak_frequency_hz,
+        w.peak_wavelength_m,
+        w.vertical_speed_m_s
+    );
+    // |G| at a few frequencies, with their altitude wavelengths
+    let mut f_row = String::from("    f (Hz)        ");
+    let mut l_row = String::from("    wavelength (m)");
+    let mut g_row = String::from("    |G| (N m/(m/s))");
+    for f in [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0] {
+        let g =
+            response::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f).norm();
+        let _ = write!(f_row, " {f:>8}");
+        let _ = write!(l_row, " {:>8.0}", w.vertical_speed_m_s.abs() / f);
+        let _ = write!(g_row, " {g:>8.2e}");
+    }
+    let _ = writeln!(s, "{f_row}\n{l_row}\n{g_row}");
+}

@@ -1,0 +1,495 @@
+//! Comparisons: several flights ("cases") of the same study side by side, for teaching and
+//! for what-if questions. A case is a label and what differs from the default flight: the
+//! wind profile (a file, calm air, or one the program generated), the vehicle file,
+//! `--set key=value` overrides of the vehicle definition, and physics switches (rigid,
+//! slosh or bending frozen, a wind scale).
+//!
+//! [`parse_case`] reads a case from its command-line form, [`build_cases`] loads and checks
+//! every case (each override checked like the file itself), [`fly_cases`] flies them and
+//! summarizes each; [`crate::record::compare`] writes them into one recording, each case a
+//! labelled entity subtree `cases/<label>/...`.
+
+use crate::analysis::summary::{summarize, FlightSummary};
+use crate::error::{Error, Result};
+use crate::flight::{fly, FlightError, FlightOptions, Trajectory};
+use crate::vehicle::{Vehicle, DEFAULT_BOOSTER_TOML};
+use crate::wind::{self, WindProfile};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Where a case's wind comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CaseWind {
+    /// The embedded default profile (trail C).
+    Default,
+    /// Calm air.
+    Calm,
+    /// A profile file.
+    File(PathBuf),
+    /// A profile built by the program (the demos' generated winds).
+    Profile(Box<WindProfile>),
+}
+
+/// One case of a comparison, as asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseSpec {
+    /// The label: letters, digits, `-` and `_` (it names the case's entity subtree).
+    pub label: String,
+    /// The wind.
+    pub wind: CaseWind,
+    /// The vehicle file (None: the embedded default booster).
+    pub vehicle: Option<PathBuf>,
+    /// Overrides of the vehicle definition, `(dotted key, TOML value)`, applied in order.
+    pub overrides: Vec<(String, String)>,
+    /// Fly rigid (elastic and slosh freedoms frozen).
+    pub rigid: bool,
+    /// Fly the static-aeroelastic reference (elastic and slosh freedoms in static
+    /// equilibrium at every instant, [`crate::flight::static_elastic`]).
+    pub static_aeroelastic: bool,
+    /// The slosh masses free (false freezes them).
+    pub slosh: bool,
+    /// The bending modes free (false freezes them).
+    pub bending: bool,
+    /// Factor on the wind (1 as given).
+    pub wind_scale: f64,
+}
+
+impl CaseSpec {
+    /// The default flight under `label`: the default vehicle through the default profile,
+    /// flexible.
+    pub fn new(label: &str) -> CaseSpec {
+        CaseSpec {
+            label: label.to_string(),
+            wind: CaseWind::Default,
+            vehicle: None,
+            overrides: Vec::new(),
+            rigid: false,
+            static_aeroelastic: false,
+            slosh: true,
+            bending: true,
+            wind_scale: 1.0,
+        }
+    }
+}
+
+/// Reads a case from its command-line form `LABEL[:ITEM,ITEM,...]`, each item one of
+/// `profile=FILE`, `calm`, `vehicle=FILE`, `set.KEY=VALUE` (an override of the vehicle
+/// definition, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`,
+/// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`.
+pub fn parse_case(text: &str) -> Result<CaseSpec> {
+    let bad = |m: String| Error::Input(format!("--case {}: {m}", cut(text)));
+    let (label, rest) = text.split_once(':').unwrap_or((text, ""));
+    check_label(label).map_err(bad)?;
+    let mut c = CaseSpec::new(label);
+    for item in rest.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = match item.split_once('=') {
+            Some((k, v)) => (k.trim(), Some(v.trim())),
+            None => (item, None),
+        };
+        match (key, value) {
+            ("calm", None) => c.wind = CaseWind::Calm,
+            ("rigid", None) => c.rigid = true,
+            ("static-aeroelastic", None) => c.static_aeroelastic = true,
+            ("no-slosh", None) => c.slosh = false,
+            ("no-bending", None) => c.bending = false,
+            ("profile", Some(v)) if !v.is_empty() => c.wind = CaseWind::File(v.into()),
+            ("vehicle", Some(v)) if !v.is_empty() => c.vehicle = Some(v.into()),
+            ("wind-scale", Some(v)) => {
+                c.wind_scale = v
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite() && x.abs() <= 10.0)
+                    .ok_or_else(|| bad(format!("wind-scale={v}: not a number from -10 to 10")))?
+            }
+            (k, Some(v)) if k.starts_with("set.") && k.len() > 4 => {
+                c.overrides.push((k[4..].to_string(), v.to_string()))
+            }
+            _ => {
+                return Err(bad(format!(
+                    "unknown item '{}' (known: profile=FILE, calm, vehicle=FILE, \
+                     set.KEY=VALUE, rigid, static-aeroelastic, no-slosh, no-bending, \
+                     wind-scale=X)",
+                    cut(item)
+                )))
+            }
+        }
+    }
+    Ok(c)
+}
+
+fn check_label(label: &str) -> std::result::Result<(), String> {
+    if label.is_empty() || label.len() > 40 {
+        return Err("a case needs a label of 1 to 40 characters before the ':'".into());
+    }
+    match label
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || *c == '-' || *c == '_'))
+    {
+        Some(c) => Err(format!(
+            "the label '{}' has '{c}': use letters, digits, '-' and '_'",
+            cut(label)
+        )),
+        None => Ok(()),
+    }
+}
+
+/// At most 80 characters of `s`, for echoing input in messages.
+fn cut(s: &str) -> String {
+    if s.chars().count() <= 80 {
+        s.to_string()
+    } else {
+        format!("{}...", s.chars().take(77).collect::<String>())
+    }
+}
+
+/// Applies `overrides` (dotted keys, TOML values) to the vehicle definition `text` (named
+/// `file` in errors) and returns the new definition. Each key must exist in the definition
+/// (array elements by index, `tanks.0.radius_m`) and each value must be a TOML value of the
+/// same type as the one it replaces (an integer may replace a float).
+pub fn apply_overrides(text: &str, file: &str, overrides: &[(String, String)]) -> Result<String> {
+    use toml::Value;
+    let mut root: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| Error::Input(format!("{file}: {}", e.message())))?;
+    for (key, value) in overrides {
+        let bad = |m: &str| Error::Input(format!("{file}: --set {}={}: {m}", cut(key), cut(value)));
+        let new: Value = format!("v = {value}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .ok_or_else(|| {
+                bad("the value is not a TOML value (a number, true/false, a quoted string)")
+            })?;
+        let mut parts = key.split('.');
+        let first = parts.next().unwrap_or("");
+        let mut slot = root
+            .get_mut(first)
+            .ok_or_else(|| bad("the vehicle definition has no such key"))?;
+        for part in parts {
+            slot = match slot {
+                Value::Table(t) => t.get_mut(part),
+                Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
+                _ => None,
+            }
+            .ok_or_else(|| bad("the vehicle definition has no such key"))?;
+        }
+        *slot = match (&*slot, new) {
+            (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
+            (old, new) if std::mem::discriminant(old) == std::mem::discriminant(&new) => new,
+            (old, _) => {
+                return Err(bad(&format!(
+                    "the key holds a {}, not a value of that type",
+                    old.type_str()
+                )))
+            }
+        };
+    }
+    toml::to_string(&root).map_err(|e| Error::Input(format!("{file}: {e}")))
+}
+
+/// A case ready to fly: its vehicle prepared, its profile loaded, its options set.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// The label.
+    pub label: String,
+    /// The vehicle (with the case's overrides).
+    pub vehicle: Vehicle,
+    /// The wind profile (None: calm air).
+    pub profile: Option<WindProfile>,
+    /// The flight's settings.
+    pub options: FlightOptions,
+}
+
+/// Loads and checks every case of `specs` with the flight settings `base` (the physics
+/// switches of each case applied on top): labels unique, vehicle files and overrides valid
+/// (an override is checked like the file itself), profiles readable. Cases that share a
+/// vehicle file and overrides share one prepared vehicle.
+pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>> {
+    if specs.is_empty() {
+        return Err(Error::Input(
+            "a comparison needs at least one --case".into(),
+        ));
+    }
+    if specs.len() > 8 {
+        return Err(Error::Input(format!(
+            "a comparison takes at most 8 cases ({} given)",
+            specs.len()
+        )));
+    }
+    // prepared vehicles by (file, overrides)
+    let mut vehicles: Vec<(VehicleKey, Vehicle)> = Vec::new();
+    let mut cases = Vec::with_capacity(specs.len());
+    for (i, s) in specs.iter().enumerate() {
+        check_label(&s.label).map_err(Error::Input)?;
+        if specs[..i].iter().any(|o| o.label == s.label) {
+            return Err(Error::Input(format!(
+                "--case {}: the label is used twice",
+                s.label
+            )));
+        }
+        let key = (s.vehicle.clone(), s.overrides.clone());
+        let vehicle = match vehicles.iter().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.clone(),
+            None => {
+                let v = load_case_vehicle(s)?;
+                vehicles.push((key, v.clone()));
+                v
+            }
+        };
+        let profile = match &s.wind {
+            CaseWind::Default => Some(
+                wind::shipped_profile(wind::DEFAULT_PROFILE)
+                    .expect("the default profile is shipped")?,
+            ),
+            CaseWind::Calm => None,
+            CaseWind::File(p) => Some(wind::load_profile(p)?),
+            CaseWind::Profile(p) => Some(p.as_ref().clone()),
+        };
+        let mut options = base.clone();
+        options.model.flexible = !s.rigid;
+        options.model.static_aeroelastic = s.static_aeroelastic && !s.rigid;
+        options.model.slosh = s.slosh;
+        options.model.bending = s.bending;
+        options.model.wind_scale *= s.wind_scale;
+        cases.push(Case {
+            label: s.label.clone(),
+            vehicle,
+            profile,
+            options,
+        });
+    }
+    Ok(cases)
+}
+
+/// What makes two cases' vehicles the same: the file and the overrides.
+type VehicleKey = (Option<PathBuf>, Vec<(String, String)>);
+
+fn load_case_vehicle(s: &CaseSpec) -> Result<Vehicle> {
+    let (text, file) = match &s.vehicle {
+        Some(p) => (
+            std::fs::read_to_string(p).map_err(|e| {
+                Error::Input(format!(
+                    "{}: cannot read the vehicle file: {e}",
+                    p.display()
+                ))
+            })?,
+            p.display().to_string(),
+        ),
+        None => (
+            DEFAULT_BOOSTER_TOML.to_string(),
+            "assets/booster.toml".into(),
+        ),
+    };
+    let text = if s.overrides.is_empty() {
+        text
+    } else {
+        apply_overrides(&text, &file, &s.overrides)?
+    };
+    let shown = if s.overrides.is_empty() {
+        file
+    } else {
+        let sets: Vec<String> = s
+            .overrides
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        format!("{file} (with --set {})", sets.join(", "))
+    };
+    Vehicle::from_toml(&text, &shown).map_err(|e| Error::Input(e.to_string()))
+}
+
+/// One flown case.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Its flight.
+    pub trajectory: Trajectory,
+    /// Its summary.
+    pub summary: FlightSummary,
+}
+
+/// Flies every case (in parallel) and summarizes each. A case that fails to fly fails the
+/// comparison, naming the case (bad flight options are input errors, exit 2; a flight
+/// failure exits 1).
+pub fn fly_cases(cases: Vec<Case>) -> Result<Vec<CaseResult>> {
+    cases
+        .into_par_iter()
+        .map(|case| {
+            let trajectory =
+                fly(&case.vehicle, case.profile.as_ref(), &case.options).map_err(|e| match e {
+                    FlightError::Options(m) => Error::Input(format!("case {}: {m}", case.label)),
+                    e => Error::Run(format!("case {}: {e}", case.label)),
+                })?;
+            let summary = summarize(&trajectory, None);
+            Ok(CaseResult {
+                case,
+                trajectory,
+                summary,
+            })
+        })
+        .collect()
+}
+
+/// The figures of one case for the comparison table and its JSON.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseRow {
+    /// The label.
+    pub label: String,
+    /// The vehicle flown (with its overrides).
+    pub vehicle: String,
+    /// The profile flown (None: calm air).
+    pub profile: Option<String>,
+    /// Flexible, rigid, or which freedoms are frozen.
+    pub response: String,
+    /// Why the flight ended.
+    pub stop: crate::flight::StopReason,
+    /// Final time (s).
+    pub final_time_s: f64,
+    /// Peak bending moment at the load station (N m) and its time (s).
+    pub peak_bending_moment_n_m: (f64, f64),
+    /// Peak |q1|, the first mode's nose deflection (m).
+    pub peak_first_mode_m: f64,
+    /// Peak |xi_k| over the slosh masses (m).
+    pub peak_slosh_m: f64,
+    /// Peak gimbal angle (rad).
+    pub peak_gimbal_rad: f64,
+    /// Peak total angle of attack (rad).
+    pub peak_alpha_total_rad: f64,
+}
+
+/// The table rows of `results`, in order.
+pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
+    results
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            let m = &r.case.options.model;
+            let response = if !m.flexible {
+                "rigid"
+            } else if m.static_aeroelastic {
+                "static-aeroelastic"
+            } else {
+                match (m.bending, m.slosh) {
+                    (true, true) => "flexible",
+                    (true, false) => "flexible, slosh frozen",
+                    (false, true) => "bending frozen",
+                    (false, false) => "rigid (both frozen)",
+                }
+            };
+            CaseRow {
+                label: r.case.label.clone(),
+                vehicle: r.trajectory.vehicle.clone(),
+                profile: r.trajectory.profile.clone(),
+                response: response.into(),
+                stop: s.stop,
+                final_time_s: s.final_time_s,
+                peak_bending_moment_n_m: (
+                    s.peak_bending_moment_n_m.value,
+                    s.peak_bending_moment_n_m.time_s,
+                ),
+                peak_first_mode_m: s.peak_modal_m.first().copied().unwrap_or(0.0),
+                peak_slosh_m: s.peak_slosh_m.iter().copied().fold(0.0, f64::max),
+                peak_gimbal_rad: s.peak_gimbal_rad.value.abs(),
+                peak_alpha_total_rad: s.peak_alpha_total_rad.value.abs(),
+            }
+        })
+        .collect()
+}
+
+/// The comparison table as text, in SI or the paper's units.
+pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> String {
+    use crate::units::Quantity;
+    let ml = units.label(Quantity::Moment);
+    let mut out = format!(
+        "{:<16} {:<24} {:>14} {:>8} {:>10} {:>10} {:>10} {:>10}  ended\n",
+        "case",
+        "response",
+        format!("peak M, {ml}"),
+        "at, s",
+        "|q1|, mm",
+        "|xi|, mm",
+        "gimbal, deg",
+        "alpha, deg"
+    );
+    for r in rows {
+        out.push_str(&format!(
+            "{:<16} {:<24} {:>14.4e} {:>8.1} {:>10.2} {:>10.1} {:>10.2} {:>10.2}  {:?} at {:.1} s\n",
+            r.label,
+            r.response,
+            units.from_si(Quantity::Moment, r.peak_bending_moment_n_m.0),
+            r.peak_bending_moment_n_m.1,
+            1e3 * r.peak_first_mode_m,
+            1e3 * r.peak_slosh_m,
+            r.peak_gimbal_rad.to_degrees(),
+            r.peak_alpha_total_rad.to_degrees(),
+            r.stop,
+            r.final_time_s
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_case_reads_every_item() {
+        let c = parse_case(
+            "gyro16:profile=p.csv,vehicle=v.toml,set.control.rate_gain_s=0.4,no-slosh,wind-scale=-1",
+        )
+        .unwrap();
+        assert_eq!(c.label, "gyro16");
+        assert_eq!(c.wind, CaseWind::File("p.csv".into()));
+        assert_eq!(c.vehicle, Some("v.toml".into()));
+        assert_eq!(
+            c.overrides,
+            vec![("control.rate_gain_s".to_string(), "0.4".to_string())]
+        );
+        assert!(!c.slosh && c.bending && !c.rigid);
+        assert_eq!(c.wind_scale, -1.0);
+        assert_eq!(parse_case("plain").unwrap(), CaseSpec::new("plain"));
+        for bad in [
+            "",
+            ":calm",
+            "a b:calm",
+            "x:wibble",
+            "x:wind-scale=1e9",
+            "x:profile=",
+        ] {
+            let e = parse_case(bad).unwrap_err().to_string();
+            assert!(e.starts_with("--case") && !e.contains('\n'), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn overrides_replace_existing_keys_only_and_keep_types() {
+        let text = "[control]\nrate_gain_s = 0.5\nname = \"x\"\n[[tanks]]\nradius_m = 1.5\n";
+        let out = apply_overrides(
+            text,
+            "f.toml",
+            &[
+                ("control.rate_gain_s".into(), "1".into()),
+                ("tanks.0.radius_m".into(), "1.25".into()),
+            ],
+        )
+        .unwrap();
+        let t: toml::Table = out.parse().unwrap();
+        assert_eq!(t["control"]["rate_gain_s"].as_float(), Some(1.0));
+        assert_eq!(t["tanks"][0]["radius_m"].as_float(), Some(1.25));
+        for (k, v, says) in [
+            ("control.rate_gain", "1", "no such key"),
+            ("tanks.1.radius_m", "1", "no such key"),
+            ("control.rate_gain_s", "fast", "not a TOML value"),
+            ("control.rate_gain_s", "\"fast\"", "holds a float"),
+            ("control.name", "3", "holds a string"),
+        ] {
+            let e = apply_overrides(text, "f.toml", &[(k.into(), v.into())])
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("f.toml: --set") && e.contains(says), "{e}");
+        }
+    }
+}

@@ -1,0 +1,1033 @@
+//! Readers of measured soundings in the formats they are published in, and the one loading
+//! function every command uses for a profile file.
+//!
+//! | format | detected by | heights | winds | thermodynamics |
+//! |---|---|---|---|---|
+//! | lvwind CSV ([`csv`]) | anything else | geometric, above the pad | speed/direction or u/v | optional `pressure_*`, `temperature_*`, `dewpoint_*` columns |
+//! | University of Wyoming TEXT:LIST ([`wyoming`]) | a header line with `PRES` and `HGHT` | `HGHT`, geopotential metres above mean sea level | `DRCT` (deg, from), `SKNT` (knots) | `PRES` (hPa), `TEMP`, `DWPT` (C) |
+//! | ARM `sondewnpn` netCDF-3 ([`arm`]) | the bytes `CDF\x01` or `CDF\x02` | `alt`, geometric metres above mean sea level | `u_wind`, `v_wind` (m/s, toward) | `pres` (hPa), `tdry`, `dp` (C) |
+//!
+//! [`load_sounding`] reads any of them into a [`Sounding`]: the wind profile (altitudes above
+//! the pad, SI), the levels as read, and a [`SoundingReport`] of what was done: levels
+//! dropped (blank, flagged bad, below the pad, not ascending) with where, the altitude
+//! reference, and the warnings of the quality checks. The rules, in the order applied:
+//!
+//! 1. **Heights to geometric**: a geopotential height H (m') becomes the geometric height
+//!    z = r0 H / (r0 - H), r0 = 6,356.766 km (the US76 relation).
+//! 2. **Altitude reference**: h = z - z_pad with z_pad from `--site-elevation` or, without
+//!    it, the file's own: the ARM launch level (the first good `alt`), the Wyoming
+//!    `Station elevation:` line or else the station's first level with a height and a
+//!    temperature. Levels with h < 0 are dropped ("below the pad"), and with
+//!    `--ramp-below M` those with h < M (the wind is then ramped linearly from zero at the
+//!    pad to the first level kept, as the seed paper's profiles were).
+//! 3. **Ascending only**: a level not higher than the highest level kept so far is dropped
+//!    (a repeated level, or a balloon that sank a little); if the balloon sank more than
+//!    [`MAX_SINK_M`] below its highest level the file is refused, naming the level (lvwind
+//!    reads one ascent, not a descent).
+//! 4. At least two levels must remain.
+//!
+//! Quality warnings (the profile is flown as read; nothing is altered):
+//! gaps wider than [`MAX_GAP_M`] between levels (the flight interpolates linearly across
+//! them), a first level more than [`MAX_FIRST_LEVEL_M`] above the pad (the wind is ramped
+//! linearly to zero below it), a wind over [`SURFACE_WIND_M_S`] at the pad (the vehicle lifts
+//! off into it at angles of attack the quasi-steady aerodynamics do not cover), and spikes: a level i whose vector wind differs from the mean
+//! of its two neighbours by d > [`SPIKE_M_S`] with d / dz > [`SPIKE_SHEAR_PER_S`] (dz the
+//! nearer neighbour's spacing) while the neighbours differ from each other by less than d.
+
+pub mod arm;
+pub mod csv;
+pub mod wyoming;
+
+use crate::wind::{direction_from_components, ProfileError, ProfileMetadata, WindProfile};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Largest sink below the highest level so far that is dropped rather than refused (m).
+pub const MAX_SINK_M: f64 = 200.0;
+/// Widest spacing between levels that is not warned about (m).
+pub const MAX_GAP_M: f64 = 500.0;
+/// Highest first level above the pad that is not warned about (m).
+pub const MAX_FIRST_LEVEL_M: f64 = 100.0;
+/// Largest wind at the pad that is not warned about (m/s).
+pub const SURFACE_WIND_M_S: f64 = 5.0;
+/// Spike test: smallest deviation from the neighbours' mean that is a spike (m/s).
+pub const SPIKE_M_S: f64 = 5.0;
+/// Spike test: smallest deviation per metre of spacing that is a spike (1/s).
+pub const SPIKE_SHEAR_PER_S: f64 = 0.1;
+
+/// The formats a profile file can be in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum SoundingFormat {
+    /// lvwind's own CSV profile file.
+    Csv,
+    /// University of Wyoming upper-air sounding, TEXT:LIST.
+    Wyoming,
+    /// ARM `sondewnpn` radiosonde datastream, netCDF-3.
+    Arm,
+}
+
+impl SoundingFormat {
+    /// The format in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            SoundingFormat::Csv => "lvwind CSV",
+            SoundingFormat::Wyoming => "University of Wyoming TEXT:LIST sounding",
+            SoundingFormat::Arm => "ARM sondewnpn netCDF-3",
+        }
+    }
+}
+
+/// How a profile file is read.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Force the format (None: detect it from the content).
+    pub format: Option<SoundingFormat>,
+    /// Elevation of the pad above mean sea level, geometric (m); None: the file's own.
+    pub site_elevation_m: Option<f64>,
+    /// Drop the levels below this height above the pad (m), so that the wind is ramped
+    /// linearly from zero at the pad to the first level kept (the seed paper's practice:
+    /// its profiles begin at 13,000 ft). None: every level is kept.
+    pub ramp_below_m: Option<f64>,
+}
+
+/// How the heights of a file are given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeightKind {
+    /// Geometric metres above mean sea level.
+    GeometricMsl,
+    /// Geopotential metres above mean sea level.
+    GeopotentialMsl,
+    /// Geometric metres above the pad (lvwind CSV).
+    GeometricAbovePad,
+}
+
+impl HeightKind {
+    fn describe(self) -> &'static str {
+        match self {
+            HeightKind::GeometricMsl => "geometric m above mean sea level",
+            HeightKind::GeopotentialMsl => "geopotential m above mean sea level",
+            HeightKind::GeometricAbovePad => "geometric m above the pad",
+        }
+    }
+}
+
+/// Where a level is in its file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// A 1-based line of a text file.
+    Line(u64),
+    /// A 0-based record (index along the `time` dimension) of a netCDF file.
+    Record(usize),
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Location::Line(l) => write!(f, "line {l}"),
+            Location::Record(r) => write!(f, "record {r}"),
+        }
+    }
+}
+
+/// One level of a sounding as read from its file (heights as the file gives them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawLevel {
+    /// Where it is in the file.
+    pub location: Location,
+    /// Height in the file's [`HeightKind`] (m).
+    pub height_m: f64,
+    /// East component of the wind u (m/s, toward east).
+    pub east_m_s: f64,
+    /// North component of the wind v (m/s, toward north).
+    pub north_m_s: f64,
+    /// Pressure p (Pa), if measured.
+    pub pressure_pa: Option<f64>,
+    /// Temperature T (K), if measured.
+    pub temperature_k: Option<f64>,
+    /// Dew point Td (K), if measured.
+    pub dewpoint_k: Option<f64>,
+}
+
+impl RawLevel {
+    /// A level from the meteorological units both published formats use: pressure in hPa,
+    /// temperature and dew point in degrees Celsius (converted to Pa and K here).
+    pub fn from_met_units(
+        location: Location,
+        height_m: f64,
+        (east_m_s, north_m_s): (f64, f64),
+        pressure_hpa: Option<f64>,
+        temperature_c: Option<f64>,
+        dewpoint_c: Option<f64>,
+    ) -> RawLevel {
+        RawLevel {
+            location,
+            height_m,
+            east_m_s,
+            north_m_s,
+            pressure_pa: pressure_hpa.map(|p| p * 100.0),
+            temperature_k: temperature_c.map(|t| t + 273.15),
+            dewpoint_k: dewpoint_c.map(|t| t + 273.15),
+        }
+    }
+}
+
+/// A sounding as a reader returns it, before the altitude reference and the checks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawSounding {
+    /// The file's format.
+    pub format: SoundingFormat,
+    /// Its metadata.
+    pub metadata: ProfileMetadata,
+    /// How its heights are given.
+    pub heights: HeightKind,
+    /// The levels with a wind, in file order.
+    pub levels: Vec<RawLevel>,
+    /// Number of levels (rows or records) in the file.
+    pub levels_in_file: usize,
+    /// Levels the reader dropped, with the reason (blank, flagged bad).
+    pub dropped: Vec<(Location, String)>,
+    /// The pad's elevation according to the file, in its height kind (m), and where it is from.
+    pub file_elevation: Option<(f64, String)>,
+    /// Remarks for the report (flags kept, columns missing).
+    pub notes: Vec<String>,
+}
+
+/// One level of a read sounding, altitude above the pad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SoundingLevel {
+    /// Geometric altitude above the pad h (m).
+    pub altitude_m: f64,
+    /// East component u (m/s, toward east).
+    pub east_m_s: f64,
+    /// North component v (m/s, toward north).
+    pub north_m_s: f64,
+    /// Pressure p (Pa).
+    pub pressure_pa: Option<f64>,
+    /// Temperature T (K).
+    pub temperature_k: Option<f64>,
+    /// Dew point Td (K).
+    pub dewpoint_k: Option<f64>,
+}
+
+/// Levels dropped for one reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DroppedLevels {
+    /// Why.
+    pub reason: String,
+    /// How many.
+    pub count: usize,
+    /// Where (lines or records).
+    pub locations: Vec<String>,
+}
+
+/// The altitude reference of a read sounding.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AltitudeReference {
+    /// How the file gives its heights.
+    pub heights_in_file: HeightKind,
+    /// Whether geopotential heights were converted to geometric.
+    pub geopotential_converted: bool,
+    /// Elevation of the pad above mean sea level, geometric, z_pad (m).
+    pub site_elevation_m: f64,
+    /// Where the elevation comes from.
+    pub source: String,
+}
+
+/// A warning of the quality checks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QualityWarning {
+    /// Which check: `gap`, `first-level`, `spike`.
+    pub check: String,
+    /// The level (line or record).
+    pub location: String,
+    /// What it found.
+    pub message: String,
+}
+
+/// What reading a profile file did: written to summary.json and printed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SoundingReport {
+    /// The file.
+    pub file: String,
+    /// Its format.
+    pub format: SoundingFormat,
+    /// Levels in the file.
+    pub levels_in_file: usize,
+    /// Levels in the profile.
+    pub levels_used: usize,
+    /// Levels dropped, by reason.
+    pub dropped: Vec<DroppedLevels>,
+    /// The altitude reference.
+    pub altitude_reference: AltitudeReference,
+    /// Levels with pressure and temperature (0: none; `--atmosphere sounding` needs them).
+    pub thermodynamic_levels: usize,
+    /// Levels with a dew point.
+    pub humidity_levels: usize,
+    /// Quality warnings.
+    pub warnings: Vec<QualityWarning>,
+    /// Remarks.
+    pub notes: Vec<String>,
+    /// The atmosphere the flight used (set by `lvwind run`).
+    pub atmosphere: Option<String>,
+}
+
+/// A read profile file: the profile, its levels, and the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sounding {
+    /// The wind profile (with its measured air when the file has pressure and temperature).
+    pub profile: WindProfile,
+    /// The levels of the profile, altitudes above the pad.
+    pub levels: Vec<SoundingLevel>,
+    /// What was done.
+    pub report: SoundingReport,
+}
+
+/// The format of a file from its first bytes: netCDF-3 magic is ARM, a text header line
+/// naming `PRES` and `HGHT` is Wyoming, anything else is lvwind CSV.
+pub fn detect_format(bytes: &[u8]) -> SoundingFormat {
+    if bytes.starts_with(b"CDF\x01")
+        || bytes.starts_with(b"CDF\x02")
+        || bytes.starts_with(b"CDF\x05")
+    {
+        return SoundingFormat::Arm;
+    }
+    if bytes.starts_with(b"\x89HDF") {
+        // netCDF-4 is refused by the ARM reader with its own message
+        return SoundingFormat::Arm;
+    }
+    let head = &bytes[..bytes.len().min(8192)];
+    let text = String::from_utf8_lossy(head);
+    for line in text.lines().take(60) {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        if t.contains(&"PRES") && t.contains(&"HGHT") {
+            return SoundingFormat::Wyoming;
+        }
+    }
+    SoundingFormat::Csv
+}
+
+fn error(path: &str, location: Option<Location>, message: String) -> ProfileError {
+    match location {
+        Some(Location::Line(l)) => ProfileError {
+            path: path.to_string(),
+            line: Some(l),
+            message,
+        },
+        Some(Location::Record(r)) => ProfileError {
+            path: path.to_string(),
+            line: None,
+            message: format!("record {r}: {message}"),
+        },
+        None => ProfileError {
+            path: path.to_string(),
+            line: None,
+            message,
+        },
+    }
+}
+
+/// The text of a file's bytes, or an error naming the line of the first byte that is not UTF-8.
+pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError> {
+    // a UTF-8 byte-order mark is dropped; other encodings, NUL and control characters are
+    // named with their line and column ([`crate::io::input::decode_text`])
+    crate::io::input::decode_text(&bytes).map_err(|e| ProfileError {
+        path: path.to_string(),
+        line: e.line,
+        message: e.message,
+    })
+}
+
+/// Reads the profile file at `path` in any supported format (detected from its content
+/// unless `options.format` forces one): the one loading function of `run`, `profile`,
+/// `batch`, `gust` and `convert`.
+///
+/// Every problem is a [`ProfileError`] naming the file and the line, record or variable.
+pub fn load_sounding(path: &Path, options: &LoadOptions) -> Result<Sounding, ProfileError> {
+    let shown = path.display().to_string();
+    // regular files only, opened without blocking (a FIFO cannot hang a batch), size capped
+    let bytes = crate::io::input::read_bytes(path).map_err(|e| ProfileError {
+        path: shown.clone(),
+        line: e.line,
+        message: e.message,
+    })?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    read_sounding(bytes, &shown, &stem, options)
+}
+
+/// Reads a profile file's `bytes`; `path` names it in messages, `default_name` names the
+/// profile when the file does not.
+pub fn read_sounding(
+    bytes: Vec<u8>,
+    path: &str,
+    default_name: &str,
+    options: &LoadOptions,
+) -> Result<Sounding, ProfileError> {
+    if let Some(e) = options.site_elevation_m {
+        if !(e.is_finite() && (-500.0..=9000.0).contains(&e)) {
+            return Err(error(
+                path,
+                None,
+                format!("--site-elevation {e} m is not an elevation on Earth (-500 to 9,000 m)"),
+            ));
+        }
+    }
+    if let Some(m) = options.ramp_below_m {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(error(
+                path,
+                None,
+                format!("--ramp-below {m} m must be a height above the pad (0 or more)"),
+            ));
+        }
+    }
+    let format = options.format.unwrap_or_else(|| detect_format(&bytes));
+    let raw = match format {
+        SoundingFormat::Csv => {
+            if options.ramp_below_m.is_some() {
+                return Err(error(
+                    path,
+                    None,
+                    "--ramp-below applies to soundings (Wyoming, ARM); edit an lvwind CSV file's rows instead".into(),
+                ));
+            }
+            if options.site_elevation_m.is_some() {
+                return Err(error(
+                    path,
+                    None,
+                    "--site-elevation applies to soundings with heights above mean sea level (Wyoming, ARM); an lvwind CSV file's altitudes are already above the pad".into(),
+                ));
+            }
+            let text = text_of(bytes, path)?;
+            let profile = csv::parse_profile(&text, path, default_name).map_err(|mut e| {
+                e.message = crate::io::input::shorten(&e.message);
+                e
+            })?;
+            return Ok(csv_sounding(profile, path));
+        }
+        SoundingFormat::Wyoming => {
+            let text = text_of(bytes, path)?;
+            wyoming::parse(&text, path, default_name)?
+        }
+        SoundingFormat::Arm => arm::parse(bytes, path, default_name)?,
+    };
+    finish(raw, path, options)
+}
+
+/// The report and levels of a profile read from lvwind CSV.
+fn csv_sounding(profile: WindProfile, path: &str) -> Sounding {
+    let air = profile.measured_air();
+    let levels: Vec<SoundingLevel> = (0..profile.len())
+        .map(|i| {
+            let (p, t, td) = profile.level_air(i);
+            SoundingLevel {
+                altitude_m: profile.altitudes_m()[i],
+                east_m_s: profile.east_m_s()[i],
+                north_m_s: profile.north_m_s()[i],
+                pressure_pa: p,
+                temperature_k: t,
+                dewpoint_k: td,
+            }
+        })
+        .collect();
+    let report = SoundingReport {
+        file: path.to_string(),
+        format: SoundingFormat::Csv,
+        levels_in_file: profile.len(),
+        levels_used: profile.len(),
+        dropped: vec![],
+        altitude_reference: AltitudeReference {
+            heights_in_file: HeightKind::GeometricAbovePad,
+            geopotential_converted: false,
+            site_elevation_m: air.map_or(0.0, |a| a.site_elevation_m),
+            source: if air.is_some() {
+                "the file's '# site_elevation_m:' line (0 without one)".into()
+            } else {
+                "altitudes above the pad as written".into()
+            },
+        },
+        thermodynamic_levels: air.map_or(0, |a| a.len()),
+        humidity_levels: air.map_or(0, |a| a.humidity_levels),
+        warnings: vec![],
+        notes: vec![],
+        atmosphere: None,
+    };
+    Sounding {
+        profile,
+        levels,
+        report,
+    }
+}
+
+/// Geometric height z (m) of the geopotential height `h` (m'): z = r0 H / (r0 - H).
+pub fn geometric_from_geopotential(h: f64) -> f64 {
+    let r0 = crate::environment::atmosphere::GEOPOTENTIAL_R0_M;
+    r0 * h / (r0 - h)
+}
+
+fn group_dropped(dropped: &[(Location, String)]) -> Vec<DroppedLevels> {
+    let mut out: Vec<DroppedLevels> = Vec::new();
+    for (loc, reason) in dropped {
+        match out.iter_mut().find(|d| &d.reason == reason) {
+            Some(d) => {
+                d.count += 1;
+                d.locations.push(loc.to_string());
+            }
+            None => out.push(DroppedLevels {
+                reason: reason.clone(),
+                count: 1,
+                locations: vec![loc.to_string()],
+            }),
+        }
+    }
+    out
+}
+
+fn too_few(path: &str, n: usize, in_file: usize, dropped: &[(Location, String)]) -> ProfileError {
+    error(
+        path,
+        None,
+        format!(
+            "{n} usable level(s) of {in_file} in the file (dropped: {}): a profile needs at least two",
+            group_dropped(dropped)
+                .iter()
+                .map(|d| format!("{} {}", d.count, d.reason))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    )
+}
+
+/// The geometric height of a height `h` of the kind `heights` (geopotential heights
+/// converted; the others as they are).
+fn geometric_height(heights: HeightKind, h: f64) -> f64 {
+    match heights {
+        HeightKind::GeopotentialMsl => geometric_from_geopotential(h),
+        _ => h,
+    }
+}
+
+/// The pad's elevation (geometric, m) and where it comes from: `--site-elevation`, else
+/// the file's, else 0 for heights above the pad; an error when none applies.
+fn site_elevation(
+    raw: &RawSounding,
+    path: &str,
+    options: &LoadOptions,
+) -> Result<(f64, String), ProfileError> {
+    Ok(match (options.site_elevation_m, &raw.file_elevation) {
+        (Some(e), _) => (e, "--site-elevation".to_string()),
+        (None, Some((e, from))) => (geometric_height(raw.heights, *e), from.clone()),
+        (None, None) => {
+            match raw.heights {
+                HeightKind::GeometricAbovePad => (0.0, "heights above the pad".to_string()),
+                _ => return Err(error(
+                    path,
+                    None,
+                    "the file gives no surface elevation: give the pad's with --site-elevation M"
+                        .into(),
+                )),
+            }
+        }
+    })
+}
+
+/// The levels of one ascent above the pad: the raw levels at their height above the pad
+/// (`site_elevation_m` below them), those below the pad, below `--ramp-below` or not above
+/// the highest so far added to `dropped`; with the location of each level kept. A
+/// balloon that sinks more than [`MAX_SINK_M`] is an error.
+fn ascent_levels(
+    raw: &RawSounding,
+    path: &str,
+    options: &LoadOptions,
+    site_elevation_m: f64,
+    dropped: &mut Vec<(Location, String)>,
+) -> Result<(Vec<SoundingLevel>, Vec<Location>), ProfileError> {
+    let mut levels: Vec<SoundingLevel> = Vec::with_capacity(raw.levels.len());
+    let mut locations: Vec<Location> = Vec::with_capacity(raw.levels.len());
+    for l in &raw.levels {
+        let h = geometric_height(raw.heights, l.height_m) - site_elevation_m;
+        if h < 0.0 {
+            dropped.push((l.location, "below the pad".into()));
+            continue;
+        }
+        if let Some(m) = options.ramp_below_m {
+            if h < m {
+                dropped.push((
+                    l.location,
+                    format!("below --ramp-below {m} m (the wind is ramped to zero below the first level kept)"),
+                ));
+                continue;
+            }
+        }
+        if let Some(top) = levels.last() {
+            if h <= top.altitude_m {
+                let sink = top.altitude_m - h;
+                if sink > MAX_SINK_M {
+                    return Err(error(
+                        path,
+                        Some(l.location),
+                        format!(
+                            "the balloon sank to {h:.1} m above the pad, {sink:.0} m below its highest level so far ({}, {:.1} m): lvwind reads one ascent; cut the descent off the file",
+                            locations.last().expect("a level"),
+                            top.altitude_m
+                        ),
+                    ));
+                }
+                dropped.push((
+                    l.location,
+                    "not above the highest level so far (repeated level or a balloon that sank)"
+                        .into(),
+                ));
+                continue;
+            }
+        }
+        levels.push(SoundingLevel {
+            altitude_m: h,
+            east_m_s: l.east_m_s,
+            north_m_s: l.north_m_s,
+            pressure_pa: l.pressure_pa,
+            temperature_k: l.temperature_k,
+            dewpoint_k: l.dewpoint_k,
+        });
+        locations.push(l.location);
+    }
+    Ok((levels, locations))
+}
+
+/// The quality checks of the kept `levels` (at `locations`): a high first level, a
+/// strong wind at the pad, gaps and spikes (see the module documentation).
+fn quality_warnings(levels: &[SoundingLevel], locations: &[Location]) -> Vec<QualityWarning> {
+    let mut warnings = Vec::new();
+    if levels[0].altitude_m > MAX_FIRST_LEVEL_M {
+        warnings.push(QualityWarning {
+            check: "first-level".into(),
+            location: locations[0].to_string(),
+            message: format!(
+                "the first level is {:.0} m above the pad: the wind is ramped linearly to zero below it",
+                levels[0].altitude_m
+            ),
+        });
+    }
+    let (_, w0) = level_wind(&levels[0]);
+    if levels[0].altitude_m < 10.0 && w0 > SURFACE_WIND_M_S {
+        warnings.push(QualityWarning {
+            check: "surface-wind".into(),
+            location: locations[0].to_string(),
+            message: format!(
+                "the wind at the pad is {w0:.1} m/s: at lift-off speeds it gives angles of attack beyond the quasi-steady aerodynamics (a flight stops above 30 deg); --ramp-below M ramps the wind from zero at the pad instead"
+            ),
+        });
+    }
+    for i in 1..levels.len() {
+        let gap = levels[i].altitude_m - levels[i - 1].altitude_m;
+        if gap > MAX_GAP_M {
+            warnings.push(QualityWarning {
+                check: "gap".into(),
+                location: locations[i].to_string(),
+                message: format!(
+                    "{gap:.0} m gap from {:.0} to {:.0} m above the pad ({} to {}): the wind is interpolated linearly across it",
+                    levels[i - 1].altitude_m,
+                    levels[i].altitude_m,
+                    locations[i - 1],
+                    locations[i]
+                ),
+            });
+        }
+    }
+    for i in 1..levels.len().saturating_sub(1) {
+        let (a, b, c) = (&levels[i - 1], &levels[i], &levels[i + 1]);
+        let de = b.east_m_s - 0.5 * (a.east_m_s + c.east_m_s);
+        let dn = b.north_m_s - 0.5 * (a.north_m_s + c.north_m_s);
+        let d = de.hypot(dn);
+        let dz = (b.altitude_m - a.altitude_m).min(c.altitude_m - b.altitude_m);
+        let across = (c.east_m_s - a.east_m_s).hypot(c.north_m_s - a.north_m_s);
+        if d > SPIKE_M_S && d / dz > SPIKE_SHEAR_PER_S && across < d {
+            warnings.push(QualityWarning {
+                check: "spike".into(),
+                location: locations[i].to_string(),
+                message: format!(
+                    "spike at {:.0} m above the pad: the wind differs by {d:.1} m/s from the mean of its neighbours {dz:.0} m away (kept as measured)",
+                    b.altitude_m
+                ),
+            });
+        }
+    }
+    warnings
+}
+
+/// Applies the altitude reference, the ascending rule and the quality checks to a raw
+/// sounding (see the module documentation).
+pub fn finish(
+    raw: RawSounding,
+    path: &str,
+    options: &LoadOptions,
+) -> Result<Sounding, ProfileError> {
+    if raw.levels.len() < 2 {
+        return Err(too_few(
+            path,
+            raw.levels.len(),
+            raw.levels_in_file,
+            &raw.dropped,
+        ));
+    }
+    let (site_elevation_m, source) = site_elevation(&raw, path, options)?;
+    let mut dropped = raw.dropped.clone();
+    let (levels, locations) = ascent_levels(&raw, path, options, site_elevation_m, &mut dropped)?;
+    if levels.len() < 2 {
+        return Err(too_few(path, levels.len(), raw.levels_in_file, &dropped));
+    }
+    let warnings = quality_warnings(&levels, &locations);
+    let profile = WindProfile::from_components(
+        raw.metadata.clone(),
+        levels.iter().map(|l| l.altitude_m).collect(),
+        levels.iter().map(|l| l.east_m_s).collect(),
+        levels.iter().map(|l| l.north_m_s).collect(),
+    )
+    .map_err(|e| match e {
+        crate::wind::PointsError::Point { index, problem } => {
+            error(path, Some(locations[index]), problem)
+        }
+        e => error(path, None, e.to_string()),
+    })?;
+    let profile = attach_air(profile, &levels, site_elevation_m);
+    let air = profile.measured_air();
+    let report = SoundingReport {
+        file: path.to_string(),
+        format: raw.format,
+        levels_in_file: raw.levels_in_file,
+        levels_used: levels.len(),
+        dropped: group_dropped(&dropped),
+        altitude_reference: AltitudeReference {
+            heights_in_file: raw.heights,
+            geopotential_converted: raw.heights == HeightKind::GeopotentialMsl,
+            site_elevation_m,
+            source,
+        },
+        thermodynamic_levels: air.map_or(0, |a| a.len()),
+        humidity_levels: air.map_or(0, |a| a.humidity_levels),
+        warnings,
+        notes: raw.notes,
+        atmosphere: None,
+    };
+    Ok(Sounding {
+        profile,
+        levels,
+        report,
+    })
+}
+
+/// `profile` with the measured air of `levels` (those with pressure and temperature)
+/// attached, when there are at least two such levels.
+pub(crate) fn attach_air(
+    profile: WindProfile,
+    levels: &[SoundingLevel],
+    site_elevation_m: f64,
+) -> WindProfile {
+    let air_levels: Vec<(f64, f64, f64, Option<f64>)> = levels
+        .iter()
+        .filter_map(|l| match (l.pressure_pa, l.temperature_k) {
+            (Some(p), Some(t)) => Some((l.altitude_m, p, t, l.dewpoint_k)),
+            _ => None,
+        })
+        .collect();
+    let per_level = levels
+        .iter()
+        .map(|l| (l.pressure_pa, l.temperature_k, l.dewpoint_k))
+        .collect();
+    match crate::environment::sounding_air::MeasuredAtmosphere::new(&air_levels, site_elevation_m) {
+        Some(a) => profile.with_measured_air(a, per_level),
+        None => profile,
+    }
+}
+
+/// The report in words: format, levels used and dropped (how many, where), the altitude
+/// reference, the warnings.
+pub fn format_report(r: &SoundingReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "profile {}: {}, {} of {} levels used",
+        r.file,
+        r.format.describe(),
+        r.levels_used,
+        r.levels_in_file
+    );
+    for d in &r.dropped {
+        let shown: Vec<&str> = d.locations.iter().take(8).map(String::as_str).collect();
+        let more = if d.locations.len() > 8 {
+            format!(" and {} more", d.locations.len() - 8)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "  dropped {} level(s), {}: {}{more}",
+            d.count,
+            d.reason,
+            shown.join(", ")
+        );
+    }
+    let a = &r.altitude_reference;
+    let _ = writeln!(
+        s,
+        "  altitudes: {} {}, pad at {:.1} m above mean sea level ({})",
+        a.heights_in_file.describe(),
+        if a.geopotential_converted {
+            "converted to geometric"
+        } else {
+            "as given"
+        },
+        a.site_elevation_m,
+        a.source
+    );
+    if r.thermodynamic_levels > 0 {
+        let _ = writeln!(
+            s,
+            "  thermodynamics: pressure and temperature at {} levels, dew point at {}",
+            r.thermodynamic_levels, r.humidity_levels
+        );
+    }
+    for n in &r.notes {
+        let _ = writeln!(s, "  note: {n}");
+    }
+    for w in &r.warnings {
+        let _ = writeln!(s, "  warning ({}, {}): {}", w.check, w.location, w.message);
+    }
+    if let Some(a) = &r.atmosphere {
+        let _ = writeln!(s, "  atmosphere: {a}");
+    }
+    s
+}
+
+/// The atmosphere a flight of `profile` with `model` uses, in words; an error when
+/// `model` is [`crate::environment::sounding_air::AtmosphereModel::Sounding`] and the profile has no measured air.
+pub fn describe_atmosphere(
+    profile: Option<&WindProfile>,
+    model: crate::environment::sounding_air::AtmosphereModel,
+) -> Result<String, String> {
+    match model {
+        crate::environment::sounding_air::AtmosphereModel::Standard => {
+            Ok("standard: US76 with the pad at sea level".into())
+        }
+        crate::environment::sounding_air::AtmosphereModel::Sounding => match profile.and_then(|p| p.measured_air()) {
+            Some(a) => Ok(format!(
+                "sounding: measured pressure and temperature from {:.0} to {:.0} m above the pad ({} levels, {} with a dew point), US76 above (pad at {:.1} m MSL) with the offset at the top faded out over {:.0} m",
+                a.bottom_m(),
+                a.top_m(),
+                a.len(),
+                a.humidity_levels,
+                a.site_elevation_m,
+                crate::environment::sounding_air::BLEND_DEPTH_M
+            )),
+            None => Err(format!(
+                "--atmosphere sounding: the profile{} has no pressure and temperature levels",
+                profile
+                    .map(|p| format!(" '{}'", p.metadata.name))
+                    .unwrap_or_default()
+            )),
+        },
+    }
+}
+
+/// Writes a read sounding as an lvwind CSV profile file at `path` (atomically): its
+/// metadata, `# method:` with the conversion, `# site_elevation_m:`, and the columns
+/// `altitude_m,u_m_s,v_m_s` (plus `pressure_pa,temperature_k,dewpoint_k` when measured),
+/// every number written so that it reads back to the same f64.
+pub fn write_csv(s: &Sounding, path: &Path) -> std::io::Result<()> {
+    let mut out = String::new();
+    let m = &s.profile.metadata;
+    let r = &s.report;
+    let _ = writeln!(out, "# name: {}", m.name);
+    for (k, v) in [("site", &m.site), ("date", &m.date), ("source", &m.source)] {
+        if let Some(v) = v {
+            let _ = writeln!(out, "# {k}: {}", v.replace('\n', " "));
+        }
+    }
+    let dropped = if r.dropped.is_empty() {
+        "none dropped".to_string()
+    } else {
+        r.dropped
+            .iter()
+            .map(|d| format!("{} dropped ({})", d.count, d.reason))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut method = format!(
+        "converted by lvwind convert from {} {}: heights {}{} minus the pad elevation {} m ({}); {} of {} levels, {dropped}; winds as east/north components in m/s",
+        r.format.describe(),
+        r.file,
+        r.altitude_reference.heights_in_file.describe(),
+        if r.altitude_reference.geopotential_converted {
+            " converted to geometric"
+        } else {
+            ""
+        },
+        r.altitude_reference.site_elevation_m,
+        r.altitude_reference.source,
+        r.levels_used,
+        r.levels_in_file,
+    );
+    if let Some(orig) = &m.method {
+        method = format!("{method}; originally: {orig}");
+    }
+    let _ = writeln!(out, "# method: {}", method.replace('\n', " "));
+    let _ = writeln!(
+        out,
+        "# site_elevation_m: {:?}",
+        r.altitude_reference.site_elevation_m
+    );
+    let thermo = s
+        .levels
+        .iter()
+        .any(|l| l.pressure_pa.is_some() || l.temperature_k.is_some());
+    if thermo {
+        let _ = writeln!(
+            out,
+            "altitude_m,u_m_s,v_m_s,pressure_pa,temperature_k,dewpoint_k"
+        );
+    } else {
+        let _ = writeln!(out, "altitude_m,u_m_s,v_m_s");
+    }
+    // `{:?}` is the shortest text that reads back to the same f64 (with an exponent for
+    // tiny values, where `{}` would write every zero)
+    let opt = |x: Option<f64>| x.map(|v| format!("{v:?}")).unwrap_or_default();
+    for l in &s.levels {
+        let _ = write!(out, "{:?},{:?},{:?}", l.altitude_m, l.east_m_s, l.north_m_s);
+        if thermo {
+            let _ = write!(
+                out,
+                ",{},{},{}",
+                opt(l.pressure_pa),
+                opt(l.temperature_k),
+                opt(l.dewpoint_k)
+            );
+        }
+        out.push('\n');
+    }
+    crate::io::atomic::write_atomic(path, out.as_bytes())
+}
+
+/// The direction (deg, from) and speed (m/s) of a level, for reports.
+pub fn level_wind(l: &SoundingLevel) -> (f64, f64) {
+    (
+        direction_from_components(l.east_m_s, l.north_m_s),
+        l.east_m_s.hypot(l.north_m_s),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A raw sounding of levels (height m above the pad, u, v), one per line from line 1.
+    fn raw(levels: &[(f64, f64, f64)]) -> RawSounding {
+        RawSounding {
+            format: SoundingFormat::Wyoming,
+            metadata: ProfileMetadata::default(),
+            heights: HeightKind::GeometricAbovePad,
+            levels: levels
+                .iter()
+                .enumerate()
+                .map(|(i, &(h, u, v))| RawLevel {
+                    location: Location::Line(i as u64 + 1),
+                    height_m: h,
+                    east_m_s: u,
+                    north_m_s: v,
+                    pressure_pa: None,
+                    temperature_k: None,
+                    dewpoint_k: None,
+                })
+                .collect(),
+            levels_in_file: levels.len(),
+            dropped: vec![],
+            file_elevation: None,
+            notes: vec![],
+        }
+    }
+
+    fn checks(levels: &[(f64, f64, f64)]) -> Vec<(String, String)> {
+        finish(raw(levels), "t", &LoadOptions::default())
+            .unwrap()
+            .report
+            .warnings
+            .into_iter()
+            .map(|w| (w.check, w.location))
+            .collect()
+    }
+
+    #[test]
+    fn each_quality_check_fires_on_its_fault_and_not_on_smooth_data() {
+        // smooth: 20 m spacing, 0.3 m/s per level
+        let smooth: Vec<_> = (0..50)
+            .map(|i| (20.0 * i as f64, 0.3 * i as f64, 1.0))
+            .collect();
+        assert!(checks(&smooth).is_empty());
+        // a spike: 8 m/s away from two neighbours 20 m away that agree
+        let mut spiky = smooth.clone();
+        spiky[25].1 += 8.0;
+        assert_eq!(checks(&spiky), vec![("spike".into(), "line 26".into())]);
+        // the same jump spread over a 200 m layer is shear, not a spike
+        let mut sheared = smooth.clone();
+        for (k, l) in sheared.iter_mut().enumerate().skip(25) {
+            l.1 += 8.0 * ((k - 24) as f64 / 10.0).min(1.0);
+        }
+        assert!(checks(&sheared).is_empty(), "{:?}", checks(&sheared));
+        // a 600 m gap
+        let mut gappy = smooth.clone();
+        for l in gappy.iter_mut().skip(30) {
+            l.0 += 600.0;
+        }
+        assert_eq!(checks(&gappy), vec![("gap".into(), "line 31".into())]);
+        // a first level 150 m up
+        let high: Vec<_> = smooth.iter().map(|l| (l.0 + 150.0, l.1, l.2)).collect();
+        assert_eq!(checks(&high), vec![("first-level".into(), "line 1".into())]);
+        // 8 m/s at the pad
+        let windy: Vec<_> = smooth.iter().map(|l| (l.0, l.1 + 8.0, l.2)).collect();
+        assert_eq!(
+            checks(&windy),
+            vec![("surface-wind".into(), "line 1".into())]
+        );
+    }
+
+    #[test]
+    fn a_small_sink_is_dropped_a_large_one_refused() {
+        let mut l: Vec<_> = (0..10).map(|i| (100.0 * i as f64, 1.0, 1.0)).collect();
+        l[5].0 = 300.0; // 100 m below line 5's 400 m
+        let s = finish(raw(&l), "t", &LoadOptions::default()).unwrap();
+        assert_eq!(s.report.levels_used, 9);
+        assert_eq!(s.report.dropped[0].locations, vec!["line 6".to_string()]);
+        l[5].0 = 150.0; // 250 m below
+        let e = finish(raw(&l), "t", &LoadOptions::default()).unwrap_err();
+        assert_eq!(e.line, Some(6));
+        assert!(
+            e.message.contains("sank") && e.message.contains("line 5"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn geopotential_to_geometric() {
+        // z = r0 H / (r0 - H): the tropopause, 11,000 m', is 11,019.1 m geometric (US76
+        // table I)
+        assert!((geometric_from_geopotential(11_000.0) - 11_019.1).abs() < 0.05);
+        assert_eq!(geometric_from_geopotential(0.0), 0.0);
+    }
+
+    #[test]
+    fn the_format_is_detected_from_the_content() {
+        assert_eq!(detect_format(b"CDF\x01\0\0"), SoundingFormat::Arm);
+        assert_eq!(
+            detect_format(b"title\n   PRES   HGHT   TEMP\n"),
+            SoundingFormat::Wyoming
+        );
+        assert_eq!(
+            detect_format(b"altitude_m,u_m_s,v_m_s\n0,1,2\n"),
+            SoundingFormat::Csv
+        );
+    }
+}
