@@ -7,7 +7,7 @@ use thiserror::Error;
 pub enum Error {
     /// A wind profile file is unreadable or malformed.
     #[error(transparent)]
-    Profile(#[from] crate::wind::ProfileError),
+    Profile(#[from] ProfileError),
     /// Any other bad input: a vehicle file, an option value, a missing path.
     #[error("{0}")]
     Input(String),
@@ -28,3 +28,25 @@ impl Error {
 
 /// The result type of lvwind's commands.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// An error in a profile file, naming the file and (where there is one) the line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileError {
+    /// The file, as given by the user.
+    pub path: String,
+    /// The 1-based line number of the problem, if it is on a line.
+    pub line: Option<u64>,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl std::fmt::Display for ProfileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.path, l, self.message),
+            None => write!(f, "{}: {}", self.path, self.message),
+        }
+    }
+}
+
+impl std::error::Error for ProfileError {}

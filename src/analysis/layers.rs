@@ -555,7 +555,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
                 units.from_si(Quantity::Pressure, q)
             )),
             opt(r.mach, &|m| format!("{m:.2}")),
-            opt(r.peak_increment_n_m, &|m| crate::report::grouped(
+            opt(r.peak_increment_n_m, &|m| crate::units::grouped(
                 units.from_si(Quantity::Moment, m),
                 0
             )),

@@ -42,7 +42,7 @@ pub fn gust(a: GustArgs) -> Result<()> {
         thickness_m: a.units.to_si(Quantity::Length, a.thickness),
         centre_m: a.units.to_si(Quantity::Length, a.centre),
     };
-    lvwind::io::limits::check_gust(&p, &g)?;
+    lvwind::wind::gust::check_gust(&p, &g)?;
     let q = gust::superpose(&p, &g)
         .map_err(|e| Error::Input(format!("{}: {e}", a.profile.display())))?;
     wind::io::csv::write_profile(&q, &a.out, a.units)

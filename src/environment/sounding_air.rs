@@ -205,18 +205,6 @@ impl MeasuredAtmosphere {
     }
 }
 
-/// The measured air a flight with `model` through `profile` uses instead of US76: the
-/// profile's with [`AtmosphereModel::Sounding`] when it has one, otherwise `None`.
-pub fn measured(
-    model: AtmosphereModel,
-    profile: Option<&crate::wind::WindProfile>,
-) -> Option<&MeasuredAtmosphere> {
-    match model {
-        AtmosphereModel::Sounding => profile.and_then(|p| p.measured_air()),
-        AtmosphereModel::Standard => None,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,8 +4,6 @@
 //! flight's options (`MAX_WIND_SCALE` to `MAX_SAMPLES`) are checked by the command line
 //! before any flight, where the flags are.
 
-use crate::wind::gust::OneMinusCosineGust;
-use crate::wind::WindProfile;
 use crate::{Error, Result};
 
 /// Most worker threads of `lvwind batch --jobs`.
@@ -65,35 +63,6 @@ pub fn check_atmosphere(step_m: f64, top_m: f64) -> Result<()> {
     if top_m / step_m > MAX_ATMOSPHERE_ROWS {
         return Err(bad(format!(
             "--step: {step_m} m gives more than {MAX_ATMOSPHERE_ROWS:.0} rows up to {top_m} m; use a larger step"
-        )));
-    }
-    Ok(())
-}
-
-/// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`], a thickness of
-/// at least [`MIN_GUST_THICKNESS_M`], and the whole gust between the surface and the top of
-/// the profile (a gust does not extend a profile).
-pub fn check_gust(profile: &WindProfile, g: &OneMinusCosineGust) -> Result<()> {
-    if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
-        return Err(bad(format!(
-            "--amplitude: {} m/s is outside -{MAX_GUST_AMPLITUDE_M_S} to {MAX_GUST_AMPLITUDE_M_S} m/s",
-            g.amplitude_m_s
-        )));
-    }
-    if !(g.thickness_m.is_finite() && g.thickness_m >= MIN_GUST_THICKNESS_M) {
-        return Err(bad(format!(
-            "--thickness: {} m is not a thickness of at least {MIN_GUST_THICKNESS_M} m",
-            g.thickness_m
-        )));
-    }
-    let (lo, hi) = (
-        g.centre_m - 0.5 * g.thickness_m,
-        g.centre_m + 0.5 * g.thickness_m,
-    );
-    if !(lo >= 0.0 && hi <= profile.top_m()) {
-        return Err(bad(format!(
-            "--centre/--thickness: the gust spans {lo:.1} to {hi:.1} m, outside the profile's 0 to {:.1} m",
-            profile.top_m()
         )));
     }
     Ok(())

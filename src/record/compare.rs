@@ -55,17 +55,7 @@ pub struct CaseRecord<'a> {
     pub flight: &'a Trajectory,
 }
 
-/// What the comparison is about: its title, the text shown beside it, and the stretch of
-/// flight time to look at (the time panel opens with it selected).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Lesson {
-    /// The title (the recording's name).
-    pub title: String,
-    /// The explanation, markdown.
-    pub markdown: String,
-    /// The stretch of flight time the lesson is about (s).
-    pub focus_s: Option<(f64, f64)>,
-}
+pub use crate::study::compare::Lesson;
 
 /// A time series of a comparison: key (the entity name), title, how to read it off a sample.
 pub type Quantity = (&'static str, &'static str, fn(&Sample) -> f64);

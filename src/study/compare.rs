@@ -18,6 +18,19 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::PathBuf;
 
+/// What the comparison is about: its title, the text shown beside it, and the stretch of
+/// flight time to look at (the time panel opens with it selected).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lesson {
+    /// The title (the recording's name).
+    pub title: String,
+    /// The explanation, markdown.
+    pub markdown: String,
+    /// The stretch of flight time the lesson is about (s).
+    pub focus_s: Option<(f64, f64)>,
+}
+
+
 /// Where a case's wind comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseWind {

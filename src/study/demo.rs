@@ -16,7 +16,7 @@
 
 use crate::error::{Error, Result};
 use crate::flight::{FlightOptions, Sample, Trajectory};
-use crate::record::compare::Lesson;
+use crate::study::compare::Lesson;
 use crate::study::compare::{build_cases, fly_cases, CaseResult, CaseSpec, CaseWind};
 use crate::units::FT;
 use crate::wind::{self, ProfileMetadata, WindProfile};

@@ -4,7 +4,7 @@
 use super::{study, Role, StudyError, StudyOptions};
 use crate::analysis::summary::Peak;
 use crate::flight::{FlightOptions, Sample};
-use crate::report::{self, TableRow};
+use serde::Serialize;
 use crate::units::{FT, FT_LBF};
 use crate::vehicle::Vehicle;
 use crate::wind;
@@ -50,7 +50,7 @@ fn trail_error(letter: &str, e: StudyError) -> Error {
 /// Table I beside the program's values.
 pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>> {
     let mut rows = Vec::new();
-    for (letter, t, layer, shear, bm) in report::TABLE_I {
+    for (letter, t, layer, shear, bm) in TABLE_I {
         let (p, path) = trail_profile(letter, dir)?;
         let o = StudyOptions::new(FlightOptions::default(), true);
         let st = study(vehicle, Some(&p), &o).map_err(|e| trail_error(letter, e))?;
@@ -59,7 +59,7 @@ pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>
             .decomposition
             .as_ref()
             .ok_or_else(|| Error::Run(format!("trail {letter}: no decomposition")))?;
-        let paper = report::PAPER_ELASTIC_FIGURES
+        let paper = PAPER_ELASTIC_FIGURES
             .iter()
             .find(|x| x.0 == letter)
             .copied()
@@ -106,3 +106,71 @@ pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>
     }
     Ok(rows)
 }
+
+/// One row of the seed paper's Table I: trail, time (s), altitude range (ft), shear (1/s),
+/// bending moment (ft-lb).
+pub type TableIEntry = (&'static str, f64, (f64, f64), f64, f64);
+
+/// The seed paper's Table I: trail, time (s), altitude range (ft), shear (1/s), bending
+/// moment (ft-lb).
+pub const TABLE_I: [TableIEntry; 5] = [
+    ("C", 64.0, (22_000.0, 27_000.0), 0.021, -0.55e6),
+    ("D", 76.0, (37_000.0, 40_000.0), 0.013, -0.30e6),
+    ("E", 58.0, (19_000.0, 20_000.0), 0.020, -0.48e6),
+    ("F", 75.0, (37_000.0, 39_000.0), 0.027, 0.31e6),
+    ("G", 78.0, (32_000.0, 35_000.0), 0.017, 0.53e6),
+];
+
+/// One row of `lvwind table`: the paper's values beside the program's.
+#[derive(Debug, Clone, Serialize)]
+pub struct TableRow {
+    /// Trail letter.
+    pub trail: String,
+    /// Paper: time of the peak (s).
+    pub paper_time_s: f64,
+    /// Paper: altitude range of the shear layer (ft).
+    pub paper_layer_ft: (f64, f64),
+    /// Paper: shear (1/s).
+    pub paper_shear_per_s: f64,
+    /// Paper: bending moment (ft-lb).
+    pub paper_bending_moment_ft_lb: f64,
+    /// Program: time of the peak bending moment (s).
+    pub time_s: f64,
+    /// Program: altitude of the peak (ft).
+    pub altitude_ft: f64,
+    /// Program: the profile's strongest layer at the paper's thickness (ft).
+    pub layer_ft: (f64, f64),
+    /// Program: its shear (1/s).
+    pub shear_per_s: f64,
+    /// Program: peak bending moment at the station of the paper's sign (ft-lb).
+    pub bending_moment_ft_lb: f64,
+    /// Program: peak of the other sign (ft-lb).
+    pub opposite_bending_moment_ft_lb: f64,
+    /// Program: the rigid vehicle's peak (ft-lb).
+    pub rigid_bending_moment_ft_lb: f64,
+    /// Program: flexible/rigid less one, peak|M_flex| / peak|M_rigid| - 1 (the whole
+    /// elastic increment, static and dynamic; the name is historical).
+    pub dynamic_amplification: f64,
+    /// Program: static aeroelastic factor peak|M_static-elastic| / peak|M_rigid|.
+    pub static_aeroelastic_factor: f64,
+    /// Program: dynamic amplification peak|M_flex| / peak|M_static-elastic|.
+    pub dynamic_amplification_factor: f64,
+    /// Program: the dynamic increment M_flex - M_static-elastic at the flexible peak, as a
+    /// fraction of the peak.
+    pub dynamic_fraction_at_peak: f64,
+    /// Program: the local dynamic amplification max|M_flex| / max|M_static-elastic| within
+    /// 1 s of the time the paper quotes a figure for (D 82 s, E 80 s), if it does.
+    pub local_dynamic_amplification: Option<f64>,
+    /// The paper's figure of the elastic response for this trail, in its words.
+    pub paper_elastic_figure: String,
+}
+
+/// The seed paper's statements on the elastic response per trail: (trail, time the
+/// statement refers to (s), what it says).
+pub const PAPER_ELASTIC_FIGURES: [(&str, Option<f64>, &str); 5] = [
+    ("C", None, "-"),
+    ("D", Some(82.0), "8-10 % amplif., after max load"),
+    ("E", Some(80.0), "about 30 % locally at 80 s"),
+    ("F", None, "-"),
+    ("G", None, "elastic modes about 3 % of peak"),
+];

@@ -7,6 +7,8 @@
 //! `structure.snapshot_interval_s` of the burn) and interpolated linearly in between; the
 //! rate of change of mode shapes is neglected, as in the seed paper.
 
+pub use crate::control::ControlParams;
+
 pub mod aero;
 pub mod at;
 pub mod definition;
@@ -109,37 +111,6 @@ impl Propulsion {
     pub fn thrust(&self, pressure_pa: f64) -> f64 {
         self.vacuum_thrust_n - pressure_pa * self.nozzle_exit_area_m2
     }
-}
-
-/// The autopilot, shaping network and actuator, SI (radians, rad/s).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ControlParams {
-    /// Attitude gain a0 (rad/rad).
-    pub attitude_gain: f64,
-    /// Rate gain a1 (s).
-    pub rate_gain_s: f64,
-    /// Attitude gyro station x_theta (m).
-    pub attitude_sensor_station_m: f64,
-    /// Rate gyro station x_rate (m).
-    pub rate_sensor_station_m: f64,
-    /// Shaping filter natural frequency w_f (rad/s).
-    pub filter_frequency_rad_s: f64,
-    /// Shaping filter damping ratio z_f.
-    pub filter_damping_ratio: f64,
-    /// Actuator real pole p (rad/s).
-    pub actuator_pole_rad_s: f64,
-    /// Actuator natural frequency w_a (rad/s).
-    pub actuator_frequency_rad_s: f64,
-    /// Actuator damping ratio z_a.
-    pub actuator_damping_ratio: f64,
-    /// Gimbal deflection limit (rad).
-    pub max_gimbal_rad: f64,
-    /// Gimbal rate limit (rad/s).
-    pub max_gimbal_rate_rad_s: f64,
-    /// End of the vertical rise (s).
-    pub vertical_until_s: f64,
-    /// Pitch-over kick (rad) and its duration (s), when the program is generated.
-    pub kick: Option<(f64, f64)>,
 }
 
 /// The vehicle, validated and prepared for flight.

@@ -117,6 +117,37 @@ pub fn superpose(
     WindProfile::from_parts(metadata, hs, e, no, s).map_err(|e| GustError::Invalid(e.to_string()))
 }
 
+/// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`](crate::io::limits::MAX_GUST_AMPLITUDE_M_S), a thickness of
+/// at least [`MIN_GUST_THICKNESS_M`](crate::io::limits::MIN_GUST_THICKNESS_M), and the whole gust between the surface and the top of
+/// the profile (a gust does not extend a profile).
+pub fn check_gust(profile: &WindProfile, g: &OneMinusCosineGust) -> crate::Result<()> {
+    use crate::io::limits::{MAX_GUST_AMPLITUDE_M_S, MIN_GUST_THICKNESS_M};
+    let bad = crate::Error::Input;
+    if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
+        return Err(bad(format!(
+            "--amplitude: {} m/s is outside -{MAX_GUST_AMPLITUDE_M_S} to {MAX_GUST_AMPLITUDE_M_S} m/s",
+            g.amplitude_m_s
+        )));
+    }
+    if !(g.thickness_m.is_finite() && g.thickness_m >= MIN_GUST_THICKNESS_M) {
+        return Err(bad(format!(
+            "--thickness: {} m is not a thickness of at least {MIN_GUST_THICKNESS_M} m",
+            g.thickness_m
+        )));
+    }
+    let (lo, hi) = (
+        g.centre_m - 0.5 * g.thickness_m,
+        g.centre_m + 0.5 * g.thickness_m,
+    );
+    if !(lo >= 0.0 && hi <= profile.top_m()) {
+        return Err(bad(format!(
+            "--centre/--thickness: the gust spans {lo:.1} to {hi:.1} m, outside the profile's 0 to {:.1} m",
+            profile.top_m()
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

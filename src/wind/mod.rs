@@ -368,6 +368,18 @@ impl WindProfile {
     }
 }
 
+/// The measured air a flight with `model` through `profile` uses instead of US76: the
+/// profile's with [`crate::environment::sounding_air::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
+pub fn measured(
+    model: crate::environment::sounding_air::AtmosphereModel,
+    profile: Option<&WindProfile>,
+) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
+    match model {
+        crate::environment::sounding_air::AtmosphereModel::Sounding => profile.and_then(|p| p.measured_air()),
+        crate::environment::sounding_air::AtmosphereModel::Standard => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -57,7 +57,7 @@ pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
     let mut atm = atmosphere::state(h_atm.clamp(0.0, atmosphere::TOP_GEOMETRIC_M))
         .unwrap_or_else(|_| atmosphere::state(0.0).expect("sea level is in the table"));
     if let Some(air) =
-        crate::environment::sounding_air::measured(model.options.atmosphere, model.wind)
+        crate::wind::measured(model.options.atmosphere, model.wind)
     {
         atm = air.state(h_atm);
     }

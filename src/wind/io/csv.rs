@@ -35,30 +35,9 @@ use crate::units::{FT, KNOT};
 use crate::wind::{
     components_from_direction, direction_from_components, ProfileMetadata, WindProfile,
 };
-use std::fmt;
 use std::path::Path;
 
-/// An error in a profile file, naming the file and (where there is one) the line.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ProfileError {
-    /// The file, as given by the user.
-    pub path: String,
-    /// The 1-based line number of the problem, if it is on a line.
-    pub line: Option<u64>,
-    /// What is wrong, in words.
-    pub message: String,
-}
-
-impl fmt::Display for ProfileError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(l) => write!(f, "{}:{}: {}", self.path, l, self.message),
-            None => write!(f, "{}: {}", self.path, self.message),
-        }
-    }
-}
-
-impl std::error::Error for ProfileError {}
+pub use crate::error::ProfileError;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Column {
