@@ -40,16 +40,11 @@ fn flights(c: &mut Criterion) {
     let record_options = lvwind::record::RecordOptions::default();
     g.bench_function("trail-c flexible, with recording to a file", |b| {
         b.iter(|| {
-            let t = fly(black_box(&vehicle), Some(&profile), &options).expect("flies");
-            lvwind::record::save_recording(
-                &rrd,
-                &vehicle,
-                Some(&profile),
-                &t,
-                None,
-                &record_options,
-            )
-            .expect("records")
+            let study_options = lvwind::study::StudyOptions::new(options.clone(), false);
+            let s = lvwind::study::study(black_box(&vehicle), Some(&profile), &study_options)
+                .expect("flies");
+            lvwind::record::save_recording(&rrd, &vehicle, Some(&profile), &s, &record_options)
+                .expect("records")
         })
     });
     g.finish();

@@ -239,8 +239,8 @@ fn azimuth_east() -> FlightOptions {
 }
 
 fn amplification(v: &Vehicle, p: &WindProfile) -> (f64, f64) {
-    let (f, _, _) = fly_decomposed(v, Some(p), &azimuth_east()).unwrap();
-    let d = f.decomposition.unwrap();
+    let (_, r) = fly_decomposed(v, Some(p), &azimuth_east()).unwrap();
+    let d = r.decomposition;
     (d.dynamic_amplification, d.static_aeroelastic_factor)
 }
 
@@ -275,8 +275,12 @@ fn a_sinusoid_on_the_first_mode_amplifies_more_than_a_long_one_and_a_smooth_jet(
     assert!((ajet - 1.0).abs() < 0.01, "smooth jet: {ajet}");
 }
 
-fn check_parts_against_the_flights(f: &Trajectory, s: &Trajectory, r: &Trajectory) -> f64 {
-    let d = f.decomposition.as_ref().expect("attached");
+fn check_parts_against_the_flights(
+    f: &Trajectory,
+    s: &Trajectory,
+    r: &Trajectory,
+    d: &lvwind::analysis::decomposition::Decomposition,
+) -> f64 {
     assert!(d.samples + 1 >= f.samples.len().min(s.samples.len()).min(r.samples.len()));
     let mut worst: f64 = 0.0;
     for (j, p) in d.series.iter().enumerate() {
@@ -311,11 +315,12 @@ fn the_decomposition_adds_up_to_the_flexible_moment_at_every_sample() {
     let v = Vehicle::default_booster();
     for name in ["trail-e.csv", "trail-g.csv"] {
         let p = trail(name);
-        let (f, s, r) = fly_decomposed(&v, Some(&p), &FlightOptions::default()).unwrap();
-        let worst = check_parts_against_the_flights(&f, &s, &r);
+        let (f, refs) = fly_decomposed(&v, Some(&p), &FlightOptions::default()).unwrap();
+        let (s, r) = (&refs.static_elastic, &refs.rigid);
+        let worst = check_parts_against_the_flights(&f, s, r, &refs.decomposition);
         eprintln!("{name}: largest relative error of the sum {worst:.2e}");
         assert!(worst < 1e-6, "{name}: the parts miss M_f by {worst:e}");
-        let d = f.decomposition.clone().unwrap();
+        let d = refs.decomposition.clone();
         assert!((d.largest_sum_error() - worst).abs() < 1e-12);
         // the ratios are those of the flights' own peaks
         let peak = |t: &Trajectory| {

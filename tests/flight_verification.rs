@@ -85,8 +85,8 @@ fn factors(v: &Vehicle, p: &WindProfile, slosh: bool) -> (f64, f64) {
     let mut o = FlightOptions::default();
     o.model.slosh = slosh;
     o.time_limit_s = 85.0;
-    let (f, _, _) = lvwind::study::fly_decomposed(v, Some(p), &o).unwrap();
-    let d = f.decomposition.unwrap();
+    let (_, r) = lvwind::study::fly_decomposed(v, Some(p), &o).unwrap();
+    let d = r.decomposition;
     (d.static_aeroelastic_factor, d.dynamic_amplification)
 }
 
@@ -292,7 +292,7 @@ fn trail_e_trajectory_matches_the_seed_paper() {
     use lvwind::units::{FT, PSF};
     let v = booster();
     let f = fly(&v, Some(&trail("trail-e.csv")), &FlightOptions::default()).unwrap();
-    let s = lvwind::analysis::summary::summarize(&f, None);
+    let s = lvwind::analysis::summary::summarize(&f, None, None);
     let within = |got: f64, want: f64, what: &str| {
         assert!(
             (got / want - 1.0).abs() <= 0.10,

@@ -53,7 +53,7 @@ fn table_i_layers_are_listed_and_crossed_when_the_trajectory_says() {
     ];
     for (trail, (lo, hi), shear) in table {
         let (p, f, r) = flights(&v, &format!("trail-{trail}.csv"));
-        let i = inspect(&p, &f, None, Some(&r), &LayerOptions::default());
+        let i = inspect(&p, &f, None, Some(&r), None, &LayerOptions::default());
         assert!(!i.layers.is_empty(), "trail {trail}: no layers");
         // the layers do not overlap
         for w in i.layers.windows(2) {
@@ -445,7 +445,7 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     // burst's amplitude as the peak increment and its frequency as the dominant one
     let v = Vehicle::default_booster();
     let (p, f, _) = flights(&v, "trail-e.csv");
-    let first = inspect(&p, &f, None, None, &LayerOptions::default());
+    let first = inspect(&p, &f, None, None, None, &LayerOptions::default());
     assert_eq!(
         first.reference,
         lvwind::analysis::layers::IncrementReference::None
@@ -464,7 +464,7 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
         s.bending_moment_n_m -= a_m * burst(s.time_s);
         s.modal_m[0] -= a_q * burst(s.time_s);
     }
-    let i = inspect(&p, &f, Some(&st), None, &LayerOptions::default());
+    let i = inspect(&p, &f, Some(&st), None, None, &LayerOptions::default());
     assert_eq!(
         i.reference,
         lvwind::analysis::layers::IncrementReference::StaticElastic

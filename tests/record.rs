@@ -265,14 +265,14 @@ fn save_and_no_record_choose_the_file() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-fn short_flight() -> (Vehicle, lvwind::flight::Trajectory) {
+fn short_flight() -> (Vehicle, lvwind::study::Study) {
     let v = Vehicle::default_booster();
     let o = lvwind::flight::FlightOptions {
         time_limit_s: 2.0,
         sample_rate_hz: 20.0,
         ..Default::default()
     };
-    let t = lvwind::flight::fly(&v, None, &o).unwrap();
+    let t = lvwind::study::study(&v, None, &lvwind::study::StudyOptions::new(o, false)).unwrap();
     (v, t)
 }
 
@@ -282,12 +282,12 @@ fn a_failed_recording_leaves_no_file() {
     let (v, mut t) = short_flight();
     let path = dir.join("flight.rrd");
     // a complete one first
-    record::save_recording(&path, &v, None, &t, None, &RecordOptions::default()).unwrap();
+    record::save_recording(&path, &v, None, &t, &RecordOptions::default()).unwrap();
     assert!(path.exists());
     std::fs::remove_file(&path).unwrap();
     // a failure after the file was opened: nothing under the final name, no temporary
-    t.samples.clear();
-    let e = record::save_recording(&path, &v, None, &t, None, &RecordOptions::default());
+    t.flight.samples.clear();
+    let e = record::save_recording(&path, &v, None, &t, &RecordOptions::default());
     assert!(e.is_err());
     // bad options
     let (_, t) = short_flight();
@@ -295,12 +295,10 @@ fn a_failed_recording_leaves_no_file() {
         deflection_scale: f64::NAN,
         ..RecordOptions::default()
     };
-    assert!(record::save_recording(&path, &v, None, &t, None, &bad).is_err());
+    assert!(record::save_recording(&path, &v, None, &t, &bad).is_err());
     // a directory that does not exist
     let missing = dir.join("no-such-dir").join("flight.rrd");
-    assert!(
-        record::save_recording(&missing, &v, None, &t, None, &RecordOptions::default()).is_err()
-    );
+    assert!(record::save_recording(&missing, &v, None, &t, &RecordOptions::default()).is_err());
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert!(left.is_empty(), "left behind: {left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -512,4 +510,119 @@ fn shear_layer_crossings_are_on_the_timeline() {
         assert_eq!(m, table["bending_moment_n_m"][j].unwrap());
         assert!((q1[&nanos(*t)] - 1e3 * table["modal_q1_m"][j].unwrap()).abs() < 1e-9);
     }
+}
+
+/// The recording is drawn from the study that the summary was made from: a study of trail E
+/// with layer options and trust criteria of its own (thinner layers, a lower shear threshold,
+/// an elastic-slope bound that the flight exceeds) is written as summary.json and as a
+/// recording, and the recording's text log holds exactly summary.json's layer crossings and
+/// warnings, at their times, in time order. The options differ from the defaults in what they
+/// find (checked here), so a recording that re-analysed the flight with the defaults fails.
+#[test]
+fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
+    use lvwind::analysis::layers::LayerOptions;
+    use lvwind::analysis::trust::TrustCriteria;
+    use lvwind::study::{study, StudyOptions};
+    let v = Vehicle::default_booster();
+    let p = lvwind::wind::shipped_profile("trail-e.csv")
+        .unwrap()
+        .unwrap();
+    let layers = LayerOptions {
+        thicknesses_m: vec![150.0, 450.0],
+        per_thickness: 4,
+        relative_threshold: 0.4,
+        min_shear_per_s: 0.004,
+        pad_s: 1.0,
+    };
+    let trust = TrustCriteria {
+        max_elastic_slope_rad: 1e-4,
+        ..TrustCriteria::default()
+    };
+    let mut o = StudyOptions::new(lvwind::flight::FlightOptions::default(), true);
+    o.layers = Some(layers.clone());
+    o.trust = trust;
+    let s = study(&v, Some(&p), &o).unwrap();
+    let mut defaults = o.clone();
+    defaults.layers = Some(LayerOptions::default());
+    defaults.trust = TrustCriteria::default();
+    let d = study(&v, Some(&p), &defaults).unwrap();
+    let count = |s: &lvwind::study::Study| {
+        let l = s.summary.layers.as_ref().unwrap().layers.len();
+        (l, s.summary.warnings.len())
+    };
+    assert_ne!(count(&s).0, count(&d).0, "the layer options change nothing");
+    assert!(
+        count(&s).1 > count(&d).1,
+        "the trust criteria change nothing"
+    );
+
+    let dir = temp_dir("drawn-from-study");
+    lvwind::analysis::summary::write_outputs(&dir, &s.flight, s.rigid(), &s.summary).unwrap();
+    let rrd = dir.join("flight.rrd");
+    record::save_recording(&rrd, &v, Some(&p), &s, &RecordOptions::default()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+
+    // what summary.json says the log must hold: (time, what the text must contain)
+    let mut want: Vec<(i64, Vec<String>)> = Vec::new();
+    for (n, l) in json["layers"]["layers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
+        let Some(t) = l["crossing_time_s"].as_f64() else {
+            continue;
+        };
+        let layer = &l["layer"];
+        let mut needles = vec![format!(
+            "shear layer {} crossed: {:.0}-{:.0} m",
+            n + 1,
+            layer["bottom_m"].as_f64().unwrap(),
+            layer["top_m"].as_f64().unwrap()
+        )];
+        if let Some(m) = l["peak_increment_n_m"].as_f64() {
+            needles.push(format!("peak {m:.4e} N m"));
+        }
+        want.push((nanos(t), needles));
+    }
+    for w in json["warnings"].as_array().unwrap() {
+        let tag = if w["untrusted"].as_bool().unwrap() {
+            "UNTRUSTED"
+        } else {
+            "warning"
+        };
+        let text = format!("{tag}: {}", w["message"].as_str().unwrap());
+        want.push((nanos(w["time_s"].as_f64().unwrap()), vec![text]));
+    }
+    want.sort_by_key(|w| w.0);
+
+    let decoded = decode(&rrd);
+    let text = rerun::TextLog::descriptor_text().component;
+    let mut logged: Vec<(i64, String)> = Vec::new();
+    for c in decoded.temporal(paths::EVENTS) {
+        let times = c
+            .timelines()
+            .get(&rerun::TimelineName::from(TIMELINE))
+            .unwrap()
+            .times_raw()
+            .to_vec();
+        let texts: Vec<String> = c
+            .iter_slices::<String>(text)
+            .map(|v| v.into_iter().map(|s| s.to_string()).collect::<String>())
+            .collect();
+        logged.extend(times.into_iter().zip(texts));
+    }
+    assert_eq!(
+        logged.len(),
+        want.len(),
+        "logged {logged:#?}\nsummary.json {want:#?}"
+    );
+    for ((lt, text), (wt, needles)) in logged.iter().zip(&want) {
+        assert_eq!(lt, wt, "{text}");
+        for needle in needles {
+            assert!(text.contains(needle.as_str()), "{text:?} lacks {needle:?}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

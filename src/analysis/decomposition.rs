@@ -237,17 +237,6 @@ pub fn decompose(
     })
 }
 
-/// Decomposes `flexible` (see [`decompose`]) and stores the result in its
-/// [`Trajectory::decomposition`], where the summary, timeseries.csv and the recording find it.
-pub fn attach(
-    flexible: &mut Trajectory,
-    static_elastic: &Trajectory,
-    rigid: &Trajectory,
-) -> Result<(), String> {
-    flexible.decomposition = Some(decompose(flexible, static_elastic, rigid)?);
-    Ok(())
-}
-
 impl Decomposition {
     /// The local dynamic amplification around time `t` (s): max|M_f| / max|M_s| over the
     /// samples within `half_window_s` of `t` (`None` if no sample is there).

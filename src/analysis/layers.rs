@@ -347,8 +347,8 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
 
 /// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
 /// and the response to each. `static_elastic` is the same flight with the elastic freedoms
-/// in static equilibrium; without it the decomposition `flight` carries (if
-/// [`crate::analysis::decomposition::attach`] gave it one) serves, which holds the static-elastic
+/// in static equilibrium; without it `decomposition` (of `flight`'s load,
+/// [`crate::analysis::decomposition::decompose`]) serves, which holds the static-elastic
 /// moment at every sample; without either the increments are measured against `rigid`, and
 /// without that there are none (see [`IncrementReference`]).
 pub fn inspect(
@@ -356,14 +356,12 @@ pub fn inspect(
     flight: &Trajectory,
     static_elastic: Option<&Trajectory>,
     rigid: Option<&Trajectory>,
+    decomposition: Option<&crate::analysis::decomposition::Decomposition>,
     options: &LayerOptions,
 ) -> LayerInspection {
-    // the static-elastic moment: the reference flight given, or the decomposition the
-    // flight carries (which holds it at every sample)
-    let attached = flight
-        .decomposition
-        .as_ref()
-        .filter(|_| static_elastic.is_none());
+    // the static-elastic moment: the reference flight given, or the decomposition of the
+    // flight's load (which holds it at every sample)
+    let attached = decomposition.filter(|_| static_elastic.is_none());
     let (reference, refr) = match (static_elastic, attached, rigid) {
         (Some(s), _, _) => (IncrementReference::StaticElastic, Some(s)),
         (None, Some(_), _) => (IncrementReference::StaticElastic, None),
@@ -397,8 +395,8 @@ pub fn inspect(
     }
 }
 
-/// What the responses to the layers are measured against: the decomposition the flight
-/// carries (when no static-elastic flight is given), the flight the increments are
+/// What the responses to the layers are measured against: the decomposition of the
+/// flight's load (when no static-elastic flight is given), the flight the increments are
 /// measured from otherwise, the static-elastic flight, and the oscillatory part of the
 /// first mode at every sample (empty without modes).
 struct LayerReferences<'a> {

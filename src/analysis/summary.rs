@@ -6,6 +6,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::analysis::decomposition::Decomposition;
 pub use crate::analysis::peak::Peak;
 
 fn peak_by(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
@@ -65,7 +66,7 @@ pub struct FlightSummary {
     pub derivative_evaluations: usize,
     /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
     /// references were flown ([`crate::analysis::decomposition`]).
-    pub decomposition: Option<crate::analysis::decomposition::Decomposition>,
+    pub decomposition: Option<Decomposition>,
     /// How the profile file was read (format, levels dropped, altitude reference, quality
     /// warnings, the atmosphere flown), when the flight's profile came from a file.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -96,8 +97,13 @@ fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64
 }
 
 /// Summarizes `t`; with `rigid` (the same flight with the elastic and slosh freedoms
-/// frozen) also the dynamic amplification.
-pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
+/// frozen) also the dynamic amplification, and with `decomposition` (of `t`'s load,
+/// [`crate::analysis::decomposition::decompose`]) its parts.
+pub fn summarize(
+    t: &Trajectory,
+    rigid: Option<&Trajectory>,
+    decomposition: Option<&Decomposition>,
+) -> FlightSummary {
     let bm = peak_by(t, |s| s.bending_moment_n_m);
     let diff = t
         .samples
@@ -172,7 +178,7 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
         rigid_peak_bending_moment_n_m: rigid_bm,
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,
-        decomposition: t.decomposition.clone(),
+        decomposition: decomposition.cloned(),
         sounding: None,
         warnings: Vec::new(),
         layers: None,
@@ -182,8 +188,12 @@ pub fn summarize(t: &Trajectory, rigid: Option<&Trajectory>) -> FlightSummary {
 
 /// The time history as CSV text (SI, units in the column names). With `rigid`, the rigid
 /// comparison's bending moment at the station is added as a column (sampled at the same
-/// times; empty where the rigid flight ended earlier).
-pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
+/// times; empty where the rigid flight ended earlier); with `decomposition`, its parts.
+pub fn timeseries_csv(
+    t: &Trajectory,
+    rigid: Option<&Trajectory>,
+    decomposition: Option<&Decomposition>,
+) -> String {
     let mut o = String::new();
     o.push_str("time_s,altitude_m,downrange_m,mach,dynamic_pressure_pa,velocity_m_s,airspeed_m_s,alpha_rad,alpha_wind_rad,alpha_total_rad,theta_rad,theta_command_rad,pitch_rate_rad_s,gimbal_angle_rad,gimbal_command_rad,wind_m_s,thrust_n,mass_kg");
     for i in 0..t.modes {
@@ -196,7 +206,7 @@ pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
     if rigid.is_some() {
         o.push_str(",bending_moment_rigid_n_m");
     }
-    let dec = t.decomposition.as_ref();
+    let dec = decomposition;
     if dec.is_some() {
         o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
     }
@@ -211,7 +221,7 @@ pub fn timeseries_csv(t: &Trajectory, rigid: Option<&Trajectory>) -> String {
         .map(|(b, chunk)| {
             let mut o = String::with_capacity(chunk.len() * 512);
             for (i, s) in chunk.iter().enumerate() {
-                timeseries_row(&mut o, t, rigid, b * BLOCK + i, s);
+                timeseries_row(&mut o, t, rigid, dec, b * BLOCK + i, s);
             }
             o
         })
@@ -227,10 +237,10 @@ fn timeseries_row(
     o: &mut String,
     t: &Trajectory,
     rigid: Option<&Trajectory>,
+    dec: Option<&Decomposition>,
     j: usize,
     s: &crate::flight::Sample,
 ) {
-    let dec = t.decomposition.as_ref();
     let _ = write!(
         o,
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -292,7 +302,8 @@ fn timeseries_row(
     o.push('\n');
 }
 
-/// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing), atomically.
+/// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing), atomically;
+/// the time series carry the decomposition the summary holds.
 pub fn write_outputs(
     dir: &Path,
     t: &Trajectory,
@@ -302,7 +313,7 @@ pub fn write_outputs(
     std::fs::create_dir_all(dir)?;
     write_atomic(
         &dir.join("timeseries.csv"),
-        timeseries_csv(t, rigid).as_bytes(),
+        timeseries_csv(t, rigid, summary.decomposition.as_ref()).as_bytes(),
     )?;
     let json = serde_json::to_string_pretty(summary).expect("serializable");
     write_atomic(&dir.join("summary.json"), json.as_bytes())

@@ -186,15 +186,8 @@ fn recording_paths(a: &RunArgs, set: &OutputSet) -> Result<Option<(PathBuf, Path
 /// Writes the recording of `r` to `path`; returns its size (MB) and the time it took (s).
 fn save(path: &Path, r: &Flown, options: &RecordOptions) -> Result<(f64, f64)> {
     let start = std::time::Instant::now();
-    record::save_recording(
-        path,
-        &r.vehicle,
-        r.profile.as_ref(),
-        &r.study.flight,
-        r.study.rigid(),
-        options,
-    )
-    .map_err(|e| Error::Run(e.to_string()))?;
+    record::save_recording(path, &r.vehicle, r.profile.as_ref(), &r.study, options)
+        .map_err(|e| Error::Run(e.to_string()))?;
     let mb = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
     Ok((mb, start.elapsed().as_secs_f64()))
 }
@@ -248,13 +241,11 @@ pub fn run(a: &RunArgs) -> Result<()> {
             connect: a.recording.connect.clone(),
             viewer_timeout: Some(viewer_timeout),
         };
-        let f = &r.study.flight;
         record::write_recording(
             &dest,
             &r.vehicle,
             r.profile.as_ref(),
-            f,
-            s.rigid(),
+            &r.study,
             &record_options,
         )
         .map_err(|e| Error::Run(e.to_string()))?;

@@ -11,7 +11,6 @@
 //!   e' = p (b - e), then delta'' = w_a^2 (sat(e) - delta) - 2 z_a w_a delta'; the deflection
 //!   limit saturates the command and the hard stop, the rate limit holds delta' at its bound.
 
-
 /// The autopilot, shaping network and actuator, SI (radians, rad/s).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControlParams {

@@ -188,10 +188,6 @@ pub struct Trajectory {
     pub load_stations_m: Vec<f64>,
     /// The load station of [`Sample::bending_moment_n_m`] (m).
     pub load_station_m: f64,
-    /// The decomposition of the load station's moment into rigid, static-aeroelastic,
-    /// dynamic and slosh parts, when the references were flown and attached
-    /// ([`crate::analysis::decomposition::attach`]); `fly` leaves it `None`.
-    pub decomposition: Option<crate::analysis::decomposition::Decomposition>,
 }
 
 /// A flight that could not be completed.
@@ -379,7 +375,6 @@ pub fn fly(
         stats,
         load_stations_m: vehicle.grid.edges.clone(),
         load_station_m: vehicle.load_station_m,
-        decomposition: None,
     })
 }
 

@@ -4,9 +4,9 @@
 
 use super::{paths, RecordError, TIMELINE};
 use crate::analysis::layers::{self, LayerInspection};
-use crate::analysis::trust::{self, FlightWarning};
+use crate::analysis::trust::FlightWarning;
 use crate::flight::Trajectory;
-use crate::vehicle::Vehicle;
+use crate::study::Study;
 use crate::wind::WindProfile;
 use rerun::{
     components::MarkerShape, Color, LineStrips3D, Radius, RecordingStream, Scalars, SeriesPoints,
@@ -47,23 +47,19 @@ pub fn crossing_text(i: usize, r: &layers::LayerResponse, column: &str) -> Strin
     )
 }
 
-/// Logs the shear layers of `profile` met by `flight` (increments against `rigid`) and the
-/// flight's warnings.
+/// Logs the shear layers of `profile` that the study inspected and the study's warnings,
+/// as its summary holds them (the same options, so the recording and summary.json agree).
 pub(super) fn log_layers_and_warnings(
     rec: &RecordingStream,
-    vehicle: &Vehicle,
     profile: Option<&WindProfile>,
-    flight: &Trajectory,
-    rigid: Option<&Trajectory>,
+    study: &Study,
 ) -> Result<(), RecordError> {
-    let inspection =
-        profile.map(|p| layers::inspect(p, flight, None, rigid, &layers::LayerOptions::default()));
-    let warnings = trust::assess(vehicle, flight, &trust::TrustCriteria::default());
-    if let (Some(p), Some(i)) = (profile, &inspection) {
+    let (flight, inspection) = (&study.flight, study.summary.layers.as_ref());
+    if let (Some(p), Some(i)) = (profile, inspection) {
         log_on_profile(rec, p, flight, i)?;
         log_crossing_markers(rec, flight, i)?;
     }
-    log_events(rec, inspection.as_ref(), &warnings)
+    log_events(rec, inspection, &study.summary.warnings)
 }
 
 /// The layers as thick strips over the wind profile line of the world view (the same

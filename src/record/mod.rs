@@ -1,8 +1,9 @@
 //! The Rerun recording of a flight: the bending, the slosh and the wind together, for
 //! inspection in the Rerun viewer.
 //!
-//! Everything here consumes a flown [`Trajectory`] after the fact; nothing is logged from
-//! inside the integrator. [`record_flight`] logs a trajectory into any
+//! Everything here consumes a flown and summarized [`Study`] after the fact; nothing is
+//! logged from inside the integrator, and nothing is analysed again: the shear layers and
+//! warnings recorded are the summary's. [`record_flight`] logs a study into any
 //! [`rerun::RecordingStream`]; [`write_recording`] builds the stream (file, spawned viewer,
 //! running viewer), sends the default layout ([`blueprint`], by [`send_blueprint`]) with it and, for a file, writes
 //! it atomically; [`save_recording`] is the file-only case.
@@ -74,7 +75,7 @@ pub use layout::{blueprint, send_blueprint, send_layout};
 pub use series::CHUNK_ROWS;
 pub use write::{check_viewer_url, save_recording, write_recording, write_stream};
 
-use crate::flight::Trajectory;
+use crate::study::Study;
 use crate::vehicle::structure::StructureError;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -323,19 +324,20 @@ pub struct RecordSummary {
     pub rigid_samples: usize,
 }
 
-/// Logs `flight` (and its rigid comparison) into `rec`: the vehicle in body axes, the
-/// environment, the bending moment along the body and the time series; see the module
-/// documentation for what each entity shows. `profile` is the wind profile flown (None:
-/// calm air). Nothing but static data and columns is sent: the stream's own time is not
-/// touched.
+/// Logs the flight of `study` (with its rigid comparison and decomposition, when flown)
+/// into `rec`: the vehicle in body axes, the environment, the bending moment along the
+/// body, the time series, and the shear layers and warnings of the study's summary; see
+/// the module documentation for what each entity shows. `profile` is the wind profile
+/// flown (None: calm air). Nothing but static data and columns is sent: the stream's own
+/// time is not touched.
 pub fn record_flight(
     rec: &RecordingStream,
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
-    flight: &Trajectory,
-    rigid: Option<&Trajectory>,
+    study: &Study,
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
+    let (flight, rigid) = (&study.flight, study.rigid());
     options.check()?;
     if flight.samples.is_empty() {
         return Err(RecordError::Options("the trajectory has no samples".into()));
@@ -343,9 +345,9 @@ pub fn record_flight(
     let shapes = EdgeShapes::compute(vehicle);
     // the light data first: a viewer that streams the recording shows the plots at once
     scene::log_about(rec, vehicle, flight, rigid, options)?;
-    series::log_time_series(rec, vehicle, flight, rigid)?;
+    series::log_time_series(rec, vehicle, flight, rigid, study.decomposition())?;
     scene::log_world(rec, profile, flight)?;
-    marks::log_layers_and_warnings(rec, vehicle, profile, flight, rigid)?;
+    marks::log_layers_and_warnings(rec, profile, study)?;
     scene::log_moment_along_body(rec, vehicle, flight, rigid)?;
     scene::log_vehicle(rec, vehicle, &shapes, flight, options)?;
     Ok(RecordSummary {

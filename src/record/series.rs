@@ -1,6 +1,7 @@
 //! The time series (`plots/...`) and the chunked sending of per-sample columns.
 
 use super::{paths, RecordError, TIMELINE};
+use crate::analysis::decomposition::Decomposition;
 use crate::flight::{Sample, Trajectory};
 use crate::vehicle::Vehicle;
 use rerun::{Color, RecordingStream, Scalars, SeriesLines, TimeColumn};
@@ -166,11 +167,12 @@ fn time_series<'a>(
     vehicle: &Vehicle,
     flight: &'a Trajectory,
     rigid: Option<&'a Trajectory>,
+    decomposition: Option<&'a Decomposition>,
 ) -> Vec<Series<'a>> {
     let f = &flight.samples;
     let mut v: Vec<Series<'a>> = Series::of_table(&FLIGHT_STATE_SERIES, f).collect();
     v.extend(moment_series(flight, rigid));
-    v.extend(decomposition_series(flight));
+    v.extend(decomposition_series(flight, decomposition));
     v.extend(Series::of_table(&ATTITUDE_SERIES, f));
     v.extend(elastic_series(vehicle, flight));
     v.push(Series::new(
@@ -218,8 +220,11 @@ fn moment_series<'a>(flight: &'a Trajectory, rigid: Option<&'a Trajectory>) -> V
 
 /// The decomposition's series (none without one), one value per common sample: the
 /// static-aeroelastic reference, the dynamic increment and its envelope, the slosh part.
-fn decomposition_series(flight: &Trajectory) -> Vec<Series<'_>> {
-    let Some(d) = &flight.decomposition else {
+fn decomposition_series<'a>(
+    flight: &'a Trajectory,
+    decomposition: Option<&'a Decomposition>,
+) -> Vec<Series<'a>> {
+    let Some(d) = decomposition else {
         return Vec::new();
     };
     let f = &flight.samples;
@@ -298,14 +303,16 @@ fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'
     v
 }
 
-/// Logs every time series of `flight` (and the rigid comparison's bending moment).
+/// Logs every time series of `flight` (and the rigid comparison's bending moment, and the
+/// decomposition's series).
 pub(super) fn log_time_series(
     rec: &RecordingStream,
     vehicle: &Vehicle,
     flight: &Trajectory,
     rigid: Option<&Trajectory>,
+    decomposition: Option<&Decomposition>,
 ) -> Result<(), RecordError> {
-    for s in time_series(vehicle, flight, rigid) {
+    for s in time_series(vehicle, flight, rigid, decomposition) {
         send_series(rec, &s)?;
     }
     Ok(())

@@ -4,8 +4,8 @@ use super::{
     record_flight, send_blueprint, Destinations, RecordError, RecordOptions, RecordSummary,
     APPLICATION_ID,
 };
-use crate::flight::Trajectory;
 use crate::io::atomic::write_atomic_with;
+use crate::study::Study;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rerun::sink::{FileSink, GrpcSink, LogSink};
@@ -14,7 +14,7 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
-/// Records `flight` to `dest`: builds one [`rerun::RecordingStream`] with the default
+/// Records the flight of `study` to `dest`: builds one [`rerun::RecordingStream`] with the default
 /// [`blueprint`](super::blueprint), logs with [`record_flight`], flushes and closes it.
 ///
 /// A file is written to a temporary sibling and renamed to its final name only when the
@@ -26,34 +26,26 @@ pub fn write_recording(
     dest: &Destinations,
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
-    flight: &Trajectory,
-    rigid: Option<&Trajectory>,
+    study: &Study,
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
     options.check()?;
+    let flight = &study.flight;
     let name = format!(
         "{} through {}",
         flight.vehicle,
         flight.profile.as_deref().unwrap_or("calm air")
     );
     // owned copies: a viewer is fed from a thread of its own
-    let (vehicle, profile, flight, rigid, options) = (
+    let (vehicle, profile, study, options) = (
         vehicle.clone(),
         profile.cloned(),
-        flight.clone(),
-        rigid.cloned(),
+        study.clone(),
         options.clone(),
     );
     write_stream(dest, &name, move |rec| {
-        send_blueprint(rec, &vehicle, &flight, &options)?;
-        record_flight(
-            rec,
-            &vehicle,
-            profile.as_ref(),
-            &flight,
-            rigid.as_ref(),
-            &options,
-        )
+        send_blueprint(rec, &vehicle, &study.flight, &options)?;
+        record_flight(rec, &vehicle, profile.as_ref(), &study, &options)
     })
 }
 
@@ -187,20 +179,20 @@ fn stream_to_viewers<T: Send + 'static>(
     }
 }
 
-/// Records `flight` to the file `path` only, atomically; see [`write_recording`].
+/// Records the flight of `study` to the file `path` only, atomically; see
+/// [`write_recording`].
 pub fn save_recording(
     path: &Path,
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
-    flight: &Trajectory,
-    rigid: Option<&Trajectory>,
+    study: &Study,
     options: &RecordOptions,
 ) -> Result<RecordSummary, RecordError> {
     let dest = Destinations {
         save: Some(path.to_path_buf()),
         ..Destinations::default()
     };
-    write_recording(&dest, vehicle, profile, flight, rigid, options)
+    write_recording(&dest, vehicle, profile, study, options)
 }
 
 fn grpc_sink(url: &str) -> Result<GrpcSink, RecordError> {

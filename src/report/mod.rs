@@ -12,8 +12,8 @@ use crate::wind::{ProfileMetadata, WindProfile};
 use serde::Serialize;
 use std::fmt::Write as _;
 
-pub use crate::units::grouped;
 use crate::study::table::TableRow;
+pub use crate::units::grouped;
 
 /// The analysis of one wind profile.
 #[derive(Debug, Clone, Serialize)]

@@ -30,7 +30,6 @@ pub struct Lesson {
     pub focus_s: Option<(f64, f64)>,
 }
 
-
 /// Where a case's wind comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CaseWind {
@@ -335,7 +334,7 @@ pub fn fly_cases(cases: Vec<Case>) -> Result<Vec<CaseResult>> {
                     FlightError::Options(m) => Error::Input(format!("case {}: {m}", case.label)),
                     e => Error::Run(format!("case {}: {e}", case.label)),
                 })?;
-            let summary = summarize(&trajectory, None);
+            let summary = summarize(&trajectory, None, None);
             Ok(CaseResult {
                 case,
                 trajectory,

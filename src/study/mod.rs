@@ -3,8 +3,8 @@
 //!
 //! A study flies the flight asked for and, with its references, the rigid comparison (the
 //! elastic and slosh freedoms frozen) and the static-aeroelastic reference (the elastic
-//! freedoms held in static equilibrium), and attaches the decomposition of the load
-//! ([`crate::analysis::decomposition`]) to the flight. It then summarizes the flight
+//! freedoms held in static equilibrium), and decomposes the load
+//! ([`crate::analysis::decomposition`]). It then summarizes the flight
 //! ([`crate::analysis::summary::summarize`]), names what the model cannot trust in it
 //! ([`crate::analysis::trust::assess`]) and, when asked, inspects the shear layers of the profile and
 //! the response to each ([`crate::analysis::layers::inspect`]) and judges the attitude loop along the
@@ -20,6 +20,7 @@ pub mod table;
 
 pub use table::table_rows;
 
+use crate::analysis::decomposition::Decomposition;
 use crate::analysis::layers::LayerOptions;
 use crate::analysis::summary::FlightSummary;
 use crate::analysis::trust::TrustCriteria;
@@ -70,8 +71,8 @@ impl From<StudyError> for FlightError {
 pub struct StudyOptions {
     /// Options of the flight asked for.
     pub flight: FlightOptions,
-    /// Also fly the rigid comparison and the static-aeroelastic reference, and attach the
-    /// decomposition of the load to the flight.
+    /// Also fly the rigid comparison and the static-aeroelastic reference, and decompose
+    /// the load.
     pub references: bool,
     /// The bounds of the trust warnings.
     pub trust: TrustCriteria,
@@ -99,19 +100,22 @@ impl StudyOptions {
     }
 }
 
-/// The reference flights of a flight.
+/// The reference flights of a flight, and the decomposition of its load they give.
 #[derive(Debug, Clone)]
 pub struct References {
     /// The rigid comparison.
     pub rigid: Trajectory,
     /// The static-aeroelastic reference.
     pub static_elastic: Trajectory,
+    /// The flight's load decomposed into rigid, static-aeroelastic and dynamic parts
+    /// ([`crate::analysis::decomposition::decompose`]).
+    pub decomposition: Decomposition,
 }
 
 /// A flown and summarized study.
 #[derive(Debug, Clone)]
 pub struct Study {
-    /// The flight asked for, with its decomposition when the references were flown.
+    /// The flight asked for.
     pub flight: Trajectory,
     /// Its reference flights, when asked for.
     pub references: Option<References>,
@@ -129,6 +133,11 @@ impl Study {
     /// The static-aeroelastic reference, when flown.
     pub fn static_elastic(&self) -> Option<&Trajectory> {
         self.references.as_ref().map(|r| &r.static_elastic)
+    }
+
+    /// The decomposition of the flight's load, when the references were flown.
+    pub fn decomposition(&self) -> Option<&Decomposition> {
+        self.references.as_ref().map(|r| &r.decomposition)
     }
 }
 
@@ -150,8 +159,8 @@ pub fn rigid_options(o: &FlightOptions) -> FlightOptions {
 }
 
 /// Flies `vehicle` through `profile` (None: calm air) with `options` and, when
-/// `references`, its rigid comparison and its static-aeroelastic reference, attaching the
-/// decomposition of the load to the flight. The three flights are independent and fly in
+/// `references`, its rigid comparison and its static-aeroelastic reference, with the
+/// decomposition of the load. The three flights are independent and fly in
 /// parallel (rayon); a failure is reported as the sequence flight, rigid, reference would
 /// meet it.
 pub fn fly_with_references(
@@ -171,15 +180,17 @@ pub fn fly_with_references(
         },
         || fly_reference(static_elastic_options(options), Role::StaticElastic),
     );
-    let mut flight = flight?;
+    let flight = flight?;
     let references = match (rigid, static_elastic) {
         (Some(rigid), Some(static_elastic)) => {
             let (rigid, static_elastic) = (rigid?, static_elastic?);
-            crate::analysis::decomposition::attach(&mut flight, &static_elastic, &rigid)
-                .map_err(StudyError::Decomposition)?;
+            let decomposition =
+                crate::analysis::decomposition::decompose(&flight, &static_elastic, &rigid)
+                    .map_err(StudyError::Decomposition)?;
             Some(References {
                 rigid,
                 static_elastic,
+                decomposition,
             })
         }
         _ => None,
@@ -224,7 +235,8 @@ pub fn study(
     );
     let (flight, references) = flown?;
     let rigid = references.as_ref().map(|r| &r.rigid);
-    let mut summary = crate::analysis::summary::summarize(&flight, rigid);
+    let decomposition = references.as_ref().map(|r| &r.decomposition);
+    let mut summary = crate::analysis::summary::summarize(&flight, rigid, decomposition);
     summary.warnings = crate::analysis::trust::assess(vehicle, &flight, &o.trust);
     summary.layers = match (profile, &o.layers) {
         (Some(p), Some(layers)) => Some(crate::analysis::layers::inspect(
@@ -232,6 +244,7 @@ pub fn study(
             &flight,
             references.as_ref().map(|r| &r.static_elastic),
             rigid,
+            decomposition,
             layers,
         )),
         _ => None,
@@ -244,15 +257,14 @@ pub fn study(
     })
 }
 
-/// Flies `vehicle` through `profile` with `options` (flexible), its rigid comparison and
-/// its static-aeroelastic reference ([`fly_with_references`]), and returns (flexible with
-/// its decomposition attached, static-elastic, rigid).
+/// Flies `vehicle` through `profile` with `options` (flexible) with its rigid comparison
+/// and its static-aeroelastic reference ([`fly_with_references`]): the flight and its
+/// references, the decomposition of its load among them.
 pub fn fly_decomposed(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
     options: &FlightOptions,
-) -> Result<(Trajectory, Trajectory, Trajectory), FlightError> {
+) -> Result<(Trajectory, References), FlightError> {
     let (f, r) = fly_with_references(vehicle, profile, options, true)?;
-    let r = r.expect("references were asked for");
-    Ok((f, r.static_elastic, r.rigid))
+    Ok((f, r.expect("references were asked for")))
 }

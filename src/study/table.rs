@@ -4,11 +4,11 @@
 use super::{study, Role, StudyError, StudyOptions};
 use crate::analysis::summary::Peak;
 use crate::flight::{FlightOptions, Sample};
-use serde::Serialize;
 use crate::units::{FT, FT_LBF};
 use crate::vehicle::Vehicle;
 use crate::wind;
 use crate::{Error, Result};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// The peak of the bending moment at the load station of one sign (`sign` 1 or -1): the
@@ -55,9 +55,8 @@ pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>
         let o = StudyOptions::new(FlightOptions::default(), true);
         let st = study(vehicle, Some(&p), &o).map_err(|e| trail_error(letter, e))?;
         let (flex, s) = (&st.flight, &st.summary);
-        let d = flex
-            .decomposition
-            .as_ref()
+        let d = st
+            .decomposition()
             .ok_or_else(|| Error::Run(format!("trail {letter}: no decomposition")))?;
         let paper = PAPER_ELASTIC_FIGURES
             .iter()

@@ -375,7 +375,9 @@ pub fn measured(
     profile: Option<&WindProfile>,
 ) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
     match model {
-        crate::environment::sounding_air::AtmosphereModel::Sounding => profile.and_then(|p| p.measured_air()),
+        crate::environment::sounding_air::AtmosphereModel::Sounding => {
+            profile.and_then(|p| p.measured_air())
+        }
         crate::environment::sounding_air::AtmosphereModel::Standard => None,
     }
 }

@@ -56,9 +56,7 @@ pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
     let h_atm = if h.is_nan() { 0.0 } else { h };
     let mut atm = atmosphere::state(h_atm.clamp(0.0, atmosphere::TOP_GEOMETRIC_M))
         .unwrap_or_else(|_| atmosphere::state(0.0).expect("sea level is in the table"));
-    if let Some(air) =
-        crate::wind::measured(model.options.atmosphere, model.wind)
-    {
+    if let Some(air) = crate::wind::measured(model.options.atmosphere, model.wind) {
         atm = air.state(h_atm);
     }
     if model.options.vacuum {
