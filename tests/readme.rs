@@ -1,37 +1,116 @@
 //! The documentation's quoted command output, checked: in the README and in every page of
-//! the guide (docs/guide/), each block marked `<!-- checked: lvwind ARGS -->` is followed by
-//! a fenced block that must be what `lvwind ARGS --out TMP` prints (run in the checkout),
-//! line for line, less the closing "wrote ..." line, which names the temporary directory.
-//! A block whose last line is `...` quotes the first lines of the output only. A change of
-//! a printed figure fails here until the documentation follows it.
+//! the guide (docs/guide/), each fenced block that follows a marker line must be what the
+//! marker's command prints on stdout, run in the checkout, with exit code 0:
+//!
+//! - `<!-- checked: lvwind ARGS -->`: the command is `lvwind ARGS --out TMP`, TMP a fresh
+//!   path in a temporary directory, for every command that takes `--out` (for `run`,
+//!   `batch`, `synth`, `compare`, `demo` and `stability` an output directory, for `convert`
+//!   and `gust` an output file). ARGS must not give `--out` itself: what a page quotes must
+//!   not depend on where the files go.
+//! - `<!-- checked (no --out): lvwind ARGS -->`: the command is `lvwind ARGS`, for the
+//!   commands that write no file and so take no `--out` (`table`, `vehicle`, `profile`,
+//!   `atmosphere`: see each one's `--help`).
+//!
+//! A line that begins with `<!-- checked` in any other form fails the test, so that a
+//! misspelt marker does not go unchecked. ARGS are split at whitespace, with no shell
+//! quoting. The comparison is line for line, with three allowances:
+//!
+//! - trailing whitespace is ignored on both sides (it is invisible in the page, and editors
+//!   strip it; some lines of `lvwind demo` end in a space);
+//! - lines that begin with `wrote ` (the files written, which name TMP) are left out of
+//!   both the printed and the quoted lines: a block may show one, as an illustration, and
+//!   it is not compared;
+//! - a quoted line `...` stands for any number of printed lines (none included), so a block
+//!   may quote only what the page discusses: a block ending in `...` quotes the first lines
+//!   of the output, `...` between two lines skips the lines between them.
+//!
+//! Nothing else is filtered: a quoted block must not hold what changes from run to run or
+//! from machine to machine (times, thread counts, absolute paths); the quoted commands
+//! print none of these but on their `wrote ` lines. A change of a printed figure fails
+//! here until the documentation follows it.
 
 mod common;
 
 use std::path::{Path, PathBuf};
 
-/// (the command's arguments, the quoted lines) of every checked block of `text`.
-fn checked_blocks(text: &str) -> Vec<(Vec<String>, Vec<String>)> {
-    let mut out = Vec::new();
+/// One checked block of a document.
+struct Checked {
+    /// The command's arguments, without `lvwind`.
+    args: Vec<String>,
+    /// Whether `--out TMP` is appended to them.
+    out: bool,
+    /// The quoted lines, less the `wrote ` lines and trailing whitespace.
+    block: Vec<String>,
+}
+
+/// The checked blocks of `text`.
+fn checked_blocks(text: &str) -> Vec<Checked> {
+    let mut found = Vec::new();
     let mut lines = text.lines();
     while let Some(l) = lines.next() {
-        let Some(rest) = l.trim().strip_prefix("<!-- checked: lvwind ") else {
+        let marker = l.trim();
+        if !marker.starts_with("<!-- checked") {
             continue;
+        }
+        let (rest, out) = if let Some(r) = marker.strip_prefix("<!-- checked: lvwind ") {
+            (r, true)
+        } else if let Some(r) = marker.strip_prefix("<!-- checked (no --out): lvwind ") {
+            (r, false)
+        } else {
+            panic!("not a checked marker: {l:?} (see tests/readme.rs)");
         };
         let args: Vec<String> = rest
             .trim_end_matches("-->")
             .split_whitespace()
             .map(String::from)
             .collect();
+        assert!(
+            !args.iter().any(|a| a == "--out" || a == "-o"),
+            "{l:?}: the marker must not give --out (the test appends it)"
+        );
         let open = lines.next().unwrap_or_default();
         assert!(open.starts_with("```"), "a fenced block must follow {l:?}");
         let block: Vec<String> = lines
             .by_ref()
             .take_while(|x| !x.starts_with("```"))
-            .map(String::from)
+            .filter(|x| !x.starts_with("wrote "))
+            .map(|x| String::from(x.trim_end()))
             .collect();
-        out.push((args, block));
+        found.push(Checked { args, out, block });
     }
-    out
+    found
+}
+
+/// Whether `quoted` shows `printed`: line for line, a `...` line standing for any number of
+/// printed lines.
+fn shows(quoted: &[String], printed: &[&str]) -> bool {
+    // the parts between the "..." lines
+    let parts: Vec<&[String]> = quoted.split(|l| l.trim() == "...").collect();
+    let (first, rest) = parts.split_first().expect("split yields one part at least");
+    let Some((last, middle)) = rest.split_last() else {
+        return same(first, printed); // no "...": the whole output
+    };
+    // the first part begins the output, each middle part comes at its earliest place after
+    // the one before it, the last part ends the output (empty when the block ends in "...")
+    if !printed.get(..first.len()).is_some_and(|p| same(first, p)) {
+        return false;
+    }
+    let mut at = first.len();
+    for part in middle.iter().filter(|p| !p.is_empty()) {
+        let Some(i) = printed[at..]
+            .windows(part.len())
+            .position(|w| same(part, w))
+        else {
+            return false;
+        };
+        at += i + part.len();
+    }
+    printed.len() >= at + last.len() && same(last, &printed[printed.len() - last.len()..])
+}
+
+/// Whether the quoted lines `q` are the printed lines `p`.
+fn same(q: &[String], p: &[&str]) -> bool {
+    q.len() == p.len() && q.iter().zip(p).all(|(a, b)| a == b)
 }
 
 /// The README and the guide's pages.
@@ -54,36 +133,56 @@ fn the_documentations_quoted_outputs_are_what_the_commands_print() {
     let mut checked = 0;
     for doc in documents() {
         let text = std::fs::read_to_string(&doc).unwrap();
-        for (args, block) in checked_blocks(&text) {
-            let out = dir.path().join("out");
-            let mut a = args.clone();
-            a.extend(["--out".to_string(), out.to_string_lossy().into_owned()]);
-            let printed = common::ok(common::lvwind(&a), &format!("lvwind {}", args.join(" ")));
+        for Checked {
+            mut args,
+            out,
+            block,
+        } in checked_blocks(&text)
+        {
+            let command = format!("lvwind {}", args.join(" "));
+            if out {
+                // a fresh path for every block: no block sees another's files
+                let path = dir.path().join(format!("out-{checked}"));
+                args.extend(["--out".to_string(), path.to_string_lossy().into_owned()]);
+            }
+            let printed = common::ok(common::lvwind(&args), &command);
             let printed: Vec<&str> = printed
                 .lines()
                 .filter(|l| !l.starts_with("wrote "))
+                .map(str::trim_end)
                 .collect();
-            // a block ending in "..." quotes the first lines only
-            let (quoted, prefix) = match block.split_last() {
-                Some((last, first)) if last.trim() == "..." => (first.to_vec(), true),
-                _ => (block.clone(), false),
-            };
-            let shown: Vec<&str> = if prefix {
-                printed.iter().take(quoted.len()).copied().collect()
-            } else {
-                printed.clone()
-            };
-            assert_eq!(
-                shown,
-                quoted,
-                "{}: the block of `lvwind {}` is stale: the command now prints\n{}",
+            assert!(
+                shows(&block, &printed),
+                "{}: the block of `{command}` is stale: the command now prints\n{}",
                 doc.display(),
-                args.join(" "),
                 printed.join("\n")
             );
             checked += 1;
         }
     }
-    // the README's worked example and the stability guide's table at least
-    assert!(checked >= 2, "only {checked} checked blocks");
+    // the README's worked example and the guide's 19 blocks, when this was written
+    assert!(checked >= 20, "only {checked} checked blocks");
+}
+
+/// Whether the quoted lines `q` show the printed lines a, b, c, d.
+fn shows_abcd(q: &[&str]) -> bool {
+    let q: Vec<String> = q.iter().map(|&x| String::from(x)).collect();
+    shows(&q, &["a", "b", "c", "d"])
+}
+
+#[test]
+fn a_quoted_ellipsis_stands_for_any_number_of_lines() {
+    assert!(shows_abcd(&["a", "b", "c", "d"]));
+    assert!(!shows_abcd(&["a", "b", "c"]));
+    assert!(shows_abcd(&["a", "b", "..."]));
+    assert!(shows_abcd(&["a", "...", "c", "..."]));
+    assert!(shows_abcd(&["a", "...", "d"]));
+    assert!(shows_abcd(&["...", "d"]));
+    assert!(shows_abcd(&["a", "...", "...", "d"]));
+    assert!(shows_abcd(&["a", "...", "b", "c", "d"])); // "..." may stand for no line
+    assert!(!shows_abcd(&["a", "...", "c"])); // the last part ends the output
+    assert!(!shows_abcd(&["b", "..."])); // the first part begins it
+    assert!(!shows_abcd(&["a", "...", "c", "b", "..."])); // the parts in order
+    assert!(!shows_abcd(&["a", "...", "b", "c", "d", "e"]));
+    assert!(!shows_abcd(&["a", "b", "c", "d", "e", "..."]));
 }
