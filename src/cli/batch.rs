@@ -280,7 +280,7 @@ fn merge(m: MergeArgs) -> Result<()> {
         .map(|p| output::read_batch(p))
         .collect::<Result<Vec<_>>>()?;
     let n = parts.len();
-    let (header, rows) = lvwind::study::ensemble::provenance::merge_checked(parts)?;
+    let (header, rows) = lvwind::study::ensemble::merge::merge_checked(parts)?;
     let o = outputs(m.out.clone(), m.stats, m.bins, m.units);
     let out_set = OutputSet::begin(&m.out, &BATCH_OUTPUTS)?;
     let text = write_staged(&out_set, &o, &header, &rows, None)?;

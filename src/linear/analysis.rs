@@ -5,12 +5,14 @@
 //! the JSON and the matrices as CSV.
 
 use super::margins;
+pub use super::margins::times_every;
 pub use super::margins::Shortfall;
 use super::modes::{self, Mode};
 use super::response::{self, Bode, MarginCriteria, Margins, ModeStabilization};
 use super::{
-    linearize, reference_states_within, LinearizeOptions, Loop, StateSpace, INPUT_WIND,
-    OUTPUT_LOAD_MOMENT, OUTPUT_MOMENT_ALONG_BODY,
+    linearize_open, reference_states_within, Loop, StateSpace, DEFAULT_RELATIVE_STEP,
+    HIGHEST_FREQUENCY_HZ, INPUT_WIND, LOWEST_FREQUENCY_HZ, OUTPUT_LOAD_MOMENT,
+    OUTPUT_MOMENT_ALONG_BODY,
 };
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
@@ -42,10 +44,10 @@ pub struct AnalysisOptions {
 impl Default for AnalysisOptions {
     fn default() -> Self {
         AnalysisOptions {
-            relative_step: 1e-5,
+            relative_step: DEFAULT_RELATIVE_STEP,
             second_relative_step: 1e-4,
-            lowest_frequency_hz: 0.002,
-            highest_frequency_hz: 50.0,
+            lowest_frequency_hz: LOWEST_FREQUENCY_HZ,
+            highest_frequency_hz: HIGHEST_FREQUENCY_HZ,
             bode_points: 400,
             criteria: MarginCriteria::default(),
         }
@@ -226,20 +228,6 @@ pub fn eigenvalue_difference(a: &[Mode], b: &[Mode]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The linear model of `m` at the state `x` and time `t`, the loop open at the actuator,
-/// by central differences of relative step `eps`.
-pub(crate) fn linearize_open(m: &Model, x: &[f64], t: f64, eps: f64) -> StateSpace {
-    linearize(
-        m,
-        x,
-        t,
-        &LinearizeOptions {
-            relative_step: eps,
-            loop_: Loop::OpenAtActuator,
-        },
-    )
-}
-
 /// The check of the derivatives: the open loop `open` (at the options' relative step,
 /// closed-loop modes `cl_modes`) against a second linearization at the second step.
 fn derivative_check(
@@ -409,14 +397,6 @@ pub enum Times {
     At(Vec<f64>),
     /// Every so many seconds from lift-off to the end of the flight.
     Every(f64),
-}
-
-/// Lift-off and every `every_s` seconds to the end of the flight of `vehicle` flown with
-/// `flight` (burnout or the time limit, whichever comes first).
-pub fn times_every(vehicle: &Vehicle, flight: &FlightOptions, every_s: f64) -> Vec<f64> {
-    let end = flight.time_limit_s.min(vehicle.burn_time_s);
-    let n = (end / every_s + 1e-9).floor() as usize;
-    (0..=n).map(|i| i as f64 * every_s).collect()
 }
 
 /// Flies `vehicle` through `profile` with `flight` and analyses it at `times`.

@@ -3,10 +3,12 @@
 //! stabilization ([`MarginCriteria`]), and the closed loop's stability; what falls short,
 //! as [`Shortfall`]s, and grouped over the analysed times as [`ShortfallGroup`]s.
 
-use super::analysis::linearize_open;
 use super::modes::{self, Mode};
 use super::response::{self, Crossing, MarginCriteria, Margins, ModeStabilization, Stabilization};
-use super::{map_state, reference_states_within, StateSpace};
+use super::{
+    linearize_open, map_state, reference_states_within, StateSpace, DEFAULT_RELATIVE_STEP,
+    HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
+};
 use crate::flight::{FlightError, FlightOptions, Model};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -277,7 +279,7 @@ pub fn check_flight(
     every_s: f64,
     criteria: &MarginCriteria,
 ) -> Result<ControlMargins, FlightError> {
-    let times = super::analysis::times_every(vehicle, options, every_s);
+    let times = times_every(vehicle, options, every_s);
     check_flight_at(vehicle, profile, options, &times, criteria)
 }
 
@@ -291,7 +293,6 @@ pub fn check_flight_at(
 ) -> Result<ControlMargins, FlightError> {
     let states = reference_states_within(vehicle, profile, options, times, false)?;
     let model = Model::new(vehicle, profile, options.model);
-    let d = super::analysis::AnalysisOptions::default();
     let judged: Vec<Loops> = states
         .par_iter()
         .map(|(t, x)| {
@@ -299,8 +300,8 @@ pub fn check_flight_at(
                 &model,
                 x,
                 *t,
-                d.relative_step,
-                (d.lowest_frequency_hz, d.highest_frequency_hz),
+                DEFAULT_RELATIVE_STEP,
+                (LOWEST_FREQUENCY_HZ, HIGHEST_FREQUENCY_HZ),
                 criteria,
             )
         })
@@ -311,4 +312,12 @@ pub fn check_flight_at(
         times_s: judged.iter().map(|l| l.time_s).collect(),
         shortfalls: group_shortfalls(judged.iter().map(|l| l.shortfalls.as_slice())),
     })
+}
+
+/// Lift-off and every `every_s` seconds to the end of the flight of `vehicle` flown with
+/// `flight` (burnout or the time limit, whichever comes first).
+pub fn times_every(vehicle: &Vehicle, flight: &FlightOptions, every_s: f64) -> Vec<f64> {
+    let end = flight.time_limit_s.min(vehicle.burn_time_s);
+    let n = (end / every_s + 1e-9).floor() as usize;
+    (0..=n).map(|i| i as f64 * every_s).collect()
 }

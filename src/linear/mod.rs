@@ -520,3 +520,24 @@ pub fn reference_states_within(
     }
     Ok(out)
 }
+
+/// The linear model of `m` at the state `x` and time `t`, the loop open at the actuator,
+/// by central differences of relative step `eps`.
+pub fn linearize_open(m: &Model, x: &[f64], t: f64, eps: f64) -> StateSpace {
+    linearize(
+        m,
+        x,
+        t,
+        &LinearizeOptions {
+            relative_step: eps,
+            loop_: Loop::OpenAtActuator,
+        },
+    )
+}
+
+/// The default relative step of the linearization (epsilon of [`LinearizeOptions`]).
+pub const DEFAULT_RELATIVE_STEP: f64 = 1e-5;
+/// The lowest frequency of the responses and of the margin search (Hz).
+pub const LOWEST_FREQUENCY_HZ: f64 = 0.002;
+/// The highest frequency of the responses and of the margin search (Hz).
+pub const HIGHEST_FREQUENCY_HZ: f64 = 50.0;

@@ -18,6 +18,7 @@
 //! the shortest decimal that reads back as the same `f64`, so a merge of shards reads back
 //! exactly the values a single run holds and writes the same bytes.
 
+pub mod merge;
 pub mod provenance;
 
 pub mod output;

@@ -147,19 +147,6 @@ fn parse_column(name: &str) -> Result<(Column, f64), String> {
     })
 }
 
-/// Loads a profile file from `path` in any format lvwind reads (lvwind CSV, University of
-/// Wyoming TEXT:LIST, ARM sondewnpn netCDF-3), detected from its content, with the pad
-/// elevation from the file: [`super::load_sounding`] with default options.
-///
-/// Every problem is a [`ProfileError`] naming the file and the line: unreadable file,
-/// missing or unknown columns or units, malformed numbers, non-finite values, negative
-/// speeds or altitudes, directions outside [0, 360], altitudes not strictly increasing,
-/// fewer than two rows.
-pub fn load_profile(path: &Path) -> Result<WindProfile, ProfileError> {
-    super::load_sounding(path, &super::LoadOptions::default()).map(|s| s.profile)
-}
-
-/// An error of the file `path` at `line`.
 fn error_at(path: &str, line: Option<u64>, message: String) -> ProfileError {
     ProfileError {
         path: path.to_string(),

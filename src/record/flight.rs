@@ -1,0 +1,39 @@
+//! A study's flight logged into a recording stream.
+
+use super::{marks, scene, series, EdgeShapes, RecordError, RecordOptions, RecordSummary};
+use crate::study::Study;
+use crate::vehicle::Vehicle;
+use crate::wind::WindProfile;
+use rerun::RecordingStream;
+
+/// Logs the flight of `study` (with its rigid comparison and decomposition, when flown)
+/// into `rec`: the vehicle in body axes, the environment, the bending moment along the
+/// body, the time series, and the shear layers and warnings of the study's summary; see
+/// the module documentation for what each entity shows. `profile` is the wind profile
+/// flown (None: calm air). Nothing but static data and columns is sent: the stream's own
+/// time is not touched.
+pub fn record_flight(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    study: &Study,
+    options: &RecordOptions,
+) -> Result<RecordSummary, RecordError> {
+    let (flight, rigid) = (&study.flight, study.rigid());
+    options.check()?;
+    if flight.samples.is_empty() {
+        return Err(RecordError::Options("the trajectory has no samples".into()));
+    }
+    let shapes = EdgeShapes::compute(vehicle);
+    // the light data first: a viewer that streams the recording shows the plots at once
+    scene::log_about(rec, vehicle, flight, rigid, options)?;
+    series::log_time_series(rec, vehicle, flight, rigid, study.decomposition())?;
+    scene::log_world(rec, profile, flight)?;
+    marks::log_layers_and_warnings(rec, profile, study)?;
+    scene::log_moment_along_body(rec, vehicle, flight, rigid)?;
+    scene::log_vehicle(rec, vehicle, &shapes, flight, options)?;
+    Ok(RecordSummary {
+        samples: flight.samples.len(),
+        rigid_samples: rigid.map_or(0, |r| r.samples.len()),
+    })
+}

@@ -1,0 +1,128 @@
+//! Every entity path of the recording, in one place.
+
+/// Root of the vehicle in body axes (origin at the gimbal, x to the nose).
+pub const VEHICLE: &str = "vehicle";
+/// The deformed centreline, one segment per beam element, coloured by bending moment.
+pub const CENTRELINE: &str = "vehicle/centreline";
+/// The outline (cylinder and cone), bent with the centreline.
+pub const OUTLINE: &str = "vehicle/outline";
+/// The undeformed outline (static, faint).
+pub const OUTLINE_UNDEFORMED: &str = "vehicle/outline_undeformed";
+/// The slosh masses at their displaced positions.
+pub const SLOSH: &str = "vehicle/slosh";
+/// The thrust of the gimbaled engine.
+pub const THRUST: &str = "vehicle/thrust";
+/// The velocity relative to the air.
+pub const AIR_VELOCITY: &str = "vehicle/air_velocity";
+/// The wind at the vehicle.
+pub const WIND: &str = "vehicle/wind";
+/// Marked stations: load station, gyros (static).
+pub const STATIONS: &str = "vehicle/stations";
+
+/// Root of the world frame (X downrange, Z up).
+pub const WORLD: &str = "world";
+/// The trajectory (static).
+pub const TRAJECTORY: &str = "world/trajectory";
+/// The vehicle's position.
+pub const WORLD_VEHICLE: &str = "world/vehicle";
+/// The in-plane wind profile against altitude, as a line (static).
+pub const WIND_PROFILE: &str = "world/wind_profile";
+/// The in-plane wind profile as arrows (static).
+pub const WIND_PROFILE_ARROWS: &str = "world/wind_profile/arrows";
+/// The wind at the vehicle's current altitude, on the profile.
+pub const WIND_PROFILE_MARK: &str = "world/wind_profile/at_vehicle";
+/// A line from the profile to the vehicle at its current altitude.
+pub const ALTITUDE_MARK: &str = "world/altitude_mark";
+/// The significant shear layers on the wind profile (static).
+pub const SHEAR_LAYERS: &str = "world/wind_profile/shear_layers";
+/// Markers at the shear-layer crossings on the bending-moment plot (N m).
+pub const BENDING_MOMENT_LAYERS: &str = "plots/loads/bending_moment/layer_crossings";
+/// Markers at the shear-layer crossings on the modes plot (q1, mm).
+pub const MODE_LAYERS: &str = "plots/modes/layer_crossings";
+/// Text log of the shear-layer crossings and the warnings, at their times.
+pub const EVENTS: &str = "events";
+
+/// Root of the bending moment along the body (2-D).
+pub const LOADS_ALONG_BODY: &str = "loads_along_body";
+/// The flexible vehicle's distribution at each sample.
+pub const MOMENT_FLEXIBLE: &str = "loads_along_body/flexible";
+/// The rigid vehicle's distribution at each sample.
+pub const MOMENT_RIGID: &str = "loads_along_body/rigid";
+/// The envelope of the flexible distribution over the flight (static).
+pub const MOMENT_ENVELOPE: &str = "loads_along_body/envelope";
+/// Axes, scale marks and the load station (static).
+pub const MOMENT_AXES: &str = "loads_along_body/axes";
+/// Scale labels (static).
+pub const MOMENT_LABELS: &str = "loads_along_body/labels";
+/// The value at the load station, labelled.
+pub const MOMENT_AT_STATION: &str = "loads_along_body/at_station";
+
+/// Root of the time series.
+pub const PLOTS: &str = "plots";
+/// Altitude (m).
+pub const ALTITUDE: &str = "plots/flight/altitude";
+/// Mach number.
+pub const MACH: &str = "plots/flight/mach";
+/// Dynamic pressure (Pa).
+pub const DYNAMIC_PRESSURE: &str = "plots/flight/dynamic_pressure";
+/// Angles of attack (deg).
+pub const ANGLES_OF_ATTACK: &str = "plots/aero";
+/// Rigid angle of attack alpha (deg).
+pub const ALPHA: &str = "plots/aero/alpha";
+/// Wind-induced angle of attack alpha_w (deg).
+pub const ALPHA_WIND: &str = "plots/aero/alpha_w";
+/// Total angle of attack (deg).
+pub const ALPHA_TOTAL: &str = "plots/aero/alpha_total";
+/// q alpha (Pa deg).
+pub const Q_ALPHA: &str = "plots/loads/q_alpha";
+/// Bending moments at the load station.
+pub const BENDING_MOMENT: &str = "plots/loads/bending_moment";
+/// Bending moment at the load station, flexible, force summation (N m).
+pub const BENDING_MOMENT_FLEXIBLE: &str = "plots/loads/bending_moment/flexible";
+/// Bending moment at the load station, flexible, mode-displacement check (N m).
+pub const BENDING_MOMENT_MODAL: &str = "plots/loads/bending_moment/mode_displacement";
+/// Bending moment at the load station, rigid comparison (N m).
+pub const BENDING_MOMENT_RIGID: &str = "plots/loads/bending_moment/rigid";
+/// Bending moment at the load station, static-aeroelastic reference (N m).
+pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/static_elastic";
+/// The dynamic increment at the load station, M_flex - M_static-elastic, and its
+/// envelope (N m).
+pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
+/// The dynamic increment M_flex - M_static-elastic (N m).
+pub const DYNAMIC_INCREMENT_VALUE: &str = "plots/loads/dynamic_increment/value";
+/// Its envelope, + (N m).
+pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: &str = "plots/loads/dynamic_increment/envelope_upper";
+/// Its envelope, - (N m).
+pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: &str = "plots/loads/dynamic_increment/envelope_lower";
+/// The slosh contribution to the station moment (N m).
+pub const SLOSH_MOMENT: &str = "plots/loads/dynamic_increment/slosh";
+/// Attitude.
+pub const ATTITUDE: &str = "plots/control/attitude";
+/// Attitude theta (deg).
+pub const THETA: &str = "plots/control/attitude/theta";
+/// Attitude command theta_c (deg).
+pub const THETA_COMMAND: &str = "plots/control/attitude/theta_c";
+/// Gimbal.
+pub const GIMBAL: &str = "plots/control/gimbal";
+/// Gimbal angle delta (deg).
+pub const GIMBAL_ANGLE: &str = "plots/control/gimbal/delta";
+/// Autopilot command beta_c (deg).
+pub const GIMBAL_COMMAND: &str = "plots/control/gimbal/beta_c";
+/// Modal coordinates: `plots/modes/q1` ... (mm).
+pub const MODES: &str = "plots/modes";
+/// Slosh coordinates: `plots/slosh/xi1` ... (mm).
+pub const SLOSH_PLOTS: &str = "plots/slosh";
+/// Wind at the vehicle (m/s).
+pub const WIND_AT_VEHICLE: &str = "plots/wind/at_vehicle";
+/// Explanatory text.
+pub const ABOUT: &str = "about";
+
+/// The path of modal coordinate `i` (0-based): `plots/modes/q{i+1}`.
+pub fn mode(i: usize) -> String {
+    format!("{MODES}/q{}", i + 1)
+}
+
+/// The path of slosh coordinate `k` (0-based): `plots/slosh/xi{k+1}`.
+pub fn slosh(k: usize) -> String {
+    format!("{SLOSH_PLOTS}/xi{}", k + 1)
+}

@@ -1,0 +1,409 @@
+//! The wind profile: horizontal wind against altitude (SI), interpolated, and its
+//! resolution onto the flight's plane.
+
+use serde::Serialize;
+
+/// The descriptive metadata of a profile file (its `# key: value` comment lines).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ProfileMetadata {
+    /// `# name:` a short name (defaults to the file stem).
+    pub name: String,
+    /// `# site:` where the sounding was made.
+    pub site: Option<String>,
+    /// `# date:` when it was made.
+    pub date: Option<String>,
+    /// `# source:` where the data come from.
+    pub source: Option<String>,
+    /// `# method:` how they were measured or constructed.
+    pub method: Option<String>,
+}
+
+/// A horizontal wind profile: wind vector against geometric altitude.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindProfile {
+    /// Metadata from the file's comment lines.
+    pub metadata: ProfileMetadata,
+    /// Geometric altitude of each point, h (m), strictly increasing.
+    altitude_m: Vec<f64>,
+    /// The mean spacing of the points (m), the first guess of the look-up
+    /// ([`crate::numerics::interpolation::interval_index`]).
+    altitude_step_m: f64,
+    /// East component of the wind (toward east positive), u (m/s).
+    east_m_s: Vec<f64>,
+    /// North component of the wind (toward north positive), v (m/s).
+    north_m_s: Vec<f64>,
+    /// Wind speed |W| at each point (m/s).
+    speed_m_s: Vec<f64>,
+    /// The measured air of a sounding (pressure, temperature, humidity), if the file has it.
+    air: Option<std::sync::Arc<crate::environment::sounding_air::ProfileAir>>,
+}
+
+/// The wind at one altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WindSample {
+    /// East component u (m/s), toward east positive.
+    pub east_m_s: f64,
+    /// North component v (m/s), toward north positive.
+    pub north_m_s: f64,
+    /// Speed |W| (m/s), interpolated from the speeds of the points.
+    pub speed_m_s: f64,
+}
+
+/// How the vector wind is reduced to the in-plane wind the pitch-plane vehicle sees.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[serde(tag = "mode", rename_all = "lowercase")]
+pub enum WindMode {
+    /// The component along the flight azimuth (degrees clockwise from north), tailwind positive.
+    Azimuth {
+        /// Flight azimuth, degrees from north toward east (90 = an easterly launch).
+        azimuth_deg: f64,
+    },
+    /// The seed paper's choice: the magnitude of the wind vector, applied as a tailwind.
+    #[default]
+    Magnitude,
+}
+
+impl WindMode {
+    /// The in-plane (tailwind-positive) wind W (m/s) of a wind sample.
+    pub fn in_plane(self, w: WindSample) -> f64 {
+        match self {
+            WindMode::Magnitude => w.speed_m_s,
+            WindMode::Azimuth { azimuth_deg } => {
+                let a = azimuth_deg.to_radians();
+                w.east_m_s * a.sin() + w.north_m_s * a.cos()
+            }
+        }
+    }
+}
+
+/// East and north components (m/s, toward) of a wind of `speed` blowing *from* `direction_deg`
+/// (meteorological convention: 270 is a west wind, blowing toward the east).
+pub fn components_from_direction(speed: f64, direction_deg: f64) -> (f64, f64) {
+    let d = direction_deg.to_radians();
+    (-speed * d.sin(), -speed * d.cos())
+}
+
+/// Meteorological "from" direction (degrees in [0, 360)) of a wind with components (east, north).
+pub fn direction_from_components(east: f64, north: f64) -> f64 {
+    if east == 0.0 && north == 0.0 {
+        return 0.0;
+    }
+    let d = (-east).atan2(-north).to_degrees();
+    let d = d.rem_euclid(360.0);
+    if d >= 360.0 {
+        0.0
+    } else {
+        d
+    }
+}
+
+/// Why a set of points cannot form a profile (used by constructors from code, not files).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PointsError {
+    /// Fewer than two points.
+    #[error("a profile needs at least two points, got {0}")]
+    TooFew(usize),
+    /// The arrays have different lengths.
+    #[error("altitude, east and north arrays differ in length")]
+    Lengths,
+    /// A value is not finite or out of range.
+    #[error("point {index}: {problem}")]
+    Point {
+        /// Index of the offending point.
+        index: usize,
+        /// What is wrong.
+        problem: String,
+    },
+}
+
+impl WindProfile {
+    /// A profile from SI points: altitude (m, strictly increasing, >= 0) and the east and
+    /// north wind components (m/s). The speed at each point is the vector magnitude.
+    pub fn from_components(
+        metadata: ProfileMetadata,
+        altitude_m: Vec<f64>,
+        east_m_s: Vec<f64>,
+        north_m_s: Vec<f64>,
+    ) -> Result<Self, PointsError> {
+        let speed = east_m_s
+            .iter()
+            .zip(&north_m_s)
+            .map(|(e, n)| e.hypot(*n))
+            .collect();
+        Self::from_parts(metadata, altitude_m, east_m_s, north_m_s, speed)
+    }
+
+    /// A profile from SI points with speeds given separately (they must equal the vector
+    /// magnitudes to round-off; a file may give speed and direction, which this keeps exact).
+    pub(crate) fn from_parts(
+        metadata: ProfileMetadata,
+        altitude_m: Vec<f64>,
+        east_m_s: Vec<f64>,
+        north_m_s: Vec<f64>,
+        speed_m_s: Vec<f64>,
+    ) -> Result<Self, PointsError> {
+        let n = altitude_m.len();
+        if east_m_s.len() != n || north_m_s.len() != n || speed_m_s.len() != n {
+            return Err(PointsError::Lengths);
+        }
+        if n < 2 {
+            return Err(PointsError::TooFew(n));
+        }
+        for i in 0..n {
+            let bad = |problem: String| Err(PointsError::Point { index: i, problem });
+            let (h, e, no, s) = (altitude_m[i], east_m_s[i], north_m_s[i], speed_m_s[i]);
+            if !(h.is_finite() && e.is_finite() && no.is_finite() && s.is_finite()) {
+                return bad("a value is not finite".into());
+            }
+            if h < 0.0 {
+                return bad(format!("altitude {h} m is below the surface"));
+            }
+            if s < 0.0 {
+                return bad(format!("speed {s} m/s is negative"));
+            }
+            if i > 0 && h <= altitude_m[i - 1] {
+                return bad(format!(
+                    "altitude {h} m does not increase (previous {} m)",
+                    altitude_m[i - 1]
+                ));
+            }
+        }
+        Ok(WindProfile {
+            metadata,
+            altitude_step_m: crate::numerics::interpolation::mean_step(&altitude_m),
+            altitude_m,
+            east_m_s,
+            north_m_s,
+            speed_m_s,
+            air: None,
+        })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.altitude_m.len()
+    }
+
+    /// Always false: a profile has at least two points.
+    pub fn is_empty(&self) -> bool {
+        self.altitude_m.is_empty()
+    }
+
+    /// The altitudes of the points (m).
+    pub fn altitudes_m(&self) -> &[f64] {
+        &self.altitude_m
+    }
+
+    /// The speeds of the points (m/s).
+    pub fn speeds_m_s(&self) -> &[f64] {
+        &self.speed_m_s
+    }
+
+    /// The east components of the points (m/s).
+    pub fn east_m_s(&self) -> &[f64] {
+        &self.east_m_s
+    }
+
+    /// The north components of the points (m/s).
+    pub fn north_m_s(&self) -> &[f64] {
+        &self.north_m_s
+    }
+
+    /// Lowest measured altitude (m).
+    pub fn bottom_m(&self) -> f64 {
+        self.altitude_m[0]
+    }
+
+    /// Highest measured altitude (m): where the data end.
+    pub fn top_m(&self) -> f64 {
+        *self.altitude_m.last().expect("at least two points")
+    }
+
+    /// The wind at geometric altitude `h` (m): linear interpolation between points,
+    /// linear to zero at the surface below the lowest point, the last value above the top.
+    pub fn sample(&self, h: f64) -> WindSample {
+        let hs = &self.altitude_m;
+        let at = |i: usize| WindSample {
+            east_m_s: self.east_m_s[i],
+            north_m_s: self.north_m_s[i],
+            speed_m_s: self.speed_m_s[i],
+        };
+        // `!(h > ...)`: a NaN altitude (a diverged state) takes this branch, not an index
+        if !(h > hs[0]) {
+            let f = if hs[0] > 0.0 {
+                (h / hs[0]).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let w = at(0);
+            return WindSample {
+                east_m_s: w.east_m_s * f,
+                north_m_s: w.north_m_s * f,
+                speed_m_s: w.speed_m_s * f,
+            };
+        }
+        let n = hs.len();
+        if h >= hs[n - 1] {
+            return at(n - 1);
+        }
+        let j = crate::numerics::interpolation::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
+        let (i0, i1) = (j - 1, j);
+        let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
+        let lerp = |a: f64, b: f64| crate::numerics::interpolation::lerp(a, b, f);
+        WindSample {
+            east_m_s: lerp(self.east_m_s[i0], self.east_m_s[i1]),
+            north_m_s: lerp(self.north_m_s[i0], self.north_m_s[i1]),
+            speed_m_s: lerp(self.speed_m_s[i0], self.speed_m_s[i1]),
+        }
+    }
+
+    /// The in-plane wind W (m/s, tailwind positive) at altitude `h` (m) for `mode`.
+    pub fn in_plane(&self, h: f64, mode: WindMode) -> f64 {
+        mode.in_plane(self.sample(h))
+    }
+
+    /// The same profile with the wind reversed (every vector turned 180 degrees): a
+    /// tailwind becomes a headwind of the same strength in azimuth mode. (In magnitude mode
+    /// the speed is kept; a flight's wind scale of -1 flies it as a headwind.)
+    pub fn reversed(&self) -> WindProfile {
+        WindProfile {
+            metadata: ProfileMetadata {
+                name: format!("{} (reversed)", self.metadata.name),
+                ..self.metadata.clone()
+            },
+            altitude_m: self.altitude_m.clone(),
+            altitude_step_m: self.altitude_step_m,
+            east_m_s: self.east_m_s.iter().map(|x| -x).collect(),
+            north_m_s: self.north_m_s.iter().map(|x| -x).collect(),
+            speed_m_s: self.speed_m_s.clone(),
+            air: self.air.clone(),
+        }
+    }
+
+    /// The measured atmosphere of the sounding this profile was read from, if it had
+    /// pressure and temperature (see [`crate::environment::sounding_air`]).
+    pub fn measured_air(&self) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
+        self.air.as_deref().map(|a| &a.atmosphere)
+    }
+
+    /// Pressure p (Pa), temperature T (K) and dew point Td (K) measured at point `i`, where
+    /// the file gave them.
+    pub fn level_air(&self, i: usize) -> (Option<f64>, Option<f64>, Option<f64>) {
+        self.air
+            .as_deref()
+            .and_then(|a| a.levels.get(i).copied())
+            .unwrap_or((None, None, None))
+    }
+
+    /// The profile with the measured atmosphere `air` and the per-point measurements
+    /// `levels` (p Pa, T K, Td K, one per point) attached.
+    pub fn with_measured_air(
+        mut self,
+        air: crate::environment::sounding_air::MeasuredAtmosphere,
+        levels: Vec<(Option<f64>, Option<f64>, Option<f64>)>,
+    ) -> WindProfile {
+        self.air = Some(std::sync::Arc::new(
+            crate::environment::sounding_air::ProfileAir {
+                atmosphere: air,
+                levels,
+            },
+        ));
+        self
+    }
+}
+
+/// The measured air a flight with `model` through `profile` uses instead of US76: the
+/// profile's with [`crate::environment::sounding_air::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
+pub fn measured(
+    model: crate::environment::sounding_air::AtmosphereModel,
+    profile: Option<&WindProfile>,
+) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
+    match model {
+        crate::environment::sounding_air::AtmosphereModel::Sounding => {
+            profile.and_then(|p| p.measured_air())
+        }
+        crate::environment::sounding_air::AtmosphereModel::Standard => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wind::{load_profile, shipped_profile, SHIPPED_PROFILES};
+
+    fn two_point() -> WindProfile {
+        let (e0, n0) = components_from_direction(10.0, 270.0);
+        let (e1, n1) = components_from_direction(30.0, 270.0);
+        WindProfile::from_components(
+            ProfileMetadata::default(),
+            vec![1000.0, 2000.0],
+            vec![e0, e1],
+            vec![n0, n1],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn meteorological_direction_convention() {
+        let (e, n) = components_from_direction(10.0, 270.0); // west wind blows toward east
+        assert!((e - 10.0).abs() < 1e-12 && n.abs() < 1e-12);
+        let (e, n) = components_from_direction(10.0, 0.0); // north wind blows toward south
+        assert!(e.abs() < 1e-12 && (n + 10.0).abs() < 1e-12);
+        for d in [0.0, 45.0, 135.0, 270.0, 359.0] {
+            let (e, n) = components_from_direction(7.0, d);
+            assert!((direction_from_components(e, n) - d).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn interpolates_and_extends_to_the_surface() {
+        let p = two_point();
+        assert!((p.sample(1500.0).speed_m_s - 20.0).abs() < 1e-12);
+        assert!((p.sample(500.0).speed_m_s - 5.0).abs() < 1e-12);
+        assert_eq!(p.sample(0.0).speed_m_s, 0.0);
+        assert!((p.sample(5000.0).speed_m_s - 30.0).abs() < 1e-12);
+        assert!((p.sample(1000.0).speed_m_s - 10.0).abs() < 1e-12);
+        assert!((p.sample(2000.0).speed_m_s - 30.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn azimuth_component_is_tailwind_positive() {
+        let p = two_point();
+        let east = WindMode::Azimuth { azimuth_deg: 90.0 };
+        let west = WindMode::Azimuth { azimuth_deg: 270.0 };
+        let north = WindMode::Azimuth { azimuth_deg: 0.0 };
+        assert!((p.in_plane(2000.0, east) - 30.0).abs() < 1e-12);
+        assert!((p.in_plane(2000.0, west) + 30.0).abs() < 1e-12);
+        assert!(p.in_plane(2000.0, north).abs() < 1e-12);
+        assert!((p.in_plane(2000.0, WindMode::Magnitude) - 30.0).abs() < 1e-12);
+        let r = p.reversed();
+        assert!((r.in_plane(2000.0, east) + 30.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_embedded_profiles_are_the_shipped_files() {
+        for (name, _) in SHIPPED_PROFILES {
+            let embedded = shipped_profile(name).unwrap().unwrap();
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("profiles")
+                .join(name);
+            let file = load_profile(&path).unwrap();
+            assert_eq!(embedded.altitudes_m(), file.altitudes_m(), "{name}");
+            assert_eq!(embedded.speeds_m_s(), file.speeds_m_s(), "{name}");
+        }
+        assert!(shipped_profile("nothing.csv").is_none());
+    }
+
+    #[test]
+    fn rejects_bad_points() {
+        let m = ProfileMetadata::default;
+        assert!(WindProfile::from_components(m(), vec![1.0], vec![0.0], vec![0.0]).is_err());
+        assert!(
+            WindProfile::from_components(m(), vec![2.0, 1.0], vec![0.0; 2], vec![0.0; 2]).is_err()
+        );
+        assert!(
+            WindProfile::from_components(m(), vec![1.0, f64::NAN], vec![0.0; 2], vec![0.0; 2])
+                .is_err()
+        );
+    }
+}
