@@ -83,7 +83,7 @@ fn ramp_profile(top_m: f64, top_speed: f64) -> WindProfile {
 /// frozen in the flexible flights (bending alone).
 fn factors(v: &Vehicle, p: &WindProfile, slosh: bool) -> (f64, f64) {
     let mut o = FlightOptions::default();
-    o.model.slosh = slosh;
+    o.model.response = lvwind::flight::Response::dynamic(true, slosh);
     o.time_limit_s = 85.0;
     let (_, r) = lvwind::study::fly_decomposed(v, Some(p), &o).unwrap();
     let d = r.decomposition;
@@ -265,7 +265,7 @@ fn the_booster_flies_the_one_percent_design_wind() {
     let p = trail("design-1pct.csv");
     for flexible in [true, false] {
         let mut o = FlightOptions::default();
-        o.model.flexible = flexible;
+        o.model.response = lvwind::flight::Response::dynamic(flexible, flexible);
         let t = fly(&v, Some(&p), &o).unwrap_or_else(|e| panic!("flexible {flexible}: {e}"));
         // the command (before the clamp) stays inside the limit: the limit is never hit
         let g = peak(&t, |s| s.gimbal_command_rad).abs();

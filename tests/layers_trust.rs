@@ -20,7 +20,7 @@ fn flights(v: &Vehicle, name: &str) -> (lvwind::wind::WindProfile, Trajectory, T
     let p = shipped_profile(name).unwrap().unwrap();
     let fly_ = |flexible: bool| {
         let mut o = FlightOptions::default();
-        o.model.flexible = flexible;
+        o.model.response = lvwind::flight::Response::dynamic(flexible, flexible);
         fly(v, Some(&p), &o).unwrap()
     };
     let (f, r) = (fly_(true), fly_(false));

@@ -223,7 +223,7 @@ fn a_two_case_comparison_reads_back_equal_to_the_single_runs() {
     // the second alone, through the library (`run` has no flag to freeze the slosh alone)
     let v = lvwind::vehicle::Vehicle::load(&vfile).unwrap();
     let mut o = FlightOptions::default();
-    o.model.slosh = false;
+    o.model.response = lvwind::flight::Response::dynamic(true, false);
     let p = lvwind::wind::shipped_profile(lvwind::wind::DEFAULT_PROFILE)
         .unwrap()
         .unwrap();

@@ -136,7 +136,7 @@ fn loads_balance_at_both_free_ends_with_the_slosh_frozen_and_the_bending_free() 
     // the frozen slosh masses ride with the bending structure (dynamics.rs): the loads must
     // carry them with the tank wall's acceleration, or the gimbal moment does not close
     let frozen = ModelOptions {
-        slosh: false,
+        response: lvwind::flight::Response::dynamic(true, false),
         ..ModelOptions::default()
     };
     assert_free_ends_balance(frozen, "slosh frozen");
@@ -145,7 +145,7 @@ fn loads_balance_at_both_free_ends_with_the_slosh_frozen_and_the_bending_free() 
 #[test]
 fn loads_balance_at_both_free_ends_in_rigid_flight() {
     let rigid = ModelOptions {
-        flexible: false,
+        response: lvwind::flight::Response::Rigid,
         ..ModelOptions::default()
     };
     assert_free_ends_balance(rigid, "rigid");
@@ -230,7 +230,7 @@ fn a_point_masss_pitch_inertia_adds_its_couple_where_it_sits_and_keeps_the_gimba
     let sp = heavy.point_masses[p].station_m;
     let prof = trail("trail-e.csv");
     let rigid = ModelOptions {
-        flexible: false,
+        response: lvwind::flight::Response::Rigid,
         ..ModelOptions::default()
     };
     let m0 = Model::new(&base, Some(&prof), rigid);
@@ -723,7 +723,7 @@ fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
         s.mass_kg = 0.0;
     }
     let opts = ModelOptions {
-        slosh: false,
+        response: lvwind::flight::Response::dynamic(true, false),
         gravity: Gravity::Off,
         aerodynamics: false,
         thrust: false,
@@ -848,7 +848,7 @@ fn slosh_decay(thrust_factor: f64) {
     let mut v = frozen_at(60.0);
     v.propulsion.vacuum_thrust_n *= thrust_factor;
     let opts = ModelOptions {
-        bending: false,
+        response: lvwind::flight::Response::dynamic(false, true),
         gravity: Gravity::Off,
         aerodynamics: false,
         control: false,

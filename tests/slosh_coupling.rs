@@ -17,7 +17,7 @@ fn a_frozen_slosh_mass_rides_with_the_structure() {
     // the slosh masses attached, computed by the structure's own finite-element solver.
     let v = Vehicle::default_booster();
     let opts = ModelOptions {
-        slosh: false,
+        response: lvwind::flight::Response::dynamic(true, false),
         gravity: Gravity::Off,
         aerodynamics: false,
         thrust: false,

@@ -107,7 +107,11 @@ impl FlightArgs {
             },
         };
         o.model.wind_scale = self.wind_scale;
-        o.model.flexible = flexible;
+        o.model.response = if flexible {
+            lvwind::flight::Response::FLEXIBLE
+        } else {
+            lvwind::flight::Response::Rigid
+        };
         o.relative_tolerance = self.rtol;
         o.absolute_tolerance = self.atol;
         o.max_step_s = self.max_step;

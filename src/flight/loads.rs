@@ -471,3 +471,23 @@ pub fn at_station(edges: &[f64], values: &[f64], s: f64) -> f64 {
     let (j, w) = station_weight(edges, s);
     crate::numerics::interpolation::lerp(values[j - 1], values[j], w)
 }
+
+/// The part of the bending moment at station `station_m` carried by the slosh masses'
+/// motion relative to their tanks (N m): over the free slosh masses ahead of the station,
+/// -(s_k - s_b) m_k xi_k'' + m_k a_x xi_k, the inertia of the liquid's relative acceleration
+/// and the axial couple of its relative displacement. It is what the force-summation moment
+/// (src/loads.rs) would lose if the liquid rode with the tank wall at the same structural
+/// motion; zero when the slosh is frozen.
+pub fn slosh_relative_moment(ev: &Evaluation, station_m: f64) -> f64 {
+    let p = &ev.vehicle_at;
+    let xi_ddot = ev.elastic_accelerations().1;
+    let mut m = 0.0;
+    for k in 0..ev.elastic.slosh {
+        let (mk, sk) = (p.slosh_mass[k], p.slosh_station[k]);
+        if sk > station_m {
+            m += -(sk - station_m) * mk * xi_ddot[k]
+                + mk * ev.axial_specific_force_m_s2 * ev.elastic.xi[k];
+        }
+    }
+    m
+}

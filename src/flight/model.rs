@@ -37,75 +37,10 @@ use super::terms::{
 use crate::control::{ControlOutput, CONTROL_STATES};
 use crate::vehicle::at::VehicleAt;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
-use crate::wind::{WindMode, WindProfile};
+use crate::wind::WindProfile;
 
 pub use crate::environment::gravity::{Gravity, EARTH_RADIUS_M};
-
-/// Which physics the derivative includes.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct ModelOptions {
-    /// How the profile's vector wind becomes the in-plane wind.
-    pub wind_mode: WindMode,
-    /// Factor on the in-plane wind (1 as measured, -1 as a headwind, 0 calm).
-    pub wind_scale: f64,
-    /// Bending modes and slosh free (true) or frozen (the rigid comparison).
-    pub flexible: bool,
-    /// With `flexible`: the bending modes free (false freezes them alone).
-    pub bending: bool,
-    /// With `flexible`: the slosh masses free (false freezes them alone, at their neutral
-    /// positions).
-    pub slosh: bool,
-    /// With `flexible`: the static-aeroelastic reference. The free bending modes and slosh
-    /// masses are held in static equilibrium at every instant under the instantaneous
-    /// loads (modal inertia and damping dropped, K q = Q(q) solved each evaluation) instead
-    /// of integrated; see [`crate::flight::static_elastic`]. [`crate::flight::fly`] honours it;
-    /// [`Model::evaluate`] itself always evaluates the dynamic equations.
-    pub static_aeroelastic: bool,
-    /// Gravity model.
-    pub gravity: Gravity,
-    /// Aerodynamic forces on.
-    pub aerodynamics: bool,
-    /// Thrust on (and propellant flowing).
-    pub thrust: bool,
-    /// Autopilot on (off: the gimbal command is zero).
-    pub control: bool,
-    /// Fly in a vacuum: zero ambient pressure and density (for verification).
-    pub vacuum: bool,
-    /// Axial specific force used for the slosh springs when thrust is off (m/s^2); `None`
-    /// uses the actual one. For verification only.
-    pub slosh_accel_override: Option<f64>,
-    /// The atmosphere: US76, or the profile's measured air (`--atmosphere sounding`; a
-    /// profile without measured air flies through US76, which the commands refuse).
-    pub atmosphere: crate::environment::sounding_air::AtmosphereModel,
-    /// P-delta: the axial loads (axial inertia of every mass, drag on the nose cone) acting
-    /// at the elastic deflection, in the pitch and modal equations: the drag's moment
-    /// D u_D about the CG, and the geometric stiffness G_il = int P phi_i' phi_l' ds of
-    /// the compression P(s) on the modes (`pdelta`), with the slosh masses' axial loads
-    /// taken at their offset xi_k from the deflected tank. Off: the modal equations carry
-    /// only the thrust at the gimbal and the couples m_k a_x y_k, as before.
-    pub p_delta: bool,
-}
-
-impl Default for ModelOptions {
-    fn default() -> Self {
-        ModelOptions {
-            wind_mode: WindMode::Magnitude,
-            wind_scale: 1.0,
-            flexible: true,
-            bending: true,
-            slosh: true,
-            static_aeroelastic: false,
-            gravity: Gravity::InverseSquare,
-            aerodynamics: true,
-            thrust: true,
-            control: true,
-            vacuum: false,
-            slosh_accel_override: None,
-            atmosphere: crate::environment::sounding_air::AtmosphereModel::Standard,
-            p_delta: true,
-        }
-    }
-}
+pub use crate::flight::options::ModelOptions;
 
 /// Everything the derivative computes at one (t, x), for outputs and loads.
 #[derive(Debug, Clone, Copy)]
@@ -206,12 +141,12 @@ impl<'a> Model<'a> {
         wind: Option<&'a WindProfile>,
         options: ModelOptions,
     ) -> Model<'a> {
-        let modes = if options.flexible && options.bending {
+        let modes = if options.response.bending() {
             vehicle.modal_damping.len()
         } else {
             0
         };
-        let slosh = if options.flexible && options.slosh {
+        let slosh = if options.response.slosh() {
             vehicle.tanks.len()
         } else {
             0
@@ -274,7 +209,8 @@ impl<'a> Model<'a> {
         };
         let sc = rigid.theta.sin_cos();
         let el = ElasticState::new(&lay, &at, x);
-        let air = air_data(self, x, sc);
+        let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
+        let air = air_data(&self.options, self.wind, wind, x, sc);
         let control = (o.control, self.actuator_input_rad);
         let ap = autopilot::autopilot(&at, t, &rigid, &el, &lay, x, dx, control);
         let th = thrust::thrust_and_gimbal(&at, t, air.pressure_pa, ap.gimbal_rad, &el, o.thrust);

@@ -76,7 +76,7 @@ pub fn loops(
     let cl_modes = modes::modes(&closed).ok_or_else(fail)?;
     let ol_modes = modes::modes(&open).ok_or_else(fail)?;
     let mut ro = model.options;
-    ro.flexible = false;
+    ro.response = crate::flight::Response::Rigid;
     let rigid_model = Model::new(model.vehicle, model.wind, ro);
     let xr = map_state(&model.layout, x, &rigid_model.layout);
     let rigid_open = linearize_open(&rigid_model, &xr, t, eps);

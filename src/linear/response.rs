@@ -11,92 +11,17 @@
 //! grid and refined by bisection to 1e-10 relative in frequency.
 
 use super::modes::Mode;
+use super::state_space::HessenbergForm;
 use super::{Freedom, Loop, StateSpace, INPUT_ACTUATOR, OUTPUT_COMMAND};
-use nalgebra::{Complex, DMatrix};
+use nalgebra::Complex;
 use serde::Serialize;
 use std::f64::consts::PI;
-
-/// A model's A, B and C in Hessenberg form: A = Q H Q^T with H upper Hessenberg and Q
-/// orthogonal (nalgebra's Householder reduction), kept with Q^T B and C Q, so that
-/// G(j w) = C Q (j w I - H)^-1 Q^T B + D costs O(n^2) a frequency instead of the O(n^3)
-/// of a full factorization of j w I - A.
-#[derive(Debug, Clone)]
-pub struct HessenbergForm {
-    h: DMatrix<f64>,
-    qtb: DMatrix<f64>,
-    cq: DMatrix<f64>,
-}
-
-impl HessenbergForm {
-    fn of(ss: &StateSpace) -> HessenbergForm {
-        let (q, h) = nalgebra::linalg::Hessenberg::new(ss.a.clone()).unpack();
-        HessenbergForm {
-            qtb: q.transpose() * &ss.b,
-            cq: &ss.c * &q,
-            h,
-        }
-    }
-
-    /// (j w I - H)^-1 r for the column `input` of Q^T B, by Gaussian elimination with
-    /// partial pivoting between neighbouring rows (all a Hessenberg matrix needs); `None`
-    /// when a pivot vanishes (w on an undamped pole).
-    fn solve(&self, w: f64, input: usize) -> Option<Vec<Complex<f64>>> {
-        let n = self.h.nrows();
-        let mut m: Vec<Complex<f64>> = Vec::with_capacity(n * n);
-        for r in 0..n {
-            for c in 0..n {
-                let d = if r == c { w } else { 0.0 };
-                m.push(Complex::new(-self.h[(r, c)], d));
-            }
-        }
-        let mut y: Vec<Complex<f64>> = (0..n)
-            .map(|r| Complex::new(self.qtb[(r, input)], 0.0))
-            .collect();
-        for k in 0..n.saturating_sub(1) {
-            if m[(k + 1) * n + k].norm() > m[k * n + k].norm() {
-                for c in k..n {
-                    m.swap(k * n + c, (k + 1) * n + c);
-                }
-                y.swap(k, k + 1);
-            }
-            let p = m[k * n + k];
-            if p.norm() == 0.0 {
-                return None;
-            }
-            let l = m[(k + 1) * n + k] / p;
-            if l.norm() != 0.0 {
-                for c in k..n {
-                    let v = m[k * n + c];
-                    m[(k + 1) * n + c] -= l * v;
-                }
-                let v = y[k];
-                y[k + 1] -= l * v;
-            }
-        }
-        for k in (0..n).rev() {
-            let mut v = y[k];
-            for c in k + 1..n {
-                v -= m[k * n + c] * y[c];
-            }
-            let p = m[k * n + k];
-            if p.norm() == 0.0 {
-                return None;
-            }
-            y[k] = v / p;
-        }
-        if y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-            Some(y)
-        } else {
-            None
-        }
-    }
-}
 
 /// G(j w) from input `input` to every output, at the angular frequency `w` (rad/s), through
 /// the model's Hessenberg form ([`HessenbergForm`], made at the first call). `None` if
 /// j w I - A is singular (w on an undamped pole).
 pub fn response_all(ss: &StateSpace, input: usize, w: f64) -> Option<Vec<Complex<f64>>> {
-    let hf = ss.hessenberg.get_or_init(|| HessenbergForm::of(ss));
+    let hf = ss.hessenberg_form();
     let y = hf.solve(w, input)?;
     Some(
         (0..hf.cq.nrows())
@@ -122,7 +47,7 @@ fn output_of(
 
 /// G(j w) from `input` to `output` only (one output row of C Q), at `w` (rad/s).
 fn response_one(ss: &StateSpace, input: usize, output: usize, w: f64) -> Option<Complex<f64>> {
-    let hf = ss.hessenberg.get_or_init(|| HessenbergForm::of(ss));
+    let hf = ss.hessenberg_form();
     let y = hf.solve(w, input)?;
     Some(output_of(ss, hf, &y, input, output))
 }

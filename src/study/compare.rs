@@ -11,7 +11,7 @@
 
 use crate::analysis::summary::{summarize, FlightSummary};
 use crate::error::{Error, Result};
-use crate::flight::{fly, FlightError, FlightOptions, Trajectory};
+use crate::flight::{fly, FlightError, FlightOptions, Response, Trajectory};
 use crate::vehicle::{Vehicle, DEFAULT_BOOSTER_TOML};
 use crate::wind::{self, WindProfile};
 use rayon::prelude::*;
@@ -57,7 +57,7 @@ pub struct CaseSpec {
     /// Fly rigid (elastic and slosh freedoms frozen).
     pub rigid: bool,
     /// Fly the static-aeroelastic reference (elastic and slosh freedoms in static
-    /// equilibrium at every instant, [`crate::flight::static_elastic`]).
+    /// equilibrium at every instant, [`crate::flight::system`]).
     pub static_aeroelastic: bool,
     /// The slosh masses free (false freezes them).
     pub slosh: bool,
@@ -259,10 +259,12 @@ pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>
             CaseWind::Profile(p) => Some(p.as_ref().clone()),
         };
         let mut options = base.clone();
-        options.model.flexible = !s.rigid;
-        options.model.static_aeroelastic = s.static_aeroelastic && !s.rigid;
-        options.model.slosh = s.slosh;
-        options.model.bending = s.bending;
+        let dynamic = Response::dynamic(s.bending, s.slosh);
+        options.model.response = match (s.rigid, s.static_aeroelastic) {
+            (true, _) => Response::Rigid,
+            (false, true) => dynamic.static_elastic_reference(),
+            (false, false) => dynamic,
+        };
         options.model.wind_scale *= s.wind_scale;
         cases.push(Case {
             label: s.label.clone(),
@@ -378,18 +380,7 @@ pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
         .map(|r| {
             let s = &r.summary;
             let m = &r.case.options.model;
-            let response = if !m.flexible {
-                "rigid"
-            } else if m.static_aeroelastic {
-                "static-aeroelastic"
-            } else {
-                match (m.bending, m.slosh) {
-                    (true, true) => "flexible",
-                    (true, false) => "flexible, slosh frozen",
-                    (false, true) => "bending frozen",
-                    (false, false) => "rigid (both frozen)",
-                }
-            };
+            let response = m.response.describe();
             CaseRow {
                 label: r.case.label.clone(),
                 vehicle: r.trajectory.vehicle.clone(),

@@ -4,7 +4,7 @@ use crate::analysis::decomposition::Decomposition;
 use crate::analysis::layers::LayerOptions;
 use crate::analysis::summary::FlightSummary;
 use crate::analysis::trust::TrustCriteria;
-use crate::flight::{FlightError, FlightOptions, Trajectory};
+use crate::flight::{FlightError, FlightOptions, Response, Trajectory};
 use crate::linear::response::MarginCriteria;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -125,16 +125,14 @@ impl Study {
 /// same with the elastic freedoms held in static equilibrium.
 pub fn static_elastic_options(o: &FlightOptions) -> FlightOptions {
     let mut s = o.clone();
-    s.model.flexible = true;
-    s.model.static_aeroelastic = true;
+    s.model.response = s.model.response.static_elastic_reference();
     s
 }
 
 /// The flight options of the rigid comparison of a flight flown with `o`.
 pub fn rigid_options(o: &FlightOptions) -> FlightOptions {
     let mut r = o.clone();
-    r.model.flexible = false;
-    r.model.static_aeroelastic = false;
+    r.model.response = Response::Rigid;
     r
 }
 

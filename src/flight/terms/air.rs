@@ -8,7 +8,7 @@
 //! ([`rigid_angle_of_attack`]).
 
 use crate::environment::atmosphere;
-use crate::flight::model::Model;
+use crate::flight::options::ModelOptions;
 use crate::flight::state::StateLayout;
 
 /// The air data at one evaluation.
@@ -47,8 +47,16 @@ pub fn rigid_angle_of_attack(u: f64, v: f64) -> f64 {
     }
 }
 
-/// The air data of `model` at state `x`, with sin/cos of the attitude `(sin, cos)`.
-pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
+/// The air data at state `x` of a flight with `options` through `profile` (None: calm air),
+/// with sin/cos of the attitude `(sin, cos)`; `wind` gives the in-plane wind W (m/s) at an
+/// altitude (the profile's, reduced by the wind mode and scale, plus any offset).
+pub fn air_data(
+    options: &ModelOptions,
+    profile: Option<&crate::wind::WindProfile>,
+    wind: impl Fn(f64) -> f64,
+    x: &[f64],
+    (sth, cth): (f64, f64),
+) -> AirData {
     let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
     let h = x[StateLayout::Z];
     // a NaN altitude (a diverged state) is evaluated at the pad: the derivative comes out
@@ -56,15 +64,15 @@ pub fn air_data(model: &Model, x: &[f64], (sth, cth): (f64, f64)) -> AirData {
     let h_atm = if h.is_nan() { 0.0 } else { h };
     let mut atm = atmosphere::state(h_atm.clamp(0.0, atmosphere::TOP_GEOMETRIC_M))
         .unwrap_or_else(|_| atmosphere::state(0.0).expect("sea level is in the table"));
-    if let Some(air) = crate::wind::measured(model.options.atmosphere, model.wind) {
+    if let Some(air) = crate::wind::measured(options.atmosphere, profile) {
         atm = air.state(h_atm);
     }
-    if model.options.vacuum {
+    if options.vacuum {
         atm.pressure_pa = 0.0;
         atm.density_kg_m3 = 0.0;
     }
-    let g = model.options.gravity.at(h);
-    let w = model.wind_at(h) + model.wind_offset_m_s;
+    let g = options.gravity.at(h);
+    let w = wind(h);
     let ua = u - w * cth;
     let va = vv + w * sth;
     let vair = ua.hypot(va);

@@ -75,7 +75,7 @@ impl<'a> FlightSystem<'a> {
     pub fn new(model: Model<'a>) -> FlightSystem<'a> {
         let o = model.options;
         let static_elastic =
-            o.flexible && o.static_aeroelastic && model.layout.modes + model.layout.slosh > 0;
+            o.response.is_static_elastic() && model.layout.modes + model.layout.slosh > 0;
         let integrated = if static_elastic {
             StateLayout { modes: 0, slosh: 0 }
         } else {
@@ -272,26 +272,6 @@ impl OdeSystem for FlightSystem<'_> {
     }
 }
 
-/// The part of the bending moment at station `station_m` carried by the slosh masses'
-/// motion relative to their tanks (N m): over the free slosh masses ahead of the station,
-/// -(s_k - s_b) m_k xi_k'' + m_k a_x xi_k, the inertia of the liquid's relative acceleration
-/// and the axial couple of its relative displacement. It is what the force-summation moment
-/// (src/loads.rs) would lose if the liquid rode with the tank wall at the same structural
-/// motion; zero when the slosh is frozen.
-pub fn slosh_relative_moment(ev: &Evaluation, station_m: f64) -> f64 {
-    let p = &ev.vehicle_at;
-    let xi_ddot = ev.elastic_accelerations().1;
-    let mut m = 0.0;
-    for k in 0..ev.elastic.slosh {
-        let (mk, sk) = (p.slosh_mass[k], p.slosh_station[k]);
-        if sk > station_m {
-            m += -(sk - station_m) * mk * xi_ddot[k]
-                + mk * ev.axial_specific_force_m_s2 * ev.elastic.xi[k];
-        }
-    }
-    m
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,7 +292,7 @@ mod tests {
     fn the_static_solution_does_not_depend_on_where_the_iteration_started() {
         let v = Vehicle::default_booster();
         let o = ModelOptions {
-            static_aeroelastic: true,
+            response: crate::flight::Response::FLEXIBLE.static_elastic_reference(),
             ..ModelOptions::default()
         };
         let cold = FlightSystem::new(Model::new(&v, None, o));

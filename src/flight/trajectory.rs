@@ -1,0 +1,331 @@
+//! A flight's settings and its result: the trajectory, a plain list of samples at a fixed
+//! rate, why it ended, and why a flight could not be completed.
+
+use crate::flight::loads;
+use crate::flight::model::{Evaluation, Model, ModelOptions};
+use crate::flight::state::{StateLayout, MAX_STATE};
+use crate::numerics::integrate::{IntegrationError, IntegrationStats, Tolerances};
+use crate::vehicle::{MAX_MODES, MAX_TANKS};
+use serde::Serialize;
+
+/// What the flight does above the top of the wind profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum AboveProfileTop {
+    /// The flight ends at the top of the measured data (the seed paper's practice).
+    End,
+    /// The last measured wind holds above the top; the flight goes on.
+    Hold,
+}
+
+/// Settings of one flight.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightOptions {
+    /// Physics switches and the wind mode.
+    pub model: ModelOptions,
+    /// Relative tolerance of the integrator.
+    pub relative_tolerance: f64,
+    /// Absolute tolerance, as a fraction of each state's typical magnitude.
+    pub absolute_tolerance: f64,
+    /// Smallest step (s).
+    pub min_step_s: f64,
+    /// Largest step (s).
+    pub max_step_s: f64,
+    /// Output sample rate (Hz).
+    pub sample_rate_hz: f64,
+    /// Longest flight (s).
+    pub time_limit_s: f64,
+    /// What to do above the top of the profile.
+    pub above_profile_top: AboveProfileTop,
+}
+
+impl Default for FlightOptions {
+    fn default() -> Self {
+        FlightOptions {
+            model: ModelOptions::default(),
+            relative_tolerance: 1e-6,
+            absolute_tolerance: 1e-6,
+            min_step_s: 1e-7,
+            max_step_s: 0.05,
+            sample_rate_hz: 100.0,
+            time_limit_s: 300.0,
+            above_profile_top: AboveProfileTop::End,
+        }
+    }
+}
+
+impl FlightOptions {
+    /// The integrator's tolerances of these options for a state whose components have the
+    /// typical sizes `scales` (the absolute tolerance is per component, a fraction of each).
+    pub fn tolerances(&self, scales: &[f64]) -> Tolerances {
+        Tolerances {
+            relative: self.relative_tolerance,
+            absolute: scales.iter().map(|s| s * self.absolute_tolerance).collect(),
+            min_step_s: self.min_step_s,
+            max_step_s: self.max_step_s,
+        }
+    }
+}
+
+/// Why the flight ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StopReason {
+    /// A tank ran dry.
+    Burnout,
+    /// The vehicle reached the top of the wind profile.
+    ProfileTop,
+    /// The time limit.
+    TimeLimit,
+}
+
+/// One output sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time t (s).
+    pub time_s: f64,
+    /// Downrange distance X (m).
+    pub downrange_m: f64,
+    /// Altitude h (m).
+    pub altitude_m: f64,
+    /// Inertial speed |V| (m/s).
+    pub velocity_m_s: f64,
+    /// Airspeed V_a (m/s).
+    pub airspeed_m_s: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure q (Pa).
+    pub dynamic_pressure_pa: f64,
+    /// Rigid angle of attack alpha (rad).
+    pub alpha_rad: f64,
+    /// Wind-induced angle of attack alpha_w (rad).
+    pub alpha_wind_rad: f64,
+    /// Total angle of attack alpha + alpha_w (rad).
+    pub alpha_total_rad: f64,
+    /// Attitude theta (rad).
+    pub theta_rad: f64,
+    /// Attitude command theta_c (rad).
+    pub theta_command_rad: f64,
+    /// Pitch rate (rad/s).
+    pub pitch_rate_rad_s: f64,
+    /// Gimbal angle delta (rad).
+    pub gimbal_rad: f64,
+    /// Autopilot command beta_c (rad).
+    pub gimbal_command_rad: f64,
+    /// In-plane wind at the vehicle W (m/s, tailwind positive).
+    pub wind_m_s: f64,
+    /// Thrust (N).
+    pub thrust_n: f64,
+    /// Axial force (N).
+    pub drag_n: f64,
+    /// Mass (kg).
+    pub mass_kg: f64,
+    /// CG station (m).
+    pub cg_station_m: f64,
+    /// Modal coordinates q_i (m: nose deflection of each mode).
+    pub modal_m: [f64; MAX_MODES],
+    /// Modal velocities (m/s).
+    pub modal_rate_m_s: [f64; MAX_MODES],
+    /// Slosh coordinates xi_k (m, from the deformed centreline).
+    pub slosh_m: [f64; MAX_TANKS],
+    /// Slosh mass stations s_k (m).
+    pub slosh_station_m: [f64; MAX_TANKS],
+    /// Slosh masses m_k (kg).
+    pub slosh_mass_kg: [f64; MAX_TANKS],
+    /// Bending frequencies (Hz).
+    pub bending_frequency_hz: [f64; MAX_MODES],
+    /// Bending moment at the load station by force summation (N m).
+    pub bending_moment_n_m: f64,
+    /// Bending moment at the load station by the mode-displacement sum (N m).
+    pub bending_moment_modal_n_m: f64,
+    /// Bending moment by force summation at every grid edge (N m).
+    pub bending_moment_distribution_n_m: Vec<f64>,
+    /// The largest elastic slope along the body, |u'(s)| = |sum phi_i'(s) q_i| at the
+    /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::trust`]).
+    pub peak_elastic_slope_rad: f64,
+    /// The largest bending moment along the body |M| (N m, the sample's part of the
+    /// envelope; [`Sample::bending_moment_distribution_n_m`] says where).
+    pub peak_moment_along_body_n_m: f64,
+    /// The largest extreme-fibre bending strain r |M| / EI along the body (the
+    /// linear-elastic bound of [`crate::analysis::trust`]).
+    pub peak_bending_strain: f64,
+    /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
+    /// to their tanks (N m, [`crate::flight::loads::slosh_relative_moment`]); zero with the
+    /// slosh frozen.
+    pub slosh_relative_moment_n_m: f64,
+}
+
+/// A flown trajectory.
+#[derive(Debug, Clone, Serialize)]
+pub struct Trajectory {
+    /// Vehicle name.
+    pub vehicle: String,
+    /// Profile name (None: calm).
+    pub profile: Option<String>,
+    /// Settings.
+    pub options: FlightOptions,
+    /// Number of modes and slosh masses flown.
+    pub modes: usize,
+    /// Number of free slosh masses.
+    pub slosh: usize,
+    /// The samples.
+    pub samples: Vec<Sample>,
+    /// Why it ended.
+    pub stop: StopReason,
+    /// Integrator work.
+    pub stats: IntegrationStats,
+    /// Stations of the bending-moment distribution (m).
+    pub load_stations_m: Vec<f64>,
+    /// The load station of [`Sample::bending_moment_n_m`] (m).
+    pub load_station_m: f64,
+}
+
+/// A flight that could not be completed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FlightError {
+    /// The integrator failed.
+    #[error("integration failed: {0}")]
+    Integration(#[from] IntegrationError),
+    /// A state grew beyond any physical meaning.
+    #[error(
+        "the flight diverged at t = {time_s:.3} s: {state} reached {value:.4e} (limit {limit:.3e})"
+    )]
+    Diverged {
+        /// Time (s).
+        time_s: f64,
+        /// Which state, in words.
+        state: String,
+        /// Its value.
+        value: f64,
+        /// The limit it crossed.
+        limit: f64,
+    },
+    /// Bad options.
+    #[error("bad flight option: {0}")]
+    Options(String),
+    /// The integrator could not meet its tolerance with the smallest step.
+    #[error("the step size fell below the minimum {min_step_s:e} s at t = {time_s:.4} s ({state} changing too fast)")]
+    StepTooSmall {
+        /// Time (s).
+        time_s: f64,
+        /// Which state, in words.
+        state: String,
+        /// The minimum step (s).
+        min_step_s: f64,
+    },
+}
+
+/// The integrator's error with the state it names in words.
+pub(super) fn named(lay: &StateLayout, e: IntegrationError) -> FlightError {
+    match e {
+        IntegrationError::NonFinite { time_s, component } => FlightError::Diverged {
+            time_s,
+            state: format!("{} (not a finite number)", state_name(lay, component)),
+            value: f64::NAN,
+            limit: f64::MAX,
+        },
+        IntegrationError::StepTooSmall {
+            time_s,
+            min_step_s,
+            component,
+        } => FlightError::StepTooSmall {
+            time_s,
+            state: state_name(lay, component),
+            min_step_s,
+        },
+    }
+}
+
+pub(super) fn state_name(lay: &StateLayout, i: usize) -> String {
+    let names = [
+        "downrange X",
+        "altitude Z",
+        "axial velocity u",
+        "normal velocity v",
+        "attitude theta",
+        "pitch rate",
+    ];
+    if i < 6 {
+        return names[i].into();
+    }
+    for m in 0..lay.modes {
+        if i == lay.q(m) {
+            return format!("bending mode {} coordinate q{}", m + 1, m + 1);
+        }
+        if i == lay.q_dot(m) {
+            return format!("bending mode {} rate", m + 1);
+        }
+    }
+    for k in 0..lay.slosh {
+        if i == lay.xi(k) {
+            return format!("slosh mass {} displacement", k + 1);
+        }
+        if i == lay.xi_dot(k) {
+            return format!("slosh mass {} velocity", k + 1);
+        }
+    }
+    "controller state".into()
+}
+
+/// Builds the sample at (t, x).
+pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>) {
+    let mut dx = [0.0; MAX_STATE];
+    let ev = model.evaluate(t, x, &mut dx[..x.len()]);
+    let lay = model.layout;
+    let v = model.vehicle;
+    let bm = loads::sample_loads(&ev, v.load_station_m);
+    let mut modal = [0.0; MAX_MODES];
+    let mut modal_rate = [0.0; MAX_MODES];
+    let mut freq = [0.0; MAX_MODES];
+    for i in 0..v.modal_damping.len() {
+        freq[i] = ev.vehicle_at.omega[i] / (2.0 * std::f64::consts::PI);
+    }
+    for i in 0..lay.modes {
+        modal[i] = x[lay.q(i)];
+        modal_rate[i] = x[lay.q_dot(i)];
+    }
+    let mut slosh = [0.0; MAX_TANKS];
+    for k in 0..lay.slosh {
+        slosh[k] = x[lay.xi(k)];
+    }
+    let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
+    let s = Sample {
+        time_s: t,
+        downrange_m: x[StateLayout::X],
+        altitude_m: x[StateLayout::Z],
+        velocity_m_s: u.hypot(vv),
+        airspeed_m_s: ev.airspeed_m_s,
+        mach: ev.mach,
+        dynamic_pressure_pa: ev.dynamic_pressure_pa,
+        alpha_rad: ev.alpha_rad(),
+        alpha_wind_rad: ev.alpha_total_rad - ev.alpha_rad(),
+        alpha_total_rad: ev.alpha_total_rad,
+        theta_rad: x[StateLayout::THETA],
+        theta_command_rad: ev.control.attitude_command_rad,
+        pitch_rate_rad_s: x[StateLayout::THETA_DOT],
+        gimbal_rad: ev.control.gimbal_rad,
+        gimbal_command_rad: ev.control.gimbal_command_rad,
+        wind_m_s: ev.wind_m_s,
+        thrust_n: ev.thrust_n,
+        drag_n: ev.drag_n,
+        mass_kg: ev.vehicle_at.mass_kg,
+        cg_station_m: ev.vehicle_at.cg_m,
+        modal_m: modal,
+        modal_rate_m_s: modal_rate,
+        slosh_m: slosh,
+        slosh_station_m: ev.vehicle_at.slosh_station,
+        slosh_mass_kg: ev.vehicle_at.slosh_mass,
+        bending_frequency_hz: freq,
+        bending_moment_n_m: bm.at_station_n_m,
+        bending_moment_modal_n_m: bm.modal_at_station_n_m,
+        bending_moment_distribution_n_m: bm.distribution_n_m,
+        peak_moment_along_body_n_m: bm.peak_moment_n_m,
+        peak_bending_strain: bm.peak_strain,
+        peak_elastic_slope_rad: bm.peak_elastic_slope_rad,
+        slosh_relative_moment_n_m: crate::flight::loads::slosh_relative_moment(
+            &ev,
+            v.load_station_m,
+        ),
+    };
+    (s, ev)
+}

@@ -1,0 +1,123 @@
+//! The rows of a batch: one flight's peaks or why it failed, and the shard it belongs to.
+
+use crate::flight::StopReason;
+use serde::Serialize;
+use std::path::Path;
+
+/// A deterministic slice of a batch: the `index`-th (0-based) of `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// Which slice, 0 to count - 1.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Shard, String> {
+        let bad = || format!("'{s}': give I/N with 0 <= I < N, for example 0/4");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl Shard {
+    /// The items at positions p with p mod count == index.
+    pub fn select<T>(&self, items: Vec<T>) -> Vec<T> {
+        items
+            .into_iter()
+            .enumerate()
+            .filter(|(p, _)| p % self.count == self.index)
+            .map(|(_, x)| x)
+            .collect()
+    }
+}
+
+/// The sort key of a profile path: its text.
+pub fn path_key(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// The peaks of one flight, SI; each signed value is the one of largest magnitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FlightPeaks {
+    /// Why the flight ended.
+    pub stop: StopReason,
+    /// Final time (s).
+    pub final_time_s: f64,
+    /// Peak bending moment at the load station (N m).
+    pub peak_bending_moment_n_m: f64,
+    /// Its time (s).
+    pub peak_bending_moment_time_s: f64,
+    /// Its altitude (m).
+    pub peak_bending_moment_altitude_m: f64,
+    /// Peak q alpha (Pa rad).
+    pub peak_q_alpha_pa_rad: f64,
+    /// Its time (s).
+    pub peak_q_alpha_time_s: f64,
+    /// Peak gimbal angle (rad).
+    pub peak_gimbal_rad: f64,
+    /// Peak total angle of attack (rad).
+    pub peak_alpha_total_rad: f64,
+    /// Peak bending moment of the rigid comparison (N m), with `--rigid-compare`.
+    pub rigid_peak_bending_moment_n_m: Option<f64>,
+    /// Flexible over rigid less one, |M_flex| / |M_rigid| - 1, with `--rigid-compare`: the
+    /// whole elastic increment, static and dynamic (the name is historical).
+    pub dynamic_amplification: Option<f64>,
+    /// Peak bending moment of the static-aeroelastic reference (N m), with `--rigid-compare`.
+    pub static_elastic_peak_bending_moment_n_m: Option<f64>,
+    /// Static aeroelastic factor |M_static-elastic| / |M_rigid|, with `--rigid-compare`.
+    pub static_aeroelastic_factor: Option<f64>,
+    /// Dynamic amplification |M_flex| / |M_static-elastic|, with `--rigid-compare`.
+    pub dynamic_amplification_factor: Option<f64>,
+    /// Peak of the dynamic increment M_flex - M_static-elastic at the station (N m), with
+    /// `--rigid-compare`.
+    pub peak_dynamic_increment_n_m: Option<f64>,
+}
+
+/// One flight of a batch: its profile and its peaks, or why it failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightRow {
+    /// The profile's path, as text.
+    pub profile: String,
+    /// The peaks, or the reason of the failure.
+    pub result: std::result::Result<FlightPeaks, String>,
+    /// The warnings of a flight that succeeded ([`crate::analysis::trust::assess`]), one line each.
+    pub warnings: Vec<String>,
+    /// Whether one of them makes the flight untrusted ([`crate::analysis::trust::FlightWarning::untrusted`]).
+    pub untrusted: bool,
+}
+
+impl FlightRow {
+    /// Whether the flight succeeded.
+    pub fn ok(&self) -> bool {
+        self.result.is_ok()
+    }
+
+    /// The row's status: `failed`, `untrusted` (a warning the model cannot trust),
+    /// `warning` (warnings only) or `ok`.
+    pub fn status(&self) -> &'static str {
+        if self.result.is_err() {
+            "failed"
+        } else if self.untrusted {
+            "untrusted"
+        } else if !self.warnings.is_empty() {
+            "warning"
+        } else {
+            "ok"
+        }
+    }
+}
