@@ -316,8 +316,8 @@ fn the_decomposition_adds_up_to_the_flexible_moment_at_every_sample() {
     for name in ["trail-e.csv", "trail-g.csv"] {
         let p = trail(name);
         let (f, refs) = fly_decomposed(&v, Some(&p), &FlightOptions::default()).unwrap();
-        let (s, r) = (&refs.static_elastic, &refs.rigid);
-        let worst = check_parts_against_the_flights(&f, s, r, &refs.decomposition);
+        let (s, r) = (refs.static_elastic, refs.rigid);
+        let worst = check_parts_against_the_flights(&f, &s, &r, &refs.decomposition);
         eprintln!("{name}: largest relative error of the sum {worst:.2e}");
         assert!(worst < 1e-6, "{name}: the parts miss M_f by {worst:e}");
         let d = refs.decomposition.clone();

@@ -86,10 +86,11 @@ impl Parameter {
         let mut d = v.clone();
         match self {
             Parameter::GyroStation => {
+                let length_m = d.length_m;
                 let c = &mut d.control;
                 c.attitude_sensor_station_m += level;
                 c.rate_sensor_station_m += level;
-                let on = |s: f64| (0.0..=d.length_m).contains(&s);
+                let on = |s: f64| (0.0..=length_m).contains(&s);
                 if !(on(c.attitude_sensor_station_m) && on(c.rate_sensor_station_m)) {
                     return None;
                 }

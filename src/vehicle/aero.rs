@@ -10,7 +10,7 @@
 
 use super::definition::AerodynamicsDef;
 use super::definition::Range;
-use super::{verr, VehicleError};
+use super::parts::{table, verr, VehicleError};
 use crate::numerics::interpolation::Table;
 
 /// The aerodynamic tables, SI.
@@ -38,7 +38,7 @@ impl Aerodynamics {
         cone: f64,
     ) -> Result<Aerodynamics, VehicleError> {
         let k = |f: &str| format!("aerodynamics.{f}");
-        let mk = |ykey: &str, y: &[f64]| super::table(path, &k("mach"), &a.mach, &k(ykey), y);
+        let mk = |ykey: &str, y: &[f64]| table(path, &k("mach"), &a.mach, &k(ykey), y);
         let cone_t = mk(
             "cone_normal_force_slope_per_rad",
             &a.cone_normal_force_slope_per_rad,

@@ -12,13 +12,12 @@
 //! such values, a polynomial in f whose coefficients [`IntervalTerms`] precomputes once per
 //! snapshot interval (on first use).
 
-use super::snapshot::{AeroCoefficients, Snapshot};
-use super::{Vehicle, MAX_MODES, MAX_TANKS};
+use super::parts::{MAX_MODES, MAX_TANKS};
+use super::prepared::Vehicle;
+pub use super::snapshot::SegmentAt;
+use super::snapshot::{AeroCoefficients, IntervalTerms, Snapshot};
 
 pub use crate::numerics::interpolation::lerp;
-
-/// A square matrix of modal coefficients `[i][l]` (the first `modes` rows and columns used).
-pub type ModalMatrix = [[f64; MAX_MODES]; MAX_MODES];
 
 /// The vehicle's properties at one time, interpolated between two snapshots.
 #[derive(Debug, Clone, Copy)]
@@ -102,17 +101,6 @@ impl AeroAt<'_> {
     pub fn fg(&self, i: usize, l: usize) -> f64 {
         lerp(self.before.fg[i][l], self.after.fg[i][l], self.weight)
     }
-}
-
-/// The values of one grid segment at a time.
-#[derive(Debug, Clone, Copy)]
-pub struct SegmentAt {
-    /// Distributed (non-sloshing) mass of the segment m_j (kg).
-    pub mass_kg: f64,
-    /// Mode shapes at the midpoint phi_i(s_j).
-    pub phi: [f64; MAX_MODES],
-    /// Mode slopes at the midpoint phi_i'(s_j) (1/m).
-    pub slope: [f64; MAX_MODES],
 }
 
 impl Vehicle {
@@ -243,134 +231,5 @@ impl<'v> VehicleAt<'v> {
     /// The precomputed terms of this time's snapshot interval.
     pub fn interval(&self) -> &'v IntervalTerms {
         self.before.interval_terms(self.after, self.vehicle)
-    }
-}
-
-/// Terms of one snapshot interval (a to b) precomputed as polynomials in the weight f.
-///
-/// The geometric stiffness of the P-delta moments (`flight::pdelta`),
-/// G_il(f) = sum_j P_j(f) phi_ij'(f) phi_lj'(f) ds_j with the compression
-/// P_j = a_x Mhat_j(f) + D C_j + a_x sum_{k: s_k > s_j} m_k, where Mhat_j is the mass ahead of
-/// segment j's midpoint (half the segment's own, and the point masses ahead) and C_j the
-/// drag share ahead: with the slopes and masses linear in f, the mass part is a cubic, the
-/// drag part a quadratic, and the slosh part a prefix sum of the slope products' quadratic.
-#[derive(Debug, Clone, Default)]
-pub struct IntervalTerms {
-    /// Coefficients of f^0..f^3 of sum_j Mhat_j S_j ds_j.
-    pub mass: [ModalMatrix; 4],
-    /// Coefficients of f^0..f^2 of sum_j C_j S_j ds_j.
-    pub drag: [ModalMatrix; 3],
-    /// Prefix sums over the segments below j of the slope products S_j ds_j (f^0..f^2),
-    /// `[j][power]`: index j sums segments 0..j.
-    pub prefix: Vec<[ModalMatrix; 3]>,
-    /// Each segment's values at a and their change from a to b, (v_a, v_b - v_a).
-    pub segments: SegmentColumns,
-}
-
-/// The segments' values at snapshot a and their change to b, quantity by quantity: each
-/// `[v_a, v_b - v_a]` pair holds one value per segment, so that a sweep over the segments
-/// reads contiguous memory.
-#[derive(Debug, Clone, Default)]
-pub struct SegmentColumns {
-    /// Distributed mass m_j (kg).
-    pub mass: [Vec<f64>; 2],
-    /// Mode shape at the midpoint phi_i(s_j), `[i]`.
-    pub phi: [[Vec<f64>; 2]; MAX_MODES],
-    /// Mode slope at the midpoint phi_i'(s_j) (1/m), `[i]`.
-    pub slope: [[Vec<f64>; 2]; MAX_MODES],
-}
-
-impl SegmentColumns {
-    /// The columns of the interval from snapshot `a` to `b`.
-    fn compute(a: &Snapshot, b: &Snapshot) -> SegmentColumns {
-        let change = |va: &[f64], vb: &[f64]| -> [Vec<f64>; 2] {
-            [va.to_vec(), vb.iter().zip(va).map(|(y, x)| y - x).collect()]
-        };
-        let mut c = SegmentColumns {
-            mass: change(&a.segment_mass_kg, &b.segment_mass_kg),
-            ..SegmentColumns::default()
-        };
-        for i in 0..a.modes {
-            c.phi[i] = change(&a.phi_mid[i], &b.phi_mid[i]);
-            c.slope[i] = change(&a.slope_mid[i], &b.slope_mid[i]);
-        }
-        c
-    }
-}
-
-impl IntervalTerms {
-    /// The terms of the interval from snapshot `a` to `b` of vehicle `v`.
-    pub fn compute(v: &Vehicle, a: &Snapshot, b: &Snapshot) -> IntervalTerms {
-        let g = &v.grid;
-        let n = a.modes;
-        let ns = g.len();
-        let mut t = IntervalTerms {
-            prefix: vec![[[[0.0; MAX_MODES]; MAX_MODES]; 3]; ns + 1],
-            ..IntervalTerms::default()
-        };
-        // the mass ahead of each midpoint at a, and its change to b
-        let (mut ahead_a, mut ahead_d, mut drag_ahead) = (0.0, 0.0, 0.0);
-        let mut mhat = vec![(0.0, 0.0, 0.0); ns];
-        for j in (0..ns).rev() {
-            let (ma, md) = (
-                a.segment_mass_kg[j],
-                b.segment_mass_kg[j] - a.segment_mass_kg[j],
-            );
-            let points: f64 = v
-                .point_masses
-                .iter()
-                .filter(|pm| pm.station_m > g.mids[j])
-                .map(|pm| pm.mass_kg)
-                .sum();
-            let wj = g.cone_weight[j];
-            mhat[j] = (
-                ahead_a + 0.5 * ma + points,
-                ahead_d + 0.5 * md,
-                drag_ahead + 0.5 * wj,
-            );
-            ahead_a += ma;
-            ahead_d += md;
-            drag_ahead += wj;
-        }
-        for j in 0..ns {
-            let ds = g.edges[j + 1] - g.edges[j];
-            let (m0, m1, c) = mhat[j];
-            let mut next = t.prefix[j];
-            for i in 0..n {
-                let (ai, di) = (a.slope_mid[i][j], b.slope_mid[i][j] - a.slope_mid[i][j]);
-                for l in 0..n {
-                    let (al, dl) = (a.slope_mid[l][j], b.slope_mid[l][j] - a.slope_mid[l][j]);
-                    let s = [ai * al * ds, (ai * dl + di * al) * ds, di * dl * ds];
-                    t.mass[0][i][l] += m0 * s[0];
-                    t.mass[1][i][l] += m0 * s[1] + m1 * s[0];
-                    t.mass[2][i][l] += m0 * s[2] + m1 * s[1];
-                    t.mass[3][i][l] += m1 * s[2];
-                    for p in 0..3 {
-                        t.drag[p][i][l] += c * s[p];
-                        next[p][i][l] += s[p];
-                    }
-                }
-            }
-            t.prefix[j + 1] = next;
-        }
-        t.segments = SegmentColumns::compute(a, b);
-        t
-    }
-
-    /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the
-    /// same value as [`lerp`].
-    #[inline]
-    pub fn segment(&self, j: usize, f: f64, modes: usize) -> SegmentAt {
-        let c = &self.segments;
-        let mut s = SegmentAt {
-            mass_kg: c.mass[0][j] + f * c.mass[1][j],
-            phi: [0.0; MAX_MODES],
-            slope: [0.0; MAX_MODES],
-        };
-        for i in 0..modes {
-            s.phi[i] = c.phi[i][0][j] + f * c.phi[i][1][j];
-            s.slope[i] = c.slope[i][0][j] + f * c.slope[i][1][j];
-        }
-        s
     }
 }

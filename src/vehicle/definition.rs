@@ -4,7 +4,9 @@
 //! Unknown keys are errors (a misspelt key must not be silently ignored). See
 //! `assets/booster.toml` for a complete, commented example.
 
-use super::{table, verr, ControlParams, PointMass, Propulsion, Tank, VehicleError};
+pub use super::parts::PropellantRole;
+use super::parts::{table, verr};
+use super::{ControlParams, PointMass, Propulsion, Tank, VehicleError};
 use super::{MAX_MODES, MAX_TANKS};
 use crate::environment::atmosphere;
 use crate::numerics::interpolation::Table;
@@ -103,16 +105,6 @@ pub struct PointMassDef {
     /// Its own pitch inertia about its centre (kg m^2).
     #[serde(default)]
     pub pitch_inertia_kg_m2: f64,
-}
-
-/// Which propellant a tank holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PropellantRole {
-    /// Oxidizer (liquid oxygen).
-    Oxidizer,
-    /// Fuel (RP-1).
-    Fuel,
 }
 
 /// `[[tank]]`: an upright cylindrical tank that drains from the top.

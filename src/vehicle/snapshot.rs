@@ -9,185 +9,10 @@
 //! everything but the slosh masses; the rigid body carries everything, with the slosh
 //! masses at their neutral positions.
 
-use super::aero::Aerodynamics;
-use super::at::IntervalTerms;
-use super::slosh::{cylinder_analog, SloshAnalog};
-use super::structure::{self, Beam};
-use super::{Vehicle, MAX_MODES};
+use super::airframe::{Airframe, MassProperties};
+use super::parts::{ModalMatrix, MAX_MODES};
+use super::structure;
 use std::sync::OnceLock;
-
-/// The segments (beam elements) along the body: uniform, from the gimbal to the nose.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Grid {
-    /// Segment edges (m), `edges[0]` = 0, `edges[n]` = L.
-    pub edges: Vec<f64>,
-    /// Segment midpoints (m).
-    pub mids: Vec<f64>,
-    /// Share of the cone's C_N_alpha on each segment.
-    pub cone_weight: Vec<f64>,
-    /// Share of the cylinder's C_N_alpha on each segment.
-    pub cylinder_weight: Vec<f64>,
-    /// The spacing of the midpoints (m), the first guess of a look-up among them
-    /// ([`crate::numerics::interpolation::count_below`]).
-    pub mid_step_m: f64,
-}
-
-impl Grid {
-    /// `n` equal segments over [0, `length`], with the aerodynamic weights of `aero`.
-    pub fn new(length: f64, n: usize, aero: &Aerodynamics) -> Grid {
-        let edges: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
-        let mids: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-        let cone_weight = edges
-            .windows(2)
-            .map(|w| aero.cone_share(w[0], w[1]))
-            .collect();
-        let cylinder_weight = edges
-            .windows(2)
-            .map(|w| aero.cylinder_share(w[0], w[1]))
-            .collect();
-        Grid {
-            edges,
-            mid_step_m: crate::numerics::interpolation::mean_step(&mids),
-            mids,
-            cone_weight,
-            cylinder_weight,
-        }
-    }
-
-    /// Number of segments.
-    pub fn len(&self) -> usize {
-        self.mids.len()
-    }
-
-    /// True when there are no segments (never, for a valid vehicle).
-    pub fn is_empty(&self) -> bool {
-        self.mids.is_empty()
-    }
-}
-
-/// Whole-vehicle mass properties at one time.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MassProperties {
-    /// Time (s).
-    pub time_s: f64,
-    /// Total mass m (kg).
-    pub mass_kg: f64,
-    /// Station of the centre of gravity x_cg (m from the gimbal).
-    pub cg_station_m: f64,
-    /// Pitch inertia about the CG, I (kg m^2).
-    pub pitch_inertia_kg_m2: f64,
-    /// Propellant remaining (kg).
-    pub propellant_kg: f64,
-}
-
-/// Moments [m, m s, m s^2] of a uniform mass over [a, b].
-fn uniform_moments(mass: f64, a: f64, b: f64) -> [f64; 3] {
-    if mass == 0.0 || b <= a {
-        return [0.0; 3];
-    }
-    [
-        mass,
-        mass * 0.5 * (a + b),
-        mass * (a * a + a * b + b * b) / 3.0,
-    ]
-}
-
-/// The liquid of one tank at time t: its analog, depth and bottom station.
-#[derive(Debug, Clone, Copy)]
-struct Liquid {
-    analog: SloshAnalog,
-    bottom: f64,
-    depth: f64,
-}
-
-impl Vehicle {
-    fn liquids(&self, t: f64) -> Vec<Liquid> {
-        self.tanks
-            .iter()
-            .map(|k| {
-                let m = k.propellant_mass(t);
-                let h = k.depth(t);
-                Liquid {
-                    analog: cylinder_analog(k.radius_m, h, m),
-                    bottom: k.bottom_station_m,
-                    depth: h,
-                }
-            })
-            .collect()
-    }
-
-    /// Mass, CG and pitch inertia at time `t` (s): structure, point masses and propellant
-    /// (slosh masses at their neutral positions), computed exactly from the distribution.
-    pub fn mass_properties(&self, t: f64) -> MassProperties {
-        let mut m = self.structure_mass.moments(0.0, self.length_m);
-        let mut own = 0.0;
-        for p in &self.point_masses {
-            m[0] += p.mass_kg;
-            m[1] += p.mass_kg * p.station_m;
-            m[2] += p.mass_kg * p.station_m * p.station_m;
-            own += p.pitch_inertia_kg_m2;
-        }
-        let mut propellant = 0.0;
-        for l in self.liquids(t) {
-            let a = l.analog;
-            propellant += a.slosh_mass_kg + a.fixed_mass_kg;
-            let f = uniform_moments(a.fixed_mass_kg, l.bottom, l.bottom + l.depth);
-            let sk = l.bottom + a.slosh_height_m;
-            for k in 0..3 {
-                m[k] += f[k];
-            }
-            m[0] += a.slosh_mass_kg;
-            m[1] += a.slosh_mass_kg * sk;
-            m[2] += a.slosh_mass_kg * sk * sk;
-        }
-        let cg = m[1] / m[0];
-        MassProperties {
-            time_s: t,
-            mass_kg: m[0],
-            cg_station_m: cg,
-            pitch_inertia_kg_m2: m[2] - m[0] * cg * cg + own,
-            propellant_kg: propellant,
-        }
-    }
-
-    /// The mass per unit length of the non-sloshing distribution on each grid segment at
-    /// time `t` (kg/m): structure plus the fixed part of the propellant.
-    pub fn beam_mass_per_length(&self, t: f64) -> Vec<f64> {
-        let liquids = self.liquids(t);
-        self.grid
-            .edges
-            .windows(2)
-            .map(|w| {
-                let (a, b) = (w[0], w[1]);
-                let mut mass = self.structure_mass.moments(a, b)[0];
-                for l in &liquids {
-                    if l.depth > 0.0 {
-                        let (lo, hi) = (l.bottom, l.bottom + l.depth);
-                        let overlap = (b.min(hi) - a.max(lo)).max(0.0);
-                        mass += l.analog.fixed_mass_kg * overlap / l.depth;
-                    }
-                }
-                mass / (b - a)
-            })
-            .collect()
-    }
-
-    /// The beam (non-sloshing distribution, EI) at time `t` for the free-free modes.
-    pub fn beam(&self, t: f64) -> Beam {
-        let g = &self.grid;
-        let ei = g
-            .edges
-            .windows(2)
-            .map(|w| self.bending_stiffness.moments(w[0], w[1])[0] / (w[1] - w[0]))
-            .collect();
-        Beam {
-            node_s: g.edges.clone(),
-            mass_per_length: self.beam_mass_per_length(t),
-            ei,
-            point_masses: self.point_masses.clone(),
-        }
-    }
-}
 
 /// One tank's slosh mode in a snapshot.
 #[derive(Debug, Clone, PartialEq)]
@@ -299,7 +124,7 @@ pub struct Snapshot {
 impl Snapshot {
     /// Computes the snapshot of `v` at time `t`: mass properties, the free-free modes of the
     /// non-sloshing beam, the slosh analogs and the aerodynamic influence coefficients.
-    pub fn compute(v: &Vehicle, t: f64) -> Result<Snapshot, structure::StructureError> {
+    pub fn compute(v: &Airframe, t: f64) -> Result<Snapshot, structure::StructureError> {
         let n = v.modal_damping.len();
         let beam = v.beam(t);
         let modes = structure::free_free_modes(&beam, n)?;
@@ -395,7 +220,7 @@ impl Snapshot {
 
     /// The precomputed terms of the interval from this snapshot to `next` (this snapshot
     /// itself, or the one after it) of vehicle `v`, computed on first use.
-    pub fn interval_terms(&self, next: &Snapshot, v: &Vehicle) -> &IntervalTerms {
+    pub fn interval_terms(&self, next: &Snapshot, v: &Airframe) -> &IntervalTerms {
         if std::ptr::eq(self, next) {
             self.own_interval
                 .get_or_init(|| IntervalTerms::compute(v, self, self))
@@ -408,5 +233,145 @@ impl Snapshot {
     /// Bending frequency of mode `i` in Hz.
     pub fn frequency_hz(&self, i: usize) -> f64 {
         self.frequency_rad_s[i] / (2.0 * std::f64::consts::PI)
+    }
+}
+
+/// The values of one grid segment at a time.
+#[derive(Debug, Clone, Copy)]
+pub struct SegmentAt {
+    /// Distributed (non-sloshing) mass of the segment m_j (kg).
+    pub mass_kg: f64,
+    /// Mode shapes at the midpoint phi_i(s_j).
+    pub phi: [f64; MAX_MODES],
+    /// Mode slopes at the midpoint phi_i'(s_j) (1/m).
+    pub slope: [f64; MAX_MODES],
+}
+
+/// Terms of one snapshot interval (a to b) precomputed as polynomials in the weight f.
+///
+/// The geometric stiffness of the P-delta moments (`flight::pdelta`),
+/// G_il(f) = sum_j P_j(f) phi_ij'(f) phi_lj'(f) ds_j with the compression
+/// P_j = a_x Mhat_j(f) + D C_j + a_x sum_{k: s_k > s_j} m_k, where Mhat_j is the mass ahead of
+/// segment j's midpoint (half the segment's own, and the point masses ahead) and C_j the
+/// drag share ahead: with the slopes and masses linear in f, the mass part is a cubic, the
+/// drag part a quadratic, and the slosh part a prefix sum of the slope products' quadratic.
+#[derive(Debug, Clone, Default)]
+pub struct IntervalTerms {
+    /// Coefficients of f^0..f^3 of sum_j Mhat_j S_j ds_j.
+    pub mass: [ModalMatrix; 4],
+    /// Coefficients of f^0..f^2 of sum_j C_j S_j ds_j.
+    pub drag: [ModalMatrix; 3],
+    /// Prefix sums over the segments below j of the slope products S_j ds_j (f^0..f^2),
+    /// `[j][power]`: index j sums segments 0..j.
+    pub prefix: Vec<[ModalMatrix; 3]>,
+    /// Each segment's values at a and their change from a to b, (v_a, v_b - v_a).
+    pub segments: SegmentColumns,
+}
+
+/// The segments' values at snapshot a and their change to b, quantity by quantity: each
+/// `[v_a, v_b - v_a]` pair holds one value per segment, so that a sweep over the segments
+/// reads contiguous memory.
+#[derive(Debug, Clone, Default)]
+pub struct SegmentColumns {
+    /// Distributed mass m_j (kg).
+    pub mass: [Vec<f64>; 2],
+    /// Mode shape at the midpoint phi_i(s_j), `[i]`.
+    pub phi: [[Vec<f64>; 2]; MAX_MODES],
+    /// Mode slope at the midpoint phi_i'(s_j) (1/m), `[i]`.
+    pub slope: [[Vec<f64>; 2]; MAX_MODES],
+}
+
+impl SegmentColumns {
+    /// The columns of the interval from snapshot `a` to `b`.
+    fn compute(a: &Snapshot, b: &Snapshot) -> SegmentColumns {
+        let change = |va: &[f64], vb: &[f64]| -> [Vec<f64>; 2] {
+            [va.to_vec(), vb.iter().zip(va).map(|(y, x)| y - x).collect()]
+        };
+        let mut c = SegmentColumns {
+            mass: change(&a.segment_mass_kg, &b.segment_mass_kg),
+            ..SegmentColumns::default()
+        };
+        for i in 0..a.modes {
+            c.phi[i] = change(&a.phi_mid[i], &b.phi_mid[i]);
+            c.slope[i] = change(&a.slope_mid[i], &b.slope_mid[i]);
+        }
+        c
+    }
+}
+
+impl IntervalTerms {
+    /// The terms of the interval from snapshot `a` to `b` of vehicle `v`.
+    pub fn compute(v: &Airframe, a: &Snapshot, b: &Snapshot) -> IntervalTerms {
+        let g = &v.grid;
+        let n = a.modes;
+        let ns = g.len();
+        let mut t = IntervalTerms {
+            prefix: vec![[[[0.0; MAX_MODES]; MAX_MODES]; 3]; ns + 1],
+            ..IntervalTerms::default()
+        };
+        // the mass ahead of each midpoint at a, and its change to b
+        let (mut ahead_a, mut ahead_d, mut drag_ahead) = (0.0, 0.0, 0.0);
+        let mut mhat = vec![(0.0, 0.0, 0.0); ns];
+        for j in (0..ns).rev() {
+            let (ma, md) = (
+                a.segment_mass_kg[j],
+                b.segment_mass_kg[j] - a.segment_mass_kg[j],
+            );
+            let points: f64 = v
+                .point_masses
+                .iter()
+                .filter(|pm| pm.station_m > g.mids[j])
+                .map(|pm| pm.mass_kg)
+                .sum();
+            let wj = g.cone_weight[j];
+            mhat[j] = (
+                ahead_a + 0.5 * ma + points,
+                ahead_d + 0.5 * md,
+                drag_ahead + 0.5 * wj,
+            );
+            ahead_a += ma;
+            ahead_d += md;
+            drag_ahead += wj;
+        }
+        for j in 0..ns {
+            let ds = g.edges[j + 1] - g.edges[j];
+            let (m0, m1, c) = mhat[j];
+            let mut next = t.prefix[j];
+            for i in 0..n {
+                let (ai, di) = (a.slope_mid[i][j], b.slope_mid[i][j] - a.slope_mid[i][j]);
+                for l in 0..n {
+                    let (al, dl) = (a.slope_mid[l][j], b.slope_mid[l][j] - a.slope_mid[l][j]);
+                    let s = [ai * al * ds, (ai * dl + di * al) * ds, di * dl * ds];
+                    t.mass[0][i][l] += m0 * s[0];
+                    t.mass[1][i][l] += m0 * s[1] + m1 * s[0];
+                    t.mass[2][i][l] += m0 * s[2] + m1 * s[1];
+                    t.mass[3][i][l] += m1 * s[2];
+                    for p in 0..3 {
+                        t.drag[p][i][l] += c * s[p];
+                        next[p][i][l] += s[p];
+                    }
+                }
+            }
+            t.prefix[j + 1] = next;
+        }
+        t.segments = SegmentColumns::compute(a, b);
+        t
+    }
+
+    /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the
+    /// same value as [`lerp`].
+    #[inline]
+    pub fn segment(&self, j: usize, f: f64, modes: usize) -> SegmentAt {
+        let c = &self.segments;
+        let mut s = SegmentAt {
+            mass_kg: c.mass[0][j] + f * c.mass[1][j],
+            phi: [0.0; MAX_MODES],
+            slope: [0.0; MAX_MODES],
+        };
+        for i in 0..modes {
+            s.phi[i] = c.phi[i][0][j] + f * c.phi[i][1][j];
+            s.slope[i] = c.slope[i][0][j] + f * c.slope[i][1][j];
+        }
+        s
     }
 }

@@ -698,7 +698,7 @@ fn the_band_solver_agrees_with_the_dense_eigenproblem_at_every_snapshot() {
     let booster = Vehicle::default_booster();
     let mut fine = booster.clone();
     fine.elements = 300;
-    fine.grid = super::snapshot::Grid::new(fine.length_m, 300, &fine.aero);
+    fine.grid = super::Grid::new(fine.length_m, 300, &fine.aero);
     let mut cases: Vec<(&Vehicle, f64, usize)> = Vec::new();
     let tiny = tiny();
     for (v, n) in [(&booster, 3), (&booster, 5), (&tiny, 2)] {

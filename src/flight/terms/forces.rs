@@ -4,7 +4,7 @@
 
 use super::aerodynamics::AeroLoads;
 use super::thrust::ThrustAt;
-use crate::vehicle::at::ModalMatrix;
+use crate::vehicle::ModalMatrix;
 
 /// The external forces and the axial loading at one evaluation.
 #[derive(Debug, Clone, Copy)]

@@ -17,7 +17,8 @@
 //! the cone's influence coefficient sum w phi_i. `docs/equations.md` ("P-delta") derives it.
 
 use crate::flight::state::ElasticState;
-use crate::vehicle::at::{ModalMatrix, VehicleAt};
+use crate::vehicle::at::VehicleAt;
+use crate::vehicle::ModalMatrix;
 use crate::vehicle::MAX_MODES;
 
 /// The geometric stiffness G_il = int P(s) phi_i'(s) phi_l'(s) ds (N/m) of the free modes
