@@ -9,7 +9,7 @@
 //! The model follows the NASA Langley study of launch-vehicle responses to smoke-trail
 //! wind profiles; see `docs/` for the derivation of every term and the verification cases.
 //!
-//! Three nouns and one verb: an environment ([`atmosphere`], [`wind::WindProfile`]), a
+//! Three nouns and one verb: an environment ([`environment::atmosphere`], [`wind::WindProfile`]), a
 //! vehicle, and a flight that produces a trajectory; a [`study`] flies a flight with its
 //! reference flights and summarizes it. Everything the command line (the binary's `cli`
 //! module) does is a public function here.

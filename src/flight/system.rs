@@ -55,7 +55,7 @@ struct Cache {
 }
 
 /// The equations a flight integrates: the model as it is (flexible or rigid), or, for the
-/// static-aeroelastic reference ([`crate::flight::ModelOptions::static_aeroelastic`]), the
+/// static-aeroelastic reference ([`crate::flight::Response::StaticElastic`]), the
 /// rigid-body and controller states with the elastic freedoms solved statically.
 #[derive(Debug, Clone)]
 pub struct FlightSystem<'a> {

@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 /// Settings of the analysis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AnalysisOptions {
-    /// The step of the linearization (epsilon of [`LinearizeOptions`]).
+    /// The step of the linearization (epsilon of [`LinearizeOptions`](super::LinearizeOptions)).
     pub relative_step: f64,
     /// The second step, for the check of the derivatives.
     pub second_relative_step: f64,

@@ -3,7 +3,7 @@
 //!
 //! # The linear model
 //!
-//! At a flight time t the pure derivative [`Model::evaluate`] is differentiated about the
+//! At a flight time t the pure derivative [`Model::evaluate`](crate::flight::Model::evaluate) is differentiated about the
 //! flight's state x_ref(t) with the time argument held at t (mass, inertia, modes, slosh,
 //! thrust, pitch program: the vehicle as it is at t). The altitude, downrange distance and
 //! axial velocity are held too (the atmosphere, Mach number and airspeed of t): they change
@@ -26,7 +26,7 @@
 //!
 //! Central differences with scaled steps: column j of [A B] and [C D] is
 //! (f(x + h_j e_j) - f(x - h_j e_j)) / (2 h_j) with h_j = epsilon max(|x_j|, s_j), s_j the
-//! state's typical size ([`Model::state_scales`]: 10 m/s for v, 1 rad, 0.1 rad/s, 1 cm for
+//! state's typical size ([`Model::state_scales`](crate::flight::Model::state_scales): 10 m/s for v, 1 rad, 0.1 rad/s, 1 cm for
 //! q_i, ...) and epsilon = [`LinearizeOptions::relative_step`] (1e-5 by default: the
 //! truncation error epsilon^2 and the round-off 1e-16/epsilon are both below 1e-9 of each
 //! entry). The derivative check ([`analysis::DerivativeCheck`]) repeats the linearization

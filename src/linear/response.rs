@@ -18,7 +18,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 /// G(j w) from input `input` to every output, at the angular frequency `w` (rad/s), through
-/// the model's Hessenberg form ([`HessenbergForm`], made at the first call). `None` if
+/// the model's Hessenberg form (made at the first call and kept). `None` if
 /// j w I - A is singular (w on an undamped pole).
 pub fn response_all(ss: &StateSpace, input: usize, w: f64) -> Option<Vec<Complex<f64>>> {
     let hf = ss.hessenberg_form();

@@ -1,7 +1,7 @@
 //! The Rerun recording of a flight: the bending, the slosh and the wind together, for
 //! inspection in the Rerun viewer.
 //!
-//! Everything here consumes a flown and summarized [`Study`] after the fact; nothing is
+//! Everything here consumes a flown and summarized [`Study`](crate::study::Study) after the fact; nothing is
 //! logged from inside the integrator, and nothing is analysed again: the shear layers and
 //! warnings recorded are the summary's. [`record_flight`] logs a study into any
 //! [`rerun::RecordingStream`]; [`write_recording`] builds the stream (file, spawned viewer,

@@ -104,7 +104,7 @@ pub enum RecordError {
     Viewer(String),
 }
 
-/// What [`record_flight`] logged.
+/// What [`record_flight`](super::record_flight) logged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RecordSummary {
     /// Samples of the flight (rows on the timeline).

@@ -50,7 +50,7 @@ pub struct Airframe {
     pub aero: aero::Aerodynamics,
     /// Control parameters.
     pub control: ControlParams,
-    /// Attitude command theta_c(t) (rad from the horizontal); set by [`Vehicle::prepare`].
+    /// Attitude command theta_c(t) (rad from the horizontal); set by [`Vehicle::prepare`](super::Vehicle::prepare).
     pub pitch_program: Table,
     /// Burn time t_b: the first tank to run dry (s).
     pub burn_time_s: f64,

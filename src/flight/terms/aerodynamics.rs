@@ -11,7 +11,7 @@
 //! only its integrals, N = int n ds, M = int (s - x_cg) n ds and Q_i = int phi_i n ds, which
 //! are the same formula summed over the segments through the influence coefficients
 //! ([`crate::vehicle::snapshot::AeroCoefficients`], sums of w s^k phi phi' fixed per snapshot);
-//! the loads ([`super::loads`]) sum it segment by segment. The drag D = q S C_A acts along the
+//! the loads ([`crate::flight::loads`]) sum it segment by segment. The drag D = q S C_A acts along the
 //! axis, on the nose cone.
 
 use super::air::AirData;

@@ -11,7 +11,7 @@
 //! axial loads, -(1/2) int P u'^2 ds, gives the modes the generalized force
 //! Q_i = sum_l G_il q_l with the geometric stiffness G_il = int P phi_i' phi_l' ds (the
 //! compression softens the structure). This is the modal form of the P-delta moments that
-//! [`super::loads::bending_moments`] sums: the same axial loads at their lateral offsets.
+//! [`crate::flight::loads::bending_moments`] sums: the same axial loads at their lateral offsets.
 //! In the pitch equation the drag acts at the cone's deflection u_D = sum q_i f_i / a_0 (the
 //! cone's normal-force-weighted mean deflection): the moment D u_D = D sum q_i F_i, with F_i
 //! the cone's influence coefficient sum w phi_i. `docs/equations.md` ("P-delta") derives it.
@@ -25,7 +25,7 @@ use crate::vehicle::MAX_MODES;
 /// at `at`, for the axial specific force a_x (m/s^2) and the drag D (N) given as
 /// `(a_x, D)`; the slosh masses of every tank count in the compression below their stations.
 /// Midpoint rule over the vehicle's grid, evaluated from the interval's polynomial terms
-/// ([`crate::vehicle::at::IntervalTerms`]).
+/// ([`crate::vehicle::snapshot::IntervalTerms`]).
 pub fn geometric_stiffness(
     at: &VehicleAt,
     modes: usize,
