@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lvwind::flight::FlightOptions;
-use lvwind::linear::analysis::{self, AnalysisOptions, Times};
+use lvwind::linear::{self, AnalysisOptions, Times};
 use lvwind::vehicle::Vehicle;
 use std::hint::black_box;
 use std::path::Path;
@@ -22,7 +22,7 @@ fn stability(c: &mut Criterion) {
     g.sample_size(10).measurement_time(Duration::from_secs(10));
     g.bench_function("booster, trail C, at 0,30,60,76,90 s", |b| {
         b.iter(|| {
-            analysis::analyse(
+            linear::analyse(
                 black_box(&vehicle),
                 Some(&profile),
                 &flight,
@@ -37,10 +37,10 @@ fn stability(c: &mut Criterion) {
         "the same with stability.json, matrices and stability.rrd",
         |b| {
             b.iter(|| {
-                let r = analysis::analyse(&vehicle, Some(&profile), &flight, &times, &options)
+                let r = linear::analyse(&vehicle, Some(&profile), &flight, &times, &options)
                     .expect("analyses");
-                analysis::write_outputs(&dir, &r).expect("writes");
-                lvwind::record::stability::save_stability_recording(&dir.join("stability.rrd"), &r)
+                linear::write_outputs(&dir, &r).expect("writes");
+                lvwind::record::save_stability_recording(&dir.join("stability.rrd"), &r)
                     .expect("records");
             })
         },

@@ -19,7 +19,7 @@ fn main() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     // SIGINT and SIGTERM remove the temporary files of an output set being written.
-    lvwind::io::output_set::install_signal_cleanup();
+    lvwind::io::install_signal_cleanup();
     std::panic::set_hook(Box::new(panic_hook));
     let cli = match cli::Cli::try_parse() {
         Ok(c) => c,
@@ -41,7 +41,7 @@ fn main() {
             let _ = writeln!(
                 std::io::stderr(),
                 "lvwind: error: {} (see lvwind --help)",
-                lvwind::io::input::shorten(&line)
+                lvwind::io::shorten(&line)
             );
             std::process::exit(2);
         }
@@ -50,11 +50,11 @@ fn main() {
         let text = e.to_string();
         // every input error is one line, with invisible characters shown
         let text = match e.exit_code() {
-            2 => lvwind::io::input::shorten(&lvwind::io::input::one_line(&text)),
+            2 => lvwind::io::shorten(&lvwind::io::one_line(&text)),
             _ => text,
         };
         let _ = writeln!(std::io::stderr(), "lvwind: error: {text}");
-        lvwind::io::output_set::cleanup_now();
+        lvwind::io::cleanup_now();
         std::process::exit(e.exit_code());
     }
 }
@@ -74,11 +74,11 @@ fn panic_hook(info: &std::panic::PanicHookInfo<'_>) {
             std::io::stderr(),
             "lvwind: error: cannot write the output to stdout: {rest}"
         );
-        lvwind::io::output_set::cleanup_now();
+        lvwind::io::cleanup_now();
         std::process::exit(1);
     }
     if msg.starts_with("failed printing to stderr") {
-        lvwind::io::output_set::cleanup_now();
+        lvwind::io::cleanup_now();
         std::process::exit(1);
     }
     let at = info
@@ -88,6 +88,6 @@ fn panic_hook(info: &std::panic::PanicHookInfo<'_>) {
     let _ = writeln!(
         std::io::stderr(),
         "lvwind: internal error (a bug in lvwind, it panicked): {}{at}",
-        lvwind::io::input::one_line(&msg)
+        lvwind::io::one_line(&msg)
     );
 }

@@ -6,10 +6,10 @@
 // the sums index parallel arrays (modes, tanks, segments) by the same index, as the library does
 #![allow(clippy::needless_range_loop)]
 
-use lvwind::analysis::decomposition;
+use lvwind::analysis;
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
 use lvwind::study::{self, fly_decomposed};
-use lvwind::vehicle::snapshot::Snapshot;
+use lvwind::vehicle::Snapshot;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, ProfileMetadata, WindMode, WindProfile};
 use nalgebra::{DMatrix, DVector};
@@ -279,7 +279,7 @@ fn check_parts_against_the_flights(
     f: &Trajectory,
     s: &Trajectory,
     r: &Trajectory,
-    d: &lvwind::analysis::decomposition::Decomposition,
+    d: &lvwind::analysis::Decomposition,
 ) -> f64 {
     assert!(d.samples + 1 >= f.samples.len().min(s.samples.len()).min(r.samples.len()));
     let mut worst: f64 = 0.0;
@@ -405,7 +405,7 @@ fn envelope_holds_the_largest_magnitude_within_the_window() {
         .iter()
         .map(|&t| (2.0 * std::f64::consts::PI * 2.0 * t).sin())
         .collect();
-    let e = decomposition::envelope(&t, &x, |_| 0.25 + 1e-9);
+    let e = analysis::envelope(&t, &x, |_| 0.25 + 1e-9);
     // a 2 Hz sine: within a quarter second either side there is always a crest
     for j in 25..75 {
         assert!(e[j] > 0.99, "envelope {} at {}", e[j], t[j]);

@@ -4,7 +4,7 @@
 
 use lvwind::flight::Gravity;
 use lvwind::flight::{fly, FlightOptions};
-use lvwind::numerics::interpolation::Table;
+use lvwind::numerics::Table;
 use lvwind::units::G0;
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{components_from_direction, load_profile, ProfileMetadata, WindProfile};
@@ -292,7 +292,7 @@ fn trail_e_trajectory_matches_the_seed_paper() {
     use lvwind::units::{FT, PSF};
     let v = booster();
     let f = fly(&v, Some(&trail("trail-e.csv")), &FlightOptions::default()).unwrap();
-    let s = lvwind::analysis::summary::summarize(&f, None, None);
+    let s = lvwind::analysis::summarize(&f, None, None);
     let within = |got: f64, want: f64, what: &str| {
         assert!(
             (got / want - 1.0).abs() <= 0.10,

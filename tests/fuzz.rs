@@ -162,7 +162,7 @@ fn mutate(base: &[u8], ms: &[Mutation]) -> Vec<u8> {
 
 /// A message is one line, not empty, and bounded once shortened as the binary does.
 fn assert_one_line(msg: &str) {
-    let shown = lvwind::io::input::shorten(&lvwind::io::input::one_line(msg));
+    let shown = lvwind::io::shorten(&lvwind::io::one_line(msg));
     assert!(!shown.trim().is_empty());
     assert!(!shown.contains('\n'), "{shown}");
     assert!(shown.len() < 2000, "{} characters: {shown}", shown.len());
@@ -208,7 +208,7 @@ fn profile_base() -> impl Strategy<Value = Vec<u8>> {
 
 fn check_profile(bytes: &[u8], fly_it: bool) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::io::input::decode_text(bytes) {
+    let text = match lvwind::io::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };
@@ -229,7 +229,7 @@ fn check_profile(bytes: &[u8], fly_it: bool) {
 
 fn check_vehicle(bytes: &[u8], fly_it: bool) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::io::input::decode_text(bytes) {
+    let text = match lvwind::io::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };
@@ -252,7 +252,7 @@ fn check_vehicle(bytes: &[u8], fly_it: bool) {
 
 fn check_synth(bytes: &[u8], index: u64, dir: &std::path::Path) {
     INPUTS.fetch_add(1, Ordering::Relaxed);
-    let text = match lvwind::io::input::decode_text(bytes) {
+    let text = match lvwind::io::decode_text(bytes) {
         Ok(t) => t,
         Err(e) => return assert_one_line(&e.to_string()),
     };

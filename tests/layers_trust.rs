@@ -9,8 +9,8 @@
 mod common;
 
 use common::{lvwind, TempDir};
-use lvwind::analysis::layers::{inspect, LayerOptions};
-use lvwind::analysis::trust::{assess, TrustCriteria, WarningKind};
+use lvwind::analysis::{assess, TrustCriteria, WarningKind};
+use lvwind::analysis::{inspect, LayerOptions};
 use lvwind::flight::{fly, FlightOptions, Trajectory};
 use lvwind::units::FT;
 use lvwind::vehicle::Vehicle;
@@ -304,7 +304,7 @@ fn elastic_slope_bound_fires_at_the_flights_slope_and_not_above() {
         max_elastic_slope_rad: limit,
         ..TrustCriteria::default()
     };
-    let is_slope = |w: &&lvwind::analysis::trust::FlightWarning| {
+    let is_slope = |w: &&lvwind::analysis::FlightWarning| {
         w.kind == WarningKind::LargeElasticDeformation && w.quantity.contains("slope")
     };
     // just below the flight's largest slope: the warning, with that slope, from the first
@@ -446,10 +446,7 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     let v = Vehicle::default_booster();
     let (p, f, _) = flights(&v, "trail-e.csv");
     let first = inspect(&p, &f, None, None, None, &LayerOptions::default());
-    assert_eq!(
-        first.reference,
-        lvwind::analysis::layers::IncrementReference::None
-    );
+    assert_eq!(first.reference, lvwind::analysis::IncrementReference::None);
     let l = &first.layers[0];
     assert!(l.peak_increment_n_m.is_none());
     let tc = l.crossing_time_s.unwrap();
@@ -467,7 +464,7 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     let i = inspect(&p, &f, Some(&st), None, None, &LayerOptions::default());
     assert_eq!(
         i.reference,
-        lvwind::analysis::layers::IncrementReference::StaticElastic
+        lvwind::analysis::IncrementReference::StaticElastic
     );
     assert_eq!(i.increment_column, "dynamic increment (flex - static)");
     let r = &i.layers[0];

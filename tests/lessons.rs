@@ -6,7 +6,7 @@ mod common;
 use common::rrd::{cli_or_skip, csv, decode, nanos};
 use common::{lvwind, ok, one_line_error, TempDir};
 use lvwind::flight::FlightOptions;
-use lvwind::study::demo::{run_demo, DemoRun};
+use lvwind::study::{run_demo, DemoRun};
 use std::process::Command;
 
 fn demo(name: &str) -> DemoRun {
@@ -35,7 +35,7 @@ fn the_resonant_wind_drives_the_first_mode_far_more_than_the_detuned_one() {
     // q1 itself rings: its oscillation about its running mean over one mode-1 period is
     // larger for the resonant wind (its whole-flight peak is the static deflection's)
     let ring = |label: &str| {
-        lvwind::study::demo::oscillation_about_running_mean(
+        lvwind::study::oscillation_about_running_mean(
             &run.flight(label).unwrap().samples,
             |s| s.modal_m[0],
             1.0 / f1,
@@ -127,7 +127,7 @@ fn the_shear_layer_demo_peaks_at_the_layer_crossing() {
 #[test]
 fn demo_list_names_every_demo_and_unknown_names_are_refused() {
     let out = ok(lvwind(["demo", "--list"]), "demo --list");
-    for d in lvwind::study::demo::DEMOS {
+    for d in lvwind::study::DEMOS {
         assert!(out.contains(d.name), "{out}");
     }
     let tmp = TempDir::new("demo-unknown");
@@ -213,7 +213,7 @@ fn a_two_case_comparison_reads_back_equal_to_the_single_runs() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/booster.toml"),
     )
     .unwrap();
-    let moved = lvwind::study::compare::apply_overrides(
+    let moved = lvwind::study::apply_overrides(
         &text,
         "booster.toml",
         &[("control.attitude_sensor_station_m".into(), "19.5".into())],

@@ -18,9 +18,9 @@
 // library does.
 #![allow(clippy::needless_range_loop)]
 
-use lvwind::flight::loads::bending_moments;
+use lvwind::flight::bending_moments;
 use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
-use lvwind::numerics::integrate::{Integrator, Tolerances};
+use lvwind::numerics::{Integrator, Tolerances};
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::{load_profile, WindProfile};
 use std::f64::consts::PI;
@@ -1095,7 +1095,7 @@ fn the_gimbal_stops_at_its_deflection_limit_and_travels_at_its_rate_limit() {
 
 #[test]
 fn slosh_analog_matches_abramsons_tables() {
-    use lvwind::vehicle::slosh::cylinder_analog;
+    use lvwind::vehicle::cylinder_analog;
     // NASA SP-106: h/R = 1: w^2 R / a = 1.7508, m_1/m = 0.4322; h/R = 2: 1.8389, 0.2270;
     for (h, w2, frac) in [(1.0, 1.7508, 0.4322), (2.0, 1.8389, 0.2270)] {
         for r in [1.0, 1.63] {
@@ -1217,7 +1217,7 @@ fn the_air_velocity_is_the_inertial_velocity_less_the_wind() {
 
 mod derivative {
     use super::*;
-    use lvwind::vehicle::snapshot::AeroCoefficients;
+    use lvwind::vehicle::AeroCoefficients;
 
     /// Snapshot time used by the tests: a tabulated time, so nothing is interpolated.
     const T: f64 = 60.0;

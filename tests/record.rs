@@ -520,8 +520,8 @@ fn shear_layer_crossings_are_on_the_timeline() {
 /// find (checked here), so a recording that re-analysed the flight with the defaults fails.
 #[test]
 fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
-    use lvwind::analysis::layers::LayerOptions;
-    use lvwind::analysis::trust::TrustCriteria;
+    use lvwind::analysis::LayerOptions;
+    use lvwind::analysis::TrustCriteria;
     use lvwind::study::{study, StudyOptions};
     let v = Vehicle::default_booster();
     let p = lvwind::wind::shipped_profile("trail-e.csv")
@@ -557,7 +557,7 @@ fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
     );
 
     let dir = temp_dir("drawn-from-study");
-    lvwind::analysis::summary::write_outputs(&dir, &s.flight, s.rigid(), &s.summary).unwrap();
+    lvwind::analysis::write_outputs(&dir, &s.flight, s.rigid(), &s.summary).unwrap();
     let rrd = dir.join("flight.rrd");
     record::save_recording(&rrd, &v, Some(&p), &s, &RecordOptions::default()).unwrap();
     let json: serde_json::Value =

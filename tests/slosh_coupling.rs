@@ -5,8 +5,8 @@
 //! (Maxwell-Betti: the coupling derives from a potential).
 
 use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
-use lvwind::vehicle::structure::{free_free_modes, PointMass};
 use lvwind::vehicle::Vehicle;
+use lvwind::vehicle::{free_free_modes, PointMass};
 use nalgebra::DMatrix;
 
 #[test]

@@ -5,7 +5,7 @@
 
 mod common;
 use common::{lvwind, ok, one_line_error, TempDir};
-use lvwind::environment::sounding_air::AtmosphereModel;
+use lvwind::environment::AtmosphereModel;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::vehicle::Vehicle;
 use lvwind::wind::io::{load_sounding, LoadOptions, SoundingFormat};

@@ -6,10 +6,8 @@ mod common;
 
 use lvwind::flight::{self, FlightOptions};
 use lvwind::flight::{Model, StateLayout};
-use lvwind::linear::analysis::{self, AnalysisOptions};
-use lvwind::linear::modes::{self, Mode};
-use lvwind::linear::{self, Freedom, LinearizeOptions, Loop};
-use lvwind::numerics::integrate::{Integrator, OdeSystem, Tolerances};
+use lvwind::linear::{self, AnalysisOptions, Freedom, LinearizeOptions, Loop, Mode};
+use lvwind::numerics::{Integrator, OdeSystem, Tolerances};
 use lvwind::vehicle::Vehicle;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -199,11 +197,11 @@ fn closed_loop_modes(model: &Model, x: &[f64], t: f64, eps: f64) -> Vec<Mode> {
             loop_: Loop::Closed,
         },
     );
-    modes::modes(&ss).expect("eigenvalues")
+    linear::modes(&ss).expect("eigenvalues")
 }
 
 fn mode1(modes: &[Mode]) -> Mode {
-    *modes::find(modes, Freedom::Bending(0)).expect("a mode labelled bending 1")
+    *linear::find(modes, Freedom::Bending(0)).expect("a mode labelled bending 1")
 }
 
 fn calm_state(v: &Vehicle, t: f64) -> Vec<f64> {
@@ -282,9 +280,9 @@ fn the_bending_moment_answer_of_the_flight_to_a_sinusoidal_wind_matches_the_freq
         .time_s;
     let x0 = calm_state(&v, tq);
     let ss = linear::linearize(&model, &x0, tq, &LinearizeOptions::default());
-    let m1 = mode1(&modes::modes(&ss).unwrap());
+    let m1 = mode1(&linear::modes(&ss).unwrap());
     let w = m1.imag_rad_s;
-    let g = linear::response::response(&ss, linear::INPUT_WIND, linear::OUTPUT_LOAD_MOMENT, w);
+    let g = linear::response(&ss, linear::INPUT_WIND, linear::OUTPUT_LOAD_MOMENT, w);
     // the flight: a 0.1 m/s sinusoid from 10 s before max q; the bending moment at the load
     // station against the calm flight's, its amplitude over the two periods around max q
     let amp = 0.1;
@@ -372,7 +370,7 @@ fn gyros_aft_of_the_slope_node_destabilize_mode_one_late_in_flight_as_the_flight
     // booster and a negative one (its loop arc covers -180 deg) with the gyros at 16 m
     let margin = |v: &Vehicle| {
         let model = Model::new(v, None, Default::default());
-        let a = analysis::analyse_state(
+        let a = linear::analyse_state(
             &model,
             &calm_state(v, late),
             late,
@@ -423,7 +421,7 @@ fn two_step_sizes_give_the_same_eigenvalues() {
         let a = closed_loop_modes(&model, x, *t, 1e-5);
         let b = closed_loop_modes(&model, x, *t, 1e-4);
         assert_eq!(a.len(), b.len());
-        let d = analysis::eigenvalue_difference(&a, &b);
+        let d = linear::eigenvalue_difference(&a, &b);
         eprintln!("t = {t} s: {} eigenvalues agree within {d:.2e}", a.len());
         // measured 1.5e-10 to 9.8e-10 (central differences, truncation of order eps^2); a
         // one-sided difference gives 1e-5
@@ -557,7 +555,7 @@ print(json.dumps({"gm_db": float(20*np.log10(gm)), "pm": float(pm), "wcg": float
   "all_pm": [float(p) for p in pms], "all_wgc": [float(w) for w in wgc]}))
 "#;
     for (i, t) in [30.0, 60.0, 90.0].iter().enumerate() {
-        let mdir = analysis::matrices_dir(&out, *t).join("rigid-open");
+        let mdir = linear::matrices_dir(&out, *t).join("rigid-open");
         let o = Command::new(&py)
             .args(["-c", script, mdir.to_str().unwrap()])
             .output()
@@ -699,7 +697,7 @@ print(json.dumps({
   "all_pm": [float(p) for p in pms], "all_wgc": [float(w) for w in wgc]}))
 "#;
     for (i, t) in [0.0, 30.0, 60.0, 90.0].iter().enumerate() {
-        let pc = python_json(&py, script, &analysis::matrices_dir(&out, *t));
+        let pc = python_json(&py, script, &linear::matrices_dir(&out, *t));
         let ours = &report["times"][i]["flexible_loop"];
         eprintln!("t = {t} s: oracle {pc}\n  lvwind {ours}");
         assert!(pc["closed_loop_error"].as_f64().unwrap() < 1e-12, "{pc}");
@@ -799,7 +797,7 @@ print(json.dumps({"f": float(dense[i]), "g": float(gd[i]), "wide_f": float(wide[
             .args([
                 "-c",
                 script,
-                analysis::matrices_dir(&out, *t).to_str().unwrap(),
+                linear::matrices_dir(&out, *t).to_str().unwrap(),
                 &f.to_string(),
             ])
             .output()
@@ -827,9 +825,9 @@ fn gyros_at_16_m_are_flagged_by_the_analysis_where_mode_one_is_unstable() {
     // analysed time at which its mode 1 is unstable (a shortfall naming bending 1), before
     // any flight of it is trusted; the shipped booster has no such time.
     let aft = booster_with_gyros_at(16.0);
-    let times = analysis::Times::At((0..=12).map(|i| 10.0 * i as f64).collect());
+    let times = linear::Times::At((0..=12).map(|i| 10.0 * i as f64).collect());
     let flagged = |v: &Vehicle| {
-        let r = analysis::analyse(
+        let r = linear::analyse(
             v,
             None,
             &FlightOptions::default(),
@@ -879,7 +877,7 @@ fn robustness_finds_the_dispersions_that_destabilize_mode_one() {
     // mode 1 by 5 m (the 16.0 m vehicle, 4.8 m aft, is unstable from 80 s).
     let v = Vehicle::default_booster();
     let times: Vec<f64> = (0..=14).map(|i| 10.0 * i as f64).collect();
-    let rows = linear::robustness::robustness(
+    let rows = linear::robustness(
         &v,
         None,
         &FlightOptions::default(),
@@ -887,21 +885,21 @@ fn robustness_finds_the_dispersions_that_destabilize_mode_one() {
         &Default::default(),
     )
     .unwrap();
-    let row = |p: linear::robustness::Parameter, dir: &str| {
+    let row = |p: linear::Parameter, dir: &str| {
         rows.iter()
             .find(|r| r.parameter == p && r.direction == dir)
             .unwrap()
             .clone()
     };
-    let unstable_mode1 = |r: &linear::robustness::RobustnessRow| {
+    let unstable_mode1 = |r: &linear::RobustnessRow| {
         r.broken
             .iter()
             .any(|g| g.belongs_to == "bending 1" && g.quantity == "closed-loop damping ratio")
     };
-    let freq = row(linear::robustness::Parameter::BendingFrequency, "lower");
+    let freq = row(linear::Parameter::BendingFrequency, "lower");
     assert_eq!(freq.breaks_at.as_deref(), Some("x0.90"), "{freq:?}");
     assert!(unstable_mode1(&freq), "{freq:?}");
-    let gyro = row(linear::robustness::Parameter::GyroStation, "aft");
+    let gyro = row(linear::Parameter::GyroStation, "aft");
     assert!(unstable_mode1(&gyro), "{gyro:?}");
     // the oracle vehicles, from the file's text
     let text =
@@ -973,14 +971,14 @@ fn the_flight_summary_carries_the_control_margin_check() {
         .expect("bending 1's gain margin falls short");
     assert_eq!(mode1_gm["times"], 5);
     // the worst is the stability command's at the same time
-    let r = analysis::analyse(
+    let r = linear::analyse(
         &Vehicle::default_booster(),
         None,
         &FlightOptions {
             time_limit_s: 45.0,
             ..FlightOptions::default()
         },
-        &analysis::Times::At(times),
+        &linear::Times::At(times),
         &AnalysisOptions::default(),
     )
     .unwrap();
@@ -1039,14 +1037,13 @@ fn the_command_writes_the_table_json_matrices_and_recording() {
             "inputs.txt",
             "outputs.txt",
         ] {
-            let p = analysis::matrices_dir(&out, 60.0).join(sub).join(f);
+            let p = linear::matrices_dir(&out, 60.0).join(sub).join(f);
             assert!(p.exists(), "{}", p.display());
         }
     }
-    let a =
-        std::fs::read_to_string(analysis::matrices_dir(&out, 60.0).join("closed/A.csv")).unwrap();
+    let a = std::fs::read_to_string(linear::matrices_dir(&out, 60.0).join("closed/A.csv")).unwrap();
     let states =
-        std::fs::read_to_string(analysis::matrices_dir(&out, 60.0).join("closed/states.txt"))
+        std::fs::read_to_string(linear::matrices_dir(&out, 60.0).join("closed/states.txt"))
             .unwrap();
     let n = states.lines().count();
     let rows: Vec<&str> = a.lines().filter(|l| !l.starts_with('#')).collect();
@@ -1124,11 +1121,11 @@ fn the_command_writes_the_table_json_matrices_and_recording() {
 #[test]
 fn analysis_reports_gain_or_phase_stabilization_for_each_flexible_mode() {
     let v = Vehicle::default_booster();
-    let r = analysis::analyse(
+    let r = linear::analyse(
         &v,
         None,
         &FlightOptions::default(),
-        &analysis::Times::At(vec![60.0]),
+        &linear::Times::At(vec![60.0]),
         &AnalysisOptions::default(),
     )
     .unwrap();

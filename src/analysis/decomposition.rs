@@ -2,7 +2,7 @@
 //! split into the moment of the rigid vehicle, the static-aeroelastic increment, the dynamic
 //! (modal) increment and the slosh contribution, from three flights of the same vehicle
 //! through the same wind: the flexible flight, its static-aeroelastic reference (elastic and
-//! slosh freedoms in static equilibrium, [`crate::flight::system`]) and the rigid
+//! slosh freedoms in static equilibrium, [`crate::flight::FlightSystem`]) and the rigid
 //! comparison (both frozen).
 //!
 //! With M_f, M_s, M_r the station moments of the three flights at the same time and S_f,

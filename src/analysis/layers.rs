@@ -27,7 +27,7 @@
 //!   static-elastic flight when one is given (the *dynamic* increment) or else the rigid one
 //!   (the flexible-minus-rigid increment, static aeroelastic offset included), see
 //!   [`IncrementReference`]; the peak |q1| (m at the nose); the peak of q1's ringing, its
-//!   oscillatory part at and above the mode-1 frequency ([`crate::analysis::trust::oscillatory_part`]);
+//!   oscillatory part at and above the mode-1 frequency ([`crate::analysis::oscillatory_part`]);
 //!   the dominant frequency (Hz,
 //!   [`dominant_frequency_hz`]) of q1, less the static-elastic flight's q1 when that is
 //!   given (the dynamic part; without it q1 itself, whose slow quasi-static part, at the
@@ -144,7 +144,7 @@ pub struct LayerResponse {
     /// Peak |q1| in the window (m, nose deflection of mode 1).
     pub first_mode_peak_m: Option<f64>,
     /// Peak of the oscillatory part of q1 in the window (m at the nose): q1 less its
-    /// moving average over one period of mode 1 ([`crate::analysis::trust::oscillatory_part`]), the
+    /// moving average over one period of mode 1 ([`crate::analysis::oscillatory_part`]), the
     /// ringing of the mode without its quasi-static deflection.
     pub first_mode_oscillation_m: Option<f64>,
     /// Dominant frequency of q1 in the window (Hz).
@@ -167,7 +167,7 @@ pub struct LayerInspection {
 }
 
 /// Every layer of thickness `dh` at the exact candidate bottoms of the piecewise-linear
-/// profile (its points and the points minus dh), as [`crate::wind::analysis::max_shear`].
+/// profile (its points and the points minus dh), as [`crate::wind::max_shear`].
 fn candidates(p: &WindProfile, dh: f64) -> Vec<Layer> {
     let (lo, hi) = (p.bottom_m(), p.top_m());
     if !(dh > 0.0) || hi - lo < dh {
@@ -348,7 +348,7 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
 /// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
 /// and the response to each. `static_elastic` is the same flight with the elastic freedoms
 /// in static equilibrium; without it `decomposition` (of `flight`'s load,
-/// [`crate::analysis::decomposition::decompose`]) serves, which holds the static-elastic
+/// [`crate::analysis::decompose`]) serves, which holds the static-elastic
 /// moment at every sample; without either the increments are measured against `rigid`, and
 /// without that there are none (see [`IncrementReference`]).
 pub fn inspect(
@@ -356,7 +356,7 @@ pub fn inspect(
     flight: &Trajectory,
     static_elastic: Option<&Trajectory>,
     rigid: Option<&Trajectory>,
-    decomposition: Option<&crate::analysis::decomposition::Decomposition>,
+    decomposition: Option<&crate::analysis::Decomposition>,
     options: &LayerOptions,
 ) -> LayerInspection {
     // the static-elastic moment: the reference flight given, or the decomposition of the
@@ -373,7 +373,7 @@ pub fn inspect(
         let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
         let q1: Vec<f64> = s.iter().map(|x| x.modal_m[0]).collect();
         let f1: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[0]).collect();
-        crate::analysis::trust::oscillatory_part(&t, &q1, &f1)
+        crate::analysis::oscillatory_part(&t, &q1, &f1)
     } else {
         Vec::new()
     };
@@ -400,7 +400,7 @@ pub fn inspect(
 /// measured from otherwise, the static-elastic flight, and the oscillatory part of the
 /// first mode at every sample (empty without modes).
 struct LayerReferences<'a> {
-    attached: Option<&'a crate::analysis::decomposition::Decomposition>,
+    attached: Option<&'a crate::analysis::Decomposition>,
     increment_reference: Option<&'a Trajectory>,
     static_elastic: Option<&'a Trajectory>,
     ringing: Vec<f64>,

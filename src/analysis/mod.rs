@@ -1,8 +1,20 @@
 //! What a flight's samples say: the summary of peaks, the static/dynamic decomposition, the
 //! trust checks and the shear-layer inspection.
 
-pub mod decomposition;
-pub mod layers;
-pub mod peak;
-pub mod summary;
-pub mod trust;
+mod decomposition;
+mod layers;
+mod peak;
+mod summary;
+mod trust;
+
+pub use decomposition::{decompose, envelope, Decomposition, Parts, PeakParts};
+pub use layers::{
+    dominant_frequency_hz, format_inspection, inspect, significant_layers, time_at_altitude,
+    IncrementReference, Layer, LayerInspection, LayerOptions, LayerResponse,
+};
+pub use peak::{peak_by, peak_of, Peak};
+pub use summary::{summarize, timeseries_csv, write_outputs, FlightSummary};
+pub use trust::{
+    assess, exit_status, format_warnings, gimbal_rate_rad_s, oscillatory_part, untrusted,
+    window_amplitudes, FlightWarning, TrustCriteria, WarningKind, NOT_A_LOAD_CASE,
+};

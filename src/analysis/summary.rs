@@ -1,16 +1,16 @@
 //! Flight summaries and the CSV time history: what `lvwind run` writes.
 
 use crate::flight::{StopReason, Trajectory};
-use crate::io::atomic::write_atomic;
+use crate::io::write_atomic;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::decomposition::Decomposition;
-pub use crate::analysis::peak::Peak;
+use crate::analysis::Decomposition;
+pub use crate::analysis::Peak;
 
 fn peak_by(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
-    crate::analysis::peak::peak_by(&t.samples, f)
+    crate::analysis::peak_by(&t.samples, f)
 }
 
 /// The flight's peaks and milestones, SI, names carrying their units.
@@ -65,24 +65,24 @@ pub struct FlightSummary {
     /// Derivative evaluations.
     pub derivative_evaluations: usize,
     /// Where the load comes from (rigid, static-aeroelastic, dynamic, slosh), when the
-    /// references were flown ([`crate::analysis::decomposition`]).
+    /// references were flown ([`crate::analysis::decompose`]).
     pub decomposition: Option<Decomposition>,
     /// How the profile file was read (format, levels dropped, altitude reference, quality
     /// warnings, the atmosphere flown), when the flight's profile came from a file.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sounding: Option<crate::wind::io::SoundingReport>,
-    /// Warnings: what the model cannot trust in this flight ([`crate::analysis::trust::assess`];
+    /// Warnings: what the model cannot trust in this flight ([`crate::analysis::assess`];
     /// empty until the caller fills it in, as [`crate::study::study`] does).
-    pub warnings: Vec<crate::analysis::trust::FlightWarning>,
+    pub warnings: Vec<crate::analysis::FlightWarning>,
     /// The shear layers of the profile and the response to each
-    /// ([`crate::analysis::layers::inspect`]; None in calm air or until the caller fills it in, as
+    /// ([`crate::analysis::inspect`]; None in calm air or until the caller fills it in, as
     /// [`crate::study::study`] does when asked).
-    pub layers: Option<crate::analysis::layers::LayerInspection>,
-    /// The attitude loop judged along the flight ([`crate::linear::margins::check_flight`]:
+    pub layers: Option<crate::analysis::LayerInspection>,
+    /// The attitude loop judged along the flight ([`crate::linear::check_flight`]:
     /// the rigid and flexible loops' margins and each mode's stabilization, every 10 s);
     /// None until the caller fills it in, as [`crate::study::study`] does when asked.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub control_margins: Option<crate::linear::margins::ControlMargins>,
+    pub control_margins: Option<crate::linear::ControlMargins>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -98,7 +98,7 @@ fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64
 
 /// Summarizes `t`; with `rigid` (the same flight with the elastic and slosh freedoms
 /// frozen) also the dynamic amplification, and with `decomposition` (of `t`'s load,
-/// [`crate::analysis::decomposition::decompose`]) its parts.
+/// [`crate::analysis::decompose`]) its parts.
 pub fn summarize(
     t: &Trajectory,
     rigid: Option<&Trajectory>,

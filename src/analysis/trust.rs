@@ -425,7 +425,7 @@ impl Deformation {
 /// |u'| = |sum phi_i'(s_j) q_i| of sample `x` of `flight` exceeds `limit` (rad), from the
 /// mode slopes of the vehicle at the sample's time as the flight took them.
 fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit: f64) -> f64 {
-    let at = vehicle.at(crate::flight::model::property_time(
+    let at = vehicle.at(crate::flight::property_time(
         vehicle,
         &flight.options.model,
         x.time_s,
@@ -545,7 +545,7 @@ fn oscillating_coordinates(
 /// specific force x (T - D) / m).
 fn slosh_frequency_hz(vehicle: &Vehicle, x: &Sample, k: usize) -> f64 {
     let (sa, sb, w) = vehicle.snapshot_pair(x.time_s);
-    let per = crate::numerics::interpolation::lerp(
+    let per = crate::numerics::lerp(
         sa.slosh[k].frequency_squared_per_accel,
         sb.slosh[k].frequency_squared_per_accel,
         w,

@@ -29,7 +29,7 @@ pub fn atmosphere(a: AtmosphereArgs) -> Result<()> {
     };
     let step = positive_lengths(&[step], "--step", a.units)?[0];
     let top = a.units.to_si(Quantity::Length, top);
-    lvwind::io::limits::check_atmosphere(step, top)?;
+    lvwind::io::check_atmosphere(step, top)?;
     let rows = report::atmosphere_table(step, top)?;
     print!("{}", report::format_atmosphere(&rows, a.units));
     Ok(())

@@ -3,7 +3,7 @@
 
 use super::options::{FlightArgs, SoundingArgs, VehicleArg};
 use clap::{Args, Subcommand};
-use lvwind::io::output_set::{OutputSet, BATCH_OUTPUTS};
+use lvwind::io::{OutputSet, BATCH_OUTPUTS};
 use lvwind::study::ensemble::{self, output, FlightRow, Outputs};
 use lvwind::units::UnitSystem;
 use lvwind::wind::io::LoadOptions;
@@ -124,9 +124,10 @@ fn provenance(
     paths: &[PathBuf],
     hashes: &BTreeMap<String, String>,
 ) -> Result<lvwind::study::ensemble::provenance::Provenance> {
-    let vehicle_sha256 = lvwind::io::input::sha256_hex(&match &vehicle.vehicle {
-        Some(p) => lvwind::io::input::read_bytes(p)
-            .map_err(|e| Error::Input(format!("{}: {e}", p.display())))?,
+    let vehicle_sha256 = lvwind::io::sha256_hex(&match &vehicle.vehicle {
+        Some(p) => {
+            lvwind::io::read_bytes(p).map_err(|e| Error::Input(format!("{}: {e}", p.display())))?
+        }
         None => lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec(),
     });
     Ok(lvwind::study::ensemble::provenance::Provenance {
@@ -167,7 +168,7 @@ pub fn batch(a: BatchArgs) -> Result<()> {
     // bad options are exit code 2 before any flight, not a batch of failed rows
     a.flight.check_finite()?;
     a.flight.check()?;
-    lvwind::io::limits::check_jobs(a.jobs)?;
+    lvwind::io::check_jobs(a.jobs)?;
     let load = a.sounding.options();
     let settings = settings_in_words(&a.flight, &load);
     let all = ensemble::collect_profiles(&a.inputs)?;

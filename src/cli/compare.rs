@@ -5,9 +5,7 @@ use super::options::{FlightArgs, RecordingArgs};
 use clap::Args;
 use lvwind::record::compare::{write_comparison, CaseRecord, Lesson};
 use lvwind::record::Destinations;
-use lvwind::study::compare::{
-    build_cases, case_rows, fly_cases, format_case_rows, parse_case, CaseResult,
-};
+use lvwind::study::{build_cases, case_rows, fly_cases, format_case_rows, parse_case, CaseResult};
 use lvwind::units::UnitSystem;
 use lvwind::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -105,7 +103,7 @@ pub fn finish(
     std::fs::create_dir_all(&o.out)
         .map_err(|e| Error::Run(format!("{}: cannot create: {e}", o.out.display())))?;
     let json_path = o.out.join(format!("{stem}.json"));
-    lvwind::io::atomic::write_atomic(&json_path, text.as_bytes())
+    lvwind::io::write_atomic(&json_path, text.as_bytes())
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", json_path.display())))?;
     let dest = Destinations {
         save: if o.recording.no_record {

@@ -2,7 +2,7 @@
 
 use super::compare::{check_output, finish, ComparisonOutput};
 use clap::Args;
-use lvwind::study::demo::{run_demo, DEMOS};
+use lvwind::study::{run_demo, DEMOS};
 use lvwind::Result;
 
 /// Options of `lvwind demo`.

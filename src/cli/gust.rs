@@ -3,7 +3,7 @@
 use super::options::SoundingArgs;
 use clap::Args;
 use lvwind::units::{Quantity, UnitSystem};
-use lvwind::wind::{self, gust};
+use lvwind::wind;
 use lvwind::{Error, Result};
 use std::path::PathBuf;
 
@@ -37,13 +37,13 @@ pub struct GustArgs {
 /// Writes the profile of `a` with its gust.
 pub fn gust(a: GustArgs) -> Result<()> {
     let p = wind::io::load_sounding(&a.profile, &a.sounding.options())?.profile;
-    let g = gust::OneMinusCosineGust {
+    let g = wind::OneMinusCosineGust {
         amplitude_m_s: a.units.to_si(Quantity::Speed, a.amplitude),
         thickness_m: a.units.to_si(Quantity::Length, a.thickness),
         centre_m: a.units.to_si(Quantity::Length, a.centre),
     };
-    lvwind::wind::gust::check_gust(&p, &g)?;
-    let q = gust::superpose(&p, &g)
+    lvwind::wind::check_gust(&p, &g)?;
+    let q = wind::superpose(&p, &g)
         .map_err(|e| Error::Input(format!("{}: {e}", a.profile.display())))?;
     wind::io::csv::write_profile(&q, &a.out, a.units)
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;

@@ -3,9 +3,9 @@
 //! goes.
 
 use clap::Args;
-use lvwind::environment::sounding_air::AtmosphereModel;
+use lvwind::environment::AtmosphereModel;
 use lvwind::flight::{AboveProfileTop, FlightOptions};
-use lvwind::io::limits::{
+use lvwind::io::{
     MAX_SAMPLES, MAX_SAMPLE_RATE_HZ, MAX_STEP_RANGE_S, MAX_TIME_LIMIT_S, MAX_WIND_SCALE,
 };
 use lvwind::units::{Quantity, UnitSystem};

@@ -4,7 +4,7 @@
 use super::options::{FlightArgs, ProfileArg, RecordingArgs, SoundingArgs, VehicleArg};
 use clap::{Args, Parser};
 use lvwind::flight::FlightError;
-use lvwind::io::output_set::OutputSet;
+use lvwind::io::OutputSet;
 use lvwind::record::{self, RecordOptions};
 use lvwind::study::{Role, Study, StudyError, StudyOptions};
 use lvwind::units::UnitSystem;
@@ -56,7 +56,7 @@ pub struct RunArgs {
     pub json: bool,
     /// Give up streaming to the viewer of --connect or --spawn after this many seconds
     /// (the file recording is written first and is not affected); at most 3,600.
-    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::io::limits::DEFAULT_VIEWER_TIMEOUT_S)]
+    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::io::DEFAULT_VIEWER_TIMEOUT_S)]
     pub viewer_timeout: f64,
 }
 
@@ -145,10 +145,10 @@ fn fly(a: &RunArgs) -> Result<Flown> {
         r.atmosphere = Some(atmosphere);
     }
     let options = StudyOptions {
-        layers: Some(lvwind::analysis::layers::LayerOptions::default()),
+        layers: Some(lvwind::analysis::LayerOptions::default()),
         // the attitude loop judged along the flight (not for a rigid flight: its flexible
         // loop is not flown)
-        control_margins: (!a.rigid).then(lvwind::linear::response::MarginCriteria::default),
+        control_margins: (!a.rigid).then(lvwind::linear::MarginCriteria::default),
         ..StudyOptions::new(a.flight.options(!a.rigid), !(a.rigid || a.no_compare))
     };
     let mut study = lvwind::study::study(&vehicle, profile.as_ref(), &options)
@@ -197,24 +197,22 @@ fn save(path: &Path, r: &Flown, options: &RecordOptions) -> Result<(f64, f64)> {
 /// exit status says whether the model can trust the flight.
 pub fn run(a: &RunArgs) -> Result<()> {
     a.recording.check()?;
-    let viewer_timeout = lvwind::io::limits::check_viewer_timeout(a.viewer_timeout)?;
+    let viewer_timeout = lvwind::io::check_viewer_timeout(a.viewer_timeout)?;
     a.flight.check()?;
     let record_options = RecordOptions {
         deflection_scale: a.recording.deflection_scale,
         ..RecordOptions::default()
     };
-    let set = OutputSet::begin(&a.out, &lvwind::io::output_set::RUN_OUTPUTS)?;
+    let set = OutputSet::begin(&a.out, &lvwind::io::RUN_OUTPUTS)?;
     let paths = recording_paths(a, &set)?;
     let r = fly(a)?;
     let s = &r.study;
-    lvwind::analysis::summary::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(
-        |e| {
-            Error::Run(format!(
-                "{}: cannot write the outputs: {e}",
-                a.out.display()
-            ))
-        },
-    )?;
+    lvwind::analysis::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(|e| {
+        Error::Run(format!(
+            "{}: cannot write the outputs: {e}",
+            a.out.display()
+        ))
+    })?;
     let recorded = match &paths {
         Some((staged, shown)) => Some((save(staged, &r, &record_options)?, shown)),
         None => None,
@@ -253,7 +251,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             println!("streamed the recording to the viewer");
         }
     }
-    lvwind::analysis::trust::exit_status(&s.summary.warnings)
+    lvwind::analysis::exit_status(&s.summary.warnings)
 }
 
 /// The text summary: the sounding's report, the peaks, the shear layers, the warnings and
@@ -262,30 +260,20 @@ fn print_summary(a: &RunArgs, s: &Study) {
     if let Some(r) = &s.summary.sounding {
         // lvwind CSV profiles are prepared files: their report only with the measured air
         if r.format != io::SoundingFormat::Csv
-            || a.flight.atmosphere == lvwind::environment::sounding_air::AtmosphereModel::Sounding
+            || a.flight.atmosphere == lvwind::environment::AtmosphereModel::Sounding
         {
             print!("{}", io::format_report(r));
         }
     }
     print!("{}", report::format_summary(&s.summary, a.units));
     if let Some(l) = &s.summary.layers {
-        print!(
-            "{}",
-            lvwind::analysis::layers::format_inspection(l, a.units)
-        );
+        print!("{}", lvwind::analysis::format_inspection(l, a.units));
     }
-    print!(
-        "{}",
-        lvwind::analysis::trust::format_warnings(&s.summary.warnings)
-    );
+    print!("{}", lvwind::analysis::format_warnings(&s.summary.warnings));
     if let Some(c) = &s.summary.control_margins {
         print!(
             "{}",
-            lvwind::report::stability::format_shortfall_groups(
-                &c.shortfalls,
-                &c.criteria,
-                c.times_s.len()
-            )
+            lvwind::report::format_shortfall_groups(&c.shortfalls, &c.criteria, c.times_s.len())
         );
     }
     println!(

@@ -1,8 +1,8 @@
-//! `lvwind stability`: the thin command over [`lvwind::linear::analysis`].
+//! `lvwind stability`: the thin command over [`lvwind::linear::analyse`].
 
 use super::options::{FlightArgs, ProfileArg, VehicleArg};
 use lvwind::flight::FlightError;
-use lvwind::linear::analysis::{self, AnalysisOptions, Times};
+use lvwind::linear::{self, AnalysisOptions, Times};
 use lvwind::{Error, Result};
 use std::path::PathBuf;
 
@@ -83,7 +83,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
         second_relative_step: a.check_step,
         ..AnalysisOptions::default()
     };
-    let report = analysis::analyse(
+    let report = linear::analyse(
         &v,
         profile.as_ref(),
         &a.flight.options(true),
@@ -103,7 +103,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     if a.robustness {
         let times: Vec<f64> = report.times.iter().map(|t| t.time_s).collect();
         report.robustness = Some(
-            lvwind::linear::robustness::robustness(
+            lvwind::linear::robustness(
                 &v,
                 profile.as_ref(),
                 &a.flight.options(true),
@@ -113,7 +113,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
             .map_err(|e| Error::Run(format!("robustness: {e}")))?,
         );
     }
-    analysis::write_outputs(&a.out, &report).map_err(|e| {
+    linear::write_outputs(&a.out, &report).map_err(|e| {
         Error::Run(format!(
             "{}: cannot write the outputs: {e}",
             a.out.display()
@@ -121,17 +121,14 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     })?;
     let rrd = a.out.join("stability.rrd");
     if !a.no_record {
-        lvwind::record::stability::save_stability_recording(&rrd, &report)
+        lvwind::record::save_stability_recording(&rrd, &report)
             .map_err(|e| Error::Run(e.to_string()))?;
     }
     if a.json {
         let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Run(e.to_string()))?;
         println!("{json}");
     } else {
-        print!(
-            "{}",
-            lvwind::report::stability::format_report(&report, a.verbose)
-        );
+        print!("{}", lvwind::report::format_report(&report, a.verbose));
         println!(
             "wrote {}, {}{}",
             a.out.join("stability.json").display(),

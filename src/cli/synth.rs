@@ -40,7 +40,7 @@ pub fn synth(a: SynthArgs) -> Result<()> {
     if a.count == 0 {
         return Err(Error::Input("--count: give at least one profile".into()));
     }
-    lvwind::io::limits::check_synth_count(a.count)?;
+    lvwind::io::check_synth_count(a.count)?;
     let end = a
         .first
         .checked_add(a.count)

@@ -60,7 +60,7 @@ pub fn vehicle(a: VehicleArgs) -> Result<()> {
     let ax = a
         .axial_accel
         .map(|x| a.units.to_si(Quantity::Acceleration, x));
-    lvwind::io::limits::check_axial_accel(ax)?;
+    lvwind::io::check_axial_accel(ax)?;
     let rows = report::vehicle_rows(&v, &a.at, ax);
     if a.json {
         println!(
@@ -153,8 +153,8 @@ fn print_modes(v: &Vehicle, t: f64, a: &VehicleArgs) -> Result<()> {
     Ok(())
 }
 
-/// The modes of a [`lvwind::vehicle::at::VehicleAt`] under the names the listing uses.
-struct ModesAt<'v>(lvwind::vehicle::at::VehicleAt<'v>);
+/// The modes of a [`lvwind::vehicle::VehicleAt`] under the names the listing uses.
+struct ModesAt<'v>(lvwind::vehicle::VehicleAt<'v>);
 
 impl ModesAt<'_> {
     fn len(&self) -> usize {

@@ -10,9 +10,9 @@
 //! to burnout, with the end of the vertical rise as a point of its own.
 
 use crate::environment::atmosphere;
-use crate::environment::gravity::Gravity;
-use crate::numerics::integrate::{IntegrationError, Integrator, OdeSystem, Tolerances};
-use crate::numerics::interpolation::Table;
+use crate::environment::Gravity;
+use crate::numerics::Table;
+use crate::numerics::{IntegrationError, Integrator, OdeSystem, Tolerances};
 
 /// What the pitch program needs to know of the vehicle, SI.
 #[derive(Debug, Clone, Copy)]

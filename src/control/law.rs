@@ -1,6 +1,6 @@
 //! Control: the attitude-and-rate autopilot with its shaping network and third-order gimbal
 //! actuator (figure 9 of the seed paper). The pitch program is generated in
-//! [`crate::control::guidance`].
+//! [`crate::control::zero_lift_pitch_program`].
 //!
 //! - Sensed attitude theta_f = theta + sum phi_i'(x_theta) q_i; sensed rate
 //!   theta_dot_f = theta_dot + sum phi_i'(x_rate) q_i_dot (the gyros see the local slope).

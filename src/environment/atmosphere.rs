@@ -14,7 +14,7 @@ use thiserror::Error;
 
 /// The standard's reference radius r0 for the geopotential conversion (m): 6,356.766 km,
 /// a parameter of US76 by definition (the standard's effective Earth radius at 45.5425 deg
-/// latitude, where the sea-level gravity is g0), not the Earth radius of the flight's gravity ([`crate::environment::gravity::EARTH_RADIUS_M`]).
+/// latitude, where the sea-level gravity is g0), not the Earth radius of the flight's gravity ([`crate::environment::EARTH_RADIUS_M`]).
 pub const GEOPOTENTIAL_R0_M: f64 = 6_356_766.0;
 /// Sea-level standard gravity, g0 (m/s^2).
 pub const G0: f64 = crate::units::G0;

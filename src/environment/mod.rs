@@ -2,5 +2,11 @@
 //! a sounding's measured air, and gravity.
 
 pub mod atmosphere;
-pub mod gravity;
-pub mod sounding_air;
+mod gravity;
+mod sounding_air;
+
+pub use gravity::{Gravity, EARTH_RADIUS_M};
+pub use sounding_air::{
+    vapour_pressure_pa, virtual_temperature_k, AtmosphereModel, MeasuredAtmosphere, ProfileAir,
+    BLEND_DEPTH_M, EPSILON,
+};

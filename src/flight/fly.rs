@@ -1,13 +1,12 @@
 //! Flying: the equations integrated from lift-off to a stop condition, the samples read off
 //! the dense output on a thread of their own.
 
-use crate::flight::model::{Evaluation, Model};
-use crate::flight::state::StateLayout;
-use crate::flight::system::FlightSystem;
-use crate::flight::trajectory::{
-    named, state_name, AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory,
-};
-use crate::numerics::integrate::{IntegrationStats, Integrator};
+use super::trajectory::{named, state_name};
+use crate::flight::FlightSystem;
+use crate::flight::StateLayout;
+use crate::flight::{AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory};
+use crate::flight::{Evaluation, Model};
+use crate::numerics::{IntegrationStats, Integrator};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -24,7 +23,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// state to the sampler in order, and the result, the samples and the first error in time
 /// order, is the same as one thread's. (The static-aeroelastic reference's integrator and
 /// sampler each start their static solves from their own previous one: the solution is the
-/// same to the solve's tolerance, [`crate::flight::system::RELATIVE_TOLERANCE`].)
+/// same to the solve's tolerance, [`crate::flight::RELATIVE_TOLERANCE`].)
 pub fn fly(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
@@ -190,13 +189,7 @@ fn integrate(
             .map_err(|e| named(&system.integrated, e))?;
         // the profile-top stop as an event inside the step (independent of the sample rate)
         let top_at = top.and_then(|top| {
-            crate::numerics::events::crossing(
-                &integ,
-                (t0, t),
-                x[StateLayout::Z],
-                StateLayout::Z,
-                top,
-            )
+            crate::numerics::crossing(&integ, (t0, t), x[StateLayout::Z], StateLayout::Z, top)
         });
         loop {
             let ts = (k as f64 * dt).min(end_time);

@@ -453,8 +453,8 @@ pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
         // edges without a positive EI (NaN r / EI) are passed over
         peak_strain: largest_of(fs.len(), |e| per_moment[e] * fs[e].abs()),
         peak_elastic_slope_rad,
-        at_station_n_m: crate::numerics::interpolation::lerp(fs[j - 1], fs[j], w),
-        modal_at_station_n_m: crate::numerics::interpolation::lerp(m0, m1, w),
+        at_station_n_m: crate::numerics::lerp(fs[j - 1], fs[j], w),
+        modal_at_station_n_m: crate::numerics::lerp(m0, m1, w),
         distribution_n_m: fs,
     }
 }
@@ -469,7 +469,7 @@ fn station_weight(edges: &[f64], s: f64) -> (usize, f64) {
 /// The value of a distribution given at `edges` at station `s`, linearly interpolated.
 pub fn at_station(edges: &[f64], values: &[f64], s: f64) -> f64 {
     let (j, w) = station_weight(edges, s);
-    crate::numerics::interpolation::lerp(values[j - 1], values[j], w)
+    crate::numerics::lerp(values[j - 1], values[j], w)
 }
 
 /// The part of the bending moment at station `station_m` carried by the slosh masses'

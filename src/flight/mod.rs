@@ -3,18 +3,23 @@
 //! logged from inside the loop; everything else consumes the trajectory.
 
 mod fly;
-pub mod loads;
-pub mod model;
+mod loads;
+mod model;
 mod options;
-pub mod state;
-pub mod system;
-pub mod terms;
+mod state;
+mod system;
+mod terms;
 mod trajectory;
 
+pub use crate::environment::{Gravity, EARTH_RADIUS_M};
 pub use fly::fly;
-pub use model::{Evaluation, Gravity, Model, EARTH_RADIUS_M};
+pub use loads::{
+    at_station, bending_moments, sample_loads, slosh_relative_moment, BendingMoments, SampleLoads,
+};
+pub use model::{property_time, Evaluation, Model};
 pub use options::{Freedoms, ModelOptions, Response};
-pub use state::{AccelerationLayout, StateLayout, MAX_DOF, MAX_STATE};
+pub use state::{AccelerationLayout, ElasticState, RigidState, StateLayout, MAX_DOF, MAX_STATE};
+pub use system::{FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
 pub use trajectory::{
     sample, AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory,
 };

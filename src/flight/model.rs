@@ -35,12 +35,11 @@ use super::terms::{
     autopilot, bending, kinematics, mass_matrix, pdelta, rigid_body, slosh, thrust,
 };
 use crate::control::{ControlOutput, CONTROL_STATES};
-use crate::vehicle::at::VehicleAt;
+use crate::vehicle::VehicleAt;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
 use crate::wind::WindProfile;
 
-pub use crate::environment::gravity::{Gravity, EARTH_RADIUS_M};
-pub use crate::flight::options::ModelOptions;
+pub use crate::flight::ModelOptions;
 
 /// Everything the derivative computes at one (t, x), for outputs and loads.
 #[derive(Debug, Clone, Copy)]
@@ -290,7 +289,7 @@ impl<'a> Model<'a> {
     }
 }
 
-impl crate::numerics::integrate::OdeSystem for Model<'_> {
+impl crate::numerics::OdeSystem for Model<'_> {
     fn dimension(&self) -> usize {
         self.layout.len()
     }
@@ -305,7 +304,7 @@ impl crate::numerics::integrate::OdeSystem for Model<'_> {
 
 impl<'v> Evaluation<'v> {
     /// Rigid angle of attack alpha = atan2(-v, u) (rad), from the body velocity
-    /// ([`super::terms::air::rigid_angle_of_attack`]).
+    /// (`rigid_angle_of_attack` of the air term).
     pub fn alpha_rad(&self) -> f64 {
         super::terms::air::rigid_angle_of_attack(self.rigid.u, self.rigid.v)
     }

@@ -1,6 +1,6 @@
 //! What the equations of a flight include: the elastic response and each physics term.
 
-use crate::environment::gravity::Gravity;
+use crate::environment::Gravity;
 use crate::wind::WindMode;
 
 /// Which elastic freedoms of the vehicle are free: the bending modes, the slosh masses, or
@@ -28,7 +28,7 @@ pub enum Response {
     /// The static-aeroelastic reference: the free freedoms held in static equilibrium at
     /// every instant under the instantaneous loads (modal inertia and damping dropped,
     /// K q = Q(q) solved each evaluation) instead of integrated; see
-    /// [`crate::flight::system`]. [`crate::flight::fly`] honours it; [`Model::evaluate`]
+    /// [`crate::flight::FlightSystem`]. [`crate::flight::fly`] honours it; [`Model::evaluate`]
     /// itself always evaluates the dynamic equations.
     ///
     /// [`Model::evaluate`]: crate::flight::Model::evaluate
@@ -122,7 +122,7 @@ pub struct ModelOptions {
     pub slosh_accel_override: Option<f64>,
     /// The atmosphere: US76, or the profile's measured air (`--atmosphere sounding`; a
     /// profile without measured air flies through US76, which the commands refuse).
-    pub atmosphere: crate::environment::sounding_air::AtmosphereModel,
+    pub atmosphere: crate::environment::AtmosphereModel,
     /// P-delta: the axial loads (axial inertia of every mass, drag on the nose cone) acting
     /// at the elastic deflection, in the pitch and modal equations: the drag's moment
     /// D u_D about the CG, and the geometric stiffness G_il = int P phi_i' phi_l' ds of
@@ -144,7 +144,7 @@ impl Default for ModelOptions {
             control: true,
             vacuum: false,
             slosh_accel_override: None,
-            atmosphere: crate::environment::sounding_air::AtmosphereModel::Standard,
+            atmosphere: crate::environment::AtmosphereModel::Standard,
             p_delta: true,
         }
     }

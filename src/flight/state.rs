@@ -2,7 +2,7 @@
 //! and the elastic state read out of the state vector at one evaluation.
 
 use crate::control::CONTROL_STATES;
-use crate::vehicle::at::VehicleAt;
+use crate::vehicle::VehicleAt;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 
 /// Largest number of acceleration unknowns: u', v', theta'', modes, slosh.

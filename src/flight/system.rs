@@ -27,7 +27,7 @@
 
 use crate::flight::Sample;
 use crate::flight::{Evaluation, Model, StateLayout};
-use crate::numerics::integrate::OdeSystem;
+use crate::numerics::OdeSystem;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use nalgebra::{SMatrix, SVector};
 

@@ -2,9 +2,9 @@
 //! rate, why it ended, and why a flight could not be completed.
 
 use crate::flight::loads;
-use crate::flight::model::{Evaluation, Model, ModelOptions};
-use crate::flight::state::{StateLayout, MAX_STATE};
-use crate::numerics::integrate::{IntegrationError, IntegrationStats, Tolerances};
+use crate::flight::{Evaluation, Model, ModelOptions};
+use crate::flight::{StateLayout, MAX_STATE};
+use crate::numerics::{IntegrationError, IntegrationStats, Tolerances};
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use serde::Serialize;
 
@@ -141,16 +141,16 @@ pub struct Sample {
     /// Bending moment by force summation at every grid edge (N m).
     pub bending_moment_distribution_n_m: Vec<f64>,
     /// The largest elastic slope along the body, |u'(s)| = |sum phi_i'(s) q_i| at the
-    /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::trust`]).
+    /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::assess`]).
     pub peak_elastic_slope_rad: f64,
     /// The largest bending moment along the body |M| (N m, the sample's part of the
     /// envelope; [`Sample::bending_moment_distribution_n_m`] says where).
     pub peak_moment_along_body_n_m: f64,
     /// The largest extreme-fibre bending strain r |M| / EI along the body (the
-    /// linear-elastic bound of [`crate::analysis::trust`]).
+    /// linear-elastic bound of [`crate::analysis::assess`]).
     pub peak_bending_strain: f64,
     /// Part of [`Sample::bending_moment_n_m`] carried by the slosh masses' motion relative
-    /// to their tanks (N m, [`crate::flight::loads::slosh_relative_moment`]); zero with the
+    /// to their tanks (N m, [`crate::flight::slosh_relative_moment`]); zero with the
     /// slosh frozen.
     pub slosh_relative_moment_n_m: f64,
 }
@@ -322,10 +322,7 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         peak_moment_along_body_n_m: bm.peak_moment_n_m,
         peak_bending_strain: bm.peak_strain,
         peak_elastic_slope_rad: bm.peak_elastic_slope_rad,
-        slosh_relative_moment_n_m: crate::flight::loads::slosh_relative_moment(
-            &ev,
-            v.load_station_m,
-        ),
+        slosh_relative_moment_n_m: crate::flight::slosh_relative_moment(&ev, v.load_station_m),
     };
     (s, ev)
 }

@@ -16,7 +16,7 @@ pub fn temporary_sibling(path: &Path) -> PathBuf {
 
 /// Writes the file `path` atomically: `fill` writes the whole content to the temporary
 /// sibling it is given ([`temporary_sibling`], in the same directory, registered for
-/// removal on SIGINT/SIGTERM with [`crate::io::output_set::register_temporary`]); the
+/// removal on SIGINT/SIGTERM with [`crate::io::register_temporary`]); the
 /// temporary file is then synced to disk and renamed to `path`. On any failure (of `fill`,
 /// the sync or the rename) the temporary file is removed and `path` is untouched. An I/O
 /// error of the sync or the rename becomes the caller's error through `io_error`.
@@ -26,7 +26,7 @@ pub fn write_atomic_with<T, E>(
     io_error: impl Fn(std::io::Error) -> E,
 ) -> Result<T, E> {
     let tmp = temporary_sibling(path);
-    crate::io::output_set::register_temporary(&tmp);
+    crate::io::register_temporary(&tmp);
     let result = fill(&tmp).and_then(|value| {
         std::fs::File::open(&tmp)
             .and_then(|f| f.sync_all())
@@ -37,7 +37,7 @@ pub fn write_atomic_with<T, E>(
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
-    crate::io::output_set::unregister_temporary(&tmp);
+    crate::io::unregister_temporary(&tmp);
     result
 }
 

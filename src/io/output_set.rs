@@ -272,7 +272,7 @@ pub struct OutputSet {
     _lock: OutputLock,
 }
 
-/// A temporary file of an atomic write ([`crate::io::atomic::temporary_sibling`]); the staging
+/// A temporary file of an atomic write ([`crate::io::temporary_sibling`]); the staging
 /// directories and locks of nested output sets (`out/.batch.lvwind-*`) are not, and are
 /// carried over like any other entry.
 fn is_temporary_name(n: &str) -> bool {

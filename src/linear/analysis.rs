@@ -16,7 +16,7 @@ use super::{
 };
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
-use crate::io::atomic::write_atomic;
+use crate::io::write_atomic;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;
@@ -503,9 +503,9 @@ pub fn matrices_dir(out: &Path, time_s: f64) -> PathBuf {
 pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     std::fs::create_dir_all(out)?;
     let final_dir = out.join("matrices");
-    let tmp = crate::io::atomic::temporary_sibling(&final_dir);
+    let tmp = crate::io::temporary_sibling(&final_dir);
     // removed on SIGINT/SIGTERM like the temporary file of an atomic write
-    crate::io::output_set::register_temporary(&tmp);
+    crate::io::register_temporary(&tmp);
     let result = (|| {
         let _ = std::fs::remove_dir_all(&tmp);
         for a in &r.times {
@@ -526,6 +526,6 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
-    crate::io::output_set::unregister_temporary(&tmp);
+    crate::io::unregister_temporary(&tmp);
     result
 }

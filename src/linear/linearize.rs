@@ -2,10 +2,10 @@
 //! outputs at reference states of the flight.
 
 use crate::control::CONTROL_STATES;
-use crate::flight::loads;
+use crate::flight::{at_station, bending_moments};
 use crate::flight::{FlightError, FlightOptions};
 use crate::flight::{Model, StateLayout};
-use crate::numerics::integrate::Integrator;
+use crate::numerics::Integrator;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use nalgebra::DMatrix;
@@ -15,7 +15,7 @@ use super::state_space::*;
 /// The outputs y of `model` at (t, x) (see the module documentation for the order).
 pub fn outputs(model: &Model, t: f64, x: &[f64], dx: &mut [f64]) -> Vec<f64> {
     let ev = model.evaluate(t, x, dx);
-    let bm = loads::bending_moments(&ev);
+    let bm = bending_moments(&ev);
     let v = model.vehicle;
     let mut y = Vec::with_capacity(OUTPUT_MOMENT_ALONG_BODY + bm.force_summation_n_m.len());
     y.push(ev.control.sensed_attitude_rad);
@@ -23,7 +23,7 @@ pub fn outputs(model: &Model, t: f64, x: &[f64], dx: &mut [f64]) -> Vec<f64> {
     y.push(ev.control.gimbal_rad);
     y.push(ev.alpha_total_rad);
     y.push(ev.control.gimbal_command_rad);
-    y.push(loads::at_station(
+    y.push(at_station(
         &v.grid.edges,
         &bm.force_summation_n_m,
         v.load_station_m,

@@ -40,23 +40,38 @@
 //!
 //! The outputs come from the same evaluation: the gyros' readings and the gimbal angle from
 //! [`crate::flight::Evaluation::control`], the angle of attack, and the bending moment
-//! by force summation ([`crate::flight::loads::bending_moments`]), which depends on the
+//! by force summation ([`crate::flight::bending_moments`]), which depends on the
 //! accelerations and so on the wind directly (a D term).
 
-pub mod analysis;
+mod analysis;
 mod linearize;
-pub mod margins;
-pub mod modes;
-pub mod response;
-pub mod robustness;
+mod margins;
+mod modes;
+mod response;
+mod robustness;
 mod state_space;
 
+pub use analysis::{
+    analyse, analyse_state, eigenvalue_difference, matrices_dir, write_matrices, write_outputs,
+    AnalysisOptions, DerivativeCheck, Matrices, StabilityReport, TimeAnalysis, Times, WindToMoment,
+};
 pub use linearize::{
     linearize, linearize_open, map_state, outputs, reference_states, reference_states_within,
     DEFAULT_RELATIVE_STEP, HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
 };
+pub use margins::{
+    check_flight, check_flight_at, group_shortfalls, loops, times_every, ControlMargins, Loops,
+    Shortfall, ShortfallGroup,
+};
+pub use modes::{eigenvalues, find, modes, Mode};
+pub use response::{
+    bode, crossings, label_crossings, log_grid, loop_margins, loop_transfer, mode_stabilization,
+    phase_margin_of, refine_peak, response, response_all, Bode, Crossing, MarginCriteria, Margins,
+    ModeStabilization, Stabilization,
+};
+pub use robustness::{robustness, Parameter, RobustnessRow};
 pub use state_space::{
-    Freedom, LinearizeOptions, Loop, StateSpace, AT_REST_AIRSPEED_M_S, INPUT_ACTUATOR, INPUT_WIND,
-    OUTPUT_ALPHA, OUTPUT_COMMAND, OUTPUT_GIMBAL, OUTPUT_LOAD_MOMENT, OUTPUT_MOMENT_ALONG_BODY,
-    OUTPUT_SENSED_ATTITUDE, OUTPUT_SENSED_RATE,
+    Freedom, HessenbergForm, LinearizeOptions, Loop, StateSpace, AT_REST_AIRSPEED_M_S,
+    INPUT_ACTUATOR, INPUT_WIND, OUTPUT_ALPHA, OUTPUT_COMMAND, OUTPUT_GIMBAL, OUTPUT_LOAD_MOMENT,
+    OUTPUT_MOMENT_ALONG_BODY, OUTPUT_SENSED_ATTITUDE, OUTPUT_SENSED_RATE,
 };

@@ -10,7 +10,7 @@
 use super::margins::{check_flight_at, ShortfallGroup};
 use super::response::MarginCriteria;
 use crate::flight::{FlightError, FlightOptions};
-use crate::numerics::interpolation::Table;
+use crate::numerics::Table;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rayon::prelude::*;

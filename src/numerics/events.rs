@@ -2,7 +2,7 @@
 //! crosses a level, found on the step's dense output, so that a stop does not depend on
 //! the output sample rate.
 
-use crate::numerics::integrate::Integrator;
+use crate::numerics::Integrator;
 
 /// The time in (t0, t1] of the last accepted step of `integ` at which component `i`
 /// reaches `level` from below, when its end value `x1` is at or above it (None otherwise,

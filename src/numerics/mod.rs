@@ -1,6 +1,12 @@
 //! Numerical tools with no physics in them: the adaptive Runge-Kutta integrator, event
 //! location, interpolation and the signal helpers.
 
-pub mod events;
-pub mod integrate;
-pub mod interpolation;
+mod events;
+mod integrate;
+mod interpolation;
+
+pub use events::crossing;
+pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, Tolerances};
+pub use interpolation::{
+    count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,
+};

@@ -55,7 +55,7 @@ pub struct CaseRecord<'a> {
     pub flight: &'a Trajectory,
 }
 
-pub use crate::study::compare::Lesson;
+pub use crate::study::Lesson;
 
 /// A time series of a comparison: key (the entity name), title, how to read it off a sample.
 pub type Quantity = (&'static str, &'static str, fn(&Sample) -> f64);

@@ -1,7 +1,7 @@
 //! Geometry of the vehicle view: mode shapes at the grid edges, the outline, colours
 //! and scale marks.
 
-use crate::vehicle::at::lerp;
+use crate::numerics::lerp;
 use crate::vehicle::Vehicle;
 use rerun::Color;
 
@@ -40,7 +40,7 @@ impl EdgeShapes {
     /// phi_i at the grid edges at time `t` (linear between snapshots), indexed `[mode][edge]`.
     pub fn at(&self, vehicle: &Vehicle, t: f64) -> Vec<Vec<f64>> {
         let (a, b, f) = vehicle.snapshot_pair(t);
-        let index = |x: &crate::vehicle::snapshot::Snapshot| {
+        let index = |x: &crate::vehicle::Snapshot| {
             vehicle
                 .snapshots
                 .iter()
@@ -74,7 +74,7 @@ impl EdgeShapes {
 pub(super) fn lerp_snap(
     vehicle: &Vehicle,
     t: f64,
-    f: impl Fn(&crate::vehicle::snapshot::Snapshot) -> f64,
+    f: impl Fn(&crate::vehicle::Snapshot) -> f64,
 ) -> f64 {
     let (a, b, w) = vehicle.snapshot_pair(t);
     lerp(f(a), f(b), w)

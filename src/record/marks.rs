@@ -3,8 +3,8 @@
 //! moment and mode plots at its time, each warning as a text-log entry at its time.
 
 use super::{paths, RecordError, TIMELINE};
-use crate::analysis::layers::{self, LayerInspection};
-use crate::analysis::trust::FlightWarning;
+use crate::analysis::FlightWarning;
+use crate::analysis::{self, LayerInspection};
 use crate::flight::Trajectory;
 use crate::study::Study;
 use crate::wind::WindProfile;
@@ -14,7 +14,7 @@ use rerun::{
 };
 
 /// The text of a layer crossing's log entry.
-pub fn crossing_text(i: usize, r: &layers::LayerResponse, column: &str) -> String {
+pub fn crossing_text(i: usize, r: &analysis::LayerResponse, column: &str) -> String {
     let l = &r.layer;
     let mm = |x: Option<f64>| x.map_or("-".into(), |v| format!("{:.2} mm", 1e3 * v));
     format!(

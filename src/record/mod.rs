@@ -50,14 +50,14 @@
 //! - **Time series** (`plots/...`): one entity a series, sent as columns, each named, with
 //!   its unit, and coloured by a static `SeriesLines`. Lengths in metres except the modal and
 //!   slosh coordinates (millimetres), angles in degrees, the rest SI. When the flight carries
-//!   its decomposition ([`crate::analysis::decomposition`]), the static-aeroelastic reference's moment
+//!   its decomposition ([`crate::analysis::decompose`]), the static-aeroelastic reference's moment
 //!   at the station beside the flexible and rigid ones, and the dynamic increment
 //!   M_flex - M_static-elastic with its envelope (+ and -) and the slosh contribution
 //!   (`plots/loads/dynamic_increment/...`, a tab of its own).
-//! - **Shear layers and warnings** ([`marks`]): the profile's significant shear layers
-//!   ([`crate::analysis::layers`]) as thick strips on the wind profile of the environment view, a
+//! - **Shear layers and warnings** (`marks.rs`): the profile's significant shear layers
+//!   ([`crate::analysis::inspect`]) as thick strips on the wind profile of the environment view, a
 //!   marker at each crossing on the bending-moment and q1 plots, and a text log (`events`)
-//!   with one entry per crossing (its response) and per warning ([`crate::analysis::trust`]), at its
+//!   with one entry per crossing (its response) and per warning ([`crate::analysis::assess`]), at its
 //!   time, so that scrubbing to a layer shows what it did.
 //! - `about`: a short text that says all this in the viewer.
 
@@ -65,19 +65,23 @@ pub mod compare;
 mod flight;
 mod geometry;
 mod layout;
-pub mod marks;
+mod marks;
 mod options;
 pub mod paths;
 mod scene;
 mod series;
-pub mod stability;
+mod stability;
 mod write;
 
 pub use flight::record_flight;
 pub use geometry::{moment_color, EdgeShapes};
 pub use layout::{blueprint, send_blueprint, send_layout};
+pub use marks::crossing_text;
 pub use options::{
     Destinations, RecordError, RecordOptions, RecordSummary, APPLICATION_ID, TIMELINE,
 };
 pub use series::CHUNK_ROWS;
-pub use write::{check_viewer_url, save_recording, write_recording, write_stream};
+pub use stability::{
+    record_stability, save_stability_recording, send_stability_blueprint, stability_blueprint,
+};
+pub use write::{check_viewer_url, save_recording, write_recording, write_stream, LogFn};

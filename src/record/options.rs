@@ -1,6 +1,6 @@
 //! How a recording draws the vehicle, where it goes, and what can go wrong.
 
-use crate::vehicle::structure::StructureError;
+use crate::vehicle::StructureError;
 use std::path::PathBuf;
 
 /// The application id of lvwind's recordings.

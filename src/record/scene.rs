@@ -350,9 +350,7 @@ fn log_body_frames(
     }
     let colors: Vec<Color> = (0..nk)
         .map(|k| match vehicle.tanks.get(k).map(|t| t.role) {
-            Some(crate::vehicle::definition::PropellantRole::Oxidizer) => {
-                Color::from_rgb(120, 190, 255)
-            }
+            Some(crate::vehicle::PropellantRole::Oxidizer) => Color::from_rgb(120, 190, 255),
             _ => Color::from_rgb(255, 170, 60),
         })
         .collect();

@@ -1,7 +1,7 @@
 //! The time series (`plots/...`) and the chunked sending of per-sample columns.
 
 use super::{paths, RecordError, TIMELINE};
-use crate::analysis::decomposition::Decomposition;
+use crate::analysis::Decomposition;
 use crate::flight::{Sample, Trajectory};
 use crate::vehicle::Vehicle;
 use rerun::{Color, RecordingStream, Scalars, SeriesLines, TimeColumn};

@@ -23,9 +23,9 @@
 //! - `about`: what this is.
 
 use super::{RecordError, TIMELINE};
-use crate::linear::analysis::{StabilityReport, TimeAnalysis};
-use crate::linear::response::Stabilization;
 use crate::linear::Freedom;
+use crate::linear::Stabilization;
+use crate::linear::{StabilityReport, TimeAnalysis};
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Tabs, TextDocumentView,
     TimePanel, TimeSeriesView, Vertical,

@@ -4,7 +4,7 @@ use super::{
     record_flight, send_blueprint, Destinations, RecordError, RecordOptions, RecordSummary,
     APPLICATION_ID,
 };
-use crate::io::atomic::write_atomic_with;
+use crate::io::write_atomic_with;
 use crate::study::Study;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -126,9 +126,9 @@ fn stream_to_viewers<T: Send + 'static>(
     name: &str,
     log: Arc<LogFn<T>>,
 ) -> Result<T, RecordError> {
-    let timeout = dest.viewer_timeout.unwrap_or(Duration::from_secs_f64(
-        crate::io::limits::DEFAULT_VIEWER_TIMEOUT_S,
-    ));
+    let timeout = dest
+        .viewer_timeout
+        .unwrap_or(Duration::from_secs_f64(crate::io::DEFAULT_VIEWER_TIMEOUT_S));
     let what = match (&dest.connect, dest.spawn) {
         (Some(url), _) => url.clone(),
         (None, _) => "the spawned viewer".to_string(),

@@ -3,16 +3,18 @@
 //! Each report is a plain serializable structure built by a pure function (so a test or
 //! another program can use it) and a text formatter in the chosen [`UnitSystem`].
 
-pub mod stability;
+mod stability;
+
+pub use stability::{format_report, format_shortfall_groups};
 
 use crate::environment::atmosphere::{self, AtmosphereState};
 use crate::units::{Quantity, UnitSystem, FT};
-use crate::wind::analysis::{self, PeakWind, ShearLayer};
+use crate::wind::{self, PeakWind, ShearLayer};
 use crate::wind::{ProfileMetadata, WindProfile};
 use serde::Serialize;
 use std::fmt::Write as _;
 
-use crate::study::table::TableRow;
+use crate::study::TableRow;
 pub use crate::units::grouped;
 
 /// The analysis of one wind profile.
@@ -57,12 +59,12 @@ pub fn summarize_profile(path: &str, p: &WindProfile, layers_m: &[f64]) -> Profi
         bottom_m: p.bottom_m(),
         top_m: p.top_m(),
         resolution_m: gaps[gaps.len() / 2],
-        peak: analysis::peak_wind(p),
+        peak: wind::peak_wind(p),
         max_shear: layers_m
             .iter()
             .map(|&t| MaxShearEntry {
                 thickness_m: t,
-                layer: analysis::max_shear(p, t),
+                layer: wind::max_shear(p, t),
             })
             .collect(),
     }
@@ -167,7 +169,7 @@ pub fn compare_profiles(profiles: &[WindProfile], band_edges_m: &[f64]) -> RmsCo
                 b: b.metadata.name.clone(),
                 rms_m_s: band_edges_m
                     .windows(2)
-                    .map(|w| analysis::rms_vector_difference(a, b, w[0], w[1], 1.0))
+                    .map(|w| wind::rms_vector_difference(a, b, w[0], w[1], 1.0))
                     .collect(),
             });
         }
@@ -311,7 +313,7 @@ pub fn vehicle_rows(
         .iter()
         .map(|&t| {
             let t = t.clamp(0.0, v.burn_time_s);
-            let s = crate::vehicle::snapshot::Snapshot::compute(v, t)
+            let s = crate::vehicle::Snapshot::compute(v, t)
                 .expect("the vehicle was prepared, so its modes exist");
             let cp = v.aero.centre_of_pressure(0.0);
             VehicleRow {
@@ -431,7 +433,7 @@ pub fn format_vehicle(
 }
 
 /// Writes the line of the peak angle `name` (rad, written in degrees) with its time.
-fn write_peak_angle(o: &mut String, name: &str, peak: &crate::analysis::summary::Peak) {
+fn write_peak_angle(o: &mut String, name: &str, peak: &crate::analysis::Peak) {
     let _ = writeln!(
         o,
         "  {name}: {:+.2} deg at {:.1} s",
@@ -441,7 +443,7 @@ fn write_peak_angle(o: &mut String, name: &str, peak: &crate::analysis::summary:
 }
 
 /// The flight summary as text.
-pub fn format_summary(s: &crate::analysis::summary::FlightSummary, units: UnitSystem) -> String {
+pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> String {
     let mut o = String::new();
     let l = |x: f64| grouped(units.from_si(Quantity::Length, x), 0);
     let lu = units.label(Quantity::Length);

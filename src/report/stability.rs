@@ -4,9 +4,9 @@
 //! each time (eigenvalues, every crossing with what it belongs to, each mode's
 //! stabilization, the wind-to-moment response, the derivative check).
 
-use crate::linear::analysis::{StabilityReport, TimeAnalysis};
-use crate::linear::response::{self, Crossing, Margins, ModeStabilization, Stabilization};
+use crate::linear::{self, Crossing, Margins, ModeStabilization, Stabilization};
 use crate::linear::{Freedom, INPUT_WIND, OUTPUT_LOAD_MOMENT};
+use crate::linear::{StabilityReport, TimeAnalysis};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
@@ -92,7 +92,7 @@ fn write_summary_table(s: &mut String, r: &StabilityReport) {
             m(&a.flexible_loop)
         );
         for f in &freedoms {
-            let cell = crate::linear::modes::find(&a.closed_loop_modes, *f).map_or_else(
+            let cell = crate::linear::find(&a.closed_loop_modes, *f).map_or_else(
                 || "-".to_string(),
                 |m| format!("{:.2}/{:.3}", m.frequency_hz, m.damping_ratio),
             );
@@ -109,8 +109,7 @@ fn write_summary_table(s: &mut String, r: &StabilityReport) {
 /// The shortfalls of the whole report, one line per criterion and what it belongs to: at
 /// how many of the analysed times it fails, and the worst case with its time.
 fn write_shortfalls(s: &mut String, r: &StabilityReport) {
-    let groups =
-        crate::linear::margins::group_shortfalls(r.times.iter().map(|a| a.shortfalls.as_slice()));
+    let groups = crate::linear::group_shortfalls(r.times.iter().map(|a| a.shortfalls.as_slice()));
     s.push_str(&format_shortfall_groups(
         &groups,
         &r.options.criteria,
@@ -121,8 +120,8 @@ fn write_shortfalls(s: &mut String, r: &StabilityReport) {
 /// The grouped shortfalls of `n` analysed times judged by `c` as text: a warning line with
 /// the criteria and one line per group, or the line saying that the loop meets them all.
 pub fn format_shortfall_groups(
-    groups: &[crate::linear::margins::ShortfallGroup],
-    c: &crate::linear::response::MarginCriteria,
+    groups: &[crate::linear::ShortfallGroup],
+    c: &crate::linear::MarginCriteria,
     n: usize,
 ) -> String {
     let mut s = String::new();
@@ -173,7 +172,7 @@ pub fn format_report(r: &StabilityReport, verbose: bool) -> String {
 
 /// The robustness table: for each parameter and direction, the smallest dispersion that
 /// breaks a criterion the nominal vehicle meets, and what it breaks.
-fn write_robustness(s: &mut String, rows: &[crate::linear::robustness::RobustnessRow]) {
+fn write_robustness(s: &mut String, rows: &[crate::linear::RobustnessRow]) {
     let _ = writeln!(
         s,
         "\nrobustness: the smallest dispersion (one parameter at a time) that breaks a criterion the nominal vehicle meets at these times"
@@ -367,8 +366,7 @@ fn write_wind_to_moment(s: &mut String, a: &TimeAnalysis) {
     let mut l_row = String::from("    wavelength (m)");
     let mut g_row = String::from("    |G| (N m/(m/s))");
     for f in [0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 3.0, 5.0, 10.0] {
-        let g =
-            response::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f).norm();
+        let g = linear::response(&a.models[0], INPUT_WIND, OUTPUT_LOAD_MOMENT, 2.0 * PI * f).norm();
         let _ = write!(f_row, " {f:>8}");
         let _ = write!(l_row, " {:>8.0}", w.vertical_speed_m_s.abs() / f);
         let _ = write!(g_row, " {g:>8.2e}");

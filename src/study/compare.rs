@@ -9,7 +9,7 @@
 //! summarizes each; [`crate::record::compare`] writes them into one recording, each case a
 //! labelled entity subtree `cases/<label>/...`.
 
-use crate::analysis::summary::{summarize, FlightSummary};
+use crate::analysis::{summarize, FlightSummary};
 use crate::error::{Error, Result};
 use crate::flight::{fly, FlightError, FlightOptions, Response, Trajectory};
 use crate::vehicle::{Vehicle, DEFAULT_BOOSTER_TOML};
@@ -57,7 +57,7 @@ pub struct CaseSpec {
     /// Fly rigid (elastic and slosh freedoms frozen).
     pub rigid: bool,
     /// Fly the static-aeroelastic reference (elastic and slosh freedoms in static
-    /// equilibrium at every instant, [`crate::flight::system`]).
+    /// equilibrium at every instant, [`crate::flight::FlightSystem`]).
     pub static_aeroelastic: bool,
     /// The slosh masses free (false freezes them).
     pub slosh: bool,

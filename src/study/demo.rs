@@ -16,8 +16,8 @@
 
 use crate::error::{Error, Result};
 use crate::flight::{FlightOptions, Sample, Trajectory};
-use crate::study::compare::Lesson;
-use crate::study::compare::{build_cases, fly_cases, CaseResult, CaseSpec, CaseWind};
+use crate::study::Lesson;
+use crate::study::{build_cases, fly_cases, CaseResult, CaseSpec, CaseWind};
 use crate::units::FT;
 use crate::wind::{self, ProfileMetadata, WindProfile};
 use std::f64::consts::PI;

@@ -1,11 +1,11 @@
 //! A load case: a flight flown with its reference flights, decomposed and summarized.
 
-use crate::analysis::decomposition::Decomposition;
-use crate::analysis::layers::LayerOptions;
-use crate::analysis::summary::FlightSummary;
-use crate::analysis::trust::TrustCriteria;
+use crate::analysis::Decomposition;
+use crate::analysis::FlightSummary;
+use crate::analysis::LayerOptions;
+use crate::analysis::TrustCriteria;
 use crate::flight::{FlightError, FlightOptions, Response, Trajectory};
-use crate::linear::response::MarginCriteria;
+use crate::linear::MarginCriteria;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 
@@ -31,7 +31,7 @@ pub enum StudyError {
         /// Why.
         error: FlightError,
     },
-    /// The flights could not be decomposed ([`crate::analysis::decomposition::decompose`]).
+    /// The flights could not be decomposed ([`crate::analysis::decompose`]).
     #[error("{0}")]
     Decomposition(String),
 }
@@ -88,7 +88,7 @@ pub struct References {
     /// The static-aeroelastic reference.
     pub static_elastic: Trajectory,
     /// The flight's load decomposed into rigid, static-aeroelastic and dynamic parts
-    /// ([`crate::analysis::decomposition::decompose`]).
+    /// ([`crate::analysis::decompose`]).
     pub decomposition: Decomposition,
 }
 
@@ -162,9 +162,8 @@ pub fn fly_with_references(
     let references = match (rigid, static_elastic) {
         (Some(rigid), Some(static_elastic)) => {
             let (rigid, static_elastic) = (rigid?, static_elastic?);
-            let decomposition =
-                crate::analysis::decomposition::decompose(&flight, &static_elastic, &rigid)
-                    .map_err(StudyError::Decomposition)?;
+            let decomposition = crate::analysis::decompose(&flight, &static_elastic, &rigid)
+                .map_err(StudyError::Decomposition)?;
             Some(References {
                 rigid,
                 static_elastic,
@@ -195,17 +194,11 @@ pub fn study(
     o: &StudyOptions,
 ) -> Result<Study, StudyError> {
     let margins = |c: &MarginCriteria| {
-        crate::linear::margins::check_flight(
-            vehicle,
-            profile,
-            &o.flight,
-            CONTROL_MARGIN_INTERVAL_S,
-            c,
-        )
-        .map_err(|error| StudyError::Flight {
-            role: Role::Flight,
-            error,
-        })
+        crate::linear::check_flight(vehicle, profile, &o.flight, CONTROL_MARGIN_INTERVAL_S, c)
+            .map_err(|error| StudyError::Flight {
+                role: Role::Flight,
+                error,
+            })
     };
     let (flown, control_margins) = rayon::join(
         || fly_with_references(vehicle, profile, &o.flight, o.references),
@@ -214,10 +207,10 @@ pub fn study(
     let (flight, references) = flown?;
     let rigid = references.as_ref().map(|r| &r.rigid);
     let decomposition = references.as_ref().map(|r| &r.decomposition);
-    let mut summary = crate::analysis::summary::summarize(&flight, rigid, decomposition);
-    summary.warnings = crate::analysis::trust::assess(vehicle, &flight, &o.trust);
+    let mut summary = crate::analysis::summarize(&flight, rigid, decomposition);
+    summary.warnings = crate::analysis::assess(vehicle, &flight, &o.trust);
     summary.layers = match (profile, &o.layers) {
-        (Some(p), Some(layers)) => Some(crate::analysis::layers::inspect(
+        (Some(p), Some(layers)) => Some(crate::analysis::inspect(
             p,
             &flight,
             references.as_ref().map(|r| &r.static_elastic),

@@ -4,23 +4,32 @@
 //! A study flies the flight asked for and, with its references, the rigid comparison (the
 //! elastic and slosh freedoms frozen) and the static-aeroelastic reference (the elastic
 //! freedoms held in static equilibrium), and decomposes the load
-//! ([`crate::analysis::decomposition`]). It then summarizes the flight
-//! ([`crate::analysis::summary::summarize`]), names what the model cannot trust in it
-//! ([`crate::analysis::trust::assess`]) and, when asked, inspects the shear layers of the profile and
-//! the response to each ([`crate::analysis::layers::inspect`]) and judges the attitude loop along the
-//! flight ([`crate::linear::margins::check_flight`]).
+//! ([`crate::analysis::decompose`]). It then summarizes the flight
+//! ([`crate::analysis::summarize`]), names what the model cannot trust in it
+//! ([`crate::analysis::assess`]) and, when asked, inspects the shear layers of the profile and
+//! the response to each ([`crate::analysis::inspect`]) and judges the attitude loop along the
+//! flight ([`crate::linear::check_flight`]).
 //!
-//! [`study`] is used by `lvwind run`, by the seed paper's Table I ([`table`], trails C to G),
+//! [`study`] is used by `lvwind run`, by the seed paper's Table I ([`table_rows`], trails C to G),
 //! by the ensemble ([`ensemble`], one study per profile) and by the tests.
 
-pub mod compare;
-pub mod demo;
+mod compare;
+mod demo;
 pub mod ensemble;
 mod load_case;
-pub mod table;
+mod table;
 
+pub use compare::{
+    apply_overrides, build_cases, case_rows, fly_cases, format_case_rows, parse_case, Case,
+    CaseResult, CaseRow, CaseSpec, CaseWind, Lesson,
+};
+pub use demo::{
+    oscillation_about_running_mean, peak_abs, run_demo, smooth_jet, window, Demo, DemoRun, Figure,
+    DEMOS, SENSOR_GUST, SINUSOID_AMPLITUDE_M_S, SINUSOID_BAND_M, SLOSH_GUST,
+    UNSTABLE_GYRO_STATION_M,
+};
 pub use load_case::{
     fly_decomposed, fly_with_references, rigid_options, static_elastic_options, study, References,
     Role, Study, StudyError, StudyOptions, CONTROL_MARGIN_INTERVAL_S,
 };
-pub use table::table_rows;
+pub use table::{table_rows, TableIEntry, TableRow, PAPER_ELASTIC_FIGURES, TABLE_I};

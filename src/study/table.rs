@@ -2,7 +2,7 @@
 //! set beside the paper's peak bending moments, times and shear layers.
 
 use super::{study, Role, StudyError, StudyOptions};
-use crate::analysis::summary::Peak;
+use crate::analysis::Peak;
 use crate::flight::{FlightOptions, Sample};
 use crate::units::{FT, FT_LBF};
 use crate::vehicle::Vehicle;
@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// sample where `sign` x M is largest (zero at lift-off if M never has that sign).
 fn signed_peak(samples: &[Sample], sign: f64) -> Peak {
     // the magnitude fold over the moment's part of that sign, then the sign back
-    let p = crate::analysis::peak::peak_by(samples, |x| (x.bending_moment_n_m * sign).max(0.0));
+    let p = crate::analysis::peak_by(samples, |x| (x.bending_moment_n_m * sign).max(0.0));
     Peak {
         value: p.value * sign,
         ..p
@@ -67,7 +67,7 @@ pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>
         // compare the peak of the paper's sign, and show the other
         let same_sign = signed_peak(&flex.samples, bm.signum());
         let opposite = signed_peak(&flex.samples, -bm.signum());
-        let l = wind::analysis::max_shear(&p, (layer.1 - layer.0) * FT).ok_or_else(|| {
+        let l = wind::max_shear(&p, (layer.1 - layer.0) * FT).ok_or_else(|| {
             Error::Input(format!(
                 "{}: thinner than the paper's layer",
                 path.display()

@@ -11,7 +11,7 @@
 use super::definition::AerodynamicsDef;
 use super::definition::Range;
 use super::parts::{table, verr, VehicleError};
-use crate::numerics::interpolation::Table;
+use crate::numerics::Table;
 
 /// The aerodynamic tables, SI.
 #[derive(Debug, Clone, PartialEq)]

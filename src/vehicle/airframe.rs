@@ -13,9 +13,9 @@ use super::aero::{self, Aerodynamics};
 use super::parts::{Propulsion, Tank};
 use super::slosh::{cylinder_analog, SloshAnalog};
 use super::structure::{Beam, PointMass};
-use crate::control::guidance::PitchProgramInput;
 use crate::control::ControlParams;
-use crate::numerics::interpolation::Table;
+use crate::control::PitchProgramInput;
+use crate::numerics::Table;
 use crate::units::G0;
 
 /// The vehicle as defined, validated: geometry, structure, tanks, propulsion, aerodynamics
@@ -74,7 +74,7 @@ pub struct Grid {
     /// Share of the cylinder's C_N_alpha on each segment.
     pub cylinder_weight: Vec<f64>,
     /// The spacing of the midpoints (m), the first guess of a look-up among them
-    /// ([`crate::numerics::interpolation::count_below`]).
+    /// ([`crate::numerics::count_below`]).
     pub mid_step_m: f64,
 }
 
@@ -93,7 +93,7 @@ impl Grid {
             .collect();
         Grid {
             edges,
-            mid_step_m: crate::numerics::interpolation::mean_step(&mids),
+            mid_step_m: crate::numerics::mean_step(&mids),
             mids,
             cone_weight,
             cylinder_weight,
@@ -236,7 +236,7 @@ impl Airframe {
 }
 
 impl Airframe {
-    /// What [`crate::control::guidance`] needs to generate the zero-lift pitch program, for a
+    /// What [`crate::control::zero_lift_pitch_program`] needs to generate the zero-lift pitch program, for a
     /// vehicle whose program is generated (`None` for an explicit table).
     pub fn pitch_program_input(&self) -> Option<PitchProgramInput<'_>> {
         let (kick_rad, kick_duration_s) = self.control.kick?;

@@ -17,7 +17,7 @@ use super::prepared::Vehicle;
 pub use super::snapshot::SegmentAt;
 use super::snapshot::{AeroCoefficients, IntervalTerms, Snapshot};
 
-pub use crate::numerics::interpolation::lerp;
+pub use crate::numerics::lerp;
 
 /// The vehicle's properties at one time, interpolated between two snapshots.
 #[derive(Debug, Clone, Copy)]

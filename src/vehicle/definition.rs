@@ -9,7 +9,7 @@ use super::parts::{table, verr};
 use super::{ControlParams, PointMass, Propulsion, Tank, VehicleError};
 use super::{MAX_MODES, MAX_TANKS};
 use crate::environment::atmosphere;
-use crate::numerics::interpolation::Table;
+use crate::numerics::Table;
 use crate::units::G0;
 use serde::Deserialize;
 

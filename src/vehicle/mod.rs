@@ -1,6 +1,6 @@
 //! The vehicle: geometry, mass and its distribution against time, free-free bending modes,
 //! propellant slosh, aerodynamics, propulsion and the control parameters, loaded from a
-//! definition file (see [`definition`]) and prepared for flight as interpolated snapshots.
+//! definition file (see [`VehicleFile`]) and prepared for flight as interpolated snapshots.
 //!
 //! Stations s are measured along the undeformed centreline from the gimbal (s = 0) to the
 //! nose tip (s = L). Mass properties and modes are computed at snapshot times (every
@@ -9,22 +9,33 @@
 
 pub use crate::control::ControlParams;
 
-pub mod aero;
+mod aero;
 mod airframe;
-pub mod at;
-pub mod definition;
+mod at;
+mod definition;
 mod parts;
 mod prepared;
-pub mod slosh;
-pub mod snapshot;
-pub mod structure;
+mod slosh;
+mod snapshot;
+mod structure;
 
+pub use aero::Aerodynamics;
 pub use airframe::{Airframe, Grid, MassProperties};
+pub use at::{AeroAt, VehicleAt};
+pub use definition::{
+    AerodynamicsDef, ControlDef, GeometryDef, PitchProgramDef, PointMassDef, PropulsionDef,
+    StructureDef, TankDef, VehicleFile,
+};
 pub use parts::{
-    ModalMatrix, Propulsion, Tank, VehicleError, MAX_MODES, MAX_TANKS, MIN_FIRST_BENDING_HZ,
+    ModalMatrix, PropellantRole, Propulsion, Tank, VehicleError, MAX_MODES, MAX_TANKS,
+    MIN_FIRST_BENDING_HZ,
 };
 pub use prepared::{load_or_default, Vehicle, DEFAULT_BOOSTER_TOML};
-pub use structure::PointMass;
+pub use slosh::{cylinder_analog, SloshAnalog, XI1};
+pub use snapshot::{
+    AeroCoefficients, IntervalTerms, SegmentAt, SegmentColumns, SloshSnapshot, Snapshot,
+};
+pub use structure::{free_free_modes, Beam, FreeFreeModes, PointMass, StructureError};
 
 #[cfg(test)]
 mod tests;

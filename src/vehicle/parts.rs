@@ -1,7 +1,7 @@
 //! The parts of a vehicle definition: tanks, propulsion, the bounds on modes and tanks,
 //! and the errors of a vehicle file.
 
-use crate::numerics::interpolation::Table;
+use crate::numerics::Table;
 use std::fmt;
 
 /// Which propellant a tank holds.

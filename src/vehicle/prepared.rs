@@ -6,7 +6,7 @@ use super::airframe::{Airframe, Grid};
 use super::definition::{self, VehicleFile};
 use super::parts::{verr, VehicleError, MIN_FIRST_BENDING_HZ};
 use super::snapshot::Snapshot;
-use crate::control::guidance::zero_lift_pitch_program;
+use crate::control::zero_lift_pitch_program;
 use std::path::Path;
 
 /// The vehicle, validated and prepared for flight: its [`Airframe`] (every field of which
@@ -52,7 +52,7 @@ impl Vehicle {
     /// Loads and prepares the vehicle defined in the TOML file at `path`.
     pub fn load(path: &Path) -> Result<Vehicle, VehicleError> {
         let shown = path.display().to_string();
-        let text = crate::io::input::read_text(path).map_err(|e| {
+        let text = crate::io::read_text(path).map_err(|e| {
             verr(
                 &shown,
                 e.line.map_or("file".into(), |l| format!("line {l}")),

@@ -359,7 +359,7 @@ impl IntervalTerms {
     }
 
     /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the
-    /// same value as [`lerp`](crate::numerics::interpolation::lerp).
+    /// same value as [`lerp`](crate::numerics::lerp).
     #[inline]
     pub fn segment(&self, j: usize, f: f64, modes: usize) -> SegmentAt {
         let c = &self.segments;

@@ -117,11 +117,11 @@ pub fn superpose(
     WindProfile::from_parts(metadata, hs, e, no, s).map_err(|e| GustError::Invalid(e.to_string()))
 }
 
-/// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`](crate::io::limits::MAX_GUST_AMPLITUDE_M_S), a thickness of
-/// at least [`MIN_GUST_THICKNESS_M`](crate::io::limits::MIN_GUST_THICKNESS_M), and the whole gust between the surface and the top of
+/// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`](crate::io::MAX_GUST_AMPLITUDE_M_S), a thickness of
+/// at least [`MIN_GUST_THICKNESS_M`](crate::io::MIN_GUST_THICKNESS_M), and the whole gust between the surface and the top of
 /// the profile (a gust does not extend a profile).
 pub fn check_gust(profile: &WindProfile, g: &OneMinusCosineGust) -> crate::Result<()> {
-    use crate::io::limits::{MAX_GUST_AMPLITUDE_M_S, MIN_GUST_THICKNESS_M};
+    use crate::io::{MAX_GUST_AMPLITUDE_M_S, MIN_GUST_THICKNESS_M};
     let bad = crate::Error::Input;
     if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
         return Err(bad(format!(

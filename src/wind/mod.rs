@@ -8,17 +8,20 @@
 //! the top point the last value holds, and [`WindProfile::top_m`] tells the flight where
 //! the measured data end.
 
-pub mod analysis;
-pub mod gust;
+mod analysis;
+mod gust;
 pub mod io;
 mod profile;
 mod shipped;
 pub mod synth;
 
-pub use io::csv::{parse_profile, ProfileError};
-pub use io::load_profile;
+pub use analysis::{max_shear, peak_wind, rms_vector_difference, PeakWind, ShearLayer};
+pub use gust::{check_gust, superpose, GustError, OneMinusCosineGust};
 pub use profile::{
     components_from_direction, direction_from_components, measured, PointsError, ProfileMetadata,
     WindMode, WindProfile, WindSample,
 };
 pub use shipped::{load_profile_or_default, shipped_profile, DEFAULT_PROFILE, SHIPPED_PROFILES};
+
+pub use io::csv::{parse_profile, ProfileError};
+pub use io::load_profile;

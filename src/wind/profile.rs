@@ -26,7 +26,7 @@ pub struct WindProfile {
     /// Geometric altitude of each point, h (m), strictly increasing.
     altitude_m: Vec<f64>,
     /// The mean spacing of the points (m), the first guess of the look-up
-    /// ([`crate::numerics::interpolation::interval_index`]).
+    /// ([`crate::numerics::interval_index`]).
     altitude_step_m: f64,
     /// East component of the wind (toward east positive), u (m/s).
     east_m_s: Vec<f64>,
@@ -35,7 +35,7 @@ pub struct WindProfile {
     /// Wind speed |W| at each point (m/s).
     speed_m_s: Vec<f64>,
     /// The measured air of a sounding (pressure, temperature, humidity), if the file has it.
-    air: Option<std::sync::Arc<crate::environment::sounding_air::ProfileAir>>,
+    air: Option<std::sync::Arc<crate::environment::ProfileAir>>,
 }
 
 /// The wind at one altitude.
@@ -170,7 +170,7 @@ impl WindProfile {
         }
         Ok(WindProfile {
             metadata,
-            altitude_step_m: crate::numerics::interpolation::mean_step(&altitude_m),
+            altitude_step_m: crate::numerics::mean_step(&altitude_m),
             altitude_m,
             east_m_s,
             north_m_s,
@@ -246,10 +246,10 @@ impl WindProfile {
         if h >= hs[n - 1] {
             return at(n - 1);
         }
-        let j = crate::numerics::interpolation::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
+        let j = crate::numerics::interval_index(hs, h, self.altitude_step_m); // hs[j-1] <= h < hs[j]
         let (i0, i1) = (j - 1, j);
         let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
-        let lerp = |a: f64, b: f64| crate::numerics::interpolation::lerp(a, b, f);
+        let lerp = |a: f64, b: f64| crate::numerics::lerp(a, b, f);
         WindSample {
             east_m_s: lerp(self.east_m_s[i0], self.east_m_s[i1]),
             north_m_s: lerp(self.north_m_s[i0], self.north_m_s[i1]),
@@ -281,8 +281,8 @@ impl WindProfile {
     }
 
     /// The measured atmosphere of the sounding this profile was read from, if it had
-    /// pressure and temperature (see [`crate::environment::sounding_air`]).
-    pub fn measured_air(&self) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
+    /// pressure and temperature (see [`crate::environment::MeasuredAtmosphere`]).
+    pub fn measured_air(&self) -> Option<&crate::environment::MeasuredAtmosphere> {
         self.air.as_deref().map(|a| &a.atmosphere)
     }
 
@@ -299,30 +299,26 @@ impl WindProfile {
     /// `levels` (p Pa, T K, Td K, one per point) attached.
     pub fn with_measured_air(
         mut self,
-        air: crate::environment::sounding_air::MeasuredAtmosphere,
+        air: crate::environment::MeasuredAtmosphere,
         levels: Vec<(Option<f64>, Option<f64>, Option<f64>)>,
     ) -> WindProfile {
-        self.air = Some(std::sync::Arc::new(
-            crate::environment::sounding_air::ProfileAir {
-                atmosphere: air,
-                levels,
-            },
-        ));
+        self.air = Some(std::sync::Arc::new(crate::environment::ProfileAir {
+            atmosphere: air,
+            levels,
+        }));
         self
     }
 }
 
 /// The measured air a flight with `model` through `profile` uses instead of US76: the
-/// profile's with [`crate::environment::sounding_air::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
+/// profile's with [`crate::environment::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
 pub fn measured(
-    model: crate::environment::sounding_air::AtmosphereModel,
+    model: crate::environment::AtmosphereModel,
     profile: Option<&WindProfile>,
-) -> Option<&crate::environment::sounding_air::MeasuredAtmosphere> {
+) -> Option<&crate::environment::MeasuredAtmosphere> {
     match model {
-        crate::environment::sounding_air::AtmosphereModel::Sounding => {
-            profile.and_then(|p| p.measured_air())
-        }
-        crate::environment::sounding_air::AtmosphereModel::Standard => None,
+        crate::environment::AtmosphereModel::Sounding => profile.and_then(|p| p.measured_air()),
+        crate::environment::AtmosphereModel::Standard => None,
     }
 }
 

@@ -10,13 +10,13 @@
 //! induced angle, and the structure's local slope and lateral velocity. The derivative needs
 //! only its integrals, N = int n ds, M = int (s - x_cg) n ds and Q_i = int phi_i n ds, which
 //! are the same formula summed over the segments through the influence coefficients
-//! ([`crate::vehicle::snapshot::AeroCoefficients`], sums of w s^k phi phi' fixed per snapshot);
+//! ([`crate::vehicle::AeroCoefficients`], sums of w s^k phi phi' fixed per snapshot);
 //! the loads ([`crate::flight::loads`]) sum it segment by segment. The drag D = q S C_A acts along the
 //! axis, on the nose cone.
 
 use super::air::AirData;
-use crate::flight::state::ElasticState;
-use crate::vehicle::at::VehicleAt;
+use crate::flight::ElasticState;
+use crate::vehicle::VehicleAt;
 use crate::vehicle::MAX_MODES;
 
 /// The aerodynamic forces at one evaluation.

@@ -8,8 +8,8 @@
 //! ([`rigid_angle_of_attack`]).
 
 use crate::environment::atmosphere;
-use crate::flight::options::ModelOptions;
-use crate::flight::state::StateLayout;
+use crate::flight::ModelOptions;
+use crate::flight::StateLayout;
 
 /// The air data at one evaluation.
 #[derive(Debug, Clone, Copy)]

@@ -9,8 +9,8 @@
 //! [`crate::control::actuator_derivatives`].
 
 use crate::control::{self, ControlOutput, CONTROL_STATES};
-use crate::flight::state::{ElasticState, RigidState, StateLayout};
-use crate::vehicle::at::VehicleAt;
+use crate::flight::{ElasticState, RigidState, StateLayout};
+use crate::vehicle::VehicleAt;
 
 /// The autopilot at time `t` (s): the sensed attitude and rate, the command, and the
 /// shaping-network and actuator derivatives written into `dx`. `actuator_input_rad`, when

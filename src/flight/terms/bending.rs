@@ -11,8 +11,8 @@
 //! compression).
 
 use super::forces::Forces;
-use crate::flight::state::{ElasticState, RigidState};
-use crate::vehicle::at::VehicleAt;
+use crate::flight::{ElasticState, RigidState};
+use crate::vehicle::VehicleAt;
 
 /// Writes the right-hand side of each free mode's equation into `rhs[i]`.
 pub fn right_hand_side(

@@ -3,7 +3,7 @@
 //! X' = u cos(theta) - v sin(theta), Z' = u sin(theta) + v cos(theta) (body velocities
 //! rotated to the Earth frame), theta' = theta', and each coordinate's rate is its velocity.
 
-use crate::flight::state::{AccelerationLayout, RigidState, StateLayout, MAX_DOF};
+use crate::flight::{AccelerationLayout, RigidState, StateLayout, MAX_DOF};
 
 /// Writes the kinematic and acceleration parts of the state derivative `dx` of state `x`
 /// (the controller's part is the autopilot's).

@@ -16,13 +16,14 @@
 //! ([`solve_structured`]: the slosh and axial rows eliminated, a Cholesky factorization of
 //! the rest).
 
-use crate::flight::state::{ElasticState, MAX_DOF};
-use crate::vehicle::at::VehicleAt;
+use crate::flight::{ElasticState, MAX_DOF};
+use crate::vehicle::VehicleAt;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
+#[cfg(test)] // the dense reference of the tests below
 /// The mass matrix at its largest size.
-pub type MassMatrix = SMatrix<f64, MAX_DOF, MAX_DOF>;
+pub type MassMatrix = nalgebra::SMatrix<f64, MAX_DOF, MAX_DOF>;
 /// A right-hand side or a solution at the largest size.
 pub type DofVector = SVector<f64, MAX_DOF>;
 
@@ -137,6 +138,7 @@ pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) 
 }
 
 impl MassMatrixParts {
+    #[cfg(test)] // the dense reference of the tests below
     /// The whole symmetric matrix over (u', v', theta'', q_i'', xi_k''); the rows beyond
     /// the unknowns hold the identity.
     pub fn full(&self) -> MassMatrix {
@@ -173,13 +175,7 @@ impl MassMatrixParts {
     }
 }
 
-/// The mass matrix of the vehicle at `at` with the elastic state `el` as one matrix (the
-/// rows beyond the unknowns hold the identity); the flight solves it by its parts
-/// ([`mass_matrix_parts`], [`solve_structured`]).
-pub fn mass_matrix(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) -> MassMatrix {
-    mass_matrix_parts(at, el, sums).full()
-}
-
+#[cfg(test)] // the dense reference of the tests below
 /// Solves the leading `dim` x `dim` block of the symmetric positive-definite system
 /// `a x = rhs` by Cholesky factorization at the smallest fixed size that holds it, so that a
 /// rigid or a three-mode vehicle does not pay for the largest one. A matrix that is not
@@ -365,7 +361,7 @@ mod tests {
 
     /// nalgebra's Cholesky solve of the same block: the oracle.
     fn nalgebra_solve<const N: usize>(a: &MassMatrix, rhs: &DofVector) -> [f64; MAX_DOF] {
-        let m: SMatrix<f64, N, N> = a.fixed_view::<N, N>(0, 0).into_owned();
+        let m: nalgebra::SMatrix<f64, N, N> = a.fixed_view::<N, N>(0, 0).into_owned();
         let b: SVector<f64, N> = rhs.fixed_rows::<N>(0).into_owned();
         let mut out = [0.0; MAX_DOF];
         match m.cholesky() {
@@ -431,7 +427,7 @@ mod tests {
 
     #[test]
     fn the_structured_solve_equals_the_full_factorization_on_the_boosters_matrices() {
-        use crate::flight::state::{ElasticState, StateLayout};
+        use crate::flight::{ElasticState, StateLayout};
         use crate::vehicle::Vehicle;
         let v = Vehicle::default_booster();
         for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1)] {

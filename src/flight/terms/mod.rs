@@ -1,5 +1,5 @@
 //! The physics terms of the equations of motion, one file per term, each opening with its
-//! equation; [`crate::flight::model::Model::evaluate`] composes them.
+//! equation; [`crate::flight::Model::evaluate`] composes them.
 
 pub mod aerodynamics;
 pub mod air;

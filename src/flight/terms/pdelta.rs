@@ -11,21 +11,21 @@
 //! axial loads, -(1/2) int P u'^2 ds, gives the modes the generalized force
 //! Q_i = sum_l G_il q_l with the geometric stiffness G_il = int P phi_i' phi_l' ds (the
 //! compression softens the structure). This is the modal form of the P-delta moments that
-//! [`crate::flight::loads::bending_moments`] sums: the same axial loads at their lateral offsets.
+//! [`crate::flight::bending_moments`] sums: the same axial loads at their lateral offsets.
 //! In the pitch equation the drag acts at the cone's deflection u_D = sum q_i f_i / a_0 (the
 //! cone's normal-force-weighted mean deflection): the moment D u_D = D sum q_i F_i, with F_i
 //! the cone's influence coefficient sum w phi_i. `docs/equations.md` ("P-delta") derives it.
 
-use crate::flight::state::ElasticState;
-use crate::vehicle::at::VehicleAt;
+use crate::flight::ElasticState;
 use crate::vehicle::ModalMatrix;
+use crate::vehicle::VehicleAt;
 use crate::vehicle::MAX_MODES;
 
 /// The geometric stiffness G_il = int P(s) phi_i'(s) phi_l'(s) ds (N/m) of the free modes
 /// at `at`, for the axial specific force a_x (m/s^2) and the drag D (N) given as
 /// `(a_x, D)`; the slosh masses of every tank count in the compression below their stations.
 /// Midpoint rule over the vehicle's grid, evaluated from the interval's polynomial terms
-/// ([`crate::vehicle::snapshot::IntervalTerms`]).
+/// ([`crate::vehicle::IntervalTerms`]).
 pub fn geometric_stiffness(
     at: &VehicleAt,
     modes: usize,
@@ -49,7 +49,7 @@ pub fn geometric_stiffness(
     for k in 0..at.vehicle.tanks.len() {
         let (sk, mk) = (at.slosh_station[k], at.slosh_mass[k]);
         // the segments whose midpoints lie below the slosh mass
-        let p = &t.prefix[crate::numerics::interpolation::count_below(mids, sk, step)];
+        let p = &t.prefix[crate::numerics::count_below(mids, sk, step)];
         for i in 0..modes {
             for l in i..modes {
                 out[i][l] += ax * mk * (p[0][i][l] + f * (p[1][i][l] + f * p[2][i][l]));
@@ -77,7 +77,7 @@ pub fn drag_moment(at: &VehicleAt, drag: f64, el: &ElasticState) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::at::lerp;
+    use crate::numerics::lerp;
     use crate::vehicle::Vehicle;
 
     /// The midpoint rule summed segment by segment, the compression swept from the nose:

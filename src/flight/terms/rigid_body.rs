@@ -10,8 +10,8 @@
 
 use super::forces::Forces;
 use super::mass_matrix::InertiaSums;
-use crate::flight::state::RigidState;
-use crate::vehicle::at::VehicleAt;
+use crate::flight::RigidState;
+use crate::vehicle::VehicleAt;
 
 /// The right-hand sides of the axial, lateral and pitch equations.
 pub fn right_hand_side(

@@ -10,8 +10,8 @@
 //! (docs/equations.md, "Slosh coupling").
 
 use super::forces::Forces;
-use crate::flight::state::{ElasticState, RigidState};
-use crate::vehicle::at::VehicleAt;
+use crate::flight::{ElasticState, RigidState};
+use crate::vehicle::VehicleAt;
 
 /// Writes the right-hand side of each free slosh mass's equation into `rhs[k]`.
 pub fn right_hand_side(

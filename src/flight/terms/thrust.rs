@@ -6,8 +6,8 @@
 //! thrust acting at the gimbal's elastic deflection u_g: M_T = x_cg T sin(psi) - u_g T cos(psi).
 //! The generalized force of the lateral thrust on mode i is F_T phi_i(0) (in `bending`).
 
-use crate::flight::state::ElasticState;
-use crate::vehicle::at::VehicleAt;
+use crate::flight::ElasticState;
+use crate::vehicle::VehicleAt;
 
 /// The thrust at one evaluation.
 #[derive(Debug, Clone, Copy)]

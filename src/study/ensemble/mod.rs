@@ -118,7 +118,7 @@ fn describe(e: &StudyError) -> String {
 }
 
 /// The peaks of the summary `s` of one flight.
-fn peaks(s: &crate::analysis::summary::FlightSummary) -> FlightPeaks {
+fn peaks(s: &crate::analysis::FlightSummary) -> FlightPeaks {
     let d = s.decomposition.as_ref();
     FlightPeaks {
         stop: s.stop,
@@ -142,16 +142,17 @@ fn peaks(s: &crate::analysis::summary::FlightSummary) -> FlightPeaks {
 /// Flies `vehicle` through the profile at `path` with `settings`; never panics.
 pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> FlightRow {
     let profile = path_key(path);
-    let run = || -> std::result::Result<(FlightPeaks, Vec<crate::analysis::trust::FlightWarning>), String> {
-        let p = crate::wind::io::load_sounding(path, &settings.load)
-            .map(|s| s.profile)
-            .map_err(|e| format!("bad profile: {e}"))?;
-        crate::wind::io::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
-            .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
-        let o = StudyOptions::new(settings.flight.clone(), settings.rigid_compare);
-        let s = crate::study::study(vehicle, Some(&p), &o).map_err(|e| describe(&e))?;
-        Ok((peaks(&s.summary), s.summary.warnings))
-    };
+    let run =
+        || -> std::result::Result<(FlightPeaks, Vec<crate::analysis::FlightWarning>), String> {
+            let p = crate::wind::io::load_sounding(path, &settings.load)
+                .map(|s| s.profile)
+                .map_err(|e| format!("bad profile: {e}"))?;
+            crate::wind::io::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
+                .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
+            let o = StudyOptions::new(settings.flight.clone(), settings.rigid_compare);
+            let s = crate::study::study(vehicle, Some(&p), &o).map_err(|e| describe(&e))?;
+            Ok((peaks(&s.summary), s.summary.warnings))
+        };
     let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
         Ok(r) => r,
         Err(payload) => {
@@ -170,7 +171,7 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
     FlightRow {
         profile,
         result,
-        untrusted: crate::analysis::trust::untrusted(&warnings),
+        untrusted: crate::analysis::untrusted(&warnings),
         warnings: warnings.into_iter().map(|w| w.message).collect(),
     }
 }
@@ -247,7 +248,7 @@ pub fn write_outputs(
     let text = stats::format_stats(&s, o.units);
     let write = |name: &str, bytes: &[u8]| {
         let p = o.dir.join(name);
-        crate::io::atomic::write_atomic(&p, bytes)
+        crate::io::write_atomic(&p, bytes)
             .map_err(|e| Error::Run(format!("{}: cannot write: {e}", p.display())))
     };
     write(names[0], text.as_bytes())?;

@@ -3,7 +3,7 @@
 //! A batch directory holds
 //! * `batch.csv`: one row per flight (columns [`COLUMNS`], SI, units in the names; a failed
 //!   flight has `status` = `failed`, the reason in `error` and empty numbers; a flight with
-//!   warnings ([`crate::analysis::trust`]) has `status` = `warning` or `untrusted`, its numbers, and
+//!   warnings ([`crate::analysis::assess`]) has `status` = `warning` or `untrusted`, its numbers, and
 //!   its warnings in `error`, separated by [`WARNING_SEPARATOR`]);
 //! * `batch.json`: the same rows, with the vehicle and the settings of the batch;
 //! * `shard.json`, for a run with `--shard I/N`: the shard and the number of profiles of the
@@ -17,7 +17,7 @@
 
 use super::{FlightPeaks, FlightRow, Shard};
 use crate::flight::StopReason;
-use crate::io::atomic::write_atomic;
+use crate::io::write_atomic;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -334,7 +334,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
         )
     };
     let read = |p: &Path| {
-        crate::io::input::read_text(p)
+        crate::io::read_text(p)
             .map_err(|e| Error::Input(format!("{}: cannot read: {e}", p.display())))
     };
     let rows = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;

@@ -13,7 +13,7 @@
 //! merge refuses inputs whose vehicle hashes differ, shards whose profile sets differ, and
 //! a profile given with two different contents, naming the field.
 
-use crate::io::input::sha256_hex;
+use crate::io::sha256_hex;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -61,7 +61,7 @@ pub fn dedupe_profiles(paths: Vec<PathBuf>) -> ProfileSet {
             }
             by_canon.insert(c, key.clone());
         }
-        if let Ok(bytes) = crate::io::input::read_bytes(&p) {
+        if let Ok(bytes) = crate::io::read_bytes(&p) {
             let h = sha256_hex(&bytes);
             if let Some(first) = by_hash.get(&h) {
                 out.duplicates

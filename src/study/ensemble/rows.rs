@@ -95,9 +95,9 @@ pub struct FlightRow {
     pub profile: String,
     /// The peaks, or the reason of the failure.
     pub result: std::result::Result<FlightPeaks, String>,
-    /// The warnings of a flight that succeeded ([`crate::analysis::trust::assess`]), one line each.
+    /// The warnings of a flight that succeeded ([`crate::analysis::assess`]), one line each.
     pub warnings: Vec<String>,
-    /// Whether one of them makes the flight untrusted ([`crate::analysis::trust::FlightWarning::untrusted`]).
+    /// Whether one of them makes the flight untrusted ([`crate::analysis::FlightWarning::untrusted`]).
     pub untrusted: bool,
 }
 

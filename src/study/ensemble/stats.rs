@@ -159,7 +159,7 @@ pub struct BatchStats {
     pub flights: usize,
     /// Flights that failed (not in the statistics).
     pub failed: usize,
-    /// Flights that flew but are not load cases ([`crate::analysis::trust::WarningKind::NotALoadCase`]:
+    /// Flights that flew but are not load cases ([`crate::analysis::WarningKind::NotALoadCase`]:
     /// not in the statistics).
     pub not_load_cases: usize,
     /// How the percentiles are defined.
@@ -244,7 +244,7 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
     let is_load_case = |r: &FlightRow| {
         !r.warnings
             .iter()
-            .any(|w| w.starts_with(crate::analysis::trust::NOT_A_LOAD_CASE))
+            .any(|w| w.starts_with(crate::analysis::NOT_A_LOAD_CASE))
     };
     let ok: Vec<&FlightPeaks> = rows
         .iter()
@@ -428,7 +428,7 @@ pub fn write_recording(
         drop(rec);
         Ok(())
     };
-    crate::io::atomic::write_atomic_with(path, fill, |e| e.into())
+    crate::io::write_atomic_with(path, fill, |e| e.into())
         .map_err(|e| format!("{}: cannot write the recording: {e}", path.display()))
 }
 

@@ -525,7 +525,7 @@ pub fn write_profile(
             direction_from_components(e, n)
         );
     }
-    crate::io::atomic::write_atomic(path, out.as_bytes())
+    crate::io::write_atomic(path, out.as_bytes())
 }
 
 #[cfg(test)]

@@ -96,8 +96,8 @@ fn error(path: &str, location: Option<Location>, message: String) -> ProfileErro
 /// The text of a file's bytes, or an error naming the line of the first byte that is not UTF-8.
 pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError> {
     // a UTF-8 byte-order mark is dropped; other encodings, NUL and control characters are
-    // named with their line and column ([`crate::io::input::decode_text`])
-    crate::io::input::decode_text(&bytes).map_err(|e| ProfileError {
+    // named with their line and column ([`crate::io::decode_text`])
+    crate::io::decode_text(&bytes).map_err(|e| ProfileError {
         path: path.to_string(),
         line: e.line,
         message: e.message,
@@ -112,7 +112,7 @@ pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError
 pub fn load_sounding(path: &Path, options: &LoadOptions) -> Result<Sounding, ProfileError> {
     let shown = path.display().to_string();
     // regular files only, opened without blocking (a FIFO cannot hang a batch), size capped
-    let bytes = crate::io::input::read_bytes(path).map_err(|e| ProfileError {
+    let bytes = crate::io::read_bytes(path).map_err(|e| ProfileError {
         path: shown.clone(),
         line: e.line,
         message: e.message,
@@ -169,7 +169,7 @@ pub fn read_sounding(
             }
             let text = text_of(bytes, path)?;
             let profile = csv::parse_profile(&text, path, default_name).map_err(|mut e| {
-                e.message = crate::io::input::shorten(&e.message);
+                e.message = crate::io::shorten(&e.message);
                 e
             })?;
             return Ok(csv_sounding(profile, path));
@@ -558,16 +558,16 @@ pub fn format_report(r: &SoundingReport) -> String {
 }
 
 /// The atmosphere a flight of `profile` with `model` uses, in words; an error when
-/// `model` is [`crate::environment::sounding_air::AtmosphereModel::Sounding`] and the profile has no measured air.
+/// `model` is [`crate::environment::AtmosphereModel::Sounding`] and the profile has no measured air.
 pub fn describe_atmosphere(
     profile: Option<&WindProfile>,
-    model: crate::environment::sounding_air::AtmosphereModel,
+    model: crate::environment::AtmosphereModel,
 ) -> Result<String, String> {
     match model {
-        crate::environment::sounding_air::AtmosphereModel::Standard => {
+        crate::environment::AtmosphereModel::Standard => {
             Ok("standard: US76 with the pad at sea level".into())
         }
-        crate::environment::sounding_air::AtmosphereModel::Sounding => match profile.and_then(|p| p.measured_air()) {
+        crate::environment::AtmosphereModel::Sounding => match profile.and_then(|p| p.measured_air()) {
             Some(a) => Ok(format!(
                 "sounding: measured pressure and temperature from {:.0} to {:.0} m above the pad ({} levels, {} with a dew point), US76 above (pad at {:.1} m MSL) with the offset at the top faded out over {:.0} m",
                 a.bottom_m(),
@@ -575,7 +575,7 @@ pub fn describe_atmosphere(
                 a.len(),
                 a.humidity_levels,
                 a.site_elevation_m,
-                crate::environment::sounding_air::BLEND_DEPTH_M
+                crate::environment::BLEND_DEPTH_M
             )),
             None => Err(format!(
                 "--atmosphere sounding: the profile{} has no pressure and temperature levels",
@@ -662,7 +662,7 @@ pub fn write_csv(s: &Sounding, path: &Path) -> std::io::Result<()> {
         }
         out.push('\n');
     }
-    crate::io::atomic::write_atomic(path, out.as_bytes())
+    crate::io::write_atomic(path, out.as_bytes())
 }
 
 #[cfg(test)]

@@ -264,7 +264,7 @@ pub fn attach_air(
         .iter()
         .map(|l| (l.pressure_pa, l.temperature_k, l.dewpoint_k))
         .collect();
-    match crate::environment::sounding_air::MeasuredAtmosphere::new(&air_levels, site_elevation_m) {
+    match crate::environment::MeasuredAtmosphere::new(&air_levels, site_elevation_m) {
         Some(a) => profile.with_measured_air(a, per_level),
         None => profile,
     }

@@ -184,7 +184,7 @@ impl SynthModel {
     /// Loads and validates a model file.
     pub fn load(path: &Path) -> Result<SynthModel, SynthModelError> {
         let shown = path.display().to_string();
-        let text = crate::io::input::read_text(path).map_err(|e| SynthModelError {
+        let text = crate::io::read_text(path).map_err(|e| SynthModelError {
             path: shown.clone(),
             message: format!("cannot read the file: {e}"),
         })?;
@@ -205,7 +205,7 @@ impl SynthModel {
                     .filter(|b| **b == b'\n')
                     .count()
             });
-            let m = crate::io::input::shorten(&crate::io::input::one_line(e.message()));
+            let m = crate::io::shorten(&crate::io::one_line(e.message()));
             err(match line {
                 Some(l) => format!("line {l}: {m}"),
                 None => m,
@@ -687,7 +687,7 @@ fn check_bounds(m: &SynthModel) -> Result<(), String> {
     if m.name.chars().any(char::is_control) {
         return Err(format!(
             "name = '{}': control characters cannot be written into a profile's metadata",
-            crate::io::input::shorten(&m.name)
+            crate::io::shorten(&m.name)
         ));
     }
     let g = &m.grid;
