@@ -22,7 +22,7 @@ pub const FT_LBF: f64 = FT * LBF;
 pub const G0: f64 = 9.80665;
 
 /// The unit system a report is printed in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UnitSystem {
     /// SI: m, kg, s, N, Pa, N m.

@@ -10,7 +10,7 @@ use lvwind::Result;
 #[derive(Debug, Args)]
 pub struct AtmosphereArgs {
     /// Unit system of the table and of --step/--top.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// Altitude step (m, or ft with --units us); default 2,000 m or 5,000 ft; at most
     /// 100,000 rows.

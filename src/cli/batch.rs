@@ -50,7 +50,7 @@ pub struct BatchArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
     /// Unit system of the printed statistics (the CSV and JSON files are SI).
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
 }
 
@@ -77,7 +77,7 @@ pub struct MergeArgs {
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub bins: u32,
     /// Unit system of the printed statistics.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
 }
 

@@ -20,7 +20,7 @@ pub struct ComparisonOutput {
     #[command(flatten)]
     pub recording: RecordingArgs,
     /// Unit system of the printed table.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// Print the summary as JSON instead of the table.
     #[arg(long)]

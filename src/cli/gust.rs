@@ -27,7 +27,7 @@ pub struct GustArgs {
     #[arg(long, short)]
     pub out: PathBuf,
     /// Unit system of the options and of the written file.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// Format and pad elevation of the profile file.
     #[command(flatten)]

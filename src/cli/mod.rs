@@ -16,6 +16,7 @@ mod run;
 mod stability;
 mod synth;
 mod table;
+mod values;
 mod vehicle;
 
 /// lvwind: fly a flexible launch vehicle through a detailed wind profile.

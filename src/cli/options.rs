@@ -17,7 +17,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Default, Args)]
 pub struct SoundingArgs {
     /// Format of the profile file (default: detected from its content).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::values::format())]
     pub format: Option<SoundingFormat>,
     /// Elevation of the pad above mean sea level (m, geometric); altitudes above mean sea
     /// level become altitudes above the pad (default: the file's own surface elevation).
@@ -83,11 +83,11 @@ pub struct FlightArgs {
     #[arg(long, default_value_t = 300.0)]
     pub time_limit: f64,
     /// Above the top of the profile: end the flight, or hold the last wind.
-    #[arg(long, value_enum, default_value_t = AboveProfileTop::End)]
+    #[arg(long, value_parser = super::values::above_top(), default_value = "end")]
     pub above_top: AboveProfileTop,
     /// Atmosphere: US76, or the sounding's measured pressure and temperature (blended into
     /// US76 above its top).
-    #[arg(long, value_enum, default_value_t = AtmosphereModel::Standard)]
+    #[arg(long, value_parser = super::values::atmosphere(), default_value = "standard")]
     pub atmosphere: AtmosphereModel,
 }
 

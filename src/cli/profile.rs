@@ -26,7 +26,7 @@ pub struct ProfileArgs {
     #[arg(long, value_delimiter = ',')]
     pub bands: Option<Vec<f64>>,
     /// Unit system of the report and of --layers/--bands.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// Print JSON (SI units, names carry the unit) instead of tables.
     #[arg(long)]

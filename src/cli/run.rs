@@ -46,7 +46,7 @@ pub struct RunArgs {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Unit system of the printed summary.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// The recording: --save, --no-record, --spawn, --connect, --deflection-scale.
     #[command(flatten)]

@@ -27,7 +27,7 @@ pub struct SynthArgs {
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Units of the written files.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Us)]
+    #[arg(long, value_parser = super::values::units(), default_value = "us")]
     pub units: UnitSystem,
 }
 

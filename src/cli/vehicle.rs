@@ -27,7 +27,7 @@ pub struct VehicleArgs {
     #[arg(long)]
     pub pitch_program: bool,
     /// Unit system.
-    #[arg(long, value_enum, default_value_t = UnitSystem::Si)]
+    #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
     /// JSON output.
     #[arg(long)]

@@ -43,7 +43,7 @@ pub const BLEND_DEPTH_M: f64 = 2_000.0;
 pub const EPSILON: f64 = 18.01528 / 28.9644;
 
 /// Which atmosphere a flight flies through.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum AtmosphereModel {
     /// The US Standard Atmosphere 1976 with the pad at sea level.

@@ -9,7 +9,7 @@ use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use serde::Serialize;
 
 /// What the flight does above the top of the wind profile.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AboveProfileTop {
     /// The flight ends at the top of the measured data (the seed paper's practice).

@@ -18,7 +18,7 @@ pub const SPIKE_M_S: f64 = 5.0;
 pub const SPIKE_SHEAR_PER_S: f64 = 0.1;
 
 /// The formats a profile file can be in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SoundingFormat {
     /// lvwind's own CSV profile file.
