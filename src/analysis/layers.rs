@@ -27,7 +27,7 @@
 //!   static-elastic flight when one is given (the *dynamic* increment) or else the rigid one
 //!   (the flexible-minus-rigid increment, static aeroelastic offset included), see
 //!   [`IncrementReference`]; the peak |q1| (m at the nose); the peak of q1's ringing, its
-//!   oscillatory part at and above the mode-1 frequency ([`crate::analysis::oscillatory_part`]);
+//!   oscillatory part at and above the mode-1 frequency ([`crate::numerics::oscillatory_part`]);
 //!   the dominant frequency (Hz,
 //!   [`dominant_frequency_hz`]) of q1, less the static-elastic flight's q1 when that is
 //!   given (the dynamic part; without it q1 itself, whose slow quasi-static part, at the
@@ -144,7 +144,7 @@ pub struct LayerResponse {
     /// Peak |q1| in the window (m, nose deflection of mode 1).
     pub first_mode_peak_m: Option<f64>,
     /// Peak of the oscillatory part of q1 in the window (m at the nose): q1 less its
-    /// moving average over one period of mode 1 ([`crate::analysis::oscillatory_part`]), the
+    /// moving average over one period of mode 1 ([`crate::numerics::oscillatory_part`]), the
     /// ringing of the mode without its quasi-static deflection.
     pub first_mode_oscillation_m: Option<f64>,
     /// Dominant frequency of q1 in the window (Hz).
@@ -242,17 +242,9 @@ pub fn significant_layers(p: &WindProfile, o: &LayerOptions) -> Vec<Layer> {
 /// The first time (s) the altitude of `samples` reaches `h` (m), linear between samples;
 /// None if it never does.
 pub fn time_at_altitude(samples: &[Sample], h: f64) -> Option<f64> {
-    let first = samples.first()?;
-    if first.altitude_m >= h {
-        return Some(first.time_s);
-    }
-    samples
-        .windows(2)
-        .find(|w| w[0].altitude_m < h && w[1].altitude_m >= h)
-        .map(|w| {
-            let f = (h - w[0].altitude_m) / (w[1].altitude_m - w[0].altitude_m);
-            w[0].time_s + f * (w[1].time_s - w[0].time_s)
-        })
+    let t: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
+    let z: Vec<f64> = samples.iter().map(|s| s.altitude_m).collect();
+    crate::numerics::first_time_reaching(&t, &z, h)
 }
 
 /// The value of `f` along `samples` at time `t`, linear between samples (None outside).
@@ -290,20 +282,12 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
         return None;
     }
     let dt = span / (n - 1) as f64;
-    // least-squares line
-    let tm = t.iter().sum::<f64>() / n as f64;
-    let xm = x.iter().sum::<f64>() / n as f64;
-    let (mut sxt, mut stt) = (0.0, 0.0);
-    for i in 0..n {
-        sxt += (t[i] - tm) * (x[i] - xm);
-        stt += (t[i] - tm) * (t[i] - tm);
-    }
-    let slope = if stt > 0.0 { sxt / stt } else { 0.0 };
+    let line = crate::numerics::Line::fit(t, x);
     let pi = std::f64::consts::PI;
     let y: Vec<f64> = (0..n)
         .map(|i| {
             let hann = 0.5 - 0.5 * (2.0 * pi * i as f64 / (n - 1) as f64).cos();
-            hann * (x[i] - xm - slope * (t[i] - tm))
+            hann * line.residual(t[i], x[i])
         })
         .collect();
     let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -373,7 +357,7 @@ pub fn inspect(
         let t: Vec<f64> = s.iter().map(|x| x.time_s).collect();
         let q1: Vec<f64> = s.iter().map(|x| x.modal_m[0]).collect();
         let f1: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[0]).collect();
-        crate::analysis::oscillatory_part(&t, &q1, &f1)
+        crate::numerics::oscillatory_part(&t, &q1, &f1)
     } else {
         Vec::new()
     };

@@ -15,6 +15,6 @@ pub use layers::{
 pub use peak::{peak_by, peak_of, Peak};
 pub use summary::{summarize, timeseries_csv, write_outputs, FlightSummary};
 pub use trust::{
-    assess, exit_status, format_warnings, gimbal_rate_rad_s, oscillatory_part, untrusted,
-    window_amplitudes, FlightWarning, TrustCriteria, WarningKind, NOT_A_LOAD_CASE,
+    assess, exit_status, format_warnings, gimbal_rate_rad_s, untrusted, window_amplitudes,
+    FlightWarning, TrustCriteria, WarningKind, NOT_A_LOAD_CASE,
 };

@@ -30,7 +30,7 @@
 //!    The flight's loads are not to be trusted: exit code 1.
 //! 3. **A growing oscillation** ([`WarningKind::GrowingOscillation`]) of a bending mode
 //!    q_i or a slosh mass xi_k: the coordinate's oscillatory part is kept
-//!    ([`oscillatory_part`]: the coordinate less its moving average over one period of the
+//!    ([`oscillatory_part`](crate::numerics::oscillatory_part): the coordinate less its moving average over one period of the
 //!    mode's own frequency, which takes out the quasi-static part that follows the load),
 //!    the record is cut into consecutive windows of
 //!    [`TrustCriteria::oscillation_window_s`], the amplitude A_w of each is half the
@@ -194,18 +194,10 @@ pub fn window_amplitudes(t: &[f64], x: &[f64], window_s: f64) -> Vec<(f64, f64, 
         }
         if j - i >= 4 && t[j - 1] - t0 >= 0.9 * window_s - 1e-9 {
             let (tw, xw) = (&t[i..j], &x[i..j]);
-            let m = tw.len() as f64;
-            let tm = tw.iter().sum::<f64>() / m;
-            let xm = xw.iter().sum::<f64>() / m;
-            let (mut sxt, mut stt) = (0.0, 0.0);
-            for k in 0..tw.len() {
-                sxt += (tw[k] - tm) * (xw[k] - xm);
-                stt += (tw[k] - tm) * (tw[k] - tm);
-            }
-            let b = if stt > 0.0 { sxt / stt } else { 0.0 };
+            let line = crate::numerics::Line::fit(tw, xw);
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
             for k in 0..tw.len() {
-                let r = xw[k] - xm - b * (tw[k] - tm);
+                let r = line.residual(tw[k], xw[k]);
                 lo = lo.min(r);
                 hi = hi.max(r);
             }
@@ -217,48 +209,6 @@ pub fn window_amplitudes(t: &[f64], x: &[f64], window_s: f64) -> Vec<(f64, f64, 
         i = j;
     }
     out
-}
-
-/// The oscillatory part of `x` sampled at the uniform times `t`: x less its centred moving
-/// average over one period 1 / f_j of the oscillation expected at sample j (`freq_hz[j]`,
-/// Hz). The average of one period takes out a sinusoid of that frequency and keeps any
-/// motion much slower (a straight line exactly), so what is left is the oscillation at
-/// and above f_j; the quasi-static response, which follows the load, goes.
-pub fn oscillatory_part(t: &[f64], x: &[f64], freq_hz: &[f64]) -> Vec<f64> {
-    let n = t.len().min(x.len()).min(freq_hz.len());
-    if n < 2 {
-        return x[..n].to_vec();
-    }
-    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-    let mut prefix = vec![0.0; n + 1];
-    for j in 0..n {
-        prefix[j + 1] = prefix[j] + x[j];
-    }
-    (0..n)
-        .map(|j| {
-            let f = freq_hz[j];
-            if !(f > 0.0) || !(dt > 0.0) {
-                return 0.0;
-            }
-            // a window of (2 m + 1 + 2 r) samples, one period: the m samples either side
-            // and the next ones weighted by the fraction r; near the ends it shrinks to
-            // stay centred
-            let hw = (0.5 / (f * dt) - 0.5).max(0.0);
-            // hw >= 0: the integer part by truncation (no libm floor call per sample)
-            let whole = hw as usize;
-            let (mut m, mut r) = (whole, hw - whole as f64);
-            let room = j.min(n - 1 - j);
-            if m >= room {
-                (m, r) = (room, 0.0);
-            }
-            let (a, b) = (j - m, j + m);
-            let mut sum = prefix[b + 1] - prefix[a];
-            if r > 0.0 {
-                sum += r * (x[a - 1] + x[b + 1]);
-            }
-            x[j] - sum / ((2 * m + 1) as f64 + 2.0 * r)
-        })
-        .collect()
 }
 
 /// The first growing oscillation of the amplitudes `a` (see the module documentation):
@@ -521,7 +471,7 @@ fn oscillating_coordinates(
         let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
             format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
-            oscillatory_part(t, &q, &f),
+            crate::numerics::oscillatory_part(t, &q, &f),
             c.modal_floor_m,
         ));
     }
@@ -534,7 +484,7 @@ fn oscillating_coordinates(
             .collect();
         coords.push((
             format!("slosh mass {} (xi{}, m), {name}", k + 1, k + 1),
-            oscillatory_part(t, &xi, &f),
+            crate::numerics::oscillatory_part(t, &xi, &f),
             c.slosh_floor_m,
         ));
     }
@@ -622,84 +572,6 @@ pub fn format_warnings(w: &[FlightWarning]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn oscillatory_part_keeps_the_mode_and_drops_the_load() {
-        // 2 mm at 2.1 Hz on a quasi-static deflection of 80 mm rising and falling over 20 s
-        let pi = std::f64::consts::PI;
-        let t: Vec<f64> = (0..=4000).map(|i| i as f64 * 0.01).collect();
-        let x: Vec<f64> = t
-            .iter()
-            .map(|&t| 0.08 * (pi * t / 20.0).sin() + 0.002 * (2.0 * pi * 2.1 * t).cos())
-            .collect();
-        let f = vec![2.1; t.len()];
-        let h = oscillatory_part(&t, &x, &f);
-        // away from the ends: the 2 mm cosine within 1 %, the slow part gone
-        for j in 200..3800 {
-            let want = 0.002 * (2.0 * pi * 2.1 * t[j]).cos();
-            assert!((h[j] - want).abs() < 2e-5, "{} vs {want} at {}", h[j], t[j]);
-        }
-    }
-
-    #[test]
-    fn oscillatory_part_of_a_sine_sampled_over_a_whole_period_is_the_sine() {
-        // The running mean over exactly one period (the 2 m + 1 samples and the two ends
-        // weighted by r) is the trapezoidal rule over a whole period, which sums a
-        // sinusoid sampled more than twice a period to zero exactly: the oscillatory part
-        // of a sine at its own frequency is the sine itself, to round-off. A short record
-        // (31 samples, 1 Hz at 10 Hz: m = 4, r = 1/2), where the sample interval comes
-        // from the record's length and count.
-        let t: Vec<f64> = (0..=30).map(|i| i as f64 * 0.1).collect();
-        let x: Vec<f64> = t
-            .iter()
-            .map(|&t| 0.3 + (2.0 * std::f64::consts::PI * t + 0.4).sin())
-            .collect();
-        let h = oscillatory_part(&t, &x, &vec![1.0; t.len()]);
-        for j in 5..26 {
-            assert!(
-                (h[j] - (x[j] - 0.3)).abs() < 1e-12,
-                "{j}: {} vs {}",
-                h[j],
-                x[j] - 0.3
-            );
-        }
-    }
-
-    /// A calm-air flight of the shipped booster to 40 s whose bending and slosh
-    /// coordinates are replaced: `coordinate(sample)` gets a sine at that coordinate's own
-    /// frequency along the flight, growing at 0.3 1/s (1.82 times a 2 s window) until 25 s
-    /// and holding the amplitude `held` after; every other coordinate is zero.
-    fn flight_with_growth(
-        v: &Vehicle,
-        held: f64,
-        frequency: impl Fn(&Sample) -> f64,
-        coordinate: impl Fn(&mut Sample) -> &mut f64,
-    ) -> Trajectory {
-        let opts = crate::flight::FlightOptions {
-            time_limit_s: 40.0,
-            ..Default::default()
-        };
-        let mut flight = crate::flight::fly(v, None, &opts).unwrap();
-        let mut phase = 0.0;
-        let mut prev_t = 0.0;
-        for s in &mut flight.samples {
-            phase += 2.0 * std::f64::consts::PI * frequency(s) * (s.time_s - prev_t);
-            prev_t = s.time_s;
-            let amplitude = held * (0.3 * (s.time_s - 25.0).min(0.0)).exp();
-            s.modal_m = [0.0; crate::vehicle::MAX_MODES];
-            s.slosh_m = [0.0; crate::vehicle::MAX_TANKS];
-            *coordinate(s) = amplitude * phase.sin();
-        }
-        flight
-    }
-
-    /// The growing-oscillation warnings of `flight`.
-    fn growth_warnings(v: &Vehicle, flight: &Trajectory) -> Vec<FlightWarning> {
-        assess(v, flight, &TrustCriteria::default())
-            .into_iter()
-            .filter(|w| w.kind == WarningKind::GrowingOscillation)
-            .collect()
-    }
 
     #[test]
     fn growth_is_flagged_when_it_ends_above_the_amplitude_floor_and_not_below() {

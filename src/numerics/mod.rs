@@ -4,9 +4,11 @@
 mod events;
 mod integrate;
 mod interpolation;
+mod signal;
 
 pub use events::crossing;
 pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, Tolerances};
 pub use interpolation::{
     count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,
 };
+pub use signal::{first_time_reaching, oscillatory_part, Line};

@@ -147,27 +147,12 @@ pub fn oscillation_about_running_mean(
 ) -> f64 {
     let x: Vec<f64> = samples.iter().map(value).collect();
     let t: Vec<f64> = samples.iter().map(|s| s.time_s).collect();
-    let mut prefix = vec![0.0; x.len() + 1];
-    for (i, v) in x.iter().enumerate() {
-        prefix[i + 1] = prefix[i] + v;
-    }
-    let mut out = 0.0f64;
-    for (i, &ti) in t.iter().enumerate() {
-        if ti < win.0 || ti > win.1 {
-            continue;
-        }
-        // the samples within half a period either side (a hair wider, so that round-off
-        // does not drop one end), averaged by the trapezoidal rule
-        let eps = 1e-9 * period_s.max(1.0);
-        let a = t.partition_point(|&s| s < ti - 0.5 * period_s - eps);
-        let b = t.partition_point(|&s| s <= ti + 0.5 * period_s + eps);
-        if b >= a + 2 {
-            let sum = prefix[b] - prefix[a] - 0.5 * (x[a] + x[b - 1]);
-            let mean = sum / (b - a - 1) as f64;
-            out = out.max((x[i] - mean).abs());
-        }
-    }
-    out
+    let f = vec![1.0 / period_s; t.len()];
+    let oscillation = crate::numerics::oscillatory_part(&t, &x, &f);
+    t.iter()
+        .zip(&oscillation)
+        .filter(|(ti, _)| **ti >= win.0 && **ti <= win.1)
+        .fold(0.0f64, |m, (_, o)| m.max(o.abs()))
 }
 
 /// The end of the longest flight of `results` (s).
@@ -195,14 +180,7 @@ fn max_q_time(flight: &Trajectory) -> f64 {
 
 /// The flight time at altitude `h` (first crossing, linear between samples).
 fn time_at_altitude(flight: &Trajectory, h: f64) -> Option<f64> {
-    let s = &flight.samples;
-    let j = s.iter().position(|x| x.altitude_m >= h)?;
-    if j == 0 {
-        return Some(s[0].time_s);
-    }
-    let (a, b) = (&s[j - 1], &s[j]);
-    let f = (h - a.altitude_m) / (b.altitude_m - a.altitude_m).max(1e-9);
-    Some(a.time_s + f * (b.time_s - a.time_s))
+    crate::analysis::time_at_altitude(&flight.samples, h)
 }
 
 // ---------------------------------------------------------------------------------------
