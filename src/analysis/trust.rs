@@ -669,4 +669,40 @@ mod tests {
             .collect();
         assert!(growth(&window_amplitudes(&t, &y, 2.0), &c, 0.0).is_none());
     }
+
+    /// A calm-air flight of the shipped booster to 40 s whose bending and slosh
+    /// coordinates are replaced: `coordinate(sample)` gets a sine at that coordinate's own
+    /// frequency along the flight, growing at 0.3 1/s (1.82 times a 2 s window) until 25 s
+    /// and holding the amplitude `held` after; every other coordinate is zero.
+    fn flight_with_growth(
+        v: &Vehicle,
+        held: f64,
+        frequency: impl Fn(&Sample) -> f64,
+        coordinate: impl Fn(&mut Sample) -> &mut f64,
+    ) -> Trajectory {
+        let opts = crate::flight::FlightOptions {
+            time_limit_s: 40.0,
+            ..Default::default()
+        };
+        let mut flight = crate::flight::fly(v, None, &opts).unwrap();
+        let mut phase = 0.0;
+        let mut prev_t = 0.0;
+        for s in &mut flight.samples {
+            phase += 2.0 * std::f64::consts::PI * frequency(s) * (s.time_s - prev_t);
+            prev_t = s.time_s;
+            let amplitude = held * (0.3 * (s.time_s - 25.0).min(0.0)).exp();
+            s.modal_m = [0.0; crate::vehicle::MAX_MODES];
+            s.slosh_m = [0.0; crate::vehicle::MAX_TANKS];
+            *coordinate(s) = amplitude * phase.sin();
+        }
+        flight
+    }
+
+    /// The growing-oscillation warnings of `flight`.
+    fn growth_warnings(v: &Vehicle, flight: &Trajectory) -> Vec<FlightWarning> {
+        assess(v, flight, &TrustCriteria::default())
+            .into_iter()
+            .filter(|w| w.kind == WarningKind::GrowingOscillation)
+            .collect()
+    }
 }
