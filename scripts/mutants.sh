@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics (docs/verification.md, "Mutation testing"): the
-# derivative (Model::evaluate and the term files of src/flight/, the mass-matrix solve, the
+# derivative (Model::evaluate and the term files of src/flight/terms/, the mass-matrix solve, the
 # interpolated vehicle, gravity), the P-delta stiffness, the loads (force summation), the control law (the shaping filter
 # and actuator, actuator_derivatives) and the slosh analog, against the fast oracle tests
-# (tests/oracles.rs) and the library's unit tests; the linearization and the trust
-# checks' growth detector (src/linear/mod.rs, src/trust.rs) likewise. cargo-mutants is a dev tool, installed here, not a dependency; CI
+# (the verification group, tests/verification/) and the library's unit tests; the linearization and the trust
+# checks' growth detector (src/linear/linearize.rs, src/analysis/trust.rs, src/numerics/signal.rs) likewise. cargo-mutants is a dev tool, installed here, not a dependency; CI
 # does not run this.
 #
 # For a two-core machine: the mutants are built with the release profile (the dependencies
@@ -43,13 +43,13 @@ exec cargo mutants \
   --in-place \
   --profile release \
   --cargo-arg=--config=profile.release.package.lvwind.opt-level=1 \
-  --cargo-arg=--test=oracles --cargo-arg=--lib \
+  --cargo-arg=--test=verification --cargo-arg=--lib \
   --baseline run \
   --timeout 45 \
   --output "$scratch" \
-  --file src/flight/model.rs --file src/flight/air.rs --file src/flight/autopilot.rs --file src/flight/thrust.rs --file src/flight/aerodynamics.rs --file src/flight/pdelta.rs --file src/flight/mass_matrix.rs --file src/flight/rigid_body.rs --file src/flight/bending.rs --file src/flight/slosh.rs --file src/flight/kinematics.rs --file src/flight/loads.rs --file src/flight/state.rs \
-  --file src/control.rs --file src/vehicle/slosh.rs --file src/vehicle/at.rs --file src/gravity.rs \
-  --file src/linear/mod.rs --file src/trust.rs \
+  --file src/flight/model.rs --file src/flight/terms/air.rs --file src/flight/terms/autopilot.rs --file src/flight/terms/thrust.rs --file src/flight/terms/aerodynamics.rs --file src/flight/terms/pdelta.rs --file src/flight/terms/mass_matrix.rs --file src/flight/terms/rigid_body.rs --file src/flight/terms/bending.rs --file src/flight/terms/slosh.rs --file src/flight/terms/kinematics.rs --file src/flight/loads.rs --file src/flight/state.rs \
+  --file src/control/law.rs --file src/vehicle/slosh.rs --file src/vehicle/at.rs --file src/environment/gravity.rs \
+  --file src/linear/linearize.rs --file src/analysis/trust.rs --file src/numerics/signal.rs --file src/vehicle/snapshot.rs \
   --re 'in (Model<.a>::evaluate|Model<.a>::evaluate_inline|Model<.a>::forces|right_hand_side|air_data|autopilot|thrust_and_gimbal|aero_loads|local_angle_of_attack|geometric_stiffness|drag_moment|inertia_sums|mass_matrix_parts|solve_structured|cholesky_solve|dot_in_blocks|state_derivative|ElasticState::new|force_summation|sweep|largest_of|segment_loads_n|concentrated_loads|edge_deflections|actuator_derivatives|cylinder_analog|SloshAnalog::frequency_rad_s|Gravity::at|Vehicle::at|IntervalTerms::compute|IntervalTerms::segment|SegmentColumns::compute|linearize|growth|window_amplitudes|oscillatory_part)$' \
   --shard "1/$shards" --sharding round-robin \
   "$@"

@@ -299,7 +299,7 @@ impl crate::numerics::OdeSystem for Model<'_> {
 }
 
 // The derivative's unit tests (the rigid-rotation oracle, the segment sums by hand, the
-// slender-body values) are in tests/oracles.rs, `mod derivative`, where the mutation run
+// slender-body values) are in tests/verification/oracles.rs, `mod derivative`, where the mutation run
 // (scripts/mutants.sh, which builds only that test binary) sees them.
 
 impl<'v> Evaluation<'v> {

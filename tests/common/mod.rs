@@ -123,3 +123,80 @@ impl Drop for TempDir {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// A shipped profile file, `profiles/<name>`.
+pub fn shipped(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("profiles")
+        .join(name)
+}
+
+/// The shipped profile `profiles/<name>`, loaded.
+pub fn trail(name: &str) -> lvwind::wind::WindProfile {
+    lvwind::wind::load_profile(&shipped(name)).unwrap()
+}
+
+/// A fresh empty temporary directory, kept (the caller removes it).
+pub fn temp_dir(tag: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "lvwind-{tag}-{}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    ));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `stdout` read as JSON; a panic naming `what` when it is not.
+pub fn parse_json(stdout: &str, what: &str) -> serde_json::Value {
+    serde_json::from_str(stdout).unwrap_or_else(|e| panic!("{what}: not JSON ({e}):\n{stdout}"))
+}
+
+/// `v` as a number; a panic naming `what` when it is not.
+pub fn num(v: &serde_json::Value, what: &str) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{what}: expected a number, got {v}"))
+}
+
+/// The rows (thickness, shear) of the "maximum shear by layer thickness" table of one
+/// profile summary printed as text.
+pub fn shear_rows(text: &str) -> Vec<(String, String)> {
+    let mut lines = text.lines();
+    lines
+        .by_ref()
+        .find(|l| l.trim() == "maximum shear by layer thickness:")
+        .expect("no maximum shear table in the text report");
+    let header = lines.next().expect("no header of the maximum shear table");
+    assert!(header.contains("layer,"), "{header}");
+    lines
+        .take_while(|l| l.starts_with("    ") && !l.trim().is_empty())
+        .map(|l| {
+            let mut t = l.split_whitespace();
+            (
+                t.next().unwrap_or("").to_string(),
+                t.next().unwrap_or("").to_string(),
+            )
+        })
+        .collect()
+}
+
+/// The arguments of `lvwind profile --compare` over trails A, B and C in the paper's units.
+pub fn compare_args(json: bool) -> Vec<std::ffi::OsString> {
+    let mut a: Vec<std::ffi::OsString> = vec!["profile".into(), "--compare".into()];
+    for t in ["trail-a.csv", "trail-b.csv", "trail-c.csv"] {
+        a.push(shipped(t).into_os_string());
+    }
+    a.push("--units".into());
+    a.push("us".into());
+    if json {
+        a.push("--json".into());
+    }
+    a
+}
+
+/// The largest |f| over the samples of `t`.
+pub fn peak(t: &lvwind::flight::Trajectory, f: impl Fn(&lvwind::flight::Sample) -> f64) -> f64 {
+    t.samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
+}

@@ -49,7 +49,7 @@
 //!
 //! The speeds follow the dh^H law through P_a: to first order in P / B the speed change is
 //! the along-wind change; the cross-wind part adds a little (a few per cent where B is
-//! 100 ft/s). `tests/ensemble_cli.rs` fits the exponent and the amplitude on generated
+//! 100 ft/s). `tests/cli/ensemble.rs` fits the exponent and the amplitude on generated
 //! profiles against this model.
 //!
 //! # Determinism

@@ -2,32 +2,16 @@
 //! the rocket equation, conservation of momentum and energy, the quasi-static limit,
 //! convergence under a tighter tolerance, headwind/tailwind symmetry, stable calm flight.
 
+use crate::common::{peak, trail};
 use lvwind::flight::Gravity;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::numerics::Table;
 use lvwind::units::G0;
 use lvwind::vehicle::Vehicle;
-use lvwind::wind::{components_from_direction, load_profile, ProfileMetadata, WindProfile};
-use std::path::Path;
+use lvwind::wind::{components_from_direction, ProfileMetadata, WindProfile};
 
 fn booster() -> Vehicle {
     Vehicle::default_booster()
-}
-
-fn trail(name: &str) -> WindProfile {
-    load_profile(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("profiles")
-            .join(name),
-    )
-    .unwrap()
-}
-
-fn peak(t: &lvwind::flight::Trajectory, f: impl Fn(&lvwind::flight::Sample) -> f64) -> f64 {
-    t.samples
-        .iter()
-        .map(&f)
-        .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a })
 }
 
 #[test]
@@ -55,7 +39,7 @@ fn vacuum_vertical_flight_follows_the_rocket_equation() {
     );
 }
 
-// MODEL.md case 5 (forces off: momentum and energy conserved) is in tests/oracles.rs,
+// MODEL.md case 5 (forces off: momentum and energy conserved) is in tests/verification/oracles.rs,
 // `force_free_vehicle_conserves_momentum_and_energy_oracle`, where the mutation run sees it.
 
 fn ramp_profile(top_m: f64, top_speed: f64) -> WindProfile {
@@ -230,7 +214,7 @@ fn calm_flight_is_stable_to_burnout() {
 fn force_summation_agrees_with_the_mode_displacement_sum() {
     // Two routes to the bending moment at the station: the moment of the forces ahead of it,
     // and EI times the curvature of the modal deflection. Their modal content agrees to
-    // 1 % (tests/oracles.rs, loads_and_modes_carry_the_same_modal_forces); point by point
+    // 1 % (tests/verification/oracles.rs, loads_and_modes_carry_the_same_modal_forces); point by point
     // three modes represent the shape only roughly: measured 9.6 % of the peak for trail E
     // (regression bound 12 %).
     let v = booster();
@@ -253,133 +237,5 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
     for s in &t.samples {
         // nothing is forward of the nose tip
         assert!(s.bending_moment_distribution_n_m.last().unwrap().abs() < 1e-6 * pk);
-    }
-}
-
-#[test]
-fn the_booster_flies_the_one_percent_design_wind() {
-    // The design requirement behind the gimbal limit: the synthetic 1 % profile (300 ft/s
-    // at 35,000 ft, 0.045 1/s below the peak) is flown, flexible and rigid, within the
-    // gimbal's deflection limit and the model's 30-degree angle-of-attack bound.
-    let v = booster();
-    let p = trail("design-1pct.csv");
-    for flexible in [true, false] {
-        let mut o = FlightOptions::default();
-        o.model.response = lvwind::flight::Response::dynamic(flexible, flexible);
-        let t = fly(&v, Some(&p), &o).unwrap_or_else(|e| panic!("flexible {flexible}: {e}"));
-        // the command (before the clamp) stays inside the limit: the limit is never hit
-        let g = peak(&t, |s| s.gimbal_command_rad).abs();
-        eprintln!(
-            "1 % design wind (flexible {flexible}): peak gimbal command {:.2} deg, margin {:.2} deg",
-            g.to_degrees(),
-            (v.control.max_gimbal_rad - g).to_degrees()
-        );
-        assert!(
-            g < v.control.max_gimbal_rad,
-            "gimbal command {g} rad beyond the limit"
-        );
-        assert_eq!(t.stop, lvwind::flight::StopReason::ProfileTop);
-    }
-}
-
-#[test]
-fn trail_e_trajectory_matches_the_seed_paper() {
-    // Figure 6 and the text of the seed paper, within 10 %: about 1,000 ft at 15 s, Mach 1
-    // near 61 s, peak q about 740 psf near 78 s, about 54,000 ft at 85 s; and a peak gimbal
-    // angle of a few degrees (the paper: 3 deg). These were calibration targets (the engine
-    // and kick were sized to them), so the test is also a regression check: each figure is
-    // pinned within 5 % of the value measured after the P-delta change (times within 1 s).
-    use lvwind::units::{FT, PSF};
-    let v = booster();
-    let f = fly(&v, Some(&trail("trail-e.csv")), &FlightOptions::default()).unwrap();
-    let s = lvwind::analysis::summarize(&f, None, None);
-    let within = |got: f64, want: f64, what: &str| {
-        assert!(
-            (got / want - 1.0).abs() <= 0.10,
-            "{what}: {got:.1} against the paper's {want}"
-        )
-    };
-    let pinned = |got: f64, want: f64, tol: f64, what: &str| {
-        assert!(
-            (got - want).abs() <= tol,
-            "{what}: {got:.3} drifted from the pinned {want} (tolerance {tol})"
-        )
-    };
-    let alt15 = s.altitude_at_15_s_m.unwrap() / FT;
-    let mach1 = s.mach_one_time_s.unwrap();
-    let q = s.peak_dynamic_pressure_pa.value / PSF;
-    let tq = s.peak_dynamic_pressure_pa.time_s;
-    let alt85 = s.altitude_at_85_s_m.unwrap() / FT;
-    let gimbal = s.peak_gimbal_rad.value.abs().to_degrees();
-    let bm = s.peak_bending_moment_n_m.value.abs() / lvwind::units::FT_LBF;
-    eprintln!(
-        "trail E: {alt15:.0} ft at 15 s, Mach 1 at {mach1:.2} s, {q:.1} psf at {tq:.2} s, {alt85:.0} ft at 85 s, gimbal {gimbal:.3} deg, {bm:.0} ft-lb"
-    );
-    within(alt15, 1_000.0, "altitude at 15 s (ft)");
-    within(mach1, 61.0, "Mach 1 (s)");
-    within(q, 740.0, "peak q (psf)");
-    within(tq, 78.0, "time of peak q (s)");
-    within(alt85, 54_000.0, "altitude at 85 s (ft)");
-    assert!((1.0..=6.0).contains(&gimbal), "peak gimbal {gimbal:.2} deg");
-    // regression pins (values of 2026-12-15, after the P-delta change)
-    pinned(alt15, 1_032.0, 0.05 * 1_032.0, "altitude at 15 s (ft)");
-    pinned(mach1, 60.1, 1.0, "Mach 1 (s)");
-    pinned(q, 742.0, 0.05 * 742.0, "peak q (psf)");
-    pinned(tq, 75.7, 1.0, "time of peak q (s)");
-    pinned(alt85, 52_420.0, 0.05 * 52_420.0, "altitude at 85 s (ft)");
-    pinned(gimbal, 1.72, 0.05 * 1.72, "peak gimbal (deg)");
-    pinned(
-        bm,
-        362_986.0,
-        0.05 * 362_986.0,
-        "peak bending moment (ft-lb)",
-    );
-}
-
-#[test]
-fn table_i_is_pinned() {
-    // The seed paper's Table I was the calibration target of the booster (its length, the
-    // rate gain and trails F and G were set by it: docs/verification.md, "Calibration"), so
-    // it cannot validate the model. It is kept as a regression check: each trail's bending
-    // moment (of the paper's sign) within 5 % of the value measured after the P-delta change,
-    // its time within 1 s and its dynamic amplification within 5 % of its value.
-    // (trail, ft-lb, s, amplification)
-    let pins = [
-        ("C", -7.16e5, 64.6, 0.134),
-        ("D", -3.07e5, 75.7, 0.132),
-        ("E", -3.63e5, 57.4, 0.137),
-        ("F", 2.68e5, 76.8, 0.148),
-        ("G", 4.07e5, 80.6, 0.130),
-    ];
-    let v = booster();
-    let rows = lvwind::study::table_rows(&v, None).unwrap();
-    assert_eq!(rows.len(), pins.len());
-    for (r, (trail, bm, t, amp)) in rows.iter().zip(pins) {
-        let ratio = r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb;
-        eprintln!(
-            "{}: {:.4e} ft-lb at {:.2} s (paper {:.2e} at {} s), ratio {ratio:.3}, amplification {:+.2} %",
-            r.trail,
-            r.bending_moment_ft_lb,
-            r.time_s,
-            r.paper_bending_moment_ft_lb,
-            r.paper_time_s,
-            100.0 * r.dynamic_amplification
-        );
-        assert_eq!(r.trail, trail);
-        assert!(
-            (r.bending_moment_ft_lb / bm - 1.0).abs() <= 0.05,
-            "trail {trail}: {:.4e} ft-lb drifted from the pinned {bm:e}",
-            r.bending_moment_ft_lb
-        );
-        assert!(
-            (r.time_s - t).abs() <= 1.0,
-            "trail {trail}: peak at {:.2} s, pinned {t} s",
-            r.time_s
-        );
-        assert!(
-            (r.dynamic_amplification / amp - 1.0).abs() <= 0.05,
-            "trail {trail}: amplification {:.4} drifted from the pinned {amp}",
-            r.dynamic_amplification
-        );
     }
 }

@@ -3,26 +3,11 @@
 //! shard/merge identity, failures that are named while the rest of the batch finishes,
 //! and the shear statistics of the synthetic profiles against the model they claim.
 
-mod common;
-use common::{lvwind_in, ok};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use crate::common::{lvwind_in, ok, temp_dir};
+use std::path::Path;
 
 /// One international foot, m.
 const FT: f64 = 0.3048;
-
-/// A fresh empty temporary directory.
-fn temp_dir(tag: &str) -> PathBuf {
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let d = std::env::temp_dir().join(format!(
-        "lvwind-ensemble-{tag}-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::SeqCst)
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))

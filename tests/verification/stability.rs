@@ -2,8 +2,7 @@
 //! free and forced responses (integrated, not linearized), python-control's margins on the
 //! exported matrices, and the nonlinear behaviour of a vehicle with its gyros moved aft.
 
-mod common;
-
+use crate::common;
 use lvwind::flight::{self, FlightOptions};
 use lvwind::flight::{Model, StateLayout};
 use lvwind::linear::{self, AnalysisOptions, Freedom, LinearizeOptions, Loop, Mode};

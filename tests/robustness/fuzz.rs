@@ -10,8 +10,7 @@
 //! 200 through the binary); `cargo test --release --test fuzz -- --ignored` runs the long
 //! budget of 100,000 (the count and the time are printed).
 
-mod common;
-
+use crate::common;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::vehicle::Vehicle;
 use proptest::prelude::*;

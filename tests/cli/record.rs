@@ -3,8 +3,8 @@
 //! blueprint), written atomically, and accepted by the official CLI (`rerun rrd verify`,
 //! `rerun rrd print -v` from the `rerun-sdk==0.36.3` Python package that `.ci/run` installs).
 
-mod common;
-use common::rrd::{cli_or_skip, csv, decode, nanos};
+use crate::common::rrd::{cli_or_skip, csv, decode, nanos};
+use crate::common::temp_dir;
 use lvwind::record::{self, paths, RecordOptions, TIMELINE};
 use lvwind::vehicle::Vehicle;
 use rerun::external::re_log_encoding::DecoderApp;
@@ -15,13 +15,6 @@ use std::os::unix::process::CommandExt as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
-
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("lvwind-record-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn lvwind<I, S>(args: I) -> std::process::Output
 where

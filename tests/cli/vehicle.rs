@@ -5,8 +5,7 @@
 //! `assets/booster.toml` by replacing, removing or adding lines, so the cases follow the
 //! real file as its numbers change.
 
-mod common;
-use common::{lvwind, ok, one_line_error, TempDir};
+use crate::common::{lvwind, ok, one_line_error, TempDir};
 use serde_json::Value;
 use std::ffi::OsStr;
 use std::path::Path;

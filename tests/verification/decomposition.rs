@@ -6,25 +6,14 @@
 // the sums index parallel arrays (modes, tanks, segments) by the same index, as the library does
 #![allow(clippy::needless_range_loop)]
 
+use crate::common::{self, trail};
 use lvwind::analysis;
 use lvwind::flight::{FlightOptions, Sample, Trajectory};
 use lvwind::study::{self, fly_decomposed};
 use lvwind::vehicle::Snapshot;
 use lvwind::vehicle::Vehicle;
-use lvwind::wind::{load_profile, ProfileMetadata, WindMode, WindProfile};
+use lvwind::wind::{ProfileMetadata, WindMode, WindProfile};
 use nalgebra::{DMatrix, DVector};
-use std::path::Path;
-
-mod common;
-
-fn trail(name: &str) -> WindProfile {
-    load_profile(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("profiles")
-            .join(name),
-    )
-    .unwrap()
-}
 
 /// The elastic coordinates (q_1..q_n, xi_1..xi_m) in static equilibrium at the state of
 /// sample `s`, solved directly from the modal and slosh stiffness equations assembled here
@@ -131,7 +120,7 @@ fn static_reference_matches_a_direct_static_solve_at_three_frozen_times() {
     let v = Vehicle::default_booster();
     let p = trail("trail-e.csv");
     // the hand-assembled equations carry no P-delta (the geometric stiffness of the axial
-    // compression and the drag's moment, checked by tests/oracles.rs): switched off here, so
+    // compression and the drag's moment, checked by tests/verification/oracles.rs): switched off here, so
     // that both sides solve the same statics
     let mut o = study::static_elastic_options(&FlightOptions::default());
     o.model.p_delta = false;

@@ -6,9 +6,7 @@
 //! found by hand (issue 11: from about 110 s, 0.57 m of nose deflection) against the shipped
 //! booster, which the calm-flight survey of its gyro stations shows stable.
 
-mod common;
-
-use common::{lvwind, TempDir};
+use crate::common::{lvwind, TempDir};
 use lvwind::analysis::{assess, TrustCriteria, WarningKind};
 use lvwind::analysis::{inspect, LayerOptions};
 use lvwind::flight::{fly, FlightOptions, Trajectory};

@@ -29,8 +29,7 @@
 //! print none of these but on their `wrote ` lines. A change of a printed figure fails
 //! here until the documentation follows it.
 
-mod common;
-
+use crate::common;
 use std::path::{Path, PathBuf};
 
 /// One checked block of a document.
@@ -57,7 +56,7 @@ fn checked_blocks(text: &str) -> Vec<Checked> {
         } else if let Some(r) = marker.strip_prefix("<!-- checked (no --out): lvwind ") {
             (r, false)
         } else {
-            panic!("not a checked marker: {l:?} (see tests/readme.rs)");
+            panic!("not a checked marker: {l:?} (see tests/project/readme.rs)");
         };
         let args: Vec<String> = rest
             .trim_end_matches("-->")

@@ -473,7 +473,7 @@ fn upward(krate: &Crate, layers: &[&[&str]]) -> Vec<String> {
     for top in krate.modules.keys().filter(|m| m.len() == 1) {
         if layer_of(&top[0]).is_none() {
             problems.push(format!(
-                "{} is in no layer of tests/architecture.rs",
+                "{} is in no layer of tests/project/architecture.rs",
                 top[0]
             ));
         }
@@ -577,4 +577,53 @@ fn the_use_trees_expand_as_rust_reads_them() {
         code_only("a // crate::x\nb \"crate::y\" /* crate::z */ c"),
         "a \nb \"\"  c"
     );
+}
+
+/// The README's table of layers (after its `<!-- layers -->` marker) is the tree: every
+/// top-level module of `src/` listed once, in the layer this file checks it against.
+#[test]
+fn the_readmes_table_of_layers_is_the_tree_of_src() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let table = readme
+        .split("<!-- layers")
+        .nth(1)
+        .expect("README.md has no <!-- layers --> marker");
+    let mut listed: BTreeMap<String, usize> = BTreeMap::new();
+    for row in table.lines().skip(1).take_while(|l| l.starts_with('|')) {
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let Ok(layer) = cells[1].parse::<usize>() else {
+            continue; // the header and its rule
+        };
+        for name in cells[2].split(',') {
+            let name = name.trim().trim_matches('`');
+            let module = name
+                .trim_end_matches('/')
+                .trim_end_matches(".rs")
+                .to_string();
+            assert!(
+                listed.insert(module.clone(), layer).is_none(),
+                "README.md lists {name} twice"
+            );
+        }
+    }
+    let tree: BTreeSet<String> = load()
+        .modules
+        .keys()
+        .filter(|m| m.len() == 1)
+        .map(|m| m[0].clone())
+        .collect();
+    let in_readme: BTreeSet<String> = listed.keys().cloned().collect();
+    assert_eq!(
+        in_readme, tree,
+        "README.md's table of layers and src/ differ"
+    );
+    for (module, layer) in &listed {
+        let checked = LAYERS.iter().position(|l| l.contains(&module.as_str()));
+        assert_eq!(
+            checked,
+            Some(*layer),
+            "README.md puts {module} in layer {layer}, this file in {checked:?}"
+        );
+    }
 }

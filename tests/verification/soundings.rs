@@ -3,8 +3,7 @@
 //! against independent decodings and hand computations; the sounding's atmosphere against
 //! the file's own pressure and temperature; malformed variants of both formats.
 
-mod common;
-use common::{lvwind, ok, one_line_error, TempDir};
+use crate::common::{lvwind, ok, one_line_error, TempDir};
 use lvwind::environment::AtmosphereModel;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::vehicle::Vehicle;

@@ -18,22 +18,13 @@
 // library does.
 #![allow(clippy::needless_range_loop)]
 
+use crate::common::trail;
 use lvwind::flight::bending_moments;
 use lvwind::flight::{Gravity, Model, ModelOptions, StateLayout};
 use lvwind::numerics::{Integrator, Tolerances};
 use lvwind::vehicle::Vehicle;
-use lvwind::wind::{load_profile, WindProfile};
+use lvwind::wind::WindProfile;
 use std::f64::consts::PI;
-use std::path::Path;
-
-fn trail(name: &str) -> WindProfile {
-    load_profile(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("profiles")
-            .join(name),
-    )
-    .unwrap()
-}
 
 fn lerp(a: f64, b: f64, f: f64) -> f64 {
     a + f * (b - a)
@@ -716,7 +707,7 @@ fn bending_modes_decay_at_their_damping_ratio_and_frequency() {
     // Structure alone at 60 s (no air, thrust, gravity, control; slosh frozen): each mode
     // is a damped oscillator with the modal analysis's frequency and the input damping.
     // The modal analysis is of the non-sloshing beam; a frozen slosh mass rides with the
-    // structure and lowers the frequencies (tests/slosh_coupling.rs checks that against the
+    // structure and lowers the frequencies (tests/verification/slosh_coupling.rs checks that against the
     // beam with the masses attached), so here the slosh masses are taken out.
     let mut v = frozen_at(60.0);
     for s in &mut v.snapshots[0].slosh {

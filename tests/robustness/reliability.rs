@@ -2,9 +2,7 @@
 //! input, no hang, no silent nonsense, output sets that are whole, messages that show what
 //! is invisible.
 
-mod common;
-
-use common::{lvwind_in, ok, one_line_error, Run, TempDir};
+use crate::common::{lvwind_in, ok, one_line_error, Run, TempDir};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

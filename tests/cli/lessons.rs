@@ -2,9 +2,8 @@
 //! claims (measured on its own flights, not against stored output), a two-case comparison
 //! read back equal to the single-case runs, and bad cases refused with one line.
 
-mod common;
-use common::rrd::{cli_or_skip, csv, decode, nanos};
-use common::{lvwind, ok, one_line_error, TempDir};
+use crate::common::rrd::{cli_or_skip, csv, decode, nanos};
+use crate::common::{lvwind, ok, one_line_error, TempDir};
 use lvwind::flight::FlightOptions;
 use lvwind::study::{run_demo, DemoRun};
 use std::process::Command;

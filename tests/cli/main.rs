@@ -1,0 +1,10 @@
+//! The command line as a user meets it: the commands, their outputs and messages, the recordings, the demos.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod ensemble;
+mod lessons;
+mod profile;
+mod record;
+mod vehicle;

@@ -1,0 +1,12 @@
+//! Verification against independent oracles: analytic solutions, conservation laws, published tables, and tools nobody here wrote (scipy, python-control).
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod decomposition;
+mod flight;
+mod layers_trust;
+mod oracles;
+mod slosh_coupling;
+mod soundings;
+mod stability;
