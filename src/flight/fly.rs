@@ -2,10 +2,10 @@
 //! the dense output on a thread of their own.
 
 use super::trajectory::{named, state_name};
-use crate::flight::FlightSystem;
 use crate::flight::StateLayout;
 use crate::flight::{AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory};
 use crate::flight::{Evaluation, Model};
+use crate::flight::{FlightSolver, FlightSystem};
 use crate::numerics::{IntegrationStats, Integrator};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -60,13 +60,11 @@ fn fly_sampling_in_parallel(
     let stop = &AtomicBool::new(false);
     // the states go over in batches (fewer hand-overs), each a flat run of (t, x) rows
     const BATCH: usize = 32;
-    // the integrator's and the sampler's own systems (a static-aeroelastic one keeps the
-    // previous static solution of its side)
-    let (integrator, sampler) = (
-        FlightSystem::new(model.clone()),
-        FlightSystem::new(model.clone()),
-    );
-    let width = 1 + integrator.integrated.len();
+    // one system, shared by the two threads, and a solver of it for each (a static-aeroelastic
+    // one keeps the previous static solution of its side)
+    let system = FlightSystem::new(model.clone());
+    let (integrator, sampler) = (system.solver(), system.solver());
+    let width = 1 + system.integrated.len();
     let (tx, rx) = std::sync::mpsc::channel::<Vec<f64>>();
     let (integrated, sampled) = rayon::join(
         move || {
@@ -90,7 +88,7 @@ fn fly_sampling_in_parallel(
         },
         move || -> Result<(), FlightError> {
             let system = sampler;
-            samples.push(system.sample(0.0, &system.initial_state()).0);
+            samples.push(system.sample(0.0, &system.system.initial_state()).0);
             for rows in rx {
                 for row in rows.chunks_exact(width) {
                     let (t, x) = (row[0], &row[1..]);
@@ -143,17 +141,18 @@ fn check_options(o: &FlightOptions) -> Result<(), FlightError> {
     Ok(())
 }
 
-/// Integrates `system` from lift-off with the options `o` and hands the state at every
+/// Integrates the system of `solver` from lift-off with the options `o` and hands the state at every
 /// output time after lift-off to `sink` (time, integrated state), in order, until a stop
 /// condition; returns why it stopped and the integrator's work. Stops early (with an error
 /// that the caller discards) when `abandon` is set.
 fn integrate(
-    system: &FlightSystem,
+    solver: &FlightSolver,
     o: &FlightOptions,
     profile: Option<&WindProfile>,
     sink: &mut SampleSink,
     abandon: &AtomicBool,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
+    let system = solver.system;
     let vehicle = system.model.vehicle;
     let tol = o.tolerances(&system.state_scales());
     let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3);
@@ -185,7 +184,7 @@ fn integrate(
         };
         let t0 = t;
         integ
-            .step(system, &mut t, &mut x, limit)
+            .step(solver, &mut t, &mut x, limit)
             .map_err(|e| named(&system.integrated, e))?;
         // the profile-top stop as an event inside the step (independent of the sample rate)
         let top_at = top.and_then(|top| {

@@ -19,7 +19,7 @@ pub use loads::{
 pub use model::{property_time, Evaluation, Model};
 pub use options::{Freedoms, ModelOptions, Response};
 pub use state::{AccelerationLayout, ElasticState, RigidState, StateLayout, MAX_DOF, MAX_STATE};
-pub use system::{FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
+pub use system::{FlightSolver, FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
 pub use trajectory::{
     sample, AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory,
 };

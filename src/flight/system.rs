@@ -65,6 +65,16 @@ pub struct FlightSystem<'a> {
     pub static_elastic: bool,
     /// The layout of the integrated state.
     pub integrated: StateLayout,
+}
+
+/// One thread's evaluator of a [`FlightSystem`]: the system, shared by reference (it is
+/// `Sync`; nothing of it is copied), and the static solution and Jacobian of this
+/// evaluator's own previous calls, the starting point of its next static solve. The
+/// integrator and the sampler of a flight each have one.
+#[derive(Debug)]
+pub struct FlightSolver<'s, 'a> {
+    /// The system evaluated.
+    pub system: &'s FlightSystem<'a>,
     /// The last static solution and Jacobian (the starting point of the next solve).
     cache: std::cell::RefCell<Cache>,
 }
@@ -85,6 +95,13 @@ impl<'a> FlightSystem<'a> {
             model,
             static_elastic,
             integrated,
+        }
+    }
+
+    /// A new evaluator of this system for one thread, its static solve starting cold.
+    pub fn solver(&self) -> FlightSolver<'_, 'a> {
+        FlightSolver {
+            system: self,
             cache: std::cell::RefCell::new(Cache {
                 z: ElasticVec::zeros(),
                 lu: None,
@@ -114,17 +131,19 @@ impl<'a> FlightSystem<'a> {
         out[r.control()..].copy_from_slice(&full[f.control()..f.len()]);
         out
     }
+}
 
+impl<'a> FlightSolver<'_, 'a> {
     /// The full state (elastic coordinates included) at integrated state `x`, time `t`:
     /// `x` itself for a dynamic flight; for the static-elastic one, the rigid and controller
     /// states of `x` with the elastic coordinates in static equilibrium and their rates zero.
     pub fn full_state(&self, t: f64, x: &[f64]) -> Vec<f64> {
-        if !self.static_elastic {
+        if !self.system.static_elastic {
             return x.to_vec();
         }
-        let mut full = vec![0.0; self.model.layout.len()];
+        let mut full = vec![0.0; self.system.model.layout.len()];
         let mut dx = [0.0; MAX_STATE];
-        self.solve(t, x, &mut full, &mut dx[..self.model.layout.len()]);
+        self.solve(t, x, &mut full, &mut dx[..self.system.model.layout.len()]);
         full
     }
 
@@ -139,7 +158,7 @@ impl<'a> FlightSystem<'a> {
     /// 1e-12 m). The solution does not depend on where the iteration started beyond that
     /// tolerance.
     fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation<'a> {
-        let (f, r) = (self.model.layout, self.integrated);
+        let (f, r) = (self.system.model.layout, self.system.integrated);
         full.fill(0.0);
         full[..6].copy_from_slice(&x[..6]);
         full[f.control()..f.len()].copy_from_slice(&x[r.control()..r.len()]);
@@ -169,7 +188,7 @@ impl<'a> FlightSystem<'a> {
             }
         };
         set(full, &z);
-        let mut ev = self.model.evaluate(t, full, dx);
+        let mut ev = self.system.model.evaluate(t, full, dx);
         let mut e = elastic(&ev);
         let stale = |c: &Cache| c.lu.is_none() || (t - c.jacobian_time_s).abs() > JACOBIAN_AGE_S;
         if stale(&cache) {
@@ -187,7 +206,7 @@ impl<'a> FlightSystem<'a> {
                     cache.z = ElasticVec::zeros();
                     cache.lu = None;
                     set(full, &ElasticVec::zeros());
-                    return self.model.evaluate(t, full, dx);
+                    return self.system.model.evaluate(t, full, dx);
                 }
             };
             if dz.amax() <= RELATIVE_TOLERANCE * z.amax() + 1e-12 {
@@ -195,7 +214,7 @@ impl<'a> FlightSystem<'a> {
             }
             z += dz;
             set(full, &z);
-            ev = self.model.evaluate(t, full, dx);
+            ev = self.system.model.evaluate(t, full, dx);
             e = elastic(&ev);
             iterations += 1;
             if iterations % 3 == 0 {
@@ -228,7 +247,7 @@ impl<'a> FlightSystem<'a> {
         let mut jac = ElasticMat::identity();
         for j in 0..ne {
             full[coord(j)] = z[j] + H;
-            let ej = elastic(&self.model.evaluate(t, full, dx));
+            let ej = elastic(&self.system.model.evaluate(t, full, dx));
             full[coord(j)] = z[j];
             for i in 0..ne {
                 jac[(i, j)] = (ej[i] - e[i]) / H;
@@ -244,26 +263,26 @@ impl<'a> FlightSystem<'a> {
         t: f64,
         x: &'x [f64],
     ) -> (Sample, Evaluation<'a>, std::borrow::Cow<'x, [f64]>) {
-        if !self.static_elastic {
-            let (s, ev) = crate::flight::sample(&self.model, t, x);
+        if !self.system.static_elastic {
+            let (s, ev) = crate::flight::sample(&self.system.model, t, x);
             return (s, ev, std::borrow::Cow::Borrowed(x));
         }
         let full = self.full_state(t, x);
-        let (s, ev) = crate::flight::sample(&self.model, t, &full);
+        let (s, ev) = crate::flight::sample(&self.system.model, t, &full);
         (s, ev, std::borrow::Cow::Owned(full))
     }
 }
 
-impl OdeSystem for FlightSystem<'_> {
+impl OdeSystem for FlightSolver<'_, '_> {
     fn dimension(&self) -> usize {
-        self.integrated.len()
+        self.system.integrated.len()
     }
     fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        if !self.static_elastic {
-            self.model.rates(t, x, dx);
+        if !self.system.static_elastic {
+            self.system.model.rates(t, x, dx);
             return;
         }
-        let (f, r) = (self.model.layout, self.integrated);
+        let (f, r) = (self.system.model.layout, self.system.integrated);
         let mut full = [0.0; MAX_STATE];
         let mut dfull = [0.0; MAX_STATE];
         self.solve(t, x, &mut full[..f.len()], &mut dfull[..f.len()]);
@@ -295,18 +314,20 @@ mod tests {
             response: crate::flight::Response::FLEXIBLE.static_elastic_reference(),
             ..ModelOptions::default()
         };
-        let cold = FlightSystem::new(Model::new(&v, None, o));
-        assert!(cold.static_elastic);
-        assert_eq!(cold.integrated.len() + 10, cold.model.layout.len());
-        let x = flying(&cold);
+        let system = FlightSystem::new(Model::new(&v, None, o));
+        assert!(system.static_elastic);
+        assert_eq!(system.integrated.len() + 10, system.model.layout.len());
+        let x = flying(&system);
+        let cold = system.solver();
         let a = cold.full_state(60.0, &x);
-        // another system, warmed up at another state and time (its Jacobian 0.05 s old)
-        let warm = FlightSystem::new(Model::new(&v, None, o));
+        // another solver of the same system, warmed up at another state and time (its
+        // Jacobian 0.05 s old)
+        let warm = system.solver();
         let mut y = x.clone();
         y[StateLayout::V] = -20.0;
         warm.full_state(59.95, &y);
         let b = warm.full_state(60.0, &x);
-        let lay = cold.model.layout;
+        let lay = system.model.layout;
         let idx: Vec<usize> = (0..3)
             .map(|i| lay.q(i))
             .chain((0..2).map(|k| lay.xi(k)))
@@ -321,7 +342,7 @@ mod tests {
         }
         // and it is an equilibrium: the flexible model's elastic accelerations vanish there
         let mut dx = vec![0.0; a.len()];
-        let ev = cold.model.evaluate(60.0, &a, &mut dx);
+        let ev = system.model.evaluate(60.0, &a, &mut dx);
         let scale = a[lay.q(0)].abs() * (2.0 * std::f64::consts::PI * 2.26f64).powi(2);
         for j in 0..5 {
             assert!(
@@ -337,6 +358,27 @@ mod tests {
     }
 
     #[test]
+    fn one_system_is_shared_by_reference_between_threads() {
+        fn shareable<T: Sync>(_: &T) {}
+        let v = Vehicle::default_booster();
+        let o = ModelOptions {
+            response: crate::flight::Response::FLEXIBLE.static_elastic_reference(),
+            ..ModelOptions::default()
+        };
+        let system = FlightSystem::new(Model::new(&v, None, o));
+        shareable(&system);
+        let x = flying(&system);
+        // two threads, each with its own cold solver of the one system: the same solution
+        let (a, b) = std::thread::scope(|s| {
+            let one = s.spawn(|| system.solver().full_state(60.0, &x));
+            let two = s.spawn(|| system.solver().full_state(60.0, &x));
+            (one.join().unwrap(), two.join().unwrap())
+        });
+        assert_eq!(a, b);
+        assert!(a[system.model.layout.q(0)] != 0.0, "the static solve ran");
+    }
+
+    #[test]
     fn without_the_option_the_system_is_the_model() {
         let v = Vehicle::default_booster();
         let sys = FlightSystem::new(Model::new(&v, None, ModelOptions::default()));
@@ -347,9 +389,9 @@ mod tests {
         x[StateLayout::U] = 300.0;
         x[sys.model.layout.q(0)] = 0.01;
         let (mut d1, mut d2) = (vec![0.0; x.len()], vec![0.0; x.len()]);
-        sys.derivative(60.0, &x, &mut d1);
+        sys.solver().derivative(60.0, &x, &mut d1);
         sys.model.evaluate(60.0, &x, &mut d2);
         assert_eq!(d1, d2);
-        assert_eq!(sys.full_state(60.0, &x), x);
+        assert_eq!(sys.solver().full_state(60.0, &x), x);
     }
 }
