@@ -168,4 +168,13 @@ mod tests {
         }
         assert!((UnitSystem::Us.from_si(Quantity::Length, 0.3048) - 1.0).abs() < 1e-15);
     }
+
+    #[test]
+    fn groups_thousands() {
+        assert_eq!(grouped(1234567.891, 1), "1,234,567.9");
+        assert_eq!(grouped(-999.0, 0), "-999");
+        assert_eq!(grouped(-1000.0, 0), "-1,000");
+        assert_eq!(grouped(0.0, 2), "0.00");
+        assert_eq!(grouped(-0.001, 1), "0.0");
+    }
 }

@@ -9,12 +9,12 @@ mod trust;
 
 pub use decomposition::{decompose, envelope, Decomposition, Parts, PeakParts};
 pub use layers::{
-    dominant_frequency_hz, format_inspection, inspect, significant_layers, time_at_altitude,
-    IncrementReference, Layer, LayerInspection, LayerOptions, LayerResponse,
+    dominant_frequency_hz, inspect, significant_layers, time_at_altitude, IncrementReference,
+    Layer, LayerInspection, LayerOptions, LayerResponse,
 };
 pub use peak::{peak_by, peak_of, Peak};
 pub use summary::{summarize, timeseries_csv, write_outputs, FlightSummary};
 pub use trust::{
-    assess, exit_status, format_warnings, gimbal_rate_rad_s, untrusted, window_amplitudes,
-    FlightWarning, TrustCriteria, WarningKind, NOT_A_LOAD_CASE,
+    assess, exit_status, gimbal_rate_rad_s, untrusted, window_amplitudes, FlightWarning,
+    TrustCriteria, WarningKind, NOT_A_LOAD_CASE,
 };

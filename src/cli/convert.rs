@@ -24,7 +24,7 @@ pub fn convert(a: ConvertArgs) -> Result<()> {
     let s = wind::io::load_sounding(&a.file, &a.sounding.options())?;
     wind::io::write_csv(&s, &a.out)
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", a.out.display())))?;
-    print!("{}", wind::io::format_report(&s.report));
+    print!("{}", lvwind::report::format_sounding_report(&s.report));
     println!("wrote {} ({} levels)", a.out.display(), s.levels.len());
     Ok(())
 }

@@ -48,7 +48,7 @@ pub fn profile(a: ProfileArgs) -> Result<()> {
     for f in &a.files {
         let s = wind::io::load_sounding(f, &a.sounding.options())?;
         if !a.json && s.report.format != wind::io::SoundingFormat::Csv {
-            print!("{}", wind::io::format_report(&s.report));
+            print!("{}", lvwind::report::format_sounding_report(&s.report));
         }
         let p = s.profile;
         reports.push(s.report);

@@ -262,14 +262,14 @@ fn print_summary(a: &RunArgs, s: &Study) {
         if r.format != io::SoundingFormat::Csv
             || a.flight.atmosphere == lvwind::environment::AtmosphereModel::Sounding
         {
-            print!("{}", io::format_report(r));
+            print!("{}", lvwind::report::format_sounding_report(r));
         }
     }
     print!("{}", report::format_summary(&s.summary, a.units));
     if let Some(l) = &s.summary.layers {
-        print!("{}", lvwind::analysis::format_inspection(l, a.units));
+        print!("{}", lvwind::report::format_inspection(l, a.units));
     }
-    print!("{}", lvwind::analysis::format_warnings(&s.summary.warnings));
+    print!("{}", lvwind::report::format_warnings(&s.summary.warnings));
     if let Some(c) = &s.summary.control_margins {
         print!(
             "{}",

@@ -128,7 +128,10 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
         let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Run(e.to_string()))?;
         println!("{json}");
     } else {
-        print!("{}", lvwind::report::format_report(&report, a.verbose));
+        print!(
+            "{}",
+            lvwind::report::format_stability_report(&report, a.verbose)
+        );
         println!(
             "wrote {}, {}{}",
             a.out.join("stability.json").display(),

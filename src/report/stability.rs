@@ -149,7 +149,7 @@ pub fn format_shortfall_groups(
 
 /// The report for the terminal: the summary table over the analysed times, the criteria
 /// the loop falls short of, and with `verbose` the details of each time.
-pub fn format_report(r: &StabilityReport, verbose: bool) -> String {
+pub fn format_stability_report(r: &StabilityReport, verbose: bool) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,

@@ -76,12 +76,35 @@ fn module_files(src: &Path) -> BTreeMap<ModulePath, Source> {
     out
 }
 
-/// The text without comments, string literals and the unit tests at the end of the file.
+/// The text without comments, string literals and the unit tests (`#[cfg(test)] mod tests
+/// { ... }`, wherever it is in the file).
 fn code_only(text: &str) -> String {
-    let text = match text.find("#[cfg(test)]\nmod tests") {
-        Some(i) => &text[..i],
-        None => text,
-    };
+    let code = strip_comments_and_strings(text);
+    let mut out = code.clone();
+    while let Some(i) = out.find("#[cfg(test)]\nmod tests {") {
+        let open = i + out[i..].find('{').unwrap();
+        let mut depth = 0;
+        let mut end = out.len();
+        for (k, c) in out[open..].char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = open + k + 1;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        out.replace_range(i..end, "");
+    }
+    out
+}
+
+/// The text without comments and string literals (each literal left as `""`).
+fn strip_comments_and_strings(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let b = text.as_bytes();
     let mut i = 0;

@@ -66,7 +66,7 @@ pub enum HeightKind {
 }
 
 impl HeightKind {
-    pub(super) fn describe(self) -> &'static str {
+    pub fn describe(self) -> &'static str {
         match self {
             HeightKind::GeometricMsl => "geometric m above mean sea level",
             HeightKind::GeopotentialMsl => "geopotential m above mean sea level",

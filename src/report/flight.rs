@@ -1,0 +1,155 @@
+//! The flight summary of `lvwind run`.
+
+use crate::units::{Quantity, UnitSystem};
+use std::fmt::Write as _;
+
+use crate::units::grouped;
+
+/// Writes the line of the peak angle `name` (rad, written in degrees) with its time.
+fn write_peak_angle(o: &mut String, name: &str, peak: &crate::analysis::Peak) {
+    let _ = writeln!(
+        o,
+        "  {name}: {:+.2} deg at {:.1} s",
+        peak.value.to_degrees(),
+        peak.time_s
+    );
+}
+
+/// The flight summary as text.
+pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> String {
+    let mut o = String::new();
+    let l = |x: f64| grouped(units.from_si(Quantity::Length, x), 0);
+    let lu = units.label(Quantity::Length);
+    let mo = |x: f64| grouped(units.from_si(Quantity::Moment, x), 0);
+    let mu = units.label(Quantity::Moment);
+    let pu = units.label(Quantity::Pressure);
+    let _ = writeln!(
+        o,
+        "{} through {}",
+        s.vehicle,
+        s.profile.as_deref().unwrap_or("calm air")
+    );
+    let _ = writeln!(
+        o,
+        "  ended: {:?} at {:.2} s, {} {lu}",
+        s.stop,
+        s.final_time_s,
+        l(s.final_altitude_m)
+    );
+    if let Some(a) = s.altitude_at_15_s_m {
+        let _ = writeln!(o, "  altitude at 15 s: {} {lu}", l(a));
+    }
+    if let Some(t) = s.mach_one_time_s {
+        let _ = writeln!(o, "  Mach 1 at {t:.1} s");
+    }
+    let q = s.peak_dynamic_pressure_pa;
+    let _ = writeln!(
+        o,
+        "  peak dynamic pressure: {:.0} {pu} at {:.1} s, {} {lu}",
+        units.from_si(Quantity::Pressure, q.value),
+        q.time_s,
+        l(q.altitude_m)
+    );
+    if let Some(a) = s.altitude_at_85_s_m {
+        let _ = writeln!(o, "  altitude at 85 s: {} {lu}", l(a));
+    }
+    write_peak_angle(
+        &mut o,
+        "peak total angle of attack",
+        &s.peak_alpha_total_rad,
+    );
+    let qa = s.peak_q_alpha_pa_rad;
+    let _ = writeln!(
+        o,
+        "  peak q-alpha: {:+.0} {pu} deg at {:.1} s",
+        units.from_si(Quantity::Pressure, qa.value) * 180.0 / std::f64::consts::PI,
+        qa.time_s
+    );
+    write_peak_angle(&mut o, "peak gimbal angle", &s.peak_gimbal_rad);
+    let b = s.peak_bending_moment_n_m;
+    let _ = writeln!(
+        o,
+        "  peak bending moment at {} {lu}: {} {mu} at {:.1} s, {} {lu}",
+        l(s.load_station_m),
+        mo(b.value),
+        b.time_s,
+        l(b.altitude_m)
+    );
+    let _ = writeln!(
+        o,
+        "  mode-displacement check: largest difference {:.1} % of the peak",
+        100.0 * s.mode_displacement_difference_fraction
+    );
+    let _ = writeln!(
+        o,
+        "  envelope peak: {} {mu} at station {} {lu}",
+        mo(s.envelope_peak_n_m.0),
+        l(s.envelope_peak_n_m.1)
+    );
+    if let (Some(r), Some(amp)) = (s.rigid_peak_bending_moment_n_m, s.dynamic_amplification) {
+        let _ = writeln!(
+            o,
+            "  rigid vehicle: {} {mu} at {:.1} s; flexible/rigid {:+.1} % (static and dynamic)",
+            mo(r.value),
+            r.time_s,
+            100.0 * amp
+        );
+    }
+    if let Some(d) = &s.decomposition {
+        let p = &d.peak;
+        let _ = writeln!(
+            o,
+            "  static-aeroelastic reference: {} {mu} at {:.1} s; static aeroelastic factor {:.4}, dynamic amplification {:.4}",
+            mo(d.peak_static_elastic_n_m.value),
+            d.peak_static_elastic_n_m.time_s,
+            d.static_aeroelastic_factor,
+            d.dynamic_amplification
+        );
+        let _ = writeln!(
+            o,
+            "  the peak at {:.1} s: rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %) {mu}",
+            p.parts.time_s,
+            mo(p.parts.rigid_n_m),
+            100.0 * p.rigid_fraction,
+            mo(p.parts.static_aeroelastic_increment_n_m),
+            100.0 * p.static_aeroelastic_fraction,
+            mo(p.parts.dynamic_modal_increment_n_m),
+            100.0 * p.dynamic_modal_fraction,
+            mo(p.parts.slosh_n_m),
+            100.0 * p.slosh_fraction
+        );
+        let _ = writeln!(
+            o,
+            "  dynamic increment (flexible - static-elastic): peak {} {mu} at {:.1} s ({:.1} % of the peak)",
+            mo(d.peak_dynamic_increment_n_m.value),
+            d.peak_dynamic_increment_n_m.time_s,
+            100.0 * d.peak_dynamic_increment_fraction
+        );
+    }
+    if !s.peak_modal_m.is_empty() {
+        let _ = writeln!(
+            o,
+            "  peak modal deflections (nose, {lu}): {}",
+            s.peak_modal_m
+                .iter()
+                .map(|x| format!("{:.4}", units.from_si(Quantity::Length, *x)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let _ = writeln!(
+            o,
+            "  peak slosh displacements ({lu}): {}",
+            s.peak_slosh_m
+                .iter()
+                .map(|x| format!("{:.4}", units.from_si(Quantity::Length, *x)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let _ = writeln!(
+        o,
+        "  integration: {} steps, {} evaluations",
+        s.integration_steps, s.derivative_evaluations
+    );
+    o
+}

@@ -1,0 +1,68 @@
+//! The shear layers met by a flight and the response to each, as `lvwind run` prints them.
+
+use crate::analysis::LayerInspection;
+
+/// The inspection as a text table, lengths in SI or the paper's US units.
+pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -> String {
+    use crate::units::Quantity;
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let lu = units.label(Quantity::Length);
+    let mu = units.label(Quantity::Moment);
+    let pu = units.label(Quantity::Pressure);
+    let l = |x: f64| units.from_si(Quantity::Length, x);
+    let _ = writeln!(
+        o,
+        "  shear layers (response window: the layer +-{:.1} s; increment: {}):",
+        i.options.pad_s, i.increment_column
+    );
+    let _ = writeln!(
+        o,
+        "    {:>19} {:>8} {:>8} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+        format!("layer, {lu}"),
+        format!("dh, {lu}"),
+        "shear,1/s",
+        "cross, s",
+        format!("q, {pu}"),
+        "Mach",
+        format!("{}, {mu}", i.increment_column),
+        "|q1|, mm",
+        "ring, mm",
+        "f, Hz",
+        "|xi|, mm"
+    );
+    for r in &i.layers {
+        let ly = &r.layer;
+        let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
+        let _ = writeln!(
+            o,
+            "    {:>19} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+            format!("{:.0}-{:.0}", l(ly.bottom_m), l(ly.top_m)),
+            l(ly.thickness_m),
+            ly.shear_per_s,
+            opt(r.crossing_time_s, &|t| format!("{t:.1}")),
+            opt(r.dynamic_pressure_pa, &|q| format!(
+                "{:.0}",
+                units.from_si(Quantity::Pressure, q)
+            )),
+            opt(r.mach, &|m| format!("{m:.2}")),
+            opt(r.peak_increment_n_m, &|m| crate::units::grouped(
+                units.from_si(Quantity::Moment, m),
+                0
+            )),
+            opt(r.first_mode_peak_m, &|q| format!("{:.2}", 1e3 * q)),
+            opt(r.first_mode_oscillation_m, &|q| format!("{:.3}", 1e3 * q)),
+            opt(r.dominant_frequency_hz, &|f| format!("{f:.2}")),
+            if r.crossing_time_s.is_some() && !r.slosh_peak_m.is_empty() {
+                r.slosh_peak_m
+                    .iter()
+                    .map(|x| format!("{:.1}", 1e3 * x))
+                    .collect::<Vec<_>>()
+                    .join("/")
+            } else {
+                "-".into()
+            }
+        );
+    }
+    o
+}
