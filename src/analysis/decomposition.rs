@@ -134,25 +134,50 @@ fn moment_peak(samples: &[Sample], n: usize) -> Peak {
     super::peak::peak_by(&samples[..n], |s| s.bending_moment_n_m)
 }
 
-/// The envelope of `values` at `times`: at each sample the largest |value| within
-/// `half_width(j)` seconds either side.
+/// The envelope of `values` at `times` (increasing): at each sample the largest |value|
+/// within `half_width(j)` seconds either side.
+///
+/// Linear in the sample count: each sample's window [L_j, R_j] is found by bisection, and
+/// while the windows only move forward (L and R never decrease, as with a half width that
+/// changes more slowly than time, half a first-mode period) the maxima come from a
+/// monotone queue of candidates, each sample entering and leaving it once; windows that
+/// move back are scanned directly.
 pub fn envelope(times: &[f64], values: &[f64], half_width: impl Fn(usize) -> f64) -> Vec<f64> {
-    let n = times.len();
-    (0..n)
+    let n = times.len().min(values.len());
+    let (times, values) = (&times[..n], &values[..n]);
+    let windows: Vec<(usize, usize)> = (0..n)
         .map(|j| {
             let hw = half_width(j);
-            let mut m = values[j].abs();
-            let mut i = j;
-            while i > 0 && times[j] - times[i - 1] <= hw {
-                i -= 1;
-                m = m.max(values[i].abs());
+            let left = times[..j].partition_point(|t| times[j] - t > hw);
+            let right = j + times[j + 1..].partition_point(|t| t - times[j] <= hw);
+            (left, right)
+        })
+        .collect();
+    let scan = |(l, r): (usize, usize)| values[l..=r].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let forward = windows
+        .windows(2)
+        .all(|w| w[1].0 >= w[0].0 && w[1].1 >= w[0].1);
+    if !forward {
+        return windows.into_iter().map(scan).collect();
+    }
+    // indices of the window by decreasing |value|: the front is the window's largest
+    let mut queue = std::collections::VecDeque::new();
+    let mut next = 0;
+    windows
+        .into_iter()
+        .map(|(l, r)| {
+            while next <= r {
+                let v = values[next].abs();
+                while queue.back().is_some_and(|&k: &usize| values[k].abs() <= v) {
+                    queue.pop_back();
+                }
+                queue.push_back(next);
+                next += 1;
             }
-            let mut i = j;
-            while i + 1 < n && times[i + 1] - times[j] <= hw {
-                i += 1;
-                m = m.max(values[i].abs());
+            while queue.front().is_some_and(|&k| k < l) {
+                queue.pop_front();
             }
-            m
+            queue.front().map_or(0.0, |&k| values[k].abs())
         })
         .collect()
 }

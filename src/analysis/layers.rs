@@ -267,9 +267,13 @@ fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64
 
 /// The dominant frequency (Hz) of the signal `x` sampled at the times `t` (uniform steps):
 /// the peak of the periodogram of x with its straight-line fit removed and a Hann window
-/// applied, searched between two cycles per record and the Nyquist frequency on a grid of
-/// a tenth of the record's resolution (the DFT is evaluated directly at each frequency, the
-/// phasor advanced by rotation through the uniform step).
+/// applied, searched between two cycles per record and the lower of the Nyquist frequency and
+/// [`HIGHEST_FREQUENCY_HZ`](crate::linear::HIGHEST_FREQUENCY_HZ) (50 Hz, the top of every
+/// frequency the tool analyses, the Nyquist frequency of the default 100 Hz samples) on a grid of a tenth of
+/// the record's resolution (the DFT is evaluated directly at each frequency, the phasor
+/// advanced by rotation through the uniform step). The bound keeps the cost linear in the
+/// sample count: up to the Nyquist frequency the grid would grow with the sample rate, and
+/// the cost with its square.
 /// None for fewer than 8 samples or a signal that is a straight line.
 pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
     let n = t.len().min(x.len());
@@ -295,7 +299,10 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
     if !(scale > 1e-9 * size) || !(scale > 0.0) {
         return None;
     }
-    let (f_lo, f_hi) = (2.0 / span, 0.5 / dt);
+    let (f_lo, f_hi) = (
+        2.0 / span,
+        (0.5 / dt).min(crate::linear::HIGHEST_FREQUENCY_HZ),
+    );
     if !(f_hi > f_lo) {
         return None;
     }

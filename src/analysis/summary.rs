@@ -13,6 +13,19 @@ fn peak_by(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
     crate::analysis::peak_by(&t.samples, f)
 }
 
+/// The peak of `f` over the samples in aerodynamic flight
+/// ([`Sample::in_aerodynamic_flight`](crate::flight::Sample::in_aerodynamic_flight)): the angle of
+/// attack of a vehicle at rest in the wind by the pad is no flight quantity.
+fn peak_in_flight(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> Peak {
+    crate::analysis::peak_by(&t.samples, |s| {
+        if s.in_aerodynamic_flight() {
+            f(s)
+        } else {
+            0.0
+        }
+    })
+}
+
 /// The flight's peaks and milestones, SI, names carrying their units.
 #[derive(Debug, Clone, Serialize)]
 pub struct FlightSummary {
@@ -35,9 +48,10 @@ pub struct FlightSummary {
     pub mode_displacement_difference_fraction: f64,
     /// Peak dynamic pressure (Pa).
     pub peak_dynamic_pressure_pa: Peak,
-    /// Peak total angle of attack (rad).
+    /// Peak total angle of attack alpha_t (rad), in aerodynamic flight
+    /// ([`AERODYNAMIC_FLIGHT_PA`](crate::flight::AERODYNAMIC_FLIGHT_PA)).
     pub peak_alpha_total_rad: Peak,
-    /// Peak q alpha (Pa rad).
+    /// Peak q alpha_t (Pa rad), in aerodynamic flight.
     pub peak_q_alpha_pa_rad: Peak,
     /// Peak gimbal angle (rad).
     pub peak_gimbal_rad: Peak,
@@ -151,8 +165,8 @@ pub fn summarize(
             0.0
         },
         peak_dynamic_pressure_pa: peak_by(t, |s| s.dynamic_pressure_pa),
-        peak_alpha_total_rad: peak_by(t, |s| s.alpha_total_rad),
-        peak_q_alpha_pa_rad: peak_by(t, |s| s.dynamic_pressure_pa * s.alpha_total_rad),
+        peak_alpha_total_rad: peak_in_flight(t, |s| s.alpha_total_rad),
+        peak_q_alpha_pa_rad: peak_in_flight(t, |s| s.dynamic_pressure_pa * s.alpha_total_rad),
         peak_gimbal_rad: peak_by(t, |s| s.gimbal_rad),
         mach_one_time_s: mach1,
         altitude_at_15_s_m: value_at(t, 15.0, |s| s.altitude_m),

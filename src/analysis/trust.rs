@@ -246,7 +246,7 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
     if s.len() < 2 {
         return out;
     }
-    out.extend(load_case_warning(s, c));
+    out.extend(load_case_warning(s, c).or_else(|| short_profile_warning(flight)));
     out.extend(saturation_warnings(vehicle, s, c));
     out.extend(deformation_warnings(vehicle, flight, c));
     out.extend(oscillation_warnings(vehicle, flight, c));
@@ -279,6 +279,100 @@ fn load_case_warning(s: &[Sample], c: &TrustCriteria) -> Option<FlightWarning> {
             "{NOT_A_LOAD_CASE}: the flight ends at {end:.1} s with its dynamic pressure at most {q_peak:.0} Pa (below {:.0} Pa); its peaks are not design loads and batch statistics leave it out",
             c.min_load_case_dynamic_pressure_pa
         ),
+    })
+}
+
+/// How close to max q a profile must reach for its flight to be a load case: 95 % of it.
+pub const MAX_Q_FRACTION_REACHED: f64 = 0.95;
+
+/// The maximum of the dynamic pressure ahead of the last sample, extrapolated from the
+/// last 5 s by the least-squares parabola q(t) = c0 + c1 (t - t_end) + c2 (t - t_end)^2: its
+/// vertex c0 - c1^2 / (4 c2) when it bends down (c2 < 0) and rises at the end (c1 > 0);
+/// None when it does not bend down (no maximum in sight).
+fn extrapolated_max_q(s: &[Sample]) -> Option<f64> {
+    let end = s.last()?.time_s;
+    let w: Vec<(f64, f64)> = s
+        .iter()
+        .filter(|x| x.time_s >= end - 5.0)
+        .map(|x| (x.time_s - end, x.dynamic_pressure_pa))
+        .collect();
+    if w.len() < 5 {
+        return None;
+    }
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut r = nalgebra::Vector3::<f64>::zeros();
+    for &(t, q) in &w {
+        let b = nalgebra::Vector3::new(1.0, t, t * t);
+        m += b * b.transpose();
+        r += b * q;
+    }
+    let c = m.lu().solve(&r)?;
+    (c[2] < 0.0 && c[1] > 0.0).then(|| c[0] - c[1] * c[1] / (4.0 * c[2]))
+}
+
+/// Check 0, continued: a profile that ends below max q. Flown to its top
+/// ([`AboveProfileTop::End`](crate::flight::AboveProfileTop)), the flight stops there with its
+/// dynamic pressure still rising (the peak at the last sample) and below
+/// [`MAX_Q_FRACTION_REACHED`] of the maximum ahead ([`extrapolated_max_q`]; none in sight
+/// counts as below): it never meets max q. With the last wind held above the top, the flight
+/// crosses the top below that fraction of its peak dynamic pressure: max q comes in a wind
+/// nobody measured. Either way the peaks are not the loads of that wind (a sounding whose
+/// balloon burst at 3 km, a profile cut short): a [`WarningKind::NotALoadCase`], left out of
+/// batch statistics. (Smoke trail B ends at 11.28 km with 35,563 Pa, 99.8 % of the 35,640 Pa
+/// it meets with its last wind held: a load case.)
+fn short_profile_warning(flight: &Trajectory) -> Option<FlightWarning> {
+    let s = &flight.samples;
+    let top = flight.profile_top_m?;
+    let (k, peak) = s.iter().enumerate().fold((0, &s[0]), |(k, m), (i, x)| {
+        if x.dynamic_pressure_pa > m.dynamic_pressure_pa {
+            (i, x)
+        } else {
+            (k, m)
+        }
+    });
+    let last = s.last()?;
+    let (q, qkm) = (peak.dynamic_pressure_pa, peak.altitude_m / 1e3);
+    let pct = 100.0 * MAX_Q_FRACTION_REACHED;
+    let stopped_short = flight.stop == crate::flight::StopReason::ProfileTop
+        && k + 1 == s.len()
+        && extrapolated_max_q(s).is_none_or(|m| q < MAX_Q_FRACTION_REACHED * m);
+    let message = if stopped_short {
+        format!(
+            "{NOT_A_LOAD_CASE}: the profile ends at {:.2} km, where the flight stops at {:.1} s \
+             with its dynamic pressure still rising ({q:.0} Pa, below {pct:.0} % of the max q \
+             ahead): it never reaches max q, so its peaks are not design loads and batch \
+             statistics leave it out (does the sounding stop short?)",
+            top / 1e3,
+            last.time_s
+        )
+    } else if flight.stop != crate::flight::StopReason::ProfileTop && peak.altitude_m > top {
+        let at_top = s
+            .iter()
+            .take_while(|x| x.altitude_m <= top)
+            .last()
+            .map_or(0.0, |x| x.dynamic_pressure_pa);
+        if at_top >= MAX_Q_FRACTION_REACHED * q {
+            return None;
+        }
+        format!(
+            "{NOT_A_LOAD_CASE}: the profile ends at {:.2} km, below max q ({q:.0} Pa at \
+             {qkm:.2} km, {:.1} s; {at_top:.0} Pa at the top), which meets the last measured \
+             wind held above the top: its peaks are not the loads of this wind and batch \
+             statistics leave it out",
+            top / 1e3,
+            peak.time_s
+        )
+    } else {
+        return None;
+    };
+    Some(FlightWarning {
+        kind: WarningKind::NotALoadCase,
+        time_s: last.time_s.min(peak.time_s),
+        quantity: "altitude of the profile's top (m)".into(),
+        value: top,
+        limit: peak.altitude_m,
+        untrusted: false,
+        message,
     })
 }
 

@@ -3,6 +3,7 @@
 
 use super::options::{FlightArgs, RecordingArgs};
 use clap::Args;
+use lvwind::io::OutputSet;
 use lvwind::record::compare::{write_comparison, CaseRecord, Lesson};
 use lvwind::record::Destinations;
 use lvwind::report::format_case_rows;
@@ -49,6 +50,8 @@ pub struct CompareArgs {
 /// Flies the cases of `a` and writes them into one recording.
 pub fn compare(a: CompareArgs) -> Result<()> {
     check_output(&a.output)?;
+    // the options checked as run checks them, before anything is flown
+    a.flight.check()?;
     let specs = a
         .cases
         .iter()
@@ -74,7 +77,19 @@ pub fn compare(a: CompareArgs) -> Result<()> {
         ),
         focus_s: None,
     };
-    finish(&a.output, "compare", &results, &lesson, None)
+    finish(&a.output, "compare", &results, &lesson, None)?;
+    // exits as `run` exits on each case's flight: 1 when the model cannot trust one
+    untrusted(&results)
+}
+
+/// The exit of a comparison whose cases were flown: an error (exit 1) naming the first case
+/// the model cannot trust, as `run` fails on that flight (the outputs are written).
+pub fn untrusted(results: &[CaseResult]) -> Result<()> {
+    for r in results {
+        lvwind::analysis::exit_status(&r.summary.warnings)
+            .map_err(|e| Error::Run(format!("case {}: {e}", r.case.label)))?;
+    }
+    Ok(())
 }
 
 /// Checks the outputs' options before anything is flown.
@@ -101,29 +116,35 @@ pub fn finish(
     } else {
         print!("{}", format_case_rows(&rows, o.units));
     }
-    std::fs::create_dir_all(&o.out)
-        .map_err(|e| Error::Run(format!("{}: cannot create: {e}", o.out.display())))?;
-    let json_path = o.out.join(format!("{stem}.json"));
-    lvwind::io::write_atomic(&json_path, text.as_bytes())
-        .map_err(|e| Error::Run(format!("{}: cannot write: {e}", json_path.display())))?;
-    let dest = Destinations {
-        save: if o.recording.no_record {
-            None
-        } else {
-            Some(
-                o.recording
-                    .save
-                    .clone()
-                    .unwrap_or_else(|| o.out.join(format!("{stem}.rrd"))),
-            )
-        },
-        spawn: o.recording.spawn,
-        connect: o.recording.connect.clone(),
-        ..Destinations::default()
+    // one output set, as run's: staged, locked, swapped into place whole (a stale recording
+    // does not survive --no-record; a signal leaves the old set or the new one)
+    let json_name = format!("{stem}.json");
+    let rrd_name = format!("{stem}.rrd");
+    let set = OutputSet::begin(&o.out, &[json_name.as_str(), rrd_name.as_str()])?;
+    let save = if o.recording.no_record {
+        None
+    } else {
+        match &o.recording.save {
+            None => Some((set.dir().join(&rrd_name), o.out.join(&rrd_name))),
+            Some(p) => match set.name_inside(p) {
+                Some(n) if n == json_name => {
+                    return Err(Error::Input(format!(
+                        "--save {}: would overwrite the comparison's own {n}",
+                        p.display()
+                    )))
+                }
+                Some(n) => Some((set.dir().join(n), p.clone())),
+                None => Some((p.clone(), p.clone())),
+            },
+        }
     };
-    if dest.is_empty() {
-        return Ok(());
-    }
+    let json_path = set.dir().join(&json_name);
+    lvwind::io::write_atomic(&json_path, text.as_bytes()).map_err(|e| {
+        Error::Run(format!(
+            "{}: cannot write: {e}",
+            o.out.join(&json_name).display()
+        ))
+    })?;
     let records: Vec<CaseRecord<'_>> = results
         .iter()
         .map(|r| CaseRecord {
@@ -134,17 +155,30 @@ pub fn finish(
         })
         .collect();
     let start = std::time::Instant::now();
-    write_comparison(&dest, &records, lesson, o.recording.deflection_scale)
-        .map_err(|e| Error::Run(e.to_string()))?;
+    if let Some((staged, _)) = &save {
+        let dest = Destinations {
+            save: Some(staged.clone()),
+            ..Destinations::default()
+        };
+        write_comparison(&dest, &records, lesson, o.recording.deflection_scale)
+            .map_err(|e| Error::Run(e.to_string()))?;
+    }
+    let took = start.elapsed().as_secs_f64();
+    let size_of_staged = save.as_ref().map(|(staged, _)| size(staged));
+    set.commit()?;
     if !o.json {
-        if let Some(p) = &dest.save {
-            println!(
-                "wrote {} ({}, recorded in {:.2} s)",
-                p.display(),
-                size(p),
-                start.elapsed().as_secs_f64()
-            );
+        if let (Some((_, shown)), Some(mb)) = (&save, size_of_staged) {
+            println!("wrote {} ({mb}, recorded in {took:.2} s)", shown.display());
         }
+    }
+    if o.recording.spawn || o.recording.connect.is_some() {
+        let dest = Destinations {
+            spawn: o.recording.spawn,
+            connect: o.recording.connect.clone(),
+            ..Destinations::default()
+        };
+        write_comparison(&dest, &records, lesson, o.recording.deflection_scale)
+            .map_err(|e| Error::Run(e.to_string()))?;
     }
     Ok(())
 }

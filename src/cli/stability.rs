@@ -51,6 +51,9 @@ pub struct StabilityArgs {
     pub no_record: bool,
 }
 
+/// The names `lvwind stability` owns in its `--out`.
+const STABILITY_OUTPUTS: [&str; 3] = ["stability.json", "matrices", "stability.rrd"];
+
 /// Runs `lvwind stability`: flies the reference flight, analyses it, writes
 /// `OUT/stability.json`, `OUT/matrices/tTTT.T/{closed,open,rigid-open}/{A,B,C,D}.csv` and
 /// `OUT/stability.rrd`, and prints the table (or the JSON).
@@ -63,7 +66,8 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
             a.wind.profile.as_deref(),
         )?)
     };
-    a.flight.check_finite()?;
+    // the options checked as run checks them, before anything is flown
+    a.flight.check()?;
     if let Some(t) = a.at.iter().find(|t| !t.is_finite()) {
         return Err(Error::Input(format!("--at: {t} is not a time")));
     }
@@ -113,7 +117,10 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
             .map_err(|e| Error::Run(format!("robustness: {e}")))?,
         );
     }
-    linear::write_outputs(&a.out, &report).map_err(|e| {
+    // one output set, as run's: staged, locked, swapped into place whole (a stale recording
+    // does not survive --no-record; a signal leaves the old set or the new one)
+    let set = lvwind::io::OutputSet::begin(&a.out, &STABILITY_OUTPUTS)?;
+    linear::write_outputs(set.dir(), &report).map_err(|e| {
         Error::Run(format!(
             "{}: cannot write the outputs: {e}",
             a.out.display()
@@ -121,9 +128,10 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     })?;
     let rrd = a.out.join("stability.rrd");
     if !a.no_record {
-        lvwind::record::save_stability_recording(&rrd, &report)
+        lvwind::record::save_stability_recording(&set.dir().join("stability.rrd"), &report)
             .map_err(|e| Error::Run(e.to_string()))?;
     }
+    set.commit()?;
     if a.json {
         let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Run(e.to_string()))?;
         println!("{json}");

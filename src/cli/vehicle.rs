@@ -13,8 +13,9 @@ use std::path::PathBuf;
 pub struct VehicleArgs {
     /// The vehicle file (default: the embedded assets/booster.toml).
     pub file: Option<PathBuf>,
-    /// Times (s), comma-separated.
-    #[arg(long, value_delimiter = ',', default_values_t = vec![0.0, 30.0, 60.0, 90.0])]
+    /// Times (s), comma-separated [default: 0, 30, 60 and 90 s, those inside the vehicle's
+    /// burn, and burnout when the burn ends before 90 s].
+    #[arg(long, value_delimiter = ',')]
     pub at: Vec<f64>,
     /// Axial specific force for the slosh frequencies (m/s^2, or ft/s^2 with --units us),
     /// positive; default the lift-off value T_sl / m0.
@@ -34,6 +35,19 @@ pub struct VehicleArgs {
     pub json: bool,
 }
 
+/// The default `--at` times of a vehicle that burns for `burn_s` (s): 0, 30, 60 and 90 s
+/// where inside the burn, and the burnout when it comes before 90 s.
+fn default_times(burn_s: f64) -> Vec<f64> {
+    let mut t: Vec<f64> = [0.0, 30.0, 60.0, 90.0]
+        .into_iter()
+        .filter(|t| *t <= burn_s)
+        .collect();
+    if burn_s < 90.0 && t.last() != Some(&burn_s) {
+        t.push(burn_s);
+    }
+    t
+}
+
 fn json_text(v: &serde_json::Value) -> String {
     serde_json::to_string_pretty(v).expect("serializable")
 }
@@ -42,10 +56,24 @@ fn json_text(v: &serde_json::Value) -> String {
 /// the mode shapes or the attitude program.
 pub fn vehicle(a: VehicleArgs) -> Result<()> {
     let v = lvwind::vehicle::load_or_default(a.file.as_deref())?;
+    let a = VehicleArgs {
+        at: if a.at.is_empty() {
+            default_times(v.burn_time_s)
+        } else {
+            a.at
+        },
+        ..a
+    };
+    let file = a
+        .file
+        .as_ref()
+        .map_or("the embedded booster".to_string(), |f| {
+            f.display().to_string()
+        });
     for &t in &a.at {
         if !(t.is_finite() && t >= 0.0 && t <= v.burn_time_s) {
             return Err(Error::Input(format!(
-                "--at: {t} s is outside the burn, 0 to {:.1} s",
+                "--at: {t} s is outside the burn of {file}, 0 to {:.1} s",
                 v.burn_time_s
             )));
         }

@@ -38,6 +38,7 @@ pub fn fly(
     Ok(Trajectory {
         vehicle: vehicle.name.clone(),
         profile: profile.map(|p| p.metadata.name.clone()),
+        profile_top_m: profile.map(|p| p.top_m()),
         options: o.clone(),
         modes: lay.modes,
         slosh: lay.slosh,

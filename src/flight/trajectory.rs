@@ -155,6 +155,44 @@ pub struct Sample {
     pub slosh_relative_moment_n_m: f64,
 }
 
+/// The dynamic pressure of the vehicle's own motion, q_V = rho V^2 / 2 with V its speed over
+/// the ground, from which its angle of attack is a flight quantity (Pa; 1 kPa, 21 psf, is
+/// V = 40 m/s at sea level, about 4 s after lift-off). Below it the vehicle stands or creeps
+/// in the wind by the pad: alpha_t = atan2(-v_a, u_a) goes to -90 deg as V goes to 0 in any
+/// wind, on no load worth the name (q alpha_t of a 10 m/s wind at rest is 96 Pa rad). The
+/// peaks of alpha_t and q alpha_t count only the samples at or above it
+/// ([`Sample::in_aerodynamic_flight`]). (The divergence check's bound of 30 deg, the end of
+/// the quasi-steady aerodynamics, holds from an air's dynamic pressure of 100 Pa: a model
+/// limit, not a peak.)
+pub const AERODYNAMIC_FLIGHT_PA: f64 = 1_000.0;
+
+/// The vehicle's own dynamic pressure q_V = rho V^2 / 2 (Pa) from the air's dynamic pressure
+/// q = rho V_a^2 / 2 (Pa), the airspeed V_a and the speed over the ground V (m/s): q (V / V_a)^2
+/// (zero in still air at rest).
+pub fn own_dynamic_pressure_pa(
+    dynamic_pressure_pa: f64,
+    airspeed_m_s: f64,
+    velocity_m_s: f64,
+) -> f64 {
+    if airspeed_m_s > 1e-9 {
+        dynamic_pressure_pa * (velocity_m_s / airspeed_m_s).powi(2)
+    } else {
+        0.0
+    }
+}
+
+impl Sample {
+    /// Whether the vehicle is in aerodynamic flight at this sample: its own dynamic pressure
+    /// q_V = rho V^2 / 2 at least [`AERODYNAMIC_FLIGHT_PA`].
+    pub fn in_aerodynamic_flight(&self) -> bool {
+        own_dynamic_pressure_pa(
+            self.dynamic_pressure_pa,
+            self.airspeed_m_s,
+            self.velocity_m_s,
+        ) >= AERODYNAMIC_FLIGHT_PA
+    }
+}
+
 /// A flown trajectory.
 #[derive(Debug, Clone, Serialize)]
 pub struct Trajectory {
@@ -162,6 +200,9 @@ pub struct Trajectory {
     pub vehicle: String,
     /// Profile name (None: calm).
     pub profile: Option<String>,
+    /// The top of the profile's data (m; None: calm), where the flight ends or holds the
+    /// last wind ([`AboveProfileTop`]).
+    pub profile_top_m: Option<f64>,
     /// Settings.
     pub options: FlightOptions,
     /// Number of modes and slosh masses flown.

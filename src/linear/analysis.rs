@@ -399,6 +399,66 @@ pub enum Times {
     Every(f64),
 }
 
+/// The most analysis times one [`analyse`] takes.
+pub const MAX_ANALYSIS_TIMES: usize = 500;
+
+/// Refuses two analysis times with the same name of their matrices ([`matrices_dir`]): the
+/// same time given twice, or two closer than a nanosecond.
+fn check_distinct_names(list: &[f64]) -> Result<(), String> {
+    let mut named: Vec<(String, f64)> = list.iter().map(|t| (time_name(*t), *t)).collect();
+    named.sort_by(|a, b| a.0.cmp(&b.0));
+    for w in named.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(if w[0].1 == w[1].1 {
+                format!("analysis time {} s is given twice", w[0].1)
+            } else {
+                format!(
+                    "analysis times {} s and {} s are closer than 1 ns (their matrices would \
+                     share one directory, {})",
+                    w[0].1, w[1].1, w[0].0
+                )
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Flies the reference flight as `lvwind run` flies it (the same options and their checks,
+/// the same divergence checks) up to the last of `list`. When it diverges at or before that
+/// time, chosen times (`strict`) are refused naming the first one the flight did not reach
+/// alive (an option error), and times every so often fail with the flight's own error, as
+/// `run` fails.
+fn check_reference_flight(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    flight: &FlightOptions,
+    list: &[f64],
+    strict: bool,
+) -> Result<(), FlightError> {
+    let last = list.iter().copied().fold(0.0, f64::max);
+    let mut probe = flight.clone();
+    probe.time_limit_s = flight.time_limit_s.min(last + 1e-6);
+    match crate::flight::fly(vehicle, profile, &probe) {
+        Err(e @ FlightError::Diverged { time_s, .. }) => {
+            match list
+                .iter()
+                .copied()
+                .filter(|t| *t >= time_s)
+                .reduce(f64::min)
+            {
+                None => Ok(()),
+                Some(t) if strict => Err(FlightError::Options(format!(
+                    "analysis time {t} s: the reference flight did not reach it intact ({e}, \
+                     as `lvwind run` finds); analyse times before {time_s:.3} s"
+                ))),
+                Some(_) => Err(e),
+            }
+        }
+        Err(e) => Err(e),
+        Ok(_) => Ok(()),
+    }
+}
+
 /// Flies `vehicle` through `profile` with `flight` and analyses it at `times`.
 pub fn analyse(
     vehicle: &Vehicle,
@@ -430,6 +490,15 @@ pub fn analyse(
             (times_every(vehicle, flight, *s), false)
         }
     };
+    if list.len() > MAX_ANALYSIS_TIMES {
+        return Err(bad(format!(
+            "{} analysis times: at most {MAX_ANALYSIS_TIMES} (each is a linearization, its \
+             eigenvalues and its frequency responses); give fewer --at times or a longer --every",
+            list.len()
+        )));
+    }
+    check_distinct_names(&list).map_err(bad)?;
+    check_reference_flight(vehicle, profile, flight, &list, strict)?;
     let states = reference_states_within(vehicle, profile, flight, &list, strict)?;
     let model = Model::new(vehicle, profile, flight.model);
     let mut out = Vec::with_capacity(states.len());
@@ -492,9 +561,20 @@ pub fn write_matrices(dir: &Path, ss: &StateSpace) -> std::io::Result<Vec<PathBu
 }
 
 /// The directory of the matrices of one analysis time under `out`:
-/// `OUT/matrices/t060.0/{closed,open,rigid-open}`.
+/// `OUT/matrices/t060.0/{closed,open,rigid-open}` (60 s; 60.04 s is `t060.04`: the time to
+/// the nanosecond, its trailing zeros dropped, so that distinct times have distinct names).
 pub fn matrices_dir(out: &Path, time_s: f64) -> PathBuf {
-    out.join("matrices").join(format!("t{time_s:05.1}"))
+    out.join("matrices").join(time_name(time_s))
+}
+
+/// `t` and the time `time_s` (s) to the nanosecond, its whole seconds on three digits at
+/// least and its trailing zeros dropped down to one decimal: 60 s is `t060.0`, 60.04 s
+/// `t060.04`.
+fn time_name(time_s: f64) -> String {
+    let text = format!("{time_s:.9}");
+    let (whole, frac) = text.split_once('.').unwrap_or((&text, "0"));
+    let frac = frac.trim_end_matches('0');
+    format!("t{whole:0>3}.{}", if frac.is_empty() { "0" } else { frac })
 }
 
 /// Writes `stability.json` and the matrices of every time into `out`. The matrices are
@@ -510,7 +590,7 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
         let _ = std::fs::remove_dir_all(&tmp);
         for a in &r.times {
             let d = matrices_dir(&tmp.join("x"), a.time_s);
-            // matrices_dir appends "matrices/tTTT.T" to its argument
+            // matrices_dir appends "matrices/tTTT.T..." to its argument
             for (sub, ss) in ["closed", "open", "rigid-open"].iter().zip(&a.models) {
                 write_matrices(&d.join(sub), ss)?;
             }

@@ -32,5 +32,15 @@ pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> St
             r.final_time_s
         ));
     }
+    for r in rows {
+        for w in &r.warnings {
+            out.push_str(&format!(
+                "  WARNING ({}), case {}: {}\n",
+                if w.untrusted { "untrusted" } else { "warning" },
+                r.label,
+                w.message
+            ));
+        }
+    }
     out
 }

@@ -281,11 +281,15 @@ type VehicleKey = (Option<PathBuf>, Vec<(String, String)>);
 
 fn load_case_vehicle(s: &CaseSpec) -> Result<Vehicle> {
     let (text, file) = match &s.vehicle {
+        // through the input layer, as `--vehicle` (a regular file of bounded size: a FIFO or a
+        // device is refused before a byte is read)
         Some(p) => (
-            std::fs::read_to_string(p).map_err(|e| {
+            crate::io::read_text(p).map_err(|e| {
                 Error::Input(format!(
-                    "{}: cannot read the vehicle file: {e}",
-                    p.display()
+                    "{}: {}: cannot read the vehicle file: {}",
+                    p.display(),
+                    e.line.map_or("file".into(), |l| format!("line {l}")),
+                    e.message
                 ))
             })?,
             p.display().to_string(),
@@ -324,7 +328,8 @@ pub struct CaseResult {
     pub summary: FlightSummary,
 }
 
-/// Flies every case (in parallel) and summarizes each. A case that fails to fly fails the
+/// Flies every case (in parallel) and summarizes each, with the warnings `run` gives
+/// ([`crate::analysis::assess`]). A case that fails to fly fails the
 /// comparison, naming the case (bad flight options are input errors, exit 2; a flight
 /// failure exits 1).
 pub fn fly_cases(cases: Vec<Case>) -> Result<Vec<CaseResult>> {
@@ -336,7 +341,13 @@ pub fn fly_cases(cases: Vec<Case>) -> Result<Vec<CaseResult>> {
                     FlightError::Options(m) => Error::Input(format!("case {}: {m}", case.label)),
                     e => Error::Run(format!("case {}: {e}", case.label)),
                 })?;
-            let summary = summarize(&trajectory, None, None);
+            let mut summary = summarize(&trajectory, None, None);
+            // the warnings `run` gives the same flight (its reliability layer)
+            summary.warnings = crate::analysis::assess(
+                &case.vehicle,
+                &trajectory,
+                &crate::analysis::TrustCriteria::default(),
+            );
             Ok(CaseResult {
                 case,
                 trajectory,
@@ -369,8 +380,21 @@ pub struct CaseRow {
     pub peak_slosh_m: f64,
     /// Peak gimbal angle (rad).
     pub peak_gimbal_rad: f64,
-    /// Peak total angle of attack (rad).
+    /// Peak total angle of attack (rad), in aerodynamic flight.
     pub peak_alpha_total_rad: f64,
+    /// The flight's warnings ([`crate::analysis::assess`], as `run` gives them).
+    pub warnings: Vec<CaseWarning>,
+    /// Whether one of them makes the flight untrusted (`run` exits 1 on it).
+    pub untrusted: bool,
+}
+
+/// One warning of a case: its line, and whether it makes the flight untrusted.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CaseWarning {
+    /// The line for the user.
+    pub message: String,
+    /// Whether the model cannot trust the flight for it (exit code 1).
+    pub untrusted: bool,
 }
 
 /// The table rows of `results`, in order.
@@ -396,6 +420,15 @@ pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
                 peak_slosh_m: s.peak_slosh_m.iter().copied().fold(0.0, f64::max),
                 peak_gimbal_rad: s.peak_gimbal_rad.value.abs(),
                 peak_alpha_total_rad: s.peak_alpha_total_rad.value.abs(),
+                warnings: s
+                    .warnings
+                    .iter()
+                    .map(|w| CaseWarning {
+                        message: w.message.clone(),
+                        untrusted: w.untrusted,
+                    })
+                    .collect(),
+                untrusted: s.warnings.iter().any(|w| w.untrusted),
             }
         })
         .collect()

@@ -21,7 +21,7 @@ mod table;
 
 pub use compare::{
     apply_overrides, build_cases, case_rows, fly_cases, parse_case, Case, CaseResult, CaseRow,
-    CaseSpec, CaseWind, Lesson,
+    CaseSpec, CaseWarning, CaseWind, Lesson,
 };
 pub use demo::{
     oscillation_about_running_mean, peak_abs, run_demo, smooth_jet, window, Demo, DemoRun, Figure,

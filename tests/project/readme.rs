@@ -10,6 +10,9 @@
 //! - `<!-- checked (no --out): lvwind ARGS -->`: the command is `lvwind ARGS`, for the
 //!   commands that write no file and so take no `--out` (`table`, `vehicle`, `profile`,
 //!   `atmosphere`: see each one's `--help`).
+//! - `<!-- checked (exit N): lvwind ARGS -->`: as `checked:`, for a command that is to end
+//!   with exit code N (`compare` on a flight the model cannot trust: its table and warnings
+//!   on stdout, exit 1).
 //!
 //! A line that begins with `<!-- checked` in any other form fails the test, so that a
 //! misspelt marker does not go unchecked. ARGS are split at whitespace, with no shell
@@ -38,6 +41,8 @@ struct Checked {
     args: Vec<String>,
     /// Whether `--out TMP` is appended to them.
     out: bool,
+    /// The exit code the command must end with.
+    exit: i32,
     /// The quoted lines, less the `wrote ` lines and trailing whitespace.
     block: Vec<String>,
 }
@@ -51,10 +56,15 @@ fn checked_blocks(text: &str) -> Vec<Checked> {
         if !marker.starts_with("<!-- checked") {
             continue;
         }
-        let (rest, out) = if let Some(r) = marker.strip_prefix("<!-- checked: lvwind ") {
-            (r, true)
+        let exit_code = marker
+            .strip_prefix("<!-- checked (exit ")
+            .and_then(|r| r.split_once("): lvwind "));
+        let (rest, out, exit) = if let Some(r) = marker.strip_prefix("<!-- checked: lvwind ") {
+            (r, true, 0)
         } else if let Some(r) = marker.strip_prefix("<!-- checked (no --out): lvwind ") {
-            (r, false)
+            (r, false, 0)
+        } else if let Some((code, r)) = exit_code.filter(|(c, _)| c.parse::<i32>().is_ok()) {
+            (r, true, code.parse().unwrap())
         } else {
             panic!("not a checked marker: {l:?} (see tests/project/readme.rs)");
         };
@@ -75,7 +85,12 @@ fn checked_blocks(text: &str) -> Vec<Checked> {
             .filter(|x| !x.starts_with("wrote "))
             .map(|x| String::from(x.trim_end()))
             .collect();
-        found.push(Checked { args, out, block });
+        found.push(Checked {
+            args,
+            out,
+            exit,
+            block,
+        });
     }
     found
 }
@@ -135,6 +150,7 @@ fn the_documentations_quoted_outputs_are_what_the_commands_print() {
         for Checked {
             mut args,
             out,
+            exit,
             block,
         } in checked_blocks(&text)
         {
@@ -144,7 +160,13 @@ fn the_documentations_quoted_outputs_are_what_the_commands_print() {
                 let path = dir.path().join(format!("out-{checked}"));
                 args.extend(["--out".to_string(), path.to_string_lossy().into_owned()]);
             }
-            let printed = common::ok(common::lvwind(&args), &command);
+            let run = common::lvwind(&args);
+            let printed = if exit == 0 {
+                common::ok(run, &command)
+            } else {
+                assert_eq!(run.code, Some(exit), "{command}: {}", run.stderr);
+                run.stdout
+            };
             let printed: Vec<&str> = printed
                 .lines()
                 .filter(|l| !l.starts_with("wrote "))
@@ -184,4 +206,61 @@ fn a_quoted_ellipsis_stands_for_any_number_of_lines() {
     assert!(!shows_abcd(&["a", "...", "c", "b", "..."])); // the parts in order
     assert!(!shows_abcd(&["a", "...", "b", "c", "d", "e"]));
     assert!(!shows_abcd(&["a", "b", "c", "d", "e", "..."]));
+}
+
+/// Every `src/...rs` path named in the README and in the pages of docs/ (the guide and
+/// the reference pages), found as a run of path characters after `src/` and ending in
+/// `.rs`.
+fn source_paths_named(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("src/") {
+        let tail = &rest[i..];
+        let end = tail
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '/' || c == '.'))
+            .unwrap_or(tail.len());
+        let path = tail[..end].trim_end_matches('.');
+        if path.ends_with(".rs")
+            && (i == 0 || !rest[..i].ends_with(|c: char| c.is_ascii_alphanumeric()))
+        {
+            out.push(path.to_string());
+        }
+        rest = &tail[4..];
+    }
+    out
+}
+
+#[test]
+fn every_source_file_the_documentation_names_exists() {
+    // the tree was reshaped twice (issues 10 and 21); a page that points at a file that is
+    // gone sends its reader nowhere
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut pages = documents();
+    pages.extend(
+        std::fs::read_dir(root.join("docs"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "md")),
+    );
+    let mut missing = Vec::new();
+    for page in &pages {
+        let text = std::fs::read_to_string(page).unwrap();
+        for p in source_paths_named(&text) {
+            if !root.join(&p).is_file() {
+                missing.push(format!(
+                    "{}: {p}",
+                    page.strip_prefix(root).unwrap().display()
+                ));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "named but not in the tree:\n{}",
+        missing.join("\n")
+    );
+    assert_eq!(
+        source_paths_named("see src/flight/fly.rs, and src/a.rs. not xsrc/b.rs"),
+        ["src/flight/fly.rs", "src/a.rs"]
+    );
 }

@@ -7,14 +7,16 @@
 //!   synthetic-wind model writes profiles that lvwind reads back.
 //!
 //! The normal test run generates 2,200 inputs (1,200 profiles, 300 vehicles, 500 models,
-//! 200 through the binary); `cargo test --release --test fuzz -- --ignored` runs the long
-//! budget of 100,000 (the count and the time are printed).
+//! 200 through the binary) from a fixed seed ([`CI_SEED`], printed), so that CI draws the
+//! same inputs every time; `LVWIND_FUZZ_SEED=N` draws another set, and
+//! `cargo test --release --test robustness fuzz_long_budget -- --ignored` runs the long budget
+//! of 100,000 from a new seed each time (the seed, the count and the time are printed).
 
 use crate::common;
 use lvwind::flight::{fly, FlightOptions};
 use lvwind::vehicle::Vehicle;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 static INPUTS: AtomicUsize = AtomicUsize::new(0);
@@ -272,17 +274,50 @@ fn check_synth(bytes: &[u8], index: u64, dir: &std::path::Path) {
     }
 }
 
-fn runner(cases: u32) -> TestRunner {
-    TestRunner::new(Config {
-        cases,
-        failure_persistence: None,
-        ..Config::default()
-    })
+/// The seed of CI's share: fixed, so that a submission fails only on its own change; a
+/// failure it finds is kept as a regression case. `LVWIND_FUZZ_SEED=N` draws another set
+/// (the long budget draws a new one each run and prints it).
+const CI_SEED: u64 = 20_261_223;
+
+/// The seed of this run: `LVWIND_FUZZ_SEED`, else `default`.
+fn seed(default: u64) -> u64 {
+    match std::env::var("LVWIND_FUZZ_SEED") {
+        Ok(s) => s
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("LVWIND_FUZZ_SEED={s}: not a whole number")),
+        Err(_) => default,
+    }
 }
 
-fn run_profiles(cases: u32, fly_every: usize) {
+/// A runner of `cases` inputs drawn from `seed` (printed, so that a failure can be drawn again
+/// with `LVWIND_FUZZ_SEED`); `what` names the harness.
+fn runner_from(cases: u32, seed: u64, what: &str) -> TestRunner {
+    eprintln!(
+        "fuzz {what}: {cases} inputs from seed {seed} (LVWIND_FUZZ_SEED={seed} draws them again)"
+    );
+    let mut bytes = [0u8; 32];
+    for (i, b) in bytes.iter_mut().enumerate() {
+        *b = seed.to_le_bytes()[i % 8] ^ (i as u8);
+    }
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+    )
+}
+
+/// CI's runner: [`CI_SEED`] unless `LVWIND_FUZZ_SEED` says otherwise.
+fn runner(cases: u32, what: &str) -> TestRunner {
+    runner_from(cases, seed(CI_SEED), what)
+}
+
+fn run_profiles(cases: u32, fly_every: usize, seed: u64) {
     let n = AtomicUsize::new(0);
-    runner(cases)
+    runner_from(cases, seed, "profiles")
         .run(
             &(profile_base(), prop::collection::vec(mutation(), 0..5)),
             |(base, ms)| {
@@ -294,10 +329,10 @@ fn run_profiles(cases: u32, fly_every: usize) {
         .unwrap();
 }
 
-fn run_vehicles(cases: u32, fly_every: usize) {
+fn run_vehicles(cases: u32, fly_every: usize, seed: u64) {
     let base = lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec();
     let n = AtomicUsize::new(0);
-    runner(cases)
+    runner_from(cases, seed, "vehicles")
         .run(&prop::collection::vec(mutation(), 1..4), |ms| {
             let k = n.fetch_add(1, Ordering::Relaxed);
             check_vehicle(&mutate(&base, &ms), k % fly_every == 0);
@@ -306,10 +341,10 @@ fn run_vehicles(cases: u32, fly_every: usize) {
         .unwrap();
 }
 
-fn run_synth(cases: u32) {
+fn run_synth(cases: u32, seed: u64) {
     let base = lvwind::wind::synth::DEFAULT_MODEL_TOML.as_bytes().to_vec();
     let d = common::TempDir::new("fuzz-synth");
-    runner(cases)
+    runner_from(cases, seed, "synth models")
         .run(
             &(prop::collection::vec(mutation(), 1..4), 0u64..1000),
             |(ms, i)| {
@@ -322,17 +357,17 @@ fn run_synth(cases: u32) {
 
 #[test]
 fn fuzz_profile_files() {
-    run_profiles(1200, 10);
+    run_profiles(1200, 10, seed(CI_SEED));
 }
 
 #[test]
 fn fuzz_vehicle_files() {
-    run_vehicles(300, 10);
+    run_vehicles(300, 10, seed(CI_SEED));
 }
 
 #[test]
 fn fuzz_synth_models() {
-    run_synth(500);
+    run_synth(500, seed(CI_SEED));
 }
 
 /// Through the binary: exit code 0 or 2, and on 2 exactly one line on stderr.
@@ -341,7 +376,7 @@ fn fuzz_through_the_binary() {
     let d = common::TempDir::new("fuzz-cli");
     let vehicle = lvwind::vehicle::DEFAULT_BOOSTER_TOML.as_bytes().to_vec();
     let k = AtomicUsize::new(0);
-    runner(200)
+    runner(200, "through the binary")
         .run(
             &(
                 profile_base(),
@@ -382,11 +417,16 @@ fn fuzz_through_the_binary() {
 #[ignore]
 fn fuzz_long_budget() {
     let start = std::time::Instant::now();
-    let a = std::thread::spawn(|| {
-        run_profiles(70_000, 50);
-        run_synth(20_000);
+    // a new draw each run unless LVWIND_FUZZ_SEED repeats one (the seed is printed)
+    let fresh = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(1, |d| d.as_nanos() as u64);
+    let s = seed(fresh);
+    let a = std::thread::spawn(move || {
+        run_profiles(70_000, 50, s);
+        run_synth(20_000, s ^ 1);
     });
-    let b = std::thread::spawn(|| run_vehicles(10_000, 50));
+    let b = std::thread::spawn(move || run_vehicles(10_000, 50, s ^ 2));
     a.join().unwrap();
     b.join().unwrap();
     eprintln!(

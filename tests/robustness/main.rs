@@ -4,4 +4,5 @@
 mod common;
 
 mod fuzz;
+mod newer_commands;
 mod reliability;

@@ -900,3 +900,67 @@ fn a_full_disk_leaves_the_old_batch_set_whole_and_no_temporary() {
         temporaries(&disk.0)
     );
 }
+
+#[test]
+fn merge_refuses_a_batch_csv_edited_or_taken_from_another_batch() {
+    // batch.csv and batch.json are written together: a peak edited in the CSV, or the CSV of
+    // another batch copied under this batch's JSON (its provenance intact), must not merge
+    let d = TempDir::new("merge-edited");
+    std::fs::create_dir(d.path().join("p")).unwrap();
+    for l in ["c", "d"] {
+        std::fs::copy(
+            repo(&format!("profiles/trail-{l}.csv")),
+            d.path().join(format!("p/{l}.csv")),
+        )
+        .unwrap();
+    }
+    for (shard, out, extra) in [
+        ("0/2", "s0", "10"),
+        ("1/2", "s1", "10"),
+        ("1/2", "s1b", "12"),
+    ] {
+        ok(
+            lvwind_in(
+                d.path(),
+                [
+                    "batch",
+                    "p",
+                    "--time-limit",
+                    extra,
+                    "--shard",
+                    shard,
+                    "--out",
+                    out,
+                ],
+            ),
+            out,
+        );
+    }
+    ok(
+        lvwind_in(d.path(), ["batch", "merge", "s0", "s1", "--out", "m"]),
+        "intact merge",
+    );
+    // one digit of one peak changed in the CSV
+    let csv_path = d.path().join("s1/batch.csv");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let row = csv.lines().nth(1).unwrap().to_string();
+    let cells: Vec<&str> = row.split(',').collect();
+    let k = cells
+        .iter()
+        .rposition(|c| c.parse::<f64>().is_ok_and(|v| v != 0.0))
+        .expect("a number in the row");
+    let mut edited: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
+    edited[k] = format!("{}", edited[k].parse::<f64>().unwrap() * 1.5);
+    std::fs::write(&csv_path, csv.replacen(&row, &edited.join(","), 1)).unwrap();
+    let r = lvwind_in(d.path(), ["batch", "merge", "s0", "s1", "--out", "m2"]);
+    rejected(
+        &r,
+        &["s1/batch.csv", "batch.json", "disagree", "row 1"],
+        "edited peak",
+    );
+    assert!(!d.path().join("m2/batch.csv").exists(), "nothing written");
+    // the rows of another batch (a longer time limit) under this one's batch.json
+    std::fs::copy(d.path().join("s1b/batch.csv"), &csv_path).unwrap();
+    let r = lvwind_in(d.path(), ["batch", "merge", "s0", "s1", "--out", "m3"]);
+    rejected(&r, &["disagree"], "another batch's rows");
+}

@@ -403,3 +403,32 @@ fn envelope_holds_the_largest_magnitude_within_the_window() {
         assert!(e[j] >= x[j].abs());
     }
 }
+
+#[test]
+fn envelope_equals_the_direct_maximum_over_every_window() {
+    // the definition, sample by sample, against the linear-time envelope: a half width that
+    // changes slowly (the queue's case) and one that jumps back and forth (windows that move
+    // back, scanned directly), over a signal with repeated and negative values
+    let n = 3000;
+    let t: Vec<f64> = (0..n).map(|i| 0.004 * i as f64).collect();
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let k = (i * 7919 % 1009) as f64;
+            ((k / 100.0).sin() * 3.0).round() / 3.0 - 0.1 * (i % 5) as f64
+        })
+        .collect();
+    let direct = |hw: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        (0..n)
+            .map(|j| {
+                (0..n)
+                    .filter(|&i| (t[i] - t[j]).abs() <= hw(j))
+                    .map(|i| x[i].abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    let slow = |j: usize| 0.25 / (2.0 + 0.5 * j as f64 / n as f64);
+    let jumpy = |j: usize| if j % 3 == 0 { 0.3 } else { 0.02 };
+    assert_eq!(analysis::envelope(&t, &x, slow), direct(&slow));
+    assert_eq!(analysis::envelope(&t, &x, jumpy), direct(&jumpy));
+}

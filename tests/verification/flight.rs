@@ -239,3 +239,39 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
         assert!(s.bending_moment_distribution_n_m.last().unwrap().abs() < 1e-6 * pk);
     }
 }
+
+#[test]
+fn the_angle_of_attack_peaks_leave_out_the_vehicle_at_rest_in_the_pad_wind() {
+    // 6 m/s at the pad: at rest the wind is an angle of attack of -90 deg exactly (u_a = -W
+    // cos 90 deg = 0, v_a = W), on a dynamic pressure of 22 Pa. The reported peaks of
+    // alpha_t and q alpha_t are those of aerodynamic flight: the largest over the samples
+    // where the vehicle's own dynamic pressure rho V^2 / 2 (rho of the 1976 standard
+    // atmosphere at the sample's altitude, V its speed over the ground) is at least 1 kPa.
+    let v = booster();
+    let p = ramp_between(1.0, 12_000.0, 6.0, 60.0);
+    let f = fly(&v, Some(&p), &FlightOptions::default()).unwrap();
+    let first = &f.samples[0];
+    assert!((first.alpha_total_rad + std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+    let flying = |s: &lvwind::flight::Sample| {
+        let rho = lvwind::environment::atmosphere::state(s.altitude_m)
+            .unwrap()
+            .density_kg_m3;
+        0.5 * rho * s.velocity_m_s * s.velocity_m_s >= 1_000.0
+    };
+    let expect = |g: &dyn Fn(&lvwind::flight::Sample) -> f64| {
+        f.samples
+            .iter()
+            .filter(|s| flying(s))
+            .map(|s| g(s).abs())
+            .fold(0.0, f64::max)
+    };
+    let s = lvwind::analysis::summarize(&f, None, None);
+    let alpha = s.peak_alpha_total_rad;
+    assert!(alpha.time_s > 1.0, "at {} s", alpha.time_s);
+    assert!(alpha.value.abs() < 30f64.to_radians());
+    assert_eq!(alpha.value.abs(), expect(&|s| s.alpha_total_rad));
+    assert_eq!(
+        s.peak_q_alpha_pa_rad.value.abs(),
+        expect(&|s| s.dynamic_pressure_pa * s.alpha_total_rad)
+    );
+}

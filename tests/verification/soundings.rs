@@ -1004,3 +1004,128 @@ fn batch_reads_soundings_with_the_same_options_as_run() {
         "{csv}"
     );
 }
+
+/// The three formats of a sounding whose balloon burst below max q (about 11 km for the
+/// booster): the shipped Wyoming table cut after its level at 3,096 m, a CSV profile to 3 km
+/// and an ARM-like netCDF file to 8 km.
+fn short_soundings(d: &TempDir) -> Vec<(&'static str, PathBuf)> {
+    let wy = std::fs::read_to_string(real(WYOMING)).unwrap();
+    let cut: Vec<&str> = wy
+        .lines()
+        .take_while(|l| !l.starts_with("  653.3"))
+        .collect();
+    let wyoming = d.write("short-wyoming.txt", cut.join("\n") + "\n");
+    let csv = d.write(
+        "short.csv",
+        "altitude_m,speed_m_s,direction_deg\n0,0,270\n1000,10,270\n3000,20,270\n",
+    );
+    let arm = d.path().join("short-arm.cdf");
+    let n = 81;
+    let alt: Vec<f32> = (0..n).map(|i| 315.0 + 100.0 * i as f32).collect();
+    let z = |i: usize| (alt[i] - alt[0]) as f64;
+    let pres: Vec<f32> = (0..n)
+        .map(|i| (1013.25 * (1.0 - 2.25577e-5 * (alt[i] as f64)).powf(5.25588)) as f32)
+        .collect();
+    let tdry: Vec<f32> = (0..n)
+        .map(|i| (15.0 - 0.0065 * alt[i] as f64) as f32)
+        .collect();
+    let u: Vec<f32> = (0..n).map(|i| (30.0 * z(i) / 8000.0) as f32).collect();
+    write_nc(
+        &arm,
+        n,
+        &[
+            ("alt", Data::F32(alt.clone()), "m"),
+            ("u_wind", Data::F32(u), "m/s"),
+            ("v_wind", Data::F32(vec![0.0; n]), "m/s"),
+            ("pres", Data::F32(pres), "hPa"),
+            ("tdry", Data::F32(tdry), "C"),
+        ],
+        &[],
+    );
+    vec![("wyoming", wyoming), ("csv", csv), ("arm", arm)]
+}
+
+#[test]
+fn a_sounding_that_stops_below_max_q_is_flagged_and_left_out_of_the_statistics() {
+    // flown to the top of the data (the default), each flight stops with its dynamic
+    // pressure still rising: not a load case; with the last wind held above the top, max q
+    // meets a wind nobody measured: not a load case either. run exits 0 with the warning,
+    // batch marks the rows and leaves them out of its statistics.
+    let d = TempDir::new("short-soundings");
+    let files = short_soundings(&d);
+    for (format, path) in &files {
+        for hold in [false, true] {
+            let mut args: Vec<&OsStr> = vec![
+                OsStr::new("run"),
+                OsStr::new("--profile"),
+                path.as_os_str(),
+                OsStr::new("--no-compare"),
+                OsStr::new("--no-record"),
+                OsStr::new("--json"),
+                OsStr::new("--out"),
+            ];
+            let out = d.path().join(format!("o-{format}-{hold}"));
+            args.push(out.as_os_str());
+            if hold {
+                args.extend([OsStr::new("--above-top"), OsStr::new("hold")]);
+            }
+            let s: Value = serde_json::from_str(&ok(lvwind(&args), format)).unwrap();
+            let w = s["warnings"].as_array().unwrap();
+            let short: Vec<&Value> = w
+                .iter()
+                .filter(|w| w["kind"] == "not-a-load-case")
+                .collect();
+            assert_eq!(short.len(), 1, "{format} hold={hold}: {w:?}");
+            let m = short[0]["message"].as_str().unwrap();
+            assert!(m.contains("the profile ends at"), "{format}: {m}");
+            let q = s["peak_dynamic_pressure_pa"]["value"].as_f64().unwrap();
+            assert!(
+                q > 10_000.0,
+                "{format}: {q} Pa is above the earlier check's floor"
+            );
+            if hold {
+                assert!(m.contains("below max q"), "{m}");
+            } else {
+                assert_eq!(s["stop"], "profile-top");
+                assert!(m.contains("still rising"), "{m}");
+                // the peak q is the last sample's: the flight never passed max q
+                assert_eq!(
+                    s["peak_dynamic_pressure_pa"]["time_s"], s["final_time_s"],
+                    "{format}"
+                );
+            }
+        }
+    }
+    // a batch of the three and a full profile: three rows marked, the statistics of one
+    let b = d.path().join("b");
+    let mut args: Vec<&OsStr> = vec![OsStr::new("batch")];
+    for (_, p) in &files {
+        args.push(p.as_os_str());
+    }
+    let trail = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/trail-c.csv");
+    args.extend([
+        trail.as_os_str(),
+        OsStr::new("--stats"),
+        OsStr::new("--out"),
+        b.as_os_str(),
+    ]);
+    let r = lvwind(&args);
+    let csv =
+        std::fs::read_to_string(b.join("batch.csv")).unwrap_or_else(|_| panic!("{}", r.stderr));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    for r in &rows {
+        let expected = if r.contains("trail-c") {
+            ",ok,"
+        } else {
+            ",warning,"
+        };
+        assert!(r.contains(expected), "{r}");
+    }
+    let stats: Value =
+        serde_json::from_str(&std::fs::read_to_string(b.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["not_load_cases"], 3, "{stats}");
+    for q in stats["quantities"].as_array().unwrap() {
+        assert_eq!(q["flights"], 1, "{q}");
+    }
+}

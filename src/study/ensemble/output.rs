@@ -339,7 +339,8 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
     };
     let rows = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
     let json_path = dir.join("batch.json");
-    let header: BatchHeader = serde_json::from_str(&read(&json_path)?).map_err(|e| {
+    let json_text = read(&json_path)?;
+    let header: BatchHeader = serde_json::from_str(&json_text).map_err(|e| {
         Error::Input(format!(
             "{}: not an lvwind batch.json: {e}",
             json_path.display()
@@ -352,6 +353,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
             header.format
         )));
     }
+    check_rows_agree(&json_text, &header, &rows, &csv_path, &json_path)?;
     let shard_path = dir.join("shard.json");
     let shard = if shard_path.exists() {
         let s: ShardRecord = serde_json::from_str(&read(&shard_path)?).map_err(|e| {
@@ -377,6 +379,72 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
         rows,
         shard,
     })
+}
+
+/// Checks that the rows of `batch.json` (its text `json_text`) are those of `batch.csv`
+/// (`rows`), value for value: the two files are written together, so a row edited in one, or
+/// rows copied in from another batch, make them disagree and the batch is refused.
+fn check_rows_agree(
+    json_text: &str,
+    header: &BatchHeader,
+    rows: &[FlightRow],
+    csv_path: &Path,
+    json_path: &Path,
+) -> Result<()> {
+    let parse = |t: &str| serde_json::from_str::<serde_json::Value>(t);
+    let written = parse(json_text).map_err(|e| {
+        Error::Input(format!(
+            "{}: not an lvwind batch.json: {e}",
+            json_path.display()
+        ))
+    })?;
+    let expected = parse(&batch_json(header, rows)).expect("batch_json writes JSON");
+    let empty = Vec::new();
+    let list = |v: &serde_json::Value| {
+        v.get("rows")
+            .and_then(|r| r.as_array())
+            .unwrap_or(&empty)
+            .clone()
+    };
+    let (w, x) = (list(&written), list(&expected));
+    let disagree = |what: String| {
+        Err(Error::Input(format!(
+            "{} and {} disagree: {what}; the two files of a batch are written together, so one \
+             was edited or comes from another batch (fly the batch again)",
+            csv_path.display(),
+            json_path.display()
+        )))
+    };
+    if w.len() != x.len() {
+        return disagree(format!("{} rows in one, {} in the other", x.len(), w.len()));
+    }
+    for (i, (a, b)) in x.iter().zip(&w).enumerate() {
+        if a != b {
+            let key = a
+                .as_object()
+                .and_then(|o| {
+                    o.iter()
+                        .find(|(k, v)| b.get(k.as_str()) != Some(v))
+                        .map(|(k, _)| k.clone())
+                })
+                .or_else(|| {
+                    b.as_object()
+                        .and_then(|o| o.keys().find(|k| a.get(k.as_str()).is_none()).cloned())
+                })
+                .unwrap_or_default();
+            return disagree(format!(
+                "row {} (profile {}) differs in {key}",
+                i + 1,
+                rows[i].profile
+            ));
+        }
+    }
+    for k in ["flights", "failed"] {
+        if written.get(k) != expected.get(k) {
+            return disagree(format!("batch.json's {k} does not count the rows"));
+        }
+    }
+    Ok(())
 }
 
 /// Merges batches (the shards of one batch, or disjoint batches flown with the same
