@@ -1,13 +1,15 @@
 //! The fuzz harness: property-based tests (proptest) that generate and mutate profile
-//! files, vehicle files and synthetic-wind models, and assert that
+//! files, vehicle files, synthetic-wind models, soundings (Wyoming and ARM netCDF-3) and
+//! `compare` cases, and assert that
 //! * nothing panics;
 //! * a rejected file gets one line naming the problem (and, through the binary, exit code
 //!   2 with one line on stderr);
 //! * an accepted file flies (a short flight) or fails cleanly with an error; an accepted
 //!   synthetic-wind model writes profiles that lvwind reads back.
 //!
-//! The normal test run generates 2,200 inputs (1,200 profiles, 300 vehicles, 500 models,
-//! 200 through the binary) from a fixed seed ([`CI_SEED`], printed), so that CI draws the
+//! The normal test run generates 2,900 inputs (1,200 profiles, 300 vehicles, 500 models,
+//! 400 soundings (the shipped Wyoming text and ARM netCDF-3 bytes, mutated), 300 cases of
+//! the `compare --case` syntax, 200 through the binary) from a fixed seed ([`CI_SEED`], printed), so that CI draws the
 //! same inputs every time; `LVWIND_FUZZ_SEED=N` draws another set, and
 //! `cargo test --release --test robustness fuzz_long_budget -- --ignored` runs the long budget
 //! of 100,000 from a new seed each time (the seed, the count and the time are printed).
@@ -355,6 +357,117 @@ fn run_synth(cases: u32, seed: u64) {
         .unwrap();
 }
 
+/// The shipped soundings: the Wyoming TEXT:LIST file and the ARM netCDF-3 file.
+fn shipped_sounding(name: &str) -> Vec<u8> {
+    std::fs::read(common::shipped(&format!("real/{name}"))).expect("a shipped sounding")
+}
+
+/// A sounding's bytes: read as a file of either format is, and each accepted one
+/// becomes a profile (or one line of error); every rejection is one line.
+fn check_sounding(bytes: Vec<u8>, name: &str) {
+    INPUTS.fetch_add(1, Ordering::Relaxed);
+    let o = lvwind::wind::io::LoadOptions::default();
+    match lvwind::wind::io::read_sounding(bytes, name, "fuzz", &o) {
+        Err(e) => assert_one_line(&e.to_string()),
+        Ok(_) => {
+            ACCEPTED.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+}
+
+fn run_soundings(cases: u32, seed: u64) {
+    let wyoming = shipped_sounding("oun-20110522-12z-wyoming.txt");
+    let arm = shipped_sounding("sgpsondewnpnC1.b1.20190101.053200.cdf");
+    runner_from(cases, seed, "soundings (Wyoming text, ARM bytes)")
+        .run(
+            &(any::<bool>(), prop::collection::vec(mutation(), 1..4)),
+            |(is_arm, ms)| {
+                if is_arm {
+                    // byte edits only: the line and number edits of text mean little in
+                    // netCDF, where the header's counts and offsets are the hostile part
+                    let bytes: Vec<Mutation> = ms
+                        .into_iter()
+                        .filter(|m| {
+                            matches!(
+                                m,
+                                Mutation::Insert(..)
+                                    | Mutation::Replace(..)
+                                    | Mutation::Truncate(_)
+                            )
+                        })
+                        .collect();
+                    // most edits aimed at the header (the first 4 kB), where they matter
+                    let aimed: Vec<Mutation> = bytes
+                        .into_iter()
+                        .map(|m| match m {
+                            Mutation::Replace(p, b) => Mutation::Replace(p % 4096, b),
+                            Mutation::Insert(p, b) => Mutation::Insert(p % 4096, b),
+                            m => m,
+                        })
+                        .collect();
+                    check_sounding(mutate(&arm, &aimed), "fuzz.cdf");
+                } else {
+                    check_sounding(mutate(&wyoming, &ms), "fuzz.txt");
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+/// The case syntax of `compare --case`: generated from its items and mutated; a case is
+/// parsed, or refused in one line.
+fn run_cases(cases: u32, seed: u64) {
+    let item = prop::sample::select(vec![
+        "profile=profiles/trail-c.csv",
+        "calm",
+        "rigid",
+        "no-slosh",
+        "no-bending",
+        "wind-scale=0.5",
+        "wind-scale=nan",
+        "set.control.rate_gain_s=0.4",
+        "set.control.rate_gain_s=[1,2]",
+        "set.=1",
+        "vehicle=",
+        "=",
+        "",
+        ",",
+        "label:",
+        "set.structure.modes=99",
+    ]);
+    runner_from(cases, seed, "case syntax")
+        .run(
+            &(
+                prop::collection::vec(item, 0..5),
+                prop::collection::vec(mutation(), 0..3),
+            ),
+            |(items, ms)| {
+                INPUTS.fetch_add(1, Ordering::Relaxed);
+                let text = format!("c:{}", items.join(","));
+                let text = String::from_utf8_lossy(&mutate(text.as_bytes(), &ms)).into_owned();
+                match lvwind::study::parse_case(&text) {
+                    Err(e) => assert_one_line(&e.to_string()),
+                    Ok(_) => {
+                        ACCEPTED.fetch_add(1, Ordering::Relaxed);
+                    }
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+#[test]
+fn fuzz_soundings() {
+    run_soundings(400, seed(CI_SEED));
+}
+
+#[test]
+fn fuzz_case_syntax() {
+    run_cases(300, seed(CI_SEED));
+}
+
 #[test]
 fn fuzz_profile_files() {
     run_profiles(1200, 10, seed(CI_SEED));
@@ -411,8 +524,9 @@ fn fuzz_through_the_binary() {
         .unwrap();
 }
 
-/// The long budget: 100,000 generated inputs (70,000 profiles, 10,000 vehicles, 20,000
-/// models; a vehicle costs about 40 ms to prepare, a profile 0.4 ms), on two threads.
+/// The long budget: 100,000 generated inputs (60,000 profiles, 8,000 vehicles, 15,000
+/// models, 12,000 soundings, 5,000 cases; a vehicle costs about 40 ms to prepare, a profile
+/// 0.4 ms), on two threads.
 #[test]
 #[ignore]
 fn fuzz_long_budget() {
@@ -423,10 +537,14 @@ fn fuzz_long_budget() {
         .map_or(1, |d| d.as_nanos() as u64);
     let s = seed(fresh);
     let a = std::thread::spawn(move || {
-        run_profiles(70_000, 50, s);
-        run_synth(20_000, s ^ 1);
+        run_profiles(60_000, 50, s);
+        run_synth(15_000, s ^ 1);
+        run_cases(5_000, s ^ 3);
     });
-    let b = std::thread::spawn(move || run_vehicles(10_000, 50, s ^ 2));
+    let b = std::thread::spawn(move || {
+        run_vehicles(8_000, 50, s ^ 2);
+        run_soundings(12_000, s ^ 4);
+    });
     a.join().unwrap();
     b.join().unwrap();
     eprintln!(

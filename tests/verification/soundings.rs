@@ -928,10 +928,9 @@ fn the_wyoming_web_page_with_its_html_and_station_block_reads_too() {
     assert!(r.source.contains("Station elevation"), "{}", r.source);
     // the 345 m' surface row (line 11 of the page) lies below a 357 m' pad: dropped
     assert!(
-        s.report
-            .dropped
-            .iter()
-            .any(|d| d.reason == "below the pad" && d.locations == vec!["line 11".to_string()]),
+        s.report.dropped.iter().any(|d| d.reason
+            == "below the pad (357 m, from the file's Station elevation, line 84)"
+            && d.locations == vec!["line 11".to_string()]),
         "{:?}",
         s.report.dropped
     );
@@ -1127,5 +1126,162 @@ fn a_sounding_that_stops_below_max_q_is_flagged_and_left_out_of_the_statistics()
     assert_eq!(stats["not_load_cases"], 3, "{stats}");
     for q in stats["quantities"].as_array().unwrap() {
         assert_eq!(q["flights"], 1, "{q}");
+    }
+}
+
+#[test]
+fn readers_name_what_a_file_is_and_refuse_a_cut_table_or_a_header_claiming_too_much() {
+    let d = TempDir::new("reader-messages");
+    let wy = std::fs::read_to_string(real(WYOMING)).unwrap();
+    let lines: Vec<&str> = wy.lines().collect();
+    // after the level at 5,770 m: the cut was at 5.8 km
+    let k = 1 + lines
+        .iter()
+        .position(|l| l.split_whitespace().nth(1) == Some("5770"))
+        .unwrap();
+    let with_line = |extra: &str| {
+        let mut v: Vec<&str> = lines.clone();
+        v.insert(k, extra);
+        v.join("\n") + "\n"
+    };
+    let header = format!("{}\n{}", lines[3], lines[4]);
+    let two_stations = wy.clone() + "\n" + &wy;
+    let cases: Vec<(&str, Vec<u8>, Vec<&str>)> = vec![
+        (
+            "blank.txt",
+            with_line("").into_bytes(),
+            vec!["line", "read whole"],
+        ),
+        (
+            "comment.txt",
+            with_line("Note: a comment").into_bytes(),
+            vec!["read whole"],
+        ),
+        (
+            "header.txt",
+            with_line(&header).into_bytes(),
+            vec!["PRES", "read whole"],
+        ),
+        (
+            "two.txt",
+            two_stations.into_bytes(),
+            vec!["two soundings in one file"],
+        ),
+        (
+            "page.txt",
+            b"<!DOCTYPE html>\n<html><body>Sorry, the server is busy.</body></html>\n".to_vec(),
+            vec!["HTML page"],
+        ),
+        (
+            "magic.cdf",
+            b"CDX\x01\0\0\0\0\0\0\0\0".to_vec(),
+            vec!["binary file", "43 44 58 01"],
+        ),
+        (
+            "v9.cdf",
+            b"CDF\x09\0\0\0\0".to_vec(),
+            vec!["unknown version", "0x09"],
+        ),
+        (
+            // the dimension list claims 2^31 dimensions in a file of 16 bytes
+            "dims.cdf",
+            b"CDF\x01\0\0\0\0\0\0\0\x0a\x80\0\0\0".to_vec(),
+            vec!["corrupt netCDF-3 header", "2147483648 dimensions"],
+        ),
+    ];
+    for (name, bytes, words) in cases {
+        let p = d.write(name, bytes);
+        let r = lvwind([OsStr::new("profile"), p.as_os_str()]);
+        assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
+        let line = one_line_error(&r, name);
+        assert!(line.contains(name), "{line}");
+        for w in words {
+            assert!(line.contains(w), "{name}: '{w}' not in {line}");
+        }
+    }
+    // the shipped file, and the web page around it, still read whole
+    ok(
+        lvwind([OsStr::new("profile"), real(WYOMING).as_os_str()]),
+        "shipped",
+    );
+}
+
+#[test]
+fn physical_bounds_and_unit_slips_are_refused_in_every_format() {
+    let d = TempDir::new("bounds");
+    let csv = |rows: &str| format!("altitude_m,speed_m_s,direction_deg{rows}");
+    let wy = std::fs::read_to_string(real(WYOMING)).unwrap();
+    let files: Vec<(&str, String)> = vec![
+        (
+            "hot.csv",
+            (csv(",temperature_k\n") + "0,1,270,5000\n1000,10,270,280\n"),
+        ),
+        (
+            "hpa.csv",
+            (csv(",pressure_pa\n") + "0,1,270,1013\n1000,10,270,900\n"),
+        ),
+        (
+            "km.csv",
+            (csv("\n") + "0,1,270\n4,10,270\n8,10,270\n12,10,270\n16,10,270\n"),
+        ),
+        ("jet.csv", (csv("\n") + "0,1,270\n1000,1200,270\n")),
+        ("station.txt", (wy + "Station elevation: -3450.0\n")),
+    ];
+    // an ARM file with its heights in km under a units attribute of m, and one with its
+    // pressures in Pa under hPa
+    let n = 20;
+    let km: Vec<f32> = (0..n).map(|i| 0.315 + 0.4 * i as f32).collect();
+    let m: Vec<f32> = km.iter().map(|k| 1000.0 * k).collect();
+    let pres_hpa: Vec<f32> = m
+        .iter()
+        .map(|&h| (1013.25 * (1.0 - 2.25577e-5 * h as f64).powf(5.25588)) as f32)
+        .collect();
+    let pres_pa: Vec<f32> = pres_hpa.iter().map(|p| 100.0 * p).collect();
+    let vars = |alt: Vec<f32>, pres: Vec<f32>| {
+        vec![
+            ("alt", Data::F32(alt), "m"),
+            ("u_wind", Data::F32(vec![1.0; n]), "m/s"),
+            ("v_wind", Data::F32(vec![0.0; n]), "m/s"),
+            ("pres", Data::F32(pres), "hPa"),
+            ("tdry", Data::F32(vec![5.0; n]), "C"),
+        ]
+    };
+    write_nc(
+        &d.path().join("km.cdf"),
+        n,
+        &vars(km, pres_hpa.clone()),
+        &[],
+    );
+    write_nc(&d.path().join("pa.cdf"), n, &vars(m, pres_pa), &[]);
+    for (name, text) in files {
+        d.write(name, text);
+    }
+    let all = [
+        ("hot.csv", vec![":2:", "5000 K", "Celsius read as kelvin"]),
+        (
+            "hpa.csv",
+            vec![":2:", "1013 Pa", "101325 Pa", "hPa read as Pa"],
+        ),
+        ("km.csv", vec!["span only 16.0 m", "km read as metres"]),
+        ("jet.csv", vec![":3:", "1200 m/s", "beyond any wind"]),
+        (
+            "station.txt",
+            vec!["-3448 m", "Station elevation", "not an elevation on Earth"],
+        ),
+        ("km.cdf", vec!["span only 7.6 m", "km read as metres"]),
+        (
+            "pa.cdf",
+            vec!["record 0", "97597.640625 hPa is outside 0 to 1,100 hPa"],
+        ),
+    ];
+    for (name, words) in all {
+        let p = d.path().join(name);
+        let r = lvwind([OsStr::new("profile"), p.as_os_str()]);
+        assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
+        let line = one_line_error(&r, name);
+        assert!(line.contains(name), "{line}");
+        for w in words {
+            assert!(line.contains(w), "{name}: '{w}' not in {line}");
+        }
     }
 }

@@ -243,6 +243,8 @@ fn open(bytes: Vec<u8>, path: &str) -> Result<Reader<'_>, ProfileError> {
         }));
     }
     let file_len = bytes.len();
+    // the counts of the header against the file's size, before the reader allocates by them
+    check_header_counts(&bytes).map_err(|m| err(format!("corrupt netCDF-3 header: {m}")))?;
     let opened = std::panic::catch_unwind(move || {
         FileReader::open_seek_read(path, Box::new(std::io::Cursor::new(bytes)))
     });
@@ -264,6 +266,91 @@ fn open(bytes: Vec<u8>, path: &str) -> Result<Reader<'_>, ProfileError> {
         path,
         file_len,
     })
+}
+
+/// Walks the header of a netCDF-3 file (`CDF\x01` or `CDF\x02`, the layout of the netCDF
+/// classic format specification: the dimension, global attribute and variable lists) and
+/// checks every count against the bytes left in the file before anything is allocated by
+/// it: a header that claims 2^31 dimensions in a file of a few kilobytes is refused, not
+/// handed to the reader (whose allocation of 64 GB would abort the program).
+fn check_header_counts(b: &[u8]) -> Result<(), String> {
+    let offset64 = b.get(3) == Some(&2);
+    let mut pos = 8usize; // magic and the number of records
+    let word = |pos: &mut usize| -> Result<u64, String> {
+        let w = b
+            .get(*pos..*pos + 4)
+            .ok_or_else(|| format!("it ends at byte {} inside the header", b.len()))?;
+        *pos += 4;
+        Ok(u32::from_be_bytes([w[0], w[1], w[2], w[3]]) as u64)
+    };
+    let skip = |pos: &mut usize, n: u64, what: &str| -> Result<(), String> {
+        let padded = n.div_ceil(4) * 4;
+        if padded > (b.len() - (*pos).min(b.len())) as u64 {
+            return Err(format!(
+                "{what} of {n} bytes at byte {} runs past the end of the file ({} bytes)",
+                *pos,
+                b.len()
+            ));
+        }
+        *pos += padded as usize;
+        Ok(())
+    };
+    let count = |pos: &mut usize, tag: u64, what: &str, smallest: u64| -> Result<u64, String> {
+        let (t, n) = (word(pos)?, word(pos)?);
+        if t == 0 && n == 0 {
+            return Ok(0);
+        }
+        if t != tag {
+            return Err(format!(
+                "the {what} list has the tag {t:#x} at byte {}",
+                *pos - 8
+            ));
+        }
+        let left = (b.len() - (*pos).min(b.len())) as u64;
+        if n.saturating_mul(smallest) > left {
+            return Err(format!(
+                "it claims {n} {what}s, more than the {left} bytes left in the file can hold"
+            ));
+        }
+        Ok(n)
+    };
+    let attributes = |pos: &mut usize| -> Result<(), String> {
+        for _ in 0..count(pos, 0x0C, "attribute", 12)? {
+            let name = word(pos)?;
+            skip(pos, name, "an attribute's name")?;
+            let size = match word(pos)? {
+                1 | 2 => 1,
+                3 => 2,
+                4 | 5 => 4,
+                6 => 8,
+                t => return Err(format!("an attribute of the unknown type {t}")),
+            };
+            let n = word(pos)?;
+            skip(pos, n * size, "an attribute's values")?;
+        }
+        Ok(())
+    };
+    for _ in 0..count(&mut pos, 0x0A, "dimension", 8)? {
+        let name = word(&mut pos)?;
+        skip(&mut pos, name, "a dimension's name")?;
+        word(&mut pos)?;
+    }
+    attributes(&mut pos)?;
+    for _ in 0..count(&mut pos, 0x0B, "variable", 28)? {
+        let name = word(&mut pos)?;
+        skip(&mut pos, name, "a variable's name")?;
+        let dims = word(&mut pos)?;
+        skip(&mut pos, dims * 4, "a variable's dimensions")?;
+        attributes(&mut pos)?;
+        word(&mut pos)?; // type
+        word(&mut pos)?; // size
+        skip(
+            &mut pos,
+            if offset64 { 8 } else { 4 },
+            "a variable's offset",
+        )?;
+    }
+    Ok(())
 }
 
 /// The variables of [`VARIABLES`] as read: at each level the value (NaN where missing),

@@ -389,6 +389,17 @@ fn read_rows(
             let (e, n) = (v[Column::East as usize], v[Column::North as usize]);
             (e, n, e.hypot(n))
         };
+        let temperature = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
+        super::sounding::check_level(
+            h,
+            s.max(e.abs()).max(n.abs()),
+            temperature(Column::Pressure),
+            [
+                temperature(Column::Temperature),
+                temperature(Column::Dewpoint),
+            ],
+        )
+        .map_err(err)?;
         rows.alt.push(h);
         rows.east.push(e);
         rows.north.push(n);
@@ -441,6 +452,9 @@ pub fn parse_profile(
             ),
         ));
     }
+    let (low, high) = (rows.alt[0], rows.alt[rows.alt.len() - 1]);
+    super::sounding::check_span(low, high, rows.alt.len())
+        .map_err(|m| error_at(path, None, format!("the profile's heights: {m}")))?;
     let thermo = !rows.air_levels.is_empty();
     let air_levels = rows.air_levels;
     let profile = WindProfile::from_parts(meta, rows.alt, rows.east, rows.north, rows.speed)

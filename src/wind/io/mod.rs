@@ -49,6 +49,52 @@ use crate::wind::{ProfileError, WindProfile};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// What a file that no reader takes is, from its first bytes, when that can be told: a
+/// netCDF file of an unknown version, another binary file, an HTML page (a saved error page
+/// of a sounding archive). None: text that the CSV reader is to judge.
+fn not_a_profile(bytes: &[u8]) -> Option<String> {
+    if bytes.starts_with(b"CDF") {
+        return Some(format!(
+            "a netCDF file of an unknown version (byte 4 is {:#04x}): lvwind reads netCDF-3, \
+             classic (CDF\\x01) or 64-bit offset (CDF\\x02)",
+            bytes.get(3).copied().unwrap_or(0)
+        ));
+    }
+    // a NUL among the first 8 bytes, where binary formats keep their magic numbers (a NUL
+    // further in, or a UTF-16 or UTF-32 text with its mark, is the text reader's to name)
+    let marked = [&b"\xff\xfe"[..], b"\xfe\xff", b"\x00\x00\xfe\xff"]
+        .iter()
+        .any(|m| bytes.starts_with(m));
+    let head = &bytes[..bytes.len().min(4096)];
+    if let Some(i) = head
+        .iter()
+        .take(8)
+        .position(|b| *b == 0)
+        .filter(|_| !marked)
+    {
+        let shown: Vec<String> = bytes.iter().take(4).map(|b| format!("{b:02x}")).collect();
+        return Some(format!(
+            "a binary file (a NUL byte at byte {}; it begins with the bytes {}), not a profile: \
+             lvwind reads lvwind CSV, Wyoming TEXT:LIST and ARM netCDF-3",
+            i + 1,
+            shown.join(" ")
+        ));
+    }
+    let text = String::from_utf8_lossy(head);
+    let start = text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .to_ascii_lowercase();
+    if start.starts_with("<!doctype html") || start.starts_with("<html") {
+        return Some(
+            "an HTML page with no sounding table (no PRES and HGHT header): a saved error \
+             page? For the University of Wyoming archive save the TEXT:LIST page"
+                .into(),
+        );
+    }
+    None
+}
+
 /// The format of a file from its first bytes: netCDF-3 magic is ARM, a text header line
 /// naming `PRES` and `HGHT` is Wyoming, anything else is lvwind CSV.
 pub fn detect_format(bytes: &[u8]) -> SoundingFormat {
@@ -166,6 +212,9 @@ pub fn read_sounding(
                     None,
                     "--site-elevation applies to soundings with heights above mean sea level (Wyoming, ARM); an lvwind CSV file's altitudes are already above the pad".into(),
                 ));
+            }
+            if let Some(what) = not_a_profile(&bytes) {
+                return Err(error(path, None, what));
             }
             let text = text_of(bytes, path)?;
             let profile = csv::parse_profile(&text, path, default_name).map_err(|mut e| {
@@ -301,22 +350,24 @@ fn site_elevation(
 }
 
 /// The levels of one ascent above the pad: the raw levels at their height above the pad
-/// (`site_elevation_m` below them), those below the pad, below `--ramp-below` or not above
+/// (at `site_elevation_m` below them, the elevation's source named where a level is dropped
+/// below it), those below the pad, below `--ramp-below` or not above
 /// the highest so far added to `dropped`; with the location of each level kept. A
 /// balloon that sinks more than [`MAX_SINK_M`] is an error.
 fn ascent_levels(
     raw: &RawSounding,
     path: &str,
     options: &LoadOptions,
-    site_elevation_m: f64,
+    (site_elevation_m, source): (f64, &str),
     dropped: &mut Vec<(Location, String)>,
 ) -> Result<(Vec<SoundingLevel>, Vec<Location>), ProfileError> {
+    let below = format!("below the pad ({site_elevation_m:.0} m, from {source})");
     let mut levels: Vec<SoundingLevel> = Vec::with_capacity(raw.levels.len());
     let mut locations: Vec<Location> = Vec::with_capacity(raw.levels.len());
     for l in &raw.levels {
         let h = geometric_height(raw.heights, l.height_m) - site_elevation_m;
         if h < 0.0 {
-            dropped.push((l.location, "below the pad".into()));
+            dropped.push((l.location, below.clone()));
             continue;
         }
         if let Some(m) = options.ramp_below_m {
@@ -439,9 +490,35 @@ pub fn finish(
             &raw.dropped,
         ));
     }
+    for l in &raw.levels {
+        sounding::check_level(
+            l.height_m,
+            l.east_m_s.abs().max(l.north_m_s.abs()),
+            l.pressure_pa,
+            [l.temperature_k, l.dewpoint_k],
+        )
+        .map_err(|m| error(path, Some(l.location), m))?;
+    }
+    let (low, high) = raw.levels.iter().fold((f64::MAX, f64::MIN), |(a, b), l| {
+        (a.min(l.height_m), b.max(l.height_m))
+    });
+    sounding::check_span(low, high, raw.levels.len())
+        .map_err(|m| error(path, None, format!("the sounding's heights: {m}")))?;
     let (site_elevation_m, source) = site_elevation(&raw, path, options)?;
+    let (lo, hi) = sounding::bounds::ELEVATION_M;
+    if !(lo..=hi).contains(&site_elevation_m) {
+        return Err(error(
+            path,
+            None,
+            format!(
+                "the pad's elevation {site_elevation_m:.0} m ({source}) is not an elevation on \
+                 Earth ({lo} to {hi} m)"
+            ),
+        ));
+    }
     let mut dropped = raw.dropped.clone();
-    let (levels, locations) = ascent_levels(&raw, path, options, site_elevation_m, &mut dropped)?;
+    let pad = (site_elevation_m, source.as_str());
+    let (levels, locations) = ascent_levels(&raw, path, options, pad, &mut dropped)?;
     if levels.len() < 2 {
         return Err(too_few(path, levels.len(), raw.levels_in_file, &dropped));
     }

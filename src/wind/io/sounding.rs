@@ -277,3 +277,96 @@ pub fn level_wind(l: &SoundingLevel) -> (f64, f64) {
         l.east_m_s.hypot(l.north_m_s),
     )
 }
+
+/// The physical bounds of a level of any profile or sounding, in SI.
+pub mod bounds {
+    /// Heights (m, above sea level or the pad): from a pad 500 m below sea level to 60 km,
+    /// above every balloon's burst.
+    pub const HEIGHT_M: (f64, f64) = (-500.0, 60_000.0);
+    /// A wind component or speed (m/s): nine times the fastest jet streams measured (near
+    /// 110 m/s), and above any wind a model of `lvwind synth` makes (its bounds allow
+    /// 1,000 ft/s of base wind and 500 ft/s RMS of perturbation), whose every profile lvwind
+    /// reads back.
+    pub const WIND_M_S: f64 = 1_000.0;
+    /// Temperature and dew point (K): the coldest tropopause (about 170 K) to the hottest
+    /// surface air (about 330 K), with a margin.
+    pub const TEMPERATURE_K: (f64, f64) = (150.0, 350.0);
+    /// Pressure against the standard atmosphere's at the same height: the weather moves it
+    /// by 10 %; a factor of 5 either side is a unit slip (hPa read as Pa is a factor 100).
+    pub const PRESSURE_RATIO: f64 = 5.0;
+    /// A station's elevation (m): the Dead Sea shore to the highest stations.
+    pub const ELEVATION_M: (f64, f64) = (-500.0, 9_000.0);
+    /// A sounding whose heights span less than this (m) has its heights in km read as m.
+    pub const SMALLEST_SPAN_M: f64 = 100.0;
+}
+
+/// Checks one level against the physical [`bounds`]: its height `height_m` (m; above sea
+/// level or the pad, both near enough for the pressure's test), its wind `wind_m_s` (m/s,
+/// the largest component or the speed), and its pressure (Pa) and temperatures (K) when it
+/// has them. The message names the quantity, the value, the bound and, where one is likely,
+/// the unit slip.
+pub fn check_level(
+    height_m: f64,
+    wind_m_s: f64,
+    pressure_pa: Option<f64>,
+    temperatures_k: [Option<f64>; 2],
+) -> Result<(), String> {
+    let (lo, hi) = bounds::HEIGHT_M;
+    if !(lo..=hi).contains(&height_m) {
+        return Err(format!(
+            "height {height_m} m is outside any sounding ({lo} to {hi} m): feet or another \
+             unit read as metres?"
+        ));
+    }
+    if wind_m_s.abs() > bounds::WIND_M_S {
+        return Err(format!(
+            "a wind of {} m/s is beyond any wind (at most {} m/s): cm/s, mm/s or another \
+             unit read as m/s?",
+            wind_m_s.abs(),
+            bounds::WIND_M_S
+        ));
+    }
+    let (tlo, thi) = bounds::TEMPERATURE_K;
+    for t in temperatures_k.into_iter().flatten() {
+        if !(tlo..=thi).contains(&t) {
+            return Err(format!(
+                "temperature {t} K ({:.1} C) is outside any atmosphere ({tlo} to {thi} K): \
+                 Celsius read as kelvin, or another unit?",
+                t - 273.15
+            ));
+        }
+    }
+    if let Some(p) = pressure_pa {
+        let h = height_m.clamp(0.0, crate::environment::atmosphere::TOP_GEOMETRIC_M);
+        if let Ok(std) = crate::environment::atmosphere::state(h) {
+            let r = bounds::PRESSURE_RATIO;
+            let q = std.pressure_pa;
+            if !(p >= q / r && p <= q * r) {
+                return Err(format!(
+                    "pressure {p} Pa at {height_m} m, where the standard atmosphere has {q:.0} Pa \
+                     (more than {r} times {}): {}",
+                    if p < q { "less" } else { "more" },
+                    if p < q {
+                        "hPa read as Pa?"
+                    } else {
+                        "Pa read as hPa, or another unit?"
+                    }
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks that heights spanning `low_m` to `high_m` (m) over `levels` levels are not km read
+/// as m: five levels or more within [`bounds::SMALLEST_SPAN_M`].
+pub fn check_span(low_m: f64, high_m: f64, levels: usize) -> Result<(), String> {
+    if levels >= 5 && high_m - low_m < bounds::SMALLEST_SPAN_M {
+        return Err(format!(
+            "its {levels} levels span only {:.1} m ({low_m} to {high_m} m): heights in km read \
+             as metres?",
+            high_m - low_m
+        ));
+    }
+    Ok(())
+}

@@ -361,6 +361,7 @@ pub fn parse(text: &str, path: &str, default_name: &str) -> Result<RawSounding, 
     }
     let first_data_line = i as u64 + 1;
     let (end, surface) = read_levels(&lines, i, &table, &columns, path, &mut raw)?;
+    check_table_is_whole(&lines, end, path)?;
     if raw.levels_in_file == 0 {
         return Err(error_at(
             path,
@@ -375,6 +376,49 @@ pub fn parse(text: &str, path: &str, default_name: &str) -> Result<RawSounding, 
         }
     }
     Ok(raw)
+}
+
+/// Refuses a table that the line at index `end` cut short: after it, a second table
+/// header (two soundings in one file: each its own file) or more data rows (a blank line, a
+/// comment or a repeated header in the middle of the table). A table is read whole or not
+/// at all.
+fn check_table_is_whole(
+    lines: &[std::borrow::Cow<'_, str>],
+    end: usize,
+    path: &str,
+) -> Result<(), ProfileError> {
+    let cut = end as u64 + 1;
+    for (k, line) in lines.iter().enumerate().skip(end + 1) {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        let ln = k as u64 + 1;
+        if t.contains(&"PRES") && t.contains(&"HGHT") {
+            return Err(error_at(
+                path,
+                Some(ln),
+                format!(
+                    "a second table header (the first table ended at line {cut}): two \
+                     soundings in one file; give each its own file"
+                ),
+            ));
+        }
+        let numbers = t.iter().take_while(|w| w.parse::<f64>().is_ok()).count();
+        if numbers >= 2 && numbers == t.len() {
+            return Err(error_at(
+                path,
+                Some(cut),
+                format!(
+                    "the table stops here ({}) but its rows go on at line {ln}: a table is \
+                     read whole or not at all; remove this line",
+                    if lines[end].trim().is_empty() {
+                        "a blank line".to_string()
+                    } else {
+                        format!("'{}'", crate::io::shorten(lines[end].trim()))
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Reads the data rows from line index `start` into `raw` until the table ends (a blank
