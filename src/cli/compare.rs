@@ -161,7 +161,7 @@ pub fn finish(
             ..Destinations::default()
         };
         write_comparison(&dest, &records, lesson, o.recording.deflection_scale)
-            .map_err(|e| Error::Run(e.to_string()))?;
+            .map_err(|e| Error::Run(set.shown(&e.to_string())))?;
     }
     let took = start.elapsed().as_secs_f64();
     let size_of_staged = save.as_ref().map(|(staged, _)| size(staged));

@@ -214,7 +214,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
         ))
     })?;
     let recorded = match &paths {
-        Some((staged, shown)) => Some((save(staged, &r, &record_options)?, shown)),
+        Some((staged, shown)) => Some((
+            save(staged, &r, &record_options).map_err(|e| match e {
+                Error::Run(m) => Error::Run(set.shown(&m)),
+                e => e,
+            })?,
+            shown,
+        )),
         None => None,
     };
     set.commit()?;

@@ -129,7 +129,7 @@ pub fn stability(a: &StabilityArgs) -> Result<()> {
     let rrd = a.out.join("stability.rrd");
     if !a.no_record {
         lvwind::record::save_stability_recording(&set.dir().join("stability.rrd"), &report)
-            .map_err(|e| Error::Run(e.to_string()))?;
+            .map_err(|e| Error::Run(set.shown(&e.to_string())))?;
     }
     set.commit()?;
     if a.json {

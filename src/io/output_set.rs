@@ -342,6 +342,15 @@ impl OutputSet {
         &self.out
     }
 
+    /// `message` with the staging directory's path shown as the final directory's: an error
+    /// met while writing the set names the file the user asked for.
+    pub fn shown(&self, message: &str) -> String {
+        message.replace(
+            &self.stage.display().to_string(),
+            &self.out.display().to_string(),
+        )
+    }
+
     /// Whether `path` is inside the output directory (by its parent, canonically), and
     /// its name there.
     pub fn name_inside(&self, path: &Path) -> Option<String> {

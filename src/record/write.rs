@@ -8,7 +8,7 @@ use crate::io::write_atomic_with;
 use crate::study::Study;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
-use rerun::sink::{FileSink, GrpcSink, LogSink};
+use rerun::sink::{GrpcSink, LogSink};
 use rerun::{RecordingStream, RecordingStreamBuilder};
 use std::path::Path;
 use std::sync::Arc;
@@ -106,9 +106,14 @@ fn write_file<T>(path: &Path, name: &str, log: &LogFn<T>) -> Result<T, RecordErr
     write_atomic_with(
         path,
         |tmp| {
-            let sink = FileSink::new(tmp).map_err(|e| err(e.to_string()))?;
+            let (sink, encoder) = CheckedFileSink::create(tmp).map_err(&err)?;
             let (summary, flushed) =
                 record_to(vec![Box::new(sink)], name, log, Duration::from_secs(60))?;
+            // the first write error, if any, is the one to report (a full disk)
+            let finished = encoder.finish();
+            if let Err(e) = finished {
+                return Err(err(e));
+            }
             if let Err(e) = flushed {
                 return Err(err(format!("flush failed: {e}")));
             }
@@ -117,6 +122,106 @@ fn write_file<T>(path: &Path, name: &str, log: &LogFn<T>) -> Result<T, RecordErr
         },
         |e| err(e.to_string()),
     )
+}
+
+/// The encoder of an `.rrd` file and the first error its writes met.
+struct EncoderState {
+    encoder: Option<rerun::external::re_log_encoding::Encoder<std::io::BufWriter<std::fs::File>>>,
+    error: Option<String>,
+}
+
+impl EncoderState {
+    /// Keeps the first error and drops the encoder: nothing more is written.
+    fn fail(&mut self, e: impl std::fmt::Display) {
+        self.error.get_or_insert_with(|| e.to_string());
+        self.encoder = None;
+    }
+
+    /// The first error, if any.
+    fn result(&self) -> Result<(), String> {
+        self.error.clone().map_or(Ok(()), Err)
+    }
+
+    /// Writes the end of the file (its footer) and flushes it; the first error.
+    fn finish(&mut self) -> Result<(), String> {
+        if let Some(mut e) = self.encoder.take() {
+            let done = e.finish().map_err(|x| x.to_string()).and_then(|()| {
+                use std::io::Write as _;
+                e.into_inner()
+                    .map_err(|x| x.to_string())?
+                    .flush()
+                    .map_err(|x| x.to_string())
+            });
+            if let Err(m) = done {
+                self.fail(m);
+            }
+        }
+        self.result()
+    }
+}
+
+/// The file sink of a recording: the SDK's file sink's encoding (compressed, with its
+/// footer), done on the recording's own thread, so that a write that fails (a full disk)
+/// is kept and reported, and every later message dropped. (The SDK's `FileSink` writes on
+/// a thread of its own, whose death on ENOSPC can leave the stream's flush waiting for
+/// ever: `compare` hung on a full tmpfs.)
+struct CheckedFileSink(Arc<std::sync::Mutex<EncoderState>>);
+
+/// The handle that finishes a [`CheckedFileSink`]'s file after its stream is dropped.
+struct CheckedFile(Arc<std::sync::Mutex<EncoderState>>);
+
+impl CheckedFileSink {
+    /// Creates the file `path` and its encoder.
+    fn create(path: &Path) -> Result<(CheckedFileSink, CheckedFile), String> {
+        use rerun::external::re_log_encoding::{Encoder, EncodingOptions};
+        let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+        let encoder = Encoder::new_eager(
+            rerun::external::re_build_info::CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            std::io::BufWriter::new(file),
+        )
+        .map_err(|e| e.to_string())?;
+        let state = Arc::new(std::sync::Mutex::new(EncoderState {
+            encoder: Some(encoder),
+            error: None,
+        }));
+        Ok((CheckedFileSink(state.clone()), CheckedFile(state)))
+    }
+}
+
+impl CheckedFile {
+    /// Finishes the file: its footer, the last bytes; the first error of all its writes.
+    fn finish(&self) -> Result<(), String> {
+        self.0
+            .lock()
+            .map_err(|_| "the recording's writer failed".to_string())?
+            .finish()
+    }
+}
+
+impl LogSink for CheckedFileSink {
+    fn send(&self, msg: rerun::external::re_log_types::LogMsg) {
+        let Ok(mut s) = self.0.lock() else { return };
+        if let Some(e) = s.encoder.as_mut() {
+            if let Err(x) = e.append(&msg) {
+                s.fail(x);
+            }
+        }
+    }
+
+    fn flush_blocking(&self, _timeout: Duration) -> Result<(), rerun::sink::SinkFlushError> {
+        let Ok(mut s) = self.0.lock() else {
+            return Err(rerun::sink::SinkFlushError::failed(
+                "the recording's writer failed",
+            ));
+        };
+        if let Some(e) = s.encoder.as_mut() {
+            if let Err(x) = e.flush_blocking() {
+                s.fail(x);
+            }
+        }
+        s.result().map_err(rerun::sink::SinkFlushError::failed)
+    }
 }
 
 /// Streams to the spawned and/or connected viewer on a thread of its own, waiting at most

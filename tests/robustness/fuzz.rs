@@ -458,6 +458,21 @@ fn run_cases(cases: u32, seed: u64) {
         .unwrap();
 }
 
+/// The failures the long budget found, kept as regression cases (each with its seed).
+#[test]
+fn fuzz_regressions() {
+    // seed 1798031952908236021 (synth models): a model with its grid top at 300,000 ft wrote
+    // a profile to 91.4 km that the new height bound (60 km then) refused
+    let d = common::TempDir::new("fuzz-regressions");
+    let p = d.write(
+        "top.csv",
+        "altitude_ft,speed_ft_s,direction_deg\n0,0,270\n150000,80,270\n300000,10,270\n",
+    );
+    if let Err(e) = lvwind::wind::load_profile(&p) {
+        panic!("a profile to synth's grid top is refused: {e}");
+    }
+}
+
 #[test]
 fn fuzz_soundings() {
     run_soundings(400, seed(CI_SEED));

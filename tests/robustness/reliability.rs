@@ -827,10 +827,10 @@ fn a_flight_too_short_to_be_a_load_case_is_flagged_and_left_out_of_the_statistic
 
 /// A small tmpfs mounted at `dir` for the test's life (root only: the tests run as root
 /// here and in CI; elsewhere the test says it is skipped, and fails under CI=true).
-struct SmallDisk(PathBuf);
+pub(crate) struct SmallDisk(pub(crate) PathBuf);
 
 impl SmallDisk {
-    fn mount(dir: &Path, size: &str) -> Option<SmallDisk> {
+    pub(crate) fn mount(dir: &Path, size: &str) -> Option<SmallDisk> {
         std::fs::create_dir_all(dir).unwrap();
         let ok = Command::new("mount")
             .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])

@@ -280,9 +280,10 @@ pub fn level_wind(l: &SoundingLevel) -> (f64, f64) {
 
 /// The physical bounds of a level of any profile or sounding, in SI.
 pub mod bounds {
-    /// Heights (m, above sea level or the pad): from a pad 500 m below sea level to 60 km,
-    /// above every balloon's burst.
-    pub const HEIGHT_M: (f64, f64) = (-500.0, 60_000.0);
+    /// Heights (m, above sea level or the pad): from a pad 500 m below sea level to 100 km,
+    /// above every balloon's burst and the top of `lvwind synth`'s grids (300,000 ft,
+    /// 91.4 km), whose every profile lvwind reads back.
+    pub const HEIGHT_M: (f64, f64) = (-500.0, 100_000.0);
     /// A wind component or speed (m/s): nine times the fastest jet streams measured (near
     /// 110 m/s), and above any wind a model of `lvwind synth` makes (its bounds allow
     /// 1,000 ft/s of base wind and 500 ft/s RMS of perturbation), whose every profile lvwind
