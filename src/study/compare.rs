@@ -94,7 +94,7 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
     let (label, rest) = text.split_once(':').unwrap_or((text, ""));
     check_label(label).map_err(bad)?;
     let mut c = CaseSpec::new(label);
-    for item in rest.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+    for item in case_items(rest).map_err(bad)? {
         let (key, value) = match item.split_once('=') {
             Some((k, v)) => (k.trim(), Some(v.trim())),
             None => (item, None),
@@ -128,6 +128,38 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
         }
     }
     Ok(c)
+}
+
+/// The items of a case after its label: split at the commas outside brackets, so that an
+/// array can be given to `set.` (`set.KEY=[1, 2, 3]`); blank items are skipped, an
+/// unbalanced bracket is an error.
+fn case_items(rest: &str) -> std::result::Result<Vec<&str>, String> {
+    let mut items = Vec::new();
+    let (mut depth, mut start) = (0usize, 0usize);
+    for (i, ch) in rest.char_indices() {
+        match ch {
+            '[' => depth += 1,
+            ']' => {
+                depth = depth
+                    .checked_sub(1)
+                    .ok_or_else(|| format!("a ']' without its '[' at character {}", i + 1))?
+            }
+            ',' if depth == 0 => {
+                items.push(&rest[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    if depth > 0 {
+        return Err("a '[' without its ']'".into());
+    }
+    items.push(&rest[start..]);
+    Ok(items
+        .into_iter()
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect())
 }
 
 fn check_label(label: &str) -> std::result::Result<(), String> {
@@ -437,6 +469,20 @@ pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_array_goes_to_set_whole_and_brackets_must_balance() {
+        let c = parse_case("a:set.x.y=[1, 2,3],no-slosh").unwrap();
+        assert_eq!(
+            c.overrides,
+            vec![("x.y".to_string(), "[1, 2,3]".to_string())]
+        );
+        assert!(!c.slosh);
+        for bad in ["a:set.x=[1,2", "a:set.x=1]", "a:set.x=[[1],2"] {
+            let e = parse_case(bad).unwrap_err().to_string();
+            assert!(e.contains("without its"), "{bad}: {e}");
+        }
+    }
 
     #[test]
     fn a_case_reads_every_item() {
