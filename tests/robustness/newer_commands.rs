@@ -4,36 +4,13 @@
 //! divergence and distinct matrix names in stability.
 
 use crate::common::{lvwind_in, ok, one_line_error, TempDir};
+use crate::reliability::{read_set, temporaries, term_at};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_lvwind")
-}
-
-/// Every entry under `dir` (recursively) whose name marks a temporary file or a staging
-/// directory.
-fn temporaries(dir: &Path) -> Vec<String> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let n = e.file_name().to_string_lossy().into_owned();
-        if n.contains(".partial") || n.contains(".lvwind-") {
-            v.push(e.path().display().to_string());
-        }
-        if e.path().is_dir() {
-            v.extend(temporaries(&e.path()));
-        }
-    }
-    v
-}
-
-/// The bytes of each of `names` under `dir` (None: missing).
-fn read_set(dir: &Path, names: &[&str]) -> Vec<Option<Vec<u8>>> {
-    names
-        .iter()
-        .map(|n| std::fs::read(dir.join(n)).ok())
-        .collect()
 }
 
 /// One command and the files of its output set in `o`: the first is its JSON (the same
@@ -110,18 +87,7 @@ fn sigterm_of_compare_demo_and_stability_leaves_the_old_set_or_the_new_one() {
         for k in 0..8 {
             let old = plant_old_set(&o, &c.names);
             let after = full.mul_f64(k as f64 / 7.0 * 1.5);
-            let mut child = Command::new(bin())
-                .current_dir(d.path())
-                .args(&c.args)
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .unwrap();
-            std::thread::sleep(after);
-            unsafe {
-                libc::kill(child.id() as i32, libc::SIGTERM);
-            }
-            let code = child.wait().unwrap().code();
+            let code = term_at(&c.args, d.path(), after);
             let now = read_set(&o, &c.names);
             let what = format!("{} killed after {after:?} (exit {code:?})", c.what);
             assert!(

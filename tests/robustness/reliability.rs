@@ -330,17 +330,22 @@ fn the_same_profile_under_three_spellings_is_flown_once() {
     assert_eq!(r.stderr.matches("flown once").count(), 3, "{}", r.stderr);
 }
 
-#[test]
-fn merge_refuses_shards_of_another_vehicle_or_another_profile_set() {
-    let d = TempDir::new("provenance");
-    std::fs::create_dir(d.path().join("p")).unwrap();
-    for l in ["c", "d"] {
+/// The shipped trails `letters` copied into `dir/p/` (as `p/c.csv`, ...).
+fn copy_trails(dir: &Path, letters: &[&str]) {
+    std::fs::create_dir(dir.join("p")).unwrap();
+    for l in letters {
         std::fs::copy(
             repo(&format!("profiles/trail-{l}.csv")),
-            d.path().join(format!("p/{l}.csv")),
+            dir.join(format!("p/{l}.csv")),
         )
         .unwrap();
     }
+}
+
+#[test]
+fn merge_refuses_shards_of_another_vehicle_or_another_profile_set() {
+    let d = TempDir::new("provenance");
+    copy_trails(d.path(), &["c", "d"]);
     // the same name, another structure
     let v = lvwind::vehicle::DEFAULT_BOOSTER_TOML;
     let changed = v.replacen("\n", "\n# a different file\n", 1);
@@ -501,7 +506,7 @@ impl CloneRun for Run {
 }
 
 /// Every entry under `dir` (recursively) whose name marks a temporary file.
-fn temporaries(dir: &Path) -> Vec<String> {
+pub(crate) fn temporaries(dir: &Path) -> Vec<String> {
     let mut v = Vec::new();
     if let Ok(rd) = std::fs::read_dir(dir) {
         for e in rd.flatten() {
@@ -517,14 +522,15 @@ fn temporaries(dir: &Path) -> Vec<String> {
     v
 }
 
-fn read_set(dir: &Path, names: &[&str]) -> Vec<Option<Vec<u8>>> {
+pub(crate) fn read_set(dir: &Path, names: &[&str]) -> Vec<Option<Vec<u8>>> {
     names
         .iter()
         .map(|n| std::fs::read(dir.join(n)).ok())
         .collect()
 }
 
-fn term_at(args: &[&str], dir: &Path, after: Duration) -> Option<i32> {
+/// Runs lvwind with `args` in `dir`, sends it SIGTERM after `after`, and returns its exit code.
+pub(crate) fn term_at(args: &[&str], dir: &Path, after: Duration) -> Option<i32> {
     let mut child = Command::new(bin())
         .current_dir(dir)
         .args(args)
@@ -906,14 +912,7 @@ fn merge_refuses_a_batch_csv_edited_or_taken_from_another_batch() {
     // batch.csv and batch.json are written together: a peak edited in the CSV, or the CSV of
     // another batch copied under this batch's JSON (its provenance intact), must not merge
     let d = TempDir::new("merge-edited");
-    std::fs::create_dir(d.path().join("p")).unwrap();
-    for l in ["c", "d"] {
-        std::fs::copy(
-            repo(&format!("profiles/trail-{l}.csv")),
-            d.path().join(format!("p/{l}.csv")),
-        )
-        .unwrap();
-    }
+    copy_trails(d.path(), &["c", "d"]);
     for (shard, out, extra) in [
         ("0/2", "s0", "10"),
         ("1/2", "s1", "10"),
