@@ -359,12 +359,9 @@ impl OutputSet {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let a = std::fs::canonicalize(&parent).ok()?;
-        let b = std::fs::canonicalize(&self.out).ok().or_else(|| {
-            std::fs::canonicalize(&self.parent)
-                .ok()
-                .map(|p| p.join(&self.name))
-        })?;
+        // the directories need not exist yet (a first run into a new --out)
+        let a = canonical_as_far_as_it_exists(&parent)?;
+        let b = canonical_as_far_as_it_exists(&self.out)?;
         (a == b).then_some(name)
     }
 
@@ -418,6 +415,25 @@ impl Drop for OutputSet {
             remove_path(&self.stage);
             unregister_temporary(&self.stage);
         }
+    }
+}
+
+/// `path` made absolute and canonical: its longest existing ancestor canonicalized, the
+/// components below it appended as they are (None when no ancestor can be read).
+fn canonical_as_far_as_it_exists(path: &Path) -> Option<PathBuf> {
+    let absolute = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().ok()?.join(path)
+    };
+    let mut rest = Vec::new();
+    let mut at = absolute.as_path();
+    loop {
+        if let Ok(c) = std::fs::canonicalize(at) {
+            return Some(rest.iter().rev().fold(c, |p, n| p.join(n)));
+        }
+        rest.push(at.file_name()?.to_os_string());
+        at = at.parent()?;
     }
 }
 

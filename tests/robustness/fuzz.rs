@@ -1,15 +1,15 @@
 //! The fuzz harness: property-based tests (proptest) that generate and mutate profile
-//! files, vehicle files, synthetic-wind models, soundings (Wyoming and ARM netCDF-3) and
-//! `compare` cases, and assert that
+//! files, vehicle files, synthetic-wind models, soundings (Wyoming and ARM netCDF-3),
+//! `compare` cases and `stability` options, and assert that
 //! * nothing panics;
 //! * a rejected file gets one line naming the problem (and, through the binary, exit code
 //!   2 with one line on stderr);
 //! * an accepted file flies (a short flight) or fails cleanly with an error; an accepted
 //!   synthetic-wind model writes profiles that lvwind reads back.
 //!
-//! The normal test run generates 2,900 inputs (1,200 profiles, 300 vehicles, 500 models,
+//! The normal test run generates 2,960 inputs (1,200 profiles, 300 vehicles, 500 models,
 //! 400 soundings (the shipped Wyoming text and ARM netCDF-3 bytes, mutated), 300 cases of
-//! the `compare --case` syntax, 200 through the binary) from a fixed seed ([`CI_SEED`], printed), so that CI draws the
+//! the `compare --case` syntax, 60 sets of `stability` options, 200 through the binary) from a fixed seed ([`CI_SEED`], printed), so that CI draws the
 //! same inputs every time; `LVWIND_FUZZ_SEED=N` draws another set, and
 //! `cargo test --release --test robustness fuzz_long_budget -- --ignored` runs the long budget
 //! of 100,000 from a new seed each time (the seed, the count and the time are printed).
@@ -568,4 +568,49 @@ fn fuzz_long_budget() {
         ACCEPTED.load(Ordering::Relaxed),
         start.elapsed().as_secs_f64()
     );
+}
+
+/// The options of `lvwind stability` through the library: analysis times (lists with
+/// repeats, NaN, negative and huge values, or an interval), the steps of the linearization
+/// and the flight's options; each analysis is done, or refused in one line (a short calm
+/// flight, so that a case costs a few tens of milliseconds).
+#[test]
+fn fuzz_stability_options() {
+    use lvwind::linear::{analyse, AnalysisOptions, Times};
+    let time = prop_oneof![
+        4 => 0.0f64..12.0,
+        1 => prop::sample::select(vec![f64::NAN, -1.0, 1e300, f64::INFINITY, 0.0, 10.0]),
+    ];
+    let times = prop_oneof![
+        3 => prop::collection::vec(time, 0..6).prop_map(Times::At),
+        1 => prop::sample::select(vec![0.0, 0.05, 0.1, 2.5, 100.0, f64::NAN, -3.0]).prop_map(Times::Every),
+    ];
+    let step = prop::sample::select(vec![1e-5, 1e-4, 0.0, -1e-5, 0.2, f64::NAN, 1e-12]);
+    let max_step = prop::sample::select(vec![0.05, 1e-12, 0.0, 10.0, f64::INFINITY]);
+    let v = Vehicle::default_booster();
+    runner(60, "stability options")
+        .run(
+            &(times, step.clone(), step, max_step),
+            |(times, s1, s2, ms)| {
+                INPUTS.fetch_add(1, Ordering::Relaxed);
+                let flight = FlightOptions {
+                    time_limit_s: 12.0,
+                    max_step_s: ms,
+                    ..FlightOptions::default()
+                };
+                let options = AnalysisOptions {
+                    relative_step: s1,
+                    second_relative_step: s2,
+                    ..AnalysisOptions::default()
+                };
+                match analyse(&v, None, &flight, &times, &options) {
+                    Ok(_) => {
+                        ACCEPTED.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Err(e) => assert_one_line(&e.to_string()),
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
 }

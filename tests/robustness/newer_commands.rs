@@ -479,3 +479,43 @@ fn a_full_disk_during_a_recording_fails_at_once_and_leaves_the_old_set() {
         temporaries(&disk.0)
     );
 }
+
+#[test]
+fn save_inside_an_out_that_does_not_exist_yet_goes_into_the_set() {
+    // the --save path's directory is the new --out: the recording is staged with the set
+    // (it used to be written straight to a directory that did not exist yet, and failed)
+    let d = TempDir::new("save-new-out");
+    for (args, rrd) in [
+        (
+            vec![
+                "run",
+                "--no-compare",
+                "--time-limit",
+                "5",
+                "--out",
+                "n/o",
+                "--save",
+                "n/o/x.rrd",
+            ],
+            "n/o/x.rrd",
+        ),
+        (
+            vec![
+                "compare",
+                "--case",
+                "a",
+                "--time-limit",
+                "5",
+                "--out",
+                "n/c",
+                "--save",
+                "n/c/y.rrd",
+            ],
+            "n/c/y.rrd",
+        ),
+    ] {
+        ok(lvwind_in(d.path(), &args), rrd);
+        assert!(d.path().join(rrd).metadata().unwrap().len() > 1000, "{rrd}");
+        assert!(temporaries(d.path()).is_empty());
+    }
+}
