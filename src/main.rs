@@ -4,7 +4,6 @@
 // `!(x > 0.0)` is deliberate: it rejects NaN as well as non-positive values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use clap::Parser;
 use std::io::Write;
 
 mod cli;
@@ -21,7 +20,7 @@ fn main() {
     // SIGINT and SIGTERM remove the temporary files of an output set being written.
     lvwind::io::install_signal_cleanup();
     std::panic::set_hook(Box::new(panic_hook));
-    let cli = match cli::Cli::try_parse() {
+    let cli = match cli::parse() {
         Ok(c) => c,
         // --help and --version as clap prints them; a usage error on one line, exit 2
         Err(e) if !e.use_stderr() => e.exit(),

@@ -78,3 +78,22 @@ pub fn run(cli: Cli) -> Result<()> {
         None => run::run(&run::RunArgs::default()),
     }
 }
+
+/// Parses the command line as [`Cli`] with every option that takes a value accepting a
+/// negative number (`--sample-rate -1` reaches the option's own check, which names it,
+/// instead of clap's "unexpected argument '-1'").
+pub fn parse() -> std::result::Result<Cli, clap::Error> {
+    use clap::{CommandFactory, FromArgMatches};
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() && !a.is_positional() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negatives)
+    }
+    let matches = negatives(Cli::command()).try_get_matches()?;
+    Cli::from_arg_matches(&matches)
+}

@@ -519,3 +519,31 @@ fn save_inside_an_out_that_does_not_exist_yet_goes_into_the_set() {
         assert!(temporaries(d.path()).is_empty());
     }
 }
+
+#[test]
+fn a_negative_value_reaches_its_options_check_and_is_named() {
+    // clap took "-1" for a flag ("unexpected argument '-1'"); every option that takes a
+    // value now accepts a negative number, and its own check names it
+    let d = TempDir::new("negative");
+    for (args, option) in [
+        (vec!["run", "--sample-rate", "-1"], "--sample-rate -1"),
+        (
+            vec!["run", "--deflection-scale", "-1"],
+            "--deflection-scale",
+        ),
+        (
+            vec!["vehicle", "--axial-accel", "-9.8"],
+            "--axial-accel -9.8",
+        ),
+        (vec!["profile", "--layers", "-5", "x.csv"], "--layers"),
+        (vec!["stability", "--calm", "--every", "-3"], "--every -3"),
+    ] {
+        let r = lvwind_in(d.path(), &args);
+        assert_eq!(r.code, Some(2), "{args:?}: {}", r.stderr);
+        assert!(
+            one_line_error(&r, option).contains(option),
+            "{args:?}: {}",
+            r.stderr
+        );
+    }
+}
