@@ -264,3 +264,39 @@ fn every_source_file_the_documentation_names_exists() {
         ["src/flight/fly.rs", "src/a.rs"]
     );
 }
+
+#[test]
+fn the_converted_files_first_lines_in_the_guide_are_what_convert_writes() {
+    // the one quoted block that is not a command's stdout: `head -7 oun.csv | cut -c1-150`
+    // after `lvwind convert` (docs/guide/real-soundings.md)
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(root.join("docs/guide/real-soundings.md")).unwrap();
+    let at = page
+        .find("`head -7 oun.csv | cut -c1-150`")
+        .expect("the page quotes the file");
+    let block: Vec<&str> = page[at..]
+        .lines()
+        .skip_while(|l| !l.starts_with("```"))
+        .skip(1)
+        .take_while(|l| !l.starts_with("```"))
+        .collect();
+    let dir = common::TempDir::new("converted");
+    let out = dir.path().join("oun.csv");
+    common::ok(
+        common::lvwind([
+            "convert".as_ref(),
+            // as the page gives it, from the checkout (where lvwind() runs)
+            std::ffi::OsStr::new("profiles/real/oun-20110522-12z-wyoming.txt"),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ]),
+        "convert",
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let head: Vec<String> = text
+        .lines()
+        .take(7)
+        .map(|l| l.chars().take(150).collect())
+        .collect();
+    assert_eq!(block, head, "the quoted first lines of oun.csv are stale");
+}
