@@ -21,7 +21,9 @@
 //!   Mach number there; `None` if the flight ended below it;
 //! * the response window [t(h_bottom) - pad, t(h_top) + pad], pad = [`LayerOptions::pad_s`]:
 //!   the time the vehicle spends in the layer, widened by the time the structure takes to
-//!   answer;
+//!   answer; where two layers' windows overlap they are cut at the middle of the overlap
+//!   ([`disjoint_windows`]), so that every sample's response is credited to one layer at most
+//!   (two layers 2 s apart used to show the same peak, each crediting it to itself);
 //! * in the window: the peak increment of the bending moment at the load station over the
 //!   reference flight, M_flexible - M_reference (N m), the reference being the
 //!   static-elastic flight when one is given (the *dynamic* increment) or else the rigid one
@@ -374,9 +376,17 @@ pub fn inspect(
         static_elastic,
         ringing,
     };
-    let layers = significant_layers(profile, options)
+    let found = significant_layers(profile, options);
+    let windows = disjoint_windows(
+        &found
+            .iter()
+            .map(|l| padded_window(l, &flight.samples, options.pad_s))
+            .collect::<Vec<_>>(),
+    );
+    let layers = found
         .into_iter()
-        .map(|l| layer_response(l, flight, &references, options))
+        .zip(windows)
+        .map(|(l, w)| layer_response(l, flight, &references, w))
         .collect();
     LayerInspection {
         reference,
@@ -397,14 +407,50 @@ struct LayerReferences<'a> {
     ringing: Vec<f64>,
 }
 
+/// The window of the layer `l` on the samples `s`: from the time the vehicle reaches its
+/// bottom to the time it reaches its top, each widened by `pad_s` (s) and kept within the
+/// flight; None when the flight ends below the layer's mid-altitude.
+fn padded_window(l: &Layer, s: &[Sample], pad_s: f64) -> Option<(f64, f64)> {
+    let tc = time_at_altitude(s, l.altitude_m())?;
+    let last = s.last().map_or(tc, |x| x.time_s);
+    let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - pad_s;
+    let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + pad_s;
+    Some((t0.max(s[0].time_s), t1.min(last)))
+}
+
+/// The windows `w` with their overlaps cut at the middle: in the order of their starts, where
+/// a window ends after the next begins, the first ends at the middle m of the overlap and the
+/// next begins just after m (a sample at m is the first's). No time lies in two windows.
+pub fn disjoint_windows(w: &[Option<(f64, f64)>]) -> Vec<Option<(f64, f64)>> {
+    let mut out = w.to_vec();
+    let mut order: Vec<usize> = (0..w.len()).filter(|&i| w[i].is_some()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (w[a].unwrap(), w[b].unwrap());
+        x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1))
+    });
+    for pair in order.windows(2) {
+        let (i, j) = (pair[0], pair[1]);
+        let (Some((a0, a1)), Some((b0, b1))) = (out[i], out[j]) else {
+            continue;
+        };
+        if a1 >= b0 {
+            let m = 0.5 * (a1.min(b1) + b0);
+            out[i] = Some((a0, m.max(a0)));
+            out[j] = Some((crate::numerics::next_after(m).min(b1), b1));
+        }
+    }
+    out
+}
+
 /// The response of `flight` to the layer `l`: the flight state at its crossing and, in
-/// the window from its bottom to its top (padded), the peak load increment, the first
-/// mode's peak, oscillation and dominant frequency, and the slosh peaks.
+/// its response window `window` ([`padded_window`], cut by [`disjoint_windows`]), the peak
+/// load increment, the first mode's peak, oscillation and dominant frequency, and the slosh
+/// peaks.
 fn layer_response(
     l: Layer,
     flight: &Trajectory,
     refs: &LayerReferences,
-    options: &LayerOptions,
+    window: Option<(f64, f64)>,
 ) -> LayerResponse {
     let s = &flight.samples;
     let h = l.altitude_m();
@@ -423,15 +469,11 @@ fn layer_response(
         dominant_frequency_hz: None,
         slosh_peak_m: Vec::new(),
     };
-    let Some(tc) = tc else {
+    let (Some(tc), Some((t0, t1))) = (tc, window) else {
         return r;
     };
     r.dynamic_pressure_pa = at_time(s, tc, |x| x.dynamic_pressure_pa);
     r.mach = at_time(s, tc, |x| x.mach);
-    let last = s.last().map_or(tc, |x| x.time_s);
-    let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - options.pad_s;
-    let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + options.pad_s;
-    let (t0, t1) = (t0.max(s[0].time_s), t1.min(last));
     r.window_s = Some((t0, t1));
     let win: Vec<&Sample> = s
         .iter()
@@ -503,6 +545,34 @@ fn peak_increment(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn overlapping_windows_are_cut_at_the_middle_and_the_rest_kept() {
+        let w = disjoint_windows(&[
+            Some((10.0, 20.0)),
+            None,
+            Some((18.0, 30.0)),
+            Some((40.0, 45.0)),
+            Some((29.0, 35.0)),
+        ]);
+        assert_eq!(w[0], Some((10.0, 19.0)));
+        assert_eq!(w[1], None);
+        assert_eq!(w[2], Some((crate::numerics::next_after(19.0), 29.5)));
+        assert_eq!(w[4], Some((crate::numerics::next_after(29.5), 35.0)));
+        assert_eq!(w[3], Some((40.0, 45.0)));
+        // no time in two windows, and every time of the union in one
+        let inside = |t: f64| {
+            w.iter()
+                .flatten()
+                .filter(|(a, b)| t >= *a && t <= *b)
+                .count()
+        };
+        for k in 0..=4000 {
+            let t = 10.0 + 0.01 * k as f64;
+            let expect = usize::from(t <= 35.0 || (40.0..=45.0).contains(&t));
+            assert_eq!(inside(t), expect, "t = {t}");
+        }
+    }
 
     #[test]
     fn dominant_frequency_of_a_sine_on_a_ramp() {

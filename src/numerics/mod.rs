@@ -11,4 +11,4 @@ pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, T
 pub use interpolation::{
     count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,
 };
-pub use signal::{first_time_reaching, oscillatory_part, Line};
+pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};

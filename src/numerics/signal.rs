@@ -98,9 +98,35 @@ pub fn oscillatory_part(t: &[f64], x: &[f64], freq_hz: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The least `f64` greater than `x` (`f64::next_up`, which is younger than the crate's
+/// minimum Rust version): a time just after `x`, so that two windows meeting at `x` share
+/// no time. NaN and +infinity are returned as they are.
+pub fn next_after(x: f64) -> f64 {
+    if x.is_nan() || x == f64::INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return f64::from_bits(1);
+    }
+    let b = x.to_bits();
+    f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn next_after_is_the_next_float_up() {
+        for x in [0.0, -0.0, 1.0, -1.0, 29.5, -1e-300, f64::MAX, f64::MIN] {
+            let y = next_after(x);
+            assert!(y > x, "{x}");
+            // nothing between them: their midpoint is one of the two
+            let m = 0.5 * x + 0.5 * y;
+            assert!(m == x || m == y || !m.is_finite(), "{x}");
+        }
+        assert_eq!(next_after(f64::MAX), f64::INFINITY);
+    }
 
     #[test]
     fn oscillatory_part_keeps_the_mode_and_drops_the_load() {

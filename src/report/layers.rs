@@ -13,7 +13,7 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
     let l = |x: f64| units.from_si(Quantity::Length, x);
     let _ = writeln!(
         o,
-        "  shear layers (response window: the layer +-{:.1} s; increment: {}):",
+        "  shear layers (response window: the layer +-{:.1} s, overlaps cut at their middle; increment: {}):",
         i.options.pad_s, i.increment_column
     );
     let _ = writeln!(

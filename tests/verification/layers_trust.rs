@@ -100,8 +100,21 @@ fn table_i_layers_are_listed_and_crossed_when_the_trajectory_says() {
             );
             let (t0, t1) = l.window_s.unwrap();
             assert!(t0 < tc && tc < t1);
-            // the vehicle is inside the layer's altitudes at the ends of its crossing
-            assert!(altitude_at(&f, (t0 + 2.0).min(tc)) <= l.layer.bottom_m + 1.0);
+            // the vehicle is inside the layer's altitudes at the ends of its crossing, unless
+            // the window begins where another one's ends (an overlap cut at its middle)
+            let cut = i
+                .layers
+                .iter()
+                .filter_map(|o| o.window_s)
+                .any(|(_, e)| lvwind::numerics::next_after(e) == t0);
+            assert!(cut || altitude_at(&f, (t0 + 2.0).min(tc)) <= l.layer.bottom_m + 1.0);
+            // no time in two windows
+            for o in i.layers.iter().filter_map(|o| o.window_s) {
+                assert!(
+                    o == (t0, t1) || o.1 < t0 || o.0 > t1,
+                    "{o:?} overlaps {t0}..{t1}"
+                );
+            }
             assert!(l.first_mode_peak_m.unwrap() > 0.0);
             assert_eq!(l.slosh_peak_m.len(), 2);
         }
