@@ -27,6 +27,10 @@ pub struct ComparisonOutput {
     /// Print the summary as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Give up streaming to the viewer of --connect or --spawn after this many seconds
+    /// (the file recording is written first and is not affected); at most 3,600.
+    #[arg(long, value_name = "SECONDS", default_value_t = lvwind::io::DEFAULT_VIEWER_TIMEOUT_S)]
+    pub viewer_timeout: f64,
 }
 
 /// Options of `lvwind compare`.
@@ -94,7 +98,8 @@ pub fn untrusted(results: &[CaseResult]) -> Result<()> {
 
 /// Checks the outputs' options before anything is flown.
 pub fn check_output(o: &ComparisonOutput) -> Result<()> {
-    o.recording.check()
+    o.recording.check()?;
+    lvwind::io::check_viewer_timeout(o.viewer_timeout).map(|_| ())
 }
 
 /// Prints the table (or JSON), writes OUT/<stem>.json and the recording.
@@ -175,6 +180,7 @@ pub fn finish(
         let dest = Destinations {
             spawn: o.recording.spawn,
             connect: o.recording.connect.clone(),
+            viewer_timeout: Some(lvwind::io::check_viewer_timeout(o.viewer_timeout)?),
             ..Destinations::default()
         };
         write_comparison(&dest, &records, lesson, o.recording.deflection_scale)

@@ -547,3 +547,25 @@ fn a_negative_value_reaches_its_options_check_and_is_named() {
         );
     }
 }
+
+#[test]
+fn compare_and_demo_take_the_viewer_timeout_of_run() {
+    // checked before anything is flown, as run checks it
+    let d = TempDir::new("viewer-timeout");
+    for args in [
+        vec!["compare", "--case", "a", "--viewer-timeout", "0"],
+        vec!["demo", "slosh", "--viewer-timeout", "1e9"],
+        vec!["run", "--viewer-timeout", "-1"],
+    ] {
+        let r = lvwind_in(d.path(), &args);
+        assert_eq!(r.code, Some(2), "{args:?}: {}", r.stderr);
+        assert!(
+            one_line_error(&r, "timeout").contains("--viewer-timeout"),
+            "{args:?}"
+        );
+    }
+    assert!(
+        !d.path().join("out").exists(),
+        "nothing flown, nothing written"
+    );
+}
