@@ -17,11 +17,12 @@ pub mod synth;
 
 pub use analysis::{max_shear, peak_wind, rms_vector_difference, PeakWind, ShearLayer};
 pub use gust::{check_gust, superpose, GustError, OneMinusCosineGust};
+pub use io::{load_profile_or_default, shipped_profile};
 pub use profile::{
     components_from_direction, direction_from_components, measured, PointsError, ProfileMetadata,
     WindMode, WindProfile, WindSample,
 };
-pub use shipped::{load_profile_or_default, shipped_profile, DEFAULT_PROFILE, SHIPPED_PROFILES};
+pub use shipped::{DEFAULT_PROFILE, SHIPPED_PROFILES};
 
 pub use io::csv::{parse_profile, ProfileError};
 pub use io::load_profile;

@@ -1,7 +1,5 @@
 //! The profiles shipped with lvwind, embedded in the program.
 
-use crate::wind::{load_profile, parse_profile, ProfileError, WindProfile};
-
 /// The profiles shipped in `profiles/`, embedded in the program so that it runs from any
 /// directory: (file name, text).
 pub const SHIPPED_PROFILES: [(&str, &str); 8] = [
@@ -20,26 +18,3 @@ pub const SHIPPED_PROFILES: [(&str, &str); 8] = [
 
 /// The default profile of a flight: trail C, the seed paper's.
 pub const DEFAULT_PROFILE: &str = "trail-c.csv";
-
-/// The embedded copy of the shipped profile `file_name` (for example `trail-c.csv`), named
-/// `profiles/<file_name>` in messages; `None` for a name that is not shipped.
-pub fn shipped_profile(file_name: &str) -> Option<Result<WindProfile, ProfileError>> {
-    SHIPPED_PROFILES
-        .iter()
-        .find(|(n, _)| *n == file_name)
-        .map(|(n, text)| {
-            let stem = n.trim_end_matches(".csv");
-            parse_profile(text, &format!("profiles/{n}"), stem)
-        })
-}
-
-/// The profile file at `path`, or without one the embedded default profile
-/// ([`DEFAULT_PROFILE`], trail C, named `profiles/trail-c.csv` in messages).
-pub fn load_profile_or_default(
-    path: Option<&std::path::Path>,
-) -> Result<WindProfile, ProfileError> {
-    match path {
-        Some(p) => load_profile(p),
-        None => shipped_profile(DEFAULT_PROFILE).expect("the default profile is shipped"),
-    }
-}

@@ -617,3 +617,47 @@ fn non_increasing_altitude_message_quotes_the_file() {
     let msg = one_line_error(&run, "same altitude");
     assert!(msg.contains("line 2 has 3.3)"), "{msg}");
 }
+
+#[test]
+fn a_shipped_profile_flies_by_its_name_as_by_its_path() {
+    // `--profile trail-e` from any directory: the copy embedded in the program, named as the
+    // file; the same summary as `--profile <checkout>/profiles/trail-e.csv`
+    let d = crate::common::TempDir::new("by-name");
+    let path = crate::common::shipped("trail-e.csv");
+    let run = |profile: &str, out: &str| {
+        crate::common::ok(
+            crate::common::lvwind_in(
+                d.path(),
+                [
+                    "run",
+                    "--profile",
+                    profile,
+                    "--no-compare",
+                    "--no-record",
+                    "--time-limit",
+                    "30",
+                    "--out",
+                    out,
+                ],
+            ),
+            profile,
+        );
+        std::fs::read_to_string(d.path().join(out).join("timeseries.csv")).unwrap()
+    };
+    assert_eq!(run("trail-e", "a"), run(path.to_str().unwrap(), "b"));
+    assert_eq!(run("trail-e.csv", "c"), run("trail-e", "a"));
+    // a file of that name here comes first
+    d.write(
+        "trail-e",
+        std::fs::read_to_string(crate::common::shipped("trail-c.csv")).unwrap(),
+    );
+    assert_ne!(run("trail-e", "e"), run(path.to_str().unwrap(), "b"));
+    // a name that is neither: the shipped names listed
+    let r = crate::common::lvwind_in(d.path(), ["profile", "trail-x"]);
+    assert_eq!(r.code, Some(2));
+    let line = crate::common::one_line_error(&r, "trail-x");
+    assert!(
+        line.contains("trail-x") && line.contains("design-1pct"),
+        "{line}"
+    );
+}

@@ -150,18 +150,89 @@ pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError
     })
 }
 
+/// The embedded copy of the shipped profile `file_name` (for example `trail-c.csv`), named
+/// `profiles/<file_name>` in messages; `None` for a name that is not shipped.
+pub fn shipped_profile(file_name: &str) -> Option<Result<WindProfile, ProfileError>> {
+    crate::wind::SHIPPED_PROFILES
+        .iter()
+        .find(|(n, _)| *n == file_name)
+        .map(|(n, text)| {
+            let stem = n.trim_end_matches(".csv");
+            csv::parse_profile(text, &format!("profiles/{n}"), stem)
+        })
+}
+
+/// The profile file at `path`, or without one the embedded default profile
+/// ([`DEFAULT_PROFILE`](crate::wind::DEFAULT_PROFILE), trail C, named `profiles/trail-c.csv` in messages).
+pub fn load_profile_or_default(
+    path: Option<&std::path::Path>,
+) -> Result<WindProfile, ProfileError> {
+    match path {
+        Some(p) => load_profile(p),
+        None => {
+            shipped_profile(crate::wind::DEFAULT_PROFILE).expect("the default profile is shipped")
+        }
+    }
+}
+
+/// The shipped profile a path names when no file is there: a bare name of one of
+/// [`SHIPPED_PROFILES`](crate::wind::SHIPPED_PROFILES), with or without `.csv` (`trail-e`,
+/// `design-1pct.csv`), read from the copy embedded in the program. A file of that name in
+/// the current directory comes first.
+fn shipped_by_name(path: &Path) -> Option<(&'static str, &'static str)> {
+    let name = path.to_str()?;
+    if name.contains(['/', '\\']) || std::fs::symlink_metadata(path).is_ok() {
+        return None;
+    }
+    let file = if name.ends_with(".csv") {
+        name.to_string()
+    } else {
+        format!("{name}.csv")
+    };
+    crate::wind::SHIPPED_PROFILES
+        .iter()
+        .find(|(n, _)| *n == file)
+        .copied()
+}
+
 /// Reads the profile file at `path` in any supported format (detected from its content
 /// unless `options.format` forces one): the one loading function of `run`, `profile`,
-/// `batch`, `gust` and `convert`.
+/// `batch`, `gust` and `convert`. A bare name of a shipped profile with no file of that name
+/// here (`trail-e`) reads the copy embedded in the program, named `profiles/trail-e.csv`.
 ///
 /// Every problem is a [`ProfileError`] naming the file and the line, record or variable.
 pub fn load_sounding(path: &Path, options: &LoadOptions) -> Result<Sounding, ProfileError> {
+    if let Some((file, text)) = shipped_by_name(path) {
+        let stem = file.trim_end_matches(".csv");
+        return read_sounding(
+            text.as_bytes().to_vec(),
+            &format!("profiles/{file}"),
+            stem,
+            options,
+        );
+    }
     let shown = path.display().to_string();
     // regular files only, opened without blocking (a FIFO cannot hang a batch), size capped
-    let bytes = crate::io::read_bytes(path).map_err(|e| ProfileError {
-        path: shown.clone(),
-        line: e.line,
-        message: e.message,
+    let bytes = crate::io::read_bytes(path).map_err(|e| {
+        // a bare name that is neither a file here nor a shipped profile: name those
+        let bare = !shown.contains(['/', '\\']) && std::fs::symlink_metadata(path).is_err();
+        let names: Vec<&str> = crate::wind::SHIPPED_PROFILES
+            .iter()
+            .map(|(n, _)| n.trim_end_matches(".csv"))
+            .collect();
+        ProfileError {
+            path: shown.clone(),
+            line: e.line,
+            message: if bare {
+                format!(
+                    "{} (the shipped profiles, by name: {})",
+                    e.message,
+                    names.join(", ")
+                )
+            } else {
+                e.message
+            },
+        }
     })?;
     let stem = path
         .file_stem()
