@@ -661,3 +661,46 @@ fn a_shipped_profile_flies_by_its_name_as_by_its_path() {
         "{line}"
     );
 }
+
+#[test]
+fn batch_refuses_a_path_that_names_nothing_and_takes_shipped_names_with_their_hashes() {
+    let d = crate::common::TempDir::new("batch-paths");
+    let trail = crate::common::shipped("trail-c.csv");
+    let r = crate::common::lvwind_in(
+        d.path(),
+        ["batch", "nosuch.csv", trail.to_str().unwrap(), "--out", "b"],
+    );
+    assert_eq!(
+        r.code,
+        Some(2),
+        "a usage error, not a failed flight: {}",
+        r.stderr
+    );
+    assert!(crate::common::one_line_error(&r, "nosuch").contains("nosuch.csv: no such file"));
+    assert!(
+        !d.path().join("b").exists(),
+        "nothing flown, nothing written"
+    );
+    // shipped names: flown, and hashed by their embedded bytes (the file's own bytes)
+    crate::common::ok(
+        crate::common::lvwind_in(
+            d.path(),
+            [
+                "batch",
+                "trail-e",
+                "trail-c",
+                "--time-limit",
+                "5",
+                "--out",
+                "n",
+            ],
+        ),
+        "names",
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path().join("n/batch.json")).unwrap())
+            .unwrap();
+    let hashes = &j["provenance"]["profiles_sha256"];
+    assert_eq!(hashes.as_object().unwrap().len(), 2, "{hashes}");
+    assert_eq!(j["rows"].as_array().unwrap().len(), 2);
+}

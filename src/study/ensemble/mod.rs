@@ -72,6 +72,19 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                     input.display()
                 )));
             }
+        } else if std::fs::symlink_metadata(input).is_err()
+            && crate::wind::io::shipped_by_name(input).is_none()
+        {
+            // a path that names nothing is a mistake in the command, not a failed flight
+            return Err(Error::Input(format!(
+                "{}: no such file or directory (nor a shipped profile: {})",
+                input.display(),
+                crate::wind::SHIPPED_PROFILES
+                    .iter()
+                    .map(|(n, _)| n.trim_end_matches(".csv"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
         } else {
             out.push(input.clone());
         }

@@ -61,7 +61,11 @@ pub fn dedupe_profiles(paths: Vec<PathBuf>) -> ProfileSet {
             }
             by_canon.insert(c, key.clone());
         }
-        if let Ok(bytes) = crate::io::read_bytes(&p) {
+        // a shipped profile given by name: the bytes of its embedded copy
+        let bytes = crate::io::read_bytes(&p).ok().or_else(|| {
+            crate::wind::io::shipped_by_name(&p).map(|(_, text)| text.as_bytes().to_vec())
+        });
+        if let Some(bytes) = bytes {
             let h = sha256_hex(&bytes);
             if let Some(first) = by_hash.get(&h) {
                 out.duplicates

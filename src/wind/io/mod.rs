@@ -177,9 +177,9 @@ pub fn load_profile_or_default(
 
 /// The shipped profile a path names when no file is there: a bare name of one of
 /// [`SHIPPED_PROFILES`](crate::wind::SHIPPED_PROFILES), with or without `.csv` (`trail-e`,
-/// `design-1pct.csv`), read from the copy embedded in the program. A file of that name in
-/// the current directory comes first.
-fn shipped_by_name(path: &Path) -> Option<(&'static str, &'static str)> {
+/// `design-1pct.csv`), read from the copy embedded in the program: (its file name, its
+/// text). A file of that name in the current directory comes first.
+pub fn shipped_by_name(path: &Path) -> Option<(&'static str, &'static str)> {
     let name = path.to_str()?;
     if name.contains(['/', '\\']) || std::fs::symlink_metadata(path).is_ok() {
         return None;
