@@ -79,6 +79,17 @@ pub enum StopReason {
     TimeLimit,
 }
 
+impl std::fmt::Display for StopReason {
+    /// In words, as the reports print it: "burnout", "the profile's top", "the time limit".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StopReason::Burnout => "burnout",
+            StopReason::ProfileTop => "the profile's top",
+            StopReason::TimeLimit => "the time limit",
+        })
+    }
+}
+
 /// One output sample.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sample {

@@ -25,7 +25,7 @@ pub(super) fn log_about(
     let last = flight.samples.last().expect("checked");
     let text = format!(
         "# {vehicle} through {profile}\n\n\
-         Flight of {t:.1} s ({n} samples), ended by {stop:?}. Timeline `{TIMELINE}` (s).\n\n\
+         Flight of {t:.1} s ({n} samples), ended at {stop}. Timeline `{TIMELINE}` (s).\n\n\
          **Vehicle view** (body axes; origin at the gimbal, the nose up, y to the left; metres): \
          the centreline is coloured by the local bending moment (blue negative, red positive, \
          full colour at the flight's peak |M|), the lateral deflection and the slosh \

@@ -19,7 +19,7 @@ pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> St
     );
     for r in rows {
         out.push_str(&format!(
-            "{:<16} {:<24} {:>14.4e} {:>8.1} {:>10.2} {:>10.1} {:>10.2} {:>10.2}  {:?} at {:.1} s\n",
+            "{:<16} {:<24} {:>14.4e} {:>8.1} {:>10.2} {:>10.1} {:>10.2} {:>10.2}  {} at {:.1} s\n",
             r.label,
             r.response,
             units.from_si(Quantity::Moment, r.peak_bending_moment_n_m.0),

@@ -31,7 +31,7 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
     );
     let _ = writeln!(
         o,
-        "  ended: {:?} at {:.2} s, {} {lu}",
+        "  ended: {} at {:.2} s, {} {lu}",
         s.stop,
         s.final_time_s,
         l(s.final_altitude_m)

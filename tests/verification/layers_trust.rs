@@ -159,7 +159,7 @@ fn gyros_at_16_m_limit_cycle_is_flagged_and_exits_1() {
         out.as_os_str(),
     ]);
     assert_eq!(run.code, Some(1), "{}\n{}", run.stdout, run.stderr);
-    assert!(run.stdout.contains("ended: Burnout"), "{}", run.stdout);
+    assert!(run.stdout.contains("ended: burnout"), "{}", run.stdout);
     assert!(run.stdout.contains("WARNING"), "{}", run.stdout);
     assert!(run.stderr.contains("cannot trust"), "{}", run.stderr);
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
