@@ -67,11 +67,11 @@ pub struct FlightSummary {
     pub peak_slosh_m: Vec<f64>,
     /// Peak of the bending moment anywhere along the body (N m) and its station (m).
     pub envelope_peak_n_m: (f64, f64),
-    /// Flexible over rigid less one, peak|BM_flexible| / peak|BM_rigid| - 1 (with a rigid
-    /// run): the whole elastic increment, static and dynamic. Named before the
-    /// static-aeroelastic reference existed and kept for compatibility; it is mostly the
-    /// static offset. The dynamic part alone is `decomposition.dynamic_amplification`.
-    pub dynamic_amplification: Option<f64>,
+    /// The elastic increment as a fraction of the rigid peak, peak|BM_flexible| /
+    /// peak|BM_rigid| - 1 (with a rigid run): the whole elastic increment, static and
+    /// dynamic, mostly the static offset (it was `dynamic_amplification`, a name that now
+    /// means only flexible over static-elastic: `decomposition.dynamic_amplification`).
+    pub elastic_increment_fraction: Option<f64>,
     /// Peak bending moment of the rigid comparison (N m).
     pub rigid_peak_bending_moment_n_m: Option<Peak>,
     /// Accepted integration steps.
@@ -188,7 +188,7 @@ pub fn summarize(
             })
             .collect(),
         envelope_peak_n_m: env,
-        dynamic_amplification: rigid_bm.map(|r| bm.value.abs() / r.value.abs() - 1.0),
+        elastic_increment_fraction: rigid_bm.map(|r| bm.value.abs() / r.value.abs() - 1.0),
         rigid_peak_bending_moment_n_m: rigid_bm,
         integration_steps: t.stats.accepted_steps,
         derivative_evaluations: t.stats.evaluations,

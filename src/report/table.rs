@@ -34,7 +34,7 @@ pub fn format_table(rows: &[TableRow]) -> String {
             r.paper_bending_moment_ft_lb,
             r.bending_moment_ft_lb,
             r.bending_moment_ft_lb / r.paper_bending_moment_ft_lb,
-            100.0 * r.dynamic_amplification,
+            100.0 * r.elastic_increment_fraction,
             r.opposite_bending_moment_ft_lb
         );
     }
@@ -52,7 +52,7 @@ pub fn format_table(rows: &[TableRow]) -> String {
             o,
             "{:<6} {:>13.4} {:>13.4} {:>13.4} {:>14.1}% {:>14}   {}",
             r.trail,
-            1.0 + r.dynamic_amplification,
+            1.0 + r.elastic_increment_fraction,
             r.static_aeroelastic_factor,
             r.dynamic_amplification_factor,
             100.0 * r.dynamic_fraction_at_peak,

@@ -89,7 +89,7 @@ pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>
                 .rigid_peak_bending_moment_n_m
                 .map(|r| r.value / FT_LBF)
                 .unwrap_or(0.0),
-            dynamic_amplification: s.dynamic_amplification.unwrap_or(0.0),
+            elastic_increment_fraction: s.elastic_increment_fraction.unwrap_or(0.0),
             static_aeroelastic_factor: d.static_aeroelastic_factor,
             dynamic_amplification_factor: d.dynamic_amplification,
             dynamic_fraction_at_peak: if d.peak.parts.flexible_n_m != 0.0 {
@@ -147,9 +147,9 @@ pub struct TableRow {
     pub opposite_bending_moment_ft_lb: f64,
     /// Program: the rigid vehicle's peak (ft-lb).
     pub rigid_bending_moment_ft_lb: f64,
-    /// Program: flexible/rigid less one, peak|M_flex| / peak|M_rigid| - 1 (the whole
-    /// elastic increment, static and dynamic; the name is historical).
-    pub dynamic_amplification: f64,
+    /// Program: the elastic increment as a fraction of the rigid peak, peak|M_flex| /
+    /// peak|M_rigid| - 1 (the whole elastic increment, static and dynamic).
+    pub elastic_increment_fraction: f64,
     /// Program: static aeroelastic factor peak|M_static-elastic| / peak|M_rigid|.
     pub static_aeroelastic_factor: f64,
     /// Program: dynamic amplification peak|M_flex| / peak|M_static-elastic|.

@@ -314,7 +314,7 @@ fn four_shards_merge_into_the_single_run() {
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
     let (ca, cs, cd) = (
-        col("dynamic_amplification"),
+        col("elastic_increment_fraction"),
         col("static_aeroelastic_factor"),
         col("dynamic_amplification_factor"),
     );

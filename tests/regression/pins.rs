@@ -59,7 +59,7 @@ fn table_i_is_pinned() {
             r.time_s,
             r.paper_bending_moment_ft_lb,
             r.paper_time_s,
-            100.0 * r.dynamic_amplification
+            100.0 * r.elastic_increment_fraction
         );
         assert_eq!(r.trail, trail);
         assert!(
@@ -73,9 +73,9 @@ fn table_i_is_pinned() {
             r.time_s
         );
         assert!(
-            (r.dynamic_amplification / amp - 1.0).abs() <= 0.05,
+            (r.elastic_increment_fraction / amp - 1.0).abs() <= 0.05,
             "trail {trail}: amplification {:.4} drifted from the pinned {amp}",
-            r.dynamic_amplification
+            r.elastic_increment_fraction
         );
     }
 }

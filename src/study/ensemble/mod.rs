@@ -144,7 +144,7 @@ fn peaks(s: &crate::analysis::FlightSummary) -> FlightPeaks {
         peak_gimbal_rad: s.peak_gimbal_rad.value,
         peak_alpha_total_rad: s.peak_alpha_total_rad.value,
         rigid_peak_bending_moment_n_m: s.rigid_peak_bending_moment_n_m.map(|p| p.value),
-        dynamic_amplification: s.dynamic_amplification,
+        elastic_increment_fraction: s.elastic_increment_fraction,
         static_elastic_peak_bending_moment_n_m: d.map(|d| d.peak_static_elastic_n_m.value),
         static_aeroelastic_factor: d.map(|d| d.static_aeroelastic_factor),
         dynamic_amplification_factor: d.map(|d| d.dynamic_amplification),

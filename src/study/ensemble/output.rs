@@ -38,7 +38,7 @@ pub const COLUMNS: [&str; 18] = [
     "peak_gimbal_rad",
     "peak_alpha_total_rad",
     "rigid_peak_bending_moment_n_m",
-    "dynamic_amplification",
+    "elastic_increment_fraction",
     "static_elastic_peak_bending_moment_n_m",
     "static_aeroelastic_factor",
     "dynamic_amplification_factor",
@@ -49,7 +49,7 @@ pub const COLUMNS: [&str; 18] = [
 pub const WARNING_SEPARATOR: &str = " | ";
 
 /// The format tag of `batch.json`.
-pub const FORMAT: &str = "lvwind-batch 1";
+pub const FORMAT: &str = "lvwind-batch 2";
 
 /// What a batch was flown with: the same for every shard of one batch.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -125,7 +125,7 @@ pub fn rows_csv(rows: &[FlightRow]) -> String {
                 num(p.peak_gimbal_rad),
                 num(p.peak_alpha_total_rad),
                 opt(p.rigid_peak_bending_moment_n_m),
-                opt(p.dynamic_amplification),
+                opt(p.elastic_increment_fraction),
                 opt(p.static_elastic_peak_bending_moment_n_m),
                 opt(p.static_aeroelastic_factor),
                 opt(p.dynamic_amplification_factor),
@@ -199,7 +199,7 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                 peak_gimbal_rad: number(10)?,
                 peak_alpha_total_rad: number(11)?,
                 rigid_peak_bending_moment_n_m: optional(12)?,
-                dynamic_amplification: optional(13)?,
+                elastic_increment_fraction: optional(13)?,
                 static_elastic_peak_bending_moment_n_m: optional(14)?,
                 static_aeroelastic_factor: optional(15)?,
                 dynamic_amplification_factor: optional(16)?,
@@ -348,7 +348,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
     })?;
     if header.format != FORMAT {
         return Err(Error::Input(format!(
-            "{}: format '{}', expected '{FORMAT}'",
+            "{}: format '{}', expected '{FORMAT}' (a batch of another lvwind version: fly it again; lvwind-batch 2 renamed the column dynamic_amplification, flexible/rigid - 1, to elastic_increment_fraction)",
             json_path.display(),
             header.format
         )));
@@ -569,7 +569,7 @@ mod tests {
                     peak_gimbal_rad: 1.0 / 3.0,
                     peak_alpha_total_rad: 1e-7,
                     rigid_peak_bending_moment_n_m: None,
-                    dynamic_amplification: Some(-0.006),
+                    elastic_increment_fraction: Some(-0.006),
                     static_elastic_peak_bending_moment_n_m: Some(-512_000.25),
                     static_aeroelastic_factor: Some(1.0987654321),
                     dynamic_amplification_factor: None,

@@ -74,9 +74,10 @@ pub struct FlightPeaks {
     pub peak_alpha_total_rad: f64,
     /// Peak bending moment of the rigid comparison (N m), with `--rigid-compare`.
     pub rigid_peak_bending_moment_n_m: Option<f64>,
-    /// Flexible over rigid less one, |M_flex| / |M_rigid| - 1, with `--rigid-compare`: the
-    /// whole elastic increment, static and dynamic (the name is historical).
-    pub dynamic_amplification: Option<f64>,
+    /// The elastic increment as a fraction of the rigid peak, |M_flex| / |M_rigid| - 1, with
+    /// `--rigid-compare`: the whole elastic increment, static and dynamic (the column was
+    /// `dynamic_amplification` in `lvwind-batch 1`).
+    pub elastic_increment_fraction: Option<f64>,
     /// Peak bending moment of the static-aeroelastic reference (N m), with `--rigid-compare`.
     pub static_elastic_peak_bending_moment_n_m: Option<f64>,
     /// Static aeroelastic factor |M_static-elastic| / |M_rigid|, with `--rigid-compare`.

@@ -65,10 +65,10 @@ pub const QUANTITIES: [PeakQuantity; 7] = [
         value: |p| Some(p.peak_alpha_total_rad.abs()),
     },
     PeakQuantity {
-        key: "dynamic_amplification",
+        key: "elastic_increment_fraction",
         label: "flexible/rigid - 1 (static and dynamic)",
         kind: Kind::Fraction,
-        value: |p| p.dynamic_amplification,
+        value: |p| p.elastic_increment_fraction,
     },
     PeakQuantity {
         key: "static_aeroelastic_factor",
