@@ -86,7 +86,10 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         mo(s.envelope_peak_n_m.0),
         l(s.envelope_peak_n_m.1)
     );
-    if let (Some(r), Some(amp)) = (s.rigid_peak_bending_moment_n_m, s.elastic_increment_fraction) {
+    if let (Some(r), Some(amp)) = (
+        s.rigid_peak_bending_moment_n_m,
+        s.elastic_increment_fraction,
+    ) {
         let _ = writeln!(
             o,
             "  rigid vehicle: {} {mu} at {:.1} s; flexible/rigid {:+.1} % (static and dynamic)",

@@ -362,12 +362,24 @@ fn run_writes_the_decomposition_into_summary_and_timeseries() {
     // no key with two meanings: dynamic_amplification is flexible/static-elastic only, and
     // the whole elastic increment over the rigid peak has its own name; both against the
     // summary's own peaks
-    assert!(json.get("dynamic_amplification").is_none(), "the old top-level key");
+    assert!(
+        json.get("dynamic_amplification").is_none(),
+        "the old top-level key"
+    );
     let peak = |k: &str| json[k]["value"].as_f64().unwrap().abs();
     let inc = json["elastic_increment_fraction"].as_f64().unwrap();
-    let (mf, mr) = (peak("peak_bending_moment_n_m"), peak("rigid_peak_bending_moment_n_m"));
-    assert!((inc - (mf / mr - 1.0)).abs() < 1e-12, "{inc} vs {mf} / {mr} - 1");
-    let ms = d["peak_static_elastic_n_m"]["value"].as_f64().unwrap().abs();
+    let (mf, mr) = (
+        peak("peak_bending_moment_n_m"),
+        peak("rigid_peak_bending_moment_n_m"),
+    );
+    assert!(
+        (inc - (mf / mr - 1.0)).abs() < 1e-12,
+        "{inc} vs {mf} / {mr} - 1"
+    );
+    let ms = d["peak_static_elastic_n_m"]["value"]
+        .as_f64()
+        .unwrap()
+        .abs();
     assert!((da - mf / ms).abs() < 1e-12, "{da} vs {mf} / {ms}");
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
