@@ -126,23 +126,13 @@ pub fn finish(
     let json_name = format!("{stem}.json");
     let rrd_name = format!("{stem}.rrd");
     let set = OutputSet::begin(&o.out, &[json_name.as_str(), rrd_name.as_str()])?;
-    let save = if o.recording.no_record {
-        None
-    } else {
-        match &o.recording.save {
-            None => Some((set.dir().join(&rrd_name), o.out.join(&rrd_name))),
-            Some(p) => match set.name_inside(p) {
-                Some(n) if n == json_name => {
-                    return Err(Error::Input(format!(
-                        "--save {}: would overwrite the comparison's own {n}",
-                        p.display()
-                    )))
-                }
-                Some(n) => Some((set.dir().join(n), p.clone())),
-                None => Some((p.clone(), p.clone())),
-            },
-        }
-    };
+    let save = o.recording.staged_paths(
+        &set,
+        &o.out,
+        &rrd_name,
+        &[json_name.as_str()],
+        "the comparison's",
+    )?;
     let json_path = set.dir().join(&json_name);
     lvwind::io::write_atomic(&json_path, text.as_bytes()).map_err(|e| {
         Error::Run(format!(

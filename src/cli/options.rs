@@ -248,6 +248,35 @@ impl RecordingArgs {
         }
         Ok(())
     }
+
+    /// Where the recording of the output set `set` (for `--out` `out`) is written while the
+    /// set is staged, and the path shown for it; None with --no-record. Without --save it is
+    /// `default_name` in the set; a --save inside --out is part of the set and may not name
+    /// one of its `other_files` (`whose` says whose, in the message); outside --out it is
+    /// written where it is named.
+    pub fn staged_paths(
+        &self,
+        set: &lvwind::io::OutputSet,
+        out: &std::path::Path,
+        default_name: &str,
+        other_files: &[&str],
+        whose: &str,
+    ) -> Result<Option<(PathBuf, PathBuf)>> {
+        if self.no_record {
+            return Ok(None);
+        }
+        let Some(p) = &self.save else {
+            return Ok(Some((set.dir().join(default_name), out.join(default_name))));
+        };
+        match set.name_inside(p) {
+            Some(n) if other_files.contains(&n.as_str()) => Err(Error::Input(format!(
+                "--save {}: would overwrite {whose} own {n}",
+                p.display()
+            ))),
+            Some(n) => Ok(Some((set.dir().join(n), p.clone()))),
+            None => Ok(Some((p.clone(), p.clone()))),
+        }
+    }
 }
 
 /// `values` (lengths in `units`) in metres, each positive; `what` names the option.

@@ -161,28 +161,6 @@ fn fly(a: &RunArgs) -> Result<Flown> {
     })
 }
 
-/// Where the recording is written while the output set is staged, and the path shown for
-/// it; None with --no-record. --save inside --out is part of the set and may not overwrite
-/// another of its files.
-fn recording_paths(a: &RunArgs, set: &OutputSet) -> Result<Option<(PathBuf, PathBuf)>> {
-    let r = &a.recording;
-    match (&r.save, r.no_record) {
-        (_, true) => Ok(None),
-        (None, false) => Ok(Some((
-            set.dir().join("flight.rrd"),
-            a.out.join("flight.rrd"),
-        ))),
-        (Some(p), false) => match set.name_inside(p) {
-            Some(n) if n == "timeseries.csv" || n == "summary.json" => Err(Error::Input(format!(
-                "--save {}: would overwrite the run's own {n}",
-                p.display()
-            ))),
-            Some(n) => Ok(Some((set.dir().join(n), p.clone()))),
-            None => Ok(Some((p.clone(), p.clone()))),
-        },
-    }
-}
-
 /// Writes the recording of `r` to `path`; returns its size (MB) and the time it took (s).
 fn save(path: &Path, r: &Flown, options: &RecordOptions) -> Result<(f64, f64)> {
     let start = std::time::Instant::now();
@@ -204,7 +182,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
         ..RecordOptions::default()
     };
     let set = OutputSet::begin(&a.out, &lvwind::io::RUN_OUTPUTS)?;
-    let paths = recording_paths(a, &set)?;
+    let paths = a.recording.staged_paths(
+        &set,
+        &a.out,
+        "flight.rrd",
+        &["timeseries.csv", "summary.json"],
+        "the run's",
+    )?;
     let r = fly(a)?;
     let s = &r.study;
     lvwind::analysis::write_outputs(set.dir(), &s.flight, s.rigid(), &s.summary).map_err(|e| {
