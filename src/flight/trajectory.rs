@@ -180,11 +180,7 @@ pub const AERODYNAMIC_FLIGHT_PA: f64 = 1_000.0;
 /// The vehicle's own dynamic pressure q_V = rho V^2 / 2 (Pa) from the air's dynamic pressure
 /// q = rho V_a^2 / 2 (Pa), the airspeed V_a and the speed over the ground V (m/s): q (V / V_a)^2
 /// (zero in still air at rest).
-pub fn own_dynamic_pressure_pa(
-    dynamic_pressure_pa: f64,
-    airspeed_m_s: f64,
-    velocity_m_s: f64,
-) -> f64 {
+fn own_dynamic_pressure_pa(dynamic_pressure_pa: f64, airspeed_m_s: f64, velocity_m_s: f64) -> f64 {
     if airspeed_m_s > 1e-9 {
         dynamic_pressure_pa * (velocity_m_s / airspeed_m_s).powi(2)
     } else {

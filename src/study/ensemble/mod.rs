@@ -79,11 +79,7 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
             return Err(Error::Input(format!(
                 "{}: no such file or directory (nor a shipped profile: {})",
                 input.display(),
-                crate::wind::SHIPPED_PROFILES
-                    .iter()
-                    .map(|(n, _)| n.trim_end_matches(".csv"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                crate::wind::io::shipped_names()
             )));
         } else {
             out.push(input.clone());

@@ -389,15 +389,12 @@ fn read_rows(
             let (e, n) = (v[Column::East as usize], v[Column::North as usize]);
             (e, n, e.hypot(n))
         };
-        let temperature = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
+        let measured = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
         super::sounding::check_level(
             h,
             s.max(e.abs()).max(n.abs()),
-            temperature(Column::Pressure),
-            [
-                temperature(Column::Temperature),
-                temperature(Column::Dewpoint),
-            ],
+            measured(Column::Pressure),
+            [measured(Column::Temperature), measured(Column::Dewpoint)],
         )
         .map_err(err)?;
         rows.alt.push(h);
@@ -405,11 +402,10 @@ fn read_rows(
         rows.north.push(n);
         rows.speed.push(s);
         if thermo {
-            let get = |c: Column| Some(v[c as usize]).filter(|x| x.is_finite());
             rows.air_levels.push((
-                get(Column::Pressure),
-                get(Column::Temperature),
-                get(Column::Dewpoint),
+                measured(Column::Pressure),
+                measured(Column::Temperature),
+                measured(Column::Dewpoint),
             ));
         }
         prev_line = line;

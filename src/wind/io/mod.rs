@@ -153,13 +153,35 @@ pub(crate) fn text_of(bytes: Vec<u8>, path: &str) -> Result<String, ProfileError
 /// The embedded copy of the shipped profile `file_name` (for example `trail-c.csv`), named
 /// `profiles/<file_name>` in messages; `None` for a name that is not shipped.
 pub fn shipped_profile(file_name: &str) -> Option<Result<WindProfile, ProfileError>> {
+    shipped_file(file_name).map(|(n, text)| {
+        let stem = n.trim_end_matches(".csv");
+        csv::parse_profile(text, &format!("profiles/{n}"), stem)
+    })
+}
+
+/// The entry of [`SHIPPED_PROFILES`](crate::wind::SHIPPED_PROFILES) named `file_name`
+/// (`trail-c.csv`): (its file name, its text).
+fn shipped_file(file_name: &str) -> Option<(&'static str, &'static str)> {
     crate::wind::SHIPPED_PROFILES
         .iter()
         .find(|(n, _)| *n == file_name)
-        .map(|(n, text)| {
-            let stem = n.trim_end_matches(".csv");
-            csv::parse_profile(text, &format!("profiles/{n}"), stem)
-        })
+        .copied()
+}
+
+/// The names the shipped profiles go by (`trail-a, ..., design-1pct`), for messages.
+pub fn shipped_names() -> String {
+    crate::wind::SHIPPED_PROFILES
+        .iter()
+        .map(|(n, _)| n.trim_end_matches(".csv"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether `path` is a bare name (no directory) that names nothing here: where a shipped
+/// profile's name is looked for.
+fn bare_name_of_nothing(path: &Path) -> bool {
+    path.to_str()
+        .is_some_and(|n| !n.contains(['/', '\\']) && std::fs::symlink_metadata(path).is_err())
 }
 
 /// The profile file at `path`, or without one the embedded default profile
@@ -180,19 +202,15 @@ pub fn load_profile_or_default(
 /// `design-1pct.csv`), read from the copy embedded in the program: (its file name, its
 /// text). A file of that name in the current directory comes first.
 pub fn shipped_by_name(path: &Path) -> Option<(&'static str, &'static str)> {
-    let name = path.to_str()?;
-    if name.contains(['/', '\\']) || std::fs::symlink_metadata(path).is_ok() {
+    if !bare_name_of_nothing(path) {
         return None;
     }
-    let file = if name.ends_with(".csv") {
-        name.to_string()
+    let name = path.to_str()?;
+    if name.ends_with(".csv") {
+        shipped_file(name)
     } else {
-        format!("{name}.csv")
-    };
-    crate::wind::SHIPPED_PROFILES
-        .iter()
-        .find(|(n, _)| *n == file)
-        .copied()
+        shipped_file(&format!("{name}.csv"))
+    }
 }
 
 /// Reads the profile file at `path` in any supported format (detected from its content
@@ -213,26 +231,19 @@ pub fn load_sounding(path: &Path, options: &LoadOptions) -> Result<Sounding, Pro
     }
     let shown = path.display().to_string();
     // regular files only, opened without blocking (a FIFO cannot hang a batch), size capped
-    let bytes = crate::io::read_bytes(path).map_err(|e| {
+    let bytes = crate::io::read_bytes(path).map_err(|e| ProfileError {
+        path: shown.clone(),
+        line: e.line,
         // a bare name that is neither a file here nor a shipped profile: name those
-        let bare = !shown.contains(['/', '\\']) && std::fs::symlink_metadata(path).is_err();
-        let names: Vec<&str> = crate::wind::SHIPPED_PROFILES
-            .iter()
-            .map(|(n, _)| n.trim_end_matches(".csv"))
-            .collect();
-        ProfileError {
-            path: shown.clone(),
-            line: e.line,
-            message: if bare {
-                format!(
-                    "{} (the shipped profiles, by name: {})",
-                    e.message,
-                    names.join(", ")
-                )
-            } else {
-                e.message
-            },
-        }
+        message: if bare_name_of_nothing(path) {
+            format!(
+                "{} (the shipped profiles, by name: {})",
+                e.message,
+                shipped_names()
+            )
+        } else {
+            e.message
+        },
     })?;
     let stem = path
         .file_stem()
