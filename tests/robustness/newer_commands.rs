@@ -4,7 +4,7 @@
 //! divergence and distinct matrix names in stability.
 
 use crate::common::{lvwind_in, ok, one_line_error, TempDir};
-use crate::reliability::{read_set, temporaries, term_at};
+use crate::reliability::{read_set, temporaries, term_at, SmallDisk};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Instant;
@@ -433,12 +433,8 @@ fn a_full_disk_during_a_recording_fails_at_once_and_leaves_the_old_set() {
     // SDK's file sink used to leave the stream's flush waiting for ever (compare hung); the
     // recording's writes now fail in one line naming the file, and the old set stays whole
     let d = TempDir::new("full-recording");
-    let Some(disk) = crate::reliability::SmallDisk::mount(&d.path().join("disk"), "5m") else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true but a tmpfs cannot be mounted (the test needs root)"
-        );
-        eprintln!("note: a_full_disk_during_a_recording_... skipped: not root");
+    let test = "a_full_disk_during_a_recording_...";
+    let Some(disk) = SmallDisk::mount_or_skip(&d.path().join("disk"), "5m", test) else {
         return;
     };
     let o = disk.0.join("o");

@@ -848,6 +848,22 @@ impl SmallDisk {
     }
 }
 
+impl SmallDisk {
+    /// [`SmallDisk::mount`], or None with a note that `test` is skipped; under CI=true a
+    /// tmpfs that cannot be mounted fails the test instead (CI runs as root).
+    pub(crate) fn mount_or_skip(dir: &Path, size: &str, test: &str) -> Option<SmallDisk> {
+        let disk = SmallDisk::mount(dir, size);
+        if disk.is_none() {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "CI=true but a tmpfs cannot be mounted (the test needs root)"
+            );
+            eprintln!("note: {test} skipped: cannot mount a tmpfs (not root)");
+        }
+        disk
+    }
+}
+
 impl Drop for SmallDisk {
     fn drop(&mut self) {
         let _ = Command::new("umount").arg(&self.0).status();
@@ -857,12 +873,8 @@ impl Drop for SmallDisk {
 #[test]
 fn a_full_disk_leaves_the_old_batch_set_whole_and_no_temporary() {
     let d = TempDir::new("fulldisk");
-    let Some(disk) = SmallDisk::mount(&d.path().join("disk"), "4m") else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "CI=true but a tmpfs cannot be mounted (the test needs root)"
-        );
-        eprintln!("note: a_full_disk_... skipped: cannot mount a tmpfs (not root)");
+    let Some(disk) = SmallDisk::mount_or_skip(&d.path().join("disk"), "4m", "a_full_disk_...")
+    else {
         return;
     };
     std::fs::create_dir(d.path().join("p")).unwrap();
