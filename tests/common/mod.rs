@@ -200,3 +200,23 @@ pub fn compare_args(json: bool) -> Vec<std::ffi::OsString> {
 pub fn peak(t: &lvwind::flight::Trajectory, f: impl Fn(&lvwind::flight::Sample) -> f64) -> f64 {
     t.samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
 }
+
+/// The shipped booster's file with both gyros moved to 16 m, behind mode 1's slope node,
+/// where the flexible loop drives mode 1 unstable (the two lines replaced, checked).
+pub fn gyro16_text() -> String {
+    let mut n = 0;
+    let out: Vec<String> = lvwind::vehicle::DEFAULT_BOOSTER_TOML
+        .lines()
+        .map(|l| {
+            if l.starts_with("attitude_sensor_station_m") || l.starts_with("rate_sensor_station_m")
+            {
+                n += 1;
+                format!("{} = 16.0", l.split('=').next().unwrap().trim())
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(n, 2);
+    out.join("\n")
+}

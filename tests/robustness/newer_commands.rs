@@ -213,27 +213,13 @@ fn concurrent_compares_into_one_out_never_mix_their_sets() {
     );
 }
 
-/// The booster with both gyros at 16 m, where the flexible loop drives mode 1 unstable.
-fn gyro16(d: &TempDir) -> String {
-    let text: String = lvwind::vehicle::DEFAULT_BOOSTER_TOML
-        .lines()
-        .map(|l| {
-            if l.starts_with("attitude_sensor_station_m") || l.starts_with("rate_sensor_station_m")
-            {
-                format!("{} = 16.0", l.split('=').next().unwrap().trim())
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n");
-    d.write("gyro16.toml", text).display().to_string()
-}
-
 #[test]
 fn compare_exits_as_run_does_on_a_flight_the_model_cannot_trust() {
     let d = TempDir::new("compare-trust");
-    let v = gyro16(&d);
+    let v = d
+        .write("gyro16.toml", crate::common::gyro16_text())
+        .display()
+        .to_string();
     let trail = crate::common::shipped("trail-e.csv").display().to_string();
     let flight = ["--above-top", "hold", "--time-limit", "150", "--no-record"];
     let mut run = vec![

@@ -121,32 +121,10 @@ fn table_i_layers_are_listed_and_crossed_when_the_trajectory_says() {
     }
 }
 
-fn gyro16_text() -> String {
-    let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/booster.toml"),
-    )
-    .unwrap();
-    let mut n = 0;
-    let out: Vec<String> = text
-        .lines()
-        .map(|l| {
-            if l.starts_with("attitude_sensor_station_m") || l.starts_with("rate_sensor_station_m")
-            {
-                n += 1;
-                format!("{} = 16.0", l.split('=').next().unwrap().trim())
-            } else {
-                l.to_string()
-            }
-        })
-        .collect();
-    assert_eq!(n, 2);
-    out.join("\n")
-}
-
 #[test]
 fn gyros_at_16_m_limit_cycle_is_flagged_and_exits_1() {
     let dir = TempDir::new("gyro16");
-    let vehicle = dir.write("gyro16.toml", gyro16_text());
+    let vehicle = dir.write("gyro16.toml", crate::common::gyro16_text());
     let out = dir.path().join("out");
     let run = lvwind([
         "run".as_ref(),
@@ -404,7 +382,7 @@ fn run_json_carries_the_layers_and_the_warnings_as_summary_json() {
 #[test]
 fn batch_rows_of_the_16_m_gyro_vehicle_are_untrusted_and_merge_back() {
     let dir = TempDir::new("batch16");
-    let vehicle = dir.write("gyro16.toml", gyro16_text());
+    let vehicle = dir.write("gyro16.toml", crate::common::gyro16_text());
     let out = dir.path().join("b");
     let trail = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/trail-e.csv");
     let run = lvwind([
