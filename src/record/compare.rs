@@ -15,7 +15,9 @@
 //! - `wind_profiles/<label>`: the in-plane wind flown against altitude (km) (static) and the
 //!   vehicle's current point on it.
 
+use super::focus::Focus;
 use super::geometry::{lerp_snap, EdgeShapes};
+use super::layout::ViewTimes;
 use super::series::{send_rows, time_column};
 use super::{send_layout, write_stream, Destinations, RecordError, TIMELINE};
 use crate::flight::{Sample, Trajectory};
@@ -101,6 +103,14 @@ pub fn vehicle_path(label: &str) -> String {
     format!("{CASES}/{label}/vehicle")
 }
 
+/// The name of the colour of the `i`-th case ([`case_color`]).
+pub fn case_color_name(i: usize) -> &'static str {
+    const NAMES: [&str; 8] = [
+        "red", "blue", "green", "orange", "purple", "brown", "pink", "cyan",
+    ];
+    NAMES[i % NAMES.len()]
+}
+
 /// The colour of the `i`-th case (the same in every view).
 pub fn case_color(i: usize) -> Color {
     const PALETTE: [[u8; 3]; 8] = [
@@ -169,11 +179,26 @@ pub fn write_comparison(
             .map(|c| c.flight)
             .max_by(|a, b| last_time(a).total_cmp(&last_time(b)))
             .expect("a case");
+        let focus = comparison_focus(&cases, &lesson);
+        let times = ViewTimes {
+            plot_range_s: Some(focus.plot_range_s(last_time(longest))),
+            pinned: cases
+                .iter()
+                .map(|c| {
+                    (
+                        pinned_title(c.label, &focus),
+                        drawn_time(c.flight, focus.time_s),
+                    )
+                })
+                .collect(),
+            legends: false,
+        };
         send_layout(
             rec,
             blueprint(&cases, &lesson, deflection_scale),
             cases[0].vehicle,
             longest,
+            &times,
         )?;
         log_comparison(rec, &cases, &lesson, deflection_scale)
     })
@@ -181,6 +206,55 @@ pub fn write_comparison(
 
 fn last_time(t: &Trajectory) -> f64 {
     t.samples.last().map_or(0.0, |s| s.time_s)
+}
+
+/// The stride at which a case's vehicle is drawn ([`VEHICLE_RATE_HZ`] at most).
+fn vehicle_stride(f: &Trajectory) -> usize {
+    (f.options.sample_rate_hz / VEHICLE_RATE_HZ)
+        .round()
+        .max(1.0) as usize
+}
+
+/// The time of the drawn sample of `f` nearest `t` (s).
+fn drawn_time(f: &Trajectory, t: f64) -> f64 {
+    f.samples
+        .iter()
+        .step_by(vehicle_stride(f))
+        .map(|s| s.time_s)
+        .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+        .unwrap_or(0.0)
+}
+
+/// The title of case `label`'s vehicle view pinned at `focus`.
+fn pinned_title(label: &str, focus: &Focus) -> String {
+    format!("{label} at {}", focus.what)
+}
+
+/// The moment a comparison's recording opens on: within the lesson's stretch of flight
+/// ([`Lesson::focus_s`]; without one, the whole flight), the largest |bending moment at
+/// the load station| of any case; the stretch selected (without one, that peak +-2 s).
+pub fn comparison_focus(cases: &[CaseRecord<'_>], lesson: &Lesson) -> Focus {
+    let (a, b) = lesson.focus_s.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+    let peak = cases
+        .iter()
+        .flat_map(|c| c.flight.samples.iter().map(move |s| (c.label, s)))
+        .filter(|(_, s)| s.time_s >= a && s.time_s <= b)
+        .max_by(|x, y| {
+            x.1.bending_moment_n_m
+                .abs()
+                .total_cmp(&y.1.bending_moment_n_m.abs())
+        });
+    let (label, t) = peak.map_or(("", 0.0), |(l, s)| (l, s.time_s));
+    let window = lesson
+        .focus_s
+        .map_or(((t - 2.0).max(0.0), t + 2.0), |(a, b)| {
+            (a.max(0.0), b.max(a))
+        });
+    Focus {
+        time_s: t,
+        window_s: window,
+        what: format!("{t:.2} s (largest moment, {label})"),
+    }
 }
 
 /// Logs `cases` and the lesson into `rec` (no layout; see [`write_comparison`]).
@@ -320,9 +394,7 @@ fn log_vehicle(
     )?;
     let (nk, n) = (f.slosh, f.modes);
     // the vehicle at [`VEHICLE_RATE_HZ`] at most (the plots keep every sample)
-    let stride = (f.options.sample_rate_hz / VEHICLE_RATE_HZ)
-        .round()
-        .max(1.0) as usize;
+    let stride = vehicle_stride(f);
     let samples: Vec<Sample> = f.samples.iter().step_by(stride).cloned().collect();
     let mut lines = Vec::with_capacity(samples.len());
     let mut slosh = Vec::with_capacity(samples.len() * nk);
@@ -378,15 +450,26 @@ fn log_vehicle(
 
 /// The comparison's layout: the lesson and the wind profiles on the left; the bending
 /// moment, the first mode and the slosh of every case overlaid in the middle (the other
-/// series in tabs below); the vehicles side by side on the right. The time panel opens with
-/// the lesson's stretch of flight selected.
+/// series in tabs below); the vehicles side by side on the right, above at the moment the
+/// recording opens on ([`comparison_focus`]) and below at the time cursor. The time panel
+/// opens with the lesson's stretch of flight selected.
 pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f64) -> Blueprint {
+    let focus = comparison_focus(cases, lesson);
+    // no legends (they cover the data): the titles name each case's colour
+    let colours = cases
+        .iter()
+        .enumerate()
+        .map(|(i, c)| format!("{} {}", c.label, case_color_name(i)))
+        .collect::<Vec<_>>()
+        .join(", ");
     let overlay = |name: &str, keys: &[&str]| {
-        TimeSeriesView::new(name).with_contents(cases.iter().flat_map(|c| {
-            keys.iter()
-                .map(|k| format!("+ /{}", series_path(c.label, k)))
-                .collect::<Vec<_>>()
-        }))
+        TimeSeriesView::new(format!("{name}: {colours}")).with_contents(cases.iter().flat_map(
+            |c| {
+                keys.iter()
+                    .map(|k| format!("+ /{}", series_path(c.label, k)))
+                    .collect::<Vec<_>>()
+            },
+        ))
     };
     let title = |key: &str| {
         QUANTITIES
@@ -419,18 +502,26 @@ pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f6
             .into(),
     ])
     .with_row_shares([0.5, 0.5]);
-    let vehicles = Horizontal::new(cases.iter().map(|c| {
-        Spatial3DView::new(format!("{} (deflection x{deflection_scale})", c.label))
+    let at_event = Horizontal::new(cases.iter().map(|c| {
+        Spatial3DView::new(pinned_title(c.label, &focus))
             .with_origin(vehicle_path(c.label))
             .into()
     }));
-    let mut time = TimePanel::new()
+    let at_cursor = Horizontal::new(cases.iter().map(|c| {
+        Spatial3DView::new(format!(
+            "{} at the time cursor (deflection x{deflection_scale})",
+            c.label
+        ))
+        .with_origin(vehicle_path(c.label))
+        .into()
+    }));
+    let vehicles = Vertical::new([at_event.into(), at_cursor.into()]);
+    let ns = |t: f64| rerun::time::TimeInt::new_temporal((1e9 * t.max(0.0)).round() as i64);
+    let (a, b) = focus.window_s;
+    let time = TimePanel::new()
         .with_timeline(TIMELINE)
-        .with_state(rerun::blueprint::components::PanelState::Expanded);
-    if let Some((a, b)) = lesson.focus_s {
-        let ns = |t: f64| rerun::time::TimeInt::new_temporal((1e9 * t.max(0.0)).round() as i64);
-        time = time.with_time_selection(ns(a)..=ns(b.max(a)));
-    }
+        .with_state(rerun::blueprint::components::PanelState::Expanded)
+        .with_time_selection(ns(a)..=ns(b.max(a)));
     Blueprint::new(
         Horizontal::new([left.into(), plots.into(), vehicles.into()])
             .with_column_shares([0.25, 0.45, 0.3]),

@@ -1,6 +1,6 @@
 //! A study's flight logged into a recording stream.
 
-use super::{marks, scene, series, EdgeShapes, RecordError, RecordOptions, RecordSummary};
+use super::{focus, marks, scene, series, EdgeShapes, RecordError, RecordOptions, RecordSummary};
 use crate::study::Study;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -25,13 +25,17 @@ pub fn record_flight(
         return Err(RecordError::Options("the trajectory has no samples".into()));
     }
     let shapes = EdgeShapes::compute(vehicle);
-    // the light data first: a viewer that streams the recording shows the plots at once
+    let drawn = focus::drawn(flight);
+    let drawn_rigid = rigid.map(focus::drawn);
+    // the vehicle first: a viewer loads a file in order, and the vehicle at the event is
+    // what the recording opens on; then the plots, the moment along the body, the rest
     scene::log_about(rec, vehicle, flight, rigid, options)?;
+    let first = focus::flight_focus(study).time_s;
+    scene::log_vehicle(rec, vehicle, &shapes, (flight, &drawn), options, first)?;
     series::log_time_series(rec, vehicle, flight, rigid, study.decomposition())?;
-    scene::log_world(rec, profile, flight)?;
     marks::log_layers_and_warnings(rec, profile, study)?;
-    scene::log_moment_along_body(rec, vehicle, flight, rigid)?;
-    scene::log_vehicle(rec, vehicle, &shapes, flight, options)?;
+    scene::log_moment_along_body(rec, vehicle, flight, (&drawn, drawn_rigid.as_ref()))?;
+    scene::log_world(rec, profile, (flight, &drawn))?;
     Ok(RecordSummary {
         samples: flight.samples.len(),
         rigid_samples: rigid.map_or(0, |r| r.samples.len()),

@@ -124,8 +124,9 @@ pub(super) fn outline_stations(v: &Vehicle) -> Vec<(f64, usize, f64)> {
     let cone_base = v.length_m - v.nose_cone_length_m;
     let mut out = Vec::with_capacity(e.len() + 1);
     for j in 0..e.len() {
-        // every other edge is smooth enough for the outline and halves its data
-        if j % 2 == 0 || j + 1 == e.len() || (e[j] - cone_base).abs() < 1e-9 {
+        // every sixth edge is smooth enough for the outline (it follows the drawn
+        // centreline, itself at every other edge), a sixth of the data
+        if j % 6 == 0 || j + 1 == e.len() || (e[j] - cone_base).abs() < 1e-9 {
             out.push((e[j], j, 0.0));
         }
         if j + 1 < e.len() && e[j] < cone_base && cone_base < e[j + 1] {
@@ -134,6 +135,33 @@ pub(super) fn outline_stations(v: &Vehicle) -> Vec<(f64, usize, f64)> {
                 out.push((cone_base, j, f));
             }
         }
+    }
+    out
+}
+
+/// The grid edges the centreline is drawn through: every other edge, the last among them
+/// (31 of the booster's 61; mode 3 has about four half-waves along the body, each then drawn
+/// with seven or more points).
+pub(super) fn centreline_nodes(edges: usize) -> Vec<usize> {
+    let mut out: Vec<usize> = (0..edges).step_by(2).collect();
+    if edges > 0 && out.last() != Some(&(edges - 1)) {
+        out.push(edges - 1);
+    }
+    out
+}
+
+/// The coloured pieces of the drawn centreline: [`centreline_nodes`] in runs of three
+/// (two drawn segments, four beam elements, a piece), each sharing its ends with its
+/// neighbours; the last piece is shorter when the nodes do not divide evenly. The booster's
+/// 61 edges make 15 pieces.
+pub(super) fn centreline_pieces(edges: usize) -> Vec<Vec<usize>> {
+    let nodes = centreline_nodes(edges);
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i + 1 < nodes.len() {
+        let end = (i + 2).min(nodes.len() - 1);
+        out.push(nodes[i..=end].to_vec());
+        i = end;
     }
     out
 }
@@ -249,6 +277,13 @@ mod tests {
 
     #[test]
     fn colours_scales_and_outline() {
+        assert_eq!(centreline_nodes(5), vec![0, 2, 4]);
+        assert_eq!(centreline_nodes(6), vec![0, 2, 4, 5]);
+        assert_eq!(centreline_nodes(1), vec![0]);
+        assert_eq!(centreline_pieces(5), vec![vec![0, 2, 4]]);
+        assert_eq!(centreline_pieces(6), vec![vec![0, 2, 4], vec![4, 5]]);
+        assert_eq!(centreline_pieces(61).len(), 15);
+        assert!(centreline_pieces(1).is_empty());
         assert_eq!(moment_color(0.0), Color::from_rgb(215, 215, 215));
         assert_eq!(moment_color(-1.0), Color::from_rgb(40, 100, 235));
         assert_eq!(moment_color(2.0), Color::from_rgb(235, 45, 35));

@@ -1,7 +1,9 @@
 //! The default layout of the recording (the blueprint) and how it is sent.
 
+use super::focus::{flight_focus, Focus};
 use super::{paths, RecordError, RecordOptions, APPLICATION_ID, TIMELINE};
 use crate::flight::Trajectory;
+use crate::study::Study;
 use crate::vehicle::Vehicle;
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, Tabs,
@@ -9,61 +11,93 @@ use rerun::blueprint::{
 };
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
-/// The default layout: the vehicle in body axes beside the bending moment along the body
-/// and the environment, then the key time series, one plot per group: loads (the bending
-/// moment at the load station, flexible and rigid), control (gimbal angle and command),
-/// bending modes, slosh, and tabs with the angles of attack, q alpha, attitude, wind,
-/// altitude, Mach and dynamic pressure.
-pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
+/// The title of the vehicle view pinned at `focus` (shown at that instant whatever the
+/// time cursor).
+pub fn pinned_vehicle_title(focus: &Focus) -> String {
+    format!("vehicle at {}", focus.what)
+}
+
+/// The default layout: the vehicle in body axes at the time cursor and, beside it, at the
+/// event the recording opens on ([`flight_focus`]: the strongest shear-layer response, or
+/// the peak bending moment), the bending moment along the body and the environment, then
+/// the key time series, one plot per group: loads (the bending moment at the load station,
+/// flexible and rigid), control (gimbal angle and command), bending modes, slosh, and tabs
+/// with the dynamic increment, the angles of attack, q alpha, wind, attitude, altitude,
+/// Mach and dynamic pressure; the events log beside the environment. The time panel opens
+/// with the event's stretch of flight selected.
+pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
+    let flight = &study.flight;
+    let focus = flight_focus(study);
     let vehicle = Spatial3DView::new(format!(
-        "vehicle, body axes (deflection x{})",
+        "vehicle at the time cursor (deflection x{})",
         options.deflection_scale
     ))
     .with_origin(paths::VEHICLE);
+    let pinned = Spatial3DView::new(pinned_vehicle_title(&focus)).with_origin(paths::VEHICLE);
     let along =
         Spatial2DView::new("bending moment along the body").with_origin(paths::LOADS_ALONG_BODY);
     let world = Spatial3DView::new("trajectory and wind profile").with_origin(paths::WORLD);
     let about = TextDocumentView::new("about").with_origin(paths::ABOUT);
     let events = TextLogView::new("shear layers and warnings").with_origin(paths::EVENTS);
     let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
+    // the plots have no legends (a legend covers a small plot's data): each title names
+    // its lines by colour; hovering a line names it too
     let plots = Vertical::new([
         ts(
             &format!(
-                "loads: bending moment at {:.1} m (N m)",
+                "bending moment at {:.1} m (N m): flexible red, rigid blue, static-elastic green, mode-displacement pink",
                 flight.load_station_m
             ),
             paths::BENDING_MOMENT,
         )
         .into(),
-        ts("control: gimbal angle (deg)", paths::GIMBAL).into(),
-        ts("bending modes: q_i (mm at the nose)", paths::MODES).into(),
-        ts("slosh: xi_k (mm)", paths::SLOSH_PLOTS).into(),
+        ts(
+            "bending modes (mm at the nose): q1 blue, q2 orange, q3 green",
+            paths::MODES,
+        )
+        .into(),
         Tabs::new([
             ts(
-                "loads: dynamic increment M_flex - M_static-elastic (N m)",
+                "dynamic increment M_flex - M_static-elastic (N m): red, envelope grey, slosh part purple",
                 paths::DYNAMIC_INCREMENT,
             )
             .into(),
-            ts("angles of attack (deg)", paths::ANGLES_OF_ATTACK).into(),
+            ts("slosh (mm): xi1 orange, xi2 green", paths::SLOSH_PLOTS).into(),
+            ts(
+                "gimbal angle (deg): delta orange, command beta_c grey",
+                paths::GIMBAL,
+            )
+            .into(),
+            ts(
+                "angles of attack (deg): rigid blue, wind orange, total grey",
+                paths::ANGLES_OF_ATTACK,
+            )
+            .into(),
             ts("q alpha (Pa deg)", paths::Q_ALPHA).into(),
             ts("wind at the vehicle (m/s)", paths::WIND_AT_VEHICLE).into(),
-            ts("attitude (deg)", paths::ATTITUDE).into(),
+            ts(
+                "attitude (deg): theta blue, command grey",
+                paths::ATTITUDE,
+            )
+            .into(),
             ts("altitude (m)", paths::ALTITUDE).into(),
             ts("Mach", paths::MACH).into(),
             ts("dynamic pressure (Pa)", paths::DYNAMIC_PRESSURE).into(),
         ])
         .into(),
-    ]);
+    ])
+    .with_row_shares([0.4, 0.3, 0.3]);
     let left = Horizontal::new([
-        vehicle.into(),
+        Vertical::new([pinned.into(), vehicle.into()]).into(),
         Vertical::new([
             along.into(),
-            Tabs::new([world.into(), events.into(), about.into()]).into(),
+            Tabs::new([events.into(), world.into(), about.into()]).into(),
         ])
-        .with_row_shares([0.6, 0.4])
+        .with_row_shares([0.5, 0.5])
         .into(),
     ])
     .with_column_shares([0.5, 0.5]);
+    let ns = |t: f64| rerun::time::TimeInt::new_temporal((1e9 * t.max(0.0)).round() as i64);
     Blueprint::new(Horizontal::new([left.into(), plots.into()]).with_column_shares([0.55, 0.45]))
         .with_auto_views(false)
         .with_time_panel(
@@ -71,10 +105,7 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
                 .with_timeline(TIMELINE)
                 .with_state(rerun::blueprint::components::PanelState::Collapsed)
                 .with_time_selection(
-                    rerun::time::TimeInt::new_temporal(0)
-                        ..=rerun::time::TimeInt::new_temporal(
-                            (1e9 * flight.samples.last().map_or(0.0, |s| s.time_s)).round() as i64,
-                        ),
+                    ns(focus.window_s.0)..=ns(focus.window_s.1.max(focus.window_s.0)),
                 ),
         )
         .with_blueprint_panel(
@@ -87,32 +118,63 @@ pub fn blueprint(flight: &Trajectory, options: &RecordOptions) -> Blueprint {
 
 /// Sends the default layout ([`blueprint`]) to `rec`, active at once.
 ///
-/// The layout is built with the SDK's blueprint API. Three view properties that the Rust
-/// SDK's view builders do not expose (the Python SDK's `axis_x`, `plot_legend` and
+/// The layout is built with the SDK's blueprint API. View properties that the Rust SDK's
+/// view builders do not expose (the Python SDK's `axis_x`, `plot_legend`, `time_ranges` and
 /// `eye_controls`) are then added to its messages, as the blueprint archetypes the viewer
-/// reads at `view/<id>/<Archetype>`: every time-series view shows the whole flight (the
-/// viewer's default is a window of about a minute around the time cursor, which a file
-/// opens at the end of the flight) with its legend at the top left, and the two 3-D views
-/// look at their scenes square-on (the vehicle from the side, nose up; the trajectory
-/// across the pitch plane, downrange to the right).
+/// reads at `view/<id>/<Archetype>`: every time-series view shows the event's stretch with
+/// [`super::focus::PLOT_MARGIN_S`] on each side (double-click a plot for the whole flight),
+/// its legend at the bottom right; the pinned vehicle view's visible time range is the
+/// event's instant; the 3-D views look at their scenes square-on (the vehicle from the
+/// side, nose up; the trajectory across the pitch plane, downrange to the right).
 pub fn send_blueprint(
     rec: &RecordingStream,
     vehicle: &Vehicle,
-    flight: &Trajectory,
+    study: &Study,
     options: &RecordOptions,
 ) -> Result<(), RecordError> {
-    send_layout(rec, blueprint(flight, options), vehicle, flight)
+    let focus = flight_focus(study);
+    let end = last_time(&study.flight);
+    let times = ViewTimes {
+        plot_range_s: Some(focus.plot_range_s(end)),
+        pinned: vec![(pinned_vehicle_title(&focus), focus.time_s)],
+        legends: false,
+    };
+    send_layout(
+        rec,
+        blueprint(study, options),
+        vehicle,
+        &study.flight,
+        &times,
+    )
+}
+
+/// The time of the last sample of `t` (s; 0 for none).
+fn last_time(t: &Trajectory) -> f64 {
+    t.samples.last().map_or(0.0, |s| s.time_s)
+}
+
+/// The time properties of a layout's views.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ViewTimes {
+    /// The time-series views' time axis range (s); `None`: the whole timeline.
+    pub plot_range_s: Option<(f64, f64)>,
+    /// Views, by title, that show one instant (s) of the timeline whatever the time cursor
+    /// (their visible time range is that instant: pick a drawn sample's time).
+    pub pinned: Vec<(String, f64)>,
+    /// Show the time-series views' legends (top left); without, the titles name the lines.
+    pub legends: bool,
 }
 
 /// Sends the layout `bp` to `rec`, active at once, with the view properties that
-/// [`send_blueprint`] describes: whole-flight time axes (the flight's time span, from
-/// `flight`), legends top left, and square-on cameras for every vehicle view (a 3-D view
-/// whose origin is `vehicle` or ends in `/vehicle`, sized by `vehicle`) and the world view.
+/// [`send_blueprint`] describes: the time axes, pinned views and legends of `times`, the
+/// events log's time and text columns only, and square-on cameras for every vehicle view (a 3-D view whose origin is
+/// `vehicle` or ends in `/vehicle`, sized by `vehicle`) and the world view.
 pub fn send_layout(
     rec: &RecordingStream,
     bp: Blueprint,
     vehicle: &Vehicle,
     flight: &Trajectory,
+    times: &ViewTimes,
 ) -> Result<(), RecordError> {
     use rerun::blueprint::components::Eye3DKind;
     use rerun::external::re_sdk_types::blueprint::archetypes::EyeControls3D;
@@ -120,7 +182,7 @@ pub fn send_layout(
     let (xmax, zmax) = flight.samples.iter().fold((1.0f32, 1.0f32), |(x, z), s| {
         (x.max(s.downrange_m as f32), z.max(s.altitude_m as f32))
     });
-    send_with_view_properties(rec, bp, |props, path, class, origin| {
+    send_with_view_properties(rec, bp, times, |props, path, class, origin| {
         match class {
             "3D" if origin == paths::VEHICLE || origin.ends_with("/vehicle") => {
                 // body axes: x up, y left, z toward the viewer
@@ -153,30 +215,35 @@ pub fn send_layout(
 
 /// Sends `bp` to `rec`, active at once, with view properties the Rust SDK's view builders
 /// do not expose, logged as the blueprint archetypes the viewer reads at
-/// `view/<id>/<Archetype>`: every time-series view shows its whole range with its legend
-/// at the top left, and `more(props, view path, view class, view origin)` logs whatever
-/// else a view needs (cameras). Used by [`send_layout`] and the stability recording.
+/// `view/<id>/<Archetype>`: every time-series view shows the range of `times` (or its whole
+/// range) with its legend top left or none, the views `times` pins show their instant, a
+/// text log shows its time and text columns (not the entity path and level),
+/// and `more(props, view path, view class, view origin)` logs whatever else a view needs
+/// (cameras). Used by [`send_layout`] and the stability recording.
 pub(super) fn send_with_view_properties(
     rec: &RecordingStream,
     bp: Blueprint,
+    times: &ViewTimes,
     more: impl Fn(&RecordingStream, &str, &str, &str) -> Result<(), RecordError>,
 ) -> Result<(), RecordError> {
     use rerun::blueprint::components::Corner2D;
     use rerun::blueprint::BlueprintActivation;
-    use rerun::datatypes::{TimeRange, TimeRangeBoundary};
+    use rerun::datatypes::{TimeInt, TimeRange, TimeRangeBoundary, VisibleTimeRange};
     use rerun::external::re_sdk_types::blueprint::archetypes::{
-        PlotLegend, TimeAxis, ViewBlueprint,
+        PlotLegend, TimeAxis, ViewBlueprint, VisibleTimeRanges,
     };
+    let at = |t: f64| TimeRangeBoundary::Absolute(TimeInt((1e9 * t.max(0.0)).round() as i64));
     use rerun::log::{Chunk, LogMsg};
     let (mem, storage) = RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
     bp.send(&mem, BlueprintActivation::default())?;
     let msgs = storage.take();
     drop(mem);
     let mut store = None;
-    // (view path, class, origin)
-    let mut views: Vec<(String, String, String)> = Vec::new();
+    // (view path, class, origin, title)
+    let mut views: Vec<(String, String, String, String)> = Vec::new();
     let class = ViewBlueprint::descriptor_class_identifier().component;
     let origin = ViewBlueprint::descriptor_space_origin().component;
+    let title = ViewBlueprint::descriptor_display_name().component;
     for m in &msgs {
         if let LogMsg::ArrowMsg(id, arrow) = m {
             if !id.is_blueprint() {
@@ -194,7 +261,8 @@ pub(super) fn send_with_view_properties(
             };
             if let Some(cl) = first(class) {
                 let o = first(origin).unwrap_or_default();
-                views.push((chunk.entity_path().to_string(), cl, o));
+                let name = first(title).unwrap_or_default();
+                views.push((chunk.entity_path().to_string(), cl, o, name));
             }
         }
     }
@@ -208,21 +276,59 @@ pub(super) fn send_with_view_properties(
         .blueprint()
         .memory()?;
     props.set_time_sequence("blueprint", 0);
-    let whole = TimeRange {
-        start: TimeRangeBoundary::Infinite,
-        end: TimeRangeBoundary::Infinite,
+    let range = match times.plot_range_s {
+        Some((a, b)) => TimeRange {
+            start: at(a),
+            end: at(b),
+        },
+        None => TimeRange {
+            start: TimeRangeBoundary::Infinite,
+            end: TimeRangeBoundary::Infinite,
+        },
     };
-    for (path, class, origin) in &views {
+    for (path, class, origin, name) in &views {
         let path = path.trim_start_matches('/');
         let origin = origin.trim_start_matches('/');
         if class == "TimeSeries" {
             props.log(
                 format!("{path}/TimeAxis"),
-                &TimeAxis::new().with_view_range(whole),
+                &TimeAxis::new().with_view_range(range),
             )?;
             props.log(
                 format!("{path}/PlotLegend"),
-                &PlotLegend::new().with_corner(Corner2D::LeftTop),
+                &PlotLegend::new()
+                    .with_corner(Corner2D::LeftTop)
+                    .with_visible(times.legends),
+            )?;
+        }
+        if class == "TextLog" {
+            use rerun::external::re_sdk_types::blueprint::archetypes::TextLogColumns;
+            use rerun::external::re_sdk_types::blueprint::datatypes::{
+                TextLogColumn, TextLogColumnKind,
+            };
+            let column = |kind, visible: bool| TextLogColumn {
+                visible: visible.into(),
+                kind,
+            };
+            props.log(
+                format!("{path}/TextLogColumns"),
+                &TextLogColumns::new().with_text_log_columns([
+                    column(TextLogColumnKind::EntityPath, false),
+                    column(TextLogColumnKind::LogLevel, false),
+                    column(TextLogColumnKind::Body, true),
+                ]),
+            )?;
+        }
+        if let Some((_, t)) = times.pinned.iter().find(|(n, _)| n == name) {
+            props.log(
+                format!("{path}/VisibleTimeRanges"),
+                &VisibleTimeRanges::new([VisibleTimeRange {
+                    timeline: TIMELINE.into(),
+                    range: TimeRange {
+                        start: at(*t),
+                        end: at(*t),
+                    },
+                }]),
             )?;
         }
         more(&props, path, class, origin)?;

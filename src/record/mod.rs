@@ -10,20 +10,23 @@
 //!
 //! # What is recorded
 //!
-//! One timeline, [`TIMELINE`] (`flight_time`, a duration in seconds), one row per sample.
-//! Every entity path is a constant of [`paths`].
+//! One timeline, [`TIMELINE`] (`flight_time`, a duration in seconds): the time series have
+//! one row per sample, the vehicle, the moment along the body and the environment's marks
+//! one per drawn sample ([`GEOMETRY_RATE_HZ`], [`focus`]). Every entity path is a constant
+//! of [`paths`]. The layout opens on the flight's event ([`flight_focus`]): its stretch
+//! selected, the plots around it, a vehicle view pinned at its instant.
 //!
 //! - **The vehicle in body axes** (`vehicle/...`, a 3-D view). The origin is the gimbal
 //!   (station s = 0); x runs along the undeformed centreline to the nose (s = L) and is *up*
 //!   on screen; y is x turned +90 degrees (docs/equations.md), to the *left* on screen, so at
 //!   lift-off downrange is to the right. Lengths are in metres. The frame turns with the
 //!   vehicle: the rigid attitude shows in the direction of the wind arrow, not in the body.
-//!   - the deformed centreline u(s) = sum_i phi_i(s) q_i at the grid edges (61 for the
-//!     booster), the shapes from [`EdgeShapes`], drawn as one
-//!     segment per beam element coloured by the local bending moment (blue negative, red
+//!   - the deformed centreline u(s) = sum_i phi_i(s) q_i at every other grid edge (31 of
+//!     the booster's 61), the shapes from [`EdgeShapes`], drawn in 15
+//!     pieces coloured by the local bending moment (blue negative, red
 //!     positive, full colour at the flight's peak |M|), with the lateral deflection
 //!     multiplied by [`RecordOptions::deflection_scale`];
-//!   - the outline (cylinder and nose cone) bent with the centreline (at every other grid
+//!   - the outline (cylinder and nose cone) bent with the centreline (at every sixth grid
 //!     edge and the cone base), and the undeformed
 //!     outline as a faint reference;
 //!   - the slosh masses at s_k, y_k = sum_i phi_i(s_k) q_i + xi_k (magnified like the
@@ -63,6 +66,7 @@
 
 pub mod compare;
 mod flight;
+pub mod focus;
 mod geometry;
 mod layout;
 mod marks;
@@ -74,6 +78,7 @@ mod stability;
 mod write;
 
 pub use flight::record_flight;
+pub use focus::{flight_focus, Focus, GEOMETRY_RATE_HZ};
 pub use geometry::{moment_color, EdgeShapes};
 pub use layout::{blueprint, send_blueprint, send_layout};
 pub use marks::crossing_text;

@@ -65,14 +65,15 @@ pub const ALTITUDE: &str = "plots/flight/altitude";
 pub const MACH: &str = "plots/flight/mach";
 /// Dynamic pressure (Pa).
 pub const DYNAMIC_PRESSURE: &str = "plots/flight/dynamic_pressure";
-/// Angles of attack (deg).
+/// Angles of attack (deg): one entity, three lines ([`ALPHA`], [`ALPHA_WIND`],
+/// [`ALPHA_TOTAL`]).
 pub const ANGLES_OF_ATTACK: &str = "plots/aero";
 /// Rigid angle of attack alpha (deg).
-pub const ALPHA: &str = "plots/aero/alpha";
+pub const ALPHA: Line = Line::of(ANGLES_OF_ATTACK, 0);
 /// Wind-induced angle of attack alpha_w (deg).
-pub const ALPHA_WIND: &str = "plots/aero/alpha_w";
+pub const ALPHA_WIND: Line = Line::of(ANGLES_OF_ATTACK, 1);
 /// Total angle of attack (deg).
-pub const ALPHA_TOTAL: &str = "plots/aero/alpha_total";
+pub const ALPHA_TOTAL: Line = Line::of(ANGLES_OF_ATTACK, 2);
 /// q alpha (Pa deg).
 pub const Q_ALPHA: &str = "plots/loads/q_alpha";
 /// Bending moments at the load station.
@@ -85,44 +86,63 @@ pub const BENDING_MOMENT_MODAL: &str = "plots/loads/bending_moment/mode_displace
 pub const BENDING_MOMENT_RIGID: &str = "plots/loads/bending_moment/rigid";
 /// Bending moment at the load station, static-aeroelastic reference (N m).
 pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/static_elastic";
-/// The dynamic increment at the load station, M_flex - M_static-elastic, and its
-/// envelope (N m).
+/// The dynamic increment at the load station, M_flex - M_static-elastic, its envelope and
+/// the slosh part (N m): one entity, four lines.
 pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
 /// The dynamic increment M_flex - M_static-elastic (N m).
-pub const DYNAMIC_INCREMENT_VALUE: &str = "plots/loads/dynamic_increment/value";
+pub const DYNAMIC_INCREMENT_VALUE: Line = Line::of(DYNAMIC_INCREMENT, 0);
 /// Its envelope, + (N m).
-pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: &str = "plots/loads/dynamic_increment/envelope_upper";
+pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: Line = Line::of(DYNAMIC_INCREMENT, 1);
 /// Its envelope, - (N m).
-pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: &str = "plots/loads/dynamic_increment/envelope_lower";
+pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: Line = Line::of(DYNAMIC_INCREMENT, 2);
 /// The slosh contribution to the station moment (N m).
-pub const SLOSH_MOMENT: &str = "plots/loads/dynamic_increment/slosh";
-/// Attitude.
+pub const SLOSH_MOMENT: Line = Line::of(DYNAMIC_INCREMENT, 3);
+/// Attitude and its command (deg): one entity, two lines.
 pub const ATTITUDE: &str = "plots/control/attitude";
 /// Attitude theta (deg).
-pub const THETA: &str = "plots/control/attitude/theta";
+pub const THETA: Line = Line::of(ATTITUDE, 0);
 /// Attitude command theta_c (deg).
-pub const THETA_COMMAND: &str = "plots/control/attitude/theta_c";
-/// Gimbal.
+pub const THETA_COMMAND: Line = Line::of(ATTITUDE, 1);
+/// Gimbal angle and the autopilot's command (deg): one entity, two lines.
 pub const GIMBAL: &str = "plots/control/gimbal";
 /// Gimbal angle delta (deg).
-pub const GIMBAL_ANGLE: &str = "plots/control/gimbal/delta";
+pub const GIMBAL_ANGLE: Line = Line::of(GIMBAL, 0);
 /// Autopilot command beta_c (deg).
-pub const GIMBAL_COMMAND: &str = "plots/control/gimbal/beta_c";
-/// Modal coordinates: `plots/modes/q1` ... (mm).
+pub const GIMBAL_COMMAND: Line = Line::of(GIMBAL, 1);
+/// Modal coordinates q_i (mm at the nose): one entity, a line per mode ([`mode`]).
 pub const MODES: &str = "plots/modes";
-/// Slosh coordinates: `plots/slosh/xi1` ... (mm).
+/// Slosh coordinates xi_k (mm): one entity, a line per slosh mass ([`slosh`]).
 pub const SLOSH_PLOTS: &str = "plots/slosh";
 /// Wind at the vehicle (m/s).
 pub const WIND_AT_VEHICLE: &str = "plots/wind/at_vehicle";
 /// Explanatory text.
 pub const ABOUT: &str = "about";
 
-/// The path of modal coordinate `i` (0-based): `plots/modes/q{i+1}`.
-pub fn mode(i: usize) -> String {
-    format!("{MODES}/q{}", i + 1)
+/// The line of modal coordinate `i` (0-based): instance `i` of [`MODES`].
+pub fn mode(i: usize) -> Line {
+    Line::of(MODES, i)
 }
 
-/// The path of slosh coordinate `k` (0-based): `plots/slosh/xi{k+1}`.
-pub fn slosh(k: usize) -> String {
-    format!("{SLOSH_PLOTS}/xi{}", k + 1)
+/// The line of slosh coordinate `k` (0-based): instance `k` of [`SLOSH_PLOTS`].
+pub fn slosh(k: usize) -> Line {
+    Line::of(SLOSH_PLOTS, k)
+}
+
+/// One line of a time-series entity that holds several: the entity, and the line's place
+/// (instance) in every row's batch of scalars. Lines of one plot that share the flight's
+/// samples share an entity, so that the recording stores their times once (a series costs
+/// about 22 bytes a sample on its own, 8 beside others).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Line {
+    /// The entity path.
+    pub entity: &'static str,
+    /// The instance index in each row.
+    pub instance: usize,
+}
+
+impl Line {
+    /// Instance `instance` of `entity`.
+    pub const fn of(entity: &'static str, instance: usize) -> Line {
+        Line { entity, instance }
+    }
 }

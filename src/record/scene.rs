@@ -2,10 +2,10 @@
 //! body, and the explanatory text.
 
 use super::geometry::{
-    interpolate_edges, lerp_snap, moment_color, moment_text, nice_step, outline, outline_stations,
-    EdgeShapes,
+    centreline_pieces, interpolate_edges, lerp_snap, moment_color, moment_text, nice_step, outline,
+    outline_stations, EdgeShapes,
 };
-use super::series::send_rows;
+use super::series::{send_rows, send_rows_of, Rows};
 use super::{paths, RecordError, RecordOptions, TIMELINE};
 use crate::flight::Trajectory;
 use crate::vehicle::Vehicle;
@@ -62,27 +62,45 @@ pub(super) fn log_about(
     Ok(())
 }
 
-/// Logs the vehicle view: the static outline and marked stations, then at every sample
-/// the deformed centreline (coloured by the local bending moment), the outline, the
-/// slosh masses and the thrust, air-velocity and wind arrows.
+/// Logs the vehicle view: the static outline and marked stations, then at every drawn
+/// sample (`drawn`: the samples of `flight` at the geometry rate,
+/// [`super::focus::GEOMETRY_RATE_HZ`]) the deformed centreline (coloured by the local
+/// bending moment), the outline, the slosh masses and the thrust, air-velocity and wind
+/// arrows, each entity's chunk at `first_s` (the instant the recording opens on) sent
+/// before its others. The colour and arrow scales are the whole flight's.
 pub(super) fn log_vehicle(
     rec: &RecordingStream,
     vehicle: &Vehicle,
     shapes: &EdgeShapes,
-    flight: &Trajectory,
+    (flight, drawn): (&Trajectory, &Trajectory),
     o: &RecordOptions,
+    first_s: f64,
 ) -> Result<(), RecordError> {
     rec.log_static(paths::VEHICLE, &ViewCoordinates::ULB())?;
     let ost = outline_stations(vehicle);
     let os: Vec<f64> = ost.iter().map(|x| x.0).collect();
     log_vehicle_statics(rec, vehicle, flight, &os)?;
     let scales = FrameScales::of(vehicle, flight);
-    let mut frames = VehicleFrames::with_capacity(vehicle, flight);
-    for s in &flight.samples {
-        frames.push(vehicle, shapes, flight, o, &scales, (&ost, &os), s);
+    let mut frames = VehicleFrames::with_capacity(vehicle, drawn);
+    for s in &drawn.samples {
+        frames.push(vehicle, shapes, drawn, o, &scales, (&ost, &os), s);
     }
-    log_body_frames(rec, vehicle, flight, &frames)?;
-    log_arrow_frames(rec, flight, &frames, o)
+    // the chunk at `first_s` of every entity first, then the others
+    let first = drawn
+        .samples
+        .iter()
+        .enumerate()
+        .min_by(|a, b| {
+            (a.1.time_s - first_s)
+                .abs()
+                .total_cmp(&(b.1.time_s - first_s).abs())
+        })
+        .map_or(0, |(i, _)| i);
+    for rows in [Rows::Only(first), Rows::AllBut(first)] {
+        log_body_frames(rec, vehicle, drawn, &frames, rows)?;
+        log_arrow_frames(rec, drawn, &frames, o, rows)?;
+    }
+    Ok(())
 }
 
 /// Logs the static part of the vehicle view: the undeformed outline at the outline
@@ -173,11 +191,11 @@ impl FrameScales {
 /// An arrow of the vehicle view at every sample: its origin and its vector.
 type ArrowFrames = (Vec<[f32; 3]>, Vec<[f32; 3]>);
 
-/// The vehicle view at every sample, ready to send as columns: the centreline segments
-/// and their colours (`edges - 1` a sample), the outlines, the slosh positions and radii
+/// The vehicle view at every sample, ready to send as columns: the centreline pieces
+/// and their colours (one per [`centreline_pieces`] a sample), the outlines, the slosh positions and radii
 /// (one per slosh mode a sample), the three arrows and the arrows' labels.
 struct VehicleFrames {
-    segments: Vec<[[f32; 3]; 2]>,
+    segments: Vec<Vec<[f32; 3]>>,
     seg_colors: Vec<Color>,
     outlines: Vec<Vec<[f32; 3]>>,
     slosh_pos: Vec<[f32; 3]>,
@@ -193,11 +211,11 @@ impl VehicleFrames {
     /// Empty frames with room for every sample of `flight`.
     fn with_capacity(vehicle: &Vehicle, flight: &Trajectory) -> VehicleFrames {
         let n = flight.samples.len();
-        let ne = vehicle.grid.edges.len();
+        let ne = centreline_pieces(vehicle.grid.edges.len()).len();
         let nk = flight.slosh;
         VehicleFrames {
-            segments: Vec::with_capacity(n * (ne - 1)),
-            seg_colors: Vec::with_capacity(n * (ne - 1)),
+            segments: Vec::with_capacity(n * ne),
+            seg_colors: Vec::with_capacity(n * ne),
             outlines: Vec::with_capacity(n),
             slosh_pos: Vec::with_capacity(n * nk),
             slosh_radii: Vec::with_capacity(n * nk),
@@ -224,21 +242,23 @@ impl VehicleFrames {
         s: &crate::flight::Sample,
     ) {
         let edges = &vehicle.grid.edges;
-        let ne = edges.len();
         let a = o.deflection_scale;
         let t = s.time_s;
         let u = shapes.deflection(vehicle, t, &s.modal_m[..flight.modes]);
         let y: Vec<f64> = u.iter().map(|x| a * x).collect();
         let m = &s.bending_moment_distribution_n_m;
-        for j in 0..ne - 1 {
-            self.segments.push([
-                [edges[j] as f32, y[j] as f32, 0.0],
-                [edges[j + 1] as f32, y[j + 1] as f32, 0.0],
-            ]);
-            let mj = match (m.get(j), m.get(j + 1)) {
-                (Some(p), Some(q)) => 0.5 * (p + q),
-                _ => 0.0,
-            };
+        for piece in centreline_pieces(edges.len()) {
+            self.segments.push(
+                piece
+                    .iter()
+                    .map(|&j| [edges[j] as f32, y[j] as f32, 0.0])
+                    .collect(),
+            );
+            let mj = piece
+                .iter()
+                .map(|&j| m.get(j).copied().unwrap_or(0.0))
+                .sum::<f64>()
+                / piece.len() as f64;
             self.seg_colors
                 .push(moment_color(mj / scales.peak_moment_n_m));
         }
@@ -321,19 +341,18 @@ fn log_body_frames(
     vehicle: &Vehicle,
     flight: &Trajectory,
     f: &VehicleFrames,
+    rows: Rows,
 ) -> Result<(), RecordError> {
     let samples = &flight.samples;
     rec.log_static(
         paths::CENTRELINE,
         &LineStrips3D::update_fields().with_radii([Radius::new_ui_points(2.5)]),
     )?;
-    let m = vehicle.grid.edges.len() - 1;
-    send_rows(rec, paths::CENTRELINE, samples, |r| {
-        Ok(
-            LineStrips3D::new(f.segments[r.start * m..r.end * m].iter().copied())
-                .with_colors(f.seg_colors[r.start * m..r.end * m].iter().copied())
-                .columns(std::iter::repeat_n(m, r.len()))?,
-        )
+    let m = centreline_pieces(vehicle.grid.edges.len()).len();
+    send_rows_of(rec, paths::CENTRELINE, samples, rows, |r| {
+        Ok(LineStrips3D::new(f.segments[r.start * m..r.end * m].iter())
+            .with_colors(f.seg_colors[r.start * m..r.end * m].iter().copied())
+            .columns(std::iter::repeat_n(m, r.len()))?)
     })?;
     rec.log_static(
         paths::OUTLINE,
@@ -341,7 +360,7 @@ fn log_body_frames(
             .with_radii([Radius::new_ui_points(1.2)])
             .with_colors([Color::from_rgb(200, 200, 200)]),
     )?;
-    send_rows(rec, paths::OUTLINE, samples, |r| {
+    send_rows_of(rec, paths::OUTLINE, samples, rows, |r| {
         Ok(LineStrips3D::new(f.outlines[r].iter()).columns_of_unit_batches()?)
     })?;
     let nk = flight.slosh;
@@ -366,7 +385,7 @@ fn log_body_frames(
                     .unwrap_or_default()
             })),
     )?;
-    send_rows(rec, paths::SLOSH, samples, |r| {
+    send_rows_of(rec, paths::SLOSH, samples, rows, |r| {
         Ok(
             Points3D::new(f.slosh_pos[r.start * nk..r.end * nk].iter().copied())
                 .with_radii(f.slosh_radii[r.start * nk..r.end * nk].iter().copied())
@@ -383,6 +402,7 @@ fn log_arrow_frames(
     flight: &Trajectory,
     f: &VehicleFrames,
     o: &RecordOptions,
+    rows: Rows,
 ) -> Result<(), RecordError> {
     let samples = &flight.samples;
     let arrow_style = |path: &str, color: Color, label: Option<String>| {
@@ -399,7 +419,7 @@ fn log_arrow_frames(
         Color::from_rgb(255, 200, 40),
         Some(format!("thrust (gimbal angle x{})", o.gimbal_angle_scale)),
     )?;
-    send_rows(rec, paths::THRUST, samples, |r| {
+    send_rows_of(rec, paths::THRUST, samples, rows, |r| {
         Ok(
             Arrows3D::from_vectors(f.thrust.1[r.clone()].iter().copied())
                 .with_origins(f.thrust.0[r].iter().copied())
@@ -422,7 +442,7 @@ fn log_arrow_frames(
     ];
     for (path, color, arrows, labels) in labelled {
         arrow_style(path, color, None)?;
-        send_rows(rec, path, samples, |r| {
+        send_rows_of(rec, path, samples, rows, |r| {
             Ok(Arrows3D::from_vectors(arrows.1[r.clone()].iter().copied())
                 .with_origins(arrows.0[r.clone()].iter().copied())
                 .with_labels(labels[r].iter().map(String::as_str))
@@ -432,12 +452,13 @@ fn log_arrow_frames(
     Ok(())
 }
 
-/// Logs the world view: the trajectory (static) with the vehicle on it at every sample
-/// and, when a profile is flown, the wind profile beside the pad ([`log_wind_profile`]).
+/// Logs the world view: the trajectory (static) with the vehicle on it at every drawn
+/// sample (`drawn`, as for the vehicle view) and, when a profile is flown, the wind profile
+/// beside the pad ([`log_wind_profile`]).
 pub(super) fn log_world(
     rec: &RecordingStream,
     profile: Option<&WindProfile>,
-    flight: &Trajectory,
+    (flight, drawn): (&Trajectory, &Trajectory),
 ) -> Result<(), RecordError> {
     let samples = &flight.samples;
     rec.log_static(paths::WORLD, &ViewCoordinates::RIGHT_HAND_Z_UP())?;
@@ -458,11 +479,16 @@ pub(super) fn log_world(
             .with_colors([Color::from_rgb(255, 120, 40)])
             .with_radii([Radius::new_ui_points(6.0)]),
     )?;
-    send_rows(rec, paths::WORLD_VEHICLE, samples, |r| {
-        Ok(Points3D::new(path[r].iter().copied()).columns_of_unit_batches()?)
+    send_rows(rec, paths::WORLD_VEHICLE, &drawn.samples, |r| {
+        Ok(Points3D::new(
+            drawn.samples[r]
+                .iter()
+                .map(|s| [s.downrange_m as f32, 0.0, s.altitude_m as f32]),
+        )
+        .columns_of_unit_batches()?)
     })?;
     match profile {
-        Some(p) => log_wind_profile(rec, p, flight),
+        Some(p) => log_wind_profile(rec, p, (flight, drawn)),
         None => Ok(()),
     }
 }
@@ -473,7 +499,7 @@ pub(super) fn log_world(
 fn log_wind_profile(
     rec: &RecordingStream,
     p: &WindProfile,
-    flight: &Trajectory,
+    (flight, drawn): (&Trajectory, &Trajectory),
 ) -> Result<(), RecordError> {
     let samples = &flight.samples;
     let mode = flight.options.model.wind_mode;
@@ -525,11 +551,12 @@ fn log_wind_profile(
             .with_colors([Color::from_rgb(40, 140, 200)])
             .with_radii([Radius::new_ui_points(1.0)]),
     )?;
-    log_wind_marks(rec, samples, k, x0)
+    log_wind_marks(rec, &drawn.samples, k, x0)
 }
 
-/// Logs at every sample the wind at the vehicle on the wind profile (drawn at `k` metres
-/// per m/s from the profile's zero line at x = `x0`) and a line from there to the vehicle.
+/// Logs at every sample of `samples` (the drawn ones) the wind at the vehicle on the wind
+/// profile (drawn at `k` metres per m/s from the profile's zero line at x = `x0`; unlabelled,
+/// the vehicle view's wind arrow carries the value) and a line from there to the vehicle.
 fn log_wind_marks(
     rec: &RecordingStream,
     samples: &[crate::flight::Sample],
@@ -547,10 +574,6 @@ fn log_wind_marks(
         Ok(
             Arrows3D::from_vectors(s.iter().map(|s| [(k * s.wind_m_s) as f32, 0.0, 0.0]))
                 .with_origins(s.iter().map(|s| [x0 as f32, 0.0, s.altitude_m as f32]))
-                .with_labels(
-                    s.iter()
-                        .map(|s| format!("W = {:.1} m/s at {:.0} m", s.wind_m_s, s.altitude_m)),
-                )
                 .columns_of_unit_batches()?,
         )
     })?;
@@ -594,6 +617,19 @@ impl MomentPlot<'_> {
             .map(|(m, s)| self.pt(*m, *s))
             .collect()
     }
+
+    /// The line of the moments `m` through every third load station (the last among
+    /// them): the per-sample drawing (the envelope has every station).
+    fn drawn_strip(&self, m: &[f64]) -> Vec<[f32; 2]> {
+        let n = m.len().min(self.stations.len());
+        let mut j: Vec<usize> = (0..n).step_by(3).collect();
+        if n > 0 && j.last() != Some(&(n - 1)) {
+            j.push(n - 1);
+        }
+        j.into_iter()
+            .map(|j| self.pt(m[j], self.stations[j]))
+            .collect()
+    }
 }
 
 /// The envelope of the flight's bending moment at each load station: the highest and
@@ -617,13 +653,14 @@ fn moment_envelope(flight: &Trajectory) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Logs the bending moment along the body: the flight's envelope and the axes (static),
-/// then at every sample the flexible (and rigid) vehicle's moment along the body and the
-/// moment at the load station.
+/// then at every drawn sample (`drawn` of the flight and of the rigid comparison, as for the
+/// vehicle view) the flexible (and rigid) vehicle's moment along the body, and at every
+/// sample the moment at the load station.
 pub(super) fn log_moment_along_body(
     rec: &RecordingStream,
     vehicle: &Vehicle,
     flight: &Trajectory,
-    rigid: Option<&Trajectory>,
+    drawn: (&Trajectory, Option<&Trajectory>),
 ) -> Result<(), RecordError> {
     let len = vehicle.length_m;
     let (hi, lo) = moment_envelope(flight);
@@ -651,7 +688,8 @@ pub(super) fn log_moment_along_body(
             .with_draw_order(1.0),
     )?;
     log_moment_axes(rec, &plot, len, peak, flight.load_station_m)?;
-    if let Some(r) = rigid {
+    let (drawn, drawn_rigid) = drawn;
+    if let Some(r) = drawn_rigid {
         log_moment_frames(
             rec,
             &plot,
@@ -665,11 +703,11 @@ pub(super) fn log_moment_along_body(
         rec,
         &plot,
         paths::MOMENT_FLEXIBLE,
-        flight,
+        drawn,
         Color::from_rgb(255, 140, 30),
         3.0,
     )?;
-    log_moment_at_station(rec, &plot, flight)
+    log_moment_at_station(rec, &plot, drawn)
 }
 
 /// Logs the axes of the bending-moment view (static): the zero line, the moment scale
@@ -738,7 +776,7 @@ fn log_moment_frames(
         Ok(LineStrips2D::new(
             t.samples[r]
                 .iter()
-                .map(|s| plot.strip(&s.bending_moment_distribution_n_m)),
+                .map(|s| plot.drawn_strip(&s.bending_moment_distribution_n_m)),
         )
         .columns_of_unit_batches()?)
     })?;

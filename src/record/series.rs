@@ -27,11 +27,47 @@ pub(super) fn send_rows<I>(
 where
     I: IntoIterator<Item = rerun::SerializedComponentColumn>,
 {
+    send_rows_of(rec, path, samples, Rows::All, build)
+}
+
+/// Which of a per-sample column's chunks ([`CHUNK_ROWS`] rows each, from the first sample)
+/// [`send_rows_of`] sends: all, only the one holding a sample, or all the others. The
+/// vehicle view sends the chunk of the instant a recording opens on before the others, so
+/// that a viewer loading the file in order draws the vehicle there first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Rows {
+    /// Every chunk.
+    All,
+    /// The chunk that holds this sample.
+    Only(usize),
+    /// Every chunk but the one that holds this sample.
+    AllBut(usize),
+}
+
+/// [`send_rows`] for the chunks `rows` selects.
+pub(super) fn send_rows_of<I>(
+    rec: &RecordingStream,
+    path: &str,
+    samples: &[Sample],
+    rows: Rows,
+    build: impl Fn(std::ops::Range<usize>) -> Result<I, RecordError>,
+) -> Result<(), RecordError>
+where
+    I: IntoIterator<Item = rerun::SerializedComponentColumn>,
+{
     let n = samples.len();
     let mut start = 0;
     while start < n {
         let r = start..(start + CHUNK_ROWS).min(n);
-        rec.send_columns(path, [time_column(&samples[r.clone()])], build(r.clone())?)?;
+        let holds = |i: usize| r.contains(&i);
+        let send = match rows {
+            Rows::All => true,
+            Rows::Only(i) => holds(i),
+            Rows::AllBut(i) => !holds(i),
+        };
+        if send {
+            rec.send_columns(path, [time_column(&samples[r.clone()])], build(r.clone())?)?;
+        }
         start = r.end;
     }
     Ok(())
@@ -52,23 +88,45 @@ fn rgb(c: u32) -> Color {
 
 const PALETTE: [u32; 6] = [0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b];
 
-fn send_series(rec: &RecordingStream, s: &Series<'_>) -> Result<(), RecordError> {
+/// Sends the lines of one entity (consecutive [`Series`] of the same path, on the same
+/// samples) as one column of scalar batches, line `i` at instance `i` of every row, named,
+/// coloured and widened by one static `SeriesLines`.
+fn send_series(rec: &RecordingStream, lines: &[Series<'_>]) -> Result<(), RecordError> {
+    let Some(first) = lines.first() else {
+        return Ok(());
+    };
+    let samples = first.samples;
+    if lines
+        .iter()
+        .any(|l| l.path != first.path || l.samples.len() != samples.len())
+    {
+        return Err(RecordError::Options(format!(
+            "{}: the lines of one entity must share its samples",
+            first.path
+        )));
+    }
     rec.log_static(
-        s.path.as_str(),
+        first.path.as_str(),
         &SeriesLines::new()
-            .with_names([s.name.as_str()])
-            .with_colors([s.color])
-            .with_widths([if s.path == paths::BENDING_MOMENT_FLEXIBLE {
-                3.0
-            } else {
-                1.5
-            }]),
+            .with_names(lines.iter().map(|l| l.name.as_str()))
+            .with_colors(lines.iter().map(|l| l.color))
+            .with_widths(lines.iter().map(|l| {
+                if l.path == paths::BENDING_MOMENT_FLEXIBLE {
+                    3.0
+                } else {
+                    1.5
+                }
+            })),
     )?;
-    let values: Vec<f64> = s.samples.iter().map(|x| (s.value)(x)).collect();
+    let k = lines.len();
+    let mut values = Vec::with_capacity(k * samples.len());
+    for x in samples {
+        values.extend(lines.iter().map(|l| (l.value)(x)));
+    }
     rec.send_columns(
-        s.path.as_str(),
-        [time_column(s.samples)],
-        Scalars::new(values).columns_of_unit_batches()?,
+        first.path.as_str(),
+        [time_column(samples)],
+        Scalars::new(values).columns(std::iter::repeat_n(k, samples.len()))?,
     )?;
     Ok(())
 }
@@ -88,18 +146,21 @@ const FLIGHT_STATE_SERIES: [SampleSeries; 7] = [
         0x9467bd,
         |s| s.dynamic_pressure_pa,
     ),
-    (paths::ALPHA, "alpha, rigid (deg)", 0x1f77b4, |s| {
+    (paths::ALPHA.entity, "alpha, rigid (deg)", 0x1f77b4, |s| {
         s.alpha_rad.to_degrees()
     }),
     (
-        paths::ALPHA_WIND,
+        paths::ALPHA_WIND.entity,
         "alpha_w, wind-induced (deg)",
         0xff7f0e,
         |s| s.alpha_wind_rad.to_degrees(),
     ),
-    (paths::ALPHA_TOTAL, "alpha total (deg)", 0x7f7f7f, |s| {
-        s.alpha_total_rad.to_degrees()
-    }),
+    (
+        paths::ALPHA_TOTAL.entity,
+        "alpha total (deg)",
+        0x7f7f7f,
+        |s| s.alpha_total_rad.to_degrees(),
+    ),
     (paths::Q_ALPHA, "q alpha total (Pa deg)", 0xd62728, |s| {
         s.dynamic_pressure_pa * s.alpha_total_rad.to_degrees()
     }),
@@ -108,23 +169,23 @@ const FLIGHT_STATE_SERIES: [SampleSeries; 7] = [
 /// The attitude and control series: pitch attitude and its command, gimbal angle and the
 /// autopilot's command.
 const ATTITUDE_SERIES: [SampleSeries; 4] = [
-    (paths::THETA, "theta (deg)", 0x1f77b4, |s| {
+    (paths::THETA.entity, "theta (deg)", 0x1f77b4, |s| {
         s.theta_rad.to_degrees()
     }),
     (
-        paths::THETA_COMMAND,
+        paths::THETA_COMMAND.entity,
         "theta_c, command (deg)",
         0x7f7f7f,
         |s| s.theta_command_rad.to_degrees(),
     ),
     (
-        paths::GIMBAL_ANGLE,
+        paths::GIMBAL_ANGLE.entity,
         "gimbal angle delta (deg)",
         0xff7f0e,
         |s| s.gimbal_rad.to_degrees(),
     ),
     (
-        paths::GIMBAL_COMMAND,
+        paths::GIMBAL_COMMAND.entity,
         "autopilot command beta_c (deg)",
         0x7f7f7f,
         |s| s.gimbal_command_rad.to_degrees(),
@@ -241,28 +302,28 @@ fn decomposition_series<'a>(
             Box::new(move |s| d.series[at(s)].static_elastic_n_m),
         ),
         Series::new(
-            paths::DYNAMIC_INCREMENT_VALUE,
+            paths::DYNAMIC_INCREMENT_VALUE.entity,
             "dynamic increment M_flex - M_static-elastic (N m)".into(),
             0xd62728,
             fs,
             Box::new(move |s| d.series[at(s)].dynamic_increment_n_m),
         ),
         Series::new(
-            paths::DYNAMIC_INCREMENT_ENVELOPE_UPPER,
+            paths::DYNAMIC_INCREMENT_ENVELOPE_UPPER.entity,
             "its envelope, + (N m)".into(),
             0x7f7f7f,
             fs,
             Box::new(move |s| d.dynamic_increment_envelope_n_m[at(s)]),
         ),
         Series::new(
-            paths::DYNAMIC_INCREMENT_ENVELOPE_LOWER,
+            paths::DYNAMIC_INCREMENT_ENVELOPE_LOWER.entity,
             "its envelope, - (N m)".into(),
             0x7f7f7f,
             fs,
             Box::new(move |s| -d.dynamic_increment_envelope_n_m[at(s)]),
         ),
         Series::new(
-            paths::SLOSH_MOMENT,
+            paths::SLOSH_MOMENT.entity,
             "slosh contribution (N m)".into(),
             0x9467bd,
             fs,
@@ -279,7 +340,7 @@ fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'
     for i in 0..flight.modes {
         let hz = vehicle.snapshots[0].frequency_hz(i);
         v.push(Series::new(
-            &paths::mode(i),
+            paths::mode(i).entity,
             format!("q{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
             PALETTE[i % PALETTE.len()],
             f,
@@ -293,7 +354,7 @@ fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'
             .map(|t| t.name.as_str())
             .unwrap_or("tank");
         v.push(Series::new(
-            &paths::slosh(k),
+            paths::slosh(k).entity,
             format!("xi{} (mm), {name}", k + 1),
             PALETTE[(k + 1) % PALETTE.len()],
             f,
@@ -312,8 +373,9 @@ pub(super) fn log_time_series(
     rigid: Option<&Trajectory>,
     decomposition: Option<&Decomposition>,
 ) -> Result<(), RecordError> {
-    for s in time_series(vehicle, flight, rigid, decomposition) {
-        send_series(rec, &s)?;
+    let all = time_series(vehicle, flight, rigid, decomposition);
+    for lines in all.chunk_by(|a, b| a.path == b.path) {
+        send_series(rec, lines)?;
     }
     Ok(())
 }

@@ -650,6 +650,10 @@ pub fn send_stability_blueprint(rec: &RecordingStream) -> Result<(), RecordError
     super::layout::send_with_view_properties(
         rec,
         stability_blueprint(),
+        &super::layout::ViewTimes {
+            legends: true,
+            ..Default::default()
+        },
         |props, path, class, origin| {
             if class == "2D" && origin.is_empty() {
                 // the zoomed s-plane: Re -3.5 to 0.5 1/s, Im / 2 pi 0 to 3.5 Hz (logged

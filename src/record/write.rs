@@ -44,7 +44,7 @@ pub fn write_recording(
         options.clone(),
     );
     write_stream(dest, &name, move |rec| {
-        send_blueprint(rec, &vehicle, &study.flight, &options)?;
+        send_blueprint(rec, &vehicle, &study, &options)?;
         record_flight(rec, &vehicle, profile.as_ref(), &study, &options)
     })
 }

@@ -62,7 +62,7 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
 
     // every entity the recording promises
     let vehicle = Vehicle::default_booster();
-    let mut expected: Vec<String> = [
+    let expected: Vec<String> = [
         paths::CENTRELINE,
         paths::OUTLINE,
         paths::OUTLINE_UNDEFORMED,
@@ -86,22 +86,17 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
         paths::ALTITUDE,
         paths::MACH,
         paths::DYNAMIC_PRESSURE,
-        paths::ALPHA,
-        paths::ALPHA_WIND,
-        paths::ALPHA_TOTAL,
+        paths::ANGLES_OF_ATTACK,
         paths::Q_ALPHA,
         paths::BENDING_MOMENT_FLEXIBLE,
         paths::BENDING_MOMENT_MODAL,
         paths::BENDING_MOMENT_RIGID,
         paths::BENDING_MOMENT_STATIC_ELASTIC,
-        paths::DYNAMIC_INCREMENT_VALUE,
-        paths::DYNAMIC_INCREMENT_ENVELOPE_UPPER,
-        paths::DYNAMIC_INCREMENT_ENVELOPE_LOWER,
-        paths::SLOSH_MOMENT,
-        paths::THETA,
-        paths::THETA_COMMAND,
-        paths::GIMBAL_ANGLE,
-        paths::GIMBAL_COMMAND,
+        paths::DYNAMIC_INCREMENT,
+        paths::ATTITUDE,
+        paths::GIMBAL,
+        paths::MODES,
+        paths::SLOSH_PLOTS,
         paths::WIND_AT_VEHICLE,
         paths::ABOUT,
     ]
@@ -109,8 +104,6 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
     .map(|p| p.to_string())
     .collect();
     let modes = vehicle.modal_damping.len();
-    expected.extend((0..modes).map(paths::mode));
-    expected.extend((0..vehicle.tanks.len()).map(paths::slosh));
     let entities = d.entities();
     for e in &expected {
         assert!(
@@ -119,7 +112,27 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
         );
     }
 
-    // one row a sample on every per-sample entity of the flexible flight
+    // one row a sample on every time series of the flexible flight, each line of a
+    // multi-line entity at its instance
+    for e in [
+        paths::ALTITUDE,
+        paths::BENDING_MOMENT_FLEXIBLE,
+        paths::GIMBAL,
+        paths::MODES,
+        paths::SLOSH_PLOTS,
+        paths::ANGLES_OF_ATTACK,
+        paths::WIND_AT_VEHICLE,
+    ] {
+        assert_eq!(d.rows(e), n, "{e}: rows");
+    }
+    // the geometry at every other sample (100 Hz flown, drawn at 50 Hz), from the first:
+    // the drawn times are the flight's samples 0, 2, 4, ...
+    let drawn: Vec<i64> = table["time_s"]
+        .iter()
+        .step_by(2)
+        .map(|t| nanos(t.expect("a time")))
+        .collect();
+    assert_eq!(lvwind::record::GEOMETRY_RATE_HZ, 50.0);
     for e in [
         paths::CENTRELINE,
         paths::OUTLINE,
@@ -130,23 +143,16 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
         paths::WORLD_VEHICLE,
         paths::WIND_PROFILE_MARK,
         paths::MOMENT_FLEXIBLE,
-        paths::ALTITUDE,
-        paths::BENDING_MOMENT_FLEXIBLE,
-        paths::GIMBAL_ANGLE,
-        paths::WIND_AT_VEHICLE,
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .chain((0..modes).map(paths::mode))
-    {
-        assert_eq!(d.rows(&e), n, "{e}: rows");
+    ] {
+        assert_eq!(d.times(e), drawn, "{e}: drawn times");
     }
 
-    // the centreline: one segment per beam element at every sample
+    // the centreline: 15 coloured pieces (31 of the 61 grid edges) at every drawn sample
     let strips = rerun::LineStrips3D::descriptor_strips().component;
+    assert_eq!(vehicle.grid.edges.len(), 61);
     for c in d.temporal(paths::CENTRELINE) {
         for offsets in c.iter_component_offsets(strips) {
-            assert_eq!(offsets.len, vehicle.grid.edges.len() - 1);
+            assert_eq!(offsets.len, 15);
         }
     }
 
@@ -170,11 +176,20 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
         }
         assert!(compared > 8_000, "{entity}: compared only {compared} rows");
     }
-    // the modal coordinate in mm equals the CSV's metres times 1000
-    let q1 = d.scalars(&paths::mode(0));
-    for (t, v) in table["time_s"].iter().zip(&table["modal_q1_m"]) {
+    // the lines of multi-line entities: the modal coordinates in mm equal the CSV's metres
+    // times 1000, the gimbal angle in degrees the CSV's radians
+    for i in 0..modes {
+        let q = d.line(paths::mode(i));
+        let col = &table[&format!("modal_q{}_m", i + 1)];
+        for (t, v) in table["time_s"].iter().zip(col) {
+            let (Some(t), Some(v)) = (t, v) else { continue };
+            assert_eq!(q[&nanos(*t)], 1e3 * v, "q{} at {t} s", i + 1);
+        }
+    }
+    let delta = d.line(paths::GIMBAL_ANGLE);
+    for (t, v) in table["time_s"].iter().zip(&table["gimbal_angle_rad"]) {
         let (Some(t), Some(v)) = (t, v) else { continue };
-        assert_eq!(q1[&nanos(*t)], 1e3 * v);
+        assert_eq!(delta[&nanos(*t)], v.to_degrees(), "delta at {t} s");
     }
 
     // the layout travels with the recording
@@ -214,10 +229,52 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
 
 #[test]
 fn the_file_is_within_its_budget() {
+    // issue 26: the default recording at most 10 MB (it was 29.3 MB with the geometry at
+    // 100 Hz, every grid edge and one entity a line)
     let size = std::fs::metadata(default_run().join("flight.rrd"))
         .unwrap()
         .len();
-    assert!(size < 50_000_000, "flight.rrd is {size} bytes");
+    assert!(size <= 10_000_000, "flight.rrd is {size} bytes");
+}
+
+/// The recording opens on its event: the time panel selects the strongest shear-layer
+/// response's window of the summary, the plots' time axes span it with 10 s each side, and a
+/// vehicle view is pinned at a drawn instant inside it.
+#[test]
+fn the_recording_opens_on_the_strongest_layer_response() {
+    let dir = default_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // the oracle: the layer with the largest |increment| in summary.json
+    let layers = summary["layers"]["layers"].as_array().expect("layers");
+    let strongest = layers
+        .iter()
+        .filter(|l| l["peak_increment_n_m"].is_number())
+        .max_by(|a, b| {
+            let m = |x: &serde_json::Value| x["peak_increment_n_m"].as_f64().unwrap().abs();
+            m(a).total_cmp(&m(b))
+        })
+        .expect("a layer with a response");
+    let w = &strongest["window_s"];
+    let (a, b) = (w[0].as_f64().unwrap(), w[1].as_f64().unwrap());
+    let bt = d.blueprint_times();
+    assert_eq!(bt.selection, Some((nanos(a), nanos(b))), "{bt:?}");
+    assert!(bt.plot_ranges.len() >= 5, "{bt:?}");
+    for r in &bt.plot_ranges {
+        assert_eq!(*r, (Some(nanos(a - 10.0)), Some(nanos(b + 10.0))), "{bt:?}");
+    }
+    assert_eq!(bt.pinned.len(), 1, "{bt:?}");
+    let (title, t0, t1) = &bt.pinned[0];
+    assert_eq!(t0, t1, "one instant");
+    assert!(title.starts_with("vehicle at"), "{title}");
+    let peak = strongest["peak_increment_time_s"].as_f64().unwrap();
+    assert!(
+        (*t0 as f64 * 1e-9 - peak).abs() <= 0.01 + 1e-9,
+        "{t0} vs {peak}"
+    );
+    // the pinned instant is a drawn one: the vehicle is there to show
+    assert!(d.times(paths::CENTRELINE).contains(t0));
 }
 
 #[test]
@@ -337,7 +394,7 @@ fn the_official_cli_verifies_and_prints_the_recording() {
         (paths::MOMENT_ENVELOPE, "LineStrips2D"),
         (paths::BENDING_MOMENT_FLEXIBLE, "Scalars"),
         (paths::BENDING_MOMENT_RIGID, "Scalars"),
-        (paths::GIMBAL_ANGLE, "Scalars"),
+        (paths::GIMBAL, "Scalars"),
         (paths::ABOUT, "TextDocument"),
     ] {
         let needle = format!("/{entity}@{archetype}:");

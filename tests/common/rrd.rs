@@ -15,17 +15,20 @@ const TIMELINE: &str = lvwind::record::TIMELINE;
 pub struct Decoded {
     pub chunks: Vec<Chunk>,
     pub blueprint_entities: BTreeSet<String>,
+    pub blueprint_chunks: Vec<Chunk>,
 }
 
 pub fn decode(path: &Path) -> Decoded {
     let file = std::fs::File::open(path).unwrap();
     let mut chunks = Vec::new();
     let mut blueprint_entities = BTreeSet::new();
+    let mut blueprint_chunks = Vec::new();
     for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
         if let LogMsg::ArrowMsg(store, arrow) = msg.expect("a valid message") {
             let chunk = Chunk::from_arrow_msg(&arrow).expect("a valid chunk");
             if store.is_blueprint() {
                 blueprint_entities.insert(chunk.entity_path().to_string());
+                blueprint_chunks.push(chunk);
             } else {
                 chunks.push(chunk);
             }
@@ -34,6 +37,72 @@ pub fn decode(path: &Path) -> Decoded {
     Decoded {
         chunks,
         blueprint_entities,
+        blueprint_chunks,
+    }
+}
+
+/// What the blueprint of a recording says about time: the time panel's selection, the
+/// time-series views' time-axis ranges, and the views pinned at one instant (title,
+/// instant), all in nanoseconds.
+#[derive(Debug, Default)]
+pub struct BlueprintTimes {
+    pub selection: Option<(i64, i64)>,
+    pub plot_ranges: Vec<(Option<i64>, Option<i64>)>,
+    pub pinned: Vec<(String, i64, i64)>,
+}
+
+impl Decoded {
+    /// The time properties of the blueprint ([`BlueprintTimes`]).
+    pub fn blueprint_times(&self) -> BlueprintTimes {
+        use rerun::datatypes::TimeRangeBoundary;
+        use rerun::external::re_sdk_types::blueprint::archetypes::{
+            TimeAxis, TimePanelBlueprint, ViewBlueprint, VisibleTimeRanges,
+        };
+        use rerun::external::re_sdk_types::blueprint::components::{
+            AbsoluteTimeRange, TimeRange, VisibleTimeRange,
+        };
+        let bound = |b: &TimeRangeBoundary| match b {
+            TimeRangeBoundary::Absolute(t) => Some(t.0),
+            _ => None,
+        };
+        let mut out = BlueprintTimes::default();
+        let mut titles = BTreeMap::new();
+        let title = ViewBlueprint::descriptor_display_name().component;
+        for c in &self.blueprint_chunks {
+            let path = c.entity_path().to_string();
+            for t in c.iter_slices::<String>(title) {
+                if let Some(t) = t.first() {
+                    titles.insert(path.clone(), t.to_string());
+                }
+            }
+        }
+        for c in &self.blueprint_chunks {
+            let path = c.entity_path().to_string();
+            for r in c.iter_component::<AbsoluteTimeRange>(
+                TimePanelBlueprint::descriptor_time_selection().component,
+            ) {
+                if let Some(r) = r.first() {
+                    out.selection = Some((r.0.min.0, r.0.max.0));
+                }
+            }
+            for r in c.iter_component::<TimeRange>(TimeAxis::descriptor_view_range().component) {
+                if let Some(r) = r.first() {
+                    out.plot_ranges.push((bound(&r.0.start), bound(&r.0.end)));
+                }
+            }
+            for r in c.iter_component::<VisibleTimeRange>(
+                VisibleTimeRanges::descriptor_ranges().component,
+            ) {
+                for r in r.iter() {
+                    let view = path.trim_end_matches("/VisibleTimeRanges");
+                    let name = titles.get(view).cloned().unwrap_or_default();
+                    if let (Some(a), Some(b)) = (bound(&r.0.range.start), bound(&r.0.range.end)) {
+                        out.pinned.push((name, a, b));
+                    }
+                }
+            }
+        }
+        out
     }
 }
 
@@ -54,11 +123,48 @@ impl Decoded {
             .collect()
     }
 
+    /// The times (ns) of the rows of `entity`, in order.
+    pub fn times(&self, entity: &str) -> Vec<i64> {
+        let mut t: Vec<i64> = self
+            .temporal(entity)
+            .iter()
+            .flat_map(|c| {
+                c.timelines()
+                    .get(&rerun::TimelineName::from(TIMELINE))
+                    .expect("the flight_time timeline")
+                    .times_raw()
+                    .to_vec()
+            })
+            .collect();
+        t.sort_unstable();
+        t
+    }
+
     pub fn rows(&self, entity: &str) -> usize {
         self.temporal(entity).iter().map(|c| c.num_rows()).sum()
     }
 
     /// The scalar series of `entity`: flight time (ns) to value.
+    /// Line `line` of an entity that holds several a row (instance `line.instance`).
+    pub fn line(&self, line: lvwind::record::paths::Line) -> BTreeMap<i64, f64> {
+        let component = rerun::Scalars::descriptor_scalars().component;
+        let mut out = BTreeMap::new();
+        for c in self.temporal(line.entity) {
+            let times = c
+                .timelines()
+                .get(&rerun::TimelineName::from(TIMELINE))
+                .expect("the flight_time timeline")
+                .times_raw()
+                .to_vec();
+            let values: Vec<&[f64]> = c.iter_slices::<f64>(component).collect();
+            assert_eq!(times.len(), values.len());
+            for (t, v) in times.into_iter().zip(values) {
+                out.insert(t, v[line.instance]);
+            }
+        }
+        out
+    }
+
     pub fn scalars(&self, entity: &str) -> BTreeMap<i64, f64> {
         let component = rerun::Scalars::descriptor_scalars().component;
         let mut out = BTreeMap::new();
