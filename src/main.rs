@@ -22,28 +22,9 @@ fn main() {
     std::panic::set_hook(Box::new(panic_hook));
     let cli = match cli::parse() {
         Ok(c) => c,
-        // --help and --version as clap prints them; a usage error on one line, exit 2
-        Err(e) if !e.use_stderr() => e.exit(),
-        Err(e) => {
-            let text = e.to_string();
-            let line = text
-                .lines()
-                .map(str::trim)
-                .filter(|l| {
-                    !l.is_empty()
-                        && !l.starts_with("Usage:")
-                        && !l.starts_with("For more information")
-                })
-                .map(|l| l.strip_prefix("error: ").unwrap_or(l))
-                .collect::<Vec<_>>()
-                .join("; ");
-            let _ = writeln!(
-                std::io::stderr(),
-                "lvwind: error: {} (see lvwind --help)",
-                lvwind::io::shorten(&line)
-            );
-            std::process::exit(2);
-        }
+        // --help, --version and a usage error as clap prints them: a usage error whole, with
+        // its Usage line and the subcommand's help hint, on stderr, exit 2
+        Err(e) => e.exit(),
     };
     if let Err(e) = cli::run(cli) {
         let text = e.to_string();

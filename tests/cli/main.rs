@@ -7,4 +7,5 @@ mod ensemble;
 mod lessons;
 mod profile;
 mod record;
+mod usage;
 mod vehicle;
