@@ -55,14 +55,18 @@ pub enum Quantity {
     Inertia,
     /// Temperature: K or degrees Rankine.
     Temperature,
+    /// A small displacement (modal deflection, slosh displacement, ringing): mm or in.
+    Displacement,
 }
 
 impl UnitSystem {
     /// The factor that converts an SI value of `q` into this system: `value_here = si * factor`.
     pub fn factor(self, q: Quantity) -> f64 {
         match self {
+            UnitSystem::Si if q == Quantity::Displacement => 1e3,
             UnitSystem::Si => 1.0,
             UnitSystem::Us => match q {
+                Quantity::Displacement => 1.0 / 0.0254,
                 Quantity::Length | Quantity::Speed | Quantity::Acceleration => 1.0 / FT,
                 Quantity::Mass => 1.0 / SLUG,
                 Quantity::Force => 1.0 / LBF,
@@ -98,6 +102,8 @@ impl UnitSystem {
             (UnitSystem::Si, Quantity::Density) => "kg/m^3",
             (UnitSystem::Si, Quantity::Inertia) => "kg m^2",
             (UnitSystem::Si, Quantity::Temperature) => "K",
+            (UnitSystem::Si, Quantity::Displacement) => "mm",
+            (UnitSystem::Us, Quantity::Displacement) => "in",
             (UnitSystem::Us, Quantity::Length) => "ft",
             (UnitSystem::Us, Quantity::Speed) => "ft/s",
             (UnitSystem::Us, Quantity::Acceleration) => "ft/s^2",

@@ -6,26 +6,31 @@ use crate::study::CaseRow;
 pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> String {
     use crate::units::Quantity;
     let ml = units.label(Quantity::Moment);
+    let du = units.label(Quantity::Displacement);
+    let d = |x: f64| units.from_si(Quantity::Displacement, x);
     let mut out = format!(
-        "{:<16} {:<24} {:>14} {:>8} {:>10} {:>10} {:>10} {:>10}  ended\n",
+        "{:<16} {:<24} {:>14} {:>8} {:>10} {:>10} {:>11} {:>10}  ended\n",
         "case",
         "response",
         format!("peak M, {ml}"),
         "at, s",
-        "|q1|, mm",
-        "|xi|, mm",
+        format!("|q1|, {du}"),
+        format!("|xi|, {du}"),
         "gimbal, deg",
         "alpha, deg"
     );
     for r in rows {
         out.push_str(&format!(
-            "{:<16} {:<24} {:>14.4e} {:>8.1} {:>10.2} {:>10.1} {:>10.2} {:>10.2}  {} at {:.1} s\n",
+            "{:<16} {:<24} {:>14} {:>8.1} {:>10.2} {:>10.1} {:>11.2} {:>10.2}  {} at {:.1} s\n",
             r.label,
             r.response,
-            units.from_si(Quantity::Moment, r.peak_bending_moment_n_m.0),
+            crate::units::grouped(
+                units.from_si(Quantity::Moment, r.peak_bending_moment_n_m.0),
+                0
+            ),
             r.peak_bending_moment_n_m.1,
-            1e3 * r.peak_first_mode_m,
-            1e3 * r.peak_slosh_m,
+            d(r.peak_first_mode_m),
+            d(r.peak_slosh_m),
             r.peak_gimbal_rad.to_degrees(),
             r.peak_alpha_total_rad.to_degrees(),
             r.stop,

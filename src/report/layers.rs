@@ -11,6 +11,10 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
     let mu = units.label(Quantity::Moment);
     let pu = units.label(Quantity::Pressure);
     let l = |x: f64| units.from_si(Quantity::Length, x);
+    let du = units.label(Quantity::Displacement);
+    let d = |x: f64| units.from_si(Quantity::Displacement, x);
+    // an inch is 25.4 mm: one more decimal in inches
+    let extra = usize::from(units == crate::units::UnitSystem::Us);
     let _ = writeln!(
         o,
         "  shear layers (response window: the layer +-{:.1} s, overlaps cut at their middle; increment: {}):",
@@ -26,10 +30,10 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
         format!("q, {pu}"),
         "Mach",
         format!("{}, {mu}", i.increment_column),
-        "|q1|, mm",
-        "ring, mm",
+        format!("|q1|, {du}"),
+        format!("ring, {du}"),
         "f, Hz",
-        "|xi|, mm"
+        format!("|xi|, {du}")
     );
     for r in &i.layers {
         let ly = &r.layer;
@@ -50,13 +54,17 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
                 units.from_si(Quantity::Moment, m),
                 0
             )),
-            opt(r.first_mode_peak_m, &|q| format!("{:.2}", 1e3 * q)),
-            opt(r.first_mode_oscillation_m, &|q| format!("{:.3}", 1e3 * q)),
+            opt(r.first_mode_peak_m, &|q| format!("{:.2}", d(q))),
+            opt(r.first_mode_oscillation_m, &|q| format!(
+                "{:.*}",
+                3 + extra,
+                d(q)
+            )),
             opt(r.dominant_frequency_hz, &|f| format!("{f:.2}")),
             if r.crossing_time_s.is_some() && !r.slosh_peak_m.is_empty() {
                 r.slosh_peak_m
                     .iter()
-                    .map(|x| format!("{:.1}", 1e3 * x))
+                    .map(|x| format!("{:.*}", 1 + extra, d(*x)))
                     .collect::<Vec<_>>()
                     .join("/")
             } else {

@@ -130,7 +130,7 @@ pub fn format_vehicle(
         let _ = write!(
             o,
             " {:>11} {:>9}",
-            format!("slosh{} m", k + 1),
+            format!("ms{}, {}", k + 1, units.label(Quantity::Mass)),
             format!("fs{}, Hz", k + 1)
         );
     }

@@ -17,7 +17,10 @@ fn a_usage_error_exits_2_with_clap_s_usage_line() {
         (&["profile"][..], "Usage: lvwind profile <FILES>..."),
         (&["batch"][..], "Usage: lvwind batch <INPUTS>..."),
         // a value clap cannot parse: clap names the option (and gives no Usage line)
-        (&["run", "--sample-rate", "fast"][..], "for '--sample-rate <SAMPLE_RATE>'"),
+        (
+            &["run", "--sample-rate", "fast"][..],
+            "for '--sample-rate <SAMPLE_RATE>'",
+        ),
         (&["no-such-command"][..], "Usage: lvwind [COMMAND]"),
     ] {
         let out = lvwind(args);
@@ -25,10 +28,81 @@ fn a_usage_error_exits_2_with_clap_s_usage_line() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
         assert!(out.stdout.is_empty(), "{args:?}: stdout not empty");
         assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
-        assert!(stderr.contains(usage), "{args:?}: no '{usage}' in:\n{stderr}");
+        assert!(
+            stderr.contains(usage),
+            "{args:?}: no '{usage}' in:\n{stderr}"
+        );
         assert!(
             stderr.contains("For more information, try '--help'."),
             "{args:?}: no help hint in:\n{stderr}"
+        );
+    }
+}
+
+/// `--units us` converts every printed length (issue 26): the flight summary and its shear-layer
+/// table carry no SI length, moment or pressure label, and the layer table's small
+/// displacements are the SI run's millimetres over 25.4 (inches).
+#[test]
+fn units_us_converts_every_printed_length() {
+    let run = |units: &str| {
+        let out = lvwind(&[
+            "run",
+            "--profile",
+            "trail-e",
+            "--no-record",
+            "--units",
+            units,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let (si, us) = (run("si"), run("us"));
+    let si_label = |line: &str| {
+        let words: Vec<&str> = line
+            .split(|c: char| c.is_whitespace() || ",():;".contains(c))
+            .filter(|w| !w.is_empty())
+            .collect();
+        words
+            .iter()
+            .any(|w| ["m", "mm", "Pa", "kg", "m/s"].contains(w))
+            || line.contains("N m")
+    };
+    for line in us.lines() {
+        assert!(!si_label(line), "an SI unit in the US output: {line}");
+    }
+    assert!(
+        si.lines().any(si_label),
+        "the oracle finds SI labels in the SI output"
+    );
+    // the layer rows: |q1|, ring and |xi| (mm in SI, in in US)
+    let row = |text: &str| -> Vec<f64> {
+        let i = text
+            .lines()
+            .position(|l| l.contains("|q1|"))
+            .expect("the layer table");
+        let cols: Vec<&str> = text
+            .lines()
+            .nth(i + 1)
+            .unwrap()
+            .split_whitespace()
+            .collect();
+        let n = cols.len();
+        let xi: Vec<f64> = cols[n - 1].split('/').map(|x| x.parse().unwrap()).collect();
+        vec![
+            cols[n - 4].parse().unwrap(),
+            cols[n - 3].parse().unwrap(),
+            xi[0],
+        ]
+    };
+    let (a, b) = (row(&si), row(&us));
+    for ((mm, inch), digits) in a.iter().zip(&b).zip([0.005, 0.00005, 0.005]) {
+        assert!(
+            (mm / 25.4 - inch).abs() <= digits + 0.01 * inch.abs(),
+            "{mm} mm is not {inch} in"
         );
     }
 }
