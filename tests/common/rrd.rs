@@ -144,30 +144,10 @@ impl Decoded {
         self.temporal(entity).iter().map(|c| c.num_rows()).sum()
     }
 
-    /// The scalar series of `entity`: flight time (ns) to value.
-    /// Line `line` of an entity that holds several a row (instance `line.instance`).
-    pub fn line(&self, line: lvwind::record::paths::Line) -> BTreeMap<i64, f64> {
+    /// The rows of scalars of `entity`: flight time (ns) and the row's batch.
+    fn scalar_rows(&self, entity: &str) -> Vec<(i64, Vec<f64>)> {
         let component = rerun::Scalars::descriptor_scalars().component;
-        let mut out = BTreeMap::new();
-        for c in self.temporal(line.entity) {
-            let times = c
-                .timelines()
-                .get(&rerun::TimelineName::from(TIMELINE))
-                .expect("the flight_time timeline")
-                .times_raw()
-                .to_vec();
-            let values: Vec<&[f64]> = c.iter_slices::<f64>(component).collect();
-            assert_eq!(times.len(), values.len());
-            for (t, v) in times.into_iter().zip(values) {
-                out.insert(t, v[line.instance]);
-            }
-        }
-        out
-    }
-
-    pub fn scalars(&self, entity: &str) -> BTreeMap<i64, f64> {
-        let component = rerun::Scalars::descriptor_scalars().component;
-        let mut out = BTreeMap::new();
+        let mut out = Vec::new();
         for c in self.temporal(entity) {
             let times = c
                 .timelines()
@@ -177,12 +157,33 @@ impl Decoded {
                 .to_vec();
             let values: Vec<&[f64]> = c.iter_slices::<f64>(component).collect();
             assert_eq!(times.len(), values.len());
-            for (t, v) in times.into_iter().zip(values) {
-                assert_eq!(v.len(), 1, "{entity}: one scalar a row");
-                out.insert(t, v[0]);
-            }
+            out.extend(
+                times
+                    .into_iter()
+                    .zip(values.into_iter().map(<[f64]>::to_vec)),
+            );
         }
         out
+    }
+
+    /// Line `line` of an entity that holds several a row (instance `line.instance`):
+    /// flight time (ns) to value.
+    pub fn line(&self, line: lvwind::record::paths::Line) -> BTreeMap<i64, f64> {
+        self.scalar_rows(line.entity)
+            .into_iter()
+            .map(|(t, v)| (t, v[line.instance]))
+            .collect()
+    }
+
+    /// The scalar series of `entity` (one scalar a row): flight time (ns) to value.
+    pub fn scalars(&self, entity: &str) -> BTreeMap<i64, f64> {
+        self.scalar_rows(entity)
+            .into_iter()
+            .map(|(t, v)| {
+                assert_eq!(v.len(), 1, "{entity}: one scalar a row");
+                (t, v[0])
+            })
+            .collect()
     }
 }
 
