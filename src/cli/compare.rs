@@ -120,6 +120,8 @@ pub fn finish(
         println!("{text}");
     } else {
         print!("{}", format_case_rows(&rows, o.units));
+        // warnings on stderr, as run's
+        eprint!("{}", lvwind::report::format_case_warnings(&rows));
     }
     // one output set, as run's: staged, locked, swapped into place whole (a stale recording
     // does not survive --no-record; a signal leaves the old set or the new one)

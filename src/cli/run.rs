@@ -244,8 +244,8 @@ pub fn run(a: &RunArgs) -> Result<()> {
     lvwind::analysis::exit_status(&s.summary.warnings)
 }
 
-/// The text summary: the sounding's report, the peaks, the shear layers, the warnings and
-/// the files written.
+/// The text summary: the sounding's report, the peaks, the shear layers and the files
+/// written on stdout, the warnings on stderr.
 fn print_summary(a: &RunArgs, s: &Study) {
     if let Some(r) = &s.summary.sounding {
         // lvwind CSV profiles are prepared files: their report only with the measured air
@@ -259,12 +259,17 @@ fn print_summary(a: &RunArgs, s: &Study) {
     if let Some(l) = &s.summary.layers {
         print!("{}", lvwind::report::format_inspection(l, a.units));
     }
-    print!("{}", lvwind::report::format_warnings(&s.summary.warnings));
+    // warnings on stderr: the flight's, then the control margins' shortfalls (a loop that
+    // meets the criteria is said on stdout)
+    eprint!("{}", lvwind::report::format_warnings(&s.summary.warnings));
     if let Some(c) = &s.summary.control_margins {
-        print!(
-            "{}",
-            lvwind::report::format_shortfall_groups(&c.shortfalls, &c.criteria, c.times_s.len())
-        );
+        let text =
+            lvwind::report::format_shortfall_groups(&c.shortfalls, &c.criteria, c.times_s.len());
+        if c.shortfalls.is_empty() {
+            print!("{text}");
+        } else {
+            eprint!("{text}");
+        }
     }
     println!(
         "wrote {} and {}",

@@ -2,7 +2,7 @@
 
 use crate::study::CaseRow;
 
-/// The comparison table as text, in SI or the paper's units.
+/// The comparison table as text, in SI or the paper's units (the warnings: [`format_case_warnings`]).
 pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> String {
     use crate::units::Quantity;
     let ml = units.label(Quantity::Moment);
@@ -37,6 +37,13 @@ pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> St
             r.final_time_s
         ));
     }
+    out
+}
+
+/// The warnings of the cases of a comparison, a line each (`lvwind compare` and the demos
+/// print them on stderr, after the table).
+pub fn format_case_warnings(rows: &[CaseRow]) -> String {
+    let mut out = String::new();
     for r in rows {
         for w in &r.warnings {
             out.push_str(&format!(

@@ -67,6 +67,32 @@ pub fn ok(run: Run, what: &str) -> String {
     run.stdout
 }
 
+/// Asserts that `run`'s stderr holds its warnings and exactly one error line
+/// (`lvwind: error: ...`), and returns that line.
+pub fn error_line(run: &Run, what: &str) -> String {
+    let errors: Vec<&str> = run
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("lvwind: error:"))
+        .collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "{what}: one error line in:\n{}",
+        run.stderr
+    );
+    for l in run.stderr.lines() {
+        assert!(
+            l.starts_with("lvwind: error:")
+                || l.trim().is_empty()
+                || l.contains("WARNING")
+                || l.starts_with("  "),
+            "{what}: neither a warning nor the error: {l}"
+        );
+    }
+    errors[0].to_string()
+}
+
 /// Asserts that `run` printed exactly one line on stderr and returns that line.
 pub fn one_line_error(run: &Run, what: &str) -> String {
     let lines: Vec<&str> = run.stderr.lines().collect();

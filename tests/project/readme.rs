@@ -161,11 +161,14 @@ fn the_documentations_quoted_outputs_are_what_the_commands_print() {
                 args.extend(["--out".to_string(), path.to_string_lossy().into_owned()]);
             }
             let run = common::lvwind(&args);
+            // what a terminal shows: the output, then the warnings (stderr; they are printed
+            // after the output they follow)
             let printed = if exit == 0 {
-                common::ok(run, &command)
+                let stderr = run.stderr.clone();
+                common::ok(run, &command) + &stderr
             } else {
                 assert_eq!(run.code, Some(exit), "{command}: {}", run.stderr);
-                run.stdout
+                run.stdout + &run.stderr
             };
             let printed: Vec<&str> = printed
                 .lines()

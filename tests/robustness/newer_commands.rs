@@ -3,7 +3,7 @@
 //! the exit code of run on a flight the model cannot trust, the reference flight's
 //! divergence and distinct matrix names in stability.
 
-use crate::common::{lvwind_in, ok, one_line_error, TempDir};
+use crate::common::{error_line, lvwind_in, ok, one_line_error, TempDir};
 use crate::reliability::{read_set, temporaries, term_at, SmallDisk};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -240,7 +240,7 @@ fn compare_exits_as_run_does_on_a_flight_the_model_cannot_trust() {
     compare.extend(flight);
     let c = lvwind_in(d.path(), &compare);
     assert_eq!(c.code, Some(1), "compare: {}", c.stderr);
-    let line = one_line_error(&c, "compare");
+    let line = error_line(&c, "compare");
     assert!(
         line.contains("case gyro16") && line.contains("growing oscillation"),
         "{line}"
@@ -253,10 +253,10 @@ fn compare_exits_as_run_does_on_a_flight_the_model_cannot_trust() {
     assert_eq!(case["untrusted"], true);
     assert!(!case["warnings"].as_array().unwrap().is_empty());
     assert!(
-        c.stdout
+        c.stderr
             .contains("WARNING (untrusted), case gyro16: growing oscillation"),
         "{}",
-        c.stdout
+        c.stderr
     );
 }
 

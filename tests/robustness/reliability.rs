@@ -2,7 +2,7 @@
 //! input, no hang, no silent nonsense, output sets that are whole, messages that show what
 //! is invisible.
 
-use crate::common::{lvwind_in, ok, one_line_error, Run, TempDir};
+use crate::common::{error_line, lvwind_in, ok, one_line_error, Run, TempDir};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -175,7 +175,7 @@ fn connect_without_a_viewer_times_out_naming_the_url_and_the_file_is_complete() 
     );
     let took = start.elapsed().as_secs_f64();
     assert_eq!(r.code, Some(1), "{}", r.stderr);
-    let line = one_line_error(&r, "connect");
+    let line = error_line(&r, "connect");
     assert!(line.contains(&url), "{line}");
     // the SDK retries a refused connection: the time-out ends it (or a failed flush)
     assert!(
@@ -827,8 +827,10 @@ fn a_flight_too_short_to_be_a_load_case_is_flagged_and_left_out_of_the_statistic
             "one",
         ],
     );
-    let out = ok(run, "run short");
-    assert!(out.contains("not a load case"), "{out}");
+    // a warning: on stderr
+    let err = run.stderr.clone();
+    ok(run, "run short");
+    assert!(err.contains("not a load case"), "{err}");
 }
 
 /// A small tmpfs mounted at `dir` for the test's life (root only: the tests run as root

@@ -6,7 +6,7 @@
 //! found by hand (issue 11: from about 110 s, 0.57 m of nose deflection) against the shipped
 //! booster, which the calm-flight survey of its gyro stations shows stable.
 
-use crate::common::{lvwind, TempDir};
+use crate::common::{error_line, lvwind, TempDir};
 use lvwind::analysis::{assess, TrustCriteria, WarningKind};
 use lvwind::analysis::{inspect, LayerOptions};
 use lvwind::flight::{fly, FlightOptions, Trajectory};
@@ -138,9 +138,10 @@ fn gyros_at_16_m_limit_cycle_is_flagged_and_exits_1() {
     ]);
     assert_eq!(run.code, Some(1), "{}\n{}", run.stdout, run.stderr);
     assert!(run.stdout.contains("ended: burnout"), "{}", run.stdout);
-    assert!(run.stdout.contains("WARNING"), "{}", run.stdout);
-    assert!(run.stderr.contains("cannot trust"), "{}", run.stderr);
-    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    // the warnings on stderr, then the one error line
+    assert!(run.stderr.contains("WARNING"), "{}", run.stderr);
+    let line = error_line(&run, "run");
+    assert!(line.contains("cannot trust"), "{line}");
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     // the limit cycle, read off the flight itself: q1 over 0.3 m at the nose

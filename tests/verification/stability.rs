@@ -948,8 +948,9 @@ fn the_flight_summary_carries_the_control_margin_check() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let stdout = common::ok(run, "lvwind run");
-    assert!(stdout.contains("WARNING (control margins)"), "{stdout}");
+    let stderr = run.stderr.clone();
+    common::ok(run, "lvwind run");
+    assert!(stderr.contains("WARNING (control margins)"), "{stderr}");
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let c = &s["control_margins"];
