@@ -139,9 +139,35 @@ pub fn grouped(x: f64, decimals: usize) -> String {
     out
 }
 
+/// `x` for people: four significant digits, thousands grouped, no exponent (72.18, 2.364,
+/// 263.3, 129,684, 22.40; 0 as "0"); the one number format of lvwind's figures.
+pub fn for_people(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let magnitude = x.abs().log10().floor() as i64;
+    let decimals = (3 - magnitude).clamp(0, 9) as usize;
+    grouped(x, decimals)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn figures_for_people_have_four_significant_digits() {
+        assert_eq!(for_people(72.18), "72.18");
+        assert_eq!(for_people(2.3638), "2.364");
+        assert_eq!(for_people(263.3137), "263.3");
+        assert_eq!(for_people(129_684.255), "129,684");
+        assert_eq!(for_people(-5_789.9158), "-5,790");
+        assert_eq!(for_people(22.3983), "22.40");
+        assert_eq!(for_people(0.0040), "0.004000");
+        assert_eq!(for_people(0.0), "0");
+    }
 
     #[test]
     fn psf_and_ft_lb_match_published_factors() {

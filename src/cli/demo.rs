@@ -40,9 +40,17 @@ pub fn demo(a: DemoArgs) -> Result<()> {
         Some(figures),
     )?;
     if !a.output.json {
-        println!("{}:", run.demo.name);
+        println!(
+            "{}, the lesson's figures (the headline's among them; measured on the lesson's stretch of flight, not over the whole flight as the table above):",
+            run.demo.name
+        );
         for f in &run.figures {
-            println!("  {}: {:.4} {}", f.name, f.value, f.unit);
+            let value = lvwind::units::for_people(f.value);
+            println!(
+                "  {}: {}",
+                f.name,
+                [value.as_str(), f.unit.as_str()].join(" ").trim_end()
+            );
         }
     }
     Ok(())

@@ -8,7 +8,10 @@ pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> St
     let ml = units.label(Quantity::Moment);
     let du = units.label(Quantity::Displacement);
     let d = |x: f64| units.from_si(Quantity::Displacement, x);
-    let mut out = format!(
+    let mut out = String::from(
+        "peaks over each whole flight: the bending moment at the load station and its time, |q1| at the nose, the largest |xi| of the slosh masses, the gimbal angle and the total angle of attack\n",
+    );
+    out += &format!(
         "{:<16} {:<24} {:>14} {:>8} {:>10} {:>10} {:>11} {:>10}  ended\n",
         "case",
         "response",
