@@ -18,7 +18,7 @@
 use super::focus::Focus;
 use super::geometry::{lerp_snap, EdgeShapes};
 use super::layout::ViewTimes;
-use super::series::{send_rows, time_column};
+use super::series::{send_rows, send_rows_of, time_column, Rows};
 use super::{send_layout, write_stream, Destinations, RecordError, TIMELINE};
 use crate::flight::{Sample, Trajectory};
 use crate::vehicle::Vehicle;
@@ -268,13 +268,19 @@ pub fn log_comparison(
         LESSON,
         &TextDocument::from_markdown(lesson.markdown.clone()),
     )?;
+    // the vehicles' chunks at the moment the recording opens on first (a viewer loads a
+    // file in order), then the series and profiles, then the vehicles' other chunks
+    let at = comparison_focus(cases, lesson).time_s;
+    for (i, c) in cases.iter().enumerate() {
+        log_vehicle(rec, c, case_color(i), deflection_scale, (at, true))?;
+    }
     for (i, c) in cases.iter().enumerate() {
         let color = case_color(i);
         log_series(rec, c, color)?;
         log_wind_profile(rec, c, color)?;
     }
     for (i, c) in cases.iter().enumerate() {
-        log_vehicle(rec, c, case_color(i), deflection_scale)?;
+        log_vehicle(rec, c, case_color(i), deflection_scale, (at, false))?;
     }
     Ok(())
 }
@@ -374,11 +380,14 @@ fn log_wind_profile(
     })
 }
 
+/// Logs case `c`'s vehicle: with `(t, true)` the statics and the chunk of drawn samples
+/// that holds the one nearest `t`, with `(t, false)` every other chunk.
 fn log_vehicle(
     rec: &RecordingStream,
     c: &CaseRecord<'_>,
     color: Color,
     scale: f64,
+    (t, first): (f64, bool),
 ) -> Result<(), RecordError> {
     let root = vehicle_path(c.label);
     let (v, f) = (c.vehicle, c.flight);
@@ -396,6 +405,16 @@ fn log_vehicle(
     // the vehicle at [`VEHICLE_RATE_HZ`] at most (the plots keep every sample)
     let stride = vehicle_stride(f);
     let samples: Vec<Sample> = f.samples.iter().step_by(stride).cloned().collect();
+    let nearest = samples
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.time_s - t).abs().total_cmp(&(b.1.time_s - t).abs()))
+        .map_or(0, |(i, _)| i);
+    let rows = if first {
+        Rows::Only(nearest)
+    } else {
+        Rows::AllBut(nearest)
+    };
     let mut lines = Vec::with_capacity(samples.len());
     let mut slosh = Vec::with_capacity(samples.len() * nk);
     for s in &samples {
@@ -426,7 +445,7 @@ fn log_vehicle(
             .with_radii([Radius::new_ui_points(3.0)])
             .with_labels([c.label]),
     )?;
-    send_rows(rec, &centreline, &samples, |r| {
+    send_rows_of(rec, &centreline, &samples, rows, |r| {
         Ok(LineStrips3D::new(lines[r].iter()).columns_of_unit_batches()?)
     })?;
     if nk > 0 {
@@ -438,7 +457,7 @@ fn log_vehicle(
                 .with_colors([color])
                 .with_radii([Radius::new_scene_units(r0 as f32)]),
         )?;
-        send_rows(rec, &path, &samples, |r| {
+        send_rows_of(rec, &path, &samples, rows, |r| {
             Ok(
                 Points3D::new(slosh[r.start * nk..r.end * nk].iter().copied())
                     .columns(std::iter::repeat_n(nk, r.len()))?,

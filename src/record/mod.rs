@@ -88,5 +88,6 @@ pub use options::{
 pub use series::CHUNK_ROWS;
 pub use stability::{
     record_stability, save_stability_recording, send_stability_blueprint, stability_blueprint,
+    stability_focus,
 };
 pub use write::{check_viewer_url, save_recording, write_recording, write_stream, LogFn};

@@ -22,6 +22,7 @@
 //!   the altitude wavelength, x = 100 log10(lambda / 1 m). Decade lines and labels are static.
 //! - `about`: what this is.
 
+use super::focus::Focus;
 use super::{RecordError, TIMELINE};
 use crate::linear::Freedom;
 use crate::linear::Stabilization;
@@ -92,7 +93,67 @@ fn log_x(v: f64) -> f32 {
 }
 
 /// The layout: the s-plane beside the Bode diagrams, the margins and damping below.
-pub fn stability_blueprint() -> Blueprint {
+/// The analysed time a stability recording opens on: the time with the most shortfalls of
+/// the criteria (ties: the smallest flexible-loop phase margin), or without any shortfall
+/// the time of the highest dynamic pressure; its half-spacing to the neighbouring times
+/// selected.
+pub fn stability_focus(r: &StabilityReport) -> Focus {
+    let key = |a: &TimeAnalysis| {
+        (
+            a.shortfalls.len(),
+            -a.flexible_loop.phase_margin_deg.unwrap_or(f64::INFINITY),
+        )
+    };
+    let any = r.times.iter().any(|a| !a.shortfalls.is_empty());
+    let worst = if any {
+        r.times.iter().max_by(|a, b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+        })
+    } else {
+        r.times
+            .iter()
+            .max_by(|a, b| a.dynamic_pressure_pa.total_cmp(&b.dynamic_pressure_pa))
+    };
+    let Some(w) = worst else {
+        return Focus {
+            time_s: 0.0,
+            window_s: (0.0, 0.0),
+            what: "no analysed time".into(),
+        };
+    };
+    let t = w.time_s;
+    let i = r.times.iter().position(|a| a.time_s == t).unwrap_or(0);
+    let before = if i > 0 { r.times[i - 1].time_s } else { t };
+    let after = r.times.get(i + 1).map_or(t, |a| a.time_s);
+    Focus {
+        time_s: t,
+        window_s: (0.5 * (before + t), 0.5 * (t + after)),
+        what: if any {
+            format!(
+                "{t:.1} s (the worst time: {} shortfalls)",
+                w.shortfalls.len()
+            )
+        } else {
+            format!("{t:.1} s (max q)")
+        },
+    }
+}
+
+/// The title of the loop-magnitude view pinned at `focus`.
+fn pinned_magnitude_title(focus: &Focus) -> String {
+    format!(
+        "loop |L| at {} (dB; x 100 log10 f/Hz); blue flexible, orange rigid",
+        focus.what
+    )
+}
+
+/// The layout of a stability recording: the s-plane, the loop's Bode diagram (its magnitude
+/// at the time the recording opens on, [`stability_focus`], and at the cursor, in tabs)
+/// and the wind-to-moment response, the margins and modes against time below; the time
+/// panel opens with the focus time selected.
+pub fn stability_blueprint(r: &StabilityReport) -> Blueprint {
+    let focus = stability_focus(r);
     let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
     let plane = Vertical::new([
         Spatial2DView::new(
@@ -111,9 +172,15 @@ pub fn stability_blueprint() -> Blueprint {
     ])
     .with_row_shares([0.45, 0.55]);
     let bode = Vertical::new([
-        Spatial2DView::new("loop |L| at the actuator input (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
-            .with_origin(paths::LOOP_MAGNITUDE)
-            .into(),
+        Tabs::new([
+            Spatial2DView::new(pinned_magnitude_title(&focus))
+                .with_origin(paths::LOOP_MAGNITUDE)
+                .into(),
+            Spatial2DView::new("loop |L| at the time cursor (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
+                .with_origin(paths::LOOP_MAGNITUDE)
+                .into(),
+        ])
+        .into(),
         Spatial2DView::new("loop phase arg L (deg, grey lines every 180)")
             .with_origin(paths::LOOP_PHASE)
             .into(),
@@ -142,7 +209,14 @@ pub fn stability_blueprint() -> Blueprint {
     use rerun::blueprint::components::PanelState;
     Blueprint::new(Vertical::new([upper.into(), lower.into()]).with_row_shares([0.62, 0.38]))
         .with_auto_views(false)
-        .with_time_panel(TimePanel::new().with_timeline(TIMELINE))
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(TIMELINE)
+                .with_time_selection(
+                    rerun::time::TimeInt::from_secs(focus.window_s.0.max(0.0))
+                        ..=rerun::time::TimeInt::from_secs(focus.window_s.1.max(focus.window_s.0)),
+                ),
+        )
         .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
@@ -644,14 +718,19 @@ fn log_bode_curves(rec: &RecordingStream, a: &TimeAnalysis) -> Result<(), Record
 /// Rust view builders do not expose (as [`super::send_blueprint`] does for the flight):
 /// every time-series view shows all the analysed times (not the viewer's default window
 /// around the cursor) with its legend at the top left.
-pub fn send_stability_blueprint(rec: &RecordingStream) -> Result<(), RecordError> {
+pub fn send_stability_blueprint(
+    rec: &RecordingStream,
+    r: &StabilityReport,
+) -> Result<(), RecordError> {
+    let focus = stability_focus(r);
     use rerun::datatypes::{Range1D, Range2D};
     use rerun::external::re_sdk_types::blueprint::archetypes::VisualBounds2D;
     super::layout::send_with_view_properties(
         rec,
-        stability_blueprint(),
+        stability_blueprint(r),
         &super::layout::ViewTimes {
             legends: true,
+            pinned: vec![(pinned_magnitude_title(&focus), focus.time_s)],
             ..Default::default()
         },
         |props, path, class, origin| {
@@ -685,7 +764,7 @@ pub fn save_stability_recording(path: &Path, r: &StabilityReport) -> Result<(), 
     };
     let r = r.clone();
     super::write_stream(&dest, &name, move |rec| {
-        send_stability_blueprint(rec)?;
+        send_stability_blueprint(rec, &r)?;
         record_stability(rec, &r)
     })
 }

@@ -676,3 +676,96 @@ fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The stability recording opens on its worst analysed time: the time panel selects it
+/// (half-way to its neighbours), and the loop-magnitude view is pinned at it. The oracle is
+/// stability.json: the time with the most shortfalls, ties to the smallest flexible-loop
+/// phase margin.
+#[test]
+fn the_stability_recording_opens_on_the_worst_time() {
+    let dir = temp_dir("stability-focus");
+    let out = lvwind([
+        OsStr::new("stability"),
+        OsStr::new("--calm"),
+        OsStr::new("--every"),
+        OsStr::new("10"),
+        OsStr::new("--out"),
+        dir.as_os_str(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("stability.json")).unwrap())
+            .unwrap();
+    let times = json["times"].as_array().unwrap();
+    let key = |x: &serde_json::Value| {
+        (
+            x["shortfalls"].as_array().unwrap().len(),
+            -x["flexible_loop"]["phase_margin_deg"].as_f64().unwrap_or(f64::INFINITY),
+        )
+    };
+    let (i, worst) = times
+        .iter()
+        .enumerate()
+        .max_by(|a, b| {
+            let (ka, kb) = (key(a.1), key(b.1));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+        })
+        .unwrap();
+    assert!(!worst["shortfalls"].as_array().unwrap().is_empty());
+    let t = |j: usize| times[j]["time_s"].as_f64().unwrap();
+    let tw = t(i);
+    let (before, after) = (t(i.saturating_sub(1)), t((i + 1).min(times.len() - 1)));
+    let d = decode(&dir.join("stability.rrd"));
+    let bt = d.blueprint_times();
+    assert_eq!(
+        bt.selection,
+        Some((nanos(0.5 * (before + tw)), nanos(0.5 * (tw + after)))),
+        "{bt:?}"
+    );
+    assert_eq!(bt.pinned.len(), 1, "{bt:?}");
+    assert_eq!((bt.pinned[0].1, bt.pinned[0].2), (nanos(tw), nanos(tw)));
+    assert!(bt.pinned[0].0.starts_with("loop |L| at"), "{bt:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A demo's recording opens on its lesson: the time panel selects the lesson's stretch, and
+/// each case's vehicle view is pinned at the drawn instant nearest the largest |moment at
+/// the load station| of any case inside it (read back from the recording's own series).
+#[test]
+fn a_demo_recording_opens_on_the_lesson_s_stretch() {
+    use lvwind::record::compare::{series_path, vehicle_path};
+    let dir = temp_dir("demo-focus");
+    let out = lvwind([
+        OsStr::new("demo"),
+        OsStr::new("resonance"),
+        OsStr::new("--out"),
+        dir.as_os_str(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let d = decode(&dir.join("demo-resonance.rrd"));
+    let bt = d.blueprint_times();
+    let (a, b) = bt.selection.expect("a time selection");
+    assert!(a < b, "{bt:?}");
+    let cases = ["smooth", "resonant", "detuned"];
+    let mut peak = (0.0f64, 0i64);
+    for c in cases {
+        for (t, m) in d.scalars(&series_path(c, "bending_moment")) {
+            if t >= a && t <= b && m.abs() > peak.0 {
+                peak = (m.abs(), t);
+            }
+        }
+    }
+    assert_eq!(bt.pinned.len(), cases.len(), "{bt:?}");
+    for c in cases {
+        let (_, t0, t1) = bt
+            .pinned
+            .iter()
+            .find(|p| p.0.starts_with(&format!("{c} at")))
+            .unwrap_or_else(|| panic!("no pinned view of {c}: {bt:?}"));
+        assert_eq!(t0, t1);
+        // drawn at 25 Hz: within half a drawing interval of the peak, and drawn there
+        assert!((t0 - peak.1).abs() <= 20_000_000, "{c}: {t0} vs {}", peak.1);
+        assert!(d.times(&format!("{}/centreline", vehicle_path(c))).contains(t0));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
