@@ -13,7 +13,9 @@ pub use layers::{
     Layer, LayerInspection, LayerOptions, LayerResponse,
 };
 pub use peak::{peak_by, peak_of, Peak};
-pub use summary::{summarize, timeseries_csv, write_outputs, FlightSummary};
+pub use summary::{
+    summarize, timeseries_csv, write_outputs, FlightSummary, MODE_DISPLACEMENT_AGREEMENT,
+};
 pub use trust::{
     assess, exit_status, gimbal_rate_rad_s, untrusted, window_amplitudes, FlightWarning,
     TrustCriteria, WarningKind, NOT_A_LOAD_CASE,

@@ -26,6 +26,14 @@ fn peak_in_flight(t: &Trajectory, f: impl Fn(&crate::flight::Sample) -> f64) -> 
     })
 }
 
+/// The largest difference between the force-summation and the mode-displacement moment at
+/// the load station, as a fraction of the peak, that a three-mode model is expected to show:
+/// the mode-displacement sum leaves out the higher modes' static share of the load. The
+/// verification case bounds the shipped booster's 9.6 % through trail E at this 12 %
+/// (`force_summation_agrees_with_the_mode_displacement_sum`, docs/verification.md). The
+/// force summation is the load lvwind reports.
+pub const MODE_DISPLACEMENT_AGREEMENT: f64 = 0.12;
+
 /// The flight's peaks and milestones, SI, names carrying their units.
 #[derive(Debug, Clone, Serialize)]
 pub struct FlightSummary {
@@ -44,7 +52,8 @@ pub struct FlightSummary {
     /// Peak bending moment at the load station, force summation (N m).
     pub peak_bending_moment_n_m: Peak,
     /// Largest difference between the force-summation and mode-displacement moments at the
-    /// station, relative to the peak (a check of the modal truncation).
+    /// station, relative to the peak (a check of the modal truncation; judged against
+    /// [`MODE_DISPLACEMENT_AGREEMENT`]).
     pub mode_displacement_difference_fraction: f64,
     /// Peak dynamic pressure (Pa).
     pub peak_dynamic_pressure_pa: Peak,

@@ -11,8 +11,8 @@ use std::path::PathBuf;
 /// Options of `lvwind profile`.
 #[derive(Debug, Args)]
 pub struct ProfileArgs {
-    /// Profile files to analyse.
-    #[arg(required_unless_present = "compare")]
+    /// Profile files to analyse: at least one, unless --compare names them.
+    #[arg(required_unless_present = "compare", value_name = "FILES")]
     pub files: Vec<PathBuf>,
     /// Layer thicknesses for the maximum shear, comma-separated (m, or ft with --units us);
     /// default 1,000, 3,000 and 5,000 ft.

@@ -117,25 +117,20 @@ fn print_pitch_program(v: &Vehicle, json: bool) {
         return;
     }
     println!(
-        "# attitude command theta_c against time (zero-lift program of {})",
+        "attitude command theta_c against time (zero-lift program of {}; the rate between rows)",
         v.name
     );
-    println!(
-        "time_s = [{}]",
-        p.xs()
-            .iter()
-            .map(|t| format!("{t:.2}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    println!(
-        "attitude_deg = [{}]",
-        p.ys()
-            .iter()
-            .map(|t| format!("{:.4}", t.to_degrees()))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    println!("{:>8} {:>13} {:>15}", "t, s", "theta_c, deg", "rate, deg/s");
+    let (ts, ths) = (p.xs(), p.ys());
+    for (i, (t, th)) in ts.iter().zip(ths).enumerate() {
+        let rate = match (ts.get(i + 1), ths.get(i + 1)) {
+            (Some(t1), Some(th1)) if t1 > t => {
+                format!("{:+.4}", (th1 - th).to_degrees() / (t1 - t))
+            }
+            _ => "-".to_string(),
+        };
+        println!("{t:>8.2} {:>13.4} {rate:>15}", th.to_degrees());
+    }
 }
 
 /// The free-free mode shapes at the stations at time `t`, as the flight sees them: the

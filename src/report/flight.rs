@@ -75,10 +75,19 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         b.time_s,
         l(b.altitude_m)
     );
+    let f = s.mode_displacement_difference_fraction;
+    let bound = crate::analysis::MODE_DISPLACEMENT_AGREEMENT;
     let _ = writeln!(
         o,
-        "  mode-displacement check: largest difference {:.1} % of the peak",
-        100.0 * s.mode_displacement_difference_fraction
+        "  mode-displacement check: largest difference {:.1} % of the peak, {} the {:.0} % the modes' truncation explains{}",
+        100.0 * f,
+        if f <= bound { "within" } else { "beyond" },
+        100.0 * bound,
+        if f <= bound {
+            ""
+        } else {
+            ": the modes miss load, look at the moment along the body"
+        }
     );
     let _ = writeln!(
         o,

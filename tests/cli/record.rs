@@ -692,7 +692,11 @@ fn the_stability_recording_opens_on_the_worst_time() {
         OsStr::new("--out"),
         dir.as_os_str(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("stability.json")).unwrap())
             .unwrap();
@@ -700,7 +704,9 @@ fn the_stability_recording_opens_on_the_worst_time() {
     let key = |x: &serde_json::Value| {
         (
             x["shortfalls"].as_array().unwrap().len(),
-            -x["flexible_loop"]["phase_margin_deg"].as_f64().unwrap_or(f64::INFINITY),
+            -x["flexible_loop"]["phase_margin_deg"]
+                .as_f64()
+                .unwrap_or(f64::INFINITY),
         )
     };
     let (i, worst) = times
@@ -741,7 +747,11 @@ fn a_demo_recording_opens_on_the_lesson_s_stretch() {
         OsStr::new("--out"),
         dir.as_os_str(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let d = decode(&dir.join("demo-resonance.rrd"));
     let bt = d.blueprint_times();
     let (a, b) = bt.selection.expect("a time selection");
@@ -765,7 +775,9 @@ fn a_demo_recording_opens_on_the_lesson_s_stretch() {
         assert_eq!(t0, t1);
         // drawn at 25 Hz: within half a drawing interval of the peak, and drawn there
         assert!((t0 - peak.1).abs() <= 20_000_000, "{c}: {t0} vs {}", peak.1);
-        assert!(d.times(&format!("{}/centreline", vehicle_path(c))).contains(t0));
+        assert!(d
+            .times(&format!("{}/centreline", vehicle_path(c)))
+            .contains(t0));
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

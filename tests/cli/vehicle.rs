@@ -839,3 +839,48 @@ fn a_vehicle_without_stiffness_is_rejected() {
         ),
     );
 }
+
+/// `vehicle --pitch-program` prints a table, a row per point (issue 26: it printed two
+/// 300-value single-line arrays): its times and attitudes are the JSON output's, and its
+/// rate column is their difference quotient.
+#[test]
+fn the_pitch_program_prints_as_a_table() {
+    let text = crate::common::ok(
+        crate::common::lvwind(["vehicle", "--pitch-program"]),
+        "vehicle --pitch-program",
+    );
+    let json: serde_json::Value = serde_json::from_str(&crate::common::ok(
+        crate::common::lvwind(["vehicle", "--pitch-program", "--json"]),
+        "vehicle --pitch-program --json",
+    ))
+    .unwrap();
+    let points = json.as_array().unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(2)
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    assert_eq!(rows.len(), points.len());
+    assert!(text.lines().all(|l| l.len() < 120), "a line too long");
+    for (i, (r, p)) in rows.iter().zip(points).enumerate() {
+        let (t, th) = (
+            p["time_s"].as_f64().unwrap(),
+            p["attitude_deg"].as_f64().unwrap(),
+        );
+        assert!((r[0].parse::<f64>().unwrap() - t).abs() <= 0.005, "row {i}");
+        assert!(
+            (r[1].parse::<f64>().unwrap() - th).abs() <= 0.00005,
+            "row {i}"
+        );
+        if let Some(q) = points.get(i + 1) {
+            let rate =
+                (q["attitude_deg"].as_f64().unwrap() - th) / (q["time_s"].as_f64().unwrap() - t);
+            assert!(
+                (r[2].parse::<f64>().unwrap() - rate).abs() <= 0.00005,
+                "row {i}"
+            );
+        } else {
+            assert_eq!(r[2], "-");
+        }
+    }
+}

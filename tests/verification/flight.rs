@@ -216,7 +216,7 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
     // and EI times the curvature of the modal deflection. Their modal content agrees to
     // 1 % (tests/verification/oracles.rs, loads_and_modes_carry_the_same_modal_forces); point by point
     // three modes represent the shape only roughly: measured 9.6 % of the peak for trail E
-    // (regression bound 12 %).
+    // (bound: the 12 % of MODE_DISPLACEMENT_AGREEMENT, which the printed summary judges by).
     let v = booster();
     let t = fly(&v, Some(&trail("trail-e.csv")), &FlightOptions::default()).unwrap();
     let pk = peak(&t, |s| s.bending_moment_n_m).abs();
@@ -230,7 +230,7 @@ fn force_summation_agrees_with_the_mode_displacement_sum() {
         100.0 * worst / pk
     );
     assert!(
-        worst < 0.12 * pk,
+        worst < lvwind::analysis::MODE_DISPLACEMENT_AGREEMENT * pk,
         "force summation and mode sum differ by {:.2} % of the peak",
         100.0 * worst / pk
     );
