@@ -163,7 +163,7 @@ mod tests {
         assert_eq!(for_people(2.3638), "2.364");
         assert_eq!(for_people(263.3137), "263.3");
         assert_eq!(for_people(129_684.255), "129,684");
-        assert_eq!(for_people(-5_789.9158), "-5,790");
+        assert_eq!(for_people(-5_789.915_8), "-5,790");
         assert_eq!(for_people(22.3983), "22.40");
         assert_eq!(for_people(0.0040), "0.004000");
         assert_eq!(for_people(0.0), "0");
