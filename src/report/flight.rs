@@ -45,8 +45,8 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
     let q = s.peak_dynamic_pressure_pa;
     let _ = writeln!(
         o,
-        "  peak dynamic pressure: {:.0} {pu} at {:.1} s, {} {lu}",
-        units.from_si(Quantity::Pressure, q.value),
+        "  peak dynamic pressure: {} {pu} at {:.1} s, {} {lu}",
+        grouped(units.from_si(Quantity::Pressure, q.value), 0),
         q.time_s,
         l(q.altitude_m)
     );
@@ -61,8 +61,8 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
     let qa = s.peak_q_alpha_pa_rad;
     let _ = writeln!(
         o,
-        "  peak q-alpha: {:+.0} {pu} deg at {:.1} s",
-        units.from_si(Quantity::Pressure, qa.value) * 180.0 / std::f64::consts::PI,
+        "  peak q-alpha: {} {pu} deg at {:.1} s",
+        signed_grouped(units.from_si(Quantity::Pressure, qa.value).to_degrees()),
         qa.time_s
     );
     write_peak_angle(&mut o, "peak gimbal angle", &s.peak_gimbal_rad);
@@ -164,4 +164,14 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         s.integration_steps, s.derivative_evaluations
     );
     o
+}
+
+/// `x` rounded, thousands grouped, with its sign (+ for positive).
+fn signed_grouped(x: f64) -> String {
+    let g = grouped(x, 0);
+    if g.starts_with('-') || g == "0" {
+        g
+    } else {
+        format!("+{g}")
+    }
 }

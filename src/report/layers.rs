@@ -2,7 +2,8 @@
 
 use crate::analysis::LayerInspection;
 
-/// The inspection as a text table, lengths in SI or the paper's US units.
+/// The inspection as a text table (at most 120 columns), lengths in SI or the paper's US
+/// units, every number in one format (thousands grouped).
 pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -> String {
     use crate::units::Quantity;
     use std::fmt::Write as _;
@@ -17,19 +18,19 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
     let extra = usize::from(units == crate::units::UnitSystem::Us);
     let _ = writeln!(
         o,
-        "  shear layers (response window: the layer +-{:.1} s, overlaps cut at their middle; increment: {}):",
+        "  shear layers (window: the layer +-{:.1} s, overlaps cut at their middle; increment: {}):",
         i.options.pad_s, i.increment_column
     );
     let _ = writeln!(
         o,
-        "    {:>19} {:>8} {:>8} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+        "    {:>15} {:>8} {:>8} {:>8} {:>7} {:>6} {:>17} {:>8} {:>9} {:>7} {:>11}",
         format!("layer, {lu}"),
         format!("dh, {lu}"),
         "shear,1/s",
         "cross, s",
         format!("q, {pu}"),
         "Mach",
-        format!("{}, {mu}", i.increment_column),
+        format!("increment, {mu}"),
         format!("|q1|, {du}"),
         format!("ring, {du}"),
         "f, Hz",
@@ -40,14 +41,14 @@ pub fn format_inspection(i: &LayerInspection, units: crate::units::UnitSystem) -
         let opt = |x: Option<f64>, f: &dyn Fn(f64) -> String| x.map_or("-".to_string(), f);
         let _ = writeln!(
             o,
-            "    {:>19} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>24} {:>8} {:>9} {:>7} {:>14}",
+            "    {:>15} {:>8.0} {:>9.4} {:>8} {:>7} {:>6} {:>17} {:>8} {:>9} {:>7} {:>11}",
             format!("{:.0}-{:.0}", l(ly.bottom_m), l(ly.top_m)),
             l(ly.thickness_m),
             ly.shear_per_s,
             opt(r.crossing_time_s, &|t| format!("{t:.1}")),
-            opt(r.dynamic_pressure_pa, &|q| format!(
-                "{:.0}",
-                units.from_si(Quantity::Pressure, q)
+            opt(r.dynamic_pressure_pa, &|q| crate::units::grouped(
+                units.from_si(Quantity::Pressure, q),
+                0
             )),
             opt(r.mach, &|m| format!("{m:.2}")),
             opt(r.peak_increment_n_m, &|m| crate::units::grouped(
