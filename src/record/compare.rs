@@ -274,15 +274,80 @@ pub fn log_comparison(
     for (i, c) in cases.iter().enumerate() {
         log_vehicle(rec, c, case_color(i), deflection_scale, (at, true))?;
     }
+    let k = log_wind_axes(rec, cases)?;
     for (i, c) in cases.iter().enumerate() {
         let color = case_color(i);
         log_series(rec, c, color)?;
-        log_wind_profile(rec, c, color)?;
+        log_wind_profile(rec, c, color, (i, k))?;
     }
     for (i, c) in cases.iter().enumerate() {
         log_vehicle(rec, c, case_color(i), deflection_scale, (at, false))?;
     }
     Ok(())
+}
+
+/// Logs the axes of the wind-profile view (static): the zero-wind line up to the highest
+/// case's top with altitude ticks labelled in km, and a wind axis along the ground with
+/// ticks labelled in m/s, each at a round step. Returns the drawing's km per m/s, k: the
+/// widest wind spans half the height.
+fn log_wind_axes(rec: &RecordingStream, cases: &[CaseRecord<'_>]) -> Result<f64, RecordError> {
+    let mut top_km = 1.0f64;
+    let (mut wlo, mut whi) = (0.0f64, 1.0f64);
+    for c in cases {
+        for s in &c.flight.samples {
+            top_km = top_km.max(s.altitude_m / 1e3);
+            wlo = wlo.min(s.wind_m_s);
+            whi = whi.max(s.wind_m_s);
+        }
+    }
+    let k = 0.5 * top_km / (whi - wlo).max(1.0);
+    let hstep = super::geometry::nice_step(top_km);
+    // about three wind ticks: their labels fit the view's width
+    let wstep = super::geometry::nice_step(2.0 * (whi - wlo));
+    let tick = 0.015 * top_km;
+    let mut lines = vec![
+        vec![[0.0f32, 0.0], [0.0, (-top_km) as f32]],
+        vec![
+            [(k * (wlo / wstep).floor() * wstep) as f32, 0.0],
+            [(k * (whi / wstep).ceil() * wstep) as f32, 0.0],
+        ],
+    ];
+    let mut labels: Vec<([f32; 2], String)> = Vec::new();
+    let mut h = hstep;
+    while h <= top_km + 1e-9 {
+        lines.push(vec![
+            [(-tick) as f32, (-h) as f32],
+            [tick as f32, (-h) as f32],
+        ]);
+        labels.push(([(-3.0 * tick) as f32, (-h) as f32], format!("{h:.0} km")));
+        h += hstep;
+    }
+    let mut w = (wlo / wstep).floor() * wstep;
+    while w <= (whi / wstep).ceil() * wstep + 1e-9 {
+        let tk = 0.01 * top_km;
+        lines.push(vec![[(k * w) as f32, 0.0], [(k * w) as f32, tk as f32]]);
+        labels.push(([(k * w) as f32, (3.0 * tk) as f32], format!("{w:.0}")));
+        w += wstep;
+    }
+    labels.push((
+        [(k * whi) as f32, (8.0 * 0.01 * top_km) as f32],
+        "W, m/s".to_string(),
+    ));
+    let axes = format!("{WIND_PROFILES}/axes");
+    rec.log_static(
+        axes.as_str(),
+        &LineStrips2D::new(lines)
+            .with_colors([Color::from_rgb(120, 120, 120)])
+            .with_radii([Radius::new_ui_points(0.75)]),
+    )?;
+    rec.log_static(
+        format!("{axes}/labels"),
+        &Points2D::new(labels.iter().map(|(p, _)| *p))
+            .with_labels(labels.iter().map(|(_, l)| l.as_str()))
+            .with_colors([Color::from_rgb(160, 160, 160)])
+            .with_radii([Radius::new_ui_points(1.0)]),
+    )?;
+    Ok(k)
 }
 
 fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result<(), RecordError> {
@@ -330,10 +395,15 @@ fn lighter(c: Color) -> Color {
     Color::from_rgb(half(r), half(g), half(b))
 }
 
+/// Logs case `c`'s wind profile as flown (the `i`-th case): W across (x = k W, `k` from
+/// [`log_wind_axes`]), altitude up (y = -h in km: a 2-D view's y runs down), labelled at its
+/// top with the case's label, staggered so that the labels of cases do not overlap, and the
+/// vehicle's point on it at every sample.
 fn log_wind_profile(
     rec: &RecordingStream,
     c: &CaseRecord<'_>,
     color: Color,
+    (i, k): (usize, f64),
 ) -> Result<(), RecordError> {
     let path = format!("{WIND_PROFILES}/{}", c.label);
     let model = &c.flight.options.model;
@@ -349,17 +419,26 @@ fn log_wind_profile(
                 .map(|j| {
                     let h = top * j as f64 / n as f64;
                     let w = model.wind_scale * p.in_plane(h, model.wind_mode);
-                    [w as f32, (h / 1e3) as f32]
+                    [(k * w) as f32, (-h / 1e3) as f32]
                 })
                 .collect()
         }
-        None => vec![[0.0, 0.0], [0.0, (top / 1e3) as f32]],
+        None => vec![[0.0, 0.0], [0.0, (-top / 1e3) as f32]],
     };
+    let end = line.last().copied().unwrap_or([0.0, 0.0]);
     rec.log_static(
         path.as_str(),
         &LineStrips2D::new([line])
             .with_colors([color])
-            .with_radii([Radius::new_ui_points(1.5)])
+            .with_radii([Radius::new_ui_points(1.5)]),
+    )?;
+    // the label above the profile's top, a row per case
+    let row = 0.06 * (top / 1e3).max(1.0) as f32;
+    rec.log_static(
+        format!("{path}/label"),
+        &Points2D::new([[end[0], end[1] - row * (1.0 + i as f32)]])
+            .with_colors([color])
+            .with_radii([Radius::new_ui_points(2.0)])
             .with_labels([c.label]),
     )?;
     let mark = format!("{path}/at_vehicle");
@@ -374,7 +453,7 @@ fn log_wind_profile(
         Ok(Points2D::new(
             samples[r]
                 .iter()
-                .map(|s| [s.wind_m_s as f32, (s.altitude_m / 1e3) as f32]),
+                .map(|s| [(k * s.wind_m_s) as f32, (-s.altitude_m / 1e3) as f32]),
         )
         .columns_of_unit_batches()?)
     })
@@ -496,27 +575,29 @@ pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f6
             .find(|q| q.0 == key)
             .map_or(key.to_string(), |q| q.1.to_string())
     };
+    // three rows (more would leave the plots too short for their y-axis labels)
+    let mut tabs = vec![overlay("slosh xi1, xi2 (mm)", &["xi1", "xi2"]).into()];
+    tabs.extend(
+        [
+            "gimbal",
+            "alpha_total",
+            "wind",
+            "dynamic_pressure",
+            "altitude",
+            "q2",
+            "q3",
+        ]
+        .map(|k| overlay(&title(k), &[k]).into()),
+    );
     let plots = Vertical::new([
         overlay(&title("bending_moment"), &["bending_moment"]).into(),
         overlay(&title("q1"), &["q1"]).into(),
-        overlay("slosh xi1, xi2 (mm)", &["xi1", "xi2"]).into(),
-        Tabs::new(
-            [
-                "gimbal",
-                "alpha_total",
-                "wind",
-                "dynamic_pressure",
-                "altitude",
-                "q2",
-                "q3",
-            ]
-            .map(|k| overlay(&title(k), &[k]).into()),
-        )
-        .into(),
-    ]);
+        Tabs::new(tabs).into(),
+    ])
+    .with_row_shares([0.4, 0.3, 0.3]);
     let left = Vertical::new([
         TextDocumentView::new("lesson").with_origin(LESSON).into(),
-        Spatial2DView::new("wind profiles: in-plane wind (m/s) against altitude (km)")
+        Spatial2DView::new("wind profiles: in-plane wind (m/s) across, altitude (km) up")
             .with_origin(WIND_PROFILES)
             .into(),
     ])
