@@ -436,3 +436,52 @@ fn a_broken_file_and_a_diverging_profile_are_named_and_the_rest_finishes() {
     assert!(r.stderr.contains("no *.csv profile"), "{}", r.stderr);
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// The statistics name the profile of each maximum (issue 26): the oracle is batch.csv, the
+/// row with the largest |value| of each quantity.
+#[test]
+fn the_statistics_name_the_profile_of_each_maximum() {
+    let dir = temp_dir("batch-extremes");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut args: Vec<String> = ["batch", "--stats", "--out"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    args.push(dir.join("b").to_string_lossy().into_owned());
+    for t in ["a", "c", "e", "g"] {
+        args.push(
+            root.join(format!("profiles/trail-{t}.csv"))
+                .to_string_lossy()
+                .into_owned(),
+        );
+    }
+    ok(lvwind_in(root, &args), "batch --stats");
+    let csv = String::from_utf8(read(&dir.join("b/batch.csv"))).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let stats: serde_json::Value =
+        serde_json::from_slice(&read(&dir.join("b/stats.json"))).unwrap();
+    let text = String::from_utf8(read(&dir.join("b/stats.txt"))).unwrap();
+    for q in stats["quantities"].as_array().unwrap() {
+        let key = q["quantity"].as_str().unwrap();
+        let col = head.iter().position(|h| *h == key).expect(key);
+        let best = rows
+            .iter()
+            .max_by(|a, b| {
+                let v = |r: &Vec<&str>| r[col].parse::<f64>().unwrap().abs();
+                v(a).total_cmp(&v(b))
+            })
+            .unwrap();
+        assert_eq!(q["max_profile"], best[0], "{key}");
+        assert!(
+            text.lines().any(
+                |l| l.contains(best[0]) && l.trim_start().starts_with("peak")
+                    || l.contains(best[0]) && l.trim_start().starts_with("max")
+            ),
+            "{key}: {} not named in stats.txt",
+            best[0]
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

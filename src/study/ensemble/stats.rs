@@ -148,6 +148,9 @@ pub struct QuantityStats {
     pub p99: f64,
     /// Largest value.
     pub max: f64,
+    /// The profile of the flight with the largest value (the first of equal ones, in the
+    /// batch's order; empty from [`describe`], which sees values only).
+    pub max_profile: String,
     /// Histogram and exceedance.
     pub histogram: Vec<Bin>,
 }
@@ -235,6 +238,7 @@ pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> Quantity
         p95: percentile(&v, 0.95),
         p99: percentile(&v, 0.99),
         max,
+        max_profile: String::new(),
         histogram,
     }
 }
@@ -246,10 +250,10 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
             .iter()
             .any(|w| w.starts_with(crate::analysis::NOT_A_LOAD_CASE))
     };
-    let ok: Vec<&FlightPeaks> = rows
+    let ok: Vec<(&str, &FlightPeaks)> = rows
         .iter()
         .filter(|r| is_load_case(r))
-        .filter_map(|r| r.result.as_ref().ok())
+        .filter_map(|r| r.result.as_ref().ok().map(|p| (r.profile.as_str(), p)))
         .collect();
     let not_load_cases = rows
         .iter()
@@ -258,8 +262,19 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
     let quantities = QUANTITIES
         .iter()
         .filter_map(|q| {
-            let values: Vec<f64> = ok.iter().filter_map(|p| (q.value)(p)).collect();
-            (!values.is_empty()).then(|| describe(q.key, &values, bins))
+            let values: Vec<(&str, f64)> = ok
+                .iter()
+                .filter_map(|(name, p)| (q.value)(p).map(|v| (*name, v)))
+                .collect();
+            (!values.is_empty()).then(|| {
+                let v: Vec<f64> = values.iter().map(|x| x.1).collect();
+                let mut st = describe(q.key, &v, bins);
+                st.max_profile = values
+                    .iter()
+                    .find(|x| x.1 == st.max)
+                    .map_or(String::new(), |x| x.0.to_string());
+                st
+            })
         })
         .collect();
     BatchStats {
@@ -325,6 +340,20 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
         "std: sample (n - 1); percentiles: {}",
         s.percentile_definition
     );
+    let _ = writeln!(o, "\nthe flight of each maximum:");
+    for q in &s.quantities {
+        let pq = quantity(q.quantity);
+        let (unit, f) = pq.unit(units);
+        let d = pq.decimals(units);
+        let _ = writeln!(
+            o,
+            "  {:<36} {:>12.d$} {:<9} {}",
+            pq.label,
+            q.max * f,
+            unit,
+            q.max_profile
+        );
+    }
     for q in &s.quantities {
         let pq = quantity(q.quantity);
         let (unit, f) = pq.unit(units);
