@@ -171,7 +171,10 @@ pub fn batch(a: BatchArgs) -> Result<()> {
     lvwind::io::check_jobs(a.jobs)?;
     let load = a.sounding.options();
     let settings = settings_in_words(&a.flight, &load);
-    let all = ensemble::collect_profiles(&a.inputs)?;
+    let (all, notes) = ensemble::collect_profiles_noting(&a.inputs)?;
+    for n in &notes {
+        eprintln!("note: {n}");
+    }
     // the same file under two spellings, or two files with the same bytes: flown once
     let set = lvwind::study::ensemble::provenance::dedupe_profiles(all);
     for note in &set.duplicates {

@@ -485,3 +485,64 @@ fn the_statistics_name_the_profile_of_each_maximum() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A folder of soundings is taken by their formats (issue 26): lvwind CSV by name, Wyoming
+/// (here with a .txt name) by its content; a README.md beside them, in the folder or given
+/// as by a glob, is skipped with a note naming it, and nothing else is a profile: an
+/// input error (exit 2).
+#[test]
+fn a_folder_of_soundings_is_taken_by_format_and_other_files_are_skipped_with_a_note() {
+    let dir = temp_dir("batch-folder");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let s = dir.join("soundings");
+    std::fs::create_dir_all(&s).unwrap();
+    std::fs::copy(root.join("profiles/trail-c.csv"), s.join("trail-c.csv")).unwrap();
+    std::fs::copy(
+        root.join("profiles/real/oun-20110522-12z-wyoming.txt"),
+        s.join("norman.txt"),
+    )
+    .unwrap();
+    std::fs::copy(root.join("profiles/real/README.md"), s.join("README.md")).unwrap();
+    let out = dir.join("b");
+    let run = lvwind_in(
+        root,
+        ["batch", s.to_str().unwrap(), "--out", out.to_str().unwrap()],
+    );
+    let stderr = run.stderr.clone();
+    ok(run, "batch of a folder");
+    let csv = String::from_utf8(read(&out.join("batch.csv"))).unwrap();
+    let flown: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(flown.len(), 2, "{csv}");
+    assert!(flown.iter().any(|p| p.ends_with("norman.txt")), "{flown:?}");
+    assert!(
+        flown.iter().any(|p| p.ends_with("trail-c.csv")),
+        "{flown:?}"
+    );
+    assert!(
+        stderr.lines().any(|l| l.starts_with("note: ")
+            && l.contains("README.md")
+            && l.contains("not a sounding")),
+        "{stderr}"
+    );
+    // only files that are not soundings: an input error naming them
+    let run = lvwind_in(
+        root,
+        [
+            "batch",
+            s.join("README.md").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("README.md: skipped, not a sounding"),
+        "{}",
+        run.stderr
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

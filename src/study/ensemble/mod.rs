@@ -34,13 +34,53 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The profile files of `inputs`: each file as given, and every `*.csv` file directly in
-/// each directory; sorted by their path as text, without duplicates.
-///
-/// A path that does not exist is kept as a file (its flight fails with the reason); a
-/// directory that cannot be listed, or no profile at all, is an input error.
+/// The profile files of `inputs` ([`collect_profiles_noting`] without its notes).
 pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    collect_profiles_noting(inputs).map(|(p, _)| p)
+}
+
+/// Whether the file at `path` is a sounding lvwind reads: a `*.csv` file (lvwind CSV), or a
+/// file whose first bytes are a Wyoming TEXT:LIST or ARM netCDF sounding
+/// ([`crate::wind::io::detect_format`]), whatever its name. A file that cannot be opened
+/// counts as one (its flight then fails with the reason).
+pub fn looks_like_a_sounding(path: &Path) -> bool {
+    use std::io::Read as _;
+    if path
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("csv"))
+    {
+        return true;
+    }
+    let Ok(f) = std::fs::File::open(path) else {
+        return true;
+    };
+    let mut head = Vec::with_capacity(8192);
+    if f.take(8192).read_to_end(&mut head).is_err() {
+        return true;
+    }
+    !matches!(
+        crate::wind::io::detect_format(&head),
+        crate::wind::io::SoundingFormat::Csv
+    )
+}
+
+/// The profile files of `inputs`, with a note for each file left out: each file as given
+/// and every regular file directly in each directory that is a sounding
+/// ([`looks_like_a_sounding`]: lvwind CSV by its name, Wyoming and ARM by their content);
+/// sorted by their path as text, without duplicates. A file that is not a sounding (a
+/// README.md caught by a glob) is skipped with a note naming it.
+///
+/// A path that names nothing (and no shipped profile), a directory that cannot be listed or
+/// holds no sounding, or no profile at all, is an input error.
+pub fn collect_profiles_noting(inputs: &[PathBuf]) -> Result<(Vec<PathBuf>, Vec<String>)> {
     let mut out = Vec::new();
+    let mut notes = Vec::new();
+    let skipped = |p: &Path| {
+        format!(
+            "{}: skipped, not a sounding (lvwind CSV by its .csv name, Wyoming TEXT:LIST or ARM netCDF by its content)",
+            p.display()
+        )
+    };
     for input in inputs {
         if input.is_dir() {
             let entries = std::fs::read_dir(input).map_err(|e| {
@@ -50,6 +90,7 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 ))
             })?;
             let mut n = 0;
+            let mut names = Vec::new();
             for entry in entries {
                 let entry = entry.map_err(|e| {
                     Error::Input(format!(
@@ -57,18 +98,23 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                         input.display()
                     ))
                 })?;
-                let path = input.join(entry.file_name());
-                let is_csv = path
-                    .extension()
-                    .is_some_and(|x| x.eq_ignore_ascii_case("csv"));
-                if is_csv && path.is_file() {
+                names.push(input.join(entry.file_name()));
+            }
+            names.sort();
+            for path in names {
+                if !path.is_file() {
+                    continue;
+                }
+                if looks_like_a_sounding(&path) {
                     out.push(path);
                     n += 1;
+                } else {
+                    notes.push(skipped(&path));
                 }
             }
             if n == 0 {
                 return Err(Error::Input(format!(
-                    "{}: the directory holds no *.csv profile",
+                    "{}: the directory holds no sounding (no *.csv profile, Wyoming or ARM file)",
                     input.display()
                 )));
             }
@@ -81,17 +127,23 @@ pub fn collect_profiles(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 input.display(),
                 crate::wind::io::shipped_names()
             )));
+        } else if input.is_file() && !looks_like_a_sounding(input) {
+            notes.push(skipped(input));
         } else {
             out.push(input.clone());
         }
     }
     if out.is_empty() {
-        return Err(Error::Input("no profiles given".into()));
+        return Err(Error::Input(if notes.is_empty() {
+            "no profiles given".into()
+        } else {
+            format!("no profiles given: {}", notes.join("; "))
+        }));
     }
     let mut keyed: Vec<(String, PathBuf)> = out.into_iter().map(|p| (path_key(&p), p)).collect();
     keyed.sort_by(|a, b| a.0.cmp(&b.0));
     keyed.dedup_by(|a, b| a.0 == b.0);
-    Ok(keyed.into_iter().map(|(_, p)| p).collect())
+    Ok((keyed.into_iter().map(|(_, p)| p).collect(), notes))
 }
 
 /// What every flight of a batch shares.

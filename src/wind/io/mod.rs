@@ -95,8 +95,9 @@ fn not_a_profile(bytes: &[u8]) -> Option<String> {
     None
 }
 
-/// The format of a file from its first bytes: netCDF-3 magic is ARM, a text header line
-/// naming `PRES` and `HGHT` is Wyoming, anything else is lvwind CSV.
+/// The format of a file from its first bytes: netCDF-3 magic is ARM, a text line that opens
+/// with the columns `PRES HGHT` (within the first 60) is Wyoming, anything else is lvwind
+/// CSV.
 pub fn detect_format(bytes: &[u8]) -> SoundingFormat {
     if bytes.starts_with(b"CDF\x01")
         || bytes.starts_with(b"CDF\x02")
@@ -112,7 +113,9 @@ pub fn detect_format(bytes: &[u8]) -> SoundingFormat {
     let text = String::from_utf8_lossy(head);
     for line in text.lines().take(60) {
         let t: Vec<&str> = line.split_whitespace().collect();
-        if t.contains(&"PRES") && t.contains(&"HGHT") {
+        // the TEXT:LIST header line opens with these two columns (a text that merely
+        // names them, as profiles/real/README.md does, is not a sounding)
+        if t.first() == Some(&"PRES") && t.get(1) == Some(&"HGHT") {
             return SoundingFormat::Wyoming;
         }
     }
