@@ -41,7 +41,7 @@ pub struct BatchArgs {
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Output directory: batch.csv, batch.json (shard.json, stats.*).
-    #[arg(long, default_value = "out/batch")]
+    #[arg(long, default_value_os_t = super::default_out("batch"))]
     pub out: PathBuf,
     /// How each profile file is read: its format and the pad elevation (as for `run`).
     #[command(flatten)]
@@ -68,7 +68,7 @@ pub struct MergeArgs {
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
     /// Output directory.
-    #[arg(long, default_value = "out/batch-merged")]
+    #[arg(long, default_value_os_t = super::default_out("batch-merged"))]
     pub out: PathBuf,
     /// Write and print the statistics.
     #[arg(long)]

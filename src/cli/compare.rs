@@ -16,7 +16,9 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Args)]
 pub struct ComparisonOutput {
     /// Output directory (the recording and the JSON summary).
-    #[arg(long, default_value = "out")]
+    /// (default: $LVWIND_OUT, else the user's data directory, $XDG_DATA_HOME/lvwind or
+    /// ~/.local/share/lvwind; never the current directory).
+    #[arg(long, default_value_os_t = super::default_out(""))]
     pub out: PathBuf,
     /// The recording: --save, --no-record, --spawn, --connect, --deflection-scale.
     #[command(flatten)]

@@ -19,6 +19,29 @@ mod table;
 mod values;
 mod vehicle;
 
+/// The directory a command writes into when `--out` is not given, never the current
+/// directory (which may be a checkout or wherever the user stands): `$LVWIND_OUT`, else
+/// `$XDG_DATA_HOME/lvwind`, else `$HOME/.local/share/lvwind` (the XDG default), else the
+/// system's temporary directory's `lvwind`; then `sub` below it (`batch`, ...; "" for the
+/// directory itself). Shown in each command's --help as its default.
+pub fn default_out(sub: &str) -> std::path::PathBuf {
+    let set = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+    let base = if let Some(d) = set("LVWIND_OUT") {
+        std::path::PathBuf::from(d)
+    } else if let Some(d) = set("XDG_DATA_HOME") {
+        std::path::PathBuf::from(d).join("lvwind")
+    } else if let Some(h) = set("HOME") {
+        std::path::PathBuf::from(h).join(".local/share/lvwind")
+    } else {
+        std::env::temp_dir().join("lvwind")
+    };
+    if sub.is_empty() {
+        base
+    } else {
+        base.join(sub)
+    }
+}
+
 /// lvwind: fly a flexible launch vehicle through a detailed wind profile.
 #[derive(Debug, Parser)]
 #[command(name = "lvwind", version, about, long_about = None)]

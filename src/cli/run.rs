@@ -43,7 +43,9 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_compare: bool,
     /// Output directory.
-    #[arg(long, default_value = "out")]
+    /// (default: $LVWIND_OUT, else the user's data directory, $XDG_DATA_HOME/lvwind or
+    /// ~/.local/share/lvwind; never the current directory).
+    #[arg(long, default_value_os_t = super::default_out(""))]
     pub out: PathBuf,
     /// Unit system of the printed summary.
     #[arg(long, value_parser = super::values::units(), default_value = "si")]

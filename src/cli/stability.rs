@@ -44,7 +44,9 @@ pub struct StabilityArgs {
     #[arg(long)]
     pub json: bool,
     /// Output directory: stability.json, matrices/, stability.rrd.
-    #[arg(long, default_value = "out")]
+    /// (default: $LVWIND_OUT, else the user's data directory, $XDG_DATA_HOME/lvwind or
+    /// ~/.local/share/lvwind; never the current directory).
+    #[arg(long, default_value_os_t = super::default_out(""))]
     pub out: PathBuf,
     /// Do not write stability.rrd.
     #[arg(long)]

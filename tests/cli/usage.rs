@@ -106,3 +106,47 @@ fn units_us_converts_every_printed_length() {
         );
     }
 }
+
+/// Without --out nothing is written into the current directory (issue 26): the outputs go
+/// to $LVWIND_OUT, else $XDG_DATA_HOME/lvwind, and the run says where.
+#[test]
+fn without_out_nothing_is_written_into_the_current_directory() {
+    let dir = crate::common::temp_dir("default-out");
+    let cwd = dir.join("work");
+    let xdg = dir.join("xdg");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let run = |env: &[(&str, &std::path::Path)]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_lvwind"));
+        c.current_dir(&cwd)
+            .env_remove("LVWIND_OUT")
+            .env("XDG_DATA_HOME", &xdg)
+            .args(["run", "--no-record", "--no-compare", "--sample-rate", "10"]);
+        for (k, v) in env {
+            c.env(k, v);
+        }
+        let out = c.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let stdout = run(&[]);
+    let there = xdg.join("lvwind");
+    assert!(there.join("timeseries.csv").is_file() && there.join("summary.json").is_file());
+    assert!(
+        stdout.contains(&there.join("timeseries.csv").display().to_string()),
+        "{stdout}"
+    );
+    assert_eq!(
+        std::fs::read_dir(&cwd).unwrap().count(),
+        0,
+        "the current directory was written"
+    );
+    let chosen = dir.join("chosen");
+    run(&[("LVWIND_OUT", &chosen)]);
+    assert!(chosen.join("summary.json").is_file());
+    assert_eq!(std::fs::read_dir(&cwd).unwrap().count(), 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

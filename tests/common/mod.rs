@@ -28,8 +28,12 @@ where
         .into_iter()
         .map(|a| a.as_ref().to_os_string())
         .collect();
+    // the default output directory where these tests have always found it: `out` in the
+    // directory the command runs in (the program's own default is the user's data
+    // directory, never the current one: tests/cli/usage.rs checks that)
     let out = Command::new(env!("CARGO_BIN_EXE_lvwind"))
         .current_dir(dir)
+        .env("LVWIND_OUT", dir.join("out"))
         .args(&args)
         .output()
         .expect("cannot start lvwind");
