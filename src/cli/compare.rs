@@ -72,12 +72,22 @@ pub fn compare(a: CompareArgs) -> Result<()> {
              overlaid in the plots in the case's colour, its vehicle has a view of its own.",
             results
                 .iter()
-                .map(|r| format!(
-                    "- **{}**: {} through {}",
-                    r.case.label,
-                    r.trajectory.vehicle,
-                    r.trajectory.profile.as_deref().unwrap_or("calm air")
-                ))
+                .zip(&a.cases)
+                .map(|(r, given)| {
+                    // what makes the case differ: its items as given (`--case LABEL:ITEMS`)
+                    let items = given.split_once(':').map_or("", |(_, i)| i);
+                    format!(
+                        "- **{}**: {} through {}{}",
+                        r.case.label,
+                        r.trajectory.vehicle,
+                        r.trajectory.profile.as_deref().unwrap_or("calm air"),
+                        if items.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" (`{items}`)")
+                        }
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("\n")
         ),
