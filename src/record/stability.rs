@@ -62,6 +62,8 @@ pub mod paths {
     pub const WIND_MOMENT_WAVELENGTH: &str = "bode/wind_moment_wavelength";
     /// The explanation.
     pub const ABOUT: &str = "about";
+    /// Which colour is which line in the plots (static text; the plots have no legends).
+    pub const LINES: &str = "lines";
 }
 
 /// Blue to red as `f` goes from 0 to 1.
@@ -194,17 +196,23 @@ pub fn stability_blueprint(r: &StabilityReport) -> Blueprint {
         ])
         .into(),
     ]);
+    // no legends (ten lines cover a plot): the text beside the plots says which colour is
+    // which line
     let lower = Horizontal::new([
         ts("margins against time (deg, dB)", paths::MARGINS).into(),
         ts("closed-loop damping ratio", paths::DAMPING).into(),
+        ts("closed-loop frequency (Hz)", paths::FREQUENCY).into(),
         Tabs::new([
-            ts("closed-loop frequency (Hz)", paths::FREQUENCY).into(),
+            TextDocumentView::new("the plots' lines")
+                .with_origin(paths::LINES)
+                .into(),
             TextDocumentView::new("about")
                 .with_origin(paths::ABOUT)
                 .into(),
         ])
         .into(),
-    ]);
+    ])
+    .with_column_shares([0.3, 0.25, 0.25, 0.2]);
     let upper = Horizontal::new([plane.into(), bode.into()]).with_column_shares([0.5, 0.5]);
     use rerun::blueprint::components::PanelState;
     Blueprint::new(Vertical::new([upper.into(), lower.into()]).with_row_shares([0.62, 0.38]))
@@ -248,6 +256,46 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
         log_mode_series(rec, a, &mut styles)?;
         log_bode_curves(rec, a)?;
     }
+    log_line_colours(rec, &styles)
+}
+
+/// The name of a colour of the stability recording's lines.
+fn colour_name(c: Color) -> &'static str {
+    let [r, g, b, _] = c.to_array();
+    match (r, g, b) {
+        (31, 119, 180) => "blue",
+        (255, 127, 14) => "orange",
+        (44, 160, 44) => "green",
+        (214, 39, 40) => "red",
+        (148, 103, 189) => "purple",
+        (140, 86, 75) => "brown",
+        (227, 119, 194) => "pink",
+        (127, 127, 127) => "grey",
+        (188, 189, 34) => "olive",
+        (23, 190, 207) => "cyan",
+        (60, 60, 60) => "dark grey",
+        (150, 120, 40) => "ochre",
+        _ => "another colour",
+    }
+}
+
+/// Logs the text that says which colour is which line of the margin and mode plots (they
+/// have no legends: a legend of ten lines covers a plot's data).
+fn log_line_colours(rec: &RecordingStream, styles: &SeriesStyles) -> Result<(), RecordError> {
+    let mut text = String::from("# The plots' lines\n");
+    for (root, title) in [
+        (paths::MARGINS, "margins against time"),
+        (paths::DAMPING, "closed-loop damping ratio"),
+        (paths::FREQUENCY, "closed-loop frequency"),
+    ] {
+        text.push_str(&format!("\n**{title}**\n\n"));
+        for (r, name, c) in &styles.lines {
+            if r == root {
+                text.push_str(&format!("- {}: {name}\n", colour_name(*c)));
+            }
+        }
+    }
+    rec.log_static(paths::LINES, &TextDocument::from_markdown(text))?;
     Ok(())
 }
 
@@ -425,6 +473,8 @@ fn log_bode_grids(rec: &RecordingStream) -> Result<(), RecordError> {
 #[derive(Default)]
 struct SeriesStyles {
     styled: std::collections::BTreeSet<String>,
+    /// (plot root, line name, colour) in the order styled.
+    lines: Vec<(String, String, Color)>,
 }
 
 impl SeriesStyles {
@@ -438,6 +488,8 @@ impl SeriesStyles {
         color: Color,
     ) -> Result<(), RecordError> {
         if self.styled.insert(path.to_string()) {
+            let root = path.rsplit_once('/').map_or("", |(r, _)| r).to_string();
+            self.lines.push((root, name.to_string(), color));
             rec.log_static(
                 path,
                 &SeriesLines::new().with_names([name]).with_colors([color]),
@@ -729,7 +781,7 @@ pub fn send_stability_blueprint(
         rec,
         stability_blueprint(r),
         &super::layout::ViewTimes {
-            legends: true,
+            legends: false,
             pinned: vec![(pinned_magnitude_title(&focus), focus.time_s)],
             ..Default::default()
         },

@@ -731,6 +731,8 @@ fn the_stability_recording_opens_on_the_worst_time() {
     assert_eq!(bt.pinned.len(), 1, "{bt:?}");
     assert_eq!((bt.pinned[0].1, bt.pinned[0].2), (nanos(tw), nanos(tw)));
     assert!(bt.pinned[0].0.starts_with("loop |L| at"), "{bt:?}");
+    // no legends over the plots: the text "lines" names each line's colour instead
+    assert!(d.entities().contains("/lines"), "{:?}", d.entities());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
