@@ -683,20 +683,7 @@ fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
 /// phase margin.
 #[test]
 fn the_stability_recording_opens_on_the_worst_time() {
-    let dir = temp_dir("stability-focus");
-    let out = lvwind([
-        OsStr::new("stability"),
-        OsStr::new("--calm"),
-        OsStr::new("--every"),
-        OsStr::new("10"),
-        OsStr::new("--out"),
-        dir.as_os_str(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = run_into("stability-focus", &["stability", "--calm", "--every", "10"]);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("stability.json")).unwrap())
             .unwrap();
@@ -742,18 +729,7 @@ fn the_stability_recording_opens_on_the_worst_time() {
 #[test]
 fn a_demo_recording_opens_on_the_lesson_s_stretch() {
     use lvwind::record::compare::{series_path, vehicle_path};
-    let dir = temp_dir("demo-focus");
-    let out = lvwind([
-        OsStr::new("demo"),
-        OsStr::new("resonance"),
-        OsStr::new("--out"),
-        dir.as_os_str(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = run_into("demo-focus", &["demo", "resonance"]);
     let d = decode(&dir.join("demo-resonance.rrd"));
     let bt = d.blueprint_times();
     let (a, b) = bt.selection.expect("a time selection");
@@ -782,4 +758,19 @@ fn a_demo_recording_opens_on_the_lesson_s_stretch() {
             .contains(t0));
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Runs `lvwind ARGS --out DIR` into a fresh directory tagged `tag`, asserts that it
+/// succeeded, and returns the directory.
+fn run_into(tag: &str, args: &[&str]) -> PathBuf {
+    let dir = temp_dir(tag);
+    let mut a: Vec<&OsStr> = args.iter().map(OsStr::new).collect();
+    a.extend([OsStr::new("--out"), dir.as_os_str()]);
+    let out = lvwind(a);
+    assert!(
+        out.status.success(),
+        "lvwind {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
 }
