@@ -14,8 +14,9 @@ pub struct ProfileArgs {
     /// Profile files to analyse: at least one, unless --compare names them.
     #[arg(required_unless_present = "compare", value_name = "FILES")]
     pub files: Vec<PathBuf>,
-    /// Layer thicknesses for the maximum shear, comma-separated (m, or ft with --units us);
-    /// default 1,000, 3,000 and 5,000 ft.
+    /// Layer thicknesses for the maximum shear, comma-separated, in the unit system of
+    /// --units (m, or ft with --units us); default the seed paper's 1,000, 3,000 and
+    /// 5,000 ft, which are 304.8, 914.4 and 1,524 m (printed as 305, 914 and 1,524 m).
     #[arg(long, value_delimiter = ',')]
     pub layers: Option<Vec<f64>>,
     /// Print the RMS vector wind difference table of these profiles (two or more).
