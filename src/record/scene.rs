@@ -41,8 +41,13 @@ pub(super) fn log_about(
          **Shear layers and warnings** (text log): one entry per layer crossing (its \
          response) and per warning, at its time; the crossings are also black diamonds on \
          the bending-moment and mode plots.\n\n\
-         **Plots**: loads (bending moment at the load station), control (gimbal), bending \
-         modes (q_i, mm at the nose), slosh (xi_k, mm), and tabs with the rest.",
+         **Plots**: the bending moment at the load station, the bending modes (q_i, mm at \
+         the nose), and tabs with the rest; each title names its lines by colour. They open \
+         on the event of the top-left vehicle view (the strongest shear-layer response, or \
+         the peak moment): double-click a plot for the whole flight.\n\n\
+         **Two vehicle views**: the top one shows the vehicle at that event whatever the \
+         time cursor; the one below follows the cursor. The vehicle is drawn at \
+         {rate:.0} Hz, the plots have every sample.",
         vehicle = vehicle.name,
         profile = flight.profile.as_deref().unwrap_or("calm air"),
         t = last.time_s,
@@ -57,6 +62,8 @@ pub(super) fn log_about(
             ""
         },
         station = flight.load_station_m,
+        rate = flight.options.sample_rate_hz
+            / super::focus::geometry_stride(flight.options.sample_rate_hz) as f64,
     );
     rec.log_static(paths::ABOUT, &TextDocument::from_markdown(text))?;
     Ok(())
