@@ -66,7 +66,7 @@ pub const QUANTITIES: [PeakQuantity; 7] = [
     },
     PeakQuantity {
         key: "elastic_increment_fraction",
-        label: "flexible/rigid - 1 (static and dynamic)",
+        label: "flexible/rigid - 1 (all elastic)",
         kind: Kind::Fraction,
         value: |p| p.elastic_increment_fraction,
     },
@@ -313,7 +313,7 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
     }
     let _ = writeln!(
         o,
-        "{:<36} {:>9} {:>6} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "{:<34} {:>7} {:>4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "quantity", "unit", "n", "mean", "std", "p50", "p90", "p95", "p99", "max"
     );
     for q in &s.quantities {
@@ -322,7 +322,7 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
         let d = pq.decimals(units);
         let _ = writeln!(
             o,
-            "{:<36} {:>9} {:>6} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$} {:>12.d$}",
+            "{:<34} {:>7} {:>4} {:>9.d$} {:>9.d$} {:>9.d$} {:>9.d$} {:>9.d$} {:>9.d$} {:>9.d$}",
             pq.label,
             unit,
             q.flights,
@@ -347,7 +347,7 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
         let d = pq.decimals(units);
         let _ = writeln!(
             o,
-            "  {:<36} {:>12.d$} {:<9} {}",
+            "  {:<34} {:>9.d$} {:<7} {}",
             pq.label,
             q.max * f,
             unit,
