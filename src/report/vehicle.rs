@@ -93,9 +93,9 @@ pub fn format_vehicle(
     );
     let _ = writeln!(
         o,
-        "  lift-off thrust-to-weight {:.3}; sea-level thrust {:.4e} {}; mass flow {:.1} {}/s; burn time {:.1} s",
+        "  lift-off thrust-to-weight {:.3}; sea-level thrust {} {}; mass flow {:.1} {}/s; burn time {:.1} s",
         v.liftoff_thrust_to_weight(),
-        units.from_si(Quantity::Force, v.propulsion.sea_level_thrust_n),
+        crate::units::grouped(units.from_si(Quantity::Force, v.propulsion.sea_level_thrust_n), 0),
         units.label(Quantity::Force),
         units.from_si(Quantity::Mass, v.propulsion.mass_flow_kg_s),
         units.label(Quantity::Mass),
@@ -143,17 +143,22 @@ pub fn format_vehicle(
     for r in rows {
         let _ = write!(
             o,
-            "{:>7.1} {:>12.1} {:>9.3} {:>12.4e}",
+            "{:>7.1} {:>12} {:>9.3} {:>12}",
             r.time_s,
-            units.from_si(Quantity::Mass, r.mass_kg),
+            crate::units::grouped(units.from_si(Quantity::Mass, r.mass_kg), 0),
             l(r.cg_station_m),
-            units.from_si(Quantity::Inertia, r.pitch_inertia_kg_m2)
+            crate::units::grouped(units.from_si(Quantity::Inertia, r.pitch_inertia_kg_m2), 0)
         );
         for f in &r.bending_frequency_hz {
             let _ = write!(o, " {:>8.3}", f);
         }
         for (m, f) in r.slosh_mass_kg.iter().zip(&r.slosh_frequency_hz) {
-            let _ = write!(o, " {:>11.1} {:>9.3}", units.from_si(Quantity::Mass, *m), f);
+            let _ = write!(
+                o,
+                " {:>11} {:>9.3}",
+                crate::units::grouped(units.from_si(Quantity::Mass, *m), 1),
+                f
+            );
         }
         let _ = writeln!(
             o,

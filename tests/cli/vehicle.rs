@@ -187,7 +187,11 @@ fn vehicle_embedded_default_shows_the_design_figures() {
         .take_while(|l| !l.trim().is_empty())
         .map(|l| {
             l.split_whitespace()
-                .map(|x| x.parse().unwrap_or_else(|_| panic!("{x:?} in {l:?}")))
+                .map(|x| {
+                    x.replace(",", "")
+                        .parse()
+                        .unwrap_or_else(|_| panic!("{x:?} in {l:?}"))
+                })
                 .collect()
         })
         .collect();
