@@ -9,22 +9,22 @@ pub fn format_case_rows(rows: &[CaseRow], units: crate::units::UnitSystem) -> St
     let du = units.label(Quantity::Displacement);
     let d = |x: f64| units.from_si(Quantity::Displacement, x);
     let mut out = String::from(
-        "peaks over each whole flight: the bending moment at the load station and its time, |q1| at the nose, the largest |xi| of the slosh masses, the gimbal angle and the total angle of attack\n",
+        "peaks over each whole flight: the bending moment at the load station (and its time), |q1| at the\n  nose, the largest |xi| of the slosh masses, the gimbal angle and the total angle of attack (deg)\n",
     );
     out += &format!(
-        "{:<16} {:<24} {:>14} {:>8} {:>10} {:>10} {:>11} {:>10}  ended\n",
+        "{:<14} {:<22} {:>11} {:>5} {:>8} {:>8} {:>7} {:>7}  ended\n",
         "case",
         "response",
         format!("peak M, {ml}"),
         "at, s",
         format!("|q1|, {du}"),
         format!("|xi|, {du}"),
-        "gimbal, deg",
-        "alpha, deg"
+        "gimbal",
+        "alpha"
     );
     for r in rows {
         out.push_str(&format!(
-            "{:<16} {:<24} {:>14} {:>8.1} {:>10.2} {:>10.1} {:>11.2} {:>10.2}  {} at {:.1} s\n",
+            "{:<14} {:<22} {:>11} {:>5.1} {:>8.2} {:>8.1} {:>7.2} {:>7.2}  {} at {:.1} s\n",
             r.label,
             r.response,
             crate::units::grouped(
