@@ -80,7 +80,7 @@ mod write;
 pub use flight::record_flight;
 pub use focus::{flight_focus, Focus, GEOMETRY_RATE_HZ};
 pub use geometry::{moment_color, EdgeShapes};
-pub use layout::{blueprint, send_blueprint, send_layout};
+pub use layout::{blueprint, pinned_vehicle_title, send_blueprint, send_layout, ViewTimes};
 pub use marks::crossing_text;
 pub use options::{
     Destinations, RecordError, RecordOptions, RecordSummary, APPLICATION_ID, TIMELINE,
