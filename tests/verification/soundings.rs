@@ -15,6 +15,18 @@ use std::path::{Path, PathBuf};
 const ARM: &str = "sgpsondewnpnC1.b1.20190101.053200.cdf";
 const WYOMING: &str = "oun-20110522-12z-wyoming.txt";
 
+/// `lvwind profile FILE` refuses the file at `p`: exit 2 and one line on stderr that names
+/// `name` and holds every one of `words`.
+fn profile_refuses(p: &Path, name: &str, words: &[&str]) {
+    let r = lvwind([OsStr::new("profile"), p.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
+    let line = one_line_error(&r, name);
+    assert!(line.contains(name), "{line}");
+    for w in words {
+        assert!(line.contains(w), "{name}: '{w}' not in {line}");
+    }
+}
+
 fn real(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("profiles/real")
@@ -1190,14 +1202,7 @@ fn readers_name_what_a_file_is_and_refuse_a_cut_table_or_a_header_claiming_too_m
         ),
     ];
     for (name, bytes, words) in cases {
-        let p = d.write(name, bytes);
-        let r = lvwind([OsStr::new("profile"), p.as_os_str()]);
-        assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
-        let line = one_line_error(&r, name);
-        assert!(line.contains(name), "{line}");
-        for w in words {
-            assert!(line.contains(w), "{name}: '{w}' not in {line}");
-        }
+        profile_refuses(&d.write(name, bytes), name, &words);
     }
     // the shipped file, and the web page around it, still read whole
     ok(
@@ -1275,13 +1280,6 @@ fn physical_bounds_and_unit_slips_are_refused_in_every_format() {
         ),
     ];
     for (name, words) in all {
-        let p = d.path().join(name);
-        let r = lvwind([OsStr::new("profile"), p.as_os_str()]);
-        assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
-        let line = one_line_error(&r, name);
-        assert!(line.contains(name), "{line}");
-        for w in words {
-            assert!(line.contains(w), "{name}: '{w}' not in {line}");
-        }
+        profile_refuses(&d.path().join(name), name, &words);
     }
 }
