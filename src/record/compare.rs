@@ -217,12 +217,7 @@ fn vehicle_stride(f: &Trajectory) -> usize {
 
 /// The time of the drawn sample of `f` nearest `t` (s).
 fn drawn_time(f: &Trajectory, t: f64) -> f64 {
-    f.samples
-        .iter()
-        .step_by(vehicle_stride(f))
-        .map(|s| s.time_s)
-        .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
-        .unwrap_or(0.0)
+    super::focus::nearest_drawn_time_at(f, vehicle_stride(f), t)
 }
 
 /// The title of case `label`'s vehicle view pinned at `focus`.
@@ -484,11 +479,7 @@ fn log_vehicle(
     // the vehicle at [`VEHICLE_RATE_HZ`] at most (the plots keep every sample)
     let stride = vehicle_stride(f);
     let samples: Vec<Sample> = f.samples.iter().step_by(stride).cloned().collect();
-    let nearest = samples
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1.time_s - t).abs().total_cmp(&(b.1.time_s - t).abs()))
-        .map_or(0, |(i, _)| i);
+    let nearest = super::focus::nearest_sample(&samples, t);
     let rows = if first {
         Rows::Only(nearest)
     } else {

@@ -77,16 +77,31 @@ pub fn geometry_stride(sample_rate_hz: f64) -> usize {
     }
 }
 
-/// The time of the drawn sample of `flight` nearest `t` (s).
-pub fn nearest_drawn_time(flight: &Trajectory, t: f64) -> f64 {
-    let k = geometry_stride(flight.options.sample_rate_hz);
+/// The index of the sample of `samples` nearest `t` (s): the first of equally near ones, 0
+/// for none.
+pub fn nearest_sample(samples: &[Sample], t: f64) -> usize {
+    samples
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.time_s - t).abs().total_cmp(&(b.1.time_s - t).abs()))
+        .map_or(0, |(i, _)| i)
+}
+
+/// The time of the sample nearest `t` (s) among every `stride`-th sample of `flight` (the
+/// ones a recording draws), 0 for none.
+pub fn nearest_drawn_time_at(flight: &Trajectory, stride: usize, t: f64) -> f64 {
     flight
         .samples
         .iter()
-        .step_by(k)
+        .step_by(stride.max(1))
         .map(|s| s.time_s)
         .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
         .unwrap_or(0.0)
+}
+
+/// The time of the drawn sample of `flight` nearest `t` (s), drawn at the geometry rate.
+pub fn nearest_drawn_time(flight: &Trajectory, t: f64) -> f64 {
+    nearest_drawn_time_at(flight, geometry_stride(flight.options.sample_rate_hz), t)
 }
 
 /// The event a single flight's recording opens on: the shear-layer crossing with the

@@ -93,16 +93,7 @@ pub(super) fn log_vehicle(
         frames.push(vehicle, shapes, drawn, o, &scales, (&ost, &os), s);
     }
     // the chunk at `first_s` of every entity first, then the others
-    let first = drawn
-        .samples
-        .iter()
-        .enumerate()
-        .min_by(|a, b| {
-            (a.1.time_s - first_s)
-                .abs()
-                .total_cmp(&(b.1.time_s - first_s).abs())
-        })
-        .map_or(0, |(i, _)| i);
+    let first = super::focus::nearest_sample(&drawn.samples, first_s);
     for rows in [Rows::Only(first), Rows::AllBut(first)] {
         log_body_frames(rec, vehicle, drawn, &frames, rows)?;
         log_arrow_frames(rec, drawn, &frames, o, rows)?;

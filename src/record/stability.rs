@@ -142,12 +142,14 @@ pub fn stability_focus(r: &StabilityReport) -> Focus {
     }
 }
 
+/// The title of a loop-magnitude view at `when` (the pinned time or the time cursor).
+fn magnitude_title(when: &str) -> String {
+    format!("loop |L| at {when} (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
+}
+
 /// The title of the loop-magnitude view pinned at `focus`.
 fn pinned_magnitude_title(focus: &Focus) -> String {
-    format!(
-        "loop |L| at {} (dB; x 100 log10 f/Hz); blue flexible, orange rigid",
-        focus.what
-    )
+    magnitude_title(&focus.what)
 }
 
 /// The layout of a stability recording: the s-plane, the loop's Bode diagram (its magnitude
@@ -178,7 +180,7 @@ pub fn stability_blueprint(r: &StabilityReport) -> Blueprint {
             Spatial2DView::new(pinned_magnitude_title(&focus))
                 .with_origin(paths::LOOP_MAGNITUDE)
                 .into(),
-            Spatial2DView::new("loop |L| at the time cursor (dB; x 100 log10 f/Hz); blue flexible, orange rigid")
+            Spatial2DView::new(magnitude_title("the time cursor"))
                 .with_origin(paths::LOOP_MAGNITUDE)
                 .into(),
         ])
