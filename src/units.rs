@@ -57,6 +57,8 @@ pub enum Quantity {
     Temperature,
     /// A small displacement (modal deflection, slosh displacement, ringing): mm or in.
     Displacement,
+    /// A line load (force per length of circumference): N/m or lb/in.
+    LineLoad,
 }
 
 impl UnitSystem {
@@ -75,6 +77,7 @@ impl UnitSystem {
                 Quantity::Density => FT * FT * FT / SLUG,
                 Quantity::Inertia => 1.0 / (SLUG * FT * FT),
                 Quantity::Temperature => 1.8,
+                Quantity::LineLoad => 0.0254 / LBF,
             },
         }
     }
@@ -103,6 +106,8 @@ impl UnitSystem {
             (UnitSystem::Si, Quantity::Inertia) => "kg m^2",
             (UnitSystem::Si, Quantity::Temperature) => "K",
             (UnitSystem::Si, Quantity::Displacement) => "mm",
+            (UnitSystem::Si, Quantity::LineLoad) => "N/m",
+            (UnitSystem::Us, Quantity::LineLoad) => "lb/in",
             (UnitSystem::Us, Quantity::Displacement) => "in",
             (UnitSystem::Us, Quantity::Length) => "ft",
             (UnitSystem::Us, Quantity::Speed) => "ft/s",

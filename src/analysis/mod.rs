@@ -3,6 +3,7 @@
 
 mod decomposition;
 mod layers;
+mod margins;
 mod peak;
 mod summary;
 mod trust;
@@ -11,6 +12,12 @@ pub use decomposition::{decompose, envelope, Decomposition, Parts, PeakParts};
 pub use layers::{
     dominant_frequency_hz, inspect, significant_layers, time_at_altitude, IncrementReference,
     Layer, LayerInspection, LayerOptions, LayerResponse,
+};
+pub use margins::{
+    design_allowables, line_loads, load_envelopes, margin_of_safety, margins_along_body,
+    persistence_increment, q_alpha_of, statistical_increment, structural_margins, FlightMargins,
+    Indicator, LoadEnvelopes, LoadIncrement, MarginPoint, SectionMargin, INDICATORS,
+    STATISTICAL_PERSISTENCE_FRACTION,
 };
 pub use peak::{peak_by, peak_of, Peak};
 pub use summary::{

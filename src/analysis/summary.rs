@@ -106,6 +106,9 @@ pub struct FlightSummary {
     /// None until the caller fills it in, as [`crate::study::study`] does when asked.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub control_margins: Option<crate::linear::ControlMargins>,
+    /// The margins of safety against the vehicle's allowables, when it has them
+    /// ([`crate::analysis::structural_margins`], no load increment).
+    pub structural_margins: Option<crate::analysis::FlightMargins>,
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -206,16 +209,20 @@ pub fn summarize(
         warnings: Vec::new(),
         layers: None,
         control_margins: None,
+        structural_margins: None,
     }
 }
 
 /// The time history as CSV text (SI, units in the column names). With `rigid`, the rigid
 /// comparison's bending moment at the station is added as a column (sampled at the same
-/// times; empty where the rigid flight ended earlier); with `decomposition`, its parts.
+/// times; empty where the rigid flight ended earlier); with `decomposition`, its parts; with
+/// `margins`, the smallest margin of safety of the sample (any indicator, anywhere) and the
+/// one at the load station (empty where no judged load is positive).
 pub fn timeseries_csv(
     t: &Trajectory,
     rigid: Option<&Trajectory>,
     decomposition: Option<&Decomposition>,
+    margins: Option<&crate::analysis::FlightMargins>,
 ) -> String {
     let mut o = String::new();
     o.push_str("time_s,altitude_m,downrange_m,mach,dynamic_pressure_pa,velocity_m_s,airspeed_m_s,alpha_rad,alpha_wind_rad,alpha_total_rad,theta_rad,theta_command_rad,pitch_rate_rad_s,gimbal_angle_rad,gimbal_command_rad,wind_m_s,thrust_n,mass_kg");
@@ -225,13 +232,16 @@ pub fn timeseries_csv(
     for k in 0..t.slosh {
         let _ = write!(o, ",slosh_xi{}_m", k + 1);
     }
-    o.push_str(",bending_moment_n_m,bending_moment_modal_n_m");
+    o.push_str(",bending_moment_n_m,bending_moment_modal_n_m,axial_load_n");
     if rigid.is_some() {
         o.push_str(",bending_moment_rigid_n_m");
     }
     let dec = decomposition;
     if dec.is_some() {
         o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
+    }
+    if margins.is_some() {
+        o.push_str(",minimum_margin_of_safety,load_station_margin_of_safety");
     }
     o.push('\n');
     // the rows formatted in parallel, in blocks, and joined in order
@@ -244,7 +254,7 @@ pub fn timeseries_csv(
         .map(|(b, chunk)| {
             let mut o = String::with_capacity(chunk.len() * 512);
             for (i, s) in chunk.iter().enumerate() {
-                timeseries_row(&mut o, t, rigid, dec, b * BLOCK + i, s);
+                timeseries_row(&mut o, t, (rigid, dec, margins), b * BLOCK + i, s);
             }
             o
         })
@@ -259,8 +269,11 @@ pub fn timeseries_csv(
 fn timeseries_row(
     o: &mut String,
     t: &Trajectory,
-    rigid: Option<&Trajectory>,
-    dec: Option<&Decomposition>,
+    (rigid, dec, margins): (
+        Option<&Trajectory>,
+        Option<&Decomposition>,
+        Option<&crate::analysis::FlightMargins>,
+    ),
     j: usize,
     s: &crate::flight::Sample,
 ) {
@@ -294,8 +307,14 @@ fn timeseries_row(
     }
     let _ = write!(
         o,
-        ",{},{}",
-        s.bending_moment_n_m, s.bending_moment_modal_n_m
+        ",{},{},{}",
+        s.bending_moment_n_m,
+        s.bending_moment_modal_n_m,
+        crate::flight::at_station(
+            &t.load_stations_m,
+            &s.axial_load_distribution_n,
+            t.load_station_m
+        )
     );
     if let Some(r) = rigid {
         match r.samples.get(j) {
@@ -322,6 +341,16 @@ fn timeseries_row(
             None => o.push_str(",,,,,,"),
         }
     }
+    if let Some(m) = margins {
+        for column in [&m.minimum_by_sample, &m.load_station_by_sample] {
+            match column.get(j).filter(|v| v.is_finite()) {
+                Some(v) => {
+                    let _ = write!(o, ",{v}");
+                }
+                None => o.push(','),
+            }
+        }
+    }
     o.push('\n');
 }
 
@@ -336,7 +365,13 @@ pub fn write_outputs(
     std::fs::create_dir_all(dir)?;
     write_atomic(
         &dir.join("timeseries.csv"),
-        timeseries_csv(t, rigid, summary.decomposition.as_ref()).as_bytes(),
+        timeseries_csv(
+            t,
+            rigid,
+            summary.decomposition.as_ref(),
+            summary.structural_margins.as_ref(),
+        )
+        .as_bytes(),
     )?;
     let json = serde_json::to_string_pretty(summary).expect("serializable");
     write_atomic(&dir.join("summary.json"), json.as_bytes())

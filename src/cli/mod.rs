@@ -18,6 +18,7 @@ mod synth;
 mod table;
 mod values;
 mod vehicle;
+mod verdict;
 
 /// The directory a command writes into when `--out` is not given, never the current
 /// directory (which may be a checkout or wherever the user stands): `$LVWIND_OUT`, else
@@ -81,6 +82,9 @@ pub enum Command {
     Convert(convert::ConvertArgs),
     /// Frozen-time linear analysis along the flight: eigenvalues, loop margins, wind to load.
     Stability(stability::StabilityArgs),
+    /// Judge a measured sounding's loads against the vehicle's allowables: GO or NO-GO,
+    /// the limiting indicator and the margin table (exit 0 GO, 3 NO-GO).
+    Verdict(verdict::VerdictArgs),
 }
 
 /// Runs the command line `cli`, printing its output; returns the error to report.
@@ -98,6 +102,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Demo(a)) => demo::demo(a),
         Some(Command::Convert(a)) => convert::convert(a),
         Some(Command::Stability(a)) => stability::stability(&a),
+        Some(Command::Verdict(a)) => verdict::verdict(&a),
         None => run::run(&run::RunArgs::default()),
     }
 }

@@ -46,6 +46,11 @@ pub struct BendingMoments {
 pub struct SampleLoads {
     /// By force summation (N m), at the grid edges.
     pub distribution_n_m: Vec<f64>,
+    /// The axial compressive load P(s) at the grid edges (N, compression positive): the
+    /// axial inertia and gravity of every mass forward of the edge and the drag on the part
+    /// of the nose cone forward of it, sum (m_j a_xl + D_j); 0 at the nose tip, T cos(delta)
+    /// (the thrust's axial component) at the gimbal.
+    pub axial_load_n: Vec<f64>,
     /// By force summation at the load station (N m).
     pub at_station_n_m: f64,
     /// By the mode-displacement sum at the load station (N m).
@@ -310,21 +315,27 @@ thread_local! {
 /// The force-summation bending moment and the shear at every grid edge, written into
 /// `moment` and `shear`, swept from the nose: segment j lies between edges j and j+1, its
 /// force at its midpoint. Returns the largest elastic slope |u'| at the midpoints (rad).
-fn force_summation(ev: &Evaluation, moment: &mut [f64], shear: Option<&mut [f64]>) -> f64 {
+fn force_summation(
+    ev: &Evaluation,
+    moment: &mut [f64],
+    shear: Option<&mut [f64]>,
+    axial: Option<&mut [f64]>,
+) -> f64 {
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
         let Scratch { segments, items } = &mut *scratch;
         segments.resize(ev.vehicle_at.vehicle.grid.len());
         items.clear();
-        sweep(ev, moment, shear, segments, items)
+        sweep(ev, moment, (shear, axial), segments, items)
     })
 }
 
-/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty).
+/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty); the
+/// shear and the axial compressive load written where asked for.
 fn sweep(
     ev: &Evaluation,
     moment: &mut [f64],
-    mut shear: Option<&mut [f64]>,
+    (mut shear, mut axial_out): (Option<&mut [f64]>, Option<&mut [f64]>),
     seg: &mut SegmentLoads,
     items: &mut Vec<Item>,
 ) -> f64 {
@@ -361,6 +372,9 @@ fn sweep(
         moment[e] = first - sb * force + axial_u - ub * axial + ahead.moment(sb, ub);
         if let Some(s) = shear.as_deref_mut() {
             s[e] = force + ahead.lateral;
+        }
+        if let Some(p) = axial_out.as_deref_mut() {
+            p[e] = axial + ahead.axial;
         }
     }
     largest_of(n, |j| seg.slope[j].abs())
@@ -432,7 +446,7 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
     let ne = ev.vehicle_at.vehicle.grid.edges.len();
     let mut fs = vec![0.0; ne];
     let mut shear = vec![0.0; ne];
-    force_summation(ev, &mut fs, Some(&mut shear));
+    force_summation(ev, &mut fs, Some(&mut shear), None);
     BendingMoments {
         force_summation_n_m: fs,
         mode_displacement_n_m: (0..ne).map(|e| mode_displacement(ev, e)).collect(),
@@ -444,7 +458,8 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
     let mut fs = vec![0.0; edges.len()];
-    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None);
+    let mut axial = vec![0.0; edges.len()];
+    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None, Some(&mut axial));
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
@@ -456,6 +471,7 @@ pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
         at_station_n_m: crate::numerics::lerp(fs[j - 1], fs[j], w),
         modal_at_station_n_m: crate::numerics::lerp(m0, m1, w),
         distribution_n_m: fs,
+        axial_load_n: axial,
     }
 }
 

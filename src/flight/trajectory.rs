@@ -151,6 +151,9 @@ pub struct Sample {
     pub bending_moment_modal_n_m: f64,
     /// Bending moment by force summation at every grid edge (N m).
     pub bending_moment_distribution_n_m: Vec<f64>,
+    /// Axial compressive load P(s) at every grid edge (N, compression positive; see
+    /// [`crate::flight::SampleLoads::axial_load_n`]).
+    pub axial_load_distribution_n: Vec<f64>,
     /// The largest elastic slope along the body, |u'(s)| = |sum phi_i'(s) q_i| at the
     /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::assess`]).
     pub peak_elastic_slope_rad: f64,
@@ -367,6 +370,7 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         bending_moment_n_m: bm.at_station_n_m,
         bending_moment_modal_n_m: bm.modal_at_station_n_m,
         bending_moment_distribution_n_m: bm.distribution_n_m,
+        axial_load_distribution_n: bm.axial_load_n,
         peak_moment_along_body_n_m: bm.peak_moment_n_m,
         peak_bending_strain: bm.peak_strain,
         peak_elastic_slope_rad: bm.peak_elastic_slope_rad,

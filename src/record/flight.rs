@@ -35,6 +35,7 @@ pub fn record_flight(
     series::log_time_series(rec, vehicle, flight, rigid, study.decomposition())?;
     marks::log_layers_and_warnings(rec, profile, study)?;
     scene::log_moment_along_body(rec, vehicle, flight, (&drawn, drawn_rigid.as_ref()))?;
+    scene::log_margin_along_body(rec, vehicle, &drawn)?;
     scene::log_world(rec, profile, (flight, &drawn))?;
     Ok(RecordSummary {
         samples: flight.samples.len(),

@@ -87,14 +87,25 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
         .into(),
     ])
     .with_row_shares([0.4, 0.3, 0.3]);
+    let mut middle = vec![along.into()];
+    let mut shares = vec![0.5];
+    let factor_of_safety = (study.summary.structural_margins.as_ref()).map(|m| m.factor_of_safety);
+    if let Some(a) = factor_of_safety {
+        middle.push(
+            Spatial2DView::new(format!(
+                "margin of safety along the body (FS {}): green >= 0, red < 0",
+                a
+            ))
+            .with_origin(paths::MARGINS_ALONG_BODY)
+            .into(),
+        );
+        shares = vec![0.35, 0.3];
+    }
+    middle.push(Tabs::new([events.into(), world.into(), about.into()]).into());
+    shares.push(1.0 - shares.iter().sum::<f32>());
     let left = Horizontal::new([
         Vertical::new([pinned.into(), vehicle.into()]).into(),
-        Vertical::new([
-            along.into(),
-            Tabs::new([events.into(), world.into(), about.into()]).into(),
-        ])
-        .with_row_shares([0.5, 0.5])
-        .into(),
+        Vertical::new(middle).with_row_shares(shares).into(),
     ])
     .with_column_shares([0.5, 0.5]);
     let ns = |t: f64| rerun::time::TimeInt::new_temporal((1e9 * t.max(0.0)).round() as i64);

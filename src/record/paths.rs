@@ -42,6 +42,14 @@ pub const MODE_LAYERS: &str = "plots/modes/layer_crossings";
 /// Text log of the shear-layer crossings and the warnings, at their times.
 pub const EVENTS: &str = "events";
 
+/// Root of the margin of safety along the body (2-D).
+pub const MARGINS_ALONG_BODY: &str = "margins_along_body";
+/// The margin of safety along the body at the drawn samples, one strip per run of one sign.
+pub const MARGIN_ALONG_BODY: &str = "margins_along_body/margin";
+/// Its axes (static).
+pub const MARGIN_AXES: &str = "margins_along_body/axes";
+/// Its axes' labels (static).
+pub const MARGIN_LABELS: &str = "margins_along_body/labels";
 /// Root of the bending moment along the body (2-D).
 pub const LOADS_ALONG_BODY: &str = "loads_along_body";
 /// The flexible vehicle's distribution at each sample.

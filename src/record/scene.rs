@@ -708,6 +708,113 @@ pub(super) fn log_moment_along_body(
     log_moment_at_station(rec, &plot, drawn)
 }
 
+/// The margins of safety the margin view shows: from [`MARGIN_VIEW_RANGE`]'s low end to
+/// its high end (a margin beyond is drawn at the end).
+pub const MARGIN_VIEW_RANGE: (f64, f64) = (-1.0, 4.0);
+
+/// The rate (Hz) at which the margin along the body is drawn: the loads' quasi-static part
+/// sets the margins, which change over seconds.
+pub const MARGIN_RATE_HZ: f64 = 10.0;
+
+/// Logs the margin of safety along the body ([`crate::analysis::margins_along_body`], the
+/// smallest of the body indicators at each grid edge, without increment) at the samples of
+/// `drawn` thinned to [`MARGIN_RATE_HZ`], through every third station: green where it is at
+/// least zero, red where it is negative; with its axes (station up, margin across, a
+/// vertical line at MS = 0). Nothing when the vehicle has no allowables.
+pub(super) fn log_margin_along_body(
+    rec: &RecordingStream,
+    vehicle: &Vehicle,
+    drawn: &Trajectory,
+) -> Result<(), RecordError> {
+    let Some(a) = &vehicle.allowables else {
+        return Ok(());
+    };
+    let len = vehicle.length_m;
+    let (lo, hi) = MARGIN_VIEW_RANGE;
+    let k = 0.5 * len / (hi - lo);
+    let pt = |ms: f64, s: f64| [(k * ms.clamp(lo, hi)) as f32, (-s) as f32];
+    let mut axes = vec![vec![pt(0.0, 0.0), pt(0.0, len)]];
+    let mut labels = Vec::new();
+    for ms in (lo as i64)..=(hi as i64) {
+        let m = ms as f64;
+        axes.push(vec![pt(m, -0.01 * len), pt(m, -0.03 * len)]);
+        labels.push((pt(m, -0.06 * len), format!("{m:+.0}")));
+    }
+    axes.push(vec![pt(lo, 0.0), pt(hi, 0.0)]);
+    labels.push((
+        pt(hi, -0.10 * len),
+        format!("MS (FS {})", a.factor_of_safety),
+    ));
+    labels.push((pt(0.0, len), format!("nose, {len:.1} m")));
+    for &b in &a.section_station_m[1..a.section_station_m.len() - 1] {
+        axes.push(vec![pt(lo, b), pt(hi, b)]);
+    }
+    rec.log_static(
+        paths::MARGIN_AXES,
+        &LineStrips2D::new(axes)
+            .with_colors([Color::from_rgb(90, 90, 90)])
+            .with_radii([Radius::new_ui_points(0.75)])
+            .with_draw_order(0.5),
+    )?;
+    rec.log_static(
+        paths::MARGIN_LABELS,
+        &Points2D::new(labels.iter().map(|(p, _)| *p))
+            .with_labels(labels.iter().map(|(_, l)| l.as_str()))
+            .with_colors([Color::from_rgb(170, 170, 170)])
+            .with_radii([Radius::new_ui_points(1.5)]),
+    )?;
+    let stations = &drawn.load_stations_m;
+    let n = stations.len();
+    let mut edges: Vec<usize> = (0..n).step_by(3).collect();
+    if n > 0 && edges.last() != Some(&(n - 1)) {
+        edges.push(n - 1);
+    }
+    let every = ((super::focus::GEOMETRY_RATE_HZ / MARGIN_RATE_HZ).round() as usize).max(1);
+    let samples: Vec<crate::flight::Sample> =
+        drawn.samples.iter().step_by(every).cloned().collect();
+    rec.log_static(
+        paths::MARGIN_ALONG_BODY,
+        &LineStrips2D::update_fields()
+            .with_radii([Radius::new_ui_points(2.0)])
+            .with_draw_order(3.0),
+    )?;
+    let (green, red) = (Color::from_rgb(60, 200, 90), Color::from_rgb(230, 50, 50));
+    send_rows(rec, paths::MARGIN_ALONG_BODY, &samples, |r| {
+        let mut strips = Vec::new();
+        let mut colors = Vec::new();
+        let mut lengths = Vec::new();
+        for s in &samples[r] {
+            let ms = crate::analysis::margins_along_body(vehicle, stations, s, None);
+            // runs of one sign, each joined to the next run's first point
+            let mut runs: Vec<(bool, Vec<[f32; 2]>)> = Vec::new();
+            for &e in &edges {
+                if !ms[e].is_finite() {
+                    continue;
+                }
+                let p = pt(ms[e], stations[e]);
+                let ok = ms[e] >= 0.0;
+                match runs.last_mut() {
+                    Some((sign, pts)) if *sign == ok => pts.push(p),
+                    Some((_, pts)) => {
+                        pts.push(p);
+                        runs.push((ok, vec![p]));
+                    }
+                    None => runs.push((ok, vec![p])),
+                }
+            }
+            lengths.push(runs.len());
+            for (ok, pts) in runs {
+                colors.push(if ok { green } else { red });
+                strips.push(pts);
+            }
+        }
+        Ok(LineStrips2D::new(strips)
+            .with_colors(colors)
+            .columns(lengths)?)
+    })?;
+    Ok(())
+}
+
 /// Logs the axes of the bending-moment view (static): the zero line, the moment scale
 /// with its ticks and labels up to `peak`, the load station `ls`, the nose (at `len`) and
 /// the gimbal.

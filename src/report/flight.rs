@@ -66,6 +66,9 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         qa.time_s
     );
     write_peak_angle(&mut o, "peak gimbal angle", &s.peak_gimbal_rad);
+    if let Some(m) = &s.structural_margins {
+        o.push_str(&super::format_margin_line(m, units));
+    }
     let b = s.peak_bending_moment_n_m;
     let _ = writeln!(
         o,

@@ -7,6 +7,7 @@ mod atmosphere;
 mod compare;
 mod flight;
 mod layers;
+mod margins;
 mod profile;
 mod sounding;
 mod stability;
@@ -18,6 +19,10 @@ pub use atmosphere::{atmosphere_table, format_atmosphere};
 pub use compare::{format_case_rows, format_case_warnings};
 pub use flight::format_summary;
 pub use layers::format_inspection;
+pub use margins::{
+    format_allowables_toml, format_margin_line, format_margins, format_verdict, margin_place,
+    margin_text,
+};
 pub use profile::{
     compare_profiles, default_layers_m, format_comparison, format_profile_summary,
     summarize_profile, MaxShearEntry, ProfileSummary, RmsComparison, RmsRow,

@@ -221,6 +221,7 @@ pub fn study(
         _ => None,
     };
     summary.control_margins = control_margins.transpose()?;
+    summary.structural_margins = crate::analysis::structural_margins(vehicle, &flight, None);
     Ok(Study {
         flight,
         references,

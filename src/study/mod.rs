@@ -18,6 +18,7 @@ mod demo;
 pub mod ensemble;
 mod load_case;
 mod table;
+mod verdict;
 
 pub use compare::{
     apply_overrides, build_cases, case_rows, fly_cases, parse_case, Case, CaseResult, CaseRow,
@@ -33,3 +34,4 @@ pub use load_case::{
     Role, Study, StudyError, StudyOptions, CONTROL_MARGIN_INTERVAL_S,
 };
 pub use table::{table_rows, TableIEntry, TableRow, PAPER_ELASTIC_FIGURES, TABLE_I};
+pub use verdict::{launch_verdict, Persistence, Verdict, VerdictError, VerdictOptions};

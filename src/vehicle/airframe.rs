@@ -60,6 +60,8 @@ pub struct Airframe {
     pub snapshot_interval_s: f64,
     /// The segments along the body used for aerodynamics, loads and the beam elements.
     pub grid: Grid,
+    /// Structural capability, when the file gives it (`[allowables]`).
+    pub allowables: Option<super::Allowables>,
 }
 
 /// The segments (beam elements) along the body: uniform, from the gimbal to the nose.
@@ -236,6 +238,18 @@ impl Airframe {
 }
 
 impl Airframe {
+    /// The outer radius R(s) of the cone-cylinder at station `s` (m): D / 2 along the
+    /// cylinder, shrinking linearly over the nose cone to 0 at the tip.
+    pub fn radius_at(&self, s: f64) -> f64 {
+        let r = 0.5 * self.diameter_m;
+        let cone_base = self.length_m - self.nose_cone_length_m;
+        if s <= cone_base || self.nose_cone_length_m <= 0.0 {
+            r
+        } else {
+            r * ((self.length_m - s) / self.nose_cone_length_m).clamp(0.0, 1.0)
+        }
+    }
+
     /// What [`crate::control::zero_lift_pitch_program`] needs to generate the zero-lift pitch program, for a
     /// vehicle whose program is generated (`None` for an explicit table).
     pub fn pitch_program_input(&self) -> Option<PitchProgramInput<'_>> {

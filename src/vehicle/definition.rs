@@ -38,6 +38,9 @@ pub struct VehicleFile {
     pub aerodynamics: AerodynamicsDef,
     /// Autopilot, actuator and pitch program.
     pub control: ControlDef,
+    /// Structural capability: allowables by section, factor of safety, q-alpha limit.
+    #[serde(default)]
+    pub allowables: Option<super::allowables::AllowablesDef>,
 }
 
 /// `[geometry]`: a cone-cylinder. Stations s are measured from the gimbal (s = 0) forward.

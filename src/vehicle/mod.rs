@@ -11,6 +11,7 @@ pub use crate::control::ControlParams;
 
 mod aero;
 mod airframe;
+mod allowables;
 mod at;
 mod definition;
 mod parts;
@@ -21,6 +22,7 @@ mod structure;
 
 pub use aero::Aerodynamics;
 pub use airframe::{Airframe, Grid, MassProperties};
+pub use allowables::{Allowables, AllowablesDef};
 pub use at::{AeroAt, VehicleAt};
 pub use definition::{
     AerodynamicsDef, ControlDef, GeometryDef, PitchProgramDef, PointMassDef, PropulsionDef,

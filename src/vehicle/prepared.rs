@@ -106,6 +106,9 @@ impl Vehicle {
             g.nose_cone_length_m,
         )?;
         let (control, pitch_program) = d.control.convert(&cx, burn_time)?;
+        let allowables = (d.allowables.as_ref())
+            .map(|a| a.convert(path, len))
+            .transpose()?;
         let mut v = Vehicle {
             airframe: Airframe {
                 name: d.name.clone(),
@@ -127,6 +130,7 @@ impl Vehicle {
                 burn_time_s: burn_time,
                 load_station_m: structure.load_station_m,
                 snapshot_interval_s: structure.snapshot_interval_s,
+                allowables,
             },
             snapshots: Vec::new(),
         };

@@ -9,6 +9,7 @@
 //! the measured data end.
 
 mod analysis;
+mod date;
 mod gust;
 pub mod io;
 mod profile;
@@ -16,6 +17,7 @@ mod shipped;
 pub mod synth;
 
 pub use analysis::{max_shear, peak_wind, rms_vector_difference, PeakWind, ShearLayer};
+pub use date::ReleaseTime;
 pub use gust::{check_gust, superpose, GustError, OneMinusCosineGust};
 pub use io::{load_profile_or_default, shipped_profile};
 pub use profile::{

@@ -3,9 +3,11 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod confidence;
 mod decomposition;
 mod flight;
 mod layers_trust;
+mod margins;
 mod oracles;
 mod slosh_coupling;
 mod soundings;

@@ -69,12 +69,14 @@ fn flight_times() -> Vec<f64> {
 // Free-end balance
 
 /// Worst free-end residuals along the flight through trail E: (|BM(0)| / peak |BM|,
-/// |V(0) - T sin psi| / peak |V|, the largest |BM| or |V| at the nose tip / the peaks).
-fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
+/// |V(0) - T sin psi| / peak |V|, the largest |BM| or |V| at the nose tip / the peaks), and
+/// the axial compressive load's: |P(0) - T cos psi| / T and the largest |P| at the nose tip.
+fn free_end_residuals_with_axial(opts: ModelOptions, what: &str) -> (f64, f64, f64, (f64, f64)) {
     let v = Vehicle::default_booster();
     let p = trail("trail-e.csv");
     let model = Model::new(&v, Some(&p), opts);
     let (mut pk_m, mut pk_v, mut m0, mut v0, mut tip) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut p0, mut ptip) = (0.0f64, 0.0f64);
     let mut dx = vec![0.0; model.layout.len()];
     for (t, x) in states_at(&model, &flight_times()) {
         let ev = model.evaluate(t, &x, &mut dx);
@@ -88,13 +90,18 @@ fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
         tip = tip
             .max(m.last().unwrap().abs())
             .max(s.last().unwrap().abs());
+        // the axial load: the thrust's axial part T cos(psi) at the gimbal, nothing at the tip
+        let p = lvwind::flight::sample_loads(&ev, v.load_station_m).axial_load_n;
+        let thrust = ev.thrust_n * ev.thrust_angle_rad.cos();
+        p0 = p0.max((p[0] - thrust).abs() / thrust);
+        ptip = ptip.max(p.last().unwrap().abs());
     }
     eprintln!(
-        "free ends ({what}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N",
+        "free ends ({what}): BM(0) {:.3e} of peak {pk_m:.3e} N m; V(0) - T sin psi {:.3e} of peak {pk_v:.3e} N; P(0) - T cos psi {p0:.2e} of T, P at the tip {ptip:e} N",
         m0,
         v0
     );
-    (m0 / pk_m, v0 / pk_v, tip / pk_m.min(pk_v))
+    (m0 / pk_m, v0 / pk_v, tip / pk_m.min(pk_v), (p0, ptip))
 }
 
 /// Asserts that the loads of a flight with `opts` close at both free ends to about twice
@@ -103,7 +110,17 @@ fn free_end_residuals(opts: ModelOptions, what: &str) -> (f64, f64, f64) {
 /// quadrature of the distributed loads against the pitch equation's integrals), the shear
 /// within 0.02 % of the peak shear (measured 0.0046 to 0.0072 %).
 fn assert_free_ends_balance(opts: ModelOptions, what: &str) {
-    let (m0, v0, tip) = free_end_residuals(opts, what);
+    let (m0, v0, tip, (p0, ptip)) = free_end_residuals_with_axial(opts, what);
+    // the axial load sums m_j a_xl + D_j: at the gimbal m a_xl + D, which the axial equation
+    // of motion makes T cos(psi) but for its terms in the first moment S1 of the elastic and
+    // slosh displacements about the reference point (S1 theta'' + 2 theta' S1'), which the
+    // uniform a_xl leaves out: measured 6.6e-16 of T rigid, 3.8e-7 with the slosh frozen,
+    // 6.2e-6 flexible; within 2e-5
+    assert!(
+        p0 < 2e-5,
+        "{what}: axial load at the gimbal off T cos psi by {p0:.2e} of T"
+    );
+    assert!(ptip == 0.0, "{what}: axial load at the nose tip {ptip:e}");
     assert!(
         m0 < 1e-3,
         "{what}: BM at the gimbal is {:.2} % of the peak",

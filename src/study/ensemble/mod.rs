@@ -18,13 +18,14 @@
 //! the shortest decimal that reads back as the same `f64`, so a merge of shards reads back
 //! exactly the values a single run holds and writes the same bytes.
 
+pub mod confidence;
 pub mod merge;
 pub mod output;
 pub mod provenance;
 mod rows;
 pub mod stats;
 
-pub use rows::{path_key, FlightPeaks, FlightRow, Shard};
+pub use rows::{month_of, month_of_name, path_key, FlightPeaks, FlightRow, Shard};
 
 use crate::flight::{FlightError, FlightOptions};
 use crate::study::{Role, StudyError, StudyOptions};
@@ -179,8 +180,14 @@ fn describe(e: &StudyError) -> String {
 }
 
 /// The peaks of the summary `s` of one flight.
-fn peaks(s: &crate::analysis::FlightSummary) -> FlightPeaks {
+fn peaks(s: &crate::analysis::FlightSummary, month: Option<u32>) -> FlightPeaks {
     let d = s.decomposition.as_ref();
+    let m = s.structural_margins.as_ref();
+    let of = |i: crate::analysis::Indicator| {
+        m.and_then(|m| m.by_indicator.iter().find(|p| p.indicator == i))
+            .map(|p| p.margin_of_safety)
+    };
+    let least = m.and_then(|m| m.minimum.as_ref());
     FlightPeaks {
         stop: s.stop,
         final_time_s: s.final_time_s,
@@ -197,6 +204,12 @@ fn peaks(s: &crate::analysis::FlightSummary) -> FlightPeaks {
         static_aeroelastic_factor: d.map(|d| d.static_aeroelastic_factor),
         dynamic_amplification_factor: d.map(|d| d.dynamic_amplification),
         peak_dynamic_increment_n_m: d.map(|d| d.peak_dynamic_increment_n_m.value),
+        margins_of_safety: crate::analysis::INDICATORS.map(of),
+        minimum_margin_of_safety: least.map(|p| p.margin_of_safety),
+        limiting_indicator: least.map(|p| p.indicator),
+        limiting_station_m: least.and_then(|p| p.station_m),
+        limiting_time_s: least.map(|p| p.time_s),
+        month,
     }
 }
 
@@ -208,11 +221,12 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
             let p = crate::wind::io::load_sounding(path, &settings.load)
                 .map(|s| s.profile)
                 .map_err(|e| format!("bad profile: {e}"))?;
+            let month = month_of(p.metadata.date.as_deref(), path);
             crate::wind::io::describe_atmosphere(Some(&p), settings.flight.model.atmosphere)
                 .map_err(|m| format!("bad profile: {}: {m}", path.display()))?;
             let o = StudyOptions::new(settings.flight.clone(), settings.rigid_compare);
             let s = crate::study::study(vehicle, Some(&p), &o).map_err(|e| describe(&e))?;
-            Ok((peaks(&s.summary), s.summary.warnings))
+            Ok((peaks(&s.summary, month), s.summary.warnings))
         };
     let result = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
         Ok(r) => r,

@@ -24,7 +24,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The columns of `batch.csv`.
-pub const COLUMNS: [&str; 18] = [
+pub const COLUMNS: [&str; 27] = [
     "profile",
     "status",
     "error",
@@ -43,13 +43,22 @@ pub const COLUMNS: [&str; 18] = [
     "static_aeroelastic_factor",
     "dynamic_amplification_factor",
     "peak_dynamic_increment_n_m",
+    "margin_compression_line_load",
+    "margin_tension_line_load",
+    "margin_bending_moment",
+    "margin_q_alpha",
+    "minimum_margin_of_safety",
+    "limiting_indicator",
+    "limiting_station_m",
+    "limiting_time_s",
+    "month",
 ];
 
 /// Between the warnings of a row in the `error` column of `batch.csv`.
 pub const WARNING_SEPARATOR: &str = " | ";
 
 /// The format tag of `batch.json`.
-pub const FORMAT: &str = "lvwind-batch 2";
+pub const FORMAT: &str = "lvwind-batch 3";
 
 /// What a batch was flown with: the same for every shard of one batch.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -130,6 +139,16 @@ pub fn rows_csv(rows: &[FlightRow]) -> String {
                 opt(p.static_aeroelastic_factor),
                 opt(p.dynamic_amplification_factor),
                 opt(p.peak_dynamic_increment_n_m),
+                opt(p.margins_of_safety[0]),
+                opt(p.margins_of_safety[1]),
+                opt(p.margins_of_safety[2]),
+                opt(p.margins_of_safety[3]),
+                opt(p.minimum_margin_of_safety),
+                p.limiting_indicator
+                    .map_or(String::new(), |i| i.key().to_string()),
+                opt(p.limiting_station_m),
+                opt(p.limiting_time_s),
+                p.month.map_or(String::new(), |m| format!("{m:02}")),
             ],
             Err(e) => {
                 let mut v = vec![r.profile.clone(), "failed".into(), e.clone()];
@@ -204,6 +223,33 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                 static_aeroelastic_factor: optional(15)?,
                 dynamic_amplification_factor: optional(16)?,
                 peak_dynamic_increment_n_m: optional(17)?,
+                margins_of_safety: [optional(18)?, optional(19)?, optional(20)?, optional(21)?],
+                minimum_margin_of_safety: optional(22)?,
+                limiting_indicator: match field(23) {
+                    "" => None,
+                    k => Some(
+                        crate::analysis::INDICATORS
+                            .into_iter()
+                            .find(|i| i.key() == k)
+                            .ok_or_else(|| {
+                                err(
+                                    line,
+                                    format!("limiting_indicator = '{k}' is not an indicator"),
+                                )
+                            })?,
+                    ),
+                },
+                limiting_station_m: optional(24)?,
+                limiting_time_s: optional(25)?,
+                month: match field(26) {
+                    "" => None,
+                    m => Some(
+                        m.parse::<u32>()
+                            .ok()
+                            .filter(|m| (1..=12).contains(m))
+                            .ok_or_else(|| err(line, format!("month = '{m}' is not 01 to 12")))?,
+                    ),
+                },
             }),
             "failed" => Err(field(2).to_string()),
             s => {
@@ -348,7 +394,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
     })?;
     if header.format != FORMAT {
         return Err(Error::Input(format!(
-            "{}: format '{}', expected '{FORMAT}' (a batch of another lvwind version: fly it again; lvwind-batch 2 renamed the column dynamic_amplification, flexible/rigid - 1, to elastic_increment_fraction)",
+            "{}: format '{}', expected '{FORMAT}' (a batch of another lvwind version: fly it again; lvwind-batch 2 renamed the column dynamic_amplification, flexible/rigid - 1, to elastic_increment_fraction; lvwind-batch 3 added the margins of safety and the month)",
             json_path.display(),
             header.format
         )));
@@ -574,6 +620,12 @@ mod tests {
                     static_aeroelastic_factor: Some(1.0987654321),
                     dynamic_amplification_factor: None,
                     peak_dynamic_increment_n_m: Some(1e-3),
+                    margins_of_safety: [Some(0.123_456_789), None, Some(-0.25), Some(3.5)],
+                    minimum_margin_of_safety: Some(-0.25),
+                    limiting_indicator: Some(crate::analysis::Indicator::BendingMoment),
+                    limiting_station_m: Some(11.73),
+                    limiting_time_s: Some(64.5),
+                    month: Some(1),
                 })
             } else {
                 Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())

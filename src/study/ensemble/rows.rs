@@ -87,6 +87,62 @@ pub struct FlightPeaks {
     /// Peak of the dynamic increment M_flex - M_static-elastic at the station (N m), with
     /// `--rigid-compare`.
     pub peak_dynamic_increment_n_m: Option<f64>,
+    /// The smallest margin of safety of each indicator of
+    /// [`crate::analysis::INDICATORS`] (None: the vehicle has no allowable for it, or its load
+    /// is never positive); no persistence increment.
+    pub margins_of_safety: [Option<f64>; 4],
+    /// The smallest margin of safety of the flight, of any indicator.
+    pub minimum_margin_of_safety: Option<f64>,
+    /// Its indicator.
+    pub limiting_indicator: Option<crate::analysis::Indicator>,
+    /// Its station (m; None for q-alpha).
+    pub limiting_station_m: Option<f64>,
+    /// Its time (s).
+    pub limiting_time_s: Option<f64>,
+    /// The calendar month of the sounding (1 to 12): from its own date, else from the name
+    /// of the directory holding it ("2019-01", "01", "jan", "january"); None when neither
+    /// says.
+    pub month: Option<u32>,
+}
+
+/// The month (1 to 12) a directory's name says: "2019-01", "01", "1", "jan", "January".
+pub fn month_of_name(name: &str) -> Option<u32> {
+    const NAMES: [&str; 12] = [
+        "jan", "feb", "mar", "apr", "may", "jun", "jul", "aug", "sep", "oct", "nov", "dec",
+    ];
+    let n = name.trim().to_ascii_lowercase();
+    let tail = n.rsplit(['-', '_']).next().unwrap_or(&n);
+    if let Ok(m) = tail.parse::<u32>() {
+        return (1..=12).contains(&m).then_some(m);
+    }
+    let full = [
+        "january",
+        "february",
+        "march",
+        "april",
+        "may",
+        "june",
+        "july",
+        "august",
+        "september",
+        "october",
+        "november",
+        "december",
+    ];
+    (0..12)
+        .find(|&i| tail == NAMES[i] || tail == full[i] || (tail == "sept" && i == 8))
+        .map(|i| i as u32 + 1)
+}
+
+/// The month of a sounding: its date's, else its directory's ([`month_of_name`]).
+pub fn month_of(date: Option<&str>, path: &Path) -> Option<u32> {
+    date.and_then(crate::wind::ReleaseTime::parse)
+        .map(|t| t.month)
+        .or_else(|| {
+            path.parent()
+                .and_then(|d| d.file_name())
+                .and_then(|d| month_of_name(&d.to_string_lossy()))
+        })
 }
 
 /// One flight of a batch: its profile and its peaks, or why it failed.
@@ -120,5 +176,30 @@ impl FlightRow {
         } else {
             "ok"
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn months_of_directory_names_and_dates() {
+        use super::{month_of, month_of_name};
+        for (n, m) in [
+            ("2019-01", Some(1)),
+            ("01", Some(1)),
+            ("12", Some(12)),
+            ("Jan", Some(1)),
+            ("september", Some(9)),
+            ("sept", Some(9)),
+            ("winds_2020_may", Some(5)),
+            ("13", None),
+            ("soundings", None),
+        ] {
+            assert_eq!(month_of_name(n), m, "{n}");
+        }
+        let p = std::path::Path::new("by-month/03/x.cdf");
+        assert_eq!(month_of(Some("2006-01-19 05:03:00 UTC"), p), Some(1));
+        assert_eq!(month_of(None, p), Some(3));
+        assert_eq!(month_of(Some("1963 (reconstructed)"), p), Some(3));
     }
 }

@@ -14,6 +14,7 @@
 //! The statistics are computed from the values sorted in increasing order, so they do not
 //! depend on the order of the rows, and the printed text uses fixed formats.
 
+use super::confidence::{self, CONFIDENCE_LEVEL as LEVEL, THREE_SIGMA_PROBABILITY as P3};
 use super::{FlightPeaks, FlightRow};
 use crate::units::{Quantity, UnitSystem};
 use serde::Serialize;
@@ -36,15 +37,22 @@ enum Kind {
     QAlpha,
     Angle,
     Fraction,
+    Ratio,
 }
 
 /// The quantities, in the order of the tables.
-pub const QUANTITIES: [PeakQuantity; 7] = [
+pub const QUANTITIES: [PeakQuantity; 8] = [
     PeakQuantity {
         key: "peak_bending_moment_n_m",
         label: "peak bending moment at the station",
         kind: Kind::Moment,
         value: |p| Some(p.peak_bending_moment_n_m.abs()),
+    },
+    PeakQuantity {
+        key: "load_to_allowable_ratio",
+        label: "FS x load / allowable (limiting)",
+        kind: Kind::Ratio,
+        value: |p| p.minimum_margin_of_safety.map(|m| 1.0 / (1.0 + m)),
     },
     PeakQuantity {
         key: "peak_q_alpha_pa_rad",
@@ -98,6 +106,7 @@ impl PeakQuantity {
             ),
             Kind::Angle => ("deg".into(), 180.0 / std::f64::consts::PI),
             Kind::Fraction => ("%".into(), 100.0),
+            Kind::Ratio => ("".into(), 1.0),
         }
     }
 
@@ -108,6 +117,7 @@ impl PeakQuantity {
             (Kind::QAlpha, UnitSystem::Us) => 1,
             (Kind::Angle, _) => 3,
             (Kind::Fraction, _) => 2,
+            (Kind::Ratio, _) => 3,
         }
     }
 }
@@ -148,6 +158,16 @@ pub struct QuantityStats {
     pub p99: f64,
     /// Largest value.
     pub max: f64,
+    /// The 99.865th percentile (the one-sided 3-sigma point), type 7.
+    pub p99865: f64,
+    /// The order statistic that bounds the 99.865th percentile from above with 90 %
+    /// confidence ([`super::confidence::quantile_upper_bound_rank`]); None when the batch
+    /// is too small for one.
+    pub p99865_upper_bound_90: Option<f64>,
+    /// Its rank (1-based, increasing order).
+    pub p99865_upper_bound_rank: Option<usize>,
+    /// Flights needed for the bound to exist (1,705).
+    pub flights_needed_for_bound: usize,
     /// The profile of the flight with the largest value (the first of equal ones, in the
     /// batch's order; empty from [`describe`], which sees values only).
     pub max_profile: String,
@@ -169,6 +189,129 @@ pub struct BatchStats {
     pub percentile_definition: &'static str,
     /// One entry per quantity that has values.
     pub quantities: Vec<QuantityStats>,
+    /// The exceedance of the allowables and the launch availability, when the flights have
+    /// margins of safety (the vehicle has allowables).
+    pub structural: Option<StructuralStats>,
+}
+
+/// A probability estimated from `count` of `flights` with its two-sided 90 % Clopper-Pearson
+/// interval ([`super::confidence::clopper_pearson`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Rate {
+    /// Flights with the event.
+    pub count: usize,
+    /// Flights judged.
+    pub flights: usize,
+    /// count / flights.
+    pub probability: f64,
+    /// Lower end of the 90 % interval.
+    pub lower_90: f64,
+    /// Upper end of the 90 % interval.
+    pub upper_90: f64,
+}
+
+impl Rate {
+    /// `count` of `flights`.
+    pub fn of(count: usize, flights: usize) -> Rate {
+        let (lower_90, upper_90) = confidence::clopper_pearson(count, flights, LEVEL);
+        Rate {
+            count,
+            flights,
+            probability: if flights > 0 {
+                count as f64 / flights as f64
+            } else {
+                0.0
+            },
+            lower_90,
+            upper_90,
+        }
+    }
+}
+
+/// The exceedance of one indicator's allowable.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Exceedance {
+    /// The indicator.
+    pub indicator: crate::analysis::Indicator,
+    /// Flights whose margin of safety of it is negative, of those judged on it.
+    pub rate: Rate,
+}
+
+/// The availability of one calendar month.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonthAvailability {
+    /// Month, 1 to 12.
+    pub month: u32,
+    /// Flights of the month that are GO (every margin at least zero).
+    pub availability: Rate,
+}
+
+/// The batch judged against the vehicle's allowables (no persistence increment: the
+/// ensemble is the wind's variability itself).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StructuralStats {
+    /// The confidence of the intervals (0.90).
+    pub confidence: f64,
+    /// Each indicator's probability of exceedance.
+    pub exceedance: Vec<Exceedance>,
+    /// The probability that any allowable is exceeded.
+    pub any_exceedance: Rate,
+    /// The launch availability, the probability that none is: GO flights / flights.
+    pub availability: Rate,
+    /// The availability by calendar month, for the flights whose month is known.
+    pub by_month: Vec<MonthAvailability>,
+}
+
+/// The structural statistics of the load-case flights `ok` (None when none has margins).
+fn structural_stats(ok: &[&FlightPeaks]) -> Option<StructuralStats> {
+    let judged: Vec<&&FlightPeaks> = ok
+        .iter()
+        .filter(|p| p.minimum_margin_of_safety.is_some())
+        .collect();
+    if judged.is_empty() {
+        return None;
+    }
+    let exceeded = |p: &FlightPeaks| p.minimum_margin_of_safety.is_some_and(|m| m < 0.0);
+    let exceedance = crate::analysis::INDICATORS
+        .iter()
+        .enumerate()
+        .filter_map(|(k, &indicator)| {
+            let with: Vec<f64> = judged
+                .iter()
+                .filter_map(|p| p.margins_of_safety[k])
+                .collect();
+            (!with.is_empty()).then(|| Exceedance {
+                indicator,
+                rate: Rate::of(with.iter().filter(|m| **m < 0.0).count(), with.len()),
+            })
+        })
+        .collect();
+    let n = judged.len();
+    let bad = judged.iter().filter(|p| exceeded(p)).count();
+    let by_month = (1..=12)
+        .filter_map(|m| {
+            let of: Vec<&&&FlightPeaks> = judged.iter().filter(|p| p.month == Some(m)).collect();
+            (!of.is_empty()).then(|| MonthAvailability {
+                month: m,
+                availability: Rate::of(of.iter().filter(|p| !exceeded(p)).count(), of.len()),
+            })
+        })
+        .collect();
+    Some(StructuralStats {
+        confidence: LEVEL,
+        exceedance,
+        any_exceedance: Rate::of(bad, n),
+        availability: Rate::of(n - bad, n),
+        by_month,
+    })
+}
+
+/// The month's short name.
+pub fn month_name(m: u32) -> &'static str {
+    const N: [&str; 12] = [
+        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
+    ];
+    N[(m as usize).clamp(1, 12) - 1]
 }
 
 /// The percentile definition, in words.
@@ -202,6 +345,7 @@ pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> Quantity
         0.0
     };
     let (min, max) = (v[0], v[n - 1]);
+    let rank = confidence::quantile_upper_bound_rank(n, P3, LEVEL);
     let nb = if max > min { bins.max(1) } else { 1 };
     let width = (max - min) / nb as f64;
     let edge = |i: usize| {
@@ -238,6 +382,10 @@ pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> Quantity
         p95: percentile(&v, 0.95),
         p99: percentile(&v, 0.99),
         max,
+        p99865: percentile(&v, P3),
+        p99865_upper_bound_90: rank.map(|r| v[r - 1]),
+        p99865_upper_bound_rank: rank,
+        flights_needed_for_bound: confidence::samples_needed(P3, LEVEL),
         max_profile: String::new(),
         histogram,
     }
@@ -277,12 +425,14 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
             })
         })
         .collect();
+    let peaks: Vec<&FlightPeaks> = ok.iter().map(|(_, p)| *p).collect();
     BatchStats {
         flights: rows.len(),
         failed: rows.len() - ok.len() - not_load_cases,
         not_load_cases,
         percentile_definition: PERCENTILE_DEFINITION,
         quantities,
+        structural: structural_stats(&peaks),
     }
 }
 
@@ -340,6 +490,32 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
         "std: sample (n - 1); percentiles: {}",
         s.percentile_definition
     );
+    let _ = writeln!(
+        o,
+        "\nthe 99.865th percentile (3 sigma) and its upper bound at 90 % confidence (order statistics):"
+    );
+    for q in &s.quantities {
+        let pq = quantity(q.quantity);
+        let (unit, f) = pq.unit(units);
+        let d = pq.decimals(units);
+        let bound = match (q.p99865_upper_bound_90, q.p99865_upper_bound_rank) {
+            (Some(b), Some(r)) => format!("{:>9.d$} (the {r}th of {} values)", b * f, q.flights),
+            _ => format!(
+                "too few flights for a bound: {} needed, {} flown",
+                q.flights_needed_for_bound, q.flights
+            ),
+        };
+        let _ = writeln!(
+            o,
+            "  {:<34} {:>9.d$} {:<7} {bound}",
+            pq.label,
+            q.p99865 * f,
+            unit
+        );
+    }
+    if let Some(st) = &s.structural {
+        o.push_str(&format_structural(st));
+    }
     let _ = writeln!(o, "\nthe flight of each maximum:");
     for q in &s.quantities {
         let pq = quantity(q.quantity);
@@ -386,6 +562,57 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
     o
 }
 
+/// "0.9920 (0.9869 to 0.9955)": a rate with its interval.
+fn rate_text(r: &Rate) -> String {
+    format!(
+        "{:.4} ({:.4} to {:.4}), {} of {}",
+        r.probability, r.lower_90, r.upper_90, r.count, r.flights
+    )
+}
+
+/// The exceedance and availability section of `stats.txt`.
+pub fn format_structural(st: &StructuralStats) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "\nagainst the allowables (margins of safety of each flight, no persistence increment), with {:.0} % Clopper-Pearson intervals:",
+        100.0 * st.confidence
+    );
+    let _ = writeln!(
+        o,
+        "  launch availability (every margin >= 0): {}",
+        rate_text(&st.availability)
+    );
+    let _ = writeln!(
+        o,
+        "  probability of any exceedance:           {}",
+        rate_text(&st.any_exceedance)
+    );
+    for e in &st.exceedance {
+        let _ = writeln!(
+            o,
+            "  P(exceed the {} allowable): {}",
+            e.indicator.words(),
+            rate_text(&e.rate)
+        );
+    }
+    if !st.by_month.is_empty() {
+        let _ = writeln!(
+            o,
+            "  availability by month (the sounding's date, else its directory):"
+        );
+        for m in &st.by_month {
+            let _ = writeln!(
+                o,
+                "    {}  {}",
+                month_name(m.month),
+                rate_text(&m.availability)
+            );
+        }
+    }
+    o
+}
+
 /// The statistics as the text of `stats.json` (SI).
 pub fn stats_json(s: &BatchStats) -> String {
     let mut t = serde_json::to_string_pretty(s).expect("serializable");
@@ -407,6 +634,8 @@ pub mod entity {
     }
     /// The timeline of the exceedance curves: the bin's index, lower edge first.
     pub const BIN_TIMELINE: &str = "bin";
+    /// The launch availability of each calendar month (a bar chart over the months 1 to 12).
+    pub const AVAILABILITY_BY_MONTH: &str = "batch/availability_by_month";
 }
 
 /// Writes the histograms and exceedance curves of `s` as a Rerun recording at `path`
@@ -450,6 +679,20 @@ pub fn write_recording(
                     &rerun::Scalars::new([b.exceedance_fraction]),
                 )?;
             }
+        }
+        if let Some(st) = s.structural.as_ref().filter(|st| !st.by_month.is_empty()) {
+            let months: Vec<f64> = st.by_month.iter().map(|m| f64::from(m.month)).collect();
+            let avail: Vec<f64> = st
+                .by_month
+                .iter()
+                .map(|m| m.availability.probability)
+                .collect();
+            rec.log_static(
+                entity::AVAILABILITY_BY_MONTH,
+                &rerun::BarChart::new(avail.as_slice())
+                    .with_abscissa(months.as_slice())
+                    .with_widths(vec![0.8f32; months.len()]),
+            )?;
         }
         rec.flush_blocking()?;
         // the file sink writes its footer when it is finalized

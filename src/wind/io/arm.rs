@@ -29,7 +29,7 @@ use netcdf3::{DataSet, DataType, DataVector, FileReader};
 
 /// The wind and thermodynamic variables lvwind reads, with their accepted units.
 const VARIABLES: [(&str, &[&str], bool); 6] = [
-    ("alt", &["m"], true),
+    ("alt", &["m", "meters above Mean Sea Level"], true),
     ("u_wind", &["m/s"], true),
     ("v_wind", &["m/s"], true),
     ("pres", &["hPa", "mb"], false),
