@@ -279,9 +279,11 @@ pub fn statistical_increment(
     }
 }
 
-/// The default statistical persistence increment, as a fraction of each load's envelope
-/// (see docs/guide/verdict.md for its basis: the largest change of the limiting load between
-/// soundings released 6 h apart at Darwin, January 2006).
+/// The default statistical persistence increment, as a fraction of each station's largest
+/// bending moment. An assumed allowance, not a derived one: the wind-change statistics it
+/// stands for (the load change over the 0.75 to 4 h between a balloon and the launch, from
+/// many balloon pairs) are a launch site's and a vehicle programme's own; lvwind ships one
+/// measured pair, which `lvwind verdict --earlier` uses instead (docs/guide/verdict.md).
 pub const STATISTICAL_PERSISTENCE_FRACTION: f64 = 0.10;
 
 /// One margin of safety: where and when it is, and what it is made of.

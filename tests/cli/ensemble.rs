@@ -465,11 +465,25 @@ fn the_statistics_name_the_profile_of_each_maximum() {
     let text = String::from_utf8(read(&dir.join("b/stats.txt"))).unwrap();
     for q in stats["quantities"].as_array().unwrap() {
         let key = q["quantity"].as_str().unwrap();
-        let col = head.iter().position(|h| *h == key).expect(key);
+        // the load ratio FS L / A is 1 / (1 + MS) of the row's smallest margin
+        let ratio = key == "load_to_allowable_ratio";
+        let column = if ratio {
+            "minimum_margin_of_safety"
+        } else {
+            key
+        };
+        let col = head.iter().position(|h| *h == column).expect(key);
         let best = rows
             .iter()
             .max_by(|a, b| {
-                let v = |r: &Vec<&str>| r[col].parse::<f64>().unwrap().abs();
+                let v = |r: &Vec<&str>| {
+                    let x = r[col].parse::<f64>().unwrap();
+                    if ratio {
+                        1.0 / (1.0 + x)
+                    } else {
+                        x.abs()
+                    }
+                };
                 v(a).total_cmp(&v(b))
             })
             .unwrap();
@@ -478,6 +492,7 @@ fn the_statistics_name_the_profile_of_each_maximum() {
             text.lines().any(
                 |l| l.contains(best[0]) && l.trim_start().starts_with("peak")
                     || l.contains(best[0]) && l.trim_start().starts_with("max")
+                    || l.contains(best[0]) && l.trim_start().starts_with("FS x load")
             ),
             "{key}: {} not named in stats.txt",
             best[0]
