@@ -9,3 +9,4 @@ mod profile;
 mod record;
 mod usage;
 mod vehicle;
+mod verdict;
