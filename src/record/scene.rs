@@ -619,15 +619,20 @@ impl MomentPlot<'_> {
     /// The line of the moments `m` through every third load station (the last among
     /// them): the per-sample drawing (the envelope has every station).
     fn drawn_strip(&self, m: &[f64]) -> Vec<[f32; 2]> {
-        let n = m.len().min(self.stations.len());
-        let mut j: Vec<usize> = (0..n).step_by(3).collect();
-        if n > 0 && j.last() != Some(&(n - 1)) {
-            j.push(n - 1);
-        }
-        j.into_iter()
+        every_third(m.len().min(self.stations.len()))
+            .into_iter()
             .map(|j| self.pt(m[j], self.stations[j]))
             .collect()
     }
+}
+
+/// The indices 0, 3, 6, ... of `n` stations, and the last (the per-sample drawings' stations).
+fn every_third(n: usize) -> Vec<usize> {
+    let mut j: Vec<usize> = (0..n).step_by(3).collect();
+    if n > 0 && j.last() != Some(&(n - 1)) {
+        j.push(n - 1);
+    }
+    j
 }
 
 /// The envelope of the flight's bending moment at each load station: the highest and
@@ -749,26 +754,14 @@ pub(super) fn log_margin_along_body(
     for &b in &a.section_station_m[1..a.section_station_m.len() - 1] {
         axes.push(vec![pt(lo, b), pt(hi, b)]);
     }
-    rec.log_static(
-        paths::MARGIN_AXES,
-        &LineStrips2D::new(axes)
-            .with_colors([Color::from_rgb(90, 90, 90)])
-            .with_radii([Radius::new_ui_points(0.75)])
-            .with_draw_order(0.5),
-    )?;
-    rec.log_static(
-        paths::MARGIN_LABELS,
-        &Points2D::new(labels.iter().map(|(p, _)| *p))
-            .with_labels(labels.iter().map(|(_, l)| l.as_str()))
-            .with_colors([Color::from_rgb(170, 170, 170)])
-            .with_radii([Radius::new_ui_points(1.5)]),
+    log_plot_axes(
+        rec,
+        (paths::MARGIN_AXES, paths::MARGIN_LABELS),
+        axes,
+        &labels,
     )?;
     let stations = &drawn.load_stations_m;
-    let n = stations.len();
-    let mut edges: Vec<usize> = (0..n).step_by(3).collect();
-    if n > 0 && edges.last() != Some(&(n - 1)) {
-        edges.push(n - 1);
-    }
+    let edges = every_third(stations.len());
     let every = ((super::focus::GEOMETRY_RATE_HZ / MARGIN_RATE_HZ).round() as usize).max(1);
     let samples: Vec<crate::flight::Sample> =
         drawn.samples.iter().step_by(every).cloned().collect();
@@ -843,15 +836,31 @@ fn log_moment_axes(
     labels.push((pt(peak, ls), format!("load station {ls:.1} m")));
     labels.push((pt(0.0, len), format!("nose, {len:.1} m")));
     labels.push((pt(0.0, 0.0), "gimbal, 0 m".to_string()));
+    log_plot_axes(
+        rec,
+        (paths::MOMENT_AXES, paths::MOMENT_LABELS),
+        axes,
+        &labels,
+    )
+}
+
+/// Logs a 2-D plot's axes (static): the lines `axes` in grey under `paths.0`, and the
+/// labelled points `labels` under `paths.1`.
+fn log_plot_axes(
+    rec: &RecordingStream,
+    paths: (&str, &str),
+    axes: Vec<Vec<[f32; 2]>>,
+    labels: &[([f32; 2], String)],
+) -> Result<(), RecordError> {
     rec.log_static(
-        paths::MOMENT_AXES,
+        paths.0,
         &LineStrips2D::new(axes)
             .with_colors([Color::from_rgb(90, 90, 90)])
             .with_radii([Radius::new_ui_points(0.75)])
             .with_draw_order(0.5),
     )?;
     rec.log_static(
-        paths::MOMENT_LABELS,
+        paths.1,
         &Points2D::new(labels.iter().map(|(p, _)| *p))
             .with_labels(labels.iter().map(|(_, l)| l.as_str()))
             .with_colors([Color::from_rgb(170, 170, 170)])
