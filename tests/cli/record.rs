@@ -774,3 +774,46 @@ fn run_into(tag: &str, args: &[&str]) -> PathBuf {
     );
     dir
 }
+
+/// The margin of safety along the body (issue 23) is drawn at 10 Hz through the flight, and
+/// in the colour its sign gives: trail C's margins are all positive (timeseries.csv's
+/// smallest margin of every sample, of any indicator, is above zero), so every strip of every
+/// row is green.
+#[test]
+fn the_margin_along_the_body_is_drawn_at_10_hz_green_where_positive() {
+    let dir = default_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let cols = csv(&dir.join("timeseries.csv"));
+    let least = cols["minimum_margin_of_safety"]
+        .iter()
+        .flatten()
+        .fold(f64::INFINITY, |a, b| a.min(*b));
+    assert!(least > 0.0, "trail C's smallest margin {least}");
+    let times = d.times(paths::MARGIN_ALONG_BODY);
+    let end = cols["time_s"]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |a, b| a.max(*b));
+    assert_eq!(times[0], 0);
+    for w in times.windows(2) {
+        assert_eq!(w[1] - w[0], nanos(0.1), "10 Hz");
+    }
+    assert!(
+        (times.len() as f64 - (10.0 * end).floor() - 1.0).abs() <= 1.0,
+        "{} rows for {end} s",
+        times.len()
+    );
+    let green = 0x3c_c8_5a_ff_u32;
+    let colors = rerun::LineStrips2D::descriptor_colors().component;
+    let mut n = 0;
+    for c in d.temporal(paths::MARGIN_ALONG_BODY) {
+        for row in c.iter_slices::<u32>(colors) {
+            assert!(!row.is_empty());
+            for &k in row {
+                assert_eq!(k, green, "a strip not green");
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= times.len());
+}
