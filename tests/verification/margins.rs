@@ -233,3 +233,32 @@ fn the_q_alpha_margin_is_the_definition() {
     );
     assert!((q.time_s - study.summary.peak_q_alpha_pa_rad.time_s).abs() < 1e-12);
 }
+
+/// The simpler form, an allowable bending moment alone: set to c times trail C's envelope
+/// peak |M| (summary.json's `envelope_peak_n_m`, found by the summary from the samples), one
+/// section, the smallest margin is c / FS - 1 at the envelope peak's station.
+#[test]
+fn a_bending_moment_allowable_alone_is_judged_at_the_envelope_peak() {
+    let text = lvwind::vehicle::DEFAULT_BOOSTER_TOML;
+    let at = text.find("\n[allowables]").unwrap();
+    let base = Vehicle::default_booster();
+    let o = lvwind::study::StudyOptions::new(lvwind::flight::FlightOptions::default(), false);
+    let p = common::trail("trail-c.csv");
+    let s = lvwind::study::study(&base, Some(&p), &o).unwrap();
+    let (peak, station) = s.summary.envelope_peak_n_m;
+    let c = 2.0;
+    let section = format!(
+        "\n[allowables]\nfactor_of_safety = 1.25\nsection_station_m = [0.0, {}]\nbending_moment_n_m = [{:e}]\n",
+        base.length_m,
+        c * peak.abs()
+    );
+    let v = Vehicle::from_toml(&format!("{}{section}", &text[..at]), "moment.toml").unwrap();
+    let m = lvwind::study::study(&v, Some(&p), &o).unwrap();
+    let least = m.summary.structural_margins.unwrap().minimum.unwrap();
+    assert_eq!(least.indicator, Indicator::BendingMoment);
+    assert!(
+        (least.margin_of_safety - (c / 1.25 - 1.0)).abs() < 1e-12,
+        "{least:?}"
+    );
+    assert_eq!(least.station_m, Some(station));
+}
