@@ -473,25 +473,33 @@ impl Spectrum {
     }
 }
 
-/// The random-number stream of profile `index` of `seed`.
-struct Stream(ChaCha8Rng);
+/// The random-number stream of profile `index` of `seed` (ChaCha8, key = seed LE, stream =
+/// index); with a tag, another family of streams of the same seed (key bytes 8 to 15 = the
+/// tag), as the vehicle dispersions draw from.
+pub(crate) struct Stream(ChaCha8Rng);
 
 impl Stream {
     fn new(seed: u64, index: u64) -> Stream {
+        Stream::tagged(seed, [0; 8], index)
+    }
+
+    /// The stream `index` of `seed` in the family `tag` (all zero: the profiles').
+    pub(crate) fn tagged(seed: u64, tag: [u8; 8], index: u64) -> Stream {
         let mut key = [0u8; 32];
         key[..8].copy_from_slice(&seed.to_le_bytes());
+        key[8..16].copy_from_slice(&tag);
         let mut r = ChaCha8Rng::from_seed(key);
         r.set_stream(index);
         Stream(r)
     }
 
     /// Uniform in (0, 1): the top 53 bits of a word, centred in their interval.
-    fn uniform(&mut self) -> f64 {
+    pub(crate) fn uniform(&mut self) -> f64 {
         ((self.0.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Standard normal (Box-Muller, the cosine branch).
-    fn normal(&mut self) -> f64 {
+    pub(crate) fn normal(&mut self) -> f64 {
         let (u1, u2) = (self.uniform(), self.uniform());
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
     }
