@@ -1,6 +1,7 @@
 //! What a dispersed vehicle costs beside its flight (`cargo bench --bench dispersion`, issue
 //! 28's speed target: 1,000 dispersed flights at most 1.5 times 1,000 flights of one
-//! vehicle): preparing the booster with three dispersed parameters (its definition rewritten,
+//! vehicle): preparing the booster with the three dispersed parameters of
+//! [`lvwind::study::dispersion::EXAMPLE`] (its definition rewritten,
 //! read, validated, its mass properties, modes and pitch program computed) against one
 //! flexible flight through trail E as a batch flies it (no references).
 
@@ -11,27 +12,9 @@ use lvwind::vehicle::{Vehicle, DEFAULT_BOOSTER_TOML};
 use std::path::Path;
 use std::time::Duration;
 
-const DISPERSIONS: &str = r#"
-[[parameter]]
-key = "structure.damping_ratio.0"
-distribution = "normal"
-sigma = 0.002
-
-[[parameter]]
-key = "control.attitude_sensor_station_m"
-distribution = "uniform"
-low = 18.0
-high = 23.0
-
-[[parameter]]
-key = "propulsion.sea_level_thrust_n"
-distribution = "normal"
-sigma = 2.0e4
-"#;
-
 fn dispersion(c: &mut Criterion) {
     let d = Dispersions::parse(
-        DISPERSIONS,
+        lvwind::study::dispersion::EXAMPLE,
         "bench.toml",
         DEFAULT_BOOSTER_TOML,
         "booster.toml",

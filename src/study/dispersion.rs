@@ -160,6 +160,27 @@ pub struct Dispersions {
     vehicle_file: String,
 }
 
+/// An example dispersions file for the shipped booster: mode 1's damping ratio (normal,
+/// sigma 0.003 about its 0.01), the attitude sensor's station (uniform, 18 to 23 m) and the
+/// beam's element count (60 or 80).
+pub const EXAMPLE: &str = r#"
+[[parameter]]
+key = "structure.damping_ratio.0"
+distribution = "normal"
+sigma = 0.003
+
+[[parameter]]
+key = "control.attitude_sensor_station_m"
+distribution = "uniform"
+low = 18.0
+high = 23.0
+
+[[parameter]]
+key = "structure.elements"
+distribution = "discrete"
+values = [60, 80]
+"#;
+
 /// The key bytes of the dispersions' family of random streams.
 const STREAM_TAG: [u8; 8] = *b"dispersn";
 
@@ -462,23 +483,7 @@ mod tests {
         Dispersions::parse(text, "d.toml", BOOSTER, "assets/booster.toml")
     }
 
-    const THREE: &str = r#"
-[[parameter]]
-key = "structure.damping_ratio.0"
-distribution = "normal"
-sigma = 0.003
-
-[[parameter]]
-key = "control.attitude_sensor_station_m"
-distribution = "uniform"
-low = 18.0
-high = 23.0
-
-[[parameter]]
-key = "structure.elements"
-distribution = "discrete"
-values = [60, 80]
-"#;
+    const THREE: &str = EXAMPLE;
 
     #[test]
     fn samples_are_deterministic_by_seed_and_index_and_within_their_bounds() {
