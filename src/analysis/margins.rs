@@ -419,73 +419,127 @@ pub fn structural_margins(
 ) -> Option<FlightMargins> {
     let a = airframe.allowables.as_ref()?;
     let st = &t.load_stations_m;
+    let ne = st.len();
     let radii = edge_radii(airframe, st);
-    let sections = a.section_station_m.len() - 1;
-    let mut by_indicator: Vec<Option<MarginPoint>> = vec![None; INDICATORS.len()];
-    let mut by_section: Vec<Option<MarginPoint>> = vec![None; sections];
+    let fs = a.factor_of_safety;
+    // per edge, once: the line-load factors 1 / (2 pi R) and 1 / (pi R^2) (0 without a
+    // radius), each body indicator's allowable (NaN when not judged there) and section
+    let (mut per_p, mut per_m) = (vec![0.0; ne], vec![0.0; ne]);
+    for e in 0..ne {
+        if let Some(r) = radii[e] {
+            per_p[e] = 1.0 / (2.0 * std::f64::consts::PI * r);
+            per_m[e] = 1.0 / (std::f64::consts::PI * r * r);
+        }
+    }
+    let allow: [Vec<f64>; 3] = std::array::from_fn(|k| {
+        let i = INDICATORS[k];
+        (0..ne)
+            .map(|e| match i.per_section(a) {
+                Some(v) if i == Indicator::BendingMoment || radii[e].is_some() => a.at(v, st[e]),
+                _ => f64::NAN,
+            })
+            .collect()
+    });
+    let section: Vec<usize> = st.iter().map(|&x| a.section_of(x)).collect();
+    let zero = vec![0.0; ne];
+    let plus: [&[f64]; 3] = match inc {
+        Some(x) => [
+            &x.compression_line_load_n_m,
+            &x.tension_line_load_n_m,
+            &x.bending_moment_n_m,
+        ],
+        None => [&zero, &zero, &zero],
+    };
+    let q_plus = inc.map_or(0.0, |x| x.q_alpha_pa_rad);
+    // the worst of each indicator and of each section as (load / allowable, sample, edge,
+    // indicator): the margin A / (FS L) - 1 falls as L / A rises, and the first of equal
+    // ones is kept, sample by sample and edge by edge as before
+    type Worst = Option<(f64, usize, usize, usize)>;
+    let mut by_indicator: [Worst; 4] = [None; 4];
+    let mut by_section: Vec<Worst> = vec![None; a.section_station_m.len() - 1];
+    let better = |w: &Worst, ratio: f64| w.is_none_or(|(r, ..)| ratio > r);
     let mut minimum_by_sample = Vec::with_capacity(t.samples.len());
     let mut load_station_by_sample = Vec::with_capacity(t.samples.len());
     let station_radius = Some(airframe.radius_at(t.load_station_m)).filter(|r| *r > 0.0);
-    let keep = |slot: &mut Option<MarginPoint>, p: &MarginPoint| {
-        if slot
-            .as_ref()
-            .is_none_or(|q| p.margin_of_safety < q.margin_of_safety)
-        {
-            *slot = Some(p.clone());
-        }
-    };
-    for s in &t.samples {
-        let mut least = f64::INFINITY;
-        for (k, &i) in INDICATORS.iter().enumerate() {
-            let edges = if i == Indicator::QAlpha {
-                0..1
-            } else {
-                0..st.len()
-            };
-            for e in edges {
-                let Some((ms, load, plus, allowable)) =
-                    margin_at(a, i, s, e, (st[e], radii[e]), inc)
-                else {
+    for (j, s) in t.samples.iter().enumerate() {
+        let (mom, ax) = (
+            &s.bending_moment_distribution_n_m[..ne],
+            &s.axial_load_distribution_n[..ne],
+        );
+        let mut most = 0.0f64;
+        for k in 0..3 {
+            let (al, pl) = (&allow[k][..ne], plus[k]);
+            for e in 0..ne {
+                let allowable = al[e];
+                if allowable.is_nan() {
                     continue;
-                };
-                least = least.min(ms);
-                let within = |slot: &Option<MarginPoint>| {
-                    slot.as_ref().is_none_or(|q| ms < q.margin_of_safety)
-                };
-                let section = (i != Indicator::QAlpha).then(|| a.section_of(st[e]));
-                if within(&by_indicator[k]) || section.is_some_and(|j| within(&by_section[j])) {
-                    let p = MarginPoint {
-                        indicator: i,
-                        margin_of_safety: ms,
-                        station_m: section.map(|_| st[e]),
-                        time_s: s.time_s,
-                        altitude_m: s.altitude_m,
-                        load,
-                        increment: plus,
-                        allowable,
-                    };
-                    keep(&mut by_indicator[k], &p);
-                    if let Some(j) = section {
-                        keep(&mut by_section[j], &p);
-                    }
+                }
+                let m = mom[e].abs();
+                let load = match k {
+                    0 => ax[e] * per_p[e] + m * per_m[e],
+                    1 => m * per_m[e] - ax[e] * per_p[e],
+                    _ => m,
+                } + pl[e];
+                if load <= 0.0 {
+                    continue;
+                }
+                let ratio = load / allowable;
+                most = most.max(ratio);
+                if better(&by_indicator[k], ratio) {
+                    by_indicator[k] = Some((ratio, j, e, k));
+                }
+                let sec = &mut by_section[section[e]];
+                if better(sec, ratio) {
+                    *sec = Some((ratio, j, e, k));
                 }
             }
         }
-        minimum_by_sample.push(least);
+        if let Some(q) = a.q_alpha_pa_rad {
+            let load = q_alpha_of(s) + q_plus;
+            if load > 0.0 {
+                let ratio = load / q;
+                most = most.max(ratio);
+                if better(&by_indicator[3], ratio) {
+                    by_indicator[3] = Some((ratio, j, 0, 3));
+                }
+            }
+        }
+        minimum_by_sample.push(if most > 0.0 {
+            1.0 / (fs * most) - 1.0
+        } else {
+            f64::INFINITY
+        });
         let (m, p) = (
             crate::flight::at_station(st, &s.bending_moment_distribution_n_m, t.load_station_m),
             crate::flight::at_station(st, &s.axial_load_distribution_n, t.load_station_m),
         );
         load_station_by_sample.push(margin_at_station(a, t.load_station_m, station_radius, m, p));
     }
-    let by_indicator: Vec<MarginPoint> = by_indicator.into_iter().flatten().collect();
+    // the points, their margins computed as A / (FS L) - 1 from the sample's own loads
+    let point = |w: (f64, usize, usize, usize)| -> MarginPoint {
+        let (_, j, e, k) = w;
+        let (i, s) = (INDICATORS[k], &t.samples[j]);
+        let (ms, load, increment, allowable) =
+            margin_at(a, i, s, e, (st[e], radii[e]), inc).expect("a judged, positive load");
+        MarginPoint {
+            indicator: i,
+            margin_of_safety: ms,
+            station_m: (i != Indicator::QAlpha).then_some(st[e]),
+            time_s: s.time_s,
+            altitude_m: s.altitude_m,
+            load,
+            increment,
+            allowable,
+        }
+    };
+    let by_indicator: Vec<MarginPoint> = by_indicator.into_iter().flatten().map(point).collect();
     let minimum = by_indicator
         .iter()
         .min_by(|p, q| p.margin_of_safety.total_cmp(&q.margin_of_safety))
         .cloned();
     let b = &a.section_station_m;
     Some(FlightMargins {
-        factor_of_safety: a.factor_of_safety,
+        factor_of_safety: fs,
         minimum,
         by_indicator,
         by_section: by_section
@@ -494,7 +548,7 @@ pub fn structural_margins(
             .map(|(j, m)| SectionMargin {
                 from_m: b[j],
                 to_m: b[j + 1],
-                minimum: m,
+                minimum: m.map(point),
             })
             .collect(),
         increment: inc.cloned(),
