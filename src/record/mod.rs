@@ -50,6 +50,11 @@
 //!   station up, as in the vehicle view, and the moment across): the flexible distribution
 //!   at each sample, the rigid one when flown, the flight's envelope (static), the load
 //!   station and labelled scales.
+//! - **The margin of safety along the body** (`margins_along_body/...`, a 2-D view beside
+//!   the moment, for a vehicle with allowables): at 10 Hz the smallest margin of the body
+//!   indicators at every third station ([`crate::analysis::margins_along_body`]), green where
+//!   it is at least zero and red where it is negative, from -1 to +4 across, with the section
+//!   boundaries (static).
 //! - **Time series** (`plots/...`): one entity a series, sent as columns, each named, with
 //!   its unit, and coloured by a static `SeriesLines`. Lengths in metres except the modal and
 //!   slosh coordinates (millimetres), angles in degrees, the rest SI. When the flight carries
