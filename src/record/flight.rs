@@ -32,7 +32,16 @@ pub fn record_flight(
     scene::log_about(rec, vehicle, flight, rigid, options)?;
     let first = focus::flight_focus(study).time_s;
     scene::log_vehicle(rec, vehicle, &shapes, (flight, &drawn), options, first)?;
-    series::log_time_series(rec, vehicle, flight, rigid, study.decomposition())?;
+    series::log_time_series(
+        rec,
+        vehicle,
+        flight,
+        rigid,
+        (
+            study.decomposition(),
+            study.summary.structural_margins.as_ref(),
+        ),
+    )?;
     marks::log_layers_and_warnings(rec, profile, study)?;
     scene::log_moment_along_body(rec, vehicle, flight, (&drawn, drawn_rigid.as_ref()))?;
     scene::log_margin_along_body(rec, vehicle, &drawn)?;

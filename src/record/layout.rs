@@ -42,21 +42,7 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
     let ts = |name: &str, origin: &str| TimeSeriesView::new(name).with_origin(origin);
     // the plots have no legends (a legend covers a small plot's data): each title names
     // its lines by colour; hovering a line names it too
-    let plots = Vertical::new([
-        ts(
-            &format!(
-                "bending moment at {:.1} m (N m): flexible red, rigid blue, static-elastic green, mode-displacement pink",
-                flight.load_station_m
-            ),
-            paths::BENDING_MOMENT,
-        )
-        .into(),
-        ts(
-            "bending modes (mm at the nose): q1 blue, q2 orange, q3 green",
-            paths::MODES,
-        )
-        .into(),
-        Tabs::new([
+    let mut tabs: Vec<rerun::blueprint::ContainerLike> = vec![
             ts(
                 "dynamic increment M_flex - M_static-elastic (N m): red, envelope grey, slosh part purple",
                 paths::DYNAMIC_INCREMENT,
@@ -83,7 +69,32 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
             ts("altitude (m)", paths::ALTITUDE).into(),
             ts("Mach", paths::MACH).into(),
             ts("dynamic pressure (Pa)", paths::DYNAMIC_PRESSURE).into(),
-        ])
+    ];
+    if study.summary.structural_margins.is_some() {
+        tabs.insert(
+            5,
+            ts(
+                "smallest margin of safety (any indicator and station)",
+                paths::MINIMUM_MARGIN,
+            )
+            .into(),
+        );
+    }
+    let plots = Vertical::new([
+        ts(
+            &format!(
+                "bending moment at {:.1} m (N m): flexible red, rigid blue, static-elastic green, mode-displacement pink",
+                flight.load_station_m
+            ),
+            paths::BENDING_MOMENT,
+        )
+        .into(),
+        ts(
+            "bending modes (mm at the nose): q1 blue, q2 orange, q3 green",
+            paths::MODES,
+        )
+        .into(),
+        Tabs::new(tabs)
         .into(),
     ])
     .with_row_shares([0.4, 0.3, 0.3]);

@@ -97,6 +97,9 @@ pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/stat
 /// The dynamic increment at the load station, M_flex - M_static-elastic, its envelope and
 /// the slosh part (N m): one entity, four lines.
 pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
+/// The smallest margin of safety of each sample, of any indicator and station (for a
+/// vehicle with allowables).
+pub const MINIMUM_MARGIN: &str = "plots/loads/minimum_margin_of_safety";
 /// The dynamic increment M_flex - M_static-elastic (N m).
 pub const DYNAMIC_INCREMENT_VALUE: Line = Line::of(DYNAMIC_INCREMENT, 0);
 /// Its envelope, + (N m).

@@ -371,11 +371,48 @@ pub(super) fn log_time_series(
     vehicle: &Vehicle,
     flight: &Trajectory,
     rigid: Option<&Trajectory>,
-    decomposition: Option<&Decomposition>,
+    (decomposition, margins): (
+        Option<&Decomposition>,
+        Option<&crate::analysis::FlightMargins>,
+    ),
 ) -> Result<(), RecordError> {
     let all = time_series(vehicle, flight, rigid, decomposition);
     for lines in all.chunk_by(|a, b| a.path == b.path) {
         send_series(rec, lines)?;
     }
+    if let Some(m) = margins {
+        log_margin_series(rec, flight, m)?;
+    }
     Ok(())
+}
+
+/// The rate (Hz) of the smallest-margin plot: the margins follow the loads' quasi-static
+/// part, which changes over seconds.
+pub const MARGIN_SERIES_RATE_HZ: f64 = 10.0;
+
+/// Logs the smallest margin of safety of the samples of `flight` at
+/// [`MARGIN_SERIES_RATE_HZ`] (a sample without a judged load is a gap in the line).
+fn log_margin_series(
+    rec: &RecordingStream,
+    flight: &Trajectory,
+    m: &crate::analysis::FlightMargins,
+) -> Result<(), RecordError> {
+    let k = ((flight.options.sample_rate_hz / MARGIN_SERIES_RATE_HZ).round() as usize).max(1);
+    let n = m.minimum_by_sample.len().min(flight.samples.len());
+    let samples: Vec<Sample> = flight.samples[..n].iter().step_by(k).cloned().collect();
+    let values: Vec<f64> = (m.minimum_by_sample[..n].iter().step_by(k))
+        .map(|v| if v.is_finite() { *v } else { f64::NAN })
+        .collect();
+    let at = |s: &Sample| samples.partition_point(|x| x.time_s < s.time_s);
+    let series = [Series::new(
+        paths::MINIMUM_MARGIN,
+        format!(
+            "smallest margin of safety (FS {}), any indicator and station",
+            m.factor_of_safety
+        ),
+        0x2ca02c,
+        &samples,
+        Box::new(|s| values[at(s).min(values.len() - 1)]),
+    )];
+    send_series(rec, &series)
 }

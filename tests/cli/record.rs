@@ -817,3 +817,27 @@ fn the_margin_along_the_body_is_drawn_at_10_hz_green_where_positive() {
     }
     assert!(n >= times.len());
 }
+
+/// The smallest-margin plot reads back equal to timeseries.csv's `minimum_margin_of_safety`
+/// at every tenth sample (10 Hz of the 100 Hz flight).
+#[test]
+fn the_minimum_margin_plot_is_the_csv_column_at_10_hz() {
+    let dir = default_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let cols = csv(&dir.join("timeseries.csv"));
+    let plot = d.scalars(paths::MINIMUM_MARGIN);
+    let (t, m) = (&cols["time_s"], &cols["minimum_margin_of_safety"]);
+    let mut n = 0;
+    for j in (0..t.len()).step_by(10) {
+        let (Some(tj), Some(mj)) = (t[j], m[j]) else {
+            continue;
+        };
+        let v = plot[&nanos(tj)];
+        assert!(
+            (v - mj).abs() <= 1e-12 * mj.abs(),
+            "at {tj} s: {v} against {mj}"
+        );
+        n += 1;
+    }
+    assert_eq!(n, plot.len(), "one plotted value per tenth sample");
+}
