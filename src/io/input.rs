@@ -205,6 +205,17 @@ pub fn read_text(path: &Path) -> Result<String, ReadProblem> {
     decode_text(&read_bytes(path)?)
 }
 
+/// The 1-based line of `text` where the TOML error `e` (from parsing `text`) points, when it
+/// points anywhere.
+pub fn toml_error_line(text: &str, e: &toml::de::Error) -> Option<usize> {
+    e.span().map(|s| {
+        1 + text.as_bytes()[..s.start.min(text.len())]
+            .iter()
+            .filter(|b| **b == b'\n')
+            .count()
+    })
+}
+
 /// `s` with every control or invisible character shown as `U+XXXX` and every run of more
 /// than [`MAX_ECHO_CHARS`] characters without a space cut, with the number of characters
 /// left out.

@@ -8,8 +8,8 @@ mod output_set;
 
 pub use atomic::{temporary_sibling, write_atomic, write_atomic_with};
 pub use input::{
-    decode_text, one_line, read_bytes, read_text, sha256_hex, shorten, ReadProblem, MAX_ECHO_CHARS,
-    MAX_INPUT_BYTES,
+    decode_text, one_line, read_bytes, read_text, sha256_hex, shorten, toml_error_line,
+    ReadProblem, MAX_ECHO_CHARS, MAX_INPUT_BYTES,
 };
 pub use limits::{
     check_atmosphere, check_axial_accel, check_jobs, check_synth_count, check_viewer_timeout,

@@ -228,12 +228,7 @@ impl Dispersions {
         vehicle_file: &str,
     ) -> Result<Dispersions> {
         let def: DispersionFileDef = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(1, |s| {
-                1 + text.as_bytes()[..s.start.min(text.len())]
-                    .iter()
-                    .filter(|b| **b == b'\n')
-                    .count()
-            });
+            let line = crate::io::toml_error_line(text, &e).unwrap_or(1);
             Error::Input(format!("{file}:{line}: {}", e.message().replace('\n', " ")))
         })?;
         if def.parameters.is_empty() {

@@ -71,14 +71,7 @@ impl Vehicle {
     /// Parses, validates and prepares a vehicle from TOML text; `path` names it in errors.
     pub fn from_toml(text: &str, path: &str) -> Result<Vehicle, VehicleError> {
         let def: VehicleFile = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| {
-                    1 + text.as_bytes()[..s.start.min(text.len())]
-                        .iter()
-                        .filter(|b| **b == b'\n')
-                        .count()
-                })
+            let line = crate::io::toml_error_line(text, &e)
                 .map(|l| format!("line {l}"))
                 .unwrap_or_else(|| "file".into());
             verr(path, line, e.message().replace('\n', " "))

@@ -199,12 +199,7 @@ impl SynthModel {
         };
         let m: SynthModel = toml::from_str(text).map_err(|e| {
             // one line, as the vehicle file's errors: the line and the message, no drawing
-            let line = e.span().map(|s| {
-                1 + text.as_bytes()[..s.start.min(text.len())]
-                    .iter()
-                    .filter(|b| **b == b'\n')
-                    .count()
-            });
+            let line = crate::io::toml_error_line(text, &e);
             let m = crate::io::shorten(&crate::io::one_line(e.message()));
             err(match line {
                 Some(l) => format!("line {l}: {m}"),
