@@ -187,6 +187,24 @@ fn cut(s: &str) -> String {
     }
 }
 
+/// The value at the dotted `key` of a vehicle definition `root` (array elements by index,
+/// `tanks.0.radius_m`), if there is one: the keys `--set` and a dispersions file name.
+pub(crate) fn definition_slot<'a>(
+    root: &'a mut toml::Table,
+    key: &str,
+) -> Option<&'a mut toml::Value> {
+    let mut parts = key.split('.');
+    let mut slot = root.get_mut(parts.next().unwrap_or(""))?;
+    for part in parts {
+        slot = match slot {
+            toml::Value::Table(t) => t.get_mut(part),
+            toml::Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
+            _ => None,
+        }?;
+    }
+    Some(slot)
+}
+
 /// Applies `overrides` (dotted keys, TOML values) to the vehicle definition `text` (named
 /// `file` in errors) and returns the new definition. Each key must exist in the definition
 /// (array elements by index, `tanks.0.radius_m`) and each value must be a TOML value of the
@@ -205,19 +223,8 @@ pub fn apply_overrides(text: &str, file: &str, overrides: &[(String, String)]) -
             .ok_or_else(|| {
                 bad("the value is not a TOML value (a number, true/false, a quoted string)")
             })?;
-        let mut parts = key.split('.');
-        let first = parts.next().unwrap_or("");
-        let mut slot = root
-            .get_mut(first)
+        let slot = definition_slot(&mut root, key)
             .ok_or_else(|| bad("the vehicle definition has no such key"))?;
-        for part in parts {
-            slot = match slot {
-                Value::Table(t) => t.get_mut(part),
-                Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
-                _ => None,
-            }
-            .ok_or_else(|| bad("the vehicle definition has no such key"))?;
-        }
         *slot = match (&*slot, new) {
             (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
             (old, new) if std::mem::discriminant(old) == std::mem::discriminant(&new) => new,

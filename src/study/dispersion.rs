@@ -185,19 +185,9 @@ values = [60, 80]
 const STREAM_TAG: [u8; 8] = *b"dispersn";
 
 /// The value of `key` in the vehicle definition `root` (a number), or why not.
-fn value_of(root: &toml::Table, key: &str) -> std::result::Result<toml::Value, String> {
-    let mut parts = key.split('.');
-    let mut slot = root
-        .get(parts.next().unwrap_or(""))
+fn value_of(root: &mut toml::Table, key: &str) -> std::result::Result<toml::Value, String> {
+    let slot = super::compare::definition_slot(root, key)
         .ok_or("the vehicle definition has no such key")?;
-    for part in parts {
-        slot = match slot {
-            toml::Value::Table(t) => t.get(part),
-            toml::Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get(i)),
-            _ => None,
-        }
-        .ok_or("the vehicle definition has no such key")?;
-    }
     match slot {
         toml::Value::Float(_) | toml::Value::Integer(_) => Ok(slot.clone()),
         v => Err(format!(
@@ -236,7 +226,7 @@ impl Dispersions {
                 "{file}: no [[parameter]]: nothing to disperse"
             )));
         }
-        let root: toml::Table = vehicle_text.parse().map_err(|e: toml::de::Error| {
+        let mut root: toml::Table = vehicle_text.parse().map_err(|e: toml::de::Error| {
             Error::Input(format!("{vehicle_file}: {}", e.message()))
         })?;
         let mut parameters = Vec::new();
@@ -247,7 +237,8 @@ impl Dispersions {
             if parameters.iter().any(|q: &Parameter| q.key == p.key) {
                 return Err(bad("given twice".into()));
             }
-            let own = value_of(&root, &p.key).map_err(|m| bad(format!("{m} ({vehicle_file})")))?;
+            let own =
+                value_of(&mut root, &p.key).map_err(|m| bad(format!("{m} ({vehicle_file})")))?;
             let integer = matches!(own, toml::Value::Integer(_));
             let own = own
                 .as_float()
