@@ -73,14 +73,6 @@ impl Indicator {
             Indicator::QAlpha => None,
         }
     }
-
-    /// Whether the vehicle has an allowable for it.
-    pub fn judged(self, a: &Allowables) -> bool {
-        match self {
-            Indicator::QAlpha => a.q_alpha_pa_rad.is_some(),
-            _ => self.per_section(a).is_some(),
-        }
-    }
 }
 
 /// The line loads (N_c, N_t) (N/m) of the axial compressive load `axial_n` (N) and the
@@ -142,18 +134,6 @@ pub struct LoadEnvelopes {
     pub bending_moment_n_m: Vec<f64>,
     /// Largest q |alpha_total| (Pa rad).
     pub q_alpha_pa_rad: f64,
-}
-
-impl LoadEnvelopes {
-    /// The envelope of indicator `i` at edge `e` (q-alpha: the whole vehicle's).
-    pub fn at(&self, i: Indicator, e: usize) -> f64 {
-        match i {
-            Indicator::CompressionLineLoad => self.compression_line_load_n_m[e],
-            Indicator::TensionLineLoad => self.tension_line_load_n_m[e],
-            Indicator::BendingMoment => self.bending_moment_n_m[e],
-            Indicator::QAlpha => self.q_alpha_pa_rad,
-        }
-    }
 }
 
 /// The radius of every grid edge of `airframe`, with None where the shell has none (the

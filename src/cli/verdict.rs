@@ -157,7 +157,7 @@ fn design(
             "--design-margin {m}: must be within 0 to 1"
         )));
     }
-    if !(fs.is_finite() && (1.0..=3.0).contains(&fs)) {
+    if !(fs.is_finite() && lvwind::vehicle::FACTOR_OF_SAFETY_RANGE.contains(&fs)) {
         return Err(Error::Input(format!(
             "--factor-of-safety {fs}: must be within 1 to 3"
         )));

@@ -14,6 +14,10 @@ use super::parts::verr;
 use super::VehicleError;
 use serde::Deserialize;
 
+/// The factors of safety a vehicle file may give (and `lvwind verdict --design-allowables`
+/// designs with).
+pub const FACTOR_OF_SAFETY_RANGE: std::ops::RangeInclusive<f64> = 1.0..=3.0;
+
 /// `[allowables]` as written in the vehicle file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -81,7 +85,7 @@ impl AllowablesDef {
     pub(super) fn convert(&self, path: &str, length_m: f64) -> Result<Allowables, VehicleError> {
         let k = |s: &str| format!("allowables.{s}");
         let fs = self.factor_of_safety;
-        if !(fs.is_finite() && (1.0..=3.0).contains(&fs)) {
+        if !(fs.is_finite() && FACTOR_OF_SAFETY_RANGE.contains(&fs)) {
             return Err(verr(
                 path,
                 k("factor_of_safety"),

@@ -22,7 +22,7 @@ mod structure;
 
 pub use aero::Aerodynamics;
 pub use airframe::{Airframe, Grid, MassProperties};
-pub use allowables::{Allowables, AllowablesDef};
+pub use allowables::{Allowables, AllowablesDef, FACTOR_OF_SAFETY_RANGE};
 pub use at::{AeroAt, VehicleAt};
 pub use definition::{
     AerodynamicsDef, ControlDef, GeometryDef, PitchProgramDef, PointMassDef, PropulsionDef,

@@ -105,11 +105,13 @@ pub struct FlightPeaks {
     pub month: Option<u32>,
 }
 
+/// The months' short names, January first.
+pub const MONTH_NAMES: [&str; 12] = [
+    "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
+];
+
 /// The month (1 to 12) a directory's name says: "2019-01", "01", "1", "jan", "January".
 pub fn month_of_name(name: &str) -> Option<u32> {
-    const NAMES: [&str; 12] = [
-        "jan", "feb", "mar", "apr", "may", "jun", "jul", "aug", "sep", "oct", "nov", "dec",
-    ];
     let n = name.trim().to_ascii_lowercase();
     let tail = n.rsplit(['-', '_']).next().unwrap_or(&n);
     if let Ok(m) = tail.parse::<u32>() {
@@ -130,7 +132,11 @@ pub fn month_of_name(name: &str) -> Option<u32> {
         "december",
     ];
     (0..12)
-        .find(|&i| tail == NAMES[i] || tail == full[i] || (tail == "sept" && i == 8))
+        .find(|&i| {
+            tail == MONTH_NAMES[i].to_ascii_lowercase()
+                || tail == full[i]
+                || (tail == "sept" && i == 8)
+        })
         .map(|i| i as u32 + 1)
 }
 

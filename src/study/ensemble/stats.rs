@@ -308,10 +308,7 @@ fn structural_stats(ok: &[&FlightPeaks]) -> Option<StructuralStats> {
 
 /// The month's short name.
 pub fn month_name(m: u32) -> &'static str {
-    const N: [&str; 12] = [
-        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
-    ];
-    N[(m as usize).clamp(1, 12) - 1]
+    super::rows::MONTH_NAMES[(m as usize).clamp(1, 12) - 1]
 }
 
 /// The percentile definition, in words.
