@@ -103,12 +103,9 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
     let factor_of_safety = (study.summary.structural_margins.as_ref()).map(|m| m.factor_of_safety);
     if let Some(a) = factor_of_safety {
         middle.push(
-            Spatial2DView::new(format!(
-                "margin of safety along the body (FS {}): green >= 0, red < 0",
-                a
-            ))
-            .with_origin(paths::MARGINS_ALONG_BODY)
-            .into(),
+            Spatial2DView::new(format!("margin of safety (FS {}): green >= 0, red < 0", a))
+                .with_origin(paths::MARGINS_ALONG_BODY)
+                .into(),
         );
         shares = vec![0.35, 0.3];
     }

@@ -153,3 +153,57 @@ fn a_batch_over_the_real_soundings_gives_the_availability_by_month() {
     let csv = std::fs::read_to_string(out.join("batch.csv")).unwrap();
     assert!(csv.lines().next().unwrap().ends_with(",month"));
 }
+
+/// The marker of a block quoted from the statistics of 1,000 synthetic profiles.
+const STATS_MARKER: &str = "<!-- quoted from stats.txt of lvwind synth --count 1000 and lvwind batch --stats; tests/cli/verdict.rs checks it -->";
+
+/// The lines of the fenced blocks after [`STATS_MARKER`] in `text`.
+fn quoted_stats_lines(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut lines = text.lines();
+    while let Some(l) = lines.next() {
+        if l.trim() != STATS_MARKER {
+            continue;
+        }
+        assert_eq!(lines.next().map(str::trim), Some("```text"));
+        for q in lines.by_ref() {
+            if q.trim() == "```" {
+                break;
+            }
+            out.push(q.trim_end().to_string());
+        }
+    }
+    out
+}
+
+/// The README and the verdict guide quote lines of stats.txt for 1,000 synthetic winter
+/// profiles (seed 1, the default): each is a line of what `lvwind synth --count 1000` then
+/// `lvwind batch --stats` write.
+#[test]
+fn the_quoted_availability_of_1000_synthetic_profiles_is_what_the_batch_prints() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut quoted = Vec::new();
+    for page in ["README.md", "docs/guide/verdict.md"] {
+        let lines = quoted_stats_lines(&std::fs::read_to_string(root.join(page)).unwrap());
+        assert!(!lines.is_empty(), "{page} quotes no statistics");
+        quoted.extend(lines.into_iter().map(|l| (page, l)));
+    }
+    let dir = TempDir::new("verdict-1000");
+    let (profiles, out) = (dir.path().join("s"), dir.path().join("b"));
+    let p = profiles.to_str().unwrap();
+    common::ok(
+        common::lvwind(["synth", "--count", "1000", "--out", p]),
+        "synth",
+    );
+    common::ok(
+        common::lvwind(["batch", p, "--stats", "--out", out.to_str().unwrap()]),
+        "batch",
+    );
+    let text = std::fs::read_to_string(out.join("stats.txt")).unwrap();
+    for (page, l) in quoted {
+        assert!(
+            text.lines().any(|t| t.trim_end() == l),
+            "{page} quotes a line stats.txt does not have: {l}\n{text}"
+        );
+    }
+}
