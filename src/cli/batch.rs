@@ -4,7 +4,7 @@
 use super::options::{FlightArgs, SoundingArgs, VehicleArg};
 use clap::{Args, Subcommand};
 use lvwind::io::{OutputSet, BATCH_OUTPUTS};
-use lvwind::study::ensemble::{self, output, FlightRow, Outputs};
+use lvwind::study::ensemble::{self, output, DispersedBatch, FlightRow, Outputs, Pairing};
 use lvwind::units::UnitSystem;
 use lvwind::wind::io::LoadOptions;
 use lvwind::{Error, Result};
@@ -52,6 +52,25 @@ pub struct BatchArgs {
     /// Unit system of the printed statistics (the CSV and JSON files are SI).
     #[arg(long, value_parser = super::values::units(), default_value = "si")]
     pub units: UnitSystem,
+    /// Vehicle dispersions (TOML): fly a dispersed vehicle, drawn from this file, in each
+    /// flight, and rank the parameters by how they drive the peaks (with --stats).
+    #[arg(long, value_name = "FILE")]
+    pub dispersions: Option<PathBuf>,
+    /// The number of dispersed vehicles (default with --pairing one-to-one: one per
+    /// profile).
+    #[arg(long, requires = "dispersions", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub samples: Option<u64>,
+    /// The seed of the dispersed vehicles' draws.
+    #[arg(long, requires = "dispersions", default_value_t = 1)]
+    pub seed: u64,
+    /// How the dispersed vehicles meet the profiles: every sample against every profile
+    /// (cross), or sample j with the j-th profile of the sorted list (one-to-one).
+    #[arg(long, requires = "dispersions", value_parser = super::values::pairing(), default_value = "cross")]
+    pub pairing: Pairing,
+    /// Also compute each dispersed vehicle's flexible-loop gain margin (calm air, lift-off
+    /// and every 10 s, as `lvwind stability --calm`).
+    #[arg(long, requires = "dispersions")]
+    pub loop_margins: bool,
 }
 
 /// The subcommands of `lvwind batch`.
@@ -143,6 +162,75 @@ fn provenance(
     })
 }
 
+/// The dispersed batch of `--dispersions` (its file read and validated against the
+/// vehicle) and its record for `batch.json`, over `profiles` profiles; None without it.
+fn dispersed_batch(
+    a: &BatchArgs,
+    profiles: usize,
+) -> Result<Option<(DispersedBatch, output::DispersionRecord)>> {
+    let Some(path) = &a.dispersions else {
+        return Ok(None);
+    };
+    let bytes = lvwind::io::read_bytes(path)
+        .map_err(|e| Error::Input(format!("{}: cannot read: {e}", path.display())))?;
+    let text = String::from_utf8(bytes.clone())
+        .map_err(|_| Error::Input(format!("{}: not UTF-8 text", path.display())))?;
+    let (vehicle_text, vehicle_file) = match &a.vehicle.vehicle {
+        Some(p) => (
+            lvwind::io::read_text(p).map_err(|e| Error::Input(format!("{}: {e}", p.display())))?,
+            p.display().to_string(),
+        ),
+        None => (
+            lvwind::vehicle::DEFAULT_BOOSTER_TOML.to_string(),
+            "assets/booster.toml (embedded)".to_string(),
+        ),
+    };
+    let dispersions = lvwind::study::Dispersions::parse(
+        &text,
+        &path.display().to_string(),
+        &vehicle_text,
+        &vehicle_file,
+    )?;
+    let samples = match (a.samples, a.pairing) {
+        (Some(n), _) => n,
+        (None, Pairing::OneToOne) => profiles as u64,
+        (None, Pairing::Cross) => {
+            return Err(Error::Input(
+                "--dispersions with --pairing cross: give the number of dispersed vehicles, --samples N".into(),
+            ))
+        }
+    };
+    let record = output::DispersionRecord {
+        file: path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        ),
+        sha256: lvwind::io::sha256_hex(&bytes),
+        seed: a.seed,
+        samples,
+        pairing: a.pairing.name().into(),
+        loop_margins: a.loop_margins,
+        parameters: dispersions
+            .parameters
+            .iter()
+            .map(|p| output::ParameterRecord {
+                key: p.key.clone(),
+                distribution: p.describe(),
+            })
+            .collect(),
+    };
+    Ok(Some((
+        DispersedBatch {
+            dispersions,
+            seed: a.seed,
+            samples,
+            pairing: a.pairing,
+            loop_margins: a.loop_margins,
+        },
+        record,
+    )))
+}
+
 /// A progress bar of `n` flights on a terminal, hidden otherwise.
 fn progress_bar(n: usize) -> indicatif::ProgressBar {
     if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
@@ -181,18 +269,31 @@ pub fn batch(a: BatchArgs) -> Result<()> {
         eprintln!("lvwind: note: {note}");
     }
     let (all, hashes) = (set.paths, set.hashes);
-    let total = all.len();
-    let paths = match a.shard {
-        Some(s) => s.select(all),
-        None => all,
-    };
     let vehicle = a.vehicle.load()?;
+    let dispersed = dispersed_batch(&a, all.len())?;
+    // the flights of the whole batch, then this shard's
+    let flights: Vec<(PathBuf, Option<u64>)> = match &dispersed {
+        Some((d, _)) => d
+            .flights(&all)?
+            .into_iter()
+            .map(|(p, j)| (p, Some(j)))
+            .collect(),
+        None => all.into_iter().map(|p| (p, None)).collect(),
+    };
+    let total = flights.len();
+    let flights = match a.shard {
+        Some(s) => s.select(flights),
+        None => flights,
+    };
+    let mut paths: Vec<PathBuf> = flights.iter().map(|f| f.0.clone()).collect();
+    paths.dedup();
     let header = output::BatchHeader {
         format: output::FORMAT.into(),
         vehicle: vehicle.name.clone(),
         rigid_compare: a.rigid_compare,
         settings: settings.clone(),
         provenance: Some(provenance(&a.vehicle, &paths, &hashes)?),
+        dispersion: dispersed.as_ref().map(|(_, r)| r.clone()),
     };
     // the batch's files are staged and swapped into place together
     let out_set = OutputSet::begin(&a.out, &BATCH_OUTPUTS)?;
@@ -203,22 +304,40 @@ pub fn batch(a: BatchArgs) -> Result<()> {
         load,
     };
     let threads = ensemble::thread_count(a.jobs);
-    let bar = progress_bar(paths.len());
+    let bar = progress_bar(flights.len());
     let start = std::time::Instant::now();
-    let rows = ensemble::fly_all(&vehicle, &paths, &bs, a.jobs, &|| bar.inc(1))?;
+    let rows = match &dispersed {
+        Some((d, _)) => {
+            let pairs: Vec<(PathBuf, u64)> = flights
+                .iter()
+                .map(|(p, j)| (p.clone(), j.expect("a dispersed flight has a sample")))
+                .collect();
+            ensemble::fly_dispersed(d, &pairs, &bs, a.jobs, &|| bar.inc(1))?
+        }
+        None => ensemble::fly_all(&vehicle, &paths, &bs, a.jobs, &|| bar.inc(1))?,
+    };
     bar.finish_and_clear();
     let took = start.elapsed().as_secs_f64();
     let shard = a.shard.map(|shard| output::ShardRecord {
         shard,
-        total_profiles: total,
+        total_flights: total,
     });
     let o = outputs(a.out.clone(), a.stats, a.bins, a.units);
     let text = write_staged(&out_set, &o, &header, &rows, shard)?;
     out_set.commit()?;
     let failed = rows.iter().filter(|r| !r.ok()).count();
     println!(
-        "flew {} profiles{} in {took:.1} s on {threads} thread(s) ({:.1} flights/s); {failed} failed",
+        "flew {} {}{} in {took:.1} s on {threads} thread(s) ({:.1} flights/s); {failed} failed",
         rows.len(),
+        match &dispersed {
+            Some((d, _)) => format!(
+                "dispersed flights ({} pairing, {} sample(s), seed {})",
+                d.pairing.name(),
+                d.samples,
+                d.seed
+            ),
+            None => "profiles".into(),
+        },
         a.shard
             .map(|s| format!(" (shard {s} of {total})"))
             .unwrap_or_default(),

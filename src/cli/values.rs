@@ -5,6 +5,7 @@
 use clap::builder::{EnumValueParser, TypedValueParser};
 use lvwind::environment::AtmosphereModel;
 use lvwind::flight::AboveProfileTop;
+use lvwind::study::ensemble::Pairing;
 use lvwind::units::UnitSystem;
 use lvwind::wind::io::SoundingFormat;
 
@@ -24,6 +25,29 @@ impl From<Units> for UnitSystem {
             Units::Us => UnitSystem::Us,
         }
     }
+}
+
+/// `--pairing`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum PairingArg {
+    /// Every dispersed vehicle against every profile.
+    Cross,
+    /// Dispersed vehicle j with the j-th profile of the sorted list.
+    OneToOne,
+}
+
+impl From<PairingArg> for Pairing {
+    fn from(p: PairingArg) -> Pairing {
+        match p {
+            PairingArg::Cross => Pairing::Cross,
+            PairingArg::OneToOne => Pairing::OneToOne,
+        }
+    }
+}
+
+/// The parser of `--pairing`, giving the library's [`Pairing`].
+pub fn pairing() -> impl TypedValueParser<Value = Pairing> {
+    EnumValueParser::<PairingArg>::new().map(Pairing::from)
 }
 
 /// `--atmosphere`.

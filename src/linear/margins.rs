@@ -314,6 +314,29 @@ pub fn check_flight_at(
     })
 }
 
+/// The smallest upper gain margin of the flexible loop (dB: how far the loop gain may rise
+/// before a crossing goes unstable, "GM+" of `lvwind stability`'s flexible loop) of
+/// `vehicle` flown with `options` in calm air, over lift-off and every `every_s` seconds to
+/// the end of the flight; None when no time has a positive gain margin.
+pub fn smallest_flexible_gain_margin_db(
+    vehicle: &Vehicle,
+    options: &FlightOptions,
+    every_s: f64,
+) -> Result<Option<f64>, FlightError> {
+    let times = times_every(vehicle, options, every_s);
+    let states = reference_states_within(vehicle, None, options, &times, false)?;
+    let model = Model::new(vehicle, None, options.model);
+    let margins = states
+        .par_iter()
+        .map(|(t, x)| {
+            let open = linearize_open(&model, x, *t, DEFAULT_RELATIVE_STEP);
+            response::loop_margins(&open, LOWEST_FREQUENCY_HZ, HIGHEST_FREQUENCY_HZ)
+                .upper_gain_margin_db
+        })
+        .collect::<Vec<Option<f64>>>();
+    Ok(margins.into_iter().flatten().reduce(f64::min))
+}
+
 /// Lift-off and every `every_s` seconds to the end of the flight of `vehicle` flown with
 /// `flight` (burnout or the time limit, whichever comes first).
 pub fn times_every(vehicle: &Vehicle, flight: &FlightOptions, every_s: f64) -> Vec<f64> {

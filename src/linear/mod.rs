@@ -60,8 +60,8 @@ pub use linearize::{
     DEFAULT_RELATIVE_STEP, HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
 };
 pub use margins::{
-    check_flight, check_flight_at, group_shortfalls, loops, times_every, ControlMargins, Loops,
-    Shortfall, ShortfallGroup,
+    check_flight, check_flight_at, group_shortfalls, loops, smallest_flexible_gain_margin_db,
+    times_every, ControlMargins, Loops, Shortfall, ShortfallGroup,
 };
 pub use modes::{eigenvalues, find, modes, Mode};
 pub use response::{

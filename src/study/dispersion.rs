@@ -22,6 +22,12 @@
 //! key = "structure.elements"
 //! distribution = "discrete"
 //! values = [60, 80]                    # each equally likely
+//!
+//! [[parameter]]
+//! key = "structure.bending_stiffness_n_m2"   # the whole table
+//! scale = true                        # the draw multiplies the key's own value(s)
+//! distribution = "normal"             # mean 1 unless `mean` is given
+//! sigma = 0.05
 //! ```
 //!
 //! Sample j of seed S draws every parameter, in the file's order, from the ChaCha8 stream j
@@ -60,6 +66,8 @@ struct ParameterDef {
     high: Option<f64>,
     #[serde(default)]
     values: Option<Vec<f64>>,
+    #[serde(default)]
+    scale: bool,
 }
 
 /// The distribution of one parameter.
@@ -144,6 +152,14 @@ pub struct Parameter {
     pub key: String,
     /// Whether the key holds an integer (its draws are rounded to one).
     pub integer: bool,
+    /// Whether the draw is a factor on the key's own value (`scale = true`: every element
+    /// of an array, the stiffness table, a coefficient table, scaled together) rather than
+    /// the value itself.
+    pub scale: bool,
+    /// The key's own value in the vehicle definition (each element of an array).
+    own: Vec<f64>,
+    /// Whether the key holds an array.
+    array: bool,
     /// The distribution.
     pub distribution: Distribution,
 }
@@ -184,16 +200,37 @@ values = [60, 80]
 /// The key bytes of the dispersions' family of random streams.
 const STREAM_TAG: [u8; 8] = *b"dispersn";
 
-/// The value of `key` in the vehicle definition `root` (a number), or why not.
-fn value_of(root: &mut toml::Table, key: &str) -> std::result::Result<toml::Value, String> {
+/// The value of `key` in the vehicle definition `root` (a number; with `scale`, a number
+/// or an array of numbers), or why not.
+fn value_of(
+    root: &mut toml::Table,
+    key: &str,
+    scale: bool,
+) -> std::result::Result<toml::Value, String> {
     let slot = super::compare::definition_slot(root, key)
         .ok_or("the vehicle definition has no such key")?;
+    let number = |v: &toml::Value| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_));
     match slot {
-        toml::Value::Float(_) | toml::Value::Integer(_) => Ok(slot.clone()),
+        v if number(v) => Ok(v.clone()),
+        toml::Value::Array(a) if scale && !a.is_empty() && a.iter().all(number) => Ok(slot.clone()),
+        toml::Value::Array(_) if !scale => Err(
+            "the key holds an array: give one element (KEY.0) or scale the whole table with \
+             `scale = true`"
+                .into(),
+        ),
         v => Err(format!(
             "the key holds a {}, not a number: it cannot be dispersed",
             v.type_str()
         )),
+    }
+}
+
+/// The numbers of a TOML number or array of numbers.
+fn numbers_of(v: &toml::Value) -> Vec<f64> {
+    let one = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+    match v {
+        toml::Value::Array(a) => a.iter().filter_map(one).collect(),
+        v => one(v).into_iter().collect(),
     }
 }
 
@@ -237,13 +274,22 @@ impl Dispersions {
             if parameters.iter().any(|q: &Parameter| q.key == p.key) {
                 return Err(bad("given twice".into()));
             }
-            let own =
-                value_of(&mut root, &p.key).map_err(|m| bad(format!("{m} ({vehicle_file})")))?;
-            let integer = matches!(own, toml::Value::Integer(_));
-            let own = own
-                .as_float()
-                .or(own.as_integer().map(|i| i as f64))
-                .unwrap_or(0.0);
+            let slot = value_of(&mut root, &p.key, p.scale)
+                .map_err(|m| bad(format!("{m} ({vehicle_file})")))?;
+            let own_values = numbers_of(&slot);
+            let is_integer = |v: &toml::Value| matches!(v, toml::Value::Integer(_));
+            let integer_slot = match &slot {
+                toml::Value::Array(a) => a.iter().any(is_integer),
+                v => is_integer(v),
+            };
+            if p.scale && integer_slot {
+                return Err(bad(format!(
+                    "the key holds an integer: it cannot be scaled ({vehicle_file})"
+                )));
+            }
+            let integer = integer_slot && !p.scale;
+            // the mean of a scale factor is 1: the vehicle's own values
+            let own = if p.scale { 1.0 } else { own_values[0] };
             let need = |v: Option<f64>, what: &str| {
                 v.filter(|x| x.is_finite()).ok_or_else(|| {
                     bad(format!(
@@ -334,6 +380,9 @@ impl Dispersions {
             parameters.push(Parameter {
                 key: p.key.clone(),
                 integer,
+                scale: p.scale,
+                own: own_values,
+                array: matches!(slot, toml::Value::Array(_)),
                 distribution,
             });
         }
@@ -393,13 +442,49 @@ impl Dispersions {
 
 impl Parameter {
     /// `v` as the TOML value of this parameter's key (an integer for an integer key; a float
-    /// written exactly, so that it reads back to the same bits).
+    /// written exactly, so that it reads back to the same bits; for a scale, the key's own
+    /// values times `v`, an array if the key holds one).
     fn value_text(&self, v: f64) -> String {
+        // Debug writes the shortest text that reads back exactly, with a '.' or an 'e'
+        if self.scale {
+            let scaled: Vec<String> = self.own.iter().map(|x| format!("{:?}", x * v)).collect();
+            return if self.own.len() == 1 && !self.array {
+                scaled[0].clone()
+            } else {
+                format!("[{}]", scaled.join(", "))
+            };
+        }
         if self.integer {
             format!("{}", v.round() as i64)
         } else {
-            // Debug writes the shortest text that reads back exactly, with a '.' or an 'e'
             format!("{v:?}")
+        }
+    }
+
+    /// The distribution in words, as `batch.json` records it: "normal(mean 0.01, sigma
+    /// 0.003, truncated at 3 sigma)", "uniform(18 to 23)", "discrete(60, 80)"; a scale
+    /// ends with " x own value".
+    pub fn describe(&self) -> String {
+        let d = match &self.distribution {
+            Distribution::Normal {
+                mean,
+                sigma,
+                truncate_sigma,
+            } => format!("normal(mean {mean}, sigma {sigma}, truncated at {truncate_sigma} sigma)"),
+            Distribution::Uniform { low, high } => format!("uniform({low} to {high})"),
+            Distribution::Discrete { values } => format!(
+                "discrete({})",
+                values
+                    .iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        };
+        if self.scale {
+            format!("{d} x own value")
+        } else {
+            d
         }
     }
 }
@@ -447,6 +532,46 @@ pub fn rank_correlation(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
+/// The partial rank correlation of parameter `p` of `columns` with `output` (PRCC): the
+/// Pearson correlation of the residuals of the ranks of `columns[p]` and of `output`, each
+/// regressed by least squares (with a constant) on the ranks of the other parameters; the
+/// dependence on `p` with the others held. 0 when a residual vanishes or there are too few
+/// rows (at most the number of parameters + 1).
+pub fn partial_rank_correlation(columns: &[Vec<f64>], output: &[f64], p: usize) -> f64 {
+    use nalgebra::{DMatrix, DVector};
+    let n = output.len();
+    let k = columns.len();
+    if n <= k + 1 || columns.iter().any(|c| c.len() != n) {
+        return 0.0;
+    }
+    let others: Vec<Vec<f64>> = (0..k)
+        .filter(|&q| q != p)
+        .map(|q| ranks(&columns[q]))
+        .collect();
+    let x = DMatrix::from_fn(n, others.len() + 1, |i, j| {
+        if j == 0 {
+            1.0
+        } else {
+            others[j - 1][i]
+        }
+    });
+    let residual = |y: Vec<f64>| -> Option<DVector<f64>> {
+        let y = DVector::from_vec(y);
+        let beta = x.clone().svd(true, true).solve(&y, 1e-12).ok()?;
+        Some(&y - &x * beta)
+    };
+    let (Some(a), Some(b)) = (residual(ranks(&columns[p])), residual(ranks(output))) else {
+        return 0.0;
+    };
+    let (saa, sbb) = (a.dot(&a), b.dot(&b));
+    // a residual at the rounding level of the ranks: that variable is fixed by the others
+    let scale = (n * n) as f64;
+    if saa <= 1e-20 * scale * scale || sbb <= 1e-20 * scale * scale {
+        return 0.0;
+    }
+    a.dot(&b) / (saa * sbb).sqrt()
+}
+
 /// The parameters ranked by the magnitude of their rank correlation with `output`:
 /// (parameter index, correlation), the strongest first. `columns[p]` holds parameter p's
 /// values, one per flight, in `output`'s order.
@@ -487,6 +612,27 @@ mod tests {
         let xs: Vec<f64> = (0..5000).map(|j| d.sample(2, j)[0]).collect();
         let mean = xs.iter().sum::<f64>() / 5000.0;
         assert!((mean - 0.01).abs() < 3.0 * 0.003 / 5000f64.sqrt(), "{mean}");
+    }
+
+    #[test]
+    fn the_parameters_of_a_sample_are_drawn_independently() {
+        // sample j's draws come one after the other from its stream: their rank
+        // correlations over 5,000 samples are within 4 standard errors (4/sqrt(4999)) of 0
+        let d = parse(&format!(
+            "{THREE}\n[[parameter]]\nkey = \"structure.bending_stiffness_n_m2\"\nscale = true\ndistribution = \"normal\"\nsigma = 0.05\n"
+        ))
+        .unwrap();
+        let n = 5000;
+        let cols: Vec<Vec<f64>> = {
+            let s: Vec<Vec<f64>> = (0..n).map(|j| d.sample(3, j)).collect();
+            (0..4).map(|k| s.iter().map(|v| v[k]).collect()).collect()
+        };
+        for a in 0..4 {
+            for b in a + 1..4 {
+                let r = rank_correlation(&cols[a], &cols[b]);
+                assert!(r.abs() < 4.0 / ((n - 1) as f64).sqrt(), "{a} {b}: {r}");
+            }
+        }
     }
 
     #[test]

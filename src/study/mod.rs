@@ -30,7 +30,10 @@ pub use demo::{
     DEMOS, SENSOR_GUST, SINUSOID_AMPLITUDE_M_S, SINUSOID_BAND_M, SLOSH_GUST,
     UNSTABLE_GYRO_STATION_M,
 };
-pub use dispersion::{rank_correlation, rank_parameters, Dispersions, Distribution, Parameter};
+pub use dispersion::{
+    partial_rank_correlation, rank_correlation, rank_parameters, Dispersions, Distribution,
+    Parameter,
+};
 pub use load_case::{
     fly_decomposed, fly_with_references, rigid_options, static_elastic_options, study, References,
     Role, Study, StudyError, StudyOptions, CONTROL_MARGIN_INTERVAL_S,

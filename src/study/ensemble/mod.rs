@@ -19,12 +19,15 @@
 //! exactly the values a single run holds and writes the same bytes.
 
 pub mod confidence;
+pub mod dispersed;
 pub mod merge;
 pub mod output;
 pub mod provenance;
 mod rows;
+pub mod sensitivity;
 pub mod stats;
 
+pub use dispersed::{fly_dispersed, DispersedBatch, Pairing};
 pub use rows::{month_of, month_of_name, path_key, FlightPeaks, FlightRow, Shard};
 
 use crate::flight::{FlightError, FlightOptions};
@@ -210,6 +213,7 @@ fn peaks(s: &crate::analysis::FlightSummary, month: Option<u32>) -> FlightPeaks 
         limiting_station_m: least.and_then(|p| p.station_m),
         limiting_time_s: least.map(|p| p.time_s),
         month,
+        flexible_loop_gain_margin_db: None,
     }
 }
 
@@ -248,6 +252,8 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
         result,
         untrusted: crate::analysis::untrusted(&warnings),
         warnings: warnings.into_iter().map(|w| w.message).collect(),
+        sample: None,
+        parameters: Vec::new(),
     }
 }
 
@@ -319,7 +325,7 @@ pub fn write_outputs(
         }
         return Ok(None);
     }
-    let s = stats::batch_stats(rows, o.bins);
+    let s = stats::batch_stats(rows, o.bins, &header.parameter_keys());
     let text = stats::format_stats(&s, o.units);
     let write = |name: &str, bytes: &[u8]| {
         let p = o.dir.join(name);

@@ -23,8 +23,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The columns of `batch.csv`.
-pub const COLUMNS: [&str; 27] = [
+/// The columns of `batch.csv` (a batch with `--dispersions` adds one column per dispersed
+/// parameter after them, named by its key, holding the sample's value).
+pub const COLUMNS: [&str; 29] = [
     "profile",
     "status",
     "error",
@@ -52,13 +53,15 @@ pub const COLUMNS: [&str; 27] = [
     "limiting_station_m",
     "limiting_time_s",
     "month",
+    "flexible_loop_gain_margin_db",
+    "sample",
 ];
 
 /// Between the warnings of a row in the `error` column of `batch.csv`.
 pub const WARNING_SEPARATOR: &str = " | ";
 
 /// The format tag of `batch.json`.
-pub const FORMAT: &str = "lvwind-batch 3";
+pub const FORMAT: &str = "lvwind-batch 4";
 
 /// What a batch was flown with: the same for every shard of one batch.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -74,6 +77,47 @@ pub struct BatchHeader {
     /// Content hashes of the vehicle and the profiles ([`crate::study::ensemble::provenance`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<crate::study::ensemble::provenance::Provenance>,
+    /// The vehicle dispersions, in a batch with `--dispersions`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dispersion: Option<DispersionRecord>,
+}
+
+impl BatchHeader {
+    /// The keys of the dispersed parameters (the extra columns of `batch.csv`), if any.
+    pub fn parameter_keys(&self) -> Vec<String> {
+        self.dispersion.as_ref().map_or_else(Vec::new, |d| {
+            d.parameters.iter().map(|p| p.key.clone()).collect()
+        })
+    }
+}
+
+/// What the vehicles of a dispersed batch were drawn with: the same for every shard.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DispersionRecord {
+    /// The dispersions file's name (without its directory).
+    pub file: String,
+    /// SHA-256 of its bytes.
+    pub sha256: String,
+    /// The seed of the draws.
+    pub seed: u64,
+    /// The number of dispersed vehicles.
+    pub samples: u64,
+    /// `cross` (every sample against every profile) or `one-to-one` (sample j with the j-th
+    /// profile of the sorted list).
+    pub pairing: String,
+    /// Whether each dispersed vehicle's flexible-loop gain margin was computed.
+    pub loop_margins: bool,
+    /// The parameters, in the file's order.
+    pub parameters: Vec<ParameterRecord>,
+}
+
+/// One dispersed parameter as `batch.json` records it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ParameterRecord {
+    /// The vehicle key.
+    pub key: String,
+    /// Its distribution, in words ([`crate::study::dispersion::Parameter::describe`]).
+    pub distribution: String,
 }
 
 /// `shard.json`: which shard a directory holds.
@@ -82,8 +126,9 @@ pub struct ShardRecord {
     /// The shard.
     #[serde(flatten)]
     pub shard: Shard,
-    /// The number of profiles of the whole batch, before slicing.
-    pub total_profiles: usize,
+    /// The number of flights of the whole batch (profiles, or profile and sample pairs),
+    /// before slicing.
+    pub total_flights: usize,
 }
 
 fn stop_name(s: StopReason) -> &'static str {
@@ -112,12 +157,22 @@ fn opt(x: Option<f64>) -> String {
     x.map(num).unwrap_or_default()
 }
 
-/// The rows as the text of `batch.csv`.
-pub fn rows_csv(rows: &[FlightRow]) -> String {
+fn sample(r: &FlightRow) -> String {
+    r.sample.map_or(String::new(), |j| j.to_string())
+}
+
+/// The rows as the text of `batch.csv`; `parameter_keys` name the dispersed parameters'
+/// columns (empty for a batch of one vehicle).
+pub fn rows_csv(rows: &[FlightRow], parameter_keys: &[String]) -> String {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
-    w.write_record(COLUMNS).expect("writing to memory");
+    let header: Vec<&str> = COLUMNS
+        .iter()
+        .copied()
+        .chain(parameter_keys.iter().map(String::as_str))
+        .collect();
+    w.write_record(&header).expect("writing to memory");
     for r in rows {
         let rec: Vec<String> = match &r.result {
             Ok(p) => vec![
@@ -149,20 +204,26 @@ pub fn rows_csv(rows: &[FlightRow]) -> String {
                 opt(p.limiting_station_m),
                 opt(p.limiting_time_s),
                 p.month.map_or(String::new(), |m| format!("{m:02}")),
+                opt(p.flexible_loop_gain_margin_db),
+                sample(r),
             ],
             Err(e) => {
                 let mut v = vec![r.profile.clone(), "failed".into(), e.clone()];
                 v.resize(COLUMNS.len(), String::new());
+                v[COLUMNS.len() - 1] = sample(r);
                 v
             }
         };
+        let mut rec = rec;
+        rec.extend(r.parameters.iter().map(|x| num(*x)));
         w.write_record(&rec).expect("writing to memory");
     }
     String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
-/// Parses the text of a `batch.csv`; `path` names it in errors.
-pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
+/// Parses the text of a `batch.csv`; `path` names it in errors. Returns the rows and the
+/// keys of the dispersed parameters' columns.
+pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<String>)> {
     let err = |line: u64, m: String| Error::Input(format!("{path}:{line}: {m}"));
     let mut rd = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -171,7 +232,7 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
         .headers()
         .map_err(|e| err(1, format!("unreadable CSV: {e}")))?
         .clone();
-    if header.iter().ne(COLUMNS) {
+    if header.len() < COLUMNS.len() || header.iter().take(COLUMNS.len()).ne(COLUMNS) {
         return Err(err(
             1,
             format!(
@@ -180,6 +241,11 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
             ),
         ));
     }
+    let keys: Vec<String> = header
+        .iter()
+        .skip(COLUMNS.len())
+        .map(str::to_string)
+        .collect();
     let mut rows = Vec::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| {
@@ -250,6 +316,7 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                             .ok_or_else(|| err(line, format!("month = '{m}' is not 01 to 12")))?,
                     ),
                 },
+                flexible_loop_gain_margin_db: optional(27)?,
             }),
             "failed" => Err(field(2).to_string()),
             s => {
@@ -266,19 +333,46 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<Vec<FlightRow>> {
                 .collect(),
             _ => Vec::new(),
         };
+        let sample = match field(28) {
+            "" => None,
+            j => Some(
+                j.parse::<u64>()
+                    .map_err(|_| err(line, format!("sample = '{j}' is not a sample index")))?,
+            ),
+        };
+        let parameters = (0..keys.len())
+            .map(|k| {
+                let i = COLUMNS.len() + k;
+                field(i).parse::<f64>().map_err(|_| {
+                    err(
+                        line,
+                        format!("{} = '{}' is not a number", keys[k], field(i)),
+                    )
+                })
+            })
+            .collect::<Result<Vec<f64>>>()?;
+        if !keys.is_empty() && sample.is_none() {
+            return Err(err(line, "a dispersed row without its sample index".into()));
+        }
         rows.push(FlightRow {
             profile: field(0).to_string(),
             result,
             warnings,
             untrusted: status == "untrusted",
+            sample,
+            parameters,
         });
     }
-    Ok(rows)
+    Ok((rows, keys))
 }
 
 #[derive(Serialize)]
 struct JsonRow<'a> {
     profile: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sample: Option<u64>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    parameters: BTreeMap<&'a str, f64>,
     status: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<&'a str>,
@@ -299,6 +393,7 @@ struct BatchJson<'a> {
 
 /// The text of `batch.json`.
 pub fn batch_json(header: &BatchHeader, rows: &[FlightRow]) -> String {
+    let keys = header.parameter_keys();
     let j = BatchJson {
         header,
         flights: rows.len(),
@@ -307,6 +402,12 @@ pub fn batch_json(header: &BatchHeader, rows: &[FlightRow]) -> String {
             .iter()
             .map(|r| JsonRow {
                 profile: &r.profile,
+                sample: r.sample,
+                parameters: keys
+                    .iter()
+                    .map(String::as_str)
+                    .zip(r.parameters.iter().copied())
+                    .collect(),
                 status: r.status(),
                 error: r.result.as_ref().err().map(|s| s.as_str()),
                 warnings: &r.warnings,
@@ -333,7 +434,8 @@ pub fn write_batch(
 ) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
     let p = dir.join("batch.csv");
-    write_atomic(&p, rows_csv(rows).as_bytes()).map_err(|e| write_err(&p, e))?;
+    write_atomic(&p, rows_csv(rows, &header.parameter_keys()).as_bytes())
+        .map_err(|e| write_err(&p, e))?;
     let p = dir.join("batch.json");
     write_atomic(&p, batch_json(header, rows).as_bytes()).map_err(|e| write_err(&p, e))?;
     let p = dir.join("shard.json");
@@ -383,7 +485,7 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
         crate::io::read_text(p)
             .map_err(|e| Error::Input(format!("{}: cannot read: {e}", p.display())))
     };
-    let rows = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
+    let (rows, keys) = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
     let json_path = dir.join("batch.json");
     let json_text = read(&json_path)?;
     let header: BatchHeader = serde_json::from_str(&json_text).map_err(|e| {
@@ -394,9 +496,18 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
     })?;
     if header.format != FORMAT {
         return Err(Error::Input(format!(
-            "{}: format '{}', expected '{FORMAT}' (a batch of another lvwind version: fly it again; lvwind-batch 2 renamed the column dynamic_amplification, flexible/rigid - 1, to elastic_increment_fraction; lvwind-batch 3 added the margins of safety and the month)",
+            "{}: format '{}', expected '{FORMAT}' (a batch of another lvwind version: fly it again; lvwind-batch 2 renamed the column dynamic_amplification, flexible/rigid - 1, to elastic_increment_fraction; lvwind-batch 3 added the margins of safety and the month; lvwind-batch 4 the sample, the dispersed parameters and the flexible-loop gain margin)",
             json_path.display(),
             header.format
+        )));
+    }
+    if keys != header.parameter_keys() {
+        return Err(Error::Input(format!(
+            "{} and {} disagree: the dispersed parameters' columns are [{}], batch.json's dispersion names [{}] (fly the batch again)",
+            csv_path.display(),
+            json_path.display(),
+            keys.join(", "),
+            header.parameter_keys().join(", ")
         )));
     }
     check_rows_agree(&json_text, &header, &rows, &csv_path, &json_path)?;
@@ -493,8 +604,32 @@ fn check_rows_agree(
     Ok(())
 }
 
+/// What differs between two batches' dispersions, in words.
+fn dispersion_difference(a: Option<&DispersionRecord>, b: Option<&DispersionRecord>) -> String {
+    match (a, b) {
+        (Some(a), Some(b)) => {
+            let pairs = [
+                ("sha256", a.sha256.clone(), b.sha256.clone()),
+                ("seed", a.seed.to_string(), b.seed.to_string()),
+                ("samples", a.samples.to_string(), b.samples.to_string()),
+                ("pairing", a.pairing.clone(), b.pairing.clone()),
+                (
+                    "loop_margins",
+                    a.loop_margins.to_string(),
+                    b.loop_margins.to_string(),
+                ),
+            ];
+            pairs.iter().find(|(_, x, y)| x != y).map_or(
+                "the dispersed parameters differ".to_string(),
+                |(k, x, y)| format!("dispersion {k} {x} vs {y}"),
+            )
+        }
+        _ => "--dispersions in one and not the other".to_string(),
+    }
+}
+
 /// Merges batches (the shards of one batch, or disjoint batches flown with the same
-/// settings) into one: the union of the rows, sorted by profile path.
+/// settings) into one: the union of the rows, sorted by profile path and sample.
 ///
 /// Errors: settings that differ, a profile in two inputs, and for shards a missing or
 /// repeated shard or a count of rows that is not the whole batch.
@@ -509,6 +644,8 @@ pub fn merge(parts: Vec<BatchFiles>) -> Result<(BatchHeader, Vec<FlightRow>)> {
                 format!("vehicle '{}' vs '{}'", p.header.vehicle, header.vehicle)
             } else if p.header.rigid_compare != header.rigid_compare {
                 "--rigid-compare in one and not the other".to_string()
+            } else if p.header.dispersion != header.dispersion {
+                dispersion_difference(p.header.dispersion.as_ref(), header.dispersion.as_ref())
             } else {
                 let keys: Vec<&String> = header
                     .settings
@@ -543,10 +680,10 @@ pub fn merge(parts: Vec<BatchFiles>) -> Result<(BatchHeader, Vec<FlightRow>)> {
         let mut seen = vec![None::<&str>; s0.shard.count];
         for p in &parts {
             let s = p.shard.expect("checked");
-            if s.shard.count != s0.shard.count || s.total_profiles != s0.total_profiles {
+            if s.shard.count != s0.shard.count || s.total_flights != s0.total_flights {
                 return Err(Error::Input(format!(
-                    "merge: {} is shard {} of a batch of {} profiles, {} is shard {} of {} profiles",
-                    p.source, s.shard, s.total_profiles, first.source, s0.shard, s0.total_profiles
+                    "merge: {} is shard {} of a batch of {} flights, {} is shard {} of {} flights",
+                    p.source, s.shard, s.total_flights, first.source, s0.shard, s0.total_flights
                 )));
             }
             if let Some(other) = seen[s.shard.index] {
@@ -569,25 +706,29 @@ pub fn merge(parts: Vec<BatchFiles>) -> Result<(BatchHeader, Vec<FlightRow>)> {
                 missing.join(", ")
             )));
         }
-        expected_total = Some(s0.total_profiles);
+        expected_total = Some(s0.total_flights);
     }
-    let mut rows: Vec<(String, FlightRow)> = Vec::new();
-    let mut from: BTreeMap<String, String> = BTreeMap::new();
+    type Key = (String, Option<u64>);
+    let mut rows: Vec<(Key, FlightRow)> = Vec::new();
+    let mut from: BTreeMap<Key, String> = BTreeMap::new();
     for p in parts {
         for r in p.rows {
-            if let Some(other) = from.insert(r.profile.clone(), p.source.clone()) {
+            let key = (r.profile.clone(), r.sample);
+            if let Some(other) = from.insert(key.clone(), p.source.clone()) {
                 return Err(Error::Input(format!(
-                    "merge: profile {} is in both {other} and {}",
-                    r.profile, p.source
+                    "merge: profile {}{} is in both {other} and {}",
+                    r.profile,
+                    r.sample.map_or(String::new(), |j| format!(" (sample {j})")),
+                    p.source
                 )));
             }
-            rows.push((r.profile.clone(), r));
+            rows.push((key, r));
         }
     }
     if let Some(n) = expected_total {
         if rows.len() != n {
             return Err(Error::Input(format!(
-                "merge: the shards hold {} rows, the batch had {n} profiles",
+                "merge: the shards hold {} rows, the batch had {n} flights",
                 rows.len()
             )));
         }
@@ -626,12 +767,15 @@ mod tests {
                     limiting_station_m: Some(11.73),
                     limiting_time_s: Some(64.5),
                     month: Some(1),
+                    flexible_loop_gain_margin_db: Some(2.281_234_5),
                 })
             } else {
                 Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())
             },
             warnings: Vec::new(),
             untrusted: false,
+            sample: None,
+            parameters: Vec::new(),
         }
     }
 
@@ -646,10 +790,26 @@ mod tests {
         let mut limited = row("e.csv", true);
         limited.warnings = vec!["gimbal rate at its limit".into()];
         let rows = vec![row("a, b.csv", true), row("c.csv", false), warned, limited];
-        let text = rows_csv(&rows);
-        let back = parse_rows_csv(&text, "batch.csv").unwrap();
+        let text = rows_csv(&rows, &[]);
+        let (back, keys) = parse_rows_csv(&text, "batch.csv").unwrap();
         assert_eq!(back, rows);
-        assert_eq!(rows_csv(&back), text);
+        assert!(keys.is_empty());
+        assert_eq!(rows_csv(&back, &[]), text);
+        // a dispersed batch: the sample and the parameters' columns, a failed row included
+        let keys = vec!["structure.damping_ratio.0".to_string(), "a.b".to_string()];
+        let dispersed: Vec<FlightRow> = rows
+            .into_iter()
+            .enumerate()
+            .map(|(j, mut r)| {
+                r.sample = Some(j as u64 * 7);
+                r.parameters = vec![0.1 + j as f64 / 3.0, -1e-9 * j as f64];
+                r
+            })
+            .collect();
+        let text = rows_csv(&dispersed, &keys);
+        let (back, k) = parse_rows_csv(&text, "batch.csv").unwrap();
+        assert_eq!((back.clone(), k), (dispersed, keys.clone()));
+        assert_eq!(rows_csv(&back, &keys), text);
     }
 
     #[test]

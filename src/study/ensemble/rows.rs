@@ -103,6 +103,10 @@ pub struct FlightPeaks {
     /// of the directory holding it ("2019-01", "01", "jan", "january"); None when neither
     /// says.
     pub month: Option<u32>,
+    /// The smallest upper gain margin of the flexible loop (dB), over lift-off and every
+    /// 10 s to burnout, of the flight's vehicle in calm air (the "GM+" of the flexible loop
+    /// in `lvwind stability --calm`); with `batch --dispersions ... --loop-margins` only.
+    pub flexible_loop_gain_margin_db: Option<f64>,
 }
 
 /// The months' short names, January first.
@@ -162,6 +166,10 @@ pub struct FlightRow {
     pub warnings: Vec<String>,
     /// Whether one of them makes the flight untrusted ([`crate::analysis::FlightWarning::untrusted`]).
     pub untrusted: bool,
+    /// The dispersed vehicle's sample index, in a batch with `--dispersions`.
+    pub sample: Option<u64>,
+    /// Its dispersed parameters' values, in the dispersions file's order (empty otherwise).
+    pub parameters: Vec<f64>,
 }
 
 impl FlightRow {

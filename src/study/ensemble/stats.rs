@@ -192,6 +192,9 @@ pub struct BatchStats {
     /// The exceedance of the allowables and the launch availability, when the flights have
     /// margins of safety (the vehicle has allowables).
     pub structural: Option<StructuralStats>,
+    /// Which dispersed parameter drives each output, in a batch with `--dispersions`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<super::sensitivity::SensitivityStats>,
 }
 
 /// A probability estimated from `count` of `flights` with its two-sided 90 % Clopper-Pearson
@@ -388,17 +391,24 @@ pub fn describe(quantity: &'static str, values: &[f64], bins: usize) -> Quantity
     }
 }
 
-/// The statistics of the successful rows of a batch that are load cases.
-pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
+/// The statistics of the successful rows of a batch that are load cases; `parameter_keys`
+/// name the dispersed parameters of a batch with `--dispersions` (empty otherwise), for the
+/// sensitivity.
+pub fn batch_stats(rows: &[FlightRow], bins: usize, parameter_keys: &[String]) -> BatchStats {
     let is_load_case = |r: &FlightRow| {
         !r.warnings
             .iter()
             .any(|w| w.starts_with(crate::analysis::NOT_A_LOAD_CASE))
     };
-    let ok: Vec<(&str, &FlightPeaks)> = rows
+    // a flight by its profile, and its sample in a dispersed batch
+    let name = |r: &FlightRow| match r.sample {
+        Some(j) => format!("{} (sample {j})", r.profile),
+        None => r.profile.clone(),
+    };
+    let ok: Vec<(String, &FlightPeaks)> = rows
         .iter()
         .filter(|r| is_load_case(r))
-        .filter_map(|r| r.result.as_ref().ok().map(|p| (r.profile.as_str(), p)))
+        .filter_map(|r| r.result.as_ref().ok().map(|p| (name(r), p)))
         .collect();
     let not_load_cases = rows
         .iter()
@@ -409,7 +419,7 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
         .filter_map(|q| {
             let values: Vec<(&str, f64)> = ok
                 .iter()
-                .filter_map(|(name, p)| (q.value)(p).map(|v| (*name, v)))
+                .filter_map(|(name, p)| (q.value)(p).map(|v| (name.as_str(), v)))
                 .collect();
             (!values.is_empty()).then(|| {
                 let v: Vec<f64> = values.iter().map(|x| x.1).collect();
@@ -423,7 +433,12 @@ pub fn batch_stats(rows: &[FlightRow], bins: usize) -> BatchStats {
         })
         .collect();
     let peaks: Vec<&FlightPeaks> = ok.iter().map(|(_, p)| *p).collect();
+    let load_cases: Vec<&FlightRow> = rows
+        .iter()
+        .filter(|r| r.result.is_ok() && is_load_case(r))
+        .collect();
     BatchStats {
+        sensitivity: super::sensitivity::sensitivity(&load_cases, parameter_keys),
         flights: rows.len(),
         failed: rows.len() - ok.len() - not_load_cases,
         not_load_cases,
@@ -512,6 +527,9 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
     }
     if let Some(st) = &s.structural {
         o.push_str(&format_structural(st));
+    }
+    if let Some(se) = &s.sensitivity {
+        o.push_str(&super::sensitivity::format_sensitivity(se));
     }
     let _ = writeln!(o, "\nthe flight of each maximum:");
     for q in &s.quantities {
@@ -629,6 +647,11 @@ pub mod entity {
     pub fn exceedance(key: &str) -> String {
         format!("batch/exceedance/{key}")
     }
+    /// The scatter of output `output` against dispersed parameter `parameter` (2-D points:
+    /// the parameter's value, the output's, SI).
+    pub fn scatter(output: &str, parameter: &str) -> String {
+        format!("batch/sensitivity/{output}/{}", parameter.replace('.', "_"))
+    }
     /// The timeline of the exceedance curves: the bin's index, lower edge first.
     pub const BIN_TIMELINE: &str = "bin";
     /// The launch availability of each calendar month (a bar chart over the months 1 to 12).
@@ -675,6 +698,22 @@ pub fn write_recording(
                     entity::exceedance(q.quantity),
                     &rerun::Scalars::new([b.exceedance_fraction]),
                 )?;
+            }
+        }
+        if let Some(se) = &s.sensitivity {
+            for out in &se.outputs {
+                for (k, key) in se.parameters.iter().enumerate() {
+                    let points: Vec<(f32, f32)> = out.columns[k]
+                        .iter()
+                        .zip(&out.values)
+                        .map(|(x, y)| (*x as f32, *y as f32))
+                        .collect();
+                    rec.log_static(
+                        entity::scatter(out.output, key),
+                        &rerun::Points2D::new(points)
+                            .with_radii([rerun::Radius::new_ui_points(3.0)]),
+                    )?;
+                }
             }
         }
         if let Some(st) = s.structural.as_ref().filter(|st| !st.by_month.is_empty()) {

@@ -1,0 +1,225 @@
+//! Dispersed batches: every flight of a batch with a vehicle of its own, drawn from a
+//! dispersions file ([`crate::study::dispersion`]).
+//!
+//! # Pairing, order and determinism
+//!
+//! * `cross`: every sample against every profile, P x N flights, in the order of the sorted
+//!   profiles and, for each, samples 0 to N - 1;
+//! * `one-to-one`: sample j with the j-th profile of the sorted list, N flights for N
+//!   profiles (the classical Monte Carlo, a vehicle and a wind per flight).
+//!
+//! Sample j's values are drawn from its own random stream (seed, j), so they do not depend
+//! on which flights a thread or a shard takes. Shard I of N is the flights at positions p
+//! with p mod N = I of the list above. Each sample's vehicle is prepared once, when its
+//! first flight needs it, shared by its flights and dropped after its last: the flights are
+//! flown sample by sample so that few vehicles are alive at a time, and the rows are
+//! returned in the list's order.
+
+use super::{fly_profile, BatchSettings, FlightRow};
+use crate::study::Dispersions;
+use crate::{Error, Result};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+/// How the dispersed vehicles meet the profiles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pairing {
+    /// Every sample against every profile.
+    Cross,
+    /// Sample j with the j-th profile.
+    OneToOne,
+}
+
+impl Pairing {
+    /// The name, as `--pairing` takes it and `batch.json` records it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pairing::Cross => "cross",
+            Pairing::OneToOne => "one-to-one",
+        }
+    }
+}
+
+/// The interval of the analysed times of the flexible-loop gain margin (s), as
+/// `lvwind stability` analyses by default.
+pub const LOOP_MARGIN_EVERY_S: f64 = 10.0;
+
+/// A dispersed batch: the dispersions, the seed, the number of samples and the pairing.
+#[derive(Debug, Clone)]
+pub struct DispersedBatch {
+    /// The validated dispersions file.
+    pub dispersions: Dispersions,
+    /// The seed of the draws.
+    pub seed: u64,
+    /// The number of dispersed vehicles.
+    pub samples: u64,
+    /// How they meet the profiles.
+    pub pairing: Pairing,
+    /// Also compute each vehicle's flexible-loop gain margin
+    /// ([`crate::linear::smallest_flexible_gain_margin_db`], calm air, every
+    /// [`LOOP_MARGIN_EVERY_S`]).
+    pub loop_margins: bool,
+}
+
+impl DispersedBatch {
+    /// The flights of the batch over the sorted profiles `paths`: (profile, sample) in the
+    /// batch's order. With `one-to-one` the number of samples must equal the number of
+    /// profiles.
+    pub fn flights(&self, paths: &[PathBuf]) -> Result<Vec<(PathBuf, u64)>> {
+        match self.pairing {
+            Pairing::Cross => Ok(paths
+                .iter()
+                .flat_map(|p| (0..self.samples).map(move |j| (p.clone(), j)))
+                .collect()),
+            Pairing::OneToOne => {
+                if paths.len() as u64 != self.samples {
+                    return Err(Error::Input(format!(
+                        "--pairing one-to-one: {} profiles and {} samples: give as many samples as profiles (or leave --samples out)",
+                        paths.len(),
+                        self.samples
+                    )));
+                }
+                Ok(paths.iter().cloned().zip(0..self.samples).collect())
+            }
+        }
+    }
+}
+
+/// A sample's vehicle once prepared: the vehicle, its values and its loop margin.
+struct Prepared {
+    vehicle: crate::vehicle::Vehicle,
+    loop_margin: Option<std::result::Result<Option<f64>, String>>,
+}
+
+enum Slot {
+    Waiting,
+    Ready(Arc<Prepared>),
+    Failed(String),
+    Done,
+}
+
+struct SampleSlot {
+    slot: Slot,
+    remaining: usize,
+}
+
+fn prepare(b: &DispersedBatch, values: &[f64], settings: &BatchSettings) -> Slot {
+    match b.dispersions.vehicle(values) {
+        Ok(vehicle) => {
+            let loop_margin = b.loop_margins.then(|| {
+                crate::linear::smallest_flexible_gain_margin_db(
+                    &vehicle,
+                    &settings.flight,
+                    LOOP_MARGIN_EVERY_S,
+                )
+                .map_err(|e| e.to_string())
+            });
+            Slot::Ready(Arc::new(Prepared {
+                vehicle,
+                loop_margin,
+            }))
+        }
+        Err(e) => Slot::Failed(format!(
+            "dispersed vehicle: {}",
+            crate::io::one_line(&e.to_string())
+        )),
+    }
+}
+
+/// Flies the dispersed `flights` (profile, sample), as [`DispersedBatch::flights`] lists
+/// them or a shard of them, on `jobs` threads (0: one per core); the rows in the order of
+/// `flights`, each with its sample and values. A sample whose combination of values makes
+/// no valid vehicle gives failed rows with the reason; the others go on.
+pub fn fly_dispersed(
+    batch: &DispersedBatch,
+    flights: &[(PathBuf, u64)],
+    settings: &BatchSettings,
+    jobs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<FlightRow>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))?;
+    let mut count: BTreeMap<u64, usize> = BTreeMap::new();
+    for (_, j) in flights {
+        *count.entry(*j).or_default() += 1;
+    }
+    let slots: BTreeMap<u64, Mutex<SampleSlot>> = count
+        .into_iter()
+        .map(|(j, n)| {
+            (
+                j,
+                Mutex::new(SampleSlot {
+                    slot: Slot::Waiting,
+                    remaining: n,
+                }),
+            )
+        })
+        .collect();
+    // flown sample by sample, so that few vehicles are alive at once
+    let mut order: Vec<usize> = (0..flights.len()).collect();
+    order.sort_by_key(|&i| (flights[i].1, i));
+    let fly = |i: usize| -> FlightRow {
+        let (path, j) = &flights[i];
+        let values = batch.dispersions.sample(batch.seed, *j);
+        let cell = &slots[j];
+        let got = {
+            let mut s = cell.lock().unwrap_or_else(|p| p.into_inner());
+            if matches!(s.slot, Slot::Waiting) {
+                s.slot = prepare(batch, &values, settings);
+            }
+            match &s.slot {
+                Slot::Ready(p) => Ok(Arc::clone(p)),
+                Slot::Failed(m) => Err(m.clone()),
+                Slot::Waiting | Slot::Done => Err("internal error (a bug in lvwind): a sample's vehicle dropped before its last flight".into()),
+            }
+        };
+        let mut row = match &got {
+            Ok(p) => {
+                let mut row = fly_profile(&p.vehicle, path, settings);
+                match (&mut row.result, &p.loop_margin) {
+                    (Ok(peaks), Some(Ok(m))) => peaks.flexible_loop_gain_margin_db = *m,
+                    (Ok(_), Some(Err(e))) => row.warnings.push(format!(
+                        "the flexible loop's gain margin could not be computed: {}",
+                        crate::io::one_line(e)
+                    )),
+                    _ => {}
+                }
+                row
+            }
+            Err(m) => FlightRow {
+                profile: super::path_key(path),
+                result: Err(m.clone()),
+                warnings: Vec::new(),
+                untrusted: false,
+                sample: None,
+                parameters: Vec::new(),
+            },
+        };
+        drop(got);
+        {
+            let mut s = cell.lock().unwrap_or_else(|p| p.into_inner());
+            s.remaining -= 1;
+            if s.remaining == 0 {
+                s.slot = Slot::Done;
+            }
+        }
+        row.sample = Some(*j);
+        row.parameters = values;
+        progress();
+        row
+    };
+    let flown: Vec<(usize, FlightRow)> =
+        pool.install(|| order.par_iter().map(|&i| (i, fly(i))).collect());
+    let mut rows: Vec<Option<FlightRow>> = vec![None; flights.len()];
+    for (i, r) in flown {
+        rows[i] = Some(r);
+    }
+    Ok(rows
+        .into_iter()
+        .map(|r| r.expect("every flight flown once"))
+        .collect())
+}
