@@ -197,6 +197,10 @@ distribution = "discrete"
 values = [60, 80]
 "#;
 
+/// The keys (their last part) that hold a count: their draws are whole numbers, and only a
+/// discrete distribution disperses them.
+const INTEGER_KEYS: [&str; 2] = ["modes", "elements"];
+
 /// The key bytes of the dispersions' family of random streams.
 const STREAM_TAG: [u8; 8] = *b"dispersn";
 
@@ -277,17 +281,30 @@ impl Dispersions {
             let slot = value_of(&mut root, &p.key, p.scale)
                 .map_err(|m| bad(format!("{m} ({vehicle_file})")))?;
             let own_values = numbers_of(&slot);
-            let is_integer = |v: &toml::Value| matches!(v, toml::Value::Integer(_));
-            let integer_slot = match &slot {
-                toml::Value::Array(a) => a.iter().any(is_integer),
-                v => is_integer(v),
-            };
-            if p.scale && integer_slot {
+            // the counts (modes, elements) are integers; any other number written without a
+            // decimal point (q_alpha_pa_rad = 7555) is a real number, made a float here
+            let count = INTEGER_KEYS
+                .iter()
+                .any(|k| p.key.rsplit('.').next() == Some(k));
+            if count && p.scale {
                 return Err(bad(format!(
                     "the key holds an integer: it cannot be scaled ({vehicle_file})"
                 )));
             }
-            let integer = integer_slot && !p.scale;
+            let integer = count;
+            if !count {
+                if let Some(v) = super::compare::definition_slot(&mut root, &p.key) {
+                    let float = |v: &mut toml::Value| {
+                        if let toml::Value::Integer(i) = *v {
+                            *v = toml::Value::Float(i as f64);
+                        }
+                    };
+                    match v {
+                        toml::Value::Array(a) => a.iter_mut().for_each(float),
+                        v => float(v),
+                    }
+                }
+            }
             // the mean of a scale factor is 1: the vehicle's own values
             let own = if p.scale { 1.0 } else { own_values[0] };
             let need = |v: Option<f64>, what: &str| {
@@ -389,7 +406,9 @@ impl Dispersions {
         let d = Dispersions {
             file: file.to_string(),
             parameters,
-            vehicle_text: vehicle_text.to_string(),
+            // with the dispersed real numbers written as floats
+            vehicle_text: toml::to_string(&root)
+                .map_err(|e| Error::Input(format!("{vehicle_file}: {e}")))?,
             vehicle_file: vehicle_file.to_string(),
         };
         // each extreme, one parameter at a time: the vehicle must be valid there

@@ -3,6 +3,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod dispersions;
 mod ensemble;
 mod lessons;
 mod profile;

@@ -151,7 +151,7 @@ fn a_batch_over_the_real_soundings_gives_the_availability_by_month() {
     assert!(text.contains("availability by month"), "{text}");
     assert!(text.contains("Jan  1.0000"), "{text}");
     let csv = std::fs::read_to_string(out.join("batch.csv")).unwrap();
-    assert!(csv.lines().next().unwrap().ends_with(",month"));
+    assert!(csv.lines().next().unwrap().contains(",month,"));
 }
 
 /// The marker of a block quoted from the statistics of 1,000 synthetic profiles.

@@ -15,7 +15,8 @@
 //! flown sample by sample so that few vehicles are alive at a time, and the rows are
 //! returned in the list's order.
 
-use super::{fly_profile, BatchSettings, FlightRow};
+use super::fly::{fly_profile, BatchSettings};
+use super::rows::{path_key, FlightRow};
 use crate::study::Dispersions;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -191,7 +192,7 @@ pub fn fly_dispersed(
                 row
             }
             Err(m) => FlightRow {
-                profile: super::path_key(path),
+                profile: path_key(path),
                 result: Err(m.clone()),
                 warnings: Vec::new(),
                 untrusted: false,
