@@ -458,3 +458,90 @@ fn bad_dispersion_input_is_refused_before_any_flight() {
     let r = lvwind_in(&d, ["batch", &e, "--samples", "3", "--out", "o"]);
     assert_eq!(r.code, Some(2));
 }
+
+/// The marker of the README's block quoted from the sensitivity through trail E.
+const TRAIL_E_MARKER: &str = "<!-- quoted from stats.txt of lvwind batch trail-e --dispersions assets/dispersions.toml --samples 200 --rigid-compare --loop-margins --stats; tests/cli/dispersions.rs checks it -->";
+/// The marker of the README's block quoted from the sensitivity through winter winds.
+const WINTER_MARKER: &str = "<!-- quoted from stats.txt of lvwind synth --count 200 and lvwind batch --dispersions assets/dispersions.toml --pairing one-to-one --stats; tests/cli/dispersions.rs checks it -->";
+
+/// The lines of the fenced block after `marker` in `text`.
+fn quoted_block(text: &str, marker: &str) -> Vec<String> {
+    let at = text
+        .find(marker)
+        .unwrap_or_else(|| panic!("README.md lacks {marker}"));
+    let rest = &text[at + marker.len()..];
+    let start = rest
+        .find("```text\n")
+        .expect("a fenced block after the marker")
+        + 8;
+    let end = rest[start..].find("```").expect("its end") + start;
+    rest[start..end].lines().map(str::to_string).collect()
+}
+
+/// Whether each part of `quoted` between its `...` lines appears as consecutive lines of
+/// `printed`, in order.
+fn quoted_in_order(quoted: &[String], printed: &str) -> bool {
+    let lines: Vec<&str> = printed.lines().collect();
+    let mut from = 0;
+    for part in quoted
+        .split(|l| l.trim() == "...")
+        .filter(|p| !p.is_empty())
+    {
+        let found = (from..lines.len().saturating_sub(part.len() - 1))
+            .find(|&i| part.iter().zip(&lines[i..]).all(|(q, p)| q == p));
+        match found {
+            Some(i) => from = i + part.len(),
+            None => return false,
+        }
+    }
+    true
+}
+
+#[test]
+fn the_readmes_sensitivity_rankings_are_what_the_batches_print() {
+    let readme = read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    let file = format!("{}/assets/dispersions.toml", env!("CARGO_MANIFEST_DIR"));
+    let d = temp_dir("dispersed-readme");
+    batch(
+        &d,
+        &[
+            "trail-e",
+            "--dispersions",
+            &file,
+            "--samples",
+            "200",
+            "--rigid-compare",
+            "--loop-margins",
+            "--stats",
+            "--out",
+            "e",
+        ],
+    );
+    ok(
+        lvwind_in(&d, ["synth", "--count", "200", "--out", "winter"]),
+        "synth",
+    );
+    batch(
+        &d,
+        &[
+            "winter",
+            "--dispersions",
+            &file,
+            "--pairing",
+            "one-to-one",
+            "--stats",
+            "--out",
+            "w",
+        ],
+    );
+    for (marker, dir) in [(TRAIL_E_MARKER, "e"), (WINTER_MARKER, "w")] {
+        let quoted = quoted_block(&readme, marker);
+        assert!(quoted.len() >= 3, "{quoted:?}");
+        let stats = read(&d.join(dir).join("stats.txt"));
+        assert!(
+            quoted_in_order(&quoted, &stats),
+            "README's block after {marker}:\n{}\nis not what the batch prints:\n{stats}",
+            quoted.join("\n")
+        );
+    }
+}
