@@ -200,35 +200,19 @@ fn dispersed_batch(
             ))
         }
     };
-    let record = output::DispersionRecord {
-        file: path.file_name().map_or_else(
-            || path.display().to_string(),
-            |n| n.to_string_lossy().into(),
-        ),
-        sha256: lvwind::io::sha256_hex(&bytes),
+    let batch = DispersedBatch {
+        dispersions,
         seed: a.seed,
         samples,
-        pairing: a.pairing.name().into(),
+        pairing: a.pairing,
         loop_margins: a.loop_margins,
-        parameters: dispersions
-            .parameters
-            .iter()
-            .map(|p| output::ParameterRecord {
-                key: p.key.clone(),
-                distribution: p.describe(),
-            })
-            .collect(),
     };
-    Ok(Some((
-        DispersedBatch {
-            dispersions,
-            seed: a.seed,
-            samples,
-            pairing: a.pairing,
-            loop_margins: a.loop_margins,
-        },
-        record,
-    )))
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into(),
+    );
+    let record = batch.record(&name, &bytes);
+    Ok(Some((batch, record)))
 }
 
 /// A progress bar of `n` flights on a terminal, hidden otherwise.

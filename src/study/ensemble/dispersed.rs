@@ -16,6 +16,7 @@
 //! returned in the list's order.
 
 use super::fly::{fly_profile, BatchSettings};
+use super::output::{DispersionRecord, ParameterRecord};
 use super::rows::{path_key, FlightRow};
 use crate::study::Dispersions;
 use crate::{Error, Result};
@@ -65,6 +66,29 @@ pub struct DispersedBatch {
 }
 
 impl DispersedBatch {
+    /// What `batch.json` records of this batch: the dispersions file's name `file` and the
+    /// SHA-256 of its bytes `bytes`, the seed, the samples, the pairing and each
+    /// parameter's distribution in words.
+    pub fn record(&self, file: &str, bytes: &[u8]) -> DispersionRecord {
+        DispersionRecord {
+            file: file.to_string(),
+            sha256: crate::io::sha256_hex(bytes),
+            seed: self.seed,
+            samples: self.samples,
+            pairing: self.pairing.name().into(),
+            loop_margins: self.loop_margins,
+            parameters: self
+                .dispersions
+                .parameters
+                .iter()
+                .map(|p| ParameterRecord {
+                    key: p.key.clone(),
+                    distribution: p.describe(),
+                })
+                .collect(),
+        }
+    }
+
     /// The flights of the batch over the sorted profiles `paths`: (profile, sample) in the
     /// batch's order. With `one-to-one` the number of samples must equal the number of
     /// profiles.
