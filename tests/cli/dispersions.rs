@@ -350,7 +350,7 @@ sigma = 500.0
             "allowables_factor_of_safety",
             "aerodynamics_cylinder_normal_force_slope_per_rad",
         ] {
-            let path = format!("/batch/sensitivity/{o}/{k}");
+            let path = format!("/batch/sensitivity/{o}/{k}/points");
             assert!(entities.contains(&path), "{path} not in {entities:?}");
         }
     }

@@ -229,3 +229,134 @@ pub fn format_sensitivity(s: &SensitivityStats) -> String {
     }
     o
 }
+
+/// How many parameters of each output `stats.rrd` draws: the strongest by |PRCC|.
+pub const SCATTERS_PER_OUTPUT: usize = 3;
+
+/// The printed unit of output `key` and the factor from SI.
+fn output_unit(key: &str, units: crate::units::UnitSystem) -> (String, f64) {
+    use crate::units::Quantity;
+    match key {
+        "peak_bending_moment_n_m" => (
+            units.label(Quantity::Moment).into(),
+            units.factor(Quantity::Moment),
+        ),
+        "peak_gimbal_rad" => ("deg".into(), 180.0 / std::f64::consts::PI),
+        "flexible_loop_gain_margin_db" => ("dB".into(), 1.0),
+        _ => (String::new(), 1.0),
+    }
+}
+
+/// `x` with four significant digits.
+fn sig4(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let d = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.d$}")
+}
+
+/// The entity under which the scatter of `output` against `parameter` is drawn.
+pub fn scatter_entity(output: &str, parameter: &str) -> String {
+    format!("batch/sensitivity/{output}/{}", parameter.replace('.', "_"))
+}
+
+/// The width and height of a scatter's frame, in the 2-D view's units.
+const FRAME: (f32, f32) = (100.0, 60.0);
+
+/// Logs the scatter plots of `s` into `rec`: for each output, its
+/// [`SCATTERS_PER_OUTPUT`] strongest parameters, each under [`scatter_entity`] as the
+/// flights' points in a frame (the parameter's range across, the output's up, in `units`)
+/// with the ranges written at the frame's edges.
+pub fn log_scatters(
+    rec: &rerun::RecordingStream,
+    s: &SensitivityStats,
+    units: crate::units::UnitSystem,
+) -> Result<(), rerun::RecordingStreamError> {
+    use rerun::{Color, LineStrips2D, Points2D, Radius};
+    let grey = Color::from_rgb(150, 150, 150);
+    for out in &s.outputs {
+        let (unit, f) = output_unit(out.output, units);
+        let ys: Vec<f64> = out.values.iter().map(|v| v * f).collect();
+        let (ylo, yhi) = range(&ys);
+        for p in out.ranking.iter().take(SCATTERS_PER_OUTPUT) {
+            let k = s
+                .parameters
+                .iter()
+                .position(|q| q == &p.parameter)
+                .expect("a ranked parameter is a parameter");
+            let xs = &out.columns[k];
+            let (xlo, xhi) = range(xs);
+            let base = scatter_entity(out.output, &p.parameter);
+            // the 2-D view's y axis points down: the output's up is -y
+            let at = |x: f64, y: f64| {
+                (
+                    (FRAME.0 as f64 * (x - xlo) / (xhi - xlo)) as f32,
+                    -(FRAME.1 as f64 * (y - ylo) / (yhi - ylo)) as f32,
+                )
+            };
+            let points: Vec<(f32, f32)> = xs.iter().zip(&ys).map(|(x, y)| at(*x, *y)).collect();
+            rec.log_static(
+                format!("{base}/points"),
+                &Points2D::new(points)
+                    .with_colors([Color::from_rgb(70, 130, 220)])
+                    .with_radii([Radius::new_ui_points(3.0)]),
+            )?;
+            let (w, h) = FRAME;
+            rec.log_static(
+                format!("{base}/frame"),
+                &LineStrips2D::new([vec![[0.0, 0.0], [w, 0.0], [w, -h], [0.0, -h], [0.0, 0.0]]])
+                    .with_colors([grey])
+                    .with_radii([Radius::new_ui_points(0.75)]),
+            )?;
+            let unit = if unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {unit}")
+            };
+            rec.log_static(
+                format!("{base}/labels"),
+                &Points2D::new([(0.0, 6.0), (w, 6.0), (-2.0, 0.0), (-2.0, -h)])
+                    .with_colors([grey])
+                    .with_radii([Radius::new_ui_points(0.5)])
+                    .with_labels([
+                        sig4(xlo),
+                        sig4(xhi),
+                        format!("{}{unit}", sig4(ylo)),
+                        format!("{}{unit}", sig4(yhi)),
+                    ]),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The smallest and largest of `v`, widened to a unit span around a constant.
+fn range(v: &[f64]) -> (f64, f64) {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 0.5, lo + 0.5)
+    }
+}
+
+/// The views of the scatter plots of `s`: one tab per output, each its strongest
+/// parameters side by side, titled with the parameter's key, its PRCC and rho (the frame's
+/// edges carry the ranges: the parameter's across, the output's up).
+pub fn scatter_views(s: &SensitivityStats) -> rerun::blueprint::Tabs {
+    use rerun::blueprint::{Horizontal, Spatial2DView};
+    rerun::blueprint::Tabs::new(s.outputs.iter().map(|out| {
+        Horizontal::new(out.ranking.iter().take(SCATTERS_PER_OUTPUT).map(|p| {
+            Spatial2DView::new(format!(
+                "{}: PRCC {:+.3}, rho {:+.3}",
+                p.parameter, p.partial_rank_correlation, p.rank_correlation
+            ))
+            .with_origin(scatter_entity(out.output, &p.parameter))
+            .into()
+        }))
+        .with_name(format!("what drives the {}", out.label))
+        .into()
+    }))
+}

@@ -647,15 +647,71 @@ pub mod entity {
     pub fn exceedance(key: &str) -> String {
         format!("batch/exceedance/{key}")
     }
-    /// The scatter of output `output` against dispersed parameter `parameter` (2-D points:
-    /// the parameter's value, the output's, SI).
-    pub fn scatter(output: &str, parameter: &str) -> String {
-        format!("batch/sensitivity/{output}/{}", parameter.replace('.', "_"))
-    }
     /// The timeline of the exceedance curves: the bin's index, lower edge first.
     pub const BIN_TIMELINE: &str = "bin";
     /// The launch availability of each calendar month (a bar chart over the months 1 to 12).
     pub const AVAILABILITY_BY_MONTH: &str = "batch/availability_by_month";
+}
+
+/// The layout of `stats.rrd`: the statistics table beside, in tabs, the scatter plots of
+/// the sensitivity (in a dispersed batch), the histograms with the availability by month,
+/// and the exceedance curves.
+fn blueprint(s: &BatchStats) -> rerun::blueprint::Blueprint {
+    use rerun::blueprint::components::PanelState;
+    use rerun::blueprint::{
+        BarChartView, Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Tabs,
+        TextDocumentView, TimeSeriesView, Vertical,
+    };
+    let mut bars: Vec<rerun::blueprint::ContainerLike> = s
+        .quantities
+        .iter()
+        .map(|q| {
+            BarChartView::new(format!("histogram: {}", quantity(q.quantity).label))
+                .with_origin(entity::histogram(q.quantity))
+                .into()
+        })
+        .collect();
+    if s.structural
+        .as_ref()
+        .is_some_and(|st| !st.by_month.is_empty())
+    {
+        bars.push(
+            BarChartView::new("launch availability by month (1 = January)")
+                .with_origin(entity::AVAILABILITY_BY_MONTH)
+                .into(),
+        );
+    }
+    let curves = s.quantities.iter().map(|q| {
+        TimeSeriesView::new(format!(
+            "exceedance P(X >= bin's lower edge): {}",
+            quantity(q.quantity).label
+        ))
+        .with_origin(entity::exceedance(q.quantity))
+        .into()
+    });
+    let mut right: Vec<rerun::blueprint::ContainerLike> = Vec::new();
+    if let Some(se) = &s.sensitivity {
+        right.push(super::sensitivity::scatter_views(se).into());
+    }
+    right.push(Tabs::new(bars).into());
+    right.push(Tabs::new(curves).into());
+    let shares: Vec<f32> = if right.len() == 3 {
+        vec![0.5, 0.25, 0.25]
+    } else {
+        vec![0.5, 0.5]
+    };
+    Blueprint::new(
+        Horizontal::new([
+            TextDocumentView::new("the statistics (stats.txt)")
+                .with_origin(entity::TABLE)
+                .into(),
+            Vertical::new(right).with_row_shares(shares).into(),
+        ])
+        .with_column_shares([0.4, 0.6]),
+    )
+    .with_auto_views(false)
+    .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 /// Writes the histograms and exceedance curves of `s` as a Rerun recording at `path`
@@ -666,7 +722,9 @@ pub fn write_recording(
     path: &std::path::Path,
 ) -> Result<(), String> {
     let fill = |tmp: &std::path::Path| -> Result<(), Box<dyn std::error::Error>> {
-        let rec = rerun::RecordingStreamBuilder::new("lvwind-batch").save(tmp)?;
+        let rec = rerun::RecordingStreamBuilder::new("lvwind-batch")
+            .with_blueprint(blueprint(s))
+            .save(tmp)?;
         rec.log_static(
             entity::TABLE,
             &rerun::TextDocument::new(format!("```\n{}```\n", format_stats(s, units)))
@@ -701,20 +759,7 @@ pub fn write_recording(
             }
         }
         if let Some(se) = &s.sensitivity {
-            for out in &se.outputs {
-                for (k, key) in se.parameters.iter().enumerate() {
-                    let points: Vec<(f32, f32)> = out.columns[k]
-                        .iter()
-                        .zip(&out.values)
-                        .map(|(x, y)| (*x as f32, *y as f32))
-                        .collect();
-                    rec.log_static(
-                        entity::scatter(out.output, key),
-                        &rerun::Points2D::new(points)
-                            .with_radii([rerun::Radius::new_ui_points(3.0)]),
-                    )?;
-                }
-            }
+            super::sensitivity::log_scatters(&rec, se, units)?;
         }
         if let Some(st) = s.structural.as_ref().filter(|st| !st.by_month.is_empty()) {
             let months: Vec<f64> = st.by_month.iter().map(|m| f64::from(m.month)).collect();
