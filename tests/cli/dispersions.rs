@@ -68,6 +68,7 @@ fn dispersed_rows_are_the_same_for_any_threads_and_sharding() {
         "3",
         "--seed",
         "11",
+        "--stats",
     ];
     let with = |out: &str, more: &[&str]| {
         let mut a: Vec<&str> = vec![&c, &e];
@@ -85,12 +86,14 @@ fn dispersed_rows_are_the_same_for_any_threads_and_sharding() {
         lvwind_in(
             &d,
             [
-                "batch", "merge", "shard2", "shard0", "shard3", "shard1", "--out", "merged",
+                "batch", "merge", "shard2", "shard0", "shard3", "shard1", "--stats", "--out",
+                "merged",
             ],
         ),
         "merge",
     );
-    for f in ["batch.csv", "batch.json"] {
+    // the rows and their statistics, the sensitivity among them
+    for f in ["batch.csv", "batch.json", "stats.txt", "stats.json"] {
         let one = read(&d.join("one").join(f));
         assert_eq!(one, read(&d.join("two").join(f)), "{f}: --jobs 1 vs 2");
         assert_eq!(one, read(&d.join("merged").join(f)), "{f}: merged shards");
