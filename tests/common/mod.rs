@@ -250,3 +250,50 @@ pub fn gyro16_text() -> String {
     assert_eq!(n, 2);
     out.join("\n")
 }
+
+/// A Python that can `import` each of `modules` (comma-separated, as Python writes them):
+/// $LVWIND_PYTHON, else `python3` on PATH; None when there is none. Under CI (`CI=true`,
+/// where `.ci/run` installs them) a missing one fails the test instead: `test` names it.
+pub fn python_with(modules: &str, test: &str) -> Option<String> {
+    let py = std::env::var("LVWIND_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = Command::new(&py)
+        .args(["-c", &format!("import {modules}")])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{test}: python3 with {modules} is required under CI (see .ci/run)"
+        );
+        eprintln!("{test} skipped: no python3 with {modules} (set LVWIND_PYTHON)");
+    }
+    ok.then_some(py)
+}
+
+/// Runs the Python `script` with `python`, `input` (JSON) on its standard input, and reads
+/// its standard output as JSON; panics with Python's stderr when it fails.
+pub fn python_json(python: &str, script: &str, input: &serde_json::Value) -> serde_json::Value {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = Command::new(python)
+        .args(["-c", script])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("python starts");
+    child
+        .stdin
+        .take()
+        .expect("a piped stdin")
+        .write_all(input.to_string().as_bytes())
+        .expect("python reads its input");
+    let out = child.wait_with_output().expect("python runs");
+    assert!(
+        out.status.success(),
+        "{python}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("python writes JSON")
+}

@@ -18,18 +18,6 @@ struct Scipy {
     cdfs: Vec<f64>,
 }
 
-/// The Python that runs the oracle: $LVWIND_PYTHON, else `python3` on PATH; None when it
-/// cannot be started or has no scipy.stats.
-fn python_with_scipy_stats() -> Option<String> {
-    let py = std::env::var("LVWIND_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = std::process::Command::new(&py)
-        .args(["-c", "import scipy.stats, numpy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    ok.then_some(py)
-}
-
 const SCRIPT: &str = r#"
 import sys, json
 import numpy as np
@@ -52,38 +40,13 @@ print(json.dumps({"intervals": intervals, "ranks": ranks, "cdfs": cdfs}))
 
 /// Runs [`SCRIPT`] with `python` on the cases (JSON on its standard input).
 fn scipy_answers(python: &str, cases: &serde_json::Value) -> Scipy {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(python)
-        .args(["-c", SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python starts");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(cases.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().expect("python runs");
-    assert!(
-        out.status.success(),
-        "{python}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("scipy's answers read")
+    serde_json::from_value(crate::common::python_json(python, SCRIPT, cases))
+        .expect("scipy's answers read")
 }
 
 #[test]
 fn confidence_bounds_and_ranks_equal_scipy_stats() {
-    let Some(python) = python_with_scipy_stats() else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "python3 with scipy is required under CI (see .ci/run)"
-        );
-        eprintln!("skipped: python3 with scipy not found (set LVWIND_PYTHON)");
+    let Some(python) = crate::common::python_with("scipy.stats, numpy", "confidence") else {
         return;
     };
     // interval cases: events k of n trials, at 90 and 95 %, k = 0 and k = n among them

@@ -26,16 +26,6 @@ for p in range(len(cols)):
 print(json.dumps({"rho": rho, "prcc": prcc}))
 "#;
 
-fn python_with_scipy() -> Option<String> {
-    let py = std::env::var("LVWIND_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = std::process::Command::new(&py)
-        .args(["-c", "import scipy.stats, numpy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    ok.then_some(py)
-}
-
 /// A deterministic pseudo-random number in [0, 1) (a 64-bit LCG, Knuth's MMIX constants).
 struct Lcg(u64);
 impl Lcg {
@@ -50,12 +40,7 @@ impl Lcg {
 
 #[test]
 fn rank_correlations_equal_scipy_and_numpy() {
-    let Some(python) = python_with_scipy() else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "python3 with scipy is required under CI (see .ci/run)"
-        );
-        eprintln!("skipped: python3 with scipy not found (set LVWIND_PYTHON)");
+    let Some(python) = crate::common::python_with("scipy.stats, numpy", "sensitivity") else {
         return;
     };
     let mut r = Lcg(2026);
@@ -71,28 +56,7 @@ fn rank_correlations_equal_scipy_and_numpy() {
         .collect();
     let columns = vec![x1, x2, x3, x4];
     let data = serde_json::json!({ "columns": columns, "output": y });
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(&python)
-        .args(["-c", SCRIPT])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("python starts");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(data.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().expect("python runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = crate::common::python_json(&python, SCRIPT, &data);
     for p in 0..columns.len() {
         let rho = rank_correlation(&columns[p], &y);
         let prcc = partial_rank_correlation(&columns, &y, p);

@@ -108,25 +108,9 @@ fn arm_winds_equal_an_independent_decoding_at_the_first_middle_and_last_levels()
     assert_eq!(s.report.warnings[0].location, "record 0");
 }
 
-/// A Python that has scipy: $LVWIND_PYTHON, else `python3` on PATH.
-fn python_with_scipy() -> Option<String> {
-    let py = std::env::var("LVWIND_PYTHON").unwrap_or_else(|_| "python3".into());
-    let ok = std::process::Command::new(&py)
-        .args(["-c", "import scipy.io, numpy"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    ok.then_some(py)
-}
-
 #[test]
 fn arm_winds_equal_scipy_at_every_level() {
-    let Some(py) = python_with_scipy() else {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "scipy is needed under CI (installed by .ci/run)"
-        );
-        eprintln!("skipped: no python3 with scipy (set LVWIND_PYTHON)");
+    let Some(py) = crate::common::python_with("scipy.io, numpy", "arm winds") else {
         return;
     };
     let script = "import sys, numpy as np\nfrom scipy.io import netcdf_file\nf = netcdf_file(sys.argv[1], 'r', mmap=False)\nv = f.variables\nfor a, u, w in zip(v['alt'][:], v['u_wind'][:], v['v_wind'][:]):\n    print(repr(float(a)), repr(float(u)), repr(float(w)))\n";

@@ -164,10 +164,7 @@ pub fn fly_dispersed(
     jobs: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FlightRow>> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))?;
+    let pool = super::fly::worker_pool(jobs)?;
     let mut count: BTreeMap<u64, usize> = BTreeMap::new();
     for (_, j) in flights {
         *count.entry(*j).or_default() += 1;

@@ -158,10 +158,7 @@ pub fn fly_all(
     jobs: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FlightRow>> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))?;
+    let pool = fly::worker_pool(jobs)?;
     Ok(pool.install(|| {
         paths
             .par_iter()
