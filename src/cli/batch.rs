@@ -58,7 +58,8 @@ pub struct BatchArgs {
     pub dispersions: Option<PathBuf>,
     /// The number of dispersed vehicles (default with --pairing one-to-one: one per
     /// profile).
-    #[arg(long, requires = "dispersions", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    /// At most 1,000,000, and 10,000,000 flights in one batch.
+    #[arg(long, requires = "dispersions")]
     pub samples: Option<u64>,
     /// The seed of the dispersed vehicles' draws.
     #[arg(long, requires = "dispersions", default_value_t = 1)]

@@ -10,6 +10,13 @@ use crate::{Error, Result};
 pub const MAX_JOBS: usize = 256;
 /// Most profiles of one `lvwind synth --count`.
 pub const MAX_SYNTH_COUNT: u64 = 1_000_000;
+/// Most dispersed vehicles of one `lvwind batch --samples`.
+pub const MAX_DISPERSED_SAMPLES: u64 = 1_000_000;
+/// Most flights of one dispersed batch (profiles x samples with `--pairing cross`).
+pub const MAX_DISPERSED_FLIGHTS: u64 = 10_000_000;
+/// Most parameters of a dispersions file (each is checked at its extremes by preparing the
+/// vehicle there, about 20 ms apiece).
+pub const MAX_DISPERSED_PARAMETERS: usize = 200;
 /// Most rows of `lvwind atmosphere` (top / step).
 pub const MAX_ATMOSPHERE_ROWS: f64 = 100_000.0;
 /// Highest output sample rate (Hz).

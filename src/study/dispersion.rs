@@ -262,6 +262,13 @@ impl Dispersions {
             let line = crate::io::toml_error_line(text, &e).unwrap_or(1);
             Error::Input(format!("{file}:{line}: {}", e.message().replace('\n', " ")))
         })?;
+        let most = crate::io::MAX_DISPERSED_PARAMETERS;
+        if def.parameters.len() > most {
+            return Err(Error::Input(format!(
+                "{file}: {} parameters: at most {most}",
+                def.parameters.len()
+            )));
+        }
         if def.parameters.is_empty() {
             return Err(Error::Input(format!(
                 "{file}: no [[parameter]]: nothing to disperse"

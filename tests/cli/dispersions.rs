@@ -451,6 +451,16 @@ fn bad_dispersion_input_is_refused_before_any_flight() {
             "give the number of dispersed vehicles",
         ),
         ("missing.toml", "--samples=2", "missing.toml: cannot read"),
+        (
+            "three.toml",
+            "--samples=0",
+            "give 1 to 1000000 dispersed vehicles",
+        ),
+        (
+            "three.toml",
+            "--samples=2000000",
+            "give 1 to 1000000 dispersed vehicles",
+        ),
     ] {
         let r = lvwind_in(&d, ["batch", &e, "--dispersions", file, more, "--out", "o"]);
         let m = error_line(&r, file);

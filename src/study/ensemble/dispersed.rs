@@ -93,6 +93,24 @@ impl DispersedBatch {
     /// batch's order. With `one-to-one` the number of samples must equal the number of
     /// profiles.
     pub fn flights(&self, paths: &[PathBuf]) -> Result<Vec<(PathBuf, u64)>> {
+        use crate::io::{MAX_DISPERSED_FLIGHTS, MAX_DISPERSED_SAMPLES};
+        if self.samples == 0 || self.samples > MAX_DISPERSED_SAMPLES {
+            return Err(Error::Input(format!(
+                "--samples {}: give 1 to {MAX_DISPERSED_SAMPLES} dispersed vehicles",
+                self.samples
+            )));
+        }
+        let flights = match self.pairing {
+            Pairing::Cross => (paths.len() as u64).saturating_mul(self.samples),
+            Pairing::OneToOne => self.samples,
+        };
+        if flights > MAX_DISPERSED_FLIGHTS {
+            return Err(Error::Input(format!(
+                "--samples {} against {} profiles: {flights} flights, at most {MAX_DISPERSED_FLIGHTS} in one batch (shard it, or fly fewer)",
+                self.samples,
+                paths.len()
+            )));
+        }
         match self.pairing {
             Pairing::Cross => Ok(paths
                 .iter()
@@ -244,4 +262,49 @@ pub fn fly_dispersed(
         .into_iter()
         .map(|r| r.expect("every flight flown once"))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn batch(samples: u64, pairing: Pairing) -> DispersedBatch {
+        let dispersions = Dispersions::parse(
+            crate::study::dispersion::EXAMPLE,
+            "d.toml",
+            crate::vehicle::DEFAULT_BOOSTER_TOML,
+            "booster.toml",
+        )
+        .unwrap();
+        DispersedBatch {
+            dispersions,
+            seed: 1,
+            samples,
+            pairing,
+            loop_margins: false,
+        }
+    }
+
+    #[test]
+    fn the_flights_are_listed_profile_by_sample_and_bounded() {
+        let paths: Vec<PathBuf> = ["a", "b"].iter().map(PathBuf::from).collect();
+        let f = batch(3, Pairing::Cross).flights(&paths).unwrap();
+        let got: Vec<(&str, u64)> = f.iter().map(|(p, j)| (p.to_str().unwrap(), *j)).collect();
+        assert_eq!(
+            got,
+            [("a", 0), ("a", 1), ("a", 2), ("b", 0), ("b", 1), ("b", 2)]
+        );
+        let f = batch(2, Pairing::OneToOne).flights(&paths).unwrap();
+        assert_eq!(f, vec![(paths[0].clone(), 0), (paths[1].clone(), 1)]);
+        assert!(batch(3, Pairing::OneToOne).flights(&paths).is_err());
+        // 11 profiles x 1,000,000 samples: more flights than one batch may hold, refused
+        // before the list is made
+        let many: Vec<PathBuf> = (0..11).map(|i| PathBuf::from(i.to_string())).collect();
+        let e = batch(1_000_000, Pairing::Cross).flights(&many).unwrap_err();
+        assert!(
+            e.to_string().contains("11000000 flights, at most 10000000"),
+            "{e}"
+        );
+        assert!(batch(0, Pairing::Cross).flights(&paths).is_err());
+    }
 }
