@@ -14,6 +14,7 @@ mod options;
 mod profile;
 mod run;
 mod stability;
+mod sweep;
 mod synth;
 mod table;
 mod values;
@@ -82,6 +83,9 @@ pub enum Command {
     Convert(convert::ConvertArgs),
     /// Frozen-time linear analysis along the flight: eigenvalues, loop margins, wind to load.
     Stability(stability::StabilityArgs),
+    /// Sweep a 1-cosine gust over half-wavelengths and altitudes: the worst load and
+    /// dynamic increment, where, and a heat map.
+    Sweep(sweep::SweepArgs),
     /// Judge a measured sounding's loads against the vehicle's allowables: GO or NO-GO,
     /// the limiting indicator and the margin table (exit 0 GO, 3 NO-GO).
     Verdict(verdict::VerdictArgs),
@@ -103,6 +107,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Convert(a)) => convert::convert(a),
         Some(Command::Stability(a)) => stability::stability(&a),
         Some(Command::Verdict(a)) => verdict::verdict(&a),
+        Some(Command::Sweep(a)) => sweep::sweep(a),
         None => run::run(&run::RunArgs::default()),
     }
 }

@@ -80,6 +80,7 @@ pub mod paths;
 mod scene;
 mod series;
 mod stability;
+mod sweep;
 mod write;
 
 pub use flight::record_flight;
@@ -95,4 +96,5 @@ pub use stability::{
     record_stability, save_stability_recording, send_stability_blueprint, stability_blueprint,
     stability_focus,
 };
+pub use sweep::save_sweep_recording;
 pub use write::{check_viewer_url, save_recording, write_recording, write_stream, LogFn};

@@ -11,6 +11,7 @@ mod margins;
 mod profile;
 mod sounding;
 mod stability;
+mod sweep;
 mod table;
 mod vehicle;
 mod warnings;
@@ -29,6 +30,7 @@ pub use profile::{
 };
 pub use sounding::format_sounding_report;
 pub use stability::{format_shortfall_groups, format_stability_report};
+pub use sweep::format_sweep;
 pub use table::format_table;
 pub use vehicle::{format_vehicle, vehicle_rows, VehicleRow};
 pub use warnings::format_warnings;

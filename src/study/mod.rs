@@ -18,6 +18,7 @@ mod demo;
 pub mod dispersion;
 pub mod ensemble;
 mod load_case;
+pub mod sweep;
 mod table;
 mod verdict;
 

@@ -8,6 +8,7 @@ mod ensemble;
 mod lessons;
 mod profile;
 mod record;
+mod sweep;
 mod usage;
 mod vehicle;
 mod verdict;

@@ -1,4 +1,4 @@
-//! The newer commands (compare, demo, stability) held to what run and batch give: whole
+//! The newer commands (compare, demo, stability, sweep) held to what run and batch give: whole
 //! output sets under signals and concurrent runs, `--no-record` without a stale recording,
 //! the exit code of run on a flight the model cannot trust, the reference flight's
 //! divergence and distinct matrix names in stability.
@@ -52,6 +52,20 @@ fn commands() -> Vec<Command3> {
                 "matrices/t020.0/open/B.csv",
                 "stability.rrd",
             ],
+        },
+        Command3 {
+            what: "sweep",
+            args: vec![
+                "sweep",
+                "--calm",
+                "--half-wavelengths",
+                "40,80",
+                "--altitudes",
+                "8000,12000",
+                "--out",
+                "o",
+            ],
+            names: vec!["sweep.json", "sweep.rrd"],
         },
     ]
 }
