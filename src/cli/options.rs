@@ -212,6 +212,19 @@ pub struct ProfileArg {
     pub calm: bool,
 }
 
+impl ProfileArg {
+    /// The profile of `--profile` (a file or a shipped name; trail C without one), or None
+    /// with `--calm`.
+    pub fn load(&self) -> Result<Option<lvwind::wind::WindProfile>> {
+        if self.calm {
+            return Ok(None);
+        }
+        Ok(Some(lvwind::wind::load_profile_or_default(
+            self.profile.as_deref(),
+        )?))
+    }
+}
+
 /// Where a recording goes besides its default file, and how its vehicle is drawn.
 #[derive(Debug, Clone, Args)]
 pub struct RecordingArgs {

@@ -61,13 +61,7 @@ const STABILITY_OUTPUTS: [&str; 3] = ["stability.json", "matrices", "stability.r
 /// `OUT/stability.rrd`, and prints the table (or the JSON).
 pub fn stability(a: &StabilityArgs) -> Result<()> {
     let v = a.vehicle.load()?;
-    let profile = if a.wind.calm {
-        None
-    } else {
-        Some(lvwind::wind::load_profile_or_default(
-            a.wind.profile.as_deref(),
-        )?)
-    };
+    let profile = a.wind.load()?;
     // the options checked as run checks them, before anything is flown
     a.flight.check()?;
     if let Some(t) = a.at.iter().find(|t| !t.is_finite()) {

@@ -61,13 +61,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
     a.flight.check()?;
     lvwind::io::check_jobs(a.jobs)?;
     let v = a.vehicle.load()?;
-    let profile = if a.wind.calm {
-        None
-    } else {
-        Some(lvwind::wind::load_profile_or_default(
-            a.wind.profile.as_deref(),
-        )?)
-    };
+    let profile = a.wind.load()?;
     let len = |x: f64| a.units.to_si(Quantity::Length, x);
     let o = SweepOptions {
         amplitude_m_s: a.amplitude.map_or(sweep::DESIGN_GUST_AMPLITUDE_M_S, |x| {

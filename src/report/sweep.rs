@@ -50,25 +50,32 @@ pub fn format_sweep(s: &Sweep, units: UnitSystem) -> String {
         s.cells.len()
     );
     let money = |v: f64| format!("{} {mu}", grouped(v.abs() * mf, 0));
-    if let Some(w) = s.worst_dynamic_increment {
-        let c = &s.cells[w];
-        let _ = writeln!(
-            o,
-            "worst dynamic increment: {} at {}; without the gust {} there",
-            money(c.peak_dynamic_increment_n_m.unwrap_or(0.0)),
-            place(c, units),
-            money(c.baseline_peak_dynamic_increment_n_m.unwrap_or(0.0))
-        );
-    }
-    if let Some(w) = s.worst_load {
-        let c = &s.cells[w];
-        let _ = writeln!(
-            o,
-            "worst bending moment: {} at {}; without the gust {} there",
-            money(c.peak_bending_moment_n_m.unwrap_or(0.0)),
-            place(c, units),
-            money(c.baseline_peak_bending_moment_n_m.unwrap_or(0.0))
-        );
+    type Peak = fn(&SweepCell) -> Option<f64>;
+    let worst: [(&str, Option<usize>, Peak, Peak); 2] = [
+        (
+            "dynamic increment",
+            s.worst_dynamic_increment,
+            |c| c.peak_dynamic_increment_n_m,
+            |c| c.baseline_peak_dynamic_increment_n_m,
+        ),
+        (
+            "bending moment",
+            s.worst_load,
+            |c| c.peak_bending_moment_n_m,
+            |c| c.baseline_peak_bending_moment_n_m,
+        ),
+    ];
+    for (what, at, with, without) in worst {
+        if let Some(w) = at {
+            let c = &s.cells[w];
+            let _ = writeln!(
+                o,
+                "worst {what}: {} at {}; without the gust {} there",
+                money(with(c).unwrap_or(0.0)),
+                place(c, units),
+                money(without(c).unwrap_or(0.0))
+            );
+        }
     }
     let _ = writeln!(
         o,
