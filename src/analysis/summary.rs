@@ -362,7 +362,7 @@ pub fn write_outputs(
     rigid: Option<&Trajectory>,
     summary: &FlightSummary,
 ) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
+    crate::io::create_dir_all_guarded(dir)?;
     write_atomic(
         &dir.join("timeseries.csv"),
         timeseries_csv(

@@ -19,6 +19,6 @@ pub use limits::{
     MIN_GUST_THICKNESS_M,
 };
 pub use output_set::{
-    cleanup_now, create_registered, install_signal_cleanup, register_temporary,
-    unregister_temporary, OutputLock, OutputSet, BATCH_OUTPUTS, RUN_OUTPUTS,
+    cleanup_now, create_dir_all_guarded, create_registered, install_signal_cleanup,
+    register_temporary, unregister_temporary, OutputLock, OutputSet, BATCH_OUTPUTS, RUN_OUTPUTS,
 };

@@ -61,6 +61,17 @@ pub fn create_registered<T>(
     made
 }
 
+/// Creates `dir` and its parents, as `std::fs::create_dir_all` does, under the registry's
+/// lock. An interruption holds that lock from the moment it begins removing the temporary
+/// paths to the end of the program, so a writer still running cannot make a staging
+/// directory that has just been removed again (it waits, and the program ends): without
+/// the lock, SIGTERM at the moment a batch began writing could leave an empty
+/// `.OUT.lvwind-new-PID` behind.
+pub fn create_dir_all_guarded(dir: &Path) -> std::io::Result<()> {
+    let _held = registry();
+    std::fs::create_dir_all(dir)
+}
+
 /// Removes the last registration of `path` from the registry `r`.
 fn forget(r: &mut Vec<PathBuf>, path: &Path) {
     if let Some(i) = r.iter().rposition(|p| p == path) {

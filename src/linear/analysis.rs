@@ -520,7 +520,7 @@ pub fn analyse(
 /// `A = numpy.loadtxt("A.csv", delimiter=",", ndmin=2)`. Plain writes: [`write_outputs`]
 /// makes the whole set appear at once.
 pub fn write_matrices(dir: &Path, ss: &StateSpace) -> std::io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
+    crate::io::create_dir_all_guarded(dir)?;
     let mut written = Vec::new();
     let loop_ = match ss.loop_ {
         Loop::Closed => "closed loop",
@@ -581,7 +581,7 @@ fn time_name(time_s: f64) -> String {
 /// written into a temporary sibling directory that replaces `OUT/matrices` only when
 /// complete, and the JSON atomically ([`write_atomic`]): a failure leaves no partial set.
 pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
-    std::fs::create_dir_all(out)?;
+    crate::io::create_dir_all_guarded(out)?;
     let final_dir = out.join("matrices");
     let tmp = crate::io::temporary_sibling(&final_dir);
     // removed on SIGINT/SIGTERM like the temporary file of an atomic write

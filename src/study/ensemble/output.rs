@@ -432,7 +432,7 @@ pub fn write_batch(
     rows: &[FlightRow],
     shard: Option<ShardRecord>,
 ) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
+    crate::io::create_dir_all_guarded(dir).map_err(|e| write_err(dir, e))?;
     let p = dir.join("batch.csv");
     write_atomic(&p, rows_csv(rows, &header.parameter_keys()).as_bytes())
         .map_err(|e| write_err(&p, e))?;
