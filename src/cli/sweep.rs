@@ -90,7 +90,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         .map_err(|e| Error::Run(format!("{}: cannot write: {e}", p.display())))?;
     if !a.no_record {
         lvwind::record::save_sweep_recording(&set.dir().join("sweep.rrd"), &s, a.units, &table)
-            .map_err(|e| Error::Run(set.shown(&e)))?;
+            .map_err(|e| Error::Run(set.shown(&e.to_string())))?;
     }
     set.commit()?;
     if a.json {

@@ -171,35 +171,40 @@ fn blueprint(s: &Sweep, units: UnitSystem) -> Blueprint {
     .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
-/// Writes `sweep.rrd` of `s` at `path` (atomically), its values in `units`; `table` is the
+/// Writes `sweep.rrd` of `s` at `path` through [`super::write_stream`] (atomically, with its
+/// checks of a full disk and an incomplete file), its values in `units`; `table` is the
 /// printed report shown beside the heat maps.
 pub fn save_sweep_recording(
     path: &Path,
     s: &Sweep,
     units: UnitSystem,
     table: &str,
-) -> Result<(), String> {
+) -> Result<(), super::RecordError> {
     use crate::units::Quantity;
     let scale = (
         units.factor(Quantity::Moment),
         units.label(Quantity::Moment),
     );
-    let fill = |tmp: &Path| -> Result<(), Box<dyn std::error::Error>> {
-        let rec = rerun::RecordingStreamBuilder::new("lvwind-sweep")
-            .with_blueprint(blueprint(s, units))
-            .save(tmp)?;
+    let dest = super::Destinations {
+        save: Some(path.to_path_buf()),
+        ..super::Destinations::default()
+    };
+    let name = format!("tuned-gust sweep of {} through {}", s.vehicle, s.profile);
+    let (s, table) = (s.clone(), table.to_string());
+    super::write_stream(&dest, &name, move |rec| {
+        blueprint(&s, units).send(rec, rerun::blueprint::BlueprintActivation::default())?;
         heat_map(
-            &rec,
+            rec,
             paths::DYNAMIC,
-            s,
+            &s,
             |c| c.peak_dynamic_increment_n_m,
             s.worst_dynamic_increment,
             scale,
         )?;
         heat_map(
-            &rec,
+            rec,
             paths::MOMENT,
-            s,
+            &s,
             |c| c.peak_bending_moment_n_m,
             s.worst_load,
             scale,
@@ -209,11 +214,6 @@ pub fn save_sweep_recording(
             &TextDocument::new(format!("```\n{table}```\n"))
                 .with_media_type(rerun::MediaType::markdown()),
         )?;
-        rec.flush_blocking()?;
-        rec.finalize_deferred_sinks();
-        drop(rec);
         Ok(())
-    };
-    crate::io::write_atomic_with(path, fill, |e| e.into())
-        .map_err(|e| format!("{}: cannot write the recording: {e}", path.display()))
+    })
 }
