@@ -250,7 +250,7 @@ pub fn time_at_altitude(samples: &[Sample], h: f64) -> Option<f64> {
 }
 
 /// The value of `f` along `samples` at time `t`, linear between samples (None outside).
-fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64> {
+pub fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option<f64> {
     let (first, last) = (samples.first()?, samples.last()?);
     if t < first.time_s - 1e-9 || t > last.time_s + 1e-9 {
         return None;
@@ -407,14 +407,27 @@ struct LayerReferences<'a> {
     ringing: Vec<f64>,
 }
 
-/// The window of the layer `l` on the samples `s`: from the time the vehicle reaches its
-/// bottom to the time it reaches its top, each widened by `pad_s` (s) and kept within the
-/// flight; None when the flight ends below the layer's mid-altitude.
+/// The window of the layer `l` on the samples `s` ([`band_window`] of its bottom,
+/// mid-altitude and top).
 fn padded_window(l: &Layer, s: &[Sample], pad_s: f64) -> Option<(f64, f64)> {
-    let tc = time_at_altitude(s, l.altitude_m())?;
+    band_window(s, l.bottom_m, l.altitude_m(), l.top_m, pad_s)
+}
+
+/// The response window of the altitude band from `bottom_m` to `top_m` (m) on the samples
+/// `s`: from the time the vehicle reaches its bottom to the time it reaches its top, each
+/// widened by `pad_s` (s) and kept within the flight (the top not reached: the flight's
+/// end); None when the flight ends below `mid_m`. A shear layer's window, and a gust's.
+pub fn band_window(
+    s: &[Sample],
+    bottom_m: f64,
+    mid_m: f64,
+    top_m: f64,
+    pad_s: f64,
+) -> Option<(f64, f64)> {
+    let tc = time_at_altitude(s, mid_m)?;
     let last = s.last().map_or(tc, |x| x.time_s);
-    let t0 = time_at_altitude(s, l.bottom_m).unwrap_or(tc) - pad_s;
-    let t1 = time_at_altitude(s, l.top_m).unwrap_or(last) + pad_s;
+    let t0 = time_at_altitude(s, bottom_m).unwrap_or(tc) - pad_s;
+    let t1 = time_at_altitude(s, top_m).unwrap_or(last) + pad_s;
     Some((t0.max(s[0].time_s), t1.min(last)))
 }
 

@@ -10,8 +10,8 @@ mod trust;
 
 pub use decomposition::{decompose, envelope, Decomposition, Parts, PeakParts};
 pub use layers::{
-    dominant_frequency_hz, inspect, significant_layers, time_at_altitude, IncrementReference,
-    Layer, LayerInspection, LayerOptions, LayerResponse,
+    at_time, band_window, dominant_frequency_hz, inspect, significant_layers, time_at_altitude,
+    IncrementReference, Layer, LayerInspection, LayerOptions, LayerResponse,
 };
 pub use margins::{
     design_allowables, line_loads, load_envelopes, margin_of_safety, margins_along_body,

@@ -52,6 +52,15 @@ pub fn check_jobs(jobs: usize) -> Result<()> {
     Ok(())
 }
 
+/// The pool of `jobs` worker threads (0: one per core) the parallel commands (batch,
+/// sweep) fly on.
+pub fn worker_pool(jobs: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))
+}
+
 /// Checks `--count` of `synth`.
 pub fn check_synth_count(count: u64) -> Result<()> {
     if count == 0 || count > MAX_SYNTH_COUNT {

@@ -122,37 +122,29 @@ fn calm_profile() -> WindProfile {
     .expect("a valid calm profile")
 }
 
-/// The window of the gust (centre `h`, half-wavelength `half`) on `s`, widened by `pad`
-/// (s): None if the flight ends below the centre.
-fn window(s: &[crate::flight::Sample], h: f64, half: f64, pad: f64) -> Option<(f64, f64)> {
-    use crate::analysis::time_at_altitude;
-    let tc = time_at_altitude(s, h)?;
-    let last = s.last().map_or(tc, |x| x.time_s);
-    let t0 = time_at_altitude(s, h - half).unwrap_or(tc) - pad;
-    let t1 = time_at_altitude(s, h + half).unwrap_or(last) + pad;
-    Some((t0.max(s[0].time_s), t1.min(last)))
-}
-
 /// The peaks (signed) of the moment and the dynamic increment of `st` in `(t0, t1)`.
 fn peaks_in(st: &crate::study::Study, (t0, t1): (f64, f64)) -> (Option<f64>, Option<f64>) {
-    let largest =
-        |it: &mut dyn Iterator<Item = f64>| it.reduce(|a, b| if b.abs() > a.abs() { b } else { a });
-    let moment = largest(
-        &mut st
-            .flight
-            .samples
-            .iter()
-            .filter(|x| x.time_s >= t0 && x.time_s <= t1)
-            .map(|x| x.bending_moment_n_m),
-    );
-    let dynamic = st.decomposition().and_then(|d| {
-        largest(
-            &mut d
-                .series
-                .iter()
-                .filter(|p| p.time_s >= t0 && p.time_s <= t1)
-                .map(|p| p.dynamic_increment_n_m),
+    use crate::analysis::peak_of;
+    let within = |t: f64| t >= t0 && t <= t1;
+    let s = &st.flight.samples;
+    let moment = s.iter().any(|x| within(x.time_s)).then(|| {
+        peak_of(
+            s.iter()
+                .filter(|x| within(x.time_s))
+                .map(|x| (x.bending_moment_n_m, x.time_s, x.altitude_m)),
         )
+        .value
+    });
+    let dynamic = st.decomposition().and_then(|d| {
+        d.series.iter().any(|p| within(p.time_s)).then(|| {
+            peak_of(
+                d.series
+                    .iter()
+                    .filter(|p| within(p.time_s))
+                    .map(|p| (p.dynamic_increment_n_m, p.time_s, 0.0)),
+            )
+            .value
+        })
     });
     (moment, dynamic)
 }
@@ -220,14 +212,7 @@ pub fn sweep(
             &calm
         }
     };
-    crate::wind::check_gust(
-        base,
-        &OneMinusCosineGust {
-            amplitude_m_s: o.amplitude_m_s,
-            thickness_m: 2.0 * min_half,
-            centre_m: base.top_m() * 0.5,
-        },
-    )?;
+    crate::wind::check_gust_amplitude(o.amplitude_m_s)?;
     let so = crate::study::StudyOptions::new(o.flight.clone(), true);
     let baseline = crate::study::study(vehicle, Some(base), &so)
         .map_err(|e| Error::Run(format!("the flight without the gust: {e}")))?;
@@ -236,10 +221,7 @@ pub fn sweep(
         .iter()
         .flat_map(|&hw| o.altitudes_m.iter().map(move |&h| (hw, h)))
         .collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| Error::Run(format!("cannot start the worker threads: {e}")))?;
+    let pool = crate::io::worker_pool(jobs)?;
     let cells: Vec<SweepCell> = pool.install(|| {
         grid.par_iter()
             .map(|&(half, h)| {
@@ -308,7 +290,7 @@ fn cell(
         }
     };
     let s = &st.flight.samples;
-    let Some(w) = window(s, h, half, o.pad_s) else {
+    let Some(w) = crate::analysis::band_window(s, h - half, h, h + half, o.pad_s) else {
         c.failed = Some("the flight ends below the gust".into());
         return c;
     };
@@ -338,17 +320,13 @@ fn gust_moment(
     base: &[crate::flight::Sample],
     (t0, t1): (f64, f64),
 ) -> Option<f64> {
-    let at = |t: f64| {
-        let j = base.partition_point(|x| x.time_s < t);
-        if j == 0 || j >= base.len() {
-            return None;
-        }
-        let (a, b) = (&base[j - 1], &base[j]);
-        let w = (t - a.time_s) / (b.time_s - a.time_s);
-        Some(a.bending_moment_n_m + w * (b.bending_moment_n_m - a.bending_moment_n_m))
-    };
-    s.iter()
+    let added: Vec<(f64, f64, f64)> = s
+        .iter()
         .filter(|x| x.time_s >= t0 && x.time_s <= t1)
-        .filter_map(|x| at(x.time_s).map(|m| x.bending_moment_n_m - m))
-        .reduce(|a, b| if b.abs() > a.abs() { b } else { a })
+        .filter_map(|x| {
+            crate::analysis::at_time(base, x.time_s, |b| b.bending_moment_n_m)
+                .map(|m| (x.bending_moment_n_m - m, x.time_s, x.altitude_m))
+        })
+        .collect();
+    (!added.is_empty()).then(|| crate::analysis::peak_of(added).value)
 }

@@ -117,18 +117,25 @@ pub fn superpose(
     WindProfile::from_parts(metadata, hs, e, no, s).map_err(|e| GustError::Invalid(e.to_string()))
 }
 
+/// Checks a gust amplitude (m/s): finite, |A| at most
+/// [`MAX_GUST_AMPLITUDE_M_S`](crate::io::MAX_GUST_AMPLITUDE_M_S).
+pub fn check_gust_amplitude(amplitude_m_s: f64) -> crate::Result<()> {
+    use crate::io::MAX_GUST_AMPLITUDE_M_S;
+    if !(amplitude_m_s.is_finite() && amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
+        return Err(crate::Error::Input(format!(
+            "--amplitude: {amplitude_m_s} m/s is outside -{MAX_GUST_AMPLITUDE_M_S} to {MAX_GUST_AMPLITUDE_M_S} m/s"
+        )));
+    }
+    Ok(())
+}
+
 /// Checks a gust against `profile`: |A| at most [`MAX_GUST_AMPLITUDE_M_S`](crate::io::MAX_GUST_AMPLITUDE_M_S), a thickness of
 /// at least [`MIN_GUST_THICKNESS_M`](crate::io::MIN_GUST_THICKNESS_M), and the whole gust between the surface and the top of
 /// the profile (a gust does not extend a profile).
 pub fn check_gust(profile: &WindProfile, g: &OneMinusCosineGust) -> crate::Result<()> {
-    use crate::io::{MAX_GUST_AMPLITUDE_M_S, MIN_GUST_THICKNESS_M};
+    use crate::io::MIN_GUST_THICKNESS_M;
     let bad = crate::Error::Input;
-    if !(g.amplitude_m_s.is_finite() && g.amplitude_m_s.abs() <= MAX_GUST_AMPLITUDE_M_S) {
-        return Err(bad(format!(
-            "--amplitude: {} m/s is outside -{MAX_GUST_AMPLITUDE_M_S} to {MAX_GUST_AMPLITUDE_M_S} m/s",
-            g.amplitude_m_s
-        )));
-    }
+    check_gust_amplitude(g.amplitude_m_s)?;
     if !(g.thickness_m.is_finite() && g.thickness_m >= MIN_GUST_THICKNESS_M) {
         return Err(bad(format!(
             "--thickness: {} m is not a thickness of at least {MIN_GUST_THICKNESS_M} m",

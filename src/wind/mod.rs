@@ -18,7 +18,7 @@ pub mod synth;
 
 pub use analysis::{max_shear, peak_wind, rms_vector_difference, PeakWind, ShearLayer};
 pub use date::ReleaseTime;
-pub use gust::{check_gust, superpose, GustError, OneMinusCosineGust};
+pub use gust::{check_gust, check_gust_amplitude, superpose, GustError, OneMinusCosineGust};
 pub use io::{load_profile_or_default, shipped_profile};
 pub use profile::{
     components_from_direction, direction_from_components, measured, PointsError, ProfileMetadata,

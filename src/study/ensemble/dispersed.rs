@@ -182,7 +182,7 @@ pub fn fly_dispersed(
     jobs: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FlightRow>> {
-    let pool = super::fly::worker_pool(jobs)?;
+    let pool = crate::io::worker_pool(jobs)?;
     let mut count: BTreeMap<u64, usize> = BTreeMap::new();
     for (_, j) in flights {
         *count.entry(*j).or_default() += 1;

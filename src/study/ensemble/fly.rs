@@ -114,11 +114,3 @@ pub fn fly_profile(vehicle: &Vehicle, path: &Path, settings: &BatchSettings) -> 
         parameters: Vec::new(),
     }
 }
-
-/// The pool of `jobs` worker threads (0: one per core) a batch flies on.
-pub(super) fn worker_pool(jobs: usize) -> crate::Result<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| crate::Error::Run(format!("cannot start the worker threads: {e}")))
-}

@@ -158,7 +158,7 @@ pub fn fly_all(
     jobs: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<FlightRow>> {
-    let pool = fly::worker_pool(jobs)?;
+    let pool = crate::io::worker_pool(jobs)?;
     Ok(pool.install(|| {
         paths
             .par_iter()
