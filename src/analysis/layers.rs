@@ -339,11 +339,12 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
 }
 
 /// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
-/// and the response to each. `static_elastic` is the same flight with the elastic freedoms
-/// in static equilibrium; without it `decomposition` (of `flight`'s load,
-/// [`crate::analysis::decompose`]) serves, which holds the static-elastic
-/// moment at every sample; without either the increments are measured against `rigid`, and
-/// without that there are none (see [`IncrementReference`]).
+/// and the response to each. The increments come from `decomposition` (of `flight`'s load,
+/// [`crate::analysis::decompose`]: its dynamic increment, on the flight's own trajectory when
+/// it carries one) when given; else from `static_elastic`, the same flight with the elastic
+/// freedoms in static equilibrium (two flights); without either they are measured against
+/// `rigid`, and without that there are none (see [`IncrementReference`]). `static_elastic`
+/// also gives the static q1 removed before a layer's dominant frequency is measured.
 pub fn inspect(
     profile: &WindProfile,
     flight: &Trajectory,
@@ -352,12 +353,13 @@ pub fn inspect(
     decomposition: Option<&crate::analysis::Decomposition>,
     options: &LayerOptions,
 ) -> LayerInspection {
-    // the static-elastic moment: the reference flight given, or the decomposition of the
-    // flight's load (which holds it at every sample)
-    let attached = decomposition.filter(|_| static_elastic.is_none());
+    // the static-elastic moment: the decomposition of the flight's load when given (which
+    // holds it at every sample, on the flight's own trajectory when it was flown with the
+    // one-trajectory reference), else the reference flight
+    let attached = decomposition;
     let (reference, refr) = match (static_elastic, attached, rigid) {
-        (Some(s), _, _) => (IncrementReference::StaticElastic, Some(s)),
-        (None, Some(_), _) => (IncrementReference::StaticElastic, None),
+        (_, Some(_), _) => (IncrementReference::StaticElastic, None),
+        (Some(s), None, _) => (IncrementReference::StaticElastic, Some(s)),
         (None, None, Some(r)) => (IncrementReference::Rigid, Some(r)),
         (None, None, None) => (IncrementReference::None, None),
     };

@@ -8,7 +8,10 @@ mod peak;
 mod summary;
 mod trust;
 
-pub use decomposition::{decompose, envelope, Decomposition, Parts, PeakParts};
+pub use decomposition::{
+    band_edges, decompose, envelope, Band, Decomposition, IncrementBasis, Parts, PeakParts,
+    QUASI_STATIC_EDGE_HZ,
+};
 pub use layers::{
     at_time, band_window, dominant_frequency_hz, inspect, significant_layers, time_at_altitude,
     IncrementReference, Layer, LayerInspection, LayerOptions, LayerResponse,

@@ -213,6 +213,20 @@ pub fn summarize(
     }
 }
 
+/// The column name of the dynamic increment's band `name` ("below 0.5 Hz" is
+/// `below_0_5_hz`, "mode 1" `mode_1`).
+pub fn band_column(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 /// The time history as CSV text (SI, units in the column names). With `rigid`, the rigid
 /// comparison's bending moment at the station is added as a column (sampled at the same
 /// times; empty where the rigid flight ended earlier); with `decomposition`, its parts; with
@@ -239,6 +253,12 @@ pub fn timeseries_csv(
     let dec = decomposition;
     if dec.is_some() {
         o.push_str(",bending_moment_static_elastic_n_m,static_aeroelastic_increment_n_m,dynamic_modal_increment_n_m,slosh_moment_n_m,dynamic_increment_n_m,dynamic_increment_envelope_n_m");
+        o.push_str(
+            ",bending_moment_static_elastic_on_trajectory_n_m,dynamic_increment_two_flight_n_m",
+        );
+    }
+    for b in dec.map_or(&[][..], |d| &d.bands[..]) {
+        let _ = write!(o, ",dynamic_increment_{}_n_m", band_column(&b.name));
     }
     if margins.is_some() {
         o.push_str(",minimum_margin_of_safety,load_station_margin_of_safety");
@@ -337,8 +357,19 @@ fn timeseries_row(
                     p.dynamic_increment_n_m,
                     d.dynamic_increment_envelope_n_m[j]
                 );
+                let _ = write!(
+                    o,
+                    ",{},{}",
+                    p.static_elastic_on_trajectory_n_m, p.dynamic_increment_two_flight_n_m
+                );
+                for b in &d.band_series {
+                    let _ = write!(o, ",{}", b[j]);
+                }
             }
-            None => o.push_str(",,,,,,"),
+            None => {
+                o.push_str(",,,,,,,,");
+                o.push_str(&",".repeat(d.band_series.len()));
+            }
         }
     }
     if let Some(m) = margins {

@@ -2,6 +2,7 @@
 //! the dense output on a thread of their own.
 
 use super::trajectory::{named, state_name};
+use super::trajectory::{StaticOnTrajectory, STATIC_ON_TRAJECTORY_TOLERANCE};
 use crate::flight::StateLayout;
 use crate::flight::{AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory};
 use crate::flight::{Evaluation, Model};
@@ -34,7 +35,8 @@ pub fn fly(
     let model = Model::new(vehicle, profile, o.model);
     let lay = model.layout;
     let mut samples = Vec::with_capacity((o.time_limit_s.min(400.0) * o.sample_rate_hz) as usize);
-    let (stop, stats) = fly_sampling_in_parallel(&model, o, profile, &mut samples)?;
+    let mut statics = Vec::new();
+    let (stop, stats) = fly_sampling_in_parallel(&model, o, profile, &mut samples, &mut statics)?;
     Ok(Trajectory {
         vehicle: vehicle.name.clone(),
         profile: profile.map(|p| p.metadata.name.clone()),
@@ -47,16 +49,20 @@ pub fn fly(
         stats,
         load_stations_m: vehicle.grid.edges.clone(),
         load_station_m: vehicle.load_station_m,
+        static_on_trajectory: statics,
     })
 }
 
 /// The integration on this thread and the samples on another (rayon), joined by a channel in
-/// time order; the samples are appended to `samples`.
+/// time order; the samples are appended to `samples`, and with
+/// [`FlightOptions::static_on_trajectory`] and elastic freedoms the static equilibrium on
+/// each sample's own rigid-body and controller state to `statics`.
 fn fly_sampling_in_parallel(
     model: &Model,
     o: &FlightOptions,
     profile: Option<&WindProfile>,
     samples: &mut Vec<Sample>,
+    statics: &mut Vec<StaticOnTrajectory>,
 ) -> Result<(StopReason, IntegrationStats), FlightError> {
     let stop = &AtomicBool::new(false);
     // the states go over in batches (fewer hand-overs), each a flat run of (t, x) rows
@@ -65,6 +71,16 @@ fn fly_sampling_in_parallel(
     // one keeps the previous static solution of its side)
     let system = FlightSystem::new(model.clone());
     let (integrator, sampler) = (system.solver(), system.solver());
+    // the static-aeroelastic system of the same model, solved on the flight's own states
+    let statics_system = (o.static_on_trajectory && model.layout.modes + model.layout.slosh > 0)
+        .then(|| {
+            let mut m = model.clone();
+            m.options.response = m.options.response.static_elastic_reference();
+            FlightSystem::new(m)
+        });
+    let statics_solver = statics_system
+        .as_ref()
+        .map(|s| s.solver_to(STATIC_ON_TRAJECTORY_TOLERANCE));
     let width = 1 + system.integrated.len();
     let (tx, rx) = std::sync::mpsc::channel::<Vec<f64>>();
     let (integrated, sampled) = rayon::join(
@@ -89,11 +105,24 @@ fn fly_sampling_in_parallel(
         },
         move || -> Result<(), FlightError> {
             let system = sampler;
-            samples.push(system.sample(0.0, &system.system.initial_state()).0);
+            let mut static_at = |t: f64, full: &[f64]| {
+                if let Some(solver) = &statics_solver {
+                    let (s, _, _) = solver.sample(t, &solver.system.reduce(full));
+                    statics.push(StaticOnTrajectory {
+                        bending_moment_n_m: s.bending_moment_n_m,
+                        slosh_relative_moment_n_m: s.slosh_relative_moment_n_m,
+                    });
+                }
+            };
+            let x0 = system.system.initial_state();
+            let (s0, _, full0) = system.sample(0.0, &x0);
+            static_at(0.0, &full0);
+            samples.push(s0);
             for rows in rx {
                 for row in rows.chunks_exact(width) {
                     let (t, x) = (row[0], &row[1..]);
                     let (s, ev, full) = system.sample(t, x);
+                    static_at(t, &full);
                     if let Err(e) = check_divergence(model.vehicle, &model.layout, &full, &ev, t) {
                         stop.store(true, Ordering::Relaxed);
                         return Err(e);

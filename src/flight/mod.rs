@@ -21,6 +21,6 @@ pub use options::{Freedoms, ModelOptions, Response};
 pub use state::{AccelerationLayout, ElasticState, RigidState, StateLayout, MAX_DOF, MAX_STATE};
 pub use system::{FlightSolver, FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
 pub use trajectory::{
-    sample, AboveProfileTop, FlightError, FlightOptions, Sample, StopReason, Trajectory,
-    AERODYNAMIC_FLIGHT_PA,
+    sample, AboveProfileTop, FlightError, FlightOptions, Sample, StaticOnTrajectory, StopReason,
+    Trajectory, AERODYNAMIC_FLIGHT_PA, STATIC_ON_TRAJECTORY_TOLERANCE,
 };

@@ -77,6 +77,8 @@ pub struct FlightSolver<'s, 'a> {
     pub system: &'s FlightSystem<'a>,
     /// The last static solution and Jacobian (the starting point of the next solve).
     cache: std::cell::RefCell<Cache>,
+    /// Convergence of the static solve (the last correction relative to the solution).
+    relative_tolerance: f64,
 }
 
 impl<'a> FlightSystem<'a> {
@@ -100,7 +102,13 @@ impl<'a> FlightSystem<'a> {
 
     /// A new evaluator of this system for one thread, its static solve starting cold.
     pub fn solver(&self) -> FlightSolver<'_, 'a> {
+        self.solver_to(RELATIVE_TOLERANCE)
+    }
+
+    /// As [`FlightSystem::solver`], its static solves converged to `relative_tolerance`.
+    pub fn solver_to(&self, relative_tolerance: f64) -> FlightSolver<'_, 'a> {
         FlightSolver {
+            relative_tolerance,
             system: self,
             cache: std::cell::RefCell::new(Cache {
                 z: ElasticVec::zeros(),
@@ -121,7 +129,7 @@ impl<'a> FlightSystem<'a> {
     }
 
     /// The integrated part of a full state.
-    fn reduce(&self, full: &[f64]) -> Vec<f64> {
+    pub fn reduce(&self, full: &[f64]) -> Vec<f64> {
         if !self.static_elastic {
             return full.to_vec();
         }
@@ -154,8 +162,9 @@ impl<'a> FlightSolver<'_, 'a> {
     /// an earlier call (E is affine in z to second order and its Jacobian changes only with
     /// the flight condition): recomputed by finite differences at the first call, when it
     /// is older than [`JACOBIAN_AGE_S`] of flight time, and whenever three steps have not
-    /// converged. Converged: the last correction below [`RELATIVE_TOLERANCE`] of z (and
-    /// 1e-12 m). The solution does not depend on where the iteration started beyond that
+    /// converged. Converged: the last correction below the solver's tolerance
+    /// ([`RELATIVE_TOLERANCE`] unless [`FlightSystem::solver_to`] says otherwise) of z (and
+    /// of 1e-6 m). The solution does not depend on where the iteration started beyond that
     /// tolerance.
     fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (f, r) = (self.system.model.layout, self.system.integrated);
@@ -209,7 +218,7 @@ impl<'a> FlightSolver<'_, 'a> {
                     return self.system.model.evaluate(t, full, dx);
                 }
             };
-            if dz.amax() <= RELATIVE_TOLERANCE * z.amax() + 1e-12 {
+            if dz.amax() <= self.relative_tolerance * (z.amax() + 1e-6) {
                 break;
             }
             z += dz;

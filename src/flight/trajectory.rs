@@ -37,6 +37,10 @@ pub struct FlightOptions {
     pub time_limit_s: f64,
     /// What to do above the top of the profile.
     pub above_profile_top: AboveProfileTop,
+    /// Also solve, at every sample, the static-aeroelastic equilibrium on the flight's own
+    /// rigid-body and controller state ([`Trajectory::static_on_trajectory`]): the reference
+    /// of the one-trajectory decomposition. Off by default (it costs a static solve per sample).
+    pub static_on_trajectory: bool,
 }
 
 impl Default for FlightOptions {
@@ -50,6 +54,7 @@ impl Default for FlightOptions {
             sample_rate_hz: 100.0,
             time_limit_s: 300.0,
             above_profile_top: AboveProfileTop::End,
+            static_on_trajectory: false,
         }
     }
 }
@@ -229,7 +234,29 @@ pub struct Trajectory {
     pub load_stations_m: Vec<f64>,
     /// The load station of [`Sample::bending_moment_n_m`] (m).
     pub load_station_m: f64,
+    /// With [`FlightOptions::static_on_trajectory`] and elastic freedoms: at every sample,
+    /// the static-aeroelastic equilibrium on this flight's own rigid-body and controller
+    /// state (empty otherwise). Not in JSON.
+    #[serde(skip)]
+    pub static_on_trajectory: Vec<StaticOnTrajectory>,
 }
+
+/// The static-aeroelastic equilibrium at one sample of a flight, on its own rigid-body and
+/// controller state: the elastic and slosh coordinates solved from K z = Q(z) as the
+/// static-aeroelastic reference solves them ([`crate::flight::FlightSystem`]), to
+/// [`STATIC_ON_TRAJECTORY_TOLERANCE`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticOnTrajectory {
+    /// Bending moment at the load station M_s1 (N m).
+    pub bending_moment_n_m: f64,
+    /// The part of it carried by the slosh masses' static offsets S_s1 (N m).
+    pub slosh_relative_moment_n_m: f64,
+}
+
+/// Convergence of the static solve on a flight's own state (the last Newton correction
+/// relative to the solution): tighter than the reference flight's, since nothing is
+/// integrated through it.
+pub const STATIC_ON_TRAJECTORY_TOLERANCE: f64 = 1e-11;
 
 /// A flight that could not be completed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,12 +1,14 @@
 //! Numerical tools with no physics in them: the adaptive Runge-Kutta integrator, event
-//! location, interpolation and the signal helpers.
+//! location, interpolation, the signal helpers and zero-phase band filtering.
 
 mod events;
+mod filter;
 mod integrate;
 mod interpolation;
 mod signal;
 
 pub use events::crossing;
+pub use filter::{band_split, butterworth_lowpass, filtfilt, Biquad, BUTTERWORTH_ORDER};
 pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, Tolerances};
 pub use interpolation::{
     count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,

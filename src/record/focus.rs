@@ -64,6 +64,7 @@ pub fn drawn(flight: &Trajectory) -> Trajectory {
         stats: flight.stats,
         load_stations_m: flight.load_stations_m.clone(),
         load_station_m: flight.load_station_m,
+        static_on_trajectory: Vec::new(),
     }
 }
 

@@ -133,13 +133,33 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
             mo(p.parts.slosh_n_m),
             100.0 * p.slosh_fraction
         );
+        let basis = match d.increment_basis {
+            crate::analysis::IncrementBasis::OneTrajectory => "on the flight's own trajectory",
+            crate::analysis::IncrementBasis::TwoFlights => "against the reference flight",
+        };
         let _ = writeln!(
             o,
-            "  dynamic increment (flexible - static-elastic): peak {} {mu} at {:.1} s ({:.1} % of the peak)",
+            "  dynamic increment (flexible - static-elastic, {basis}): peak {} {mu} at {:.1} s ({:.1} % of the peak); two flights: {} {mu} at {:.1} s",
             mo(d.peak_dynamic_increment_n_m.value),
             d.peak_dynamic_increment_n_m.time_s,
-            100.0 * d.peak_dynamic_increment_fraction
+            100.0 * d.peak_dynamic_increment_fraction,
+            mo(d.peak_dynamic_increment_two_flight_n_m.value),
+            d.peak_dynamic_increment_two_flight_n_m.time_s,
         );
+        let bands: Vec<String> = d
+            .bands
+            .iter()
+            .map(|b| {
+                format!(
+                    "{} {} ({:.1} %) at {:.1} s",
+                    b.name,
+                    mo(b.peak_n_m.value),
+                    100.0 * b.peak_fraction,
+                    b.peak_n_m.time_s
+                )
+            })
+            .collect();
+        let _ = writeln!(o, "  its bands (peak {mu}): {}", bands.join("; "));
     }
     if !s.peak_modal_m.is_empty() {
         let _ = writeln!(

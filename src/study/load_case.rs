@@ -149,10 +149,16 @@ pub fn fly_with_references(
 ) -> Result<(Trajectory, Option<References>), StudyError> {
     let fly_reference =
         |o: FlightOptions, role| references.then(|| fly_as(vehicle, profile, &o, role));
+    // with the references, the flexible flight solves the static equilibrium on its own
+    // state too: the one-trajectory decomposition's reference
+    let flight_options = FlightOptions {
+        static_on_trajectory: options.static_on_trajectory || references,
+        ..options.clone()
+    };
     let ((flight, rigid), static_elastic) = rayon::join(
         || {
             rayon::join(
-                || fly_as(vehicle, profile, options, Role::Flight),
+                || fly_as(vehicle, profile, &flight_options, Role::Flight),
                 || fly_reference(rigid_options(options), Role::Rigid),
             )
         },

@@ -795,7 +795,14 @@ fn the_margin_along_the_body_is_drawn_at_10_hz_green_where_positive() {
         .flatten()
         .fold(0.0f64, |a, b| a.max(*b));
     assert_eq!(times[0], 0);
-    for w in times.windows(2) {
+    // every 0.1 s; the flight's last sample (the profile top, met between two samples) may
+    // close the series sooner
+    let last = times.len() - 2;
+    for (k, w) in times.windows(2).enumerate() {
+        if k == last && w[1] == nanos(end) {
+            assert!(w[1] - w[0] <= nanos(0.1), "the last row");
+            continue;
+        }
         assert_eq!(w[1] - w[0], nanos(0.1), "10 Hz");
     }
     assert!(

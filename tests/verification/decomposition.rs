@@ -280,6 +280,10 @@ fn check_parts_against_the_flights(
         assert_eq!(p.rigid_n_m, c.bending_moment_n_m);
         assert_eq!(
             p.dynamic_increment_n_m,
+            a.bending_moment_n_m - f.static_on_trajectory[j].bending_moment_n_m
+        );
+        assert_eq!(
+            p.dynamic_increment_two_flight_n_m,
             a.bending_moment_n_m - b.bending_moment_n_m
         );
         assert_eq!(
@@ -391,9 +395,13 @@ fn run_writes_the_decomposition_into_summary_and_timeseries() {
     };
     let (cf, cs, cd, ce) = (
         col("bending_moment_n_m"),
-        col("bending_moment_static_elastic_n_m"),
+        col("bending_moment_static_elastic_on_trajectory_n_m"),
         col("dynamic_increment_n_m"),
         col("dynamic_increment_envelope_n_m"),
+    );
+    let (cs2, cd2) = (
+        col("bending_moment_static_elastic_n_m"),
+        col("dynamic_increment_two_flight_n_m"),
     );
     let mut rows = 0;
     for line in csv.lines().skip(1) {
@@ -403,6 +411,7 @@ fn run_writes_the_decomposition_into_summary_and_timeseries() {
         }
         let x = |c: usize| f[c].parse::<f64>().unwrap();
         assert!((x(cf) - x(cs) - x(cd)).abs() <= 1e-6 * x(cf).abs().max(1.0));
+        assert!((x(cf) - x(cs2) - x(cd2)).abs() <= 1e-6 * x(cf).abs().max(1.0));
         assert!(x(ce) >= x(cd).abs());
         rows += 1;
     }
@@ -453,4 +462,135 @@ fn envelope_equals_the_direct_maximum_over_every_window() {
     let jumpy = |j: usize| if j % 3 == 0 { 0.3 } else { 0.02 };
     assert_eq!(analysis::envelope(&t, &x, slow), direct(&slow));
     assert_eq!(analysis::envelope(&t, &x, jumpy), direct(&jumpy));
+}
+
+#[test]
+fn the_one_trajectory_increment_vanishes_where_the_structure_is_in_static_equilibrium() {
+    // A flight whose elastic freedoms are in static equilibrium at every sample (the
+    // static-aeroelastic reference itself, through trail C) has no dynamic response: the
+    // static solve on its own state must give back its moment, to the reference's own solve
+    // tolerance (1e-6 of the elastic coordinates) and not more.
+    let v = Vehicle::default_booster();
+    let p = trail("trail-c.csv");
+    let mut o = study::static_elastic_options(&FlightOptions::default());
+    o.static_on_trajectory = true;
+    let flight = lvwind::flight::fly(&v, Some(&p), &o).unwrap();
+    assert_eq!(flight.static_on_trajectory.len(), flight.samples.len());
+    let peak = common::peak(&flight, |s| s.bending_moment_n_m).abs();
+    let worst = flight
+        .samples
+        .iter()
+        .zip(&flight.static_on_trajectory)
+        .map(|(s, st)| (s.bending_moment_n_m - st.bending_moment_n_m).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "static flight through trail C: largest |M_s - M_s1| {worst:.3e} N m, {:.2e} of the peak {peak:.0} N m",
+        worst / peak
+    );
+    assert!(worst < 1e-6 * peak, "{worst} N m against {peak} N m");
+}
+
+/// The one-trajectory decomposition of the booster through `name` (None: calm air).
+fn decomposed(name: Option<&str>) -> (Trajectory, analysis::Decomposition) {
+    let v = Vehicle::default_booster();
+    let p = name.map(trail);
+    let (f, r) = fly_decomposed(&v, p.as_ref(), &FlightOptions::default()).unwrap();
+    (f, r.decomposition)
+}
+
+#[test]
+fn one_trajectory_increment_holds_no_trajectory_drift_on_trail_f() {
+    // The two-flight increment M_f - M_s subtracts two separately flown trajectories, which
+    // part slowly: on trail F its content below 0.5 Hz reaches 2.8 % of the peak. Measured
+    // on the flight's own trajectory, what is left below 0.5 Hz is the slosh's leak through
+    // the filter's skirt, at most 0.5 % of the peak (issue 25).
+    let (_, d) = decomposed(Some("trail-f.csv"));
+    assert_eq!(d.increment_basis, analysis::IncrementBasis::OneTrajectory);
+    let low = &d.bands[0];
+    assert_eq!(low.name, "below 0.5 Hz");
+    let peak = d.peak_flexible_n_m.value.abs();
+    let times: Vec<f64> = d.series.iter().map(|p| p.time_s).collect();
+    let two: Vec<f64> = d
+        .series
+        .iter()
+        .map(|p| p.dynamic_increment_two_flight_n_m)
+        .collect();
+    let two_low = lvwind::numerics::band_split(&two, 100.0, &[0.5]).unwrap();
+    let two_low = two_low[0].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    eprintln!(
+        "trail F, below 0.5 Hz: one trajectory {:.3} % of the peak, two flights {:.3} % ({} samples to {:.1} s)",
+        100.0 * low.peak_fraction,
+        100.0 * two_low / peak,
+        times.len(),
+        times.last().unwrap()
+    );
+    assert!(low.peak_fraction <= 0.005, "{}", low.peak_fraction);
+    assert!(
+        two_low / peak > 0.02,
+        "the two-flight drift is gone: {}",
+        two_low / peak
+    );
+    // the bands add up to the increment at every sample
+    for (j, p) in d.series.iter().enumerate() {
+        let sum: f64 = d.band_series.iter().map(|b| b[j]).sum();
+        assert!((sum - p.dynamic_increment_n_m).abs() < 1e-6, "{j}");
+    }
+}
+
+#[test]
+fn calm_air_rings_the_modes_five_times_less_than_the_old_pitch_program() {
+    // The old program's rate steps (+-0.55 deg/s at 15, 20 and 23 s) rang mode 1 to an
+    // increment of 11.1 kN m at the load station in calm air, the largest of the flight.
+    // The rounded program (control::guidance) must leave at most a fifth of that.
+    let (_, d) = decomposed(None);
+    let worst = d.peak_dynamic_increment_n_m;
+    eprintln!(
+        "calm air: largest dynamic increment {:.0} N m at {:.1} s (two flights {:.0} N m)",
+        worst.value, worst.time_s, d.peak_dynamic_increment_two_flight_n_m.value
+    );
+    assert!(worst.value.abs() < 11_100.0 / 5.0, "{worst:?}");
+}
+
+#[test]
+fn the_bands_are_scipy_butterworth_filters() {
+    // The bands' low-passes against scipy.signal.butter(4, f, fs) and sosfiltfilt with
+    // padtype=None, on the increment of trail E.
+    let Some(py) = common::python_with("scipy, numpy", "the_bands_are_scipy_butterworth_filters")
+    else {
+        return;
+    };
+    let (_, d) = decomposed(Some("trail-e.csv"));
+    let x: Vec<f64> = d.series.iter().map(|p| p.dynamic_increment_n_m).collect();
+    let edges: Vec<f64> = d.bands.iter().filter_map(|b| b.high_hz).collect();
+    let script = r#"
+import json, sys
+import numpy as np
+from scipy import signal
+d = json.load(sys.stdin)
+x = np.array(d["x"])
+out, below = [], np.zeros_like(x)
+for e in d["edges"]:
+    low = signal.sosfiltfilt(signal.butter(4, e, fs=100.0, output="sos"), x, padtype=None)
+    out.append((low - below).tolist())
+    below = low
+out.append((x - below).tolist())
+print(json.dumps(out))
+"#;
+    let want = common::python_json(&py, script, &serde_json::json!({"x": x, "edges": edges}));
+    let want = want.as_array().unwrap();
+    assert_eq!(want.len(), d.band_series.len());
+    let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (k, (ours, theirs)) in d.band_series.iter().zip(want).enumerate() {
+        let theirs = theirs.as_array().unwrap();
+        let worst = ours
+            .iter()
+            .zip(theirs)
+            .map(|(a, b)| (a - b.as_f64().unwrap()).abs())
+            .fold(0.0, f64::max);
+        eprintln!(
+            "band {} ({}): largest difference {worst:.2e} N m",
+            k, d.bands[k].name
+        );
+        assert!(worst < 1e-9 * scale, "band {k}: {worst}");
+    }
 }

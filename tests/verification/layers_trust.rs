@@ -164,8 +164,10 @@ fn gyros_at_16_m_limit_cycle_is_flagged_and_exits_1() {
         .find(|r| r[iq].abs() > 0.1)
         .map(|r| r[it])
         .unwrap();
+    // (the limit cycle grows from what excites mode 1 early in the flight: since the pitch
+    // program's corners were rounded, from a seed some 20 times smaller, so later)
     assert!(
-        (90.0..130.0).contains(&t_big),
+        (90.0..145.0).contains(&t_big),
         "q1 passes 0.1 m at {t_big} s"
     );
     let w = s["warnings"].as_array().unwrap();
