@@ -48,11 +48,6 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
                 paths::DYNAMIC_INCREMENT,
             )
             .into(),
-            ts(
-                "dynamic increment by band (N m): below 0.5 Hz grey, slosh purple, mode 1 blue, mode 2 orange, mode 3 green",
-                paths::DYNAMIC_INCREMENT_BANDS,
-            )
-            .into(),
             ts("slosh (mm): xi1 orange, xi2 green", paths::SLOSH_PLOTS).into(),
             ts(
                 "gimbal angle (deg): delta orange, command beta_c grey",

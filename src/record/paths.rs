@@ -97,9 +97,6 @@ pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/stat
 /// The dynamic increment at the load station, M_flex - M_static-elastic, its envelope and
 /// the slosh part (N m): one entity, four lines.
 pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
-/// The dynamic increment's frequency bands (below 0.5 Hz, slosh, each mode; N m): one
-/// entity, a line per band, which add up to the increment.
-pub const DYNAMIC_INCREMENT_BANDS: &str = "plots/loads/dynamic_increment_bands";
 /// The smallest margin of safety of each sample, of any indicator and station (for a
 /// vehicle with allowables).
 pub const MINIMUM_MARGIN: &str = "plots/loads/minimum_margin_of_safety";

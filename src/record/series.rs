@@ -293,7 +293,7 @@ fn decomposition_series<'a>(
     let n = d.series.len();
     let fs = &f[..n.min(f.len())];
     let at = move |s: &Sample| fs.partition_point(|x| x.time_s < s.time_s).min(n - 1);
-    let mut v = vec![
+    vec![
         Series::new(
             paths::BENDING_MOMENT_STATIC_ELASTIC,
             format!("M at {station:.1} m, static-aeroelastic reference (N m)"),
@@ -329,19 +329,7 @@ fn decomposition_series<'a>(
             fs,
             Box::new(move |s| d.series[at(s)].slosh_n_m),
         ),
-    ];
-    // the bands: grey below 0.5 Hz, purple slosh, then the modes' colours
-    const BAND_COLOURS: [u32; 6] = [0x7f7f7f, 0x9467bd, 0x1f77b4, 0xff7f0e, 0x2ca02c, 0x8c564b];
-    for (k, b) in d.bands.iter().enumerate() {
-        v.push(Series::new(
-            paths::DYNAMIC_INCREMENT_BANDS,
-            format!("dynamic increment, {} (N m)", b.name),
-            BAND_COLOURS[k % BAND_COLOURS.len()],
-            fs,
-            Box::new(move |s| d.band_series[k][at(s)]),
-        ));
-    }
-    v
+    ]
 }
 
 /// The bending modes (mm at the nose, named with their lift-off frequency) and the slosh
