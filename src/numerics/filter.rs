@@ -90,7 +90,7 @@ pub fn filtfilt(sos: &[Biquad], x: &[f64]) -> Vec<f64> {
 }
 
 /// The parts of `x` (sampled at `sample_rate_hz`) in the bands between the increasing
-/// `edges_hz`: the first below edges[0], the j-th between edges[j - 1] and edges[j], the
+/// `edges_hz`: the first below `edges[0]`, the j-th between `edges[j - 1]` and `edges[j]`, the
 /// last above the last edge. Each low part is the zero-phase low-pass ([`filtfilt`] of
 /// [`butterworth_lowpass`]) at an edge, each band the difference of the low-passes at its two
 /// edges, and the last x less the low-pass at the last edge: the parts add up to x. `None`
