@@ -31,6 +31,10 @@ pub struct SweepArgs {
     /// kilometre).
     #[arg(long, value_delimiter = ',')]
     pub altitudes: Vec<f64>,
+    /// Cycles of the gust: 1 the discrete 1-cosine gust; 2 to 20 a train of that many end to
+    /// end (a sustained sinusoid of wavelength 2H), to find the resonant wavelength.
+    #[arg(long, default_value_t = 1)]
+    pub cycles: u32,
     /// Worker threads (0: one per core); at most 256.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
@@ -77,6 +81,7 @@ pub fn sweep(a: SweepArgs) -> Result<()> {
         } else {
             a.altitudes.iter().map(|x| len(*x)).collect()
         },
+        cycles: a.cycles,
         pad_s: lvwind::analysis::LayerOptions::default().pad_s,
         flight: a.flight.options(true),
     };

@@ -40,11 +40,17 @@ pub fn format_sweep(s: &Sweep, units: UnitSystem) -> String {
     let failed = s.cells.iter().filter(|c| c.failed.is_some()).count();
     let _ = writeln!(
         o,
-        "tuned-gust sweep: {} through {} with a {} {} 1-cosine gust: {} half-wavelengths x {} altitudes ({} cells, {failed} without values)",
+        "tuned-gust sweep: {} through {} with {} {} {} 1-cosine gust{}: {} half-wavelengths x {} altitudes ({} cells, {failed} without values)",
         s.vehicle,
         s.profile,
+        if s.options.cycles > 1 {
+            format!("a train of {}", s.options.cycles)
+        } else {
+            "a".to_string()
+        },
         grouped(units.from_si(Quantity::Speed, s.options.amplitude_m_s), 1),
         units.label(Quantity::Speed),
+        if s.options.cycles > 1 { "s end to end" } else { "" },
         s.options.half_wavelengths_m.len(),
         s.options.altitudes_m.len(),
         s.cells.len()

@@ -12,6 +12,11 @@
 //! and the same two peaks of the flight without the gust in the same window, so that what
 //! the gust adds can be read.
 //!
+//! With [`SweepOptions::cycles`] N > 1 the gust is a train of N such cycles end to end, a
+//! sustained sinusoid of wavelength 2H: a single pulse excites a mode best when it lasts
+//! longer than the mode's period (for the shipped booster at max q, 2H = 1.26 times the
+//! resonant wavelength), a train at the resonant wavelength itself.
+//!
 //! The amplitude is one number for every H: by default [`DESIGN_GUST_AMPLITUDE_M_S`], the
 //! 9 m/s (about 30 ft/s) discrete gust of the Apollo and Space Shuttle design criteria for
 //! half-wavelengths of 60 to 300 m (NASA-HDBK-1001, Leahy 2008, section 2.3); outside
@@ -38,6 +43,9 @@ pub fn default_altitudes_m() -> Vec<f64> {
     (1..=16).map(|k| f64::from(k) * 1000.0).collect()
 }
 
+/// The most cycles of a tuned gust train ([`SweepOptions::cycles`]).
+pub const MAX_GUST_CYCLES: u32 = 20;
+
 /// The most cells of one sweep (each is three flights).
 pub const MAX_SWEEP_CELLS: usize = 10_000;
 
@@ -50,6 +58,10 @@ pub struct SweepOptions {
     pub half_wavelengths_m: Vec<f64>,
     /// The altitudes of the gust's centre h_c (m).
     pub altitudes_m: Vec<f64>,
+    /// Cycles N of the gust: 1 the discrete 1-cosine gust of the design criteria; N > 1 a
+    /// train of N of them end to end (a sustained sinusoid of wavelength 2H, 2NH thick,
+    /// centred at h_c), whose response builds up at resonance as a single pulse's cannot.
+    pub cycles: u32,
     /// The widening of the gust's window on each side (s).
     pub pad_s: f64,
     /// How each flight is flown.
@@ -71,7 +83,8 @@ pub struct SweepCell {
     pub vertical_speed_m_s: Option<f64>,
     /// Dynamic pressure there (Pa).
     pub dynamic_pressure_pa: Option<f64>,
-    /// The gust's time scale at that speed, 2H / vertical speed (s).
+    /// The time the vehicle takes through the gust at that speed, 2NH / vertical speed (s;
+    /// N the cycles).
     pub gust_duration_s: Option<f64>,
     /// Peak bending moment at the load station in the window (N m, signed).
     pub peak_bending_moment_n_m: Option<f64>,
@@ -201,6 +214,12 @@ pub fn sweep(
     if let Some(h) = o.altitudes_m.iter().find(|h| !h.is_finite()) {
         return Err(Error::Input(format!("--altitudes: {h} is not an altitude")));
     }
+    if !(1..=MAX_GUST_CYCLES).contains(&o.cycles) {
+        return Err(Error::Input(format!(
+            "--cycles: {} is not 1 to {MAX_GUST_CYCLES}",
+            o.cycles
+        )));
+    }
     if !(o.pad_s.is_finite() && o.pad_s >= 0.0) {
         return Err(Error::Input(format!("the window's pad {} s", o.pad_s)));
     }
@@ -273,14 +292,7 @@ fn cell(
         peak_gust_moment_n_m: None,
         failed: None,
     };
-    let g = OneMinusCosineGust {
-        amplitude_m_s: o.amplitude_m_s,
-        thickness_m: 2.0 * half,
-        centre_m: h,
-    };
-    let flown = crate::wind::check_gust(base, &g)
-        .map_err(|e| e.to_string())
-        .and_then(|_| crate::wind::superpose(base, &g).map_err(|e| e.to_string()))
+    let flown = gust_train(base, o.amplitude_m_s, half, h, o.cycles)
         .and_then(|p| crate::study::study(vehicle, Some(&p), so).map_err(|e| e.to_string()));
     let st = match flown {
         Ok(st) => st,
@@ -290,7 +302,8 @@ fn cell(
         }
     };
     let s = &st.flight.samples;
-    let Some(w) = crate::analysis::band_window(s, h - half, h, h + half, o.pad_s) else {
+    let reach = f64::from(o.cycles.max(1)) * half;
+    let Some(w) = crate::analysis::band_window(s, h - reach, h, h + reach, o.pad_s) else {
         c.failed = Some("the flight ends below the gust".into());
         return c;
     };
@@ -303,7 +316,7 @@ fn cell(
         c.gust_duration_s = c
             .vertical_speed_m_s
             .filter(|v| *v > 0.0)
-            .map(|v| 2.0 * half / v);
+            .map(|v| 2.0 * f64::from(o.cycles.max(1)) * half / v);
     }
     (c.peak_bending_moment_n_m, c.peak_dynamic_increment_n_m) = peaks_in(&st, w);
     (
@@ -312,6 +325,29 @@ fn cell(
     ) = peaks_in(baseline, w);
     c.peak_gust_moment_n_m = gust_moment(s, &baseline.flight.samples, w);
     c
+}
+
+/// `base` with `cycles` 1-cosine gusts of amplitude `amplitude` and half-wavelength `half`
+/// end to end, the train centred at `h` (each gust checked against the profile first).
+fn gust_train(
+    base: &WindProfile,
+    amplitude: f64,
+    half: f64,
+    h: f64,
+    cycles: u32,
+) -> std::result::Result<WindProfile, String> {
+    let n = cycles.max(1);
+    let mut p = base.clone();
+    for k in 0..n {
+        let g = OneMinusCosineGust {
+            amplitude_m_s: amplitude,
+            thickness_m: 2.0 * half,
+            centre_m: h + (f64::from(k) - 0.5 * f64::from(n - 1)) * 2.0 * half,
+        };
+        crate::wind::check_gust(base, &g).map_err(|e| e.to_string())?;
+        p = crate::wind::superpose(&p, &g).map_err(|e| e.to_string())?;
+    }
+    Ok(p)
 }
 
 /// The peak of M(t) on `s` less M(t) on `base` (linear between its samples) in `(t0, t1)`.

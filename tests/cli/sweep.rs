@@ -150,6 +150,8 @@ fn bad_sweep_options_are_refused_by_name() {
             "--amplitude: 200 m/s is outside",
         ),
         (vec!["--altitudes", "nan"], "not an altitude"),
+        (vec!["--cycles", "0"], "--cycles: 0 is not 1 to 20"),
+        (vec!["--cycles", "21"], "--cycles: 21 is not 1 to 20"),
     ] {
         let mut a = vec!["sweep", "--calm", "--out", "o"];
         a.extend(args);
@@ -159,4 +161,79 @@ fn bad_sweep_options_are_refused_by_name() {
         assert_eq!(r.code, Some(2));
     }
     assert!(!d.join("o").exists());
+}
+
+#[test]
+fn a_gust_train_is_worst_at_the_wavelength_of_the_linear_models_peak() {
+    // At max q (11,000 m, 72 s) the wind-to-moment response of `lvwind stability` peaks at
+    // one frequency, f_pk, that is one altitude wavelength lambda = h' / f_pk. A train of
+    // six 1-cosine gusts of half-wavelength H is a sinusoid of wavelength 2H: the sweep's
+    // worst dynamic increment must come at 2H within 10 % of lambda. (A single 1-cosine
+    // pulse does worst at a longer gust, 2H about 1.3 lambda: printed, not asserted.)
+    let d = temp_dir("sweep-resonance");
+    let halves = "22,24,26,28,30,31,32,33,34,36,38,40";
+    for (cycles, out) in [("6", "train"), ("1", "pulse")] {
+        ok(
+            lvwind_in(
+                &d,
+                [
+                    "sweep",
+                    "--calm",
+                    "--cycles",
+                    cycles,
+                    "--amplitude",
+                    "2",
+                    "--half-wavelengths",
+                    halves,
+                    "--altitudes",
+                    "11000",
+                    "--no-record",
+                    "--out",
+                    out,
+                ],
+            ),
+            "sweep --cycles",
+        );
+    }
+    let worst = |name: &str| {
+        let s = json(&d.join(format!("{name}/sweep.json")));
+        let i = s["worst_dynamic_increment"].as_u64().unwrap() as usize;
+        (
+            cell_value(&s, i, "half_wavelength_m"),
+            cell_value(&s, i, "crossing_time_s"),
+        )
+    };
+    let ((h_train, t), (h_pulse, _)) = (worst("train"), worst("pulse"));
+    let at = format!("{t:.2}");
+    ok(
+        lvwind_in(
+            &d,
+            [
+                "stability",
+                "--calm",
+                "--at",
+                at.as_str(),
+                "--no-record",
+                "--out",
+                "stab",
+            ],
+        ),
+        "stability --calm",
+    );
+    let st = json(&d.join("stab/stability.json"));
+    let lambda = st["times"][0]["wind_to_moment"]["peak_wavelength_m"]
+        .as_f64()
+        .unwrap();
+    eprintln!(
+        "at {t:.2} s: the linear model's peak wavelength {lambda:.1} m; a 6-cycle train is worst at 2H = {:.0} m ({:.3} of it), a single pulse at 2H = {:.0} m ({:.2})",
+        2.0 * h_train,
+        2.0 * h_train / lambda,
+        2.0 * h_pulse,
+        2.0 * h_pulse / lambda
+    );
+    assert!(
+        (2.0 * h_train / lambda - 1.0).abs() <= 0.10,
+        "2H {} m against {lambda} m",
+        2.0 * h_train
+    );
 }
