@@ -21,8 +21,8 @@ pub use date::ReleaseTime;
 pub use gust::{check_gust, check_gust_amplitude, superpose, GustError, OneMinusCosineGust};
 pub use io::{load_profile_or_default, shipped_profile};
 pub use profile::{
-    components_from_direction, direction_from_components, measured, PointsError, ProfileMetadata,
-    WindMode, WindProfile, WindSample,
+    components_from_direction, direction_from_components, measured, InPlaneCursor, PointsError,
+    ProfileMetadata, WindMode, WindProfile, WindSample,
 };
 pub use shipped::{DEFAULT_PROFILE, SHIPPED_PROFILES};
 

@@ -262,6 +262,22 @@ impl WindProfile {
         mode.in_plane(self.sample(h))
     }
 
+    /// A cursor reading the in-plane wind of `mode` at a run of nearby altitudes
+    /// ([`InPlaneCursor::at`]): the same values as [`WindProfile::in_plane`] to the bit, the
+    /// interval of each look-up the first guess of the next (the altitudes of the segments
+    /// along the body fall in the same or a neighbouring interval).
+    pub fn in_plane_cursor(&self, mode: WindMode) -> InPlaneCursor<'_> {
+        let axis = match mode {
+            WindMode::Magnitude => None,
+            WindMode::Azimuth { azimuth_deg } => Some(azimuth_deg.to_radians().sin_cos()),
+        };
+        InPlaneCursor {
+            profile: self,
+            axis,
+            interval: 0,
+        }
+    }
+
     /// The same profile with the wind reversed (every vector turned 180 degrees): a
     /// tailwind becomes a headwind of the same strength in azimuth mode. (In magnitude mode
     /// the speed is kept; a flight's wind scale of -1 flies it as a headwind.)
@@ -310,6 +326,60 @@ impl WindProfile {
     }
 }
 
+/// The in-plane wind of one profile and wind mode read at a run of altitudes, each look-up
+/// starting from the interval of the one before ([`WindProfile::in_plane_cursor`]).
+#[derive(Debug, Clone)]
+pub struct InPlaneCursor<'p> {
+    profile: &'p WindProfile,
+    /// (sin a, cos a) of the azimuth a in azimuth mode; None in magnitude mode.
+    axis: Option<(f64, f64)>,
+    /// The interval j (h_{j-1} <= h < h_j) of the last look-up inside the profile; 0 before
+    /// the first.
+    interval: usize,
+}
+
+impl InPlaneCursor<'_> {
+    /// The in-plane wind W (m/s, tailwind positive) at altitude `h` (m): equal to the bit to
+    /// [`WindProfile::in_plane`] at `h`.
+    #[inline]
+    pub fn at(&mut self, h: f64) -> f64 {
+        let p = self.profile;
+        let hs = &p.altitude_m;
+        let n = hs.len();
+        // the branches of `WindProfile::sample`, in its order and with its arithmetic
+        if !(h > hs[0]) || h >= hs[n - 1] {
+            return self.of(p.sample(h));
+        }
+        let inside = |j: usize| j >= 1 && j < n && hs[j - 1] <= h && h < hs[j];
+        let last = self.interval;
+        let j = if inside(last) {
+            last
+        } else if inside(last + 1) {
+            last + 1
+        } else if last >= 1 && inside(last - 1) {
+            last - 1
+        } else {
+            crate::numerics::interval_index(hs, h, p.altitude_step_m)
+        };
+        self.interval = j;
+        let (i0, i1) = (j - 1, j);
+        let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
+        let lerp = |a: &[f64]| crate::numerics::lerp(a[i0], a[i1], f);
+        match self.axis {
+            None => lerp(&p.speed_m_s),
+            Some((sa, ca)) => lerp(&p.east_m_s) * sa + lerp(&p.north_m_s) * ca,
+        }
+    }
+
+    /// The in-plane wind of the sample `w`.
+    fn of(&self, w: WindSample) -> f64 {
+        match self.axis {
+            None => w.speed_m_s,
+            Some((sa, ca)) => w.east_m_s * sa + w.north_m_s * ca,
+        }
+    }
+}
+
 /// The measured air a flight with `model` through `profile` uses instead of US76: the
 /// profile's with [`crate::environment::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
 pub fn measured(
@@ -337,6 +407,31 @@ mod tests {
             vec![n0, n1],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn the_cursor_reads_the_same_wind_as_in_plane_to_the_bit() {
+        // a shipped profile (uneven levels) in both modes, at altitudes in runs up and down
+        // the body, jumps, below the lowest level, above the top and NaN
+        let p = shipped_profile("trail-e.csv").expect("shipped").expect("parses");
+        let (bottom, top) = (p.bottom_m(), p.top_m());
+        let mut hs = vec![-30.0, 0.0, 0.5 * bottom, bottom, top, top + 100.0, f64::NAN];
+        for k in 0..400 {
+            // 60 segments of 0.65 m at 3,000 m, then the same run downward, then jumps
+            hs.push(3000.0 + 0.65 * (k % 60) as f64);
+            hs.push(9000.0 - 0.65 * (k % 60) as f64);
+            hs.push(bottom + (top - bottom) * ((k * 37) % 400) as f64 / 400.0);
+        }
+        for mode in [WindMode::Magnitude, WindMode::Azimuth { azimuth_deg: 73.0 }] {
+            let mut c = p.in_plane_cursor(mode);
+            for &h in &hs {
+                let (a, b) = (c.at(h), p.in_plane(h, mode));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{mode:?} at {h} m: cursor {a}, in_plane {b}"
+                );
+            }
+        }
     }
 
     #[test]
