@@ -49,6 +49,9 @@ pub struct FlightSummary {
     pub final_altitude_m: f64,
     /// Load station (m from the gimbal).
     pub load_station_m: f64,
+    /// Whether the flight took each segment's wind at its own altitude (gust penetration,
+    /// [`crate::flight::ModelOptions::gust_penetration`]) or the CG's along the whole body.
+    pub gust_penetration: bool,
     /// Peak bending moment at the load station, force summation (N m).
     pub peak_bending_moment_n_m: Peak,
     /// Largest difference between the force-summation and mode-displacement moments at the
@@ -170,6 +173,7 @@ pub fn summarize(
         final_time_s: last.time_s,
         final_altitude_m: last.altitude_m,
         load_station_m: t.load_station_m,
+        gust_penetration: t.options.model.gust_penetration,
         peak_bending_moment_n_m: bm,
         mode_displacement_difference_fraction: if bm.value != 0.0 {
             diff / bm.value.abs()

@@ -116,6 +116,7 @@ fn settings_in_words(f: &FlightArgs, load: &LoadOptions) -> BTreeMap<String, Str
         ("time_limit_s", f.time_limit.to_string()),
         ("above_top", lower(format!("{:?}", f.above_top))),
         ("atmosphere", lower(format!("{:?}", f.atmosphere))),
+        ("gust_penetration", (!f.no_gust_penetration).to_string()),
     ];
     let reading = [
         ("format", load.format.map(|x| lower(format!("{x:?}")))),

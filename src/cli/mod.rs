@@ -64,7 +64,8 @@ pub enum Command {
     Gust(gust::GustArgs),
     /// Fly the vehicle through a wind profile and write the results (the default command).
     Run(run::RunArgs),
-    /// Fly trails C to G and print the seed paper's Table I beside lvwind's values.
+    /// Fly trails C to G and print the seed paper's Table I beside lvwind's values (with
+    /// the paper's wind at the CG's altitude along the body: no gust penetration).
     Table(table::TableArgs),
     /// Show a vehicle's mass properties, bending modes, slosh and aerodynamics against time.
     Vehicle(vehicle::VehicleArgs),

@@ -89,6 +89,11 @@ pub struct FlightArgs {
     /// US76 above its top).
     #[arg(long, value_parser = super::values::atmosphere(), default_value = "standard")]
     pub atmosphere: AtmosphereModel,
+    /// Take the wind at the reference point's (CG's) altitude along the whole body, as the
+    /// seed paper did, instead of each segment's own altitude (gust penetration, on by
+    /// default: a gust front sweeps along the body from the nose to the tail).
+    #[arg(long)]
+    pub no_gust_penetration: bool,
 }
 
 fn bad(m: String) -> Error {
@@ -119,6 +124,7 @@ impl FlightArgs {
         o.time_limit_s = self.time_limit;
         o.above_profile_top = self.above_top;
         o.model.atmosphere = self.atmosphere;
+        o.model.gust_penetration = !self.no_gust_penetration;
         o
     }
 

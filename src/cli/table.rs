@@ -1,5 +1,6 @@
 //! `lvwind table`: trails C to G flown and printed beside the seed paper's Table I
-//! ([`lvwind::study::table_rows`]).
+//! ([`lvwind::study::table_rows`]), with the paper's assumption of the wind at the CG's
+//! altitude along the whole body (gust penetration off).
 
 use super::options::VehicleArg;
 use clap::Args;

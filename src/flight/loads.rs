@@ -126,6 +126,9 @@ struct SegmentLoads {
     slope: Vec<f64>,
     /// Elastic deflection at the grid edges (m), one more than the segments.
     edge_deflection: Vec<f64>,
+    /// The extra local angle of attack of gust penetration at the midpoint Delta alpha_j
+    /// (rad; zero without it).
+    extra_alpha: Vec<f64>,
 }
 
 impl SegmentLoads {
@@ -136,6 +139,7 @@ impl SegmentLoads {
             &mut self.axial,
             &mut self.deflection,
             &mut self.slope,
+            &mut self.extra_alpha,
         ] {
             c.resize(n, 0.0);
         }
@@ -143,9 +147,51 @@ impl SegmentLoads {
     }
 }
 
+/// The extra local angles of gust penetration at the segment midpoints of the evaluation
+/// `ev`, written into `out` (one per segment; zero where there is none).
+fn extra_angles(ev: &Evaluation, out: &mut [f64]) {
+    out.fill(0.0);
+    if let Some(pen) = &ev.penetration {
+        let g = &ev.vehicle_at.vehicle.grid;
+        pen.for_each(&g.mids, ev.vehicle_at.cg_m, |j, d| out[j] = d);
+    }
+}
+
+/// The local angle of attack alpha(s_j) (rad) at every segment midpoint of the evaluation
+/// `ev`: the reference point's alpha_t, the pitch rate's and the structure's terms and the
+/// extra angle of gust penetration, as the normal force n_j = q S C_N_alpha w_j alpha(s_j)
+/// takes it in the loads and the equations of motion.
+pub fn local_angles_of_attack(ev: &Evaluation) -> Vec<f64> {
+    let at = &ev.vehicle_at;
+    let g = &at.vehicle.grid;
+    let n = g.len();
+    let mut alpha = vec![0.0; n];
+    extra_angles(ev, &mut alpha);
+    let cols = &at.interval().segments;
+    let (modes, f) = (ev.elastic.modes, at.weight);
+    let inv_v = inverse_airspeed_of(ev.airspeed_m_s);
+    for (j, a) in alpha.iter_mut().enumerate() {
+        let mut phi_j = [0.0; MAX_MODES];
+        let mut slope_j = [0.0; MAX_MODES];
+        for i in 0..modes {
+            phi_j[i] = cols.phi[i][0][j] + f * cols.phi[i][1][j];
+            slope_j[i] = cols.slope[i][0][j] + f * cols.slope[i][1][j];
+        }
+        *a += local_angle_of_attack(
+            (ev.alpha_total_rad, ev.rigid.theta_dot, inv_v),
+            g.mids[j] - at.cg_m,
+            (&phi_j, &slope_j),
+            (&ev.elastic.q, &ev.elastic.q_dot),
+            modes,
+        );
+    }
+    alpha
+}
+
 /// The per-segment loads: lateral force, axial compressive load, deflection and slope at the
-/// midpoint, written into `seg`.
+/// midpoint, written into `seg` (its extra angles of gust penetration filled in first).
 fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
+    extra_angles(ev, &mut seg.extra_alpha);
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
@@ -195,6 +241,7 @@ fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut Segme
     let (alpha_t, thd) = (ev.alpha_total_rad, ev.rigid.theta_dot);
     let n = g.len();
     let (mids, cone, cyl) = (&g.mids[..n], &g.cone_weight[..n], &g.cylinder_weight[..n]);
+    let extra = &seg.extra_alpha[..n];
     let (m0, m1) = (&cols.mass[0][..n], &cols.mass[1][..n]);
     let phi: [[&[f64]; 2]; N] =
         std::array::from_fn(|i| [&cols.phi[i][0][..n], &cols.phi[i][1][..n]]);
@@ -222,7 +269,7 @@ fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut Segme
             (&phi_j, &slope_j),
             (&el.q, &el.q_dot),
             N,
-        );
+        ) + extra[j];
         let (mut uj, mut sj) = (0.0, 0.0);
         for i in 0..N {
             ay += phi_j[i] * qdd[i];

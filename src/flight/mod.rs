@@ -14,7 +14,8 @@ mod trajectory;
 pub use crate::environment::{Gravity, EARTH_RADIUS_M};
 pub use fly::fly;
 pub use loads::{
-    at_station, bending_moments, sample_loads, slosh_relative_moment, BendingMoments, SampleLoads,
+    at_station, bending_moments, local_angles_of_attack, sample_loads, slosh_relative_moment,
+    BendingMoments, SampleLoads,
 };
 pub use model::{property_time, Evaluation, Model};
 pub use options::{Freedoms, ModelOptions, Response};

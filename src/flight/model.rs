@@ -13,6 +13,7 @@
 //! | autopilot: sensors and law | `autopilot.rs` |
 //! | thrust and gimbal | `thrust.rs` |
 //! | aerodynamics (the normal-force formula), drag | `aerodynamics.rs` |
+//! | gust penetration: the wind at each segment's altitude | `penetration.rs` |
 //! | P-delta: geometric stiffness, drag moment | `pdelta.rs` |
 //! | mass matrix and its solution | `mass_matrix.rs` |
 //! | rigid-body equations | `rigid_body.rs` |
@@ -31,6 +32,7 @@ use super::state::{ElasticState, RigidState, StateLayout, MAX_DOF};
 use super::terms::aerodynamics::{aero_loads, AeroLoads};
 use super::terms::air::{air_data, AirData};
 use super::terms::forces::Forces;
+use super::terms::penetration::Penetration;
 use super::terms::{
     autopilot, bending, kinematics, mass_matrix, pdelta, rigid_body, slosh, thrust,
 };
@@ -100,6 +102,9 @@ pub struct Evaluation<'v> {
     pub accel: [f64; MAX_DOF],
     /// Slosh displacement y_k = sum phi_ik q_i + xi_k (m).
     pub slosh_lateral_m: [f64; MAX_TANKS],
+    /// What the extra local angles of gust penetration need (None: none, every segment at
+    /// the reference point's wind), for the loads to take the angles the forces took.
+    pub(crate) penetration: Option<Penetration<'v>>,
 }
 
 /// The time at which a flight of `vehicle` with `options` takes the vehicle's properties at
@@ -210,10 +215,12 @@ impl<'a> Model<'a> {
         let el = ElasticState::new(&lay, &at, x);
         let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
         let air = air_data(&self.options, self.wind, wind, x, sc);
+        let offset = self.wind_offset_m_s;
+        let pen = Penetration::new(o, self.wind, offset, &air, (rigid.u, rigid.v), sc);
         let control = (o.control, self.actuator_input_rad);
         let ap = autopilot::autopilot(&at, t, &rigid, &el, &lay, x, dx, control);
         let th = thrust::thrust_and_gimbal(&at, t, air.pressure_pa, ap.gimbal_rad, &el, o.thrust);
-        let aero = aero_loads(&at, &air, rigid.theta_dot, &el, o.aerodynamics);
+        let aero = aero_loads(&at, &air, rigid.theta_dot, &el, o.aerodynamics, pen.as_ref());
         let forces = self.forces(&at, &el, &air, th, aero, sc);
         let sums = mass_matrix::inertia_sums(&at, &el);
         let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
@@ -225,7 +232,7 @@ impl<'a> Model<'a> {
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
         let accel = mass_matrix::solve_structured(&a, &rhs);
         kinematics::state_derivative(&lay, &rigid, sc, x, &accel, dx);
-        Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel)
+        Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel, pen)
     }
 
     /// The forces on the vehicle at `at`: thrust `th`, aerodynamics `aero`, the axial
@@ -321,7 +328,8 @@ impl<'v> Evaluation<'v> {
         )
     }
 
-    /// The evaluation record of the terms computed at time `t`.
+    /// The evaluation record of the terms computed at time `t`, with the gust penetration
+    /// `penetration` the forces took.
     #[allow(clippy::too_many_arguments)]
     fn new(
         t: f64,
@@ -332,6 +340,7 @@ impl<'v> Evaluation<'v> {
         f: &Forces,
         control: ControlOutput,
         accel: [f64; MAX_DOF],
+        penetration: Option<Penetration<'v>>,
     ) -> Evaluation<'v> {
         Evaluation {
             time_s: t,
@@ -361,6 +370,7 @@ impl<'v> Evaluation<'v> {
             control,
             accel,
             slosh_lateral_m: el.y,
+            penetration,
         }
     }
 }

@@ -130,6 +130,12 @@ pub struct ModelOptions {
     /// taken at their offset xi_k from the deflected tank. Off: the modal equations carry
     /// only the thrust at the gimbal and the couples m_k a_x y_k, as before.
     pub p_delta: bool,
+    /// Gust penetration: each segment's local angle of attack takes the wind at its own
+    /// altitude h + (s - x_cg) sin(theta) (the extra angle Delta alpha(s), `penetration.rs`
+    /// of the terms), so that a gust front sweeps along the body from the nose to the tail.
+    /// Off: every segment takes the wind at the reference point's altitude, the seed
+    /// paper's assumption.
+    pub gust_penetration: bool,
 }
 
 impl Default for ModelOptions {
@@ -146,6 +152,7 @@ impl Default for ModelOptions {
             slosh_accel_override: None,
             atmosphere: crate::environment::AtmosphereModel::Standard,
             p_delta: true,
+            gust_penetration: true,
         }
     }
 }

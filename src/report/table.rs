@@ -10,6 +10,10 @@ pub fn format_table(rows: &[TableRow]) -> String {
     let _ = writeln!(o, "Table I: maximum wind shear and bending moment at 0.3 L forward of the gimbal (paper | lvwind)");
     let _ = writeln!(
         o,
+        "(flown as the paper did: the wind at the CG's altitude along the whole body, no gust penetration)"
+    );
+    let _ = writeln!(
+        o,
         "{:<6} {:>13} {:>23} {:>15} {:>25} {:>10} {:>8} {:>12}",
         "trail",
         "time, s",

@@ -47,12 +47,16 @@ fn trail_error(letter: &str, e: StudyError) -> Error {
 
 /// Flies trails C to G from `dir` (default: the shipped profiles, embedded in the program)
 /// with `vehicle`, each with its references, and returns the rows of the seed paper's
-/// Table I beside the program's values.
+/// Table I beside the program's values. The flights keep the paper's assumption: every
+/// segment takes the wind at the reference point's altitude (gust penetration off,
+/// [`crate::flight::ModelOptions::gust_penetration`]).
 pub fn table_rows(vehicle: &Vehicle, dir: Option<&Path>) -> Result<Vec<TableRow>> {
     let mut rows = Vec::new();
     for (letter, t, layer, shear, bm) in TABLE_I {
         let (p, path) = trail_profile(letter, dir)?;
-        let o = StudyOptions::new(FlightOptions::default(), true);
+        let mut flight = FlightOptions::default();
+        flight.model.gust_penetration = false;
+        let o = StudyOptions::new(flight, true);
         let st = study(vehicle, Some(&p), &o).map_err(|e| trail_error(letter, e))?;
         let (flex, s) = (&st.flight, &st.summary);
         let d = st

@@ -5,16 +5,21 @@
 //! share of the cone's or the cylinder's slope per unit length and the local angle of attack
 //!
 //!   alpha(s) = alpha_t - theta' (s - x_cg) / V + sum_i (phi_i'(s) q_i - phi_i(s) q_i' / V)
+//!              + Delta alpha(s)
 //!
-//! ([`local_angle_of_attack`]): the wind's and the rigid body's angle, the pitch rate's
-//! induced angle, and the structure's local slope and lateral velocity. The derivative needs
-//! only its integrals, N = int n ds, M = int (s - x_cg) n ds and Q_i = int phi_i n ds, which
-//! are the same formula summed over the segments through the influence coefficients
-//! ([`crate::vehicle::AeroCoefficients`], sums of w s^k phi phi' fixed per snapshot);
-//! the loads ([`crate::flight::loads`]) sum it segment by segment. The drag D = q S C_A acts along the
-//! axis, on the nose cone.
+//! ([`local_angle_of_attack`]): the wind's and the rigid body's angle at the reference point,
+//! the pitch rate's induced angle, the structure's local slope and lateral velocity, and
+//! with gust penetration the extra angle of the wind at the station's own altitude
+//! (`penetration.rs`; zero where the wind is that at P). The derivative needs only its
+//! integrals, N = int n ds, M = int (s - x_cg) n ds and Q_i = int phi_i n ds, which are the
+//! same formula summed over the segments: all but Delta alpha through the influence
+//! coefficients ([`crate::vehicle::AeroCoefficients`], sums of w s^k phi phi' fixed per
+//! snapshot), Delta alpha by its own sums over the segments where it is not zero,
+//! sum w_j Delta alpha_j (1, s_j - x_cg, phi_i(s_j)); the loads ([`crate::flight::loads`])
+//! sum it segment by segment. The drag D = q S C_A acts along the axis, on the nose cone.
 
 use super::air::AirData;
+use super::penetration::Penetration;
 use crate::flight::ElasticState;
 use crate::vehicle::VehicleAt;
 use crate::vehicle::MAX_MODES;
@@ -59,14 +64,52 @@ pub fn inverse_airspeed_of(airspeed_m_s: f64) -> f64 {
     1.0 / airspeed_m_s.max(1.0)
 }
 
+/// The sums of the extra local angles of gust penetration over the segments, for each
+/// component c (0 the cone, 1 the cylinder) of weights w_c,j: sum w Delta alpha,
+/// sum w (s - x_cg) Delta alpha and sum w phi_i Delta alpha (rad).
+#[derive(Debug, Clone, Copy, Default)]
+struct PenetrationSums {
+    normal: [f64; 2],
+    moment: [f64; 2],
+    generalized: [[f64; MAX_MODES]; 2],
+}
+
+/// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
+/// segments where `pen` gives an extra angle; None where it gives none.
+fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<PenetrationSums> {
+    let g = &at.vehicle.grid;
+    let cols = &at.interval().segments;
+    let (f, xcg) = (at.weight, at.cg_m);
+    let mut sums = PenetrationSums::default();
+    let mut any = false;
+    pen.for_each(&g.mids, xcg, |j, d| {
+        any = true;
+        let lever = g.mids[j] - xcg;
+        for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]].into_iter().enumerate() {
+            let wd = w * d;
+            sums.normal[c] += wd;
+            sums.moment[c] += wd * lever;
+            for i in 0..modes {
+                // phi_i(s_j) at the time, as the loads take it
+                let phi = cols.phi[i][0][j] + f * cols.phi[i][1][j];
+                sums.generalized[c][i] += wd * phi;
+            }
+        }
+    });
+    any.then_some(sums)
+}
+
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate
-/// `theta_dot`; zero with `aerodynamics_on` false or no airspeed.
+/// `theta_dot`, with the extra local angles of gust penetration `penetration` (None: the
+/// wind at the reference point's altitude along the whole body); zero with
+/// `aerodynamics_on` false or no airspeed.
 pub fn aero_loads(
     at: &VehicleAt,
     air: &AirData,
     theta_dot: f64,
     el: &ElasticState,
     aerodynamics_on: bool,
+    penetration: Option<&Penetration>,
 ) -> AeroLoads {
     let mut out = AeroLoads::default();
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
@@ -81,6 +124,7 @@ pub fn aero_loads(
     out.drag_n = qbar * v.reference_area_m2() * c_a;
     let qs = qbar * v.reference_area_m2();
     let inv_v = inverse_airspeed_of(air.airspeed_m_s);
+    let pen = penetration.and_then(|p| penetration_sums(at, n, p));
     for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
         if coef == 0.0 {
             continue;
@@ -99,6 +143,10 @@ pub fn aero_loads(
             nn += q[l] * gl - qd[l] * fl * inv_v;
             mm += q[l] * (gsl - xcg * gl) - qd[l] * (fsl - xcg * fl) * inv_v;
         }
+        if let Some(p) = &pen {
+            nn += p.normal[c];
+            mm += p.moment[c];
+        }
         out.normal_n += qs * coef * nn;
         out.moment_n_m += qs * coef * mm;
         for i in 0..n {
@@ -106,6 +154,9 @@ pub fn aero_loads(
             let mut qi = alpha_t * fi - thd * (fsi - xcg * fi) * inv_v;
             for l in 0..n {
                 qi += q[l] * k.fg(i, l) - qd[l] * k.ff(i, l) * inv_v;
+            }
+            if let Some(p) = &pen {
+                qi += p.generalized[c][i];
             }
             out.generalized_n[i] += qs * coef * qi;
         }

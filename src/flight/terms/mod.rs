@@ -9,6 +9,7 @@ pub mod forces;
 pub mod kinematics;
 pub mod mass_matrix;
 pub mod pdelta;
+pub mod penetration;
 pub mod rigid_body;
 pub mod slosh;
 pub mod thrust;

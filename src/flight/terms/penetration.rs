@@ -1,0 +1,202 @@
+//! Gust penetration: each segment's angle of attack from the wind at its own altitude.
+//!
+//! Station s of the body is at the altitude h(s) = h + (s - x_cg) sin(theta) (the reference
+//! point P at station x_cg and altitude h, the body axis at attitude theta from the
+//! horizontal; the elastic deflection's share u(s) cos(theta) is left out). With the wind
+//! W(s) = W(h(s)) there, the air velocity of the station in body axes is
+//! (u - W(s) cos(theta), v + W(s) sin(theta)), and the extra local angle of attack is the
+//! difference of the wind-induced angles at the station and at P:
+//!
+//!   Delta alpha(s) = atan2(-(v + W(s) sin theta), u - W(s) cos theta) - alpha_t,
+//!
+//! zero wherever W(s) = W(h) (to the bit: the same arithmetic), so that a wind uniform along
+//! the body gives the influence-coefficient sums alone. To first order
+//! Delta alpha = -(W(s) - W(h)) h' / V_a^2, h' = u sin(theta) + v cos(theta) the climb
+//! rate. Delta alpha is evaluated at the segment midpoints s_j and enters the normal force,
+//! its moment, the generalized forces (`aerodynamics.rs`) and the loads
+//! ([`crate::flight::bending_moments`]) through the same per-segment sums; the
+//! dynamic pressure and the Mach number stay those at P (their change along the body is of
+//! the order (W(s) - W(h)) cos(theta) / V_a, and multiplies the whole angle).
+
+use super::air::AirData;
+use crate::flight::ModelOptions;
+use crate::wind::WindProfile;
+
+/// What the extra local angles of one evaluation need: the profile and the air at P.
+#[derive(Debug, Clone, Copy)]
+pub struct Penetration<'a> {
+    /// The wind profile.
+    profile: &'a WindProfile,
+    /// The options' wind mode.
+    mode: crate::wind::WindMode,
+    /// The factor on the profile's in-plane wind and the wind added at every altitude
+    /// (m/s), as the reference wind has them: W = scale W_profile(h) + offset.
+    scale_offset: (f64, f64),
+    /// The altitude h of P (m).
+    altitude_m: f64,
+    /// sin and cos of the attitude theta.
+    sin_cos_theta: (f64, f64),
+    /// The body velocity (u, v) of P (m/s).
+    velocity_m_s: (f64, f64),
+    /// The wind at P, W(h) (m/s).
+    wind_m_s: f64,
+    /// The total angle of attack at P, alpha_t (rad).
+    alpha_total_rad: f64,
+}
+
+impl<'a> Penetration<'a> {
+    /// The penetration of a flight with `options` through `profile` at the air `air` of P
+    /// (body velocity `(u, v)` (m/s), attitude `sin_cos_theta`), with the wind
+    /// `wind_offset_m_s` (m/s) added at every altitude; None when the option is off, in calm
+    /// air (no profile, or a wind scale of zero), with the aerodynamics off or without
+    /// airspeed: then every extra angle is zero.
+    pub fn new(
+        options: &ModelOptions,
+        profile: Option<&'a WindProfile>,
+        wind_offset_m_s: f64,
+        air: &AirData,
+        (u, v): (f64, f64),
+        sin_cos_theta: (f64, f64),
+    ) -> Option<Penetration<'a>> {
+        let profile = profile?;
+        let on = options.gust_penetration
+            && options.aerodynamics
+            && options.wind_scale != 0.0
+            && air.airspeed_m_s > 1e-6;
+        on.then_some(Penetration {
+            profile,
+            mode: options.wind_mode,
+            scale_offset: (options.wind_scale, wind_offset_m_s),
+            altitude_m: air.altitude_m,
+            sin_cos_theta,
+            velocity_m_s: (u, v),
+            wind_m_s: air.wind_m_s,
+            alpha_total_rad: air.alpha_total_rad,
+        })
+    }
+
+    /// Calls `each(j, Delta alpha_j)` (rad) for every station `stations[j]` (m from the
+    /// gimbal) whose extra local angle is not zero, the reference point at station `x_cg`
+    /// (m); the stations in order along the body (each wind look-up starts from the last).
+    #[inline]
+    pub fn for_each(&self, stations: &[f64], x_cg: f64, mut each: impl FnMut(usize, f64)) {
+        let (scale, offset) = self.scale_offset;
+        let (sth, cth) = self.sin_cos_theta;
+        let (u, v) = self.velocity_m_s;
+        let mut cursor = self.profile.in_plane_cursor(self.mode);
+        for (j, &s) in stations.iter().enumerate() {
+            let h = self.altitude_m + (s - x_cg) * sth;
+            // the reference wind's arithmetic (`Model::wind_at` plus the offset)
+            let w = scale * cursor.at(h) + offset;
+            if w == self.wind_m_s {
+                continue;
+            }
+            let (ua, va) = (u - w * cth, v + w * sth);
+            // as alpha_t: zero without airspeed (|(u_a, v_a)| > 1e-9 m/s)
+            let alpha = if ua * ua + va * va > 1e-18 {
+                (-va).atan2(ua)
+            } else {
+                0.0
+            };
+            each(j, alpha - self.alpha_total_rad);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wind::{ProfileMetadata, WindProfile};
+
+    /// The air at P of a flight at altitude `h` with body velocity (u, v), attitude theta and
+    /// wind `w` there, as `air_data` makes it (only the fields the penetration reads).
+    fn air(h: f64, (u, v): (f64, f64), (sth, cth): (f64, f64), w: f64) -> AirData {
+        let (ua, va) = (u - w * cth, v + w * sth);
+        AirData {
+            altitude_m: h,
+            gravity_m_s2: 9.8,
+            pressure_pa: 1e5,
+            density_kg_m3: 1.0,
+            wind_m_s: w,
+            air_velocity_m_s: [ua, va],
+            airspeed_m_s: ua.hypot(va),
+            mach: 0.5,
+            dynamic_pressure_pa: 1e4,
+            alpha_total_rad: (-va).atan2(ua),
+        }
+    }
+
+    fn profile(alt: Vec<f64>, east: Vec<f64>) -> WindProfile {
+        let north = vec![0.0; alt.len()];
+        WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap()
+    }
+
+    fn extra_angles(p: &Penetration, stations: &[f64], xcg: f64) -> Vec<f64> {
+        let mut out = vec![0.0; stations.len()];
+        p.for_each(stations, xcg, |j, a| out[j] = a);
+        out
+    }
+
+    #[test]
+    fn a_linear_wind_gives_the_angle_of_the_wind_at_each_stations_altitude() {
+        // W(h) = 0.01 h m/s (east, tailwind in magnitude mode above 0); at theta = 60 deg the
+        // station 10 m ahead of P is 10 sin(60) m higher: its wind is 0.1 sin(60) m/s more,
+        // and its angle the atan2 of that wind's air velocity, computed here from scratch
+        let p = profile(vec![0.0, 10_000.0], vec![0.0, 100.0]);
+        let th = 60f64.to_radians();
+        let sc = th.sin_cos();
+        let (h, u, v) = (5000.0, 300.0, 2.0);
+        let w = |z: f64| 0.01 * z;
+        let a = air(h, (u, v), sc, w(h));
+        let o = ModelOptions::default();
+        let pen = Penetration::new(&o, Some(&p), 0.0, &a, (u, v), sc).unwrap();
+        let (xcg, stations) = (15.0, [5.0, 15.0, 25.0]);
+        let got = extra_angles(&pen, &stations, xcg);
+        for (j, &s) in stations.iter().enumerate() {
+            let ws = w(h + (s - xcg) * sc.0);
+            let want = (-(v + ws * sc.0)).atan2(u - ws * sc.1) - a.alpha_total_rad;
+            assert!(
+                (got[j] - want).abs() < 1e-12,
+                "station {s}: {} against {want}",
+                got[j]
+            );
+        }
+        // at P itself nothing; ahead of P (higher, more tailwind) the angle is more negative
+        // by about dW h' / V^2
+        assert_eq!(got[1], 0.0);
+        let climb = u * sc.0 + v * sc.1;
+        let first_order = -0.1 * sc.0 * climb / (a.airspeed_m_s * a.airspeed_m_s);
+        assert!((got[2] / first_order - 1.0).abs() < 1e-3, "{} {first_order}", got[2]);
+        assert!(got[0] > 0.0 && got[2] < 0.0);
+    }
+
+    #[test]
+    fn a_uniform_wind_calm_air_or_the_switch_off_gives_no_extra_angle() {
+        let sc = 1.2f64.sin_cos();
+        let (u, v) = (200.0, -1.0);
+        let uniform = profile(vec![0.0, 20_000.0], vec![25.0, 25.0]);
+        let a = air(3000.0, (u, v), sc, 25.0);
+        let o = ModelOptions::default();
+        let stations: Vec<f64> = (0..60).map(|j| 0.325 + 0.65 * j as f64).collect();
+        let pen = Penetration::new(&o, Some(&uniform), 0.0, &a, (u, v), sc).unwrap();
+        let mut calls = 0;
+        pen.for_each(&stations, 14.0, |_, _| calls += 1);
+        assert_eq!(calls, 0, "a uniform wind must give no extra angle");
+        // a wind offset (the linear analysis's input) is uniform too
+        let a5 = air(3000.0, (u, v), sc, 30.0);
+        let pen = Penetration::new(&o, Some(&uniform), 5.0, &a5, (u, v), sc).unwrap();
+        pen.for_each(&stations, 14.0, |_, _| calls += 1);
+        assert_eq!(calls, 0);
+        let off = ModelOptions {
+            gust_penetration: false,
+            ..o
+        };
+        assert!(Penetration::new(&off, Some(&uniform), 0.0, &a, (u, v), sc).is_none());
+        assert!(Penetration::new(&o, None, 0.0, &a, (u, v), sc).is_none());
+        let calm = ModelOptions {
+            wind_scale: 0.0,
+            ..o
+        };
+        assert!(Penetration::new(&calm, Some(&uniform), 0.0, &a, (u, v), sc).is_none());
+    }
+}
