@@ -9,6 +9,7 @@ mod flight;
 mod layers_trust;
 mod margins;
 mod oracles;
+mod penetration;
 mod sensitivity;
 mod slosh_coupling;
 mod soundings;
