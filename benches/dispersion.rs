@@ -5,7 +5,9 @@
 //! * "prepare a dispersed booster": the booster with the three dispersed parameters of
 //!   [`lvwind::study::dispersion::EXAMPLE`] (its definition rewritten, read, validated, its
 //!   mass properties, modes and pitch program computed);
-//! * "fly the booster through trail E": one flexible flight as a batch flies it;
+//! * "fly the booster through trail E": one flexible flight as a batch flies it; "..., gust
+//!   penetration off": the same with every segment at the CG's wind (their ratio is the
+//!   cost of the per-segment wind look-ups of gust penetration);
 //! * "batch of 20 flights, one vehicle" against "batch of 20 dispersed flights": the batch
 //!   functions themselves on one thread, trail E twenty times, the second with a vehicle of
 //!   its own for every flight drawn from the shipped `assets/dispersions.toml` (twelve
@@ -43,6 +45,12 @@ fn dispersion(c: &mut Criterion) {
     });
     g.bench_function("fly the booster through trail E", |b| {
         b.iter(|| study(&vehicle, Some(&profile), &o).expect("flies"))
+    });
+    let mut off = FlightOptions::default();
+    off.model.gust_penetration = false;
+    let o_off = StudyOptions::new(off, false);
+    g.bench_function("fly the booster through trail E, gust penetration off", |b| {
+        b.iter(|| study(&vehicle, Some(&profile), &o_off).expect("flies"))
     });
     let settings = BatchSettings {
         flight: FlightOptions::default(),

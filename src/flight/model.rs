@@ -216,7 +216,7 @@ impl<'a> Model<'a> {
         let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
         let air = air_data(&self.options, self.wind, wind, x, sc);
         let offset = self.wind_offset_m_s;
-        let pen = Penetration::new(o, self.wind, offset, &air, (rigid.u, rigid.v), sc);
+        let pen = Penetration::new(o, self.wind, offset, &air, sc);
         let control = (o.control, self.actuator_input_rad);
         let ap = autopilot::autopilot(&at, t, &rigid, &el, &lay, x, dx, control);
         let th = thrust::thrust_and_gimbal(&at, t, air.pressure_pa, ap.gimbal_rad, &el, o.thrust);

@@ -263,9 +263,10 @@ impl WindProfile {
     }
 
     /// A cursor reading the in-plane wind of `mode` at a run of nearby altitudes
-    /// ([`InPlaneCursor::at`]): the same values as [`WindProfile::in_plane`] to the bit, the
-    /// interval of each look-up the first guess of the next (the altitudes of the segments
-    /// along the body fall in the same or a neighbouring interval).
+    /// ([`InPlaneCursor::at`]): the piece of the profile (linear in altitude between two
+    /// levels) that held the last altitude is kept, and an altitude on it costs one
+    /// multiply-add (the altitudes of the segments along the body fall on one or a few
+    /// pieces).
     pub fn in_plane_cursor(&self, mode: WindMode) -> InPlaneCursor<'_> {
         let axis = match mode {
             WindMode::Magnitude => None,
@@ -274,7 +275,7 @@ impl WindProfile {
         InPlaneCursor {
             profile: self,
             axis,
-            interval: 0,
+            piece: Piece::EMPTY,
         }
     }
 
@@ -326,57 +327,103 @@ impl WindProfile {
     }
 }
 
-/// The in-plane wind of one profile and wind mode read at a run of altitudes, each look-up
-/// starting from the interval of the one before ([`WindProfile::in_plane_cursor`]).
+/// The in-plane wind of one profile and wind mode read at a run of altitudes, the piece of
+/// the profile that held the last one kept ([`WindProfile::in_plane_cursor`]).
 #[derive(Debug, Clone)]
 pub struct InPlaneCursor<'p> {
     profile: &'p WindProfile,
     /// (sin a, cos a) of the azimuth a in azimuth mode; None in magnitude mode.
     axis: Option<(f64, f64)>,
-    /// The interval j (h_{j-1} <= h < h_j) of the last look-up inside the profile; 0 before
-    /// the first.
-    interval: usize,
+    /// The piece of the profile of the last look-up.
+    piece: Piece,
+}
+
+/// One linear piece of the in-plane wind, W = value + (h - origin) slope for
+/// low <= h < high.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    low: f64,
+    high: f64,
+    origin: f64,
+    value: f64,
+    slope: f64,
+}
+
+impl Piece {
+    /// No altitude is on it.
+    const EMPTY: Piece = Piece {
+        low: f64::INFINITY,
+        high: f64::NEG_INFINITY,
+        origin: 0.0,
+        value: 0.0,
+        slope: 0.0,
+    };
 }
 
 impl InPlaneCursor<'_> {
-    /// The in-plane wind W (m/s, tailwind positive) at altitude `h` (m): equal to the bit to
-    /// [`WindProfile::in_plane`] at `h`.
+    /// The in-plane wind W (m/s, tailwind positive) at altitude `h` (m):
+    /// [`WindProfile::in_plane`] at `h` to round-off (within a few 1e-16 of the wind), and
+    /// exactly the level's value where the two levels around `h` have the same wind.
     #[inline]
     pub fn at(&mut self, h: f64) -> f64 {
-        let p = self.profile;
-        let hs = &p.altitude_m;
-        let n = hs.len();
-        // the branches of `WindProfile::sample`, in its order and with its arithmetic
-        if !(h > hs[0]) || h >= hs[n - 1] {
-            return self.of(p.sample(h));
+        let p = self.piece;
+        if p.low <= h && h < p.high {
+            return p.value + (h - p.origin) * p.slope;
         }
-        let inside = |j: usize| j >= 1 && j < n && hs[j - 1] <= h && h < hs[j];
-        let last = self.interval;
-        let j = if inside(last) {
-            last
-        } else if inside(last + 1) {
-            last + 1
-        } else if last >= 1 && inside(last - 1) {
-            last - 1
-        } else {
-            crate::numerics::interval_index(hs, h, p.altitude_step_m)
-        };
-        self.interval = j;
-        let (i0, i1) = (j - 1, j);
-        let f = (h - hs[i0]) / (hs[i1] - hs[i0]);
-        let lerp = |a: &[f64]| crate::numerics::lerp(a[i0], a[i1], f);
-        match self.axis {
-            None => lerp(&p.speed_m_s),
-            Some((sa, ca)) => lerp(&p.east_m_s) * sa + lerp(&p.north_m_s) * ca,
-        }
+        self.locate(h)
     }
 
-    /// The in-plane wind of the sample `w`.
-    fn of(&self, w: WindSample) -> f64 {
-        match self.axis {
-            None => w.speed_m_s,
-            Some((sa, ca)) => w.east_m_s * sa + w.north_m_s * ca,
+    /// [`InPlaneCursor::at`] off the kept piece: the piece of `h` found and kept (none for a
+    /// NaN altitude, which reads NaN: a diverged state's derivative comes out NaN).
+    #[cold]
+    fn locate(&mut self, h: f64) -> f64 {
+        let pr = self.profile;
+        let hs = &pr.altitude_m;
+        let n = hs.len();
+        let level = |i: usize| match self.axis {
+            None => pr.speed_m_s[i],
+            Some((sa, ca)) => pr.east_m_s[i] * sa + pr.north_m_s[i] * ca,
+        };
+        let constant = |low: f64, high: f64, value: f64| Piece {
+            low,
+            high,
+            origin: 0.0,
+            value,
+            slope: 0.0,
+        };
+        self.piece = if h.is_nan() {
+            Piece::EMPTY
+        } else if h >= hs[n - 1] {
+            constant(hs[n - 1], f64::INFINITY, level(n - 1))
+        } else if h > hs[0] {
+            let j = crate::numerics::interval_index(hs, h, pr.altitude_step_m);
+            let (a, b) = (level(j - 1), level(j));
+            Piece {
+                low: hs[j - 1],
+                high: hs[j],
+                origin: hs[j - 1],
+                value: a,
+                slope: if a == b { 0.0 } else { (b - a) / (hs[j] - hs[j - 1]) },
+            }
+        } else if hs[0] > 0.0 && h > 0.0 {
+            // linear to zero at the surface below the lowest level
+            Piece {
+                low: 0.0,
+                high: hs[0],
+                origin: 0.0,
+                value: 0.0,
+                slope: level(0) / hs[0],
+            }
+        } else if hs[0] > 0.0 {
+            constant(f64::NEG_INFINITY, 0.0, 0.0)
+        } else {
+            constant(f64::NEG_INFINITY, hs[0], level(0))
+        };
+        if h.is_nan() {
+            return f64::NAN;
         }
+        let p = self.piece;
+        p.value + (h - p.origin) * p.slope
     }
 }
 
@@ -410,9 +457,10 @@ mod tests {
     }
 
     #[test]
-    fn the_cursor_reads_the_same_wind_as_in_plane_to_the_bit() {
+    fn the_cursor_reads_the_wind_of_in_plane() {
         // a shipped profile (uneven levels) in both modes, at altitudes in runs up and down
-        // the body, jumps, below the lowest level, above the top and NaN
+        // the body, jumps, below the lowest level, above the top and NaN: within round-off
+        // of the wind; and a uniform stretch exactly
         let p = shipped_profile("trail-e.csv").expect("shipped").expect("parses");
         let (bottom, top) = (p.bottom_m(), p.top_m());
         let mut hs = vec![-30.0, 0.0, 0.5 * bottom, bottom, top, top + 100.0, f64::NAN];
@@ -427,9 +475,23 @@ mod tests {
             for &h in &hs {
                 let (a, b) = (c.at(h), p.in_plane(h, mode));
                 assert!(
-                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    (a - b).abs() <= 1e-13 * (1.0 + b.abs()) || (a.is_nan() && b.is_nan()),
                     "{mode:?} at {h} m: cursor {a}, in_plane {b}"
                 );
+            }
+        }
+        let flat = WindProfile::from_components(
+            ProfileMetadata::default(),
+            vec![0.0, 500.0, 1000.0, 4000.0],
+            vec![3.0, 7.1, 7.1, 9.0],
+            vec![0.0, 0.3, 0.3, 1.0],
+        )
+        .unwrap();
+        for mode in [WindMode::Magnitude, WindMode::Azimuth { azimuth_deg: 73.0 }] {
+            let mut c = flat.in_plane_cursor(mode);
+            for k in 0..60 {
+                let h = 700.0 + 0.65 * k as f64;
+                assert_eq!(c.at(h).to_bits(), flat.in_plane(h, mode).to_bits(), "{h} m");
             }
         }
     }

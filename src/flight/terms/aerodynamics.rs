@@ -85,14 +85,20 @@ fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<P
     pen.for_each(&g.mids, xcg, |j, d| {
         any = true;
         let lever = g.mids[j] - xcg;
+        // phi_i(s_j) at the time, as the loads take it
+        let mut phi = [0.0; MAX_MODES];
+        for i in 0..modes {
+            phi[i] = cols.phi[i][0][j] + f * cols.phi[i][1][j];
+        }
         for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]].into_iter().enumerate() {
+            if w == 0.0 {
+                continue;
+            }
             let wd = w * d;
             sums.normal[c] += wd;
             sums.moment[c] += wd * lever;
             for i in 0..modes {
-                // phi_i(s_j) at the time, as the loads take it
-                let phi = cols.phi[i][0][j] + f * cols.phi[i][1][j];
-                sums.generalized[c][i] += wd * phi;
+                sums.generalized[c][i] += wd * phi[i];
             }
         }
     });

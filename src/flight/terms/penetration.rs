@@ -10,9 +10,14 @@
 //!   Delta alpha(s) = atan2(-(v + W(s) sin theta), u - W(s) cos theta) - alpha_t,
 //!
 //! zero wherever W(s) = W(h) (to the bit: the same arithmetic), so that a wind uniform along
-//! the body gives the influence-coefficient sums alone. To first order
-//! Delta alpha = -(W(s) - W(h)) h' / V_a^2, h' = u sin(theta) + v cos(theta) the climb
-//! rate. Delta alpha is evaluated at the segment midpoints s_j and enters the normal force,
+//! the body gives the influence-coefficient sums alone. It is the angle between the air
+//! velocities at the station and at P: in the Earth frame P's is (p, h') = (X' - W(h), Z'),
+//! the station's (p - dW, h') with dW = W(s) - W(h), so
+//!
+//!   Delta alpha(s) = atan2(-dW h', V_a^2 - dW p),
+//!
+//! with p = u_a cos(theta) - v_a sin(theta) and h' = u_a sin(theta) + v_a cos(theta) from
+//! P's air velocity (u_a, v_a) ([`extra_angle`]); to first order -dW h' / V_a^2. Delta alpha is evaluated at the segment midpoints s_j and enters the normal force,
 //! its moment, the generalized forces (`aerodynamics.rs`) and the loads
 //! ([`crate::flight::bending_moments`]) through the same per-segment sums; the
 //! dynamic pressure and the Mach number stay those at P (their change along the body is of
@@ -21,6 +26,25 @@
 use super::air::AirData;
 use crate::flight::ModelOptions;
 use crate::wind::WindProfile;
+
+/// The extra local angle (rad) of a wind `dw` = W(s) - W(h) (m/s) more at a station than at
+/// P, whose air velocity in the Earth frame is (`horizontal`, `vertical`) = (p, h') (m/s)
+/// and `airspeed_squared` = V_a^2 = p^2 + h'^2 (m^2/s^2): atan2(-dW h', V_a^2 - dW p), by
+/// its series z - z^3/3 + z^5/5 - z^7/7 where |z| = |dW h' / (V_a^2 - dW p)| < 0.01 (the
+/// first term left out, z^9 / 9, within 1.2e-17 of z: the atan2 to round-off in a fraction
+/// of its time; along a measured profile z is some 1e-3), by atan2 elsewhere.
+#[inline(always)]
+pub fn extra_angle(dw: f64, (horizontal, vertical): (f64, f64), airspeed_squared: f64) -> f64 {
+    let (y, x) = (-dw * vertical, airspeed_squared - dw * horizontal);
+    if x > 0.0 && y.abs() < 0.01 * x {
+        let z = y / x;
+        let z2 = z * z;
+        let tail = (-1.0 / 3.0 + z2 * (1.0 / 5.0)) + (z2 * z2) * (-1.0 / 7.0);
+        z + z * (z2 * tail)
+    } else {
+        y.atan2(x)
+    }
+}
 
 /// What the extra local angles of one evaluation need: the profile and the air at P.
 #[derive(Debug, Clone, Copy)]
@@ -36,26 +60,24 @@ pub struct Penetration<'a> {
     altitude_m: f64,
     /// sin and cos of the attitude theta.
     sin_cos_theta: (f64, f64),
-    /// The body velocity (u, v) of P (m/s).
-    velocity_m_s: (f64, f64),
+    /// P's air velocity in the Earth frame (p, h') (m/s): horizontal (X' - W) and vertical.
+    air_velocity_m_s: (f64, f64),
+    /// V_a^2 at P (m^2/s^2).
+    airspeed_squared: f64,
     /// The wind at P, W(h) (m/s).
     wind_m_s: f64,
-    /// The total angle of attack at P, alpha_t (rad).
-    alpha_total_rad: f64,
 }
 
 impl<'a> Penetration<'a> {
     /// The penetration of a flight with `options` through `profile` at the air `air` of P
-    /// (body velocity `(u, v)` (m/s), attitude `sin_cos_theta`), with the wind
-    /// `wind_offset_m_s` (m/s) added at every altitude; None when the option is off, in calm
-    /// air (no profile, or a wind scale of zero), with the aerodynamics off or without
-    /// airspeed: then every extra angle is zero.
+    /// (attitude `sin_cos_theta`), with the wind `wind_offset_m_s` (m/s) added at every
+    /// altitude; None when the option is off, in calm air (no profile, or a wind scale of
+    /// zero), with the aerodynamics off or without airspeed: then every extra angle is zero.
     pub fn new(
         options: &ModelOptions,
         profile: Option<&'a WindProfile>,
         wind_offset_m_s: f64,
         air: &AirData,
-        (u, v): (f64, f64),
         sin_cos_theta: (f64, f64),
     ) -> Option<Penetration<'a>> {
         let profile = profile?;
@@ -63,15 +85,17 @@ impl<'a> Penetration<'a> {
             && options.aerodynamics
             && options.wind_scale != 0.0
             && air.airspeed_m_s > 1e-6;
+        let (sth, cth) = sin_cos_theta;
+        let [ua, va] = air.air_velocity_m_s;
         on.then_some(Penetration {
             profile,
             mode: options.wind_mode,
             scale_offset: (options.wind_scale, wind_offset_m_s),
             altitude_m: air.altitude_m,
             sin_cos_theta,
-            velocity_m_s: (u, v),
+            air_velocity_m_s: (ua * cth - va * sth, ua * sth + va * cth),
+            airspeed_squared: ua * ua + va * va,
             wind_m_s: air.wind_m_s,
-            alpha_total_rad: air.alpha_total_rad,
         })
     }
 
@@ -81,24 +105,28 @@ impl<'a> Penetration<'a> {
     #[inline]
     pub fn for_each(&self, stations: &[f64], x_cg: f64, mut each: impl FnMut(usize, f64)) {
         let (scale, offset) = self.scale_offset;
-        let (sth, cth) = self.sin_cos_theta;
-        let (u, v) = self.velocity_m_s;
+        let sth = self.sin_cos_theta.0;
         let mut cursor = self.profile.in_plane_cursor(self.mode);
-        for (j, &s) in stations.iter().enumerate() {
-            let h = self.altitude_m + (s - x_cg) * sth;
-            // the reference wind's arithmetic (`Model::wind_at` plus the offset)
-            let w = scale * cursor.at(h) + offset;
-            if w == self.wind_m_s {
-                continue;
+        // in chunks: the look-ups first (one after the other, each from the last), then the
+        // angles (independent of one another, so that their divisions overlap)
+        const CHUNK: usize = 64;
+        let mut dw = [0.0; CHUNK];
+        for (c, chunk) in stations.chunks(CHUNK).enumerate() {
+            let dw = &mut dw[..chunk.len()];
+            for (d, &s) in dw.iter_mut().zip(chunk) {
+                let h = self.altitude_m + (s - x_cg) * sth;
+                // the reference wind's arithmetic (`Model::wind_at` plus the offset)
+                *d = scale * cursor.at(h) + offset - self.wind_m_s;
             }
-            let (ua, va) = (u - w * cth, v + w * sth);
-            // as alpha_t: zero without airspeed (|(u_a, v_a)| > 1e-9 m/s)
-            let alpha = if ua * ua + va * va > 1e-18 {
-                (-va).atan2(ua)
-            } else {
-                0.0
-            };
-            each(j, alpha - self.alpha_total_rad);
+            for (k, &d) in dw.iter().enumerate() {
+                // zero where the wind is the reference's (w - W = 0 exactly when w == W)
+                if d != 0.0 {
+                    each(
+                        c * CHUNK + k,
+                        extra_angle(d, self.air_velocity_m_s, self.airspeed_squared),
+                    );
+                }
+            }
         }
     }
 }
@@ -149,7 +177,7 @@ mod tests {
         let w = |z: f64| 0.01 * z;
         let a = air(h, (u, v), sc, w(h));
         let o = ModelOptions::default();
-        let pen = Penetration::new(&o, Some(&p), 0.0, &a, (u, v), sc).unwrap();
+        let pen = Penetration::new(&o, Some(&p), 0.0, &a, sc).unwrap();
         let (xcg, stations) = (15.0, [5.0, 15.0, 25.0]);
         let got = extra_angles(&pen, &stations, xcg);
         for (j, &s) in stations.iter().enumerate() {
@@ -171,6 +199,31 @@ mod tests {
     }
 
     #[test]
+    fn the_extra_angle_is_the_difference_of_the_atan2_of_the_two_air_velocities() {
+        // air velocities of P at attitudes and speeds from the pad to burnout, and wind
+        // differences from round-off to a 60 m/s jump (series and atan2 branches both)
+        for &(th, u, v, w) in &[
+            (1.5707, 15.0, 0.1, 3.0),
+            (1.2, 300.0, -2.0, 25.0),
+            (0.7, 1500.0, 5.0, -40.0),
+            (1.0, 40.0, 1.0, 10.0),
+        ] {
+            let (s, c) = f64::sin_cos(th);
+            let alpha = |w: f64| (-(v + w * s)).atan2(u - w * c);
+            let (ua, va) = (u - w * c, v + w * s);
+            let air = (ua * c - va * s, ua * s + va * c);
+            for dw in [1e-9, -0.3, 2.0, 9.0, -9.0, 60.0] {
+                let want = alpha(w + dw) - alpha(w);
+                let got = extra_angle(dw, air, ua * ua + va * va);
+                assert!(
+                    (got - want).abs() <= 1e-15 + 1e-13 * want.abs(),
+                    "theta {th}, V {u}, dW {dw}: {got:e} against {want:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn a_uniform_wind_calm_air_or_the_switch_off_gives_no_extra_angle() {
         let sc = 1.2f64.sin_cos();
         let (u, v) = (200.0, -1.0);
@@ -178,25 +231,25 @@ mod tests {
         let a = air(3000.0, (u, v), sc, 25.0);
         let o = ModelOptions::default();
         let stations: Vec<f64> = (0..60).map(|j| 0.325 + 0.65 * j as f64).collect();
-        let pen = Penetration::new(&o, Some(&uniform), 0.0, &a, (u, v), sc).unwrap();
+        let pen = Penetration::new(&o, Some(&uniform), 0.0, &a, sc).unwrap();
         let mut calls = 0;
         pen.for_each(&stations, 14.0, |_, _| calls += 1);
         assert_eq!(calls, 0, "a uniform wind must give no extra angle");
         // a wind offset (the linear analysis's input) is uniform too
         let a5 = air(3000.0, (u, v), sc, 30.0);
-        let pen = Penetration::new(&o, Some(&uniform), 5.0, &a5, (u, v), sc).unwrap();
+        let pen = Penetration::new(&o, Some(&uniform), 5.0, &a5, sc).unwrap();
         pen.for_each(&stations, 14.0, |_, _| calls += 1);
         assert_eq!(calls, 0);
         let off = ModelOptions {
             gust_penetration: false,
             ..o
         };
-        assert!(Penetration::new(&off, Some(&uniform), 0.0, &a, (u, v), sc).is_none());
-        assert!(Penetration::new(&o, None, 0.0, &a, (u, v), sc).is_none());
+        assert!(Penetration::new(&off, Some(&uniform), 0.0, &a, sc).is_none());
+        assert!(Penetration::new(&o, None, 0.0, &a, sc).is_none());
         let calm = ModelOptions {
             wind_scale: 0.0,
             ..o
         };
-        assert!(Penetration::new(&calm, Some(&uniform), 0.0, &a, (u, v), sc).is_none());
+        assert!(Penetration::new(&calm, Some(&uniform), 0.0, &a, sc).is_none());
     }
 }
