@@ -97,6 +97,9 @@ pub struct Sweep {
     pub profile: String,
     /// The options.
     pub options: SweepOptions,
+    /// Whether the flights took each segment's wind at its own altitude (gust penetration,
+    /// [`crate::flight::ModelOptions::gust_penetration`]) or the CG's along the whole body.
+    pub gust_penetration: bool,
     /// The cells, by half-wavelength then altitude.
     pub cells: Vec<SweepCell>,
     /// The cell of the largest |peak bending moment|.
@@ -243,6 +246,7 @@ pub fn sweep(
         vehicle: vehicle.name.clone(),
         profile: base.metadata.name.clone(),
         options: o.clone(),
+        gust_penetration: o.flight.model.gust_penetration,
         worst_load: worst(|c| c.peak_bending_moment_n_m),
         worst_dynamic_increment: worst(|c| c.peak_dynamic_increment_n_m),
         cells,

@@ -124,6 +124,10 @@ fn static_reference_matches_a_direct_static_solve_at_three_frozen_times() {
     // that both sides solve the same statics
     let mut o = study::static_elastic_options(&FlightOptions::default());
     o.model.p_delta = false;
+    // nor gust penetration (each segment's wind at its own altitude, checked by
+    // tests/verification/penetration.rs and the power balance of oracles.rs): the
+    // hand-assembled aerodynamics take the CG's angle of attack
+    o.model.gust_penetration = false;
     let t = lvwind::flight::fly(&v, Some(&p), &o).unwrap();
     assert_eq!(
         (t.modes, t.slosh),

@@ -417,8 +417,18 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
     rel.push(ty * ugd);
 
     // aerodynamic normal force n_j at each segment (segment sums, not the influence
-    // coefficients), drag spread over the cone at the elastic deflection
+    // coefficients), drag spread over the cone at the elastic deflection; with gust
+    // penetration each segment's wind angle from the wind at its own altitude
+    // h + (s - x_cg) sin(theta), atan2(-(v + W sin theta), u - W cos theta)
     let g = &v.grid;
+    let penetration = model.options.gust_penetration && model.wind.is_some();
+    let wind_angle = |s: f64| {
+        if !penetration {
+            return ev.alpha_total_rad;
+        }
+        let w = model.wind_at(x[StateLayout::Z] + (s - xcg) * sth);
+        (-(vv + w * sth)).atan2(u - w * cth)
+    };
     let qs = ev.dynamic_pressure_pa * v.reference_area_m2();
     let va = ev.airspeed_m_s;
     let (mut p_aero, mut p_aero_rel, mut p_drag) = (0.0, 0.0, 0.0);
@@ -430,7 +440,7 @@ fn powers(model: &Model, t: f64, x: &[f64], dx: &[f64]) -> ([f64; 2], [f64; 2]) 
             ujd += lerp(sa.phi_mid[i][j], sb.phi_mid[i][j], f) * qd(i);
             sj += lerp(sa.slope_mid[i][j], sb.slope_mid[i][j], f) * q(i);
         }
-        let alpha = ev.alpha_total_rad + sj - (thd * (s - xcg) + ujd) / va;
+        let alpha = wind_angle(s) + sj - (thd * (s - xcg) + ujd) / va;
         let nj = qs
             * (ev.normal_force_slopes[0] * g.cone_weight[j]
                 + ev.normal_force_slopes[1] * g.cylinder_weight[j])
