@@ -49,9 +49,10 @@ fn dispersion(c: &mut Criterion) {
     let mut off = FlightOptions::default();
     off.model.gust_penetration = false;
     let o_off = StudyOptions::new(off, false);
-    g.bench_function("fly the booster through trail E, gust penetration off", |b| {
-        b.iter(|| study(&vehicle, Some(&profile), &o_off).expect("flies"))
-    });
+    g.bench_function(
+        "fly the booster through trail E, gust penetration off",
+        |b| b.iter(|| study(&vehicle, Some(&profile), &o_off).expect("flies")),
+    );
     let settings = BatchSettings {
         flight: FlightOptions::default(),
         rigid_compare: false,

@@ -220,7 +220,14 @@ impl<'a> Model<'a> {
         let control = (o.control, self.actuator_input_rad);
         let ap = autopilot::autopilot(&at, t, &rigid, &el, &lay, x, dx, control);
         let th = thrust::thrust_and_gimbal(&at, t, air.pressure_pa, ap.gimbal_rad, &el, o.thrust);
-        let aero = aero_loads(&at, &air, rigid.theta_dot, &el, o.aerodynamics, pen.as_ref());
+        let aero = aero_loads(
+            &at,
+            &air,
+            rigid.theta_dot,
+            &el,
+            o.aerodynamics,
+            pen.as_ref(),
+        );
         let forces = self.forces(&at, &el, &air, th, aero, sc);
         let sums = mass_matrix::inertia_sums(&at, &el);
         let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);

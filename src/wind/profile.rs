@@ -403,7 +403,11 @@ impl InPlaneCursor<'_> {
                 high: hs[j],
                 origin: hs[j - 1],
                 value: a,
-                slope: if a == b { 0.0 } else { (b - a) / (hs[j] - hs[j - 1]) },
+                slope: if a == b {
+                    0.0
+                } else {
+                    (b - a) / (hs[j] - hs[j - 1])
+                },
             }
         } else if hs[0] > 0.0 && h > 0.0 {
             // linear to zero at the surface below the lowest level
@@ -461,7 +465,9 @@ mod tests {
         // a shipped profile (uneven levels) in both modes, at altitudes in runs up and down
         // the body, jumps, below the lowest level, above the top and NaN: within round-off
         // of the wind; and a uniform stretch exactly
-        let p = shipped_profile("trail-e.csv").expect("shipped").expect("parses");
+        let p = shipped_profile("trail-e.csv")
+            .expect("shipped")
+            .expect("parses");
         let (bottom, top) = (p.bottom_m(), p.top_m());
         let mut hs = vec![-30.0, 0.0, 0.5 * bottom, bottom, top, top + 100.0, f64::NAN];
         for k in 0..400 {

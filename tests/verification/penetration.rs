@@ -11,6 +11,10 @@
 //!   the reference point passes it;
 //! - the loads still balance at both free ends while the front is on the body.
 
+// The checks index parallel per-segment arrays (grid, angles) by one index, as the library
+// does.
+#![allow(clippy::needless_range_loop)]
+
 use lvwind::flight::{
     bending_moments, fly, local_angles_of_attack, FlightOptions, Model, ModelOptions, StateLayout,
 };
@@ -163,7 +167,10 @@ fn a_step_gusts_front_sweeps_from_the_nose_to_the_gimbal_at_the_climb_rate() {
     let (u, vv) = (s.x[StateLayout::U], s.x[StateLayout::V]);
     let airspeed = u.hypot(vv);
     let jump = 0.25 * STEP_WIND / airspeed;
-    let (k_nose, k_aft) = (first_jump(&samples, nose, jump), first_jump(&samples, aft, jump));
+    let (k_nose, k_aft) = (
+        first_jump(&samples, nose, jump),
+        first_jump(&samples, aft, jump),
+    );
     let cg = |k: usize| v.at(samples[k].t).cg_m;
     // each segment jumps at the first sample after its own altitude passes the step
     for (k, j) in [(k_nose, nose), (k_aft, aft)] {
@@ -225,7 +232,10 @@ fn a_step_gusts_front_sweeps_from_the_nose_to_the_gimbal_at_the_climb_rate() {
         let got = sf.alpha[j] - calm[j];
         if hj <= STEP_M {
             behind += 1;
-            assert!(got == 0.0, "segment {j} at {hj:.2} m: extra angle {got:e} in calm air");
+            assert!(
+                got == 0.0,
+                "segment {j} at {hj:.2} m: extra angle {got:e} in calm air"
+            );
         } else if hj > STEP_M + 0.01 {
             ahead += 1;
             let want = angle(STEP_WIND) - angle(0.0);
@@ -284,8 +294,13 @@ fn a_step_gusts_front_sweeps_from_the_nose_to_the_gimbal_at_the_climb_rate() {
         },
     );
     let (m0, v0) = free_end_residuals(&off_model, &off[k_nose..=k_aft]);
-    eprintln!("penetration off, same window: BM(0) {m0:.2e} of the peak, V(0) - T sin psi {v0:.2e}");
-    assert!(m0 < 1e-2 && v0 < 1e-2, "free ends, penetration off: {m0:.2e}, {v0:.2e}");
+    eprintln!(
+        "penetration off, same window: BM(0) {m0:.2e} of the peak, V(0) - T sin psi {v0:.2e}"
+    );
+    assert!(
+        m0 < 1e-2 && v0 < 1e-2,
+        "free ends, penetration off: {m0:.2e}, {v0:.2e}"
+    );
 }
 
 /// The largest free-end residuals of the loads of `model` at the states of `samples`:
@@ -313,8 +328,14 @@ fn without_penetration_the_whole_body_meets_a_step_gust_at_once() {
     let n = v.grid.len();
     let s = &samples[samples.len() / 2];
     let jump = 0.25 * STEP_WIND / s.x[StateLayout::U].hypot(s.x[StateLayout::V]);
-    let (k_nose, k_aft) = (first_jump(&samples, n - 1, jump), first_jump(&samples, 0, jump));
-    assert_eq!(k_nose, k_aft, "without penetration nose and gimbal jump together");
+    let (k_nose, k_aft) = (
+        first_jump(&samples, n - 1, jump),
+        first_jump(&samples, 0, jump),
+    );
+    assert_eq!(
+        k_nose, k_aft,
+        "without penetration nose and gimbal jump together"
+    );
     // when the reference point passes the step
     let k = k_nose;
     assert!(samples[k - 1].x[StateLayout::Z] <= STEP_M + 0.01);

@@ -90,7 +90,10 @@ fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<P
         for i in 0..modes {
             phi[i] = cols.phi[i][0][j] + f * cols.phi[i][1][j];
         }
-        for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]].into_iter().enumerate() {
+        for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
+            .into_iter()
+            .enumerate()
+        {
             if w == 0.0 {
                 continue;
             }

@@ -194,7 +194,11 @@ mod tests {
         assert_eq!(got[1], 0.0);
         let climb = u * sc.0 + v * sc.1;
         let first_order = -0.1 * sc.0 * climb / (a.airspeed_m_s * a.airspeed_m_s);
-        assert!((got[2] / first_order - 1.0).abs() < 1e-3, "{} {first_order}", got[2]);
+        assert!(
+            (got[2] / first_order - 1.0).abs() < 1e-3,
+            "{} {first_order}",
+            got[2]
+        );
         assert!(got[0] > 0.0 && got[2] < 0.0);
     }
 
@@ -203,7 +207,7 @@ mod tests {
         // air velocities of P at attitudes and speeds from the pad to burnout, and wind
         // differences from round-off to a 60 m/s jump (series and atan2 branches both)
         for &(th, u, v, w) in &[
-            (1.5707, 15.0, 0.1, 3.0),
+            (1.55, 15.0, 0.1, 3.0),
             (1.2, 300.0, -2.0, 25.0),
             (0.7, 1500.0, 5.0, -40.0),
             (1.0, 40.0, 1.0, 10.0),
