@@ -29,6 +29,12 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         s.vehicle,
         s.profile.as_deref().unwrap_or("calm air")
     );
+    if !s.gust_penetration {
+        let _ = writeln!(
+            o,
+            "  no gust penetration: the wind at the CG's altitude along the whole body"
+        );
+    }
     let _ = writeln!(
         o,
         "  ended: {} at {:.2} s, {} {lu}",
