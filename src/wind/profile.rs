@@ -262,6 +262,23 @@ impl WindProfile {
         mode.in_plane(self.sample(h))
     }
 
+    /// A cursor reading the in-plane wind of `mode` at a run of nearby altitudes
+    /// ([`InPlaneCursor::at`]): the piece of the profile (linear in altitude between two
+    /// levels) that held the last altitude is kept, and an altitude on it costs one
+    /// multiply-add (the altitudes of the segments along the body fall on one or a few
+    /// pieces).
+    pub fn in_plane_cursor(&self, mode: WindMode) -> InPlaneCursor<'_> {
+        let axis = match mode {
+            WindMode::Magnitude => None,
+            WindMode::Azimuth { azimuth_deg } => Some(azimuth_deg.to_radians().sin_cos()),
+        };
+        InPlaneCursor {
+            profile: self,
+            axis,
+            piece: Piece::EMPTY,
+        }
+    }
+
     /// The same profile with the wind reversed (every vector turned 180 degrees): a
     /// tailwind becomes a headwind of the same strength in azimuth mode. (In magnitude mode
     /// the speed is kept; a flight's wind scale of -1 flies it as a headwind.)
@@ -310,6 +327,110 @@ impl WindProfile {
     }
 }
 
+/// The in-plane wind of one profile and wind mode read at a run of altitudes, the piece of
+/// the profile that held the last one kept ([`WindProfile::in_plane_cursor`]).
+#[derive(Debug, Clone)]
+pub struct InPlaneCursor<'p> {
+    profile: &'p WindProfile,
+    /// (sin a, cos a) of the azimuth a in azimuth mode; None in magnitude mode.
+    axis: Option<(f64, f64)>,
+    /// The piece of the profile of the last look-up.
+    piece: Piece,
+}
+
+/// One linear piece of the in-plane wind, W = value + (h - origin) slope for
+/// low <= h < high.
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    low: f64,
+    high: f64,
+    origin: f64,
+    value: f64,
+    slope: f64,
+}
+
+impl Piece {
+    /// No altitude is on it.
+    const EMPTY: Piece = Piece {
+        low: f64::INFINITY,
+        high: f64::NEG_INFINITY,
+        origin: 0.0,
+        value: 0.0,
+        slope: 0.0,
+    };
+}
+
+impl InPlaneCursor<'_> {
+    /// The in-plane wind W (m/s, tailwind positive) at altitude `h` (m):
+    /// [`WindProfile::in_plane`] at `h` to round-off (within a few 1e-16 of the wind), and
+    /// exactly the level's value where the two levels around `h` have the same wind.
+    #[inline]
+    pub fn at(&mut self, h: f64) -> f64 {
+        let p = self.piece;
+        if p.low <= h && h < p.high {
+            return p.value + (h - p.origin) * p.slope;
+        }
+        self.locate(h)
+    }
+
+    /// [`InPlaneCursor::at`] off the kept piece: the piece of `h` found and kept (none for a
+    /// NaN altitude, which reads NaN: a diverged state's derivative comes out NaN).
+    #[cold]
+    fn locate(&mut self, h: f64) -> f64 {
+        let pr = self.profile;
+        let hs = &pr.altitude_m;
+        let n = hs.len();
+        let level = |i: usize| match self.axis {
+            None => pr.speed_m_s[i],
+            Some((sa, ca)) => pr.east_m_s[i] * sa + pr.north_m_s[i] * ca,
+        };
+        let constant = |low: f64, high: f64, value: f64| Piece {
+            low,
+            high,
+            origin: 0.0,
+            value,
+            slope: 0.0,
+        };
+        self.piece = if h.is_nan() {
+            Piece::EMPTY
+        } else if h >= hs[n - 1] {
+            constant(hs[n - 1], f64::INFINITY, level(n - 1))
+        } else if h > hs[0] {
+            let j = crate::numerics::interval_index(hs, h, pr.altitude_step_m);
+            let (a, b) = (level(j - 1), level(j));
+            Piece {
+                low: hs[j - 1],
+                high: hs[j],
+                origin: hs[j - 1],
+                value: a,
+                slope: if a == b {
+                    0.0
+                } else {
+                    (b - a) / (hs[j] - hs[j - 1])
+                },
+            }
+        } else if hs[0] > 0.0 && h > 0.0 {
+            // linear to zero at the surface below the lowest level
+            Piece {
+                low: 0.0,
+                high: hs[0],
+                origin: 0.0,
+                value: 0.0,
+                slope: level(0) / hs[0],
+            }
+        } else if hs[0] > 0.0 {
+            constant(f64::NEG_INFINITY, 0.0, 0.0)
+        } else {
+            constant(f64::NEG_INFINITY, hs[0], level(0))
+        };
+        if h.is_nan() {
+            return f64::NAN;
+        }
+        let p = self.piece;
+        p.value + (h - p.origin) * p.slope
+    }
+}
+
 /// The measured air a flight with `model` through `profile` uses instead of US76: the
 /// profile's with [`crate::environment::AtmosphereModel::Sounding`] when it has one, otherwise `None`.
 pub fn measured(
@@ -337,6 +458,48 @@ mod tests {
             vec![n0, n1],
         )
         .unwrap()
+    }
+
+    #[test]
+    fn the_cursor_reads_the_wind_of_in_plane() {
+        // a shipped profile (uneven levels) in both modes, at altitudes in runs up and down
+        // the body, jumps, below the lowest level, above the top and NaN: within round-off
+        // of the wind; and a uniform stretch exactly
+        let p = shipped_profile("trail-e.csv")
+            .expect("shipped")
+            .expect("parses");
+        let (bottom, top) = (p.bottom_m(), p.top_m());
+        let mut hs = vec![-30.0, 0.0, 0.5 * bottom, bottom, top, top + 100.0, f64::NAN];
+        for k in 0..400 {
+            // 60 segments of 0.65 m at 3,000 m, then the same run downward, then jumps
+            hs.push(3000.0 + 0.65 * (k % 60) as f64);
+            hs.push(9000.0 - 0.65 * (k % 60) as f64);
+            hs.push(bottom + (top - bottom) * ((k * 37) % 400) as f64 / 400.0);
+        }
+        for mode in [WindMode::Magnitude, WindMode::Azimuth { azimuth_deg: 73.0 }] {
+            let mut c = p.in_plane_cursor(mode);
+            for &h in &hs {
+                let (a, b) = (c.at(h), p.in_plane(h, mode));
+                assert!(
+                    (a - b).abs() <= 1e-13 * (1.0 + b.abs()) || (a.is_nan() && b.is_nan()),
+                    "{mode:?} at {h} m: cursor {a}, in_plane {b}"
+                );
+            }
+        }
+        let flat = WindProfile::from_components(
+            ProfileMetadata::default(),
+            vec![0.0, 500.0, 1000.0, 4000.0],
+            vec![3.0, 7.1, 7.1, 9.0],
+            vec![0.0, 0.3, 0.3, 1.0],
+        )
+        .unwrap();
+        for mode in [WindMode::Magnitude, WindMode::Azimuth { azimuth_deg: 73.0 }] {
+            let mut c = flat.in_plane_cursor(mode);
+            for k in 0..60 {
+                let h = 700.0 + 0.65 * k as f64;
+                assert_eq!(c.at(h).to_bits(), flat.in_plane(h, mode).to_bits(), "{h} m");
+            }
+        }
     }
 
     #[test]
