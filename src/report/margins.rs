@@ -169,7 +169,8 @@ pub fn format_verdict(v: &Verdict, units: UnitSystem) -> String {
     o
 }
 
-/// `a` as the `[allowables]` section of a vehicle file, after the comment lines `comment`.
+/// `a` as the `[allowables]` section of a vehicle file, after the comment lines `comment`;
+/// the loads rounded up to the unit (a designed allowable keeps at least its design margin).
 pub fn format_allowables_toml(a: &Allowables, comment: &[String]) -> String {
     let mut o = String::new();
     for c in comment {
@@ -191,11 +192,13 @@ pub fn format_allowables_toml(a: &Allowables, comment: &[String]) -> String {
     ];
     for (k, v) in fields {
         if let Some(v) = v {
-            let _ = writeln!(o, "{k} = [{}]", list(v, 0));
+            // rounded up: the design flight keeps at least its design margin
+            let up: Vec<f64> = v.iter().map(|x| x.ceil()).collect();
+            let _ = writeln!(o, "{k} = [{}]", list(&up, 0));
         }
     }
     if let Some(q) = a.q_alpha_pa_rad {
-        let _ = writeln!(o, "q_alpha_pa_rad = {q:.0}");
+        let _ = writeln!(o, "q_alpha_pa_rad = {:.0}", q.ceil());
     }
     o
 }

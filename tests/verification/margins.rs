@@ -53,8 +53,8 @@ fn the_margin_at_the_load_station_is_the_hand_computation() {
         })
         .collect();
     // typed from assets/booster.toml: D = 3.3235 m, the LOX tank (10.2 to 20.0 m) allows
-    // 437,255 N/m in compression and in tension, FS 1.4; the load station 11.73 m
-    let (r, allow, fs) = (3.3235 / 2.0, 437_255.0, 1.4);
+    // 437,591 N/m in compression and in tension, FS 1.4; the load station 11.73 m
+    let (r, allow, fs) = (3.3235 / 2.0, 437_591.0, 1.4);
     for want in [30.0, 64.6, 85.0] {
         let row = rows
             .iter()
