@@ -296,14 +296,15 @@ pub fn decompose(
     if n == 0 {
         return Err("the three flights have no common sample times".into());
     }
-    let on = &flexible.static_on_trajectory;
-    let basis = if on.len() >= n {
+    // the one-trajectory reference when it covers every common sample
+    let on = Some(&flexible.static_on_trajectory).filter(|o| o.len() >= n);
+    let basis = if on.is_some() {
         IncrementBasis::OneTrajectory
     } else {
         IncrementBasis::TwoFlights
     };
     let series: Vec<Parts> = (0..n)
-        .map(|j| Parts::of(&f[j], &s[j], &r[j], on.get(j).filter(|_| on.len() >= n)))
+        .map(|j| Parts::of(&f[j], &s[j], &r[j], on.map(|o| &o[j])))
         .collect();
     let times: Vec<f64> = series.iter().map(|p| p.time_s).collect();
     let dynamic: Vec<f64> = series.iter().map(|p| p.dynamic_increment_n_m).collect();

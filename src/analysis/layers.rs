@@ -356,8 +356,7 @@ pub fn inspect(
     // the static-elastic moment: the decomposition of the flight's load when given (which
     // holds it at every sample, on the flight's own trajectory when it was flown with the
     // one-trajectory reference), else the reference flight
-    let attached = decomposition;
-    let (reference, refr) = match (static_elastic, attached, rigid) {
+    let (reference, refr) = match (static_elastic, decomposition, rigid) {
         (_, Some(_), _) => (IncrementReference::StaticElastic, None),
         (Some(s), None, _) => (IncrementReference::StaticElastic, Some(s)),
         (None, None, Some(r)) => (IncrementReference::Rigid, Some(r)),
@@ -373,7 +372,7 @@ pub fn inspect(
         Vec::new()
     };
     let references = LayerReferences {
-        attached,
+        attached: decomposition,
         increment_reference: refr,
         static_elastic,
         ringing,

@@ -167,20 +167,14 @@ pub fn local_angles_of_attack(ev: &Evaluation) -> Vec<f64> {
     let n = g.len();
     let mut alpha = vec![0.0; n];
     extra_angles(ev, &mut alpha);
-    let cols = &at.interval().segments;
-    let (modes, f) = (ev.elastic.modes, at.weight);
+    let modes = ev.elastic.modes;
     let inv_v = inverse_airspeed_of(ev.airspeed_m_s);
     for (j, a) in alpha.iter_mut().enumerate() {
-        let mut phi_j = [0.0; MAX_MODES];
-        let mut slope_j = [0.0; MAX_MODES];
-        for i in 0..modes {
-            phi_j[i] = cols.phi[i][0][j] + f * cols.phi[i][1][j];
-            slope_j[i] = cols.slope[i][0][j] + f * cols.slope[i][1][j];
-        }
+        let seg = at.segment(j);
         *a += local_angle_of_attack(
             (ev.alpha_total_rad, ev.rigid.theta_dot, inv_v),
             g.mids[j] - at.cg_m,
-            (&phi_j, &slope_j),
+            (&seg.phi, &seg.slope),
             (&ev.elastic.q, &ev.elastic.q_dot),
             modes,
         );

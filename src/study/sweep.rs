@@ -306,7 +306,8 @@ fn cell(
         }
     };
     let s = &st.flight.samples;
-    let reach = f64::from(o.cycles.max(1)) * half;
+    // the train's half thickness N H (the cycles checked by `sweep`)
+    let reach = f64::from(o.cycles) * half;
     let Some(w) = crate::analysis::band_window(s, h - reach, h, h + reach, o.pad_s) else {
         c.failed = Some("the flight ends below the gust".into());
         return c;
@@ -320,7 +321,7 @@ fn cell(
         c.gust_duration_s = c
             .vertical_speed_m_s
             .filter(|v| *v > 0.0)
-            .map(|v| 2.0 * f64::from(o.cycles.max(1)) * half / v);
+            .map(|v| 2.0 * reach / v);
     }
     (c.peak_bending_moment_n_m, c.peak_dynamic_increment_n_m) = peaks_in(&st, w);
     (

@@ -78,18 +78,14 @@ struct PenetrationSums {
 /// segments where `pen` gives an extra angle; None where it gives none.
 fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<PenetrationSums> {
     let g = &at.vehicle.grid;
-    let cols = &at.interval().segments;
-    let (f, xcg) = (at.weight, at.cg_m);
+    let xcg = at.cg_m;
     let mut sums = PenetrationSums::default();
     let mut any = false;
     pen.for_each(&g.mids, xcg, |j, d| {
         any = true;
         let lever = g.mids[j] - xcg;
         // phi_i(s_j) at the time, as the loads take it
-        let mut phi = [0.0; MAX_MODES];
-        for i in 0..modes {
-            phi[i] = cols.phi[i][0][j] + f * cols.phi[i][1][j];
-        }
+        let phi = at.segment(j).phi;
         for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
             .into_iter()
             .enumerate()
