@@ -24,7 +24,8 @@ pub use margins::{
 };
 pub use peak::{peak_by, peak_of, Peak};
 pub use summary::{
-    summarize, timeseries_csv, write_outputs, FlightSummary, MODE_DISPLACEMENT_AGREEMENT,
+    summarize, summarize_two_plane, timeseries_csv, write_outputs, FlightSummary, ResultantPeak,
+    TwoPlaneSummary, MODE_DISPLACEMENT_AGREEMENT,
 };
 pub use trust::{
     assess, exit_status, gimbal_rate_rad_s, untrusted, window_amplitudes, FlightWarning,

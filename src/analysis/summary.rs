@@ -112,6 +112,124 @@ pub struct FlightSummary {
     /// The margins of safety against the vehicle's allowables, when it has them
     /// ([`crate::analysis::structural_margins`], no load increment).
     pub structural_margins: Option<crate::analysis::FlightMargins>,
+    /// The yaw plane and the resultant loads, flown in both planes (the vector wind).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub two_plane: Option<TwoPlaneSummary>,
+}
+
+/// The peaks of a flight in both planes: the yaw plane's, and those of the resultant of the
+/// two planes' loads. The fields of [`FlightSummary`] keep the pitch plane's.
+#[derive(Debug, Clone, Serialize)]
+pub struct TwoPlaneSummary {
+    /// Peak yaw-plane bending moment at the load station (N m).
+    pub peak_yaw_bending_moment_n_m: Peak,
+    /// Peak resultant bending moment at the load station |(M_pitch, M_yaw)| (N m).
+    pub peak_resultant_moment_n_m: Peak,
+    /// The direction of the resultant at its peak, atan2(M_yaw, M_pitch) (deg from the pitch
+    /// plane's positive moment).
+    pub peak_resultant_direction_deg: f64,
+    /// The largest resultant moment anywhere along the body (N m), its station (m), time
+    /// (s) and direction (deg).
+    pub resultant_envelope_peak: ResultantPeak,
+    /// The envelope of the resultant moment along the body: at each grid edge the largest
+    /// resultant over the flight (N m), at [`crate::flight::Trajectory::load_stations_m`].
+    pub resultant_envelope_n_m: Vec<f64>,
+    /// Peak sideslip beta (rad), in aerodynamic flight.
+    pub peak_sideslip_rad: Peak,
+    /// Peak total angle of attack of both planes alpha_T (rad), in aerodynamic flight.
+    pub peak_total_angle_of_attack_rad: Peak,
+    /// Peak q alpha_T on the total angle (Pa rad), in aerodynamic flight.
+    pub peak_q_alpha_total_pa_rad: Peak,
+    /// Peak gimbal angle in yaw (rad).
+    pub peak_yaw_gimbal_rad: Peak,
+    /// Peak crossrange drift (m).
+    pub peak_crossrange_m: Peak,
+    /// Peak |r_i| of each yaw-plane mode (m).
+    pub peak_yaw_modal_m: Vec<f64>,
+    /// Peak |eta_k| of each slosh mass in yaw (m).
+    pub peak_yaw_slosh_m: Vec<f64>,
+}
+
+/// The largest resultant moment along the body over a flight.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ResultantPeak {
+    /// The resultant |(M_pitch, M_yaw)| (N m).
+    pub moment_n_m: f64,
+    /// Station (m from the gimbal).
+    pub station_m: f64,
+    /// Time (s).
+    pub time_s: f64,
+    /// Direction atan2(M_yaw, M_pitch) there (deg).
+    pub direction_deg: f64,
+}
+
+/// The two-plane peaks of `t` (None flown in the pitch plane alone).
+pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
+    let first = t.samples.first()?.yaw.as_ref()?;
+    let yaw =
+        |s: &crate::flight::Sample| s.yaw.clone().expect("every sample of a two-plane flight");
+    let y = |f: fn(&crate::flight::YawSample) -> f64| {
+        move |s: &crate::flight::Sample| f(s.yaw.as_ref().expect("two planes"))
+    };
+    let resultant = peak_by(t, y(|y| y.resultant_moment_n_m));
+    let at_peak = t
+        .samples
+        .iter()
+        .find(|s| s.time_s == resultant.time_s)
+        .map_or(0.0, |s| yaw(s).resultant_direction_deg);
+    let mut envelope = vec![0.0f64; first.bending_moment_distribution_n_m.len()];
+    let mut top = ResultantPeak {
+        moment_n_m: 0.0,
+        station_m: 0.0,
+        time_s: 0.0,
+        direction_deg: 0.0,
+    };
+    for s in &t.samples {
+        let ys = s.yaw.as_ref().expect("two planes");
+        for (e, (mp, my)) in s
+            .bending_moment_distribution_n_m
+            .iter()
+            .zip(&ys.bending_moment_distribution_n_m)
+            .enumerate()
+        {
+            let m = mp.hypot(*my);
+            envelope[e] = envelope[e].max(m);
+            if m > top.moment_n_m {
+                top = ResultantPeak {
+                    moment_n_m: m,
+                    station_m: t.load_stations_m[e],
+                    time_s: s.time_s,
+                    direction_deg: my.atan2(*mp).to_degrees(),
+                };
+            }
+        }
+    }
+    let peaks = |n: usize, f: fn(&crate::flight::YawSample, usize) -> f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                t.samples
+                    .iter()
+                    .map(|s| f(s.yaw.as_ref().expect("two planes"), i).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    Some(TwoPlaneSummary {
+        peak_yaw_bending_moment_n_m: peak_by(t, y(|y| y.bending_moment_n_m)),
+        peak_resultant_moment_n_m: resultant,
+        peak_resultant_direction_deg: at_peak,
+        resultant_envelope_peak: top,
+        resultant_envelope_n_m: envelope,
+        peak_sideslip_rad: peak_in_flight(t, y(|y| y.sideslip_rad)),
+        peak_total_angle_of_attack_rad: peak_in_flight(t, y(|y| y.total_angle_of_attack_rad)),
+        peak_q_alpha_total_pa_rad: peak_in_flight(t, |s| {
+            s.dynamic_pressure_pa * yaw(s).total_angle_of_attack_rad
+        }),
+        peak_yaw_gimbal_rad: peak_by(t, y(|y| y.gimbal_rad)),
+        peak_crossrange_m: peak_by(t, y(|y| y.crossrange_m)),
+        peak_yaw_modal_m: peaks(t.modes, |y, i| y.modal_m[i]),
+        peak_yaw_slosh_m: peaks(t.slosh, |y, k| y.slosh_m[k]),
+    })
 }
 
 fn value_at(t: &Trajectory, time: f64, f: impl Fn(&crate::flight::Sample) -> f64) -> Option<f64> {
@@ -214,6 +332,7 @@ pub fn summarize(
         layers: None,
         control_margins: None,
         structural_margins: None,
+        two_plane: summarize_two_plane(t),
     }
 }
 
@@ -251,6 +370,17 @@ pub fn timeseries_csv(
         let _ = write!(o, ",slosh_xi{}_m", k + 1);
     }
     o.push_str(",bending_moment_n_m,bending_moment_modal_n_m,axial_load_n");
+    let two_plane = t.samples.first().is_some_and(|s| s.yaw.is_some());
+    if two_plane {
+        o.push_str(",crossrange_m,crosswind_m_s,sideslip_rad,total_angle_of_attack_rad,yaw_rad,yaw_rate_rad_s,yaw_gimbal_angle_rad,yaw_gimbal_command_rad");
+        for i in 0..t.modes {
+            let _ = write!(o, ",yaw_modal_r{}_m", i + 1);
+        }
+        for k in 0..t.slosh {
+            let _ = write!(o, ",yaw_slosh_eta{}_m", k + 1);
+        }
+        o.push_str(",yaw_bending_moment_n_m,resultant_bending_moment_n_m,resultant_direction_deg,resultant_peak_along_body_n_m,resultant_peak_station_m");
+    }
     if rigid.is_some() {
         o.push_str(",bending_moment_rigid_n_m");
     }
@@ -340,6 +470,35 @@ fn timeseries_row(
             t.load_station_m
         )
     );
+    if let Some(y) = &s.yaw {
+        let _ = write!(
+            o,
+            ",{},{},{},{},{},{},{},{}",
+            y.crossrange_m,
+            y.crosswind_m_s,
+            y.sideslip_rad,
+            y.total_angle_of_attack_rad,
+            y.yaw_rad,
+            y.yaw_rate_rad_s,
+            y.gimbal_rad,
+            y.gimbal_command_rad
+        );
+        for i in 0..t.modes {
+            let _ = write!(o, ",{}", y.modal_m[i]);
+        }
+        for k in 0..t.slosh {
+            let _ = write!(o, ",{}", y.slosh_m[k]);
+        }
+        let _ = write!(
+            o,
+            ",{},{},{},{},{}",
+            y.bending_moment_n_m,
+            y.resultant_moment_n_m,
+            y.resultant_direction_deg,
+            y.peak_resultant_along_body_n_m,
+            y.peak_resultant_station_m
+        );
+    }
     if let Some(r) = rigid {
         match r.samples.get(j) {
             Some(rs) if (rs.time_s - s.time_s).abs() < 1e-9 => {

@@ -52,6 +52,9 @@ pub enum WindModeArg {
     Magnitude,
     /// The component along --azimuth, tailwind positive.
     Azimuth,
+    /// The whole vector in both planes: the component along --azimuth in pitch, the
+    /// crosswind (toward 90 degrees left of --azimuth) in yaw.
+    Vector,
 }
 
 /// The options of a flight shared by `run`, `batch`, `compare` and `stability`.
@@ -60,7 +63,7 @@ pub struct FlightArgs {
     /// Wind mode.
     #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
     pub wind_mode: WindModeArg,
-    /// Flight azimuth for --wind-mode azimuth (degrees from north; 90 = east).
+    /// Flight azimuth for --wind-mode azimuth and vector (degrees from north; 90 = east).
     #[arg(long, default_value_t = 90.0)]
     pub azimuth: f64,
     /// Factor on the wind (-1 flies it as a headwind), -100 to 100.
@@ -108,6 +111,9 @@ impl FlightArgs {
         o.model.wind_mode = match self.wind_mode {
             WindModeArg::Magnitude => WindMode::Magnitude,
             WindModeArg::Azimuth => WindMode::Azimuth {
+                azimuth_deg: self.azimuth,
+            },
+            WindModeArg::Vector => WindMode::Vector {
                 azimuth_deg: self.azimuth,
             },
         };

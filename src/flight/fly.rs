@@ -185,7 +185,8 @@ fn integrate(
     let system = solver.system;
     let vehicle = system.model.vehicle;
     let tol = o.tolerances(&system.state_scales());
-    let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3);
+    let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3)
+        .with_pairs(&system.integrated.plane_pairs());
     let mut x = system.initial_state();
     let mut t = 0.0;
     let dt = 1.0 / o.sample_rate_hz;
@@ -279,8 +280,17 @@ fn check_divergence(
         }
     }
     let ql = 0.1 * v.length_m;
+    // flown in both planes, a mode's and a slosh mass's displacement is the vector of its
+    // two planes' coordinates
+    let across = |pitch: usize, yaw: usize| {
+        if lay.yaw {
+            x[pitch].hypot(x[yaw])
+        } else {
+            x[pitch]
+        }
+    };
     for i in 0..lay.modes {
-        let q = x[lay.q(i)];
+        let q = across(lay.q(i), lay.r(i));
         if q.abs() > ql {
             return diverged(
                 format!(
@@ -294,7 +304,7 @@ fn check_divergence(
         }
     }
     for k in 0..lay.slosh {
-        let xi = x[lay.xi(k)];
+        let xi = across(lay.xi(k), lay.eta(k));
         let r = v.tanks[k].radius_m;
         if xi.abs() > r {
             return diverged(
@@ -309,10 +319,10 @@ fn check_divergence(
         }
     }
     let amax = 30f64.to_radians();
-    if ev.dynamic_pressure_pa > 100.0 && ev.alpha_total_rad.abs() > amax {
+    if ev.dynamic_pressure_pa > 100.0 && ev.total_angle_of_attack_rad > amax {
         return diverged(
             "total angle of attack (rad)".into(),
-            ev.alpha_total_rad,
+            ev.total_angle_of_attack_rad,
             amax,
         );
     }

@@ -95,7 +95,8 @@ impl Field {
         Field {
             lat0: acc[AccelerationLayout::V] + r.theta_dot * r.u,
             thdd: acc[AccelerationLayout::THETA],
-            axl: acc[AccelerationLayout::U] - r.theta_dot * r.v + ev.gravity_m_s2 * sth,
+            axl: acc[AccelerationLayout::U] - r.theta_dot * r.v + ev.gravity_m_s2 * sth
+                - ev.other_plane_axial_m_s2,
             gc: ev.gravity_m_s2 * cth,
         }
     }

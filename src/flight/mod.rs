@@ -17,11 +17,13 @@ pub use loads::{
     at_station, bending_moments, local_angles_of_attack, sample_loads, slosh_relative_moment,
     BendingMoments, SampleLoads,
 };
-pub use model::{property_time, Evaluation, Model};
+pub use model::{property_time, Evaluation, Model, YawPlane};
 pub use options::{Freedoms, ModelOptions, Response};
-pub use state::{AccelerationLayout, ElasticState, RigidState, StateLayout, MAX_DOF, MAX_STATE};
+pub use state::{
+    AccelerationLayout, ElasticState, Plane, RigidState, StateLayout, MAX_DOF, MAX_STATE,
+};
 pub use system::{FlightSolver, FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
 pub use trajectory::{
     sample, AboveProfileTop, FlightError, FlightOptions, Sample, StaticOnTrajectory, StopReason,
-    Trajectory, AERODYNAMIC_FLIGHT_PA, STATIC_ON_TRAJECTORY_TOLERANCE,
+    Trajectory, YawSample, AERODYNAMIC_FLIGHT_PA, STATIC_ON_TRAJECTORY_TOLERANCE,
 };

@@ -28,9 +28,9 @@
 //! they are negligible, and the equations reduce to those of the seed paper's method
 //! (MODEL.md).
 
-use super::state::{ElasticState, RigidState, StateLayout, MAX_DOF};
+use super::state::{ElasticState, Plane, RigidState, StateLayout, MAX_DOF};
 use super::terms::aerodynamics::{aero_loads, AeroLoads};
-use super::terms::air::{air_data, AirData};
+use super::terms::air::{air_data, air_data_in_planes, AirData};
 use super::terms::forces::Forces;
 use super::terms::penetration::Penetration;
 use super::terms::{
@@ -93,7 +93,9 @@ pub struct Evaluation<'v> {
     pub axial_specific_force_m_s2: f64,
     /// Gravity g (m/s^2).
     pub gravity_m_s2: f64,
-    /// sin and cos of the attitude theta.
+    /// sin and cos of the attitude theta: gravity's axial and normal direction cosines in
+    /// the plane's terms (sin(theta) cos(psi) and cos(theta) flown in both planes; see
+    /// [`YawPlane::gravity_direction`] for the yaw plane's).
     pub sin_cos_theta: (f64, f64),
     /// Control outputs.
     pub control: ControlOutput,
@@ -104,6 +106,50 @@ pub struct Evaluation<'v> {
     pub slosh_lateral_m: [f64; MAX_TANKS],
     /// What the extra local angles of gust penetration need (None: none, every segment at
     /// the reference point's wind), for the loads to take the angles the forces took.
+    pub(crate) penetration: Option<Penetration<'v>>,
+    /// The other plane's share of the axial acceleration of the body, psi' w in the pitch
+    /// plane's evaluation (theta' v in the yaw plane's view; zero flown in one plane): the
+    /// axial acceleration of a point of the axis is u' - theta' v - psi' w + g sin(theta)
+    /// cos(psi), which the loads' axial field takes.
+    pub other_plane_axial_m_s2: f64,
+    /// The total angle of attack of both planes alpha_T = atan2(|(v_a, w_a)|, u_a) (rad,
+    /// never negative; |alpha_t| flown in the pitch plane alone).
+    pub total_angle_of_attack_rad: f64,
+    /// The yaw plane (None: flown in the pitch plane alone).
+    pub yaw: Option<YawPlane<'v>>,
+}
+
+/// The yaw plane of an evaluation of a flight in both planes, in the pitch plane's terms
+/// ([`Evaluation::yaw_view`] makes of it an evaluation the loads read as they read the
+/// pitch plane's). The yaw plane is the pitch plane turned 90 degrees about the vertical
+/// (in vertical flight a crosswind along +Y loads it exactly as a tailwind along +X loads
+/// the pitch plane): w the yaw-normal body velocity, psi the yaw attitude (the body axis
+/// turned toward -Y), r_i its modal coordinates, eta_k its slosh displacements.
+#[derive(Debug, Clone, Copy)]
+pub struct YawPlane<'v> {
+    /// (u, w, psi, psi') in the fields (u, v, theta, theta_dot).
+    pub rigid: RigidState,
+    /// The yaw plane's modes r_i and slosh eta_k.
+    pub elastic: ElasticState,
+    /// Crosswind W_c at the vehicle (m/s, along +Y).
+    pub crosswind_m_s: f64,
+    /// Air-relative velocity along the yaw-normal axis w_a (m/s).
+    pub air_velocity_m_s: f64,
+    /// The sideslip beta (rad): the yaw plane's angle of the air.
+    pub sideslip_rad: f64,
+    /// The yaw plane's aerodynamic normal force, moment about the CG and generalized forces.
+    pub aero: AeroLoads,
+    /// The yaw plane's thrust angle psi_y = delta_y - sigma_gy (rad), lateral thrust (N) and
+    /// its moment about the CG (N m).
+    pub thrust: thrust::ThrustAt,
+    /// (sin theta cos psi, -sin psi sin theta): gravity's axial and (negated) yaw-normal
+    /// direction cosines, in the place of the pitch plane's (sin theta, cos theta).
+    pub gravity_direction: (f64, f64),
+    /// The yaw autopilot's outputs (its attitude command zero).
+    pub control: ControlOutput,
+    /// [u', w', psi'', r_i'', eta_k''], laid out as [`Evaluation::accel`].
+    pub accel: [f64; MAX_DOF],
+    /// The yaw plane's gust penetration.
     pub(crate) penetration: Option<Penetration<'v>>,
 }
 
@@ -159,7 +205,11 @@ impl<'a> Model<'a> {
             vehicle,
             wind,
             options,
-            layout: StateLayout { modes, slosh },
+            layout: StateLayout {
+                modes,
+                slosh,
+                yaw: options.wind_mode.is_two_plane(),
+            },
             wind_offset_m_s: 0.0,
             actuator_input_rad: None,
         }
@@ -185,6 +235,15 @@ impl<'a> Model<'a> {
         }
     }
 
+    /// The crosswind W_c (m/s, along +Y) at altitude `h`: zero unless the wind mode flies
+    /// both planes.
+    pub fn crosswind_at(&self, h: f64) -> f64 {
+        match self.wind {
+            Some(w) => self.options.wind_scale * w.crosswind(h, self.options.wind_mode),
+            None => 0.0,
+        }
+    }
+
     /// Evaluates the equations at (t, x): fills `dx` with the state derivative and returns
     /// every derived quantity. Pure: no state is kept between calls.
     #[inline]
@@ -203,6 +262,9 @@ impl<'a> Model<'a> {
     /// [`Model::evaluate`], inlined where it is called.
     #[inline(always)]
     fn evaluate_inline(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+        if self.layout.yaw {
+            return self.evaluate_two_plane(t, x, dx);
+        }
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
         let rigid = RigidState {
@@ -218,7 +280,8 @@ impl<'a> Model<'a> {
         let offset = self.wind_offset_m_s;
         let pen = Penetration::new(o, self.wind, offset, &air, sc);
         let control = (o.control, self.actuator_input_rad);
-        let ap = autopilot::autopilot(&at, t, &rigid, &el, &lay, x, dx, control);
+        let theta_c = self.vehicle.pitch_program.eval(t);
+        let ap = autopilot::autopilot(&at, theta_c, &rigid, &el, lay.control(), x, dx, control);
         let th = thrust::thrust_and_gimbal(&at, t, air.pressure_pa, ap.gimbal_rad, &el, o.thrust);
         let aero = aero_loads(
             &at,
@@ -240,6 +303,134 @@ impl<'a> Model<'a> {
         let accel = mass_matrix::solve_structured(&a, &rhs);
         kinematics::state_derivative(&lay, &rigid, sc, x, &accel, dx);
         Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel, pen)
+    }
+
+    /// [`Model::evaluate`] of a flight in both planes (docs/equations.md, "The yaw plane"):
+    /// the yaw plane is the pitch plane's equations with its own state (w, psi, psi', r_i,
+    /// eta_k, its controller), the crosswind, the sideslip, gravity's yaw-normal component
+    /// g sin(psi) sin(theta) and no pitch program; the planes share the axial velocity u, the
+    /// airspeed, the dynamic pressure and the Mach number, and couple through the axial
+    /// equation (each plane's Coriolis terms and first moment) and the engine's two axes.
+    fn evaluate_two_plane(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+        let (o, lay) = (&self.options, self.layout);
+        let at = self.vehicle.at(self.property_time(t));
+        let rigid = RigidState {
+            u: x[StateLayout::U],
+            v: x[StateLayout::V],
+            theta: x[StateLayout::THETA],
+            theta_dot: x[StateLayout::THETA_DOT],
+        };
+        let yaw = RigidState {
+            u: rigid.u,
+            v: x[lay.w()],
+            theta: x[lay.psi()],
+            theta_dot: x[lay.psi_dot()],
+        };
+        let (sth, cth) = rigid.theta.sin_cos();
+        let (sps, cps) = yaw.theta.sin_cos();
+        let el = ElasticState::new(&lay, &at, x);
+        let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, x);
+        let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
+        let crosswind = |h: f64| self.crosswind_at(h);
+        let air = air_data_in_planes(
+            o,
+            self.wind,
+            (wind, Some(crosswind)),
+            x,
+            (sth, cth),
+            Some((yaw.v, (sps, cps))),
+        );
+        let offset = self.wind_offset_m_s;
+        let (pen, pen_y) =
+            Penetration::in_planes(o, self.wind, offset, &air, (sth, cth), (sps, cps));
+        let theta_c = self.vehicle.pitch_program.eval(t);
+        let control = (o.control, self.actuator_input_rad);
+        let ap = autopilot::autopilot(&at, theta_c, &rigid, &el, lay.control(), x, dx, control);
+        let c_y = lay.yaw_control();
+        let ap_y = autopilot::autopilot(&at, 0.0, &yaw, &el_y, c_y, x, dx, (o.control, None));
+        let gimbal = (ap.gimbal_rad, ap_y.gimbal_rad);
+        let p = air.pressure_pa;
+        let (th, th_y) = thrust::thrust_on_two_axes(&at, t, p, gimbal, (&el, &el_y), o.thrust);
+        let aero = aero_loads(
+            &at,
+            &air,
+            rigid.theta_dot,
+            &el,
+            o.aerodynamics,
+            pen.as_ref(),
+        );
+        let yaw_air = air.yaw_view();
+        let aero_y = aero_loads(
+            &at,
+            &yaw_air,
+            yaw.theta_dot,
+            &el_y,
+            o.aerodynamics,
+            pen_y.as_ref(),
+        );
+        // gravity's (axial, normal) direction cosines in each plane's terms
+        let (pitch_g, yaw_g) = ((sth * cps, cth), (sth * cps, -(sps * sth)));
+        let forces = self.forces(&at, &el, &air, th, aero, pitch_g);
+        let forces_y = self.forces(&at, &el_y, &air, th_y, aero_y, yaw_g);
+        let (sums, sums_y) = (
+            mass_matrix::inertia_sums(&at, &el),
+            mass_matrix::inertia_sums(&at, &el_y),
+        );
+        let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
+        let a_y = mass_matrix::mass_matrix_parts(&at, &el_y, &sums_y);
+        let n = lay.modes;
+        let mut rhs = mass_matrix::DofVector::zeros();
+        rhs.as_mut_slice()[..3]
+            .copy_from_slice(&rigid_body::right_hand_side(&at, &rigid, &sums, &forces));
+        // the yaw plane's share of the axial equation: m psi' w + 2 psi' S1_y'
+        rhs[0] += at.mass_kg * yaw.theta_dot * yaw.v + 2.0 * yaw.theta_dot * sums_y.s1_dot;
+        bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
+        slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
+        let mut rhs_y = mass_matrix::DofVector::zeros();
+        let yaw_rows = rigid_body::right_hand_side(&at, &yaw, &sums_y, &forces_y);
+        rhs_y.as_mut_slice()[1..3].copy_from_slice(&yaw_rows[1..3]);
+        bending::right_hand_side(
+            &at,
+            &yaw,
+            &el_y,
+            &forces_y,
+            &mut rhs_y.as_mut_slice()[3..3 + n],
+        );
+        slosh::right_hand_side(
+            &at,
+            &yaw,
+            &el_y,
+            &forces_y,
+            &mut rhs_y.as_mut_slice()[3 + n..],
+        );
+        let (accel, accel_y) = mass_matrix::solve_two_plane(&a, &rhs, &a_y, &rhs_y);
+        let accels = (&accel, &accel_y);
+        kinematics::state_derivative_two_plane(
+            &lay,
+            &rigid,
+            &yaw,
+            (sth, cth),
+            (sps, cps),
+            x,
+            accels,
+            dx,
+        );
+        let mut ev = Evaluation::new(t, at, rigid, el, &air, &forces, ap, accel, pen);
+        ev.other_plane_axial_m_s2 = yaw.theta_dot * yaw.v;
+        ev.yaw = Some(YawPlane {
+            rigid: yaw,
+            elastic: el_y,
+            crosswind_m_s: air.crosswind_m_s,
+            air_velocity_m_s: air.air_velocity_yaw_m_s,
+            sideslip_rad: air.sideslip_rad,
+            aero: forces_y.aero,
+            thrust: forces_y.thrust,
+            gravity_direction: yaw_g,
+            control: ap_y,
+            accel: accel_y,
+            penetration: pen_y,
+        });
+        ev
     }
 
     /// The forces on the vehicle at `at`: thrust `th`, aerodynamics `aero`, the axial
@@ -299,6 +490,13 @@ impl<'a> Model<'a> {
         }
         s[lay.control() + 1] = 0.1;
         s[lay.control() + 4] = 0.1;
+        if lay.yaw {
+            // each yaw state the size of its pitch partner (the error norm takes the pair
+            // as one vector, with the pitch partner's tolerance)
+            for (p, y) in lay.plane_pairs() {
+                s[y] = s[p];
+            }
+        }
         s
     }
 }
@@ -378,6 +576,41 @@ impl<'v> Evaluation<'v> {
             accel,
             slosh_lateral_m: el.y,
             penetration,
+            other_plane_axial_m_s2: 0.0,
+            total_angle_of_attack_rad: air.total_angle_of_attack_rad,
+            yaw: None,
         }
+    }
+
+    /// The yaw plane of a flight in both planes as an evaluation of its own, read as the
+    /// pitch plane's is (the loads along the body, the elastic accelerations): its state,
+    /// forces and accelerations in the pitch plane's fields (the crosswind as the wind, the
+    /// sideslip as the angle of the air, gravity's yaw-plane direction cosines); None
+    /// flown in the pitch plane alone. Its bending moment is about the axis normal to the
+    /// yaw plane, positive as the pitch plane's is in the pitch plane turned 90 degrees
+    /// about the vertical.
+    pub fn yaw_view(&self) -> Option<Evaluation<'v>> {
+        let y = self.yaw.as_ref()?;
+        Some(Evaluation {
+            rigid: y.rigid,
+            elastic: y.elastic,
+            wind_m_s: y.crosswind_m_s,
+            air_velocity_m_s: [self.air_velocity_m_s[0], y.air_velocity_m_s],
+            alpha_total_rad: y.sideslip_rad,
+            normal_force_n: y.aero.normal_n,
+            aerodynamic_moment_n_m: y.aero.moment_n_m,
+            aerodynamic_generalized_force_n: y.aero.generalized_n,
+            thrust_angle_rad: y.thrust.angle_rad,
+            thrust_lateral_n: y.thrust.lateral_n,
+            thrust_moment_n_m: y.thrust.moment_n_m,
+            sin_cos_theta: y.gravity_direction,
+            control: y.control,
+            accel: y.accel,
+            slosh_lateral_m: y.elastic.y,
+            penetration: y.penetration,
+            other_plane_axial_m_s2: self.rigid.theta_dot * self.rigid.v,
+            yaw: None,
+            ..*self
+        })
     }
 }

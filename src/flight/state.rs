@@ -8,8 +8,16 @@ use crate::vehicle::{MAX_MODES, MAX_TANKS};
 /// Largest number of acceleration unknowns: u', v', theta'', modes, slosh.
 pub const MAX_DOF: usize = 3 + MAX_MODES + MAX_TANKS;
 
-/// The longest state vector (every mode, every slosh mass, the controller).
-pub const MAX_STATE: usize = 6 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
+/// The longest state vector of the pitch plane (every mode, every slosh mass, the
+/// controller).
+pub const MAX_PITCH_STATE: usize = 6 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
+
+/// The longest yaw-plane block ([`StateLayout::yaw`]): crossrange, w, psi, psi', the yaw
+/// modes and slosh, the yaw controller.
+pub const MAX_YAW_STATE: usize = 4 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
+
+/// The longest state vector (both planes).
+pub const MAX_STATE: usize = MAX_PITCH_STATE + MAX_YAW_STATE;
 
 /// Where each quantity lives in the state vector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,9 +26,21 @@ pub struct StateLayout {
     pub modes: usize,
     /// Number of slosh masses in the state.
     pub slosh: usize,
+    /// Whether the yaw plane is flown (the vector wind): its block follows the pitch plane's
+    /// controller, [crossrange Y, w, psi, psi', r_i, r_i', eta_k, eta_k', yaw controller],
+    /// with the same modes and slosh masses as the pitch plane.
+    pub yaw: bool,
 }
 
 impl StateLayout {
+    /// A pitch-plane layout with `modes` modes and `slosh` slosh masses.
+    pub fn pitch(modes: usize, slosh: usize) -> StateLayout {
+        StateLayout {
+            modes,
+            slosh,
+            yaw: false,
+        }
+    }
     /// Downrange position X (m).
     pub const X: usize = 0;
     /// Altitude Z (m).
@@ -53,9 +73,113 @@ impl StateLayout {
     pub fn control(&self) -> usize {
         6 + 2 * self.modes + 2 * self.slosh
     }
+    /// Length of the pitch plane's part of the state vector (all of it without yaw).
+    pub fn pitch_len(&self) -> usize {
+        self.control() + CONTROL_STATES
+    }
     /// Length of the state vector.
     pub fn len(&self) -> usize {
-        self.control() + CONTROL_STATES
+        if self.yaw {
+            self.yaw_control() + CONTROL_STATES
+        } else {
+            self.pitch_len()
+        }
+    }
+    /// Index of the crossrange position Y (m, to the left of the flight azimuth).
+    pub fn crossrange(&self) -> usize {
+        self.pitch_len()
+    }
+    /// Index of the yaw-normal body velocity w (m/s).
+    pub fn w(&self) -> usize {
+        self.pitch_len() + 1
+    }
+    /// Index of the yaw attitude psi (rad, the body axis turned toward -Y).
+    pub fn psi(&self) -> usize {
+        self.pitch_len() + 2
+    }
+    /// Index of the yaw rate psi' (rad/s).
+    pub fn psi_dot(&self) -> usize {
+        self.pitch_len() + 3
+    }
+    /// Index of the yaw-plane modal coordinate r_i (m).
+    pub fn r(&self, i: usize) -> usize {
+        self.pitch_len() + 4 + i
+    }
+    /// Index of r_i' (m/s).
+    pub fn r_dot(&self, i: usize) -> usize {
+        self.pitch_len() + 4 + self.modes + i
+    }
+    /// Index of the yaw-plane slosh displacement eta_k (m).
+    pub fn eta(&self, k: usize) -> usize {
+        self.pitch_len() + 4 + 2 * self.modes + k
+    }
+    /// Index of eta_k' (m/s).
+    pub fn eta_dot(&self, k: usize) -> usize {
+        self.pitch_len() + 4 + 2 * self.modes + self.slosh + k
+    }
+    /// Index of the first yaw controller state.
+    pub fn yaw_control(&self) -> usize {
+        self.pitch_len() + 4 + 2 * self.modes + 2 * self.slosh
+    }
+    /// The indices of the rigid-body and controller states (everything but the elastic
+    /// coordinates and their rates), in order.
+    pub fn rigid_and_control(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = (0..6).collect();
+        out.extend(self.control()..self.pitch_len());
+        if self.yaw {
+            out.extend(self.crossrange()..self.r(0));
+            out.extend(self.yaw_control()..self.len());
+        }
+        out
+    }
+    /// The index of the `j`-th elastic coordinate of [`StateLayout::elastic`].
+    pub fn elastic_index(&self, j: usize) -> usize {
+        let per_plane = self.modes + self.slosh;
+        let (plane, j) = (j / per_plane.max(1), j % per_plane.max(1));
+        match (plane, j < self.modes) {
+            (0, true) => self.q(j),
+            (0, false) => self.xi(j - self.modes),
+            (_, true) => self.r(j),
+            (_, false) => self.eta(j - self.modes),
+        }
+    }
+    /// The indices of the elastic coordinates (pitch modes, pitch slosh, then with yaw the
+    /// yaw modes and yaw slosh), in order; their rates are [`StateLayout::elastic_rates`].
+    pub fn elastic(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = (0..self.modes).map(|i| self.q(i)).collect();
+        out.extend((0..self.slosh).map(|k| self.xi(k)));
+        if self.yaw {
+            out.extend((0..self.modes).map(|i| self.r(i)));
+            out.extend((0..self.slosh).map(|k| self.eta(k)));
+        }
+        out
+    }
+    /// The pairs (pitch index, yaw index) of the states that are the same quantity in the
+    /// two planes (downrange and crossrange, v and w, the attitudes, the rates, each mode,
+    /// each slosh mass, each controller state): the integrator's error norm takes each pair
+    /// as one vector. Empty without yaw.
+    pub fn plane_pairs(&self) -> Vec<(usize, usize)> {
+        if !self.yaw {
+            return Vec::new();
+        }
+        let mut out = vec![
+            (Self::X, self.crossrange()),
+            (Self::V, self.w()),
+            (Self::THETA, self.psi()),
+            (Self::THETA_DOT, self.psi_dot()),
+        ];
+        for i in 0..self.modes {
+            out.push((self.q(i), self.r(i)));
+            out.push((self.q_dot(i), self.r_dot(i)));
+        }
+        for k in 0..self.slosh {
+            out.push((self.xi(k), self.eta(k)));
+            out.push((self.xi_dot(k), self.eta_dot(k)));
+        }
+        for c in 0..CONTROL_STATES {
+            out.push((self.control() + c, self.yaw_control() + c));
+        }
+        out
     }
     /// Never empty.
     pub fn is_empty(&self) -> bool {
@@ -68,6 +192,15 @@ impl StateLayout {
             slosh: self.slosh,
         }
     }
+}
+
+/// Where the elastic coordinates of one plane live in the state vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// The pitch plane (the seed paper's): q_i, xi_k.
+    Pitch,
+    /// The yaw plane: r_i, eta_k.
+    Yaw,
 }
 
 /// Where each acceleration lives in [`crate::flight::Evaluation::accel`]:
@@ -148,25 +281,47 @@ pub struct ElasticState {
 }
 
 impl ElasticState {
-    /// The elastic state of `x` (laid out by `lay`) on the vehicle at `at`.
+    /// The pitch plane's elastic state of `x` (laid out by `lay`) on the vehicle at `at`.
     pub fn new(lay: &StateLayout, at: &VehicleAt, x: &[f64]) -> ElasticState {
+        ElasticState::of_plane(Plane::Pitch, lay, at, x)
+    }
+
+    /// The elastic state of `plane` in `x` (laid out by `lay`) on the vehicle at `at`: the
+    /// yaw plane's modes r_i and slosh eta_k in the fields of the pitch plane's (the yaw
+    /// plane takes the same mode shapes, frequencies and slosh analogs; all zero when `lay`
+    /// has no yaw).
+    pub fn of_plane(plane: Plane, lay: &StateLayout, at: &VehicleAt, x: &[f64]) -> ElasticState {
         let (n, ns) = (lay.modes, lay.slosh);
+        let yaw = plane == Plane::Yaw;
+        if yaw && !lay.yaw {
+            return ElasticState {
+                modes: n,
+                slosh: ns,
+                riding: if n > 0 { at.riding_tanks } else { ns },
+                ..ElasticState::default()
+            };
+        }
+        let (q, qd, xi, xid) = if yaw {
+            (lay.r(0), lay.r_dot(0), lay.eta(0), lay.eta_dot(0))
+        } else {
+            (lay.q(0), lay.q_dot(0), lay.xi(0), lay.xi_dot(0))
+        };
         let mut e = ElasticState {
             modes: n,
             slosh: ns,
             riding: if n > 0 { at.riding_tanks } else { ns },
             ..ElasticState::default()
         };
+        e.q[..n].copy_from_slice(&x[q..q + n]);
+        e.q_dot[..n].copy_from_slice(&x[qd..qd + n]);
         for i in 0..n {
-            e.q[i] = x[lay.q(i)];
-            e.q_dot[i] = x[lay.q_dot(i)];
             e.gimbal_deflection_m += at.gimbal[i][0] * e.q[i];
             e.gimbal_slope_rad += at.gimbal[i][1] * e.q[i];
         }
         for k in 0..e.riding {
             if k < ns {
-                e.xi[k] = x[lay.xi(k)];
-                e.xi_dot[k] = x[lay.xi_dot(k)];
+                e.xi[k] = x[xi + k];
+                e.xi_dot[k] = x[xid + k];
                 e.y[k] = e.xi[k];
                 e.y_dot[k] = e.xi_dot[k];
             }

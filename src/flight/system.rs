@@ -31,8 +31,8 @@ use crate::numerics::OdeSystem;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use nalgebra::{SMatrix, SVector};
 
-/// Largest number of elastic coordinates (modes and slosh masses).
-const MAX_ELASTIC: usize = MAX_MODES + MAX_TANKS;
+/// Largest number of elastic coordinates (modes and slosh masses, in both planes).
+const MAX_ELASTIC: usize = 2 * (MAX_MODES + MAX_TANKS);
 /// Longest full state vector.
 use super::state::MAX_STATE;
 
@@ -89,7 +89,11 @@ impl<'a> FlightSystem<'a> {
         let static_elastic =
             o.response.is_static_elastic() && model.layout.modes + model.layout.slosh > 0;
         let integrated = if static_elastic {
-            StateLayout { modes: 0, slosh: 0 }
+            StateLayout {
+                modes: 0,
+                slosh: 0,
+                yaw: model.layout.yaw,
+            }
         } else {
             model.layout
         };
@@ -135,8 +139,9 @@ impl<'a> FlightSystem<'a> {
         }
         let (f, r) = (self.model.layout, self.integrated);
         let mut out = vec![0.0; r.len()];
-        out[..6].copy_from_slice(&full[..6]);
-        out[r.control()..].copy_from_slice(&full[f.control()..f.len()]);
+        for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+            out[i] = full[j];
+        }
         out
     }
 }
@@ -169,20 +174,26 @@ impl<'a> FlightSolver<'_, 'a> {
     fn solve(&self, t: f64, x: &[f64], full: &mut [f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (f, r) = (self.system.model.layout, self.system.integrated);
         full.fill(0.0);
-        full[..6].copy_from_slice(&x[..6]);
-        full[f.control()..f.len()].copy_from_slice(&x[r.control()..r.len()]);
-        let ne = f.modes + f.slosh;
-        let coord = |j: usize| {
-            if j < f.modes {
-                f.q(j)
-            } else {
-                f.xi(j - f.modes)
+        if f.yaw {
+            for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+                full[j] = x[i];
             }
-        };
+        } else {
+            full[..6].copy_from_slice(&x[..6]);
+            full[f.control()..f.len()].copy_from_slice(&x[r.control()..r.len()]);
+        }
+        let per_plane = f.modes + f.slosh;
+        let ne = if f.yaw { 2 * per_plane } else { per_plane };
+        let coord = |j: usize| f.elastic_index(j);
         let elastic = |ev: &Evaluation| {
             let mut e = ElasticVec::zeros();
-            for j in 0..ne {
+            for j in 0..per_plane {
                 e[j] = ev.accel[3 + j];
+            }
+            if let Some(y) = &ev.yaw {
+                for j in 0..per_plane {
+                    e[per_plane + j] = y.accel[3 + j];
+                }
             }
             e
         };
@@ -295,8 +306,14 @@ impl OdeSystem for FlightSolver<'_, '_> {
         let mut full = [0.0; MAX_STATE];
         let mut dfull = [0.0; MAX_STATE];
         self.solve(t, x, &mut full[..f.len()], &mut dfull[..f.len()]);
-        dx[..6].copy_from_slice(&dfull[..6]);
-        dx[r.control()..r.len()].copy_from_slice(&dfull[f.control()..f.len()]);
+        if !f.yaw {
+            dx[..6].copy_from_slice(&dfull[..6]);
+            dx[r.control()..r.len()].copy_from_slice(&dfull[f.control()..f.len()]);
+            return;
+        }
+        for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+            dx[i] = dfull[j];
+        }
     }
 }
 

@@ -172,6 +172,57 @@ pub struct Sample {
     /// to their tanks (N m, [`crate::flight::slosh_relative_moment`]); zero with the
     /// slosh frozen.
     pub slosh_relative_moment_n_m: f64,
+    /// The yaw plane and the resultant loads, flown in both planes (None in the pitch
+    /// plane alone).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub yaw: Option<YawSample>,
+}
+
+/// The yaw plane of one sample of a flight in both planes, and the loads of both planes
+/// together. The pitch plane's fields of [`Sample`] keep the pitch plane's values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct YawSample {
+    /// Crossrange Y (m, to the left of the flight azimuth).
+    pub crossrange_m: f64,
+    /// Crosswind at the vehicle W_c (m/s, along +Y).
+    pub crosswind_m_s: f64,
+    /// Sideslip beta (rad): the yaw plane's angle of the air.
+    pub sideslip_rad: f64,
+    /// Total angle of attack of both planes alpha_T = atan2(|(v_a, w_a)|, u_a) (rad).
+    pub total_angle_of_attack_rad: f64,
+    /// Yaw attitude psi (rad, the body axis turned toward -Y).
+    pub yaw_rad: f64,
+    /// Yaw rate psi' (rad/s).
+    pub yaw_rate_rad_s: f64,
+    /// The gimbal's yaw angle delta_y (rad).
+    pub gimbal_rad: f64,
+    /// The yaw autopilot's command (rad).
+    pub gimbal_command_rad: f64,
+    /// The yaw plane's modal coordinates r_i (m).
+    pub modal_m: [f64; MAX_MODES],
+    /// The yaw plane's slosh coordinates eta_k (m).
+    pub slosh_m: [f64; MAX_TANKS],
+    /// The yaw plane's bending moment at the load station by force summation (N m).
+    pub bending_moment_n_m: f64,
+    /// The same by the mode-displacement sum (N m).
+    pub bending_moment_modal_n_m: f64,
+    /// The yaw plane's bending moment by force summation at every grid edge (N m).
+    pub bending_moment_distribution_n_m: Vec<f64>,
+    /// Part of the yaw plane's moment at the load station carried by the slosh masses'
+    /// motion relative to their tanks (N m).
+    pub slosh_relative_moment_n_m: f64,
+    /// The resultant bending moment at the load station |(M_pitch, M_yaw)| (N m).
+    pub resultant_moment_n_m: f64,
+    /// The direction of the resultant moment at the load station: the plane of the load,
+    /// atan2(M_yaw, M_pitch) (degrees from the pitch plane's positive moment toward the yaw
+    /// plane's).
+    pub resultant_direction_deg: f64,
+    /// The largest resultant moment along the body (N m).
+    pub peak_resultant_along_body_n_m: f64,
+    /// Its station (m from the gimbal).
+    pub peak_resultant_station_m: f64,
+    /// The largest extreme-fibre strain of the resultant moment along the body, r |M| / EI.
+    pub peak_resultant_strain: f64,
 }
 
 /// The dynamic pressure of the vehicle's own motion, q_V = rho V^2 / 2 with V its speed over
@@ -326,6 +377,34 @@ pub(super) fn state_name(lay: &StateLayout, i: usize) -> String {
     if i < 6 {
         return names[i].into();
     }
+    if lay.yaw && i >= lay.pitch_len() {
+        let yaw_names = [
+            "crossrange Y",
+            "yaw-normal velocity w",
+            "yaw attitude psi",
+            "yaw rate",
+        ];
+        if i < lay.r(0) {
+            return yaw_names[i - lay.pitch_len()].into();
+        }
+        for m in 0..lay.modes {
+            if i == lay.r(m) {
+                return format!("yaw bending mode {} coordinate r{}", m + 1, m + 1);
+            }
+            if i == lay.r_dot(m) {
+                return format!("yaw bending mode {} rate", m + 1);
+            }
+        }
+        for k in 0..lay.slosh {
+            if i == lay.eta(k) {
+                return format!("slosh mass {} yaw displacement", k + 1);
+            }
+            if i == lay.eta_dot(k) {
+                return format!("slosh mass {} yaw velocity", k + 1);
+            }
+        }
+        return "yaw controller state".into();
+    }
     for m in 0..lay.modes {
         if i == lay.q(m) {
             return format!("bending mode {} coordinate q{}", m + 1, m + 1);
@@ -367,11 +446,13 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         slosh[k] = x[lay.xi(k)];
     }
     let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
+    let yaw = ev.yaw_view().map(|yv| yaw_sample(model, x, &ev, &yv, &bm));
+    let w = if lay.yaw { x[lay.w()] } else { 0.0 };
     let s = Sample {
         time_s: t,
         downrange_m: x[StateLayout::X],
         altitude_m: x[StateLayout::Z],
-        velocity_m_s: u.hypot(vv),
+        velocity_m_s: u.hypot(vv).hypot(w),
         airspeed_m_s: ev.airspeed_m_s,
         mach: ev.mach,
         dynamic_pressure_pa: ev.dynamic_pressure_pa,
@@ -402,6 +483,69 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         peak_bending_strain: bm.peak_strain,
         peak_elastic_slope_rad: bm.peak_elastic_slope_rad,
         slosh_relative_moment_n_m: crate::flight::slosh_relative_moment(&ev, v.load_station_m),
+        yaw,
     };
     (s, ev)
+}
+
+/// The yaw plane's part of the sample at state `x` of `model` flown in both planes, of the
+/// evaluation `ev`, its yaw view `yv` and the pitch plane's loads `pitch`.
+fn yaw_sample(
+    model: &Model,
+    x: &[f64],
+    ev: &Evaluation,
+    yv: &Evaluation,
+    pitch: &loads::SampleLoads,
+) -> YawSample {
+    let (lay, v) = (model.layout, model.vehicle);
+    let bm = loads::sample_loads(yv, v.load_station_m);
+    let mut modal = [0.0; MAX_MODES];
+    for (i, m) in modal.iter_mut().enumerate().take(lay.modes) {
+        *m = x[lay.r(i)];
+    }
+    let mut slosh = [0.0; MAX_TANKS];
+    for (k, e) in slosh.iter_mut().enumerate().take(lay.slosh) {
+        *e = x[lay.eta(k)];
+    }
+    let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
+    let edges = &v.grid.edges;
+    let (mut peak, mut station, mut strain) = (0.0f64, edges[0], 0.0f64);
+    for (e, (mp, my)) in pitch
+        .distribution_n_m
+        .iter()
+        .zip(&bm.distribution_n_m)
+        .enumerate()
+    {
+        let m = mp.hypot(*my);
+        if m > peak {
+            (peak, station) = (m, edges[e]);
+        }
+        let s = per_moment[e] * m;
+        if s > strain {
+            strain = s;
+        }
+    }
+    let (mp, my) = (pitch.at_station_n_m, bm.at_station_n_m);
+    let y = ev.yaw.as_ref().expect("a yaw view has a yaw plane");
+    YawSample {
+        crossrange_m: x[lay.crossrange()],
+        crosswind_m_s: y.crosswind_m_s,
+        sideslip_rad: y.sideslip_rad,
+        total_angle_of_attack_rad: ev.total_angle_of_attack_rad,
+        yaw_rad: x[lay.psi()],
+        yaw_rate_rad_s: x[lay.psi_dot()],
+        gimbal_rad: y.control.gimbal_rad,
+        gimbal_command_rad: y.control.gimbal_command_rad,
+        modal_m: modal,
+        slosh_m: slosh,
+        bending_moment_n_m: my,
+        bending_moment_modal_n_m: bm.modal_at_station_n_m,
+        slosh_relative_moment_n_m: crate::flight::slosh_relative_moment(yv, v.load_station_m),
+        bending_moment_distribution_n_m: bm.distribution_n_m,
+        resultant_moment_n_m: mp.hypot(my),
+        resultant_direction_deg: my.atan2(mp).to_degrees(),
+        peak_resultant_along_body_n_m: peak,
+        peak_resultant_station_m: station,
+        peak_resultant_strain: strain,
+    }
 }

@@ -132,6 +132,10 @@ pub struct Integrator {
     rcont: [Vec<f64>; 5],
     last_step: (f64, f64),
     err_old: f64,
+    /// Components measured together with a partner in the error norm
+    /// ([`Integrator::with_pairs`]): for each component, its partner's index, and whether it
+    /// is the second of its pair (counted with the first). Empty: every component alone.
+    pairs: Vec<(Option<usize>, bool)>,
     /// Work counters.
     pub stats: IntegrationStats,
 }
@@ -156,8 +160,27 @@ impl Integrator {
             rcont: std::array::from_fn(|_| z.clone()),
             last_step: (0.0, 0.0),
             err_old: 1e-4,
+            pairs: Vec::new(),
             stats: IntegrationStats::default(),
         }
+    }
+
+    /// The integrator with the components of each pair (i, j) of `pairs` measured as one
+    /// vector in the error norm: the pair's error |(e_i, e_j)| against the tolerance
+    /// atol_i + rtol max(|(x_i, x_j)|, |(x_i, x_j)| after the step), the RMS taken over the
+    /// components less the pairs. So a state whose second components are zero has the norm
+    /// of the state without them (the two-plane flight with no crosswind takes the steps of
+    /// the pitch-plane flight), and the norm is the same whichever component of a pair
+    /// carries the motion (a crosswind in yaw takes the steps of a tailwind in pitch).
+    pub fn with_pairs(mut self, pairs: &[(usize, usize)]) -> Integrator {
+        let n = self.tmp.len();
+        self.pairs = vec![(None, false); if pairs.is_empty() { 0 } else { n }];
+        for &(i, j) in pairs {
+            assert!(i < n && j < n && i != j, "a pair of two components");
+            self.pairs[i] = (Some(j), false);
+            self.pairs[j] = (Some(i), true);
+        }
+        self
     }
 
     /// Forgets the stored derivative: call after changing the state or the system between
@@ -310,6 +333,9 @@ impl Integrator {
     /// the error or the new state is not finite.
     #[inline]
     fn error_norm(&self, t: f64, x: &[f64], h: f64) -> Result<(f64, usize), IntegrationError> {
+        if !self.pairs.is_empty() {
+            return self.paired_error_norm(t, x, h);
+        }
         let n = x.len();
         let mut sum = 0.0;
         let mut worst = (0.0, 0usize);
@@ -333,6 +359,59 @@ impl Integrator {
             sum += r * r;
         }
         Ok(((sum / n as f64).sqrt(), worst.1))
+    }
+
+    /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`].
+    fn paired_error_norm(
+        &self,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(f64, usize), IntegrationError> {
+        let n = x.len();
+        let error = |i: usize| {
+            let mut e = 0.0;
+            for j in 0..7 {
+                e += E[j] * self.k[j][i];
+            }
+            e * h
+        };
+        let (mut sum, mut counted) = (0.0, 0usize);
+        let mut worst = (0.0, 0usize);
+        for i in 0..n {
+            let (partner, second) = self.pairs[i];
+            if !self.next[i].is_finite() {
+                return Err(IntegrationError::NonFinite {
+                    time_s: t,
+                    component: i,
+                });
+            }
+            if second {
+                continue;
+            }
+            let (e, size, size_next) = match partner {
+                None => (error(i), x[i].abs(), self.next[i].abs()),
+                Some(j) => (
+                    error(i).hypot(error(j)),
+                    x[i].hypot(x[j]),
+                    self.next[i].hypot(self.next[j]),
+                ),
+            };
+            let sc = self.tol.absolute[i] + self.tol.relative * size.max(size_next);
+            let r = e / sc;
+            if !r.is_finite() {
+                return Err(IntegrationError::NonFinite {
+                    time_s: t,
+                    component: i,
+                });
+            }
+            if r.abs() > worst.0 {
+                worst = (r.abs(), i);
+            }
+            sum += r * r;
+            counted += 1;
+        }
+        Ok(((sum / counted as f64).sqrt(), worst.1))
     }
 
     /// Stores the coefficients of the continuous extension of the accepted step of size

@@ -167,6 +167,51 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
             .collect();
         let _ = writeln!(o, "  its bands (peak {mu}): {}", bands.join("; "));
     }
+    if let Some(tp) = &s.two_plane {
+        let y = tp.peak_yaw_bending_moment_n_m;
+        let r = tp.peak_resultant_moment_n_m;
+        let e = tp.resultant_envelope_peak;
+        let _ = writeln!(
+            o,
+            "  both planes (the vector wind; the lines above are the pitch plane's):"
+        );
+        let _ = writeln!(
+            o,
+            "    peak yaw bending moment at {} {lu}: {} {mu} at {:.1} s; resultant {} {mu} at {:.1} s, toward {:+.1} deg from pitch",
+            l(s.load_station_m),
+            mo(y.value),
+            y.time_s,
+            mo(r.value),
+            r.time_s,
+            tp.peak_resultant_direction_deg
+        );
+        let _ = writeln!(
+            o,
+            "    resultant envelope peak: {} {mu} at station {} {lu}, {:.1} s, toward {:+.1} deg",
+            mo(e.moment_n_m),
+            l(e.station_m),
+            e.time_s,
+            e.direction_deg
+        );
+        let qa = tp.peak_q_alpha_total_pa_rad;
+        let _ = writeln!(
+            o,
+            "    peak sideslip {:+.2} deg at {:.1} s; peak total angle of attack {:.2} deg at {:.1} s; peak q-alpha on the total {} {pu} deg at {:.1} s",
+            tp.peak_sideslip_rad.value.to_degrees(),
+            tp.peak_sideslip_rad.time_s,
+            tp.peak_total_angle_of_attack_rad.value.to_degrees(),
+            tp.peak_total_angle_of_attack_rad.time_s,
+            grouped(units.from_si(Quantity::Pressure, qa.value).to_degrees(), 0),
+            qa.time_s
+        );
+        let _ = writeln!(
+            o,
+            "    peak yaw gimbal angle {:+.2} deg at {:.1} s; peak crossrange drift {} {lu}",
+            tp.peak_yaw_gimbal_rad.value.to_degrees(),
+            tp.peak_yaw_gimbal_rad.time_s,
+            l(tp.peak_crossrange_m.value)
+        );
+    }
     if !s.peak_modal_m.is_empty() {
         let _ = writeln!(
             o,

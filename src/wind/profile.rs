@@ -61,6 +61,14 @@ pub enum WindMode {
     /// The seed paper's choice: the magnitude of the wind vector, applied as a tailwind.
     #[default]
     Magnitude,
+    /// The whole vector, flown in both planes: the component along the flight azimuth as
+    /// the tailwind (the pitch plane, as [`WindMode::Azimuth`]) and the component along the
+    /// azimuth 90 degrees to the left of it as the crosswind (the yaw plane,
+    /// [`WindMode::crosswind`]).
+    Vector {
+        /// Flight azimuth, degrees from north toward east (90 = an easterly launch).
+        azimuth_deg: f64,
+    },
 }
 
 impl WindMode {
@@ -68,11 +76,35 @@ impl WindMode {
     pub fn in_plane(self, w: WindSample) -> f64 {
         match self {
             WindMode::Magnitude => w.speed_m_s,
-            WindMode::Azimuth { azimuth_deg } => {
+            WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
                 let a = azimuth_deg.to_radians();
                 w.east_m_s * a.sin() + w.north_m_s * a.cos()
             }
         }
+    }
+
+    /// The crosswind W_c (m/s) of a wind sample: in [`WindMode::Vector`] the component
+    /// toward the azimuth 90 degrees left of the flight azimuth (the +Y axis of the flight
+    /// frame X downrange, Y to the left, Z up); zero in the pitch-plane modes.
+    pub fn crosswind(self, w: WindSample) -> f64 {
+        match self.crosswind_axis() {
+            Some((sa, ca)) => w.east_m_s * sa + w.north_m_s * ca,
+            None => 0.0,
+        }
+    }
+
+    /// (sin c, cos c) of the crosswind axis's azimuth c = A - 90 deg in [`WindMode::Vector`];
+    /// None in the pitch-plane modes.
+    fn crosswind_axis(self) -> Option<(f64, f64)> {
+        match self {
+            WindMode::Vector { azimuth_deg } => Some((azimuth_deg - 90.0).to_radians().sin_cos()),
+            _ => None,
+        }
+    }
+
+    /// Whether the flight flies both planes (the vector wind).
+    pub fn is_two_plane(self) -> bool {
+        matches!(self, WindMode::Vector { .. })
     }
 }
 
@@ -270,13 +302,31 @@ impl WindProfile {
     pub fn in_plane_cursor(&self, mode: WindMode) -> InPlaneCursor<'_> {
         let axis = match mode {
             WindMode::Magnitude => None,
-            WindMode::Azimuth { azimuth_deg } => Some(azimuth_deg.to_radians().sin_cos()),
+            WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
+                Some(azimuth_deg.to_radians().sin_cos())
+            }
         };
         InPlaneCursor {
             profile: self,
             axis,
             piece: Piece::EMPTY,
         }
+    }
+
+    /// The crosswind W_c (m/s, [`WindMode::crosswind`]) at altitude `h` (m) for `mode`.
+    pub fn crosswind(&self, h: f64, mode: WindMode) -> f64 {
+        mode.crosswind(self.sample(h))
+    }
+
+    /// A cursor reading the crosswind of `mode` ([`WindMode::crosswind`]) as
+    /// [`WindProfile::in_plane_cursor`] reads the in-plane wind; None in the pitch-plane
+    /// modes (no crosswind).
+    pub fn crosswind_cursor(&self, mode: WindMode) -> Option<InPlaneCursor<'_>> {
+        mode.crosswind_axis().map(|axis| InPlaneCursor {
+            profile: self,
+            axis: Some(axis),
+            piece: Piece::EMPTY,
+        })
     }
 
     /// The same profile with the wind reversed (every vector turned 180 degrees): a

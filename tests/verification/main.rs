@@ -14,3 +14,4 @@ mod sensitivity;
 mod slosh_coupling;
 mod soundings;
 mod stability;
+mod two_plane;

@@ -6,6 +6,19 @@
 //! theta: u_a = u - W cos(theta), v_a = v + W sin(theta), V_a = |(u_a, v_a)|,
 //! q = rho V_a^2 / 2, M = V_a / a, alpha_t = atan2(-v_a, u_a), alpha = atan2(-v, u)
 //! ([`rigid_angle_of_attack`]).
+//!
+//! Flown in both planes (the vector wind), with the crosswind W_c (along +Y, the left of
+//! the flight azimuth), the yaw attitude psi and the yaw-normal body velocity w
+//! (docs/equations.md, "The yaw plane"):
+//!
+//!   u_a = u - W cos(theta) cos(psi) + W_c sin(psi),  v_a = v + W sin(theta),
+//!   w_a = w + W cos(theta) sin(psi) + W_c cos(psi),
+//!
+//! V_a = |(u_a, v_a, w_a)|, the total angle of attack alpha_T = atan2(|(v_a, w_a)|, u_a),
+//! and its two plane components alpha = -alpha_T v_a / |(v_a, w_a)| (pitch) and
+//! beta = -alpha_T w_a / |(v_a, w_a)| (yaw): the normal force lies in the plane of the
+//! crossflow. With no crosswind and psi = w = 0 every one of these is the pitch plane's to
+//! the bit.
 
 use crate::environment::atmosphere;
 use crate::flight::ModelOptions;
@@ -32,8 +45,32 @@ pub struct AirData {
     pub mach: f64,
     /// Dynamic pressure q (Pa).
     pub dynamic_pressure_pa: f64,
-    /// Total angle of attack alpha_t (rad).
+    /// Total angle of attack alpha_t (rad): the pitch plane's (in-plane) angle of the air.
     pub alpha_total_rad: f64,
+    /// Crosswind W_c at the vehicle (m/s, along +Y; zero flown in the pitch plane alone).
+    pub crosswind_m_s: f64,
+    /// Air-relative velocity along the yaw-normal body axis w_a (m/s).
+    pub air_velocity_yaw_m_s: f64,
+    /// The yaw plane's angle of the air beta (rad), the sideslip: the yaw plane's
+    /// counterpart of `alpha_total_rad`.
+    pub sideslip_rad: f64,
+    /// The total angle of attack of both planes alpha_T = atan2(|(v_a, w_a)|, u_a) (rad,
+    /// never negative).
+    pub total_angle_of_attack_rad: f64,
+}
+
+impl AirData {
+    /// The air as the yaw plane's terms see it: the pitch plane's fields holding the yaw
+    /// plane's values (the sideslip in `alpha_total_rad`, the crosswind in `wind_m_s`,
+    /// (u_a, w_a) as the air velocity), so that the same aerodynamics serve both planes.
+    pub fn yaw_view(&self) -> AirData {
+        AirData {
+            wind_m_s: self.crosswind_m_s,
+            air_velocity_m_s: [self.air_velocity_m_s[0], self.air_velocity_yaw_m_s],
+            alpha_total_rad: self.sideslip_rad,
+            ..*self
+        }
+    }
 }
 
 /// The rigid angle of attack alpha = atan2(-v, u) (rad) of the body velocity (u, v) (m/s):
@@ -57,6 +94,26 @@ pub fn air_data(
     x: &[f64],
     (sth, cth): (f64, f64),
 ) -> AirData {
+    air_data_in_planes(
+        options,
+        profile,
+        (wind, None::<fn(f64) -> f64>),
+        x,
+        (sth, cth),
+        None,
+    )
+}
+
+/// [`air_data`] flown in both planes when `yaw` gives the yaw plane's w and (sin, cos) of
+/// psi: `winds` gives the in-plane wind W and (with yaw) the crosswind W_c at an altitude.
+pub fn air_data_in_planes(
+    options: &ModelOptions,
+    profile: Option<&crate::wind::WindProfile>,
+    (wind, crosswind): (impl Fn(f64) -> f64, Option<impl Fn(f64) -> f64>),
+    x: &[f64],
+    (sth, cth): (f64, f64),
+    yaw: Option<(f64, (f64, f64))>,
+) -> AirData {
     let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
     let h = x[StateLayout::Z];
     // a NaN altitude (a diverged state) is evaluated at the pad: the derivative comes out
@@ -73,19 +130,54 @@ pub fn air_data(
     }
     let g = options.gravity.at(h);
     let w = wind(h);
-    let ua = u - w * cth;
-    let va = vv + w * sth;
-    let vair = ua.hypot(va);
-    AirData {
+    let mut air = AirData {
         altitude_m: h,
         gravity_m_s2: g,
         pressure_pa: atm.pressure_pa,
         density_kg_m3: atm.density_kg_m3,
         wind_m_s: w,
-        air_velocity_m_s: [ua, va],
-        airspeed_m_s: vair,
-        mach: vair / atm.speed_of_sound_m_s,
-        dynamic_pressure_pa: 0.5 * atm.density_kg_m3 * vair * vair,
-        alpha_total_rad: if vair > 1e-9 { (-va).atan2(ua) } else { 0.0 },
-    }
+        air_velocity_m_s: [0.0; 2],
+        airspeed_m_s: 0.0,
+        mach: 0.0,
+        dynamic_pressure_pa: 0.0,
+        alpha_total_rad: 0.0,
+        crosswind_m_s: 0.0,
+        air_velocity_yaw_m_s: 0.0,
+        sideslip_rad: 0.0,
+        total_angle_of_attack_rad: 0.0,
+    };
+    let (ua, va, vair) = match (yaw, crosswind) {
+        (Some((ww, (sps, cps))), Some(crosswind)) => {
+            let wc = crosswind(h);
+            let ua = u - w * cth * cps + wc * sps;
+            let va = vv + w * sth;
+            let wa = ww + w * cth * sps + wc * cps;
+            let vair = ua.hypot(va).hypot(wa);
+            let across = va.hypot(wa);
+            if vair > 1e-9 && across > 0.0 {
+                let total = across.atan2(ua);
+                air.alpha_total_rad = total * (-va / across);
+                air.sideslip_rad = total * (-wa / across);
+                air.total_angle_of_attack_rad = total;
+            }
+            air.crosswind_m_s = wc;
+            air.air_velocity_yaw_m_s = wa;
+            (ua, va, vair)
+        }
+        _ => {
+            let ua = u - w * cth;
+            let va = vv + w * sth;
+            let vair = ua.hypot(va);
+            if vair > 1e-9 {
+                air.alpha_total_rad = (-va).atan2(ua);
+                air.total_angle_of_attack_rad = air.alpha_total_rad.abs();
+            }
+            (ua, va, vair)
+        }
+    };
+    air.air_velocity_m_s = [ua, va];
+    air.airspeed_m_s = vair;
+    air.mach = vair / atm.speed_of_sound_m_s;
+    air.dynamic_pressure_pa = 0.5 * atm.density_kg_m3 * vair * vair;
+    air
 }

@@ -9,27 +9,32 @@
 //! [`crate::control::actuator_derivatives`].
 
 use crate::control::{self, ControlOutput, CONTROL_STATES};
-use crate::flight::{ElasticState, RigidState, StateLayout};
+use crate::flight::{ElasticState, RigidState};
 use crate::vehicle::VehicleAt;
 
-/// The autopilot at time `t` (s): the sensed attitude and rate, the command, and the
-/// shaping-network and actuator derivatives written into `dx`. `actuator_input_rad`, when
+/// The autopilot of one plane with the attitude command `attitude_command_rad` (the pitch
+/// program's theta_c(t) in pitch, zero in yaw) and its controller states from index
+/// `control_index` of `x`: the sensed attitude and rate, the command, and the
+/// shaping-network and actuator derivatives written into `dx`. The yaw plane's autopilot is
+/// the pitch plane's law, sensors, filter and actuator on its own gimbal axis (so each axis
+/// has its own deflection and rate limits: a square envelope, as two actuators at right
+/// angles give). `actuator_input_rad`, when
 /// set, drives the network instead of the command (the loop opened for the linear
 /// analysis); `control_on` false makes the command zero.
 #[allow(clippy::too_many_arguments)]
 pub fn autopilot(
     at: &VehicleAt,
-    t: f64,
+    attitude_command_rad: f64,
     rigid: &RigidState,
     el: &ElasticState,
-    lay: &StateLayout,
+    control_index: usize,
     x: &[f64],
     dx: &mut [f64],
     (control_on, actuator_input_rad): (bool, Option<f64>),
 ) -> ControlOutput {
     let v = at.vehicle;
-    let c0 = lay.control();
-    let theta_c = v.pitch_program.eval(t);
+    let c0 = control_index;
+    let theta_c = attitude_command_rad;
     let mut theta_f = rigid.theta;
     let mut rate_f = rigid.theta_dot;
     for i in 0..el.modes {

@@ -32,3 +32,45 @@ pub fn state_derivative(
         dx[lay.xi_dot(k)] = accel[acc.xi(k)];
     }
 }
+
+/// [`state_derivative`] of a flight in both planes: the body velocities (u, v, w) rotated
+/// to the Earth frame through theta and psi (x_b = cos(psi) e_theta - sin(psi) Y,
+/// n_y = -sin(psi) e_theta - cos(psi) Y, e_theta = (cos theta, 0, sin theta)):
+///
+///   X' = u cos(psi) cos(theta) - v sin(theta) - w sin(psi) cos(theta),
+///   Y' = -u sin(psi) - w cos(psi),
+///   Z' = u cos(psi) sin(theta) + v cos(theta) - w sin(psi) sin(theta),
+///
+/// and the yaw plane's coordinates' rates from `accel_yaw` (laid out as `accel`). The
+/// attitude rates are the Euler rates theta' and psi' (roll held: the body rates' coupling
+/// through psi, theta' sin(psi), is neglected; docs/equations.md).
+#[allow(clippy::too_many_arguments)]
+pub fn state_derivative_two_plane(
+    lay: &StateLayout,
+    rigid: &RigidState,
+    yaw: &RigidState,
+    (sth, cth): (f64, f64),
+    (sps, cps): (f64, f64),
+    x: &[f64],
+    (accel, accel_yaw): (&[f64; MAX_DOF], &[f64; MAX_DOF]),
+    dx: &mut [f64],
+) {
+    state_derivative(lay, rigid, (sth, cth), x, accel, dx);
+    let (u, vv, w) = (rigid.u, rigid.v, yaw.v);
+    let (uc, ws) = (u * cps, w * sps);
+    dx[StateLayout::X] = uc * cth - vv * sth - ws * cth;
+    dx[StateLayout::Z] = uc * sth + vv * cth - ws * sth;
+    dx[lay.crossrange()] = -(u * sps) - w * cps;
+    let acc = lay.accelerations();
+    dx[lay.w()] = accel_yaw[AccelerationLayout::V];
+    dx[lay.psi()] = yaw.theta_dot;
+    dx[lay.psi_dot()] = accel_yaw[AccelerationLayout::THETA];
+    for i in 0..lay.modes {
+        dx[lay.r(i)] = x[lay.r_dot(i)];
+        dx[lay.r_dot(i)] = accel_yaw[acc.q(i)];
+    }
+    for k in 0..lay.slosh {
+        dx[lay.eta(k)] = x[lay.eta_dot(k)];
+        dx[lay.eta_dot(k)] = accel_yaw[acc.xi(k)];
+    }
+}

@@ -284,6 +284,52 @@ pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] 
     out
 }
 
+/// Solves the mass-matrix systems of a flight in both planes: the pitch plane's `p x = rhs`
+/// (its axial row included) and the yaw plane's `p_yaw y = rhs_yaw` (the same structure,
+/// its axial row unused: the axial acceleration u' is the one of both planes), coupled
+/// through u' by the yaw plane's first moment S1_y (the yaw row reads ... - S1_y u', the
+/// axial row m u' - S1 theta'' - S1_y psi'' = b_u).
+///
+/// The yaw plane's lateral rows are solved for a unit u' and without it,
+/// y = y_0 + u' S1_y h (h the response to a unit load on the psi row), which folds the yaw
+/// plane into the pitch plane's axial row: (m - S1_y^2 h_psi) u' - S1 theta'' = b_u + S1_y psi''_0.
+/// That system is the pitch plane's own and is solved by [`solve_structured`]; u' then
+/// gives y. Exact (no term dropped), and with S1_y = 0 the pitch plane's solution is the
+/// one-plane solution to the bit. Returns the pitch and yaw accelerations, the yaw
+/// plane's laid out as the pitch plane's with u' in its first entry.
+pub fn solve_two_plane(
+    p: &MassMatrixParts,
+    rhs: &DofVector,
+    p_yaw: &MassMatrixParts,
+    rhs_yaw: &DofVector,
+) -> ([f64; MAX_DOF], [f64; MAX_DOF]) {
+    let lateral = MassMatrixParts {
+        axial: (1.0, 0.0),
+        ..*p_yaw
+    };
+    let mut r = *rhs_yaw;
+    r[0] = 0.0;
+    let free = solve_structured(&lateral, &r);
+    let mut unit = DofVector::zeros();
+    unit[2] = 1.0;
+    let h = solve_structured(&lateral, &unit);
+    let s1_yaw = -p_yaw.axial.1;
+    let pitch = MassMatrixParts {
+        axial: (p.axial.0 - s1_yaw * s1_yaw * h[2], p.axial.1),
+        ..*p
+    };
+    let mut rp = *rhs;
+    rp[0] += s1_yaw * free[2];
+    let acc = solve_structured(&pitch, &rp);
+    let u_dot = acc[0];
+    let mut acc_yaw = [0.0; MAX_DOF];
+    acc_yaw[0] = u_dot;
+    for i in 1..MAX_DOF {
+        acc_yaw[i] = free[i] + u_dot * s1_yaw * h[i];
+    }
+    (acc, acc_yaw)
+}
+
 /// The dot product of `x` and `y` summed as nalgebra sums it: eight interleaved partial
 /// sums over whole blocks of eight, then the rest in order.
 #[inline]
@@ -432,6 +478,7 @@ mod tests {
         let v = Vehicle::default_booster();
         for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1)] {
             let lay = StateLayout {
+                yaw: false,
                 modes: n,
                 slosh: ns,
             };

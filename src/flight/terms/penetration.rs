@@ -53,14 +53,17 @@ pub struct Penetration<'a> {
     profile: &'a WindProfile,
     /// The options' wind mode.
     mode: crate::wind::WindMode,
+    /// Whether this is the yaw plane's: the crosswind's extra angles.
+    crosswind: bool,
     /// The factor on the profile's in-plane wind and the wind added at every altitude
     /// (m/s), as the reference wind has them: W = scale W_profile(h) + offset.
     scale_offset: (f64, f64),
     /// The altitude h of P (m).
     altitude_m: f64,
-    /// sin and cos of the attitude theta.
-    sin_cos_theta: (f64, f64),
-    /// P's air velocity in the Earth frame (p, h') (m/s): horizontal (X' - W) and vertical.
+    /// sin of the body axis's elevation (sin theta; sin theta cos psi in both planes).
+    sin_elevation: f64,
+    /// P's air velocity in the Earth frame (p, h') (m/s): horizontal (X' - W, or in the yaw
+    /// plane Y' - W_c) and vertical.
     air_velocity_m_s: (f64, f64),
     /// V_a^2 at P (m^2/s^2).
     airspeed_squared: f64,
@@ -90,13 +93,65 @@ impl<'a> Penetration<'a> {
         on.then_some(Penetration {
             profile,
             mode: options.wind_mode,
+            crosswind: false,
             scale_offset: (options.wind_scale, wind_offset_m_s),
             altitude_m: air.altitude_m,
-            sin_cos_theta,
+            sin_elevation: sth,
             air_velocity_m_s: (ua * cth - va * sth, ua * sth + va * cth),
             airspeed_squared: ua * ua + va * va,
             wind_m_s: air.wind_m_s,
         })
+    }
+
+    /// The penetration of a flight in both planes, of the pitch plane (the tailwind's
+    /// extra angles) and of the yaw plane (the crosswind's), at the air `air` of P with the
+    /// attitudes (sin, cos) `sin_cos_theta` and `sin_cos_psi`. The station's altitude is
+    /// h + (s - x_cg) sin(theta) cos(psi); P's air velocity in the Earth frame has the
+    /// components X' - W = u_a cos(psi) cos(theta) - v_a sin(theta) - w_a sin(psi) cos(theta),
+    /// Y' - W_c = -u_a sin(psi) - w_a cos(psi) and
+    /// h' = u_a cos(psi) sin(theta) + v_a cos(theta) - w_a sin(psi) sin(theta); each plane's
+    /// extra angle is [`extra_angle`] of its own wind's difference along its own horizontal
+    /// axis. With psi = w_a = 0 the pitch plane's is [`Penetration::new`]'s to the bit.
+    pub fn in_planes(
+        options: &ModelOptions,
+        profile: Option<&'a WindProfile>,
+        wind_offset_m_s: f64,
+        air: &AirData,
+        (sth, cth): (f64, f64),
+        (sps, cps): (f64, f64),
+    ) -> (Option<Penetration<'a>>, Option<Penetration<'a>>) {
+        let Some(profile) = profile else {
+            return (None, None);
+        };
+        let on = options.gust_penetration
+            && options.aerodynamics
+            && options.wind_scale != 0.0
+            && air.airspeed_m_s > 1e-6;
+        if !on {
+            return (None, None);
+        }
+        let ([ua, va], wa) = (air.air_velocity_m_s, air.air_velocity_yaw_m_s);
+        let (ua_c, wa_s) = (ua * cps, wa * sps);
+        let vertical = ua_c * sth + va * cth - wa_s * sth;
+        let pitch = Penetration {
+            profile,
+            mode: options.wind_mode,
+            crosswind: false,
+            scale_offset: (options.wind_scale, wind_offset_m_s),
+            altitude_m: air.altitude_m,
+            sin_elevation: sth * cps,
+            air_velocity_m_s: (ua_c * cth - va * sth - wa_s * cth, vertical),
+            airspeed_squared: ua * ua + va * va + wa * wa,
+            wind_m_s: air.wind_m_s,
+        };
+        let yaw = Penetration {
+            crosswind: true,
+            scale_offset: (options.wind_scale, 0.0),
+            air_velocity_m_s: (-(ua * sps) - wa * cps, vertical),
+            wind_m_s: air.crosswind_m_s,
+            ..pitch
+        };
+        (Some(pitch), Some(yaw))
     }
 
     /// Calls `each(j, Delta alpha_j)` (rad) for every station `stations[j]` (m from the
@@ -105,8 +160,15 @@ impl<'a> Penetration<'a> {
     #[inline]
     pub fn for_each(&self, stations: &[f64], x_cg: f64, mut each: impl FnMut(usize, f64)) {
         let (scale, offset) = self.scale_offset;
-        let sth = self.sin_cos_theta.0;
-        let mut cursor = self.profile.in_plane_cursor(self.mode);
+        let sth = self.sin_elevation;
+        let mut cursor = if self.crosswind {
+            match self.profile.crosswind_cursor(self.mode) {
+                Some(c) => c,
+                None => return,
+            }
+        } else {
+            self.profile.in_plane_cursor(self.mode)
+        };
         // in chunks: the look-ups first (one after the other, each from the last), then the
         // angles (independent of one another, so that their divisions overlap)
         const CHUNK: usize = 64;
@@ -151,6 +213,10 @@ mod tests {
             mach: 0.5,
             dynamic_pressure_pa: 1e4,
             alpha_total_rad: (-va).atan2(ua),
+            crosswind_m_s: 0.0,
+            air_velocity_yaw_m_s: 0.0,
+            sideslip_rad: 0.0,
+            total_angle_of_attack_rad: (-va).atan2(ua).abs(),
         }
     }
 

@@ -5,6 +5,13 @@
 //! the gimbal. Lateral thrust F_T = -T sin(psi); its moment about the CG, with the axial
 //! thrust acting at the gimbal's elastic deflection u_g: M_T = x_cg T sin(psi) - u_g T cos(psi).
 //! The generalized force of the lateral thrust on mode i is F_T phi_i(0) (in `bending`).
+//!
+//! Flown in both planes, the engine turns on two axes, psi_p = delta_p - sigma_g in pitch
+//! and psi_y = delta_y - sigma_gy in yaw ([`thrust_on_two_axes`]); the thrust turns through
+//! the angle psi = |(psi_p, psi_y)| in the plane of that vector: the axial thrust is
+//! T cos(psi), the lateral thrust of each plane -T sin(psi) psi_p / psi (and psi_y / psi),
+//! each plane's moment x_cg T sin(psi) psi_p / psi - u_g T cos(psi) with its own gimbal
+//! deflection u_g. Either angle alone gives the one-plane thrust to the bit.
 
 use crate::flight::ElasticState;
 use crate::vehicle::VehicleAt;
@@ -16,7 +23,8 @@ pub struct ThrustAt {
     pub thrust_n: f64,
     /// Thrust direction below the body axis psi = delta - sigma_g (rad).
     pub angle_rad: f64,
-    /// cos(psi).
+    /// The axial thrust's share T_x / T: cos(psi) (times cos of the other plane's angle
+    /// flown in both planes).
     pub cos_angle: f64,
     /// Lateral thrust -T sin(psi) (N, along +y).
     pub lateral_n: f64,
@@ -41,7 +49,19 @@ pub fn thrust_and_gimbal(
         0.0
     };
     let psi = gimbal_rad - el.gimbal_slope_rad;
-    let (sps, cps) = psi.sin_cos();
+    in_plane(at, thrust, psi, psi.sin_cos(), el)
+}
+
+/// The thrust T (N) in one plane at the angle `psi` (rad) with `(sps, cps)` the sine of
+/// the plane's share of the deflection and the cosine of the whole deflection (sin and cos
+/// of `psi` flown in one plane), the plane's elastic state `el`.
+fn in_plane(
+    at: &VehicleAt,
+    thrust: f64,
+    psi: f64,
+    (sps, cps): (f64, f64),
+    el: &ElasticState,
+) -> ThrustAt {
     ThrustAt {
         thrust_n: thrust,
         angle_rad: psi,
@@ -49,4 +69,42 @@ pub fn thrust_and_gimbal(
         lateral_n: -thrust * sps,
         moment_n_m: at.cg_m * thrust * sps - el.gimbal_deflection_m * thrust * cps,
     }
+}
+
+/// The thrust of a flight in both planes: [`thrust_and_gimbal`] with the gimbal at
+/// `(delta_p, delta_y)` (rad) in pitch and yaw and the planes' elastic states `(el, el_y)`;
+/// the pitch plane's and the yaw plane's [`ThrustAt`].
+pub fn thrust_on_two_axes(
+    at: &VehicleAt,
+    t: f64,
+    pressure_pa: f64,
+    (pitch_gimbal_rad, yaw_gimbal_rad): (f64, f64),
+    (el, el_y): (&ElasticState, &ElasticState),
+    thrust_on: bool,
+) -> (ThrustAt, ThrustAt) {
+    let v = at.vehicle;
+    let thrust = if thrust_on && t <= v.burn_time_s {
+        v.propulsion.thrust(pressure_pa)
+    } else {
+        0.0
+    };
+    let psi_p = pitch_gimbal_rad - el.gimbal_slope_rad;
+    let psi_y = yaw_gimbal_rad - el_y.gimbal_slope_rad;
+    // the whole deflection; in one plane alone its sine and cosine are that plane's
+    // (sin is odd, cos even: sin|psi_p| psi_p / |psi_p| = sin psi_p to the bit)
+    let (sp, cp, sy) = if psi_y == 0.0 {
+        let (s, c) = psi_p.sin_cos();
+        (s, c, 0.0)
+    } else if psi_p == 0.0 {
+        let (s, c) = psi_y.sin_cos();
+        (0.0, c, s)
+    } else {
+        let whole = psi_p.hypot(psi_y);
+        let (s, c) = whole.sin_cos();
+        (s * (psi_p / whole), c, s * (psi_y / whole))
+    };
+    (
+        in_plane(at, thrust, psi_p, (sp, cp), el),
+        in_plane(at, thrust, psi_y, (sy, cp), el_y),
+    )
 }
