@@ -148,6 +148,9 @@ pub struct TwoPlaneSummary {
     pub peak_yaw_modal_m: Vec<f64>,
     /// Peak |eta_k| of each slosh mass in yaw (m).
     pub peak_yaw_slosh_m: Vec<f64>,
+    /// The yaw plane's load decomposed (rigid, static-aeroelastic, dynamic, slosh) as the
+    /// pitch plane's is, when the references were flown ([`crate::study::References`]).
+    pub yaw_decomposition: Option<Decomposition>,
 }
 
 /// The largest resultant moment along the body over a flight.
@@ -229,6 +232,7 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         peak_crossrange_m: peak_by(t, y(|y| y.crossrange_m)),
         peak_yaw_modal_m: peaks(t.modes, |y, i| y.modal_m[i]),
         peak_yaw_slosh_m: peaks(t.slosh, |y, k| y.slosh_m[k]),
+        yaw_decomposition: None,
     })
 }
 

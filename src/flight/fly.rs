@@ -108,9 +108,14 @@ fn fly_sampling_in_parallel(
             let mut static_at = |t: f64, full: &[f64]| {
                 if let Some(solver) = &statics_solver {
                     let (s, _, _) = solver.sample(t, &solver.system.reduce(full));
+                    let (yaw_m, yaw_slosh) = s.yaw.as_ref().map_or((0.0, 0.0), |y| {
+                        (y.bending_moment_n_m, y.slosh_relative_moment_n_m)
+                    });
                     statics.push(StaticOnTrajectory {
                         bending_moment_n_m: s.bending_moment_n_m,
                         slosh_relative_moment_n_m: s.slosh_relative_moment_n_m,
+                        yaw_bending_moment_n_m: yaw_m,
+                        yaw_slosh_relative_moment_n_m: yaw_slosh,
                     });
                 }
             };

@@ -29,7 +29,9 @@
 //! (MODEL.md).
 
 use super::state::{ElasticState, Plane, RigidState, StateLayout, MAX_DOF};
-use super::terms::aerodynamics::{aero_loads, AeroLoads};
+use super::terms::aerodynamics::{
+    aero_loads, aero_loads_with, penetration_sums_in_planes, AeroLoads,
+};
 use super::terms::air::{air_data, air_data_in_planes, AirData};
 use super::terms::forces::Forces;
 use super::terms::penetration::Penetration;
@@ -235,6 +237,19 @@ impl<'a> Model<'a> {
         }
     }
 
+    /// The in-plane wind and the crosswind (m/s) at altitude `h`, from one look-up of the
+    /// profile: ([`Model::wind_at`], [`Model::crosswind_at`]) to the bit.
+    pub fn winds_at(&self, h: f64) -> (f64, f64) {
+        match self.wind {
+            Some(p) => {
+                let (s, mode) = (p.sample(h), self.options.wind_mode);
+                let scale = self.options.wind_scale;
+                (scale * mode.in_plane(s), scale * mode.crosswind(s))
+            }
+            None => (0.0, 0.0),
+        }
+    }
+
     /// The crosswind W_c (m/s, along +Y) at altitude `h`: zero unless the wind mode flies
     /// both planes.
     pub fn crosswind_at(&self, h: f64) -> f64 {
@@ -330,8 +345,10 @@ impl<'a> Model<'a> {
         let (sps, cps) = yaw.theta.sin_cos();
         let el = ElasticState::new(&lay, &at, x);
         let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, x);
-        let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
-        let crosswind = |h: f64| self.crosswind_at(h);
+        // both components from one look-up of the profile at the altitude air_data takes
+        let (w, wc) = self.winds_at(x[StateLayout::Z]);
+        let wind = |_: f64| w + self.wind_offset_m_s;
+        let crosswind = |_: f64| wc;
         let air = air_data_in_planes(
             o,
             self.wind,
@@ -351,23 +368,15 @@ impl<'a> Model<'a> {
         let gimbal = (ap.gimbal_rad, ap_y.gimbal_rad);
         let p = air.pressure_pa;
         let (th, th_y) = thrust::thrust_on_two_axes(&at, t, p, gimbal, (&el, &el_y), o.thrust);
-        let aero = aero_loads(
-            &at,
-            &air,
-            rigid.theta_dot,
-            &el,
-            o.aerodynamics,
-            pen.as_ref(),
-        );
+        let sums = if o.aerodynamics && air.airspeed_m_s > 1e-6 {
+            penetration_sums_in_planes(&at, lay.modes, (pen.as_ref(), pen_y.as_ref()))
+        } else {
+            (None, None)
+        };
+        let on = o.aerodynamics;
+        let aero = aero_loads_with(&at, &air, rigid.theta_dot, &el, on, sums.0.as_ref());
         let yaw_air = air.yaw_view();
-        let aero_y = aero_loads(
-            &at,
-            &yaw_air,
-            yaw.theta_dot,
-            &el_y,
-            o.aerodynamics,
-            pen_y.as_ref(),
-        );
+        let aero_y = aero_loads_with(&at, &yaw_air, yaw.theta_dot, &el_y, on, sums.1.as_ref());
         // gravity's (axial, normal) direction cosines in each plane's terms
         let (pitch_g, yaw_g) = ((sth * cps, cth), (sth * cps, -(sps * sth)));
         let forces = self.forces(&at, &el, &air, th, aero, pitch_g);

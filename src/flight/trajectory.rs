@@ -292,6 +292,64 @@ pub struct Trajectory {
     pub static_on_trajectory: Vec<StaticOnTrajectory>,
 }
 
+impl Trajectory {
+    /// The yaw plane of a flight in both planes as a flight of its own: every sample's
+    /// pitch-plane fields hold the yaw plane's values (the yaw moment at the station and
+    /// along the body, the yaw modes and slosh, the sideslip as the angle of attack, the
+    /// yaw gimbal, the crosswind as the wind, psi as the attitude with a zero command), so
+    /// that what reads a pitch-plane flight (the decomposition, the trust warnings) reads
+    /// the yaw plane. None flown in the pitch plane alone.
+    pub fn yaw_view(&self) -> Option<Trajectory> {
+        self.samples.first()?.yaw.as_ref()?;
+        let samples = self
+            .samples
+            .iter()
+            .map(|s| {
+                let y = s.yaw.as_ref().expect("every sample of a two-plane flight");
+                let d = &y.bending_moment_distribution_n_m;
+                Sample {
+                    downrange_m: y.crossrange_m,
+                    alpha_rad: 0.0,
+                    alpha_wind_rad: y.sideslip_rad,
+                    alpha_total_rad: y.sideslip_rad,
+                    theta_rad: y.yaw_rad,
+                    theta_command_rad: 0.0,
+                    pitch_rate_rad_s: y.yaw_rate_rad_s,
+                    gimbal_rad: y.gimbal_rad,
+                    gimbal_command_rad: y.gimbal_command_rad,
+                    wind_m_s: y.crosswind_m_s,
+                    modal_m: y.modal_m,
+                    slosh_m: y.slosh_m,
+                    bending_moment_n_m: y.bending_moment_n_m,
+                    bending_moment_modal_n_m: y.bending_moment_modal_n_m,
+                    bending_moment_distribution_n_m: d.clone(),
+                    peak_moment_along_body_n_m: d.iter().fold(0.0, |m, x| m.max(x.abs())),
+                    // the strain of both planes' moments together: the material sees the
+                    // resultant
+                    peak_bending_strain: y.peak_resultant_strain,
+                    slosh_relative_moment_n_m: y.slosh_relative_moment_n_m,
+                    yaw: None,
+                    ..s.clone()
+                }
+            })
+            .collect();
+        Some(Trajectory {
+            samples,
+            static_on_trajectory: self
+                .static_on_trajectory
+                .iter()
+                .map(|o| StaticOnTrajectory {
+                    bending_moment_n_m: o.yaw_bending_moment_n_m,
+                    slosh_relative_moment_n_m: o.yaw_slosh_relative_moment_n_m,
+                    yaw_bending_moment_n_m: 0.0,
+                    yaw_slosh_relative_moment_n_m: 0.0,
+                })
+                .collect(),
+            ..self.clone()
+        })
+    }
+}
+
 /// The static-aeroelastic equilibrium at one sample of a flight, on its own rigid-body and
 /// controller state: the elastic and slosh coordinates solved from K z = Q(z) as the
 /// static-aeroelastic reference solves them ([`crate::flight::FlightSystem`]), to
@@ -302,6 +360,11 @@ pub struct StaticOnTrajectory {
     pub bending_moment_n_m: f64,
     /// The part of it carried by the slosh masses' static offsets S_s1 (N m).
     pub slosh_relative_moment_n_m: f64,
+    /// Flown in both planes, the yaw plane's bending moment at the load station (N m; zero
+    /// in the pitch plane alone).
+    pub yaw_bending_moment_n_m: f64,
+    /// The yaw plane's part of it carried by the slosh masses' static offsets (N m).
+    pub yaw_slosh_relative_moment_n_m: f64,
 }
 
 /// Convergence of the static solve on a flight's own state (the last Newton correction

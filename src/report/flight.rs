@@ -204,6 +204,25 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
             grouped(units.from_si(Quantity::Pressure, qa.value).to_degrees(), 0),
             qa.time_s
         );
+        if let Some(d) = &tp.yaw_decomposition {
+            let p = &d.peak;
+            let _ = writeln!(
+                o,
+                "    yaw plane's peak at {:.1} s: rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %) {mu}; dynamic increment peak {} {mu} at {:.1} s ({:.1} % of the peak)",
+                p.parts.time_s,
+                mo(p.parts.rigid_n_m),
+                100.0 * p.rigid_fraction,
+                mo(p.parts.static_aeroelastic_increment_n_m),
+                100.0 * p.static_aeroelastic_fraction,
+                mo(p.parts.dynamic_modal_increment_n_m),
+                100.0 * p.dynamic_modal_fraction,
+                mo(p.parts.slosh_n_m),
+                100.0 * p.slosh_fraction,
+                mo(d.peak_dynamic_increment_n_m.value),
+                d.peak_dynamic_increment_n_m.time_s,
+                100.0 * d.peak_dynamic_increment_fraction
+            );
+        }
         let _ = writeln!(
             o,
             "    peak yaw gimbal angle {:+.2} deg at {:.1} s; peak crossrange drift {} {lu}",

@@ -90,6 +90,9 @@ pub struct References {
     /// The flight's load decomposed into rigid, static-aeroelastic and dynamic parts
     /// ([`crate::analysis::decompose`]).
     pub decomposition: Decomposition,
+    /// Flown in both planes, the yaw plane's load decomposed the same way (of the three
+    /// flights' [`Trajectory::yaw_view`]s); None in the pitch plane alone.
+    pub yaw_decomposition: Option<Decomposition>,
 }
 
 /// A flown and summarized study.
@@ -170,10 +173,21 @@ pub fn fly_with_references(
             let (rigid, static_elastic) = (rigid?, static_elastic?);
             let decomposition = crate::analysis::decompose(&flight, &static_elastic, &rigid)
                 .map_err(StudyError::Decomposition)?;
+            let yaw_decomposition = match (
+                flight.yaw_view(),
+                static_elastic.yaw_view(),
+                rigid.yaw_view(),
+            ) {
+                (Some(f), Some(s), Some(r)) => Some(
+                    crate::analysis::decompose(&f, &s, &r).map_err(StudyError::Decomposition)?,
+                ),
+                _ => None,
+            };
             Some(References {
                 rigid,
                 static_elastic,
                 decomposition,
+                yaw_decomposition,
             })
         }
         _ => None,
@@ -215,6 +229,23 @@ pub fn study(
     let decomposition = references.as_ref().map(|r| &r.decomposition);
     let mut summary = crate::analysis::summarize(&flight, rigid, decomposition);
     summary.warnings = crate::analysis::assess(vehicle, &flight, &o.trust);
+    if let Some(yaw) = flight.yaw_view() {
+        // the yaw plane judged as the pitch plane is, its warnings named for it (those
+        // of a quantity the view shares with the pitch plane, equal to a pitch plane's
+        // warning, are that warning)
+        let pitch = summary.warnings.clone();
+        for mut w in crate::analysis::assess(vehicle, &yaw, &o.trust) {
+            if pitch.iter().any(|p| p.kind == w.kind && p.value == w.value) {
+                continue;
+            }
+            w.quantity = format!("yaw plane: {}", w.quantity);
+            w.message = format!("yaw plane: {}", w.message);
+            summary.warnings.push(w);
+        }
+    }
+    if let (Some(tp), Some(r)) = (summary.two_plane.as_mut(), references.as_ref()) {
+        tp.yaw_decomposition = r.yaw_decomposition.clone();
+    }
     summary.layers = match (profile, &o.layers) {
         (Some(p), Some(layers)) => Some(crate::analysis::inspect(
             p,

@@ -313,6 +313,21 @@ impl WindProfile {
         }
     }
 
+    /// A cursor reading the tailwind and the crosswind of `mode` together
+    /// ([`VectorCursor`]); None in the pitch-plane modes.
+    pub fn vector_cursor(&self, mode: WindMode) -> Option<VectorCursor<'_>> {
+        let cross = mode.crosswind_axis()?;
+        let tail = match mode {
+            WindMode::Vector { azimuth_deg } => Some(azimuth_deg.to_radians().sin_cos()),
+            _ => None,
+        };
+        Some(VectorCursor {
+            profile: self,
+            axes: (tail, Some(cross)),
+            pieces: (Piece::EMPTY, Piece::EMPTY),
+        })
+    }
+
     /// The crosswind W_c (m/s, [`WindMode::crosswind`]) at altitude `h` (m) for `mode`.
     pub fn crosswind(&self, h: f64, mode: WindMode) -> f64 {
         mode.crosswind(self.sample(h))
@@ -427,57 +442,113 @@ impl InPlaneCursor<'_> {
     /// NaN altitude, which reads NaN: a diverged state's derivative comes out NaN).
     #[cold]
     fn locate(&mut self, h: f64) -> f64 {
-        let pr = self.profile;
-        let hs = &pr.altitude_m;
-        let n = hs.len();
-        let level = |i: usize| match self.axis {
-            None => pr.speed_m_s[i],
-            Some((sa, ca)) => pr.east_m_s[i] * sa + pr.north_m_s[i] * ca,
-        };
-        let constant = |low: f64, high: f64, value: f64| Piece {
-            low,
-            high,
-            origin: 0.0,
-            value,
-            slope: 0.0,
-        };
-        self.piece = if h.is_nan() {
-            Piece::EMPTY
-        } else if h >= hs[n - 1] {
-            constant(hs[n - 1], f64::INFINITY, level(n - 1))
-        } else if h > hs[0] {
-            let j = crate::numerics::interval_index(hs, h, pr.altitude_step_m);
-            let (a, b) = (level(j - 1), level(j));
-            Piece {
-                low: hs[j - 1],
-                high: hs[j],
-                origin: hs[j - 1],
-                value: a,
-                slope: if a == b {
-                    0.0
-                } else {
-                    (b - a) / (hs[j] - hs[j - 1])
-                },
-            }
-        } else if hs[0] > 0.0 && h > 0.0 {
-            // linear to zero at the surface below the lowest level
-            Piece {
-                low: 0.0,
-                high: hs[0],
-                origin: 0.0,
-                value: 0.0,
-                slope: level(0) / hs[0],
-            }
-        } else if hs[0] > 0.0 {
-            constant(f64::NEG_INFINITY, 0.0, 0.0)
-        } else {
-            constant(f64::NEG_INFINITY, hs[0], level(0))
-        };
         if h.is_nan() {
+            self.piece = Piece::EMPTY;
             return f64::NAN;
         }
+        let j = piece_index(self.profile, h);
+        self.piece = piece(self.profile, self.axis, j, h);
         let p = self.piece;
         p.value + (h - p.origin) * p.slope
+    }
+}
+
+/// Where altitude `h` (not NaN) falls among the levels of `pr`: `n` at or above the top,
+/// the level index j of the interval [j - 1, j] inside, 0 below the lowest level.
+fn piece_index(pr: &WindProfile, h: f64) -> usize {
+    let hs = &pr.altitude_m;
+    let n = hs.len();
+    if h >= hs[n - 1] {
+        n
+    } else if h > hs[0] {
+        crate::numerics::interval_index(hs, h, pr.altitude_step_m)
+    } else {
+        0
+    }
+}
+
+/// The piece of the component along `axis` ((sin a, cos a) of its azimuth; None the speed)
+/// of `pr` at the place `j` ([`piece_index`]) of altitude `h`.
+fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece {
+    let hs = &pr.altitude_m;
+    let n = hs.len();
+    let level = |i: usize| match axis {
+        None => pr.speed_m_s[i],
+        Some((sa, ca)) => pr.east_m_s[i] * sa + pr.north_m_s[i] * ca,
+    };
+    let constant = |low: f64, high: f64, value: f64| Piece {
+        low,
+        high,
+        origin: 0.0,
+        value,
+        slope: 0.0,
+    };
+    if j == n {
+        constant(hs[n - 1], f64::INFINITY, level(n - 1))
+    } else if j > 0 {
+        let (a, b) = (level(j - 1), level(j));
+        Piece {
+            low: hs[j - 1],
+            high: hs[j],
+            origin: hs[j - 1],
+            value: a,
+            slope: if a == b {
+                0.0
+            } else {
+                (b - a) / (hs[j] - hs[j - 1])
+            },
+        }
+    } else if hs[0] > 0.0 && h > 0.0 {
+        // linear to zero at the surface below the lowest level
+        Piece {
+            low: 0.0,
+            high: hs[0],
+            origin: 0.0,
+            value: 0.0,
+            slope: level(0) / hs[0],
+        }
+    } else if hs[0] > 0.0 {
+        constant(f64::NEG_INFINITY, 0.0, 0.0)
+    } else {
+        constant(f64::NEG_INFINITY, hs[0], level(0))
+    }
+}
+
+/// The tailwind and the crosswind of one profile in [`WindMode::Vector`] read together at a
+/// run of altitudes ([`WindProfile::vector_cursor`]): [`InPlaneCursor`]'s arithmetic for
+/// each, one look-up of the levels for both.
+#[derive(Debug, Clone)]
+pub struct VectorCursor<'p> {
+    profile: &'p WindProfile,
+    axes: (Option<(f64, f64)>, Option<(f64, f64)>),
+    pieces: (Piece, Piece),
+}
+
+impl VectorCursor<'_> {
+    /// (W, W_c) (m/s) at altitude `h` (m): each [`InPlaneCursor::at`]'s value to the bit.
+    #[inline]
+    pub fn at(&mut self, h: f64) -> (f64, f64) {
+        let (a, b) = self.pieces;
+        if !(a.low <= h && h < a.high) {
+            if h.is_nan() {
+                self.pieces = (Piece::EMPTY, Piece::EMPTY);
+                return (f64::NAN, f64::NAN);
+            }
+            let j = piece_index(self.profile, h);
+            self.pieces = (
+                piece(self.profile, self.axes.0, j, h),
+                piece(self.profile, self.axes.1, j, h),
+            );
+            let (a, b) = self.pieces;
+            return (
+                a.value + (h - a.origin) * a.slope,
+                b.value + (h - b.origin) * b.slope,
+            );
+        }
+        (
+            a.value + (h - a.origin) * a.slope,
+            b.value + (h - b.origin) * b.slope,
+        )
     }
 }
 

@@ -516,3 +516,53 @@ fn the_force_free_vehicle_flown_in_both_planes_conserves_momentum_and_energy() {
     // share theta' cos(psi); docs/equations.md): measured 1.3e-4 over 10 s at these rates
     assert!(both.0 < 1e-3, "both planes: momentum drift {:e}", both.0);
 }
+
+#[test]
+fn in_vertical_flight_the_yaw_planes_decomposition_under_a_crosswind_is_the_pitch_planes_under_a_tailwind(
+) {
+    // the rigid, static-aeroelastic, dynamic and slosh parts: the three flights of each
+    // (flexible, rigid, static-aeroelastic reference) turned with the wind
+    let v = vertical_booster();
+    let mut o = FlightOptions::default();
+    o.model.wind_mode = EAST;
+    o.relative_tolerance = TIGHT;
+    o.absolute_tolerance = TIGHT;
+    o.min_step_s = 1e-10;
+    let decomposed = |angle: f64| {
+        lvwind::study::fly_decomposed(&v, Some(&turned_trail_e(angle)), &o)
+            .expect("flies")
+            .1
+    };
+    let (tail, cross) = (decomposed(0.0), decomposed(90.0));
+    let pitch = &tail.decomposition;
+    let yaw = cross
+        .yaw_decomposition
+        .as_ref()
+        .expect("flown in both planes");
+    let peak = pitch.peak_static_elastic_n_m.value.abs();
+    type Part = fn(&lvwind::analysis::Parts) -> f64;
+    let parts: [(&str, Part); 4] = [
+        ("rigid", |p| p.rigid_n_m),
+        ("static aeroelastic", |p| p.static_aeroelastic_increment_n_m),
+        ("dynamic (modal)", |p| p.dynamic_modal_increment_n_m),
+        ("slosh", |p| p.slosh_n_m),
+    ];
+    for (name, f) in parts {
+        let worst = pitch
+            .series
+            .iter()
+            .zip(&yaw.series)
+            .fold(0.0f64, |m, (a, b)| m.max((f(a) - f(b)).abs()));
+        eprintln!(
+            "decomposition, {name}: the planes differ by {:e} of the peak",
+            worst / peak
+        );
+        // the static solves converge to 1e-6 of their solution (the references') and
+        // 1e-11 (the one-trajectory reference's)
+        assert!(
+            worst <= 1e-6 * peak,
+            "{name}: {:e} of the peak",
+            worst / peak
+        );
+    }
+}

@@ -68,7 +68,7 @@ pub fn inverse_airspeed_of(airspeed_m_s: f64) -> f64 {
 /// component c (0 the cone, 1 the cylinder) of weights w_c,j: sum w Delta alpha,
 /// sum w (s - x_cg) Delta alpha and sum w phi_i Delta alpha (rad).
 #[derive(Debug, Clone, Copy, Default)]
-struct PenetrationSums {
+pub struct PenetrationSums {
     normal: [f64; 2],
     moment: [f64; 2],
     generalized: [[f64; MAX_MODES]; 2],
@@ -76,16 +76,30 @@ struct PenetrationSums {
 
 /// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
 /// segments where `pen` gives an extra angle; None where it gives none.
-fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<PenetrationSums> {
+pub fn penetration_sums(
+    at: &VehicleAt,
+    modes: usize,
+    pen: &Penetration,
+) -> Option<PenetrationSums> {
     let g = &at.vehicle.grid;
     let xcg = at.cg_m;
     let mut sums = PenetrationSums::default();
     let mut any = false;
     pen.for_each(&g.mids, xcg, |j, d| {
         any = true;
-        let lever = g.mids[j] - xcg;
         // phi_i(s_j) at the time, as the loads take it
         let phi = at.segment(j).phi;
+        sums.add(at, modes, j, d, &phi);
+    });
+    any.then_some(sums)
+}
+
+impl PenetrationSums {
+    /// Adds segment `j`'s extra angle `d` (rad) with the mode shapes `phi` there.
+    #[inline(always)]
+    fn add(&mut self, at: &VehicleAt, modes: usize, j: usize, d: f64, phi: &[f64; MAX_MODES]) {
+        let g = &at.vehicle.grid;
+        let lever = g.mids[j] - at.cg_m;
         for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
             .into_iter()
             .enumerate()
@@ -94,14 +108,41 @@ fn penetration_sums(at: &VehicleAt, modes: usize, pen: &Penetration) -> Option<P
                 continue;
             }
             let wd = w * d;
-            sums.normal[c] += wd;
-            sums.moment[c] += wd * lever;
+            self.normal[c] += wd;
+            self.moment[c] += wd * lever;
             for i in 0..modes {
-                sums.generalized[c][i] += wd * phi[i];
+                self.generalized[c][i] += wd * phi[i];
             }
         }
+    }
+}
+
+/// [`penetration_sums`] of the pitch plane (`pitch`) and of the yaw plane (`yaw`) of a
+/// flight in both planes, in one pass along the body
+/// ([`super::penetration::for_each_in_planes`]); each plane's the same to the bit.
+pub fn penetration_sums_in_planes(
+    at: &VehicleAt,
+    modes: usize,
+    (pitch, yaw): (Option<&Penetration>, Option<&Penetration>),
+) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
+    let (Some(pitch), Some(yaw)) = (pitch, yaw) else {
+        return (None, None);
+    };
+    let g = &at.vehicle.grid;
+    let (mut sp, mut sy) = (PenetrationSums::default(), PenetrationSums::default());
+    let (mut any_p, mut any_y) = (false, false);
+    super::penetration::for_each_in_planes(pitch, yaw, &g.mids, at.cg_m, |j, dp, dy| {
+        let phi = at.segment(j).phi;
+        if dp != 0.0 {
+            any_p = true;
+            sp.add(at, modes, j, dp, &phi);
+        }
+        if dy != 0.0 {
+            any_y = true;
+            sy.add(at, modes, j, dy, &phi);
+        }
     });
-    any.then_some(sums)
+    (any_p.then_some(sp), any_y.then_some(sy))
 }
 
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate
@@ -116,6 +157,23 @@ pub fn aero_loads(
     aerodynamics_on: bool,
     penetration: Option<&Penetration>,
 ) -> AeroLoads {
+    if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
+        return AeroLoads::default();
+    }
+    let pen = penetration.and_then(|p| penetration_sums(at, el.modes, p));
+    aero_loads_with(at, air, theta_dot, el, aerodynamics_on, pen.as_ref())
+}
+
+/// [`aero_loads`] with the penetration's sums over the segments already taken (None: no
+/// extra angle anywhere).
+pub fn aero_loads_with(
+    at: &VehicleAt,
+    air: &AirData,
+    theta_dot: f64,
+    el: &ElasticState,
+    aerodynamics_on: bool,
+    pen: Option<&PenetrationSums>,
+) -> AeroLoads {
     let mut out = AeroLoads::default();
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
         return out;
@@ -129,7 +187,6 @@ pub fn aero_loads(
     out.drag_n = qbar * v.reference_area_m2() * c_a;
     let qs = qbar * v.reference_area_m2();
     let inv_v = inverse_airspeed_of(air.airspeed_m_s);
-    let pen = penetration.and_then(|p| penetration_sums(at, n, p));
     for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
         if coef == 0.0 {
             continue;
@@ -148,7 +205,7 @@ pub fn aero_loads(
             nn += q[l] * gl - qd[l] * fl * inv_v;
             mm += q[l] * (gsl - xcg * gl) - qd[l] * (fsl - xcg * fl) * inv_v;
         }
-        if let Some(p) = &pen {
+        if let Some(p) = pen {
             nn += p.normal[c];
             mm += p.moment[c];
         }
@@ -160,7 +217,7 @@ pub fn aero_loads(
             for l in 0..n {
                 qi += q[l] * k.fg(i, l) - qd[l] * k.ff(i, l) * inv_v;
             }
-            if let Some(p) = &pen {
+            if let Some(p) = pen {
                 qi += p.generalized[c][i];
             }
             out.generalized_n[i] += qs * coef * qi;

@@ -193,6 +193,57 @@ impl<'a> Penetration<'a> {
     }
 }
 
+/// Calls `each(j, Delta alpha_j, Delta beta_j)` (rad) for every station `stations[j]` (m
+/// from the gimbal) where the pitch plane's extra angle (`pitch`) or the yaw plane's (`yaw`,
+/// [`Penetration::in_planes`]) is not zero, the reference point at station `x_cg` (m): the
+/// two planes' [`Penetration::for_each`] in one pass along the body (one altitude and one
+/// look-up of the profile's levels per station for both winds), each angle to the bit the
+/// one of its own pass.
+#[inline]
+pub fn for_each_in_planes(
+    pitch: &Penetration,
+    yaw: &Penetration,
+    stations: &[f64],
+    x_cg: f64,
+    mut each: impl FnMut(usize, f64, f64),
+) {
+    let Some(mut cursor) = pitch.profile.vector_cursor(pitch.mode) else {
+        return;
+    };
+    let (scale, offset) = pitch.scale_offset;
+    let sth = pitch.sin_elevation;
+    const CHUNK: usize = 64;
+    let mut dw = [(0.0, 0.0); CHUNK];
+    for (c, chunk) in stations.chunks(CHUNK).enumerate() {
+        let dw = &mut dw[..chunk.len()];
+        for (d, &s) in dw.iter_mut().zip(chunk) {
+            let h = pitch.altitude_m + (s - x_cg) * sth;
+            let (w, wc) = cursor.at(h);
+            // each reference wind's arithmetic (`Model::wind_at` plus the offset, and
+            // `Model::crosswind_at`)
+            *d = (
+                scale * w + offset - pitch.wind_m_s,
+                scale * wc + 0.0 - yaw.wind_m_s,
+            );
+        }
+        for (k, &(dp, dy)) in dw.iter().enumerate() {
+            if dp != 0.0 || dy != 0.0 {
+                let ap = if dp != 0.0 {
+                    extra_angle(dp, pitch.air_velocity_m_s, pitch.airspeed_squared)
+                } else {
+                    0.0
+                };
+                let ay = if dy != 0.0 {
+                    extra_angle(dy, yaw.air_velocity_m_s, yaw.airspeed_squared)
+                } else {
+                    0.0
+                };
+                each(c * CHUNK + k, ap, ay);
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
