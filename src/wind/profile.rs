@@ -514,13 +514,17 @@ fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece 
     }
 }
 
+/// (sin a, cos a) of the azimuth a of a wind component; None for the speed.
+type Axis = Option<(f64, f64)>;
+
 /// The tailwind and the crosswind of one profile in [`WindMode::Vector`] read together at a
 /// run of altitudes ([`WindProfile::vector_cursor`]): [`InPlaneCursor`]'s arithmetic for
 /// each, one look-up of the levels for both.
 #[derive(Debug, Clone)]
 pub struct VectorCursor<'p> {
     profile: &'p WindProfile,
-    axes: (Option<(f64, f64)>, Option<(f64, f64)>),
+    /// The tailwind's and the crosswind's axes ((sin a, cos a) of their azimuths).
+    axes: (Axis, Axis),
     pieces: (Piece, Piece),
 }
 
