@@ -1,5 +1,7 @@
 //! The equations of motion of the pitch-plane flexible vehicle, as one pure derivative
-//! function: time and state in, rates (and every derived quantity) out.
+//! function: time and state in, rates (and every derived quantity) out. Flown in both
+//! planes (the vector wind, [`Model::evaluate`] on a layout with yaw) the yaw plane adds the
+//! same terms with its own state (docs/equations.md, "The yaw plane").
 //!
 //! Degrees of freedom: the reference point P (the neutral whole-vehicle CG) moving with
 //! body-axis velocity (u, v), pitch theta, n free-free bending modes q_i, m slosh
