@@ -151,6 +151,10 @@ pub struct TwoPlaneSummary {
     /// The yaw plane's load decomposed (rigid, static-aeroelastic, dynamic, slosh) as the
     /// pitch plane's is, when the references were flown ([`crate::study::References`]).
     pub yaw_decomposition: Option<Decomposition>,
+    /// The shear layers of the profile and the yaw plane's response to each (the layers
+    /// are found on the wind speed, so they are the pitch plane's;
+    /// [`crate::analysis::inspect`] of the flights' yaw views), when asked.
+    pub yaw_layers: Option<crate::analysis::LayerInspection>,
 }
 
 /// The largest resultant moment along the body over a flight.
@@ -233,6 +237,7 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         peak_yaw_modal_m: peaks(t.modes, |y, i| y.modal_m[i]),
         peak_yaw_slosh_m: peaks(t.slosh, |y, k| y.slosh_m[k]),
         yaw_decomposition: None,
+        yaw_layers: None,
     })
 }
 

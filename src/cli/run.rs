@@ -261,6 +261,15 @@ fn print_summary(a: &RunArgs, s: &Study) {
     if let Some(l) = &s.summary.layers {
         print!("{}", lvwind::report::format_inspection(l, a.units));
     }
+    if let Some(l) = s
+        .summary
+        .two_plane
+        .as_ref()
+        .and_then(|t| t.yaw_layers.as_ref())
+    {
+        println!("  the yaw plane's response to the same layers:");
+        print!("{}", lvwind::report::format_inspection(l, a.units));
+    }
     // warnings on stderr: the flight's, then the control margins' shortfalls (a loop that
     // meets the criteria is said on stdout)
     eprint!("{}", lvwind::report::format_warnings(&s.summary.warnings));

@@ -257,6 +257,26 @@ pub fn study(
         )),
         _ => None,
     };
+    if let (Some(tp), Some(p), Some(layers), Some(yaw)) = (
+        summary.two_plane.as_mut(),
+        profile,
+        &o.layers,
+        flight.yaw_view(),
+    ) {
+        let (static_yaw, rigid_yaw) = references.as_ref().map_or((None, None), |r| {
+            (r.static_elastic.yaw_view(), r.rigid.yaw_view())
+        });
+        tp.yaw_layers = Some(crate::analysis::inspect(
+            p,
+            &yaw,
+            static_yaw.as_ref(),
+            rigid_yaw.as_ref(),
+            references
+                .as_ref()
+                .and_then(|r| r.yaw_decomposition.as_ref()),
+            layers,
+        ));
+    }
     summary.control_margins = control_margins.transpose()?;
     summary.structural_margins = crate::analysis::structural_margins(vehicle, &flight, None);
     Ok(Study {
