@@ -665,6 +665,76 @@ mod tests {
     }
 
     #[test]
+    fn the_crosswind_blows_toward_the_left_of_the_flight() {
+        // a wind toward the north (from 180 deg): for an east launch it is a crosswind
+        // along +Y (the left), for a west launch along -Y, for a north launch a tailwind
+        let (e, n) = components_from_direction(20.0, 180.0);
+        let p = WindProfile::from_components(
+            ProfileMetadata::default(),
+            vec![0.0, 10_000.0],
+            vec![e, e],
+            vec![n, n],
+        )
+        .unwrap();
+        let v = |a: f64| WindMode::Vector { azimuth_deg: a };
+        assert!((p.crosswind(5000.0, v(90.0)) - 20.0).abs() < 1e-12);
+        assert!(p.in_plane(5000.0, v(90.0)).abs() < 1e-12);
+        assert!((p.crosswind(5000.0, v(270.0)) + 20.0).abs() < 1e-12);
+        assert!((p.in_plane(5000.0, v(0.0)) - 20.0).abs() < 1e-12);
+        assert!(p.crosswind(5000.0, v(0.0)).abs() < 1e-12);
+        // the pitch-plane modes have no crosswind; the tailwind of `vector` is `azimuth`'s
+        for m in [WindMode::Magnitude, WindMode::Azimuth { azimuth_deg: 90.0 }] {
+            assert_eq!(p.crosswind(5000.0, m), 0.0);
+            assert!(!m.is_two_plane() && p.crosswind_cursor(m).is_none());
+        }
+        let q = two_point();
+        for h in [0.0, 500.0, 1500.0, 2500.0, 9000.0] {
+            assert_eq!(
+                q.in_plane(h, v(73.0)),
+                q.in_plane(h, WindMode::Azimuth { azimuth_deg: 73.0 })
+            );
+        }
+    }
+
+    #[test]
+    fn the_vector_cursor_reads_each_component_as_its_own_cursor_does() {
+        // a wind that turns and changes speed between five levels
+        let (east, north): (Vec<f64>, Vec<f64>) = [
+            (10.0, 270.0),
+            (25.0, 300.0),
+            (25.0, 300.0),
+            (40.0, 20.0),
+            (5.0, 140.0),
+        ]
+        .iter()
+        .map(|&(s, d)| components_from_direction(s, d))
+        .unzip();
+        let p = WindProfile::from_components(
+            ProfileMetadata::default(),
+            vec![300.0, 1000.0, 1800.0, 2600.0, 4000.0],
+            east,
+            north,
+        )
+        .unwrap();
+        let mode = WindMode::Vector { azimuth_deg: 73.0 };
+        let mut both = p.vector_cursor(mode).unwrap();
+        let mut tail = p.in_plane_cursor(mode);
+        let mut cross = p.crosswind_cursor(mode).unwrap();
+        for k in 0..400 {
+            let h = -50.0 + 12.5 * k as f64;
+            if k == 100 {
+                // a jump back down the profile: both look up again
+                assert_eq!(both.at(350.0), (tail.at(350.0), cross.at(350.0)));
+            }
+            let (w, wc) = both.at(h);
+            assert_eq!(w, tail.at(h), "tailwind at {h} m");
+            assert_eq!(wc, cross.at(h), "crosswind at {h} m");
+            assert!((wc - p.crosswind(h, mode)).abs() < 1e-12);
+        }
+        assert!(both.at(f64::NAN).0.is_nan());
+    }
+
+    #[test]
     fn the_embedded_profiles_are_the_shipped_files() {
         for (name, _) in SHIPPED_PROFILES {
             let embedded = shipped_profile(name).unwrap().unwrap();
