@@ -132,7 +132,8 @@ impl StateLayout {
         }
         out
     }
-    /// The index of the `j`-th elastic coordinate of [`StateLayout::elastic`].
+    /// The index of the `j`-th elastic coordinate: the pitch modes q_i, the pitch slosh
+    /// xi_k, then with yaw the yaw modes r_i and the yaw slosh eta_k.
     pub fn elastic_index(&self, j: usize) -> usize {
         let per_plane = self.modes + self.slosh;
         let (plane, j) = (j / per_plane.max(1), j % per_plane.max(1));
@@ -142,17 +143,6 @@ impl StateLayout {
             (_, true) => self.r(j),
             (_, false) => self.eta(j - self.modes),
         }
-    }
-    /// The indices of the elastic coordinates (pitch modes, pitch slosh, then with yaw the
-    /// yaw modes and yaw slosh), in order; their rates are [`StateLayout::elastic_rates`].
-    pub fn elastic(&self) -> Vec<usize> {
-        let mut out: Vec<usize> = (0..self.modes).map(|i| self.q(i)).collect();
-        out.extend((0..self.slosh).map(|k| self.xi(k)));
-        if self.yaw {
-            out.extend((0..self.modes).map(|i| self.r(i)));
-            out.extend((0..self.slosh).map(|k| self.eta(k)));
-        }
-        out
     }
     /// The pairs (pitch index, yaw index) of the states that are the same quantity in the
     /// two planes (downrange and crossrange, v and w, the attitudes, the rates, each mode,
