@@ -65,6 +65,9 @@ pub struct FlightSystem<'a> {
     pub static_elastic: bool,
     /// The layout of the integrated state.
     pub integrated: StateLayout,
+    /// Each integrated state's index and its index in the full state: the rigid-body and
+    /// controller states, taken once.
+    rigid_map: Vec<(usize, usize)>,
 }
 
 /// One thread's evaluator of a [`FlightSystem`]: the system, shared by reference (it is
@@ -97,10 +100,16 @@ impl<'a> FlightSystem<'a> {
         } else {
             model.layout
         };
+        let rigid_map = integrated
+            .rigid_and_control()
+            .into_iter()
+            .zip(model.layout.rigid_and_control())
+            .collect();
         FlightSystem {
             model,
             static_elastic,
             integrated,
+            rigid_map,
         }
     }
 
@@ -137,9 +146,9 @@ impl<'a> FlightSystem<'a> {
         if !self.static_elastic {
             return full.to_vec();
         }
-        let (f, r) = (self.model.layout, self.integrated);
+        let r = self.integrated;
         let mut out = vec![0.0; r.len()];
-        for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+        for &(i, j) in &self.rigid_map {
             out[i] = full[j];
         }
         out
@@ -175,7 +184,7 @@ impl<'a> FlightSolver<'_, 'a> {
         let (f, r) = (self.system.model.layout, self.system.integrated);
         full.fill(0.0);
         if f.yaw {
-            for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+            for &(i, j) in &self.system.rigid_map {
                 full[j] = x[i];
             }
         } else {
@@ -311,7 +320,7 @@ impl OdeSystem for FlightSolver<'_, '_> {
             dx[r.control()..r.len()].copy_from_slice(&dfull[f.control()..f.len()]);
             return;
         }
-        for (i, j) in r.rigid_and_control().into_iter().zip(f.rigid_and_control()) {
+        for &(i, j) in &self.system.rigid_map {
             dx[i] = dfull[j];
         }
     }
