@@ -182,6 +182,15 @@ pub struct Model<'a> {
     /// this command (rad) instead of the autopilot's, which is still computed and returned
     /// in [`Evaluation::control`] ([`crate::linear`]). `None` in flight.
     pub actuator_input_rad: Option<f64>,
+    /// A crosswind added to the profile's at every altitude (m/s, along +Y): the yaw
+    /// plane's wind input of the linear analysis ([`crate::linear`]), the counterpart of
+    /// [`Model::wind_offset_m_s`]. Zero in flight; used only flown in both planes.
+    pub crosswind_offset_m_s: f64,
+    /// The yaw loop opened at its actuator input: when set, the yaw plane's shaping filter
+    /// is driven by this command (rad) instead of the yaw autopilot's, which is still
+    /// computed and returned in [`YawPlane::control`] ([`crate::linear`]), the counterpart
+    /// of [`Model::actuator_input_rad`]. `None` in flight; used only flown in both planes.
+    pub yaw_actuator_input_rad: Option<f64>,
 }
 
 impl<'a> Model<'a> {
@@ -212,6 +221,8 @@ impl<'a> Model<'a> {
             },
             wind_offset_m_s: 0.0,
             actuator_input_rad: None,
+            crosswind_offset_m_s: 0.0,
+            yaw_actuator_input_rad: None,
         }
     }
 
@@ -331,7 +342,7 @@ impl<'a> Model<'a> {
         let el = ElasticState::new(&lay, &at, x);
         let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, x);
         let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
-        let crosswind = |h: f64| self.crosswind_at(h);
+        let crosswind = |h: f64| self.crosswind_at(h) + self.crosswind_offset_m_s;
         let air = air_data_in_planes(
             o,
             self.wind,
@@ -340,14 +351,15 @@ impl<'a> Model<'a> {
             (sth, cth),
             Some((yaw.v, (sps, cps))),
         );
-        let offset = self.wind_offset_m_s;
+        let offsets = (self.wind_offset_m_s, self.crosswind_offset_m_s);
         let (pen, pen_y) =
-            Penetration::in_planes(o, self.wind, offset, &air, (sth, cth), (sps, cps));
+            Penetration::in_planes(o, self.wind, offsets, &air, (sth, cth), (sps, cps));
         let theta_c = self.vehicle.pitch_program.eval(t);
         let control = (o.control, self.actuator_input_rad);
         let ap = autopilot::autopilot(&at, theta_c, &rigid, &el, lay.control(), x, dx, control);
         let c_y = lay.yaw_control();
-        let ap_y = autopilot::autopilot(&at, 0.0, &yaw, &el_y, c_y, x, dx, (o.control, None));
+        let control_y = (o.control, self.yaw_actuator_input_rad);
+        let ap_y = autopilot::autopilot(&at, 0.0, &yaw, &el_y, c_y, x, dx, control_y);
         let gimbal = (ap.gimbal_rad, ap_y.gimbal_rad);
         let p = air.pressure_pa;
         let (th, th_y) = thrust::thrust_on_two_axes(&at, t, p, gimbal, (&el, &el_y), o.thrust);

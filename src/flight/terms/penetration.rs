@@ -105,7 +105,9 @@ impl<'a> Penetration<'a> {
 
     /// The penetration of a flight in both planes, of the pitch plane (the tailwind's
     /// extra angles) and of the yaw plane (the crosswind's), at the air `air` of P with the
-    /// attitudes (sin, cos) `sin_cos_theta` and `sin_cos_psi`. The station's altitude is
+    /// attitudes (sin, cos) `sin_cos_theta` and `sin_cos_psi`, with the wind and the
+    /// crosswind offsets (m/s) of the linear analysis's inputs added at every altitude
+    /// (`offsets`, both zero in flight). The station's altitude is
     /// h + (s - x_cg) sin(theta) cos(psi); P's air velocity in the Earth frame has the
     /// components X' - W = u_a cos(psi) cos(theta) - v_a sin(theta) - w_a sin(psi) cos(theta),
     /// Y' - W_c = -u_a sin(psi) - w_a cos(psi) and
@@ -115,7 +117,7 @@ impl<'a> Penetration<'a> {
     pub fn in_planes(
         options: &ModelOptions,
         profile: Option<&'a WindProfile>,
-        wind_offset_m_s: f64,
+        (wind_offset_m_s, crosswind_offset_m_s): (f64, f64),
         air: &AirData,
         (sth, cth): (f64, f64),
         (sps, cps): (f64, f64),
@@ -146,7 +148,7 @@ impl<'a> Penetration<'a> {
         };
         let yaw = Penetration {
             crosswind: true,
-            scale_offset: (options.wind_scale, 0.0),
+            scale_offset: (options.wind_scale, crosswind_offset_m_s),
             air_velocity_m_s: (-(ua * sps) - wa * cps, vertical),
             wind_m_s: air.crosswind_m_s,
             ..pitch
