@@ -10,12 +10,12 @@ pub use super::margins::Shortfall;
 use super::modes::{self, Mode};
 use super::response::{self, Bode, MarginCriteria, Margins, ModeStabilization};
 use super::{
-    linearize_open, reference_states_within, Loop, StateSpace, DEFAULT_RELATIVE_STEP,
+    linearize_open_plane, reference_states_within, Loop, StateSpace, DEFAULT_RELATIVE_STEP,
     HIGHEST_FREQUENCY_HZ, INPUT_WIND, LOWEST_FREQUENCY_HZ, OUTPUT_LOAD_MOMENT,
     OUTPUT_MOMENT_ALONG_BODY,
 };
 use crate::flight::{FlightError, FlightOptions};
-use crate::flight::{Model, StateLayout};
+use crate::flight::{Model, Plane, StateLayout};
 use crate::io::write_atomic;
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
@@ -193,9 +193,179 @@ pub struct TimeAnalysis {
     /// The linear models (for the CSV export; not in the JSON).
     #[serde(skip)]
     pub models: [StateSpace; 3],
+    /// Flown in both planes (the vector wind): the yaw plane's loop, analysed as the pitch
+    /// plane's is, and how its linear model differs from the pitch plane's (None, and not
+    /// in the JSON, flown in the pitch plane alone).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub yaw: Option<Box<YawAnalysis>>,
 }
 
-/// The analysis along one flight.
+/// The analysis of one plane's loop at one flight time: what [`TimeAnalysis`] holds of the
+/// pitch plane, for the yaw plane ([`YawAnalysis`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct PlaneAnalysis {
+    /// No closed-loop eigenvalue grows ([`TimeAnalysis::stable`]).
+    pub stable: bool,
+    /// The closed-loop eigenvalues with their labels.
+    pub closed_loop_modes: Vec<Mode>,
+    /// The eigenvalues of the open loop (broken at the plane's actuator input).
+    pub open_loop_modes: Vec<Mode>,
+    /// Margins of the rigid loop (bending and slosh frozen).
+    pub rigid_loop: Margins,
+    /// Crossings of the flexible loop, each labelled with what it belongs to.
+    pub flexible_loop: Margins,
+    /// Gain or phase stabilization of each bending and slosh mode.
+    pub mode_stabilization: Vec<ModeStabilization>,
+    /// Every criterion the plane's loop fails at this time (empty: it meets them all).
+    pub shortfalls: Vec<Shortfall>,
+    /// The plane's wind (the crosswind W_c in yaw) to its bending moment at the load
+    /// station.
+    pub wind_to_moment: WindToMoment,
+    /// Bode diagram of the flexible loop L.
+    pub loop_bode: Bode,
+    /// Bode diagram of the rigid loop.
+    pub rigid_loop_bode: Bode,
+    /// The derivative check.
+    pub derivative_check: DerivativeCheck,
+    /// The closed-loop matrices.
+    pub closed_loop: Matrices,
+    /// The matrices of the loop open at the actuator input.
+    pub open_loop: Matrices,
+    /// The matrices of the rigid loop, open at the actuator input.
+    pub rigid_open_loop: Matrices,
+    /// The linear models (closed, open, rigid open; for the CSV export, not in the JSON).
+    #[serde(skip)]
+    pub models: [StateSpace; 3],
+}
+
+/// The yaw plane at one flight time of a flight in both planes: its loop (opened at the
+/// yaw actuator's input, its wind input the crosswind W_c, its outputs the yaw plane's:
+/// [`super::linearize_plane`]) analysed as the pitch plane's, and how its linear model
+/// differs from the pitch plane's.
+#[derive(Debug, Clone, Serialize)]
+pub struct YawAnalysis {
+    /// The yaw plane's analysis.
+    #[serde(flatten)]
+    pub plane: PlaneAnalysis,
+    /// Its open-loop A against the pitch plane's.
+    pub difference_from_pitch: PlaneDifference,
+    /// What the two per-plane models leave out: the coupling of the planes at this
+    /// reference (zero to round-off without a crosswind).
+    pub coupling: super::PlaneCoupling,
+}
+
+/// How the yaw plane's open-loop A differs from the pitch plane's at one flight time, the
+/// states of both in the same order ([w, psi, psi', r_i, ...] against [v, theta, theta',
+/// q_i, ...]). The yaw plane is the pitch plane's equations turned 90 degrees about the
+/// vertical: in vertical flight in calm air the two are equal. Pitched over, the normal
+/// gravity, -g cos(theta) in pitch and g sin(psi) sin(theta) in yaw, has the same
+/// derivative g sin(theta) in both planes (about psi = 0), so that the entry dv'/dtheta it
+/// gives is the same, and it gives no other (the axial gravity's variation -g cos(theta)
+/// with theta acts on the axial velocity u, held); what differs is
+///
+/// - the terms of second order in the states at the pitch plane's gravity-turn reference,
+///   which the yaw plane's (its states zero without a crosswind) does not carry: the pitch
+///   rate theta', the trim angle of attack and gimbal angle, the static deflections of the
+///   modes and slosh masses (about 1e-6 of their rows in calm air);
+/// - in wind, the wind's geometry: its normal component turns alike in both planes
+///   (dv_a/dtheta = dw_a/dpsi = W cos(theta)), its axial component by W sin(theta) with
+///   theta but by the crosswind W_c with psi (through the trim angle of attack: the theta
+///   column), and the stations' altitudes of the gust penetration turn with theta alone.
+///
+/// (The wind inputs differ too, in B: the tailwind's normal component is W sin(theta), the
+/// crosswind is normal to the body.)
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlaneDifference {
+    /// The rigid-body states' names, pitch / yaw: "v / w (m/s)", "theta / psi (rad)",
+    /// "theta' / psi' (rad/s)".
+    pub rigid_states: [String; 3],
+    /// The pitch plane's rigid-body block of A: rows d/dt of (v, theta, theta'), columns
+    /// (v, theta, theta') (SI units: 1/s, m/s^2 per rad, ...).
+    pub pitch_rigid: [[f64; 3]; 3],
+    /// The yaw plane's: rows d/dt of (w, psi, psi'), columns (w, psi, psi').
+    pub yaw_rigid: [[f64; 3]; 3],
+    /// yaw_rigid - pitch_rigid.
+    pub yaw_minus_pitch_rigid: [[f64; 3]; 3],
+    /// Every entry of A (the whole open loop, rigid block included) whose difference exceeds
+    /// [`PLANE_DIFFERENCE_FLOOR`] of the largest |A| entry of its row in the pitch plane:
+    /// (row state, column state, pitch value, yaw value), largest relative difference first.
+    pub differing_entries: Vec<DifferingEntry>,
+    /// The largest |A_yaw - A_pitch| entry over the largest |A_pitch| entry of its row.
+    pub largest_relative_difference: f64,
+}
+
+/// One entry of A in which the planes differ ([`PlaneDifference::differing_entries`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DifferingEntry {
+    /// The row: d/dt of this state (the pitch plane's name).
+    pub row: String,
+    /// The column: the derivative by this state (the pitch plane's name).
+    pub column: String,
+    /// A_pitch there.
+    pub pitch: f64,
+    /// A_yaw there.
+    pub yaw: f64,
+    /// |A_yaw - A_pitch| over the largest |A_pitch| entry of the row.
+    pub relative_difference: f64,
+}
+
+/// Below this share of its row's largest entry a difference of the two planes' A is taken
+/// as the linearization's round-off (the central differences are good to about 1e-9 of
+/// each entry: [`super::DerivativeCheck`]).
+pub const PLANE_DIFFERENCE_FLOOR: f64 = 1e-7;
+
+impl PlaneDifference {
+    /// The difference of the yaw plane's open loop `yaw` from the pitch plane's `pitch`
+    /// (two linearizations of one model at one state, [`super::linearize_plane`]).
+    pub fn of(pitch: &StateSpace, yaw: &StateSpace) -> PlaneDifference {
+        let block = |ss: &StateSpace| {
+            let mut m = [[0.0; 3]; 3];
+            for (r, row) in m.iter_mut().enumerate() {
+                for (c, v) in row.iter_mut().enumerate() {
+                    *v = ss.a[(r, c)];
+                }
+            }
+            m
+        };
+        let (p, y) = (block(pitch), block(yaw));
+        let mut d = [[0.0; 3]; 3];
+        for r in 0..3 {
+            for c in 0..3 {
+                d[r][c] = y[r][c] - p[r][c];
+            }
+        }
+        let mut entries = Vec::new();
+        let mut largest: f64 = 0.0;
+        for r in 0..pitch.a.nrows() {
+            let scale = pitch.a.row(r).amax().max(1e-300);
+            for c in 0..pitch.a.ncols() {
+                let (a, b) = (pitch.a[(r, c)], yaw.a[(r, c)]);
+                let rel = (b - a).abs() / scale;
+                largest = largest.max(rel);
+                if rel > PLANE_DIFFERENCE_FLOOR {
+                    entries.push(DifferingEntry {
+                        row: pitch.state_names[r].clone(),
+                        column: pitch.state_names[c].clone(),
+                        pitch: a,
+                        yaw: b,
+                        relative_difference: rel,
+                    });
+                }
+            }
+        }
+        entries.sort_by(|a, b| b.relative_difference.total_cmp(&a.relative_difference));
+        let names = |i: usize| format!("{} / {}", pitch.state_names[i], yaw.state_names[i]);
+        PlaneDifference {
+            rigid_states: [names(0), names(1), names(2)],
+            pitch_rigid: p,
+            yaw_rigid: y,
+            yaw_minus_pitch_rigid: d,
+            differing_entries: entries,
+            largest_relative_difference: largest,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct StabilityReport {
     /// Vehicle name.
@@ -238,7 +408,7 @@ fn derivative_check(
     open: &StateSpace,
     cl_modes: &[Mode],
 ) -> Result<DerivativeCheck, String> {
-    let open2 = linearize_open(model, x, t, options.second_relative_step);
+    let open2 = linearize_open_plane(model, x, t, options.second_relative_step, open.plane);
     let cl2 = modes::modes(&open2.close_loop())
         .ok_or_else(|| format!("t = {t} s: the eigenvalue iteration did not converge"))?;
     let mut mat_diff: f64 = 0.0;
@@ -340,38 +510,33 @@ fn refined_peak(
         .unwrap_or((grid[0], 0.0))
 }
 
-/// Analyses `model` at the full state `x` and time `t`.
-pub fn analyse_state(
+/// Analyses the loop of `plane` of `model` at the full state `x` and time `t`, the
+/// responses on the frequencies `grid` (Hz), the wavelengths at the vertical speed `vz`
+/// (m/s).
+fn analyse_plane(
     model: &Model,
     x: &[f64],
     t: f64,
     options: &AnalysisOptions,
-) -> Result<TimeAnalysis, String> {
+    plane: Plane,
+    (grid, vz): (&[f64], f64),
+) -> Result<PlaneAnalysis, String> {
     let (lo, hi) = (options.lowest_frequency_hz, options.highest_frequency_hz);
-    let l = margins::loops(
+    let l = margins::loops_of_plane(
         model,
         x,
         t,
         options.relative_step,
         (lo, hi),
         &options.criteria,
+        plane,
     )?;
     let check = derivative_check(model, x, t, options, &l.open, &l.closed_loop_modes)?;
     let (open, closed, rigid_open) = (l.open, l.closed, l.rigid_open);
-    let grid = response::log_grid(lo.max(0.005), hi.min(30.0), options.bode_points);
-    let loop_bode = response::bode(&grid, |w| response::loop_transfer(&open, w));
-    let rigid_loop_bode = response::bode(&grid, |w| response::loop_transfer(&rigid_open, w));
-    let mut dx = vec![0.0; x.len()];
-    let ev = model.evaluate(t, x, &mut dx);
-    let vz = dx[StateLayout::Z];
-    let wind_to_moment = wind_to_moment(model, &closed, &l.closed_loop_modes, &grid, vz);
-    Ok(TimeAnalysis {
-        time_s: t,
-        altitude_m: x[StateLayout::Z],
-        airspeed_m_s: ev.airspeed_m_s,
-        mach: ev.mach,
-        dynamic_pressure_pa: ev.dynamic_pressure_pa,
-        vertical_speed_m_s: vz,
+    let loop_bode = response::bode(grid, |w| response::loop_transfer(&open, w));
+    let rigid_loop_bode = response::bode(grid, |w| response::loop_transfer(&rigid_open, w));
+    let wind_to_moment = wind_to_moment(model, &closed, &l.closed_loop_modes, grid, vz);
+    Ok(PlaneAnalysis {
         stable: l.stable,
         closed_loop_modes: l.closed_loop_modes,
         open_loop_modes: l.open_loop_modes,
@@ -387,6 +552,63 @@ pub fn analyse_state(
         open_loop: Matrices::of(&open),
         rigid_open_loop: Matrices::of(&rigid_open),
         models: [closed, open, rigid_open],
+    })
+}
+
+/// Analyses `model` at the full state `x` and time `t`: the pitch plane's loop, and flown
+/// in both planes the yaw plane's ([`TimeAnalysis::yaw`]).
+pub fn analyse_state(
+    model: &Model,
+    x: &[f64],
+    t: f64,
+    options: &AnalysisOptions,
+) -> Result<TimeAnalysis, String> {
+    let (lo, hi) = (options.lowest_frequency_hz, options.highest_frequency_hz);
+    let grid = response::log_grid(lo.max(0.005), hi.min(30.0), options.bode_points);
+    let mut dx = vec![0.0; x.len()];
+    let ev = model.evaluate(t, x, &mut dx);
+    let vz = dx[StateLayout::Z];
+    let p = analyse_plane(model, x, t, options, Plane::Pitch, (&grid, vz))?;
+    let yaw = if model.layout.yaw {
+        let y = analyse_plane(model, x, t, options, Plane::Yaw, (&grid, vz))?;
+        let coupling = super::plane_coupling(
+            model,
+            x,
+            t,
+            options.relative_step,
+            (&p.models[1], &y.models[1]),
+        );
+        Some(Box::new(YawAnalysis {
+            difference_from_pitch: PlaneDifference::of(&p.models[1], &y.models[1]),
+            coupling,
+            plane: y,
+        }))
+    } else {
+        None
+    };
+    Ok(TimeAnalysis {
+        time_s: t,
+        altitude_m: x[StateLayout::Z],
+        airspeed_m_s: ev.airspeed_m_s,
+        mach: ev.mach,
+        dynamic_pressure_pa: ev.dynamic_pressure_pa,
+        vertical_speed_m_s: vz,
+        stable: p.stable,
+        closed_loop_modes: p.closed_loop_modes,
+        open_loop_modes: p.open_loop_modes,
+        rigid_loop: p.rigid_loop,
+        flexible_loop: p.flexible_loop,
+        mode_stabilization: p.mode_stabilization,
+        shortfalls: p.shortfalls,
+        wind_to_moment: p.wind_to_moment,
+        loop_bode: p.loop_bode,
+        rigid_loop_bode: p.rigid_loop_bode,
+        derivative_check: p.derivative_check,
+        closed_loop: p.closed_loop,
+        open_loop: p.open_loop,
+        rigid_open_loop: p.rigid_open_loop,
+        models: p.models,
+        yaw,
     })
 }
 
@@ -522,9 +744,11 @@ pub fn analyse(
 pub fn write_matrices(dir: &Path, ss: &StateSpace) -> std::io::Result<Vec<PathBuf>> {
     crate::io::create_dir_all_guarded(dir)?;
     let mut written = Vec::new();
-    let loop_ = match ss.loop_ {
-        Loop::Closed => "closed loop",
-        Loop::OpenAtActuator => "loop open at the actuator input",
+    let loop_ = match (ss.loop_, ss.plane) {
+        (Loop::Closed, Plane::Pitch) => "closed loop",
+        (Loop::OpenAtActuator, Plane::Pitch) => "loop open at the actuator input",
+        (Loop::Closed, Plane::Yaw) => "yaw plane, closed loop",
+        (Loop::OpenAtActuator, Plane::Yaw) => "yaw plane, loop open at the yaw actuator input",
     };
     let mats = [
         ("A", &ss.a, "d/dt of the states", "states"),
@@ -562,7 +786,8 @@ pub fn write_matrices(dir: &Path, ss: &StateSpace) -> std::io::Result<Vec<PathBu
 
 /// The directory of the matrices of one analysis time under `out`:
 /// `OUT/matrices/t060.0/{closed,open,rigid-open}` (60 s; 60.04 s is `t060.04`: the time to
-/// the nanosecond, its trailing zeros dropped, so that distinct times have distinct names).
+/// the nanosecond, its trailing zeros dropped, so that distinct times have distinct names);
+/// flown in both planes, the yaw plane's in `OUT/matrices/t060.0/yaw/{closed,open,rigid-open}`.
 pub fn matrices_dir(out: &Path, time_s: f64) -> PathBuf {
     out.join("matrices").join(time_name(time_s))
 }
@@ -593,6 +818,11 @@ pub fn write_outputs(out: &Path, r: &StabilityReport) -> std::io::Result<()> {
             // matrices_dir appends "matrices/tTTT.T..." to its argument
             for (sub, ss) in ["closed", "open", "rigid-open"].iter().zip(&a.models) {
                 write_matrices(&d.join(sub), ss)?;
+            }
+            if let Some(y) = &a.yaw {
+                for (sub, ss) in ["closed", "open", "rigid-open"].iter().zip(&y.plane.models) {
+                    write_matrices(&d.join("yaw").join(sub), ss)?;
+                }
             }
         }
         let json = serde_json::to_string_pretty(r).map_err(std::io::Error::other)?;

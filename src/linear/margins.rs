@@ -6,10 +6,10 @@
 use super::modes::{self, Mode};
 use super::response::{self, Crossing, MarginCriteria, Margins, ModeStabilization, Stabilization};
 use super::{
-    linearize_open, map_state, reference_states_within, StateSpace, DEFAULT_RELATIVE_STEP,
-    HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
+    linearize_open, linearize_open_plane, map_state, reference_states_within, StateSpace,
+    DEFAULT_RELATIVE_STEP, HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
 };
-use crate::flight::{FlightError, FlightOptions, Model};
+use crate::flight::{FlightError, FlightOptions, Model, Plane};
 use crate::vehicle::Vehicle;
 use crate::wind::WindProfile;
 use rayon::prelude::*;
@@ -38,6 +38,8 @@ pub struct Shortfall {
 pub struct Loops {
     /// Flight time (s).
     pub time_s: f64,
+    /// The plane whose loop this is.
+    pub plane: Plane,
     /// The flexible loop, open at the actuator input.
     pub open: StateSpace,
     /// The closed loop.
@@ -61,7 +63,8 @@ pub struct Loops {
 }
 
 /// The loops of `model` at the full state `x` and time `t` (linearized with relative step
-/// `eps`; margins searched between `band` (Hz)), judged by `criteria`.
+/// `eps`; margins searched between `band` (Hz)), judged by `criteria`: the pitch plane's
+/// ([`loops_of_plane`]).
 pub fn loops(
     model: &Model,
     x: &[f64],
@@ -70,7 +73,27 @@ pub fn loops(
     band: (f64, f64),
     criteria: &MarginCriteria,
 ) -> Result<Loops, String> {
-    let open = linearize_open(model, x, t, eps);
+    loops_of_plane(model, x, t, eps, band, criteria, Plane::Pitch)
+}
+
+/// [`loops`] of the loop of `plane` (the yaw plane's: [`super::linearize_plane`]); the yaw
+/// plane's shortfalls say so in their quantity ("yaw plane: rigid loop phase margin
+/// (deg)") and message ("t = 60.0 s, yaw plane: ..."), so that grouped with the pitch
+/// plane's they stay apart.
+///
+/// # Panics
+///
+/// For the yaw plane of a model flown in the pitch plane alone.
+pub fn loops_of_plane(
+    model: &Model,
+    x: &[f64],
+    t: f64,
+    eps: f64,
+    band: (f64, f64),
+    criteria: &MarginCriteria,
+    plane: Plane,
+) -> Result<Loops, String> {
+    let open = linearize_open_plane(model, x, t, eps, plane);
     let closed = open.close_loop();
     let fail = || format!("t = {t} s: the eigenvalue iteration did not converge");
     let cl_modes = modes::modes(&closed).ok_or_else(fail)?;
@@ -79,13 +102,14 @@ pub fn loops(
     ro.response = crate::flight::Response::Rigid;
     let rigid_model = Model::new(model.vehicle, model.wind, ro);
     let xr = map_state(&model.layout, x, &rigid_model.layout);
-    let rigid_open = linearize_open(&rigid_model, &xr, t, eps);
+    let rigid_open = linearize_open_plane(&rigid_model, &xr, t, eps, plane);
     let rigid_loop = response::loop_margins(&rigid_open, band.0, band.1);
     let mut flexible_loop = response::loop_margins(&open, band.0, band.1);
     response::label_crossings(&mut flexible_loop, &rigid_loop, &ol_modes);
     let stab = response::mode_stabilization(&open, &ol_modes, criteria);
     let mut l = Loops {
         time_s: t,
+        plane,
         open,
         closed,
         rigid_open,
@@ -98,6 +122,12 @@ pub fn loops(
         shortfalls: Vec::new(),
     };
     l.shortfalls = shortfalls(&l, criteria);
+    if plane == Plane::Yaw {
+        for x in &mut l.shortfalls {
+            x.quantity = format!("yaw plane: {}", x.quantity);
+            x.message = x.message.replacen(" s: ", " s, yaw plane: ", 1);
+        }
+    }
     Ok(l)
 }
 

@@ -38,6 +38,26 @@
 //! differences are then taken with the aerodynamics off, as the angle of attack
 //! atan2(-v_a, u_a) has a corner at zero airspeed that a difference would straddle.
 //!
+//! # The yaw plane
+//!
+//! Flown in both planes (`WindMode::Vector`), [`linearize_plane`] linearizes the yaw plane's
+//! loop about the same reference states: its states [w, psi, psi', r_i, r_i', eta_k,
+//! eta_k', b, b', e, delta_y, delta_y'] (in the order of the pitch plane's, each with its
+//! pitch partner's [`Freedom`]), the pitch plane's held at the reference; its inputs the
+//! crosswind W_c added at every altitude
+//! ([`Model::crosswind_offset_m_s`](crate::flight::Model::crosswind_offset_m_s)) and the
+//! yaw actuator input (the yaw loop opened at its own actuator,
+//! [`Model::yaw_actuator_input_rad`](crate::flight::Model::yaw_actuator_input_rad)); its
+//! outputs the yaw plane's sensed attitude psi_f and rate, gimbal angle delta_y, sideslip
+//! beta, command beta_cy and bending moments ([`outputs_of_plane`]). Without a crosswind the
+//! reference's yaw states are zero and the planes are uncoupled to first order;
+//! [`plane_coupling`] measures what the two per-plane models leave out.
+//! [`analyse_state`] analyses the yaw loop as the pitch loop ([`YawAnalysis`]) and compares
+//! the two planes' A ([`PlaneDifference`]): equal in vertical flight in calm air; pitched
+//! over, the normal gravity has the same derivative g sin(theta) in both planes, and the
+//! planes differ by the second-order terms at the pitch plane's gravity-turn reference and
+//! by the wind's geometry.
+//!
 //! The outputs come from the same evaluation: the gyros' readings and the gimbal angle from
 //! [`crate::flight::Evaluation::control`], the angle of attack, and the bending moment
 //! by force summation ([`crate::flight::bending_moments`]), which depends on the
@@ -51,17 +71,21 @@ mod response;
 mod robustness;
 mod state_space;
 
+pub use crate::flight::Plane;
 pub use analysis::{
     analyse, analyse_state, eigenvalue_difference, matrices_dir, write_matrices, write_outputs,
-    AnalysisOptions, DerivativeCheck, Matrices, StabilityReport, TimeAnalysis, Times, WindToMoment,
+    AnalysisOptions, DerivativeCheck, DifferingEntry, Matrices, PlaneAnalysis, PlaneDifference,
+    StabilityReport, TimeAnalysis, Times, WindToMoment, YawAnalysis, PLANE_DIFFERENCE_FLOOR,
 };
 pub use linearize::{
-    linearize, linearize_open, map_state, outputs, reference_states, reference_states_within,
+    linearize, linearize_open, linearize_open_plane, linearize_plane, map_state, outputs,
+    outputs_of_plane, plane_coupling, reference_states, reference_states_within, PlaneCoupling,
     DEFAULT_RELATIVE_STEP, HIGHEST_FREQUENCY_HZ, LOWEST_FREQUENCY_HZ,
 };
 pub use margins::{
-    check_flight, check_flight_at, group_shortfalls, loops, smallest_flexible_gain_margin_db,
-    times_every, ControlMargins, Loops, Shortfall, ShortfallGroup,
+    check_flight, check_flight_at, group_shortfalls, loops, loops_of_plane,
+    smallest_flexible_gain_margin_db, times_every, ControlMargins, Loops, Shortfall,
+    ShortfallGroup,
 };
 pub use modes::{eigenvalues, find, modes, Mode};
 pub use response::{

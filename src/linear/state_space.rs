@@ -1,7 +1,7 @@
 //! The linear model: x' = A x + B u, y = C x + D u, its inputs, outputs and freedoms.
 
 use crate::control::CONTROL_STATES;
-use crate::flight::StateLayout;
+use crate::flight::{Plane, StateLayout};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -103,6 +103,10 @@ pub struct StateSpace {
     pub time_s: f64,
     /// Open or closed loop.
     pub loop_: Loop,
+    /// The plane whose loop this is: the pitch plane, or flown in both planes the yaw
+    /// plane (its states w, psi, psi', r_i, eta_k and the yaw controller's; its inputs the
+    /// crosswind W_c and the yaw actuator input; its outputs the yaw plane's).
+    pub plane: Plane,
     /// A (n x n).
     pub a: DMatrix<f64>,
     /// B (n x 2).
@@ -187,42 +191,57 @@ impl StateSpace {
     }
 }
 
-/// The states of the linear model: indices into the full state and their names.
-pub(super) fn linear_states(lay: &StateLayout) -> Vec<(usize, String, Freedom)> {
-    let mut s = vec![
-        (StateLayout::V, "v (m/s)".to_string(), Freedom::Drift),
+/// The states of `plane`'s linear model (indices into the full state, names, freedoms), in the same order in both planes (so that the two
+/// planes' matrices compare entry by entry): pitch [v, theta, theta', q_i, q_i', xi_k,
+/// xi_k', b, b', e, delta, delta'], yaw [w, psi, psi', r_i, r_i', eta_k, eta_k', and the yaw
+/// controller's b, b', e, delta, delta'], each with the freedom of its pitch partner.
+pub(super) fn linear_states_of(lay: &StateLayout, plane: Plane) -> Vec<(usize, String, Freedom)> {
+    let yaw = plane == Plane::Yaw;
+    let (w, att, rate, q, qd, xi, xid, c0) = if yaw {
         (
+            lay.w(),
+            lay.psi(),
+            lay.psi_dot(),
+            lay.r(0),
+            lay.r_dot(0),
+            lay.eta(0),
+            lay.eta_dot(0),
+            lay.yaw_control(),
+        )
+    } else {
+        (
+            StateLayout::V,
             StateLayout::THETA,
-            "theta (rad)".to_string(),
-            Freedom::ShortPeriod,
-        ),
-        (
             StateLayout::THETA_DOT,
-            "theta' (rad/s)".to_string(),
-            Freedom::ShortPeriod,
-        ),
+            lay.q(0),
+            lay.q_dot(0),
+            lay.xi(0),
+            lay.xi_dot(0),
+            lay.control(),
+        )
+    };
+    let (vn, an, mn, sn) = if yaw {
+        ("w", "psi", "r", "eta")
+    } else {
+        ("v", "theta", "q", "xi")
+    };
+    let mut s = vec![
+        (w, format!("{vn} (m/s)"), Freedom::Drift),
+        (att, format!("{an} (rad)"), Freedom::ShortPeriod),
+        (rate, format!("{an}' (rad/s)"), Freedom::ShortPeriod),
     ];
     for i in 0..lay.modes {
-        s.push((lay.q(i), format!("q{} (m)", i + 1), Freedom::Bending(i)));
+        s.push((q + i, format!("{mn}{} (m)", i + 1), Freedom::Bending(i)));
     }
     for i in 0..lay.modes {
-        s.push((
-            lay.q_dot(i),
-            format!("q{}' (m/s)", i + 1),
-            Freedom::Bending(i),
-        ));
+        s.push((qd + i, format!("{mn}{}' (m/s)", i + 1), Freedom::Bending(i)));
     }
     for k in 0..lay.slosh {
-        s.push((lay.xi(k), format!("xi{} (m)", k + 1), Freedom::Slosh(k)));
+        s.push((xi + k, format!("{sn}{} (m)", k + 1), Freedom::Slosh(k)));
     }
     for k in 0..lay.slosh {
-        s.push((
-            lay.xi_dot(k),
-            format!("xi{}' (m/s)", k + 1),
-            Freedom::Slosh(k),
-        ));
+        s.push((xid + k, format!("{sn}{}' (m/s)", k + 1), Freedom::Slosh(k)));
     }
-    let c0 = lay.control();
     let names = [
         ("filter b (rad)", Freedom::Filter),
         ("filter b' (rad/s)", Freedom::Filter),
@@ -230,8 +249,9 @@ pub(super) fn linear_states(lay: &StateLayout) -> Vec<(usize, String, Freedom)> 
         ("gimbal delta (rad)", Freedom::Actuator),
         ("gimbal rate delta' (rad/s)", Freedom::Actuator),
     ];
+    let prefix = if yaw { "yaw " } else { "" };
     for (c, (name, f)) in names.iter().enumerate().take(CONTROL_STATES) {
-        s.push((c0 + c, name.to_string(), *f));
+        s.push((c0 + c, format!("{prefix}{name}"), *f));
     }
     s
 }
