@@ -280,6 +280,7 @@ pub fn batch(a: BatchArgs) -> Result<()> {
         settings: settings.clone(),
         provenance: Some(provenance(&a.vehicle, &paths, &hashes)?),
         dispersion: dispersed.as_ref().map(|(_, r)| r.clone()),
+        two_plane: a.flight.options(true).model.wind_mode.is_two_plane(),
     };
     // the batch's files are staged and swapped into place together
     let out_set = OutputSet::begin(&a.out, &BATCH_OUTPUTS)?;

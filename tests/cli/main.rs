@@ -9,6 +9,7 @@ mod lessons;
 mod profile;
 mod record;
 mod sweep;
+mod two_plane;
 mod usage;
 mod vehicle;
 mod verdict;

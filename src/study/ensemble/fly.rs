@@ -72,6 +72,7 @@ fn peaks(s: &crate::analysis::FlightSummary, month: Option<u32>) -> FlightPeaks 
         limiting_time_s: least.map(|p| p.time_s),
         month,
         flexible_loop_gain_margin_db: None,
+        two_plane: s.two_plane.as_ref().map(super::TwoPlanePeaks::of),
     }
 }
 

@@ -30,7 +30,7 @@ pub mod stats;
 
 pub use dispersed::{fly_dispersed, DispersedBatch, Pairing};
 pub use fly::{fly_profile, BatchSettings};
-pub use rows::{month_of, month_of_name, path_key, FlightPeaks, FlightRow, Shard};
+pub use rows::{month_of, month_of_name, path_key, FlightPeaks, FlightRow, Shard, TwoPlanePeaks};
 
 use crate::vehicle::Vehicle;
 use crate::{Error, Result};

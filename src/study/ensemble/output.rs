@@ -1,7 +1,9 @@
 //! The files of a batch, and the merge of shards.
 //!
 //! A batch directory holds
-//! * `batch.csv`: one row per flight (columns [`COLUMNS`], SI, units in the names; a failed
+//! * `batch.csv`: one row per flight (columns [`COLUMNS`], SI, units in the names; a batch
+//!   flown in both planes, `--wind-mode vector`, adds the columns [`TWO_PLANE_COLUMNS`]
+//!   after them, its pitch plane's peaks keeping the columns of [`COLUMNS`]; a failed
 //!   flight has `status` = `failed`, the reason in `error` and empty numbers; a flight with
 //!   warnings ([`crate::analysis::assess`]) has `status` = `warning` or `untrusted`, its numbers, and
 //!   its warnings in `error`, separated by [`WARNING_SEPARATOR`]);
@@ -23,8 +25,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The columns of `batch.csv` (a batch with `--dispersions` adds one column per dispersed
-/// parameter after them, named by its key, holding the sample's value).
+/// The columns of `batch.csv` (a batch flown in both planes adds [`TWO_PLANE_COLUMNS`] after
+/// them; a batch with `--dispersions` adds one column per dispersed parameter after those,
+/// named by its key, holding the sample's value).
 pub const COLUMNS: [&str; 29] = [
     "profile",
     "status",
@@ -57,6 +60,24 @@ pub const COLUMNS: [&str; 29] = [
     "sample",
 ];
 
+/// The columns a batch flown in both planes (`--wind-mode vector`) adds after [`COLUMNS`]:
+/// the fields of [`super::TwoPlanePeaks`], in its order (SI; the angles in rad but the
+/// directions, in deg from the pitch plane's positive moment toward the yaw plane's).
+pub const TWO_PLANE_COLUMNS: [&str; 12] = [
+    "peak_yaw_bending_moment_n_m",
+    "peak_yaw_bending_moment_time_s",
+    "peak_resultant_moment_n_m",
+    "peak_resultant_moment_time_s",
+    "peak_resultant_direction_deg",
+    "resultant_envelope_peak_n_m",
+    "resultant_envelope_station_m",
+    "resultant_envelope_time_s",
+    "resultant_envelope_direction_deg",
+    "peak_alpha_total_both_planes_rad",
+    "peak_q_alpha_total_pa_rad",
+    "peak_sideslip_rad",
+];
+
 /// Between the warnings of a row in the `error` column of `batch.csv`.
 pub const WARNING_SEPARATOR: &str = " | ";
 
@@ -80,6 +101,11 @@ pub struct BatchHeader {
     /// The vehicle dispersions, in a batch with `--dispersions`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dispersion: Option<DispersionRecord>,
+    /// Whether the flights were flown in both planes (`--wind-mode vector`): the rows then
+    /// carry the yaw plane's and the resultant's peaks ([`TWO_PLANE_COLUMNS`]). Written
+    /// only when true, so that a pitch-plane batch's `batch.json` is what it always was.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub two_plane: bool,
 }
 
 impl BatchHeader {
@@ -161,16 +187,66 @@ fn sample(r: &FlightRow) -> String {
     r.sample.map_or(String::new(), |j| j.to_string())
 }
 
-/// The rows as the text of `batch.csv`; `parameter_keys` name the dispersed parameters'
-/// columns (empty for a batch of one vehicle).
-pub fn rows_csv(rows: &[FlightRow], parameter_keys: &[String]) -> String {
+/// The values of the [`TWO_PLANE_COLUMNS`] of a row (empty fields for a flight without
+/// them: a failed one).
+fn two_plane_fields(p: Option<&super::TwoPlanePeaks>) -> Vec<String> {
+    match p {
+        Some(t) => [
+            t.peak_yaw_bending_moment_n_m,
+            t.peak_yaw_bending_moment_time_s,
+            t.peak_resultant_moment_n_m,
+            t.peak_resultant_moment_time_s,
+            t.peak_resultant_direction_deg,
+            t.resultant_envelope_peak_n_m,
+            t.resultant_envelope_station_m,
+            t.resultant_envelope_time_s,
+            t.resultant_envelope_direction_deg,
+            t.peak_alpha_total_both_planes_rad,
+            t.peak_q_alpha_total_pa_rad,
+            t.peak_sideslip_rad,
+        ]
+        .map(num)
+        .to_vec(),
+        None => vec![String::new(); TWO_PLANE_COLUMNS.len()],
+    }
+}
+
+/// The columns of a `batch.csv`: whether it has the [`TWO_PLANE_COLUMNS`], and the keys of
+/// the dispersed parameters' columns (empty for a batch of one vehicle).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct CsvColumns {
+    /// The batch was flown in both planes ([`BatchHeader::two_plane`]).
+    pub two_plane: bool,
+    /// The dispersed parameters' keys ([`BatchHeader::parameter_keys`]).
+    pub parameter_keys: Vec<String>,
+}
+
+impl CsvColumns {
+    /// The columns of the batch of `header`.
+    pub fn of(header: &BatchHeader) -> CsvColumns {
+        CsvColumns {
+            two_plane: header.two_plane,
+            parameter_keys: header.parameter_keys(),
+        }
+    }
+}
+
+/// The rows as the text of `batch.csv`, with the columns `columns`: [`COLUMNS`], then the
+/// [`TWO_PLANE_COLUMNS`] of a batch flown in both planes, then the dispersed parameters'.
+pub fn rows_csv(rows: &[FlightRow], columns: &CsvColumns) -> String {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());
+    let two_plane: &[&str] = if columns.two_plane {
+        &TWO_PLANE_COLUMNS
+    } else {
+        &[]
+    };
     let header: Vec<&str> = COLUMNS
         .iter()
+        .chain(two_plane)
         .copied()
-        .chain(parameter_keys.iter().map(String::as_str))
+        .chain(columns.parameter_keys.iter().map(String::as_str))
         .collect();
     w.write_record(&header).expect("writing to memory");
     for r in rows {
@@ -215,15 +291,21 @@ pub fn rows_csv(rows: &[FlightRow], parameter_keys: &[String]) -> String {
             }
         };
         let mut rec = rec;
+        if columns.two_plane {
+            rec.extend(two_plane_fields(
+                r.result.as_ref().ok().and_then(|p| p.two_plane.as_ref()),
+            ));
+        }
         rec.extend(r.parameters.iter().map(|x| num(*x)));
         w.write_record(&rec).expect("writing to memory");
     }
     String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
-/// Parses the text of a `batch.csv`; `path` names it in errors. Returns the rows and the
-/// keys of the dispersed parameters' columns.
-pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<String>)> {
+/// Parses the text of a `batch.csv`; `path` names it in errors. Returns the rows and its
+/// columns (the [`TWO_PLANE_COLUMNS`] when its header has them after [`COLUMNS`], and the
+/// dispersed parameters' keys after those).
+pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, CsvColumns)> {
     let err = |line: u64, m: String| Error::Input(format!("{path}:{line}: {m}"));
     let mut rd = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -241,11 +323,19 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<Str
             ),
         ));
     }
-    let keys: Vec<String> = header
+    let two_plane = header
         .iter()
         .skip(COLUMNS.len())
-        .map(str::to_string)
-        .collect();
+        .take(TWO_PLANE_COLUMNS.len())
+        .eq(TWO_PLANE_COLUMNS);
+    // the first column of the dispersed parameters'
+    let first_key = COLUMNS.len()
+        + if two_plane {
+            TWO_PLANE_COLUMNS.len()
+        } else {
+            0
+        };
+    let keys: Vec<String> = header.iter().skip(first_key).map(str::to_string).collect();
     let mut rows = Vec::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| {
@@ -270,6 +360,39 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<Str
             }
         };
         let status = field(1);
+        // the two-plane peaks of a successful flight of a batch flown in both planes: every
+        // column a number
+        let two_plane_peaks = || -> Result<Option<super::TwoPlanePeaks>> {
+            if !two_plane {
+                return Ok(None);
+            }
+            let name = |k: usize| TWO_PLANE_COLUMNS[k];
+            let v = (0..TWO_PLANE_COLUMNS.len())
+                .map(|k| {
+                    let i = COLUMNS.len() + k;
+                    field(i).parse::<f64>().map_err(|_| {
+                        err(
+                            line,
+                            format!("{} = '{}' is not a number", name(k), field(i)),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            Ok(Some(super::TwoPlanePeaks {
+                peak_yaw_bending_moment_n_m: v[0],
+                peak_yaw_bending_moment_time_s: v[1],
+                peak_resultant_moment_n_m: v[2],
+                peak_resultant_moment_time_s: v[3],
+                peak_resultant_direction_deg: v[4],
+                resultant_envelope_peak_n_m: v[5],
+                resultant_envelope_station_m: v[6],
+                resultant_envelope_time_s: v[7],
+                resultant_envelope_direction_deg: v[8],
+                peak_alpha_total_both_planes_rad: v[9],
+                peak_q_alpha_total_pa_rad: v[10],
+                peak_sideslip_rad: v[11],
+            }))
+        };
         let result = match status {
             "ok" | "warning" | "untrusted" => Ok(FlightPeaks {
                 stop: parse_stop(field(3)).ok_or_else(|| {
@@ -317,6 +440,7 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<Str
                     ),
                 },
                 flexible_loop_gain_margin_db: optional(27)?,
+                two_plane: two_plane_peaks()?,
             }),
             "failed" => Err(field(2).to_string()),
             s => {
@@ -342,7 +466,7 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<Str
         };
         let parameters = (0..keys.len())
             .map(|k| {
-                let i = COLUMNS.len() + k;
+                let i = first_key + k;
                 field(i).parse::<f64>().map_err(|_| {
                     err(
                         line,
@@ -363,7 +487,13 @@ pub fn parse_rows_csv(text: &str, path: &str) -> Result<(Vec<FlightRow>, Vec<Str
             parameters,
         });
     }
-    Ok((rows, keys))
+    Ok((
+        rows,
+        CsvColumns {
+            two_plane,
+            parameter_keys: keys,
+        },
+    ))
 }
 
 #[derive(Serialize)]
@@ -434,7 +564,7 @@ pub fn write_batch(
 ) -> Result<()> {
     crate::io::create_dir_all_guarded(dir).map_err(|e| write_err(dir, e))?;
     let p = dir.join("batch.csv");
-    write_atomic(&p, rows_csv(rows, &header.parameter_keys()).as_bytes())
+    write_atomic(&p, rows_csv(rows, &CsvColumns::of(header)).as_bytes())
         .map_err(|e| write_err(&p, e))?;
     let p = dir.join("batch.json");
     write_atomic(&p, batch_json(header, rows).as_bytes()).map_err(|e| write_err(&p, e))?;
@@ -485,7 +615,8 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
         crate::io::read_text(p)
             .map_err(|e| Error::Input(format!("{}: cannot read: {e}", p.display())))
     };
-    let (rows, keys) = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
+    let (rows, columns) = parse_rows_csv(&read(&csv_path)?, &csv_path.display().to_string())?;
+    let keys = columns.parameter_keys;
     let json_path = dir.join("batch.json");
     let json_text = read(&json_path)?;
     let header: BatchHeader = serde_json::from_str(&json_text).map_err(|e| {
@@ -508,6 +639,16 @@ pub fn read_batch(input: &Path) -> Result<BatchFiles> {
             json_path.display(),
             keys.join(", "),
             header.parameter_keys().join(", ")
+        )));
+    }
+    if columns.two_plane != header.two_plane {
+        return Err(Error::Input(format!(
+            "{} and {} disagree: the one {} the two-plane columns ({}, ...), the other says the batch was {}flown in both planes (fly the batch again)",
+            csv_path.display(),
+            json_path.display(),
+            if columns.two_plane { "has" } else { "lacks" },
+            TWO_PLANE_COLUMNS[0],
+            if header.two_plane { "" } else { "not " }
         )));
     }
     check_rows_agree(&json_text, &header, &rows, &csv_path, &json_path)?;
@@ -644,6 +785,8 @@ pub fn merge(parts: Vec<BatchFiles>) -> Result<(BatchHeader, Vec<FlightRow>)> {
                 format!("vehicle '{}' vs '{}'", p.header.vehicle, header.vehicle)
             } else if p.header.rigid_compare != header.rigid_compare {
                 "--rigid-compare in one and not the other".to_string()
+            } else if p.header.two_plane != header.two_plane {
+                "flown in both planes (--wind-mode vector) in one and not the other".to_string()
             } else if p.header.dispersion != header.dispersion {
                 dispersion_difference(p.header.dispersion.as_ref(), header.dispersion.as_ref())
             } else {
@@ -768,6 +911,7 @@ mod tests {
                     limiting_time_s: Some(64.5),
                     month: Some(1),
                     flexible_loop_gain_margin_db: Some(2.281_234_5),
+                    two_plane: None,
                 })
             } else {
                 Err("bad profile: x.csv:3: a, \"quoted\"\nreason".into())
@@ -790,11 +934,12 @@ mod tests {
         let mut limited = row("e.csv", true);
         limited.warnings = vec!["gimbal rate at its limit".into()];
         let rows = vec![row("a, b.csv", true), row("c.csv", false), warned, limited];
-        let text = rows_csv(&rows, &[]);
-        let (back, keys) = parse_rows_csv(&text, "batch.csv").unwrap();
+        let pitch = CsvColumns::default();
+        let text = rows_csv(&rows, &pitch);
+        let (back, columns) = parse_rows_csv(&text, "batch.csv").unwrap();
         assert_eq!(back, rows);
-        assert!(keys.is_empty());
-        assert_eq!(rows_csv(&back, &[]), text);
+        assert_eq!(columns, pitch);
+        assert_eq!(rows_csv(&back, &pitch), text);
         // a dispersed batch: the sample and the parameters' columns, a failed row included
         let keys = vec!["structure.damping_ratio.0".to_string(), "a.b".to_string()];
         let dispersed: Vec<FlightRow> = rows
@@ -806,10 +951,52 @@ mod tests {
                 r
             })
             .collect();
-        let text = rows_csv(&dispersed, &keys);
-        let (back, k) = parse_rows_csv(&text, "batch.csv").unwrap();
-        assert_eq!((back.clone(), k), (dispersed, keys.clone()));
-        assert_eq!(rows_csv(&back, &keys), text);
+        let columns = CsvColumns {
+            two_plane: false,
+            parameter_keys: keys.clone(),
+        };
+        let text = rows_csv(&dispersed, &columns);
+        let (back, c) = parse_rows_csv(&text, "batch.csv").unwrap();
+        assert_eq!((back.clone(), c), (dispersed.clone(), columns.clone()));
+        assert_eq!(rows_csv(&back, &columns), text);
+        // flown in both planes: the two-plane columns between the fixed ones and the
+        // parameters', empty in a failed row
+        let two: Vec<FlightRow> = dispersed
+            .into_iter()
+            .map(|mut r| {
+                if let Ok(p) = r.result.as_mut() {
+                    p.two_plane = Some(super::super::TwoPlanePeaks {
+                        peak_yaw_bending_moment_n_m: -412_345.678_9,
+                        peak_yaw_bending_moment_time_s: 66.4,
+                        peak_resultant_moment_n_m: 1.0 / 7.0 * 1e6,
+                        peak_resultant_moment_time_s: 64.6,
+                        peak_resultant_direction_deg: -177.123_456_789,
+                        resultant_envelope_peak_n_m: 1_018_484.25,
+                        resultant_envelope_station_m: 14.0,
+                        resultant_envelope_time_s: 64.6,
+                        resultant_envelope_direction_deg: 91.5,
+                        peak_alpha_total_both_planes_rad: 0.129_7,
+                        peak_q_alpha_total_pa_rad: 3_738.9,
+                        peak_sideslip_rad: -1e-3 / 3.0,
+                    });
+                }
+                r
+            })
+            .collect();
+        let columns = CsvColumns {
+            two_plane: true,
+            parameter_keys: keys,
+        };
+        let text = rows_csv(&two, &columns);
+        let header = text.lines().next().unwrap();
+        assert!(
+            header.contains(",sample,peak_yaw_bending_moment_n_m,")
+                && header.ends_with("peak_sideslip_rad,structure.damping_ratio.0,a.b"),
+            "{header}"
+        );
+        let (back, c) = parse_rows_csv(&text, "batch.csv").unwrap();
+        assert_eq!((back.clone(), c), (two, columns.clone()));
+        assert_eq!(rows_csv(&back, &columns), text);
     }
 
     #[test]

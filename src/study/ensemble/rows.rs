@@ -107,6 +107,65 @@ pub struct FlightPeaks {
     /// 10 s to burnout, of the flight's vehicle in calm air (the "GM+" of the flexible loop
     /// in `lvwind stability --calm`); with `batch --dispersions ... --loop-margins` only.
     pub flexible_loop_gain_margin_db: Option<f64>,
+    /// The yaw plane's and the resultant's peaks, in a batch flown in both planes
+    /// (`--wind-mode vector`); None in the pitch plane alone, where the fields above are
+    /// the whole flight's and, flown in both planes, the pitch plane's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub two_plane: Option<TwoPlanePeaks>,
+}
+
+/// The peaks of one flight in both planes ([`crate::analysis::TwoPlaneSummary`]), SI; each
+/// signed value is the one of largest magnitude. The moments are at the load station but
+/// for the resultant envelope's, the largest anywhere along the body.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TwoPlanePeaks {
+    /// Peak yaw-plane bending moment at the load station M_yaw (N m).
+    pub peak_yaw_bending_moment_n_m: f64,
+    /// Its time (s).
+    pub peak_yaw_bending_moment_time_s: f64,
+    /// Peak resultant bending moment at the load station |(M_pitch, M_yaw)| (N m).
+    pub peak_resultant_moment_n_m: f64,
+    /// Its time (s).
+    pub peak_resultant_moment_time_s: f64,
+    /// Its direction atan2(M_yaw, M_pitch) (deg from the pitch plane's positive moment).
+    pub peak_resultant_direction_deg: f64,
+    /// The largest resultant moment anywhere along the body (N m): the peak of the
+    /// resultant envelope.
+    pub resultant_envelope_peak_n_m: f64,
+    /// Its station (m from the gimbal).
+    pub resultant_envelope_station_m: f64,
+    /// Its time (s).
+    pub resultant_envelope_time_s: f64,
+    /// Its direction atan2(M_yaw, M_pitch) (deg).
+    pub resultant_envelope_direction_deg: f64,
+    /// Peak total angle of attack of both planes alpha_T = atan2(|(v_a, w_a)|, u_a) (rad),
+    /// in aerodynamic flight.
+    pub peak_alpha_total_both_planes_rad: f64,
+    /// Peak q alpha_T on the total angle of both planes (Pa rad), in aerodynamic flight.
+    pub peak_q_alpha_total_pa_rad: f64,
+    /// Peak sideslip beta (rad), in aerodynamic flight.
+    pub peak_sideslip_rad: f64,
+}
+
+impl TwoPlanePeaks {
+    /// The two-plane peaks of a flight's summary `t`.
+    pub fn of(t: &crate::analysis::TwoPlaneSummary) -> TwoPlanePeaks {
+        let e = &t.resultant_envelope_peak;
+        TwoPlanePeaks {
+            peak_yaw_bending_moment_n_m: t.peak_yaw_bending_moment_n_m.value,
+            peak_yaw_bending_moment_time_s: t.peak_yaw_bending_moment_n_m.time_s,
+            peak_resultant_moment_n_m: t.peak_resultant_moment_n_m.value,
+            peak_resultant_moment_time_s: t.peak_resultant_moment_n_m.time_s,
+            peak_resultant_direction_deg: t.peak_resultant_direction_deg,
+            resultant_envelope_peak_n_m: e.moment_n_m,
+            resultant_envelope_station_m: e.station_m,
+            resultant_envelope_time_s: e.time_s,
+            resultant_envelope_direction_deg: e.direction_deg,
+            peak_alpha_total_both_planes_rad: t.peak_total_angle_of_attack_rad.value,
+            peak_q_alpha_total_pa_rad: t.peak_q_alpha_total_pa_rad.value,
+            peak_sideslip_rad: t.peak_sideslip_rad.value,
+        }
+    }
 }
 
 /// The months' short names, January first.

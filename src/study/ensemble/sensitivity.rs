@@ -1,5 +1,6 @@
 //! Which dispersed parameter drives an output: for each output of a dispersed batch (the
-//! peak bending moment, the dynamic amplification, the smallest margin of safety, the
+//! peak bending moment, the peak resultant moment of a batch flown in both planes, the
+//! dynamic amplification, the smallest margin of safety, the
 //! flexible-loop gain margin, the peak gimbal angle), every parameter's Spearman rank
 //! correlation rho with it over the flights, and its partial rank correlation (PRCC, the
 //! other parameters held), ranked by |PRCC|.
@@ -29,11 +30,17 @@ struct Output {
 }
 
 /// The outputs, in the order of the tables.
-const OUTPUTS: [Output; 5] = [
+const OUTPUTS: [Output; 6] = [
     Output {
         key: "peak_bending_moment_n_m",
         label: "peak bending moment at the station (magnitude)",
         value: |p| Some(p.peak_bending_moment_n_m.abs()),
+    },
+    // flown in both planes only (None otherwise, and then not in the tables)
+    Output {
+        key: "peak_resultant_moment_n_m",
+        label: "peak resultant moment at the station",
+        value: |p| p.two_plane.map(|t| t.peak_resultant_moment_n_m.abs()),
     },
     Output {
         key: "dynamic_amplification_factor",
@@ -237,7 +244,7 @@ pub const SCATTERS_PER_OUTPUT: usize = 3;
 fn output_unit(key: &str, units: crate::units::UnitSystem) -> (String, f64) {
     use crate::units::Quantity;
     match key {
-        "peak_bending_moment_n_m" => (
+        "peak_bending_moment_n_m" | "peak_resultant_moment_n_m" => (
             units.label(Quantity::Moment).into(),
             units.factor(Quantity::Moment),
         ),

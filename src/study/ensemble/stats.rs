@@ -40,13 +40,34 @@ enum Kind {
     Ratio,
 }
 
-/// The quantities, in the order of the tables.
-pub const QUANTITIES: [PeakQuantity; 8] = [
+/// The quantities, in the order of the tables. Those of the flights in both planes (the
+/// resultant, the yaw plane, the total angle of both planes and the sideslip:
+/// [`super::TwoPlanePeaks`]) have values only in a batch flown with the vector wind, and
+/// appear only there; the others are then the pitch plane's.
+pub const QUANTITIES: [PeakQuantity; 14] = [
     PeakQuantity {
         key: "peak_bending_moment_n_m",
         label: "peak bending moment at the station",
         kind: Kind::Moment,
         value: |p| Some(p.peak_bending_moment_n_m.abs()),
+    },
+    PeakQuantity {
+        key: "peak_resultant_moment_n_m",
+        label: "resultant moment at the station",
+        kind: Kind::Moment,
+        value: |p| p.two_plane.map(|t| t.peak_resultant_moment_n_m.abs()),
+    },
+    PeakQuantity {
+        key: "resultant_envelope_peak_n_m",
+        label: "resultant moment, along the body",
+        kind: Kind::Moment,
+        value: |p| p.two_plane.map(|t| t.resultant_envelope_peak_n_m.abs()),
+    },
+    PeakQuantity {
+        key: "peak_yaw_bending_moment_n_m",
+        label: "yaw bending moment at the station",
+        kind: Kind::Moment,
+        value: |p| p.two_plane.map(|t| t.peak_yaw_bending_moment_n_m.abs()),
     },
     PeakQuantity {
         key: "load_to_allowable_ratio",
@@ -61,6 +82,12 @@ pub const QUANTITIES: [PeakQuantity; 8] = [
         value: |p| Some(p.peak_q_alpha_pa_rad.abs()),
     },
     PeakQuantity {
+        key: "peak_q_alpha_total_pa_rad",
+        label: "max q-alpha on the total angle",
+        kind: Kind::QAlpha,
+        value: |p| p.two_plane.map(|t| t.peak_q_alpha_total_pa_rad.abs()),
+    },
+    PeakQuantity {
         key: "peak_gimbal_rad",
         label: "peak gimbal angle",
         kind: Kind::Angle,
@@ -71,6 +98,21 @@ pub const QUANTITIES: [PeakQuantity; 8] = [
         label: "peak total angle of attack",
         kind: Kind::Angle,
         value: |p| Some(p.peak_alpha_total_rad.abs()),
+    },
+    PeakQuantity {
+        key: "peak_alpha_total_both_planes_rad",
+        label: "total angle of attack, both planes",
+        kind: Kind::Angle,
+        value: |p| {
+            p.two_plane
+                .map(|t| t.peak_alpha_total_both_planes_rad.abs())
+        },
+    },
+    PeakQuantity {
+        key: "peak_sideslip_rad",
+        label: "peak sideslip",
+        kind: Kind::Angle,
+        value: |p| p.two_plane.map(|t| t.peak_sideslip_rad.abs()),
     },
     PeakQuantity {
         key: "elastic_increment_fraction",
@@ -90,6 +132,16 @@ pub const QUANTITIES: [PeakQuantity; 8] = [
         kind: Kind::Fraction,
         value: |p| p.dynamic_amplification_factor.map(|x| x - 1.0),
     },
+];
+
+/// The keys of the quantities of the flights in both planes.
+pub const TWO_PLANE_KEYS: [&str; 6] = [
+    "peak_resultant_moment_n_m",
+    "resultant_envelope_peak_n_m",
+    "peak_yaw_bending_moment_n_m",
+    "peak_q_alpha_total_pa_rad",
+    "peak_alpha_total_both_planes_rad",
+    "peak_sideslip_rad",
 ];
 
 impl PeakQuantity {
@@ -472,6 +524,15 @@ pub fn format_stats(s: &BatchStats, units: UnitSystem) -> String {
     if s.quantities.is_empty() {
         let _ = writeln!(o, "no flight succeeded: no statistics");
         return o;
+    }
+    if s.quantities
+        .iter()
+        .any(|q| TWO_PLANE_KEYS.contains(&q.quantity))
+    {
+        let _ = writeln!(
+            o,
+            "flown in both planes (the vector wind): the resultant, yaw, total-angle and sideslip rows are of both planes, the others the pitch plane's"
+        );
     }
     let _ = writeln!(
         o,
