@@ -15,3 +15,4 @@ mod slosh_coupling;
 mod soundings;
 mod stability;
 mod two_plane;
+mod two_plane_stability;
