@@ -313,7 +313,9 @@ pub fn check_flight(
     check_flight_at(vehicle, profile, options, &times, criteria)
 }
 
-/// As [`check_flight`], at the flight times `times` (those the flight reaches).
+/// As [`check_flight`], at the flight times `times` (those the flight reaches). Flown in
+/// both planes (the vector wind) the yaw loop is judged too ([`loops_of_plane`]), its
+/// shortfalls named "yaw plane: ...".
 pub fn check_flight_at(
     vehicle: &Vehicle,
     profile: Option<&WindProfile>,
@@ -323,24 +325,36 @@ pub fn check_flight_at(
 ) -> Result<ControlMargins, FlightError> {
     let states = reference_states_within(vehicle, profile, options, times, false)?;
     let model = Model::new(vehicle, profile, options.model);
-    let judged: Vec<Loops> = states
+    // flown in both planes, each time's shortfalls are its pitch loop's and its yaw loop's
+    let planes: &[Plane] = if model.layout.yaw {
+        &[Plane::Pitch, Plane::Yaw]
+    } else {
+        &[Plane::Pitch]
+    };
+    let judged: Vec<(f64, Vec<Shortfall>)> = states
         .par_iter()
         .map(|(t, x)| {
-            loops(
-                &model,
-                x,
-                *t,
-                DEFAULT_RELATIVE_STEP,
-                (LOWEST_FREQUENCY_HZ, HIGHEST_FREQUENCY_HZ),
-                criteria,
-            )
+            let mut all = Vec::new();
+            for &plane in planes {
+                let l = loops_of_plane(
+                    &model,
+                    x,
+                    *t,
+                    DEFAULT_RELATIVE_STEP,
+                    (LOWEST_FREQUENCY_HZ, HIGHEST_FREQUENCY_HZ),
+                    criteria,
+                    plane,
+                )?;
+                all.extend(l.shortfalls);
+            }
+            Ok((*t, all))
         })
         .collect::<Result<_, String>>()
         .map_err(FlightError::Options)?;
     Ok(ControlMargins {
         criteria: *criteria,
-        times_s: judged.iter().map(|l| l.time_s).collect(),
-        shortfalls: group_shortfalls(judged.iter().map(|l| l.shortfalls.as_slice())),
+        times_s: judged.iter().map(|l| l.0).collect(),
+        shortfalls: group_shortfalls(judged.iter().map(|l| l.1.as_slice())),
     })
 }
 

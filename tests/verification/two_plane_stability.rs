@@ -593,3 +593,60 @@ fn stability_in_both_planes_exports_the_yaw_loop_that_python_control_finds_the_m
         assert!(yaw["coupling"]["pitch_by_yaw"].as_f64().unwrap() < 1e-3);
     }
 }
+
+#[test]
+fn the_control_margin_check_of_a_flight_in_both_planes_judges_the_yaw_loop_too() {
+    // `lvwind run --wind-mode vector` judges both loops: each pitch-plane shortfall group of
+    // trail C has its yaw-plane twin (trail C's crosswind is weak, so that the yaw loop is
+    // the pitch loop to a few parts in 1e4), whose worst value is the yaw plane's of
+    // `lvwind stability` at the same time; a pitch-plane flight's check has no yaw group.
+    let v = Vehicle::default_booster();
+    let profile = lvwind::wind::load_profile_or_default(None).unwrap();
+    let times = [0.0, 30.0, 60.0];
+    let o = two_plane_options();
+    let c = linear::check_flight_at(&v, Some(&profile), &o, &times, &Default::default()).unwrap();
+    let (pitch, yaw): (Vec<_>, Vec<_>) = c
+        .shortfalls
+        .iter()
+        .partition(|g| !g.quantity.starts_with("yaw plane: "));
+    assert!(!pitch.is_empty());
+    assert_eq!(pitch.len(), yaw.len(), "{:?}", c.shortfalls);
+    let r = linear::analyse(
+        &v,
+        Some(&profile),
+        &o,
+        &linear::Times::At(times.to_vec()),
+        &AnalysisOptions::default(),
+    )
+    .unwrap();
+    for p in &pitch {
+        let q = format!("yaw plane: {}", p.quantity);
+        let y = yaw
+            .iter()
+            .find(|g| g.belongs_to == p.belongs_to && g.quantity == q)
+            .unwrap_or_else(|| panic!("no yaw twin of {p:?}"));
+        eprintln!(
+            "{}, {}: pitch {} at {} of {} times, yaw {} at {}",
+            p.belongs_to, p.quantity, p.worst.value, p.times, p.of, y.worst.value, y.times
+        );
+        assert_eq!(p.times, y.times);
+        assert!((p.worst.value - y.worst.value).abs() <= 1e-3 * p.worst.value.abs().max(1.0));
+        // the worst is the stability command's yaw shortfall at its time
+        let at = r
+            .times
+            .iter()
+            .flat_map(|a| a.yaw.as_ref().unwrap().plane.shortfalls.iter())
+            .any(|s| s.quantity == q && s.value == y.worst.value);
+        assert!(at, "{y:?}");
+    }
+    let plain = FlightOptions {
+        time_limit_s: 61.0,
+        ..FlightOptions::default()
+    };
+    let c =
+        linear::check_flight_at(&v, Some(&profile), &plain, &times, &Default::default()).unwrap();
+    assert!(c
+        .shortfalls
+        .iter()
+        .all(|g| !g.quantity.starts_with("yaw plane")));
+}
