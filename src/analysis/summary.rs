@@ -173,8 +173,6 @@ pub struct ResultantPeak {
 /// The two-plane peaks of `t` (None flown in the pitch plane alone).
 pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
     let first = t.samples.first()?.yaw.as_ref()?;
-    let yaw =
-        |s: &crate::flight::Sample| s.yaw.clone().expect("every sample of a two-plane flight");
     let y = |f: fn(&crate::flight::YawSample) -> f64| {
         move |s: &crate::flight::Sample| f(s.yaw.as_ref().expect("two planes"))
     };
@@ -183,7 +181,8 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         .samples
         .iter()
         .find(|s| s.time_s == resultant.time_s)
-        .map_or(0.0, |s| yaw(s).resultant_direction_deg);
+        .and_then(|s| s.yaw.as_ref())
+        .map_or(0.0, |y| y.resultant_direction_deg);
     let mut envelope = vec![0.0f64; first.bending_moment_distribution_n_m.len()];
     let mut top = ResultantPeak {
         moment_n_m: 0.0,
@@ -230,7 +229,7 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         peak_sideslip_rad: peak_in_flight(t, y(|y| y.sideslip_rad)),
         peak_total_angle_of_attack_rad: peak_in_flight(t, y(|y| y.total_angle_of_attack_rad)),
         peak_q_alpha_total_pa_rad: peak_in_flight(t, |s| {
-            s.dynamic_pressure_pa * yaw(s).total_angle_of_attack_rad
+            s.dynamic_pressure_pa * y(|y| y.total_angle_of_attack_rad)(s)
         }),
         peak_yaw_gimbal_rad: peak_by(t, y(|y| y.gimbal_rad)),
         peak_crossrange_m: peak_by(t, y(|y| y.crossrange_m)),

@@ -295,12 +295,7 @@ impl<'a> Model<'a> {
         }
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
-        let rigid = RigidState {
-            u: x[StateLayout::U],
-            v: x[StateLayout::V],
-            theta: x[StateLayout::THETA],
-            theta_dot: x[StateLayout::THETA_DOT],
-        };
+        let rigid = RigidState::pitch(x);
         let sc = rigid.theta.sin_cos();
         let el = ElasticState::new(&lay, &at, x);
         let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
@@ -342,12 +337,7 @@ impl<'a> Model<'a> {
     fn evaluate_two_plane(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
-        let rigid = RigidState {
-            u: x[StateLayout::U],
-            v: x[StateLayout::V],
-            theta: x[StateLayout::THETA],
-            theta_dot: x[StateLayout::THETA_DOT],
-        };
+        let rigid = RigidState::pitch(x);
         let yaw = RigidState {
             u: rigid.u,
             v: x[lay.w()],

@@ -241,6 +241,19 @@ pub struct RigidState {
     pub theta_dot: f64,
 }
 
+impl RigidState {
+    /// The pitch plane's (u, v, theta, theta') of the state `x`.
+    #[inline(always)]
+    pub fn pitch(x: &[f64]) -> RigidState {
+        RigidState {
+            u: x[StateLayout::U],
+            v: x[StateLayout::V],
+            theta: x[StateLayout::THETA],
+            theta_dot: x[StateLayout::THETA_DOT],
+        }
+    }
+}
+
 /// The elastic state at one evaluation: modal coordinates, slosh displacements and the
 /// deflections they make where the forces act.
 #[derive(Debug, Clone, Copy, Default)]

@@ -15,6 +15,22 @@ fn write_peak_angle(o: &mut String, name: &str, peak: &crate::analysis::Peak) {
     );
 }
 
+/// The parts of the load at the peak `p`, "rigid M (f %) + static aeroelastic ... + slosh
+/// M (f %)", moments written by `mo`.
+fn peak_parts(p: &crate::analysis::PeakParts, mo: impl Fn(f64) -> String) -> String {
+    format!(
+        "rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %)",
+        mo(p.parts.rigid_n_m),
+        100.0 * p.rigid_fraction,
+        mo(p.parts.static_aeroelastic_increment_n_m),
+        100.0 * p.static_aeroelastic_fraction,
+        mo(p.parts.dynamic_modal_increment_n_m),
+        100.0 * p.dynamic_modal_fraction,
+        mo(p.parts.slosh_n_m),
+        100.0 * p.slosh_fraction
+    )
+}
+
 /// The flight summary as text.
 pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> String {
     let mut o = String::new();
@@ -128,16 +144,9 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
         );
         let _ = writeln!(
             o,
-            "  the peak at {:.1} s: rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %) {mu}",
+            "  the peak at {:.1} s: {} {mu}",
             p.parts.time_s,
-            mo(p.parts.rigid_n_m),
-            100.0 * p.rigid_fraction,
-            mo(p.parts.static_aeroelastic_increment_n_m),
-            100.0 * p.static_aeroelastic_fraction,
-            mo(p.parts.dynamic_modal_increment_n_m),
-            100.0 * p.dynamic_modal_fraction,
-            mo(p.parts.slosh_n_m),
-            100.0 * p.slosh_fraction
+            peak_parts(p, mo)
         );
         let basis = match d.increment_basis {
             crate::analysis::IncrementBasis::OneTrajectory => "on the flight's own trajectory",
@@ -208,16 +217,9 @@ pub fn format_summary(s: &crate::analysis::FlightSummary, units: UnitSystem) -> 
             let p = &d.peak;
             let _ = writeln!(
                 o,
-                "    yaw plane's peak at {:.1} s: rigid {} ({:.1} %) + static aeroelastic {} ({:+.1} %) + dynamic (modal) {} ({:+.1} %) + slosh {} ({:+.1} %) {mu}; dynamic increment peak {} {mu} at {:.1} s ({:.1} % of the peak)",
+                "    yaw plane's peak at {:.1} s: {} {mu}; dynamic increment peak {} {mu} at {:.1} s ({:.1} % of the peak)",
                 p.parts.time_s,
-                mo(p.parts.rigid_n_m),
-                100.0 * p.rigid_fraction,
-                mo(p.parts.static_aeroelastic_increment_n_m),
-                100.0 * p.static_aeroelastic_fraction,
-                mo(p.parts.dynamic_modal_increment_n_m),
-                100.0 * p.dynamic_modal_fraction,
-                mo(p.parts.slosh_n_m),
-                100.0 * p.slosh_fraction,
+                peak_parts(p, mo),
                 mo(d.peak_dynamic_increment_n_m.value),
                 d.peak_dynamic_increment_n_m.time_s,
                 100.0 * d.peak_dynamic_increment_fraction
