@@ -15,6 +15,8 @@
 //!   margins (dB), and each bending and slosh mode's attenuation (dB, when gain stabilized)
 //!   or its loop phase's distance from -180 deg within 6 dB of 0 dB (deg, otherwise); `modes/damping/...` and `modes/frequency/...`: the closed-loop damping
 //!   ratio and frequency (Hz) of each labelled mode.
+//! - `yaw_margins/...` (a flight in both planes): the yaw plane's loop's margins, as
+//!   `margins/...` are the pitch plane's (in a tab beside them).
 //! - `bode/loop_magnitude`, `bode/loop_phase`: the loop transfer function L at the actuator
 //!   input at the cursor's time, flexible and rigid, x = 100 log10(f / 1 Hz), up = |L| in dB
 //!   and arg L / 4 in degrees (labelled lines at 0 dB, -180 deg, ...); `bode/wind_moment`: |G| from wind to bending moment at the load
@@ -25,7 +27,7 @@
 use super::focus::Focus;
 use super::{RecordError, TIMELINE};
 use crate::linear::Freedom;
-use crate::linear::Stabilization;
+use crate::linear::{Margins, ModeStabilization, Stabilization};
 use crate::linear::{StabilityReport, TimeAnalysis};
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Tabs, TextDocumentView,
@@ -48,6 +50,8 @@ pub mod paths {
     pub const AXES: &str = "eigenvalues/axes";
     /// Root of the margins against time.
     pub const MARGINS: &str = "margins";
+    /// Root of the yaw plane's margins against time (a flight in both planes).
+    pub const YAW_MARGINS: &str = "yaw_margins";
     /// Root of the closed-loop damping ratios against time.
     pub const DAMPING: &str = "modes/damping";
     /// Root of the closed-loop frequencies against time.
@@ -200,8 +204,25 @@ pub fn stability_blueprint(r: &StabilityReport) -> Blueprint {
     ]);
     // no legends (ten lines cover a plot): the text beside the plots says which colour is
     // which line
+    let margins = if r.times.iter().any(|a| a.yaw.is_some()) {
+        Tabs::new([
+            ts(
+                "pitch plane's margins against time (deg, dB)",
+                paths::MARGINS,
+            )
+            .into(),
+            ts(
+                "yaw plane's margins against time (deg, dB)",
+                paths::YAW_MARGINS,
+            )
+            .into(),
+        ])
+        .into()
+    } else {
+        ts("margins against time (deg, dB)", paths::MARGINS).into()
+    };
     let lower = Horizontal::new([
-        ts("margins against time (deg, dB)", paths::MARGINS).into(),
+        margins,
         ts("closed-loop damping ratio", paths::DAMPING).into(),
         ts("closed-loop frequency (Hz)", paths::FREQUENCY).into(),
         Tabs::new([
@@ -254,7 +275,21 @@ pub fn record_stability(rec: &RecordingStream, r: &StabilityReport) -> Result<()
     for (i, a) in r.times.iter().enumerate() {
         rec.set_duration_secs(TIMELINE, a.time_s);
         log_current_eigenvalues(rec, a, time_color(time_fraction(i, r.times.len())))?;
-        log_margins(rec, a, &mut styles)?;
+        log_margins(
+            rec,
+            (&a.rigid_loop, &a.flexible_loop, &a.mode_stabilization),
+            paths::MARGINS,
+            &mut styles,
+        )?;
+        if let Some(y) = &a.yaw {
+            let y = &y.plane;
+            log_margins(
+                rec,
+                (&y.rigid_loop, &y.flexible_loop, &y.mode_stabilization),
+                paths::YAW_MARGINS,
+                &mut styles,
+            )?;
+        }
         log_mode_series(rec, a, &mut styles)?;
         log_bode_curves(rec, a)?;
     }
@@ -287,9 +322,14 @@ fn log_line_colours(rec: &RecordingStream, styles: &SeriesStyles) -> Result<(), 
     let mut text = String::from("# The plots' lines\n");
     for (root, title) in [
         (paths::MARGINS, "margins against time"),
+        (paths::YAW_MARGINS, "the yaw plane's margins against time"),
         (paths::DAMPING, "closed-loop damping ratio"),
         (paths::FREQUENCY, "closed-loop frequency"),
     ] {
+        // (a flight in the pitch plane alone has no yaw plane's lines)
+        if root == paths::YAW_MARGINS && !styles.lines.iter().any(|l| l.0 == root) {
+            continue;
+        }
         text.push_str(&format!("\n**{title}**\n\n"));
         for (r, name, c) in &styles.lines {
             if r == root {
@@ -630,14 +670,15 @@ fn log_current_eigenvalues(
     Ok(())
 }
 
-/// Logs the margins of the analysed time `a`: the rigid loop's phase and gain margins
-/// (those that exist) and each mode's stabilization margin (where finite).
+/// Logs the margins of one plane's loop at an analysed time under `root`: the rigid and
+/// flexible loops' phase and gain margins (those that exist) and each mode's stabilization
+/// margin (where finite).
 fn log_margins(
     rec: &RecordingStream,
-    a: &TimeAnalysis,
+    (rl, fl, modes): (&Margins, &Margins, &[ModeStabilization]),
+    root: &str,
     styles: &mut SeriesStyles,
 ) -> Result<(), RecordError> {
-    let (rl, fl) = (&a.rigid_loop, &a.flexible_loop);
     for (name, v) in [
         ("rigid loop phase margin (deg)", rl.phase_margin_deg),
         ("rigid loop upper gain margin (dB)", rl.upper_gain_margin_db),
@@ -656,11 +697,11 @@ fn log_margins(
         ),
     ] {
         if let Some(v) = v {
-            let path = label_path(paths::MARGINS, name);
+            let path = label_path(root, name);
             styles.log(rec, &path, name, color_of(name), v)?;
         }
     }
-    for m in &a.mode_stabilization {
+    for m in modes {
         let (name, v) = match m.stabilization {
             Stabilization::Gain { attenuation_db } => (
                 format!("{} attenuation (dB)", m.freedom.label()),
@@ -675,7 +716,7 @@ fn log_margins(
             ),
         };
         if v.is_finite() {
-            let path = label_path(paths::MARGINS, &name);
+            let path = label_path(root, &name);
             styles.log(rec, &path, &name, color_of(&name), v)?;
         }
     }

@@ -14,7 +14,8 @@
 //! - a sinusoidal crosswind flown through the nonlinear two-plane flight loads the yaw plane
 //!   as the crosswind-to-moment frequency response says;
 //! - `lvwind stability --wind-mode vector` exports the yaw plane's matrices, on which
-//!   python-control finds the margins the command reports.
+//!   python-control finds the margins the command reports, and records its margins;
+//! - the control-margin check of a flight in both planes judges the yaw loop too.
 
 use crate::common;
 use lvwind::flight::{self, FlightOptions, Model, StateLayout};
@@ -480,12 +481,34 @@ fn stability_in_both_planes_exports_the_yaw_loop_that_python_control_finds_the_m
             "--at",
             "30,60,90",
             "--verbose",
-            "--no-record",
             "--out",
             out.to_str().unwrap(),
         ]),
         "lvwind stability --wind-mode vector",
     );
+    // the recording carries the yaw plane's margins beside the pitch plane's
+    match std::env::var_os("LVWIND_RERUN_CLI") {
+        Some(cli) => {
+            let p = std::process::Command::new(cli)
+                .args(["rrd", "print", "-v"])
+                .arg(out.join("stability.rrd"))
+                .output()
+                .unwrap();
+            assert!(p.status.success());
+            let text = String::from_utf8_lossy(&p.stdout);
+            for e in [
+                "/margins/rigid_loop_phase_margin_deg",
+                "/yaw_margins/rigid_loop_phase_margin_deg",
+                "/yaw_margins/flexible_loop_upper_gain_margin_db",
+            ] {
+                assert!(text.contains(e), "{e} missing from the recording");
+            }
+        }
+        None if std::env::var("CI").as_deref() == Ok("true") => {
+            panic!("CI=true but no rerun CLI (LVWIND_RERUN_CLI)")
+        }
+        None => eprintln!("note: recording check skipped: no rerun CLI (set LVWIND_RERUN_CLI)"),
+    }
     for text in [
         "yaw plane (the loop of the yaw gimbal axis",
         "the planes compared, pitch/yaw",
