@@ -57,7 +57,8 @@ pub struct StabilityArgs {
 const STABILITY_OUTPUTS: [&str; 3] = ["stability.json", "matrices", "stability.rrd"];
 
 /// Runs `lvwind stability`: flies the reference flight, analyses it, writes
-/// `OUT/stability.json`, `OUT/matrices/tTTT.T/{closed,open,rigid-open}/{A,B,C,D}.csv` and
+/// `OUT/stability.json`, `OUT/matrices/tTTT.T/{closed,open,rigid-open}/{A,B,C,D}.csv` (with
+/// `--wind-mode vector` the yaw plane's in `OUT/matrices/tTTT.T/yaw/...`) and
 /// `OUT/stability.rrd`, and prints the table (or the JSON).
 pub fn stability(a: &StabilityArgs) -> Result<()> {
     let v = a.vehicle.load()?;
