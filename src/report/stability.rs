@@ -30,6 +30,8 @@ struct View<'a> {
     derivative_check: &'a crate::linear::DerivativeCheck,
     /// The closed loop.
     closed: &'a crate::linear::StateSpace,
+    /// The plane's wind input in words: "wind" (pitch), "crosswind" (yaw).
+    wind: &'static str,
 }
 
 impl<'a> View<'a> {
@@ -46,6 +48,7 @@ impl<'a> View<'a> {
             wind_to_moment: &a.wind_to_moment,
             derivative_check: &a.derivative_check,
             closed: &a.models[0],
+            wind: "wind",
         }
     }
 
@@ -63,6 +66,7 @@ impl<'a> View<'a> {
             wind_to_moment: &y.wind_to_moment,
             derivative_check: &y.derivative_check,
             closed: &y.models[0],
+            wind: "crosswind",
         })
     }
 }
@@ -535,13 +539,15 @@ fn write_wind_to_moment(s: &mut String, a: &View) {
     if !(w.peak_n_m_per_m_s > 0.0) {
         let _ = writeln!(
             s,
-            "  wind -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)"
+            "  {} -> bending moment: none to first order (at rest, the aerodynamic forces are of second order in the airspeed)",
+            a.wind
         );
         return;
     }
     let _ = writeln!(
         s,
-        "  wind -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.4e} at {:.4} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+        "  {} -> bending moment at {:.2} m: {:.3e} N m per m/s at {:.3} Hz, peak {:.4e} at {:.4} Hz (altitude wavelength {:.0} m at {:.0} m/s vertical speed)",
+        a.wind,
         w.station_m,
         w.low_frequency_n_m_per_m_s,
         w.frequency_hz.first().copied().unwrap_or(0.0),
