@@ -7,7 +7,7 @@ use lvwind::io::OutputSet;
 use lvwind::record::compare::{write_comparison, CaseRecord, Lesson};
 use lvwind::record::Destinations;
 use lvwind::report::format_case_rows;
-use lvwind::study::{build_cases, case_rows, fly_cases, parse_case, CaseResult};
+use lvwind::study::{build_cases, case_rows, fly_cases, parse_case, CaseResult, CaseWindMode};
 use lvwind::units::UnitSystem;
 use lvwind::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -41,8 +41,11 @@ pub struct CompareArgs {
     /// A case, `LABEL[:ITEM,...]`, repeated (2 to 8 make a comparison). Items:
     /// `profile=FILE`, `calm`, `vehicle=FILE`, `set.KEY=VALUE` (override a key of the
     /// vehicle file, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`,
-    /// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`. Without `profile=`
-    /// or `calm` a case flies the default profile (trail C).
+    /// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`,
+    /// `wind-mode=magnitude|azimuth|vector` (the case's own wind mode, at --azimuth), and
+    /// `azimuth=DEG` (the case's own flight azimuth). Without `profile=` or `calm` a case
+    /// flies the default profile (trail C); a case flown with the vector wind shows its yaw
+    /// plane's and the resultant's peaks under the table.
     #[arg(long = "case", value_name = "CASE", required = true)]
     pub cases: Vec<String>,
     /// How every case is flown (each case's items on top).
@@ -58,11 +61,18 @@ pub fn compare(a: CompareArgs) -> Result<()> {
     check_output(&a.output)?;
     // the options checked as run checks them, before anything is flown
     a.flight.check()?;
-    let specs = a
+    let mut specs = a
         .cases
         .iter()
         .map(|c| parse_case(c))
         .collect::<Result<Vec<_>>>()?;
+    // a case's own wind mode along an azimuth is flown at --azimuth unless it gives its own
+    for s in specs
+        .iter_mut()
+        .filter(|s| s.wind_mode.is_some_and(|m| m != CaseWindMode::Magnitude))
+    {
+        s.azimuth_deg.get_or_insert(a.flight.azimuth);
+    }
     let results = fly_cases(build_cases(&specs, &a.flight.options(true))?)?;
     let labels: Vec<&str> = results.iter().map(|r| r.case.label.as_str()).collect();
     let lesson = Lesson {

@@ -8,6 +8,8 @@
 //!   load station, modal and slosh coordinates, gimbal angle, angle of attack, wind,
 //!   dynamic pressure, altitude), each named by its case's label (the plot's title names
 //!   the quantity and its unit);
+//!   a case flown in both planes (the vector wind) adds those of [`TWO_PLANE_QUANTITIES`]
+//!   (the yaw plane's moment, the resultant, the sideslip, the crosswind);
 //! - `cases/<label>/vehicle/...`: the deformed centreline (deflection magnified by the
 //!   comparison's deflection scale, in the case's colour), the undeformed one (static) and
 //!   the slosh masses at their displaced positions, in body axes as in a single flight's
@@ -92,6 +94,35 @@ pub const QUANTITIES: [Quantity; 11] = [
     }),
     ("altitude", "altitude (m)", |s| s.altitude_m),
 ];
+
+/// The series recorded besides [`QUANTITIES`] for a case flown in both planes (the vector
+/// wind): `cases/<label>/plots/<key>`. Read off [`crate::flight::YawSample`]; never called
+/// on a sample without one.
+pub const TWO_PLANE_QUANTITIES: [Quantity; 4] = [
+    (
+        "yaw_bending_moment",
+        "yaw bending moment at the load station (N m)",
+        |s| s.yaw.as_ref().map_or(0.0, |y| y.bending_moment_n_m),
+    ),
+    (
+        "resultant_moment",
+        "resultant bending moment at the load station, |(M_pitch, M_yaw)| (N m)",
+        |s| s.yaw.as_ref().map_or(0.0, |y| y.resultant_moment_n_m),
+    ),
+    ("sideslip", "sideslip beta (deg)", |s| {
+        s.yaw.as_ref().map_or(0.0, |y| y.sideslip_rad.to_degrees())
+    }),
+    (
+        "crosswind",
+        "crosswind at the vehicle, along +Y (m/s)",
+        |s| s.yaw.as_ref().map_or(0.0, |y| y.crosswind_m_s),
+    ),
+];
+
+/// Whether `flight` was flown in both planes.
+fn two_plane(flight: &Trajectory) -> bool {
+    flight.samples.first().is_some_and(|s| s.yaw.is_some())
+}
 
 /// The entity path of series `key` of case `label`.
 pub fn series_path(label: &str, key: &str) -> String {
@@ -347,7 +378,12 @@ fn log_wind_axes(rec: &RecordingStream, cases: &[CaseRecord<'_>]) -> Result<f64,
 
 fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result<(), RecordError> {
     let f = c.flight;
-    for (key, _, value) in QUANTITIES {
+    let both: &[Quantity] = if two_plane(f) {
+        &TWO_PLANE_QUANTITIES
+    } else {
+        &[]
+    };
+    for &(key, _, value) in QUANTITIES.iter().chain(both) {
         let used = match key {
             "q1" => f.modes >= 1,
             "q2" => f.modes >= 2,
@@ -361,9 +397,11 @@ fn log_series(rec: &RecordingStream, c: &CaseRecord<'_>, color: Color) -> Result
         }
         let path = series_path(c.label, key);
         // the two slosh coordinates share a plot: named apart, the second one lighter
+        // and the yaw plane's moment shares the pitch plane's plot, named apart and lighter
         let (name, color) = match key {
             "xi1" => (format!("{} xi1", c.label), color),
             "xi2" => (format!("{} xi2", c.label), lighter(color)),
+            "yaw_bending_moment" => (format!("{} yaw", c.label), lighter(color)),
             _ => (c.label.to_string(), color),
         };
         rec.log_static(
@@ -563,11 +601,28 @@ pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f6
     let title = |key: &str| {
         QUANTITIES
             .iter()
+            .chain(&TWO_PLANE_QUANTITIES)
             .find(|q| q.0 == key)
             .map_or(key.to_string(), |q| q.1.to_string())
     };
+    // a case flown in both planes: its yaw moment beside the pitch moment, the resultant,
+    // sideslip and crosswind in tabs
+    let both = cases.iter().any(|c| two_plane(c.flight));
+    let moment = if both {
+        overlay(
+            "bending moment at the load station, pitch and yaw (lighter, named yaw) (N m)",
+            &["bending_moment", "yaw_bending_moment"],
+        )
+    } else {
+        overlay(&title("bending_moment"), &["bending_moment"])
+    };
     // three rows (more would leave the plots too short for their y-axis labels)
     let mut tabs = vec![overlay("slosh xi1, xi2 (mm)", &["xi1", "xi2"]).into()];
+    if both {
+        tabs.extend(
+            ["resultant_moment", "sideslip", "crosswind"].map(|k| overlay(&title(k), &[k]).into()),
+        );
+    }
     tabs.extend(
         [
             "gimbal",
@@ -581,7 +636,7 @@ pub fn blueprint(cases: &[CaseRecord<'_>], lesson: &Lesson, deflection_scale: f6
         .map(|k| overlay(&title(k), &[k]).into()),
     );
     let plots = Vertical::new([
-        overlay(&title("bending_moment"), &["bending_moment"]).into(),
+        moment.into(),
         overlay(&title("q1"), &["q1"]).into(),
         Tabs::new(tabs).into(),
     ])

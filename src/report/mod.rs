@@ -17,7 +17,7 @@ mod vehicle;
 mod warnings;
 
 pub use atmosphere::{atmosphere_table, format_atmosphere};
-pub use compare::{format_case_rows, format_case_warnings};
+pub use compare::{format_case_rows, format_case_warnings, format_two_plane_rows};
 pub use flight::format_summary;
 pub use layers::format_inspection;
 pub use margins::{

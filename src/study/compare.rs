@@ -1,8 +1,10 @@
 //! Comparisons: several flights ("cases") of the same study side by side, for teaching and
 //! for what-if questions. A case is a label and what differs from the default flight: the
 //! wind profile (a file, calm air, or one the program generated), the vehicle file,
-//! `--set key=value` overrides of the vehicle definition, and physics switches (rigid,
-//! slosh or bending frozen, a wind scale).
+//! `--set key=value` overrides of the vehicle definition, physics switches (rigid,
+//! slosh or bending frozen, a wind scale), and how the wind is flown (`wind-mode=`: the
+//! pitch plane alone, or both planes with the vector wind, whose cases carry the yaw
+//! plane's and the resultant's peaks beside the pitch plane's).
 //!
 //! [`parse_case`] reads a case from its command-line form, [`build_cases`] loads and checks
 //! every case (each override checked like the file itself), [`fly_cases`] flies them and
@@ -43,6 +45,36 @@ pub enum CaseWind {
     Profile(Box<WindProfile>),
 }
 
+/// How a case flies the profile's vector wind when it says so itself (`wind-mode=`),
+/// instead of the comparison's wind mode ([`crate::wind::WindMode`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseWindMode {
+    /// The vector magnitude as a tailwind, the pitch plane alone (the seed paper's choice).
+    Magnitude,
+    /// The component along the flight azimuth, the pitch plane alone.
+    Azimuth,
+    /// The whole vector in both planes: the component along the azimuth in pitch, the
+    /// crosswind (toward 90 deg left of the azimuth) in yaw.
+    Vector,
+}
+
+impl CaseWindMode {
+    /// The wind mode at flight azimuth `azimuth_deg` (deg from north toward east).
+    pub fn at(self, azimuth_deg: f64) -> crate::wind::WindMode {
+        use crate::wind::WindMode;
+        match self {
+            CaseWindMode::Magnitude => WindMode::Magnitude,
+            CaseWindMode::Azimuth => WindMode::Azimuth { azimuth_deg },
+            CaseWindMode::Vector => WindMode::Vector { azimuth_deg },
+        }
+    }
+}
+
+/// The flight azimuth (deg from north, 90 = east) of a case that names a wind mode needing
+/// one but neither gives `azimuth=` nor flies in a comparison whose wind mode has one: the
+/// default of `--azimuth`.
+pub const DEFAULT_CASE_AZIMUTH_DEG: f64 = 90.0;
+
 /// One case of a comparison, as asked for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseSpec {
@@ -65,6 +97,11 @@ pub struct CaseSpec {
     pub bending: bool,
     /// Factor on the wind (1 as given).
     pub wind_scale: f64,
+    /// The case's own wind mode (None: the comparison's).
+    pub wind_mode: Option<CaseWindMode>,
+    /// The case's own flight azimuth A (deg from north toward east) for its wind mode
+    /// (None: the comparison's azimuth, else [`DEFAULT_CASE_AZIMUTH_DEG`]).
+    pub azimuth_deg: Option<f64>,
 }
 
 impl CaseSpec {
@@ -81,6 +118,8 @@ impl CaseSpec {
             slosh: true,
             bending: true,
             wind_scale: 1.0,
+            wind_mode: None,
+            azimuth_deg: None,
         }
     }
 }
@@ -88,7 +127,8 @@ impl CaseSpec {
 /// Reads a case from its command-line form `LABEL[:ITEM,ITEM,...]`, each item one of
 /// `profile=FILE`, `calm`, `vehicle=FILE`, `set.KEY=VALUE` (an override of the vehicle
 /// definition, e.g. `set.control.attitude_sensor_station_m=16.0`), `rigid`,
-/// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`.
+/// `static-aeroelastic`, `no-slosh`, `no-bending`, `wind-scale=X`, `wind-mode=MODE`
+/// (`magnitude`, `azimuth` or `vector`: [`CaseWindMode`]) and `azimuth=DEG`.
 pub fn parse_case(text: &str) -> Result<CaseSpec> {
     let bad = |m: String| Error::Input(format!("--case {}: {m}", cut(text)));
     let (label, rest) = text.split_once(':').unwrap_or((text, ""));
@@ -114,6 +154,32 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
                     .filter(|x| x.is_finite() && x.abs() <= 10.0)
                     .ok_or_else(|| bad(format!("wind-scale={v}: not a number from -10 to 10")))?
             }
+            ("wind-mode", Some(v)) => {
+                c.wind_mode = Some(match v {
+                    "magnitude" => CaseWindMode::Magnitude,
+                    "azimuth" => CaseWindMode::Azimuth,
+                    "vector" => CaseWindMode::Vector,
+                    _ => {
+                        return Err(bad(format!(
+                            "wind-mode={}: give magnitude, azimuth or vector",
+                            cut(v)
+                        )))
+                    }
+                })
+            }
+            ("azimuth", Some(v)) => {
+                c.azimuth_deg = Some(
+                    v.parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite() && x.abs() <= 360.0)
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "azimuth={}: not an angle from -360 to 360 deg",
+                                cut(v)
+                            ))
+                        })?,
+                )
+            }
             (k, Some(v)) if k.starts_with("set.") && k.len() > 4 => {
                 c.overrides.push((k[4..].to_string(), v.to_string()))
             }
@@ -121,7 +187,7 @@ pub fn parse_case(text: &str) -> Result<CaseSpec> {
                 return Err(bad(format!(
                     "unknown item '{}' (known: profile=FILE, calm, vehicle=FILE, \
                      set.KEY=VALUE, rigid, static-aeroelastic, no-slosh, no-bending, \
-                     wind-scale=X)",
+                     wind-scale=X, wind-mode=magnitude|azimuth|vector, azimuth=DEG)",
                     cut(item)
                 )))
             }
@@ -253,9 +319,10 @@ pub struct Case {
 }
 
 /// Loads and checks every case of `specs` with the flight settings `base` (the physics
-/// switches of each case applied on top): labels unique, vehicle files and overrides valid
-/// (an override is checked like the file itself), profiles readable. Cases that share a
-/// vehicle file and overrides share one prepared vehicle.
+/// switches and the wind mode of each case applied on top): labels unique, vehicle files
+/// and overrides valid (an override is checked like the file itself), profiles readable, an
+/// `azimuth=` only for a case flown along an azimuth. Cases that share a vehicle file and
+/// overrides share one prepared vehicle.
 pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>> {
     if specs.is_empty() {
         return Err(Error::Input(
@@ -305,6 +372,7 @@ pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>
             (false, false) => dynamic,
         };
         options.model.wind_scale *= s.wind_scale;
+        options.model.wind_mode = case_wind_mode(s, base.model.wind_mode)?;
         cases.push(Case {
             label: s.label.clone(),
             vehicle,
@@ -313,6 +381,43 @@ pub fn build_cases(specs: &[CaseSpec], base: &FlightOptions) -> Result<Vec<Case>
         });
     }
     Ok(cases)
+}
+
+/// The wind mode case `s` flies in a comparison flown with `base`: its own `wind-mode=` at
+/// its `azimuth=`, else at the comparison's azimuth, else at
+/// [`DEFAULT_CASE_AZIMUTH_DEG`]; without its own, the comparison's turned to its
+/// `azimuth=`. An `azimuth=` for a case flown with the magnitude is refused: it would
+/// change nothing.
+fn case_wind_mode(s: &CaseSpec, base: crate::wind::WindMode) -> Result<crate::wind::WindMode> {
+    use crate::wind::WindMode;
+    let base_azimuth = match base {
+        WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => Some(azimuth_deg),
+        WindMode::Magnitude => None,
+    };
+    let azimuth = s
+        .azimuth_deg
+        .or(base_azimuth)
+        .unwrap_or(DEFAULT_CASE_AZIMUTH_DEG);
+    let mode = match s.wind_mode {
+        Some(m) => m.at(azimuth),
+        None => match base {
+            WindMode::Magnitude => WindMode::Magnitude,
+            WindMode::Azimuth { .. } => WindMode::Azimuth {
+                azimuth_deg: azimuth,
+            },
+            WindMode::Vector { .. } => WindMode::Vector {
+                azimuth_deg: azimuth,
+            },
+        },
+    };
+    if s.azimuth_deg.is_some() && mode == WindMode::Magnitude {
+        return Err(Error::Input(format!(
+            "--case {}: azimuth= needs the case flown along an azimuth (wind-mode=azimuth or \
+             vector; it flies the magnitude, which has none)",
+            s.label
+        )));
+    }
+    Ok(mode)
 }
 
 /// What makes two cases' vehicles the same: the file and the overrides.
@@ -419,12 +524,32 @@ pub struct CaseRow {
     pub peak_slosh_m: f64,
     /// Peak gimbal angle (rad).
     pub peak_gimbal_rad: f64,
-    /// Peak total angle of attack (rad), in aerodynamic flight.
+    /// Peak total angle of attack (rad), in aerodynamic flight (flown in both planes, the
+    /// pitch plane's angle of attack; the total of both planes is in `two_plane`).
     pub peak_alpha_total_rad: f64,
+    /// Flown in both planes (the vector wind): the yaw plane's and the resultant's peaks
+    /// (the fields above are then the pitch plane's); None in the pitch plane alone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub two_plane: Option<CaseTwoPlane>,
     /// The flight's warnings ([`crate::analysis::assess`], as `run` gives them).
     pub warnings: Vec<CaseWarning>,
     /// Whether one of them makes the flight untrusted (`run` exits 1 on it).
     pub untrusted: bool,
+}
+
+/// The peaks of a case flown in both planes, beside its pitch plane's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CaseTwoPlane {
+    /// The flight azimuth A (deg from north toward east): the pitch plane holds it, the
+    /// crosswind is along 90 deg to its left.
+    pub azimuth_deg: f64,
+    /// The peaks ([`crate::study::ensemble::TwoPlanePeaks`], as a batch row carries them).
+    #[serde(flatten)]
+    pub peaks: crate::study::ensemble::TwoPlanePeaks,
+    /// Peak yaw gimbal angle delta_y (rad).
+    pub peak_yaw_gimbal_rad: f64,
+    /// Peak crossrange drift Y (m, to the left of the azimuth).
+    pub peak_crossrange_m: f64,
 }
 
 /// One warning of a case: its line, and whether it makes the flight untrusted.
@@ -459,6 +584,16 @@ pub fn case_rows(results: &[CaseResult]) -> Vec<CaseRow> {
                 peak_slosh_m: s.peak_slosh_m.iter().copied().fold(0.0, f64::max),
                 peak_gimbal_rad: s.peak_gimbal_rad.value.abs(),
                 peak_alpha_total_rad: s.peak_alpha_total_rad.value.abs(),
+                two_plane: s.two_plane.as_ref().map(|t| CaseTwoPlane {
+                    azimuth_deg: match m.wind_mode {
+                        crate::wind::WindMode::Vector { azimuth_deg }
+                        | crate::wind::WindMode::Azimuth { azimuth_deg } => azimuth_deg,
+                        crate::wind::WindMode::Magnitude => f64::NAN,
+                    },
+                    peaks: crate::study::ensemble::TwoPlanePeaks::of(t),
+                    peak_yaw_gimbal_rad: t.peak_yaw_gimbal_rad.value,
+                    peak_crossrange_m: t.peak_crossrange_m.value,
+                }),
                 warnings: s
                     .warnings
                     .iter()
@@ -506,6 +641,12 @@ mod tests {
         );
         assert!(!c.slosh && c.bending && !c.rigid);
         assert_eq!(c.wind_scale, -1.0);
+        assert_eq!((c.wind_mode, c.azimuth_deg), (None, None));
+        let v = parse_case("two:wind-mode=vector,azimuth=120").unwrap();
+        assert_eq!(
+            (v.wind_mode, v.azimuth_deg),
+            (Some(CaseWindMode::Vector), Some(120.0))
+        );
         assert_eq!(parse_case("plain").unwrap(), CaseSpec::new("plain"));
         for bad in [
             "",
@@ -514,9 +655,55 @@ mod tests {
             "x:wibble",
             "x:wind-scale=1e9",
             "x:profile=",
+            "x:wind-mode=sideways",
+            "x:wind-mode=",
+            "x:azimuth=north",
+            "x:azimuth=1e3",
         ] {
             let e = parse_case(bad).unwrap_err().to_string();
             assert!(e.starts_with("--case") && !e.contains('\n'), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn a_case_flies_its_own_wind_mode_at_its_own_or_the_comparisons_azimuth() {
+        use crate::wind::WindMode;
+        let spec = |t: &str| parse_case(t).unwrap();
+        let east = WindMode::Azimuth { azimuth_deg: 70.0 };
+        let mode = |t: &str, base| case_wind_mode(&spec(t), base);
+        // its own mode at the comparison's azimuth, or at its own
+        assert_eq!(
+            mode("a:wind-mode=vector", east).unwrap(),
+            WindMode::Vector { azimuth_deg: 70.0 }
+        );
+        assert_eq!(
+            mode("a:wind-mode=vector,azimuth=10", east).unwrap(),
+            WindMode::Vector { azimuth_deg: 10.0 }
+        );
+        // the comparison's magnitude has no azimuth: the default east
+        assert_eq!(
+            mode("a:wind-mode=vector", WindMode::Magnitude).unwrap(),
+            WindMode::Vector {
+                azimuth_deg: DEFAULT_CASE_AZIMUTH_DEG
+            }
+        );
+        assert_eq!(
+            mode("a:wind-mode=magnitude", east).unwrap(),
+            WindMode::Magnitude
+        );
+        // the comparison's mode turned to the case's azimuth, or kept
+        assert_eq!(
+            mode("a:azimuth=200", east).unwrap(),
+            WindMode::Azimuth { azimuth_deg: 200.0 }
+        );
+        assert_eq!(mode("a", east).unwrap(), east);
+        // an azimuth the magnitude would ignore is refused
+        for (t, base) in [
+            ("a:azimuth=10", WindMode::Magnitude),
+            ("a:wind-mode=magnitude,azimuth=10", east),
+        ] {
+            let e = mode(t, base).unwrap_err().to_string();
+            assert!(e.contains("azimuth= needs"), "{t}: {e}");
         }
     }
 

@@ -24,7 +24,7 @@ mod verdict;
 
 pub use compare::{
     apply_overrides, build_cases, case_rows, fly_cases, parse_case, Case, CaseResult, CaseRow,
-    CaseSpec, CaseWarning, CaseWind, Lesson,
+    CaseSpec, CaseTwoPlane, CaseWarning, CaseWind, CaseWindMode, Lesson, DEFAULT_CASE_AZIMUTH_DEG,
 };
 pub use demo::{
     oscillation_about_running_mean, peak_abs, run_demo, smooth_jet, window, Demo, DemoRun, Figure,

@@ -1,10 +1,12 @@
-//! The two-plane flight (`--wind-mode vector`) through `lvwind batch`: each batch row
-//! carries the yaw plane's and the resultant's peaks that `lvwind run` gives the same flight
-//! in its summary.json (the oracle: the same flight summarized by the command that flies it
-//! alone), the statistics cover the resultant, the shards of a two-plane batch merge into
-//! the single run, and a pitch-plane batch does not merge with a two-plane one.
+//! The two-plane flight (`--wind-mode vector`) through `lvwind batch` and `lvwind compare`:
+//! each batch row and each comparison case carries the yaw plane's and the resultant's peaks
+//! that `lvwind run` gives the same flight in its summary.json (the oracle: the same flight
+//! summarized by the command that flies it alone), the statistics cover the resultant, the
+//! shards of a two-plane batch merge into the single run, and a pitch-plane batch does not
+//! merge with a two-plane one.
 
-use crate::common::{lvwind, num, ok, one_line_error, parse_json, TempDir};
+use crate::common::rrd::{csv, decode, nanos};
+use crate::common::{lvwind, lvwind_in, num, ok, one_line_error, parse_json, TempDir};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -14,6 +16,11 @@ const SONDE: &str = "profiles/real/sgpsondewnpnC1.b1.20190101.053200.cdf";
 
 /// A real Wyoming sounding, which flies as measured down to the pad.
 const WYOMING: &str = "profiles/real/oun-20110522-12z-wyoming.txt";
+
+/// The package directory.
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
 
 /// `lvwind run` of `profile` with `extra` arguments into `out`: its summary.json.
 fn run_summary(profile: &str, extra: &[&str], out: &Path) -> serde_json::Value {
@@ -261,4 +268,130 @@ fn a_vector_batch_row_carries_the_run_summarys_two_plane_peaks() {
     ]);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(one_line_error(&run, "merge").contains("not flown alike"));
+}
+
+#[test]
+fn a_vector_case_shows_its_yaw_and_resultant_peaks_beside_the_pitch_peak() {
+    let tmp = TempDir::new("two-plane-compare");
+    let d = |s: &str| tmp.path().join(s);
+    let profile = format!("profile={WYOMING}");
+    // the comparison is flown in the pitch plane; one case names the vector wind itself
+    let cmp = d("cmp");
+    let printed = ok(
+        lvwind_in(
+            root(),
+            [
+                "compare",
+                "--case",
+                &format!("pitch:{profile}"),
+                "--case",
+                &format!("both:{profile},wind-mode=vector"),
+                "--out",
+                cmp.to_str().unwrap(),
+            ],
+        ),
+        "compare",
+    );
+    let one = run_summary(WYOMING, &["--wind-mode", "vector"], &d("run"));
+    let json = parse_json(
+        &std::fs::read_to_string(cmp.join("compare.json")).unwrap(),
+        "compare.json",
+    );
+    let cases = json["cases"].as_array().unwrap();
+    assert!(cases[0].get("two_plane").is_none(), "{}", cases[0]);
+    let tp = &cases[1]["two_plane"];
+    let want = &one["two_plane"];
+    for (got, expected) in [
+        (
+            &cases[1]["peak_bending_moment_n_m"][0],
+            &one["peak_bending_moment_n_m"]["value"],
+        ),
+        (
+            &tp["peak_yaw_bending_moment_n_m"],
+            &want["peak_yaw_bending_moment_n_m"]["value"],
+        ),
+        (
+            &tp["peak_resultant_moment_n_m"],
+            &want["peak_resultant_moment_n_m"]["value"],
+        ),
+        (
+            &tp["peak_resultant_direction_deg"],
+            &want["peak_resultant_direction_deg"],
+        ),
+        (
+            &tp["resultant_envelope_peak_n_m"],
+            &want["resultant_envelope_peak"]["moment_n_m"],
+        ),
+        (
+            &tp["peak_sideslip_rad"],
+            &want["peak_sideslip_rad"]["value"],
+        ),
+        (
+            &tp["peak_yaw_gimbal_rad"],
+            &want["peak_yaw_gimbal_rad"]["value"],
+        ),
+    ] {
+        assert!(
+            same(num(got, "compare"), num(expected, "run")),
+            "{got} vs {expected}"
+        );
+    }
+    assert_eq!(num(&tp["azimuth_deg"], "azimuth"), 90.0);
+    // the table shows the vector case's yaw and resultant beside its pitch peak
+    let block = printed
+        .split("both planes (the vector wind")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no two-plane block:\n{printed}"));
+    let line = block
+        .lines()
+        .find(|l| l.starts_with("both "))
+        .unwrap_or_else(|| panic!("no line of the case:\n{printed}"));
+    let grouped = |x: f64| lvwind::units::grouped(x, 0);
+    for v in [
+        num(&one["peak_bending_moment_n_m"]["value"], "pitch"),
+        num(&want["peak_yaw_bending_moment_n_m"]["value"], "yaw"),
+        num(&want["peak_resultant_moment_n_m"]["value"], "resultant"),
+    ] {
+        assert!(line.contains(&grouped(v)), "{} not in {line}", grouped(v));
+    }
+    assert!(
+        !block.lines().any(|l| l.starts_with("pitch ")),
+        "the pitch case has no two-plane line:\n{block}"
+    );
+    // the recording: the yaw moment and the resultant of the vector case, sample for sample
+    // the run's time series; none for the pitch case
+    let rec = decode(&cmp.join("compare.rrd"));
+    let series = csv(&d("run").join("timeseries.csv"));
+    for (key, column) in [
+        ("yaw_bending_moment", "yaw_bending_moment_n_m"),
+        ("resultant_moment", "resultant_bending_moment_n_m"),
+    ] {
+        let got = rec.scalars(&lvwind::record::compare::series_path("both", key));
+        assert_eq!(got.len(), series[column].len(), "{key}: rows");
+        for (t, v) in series["time_s"].iter().zip(&series[column]) {
+            let (t, v) = (t.unwrap(), v.unwrap());
+            let g = got[&nanos(t)];
+            assert!(
+                (g - v).abs() <= 1e-9 * v.abs().max(1.0),
+                "{key}: {g} vs {v}"
+            );
+        }
+        assert!(rec
+            .scalars(&lvwind::record::compare::series_path("pitch", key))
+            .is_empty());
+    }
+    // an azimuth for a case flown with the magnitude is refused before anything is flown
+    let bad = d("bad");
+    let run = lvwind([
+        "compare",
+        "--case",
+        "a:azimuth=30",
+        "--case",
+        "b:calm",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(one_line_error(&run, "azimuth").contains("azimuth= needs"));
+    assert!(!bad.exists());
 }
