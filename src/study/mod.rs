@@ -27,9 +27,10 @@ pub use compare::{
     CaseSpec, CaseTwoPlane, CaseWarning, CaseWind, CaseWindMode, Lesson, DEFAULT_CASE_AZIMUTH_DEG,
 };
 pub use demo::{
-    oscillation_about_running_mean, peak_abs, run_demo, smooth_jet, window, Demo, DemoRun, Figure,
-    DEMOS, SENSOR_GUST, SINUSOID_AMPLITUDE_M_S, SINUSOID_BAND_M, SLOSH_GUST,
-    UNSTABLE_GYRO_STATION_M,
+    directional_shear_profile, directional_shear_wind, oscillation_about_running_mean, peak_abs,
+    run_demo, smooth_jet, window, Demo, DemoRun, Figure, DEMOS, DIRECTIONAL_SHEAR_AZIMUTHS_DEG,
+    DIRECTIONAL_SHEAR_LAYER_M, DIRECTIONAL_SHEAR_SPEED_M_S, SENSOR_GUST, SINUSOID_AMPLITUDE_M_S,
+    SINUSOID_BAND_M, SLOSH_GUST, UNSTABLE_GYRO_STATION_M,
 };
 pub use dispersion::{
     partial_rank_correlation, rank_correlation, rank_parameters, Dispersions, Distribution,

@@ -124,6 +124,110 @@ fn the_shear_layer_demo_peaks_at_the_layer_crossing() {
 }
 
 #[test]
+fn the_directional_shear_loads_the_yaw_plane_and_leaves_the_pitch_plane_quiet() {
+    use lvwind::study::{DIRECTIONAL_SHEAR_LAYER_M, DIRECTIONAL_SHEAR_SPEED_M_S};
+    let run = demo("directional-shear");
+    let v = DIRECTIONAL_SHEAR_SPEED_M_S;
+    // the wind the straddling flight met: its crosswind reverses by sqrt(2) V across the
+    // layer, its downrange wind is the same above as below (the turn straddles the azimuth)
+    let dc = figure(&run, "straddling: crosswind change across the layer");
+    let dd = figure(&run, "straddling: downrange wind change across the layer");
+    assert!(
+        (dc - 2f64.sqrt() * v).abs() < 0.01 * v,
+        "crosswind change {dc}"
+    );
+    assert!(dd.abs() < 0.01 * v, "downrange change {dd}");
+    // the figures are the flights' own: the peaks above 9.5 km recomputed here
+    let (lo, hi) = DIRECTIONAL_SHEAR_LAYER_M;
+    let above = |label: &str, f: fn(&lvwind::flight::Sample) -> f64| {
+        let t = run.flight(label).unwrap();
+        t.samples
+            .iter()
+            .filter(|s| s.altitude_m >= hi + 0.5 * (hi - lo))
+            .map(|s| f(s).abs())
+            .fold(0.0, f64::max)
+    };
+    let pitch = |s: &lvwind::flight::Sample| s.bending_moment_n_m;
+    let yaw = |s: &lvwind::flight::Sample| s.yaw.as_ref().unwrap().bending_moment_n_m;
+    let (sp, sy) = (
+        figure(&run, "straddling: peak pitch moment above the layer"),
+        figure(&run, "straddling: peak yaw moment above the layer"),
+    );
+    assert_eq!(sp.abs(), above("straddling", pitch));
+    assert_eq!(sy.abs(), above("straddling", yaw));
+    // the pitch plane quiet, the yaw plane loaded: ten times the pitch plane's at least
+    assert!(sy.abs() >= 10.0 * sp.abs(), "yaw {sy} N m, pitch {sp} N m");
+    let ratio = figure(&run, "straddling: yaw / pitch above the layer");
+    assert!((ratio - sy.abs() / sp.abs()).abs() < 1e-12 * ratio);
+    // and loaded as the pitch plane would be by the same wind history: the yaw plane is the
+    // pitch plane turned 90 deg, so a flight in the pitch plane alone along the straddling
+    // flight's crosswind axis (azimuth 45 - 90 = -45 deg: its tailwind is that flight's
+    // crosswind) is the oracle, but for one difference of geometry: a horizontal crosswind
+    // is normal to the body whatever its climb, a horizontal tailwind only by its part
+    // sin(gamma) normal to a body climbing at gamma, so the yaw plane carries 1/sin(gamma)
+    // times the pitch plane's moment
+    let mut o = FlightOptions::default();
+    o.model.wind_mode = lvwind::wind::WindMode::Azimuth { azimuth_deg: -45.0 };
+    let p = lvwind::study::directional_shear_profile().unwrap();
+    let alone =
+        lvwind::flight::fly(&lvwind::vehicle::Vehicle::default_booster(), Some(&p), &o).unwrap();
+    let peak = alone
+        .samples
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.altitude_m >= hi + 0.5 * (hi - lo))
+        .max_by(|a, b| {
+            a.1.bending_moment_n_m
+                .abs()
+                .total_cmp(&b.1.bending_moment_n_m.abs())
+        })
+        .unwrap();
+    let oracle = peak.1.bending_moment_n_m.abs();
+    let (a, b) = (&alone.samples[peak.0 - 5], &alone.samples[peak.0 + 5]);
+    let gamma = (b.altitude_m - a.altitude_m).atan2(b.downrange_m - a.downrange_m);
+    let r = sy.abs() / (oracle / gamma.sin());
+    eprintln!(
+        "directional shear above the layer: straddling yaw {sy:.0} N m, pitch {sp:.0} N m; the \
+         pitch plane alone along its crosswind axis {oracle:.0} N m at a climb of {:.1} deg \
+         (yaw / (that / sin gamma) {r:.3})",
+        gamma.to_degrees()
+    );
+    assert!(
+        (r - 1.0).abs() < 0.05,
+        "yaw {sy} N m vs the pitch plane's {oracle} N m / sin {:.1} deg for the same wind",
+        gamma.to_degrees()
+    );
+    // the resultant points into the yaw plane (+-90 deg from the pitch plane)
+    let dir = figure(&run, "straddling: resultant direction at the yaw peak");
+    assert!((dir.abs() - 90.0).abs() < 10.0, "direction {dir} deg");
+    // turning from downrange to the crosswind loads both planes: the resultant between them
+    let (dp, dy, dr) = (
+        figure(&run, "from-downrange: peak pitch moment above the layer").abs(),
+        figure(&run, "from-downrange: peak yaw moment above the layer").abs(),
+        figure(
+            &run,
+            "from-downrange: peak resultant moment above the layer",
+        ),
+    );
+    assert!(dp > 0.3 * dr && dy > 0.3 * dr, "{dp} {dy} {dr}");
+    let dd = figure(&run, "from-downrange: resultant direction at its peak");
+    let off_axis = (dd.abs() % 90.0).min(90.0 - dd.abs() % 90.0);
+    assert!(off_axis > 15.0, "direction {dd} deg");
+    // the seed paper's reduction, the speed as the tailwind, sees no layer: constant speed
+    let m = figure(&run, "magnitude: peak moment above the layer").abs();
+    assert!(m < 0.1 * sy.abs(), "magnitude {m} N m, yaw {sy} N m");
+    // the lesson states the measured figures
+    let text = &run.lesson.markdown;
+    for says in [
+        format!("{ratio:.0} times"),
+        format!("{:.0} N m", sy),
+        format!("{:.0} N m", sp),
+    ] {
+        assert!(text.contains(&says), "{says} not in the lesson:\n{text}");
+    }
+}
+
+#[test]
 fn demo_list_names_every_demo_and_unknown_names_are_refused() {
     let out = ok(lvwind(["demo", "--list"]), "demo --list");
     for d in lvwind::study::DEMOS {
