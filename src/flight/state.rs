@@ -144,7 +144,8 @@ impl StateLayout {
         }
     }
     /// The indices of the elastic coordinates (pitch modes, pitch slosh, then with yaw the
-    /// yaw modes and yaw slosh), in order; their rates are [`StateLayout::elastic_rates`].
+    /// yaw modes and yaw slosh), in order; their rates are at [`StateLayout::q_dot`],
+    /// [`StateLayout::xi_dot`], [`StateLayout::r_dot`] and [`StateLayout::eta_dot`].
     pub fn elastic(&self) -> Vec<usize> {
         let mut out: Vec<usize> = (0..self.modes).map(|i| self.q(i)).collect();
         out.extend((0..self.slosh).map(|k| self.xi(k)));
