@@ -18,11 +18,19 @@ pub const AIR_VELOCITY: &str = "vehicle/air_velocity";
 pub const WIND: &str = "vehicle/wind";
 /// Marked stations: load station, gyros (static).
 pub const STATIONS: &str = "vehicle/stations";
+/// Flown in both planes: the resultant bending moment at the load station as an arrow
+/// across the body, (M_pitch, M_yaw) along (y, z), labelled with |M| and its direction.
+pub const RESULTANT_MOMENT: &str = "vehicle/resultant_moment";
+/// Flown in both planes: the nose's drawn deflection in each plane, as two arrows from
+/// the undeformed nose: the pitch plane's along y, then the yaw plane's along z.
+pub const NOSE_DEFLECTION: &str = "vehicle/nose_deflection";
 
 /// Root of the world frame (X downrange, Z up).
 pub const WORLD: &str = "world";
 /// The trajectory (static).
 pub const TRAJECTORY: &str = "world/trajectory";
+/// Flown in both planes: the X (downrange) and Y (crossrange) axes at the pad (static).
+pub const WORLD_AXES: &str = "world/axes";
 /// The vehicle's position.
 pub const WORLD_VEHICLE: &str = "world/vehicle";
 /// The in-plane wind profile against altitude, as a line (static).
@@ -64,6 +72,14 @@ pub const MOMENT_AXES: &str = "loads_along_body/axes";
 pub const MOMENT_LABELS: &str = "loads_along_body/labels";
 /// The value at the load station, labelled.
 pub const MOMENT_AT_STATION: &str = "loads_along_body/at_station";
+/// Flown in both planes: the yaw plane's distribution M_yaw(s) at each drawn sample.
+pub const MOMENT_YAW: &str = "loads_along_body/yaw";
+/// Flown in both planes: the resultant |(M_pitch, M_yaw)|(s) at each drawn sample.
+pub const MOMENT_RESULTANT: &str = "loads_along_body/resultant";
+/// Flown in both planes: the envelope of the resultant over the flight (static).
+pub const MOMENT_RESULTANT_ENVELOPE: &str = "loads_along_body/resultant_envelope";
+/// Flown in both planes: the resultant at the load station, labelled with its direction.
+pub const RESULTANT_AT_STATION: &str = "loads_along_body/resultant_at_station";
 
 /// Root of the time series.
 pub const PLOTS: &str = "plots";
@@ -73,8 +89,10 @@ pub const ALTITUDE: &str = "plots/flight/altitude";
 pub const MACH: &str = "plots/flight/mach";
 /// Dynamic pressure (Pa).
 pub const DYNAMIC_PRESSURE: &str = "plots/flight/dynamic_pressure";
+/// Flown in both planes: crossrange Y (m, to the left of the flight azimuth).
+pub const CROSSRANGE: &str = "plots/flight/crossrange";
 /// Angles of attack (deg): one entity, three lines ([`ALPHA`], [`ALPHA_WIND`],
-/// [`ALPHA_TOTAL`]).
+/// [`ALPHA_TOTAL`]); flown in both planes, five ([`SIDESLIP`], [`ANGLE_OF_ATTACK_BOTH_PLANES`]).
 pub const ANGLES_OF_ATTACK: &str = "plots/aero";
 /// Rigid angle of attack alpha (deg).
 pub const ALPHA: Line = Line::of(ANGLES_OF_ATTACK, 0);
@@ -82,6 +100,11 @@ pub const ALPHA: Line = Line::of(ANGLES_OF_ATTACK, 0);
 pub const ALPHA_WIND: Line = Line::of(ANGLES_OF_ATTACK, 1);
 /// Total angle of attack (deg).
 pub const ALPHA_TOTAL: Line = Line::of(ANGLES_OF_ATTACK, 2);
+/// Flown in both planes: the sideslip beta, the yaw plane's angle of the air (deg).
+pub const SIDESLIP: Line = Line::of(ANGLES_OF_ATTACK, 3);
+/// Flown in both planes: the total angle of attack of both planes
+/// alpha_T = atan2(|(v_a, w_a)|, u_a) (deg).
+pub const ANGLE_OF_ATTACK_BOTH_PLANES: Line = Line::of(ANGLES_OF_ATTACK, 4);
 /// q alpha (Pa deg).
 pub const Q_ALPHA: &str = "plots/loads/q_alpha";
 /// Bending moments at the load station.
@@ -94,6 +117,15 @@ pub const BENDING_MOMENT_MODAL: &str = "plots/loads/bending_moment/mode_displace
 pub const BENDING_MOMENT_RIGID: &str = "plots/loads/bending_moment/rigid";
 /// Bending moment at the load station, static-aeroelastic reference (N m).
 pub const BENDING_MOMENT_STATIC_ELASTIC: &str = "plots/loads/bending_moment/static_elastic";
+/// Flown in both planes: the yaw plane's bending moment at the load station M_yaw, by force
+/// summation (N m).
+pub const BENDING_MOMENT_YAW: &str = "plots/loads/bending_moment/yaw";
+/// Flown in both planes: the resultant bending moment at the load station
+/// |(M_pitch, M_yaw)| (N m).
+pub const BENDING_MOMENT_RESULTANT: &str = "plots/loads/bending_moment/resultant";
+/// Flown in both planes: the direction of the resultant at the load station,
+/// atan2(M_yaw, M_pitch) (deg from the pitch plane's positive moment toward the yaw plane's).
+pub const RESULTANT_DIRECTION: &str = "plots/loads/resultant_direction";
 /// The dynamic increment at the load station, M_flex - M_static-elastic, its envelope and
 /// the slosh part (N m): one entity, four lines.
 pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
@@ -114,18 +146,35 @@ pub const ATTITUDE: &str = "plots/control/attitude";
 pub const THETA: Line = Line::of(ATTITUDE, 0);
 /// Attitude command theta_c (deg).
 pub const THETA_COMMAND: Line = Line::of(ATTITUDE, 1);
-/// Gimbal angle and the autopilot's command (deg): one entity, two lines.
+/// Gimbal angle and the autopilot's command (deg): one entity, two lines; flown in both
+/// planes, four (the yaw axis's, [`GIMBAL_YAW_ANGLE`] and [`GIMBAL_YAW_COMMAND`]).
 pub const GIMBAL: &str = "plots/control/gimbal";
 /// Gimbal angle delta (deg).
 pub const GIMBAL_ANGLE: Line = Line::of(GIMBAL, 0);
 /// Autopilot command beta_c (deg).
 pub const GIMBAL_COMMAND: Line = Line::of(GIMBAL, 1);
+/// Flown in both planes: the gimbal's yaw angle delta_y (deg).
+pub const GIMBAL_YAW_ANGLE: Line = Line::of(GIMBAL, 2);
+/// Flown in both planes: the yaw autopilot's command (deg).
+pub const GIMBAL_YAW_COMMAND: Line = Line::of(GIMBAL, 3);
+/// Flown in both planes: the yaw attitude psi (deg, the body axis turned toward -Y).
+pub const YAW_ATTITUDE: &str = "plots/control/yaw_attitude";
 /// Modal coordinates q_i (mm at the nose): one entity, a line per mode ([`mode`]).
 pub const MODES: &str = "plots/modes";
 /// Slosh coordinates xi_k (mm): one entity, a line per slosh mass ([`slosh`]).
 pub const SLOSH_PLOTS: &str = "plots/slosh";
-/// Wind at the vehicle (m/s).
+/// Flown in both planes: the yaw plane's modal coordinates r_i (mm at the nose): one
+/// entity, a line per mode ([`yaw_mode`]).
+pub const YAW_MODES: &str = "plots/yaw_modes";
+/// Flown in both planes: the yaw plane's slosh coordinates eta_k (mm): one entity, a line
+/// per slosh mass ([`yaw_slosh`]).
+pub const YAW_SLOSH_PLOTS: &str = "plots/yaw_slosh";
+/// Wind at the vehicle (m/s): the in-plane wind W; flown in both planes, two lines (W at
+/// instance 0, [`CROSSWIND`]).
 pub const WIND_AT_VEHICLE: &str = "plots/wind/at_vehicle";
+/// Flown in both planes: the crosswind at the vehicle W_c (m/s, along +Y), line 1 of
+/// [`WIND_AT_VEHICLE`].
+pub const CROSSWIND: Line = Line::of(WIND_AT_VEHICLE, 1);
 /// Explanatory text.
 pub const ABOUT: &str = "about";
 
@@ -137,6 +186,18 @@ pub fn mode(i: usize) -> Line {
 /// The line of slosh coordinate `k` (0-based): instance `k` of [`SLOSH_PLOTS`].
 pub fn slosh(k: usize) -> Line {
     Line::of(SLOSH_PLOTS, k)
+}
+
+/// The line of the yaw plane's modal coordinate r_i, `i` 0-based: instance `i` of
+/// [`YAW_MODES`].
+pub fn yaw_mode(i: usize) -> Line {
+    Line::of(YAW_MODES, i)
+}
+
+/// The line of the yaw plane's slosh coordinate eta_k, `k` 0-based: instance `k` of
+/// [`YAW_SLOSH_PLOTS`].
+pub fn yaw_slosh(k: usize) -> Line {
+    Line::of(YAW_SLOSH_PLOTS, k)
 }
 
 /// One line of a time-series entity that holds several: the entity, and the line's place

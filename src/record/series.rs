@@ -2,7 +2,7 @@
 
 use super::{paths, RecordError, TIMELINE};
 use crate::analysis::Decomposition;
-use crate::flight::{Sample, Trajectory};
+use crate::flight::{Sample, Trajectory, YawSample};
 use crate::vehicle::Vehicle;
 use rerun::{Color, RecordingStream, Scalars, SeriesLines, TimeColumn};
 
@@ -111,7 +111,9 @@ fn send_series(rec: &RecordingStream, lines: &[Series<'_>]) -> Result<(), Record
             .with_names(lines.iter().map(|l| l.name.as_str()))
             .with_colors(lines.iter().map(|l| l.color))
             .with_widths(lines.iter().map(|l| {
-                if l.path == paths::BENDING_MOMENT_FLEXIBLE {
+                if l.path == paths::BENDING_MOMENT_FLEXIBLE
+                    || l.path == paths::BENDING_MOMENT_RESULTANT
+                {
                     3.0
                 } else {
                     1.5
@@ -210,6 +212,11 @@ impl<'a> Series<'a> {
         }
     }
 
+    /// The series of one row of a table of [`SampleSeries`] over `samples`.
+    fn of_row((path, name, color, value): SampleSeries, samples: &'a [Sample]) -> Series<'a> {
+        Series::new(path, name.into(), color, samples, Box::new(value))
+    }
+
     /// The series of `table` over `samples`.
     fn of_table(
         table: &'static [SampleSeries],
@@ -223,7 +230,8 @@ impl<'a> Series<'a> {
 
 /// Every time series of the recording, in the order they are logged: the flight state,
 /// the bending moments, the decomposition's, the attitude and control, the modes, the
-/// slosh and the wind.
+/// slosh and the wind; flown in both planes, each group with its yaw plane's series (the
+/// lines of one entity consecutive).
 fn time_series<'a>(
     vehicle: &Vehicle,
     flight: &'a Trajectory,
@@ -231,11 +239,31 @@ fn time_series<'a>(
     decomposition: Option<&'a Decomposition>,
 ) -> Vec<Series<'a>> {
     let f = &flight.samples;
-    let mut v: Vec<Series<'a>> = Series::of_table(&FLIGHT_STATE_SERIES, f).collect();
+    let two_plane = is_two_plane(flight);
+    let yaw_table = |t: &'static [SampleSeries]| (if two_plane { t } else { &[] }).iter().copied();
+    let mut v: Vec<Series<'a>> = Vec::new();
+    // the lines of one entity consecutive: the yaw plane's angles after the pitch plane's,
+    // its gimbal after the pitch gimbal
+    let aero = paths::ANGLES_OF_ATTACK;
+    for (j, row) in FLIGHT_STATE_SERIES.iter().copied().enumerate() {
+        v.push(Series::of_row(row, f));
+        let next = FLIGHT_STATE_SERIES.get(j + 1).map(|r| r.0);
+        if row.0 == aero && next != Some(aero) {
+            v.extend(yaw_table(&YAW_ANGLE_SERIES).map(|r| Series::of_row(r, f)));
+        }
+    }
+    v.extend(yaw_table(&CROSSRANGE_SERIES).map(|r| Series::of_row(r, f)));
     v.extend(moment_series(flight, rigid));
+    if two_plane {
+        v.extend(yaw_moment_series(flight));
+    }
     v.extend(decomposition_series(flight, decomposition));
     v.extend(Series::of_table(&ATTITUDE_SERIES, f));
+    v.extend(yaw_table(&YAW_CONTROL_SERIES).map(|r| Series::of_row(r, f)));
     v.extend(elastic_series(vehicle, flight));
+    if two_plane {
+        v.extend(yaw_elastic_series(vehicle, flight));
+    }
     v.push(Series::new(
         paths::WIND_AT_VEHICLE,
         "in-plane wind at the vehicle W (m/s, tailwind +)".into(),
@@ -243,6 +271,136 @@ fn time_series<'a>(
         f,
         Box::new(|s| s.wind_m_s),
     ));
+    v.extend(yaw_table(&CROSSWIND_SERIES).map(|r| Series::of_row(r, f)));
+    v
+}
+
+/// Whether `flight` was flown in both planes (its samples carry the yaw plane).
+pub(super) fn is_two_plane(flight: &Trajectory) -> bool {
+    flight.samples.first().is_some_and(|s| s.yaw.is_some())
+}
+
+/// The value `f` of the yaw plane of a sample flown in both planes (NaN, a gap in the
+/// line, for a sample without one).
+fn yaw_value(s: &Sample, f: impl Fn(&YawSample) -> f64) -> f64 {
+    s.yaw.as_ref().map_or(f64::NAN, f)
+}
+
+/// Flown in both planes: the sideslip beta and the total angle of attack of both planes
+/// alpha_T, lines 3 and 4 of the angles of attack.
+const YAW_ANGLE_SERIES: [SampleSeries; 2] = [
+    (
+        paths::SIDESLIP.entity,
+        "sideslip beta (deg)",
+        0x9467bd,
+        |s| yaw_value(s, |y| y.sideslip_rad.to_degrees()),
+    ),
+    (
+        paths::ANGLE_OF_ATTACK_BOTH_PLANES.entity,
+        "alpha_T, both planes (deg)",
+        0x8c564b,
+        |s| yaw_value(s, |y| y.total_angle_of_attack_rad.to_degrees()),
+    ),
+];
+
+/// Flown in both planes: the crossrange Y.
+const CROSSRANGE_SERIES: [SampleSeries; 1] = [(
+    paths::CROSSRANGE,
+    "crossrange Y (m, left of the azimuth +)",
+    0x1f77b4,
+    |s| yaw_value(s, |y| y.crossrange_m),
+)];
+
+/// Flown in both planes: the gimbal's yaw angle delta_y and the yaw autopilot's command
+/// (lines 2 and 3 of the gimbal plot), and the yaw attitude psi.
+const YAW_CONTROL_SERIES: [SampleSeries; 3] = [
+    (
+        paths::GIMBAL_YAW_ANGLE.entity,
+        "gimbal yaw angle delta_y (deg)",
+        0x9467bd,
+        |s| yaw_value(s, |y| y.gimbal_rad.to_degrees()),
+    ),
+    (
+        paths::GIMBAL_YAW_COMMAND.entity,
+        "yaw autopilot command (deg)",
+        0xc5b0d5,
+        |s| yaw_value(s, |y| y.gimbal_command_rad.to_degrees()),
+    ),
+    (
+        paths::YAW_ATTITUDE,
+        "yaw attitude psi (deg)",
+        0x9467bd,
+        |s| yaw_value(s, |y| y.yaw_rad.to_degrees()),
+    ),
+];
+
+/// Flown in both planes: the crosswind at the vehicle W_c, line 1 of the wind at the vehicle.
+const CROSSWIND_SERIES: [SampleSeries; 1] = [(
+    paths::CROSSWIND.entity,
+    "crosswind at the vehicle W_c (m/s, toward +Y)",
+    0x9467bd,
+    |s| yaw_value(s, |y| y.crosswind_m_s),
+)];
+
+/// Flown in both planes: the yaw plane's bending moment at the load station, the resultant
+/// |(M_pitch, M_yaw)| and its direction atan2(M_yaw, M_pitch).
+fn yaw_moment_series(flight: &Trajectory) -> Vec<Series<'_>> {
+    let f = &flight.samples;
+    let station = flight.load_station_m;
+    vec![
+        Series::new(
+            paths::BENDING_MOMENT_YAW,
+            format!("M_yaw at {station:.1} m, flexible (N m)"),
+            0x9467bd,
+            f,
+            Box::new(|s| yaw_value(s, |y| y.bending_moment_n_m)),
+        ),
+        Series::new(
+            paths::BENDING_MOMENT_RESULTANT,
+            format!("resultant |M| at {station:.1} m (N m)"),
+            0xe63cc8,
+            f,
+            Box::new(|s| yaw_value(s, |y| y.resultant_moment_n_m)),
+        ),
+        Series::new(
+            paths::RESULTANT_DIRECTION,
+            format!("direction of the resultant at {station:.1} m, atan2(M_yaw, M_pitch) (deg)"),
+            0xe63cc8,
+            f,
+            Box::new(|s| yaw_value(s, |y| y.resultant_direction_deg)),
+        ),
+    ]
+}
+
+/// Flown in both planes: the yaw plane's bending modes r_i (mm at the nose) and slosh
+/// modes eta_k (mm), named as the pitch plane's.
+fn yaw_elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'a>> {
+    let f = &flight.samples;
+    let mut v = Vec::new();
+    for i in 0..flight.modes {
+        let hz = vehicle.snapshots[0].frequency_hz(i);
+        v.push(Series::new(
+            paths::yaw_mode(i).entity,
+            format!("r{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
+            PALETTE[i % PALETTE.len()],
+            f,
+            Box::new(move |s| yaw_value(s, |y| 1e3 * y.modal_m[i])),
+        ));
+    }
+    for k in 0..flight.slosh {
+        let name = vehicle
+            .tanks
+            .get(k)
+            .map(|t| t.name.as_str())
+            .unwrap_or("tank");
+        v.push(Series::new(
+            paths::yaw_slosh(k).entity,
+            format!("eta{} (mm), {name}", k + 1),
+            PALETTE[(k + 1) % PALETTE.len()],
+            f,
+            Box::new(move |s| yaw_value(s, |y| 1e3 * y.slosh_m[k])),
+        ));
+    }
     v
 }
 
