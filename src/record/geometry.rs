@@ -117,6 +117,44 @@ pub(super) fn outline(v: &Vehicle, s: &[f64], y: &[f64]) -> Vec<[f32; 3]> {
     pts
 }
 
+/// The outline of a body deflected in both planes, as two silhouettes: the pitch plane's
+/// ([`outline`] with the drawn pitch-plane centreline `y`, in the x-y plane) carried out of
+/// that plane by the drawn yaw-plane centreline `z`, and the yaw plane's ([`outline`] of `z`,
+/// in the x-z plane) carried by `y`; `y` and `z` at the stations `s`.
+pub(super) fn outline_in_planes(
+    v: &Vehicle,
+    s: &[f64],
+    y: &[f64],
+    z: &[f64],
+) -> [Vec<[f32; 3]>; 2] {
+    let n = s.len();
+    // the station of the k-th point of an outline: up one side, down the other, closed
+    let station = |k: usize| {
+        if k < n {
+            k
+        } else if k < 2 * n {
+            2 * n - 1 - k
+        } else {
+            0
+        }
+    };
+    let carried = |lateral: &[f64], other: &[f64], swap: bool| -> Vec<[f32; 3]> {
+        outline(v, s, lateral)
+            .into_iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let o = other[station(k)] as f32;
+                if swap {
+                    [p[0], o, p[1]]
+                } else {
+                    [p[0], p[1], o]
+                }
+            })
+            .collect()
+    };
+    [carried(y, z, false), carried(z, y, true)]
+}
+
 /// The stations of the outline: the grid edges with the cone base inserted, and the
 /// interpolation weights from the edges: (station, edge index j, weight of edge j + 1).
 pub(super) fn outline_stations(v: &Vehicle) -> Vec<(f64, usize, f64)> {
@@ -305,5 +343,30 @@ mod tests {
         assert!(o
             .iter()
             .any(|p| (p[0] - v.length_m as f32).abs() < 1e-4 && p[1].abs() < 1e-5));
+        // in both planes: each silhouette is its plane's outline, carried out of its plane
+        // by the other plane's centreline at the point's station (a straight centreline
+        // z = -0.02 s, y = 0: the pitch silhouette's points at x = s, z = -0.02 x; the yaw
+        // silhouette's in the x-z plane, at y = 0)
+        let zero = vec![0.0; s.len()];
+        let z: Vec<f64> = s.iter().map(|x| -0.02 * x).collect();
+        let [pitch, yaw] = outline_in_planes(&v, &s, &zero, &z);
+        assert_eq!(pitch.len(), o.len());
+        for (p, q) in pitch.iter().zip(&o) {
+            assert_eq!((p[0], p[1]), (q[0], q[1]));
+            assert!((p[2] + 0.02 * p[0]).abs() < 1e-5, "{p:?}");
+        }
+        let oz = outline(&v, &s, &z);
+        for (p, q) in yaw.iter().zip(&oz) {
+            assert_eq!([p[0], p[1], p[2]], [q[0], 0.0, q[1]]);
+        }
+        // and the other way round
+        let [pitch, yaw] = outline_in_planes(&v, &s, &z, &zero);
+        for (p, q) in yaw.iter().zip(&o) {
+            assert_eq!((p[0], p[2]), (q[0], q[1]));
+            assert!((p[1] + 0.02 * p[0]).abs() < 1e-5, "{p:?}");
+        }
+        assert!(pitch.iter().all(|p| p[2] == 0.0));
+        assert_eq!(pitch.first(), pitch.last());
+        assert_eq!(yaw.first(), yaw.last());
     }
 }

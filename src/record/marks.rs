@@ -79,14 +79,29 @@ fn log_on_profile(
     let hmax = flight.samples.iter().fold(top, |m, s| m.max(s.altitude_m));
     let mut alts: Vec<f64> = vec![0.0];
     alts.extend(p.altitudes_m().iter().copied().filter(|&h| h > 0.0));
+    // flown in both planes, the wind's crosswind along Y, as the profile is drawn
+    let two_plane = super::series::is_two_plane(flight);
+    let crosswind = |h: f64| {
+        if two_plane {
+            scale * p.crosswind(h, mode)
+        } else {
+            0.0
+        }
+    };
     let wmax = alts
         .iter()
-        .map(|&h| (scale * p.in_plane(h, mode)).abs())
+        .map(|&h| (scale * p.in_plane(h, mode)).hypot(crosswind(h)))
         .fold(0.0f64, f64::max)
         .max(1e-6);
     let k = 0.25 * hmax / wmax;
     let x0 = -(k * wmax) - 0.05 * hmax;
-    let at = |h: f64| [(x0 + k * scale * p.in_plane(h, mode)) as f32, 0.0, h as f32];
+    let at = |h: f64| {
+        [
+            (x0 + k * scale * p.in_plane(h, mode)) as f32,
+            (k * crosswind(h)) as f32,
+            h as f32,
+        ]
+    };
     let strips: Vec<Vec<[f32; 3]>> = i
         .layers
         .iter()

@@ -23,6 +23,9 @@ pub struct RecordOptions {
     pub wind_arrow_s: f64,
     /// Length of the thrust arrow at the flight's largest thrust (m).
     pub thrust_arrow_m: f64,
+    /// Flown in both planes: length of the resultant bending moment's arrow at the load
+    /// station at the flight's largest resultant there, |(M_pitch, M_yaw)| (m).
+    pub resultant_moment_arrow_m: f64,
 }
 
 impl Default for RecordOptions {
@@ -33,6 +36,7 @@ impl Default for RecordOptions {
             air_velocity_arrow_m: 8.0,
             wind_arrow_s: 0.15,
             thrust_arrow_m: 10.0,
+            resultant_moment_arrow_m: 6.0,
         }
     }
 }
@@ -45,6 +49,7 @@ impl RecordOptions {
             && ok(self.air_velocity_arrow_m)
             && ok(self.wind_arrow_s)
             && ok(self.thrust_arrow_m)
+            && ok(self.resultant_moment_arrow_m)
         {
             Ok(())
         } else {
