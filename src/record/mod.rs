@@ -68,6 +68,41 @@
 //!   with one entry per crossing (its response) and per warning ([`crate::analysis::assess`]), at its
 //!   time, so that scrubbing to a layer shows what it did.
 //! - `about`: a short text that says all this in the viewer.
+//!
+//! # Flown in both planes
+//!
+//! A flight in both planes (the vector wind, [`crate::wind::WindMode::Vector`]: its samples
+//! carry [`crate::flight::YawSample`]) records all of the above and its yaw plane; a flight
+//! in the pitch plane alone records none of this. In the vehicle view z is the yaw-normal
+//! axis n_y (the body axes (x_b, n_p, n_y) right-handed; at lift-off n_y is -Y, to the right
+//! of the flight azimuth):
+//! - the centreline and the outline are deflected along z by u_y(s) = sum_i phi_i(s) r_i,
+//!   magnified as the pitch plane's; the outline is drawn as two silhouettes, the pitch
+//!   plane's and the yaw plane's; the slosh masses are displaced along z by
+//!   sum_i phi_i(s_k) r_i + eta_k; the centreline is coloured by the resultant
+//!   |(M_pitch, M_yaw)| (light grey at zero to red at the flight's peak along the body);
+//! - the thrust is turned through both planes' angles as the flight turns it, the
+//!   air-relative velocity through alpha and the sideslip beta, the wind arrow is the
+//!   flight frame's (W, W_c, 0) in body axes;
+//! - the resultant moment at the load station is an arrow across the body
+//!   (`vehicle/resultant_moment`): (0, M_pitch, M_yaw) from the drawn centreline,
+//!   [`RecordOptions::resultant_moment_arrow_m`] long at the flight's peak there, labelled
+//!   with |M| and its direction atan2(M_yaw, M_pitch);
+//! - the nose's drawn deflection in each plane (`vehicle/nose_deflection`): from the
+//!   undeformed nose an arrow along y (the pitch plane's), then one along z (the yaw
+//!   plane's), labelled with the true deflections.
+//!
+//! The world view marks X and Y at the pad (`world/axes`); the trajectory leaves the X-Z
+//! plane by the crossrange Y and the wind
+//! profile is drawn as the vector (W, W_c) at each altitude (tailwind along X, crosswind
+//! along Y). The moment along the body adds the yaw plane's distribution, the resultant's
+//! and its envelope, and the resultant at the load station with its direction. The time
+//! series add the crossrange, the sideslip and alpha_T (lines 3 and 4 of the angles of
+//! attack), the yaw moment and the resultant at the load station and the resultant's
+//! direction, the gimbal's yaw angle and command (lines 2 and 3 of the gimbal), the yaw
+//! attitude, the yaw plane's modes r_i and slosh eta_k, and the crosswind (each path in
+//! [`paths`]). The vehicle at the time cursor is shown square-on to each plane side by side,
+//! the vehicle at the event and the world obliquely, so that both planes show.
 
 pub mod compare;
 mod flight;
@@ -86,7 +121,10 @@ mod write;
 pub use flight::record_flight;
 pub use focus::{flight_focus, Focus, GEOMETRY_RATE_HZ};
 pub use geometry::{moment_color, EdgeShapes};
-pub use layout::{blueprint, pinned_vehicle_title, send_blueprint, send_layout, ViewTimes};
+pub use layout::{
+    blueprint, pinned_vehicle_title, send_blueprint, send_layout, yaw_plane_vehicle_title,
+    ViewTimes,
+};
 pub use marks::crossing_text;
 pub use options::{
     Destinations, RecordError, RecordOptions, RecordSummary, APPLICATION_ID, TIMELINE,

@@ -787,7 +787,7 @@ pub fn send_stability_blueprint(
             pinned: vec![(pinned_magnitude_title(&focus), focus.time_s)],
             ..Default::default()
         },
-        |props, path, class, origin| {
+        |props, path, class, origin, _title| {
             if class == "2D" && origin.is_empty() {
                 // the zoomed s-plane: Re -3.5 to 0.5 1/s, Im / 2 pi 0 to 3.5 Hz (logged
                 // downward: y = -Im / 2 pi)
