@@ -848,3 +848,342 @@ fn the_minimum_margin_plot_is_the_csv_column_at_10_hz() {
     }
     assert_eq!(n, plot.len(), "one plotted value per tenth sample");
 }
+
+/// The ARM sounding of 2019-01-01 (05:32 UTC) flown in both planes (`--wind-mode vector`,
+/// the default azimuth, the wind ramped in below 100 m), once for the tests of this file.
+fn two_plane_run() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let profile = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/profiles/real/sgpsondewnpnC1.b1.20190101.053200.cdf"
+        );
+        run_into(
+            "two-plane",
+            &[
+                "run",
+                "--profile",
+                profile,
+                "--ramp-below",
+                "100",
+                "--wind-mode",
+                "vector",
+            ],
+        )
+    })
+}
+
+/// The entities that only a flight in both planes records.
+const TWO_PLANE_ENTITIES: [&str; 14] = [
+    paths::RESULTANT_MOMENT,
+    paths::NOSE_DEFLECTION,
+    paths::WORLD_AXES,
+    paths::MOMENT_YAW,
+    paths::MOMENT_RESULTANT,
+    paths::MOMENT_RESULTANT_ENVELOPE,
+    paths::RESULTANT_AT_STATION,
+    paths::CROSSRANGE,
+    paths::BENDING_MOMENT_YAW,
+    paths::BENDING_MOMENT_RESULTANT,
+    paths::RESULTANT_DIRECTION,
+    paths::YAW_ATTITUDE,
+    paths::YAW_MODES,
+    paths::YAW_SLOSH_PLOTS,
+];
+
+/// The yaw plane's time series of a flight in both planes read back with Rerun's decoder
+/// equal to timeseries.csv's columns at every sample (the same f64, in the recording's
+/// units: degrees of the CSV's radians, millimetres of its metres), one row a sample; the
+/// pitch plane's lines of the shared entities keep their places.
+#[test]
+fn the_two_plane_series_read_back_equal_to_the_csv() {
+    let dir = two_plane_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let table = csv(&dir.join("timeseries.csv"));
+    let n = table["time_s"].len();
+    assert!(n > 5_000, "{n} samples");
+    let entities = d.entities();
+    for e in TWO_PLANE_ENTITIES {
+        assert!(entities.contains(&format!("/{e}")), "missing {e}");
+    }
+    let same =
+        |got: &std::collections::BTreeMap<i64, f64>, column: &str, unit: &dyn Fn(f64) -> f64| {
+            let mut compared = 0;
+            for (t, v) in table["time_s"].iter().zip(&table[column]) {
+                let (Some(t), Some(v)) = (t, v) else { continue };
+                let g = got
+                    .get(&nanos(*t))
+                    .unwrap_or_else(|| panic!("{column}: no value at t = {t} s"));
+                assert_eq!(*g, unit(*v), "{column} at t = {t} s");
+                compared += 1;
+            }
+            assert_eq!(compared, n, "{column}: compared {compared} of {n} rows");
+            assert_eq!(got.len(), n, "{column}: one row a sample");
+        };
+    let si = |v: f64| v;
+    let deg = |v: f64| v.to_degrees();
+    let mm = |v: f64| 1e3 * v;
+    for (entity, column) in [
+        (paths::CROSSRANGE, "crossrange_m"),
+        (paths::BENDING_MOMENT_YAW, "yaw_bending_moment_n_m"),
+        (
+            paths::BENDING_MOMENT_RESULTANT,
+            "resultant_bending_moment_n_m",
+        ),
+        (paths::RESULTANT_DIRECTION, "resultant_direction_deg"),
+        // the pitch plane's, unchanged beside them
+        (paths::BENDING_MOMENT_FLEXIBLE, "bending_moment_n_m"),
+    ] {
+        same(&d.scalars(entity), column, &si);
+    }
+    // the tailwind and the crosswind, two lines of the wind at the vehicle
+    same(
+        &d.line(paths::Line::of(paths::WIND_AT_VEHICLE, 0)),
+        "wind_m_s",
+        &si,
+    );
+    same(&d.line(paths::CROSSWIND), "crosswind_m_s", &si);
+    same(&d.scalars(paths::YAW_ATTITUDE), "yaw_rad", &deg);
+    for (line, column) in [
+        (paths::SIDESLIP, "sideslip_rad"),
+        (
+            paths::ANGLE_OF_ATTACK_BOTH_PLANES,
+            "total_angle_of_attack_rad",
+        ),
+        (paths::GIMBAL_YAW_ANGLE, "yaw_gimbal_angle_rad"),
+        (paths::GIMBAL_YAW_COMMAND, "yaw_gimbal_command_rad"),
+        (paths::ALPHA_TOTAL, "alpha_total_rad"),
+        (paths::GIMBAL_ANGLE, "gimbal_angle_rad"),
+        (paths::GIMBAL_COMMAND, "gimbal_command_rad"),
+    ] {
+        same(&d.line(line), column, &deg);
+    }
+    let vehicle = Vehicle::default_booster();
+    let modes = vehicle.modal_damping.len();
+    for i in 0..modes {
+        same(
+            &d.line(paths::yaw_mode(i)),
+            &format!("yaw_modal_r{}_m", i + 1),
+            &mm,
+        );
+    }
+    let tanks = vehicle.tanks.len();
+    assert!(tanks >= 1);
+    for k in 0..tanks {
+        same(
+            &d.line(paths::yaw_slosh(k)),
+            &format!("yaw_slosh_eta{}_m", k + 1),
+            &mm,
+        );
+    }
+    // the yaw plane is loaded: the resultant leaves the pitch plane
+    let peak_yaw = table["yaw_bending_moment_n_m"]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(peak_yaw > 1e5, "peak |M_yaw| {peak_yaw} N m");
+}
+
+/// The beam of a flight in both planes is drawn bent out of the pitch plane: at every drawn
+/// sample the centreline's nose is at y = a sum_i q_i and z = a sum_i r_i (the mode shapes
+/// are 1 at the nose; a the deflection scale), the CSV's modal coordinates; the wind marks
+/// point the wind's way, (W, W_c) of the CSV at the vehicle, and the vehicle is at its
+/// crossrange.
+#[test]
+fn the_two_plane_beam_bends_out_of_the_pitch_plane_as_the_csv_says() {
+    let dir = two_plane_run();
+    let d = decode(&dir.join("flight.rrd"));
+    let table = csv(&dir.join("timeseries.csv"));
+    let a = RecordOptions::default().deflection_scale;
+    let modes = Vehicle::default_booster().modal_damping.len();
+    let col = |name: &str, j: usize| table[name][j].expect("a value");
+    let row_of: std::collections::BTreeMap<i64, usize> = table["time_s"]
+        .iter()
+        .enumerate()
+        .map(|(j, t)| (nanos(t.expect("a time")), j))
+        .collect();
+    let strips = rerun::LineStrips3D::descriptor_strips().component;
+    let (mut checked, mut out_of_plane) = (0, 0.0f64);
+    for c in d.temporal(paths::CENTRELINE) {
+        let times = c
+            .timelines()
+            .get(&rerun::TimelineName::from(TIMELINE))
+            .unwrap()
+            .times_raw()
+            .to_vec();
+        for (t, row) in times
+            .iter()
+            .zip(c.iter_component::<rerun::components::LineStrip3D>(strips))
+        {
+            let j = row_of[t];
+            let nose: [f32; 3] = row.last().unwrap().0.last().unwrap().0;
+            let q: f64 = (0..modes)
+                .map(|i| col(&format!("modal_q{}_m", i + 1), j))
+                .sum();
+            let r: f64 = (0..modes)
+                .map(|i| col(&format!("yaw_modal_r{}_m", i + 1), j))
+                .sum();
+            let tol = 1e-4 * (1.0 + a * q.abs().max(r.abs()));
+            assert!(
+                ((nose[1] as f64) - a * q).abs() < tol,
+                "y at {t} ns: {nose:?}, a q {}",
+                a * q
+            );
+            assert!(
+                ((nose[2] as f64) - a * r).abs() < tol,
+                "z at {t} ns: {nose:?}, a r {}",
+                a * r
+            );
+            out_of_plane = out_of_plane.max((nose[2] as f64).abs());
+            checked += 1;
+        }
+    }
+    assert!(checked > 2_500, "{checked} drawn samples");
+    assert!(
+        out_of_plane > 0.1,
+        "the nose leaves the pitch plane by {out_of_plane} m drawn"
+    );
+    // the wind mark at the vehicle is along (W, W_c)
+    let vectors = rerun::Arrows3D::descriptor_vectors().component;
+    let (mut marks, mut scale) = (0, None::<f64>);
+    for c in d.temporal(paths::WIND_PROFILE_MARK) {
+        let times = c
+            .timelines()
+            .get(&rerun::TimelineName::from(TIMELINE))
+            .unwrap()
+            .times_raw()
+            .to_vec();
+        for (t, v) in times
+            .iter()
+            .zip(c.iter_component::<rerun::components::Vector3D>(vectors))
+        {
+            let j = row_of[t];
+            let (w, wc) = (col("wind_m_s", j), col("crosswind_m_s", j));
+            let v: [f32; 3] = v[0].0 .0;
+            assert_eq!(v[2], 0.0);
+            if w.hypot(wc) > 1.0 {
+                // one drawing scale, metres per m/s, for the whole profile
+                let k = (v[0] as f64).hypot(v[1] as f64) / w.hypot(wc);
+                let k0 = *scale.get_or_insert(k);
+                assert!(
+                    (k - k0).abs() < 1e-4 * k0,
+                    "scale {k} against {k0} at {t} ns"
+                );
+                assert!(
+                    ((v[0] as f64) - k * w).abs() < 1e-3 * k * w.hypot(wc),
+                    "at {t} ns"
+                );
+                assert!(
+                    ((v[1] as f64) - k * wc).abs() < 1e-3 * k * w.hypot(wc),
+                    "at {t} ns"
+                );
+                marks += 1;
+            }
+        }
+    }
+    assert!(marks > 1_000, "{marks} wind marks compared");
+    // the vehicle at its crossrange
+    let positions = rerun::Points3D::descriptor_positions().component;
+    for c in d.temporal(paths::WORLD_VEHICLE) {
+        let times = c
+            .timelines()
+            .get(&rerun::TimelineName::from(TIMELINE))
+            .unwrap()
+            .times_raw()
+            .to_vec();
+        for (t, p) in times
+            .iter()
+            .zip(c.iter_component::<rerun::components::Position3D>(positions))
+        {
+            let j = row_of[t];
+            assert_eq!(p[0].0 .0[1], col("crossrange_m", j) as f32, "at {t} ns");
+        }
+    }
+}
+
+/// The recording of a flight in both planes is accepted by the official CLI (`rerun rrd
+/// verify`), which shows its yaw plane's entities with their archetypes (`rerun rrd print
+/// -v`), and it stays within its budget: 20,000,000 bytes for the ARM sounding's 102 s flight
+/// in both planes (18.0 MB measured; the pitch-plane default's budget is 10,000,000).
+#[test]
+fn the_official_cli_verifies_the_two_plane_recording_within_its_budget() {
+    let rrd = two_plane_run().join("flight.rrd");
+    let size = std::fs::metadata(&rrd).unwrap().len();
+    assert!(
+        size <= TWO_PLANE_BUDGET_BYTES,
+        "two-plane flight.rrd is {size} bytes"
+    );
+    let Some(cli) =
+        cli_or_skip("the_official_cli_verifies_the_two_plane_recording_within_its_budget")
+    else {
+        return;
+    };
+    let out = Command::new(&cli)
+        .args([OsStr::new("rrd"), OsStr::new("verify"), rrd.as_os_str()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "rerun rrd verify failed:\n{stderr}");
+    assert!(stderr.contains("verified without error"), "{stderr}");
+    let out = Command::new(&cli)
+        .args([
+            OsStr::new("rrd"),
+            OsStr::new("print"),
+            OsStr::new("-v"),
+            rrd.as_os_str(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "rerun rrd print -v failed");
+    let text = String::from_utf8_lossy(&out.stdout);
+    for (entity, archetype) in [
+        (paths::RESULTANT_MOMENT, "Arrows3D"),
+        (paths::MOMENT_YAW, "LineStrips2D"),
+        (paths::MOMENT_RESULTANT, "LineStrips2D"),
+        (paths::RESULTANT_AT_STATION, "Points2D"),
+        (paths::CROSSRANGE, "Scalars"),
+        (paths::BENDING_MOMENT_YAW, "Scalars"),
+        (paths::BENDING_MOMENT_RESULTANT, "Scalars"),
+        (paths::RESULTANT_DIRECTION, "Scalars"),
+        (paths::YAW_ATTITUDE, "Scalars"),
+        (paths::YAW_MODES, "Scalars"),
+        (paths::YAW_SLOSH_PLOTS, "Scalars"),
+        (paths::NOSE_DEFLECTION, "Arrows3D"),
+        (paths::WORLD_AXES, "Arrows3D"),
+    ] {
+        let needle = format!("/{entity}@{archetype}:");
+        assert!(
+            text.contains(&needle),
+            "rerun rrd print -v shows no {needle}"
+        );
+    }
+}
+
+/// The byte budget of the two-plane recording of the ARM sounding.
+const TWO_PLANE_BUDGET_BYTES: u64 = 20_000_000;
+
+/// A flight in the pitch plane alone records none of the yaw plane's entities, and its
+/// shared entities keep their lines: three angles of attack, two gimbal lines.
+#[test]
+fn a_pitch_plane_recording_has_no_yaw_plane() {
+    let d = decode(&default_run().join("flight.rrd"));
+    let entities = d.entities();
+    for e in TWO_PLANE_ENTITIES {
+        assert!(
+            !entities.contains(&format!("/{e}")),
+            "{e} in a pitch-plane recording"
+        );
+    }
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    for (entity, lines) in [
+        (paths::ANGLES_OF_ATTACK, 3),
+        (paths::GIMBAL, 2),
+        (paths::WIND_AT_VEHICLE, 1),
+    ] {
+        for c in d.temporal(entity) {
+            for row in c.iter_slices::<f64>(scalars) {
+                assert_eq!(row.len(), lines, "{entity}");
+            }
+        }
+    }
+}
