@@ -3,7 +3,8 @@
 //!
 //! A profile's *significant shear layers* are found as `lvwind profile` finds its maximum
 //! shears ([`crate::wind::analysis`]): the shear of a layer of thickness dh is
-//! |V(h + dh) - V(h)| / dh (1/s), V the wind speed. For each thickness of
+//! |V(h + dh) - V(h)| / dh (1/s), V the wind speed (flown in both planes, the wind vector's
+//! |W(h + dh) - W(h)| / dh, [`LayerOptions::vector_shear`]). For each thickness of
 //! [`LayerOptions::thicknesses_m`] (default the four of the seed paper's Table I: 1,000, 2,000,
 //! 3,000 and 5,000 ft) the layers are taken strongest first, each one not overlapping a
 //! stronger one of the same thickness, while their shear is at least
@@ -54,6 +55,10 @@ pub struct LayerOptions {
     pub min_shear_per_s: f64,
     /// Widening of the response window on each side of the layer (s).
     pub pad_s: f64,
+    /// Whether the shear is the wind vector's, |W(h + dh) - W(h)| / dh, rather than the
+    /// speed's: set for a flight in both planes, where a wind that turns at constant speed
+    /// (a directional shear) loads the structure as a change of speed does.
+    pub vector_shear: bool,
 }
 
 impl Default for LayerOptions {
@@ -67,6 +72,7 @@ impl Default for LayerOptions {
             relative_threshold: 0.6,
             min_shear_per_s: 0.005,
             pad_s: 2.0,
+            vector_shear: false,
         }
     }
 }
@@ -170,12 +176,22 @@ pub struct LayerInspection {
 
 /// Every layer of thickness `dh` at the exact candidate bottoms of the piecewise-linear
 /// profile (its points and the points minus dh), as [`crate::wind::max_shear`].
-fn candidates(p: &WindProfile, dh: f64) -> Vec<Layer> {
+///
+/// With `vector_shear` the change is the wind vector's, |W(h + dh) - W(h)| (its components
+/// are piecewise linear, so that the change's magnitude is largest at those bottoms too).
+fn candidates(p: &WindProfile, dh: f64, vector_shear: bool) -> Vec<Layer> {
     let (lo, hi) = (p.bottom_m(), p.top_m());
     if !(dh > 0.0) || hi - lo < dh {
         return Vec::new();
     }
-    let speed = |h: f64| p.sample(h).speed_m_s;
+    let change = |a: f64, b: f64| {
+        let (x, y) = (p.sample(a), p.sample(b));
+        if vector_shear {
+            (y.east_m_s - x.east_m_s).hypot(y.north_m_s - x.north_m_s)
+        } else {
+            y.speed_m_s - x.speed_m_s
+        }
+    };
     let mut hs: Vec<f64> = p
         .altitudes_m()
         .iter()
@@ -186,7 +202,7 @@ fn candidates(p: &WindProfile, dh: f64) -> Vec<Layer> {
     hs.dedup();
     hs.into_iter()
         .map(|h| {
-            let dv = speed((h + dh).min(hi)) - speed(h);
+            let dv = change(h, (h + dh).min(hi));
             Layer {
                 thickness_m: dh,
                 bottom_m: h,
@@ -203,7 +219,7 @@ fn candidates(p: &WindProfile, dh: f64) -> Vec<Layer> {
 pub fn significant_layers(p: &WindProfile, o: &LayerOptions) -> Vec<Layer> {
     let mut all: Vec<Layer> = Vec::new();
     for &dh in &o.thicknesses_m {
-        let mut c = candidates(p, dh);
+        let mut c = candidates(p, dh, o.vector_shear);
         let max = c.iter().map(|l| l.shear_per_s).fold(0.0, f64::max);
         if !(max > 0.0) {
             continue;
@@ -559,6 +575,44 @@ fn peak_increment(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_wind_turning_at_constant_speed_is_a_vector_shear_and_no_speed_shear() {
+        // 15 m/s turning from toward the east at 8 km to toward the north at 9 km, 9 deg per
+        // 100 m level: the speed never changes; over 300 m the vector turns 27 deg, a
+        // chord of 2 V sin(13.5 deg)
+        let alts: Vec<f64> = (0..=170).map(|k| 100.0 * k as f64).collect();
+        let angle = |h: f64| (((h - 8000.0) / 1000.0).clamp(0.0, 1.0) * 90.0).to_radians();
+        let east: Vec<f64> = alts.iter().map(|&h| 15.0 * angle(h).cos()).collect();
+        let north: Vec<f64> = alts.iter().map(|&h| 15.0 * angle(h).sin()).collect();
+        let p = WindProfile::from_components(
+            crate::wind::ProfileMetadata::default(),
+            alts,
+            east,
+            north,
+        )
+        .unwrap();
+        let mut o = LayerOptions {
+            thicknesses_m: vec![300.0],
+            ..LayerOptions::default()
+        };
+        assert!(significant_layers(&p, &o).is_empty(), "no speed shear");
+        o.vector_shear = true;
+        let found = significant_layers(&p, &o);
+        let want = 2.0 * 15.0 * 13.5f64.to_radians().sin() / 300.0;
+        assert!(!found.is_empty());
+        for l in &found {
+            assert!(
+                l.bottom_m >= 8000.0 - 1e-9 && l.top_m <= 9000.0 + 1e-9,
+                "{l:?}"
+            );
+            assert!(
+                (l.shear_per_s - want).abs() < 1e-12,
+                "{} against {want}",
+                l.shear_per_s
+            );
+        }
+    }
 
     #[test]
     fn overlapping_windows_are_cut_at_the_middle_and_the_rest_kept() {

@@ -16,6 +16,11 @@
 //! grid edge with a positive radius (the nose tip has none), and the whole vehicle's q-alpha
 //! q |alpha_total| in aerodynamic flight. Tank pressure, which relieves the compression, is
 //! not modelled: the line loads are those of an unpressurized shell (conservative).
+//!
+//! Flown in both planes, M is the resultant |(M_pitch, M_yaw)| at each edge (the shell is
+//! axisymmetric, so that its largest line load lies in the plane of the resultant moment)
+//! and alpha_total the total angle of attack alpha_T ([`Sample::moment_magnitude_at`],
+//! [`Sample::total_angle_of_attack_rad`]).
 
 use crate::flight::{Sample, Trajectory};
 use crate::vehicle::{Airframe, Allowables};
@@ -146,10 +151,11 @@ fn edge_radii(airframe: &Airframe, stations: &[f64]) -> Vec<Option<f64>> {
         .collect()
 }
 
-/// The q-alpha of sample `s`: q |alpha_total| in aerodynamic flight, else 0.
+/// The q-alpha of sample `s`: q |alpha_total| in aerodynamic flight (flown in both planes,
+/// q alpha_T), else 0.
 pub fn q_alpha_of(s: &Sample) -> f64 {
     if s.in_aerodynamic_flight() {
-        s.dynamic_pressure_pa * s.alpha_total_rad.abs()
+        s.dynamic_pressure_pa * s.total_angle_of_attack_rad()
     } else {
         0.0
     }
@@ -157,9 +163,9 @@ pub fn q_alpha_of(s: &Sample) -> f64 {
 
 /// The loads of indicator `i` at edge `e` of sample `s` (the radius `r` of the edge).
 fn load_at(i: Indicator, s: &Sample, e: usize, r: Option<f64>) -> Option<f64> {
-    let m = s.bending_moment_distribution_n_m[e];
+    let m = s.moment_magnitude_at(e);
     match i {
-        Indicator::BendingMoment => Some(m.abs()),
+        Indicator::BendingMoment => Some(m),
         Indicator::QAlpha => Some(q_alpha_of(s)),
         _ => {
             let (c, t) = line_loads(s.axial_load_distribution_n[e], m, r?);
@@ -186,7 +192,7 @@ pub fn load_envelopes(airframe: &Airframe, t: &Trajectory) -> LoadEnvelopes {
     };
     for s in &t.samples {
         for e in 0..n {
-            let m = s.bending_moment_distribution_n_m[e].abs();
+            let m = s.moment_magnitude_at(e);
             env.bending_moment_n_m[e] = env.bending_moment_n_m[e].max(m);
             if let Some(r) = radii[e] {
                 let (c, tn) = line_loads(s.axial_load_distribution_n[e], m, r);
@@ -441,11 +447,12 @@ pub fn structural_margins(
     let mut minimum_by_sample = Vec::with_capacity(t.samples.len());
     let mut load_station_by_sample = Vec::with_capacity(t.samples.len());
     let station_radius = Some(airframe.radius_at(t.load_station_m)).filter(|r| *r > 0.0);
+    let mut mom = vec![0.0; ne];
     for (j, s) in t.samples.iter().enumerate() {
-        let (mom, ax) = (
-            &s.bending_moment_distribution_n_m[..ne],
-            &s.axial_load_distribution_n[..ne],
-        );
+        let ax = &s.axial_load_distribution_n[..ne];
+        for (e, m) in mom.iter_mut().enumerate() {
+            *m = s.moment_magnitude_at(e);
+        }
         let mut most = 0.0f64;
         for k in 0..3 {
             let (al, pl) = (&allow[k][..ne], plus[k]);
@@ -454,7 +461,7 @@ pub fn structural_margins(
                 if allowable.is_nan() {
                     continue;
                 }
-                let m = mom[e].abs();
+                let m = mom[e];
                 let load = match k {
                     0 => ax[e] * per_p[e] + m * per_m[e],
                     1 => m * per_m[e] - ax[e] * per_p[e],
@@ -490,7 +497,7 @@ pub fn structural_margins(
             f64::INFINITY
         });
         let (m, p) = (
-            crate::flight::at_station(st, &s.bending_moment_distribution_n_m, t.load_station_m),
+            s.moment_magnitude_at_station(st, t.load_station_m),
             crate::flight::at_station(st, &s.axial_load_distribution_n, t.load_station_m),
         );
         load_station_by_sample.push(margin_at_station(a, t.load_station_m, station_radius, m, p));

@@ -192,6 +192,9 @@ fn integrate(
     let tol = o.tolerances(&system.state_scales());
     let mut integ = Integrator::new(system.integrated.len(), tol, 1e-3)
         .with_pairs(&system.integrated.plane_pairs());
+    if let Some((first, roll)) = system.integrated.roll_with_attitudes() {
+        integ = integ.with_third(first, roll);
+    }
     let mut x = system.initial_state();
     let mut t = 0.0;
     let dt = 1.0 / o.sample_rate_hz;

@@ -8,7 +8,7 @@ mod model;
 mod options;
 mod state;
 mod system;
-mod terms;
+pub(crate) mod terms;
 mod trajectory;
 
 pub use crate::environment::{Gravity, EARTH_RADIUS_M};

@@ -22,6 +22,7 @@
 //! | bending-mode equations | `bending.rs` |
 //! | slosh equations | `slosh.rs` |
 //! | kinematics | `kinematics.rs` |
+//! | the two planes' coupling and the body frame (flown in both planes) | `cross_plane.rs` |
 //! | loads along the body | `loads.rs` |
 //!
 //! `docs/equations.md` derives every term. The terms in S1, J2 and theta'^2 are the exact
@@ -35,6 +36,7 @@ use super::terms::aerodynamics::{
     aero_loads, aero_loads_with, penetration_sums_in_planes, AeroLoads,
 };
 use super::terms::air::{air_data, air_data_in_planes, AirData};
+use super::terms::cross_plane;
 use super::terms::forces::Forces;
 use super::terms::penetration::Penetration;
 use super::terms::{
@@ -329,11 +331,13 @@ impl<'a> Model<'a> {
     }
 
     /// [`Model::evaluate`] of a flight in both planes (docs/equations.md, "The yaw plane"):
-    /// the yaw plane is the pitch plane's equations with its own state (w, psi, psi', r_i,
-    /// eta_k, its controller), the crosswind, the sideslip, gravity's yaw-normal component
-    /// g sin(psi) sin(theta) and no pitch program; the planes share the axial velocity u, the
-    /// airspeed, the dynamic pressure and the Mach number, and couple through the axial
-    /// equation (each plane's Coriolis terms and first moment) and the engine's two axes.
+    /// the yaw plane is the pitch plane's equations with its own state (w, psi, Omega_y, r_i,
+    /// eta_k, its controller), the crosswind, the sideslip, its gravity and no pitch
+    /// program, all on the axes of the non-rolling body (the Euler frame of theta and psi
+    /// rolled through phi); the planes share the axial velocity u, the airspeed, the dynamic
+    /// pressure and the Mach number, and couple through the exact rotating-frame terms
+    /// (`cross_plane.rs`: the axial equation, the lateral products of the two rates, the
+    /// deflections' product of inertia), the attitude errors and the engine's two axes.
     fn evaluate_two_plane(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
@@ -346,6 +350,7 @@ impl<'a> Model<'a> {
         };
         let (sth, cth) = rigid.theta.sin_cos();
         let (sps, cps) = yaw.theta.sin_cos();
+        let sc_phi = x[lay.roll()].sin_cos();
         let el = ElasticState::new(&lay, &at, x);
         let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, x);
         // both components from one look-up of the profile at the altitude air_data takes
@@ -358,17 +363,25 @@ impl<'a> Model<'a> {
             (wind, Some(crosswind)),
             x,
             (sth, cth),
-            Some((yaw.v, (sps, cps))),
+            Some((yaw.v, (sps, cps), sc_phi)),
         );
         let offsets = (self.wind_offset_m_s, self.crosswind_offset_m_s);
         let (pen, pen_y) =
-            Penetration::in_planes(o, self.wind, offsets, &air, (sth, cth), (sps, cps));
+            Penetration::in_planes(o, self.wind, offsets, &air, (sth, cth), (sps, cps), sc_phi);
+        // the autopilots see the body's attitude errors and rates (cross_plane.rs)
         let theta_c = self.vehicle.pitch_program.eval(t);
+        let attitudes = (rigid.theta, yaw.theta);
+        let (th_p, th_y) = cross_plane::sensed_attitudes(theta_c, attitudes, (sps, cps), sc_phi);
+        let sensed = RigidState {
+            theta: th_p,
+            ..rigid
+        };
+        let sensed_y = RigidState { theta: th_y, ..yaw };
         let control = (o.control, self.actuator_input_rad);
-        let ap = autopilot::autopilot(&at, theta_c, &rigid, &el, lay.control(), x, dx, control);
+        let ap = autopilot::autopilot(&at, theta_c, &sensed, &el, lay.control(), x, dx, control);
         let c_y = lay.yaw_control();
         let control_y = (o.control, self.yaw_actuator_input_rad);
-        let ap_y = autopilot::autopilot(&at, 0.0, &yaw, &el_y, c_y, x, dx, control_y);
+        let ap_y = autopilot::autopilot(&at, 0.0, &sensed_y, &el_y, c_y, x, dx, control_y);
         let gimbal = (ap.gimbal_rad, ap_y.gimbal_rad);
         let p = air.pressure_pa;
         let (th, th_y) = thrust::thrust_on_two_axes(&at, t, p, gimbal, (&el, &el_y), o.thrust);
@@ -381,8 +394,10 @@ impl<'a> Model<'a> {
         let aero = aero_loads_with(&at, &air, rigid.theta_dot, &el, on, sums.0.as_ref());
         let yaw_air = air.yaw_view();
         let aero_y = aero_loads_with(&at, &yaw_air, yaw.theta_dot, &el_y, on, sums.1.as_ref());
-        // gravity's (axial, normal) direction cosines in each plane's terms
-        let (pitch_g, yaw_g) = ((sth * cps, cth), (sth * cps, -(sps * sth)));
+        // gravity's (axial, normal) direction cosines in each plane's terms: the Euler
+        // frame's normal cosines (cos(theta), -sin(psi) sin(theta)) rolled to the body's
+        let (gp, gy) = cross_plane::body_rolled((cth, -(sps * sth)), sc_phi);
+        let (pitch_g, yaw_g) = ((sth * cps, gp), (sth * cps, gy));
         let forces = self.forces(&at, &el, &air, th, aero, pitch_g);
         let forces_y = self.forces(&at, &el_y, &air, th_y, aero_y, yaw_g);
         let (sums, sums_y) = (
@@ -392,10 +407,12 @@ impl<'a> Model<'a> {
         let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
         let a_y = mass_matrix::mass_matrix_parts(&at, &el_y, &sums_y);
         let n = lay.modes;
+        let (cross, cross_y, cross_inertia) =
+            cross_plane::cross_terms(&at, (&rigid, &yaw), (&el, &el_y));
         let mut rhs = mass_matrix::DofVector::zeros();
         rhs.as_mut_slice()[..3]
             .copy_from_slice(&rigid_body::right_hand_side(&at, &rigid, &sums, &forces));
-        // the yaw plane's share of the axial equation: m psi' w + 2 psi' S1_y'
+        // the yaw plane's share of the axial equation: m Omega_y w + 2 Omega_y S1_y'
         rhs[0] += at.mass_kg * yaw.theta_dot * yaw.v + 2.0 * yaw.theta_dot * sums_y.s1_dot;
         bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
@@ -416,7 +433,17 @@ impl<'a> Model<'a> {
             &forces_y,
             &mut rhs_y.as_mut_slice()[3 + n..],
         );
-        let (accel, accel_y) = mass_matrix::solve_two_plane(&a, &rhs, &a_y, &rhs_y);
+        for (r, c) in [(&mut rhs, &cross), (&mut rhs_y, &cross_y)] {
+            r[1] += c.lateral_n;
+            r[2] += c.rotation_n_m;
+            for i in 0..n {
+                r[3 + i] += c.modes_n[i];
+            }
+            for k in 0..lay.slosh {
+                r[3 + n + k] += c.slosh_n[k];
+            }
+        }
+        let (accel, accel_y) = mass_matrix::solve_two_plane(&a, &rhs, &a_y, &rhs_y, cross_inertia);
         let accels = (&accel, &accel_y);
         kinematics::state_derivative_two_plane(
             &lay,
@@ -424,6 +451,7 @@ impl<'a> Model<'a> {
             &yaw,
             (sth, cth),
             (sps, cps),
+            sc_phi,
             x,
             accels,
             dx,

@@ -12,9 +12,9 @@ pub const MAX_DOF: usize = 3 + MAX_MODES + MAX_TANKS;
 /// controller).
 pub const MAX_PITCH_STATE: usize = 6 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
 
-/// The longest yaw-plane block ([`StateLayout::yaw`]): crossrange, w, psi, psi', the yaw
-/// modes and slosh, the yaw controller.
-pub const MAX_YAW_STATE: usize = 4 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
+/// The longest yaw-plane block ([`StateLayout::yaw`]): crossrange, w, psi, Omega_y, the yaw
+/// modes and slosh, the yaw controller, the body's roll phi.
+pub const MAX_YAW_STATE: usize = 5 + 2 * (MAX_MODES + MAX_TANKS) + CONTROL_STATES;
 
 /// The longest state vector (both planes).
 pub const MAX_STATE: usize = MAX_PITCH_STATE + MAX_YAW_STATE;
@@ -27,8 +27,11 @@ pub struct StateLayout {
     /// Number of slosh masses in the state.
     pub slosh: usize,
     /// Whether the yaw plane is flown (the vector wind): its block follows the pitch plane's
-    /// controller, [crossrange Y, w, psi, psi', r_i, r_i', eta_k, eta_k', yaw controller],
-    /// with the same modes and slosh masses as the pitch plane.
+    /// controller, [crossrange Y, w, psi, Omega_y, r_i, r_i', eta_k, eta_k', yaw controller,
+    /// phi], with the same modes and slosh masses as the pitch plane. Flown in both planes,
+    /// the rates at [`StateLayout::THETA_DOT`] and [`StateLayout::psi_dot`] are the body's
+    /// (Omega_p, Omega_y) and theta, psi, phi the Euler angles of its attitude
+    /// (docs/equations.md, "The yaw plane").
     pub yaw: bool,
 }
 
@@ -51,7 +54,8 @@ impl StateLayout {
     pub const V: usize = 3;
     /// Pitch attitude theta (rad from the horizontal).
     pub const THETA: usize = 4;
-    /// Pitch rate theta' (rad/s).
+    /// Pitch rate theta' (rad/s; flown in both planes the body's pitch rate Omega_p, theta'
+    /// cos(psi) rolled through phi with psi').
     pub const THETA_DOT: usize = 5;
     /// Index of q_i (m).
     pub fn q(&self, i: usize) -> usize {
@@ -80,7 +84,7 @@ impl StateLayout {
     /// Length of the state vector.
     pub fn len(&self) -> usize {
         if self.yaw {
-            self.yaw_control() + CONTROL_STATES
+            self.roll() + 1
         } else {
             self.pitch_len()
         }
@@ -97,7 +101,8 @@ impl StateLayout {
     pub fn psi(&self) -> usize {
         self.pitch_len() + 2
     }
-    /// Index of the yaw rate psi' (rad/s).
+    /// Index of the body's yaw rate Omega_y (rad/s; psi' when the body has not rolled
+    /// from the Euler frame and does not pitch).
     pub fn psi_dot(&self) -> usize {
         self.pitch_len() + 3
     }
@@ -120,6 +125,11 @@ impl StateLayout {
     /// Index of the first yaw controller state.
     pub fn yaw_control(&self) -> usize {
         self.pitch_len() + 4 + 2 * self.modes + 2 * self.slosh
+    }
+    /// Index of the body's roll phi from the Euler frame of theta and psi (rad): the body
+    /// frame does not roll, and the Euler frame rolls at theta' sin(psi) against it.
+    pub fn roll(&self) -> usize {
+        self.yaw_control() + CONTROL_STATES
     }
     /// The indices of the rigid-body and controller states (everything but the elastic
     /// coordinates and their rates), in order.
@@ -170,6 +180,12 @@ impl StateLayout {
             out.push((self.control() + c, self.yaw_control() + c));
         }
         out
+    }
+    /// The attitude pair's first component and the body's roll, measured with the pair in
+    /// the integrator's error norm ([`crate::numerics::Integrator::with_third`]); None
+    /// without yaw.
+    pub fn roll_with_attitudes(&self) -> Option<(usize, usize)> {
+        self.yaw.then(|| (Self::THETA, self.roll()))
     }
     /// Never empty.
     pub fn is_empty(&self) -> bool {

@@ -192,8 +192,13 @@ pub struct YawSample {
     pub total_angle_of_attack_rad: f64,
     /// Yaw attitude psi (rad, the body axis turned toward -Y).
     pub yaw_rad: f64,
-    /// Yaw rate psi' (rad/s).
+    /// The body's yaw rate Omega_y (rad/s; psi' while the body has not rolled from the Euler
+    /// frame and does not pitch).
     pub yaw_rate_rad_s: f64,
+    /// The body's roll phi from the Euler frame of theta and psi (rad): the body's axes
+    /// n_p, n_y, on which every plane's quantity is a component, are the Euler frame's
+    /// rolled through phi (docs/equations.md, "The yaw plane").
+    pub roll_rad: f64,
     /// The gimbal's yaw angle delta_y (rad).
     pub gimbal_rad: f64,
     /// The yaw autopilot's command (rad).
@@ -256,6 +261,36 @@ impl Sample {
             self.airspeed_m_s,
             self.velocity_m_s,
         ) >= AERODYNAMIC_FLIGHT_PA
+    }
+
+    /// The bending moment's magnitude at grid edge `e` (N m): |M| in the pitch plane alone,
+    /// the resultant |(M_pitch, M_yaw)| flown in both planes.
+    #[inline]
+    pub fn moment_magnitude_at(&self, e: usize) -> f64 {
+        let m = self.bending_moment_distribution_n_m[e];
+        match &self.yaw {
+            Some(y) => m.hypot(y.bending_moment_distribution_n_m[e]),
+            None => m.abs(),
+        }
+    }
+
+    /// The bending moment's magnitude at station `station_m` of the grid edges `edges`
+    /// (N m), each plane's distribution interpolated there ([`crate::flight::at_station`]).
+    pub fn moment_magnitude_at_station(&self, edges: &[f64], station_m: f64) -> f64 {
+        let at = |d: &[f64]| crate::flight::at_station(edges, d, station_m);
+        let m = at(&self.bending_moment_distribution_n_m);
+        match &self.yaw {
+            Some(y) => m.hypot(at(&y.bending_moment_distribution_n_m)),
+            None => m.abs(),
+        }
+    }
+
+    /// The total angle of attack (rad, not negative): |alpha_total| in the pitch plane
+    /// alone, alpha_T = atan2(|(v_a, w_a)|, u_a) flown in both planes.
+    pub fn total_angle_of_attack_rad(&self) -> f64 {
+        self.yaw
+            .as_ref()
+            .map_or(self.alpha_total_rad.abs(), |y| y.total_angle_of_attack_rad)
     }
 }
 
@@ -466,6 +501,9 @@ pub(super) fn state_name(lay: &StateLayout, i: usize) -> String {
                 return format!("slosh mass {} yaw velocity", k + 1);
             }
         }
+        if i == lay.roll() {
+            return "body roll phi from the Euler frame".into();
+        }
         return "yaw controller state".into();
     }
     for m in 0..lay.modes {
@@ -597,6 +635,7 @@ fn yaw_sample(
         total_angle_of_attack_rad: ev.total_angle_of_attack_rad,
         yaw_rad: x[lay.psi()],
         yaw_rate_rad_s: x[lay.psi_dot()],
+        roll_rad: x[lay.roll()],
         gimbal_rad: y.control.gimbal_rad,
         gimbal_command_rad: y.control.gimbal_command_rad,
         modal_m: modal,

@@ -339,6 +339,7 @@ pub fn map_state(from: &StateLayout, x: &[f64], to: &StateLayout) -> Vec<f64> {
         for c in 0..CONTROL_STATES {
             y[to.yaw_control() + c] = x[from.yaw_control() + c];
         }
+        y[to.roll()] = x[from.roll()];
     }
     y
 }

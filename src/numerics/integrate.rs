@@ -136,6 +136,9 @@ pub struct Integrator {
     /// ([`Integrator::with_pairs`]): for each component, its partner's index, and whether it
     /// is the second of its pair (counted with the first). Empty: every component alone.
     pairs: Vec<(Option<usize>, bool)>,
+    /// A third component measured with a pair ([`Integrator::with_third`]): the pair's first
+    /// component and the third's index.
+    third: Option<(usize, usize)>,
     /// Work counters.
     pub stats: IntegrationStats,
 }
@@ -161,6 +164,7 @@ impl Integrator {
             last_step: (0.0, 0.0),
             err_old: 1e-4,
             pairs: Vec::new(),
+            third: None,
             stats: IntegrationStats::default(),
         }
     }
@@ -180,6 +184,22 @@ impl Integrator {
             self.pairs[i] = (Some(j), false);
             self.pairs[j] = (Some(i), true);
         }
+        self
+    }
+
+    /// The integrator with the component `k` measured as a third component of the pair
+    /// whose first component is `first` ([`Integrator::with_pairs`], which must come first):
+    /// the group's error |(e_i, e_j, e_k)| against its size |(x_i, x_j, x_k)|, counted once.
+    /// A third component that stays zero leaves the norm of the pair (the body's roll in a
+    /// flight in both planes with no crosswind).
+    pub fn with_third(mut self, first: usize, k: usize) -> Integrator {
+        let n = self.tmp.len();
+        assert!(
+            first < n && k < n && self.pairs.get(first).is_some_and(|p| p.0.is_some() && !p.1),
+            "a pair's first component and a third"
+        );
+        self.pairs[k] = (None, true);
+        self.third = Some((first, k));
         self
     }
 
@@ -389,7 +409,7 @@ impl Integrator {
             if second {
                 continue;
             }
-            let (e, size, size_next) = match partner {
+            let (mut e, mut size, mut size_next) = match partner {
                 None => (error(i), x[i].abs(), self.next[i].abs()),
                 Some(j) => (
                     error(i).hypot(error(j)),
@@ -397,6 +417,13 @@ impl Integrator {
                     self.next[i].hypot(self.next[j]),
                 ),
             };
+            if let Some((first, k)) = self.third {
+                if first == i {
+                    e = e.hypot(error(k));
+                    size = size.hypot(x[k]);
+                    size_next = size_next.hypot(self.next[k]);
+                }
+            }
             let sc = self.tol.absolute[i] + self.tol.relative * size.max(size_next);
             let r = e / sc;
             if !r.is_finite() {

@@ -443,8 +443,8 @@ impl VehicleFrames {
     /// psi_y / psi) with psi = |(psi_p, psi_y)|, as the flight turns it; the air-relative
     /// velocity along (cos alpha_T, -sin alpha_T alpha / alpha_T, -sin alpha_T beta / alpha_T)
     /// (the air's angles true); the wind (W, W_c, 0) of the flight frame in body axes,
-    /// (W cos theta cos psi - W_c sin psi, -W sin theta, -W cos theta sin psi - W_c cos psi);
-    /// and the resultant moment at the load station, (0, M_pitch, M_yaw) from the drawn
+    /// (W cos theta cos psi - W_c sin psi, -W sin theta, -W cos theta sin psi - W_c cos psi)
+    /// with its lateral components rolled through the body's roll phi; and the resultant moment at the load station, (0, M_pitch, M_yaw) from the drawn
     /// centreline there.
     #[allow(clippy::too_many_arguments)]
     fn push_arrows_in_planes(
@@ -501,11 +501,12 @@ impl VehicleFrames {
         let (sth, cth) = s.theta_rad.sin_cos();
         let (sps, cps) = w.yaw_rad.sin_cos();
         let (tail, cross) = (s.wind_m_s, w.crosswind_m_s);
-        let wind = [
-            k * (tail * cth * cps - cross * sps),
-            -k * tail * sth,
-            -k * (tail * cth * sps + cross * cps),
-        ];
+        // the Euler frame's lateral components rolled to the body's axes through phi
+        let (wp, wy) = crate::flight::terms::cross_plane::body_rolled(
+            (-k * tail * sth, -k * (tail * cth * sps + cross * cps)),
+            w.roll_rad.sin_cos(),
+        );
+        let wind = [k * (tail * cth * cps - cross * sps), wp, wy];
         let r = 0.5 * vehicle.diameter_m;
         self.wind
             .0

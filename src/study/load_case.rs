@@ -246,7 +246,12 @@ pub fn study(
     if let (Some(tp), Some(r)) = (summary.two_plane.as_mut(), references.as_ref()) {
         tp.yaw_decomposition = r.yaw_decomposition.clone();
     }
-    summary.layers = match (profile, &o.layers) {
+    // flown in both planes the layers are the wind vector's shears
+    let layer_options = o.layers.clone().map(|mut l| {
+        l.vector_shear |= summary.two_plane.is_some();
+        l
+    });
+    summary.layers = match (profile, &layer_options) {
         (Some(p), Some(layers)) => Some(crate::analysis::inspect(
             p,
             &flight,
@@ -260,7 +265,7 @@ pub fn study(
     if let (Some(tp), Some(p), Some(layers), Some(yaw)) = (
         summary.two_plane.as_mut(),
         profile,
-        &o.layers,
+        &layer_options,
         flight.yaw_view(),
     ) {
         let (static_yaw, rigid_yaw) = references.as_ref().map_or((None, None), |r| {

@@ -583,6 +583,7 @@ fn the_recordings_events_are_the_layers_and_warnings_of_summary_json() {
         relative_threshold: 0.4,
         min_shear_per_s: 0.004,
         pad_s: 1.0,
+        ..LayerOptions::default()
     };
     let trust = TrustCriteria {
         max_elastic_slope_rad: 1e-4,

@@ -4,9 +4,8 @@
 //! - a profile with no crosswind flies the pitch-plane flight to the bit, its yaw states
 //!   exactly zero;
 //! - in vertical flight (a pitch program without kick) a crosswind loads the yaw plane exactly
-//!   as the same wind as a tailwind loads the pitch plane, and a profile turned through a
-//!   right angle (or two, or three) gives the same resultant moment history with its plane
-//!   components turned;
+//!   as the same wind as a tailwind loads the pitch plane, and a profile turned through any
+//!   angle gives the same resultant moment history with its plane components turned;
 //! - the loads of both planes close at both free ends;
 //! - with the forces off, momentum and energy are conserved in 3-D.
 
@@ -234,41 +233,43 @@ fn in_vertical_flight_a_profile_turned_through_right_angles_turns_the_loads_with
     }
 }
 
-/// The largest difference of the resultant moment histories of the vertical flight through
-/// trail E and of the same profile turned through 30, 45 and 135 degrees, over the peak, and
-/// the largest error of the direction at the peak (deg).
-///
-/// The planes are not exactly symmetric at such angles: each keeps its own attitude (theta
-/// from the horizontal, psi turned about the pitched body's normal), and those Euler angles
-/// turn the body frame by a second-order roll. Measured 2.0e-5 of the peak at 45 and 135 deg
-/// (3.7e-5 without gust penetration; 9.0e-5 with the engine's two axes taken one after the
-/// other, cos(psi_p) cos(psi_y), before the thrust was turned through the whole deflection),
-/// the direction within 0.02 deg.
+/// The symmetry at any angle: the vertical flight through trail E and the same profile
+/// turned through 30, 45, 135 and 250 degrees. The body frame does not roll, so that the
+/// turned flight's body is the first's turned about the vertical and rolled through the
+/// angle at lift-off: its resultant moment history is the first's, its plane components the
+/// first's turned by the angle, and its yaw attitude and roll move where the first's are zero
+/// (docs/equations.md, "The yaw plane").
 #[test]
-fn in_vertical_flight_a_profile_turned_through_other_angles_keeps_its_resultant_to_second_order() {
+fn in_vertical_flight_a_profile_turned_through_any_angle_turns_the_loads_with_it() {
     let v = vertical_booster();
     let base = flight_to(&v, &turned_trail_e(0.0), EAST, TIGHT);
     let (r0, p0, _) = plane_moments(&base);
-    let peak_at = (0..r0.len())
-        .max_by(|&a, &b| r0[a].total_cmp(&r0[b]))
-        .unwrap();
-    // the base's peak moment points along the pitch plane's (negative) moment
-    let base_dir = 0.0f64.atan2(p0[peak_at]).to_degrees();
-    for angle in [30.0f64, 45.0, 135.0] {
+    let peak = r0.iter().fold(0.0f64, |m, x| m.max(*x));
+    for angle in [30.0f64, 45.0, 135.0, 250.0] {
         let turned = flight_to(&v, &turned_trail_e(angle), EAST, TIGHT);
         let (r, p, y) = plane_moments(&turned);
+        let (s, c) = angle.to_radians().sin_cos();
         let dr = relative_difference(&r0, &r);
-        let dir = y[peak_at].atan2(p[peak_at]).to_degrees();
-        let want = base_dir + angle;
-        let off = ((dir - want + 540.0) % 360.0 - 180.0).abs();
-        eprintln!("turned {angle} deg: resultant differs by {dr:e} of the peak; direction at the peak {dir:.4} deg ({off:.4} deg off)");
+        let comp = p.iter().zip(&p0).zip(&y).fold(0.0f64, |m, ((a, b), z)| {
+            m.max((a - b * c).abs()).max((z - b * s).abs())
+        });
+        let yawed = turned
+            .samples
+            .iter()
+            .fold(0.0f64, |m, s| m.max(s.yaw.as_ref().unwrap().yaw_rad.abs()));
+        eprintln!(
+            "turned {angle} deg: resultant {dr:e}, components {:e} of the peak {peak:.0} N m; largest yaw attitude {yawed:.3e} rad",
+            comp / peak
+        );
+        assert!(yawed > 1e-4, "turned {angle} deg: the yaw plane moved");
         assert!(
-            dr < 1e-4,
+            dr <= 1e-9,
             "turned {angle} deg: the resultant differs by {dr:e}"
         );
         assert!(
-            off < 0.05,
-            "turned {angle} deg: the direction is {off} deg off"
+            comp <= 1e-9 * peak,
+            "turned {angle} deg: components off by {:e}",
+            comp / peak
         );
     }
 }
@@ -281,8 +282,10 @@ fn states_along(model: &Model) -> Vec<(f64, Vec<f64>)> {
         min_step_s: 1e-8,
         max_step_s: 0.05,
     };
-    let mut it =
-        Integrator::new(model.layout.len(), tol, 1e-3).with_pairs(&model.layout.plane_pairs());
+    let (first, roll) = model.layout.roll_with_attitudes().unwrap();
+    let mut it = Integrator::new(model.layout.len(), tol, 1e-3)
+        .with_pairs(&model.layout.plane_pairs())
+        .with_third(first, roll);
     let (mut x, mut t) = (model.initial_state(), 0.0);
     it.advance_to(
         model,
@@ -353,8 +356,9 @@ fn the_loads_of_both_planes_balance_at_both_free_ends() {
 }
 
 /// Linear momentum (X, Y, Z) and energy of the force-free model flown in both planes: each
-/// plane's terms of the pitch plane's oracle (tests/verification/oracles.rs), in the body
-/// frame x_b = cos(psi) e_theta - sin(psi) Y, n_p, n_y of the equations.
+/// plane's terms of the pitch plane's oracle (tests/verification/oracles.rs) with the body
+/// rates, in the body frame x_b = cos(psi) e_theta - sin(psi) Y and the Euler frame's n_p,
+/// n_y rolled through phi, and the planes' cross term Omega_p Omega_y J2_py of the energy.
 fn force_free_invariants_3d(model: &Model, x: &[f64]) -> ([f64; 3], f64) {
     let v = model.vehicle;
     let lay = model.layout;
@@ -365,8 +369,12 @@ fn force_free_invariants_3d(model: &Model, x: &[f64]) -> ([f64; 3], f64) {
     let (sps, cps) = psi.sin_cos();
     let e_theta = [cth, 0.0, sth];
     let xb = [cps * cth, -sps, cps * sth];
-    let np = [-sth, 0.0, cth];
-    let ny = [-sps * e_theta[0], -cps, -sps * e_theta[2]];
+    // the Euler frame's normals, then the body's: rolled through phi
+    let np_e = [-sth, 0.0, cth];
+    let ny_e = [-sps * e_theta[0], -cps, -sps * e_theta[2]];
+    let (sph, cph) = x[lay.roll()].sin_cos();
+    let np: [f64; 3] = std::array::from_fn(|d| cph * np_e[d] + sph * ny_e[d]);
+    let ny: [f64; 3] = std::array::from_fn(|d| cph * ny_e[d] - sph * np_e[d]);
     let ax = model.options.slosh_accel_override.unwrap();
     let mut mom = [0.0; 3];
     let mut energy = 0.0;
@@ -424,6 +432,21 @@ fn force_free_invariants_3d(model: &Model, x: &[f64]) -> ([f64; 3], f64) {
             mom[d] += m * vv * axis[d] + s1d * axis[d] - rate * s1 * xb[d];
         }
     }
+    // the planes' cross term of the axial velocity's square, (u - Omega_p y - Omega_y z)^2:
+    // Omega_p Omega_y J2_py
+    let mut j2_py = 0.0;
+    for i in 0..lay.modes {
+        j2_py += p.gen_mass[i] * x[lay.q(i)] * x[lay.r(i)];
+    }
+    for k in 0..lay.slosh {
+        let (mut y, mut z) = (x[lay.xi(k)], x[lay.eta(k)]);
+        for i in 0..lay.modes {
+            y += p.slosh_phi[k][i] * x[lay.q(i)];
+            z += p.slosh_phi[k][i] * x[lay.r(i)];
+        }
+        j2_py += p.slosh_mass[k] * y * z;
+    }
+    energy += x[StateLayout::THETA_DOT] * x[lay.psi_dot()] * j2_py;
     (mom, energy)
 }
 
@@ -453,7 +476,10 @@ fn force_free_drift(set: impl Fn(&StateLayout, &mut Vec<f64>)) -> (f64, f64) {
         min_step_s: 1e-9,
         max_step_s: 0.01,
     };
-    let mut it = Integrator::new(lay.len(), tol, 1e-4).with_pairs(&lay.plane_pairs());
+    let (first, roll) = lay.roll_with_attitudes().unwrap();
+    let mut it = Integrator::new(lay.len(), tol, 1e-4)
+        .with_pairs(&lay.plane_pairs())
+        .with_third(first, roll);
     let (p0, e0) = force_free_invariants_3d(&model, &x);
     let pn = p0.iter().map(|c| c * c).sum::<f64>().sqrt();
     let (mut t, mut worst) = (0.0, (0.0f64, 0.0f64));
@@ -511,10 +537,9 @@ fn the_force_free_vehicle_flown_in_both_planes_conserves_momentum_and_energy() {
         "yaw alone {yaw_alone:?}"
     );
     assert!(both.1 < 1e-7, "both planes: energy drift {:e}", both.1);
-    // the momentum of both planes at once is conserved to the second-order coupling the
-    // equations leave out (the Euler frame's roll rate theta' sin(psi) and the pitch rate's
-    // share theta' cos(psi); docs/equations.md): measured 1.3e-4 over 10 s at these rates
-    assert!(both.0 < 1e-3, "both planes: momentum drift {:e}", both.0);
+    // the body frame does not roll (its roll phi from the Euler frame a state) and the planes
+    // couple through the exact rotating-frame terms (cross_plane.rs): measured 2.9e-14
+    assert!(both.0 < 1e-9, "both planes: momentum drift {:e}", both.0);
 }
 
 #[test]
@@ -565,4 +590,83 @@ fn in_vertical_flight_the_yaw_planes_decomposition_under_a_crosswind_is_the_pitc
             worst / peak
         );
     }
+}
+
+/// The margins of safety judge the resultant: in vertical flight a crosswind, and a wind
+/// toward 45 deg, take the same margins (every indicator, its station and load) as the same
+/// wind as a tailwind, and the compressive line load's margin is the one of the largest
+/// P / (2 pi R) + |(M_p, M_y)| / (pi R^2) of any sample and edge.
+#[test]
+fn in_vertical_flight_a_crosswind_takes_the_margins_a_tailwind_takes() {
+    let v = vertical_booster();
+    let tail = flight_to(&v, &turned_trail_e(0.0), EAST, TIGHT);
+    let cross = flight_to(&v, &turned_trail_e(90.0), EAST, TIGHT);
+    let oblique = flight_to(&v, &turned_trail_e(45.0), EAST, TIGHT);
+    let margins =
+        |t: &Trajectory| lvwind::analysis::structural_margins(&v, t, None).expect("allowables");
+    let (mt, mc, mo) = (margins(&tail), margins(&cross), margins(&oblique));
+    assert!(mt.by_indicator.len() >= 3, "the indicators judged");
+    assert_eq!(mt.by_indicator.len(), mc.by_indicator.len());
+    assert_eq!(mt.by_indicator.len(), mo.by_indicator.len());
+    for ((a, b), c) in mt
+        .by_indicator
+        .iter()
+        .zip(&mc.by_indicator)
+        .zip(&mo.by_indicator)
+    {
+        eprintln!(
+            "{:?}: tailwind MS {:.6} at {:?} m {:.2} s; crosswind {:.6}; toward 45 deg {:.6}",
+            a.indicator,
+            a.margin_of_safety,
+            a.station_m,
+            a.time_s,
+            b.margin_of_safety,
+            c.margin_of_safety
+        );
+        assert_eq!((a.indicator, a.station_m), (b.indicator, b.station_m));
+        for m in [b, c] {
+            assert!(
+                (a.load - m.load).abs() <= 1e-8 * a.load,
+                "{:?}: the load {} against {}",
+                a.indicator,
+                a.load,
+                m.load
+            );
+        }
+        assert!(a.margin_of_safety.is_finite());
+    }
+    // the compressive line load's margin from the samples' resultants, directly:
+    // N_c = P / (2 pi R) + |(M_p, M_y)| / (pi R^2)
+    let a = v.allowables.as_ref().unwrap();
+    let allow = a.compression_line_load_n_m.as_ref().unwrap();
+    let st = &cross.load_stations_m;
+    let pi = std::f64::consts::PI;
+    let mut worst = (0.0f64, 0usize);
+    for s in &cross.samples {
+        let y = s.yaw.as_ref().unwrap();
+        for e in 0..st.len() {
+            let r = v.radius_at(st[e]);
+            if r <= 1e-9 * v.length_m {
+                continue;
+            }
+            let m = s.bending_moment_distribution_n_m[e].hypot(y.bending_moment_distribution_n_m[e]);
+            let load = s.axial_load_distribution_n[e] / (2.0 * pi * r) + m / (pi * r * r);
+            let ratio = load / a.at(allow, st[e]);
+            if ratio > worst.0 {
+                worst = (ratio, e);
+            }
+        }
+    }
+    let want = 1.0 / (a.factor_of_safety * worst.0) - 1.0;
+    let got = &mc.by_indicator[0];
+    assert_eq!(got.indicator, lvwind::analysis::Indicator::CompressionLineLoad);
+    eprintln!(
+        "crosswind: compression line load MS {} at {:?} m; from the resultants {want} at {} m",
+        got.margin_of_safety, got.station_m, st[worst.1]
+    );
+    assert!(
+        (got.margin_of_safety - want).abs() < 1e-12 && got.station_m == Some(st[worst.1]),
+        "the compression line load's margin {} against {want} from the resultants",
+        got.margin_of_safety
+    );
 }

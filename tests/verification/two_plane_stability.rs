@@ -91,10 +91,14 @@ fn in_vertical_flight_the_yaw_plane_linear_model_is_the_pitch_planes() {
             "t = {t} s: yaw against pitch, A {:.1e}, B {:.1e}, C {:.1e}, D {:.1e}; rigid A {:.1e}, C {:.1e}",
             d[0], d[1], d[2], d[3], d[4], d[5]
         );
-        // measured at most 2.0e-11 (A), 1.2e-14 (B), 7.8e-10 (C), 2.5e-10 (D): the two planes'
-        // steps differ (theta near pi/2 against psi = 0), the truncation error with them
+        // measured at most 2.0e-11 (A), 9.0e-14 (B), 8.2e-10 (C): the two planes' steps
+        // differ (theta near pi/2 against psi = 0), the truncation error with them. D to
+        // 1.4e-8 at 120 s: the moment at 8.47 m crosses zero there (7.8e-3 N m per m/s
+        // against 0.88 at the load station), and the finite differences' round-off, 1.1e-10
+        // N m per m/s in every row, is 1.4e-8 of that row
         for (k, e) in d.iter().enumerate() {
-            assert!(*e < 1e-8, "t = {t} s: matrix {k} differs by {e:.2e}");
+            let bound = if k == 3 { 1e-7 } else { 1e-8 };
+            assert!(*e < bound, "t = {t} s: matrix {k} differs by {e:.2e}");
         }
         assert_eq!(p.state_names.len(), y.state_names.len());
         assert_eq!(y.state_names[1], "psi (rad)");
@@ -307,9 +311,13 @@ fn pitched_over_the_planes_differ_only_by_the_gravity_turn_reference_and_the_win
         eprintln!(
             "  gravity-turn reference removed: A {da:.1e}, C {dc:.1e}, B[., W] - sin(theta) B[., W_c] {dw:.1e}"
         );
-        // measured 3.8e-12 to 5.9e-11 (A), 4e-9 (C)
+        // measured 9.2e-12 to 2.0e-11 (A); C 7.4e-6 and 1.2e-5 at 30 and 60 s: the
+        // autopilots see the rotation onto the commanded axis as a vector
+        // (cross_plane::attitude_errors), so that with the pitch attitude off its command by
+        // d (the reference's theta against theta_c) a yaw attitude psi is seen as
+        // psi d / tan(d), less by d^2 / 3 than the pitch plane sees its own
         assert!(da < 1e-9, "t = {t} s: A {da:.2e}");
-        assert!(dc < 1e-7, "t = {t} s: C {dc:.2e}");
+        assert!(dc < 1e-4, "t = {t} s: C {dc:.2e}");
         assert!(dw < 1e-7, "t = {t} s: the wind inputs {dw:.2e}");
     }
 }
@@ -613,7 +621,10 @@ fn stability_in_both_planes_exports_the_yaw_loop_that_python_control_finds_the_m
         );
         assert!((pp - yp).abs() < 0.1, "t = {t}: rigid PM {pp} and {yp}");
         assert!(yaw["wind_to_moment"]["peak_n_m_per_m_s"].as_f64().unwrap() > 0.0);
-        assert!(yaw["coupling"]["pitch_by_yaw"].as_f64().unwrap() < 1e-3);
+        // the coupling of the planes: sin(phi), the body's roll from the Euler frame of the
+        // attitudes (theta' = (cos(phi) Omega_p - sin(phi) Omega_y) / cos(psi)): measured
+        // 5.0e-5, 6.1e-4 and 1.17e-3 at 30, 60 and 90 s
+        assert!(yaw["coupling"]["pitch_by_yaw"].as_f64().unwrap() < 2e-3);
     }
 }
 

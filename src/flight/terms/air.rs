@@ -11,8 +11,10 @@
 //! the flight azimuth), the yaw attitude psi and the yaw-normal body velocity w
 //! (docs/equations.md, "The yaw plane"):
 //!
-//!   u_a = u - W cos(theta) cos(psi) + W_c sin(psi),  v_a = v + W sin(theta),
-//!   w_a = w + W cos(theta) sin(psi) + W_c cos(psi),
+//!   u_a = u - W cos(theta) cos(psi) + W_c sin(psi),
+//!   (v_a, w_a) = (v, w) + (W sin(theta), W cos(theta) sin(psi) + W_c cos(psi)) rolled
+//!   through phi (the body frame's roll from the Euler frame: cos(phi) a + sin(phi) b,
+//!   cos(phi) b - sin(phi) a),
 //!
 //! V_a = |(u_a, v_a, w_a)|, the total angle of attack alpha_T = atan2(|(v_a, w_a)|, u_a),
 //! and its two plane components alpha = -alpha_T v_a / |(v_a, w_a)| (pitch) and
@@ -104,15 +106,20 @@ pub fn air_data(
     )
 }
 
-/// [`air_data`] flown in both planes when `yaw` gives the yaw plane's w and (sin, cos) of
-/// psi: `winds` gives the in-plane wind W and (with yaw) the crosswind W_c at an altitude.
+/// The yaw plane's share of the air data's inputs: its normal body velocity w (m/s), (sin,
+/// cos) of psi and of the body's roll phi from the Euler frame.
+pub type YawAttitude = (f64, (f64, f64), (f64, f64));
+
+/// [`air_data`] flown in both planes when `yaw` gives the yaw plane's w, (sin, cos) of psi
+/// and of the body's roll phi from the Euler frame: `winds` gives the in-plane wind W and
+/// (with yaw) the crosswind W_c at an altitude.
 pub fn air_data_in_planes(
     options: &ModelOptions,
     profile: Option<&crate::wind::WindProfile>,
     (wind, crosswind): (impl Fn(f64) -> f64, Option<impl Fn(f64) -> f64>),
     x: &[f64],
     (sth, cth): (f64, f64),
-    yaw: Option<(f64, (f64, f64))>,
+    yaw: Option<YawAttitude>,
 ) -> AirData {
     let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
     let h = x[StateLayout::Z];
@@ -147,11 +154,12 @@ pub fn air_data_in_planes(
         total_angle_of_attack_rad: 0.0,
     };
     let (ua, va, vair) = match (yaw, crosswind) {
-        (Some((ww, (sps, cps))), Some(crosswind)) => {
+        (Some((ww, (sps, cps), sc_phi)), Some(crosswind)) => {
             let wc = crosswind(h);
             let ua = u - w * cth * cps + wc * sps;
-            let va = vv + w * sth;
-            let wa = ww + w * cth * sps + wc * cps;
+            let across = (w * sth, w * cth * sps + wc * cps);
+            let (dv, dw) = super::cross_plane::body_rolled(across, sc_phi);
+            let (va, wa) = (vv + dv, ww + dw);
             let vair = ua.hypot(va).hypot(wa);
             let across = va.hypot(wa);
             if vair > 1e-9 && across > 0.0 {

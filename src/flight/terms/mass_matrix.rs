@@ -287,21 +287,26 @@ pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] 
 /// Solves the mass-matrix systems of a flight in both planes: the pitch plane's `p x = rhs`
 /// (its axial row included) and the yaw plane's `p_yaw y = rhs_yaw` (the same structure,
 /// its axial row unused: the axial acceleration u' is the one of both planes), coupled
-/// through u' by the yaw plane's first moment S1_y (the yaw row reads ... - S1_y u', the
-/// axial row m u' - S1 theta'' - S1_y psi'' = b_u).
+/// through the two entries a 3-D derivation gives the yaw plane's rotation row
+/// (docs/equations.md, "The yaw plane"): -S1_y u' (the yaw plane's first moment S1_y; the
+/// axial row reads m u' - S1 Omega_p' - S1_y Omega_y' = b_u) and J2_py Omega_p' (the product
+/// of inertia of the deflections, `cross_inertia` J2_py = sum M_i q_i r_i + sum m_k y_k z_k,
+/// in both rotation rows).
 ///
-/// The yaw plane's lateral rows are solved for a unit u' and without it,
-/// y = y_0 + u' S1_y h (h the response to a unit load on the psi row), which folds the yaw
-/// plane into the pitch plane's axial row: (m - S1_y^2 h_psi) u' - S1 theta'' = b_u + S1_y psi''_0.
-/// That system is the pitch plane's own and is solved by [`solve_structured`]; u' then
-/// gives y. Exact (no term dropped), and with S1_y = 0 the pitch plane's solution is the
-/// one-plane solution to the bit. Returns the pitch and yaw accelerations, the yaw
-/// plane's laid out as the pitch plane's with u' in its first entry.
+/// With c = (-S1_y on u', J2_py on Omega_p') the coupling column, the yaw plane's lateral
+/// rows are solved without it and for a unit load on its rotation row,
+/// y = y_0 - (c . x) h, which folds the yaw plane into the pitch plane's system as the
+/// rank-one change p - h_psi c c^T with the right-hand side rhs - c y_0,psi. That system
+/// has the pitch plane's own structure and is solved by [`solve_structured`]; x then gives
+/// y. Exact (no term dropped), and with S1_y = J2_py = 0 the pitch plane's solution is the
+/// one-plane solution to the bit. Returns the pitch and yaw accelerations, the yaw plane's
+/// laid out as the pitch plane's with u' in its first entry.
 pub fn solve_two_plane(
     p: &MassMatrixParts,
     rhs: &DofVector,
     p_yaw: &MassMatrixParts,
     rhs_yaw: &DofVector,
+    cross_inertia: f64,
 ) -> ([f64; MAX_DOF], [f64; MAX_DOF]) {
     let lateral = MassMatrixParts {
         axial: (1.0, 0.0),
@@ -313,19 +318,22 @@ pub fn solve_two_plane(
     let mut unit = DofVector::zeros();
     unit[2] = 1.0;
     let h = solve_structured(&lateral, &unit);
-    let s1_yaw = -p_yaw.axial.1;
-    let pitch = MassMatrixParts {
-        axial: (p.axial.0 - s1_yaw * s1_yaw * h[2], p.axial.1),
+    // the coupling column c: on u' and on Omega_p'
+    let (c0, c2) = (p_yaw.axial.1, cross_inertia);
+    let mut pitch = MassMatrixParts {
+        axial: (p.axial.0 - c0 * c0 * h[2], p.axial.1 - c0 * c2 * h[2]),
         ..*p
     };
+    pitch.rest[1][1] -= c2 * c2 * h[2];
     let mut rp = *rhs;
-    rp[0] += s1_yaw * free[2];
+    rp[0] -= c0 * free[2];
+    rp[2] -= c2 * free[2];
     let acc = solve_structured(&pitch, &rp);
-    let u_dot = acc[0];
+    let coupled = c0 * acc[0] + c2 * acc[2];
     let mut acc_yaw = [0.0; MAX_DOF];
-    acc_yaw[0] = u_dot;
+    acc_yaw[0] = acc[0];
     for i in 1..MAX_DOF {
-        acc_yaw[i] = free[i] + u_dot * s1_yaw * h[i];
+        acc_yaw[i] = free[i] - coupled * h[i];
     }
     (acc, acc_yaw)
 }

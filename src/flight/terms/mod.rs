@@ -5,6 +5,7 @@ pub mod aerodynamics;
 pub mod air;
 pub mod autopilot;
 pub mod bending;
+pub mod cross_plane;
 pub mod forces;
 pub mod kinematics;
 pub mod mass_matrix;

@@ -69,6 +69,79 @@ pub struct Penetration<'a> {
     airspeed_squared: f64,
     /// The wind at P, W(h) (m/s).
     wind_m_s: f64,
+    /// Flown in both planes: the body-frame geometry of both planes' extra angles (None in
+    /// the pitch plane alone).
+    planes: Option<PlaneGeometry>,
+}
+
+/// What the extra angles of a flight in both planes need (docs/equations.md, "The yaw
+/// plane"): the station's air velocity is P's less the difference of the wind vectors,
+/// dW e_X + dW_c e_Y, resolved on the body axes, and its two angles are the total angle of
+/// attack's components, as at P.
+#[derive(Debug, Clone, Copy)]
+struct PlaneGeometry {
+    /// P's air velocity in body axes (u_a, v_a, w_a) (m/s).
+    air_m_s: [f64; 3],
+    /// P's angles (alpha, beta) by [`plane_angles`] (rad).
+    angles_rad: (f64, f64),
+    /// The winds at P (W, W_c) (m/s), as the reference winds have them.
+    winds_m_s: (f64, f64),
+    /// The offsets added to the profile's winds (m/s).
+    offsets_m_s: (f64, f64),
+    /// The body-axis change of the station's air velocity per m/s of tailwind difference dW.
+    per_tailwind: [f64; 3],
+    /// The same per m/s of crosswind difference dW_c.
+    per_crosswind: [f64; 3],
+    /// Whether the body lies in the pitch plane (psi = phi = 0 and w_a = 0, exactly): then a
+    /// station without a crosswind difference takes the pitch plane's [`extra_angle`], the
+    /// same angle without the round-off of the general expression.
+    in_pitch_plane: bool,
+}
+
+/// The two plane components (alpha, beta) (rad) of the total angle of attack of the body-axis
+/// air velocity (u, v, w): alpha_T = atan2(|(v, w)|, u), alpha = -alpha_T v / |(v, w)|,
+/// beta = -alpha_T w / |(v, w)|. Where |(v, w)| < 0.1 u, as -(v, w) / u times
+/// atan(r) / r = 1 - r^2/3 + r^4/5 - ... (r = |(v, w)| / u; nine terms, the first left out
+/// within 6e-18 of 1): the same angles to round-off in a fraction of the time of the atan2.
+#[inline(always)]
+pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
+    let across2 = v * v + w * w;
+    if u > 0.0 && across2 < 0.01 * u * u {
+        let inv = 1.0 / u;
+        let t = across2 * inv * inv;
+        let mut g = 1.0 / 17.0;
+        for k in (0..8).rev() {
+            g = 1.0 / (2 * k + 1) as f64 - t * g;
+        }
+        (-(v * inv) * g, -(w * inv) * g)
+    } else {
+        let across = across2.sqrt();
+        if across == 0.0 {
+            return (0.0, 0.0);
+        }
+        let total = across.atan2(u);
+        (total * (-v / across), total * (-w / across))
+    }
+}
+
+impl PlaneGeometry {
+    /// The extra angles (Delta alpha, Delta beta) (rad) of a station whose winds are `dw`
+    /// and `dwc` (m/s) more than P's.
+    #[inline(always)]
+    fn extra_angles(&self, dw: f64, dwc: f64, pitch: &Penetration) -> (f64, f64) {
+        if self.in_pitch_plane && dwc == 0.0 {
+            let a = extra_angle(dw, pitch.air_velocity_m_s, pitch.airspeed_squared);
+            return (a, 0.0);
+        }
+        let [u, v, w] = self.air_m_s;
+        let (a, b) = (self.per_tailwind, self.per_crosswind);
+        let (alpha, beta) = plane_angles(
+            u + dw * a[0] + dwc * b[0],
+            v + dw * a[1] + dwc * b[1],
+            w + dw * a[2] + dwc * b[2],
+        );
+        (alpha - self.angles_rad.0, beta - self.angles_rad.1)
+    }
 }
 
 impl<'a> Penetration<'a> {
@@ -100,20 +173,23 @@ impl<'a> Penetration<'a> {
             air_velocity_m_s: (ua * cth - va * sth, ua * sth + va * cth),
             airspeed_squared: ua * ua + va * va,
             wind_m_s: air.wind_m_s,
+            planes: None,
         })
     }
 
     /// The penetration of a flight in both planes, of the pitch plane (the tailwind's
-    /// extra angles) and of the yaw plane (the crosswind's), at the air `air` of P with the
-    /// attitudes (sin, cos) `sin_cos_theta` and `sin_cos_psi`, with the wind and the
-    /// crosswind offsets (m/s) of the linear analysis's inputs added at every altitude
+    /// extra angles) and of the yaw plane (the crosswind's), at the air `air` of P (its
+    /// body-axis air velocity in the body frame) with the attitudes (sin, cos) `sin_cos_theta`,
+    /// `sin_cos_psi` and the body's roll `sin_cos_phi` from the Euler frame, with the wind and
+    /// the crosswind offsets (m/s) of the linear analysis's inputs added at every altitude
     /// (`offsets`, both zero in flight). The station's altitude is
-    /// h + (s - x_cg) sin(theta) cos(psi); P's air velocity in the Earth frame has the
-    /// components X' - W = u_a cos(psi) cos(theta) - v_a sin(theta) - w_a sin(psi) cos(theta),
-    /// Y' - W_c = -u_a sin(psi) - w_a cos(psi) and
-    /// h' = u_a cos(psi) sin(theta) + v_a cos(theta) - w_a sin(psi) sin(theta); each plane's
-    /// extra angle is [`extra_angle`] of its own wind's difference along its own horizontal
-    /// axis. With psi = w_a = 0 the pitch plane's is [`Penetration::new`]'s to the bit.
+    /// h + (s - x_cg) sin(theta) cos(psi); its air velocity is P's less the difference of the
+    /// wind vectors dW e_X + dW_c e_Y on the body axes (e_X . x_b = cos(psi) cos(theta),
+    /// e_Y . x_b = -sin(psi); on n_p, n_y the Euler frame's (-sin(theta), -sin(psi) cos(theta))
+    /// and (0, -cos(psi)) rolled through phi), and its extra angles are its total angle of
+    /// attack's components less P's ([`plane_angles`]): the same function of the wind
+    /// vector's difference on the body in every direction, so that a profile turned about
+    /// the vertical turns them with it.
     pub fn in_planes(
         options: &ModelOptions,
         profile: Option<&'a WindProfile>,
@@ -121,6 +197,7 @@ impl<'a> Penetration<'a> {
         air: &AirData,
         (sth, cth): (f64, f64),
         (sps, cps): (f64, f64),
+        sc_phi: (f64, f64),
     ) -> (Option<Penetration<'a>>, Option<Penetration<'a>>) {
         let Some(profile) = profile else {
             return (None, None);
@@ -133,6 +210,19 @@ impl<'a> Penetration<'a> {
             return (None, None);
         }
         let ([ua, va], wa) = (air.air_velocity_m_s, air.air_velocity_yaw_m_s);
+        let rolled = super::cross_plane::body_rolled;
+        let (tp, ty) = rolled((sth, sps * cth), sc_phi);
+        let (cp, cy) = rolled((0.0, cps), sc_phi);
+        let geometry = PlaneGeometry {
+            air_m_s: [ua, va, wa],
+            angles_rad: plane_angles(ua, va, wa),
+            winds_m_s: (air.wind_m_s, air.crosswind_m_s),
+            offsets_m_s: (wind_offset_m_s, crosswind_offset_m_s),
+            per_tailwind: [-(cps * cth), tp, ty],
+            per_crosswind: [sps, cp, cy],
+            in_pitch_plane: sps == 0.0 && sc_phi.0 == 0.0 && wa == 0.0,
+        };
+        // P's air velocity in the Earth frame, for the pitch plane's angle: X' - W and h'
         let (ua_c, wa_s) = (ua * cps, wa * sps);
         let vertical = ua_c * sth + va * cth - wa_s * sth;
         let pitch = Penetration {
@@ -145,11 +235,11 @@ impl<'a> Penetration<'a> {
             air_velocity_m_s: (ua_c * cth - va * sth - wa_s * cth, vertical),
             airspeed_squared: ua * ua + va * va + wa * wa,
             wind_m_s: air.wind_m_s,
+            planes: Some(geometry),
         };
         let yaw = Penetration {
             crosswind: true,
             scale_offset: (options.wind_scale, crosswind_offset_m_s),
-            air_velocity_m_s: (-(ua * sps) - wa * cps, vertical),
             wind_m_s: air.crosswind_m_s,
             ..pitch
         };
@@ -161,6 +251,14 @@ impl<'a> Penetration<'a> {
     /// (m); the stations in order along the body (each wind look-up starts from the last).
     #[inline]
     pub fn for_each(&self, stations: &[f64], x_cg: f64, mut each: impl FnMut(usize, f64)) {
+        if let Some(g) = &self.planes {
+            // flown in both planes: this plane's angle of the joint pass
+            let yaw = self.crosswind;
+            self.both_planes(g, stations, x_cg, |j, a, b| {
+                each(j, if yaw { b } else { a })
+            });
+            return;
+        }
         let (scale, offset) = self.scale_offset;
         let sth = self.sin_elevation;
         let mut cursor = if self.crosswind {
@@ -196,52 +294,57 @@ impl<'a> Penetration<'a> {
 }
 
 /// Calls `each(j, Delta alpha_j, Delta beta_j)` (rad) for every station `stations[j]` (m
-/// from the gimbal) where the pitch plane's extra angle (`pitch`) or the yaw plane's (`yaw`,
-/// [`Penetration::in_planes`]) is not zero, the reference point at station `x_cg` (m): the
-/// two planes' [`Penetration::for_each`] in one pass along the body (one altitude and one
-/// look-up of the profile's levels per station for both winds), each angle to the bit the
-/// one of its own pass.
+/// from the gimbal) where the wind differs from P's, the reference point at station `x_cg`
+/// (m): the two planes' extra angles of a flight in both planes ([`Penetration::in_planes`])
+/// in one pass along the body (one altitude and one look-up of the profile's levels per
+/// station for both winds), each angle to the bit the one its own plane's
+/// [`Penetration::for_each`] gives.
 #[inline]
 pub fn for_each_in_planes(
     pitch: &Penetration,
-    yaw: &Penetration,
+    _yaw: &Penetration,
     stations: &[f64],
     x_cg: f64,
-    mut each: impl FnMut(usize, f64, f64),
+    each: impl FnMut(usize, f64, f64),
 ) {
-    let Some(mut cursor) = pitch.profile.vector_cursor(pitch.mode) else {
-        return;
-    };
-    let (scale, offset) = pitch.scale_offset;
-    let cross_offset = yaw.scale_offset.1;
-    let sth = pitch.sin_elevation;
-    const CHUNK: usize = 64;
-    let mut dw = [(0.0, 0.0); CHUNK];
-    for (c, chunk) in stations.chunks(CHUNK).enumerate() {
-        let dw = &mut dw[..chunk.len()];
-        for (d, &s) in dw.iter_mut().zip(chunk) {
-            let h = pitch.altitude_m + (s - x_cg) * sth;
-            let (w, wc) = cursor.at(h);
-            // each reference wind's arithmetic (`Model::wind_at` and `Model::crosswind_at`,
-            // each plus its offset)
-            *d = (
-                scale * w + offset - pitch.wind_m_s,
-                scale * wc + cross_offset - yaw.wind_m_s,
-            );
-        }
-        for (k, &(dp, dy)) in dw.iter().enumerate() {
-            if dp != 0.0 || dy != 0.0 {
-                let ap = if dp != 0.0 {
-                    extra_angle(dp, pitch.air_velocity_m_s, pitch.airspeed_squared)
-                } else {
-                    0.0
-                };
-                let ay = if dy != 0.0 {
-                    extra_angle(dy, yaw.air_velocity_m_s, yaw.airspeed_squared)
-                } else {
-                    0.0
-                };
-                each(c * CHUNK + k, ap, ay);
+    if let Some(g) = &pitch.planes {
+        pitch.both_planes(g, stations, x_cg, each);
+    }
+}
+
+impl Penetration<'_> {
+    /// The joint pass of [`for_each_in_planes`] with the geometry `g`.
+    #[inline(always)]
+    fn both_planes(
+        &self,
+        g: &PlaneGeometry,
+        stations: &[f64],
+        x_cg: f64,
+        mut each: impl FnMut(usize, f64, f64),
+    ) {
+        let Some(mut cursor) = self.profile.vector_cursor(self.mode) else {
+            return;
+        };
+        let scale = self.scale_offset.0;
+        let (offset, cross_offset) = g.offsets_m_s;
+        let (w_p, wc_p) = g.winds_m_s;
+        let sth = self.sin_elevation;
+        const CHUNK: usize = 64;
+        let mut dw = [(0.0, 0.0); CHUNK];
+        for (c, chunk) in stations.chunks(CHUNK).enumerate() {
+            let dw = &mut dw[..chunk.len()];
+            for (d, &s) in dw.iter_mut().zip(chunk) {
+                let h = self.altitude_m + (s - x_cg) * sth;
+                let (w, wc) = cursor.at(h);
+                // each reference wind's arithmetic (`Model::wind_at` and
+                // `Model::crosswind_at`, each plus its offset)
+                *d = (scale * w + offset - w_p, scale * wc + cross_offset - wc_p);
+            }
+            for (k, &(dp, dy)) in dw.iter().enumerate() {
+                if dp != 0.0 || dy != 0.0 {
+                    let (a, b) = g.extra_angles(dp, dy, self);
+                    each(c * CHUNK + k, a, b);
+                }
             }
         }
     }
