@@ -151,10 +151,12 @@ impl SegmentLoads {
 /// The extra local angles of gust penetration at the segment midpoints of the evaluation
 /// `ev`, written into `out` (one per segment; zero where there is none).
 fn extra_angles(ev: &Evaluation, out: &mut [f64]) {
-    out.fill(0.0);
-    if let Some(pen) = &ev.penetration {
-        let g = &ev.vehicle_at.vehicle.grid;
-        pen.for_each(&g.mids, ev.vehicle_at.cg_m, |j, d| out[j] = d);
+    match &ev.penetration {
+        Some(pen) => {
+            let g = &ev.vehicle_at.vehicle.grid;
+            pen.write_extra_angles(&g.mids, ev.vehicle_at.cg_m, out);
+        }
+        None => out.fill(0.0),
     }
 }
 

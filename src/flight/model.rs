@@ -338,6 +338,7 @@ impl<'a> Model<'a> {
     /// pressure and the Mach number, and couple through the exact rotating-frame terms
     /// (`cross_plane.rs`: the axial equation, the lateral products of the two rates, the
     /// deflections' product of inertia), the attitude errors and the engine's two axes.
+    #[inline(always)]
     fn evaluate_two_plane(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
@@ -399,7 +400,8 @@ impl<'a> Model<'a> {
         let (gp, gy) = cross_plane::body_rolled((cth, -(sps * sth)), sc_phi);
         let (pitch_g, yaw_g) = ((sth * cps, gp), (sth * cps, gy));
         let forces = self.forces(&at, &el, &air, th, aero, pitch_g);
-        let forces_y = self.forces(&at, &el_y, &air, th_y, aero_y, yaw_g);
+        let stiffness = Some(&forces.geometric_stiffness);
+        let forces_y = self.forces_with(&at, &el_y, &air, (th_y, aero_y), yaw_g, stiffness);
         let (sums, sums_y) = (
             mass_matrix::inertia_sums(&at, &el),
             mass_matrix::inertia_sums(&at, &el_y),
@@ -485,6 +487,21 @@ impl<'a> Model<'a> {
         aero: AeroLoads,
         sin_cos_theta: (f64, f64),
     ) -> Forces {
+        self.forces_with(at, el, air, (th, aero), sin_cos_theta, None)
+    }
+
+    /// [`Model::forces`] with the geometric stiffness `geometric` when it is known already
+    /// (the yaw plane's is the pitch plane's: it depends on the axial specific force and the
+    /// drag alone, which the planes share).
+    fn forces_with(
+        &self,
+        at: &VehicleAt,
+        el: &ElasticState,
+        air: &AirData,
+        (th, aero): (thrust::ThrustAt, AeroLoads),
+        sin_cos_theta: (f64, f64),
+        geometric: Option<&[[f64; MAX_MODES]; MAX_MODES]>,
+    ) -> Forces {
         let ax = (th.thrust_n * th.cos_angle - aero.drag_n) / at.mass_kg;
         let p_delta = self.options.p_delta && el.modes > 0;
         Forces {
@@ -494,7 +511,9 @@ impl<'a> Model<'a> {
             slosh_specific_force_m_s2: self.options.slosh_accel_override.unwrap_or(ax),
             gravity_m_s2: air.gravity_m_s2,
             sin_cos_theta,
-            geometric_stiffness: if p_delta {
+            geometric_stiffness: if let Some(g) = geometric.filter(|_| p_delta) {
+                *g
+            } else if p_delta {
                 pdelta::geometric_stiffness(at, el.modes, (ax, aero.drag_n))
             } else {
                 [[0.0; MAX_MODES]; MAX_MODES]

@@ -617,7 +617,7 @@ fn yaw_sample(
         .zip(&bm.distribution_n_m)
         .enumerate()
     {
-        let m = mp.hypot(*my);
+        let m = crate::numerics::norm2(*mp, *my);
         if m > peak {
             (peak, station) = (m, edges[e]);
         }

@@ -175,6 +175,12 @@ impl<'v> VehicleAt<'v> {
         self.interval().segment(j, self.weight, self.modes)
     }
 
+    /// Grid segment `j`'s mode shapes phi_i at the midpoint ([`VehicleAt::segment`]'s).
+    #[inline(always)]
+    pub fn segment_phi(&self, j: usize) -> [f64; MAX_MODES] {
+        self.interval().segment_phi(j, self.weight, self.modes)
+    }
+
     /// The mode shapes phi_i at point mass `p` of the vehicle's list.
     pub fn point_phi(&self, p: usize) -> [f64; MAX_MODES] {
         let mut out = [0.0; MAX_MODES];

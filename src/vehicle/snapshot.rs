@@ -358,6 +358,18 @@ impl IntervalTerms {
         t
     }
 
+    /// The mode shapes phi_i of segment `j` at weight `f` with the first `modes` modes, as
+    /// [`IntervalTerms::segment`] gives them (to the bit).
+    #[inline(always)]
+    pub fn segment_phi(&self, j: usize, f: f64, modes: usize) -> [f64; MAX_MODES] {
+        let c = &self.segments;
+        let mut phi = [0.0; MAX_MODES];
+        for i in 0..modes {
+            phi[i] = c.phi[i][0][j] + f * c.phi[i][1][j];
+        }
+        phi
+    }
+
     /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the
     /// same value as [`lerp`](crate::numerics::lerp).
     #[inline]

@@ -649,7 +649,8 @@ fn in_vertical_flight_a_crosswind_takes_the_margins_a_tailwind_takes() {
             if r <= 1e-9 * v.length_m {
                 continue;
             }
-            let m = s.bending_moment_distribution_n_m[e].hypot(y.bending_moment_distribution_n_m[e]);
+            let m =
+                s.bending_moment_distribution_n_m[e].hypot(y.bending_moment_distribution_n_m[e]);
             let load = s.axial_load_distribution_n[e] / (2.0 * pi * r) + m / (pi * r * r);
             let ratio = load / a.at(allow, st[e]);
             if ratio > worst.0 {
@@ -659,7 +660,10 @@ fn in_vertical_flight_a_crosswind_takes_the_margins_a_tailwind_takes() {
     }
     let want = 1.0 / (a.factor_of_safety * worst.0) - 1.0;
     let got = &mc.by_indicator[0];
-    assert_eq!(got.indicator, lvwind::analysis::Indicator::CompressionLineLoad);
+    assert_eq!(
+        got.indicator,
+        lvwind::analysis::Indicator::CompressionLineLoad
+    );
     eprintln!(
         "crosswind: compression line load MS {} at {:?} m; from the resultants {want} at {} m",
         got.margin_of_safety, got.station_m, st[worst.1]

@@ -129,20 +129,42 @@ pub fn penetration_sums_in_planes(
         return (None, None);
     };
     let g = &at.vehicle.grid;
-    let (mut sp, mut sy) = (PenetrationSums::default(), PenetrationSums::default());
+    // both planes' sums side by side, [pitch, yaw] in each entry, so that one pass adds
+    // both (adding a zero angle leaves a sum as it is)
+    let mut normal = [[0.0f64; 2]; 2];
+    let mut moment = [[0.0f64; 2]; 2];
+    let mut generalized = [[[0.0f64; 2]; MAX_MODES]; 2];
     let (mut any_p, mut any_y) = (false, false);
     super::penetration::for_each_in_planes(pitch, yaw, &g.mids, at.cg_m, |j, dp, dy| {
-        let phi = at.segment(j).phi;
-        if dp != 0.0 {
-            any_p = true;
-            sp.add(at, modes, j, dp, &phi);
-        }
-        if dy != 0.0 {
-            any_y = true;
-            sy.add(at, modes, j, dy, &phi);
+        let phi = at.segment_phi(j);
+        any_p |= dp != 0.0;
+        any_y |= dy != 0.0;
+        let lever = g.mids[j] - at.cg_m;
+        for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
+            .into_iter()
+            .enumerate()
+        {
+            if w == 0.0 {
+                continue;
+            }
+            let wd = [w * dp, w * dy];
+            for k in 0..2 {
+                normal[c][k] += wd[k];
+                moment[c][k] += wd[k] * lever;
+            }
+            for i in 0..modes {
+                for k in 0..2 {
+                    generalized[c][i][k] += wd[k] * phi[i];
+                }
+            }
         }
     });
-    (any_p.then_some(sp), any_y.then_some(sy))
+    let plane = |k: usize| PenetrationSums {
+        normal: [normal[0][k], normal[1][k]],
+        moment: [moment[0][k], moment[1][k]],
+        generalized: std::array::from_fn(|c| std::array::from_fn(|i| generalized[c][i][k])),
+    };
+    (any_p.then(|| plane(0)), any_y.then(|| plane(1)))
 }
 
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate

@@ -160,8 +160,14 @@ pub fn air_data_in_planes(
             let across = (w * sth, w * cth * sps + wc * cps);
             let (dv, dw) = super::cross_plane::body_rolled(across, sc_phi);
             let (va, wa) = (vv + dv, ww + dw);
-            let vair = ua.hypot(va).hypot(wa);
-            let across = va.hypot(wa);
+            let norm2 = crate::numerics::norm2;
+            // (with w_a = 0 the pitch plane's ua.hypot(va) to the bit)
+            let vair = if wa == 0.0 {
+                ua.hypot(va)
+            } else {
+                norm2(norm2(ua, va), wa)
+            };
+            let across = norm2(va, wa);
             if vair > 1e-9 && across > 0.0 {
                 let total = across.atan2(ua);
                 air.alpha_total_rad = total * (-va / across);

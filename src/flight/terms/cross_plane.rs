@@ -66,7 +66,7 @@ pub fn attitude_errors(
     // x_c in the Euler frame: (x_b, n_p, n_y) components
     let along = cps * cd;
     let (a, b) = body_rolled((sd, -(sps * cd)), sc_phi);
-    let across = a.hypot(b);
+    let across = crate::numerics::norm2(a, b);
     if across == 0.0 {
         return (0.0, 0.0);
     }

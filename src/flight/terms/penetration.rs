@@ -84,6 +84,9 @@ struct PlaneGeometry {
     air_m_s: [f64; 3],
     /// P's angles (alpha, beta) by [`plane_angles`] (rad).
     angles_rad: (f64, f64),
+    /// P's total angle of attack alpha_T = atan2(|(v_a, w_a)|, u_a) (rad) and its tangent
+    /// |(v_a, w_a)| / u_a (NaN where u_a is not positive).
+    total_rad: (f64, f64),
     /// The winds at P (W, W_c) (m/s), as the reference winds have them.
     winds_m_s: (f64, f64),
     /// The offsets added to the profile's winds (m/s).
@@ -109,9 +112,21 @@ pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
     if u > 0.0 && across2 < 0.01 * u * u {
         let inv = 1.0 / u;
         let t = across2 * inv * inv;
-        let mut g = 1.0 / 17.0;
+        // 1 - t/3 + t^2/5 - ... + t^8/17, by Horner's rule
+        const C: [f64; 9] = [
+            1.0,
+            1.0 / 3.0,
+            1.0 / 5.0,
+            1.0 / 7.0,
+            1.0 / 9.0,
+            1.0 / 11.0,
+            1.0 / 13.0,
+            1.0 / 15.0,
+            1.0 / 17.0,
+        ];
+        let mut g = C[8];
         for k in (0..8).rev() {
-            g = 1.0 / (2 * k + 1) as f64 - t * g;
+            g = C[k] - t * g;
         }
         (-(v * inv) * g, -(w * inv) * g)
     } else {
@@ -135,11 +150,32 @@ impl PlaneGeometry {
         }
         let [u, v, w] = self.air_m_s;
         let (a, b) = (self.per_tailwind, self.per_crosswind);
-        let (alpha, beta) = plane_angles(
+        let (u, v, w) = (
             u + dw * a[0] + dwc * b[0],
             v + dw * a[1] + dwc * b[1],
             w + dw * a[2] + dwc * b[2],
         );
+        let across2 = v * v + w * w;
+        let (alpha, beta) = if u > 0.0 && across2 >= 0.01 * u * u {
+            // a large angle: the station's alpha_T from P's by the difference of the two
+            // angles, atan(x) - atan(x_P) = atan((x - x_P) / (1 + x x_P)) (x the tangent),
+            // by the series where that is small
+            let across = across2.sqrt();
+            let (total_p, x_p) = self.total_rad;
+            let x = across / u;
+            let d = (x - x_p) / (1.0 + x * x_p);
+            let total = if d.abs() < 0.01 {
+                let d2 = d * d;
+                let tail = (-1.0 / 3.0 + d2 * (1.0 / 5.0)) + (d2 * d2) * (-1.0 / 7.0);
+                total_p + (d + d * (d2 * tail))
+            } else {
+                across.atan2(u)
+            };
+            let k = -total / across;
+            (k * v, k * w)
+        } else {
+            plane_angles(u, v, w)
+        };
         (alpha - self.angles_rad.0, beta - self.angles_rad.1)
     }
 }
@@ -216,6 +252,11 @@ impl<'a> Penetration<'a> {
         let geometry = PlaneGeometry {
             air_m_s: [ua, va, wa],
             angles_rad: plane_angles(ua, va, wa),
+            total_rad: {
+                let across = crate::numerics::norm2(va, wa);
+                let x = if ua > 0.0 { across / ua } else { f64::NAN };
+                (across.atan2(ua), x)
+            },
             winds_m_s: (air.wind_m_s, air.crosswind_m_s),
             offsets_m_s: (wind_offset_m_s, crosswind_offset_m_s),
             per_tailwind: [-(cps * cth), tp, ty],
@@ -290,6 +331,87 @@ impl<'a> Penetration<'a> {
                 }
             }
         }
+    }
+}
+
+/// The key (bits) and the angles (Delta alpha_j, Delta beta_j) of one joint pass.
+type JointPass = (Vec<u64>, Vec<(f64, f64)>);
+
+thread_local! {
+    /// The last joint pass [`Penetration::write_extra_angles`] made, by the bits of what it
+    /// depends on: a flight sample's loads take the pitch plane's angles and then the yaw
+    /// plane's of the same evaluation, and the second reads the first's pass (once: then
+    /// the key is cleared).
+    static LAST_PASS: std::cell::RefCell<JointPass> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+}
+
+impl Penetration<'_> {
+    /// Writes the extra angle of every station `stations[j]` (m from the gimbal) into
+    /// `out[j]` (rad; zero where there is none), the reference point at station `x_cg`: the
+    /// angles of [`Penetration::for_each`], each to the bit. Flown in both planes the joint
+    /// pass of the two planes is kept (per thread) and read again by the other plane's
+    /// call on the same evaluation.
+    pub fn write_extra_angles(&self, stations: &[f64], x_cg: f64, out: &mut [f64]) {
+        out.fill(0.0);
+        let Some(g) = &self.planes else {
+            self.for_each(stations, x_cg, |j, d| out[j] = d);
+            return;
+        };
+        // everything the joint pass reads, as bits (the profile and the stations by address)
+        let mut key: Vec<u64> = vec![
+            self.profile as *const WindProfile as u64,
+            stations.as_ptr() as u64,
+            stations.len() as u64,
+        ];
+        key.extend(
+            [
+                x_cg,
+                self.altitude_m,
+                self.sin_elevation,
+                self.scale_offset.0,
+                self.air_velocity_m_s.0,
+                self.air_velocity_m_s.1,
+                self.airspeed_squared,
+                g.angles_rad.0,
+                g.angles_rad.1,
+                g.total_rad.0,
+                g.total_rad.1,
+                g.winds_m_s.0,
+                g.winds_m_s.1,
+                g.offsets_m_s.0,
+                g.offsets_m_s.1,
+                f64::from(u8::from(g.in_pitch_plane)),
+            ]
+            .into_iter()
+            .chain(g.air_m_s)
+            .chain(g.per_tailwind)
+            .chain(g.per_crosswind)
+            .map(f64::to_bits),
+        );
+        key.push(match self.mode {
+            crate::wind::WindMode::Vector { azimuth_deg } => azimuth_deg.to_bits(),
+            _ => u64::MAX,
+        });
+        let yaw = self.crosswind;
+        LAST_PASS.with(|last| {
+            let mut last = last.borrow_mut();
+            let hit = last.0 == key;
+            if !hit {
+                let mut angles = std::mem::take(&mut last.1);
+                angles.clear();
+                angles.resize(stations.len(), (0.0, 0.0));
+                self.both_planes(g, stations, x_cg, |j, a, b| angles[j] = (a, b));
+                *last = (key, angles);
+            }
+            for (o, &(a, b)) in out.iter_mut().zip(&last.1) {
+                *o = if yaw { b } else { a };
+            }
+            if hit {
+                // read once: the next call is another evaluation's
+                last.0.clear();
+            }
+        });
     }
 }
 

@@ -99,7 +99,7 @@ pub fn thrust_on_two_axes(
         let (s, c) = psi_y.sin_cos();
         (0.0, c, s)
     } else {
-        let whole = psi_p.hypot(psi_y);
+        let whole = crate::numerics::norm2(psi_p, psi_y);
         let (s, c) = whole.sin_cos();
         (s * (psi_p / whole), c, s * (psi_y / whole))
     };
