@@ -412,16 +412,16 @@ impl Integrator {
             let (mut e, mut size, mut size_next) = match partner {
                 None => (error(i), x[i].abs(), self.next[i].abs()),
                 Some(j) => (
-                    super::norm2(error(i), error(j)),
-                    super::norm2(x[i], x[j]),
-                    super::norm2(self.next[i], self.next[j]),
+                    super::norm::norm2(error(i), error(j)),
+                    super::norm::norm2(x[i], x[j]),
+                    super::norm::norm2(self.next[i], self.next[j]),
                 ),
             };
             if let Some((first, k)) = self.third {
                 if first == i {
-                    e = super::norm2(e, error(k));
-                    size = super::norm2(size, x[k]);
-                    size_next = super::norm2(size_next, self.next[k]);
+                    e = super::norm::norm2(e, error(k));
+                    size = super::norm::norm2(size, x[k]);
+                    size_next = super::norm::norm2(size_next, self.next[k]);
                 }
             }
             let sc = self.tol.absolute[i] + self.tol.relative * size.max(size_next);

@@ -5,6 +5,7 @@ mod events;
 mod filter;
 mod integrate;
 mod interpolation;
+mod norm;
 mod signal;
 
 pub use events::crossing;
@@ -13,20 +14,5 @@ pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, T
 pub use interpolation::{
     count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,
 };
+pub use norm::norm2;
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};
-
-/// |(a, b)|, the length of a vector of two components of similar, moderate size (a state's
-/// pair, an air velocity: nowhere near the overflow that `f64::hypot` guards against), in a
-/// fraction of `hypot`'s time: |a| exactly when b is zero (and |b| when a is), so that a
-/// vector along one axis has its component's length to the bit; else sqrt(a^2 + b^2),
-/// within an ulp of `hypot`, and the same for (b, a).
-#[inline(always)]
-pub fn norm2(a: f64, b: f64) -> f64 {
-    if b == 0.0 {
-        a.abs()
-    } else if a == 0.0 {
-        b.abs()
-    } else {
-        (a * a + b * b).sqrt()
-    }
-}
