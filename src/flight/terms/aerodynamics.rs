@@ -82,22 +82,41 @@ pub fn penetration_sums(
     pen: &Penetration,
 ) -> Option<PenetrationSums> {
     let g = &at.vehicle.grid;
-    let xcg = at.cg_m;
-    let mut sums = PenetrationSums::default();
+    let mut sums = LaneSums::<1>::default();
     let mut any = false;
-    pen.for_each(&g.mids, xcg, |j, d| {
+    pen.for_each(&g.mids, at.cg_m, |j, d| {
         any = true;
         // phi_i(s_j) at the time, as the loads take it
         let phi = at.segment(j).phi;
-        sums.add(at, modes, j, d, &phi);
+        sums.add(at, modes, j, [d], &phi);
     });
-    any.then_some(sums)
+    any.then(|| sums.lane(0))
 }
 
-impl PenetrationSums {
-    /// Adds segment `j`'s extra angle `d` (rad) with the mode shapes `phi` there.
+/// [`PenetrationSums`] of `N` planes side by side, [plane] in each entry, so that one pass
+/// along the body adds them all (adding a zero angle leaves a sum as it is).
+#[derive(Debug, Clone, Copy)]
+struct LaneSums<const N: usize> {
+    normal: [[f64; N]; 2],
+    moment: [[f64; N]; 2],
+    generalized: [[[f64; N]; MAX_MODES]; 2],
+}
+
+impl<const N: usize> Default for LaneSums<N> {
+    fn default() -> Self {
+        LaneSums {
+            normal: [[0.0; N]; 2],
+            moment: [[0.0; N]; 2],
+            generalized: [[[0.0; N]; MAX_MODES]; 2],
+        }
+    }
+}
+
+impl<const N: usize> LaneSums<N> {
+    /// Adds segment `j`'s extra angles `d` (rad, one per plane) with the mode shapes `phi`
+    /// there.
     #[inline(always)]
-    fn add(&mut self, at: &VehicleAt, modes: usize, j: usize, d: f64, phi: &[f64; MAX_MODES]) {
+    fn add(&mut self, at: &VehicleAt, modes: usize, j: usize, d: [f64; N], phi: &[f64; MAX_MODES]) {
         let g = &at.vehicle.grid;
         let lever = g.mids[j] - at.cg_m;
         for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
@@ -107,12 +126,27 @@ impl PenetrationSums {
             if w == 0.0 {
                 continue;
             }
-            let wd = w * d;
-            self.normal[c] += wd;
-            self.moment[c] += wd * lever;
-            for i in 0..modes {
-                self.generalized[c][i] += wd * phi[i];
+            let wd = d.map(|x| w * x);
+            for k in 0..N {
+                self.normal[c][k] += wd[k];
+                self.moment[c][k] += wd[k] * lever;
             }
+            for i in 0..modes {
+                for k in 0..N {
+                    self.generalized[c][i][k] += wd[k] * phi[i];
+                }
+            }
+        }
+    }
+
+    /// The sums of plane `k`.
+    fn lane(&self, k: usize) -> PenetrationSums {
+        PenetrationSums {
+            normal: [self.normal[0][k], self.normal[1][k]],
+            moment: [self.moment[0][k], self.moment[1][k]],
+            generalized: std::array::from_fn(|c| {
+                std::array::from_fn(|i| self.generalized[c][i][k])
+            }),
         }
     }
 }
@@ -125,46 +159,18 @@ pub fn penetration_sums_in_planes(
     modes: usize,
     (pitch, yaw): (Option<&Penetration>, Option<&Penetration>),
 ) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
-    let (Some(pitch), Some(yaw)) = (pitch, yaw) else {
+    let (Some(pitch), Some(_)) = (pitch, yaw) else {
         return (None, None);
     };
     let g = &at.vehicle.grid;
-    // both planes' sums side by side, [pitch, yaw] in each entry, so that one pass adds
-    // both (adding a zero angle leaves a sum as it is)
-    let mut normal = [[0.0f64; 2]; 2];
-    let mut moment = [[0.0f64; 2]; 2];
-    let mut generalized = [[[0.0f64; 2]; MAX_MODES]; 2];
+    let mut sums = LaneSums::<2>::default();
     let (mut any_p, mut any_y) = (false, false);
-    super::penetration::for_each_in_planes(pitch, yaw, &g.mids, at.cg_m, |j, dp, dy| {
-        let phi = at.segment_phi(j);
+    super::penetration::for_each_in_planes(pitch, &g.mids, at.cg_m, |j, dp, dy| {
         any_p |= dp != 0.0;
         any_y |= dy != 0.0;
-        let lever = g.mids[j] - at.cg_m;
-        for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
-            .into_iter()
-            .enumerate()
-        {
-            if w == 0.0 {
-                continue;
-            }
-            let wd = [w * dp, w * dy];
-            for k in 0..2 {
-                normal[c][k] += wd[k];
-                moment[c][k] += wd[k] * lever;
-            }
-            for i in 0..modes {
-                for k in 0..2 {
-                    generalized[c][i][k] += wd[k] * phi[i];
-                }
-            }
-        }
+        sums.add(at, modes, j, [dp, dy], &at.segment_phi(j));
     });
-    let plane = |k: usize| PenetrationSums {
-        normal: [normal[0][k], normal[1][k]],
-        moment: [moment[0][k], moment[1][k]],
-        generalized: std::array::from_fn(|c| std::array::from_fn(|i| generalized[c][i][k])),
-    };
-    (any_p.then(|| plane(0)), any_y.then(|| plane(1)))
+    (any_p.then(|| sums.lane(0)), any_y.then(|| sums.lane(1)))
 }
 
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate

@@ -417,20 +417,19 @@ impl Penetration<'_> {
 
 /// Calls `each(j, Delta alpha_j, Delta beta_j)` (rad) for every station `stations[j]` (m
 /// from the gimbal) where the wind differs from P's, the reference point at station `x_cg`
-/// (m): the two planes' extra angles of a flight in both planes ([`Penetration::in_planes`])
-/// in one pass along the body (one altitude and one look-up of the profile's levels per
-/// station for both winds), each angle to the bit the one its own plane's
-/// [`Penetration::for_each`] gives.
+/// (m): the two planes' extra angles of a flight in both planes ([`Penetration::in_planes`],
+/// either plane's Penetration `pen`: they share the geometry of both) in one pass along the
+/// body (one altitude and one look-up of the profile's levels per station for both winds),
+/// each angle to the bit the one its own plane's [`Penetration::for_each`] gives.
 #[inline]
 pub fn for_each_in_planes(
-    pitch: &Penetration,
-    _yaw: &Penetration,
+    pen: &Penetration,
     stations: &[f64],
     x_cg: f64,
     each: impl FnMut(usize, f64, f64),
 ) {
-    if let Some(g) = &pitch.planes {
-        pitch.both_planes(g, stations, x_cg, each);
+    if let Some(g) = &pen.planes {
+        pen.both_planes(g, stations, x_cg, each);
     }
 }
 
