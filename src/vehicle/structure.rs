@@ -368,7 +368,10 @@ impl BandCholesky {
                 let mut s = a.rows[i][d];
                 // sum over k < j of L[i][k] L[j][k], both within the band
                 for e in 0..d {
-                    let k = i + e - BAND;
+                    // column k = i - BAND + e, none before the first
+                    let Some(k) = (i + e).checked_sub(BAND) else {
+                        continue;
+                    };
                     if k + BAND >= j {
                         s -= rows[i][e] * rows[j][k + BAND - j];
                     }
