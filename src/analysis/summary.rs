@@ -362,11 +362,14 @@ pub fn band_column(name: &str) -> String {
 /// comparison's bending moment at the station is added as a column (sampled at the same
 /// times; empty where the rigid flight ended earlier); with `decomposition`, its parts; with
 /// `margins`, the smallest margin of safety of the sample (any indicator, anywhere) and the
-/// one at the load station (empty where no judged load is positive).
+/// one at the load station (empty where no judged load is positive). Flown in both planes,
+/// with `yaw_decomposition` ([`TwoPlaneSummary::yaw_decomposition`]), the yaw plane's parts
+/// at the station: its rigid and static-aeroelastic moments, the increments between them and
+/// the flexible one, its slosh part and its dynamic increment.
 pub fn timeseries_csv(
     t: &Trajectory,
     rigid: Option<&Trajectory>,
-    decomposition: Option<&Decomposition>,
+    (decomposition, yaw_decomposition): (Option<&Decomposition>, Option<&Decomposition>),
     margins: Option<&crate::analysis::FlightMargins>,
 ) -> String {
     let mut o = String::new();
@@ -402,6 +405,9 @@ pub fn timeseries_csv(
     for b in dec.map_or(&[][..], |d| &d.bands[..]) {
         let _ = write!(o, ",dynamic_increment_{}_n_m", band_column(&b.name));
     }
+    if yaw_decomposition.is_some() {
+        o.push_str(",yaw_bending_moment_rigid_n_m,yaw_bending_moment_static_elastic_n_m,yaw_static_aeroelastic_increment_n_m,yaw_dynamic_modal_increment_n_m,yaw_slosh_moment_n_m,yaw_dynamic_increment_n_m");
+    }
     if margins.is_some() {
         o.push_str(",minimum_margin_of_safety,load_station_margin_of_safety");
     }
@@ -416,7 +422,8 @@ pub fn timeseries_csv(
         .map(|(b, chunk)| {
             let mut o = String::with_capacity(chunk.len() * 512);
             for (i, s) in chunk.iter().enumerate() {
-                timeseries_row(&mut o, t, (rigid, dec, margins), b * BLOCK + i, s);
+                let tables = (rigid, dec, yaw_decomposition, margins);
+                timeseries_row(&mut o, t, tables, b * BLOCK + i, s);
             }
             o
         })
@@ -431,8 +438,9 @@ pub fn timeseries_csv(
 fn timeseries_row(
     o: &mut String,
     t: &Trajectory,
-    (rigid, dec, margins): (
+    (rigid, dec, yaw_dec, margins): (
         Option<&Trajectory>,
+        Option<&Decomposition>,
         Option<&Decomposition>,
         Option<&crate::analysis::FlightMargins>,
     ),
@@ -543,6 +551,23 @@ fn timeseries_row(
             }
         }
     }
+    if let Some(d) = yaw_dec {
+        match d.series.get(j) {
+            Some(p) => {
+                let _ = write!(
+                    o,
+                    ",{},{},{},{},{},{}",
+                    p.rigid_n_m,
+                    p.static_elastic_n_m,
+                    p.static_aeroelastic_increment_n_m,
+                    p.dynamic_modal_increment_n_m,
+                    p.slosh_n_m,
+                    p.dynamic_increment_n_m
+                );
+            }
+            None => o.push_str(",,,,,,"),
+        }
+    }
     if let Some(m) = margins {
         for column in [&m.minimum_by_sample, &m.load_station_by_sample] {
             match column.get(j).filter(|v| v.is_finite()) {
@@ -570,7 +595,13 @@ pub fn write_outputs(
         timeseries_csv(
             t,
             rigid,
-            summary.decomposition.as_ref(),
+            (
+                summary.decomposition.as_ref(),
+                summary
+                    .two_plane
+                    .as_ref()
+                    .and_then(|t| t.yaw_decomposition.as_ref()),
+            ),
             summary.structural_margins.as_ref(),
         )
         .as_bytes(),

@@ -60,8 +60,10 @@ pub enum WindModeArg {
 /// The options of a flight shared by `run`, `batch`, `compare` and `stability`.
 #[derive(Debug, Clone, Args)]
 pub struct FlightArgs {
-    /// Wind mode.
-    #[arg(long, value_enum, default_value_t = WindModeArg::Magnitude)]
+    /// Wind mode: every profile lvwind reads carries the wind's direction, so that by
+    /// default it flies the whole vector in both planes (`magnitude` is the seed paper's
+    /// choice, which `lvwind table` keeps).
+    #[arg(long, value_enum, default_value_t = WindModeArg::Vector)]
     pub wind_mode: WindModeArg,
     /// Flight azimuth for --wind-mode azimuth and vector (degrees from north; 90 = east).
     #[arg(long, default_value_t = 90.0)]

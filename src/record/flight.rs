@@ -38,7 +38,7 @@ pub fn record_flight(
         flight,
         rigid,
         (
-            study.decomposition(),
+            (study.decomposition(), study.yaw_decomposition()),
             study.summary.structural_margins.as_ref(),
         ),
     )?;

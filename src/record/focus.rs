@@ -106,19 +106,33 @@ pub fn nearest_drawn_time(flight: &Trajectory, t: f64) -> f64 {
 }
 
 /// The event a single flight's recording opens on: the shear-layer crossing with the
-/// largest response (|dynamic increment|) in the study's layer inspection, at the time of
-/// that response's peak, its response window selected; without one (calm air, no
-/// significant layer, no decomposition), the peak bending moment at the load station,
-/// +-2 s selected.
+/// largest response (|dynamic increment|) in the study's layer inspection, in either plane
+/// of a flight in both (the yaw plane's responses are its own table's,
+/// [`crate::analysis::TwoPlaneSummary::yaw_layers`]), at the time of that response's peak,
+/// its response window selected; without one (calm air, no significant layer, no
+/// decomposition), the peak bending moment at the load station, +-2 s selected.
 pub fn flight_focus(study: &Study) -> Focus {
     let flight = &study.flight;
-    let strongest = study.summary.layers.as_ref().and_then(|l| {
-        l.layers
-            .iter()
-            .filter_map(|r| Some((r, r.peak_increment_n_m?.abs(), r.window_s?)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-    });
-    if let Some((r, _, window)) = strongest {
+    let yaw_layers = study
+        .summary
+        .two_plane
+        .as_ref()
+        .and_then(|t| t.yaw_layers.as_ref());
+    let planes = [
+        ("", study.summary.layers.as_ref()),
+        ("yaw plane, ", yaw_layers),
+    ];
+    let strongest = planes
+        .iter()
+        .filter_map(|(plane, l)| Some((*plane, (*l)?)))
+        .flat_map(|(plane, l)| l.layers.iter().map(move |r| (plane, r)))
+        .filter_map(|(plane, r)| Some((plane, r, r.peak_increment_n_m?.abs(), r.window_s?)))
+        // the first of equal responses: the pitch plane's before the yaw plane's
+        .fold(None, |best: Option<(&str, _, f64, _)>, c| match best {
+            Some(b) if b.2 >= c.2 => Some(b),
+            _ => Some(c),
+        });
+    if let Some((plane, r, _, window)) = strongest {
         let t = r
             .peak_increment_time_s
             .or(r.crossing_time_s)
@@ -128,7 +142,7 @@ pub fn flight_focus(study: &Study) -> Focus {
             time_s: t,
             window_s: window,
             what: format!(
-                "{t:.2} s (strongest layer response, {:.0}-{:.0} m)",
+                "{t:.2} s (strongest layer response, {plane}{:.0}-{:.0} m)",
                 r.layer.bottom_m, r.layer.top_m
             ),
         };

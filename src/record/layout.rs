@@ -85,7 +85,11 @@ pub fn blueprint(study: &Study, options: &RecordOptions) -> Blueprint {
     // its lines by colour; hovering a line names it too
     let mut tabs: Vec<rerun::blueprint::ContainerLike> = vec![
             ts(
-                "dynamic increment M_flex - M_static-elastic (N m): red, envelope grey, slosh part purple",
+                if two_plane {
+                    "dynamic increment M_flex - M_static-elastic (N m): pitch red, envelope grey, slosh part purple; yaw plane's cyan"
+                } else {
+                    "dynamic increment M_flex - M_static-elastic (N m): red, envelope grey, slosh part purple"
+                },
                 paths::DYNAMIC_INCREMENT,
             )
             .into(),

@@ -127,7 +127,8 @@ pub const BENDING_MOMENT_RESULTANT: &str = "plots/loads/bending_moment/resultant
 /// atan2(M_yaw, M_pitch) (deg from the pitch plane's positive moment toward the yaw plane's).
 pub const RESULTANT_DIRECTION: &str = "plots/loads/resultant_direction";
 /// The dynamic increment at the load station, M_flex - M_static-elastic, its envelope and
-/// the slosh part (N m): one entity, four lines.
+/// the slosh part (N m), flown in both planes the yaw plane's increment: one entity, four
+/// or five lines.
 pub const DYNAMIC_INCREMENT: &str = "plots/loads/dynamic_increment";
 /// The smallest margin of safety of each sample, of any indicator and station (for a
 /// vehicle with allowables).
@@ -140,6 +141,9 @@ pub const DYNAMIC_INCREMENT_ENVELOPE_UPPER: Line = Line::of(DYNAMIC_INCREMENT, 1
 pub const DYNAMIC_INCREMENT_ENVELOPE_LOWER: Line = Line::of(DYNAMIC_INCREMENT, 2);
 /// The slosh contribution to the station moment (N m).
 pub const SLOSH_MOMENT: Line = Line::of(DYNAMIC_INCREMENT, 3);
+/// Flown in both planes: the yaw plane's dynamic increment at the load station,
+/// M_flex - M_static-elastic of its moment (N m).
+pub const YAW_DYNAMIC_INCREMENT: Line = Line::of(DYNAMIC_INCREMENT, 4);
 /// Attitude and its command (deg): one entity, two lines.
 pub const ATTITUDE: &str = "plots/control/attitude";
 /// Attitude theta (deg).

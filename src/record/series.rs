@@ -229,14 +229,14 @@ impl<'a> Series<'a> {
 }
 
 /// Every time series of the recording, in the order they are logged: the flight state,
-/// the bending moments, the decomposition's, the attitude and control, the modes, the
-/// slosh and the wind; flown in both planes, each group with its yaw plane's series (the
-/// lines of one entity consecutive).
+/// the bending moments, the decomposition's (the pitch plane's, and the yaw plane's), the
+/// attitude and control, the modes, the slosh and the wind; flown in both planes, each group
+/// with its yaw plane's series (the lines of one entity consecutive).
 fn time_series<'a>(
     vehicle: &Vehicle,
     flight: &'a Trajectory,
     rigid: Option<&'a Trajectory>,
-    decomposition: Option<&'a Decomposition>,
+    decomposition: (Option<&'a Decomposition>, Option<&'a Decomposition>),
 ) -> Vec<Series<'a>> {
     let f = &flight.samples;
     let two_plane = is_two_plane(flight);
@@ -438,10 +438,11 @@ fn moment_series<'a>(flight: &'a Trajectory, rigid: Option<&'a Trajectory>) -> V
 }
 
 /// The decomposition's series (none without one), one value per common sample: the
-/// static-aeroelastic reference, the dynamic increment and its envelope, the slosh part.
+/// static-aeroelastic reference, the dynamic increment and its envelope, the slosh part;
+/// flown in both planes, the yaw plane's dynamic increment (line 5 of the increment's plot).
 fn decomposition_series<'a>(
     flight: &'a Trajectory,
-    decomposition: Option<&'a Decomposition>,
+    (decomposition, yaw): (Option<&'a Decomposition>, Option<&'a Decomposition>),
 ) -> Vec<Series<'a>> {
     let Some(d) = decomposition else {
         return Vec::new();
@@ -451,7 +452,7 @@ fn decomposition_series<'a>(
     let n = d.series.len();
     let fs = &f[..n.min(f.len())];
     let at = move |s: &Sample| fs.partition_point(|x| x.time_s < s.time_s).min(n - 1);
-    vec![
+    let mut v = vec![
         Series::new(
             paths::BENDING_MOMENT_STATIC_ELASTIC,
             format!("M at {station:.1} m, static-aeroelastic reference (N m)"),
@@ -487,7 +488,17 @@ fn decomposition_series<'a>(
             fs,
             Box::new(move |s| d.series[at(s)].slosh_n_m),
         ),
-    ]
+    ];
+    if let Some(y) = yaw.filter(|y| y.series.len() == n) {
+        v.push(Series::new(
+            paths::YAW_DYNAMIC_INCREMENT.entity,
+            "yaw plane's dynamic increment M_flex - M_static-elastic (N m)".into(),
+            0x17becf,
+            fs,
+            Box::new(move |s| y.series[at(s)].dynamic_increment_n_m),
+        ));
+    }
+    v
 }
 
 /// The bending modes (mm at the nose, named with their lift-off frequency) and the slosh
@@ -530,7 +541,7 @@ pub(super) fn log_time_series(
     flight: &Trajectory,
     rigid: Option<&Trajectory>,
     (decomposition, margins): (
-        Option<&Decomposition>,
+        (Option<&Decomposition>, Option<&Decomposition>),
         Option<&crate::analysis::FlightMargins>,
     ),
 ) -> Result<(), RecordError> {

@@ -122,6 +122,14 @@ impl Study {
     pub fn decomposition(&self) -> Option<&Decomposition> {
         self.references.as_ref().map(|r| &r.decomposition)
     }
+
+    /// Flown in both planes, the yaw plane's decomposition of its load ([`References`]),
+    /// when the references were flown.
+    pub fn yaw_decomposition(&self) -> Option<&Decomposition> {
+        self.references
+            .as_ref()
+            .and_then(|r| r.yaw_decomposition.as_ref())
+    }
 }
 
 /// The flight options of the static-aeroelastic reference of a flight flown with `o`: the

@@ -238,14 +238,19 @@ values = [1.8812e6]
     );
     let (h0, plain) = csv_rows(&d.join("plain/batch.csv"));
     let (h1, zero) = csv_rows(&d.join("zero/batch.csv"));
-    let n = lvwind::study::ensemble::output::COLUMNS.len();
+    // the batch's columns, the two planes' among them (the default wind mode is vector)
+    let out = &lvwind::study::ensemble::output::COLUMNS;
+    let n = out.len() + lvwind::study::ensemble::output::TWO_PLANE_COLUMNS.len();
     assert_eq!(h0.len(), n);
     assert_eq!(h0[..], h1[..n]);
     assert_eq!(zero.len(), 4);
+    // the sample's index: the last of the pitch plane's columns, before the two planes'
+    let sample = out.len() - 1;
     for (i, r) in zero.iter().enumerate() {
         // every column but the sample's index, exactly
-        assert_eq!(r[..n - 1], plain[i / 2][..n - 1], "row {i}");
-        assert_eq!(r[n - 1], (i % 2).to_string());
+        assert_eq!(r[..sample], plain[i / 2][..sample], "row {i}");
+        assert_eq!(r[sample + 1..n], plain[i / 2][sample + 1..n], "row {i}");
+        assert_eq!(r[sample], (i % 2).to_string());
         assert_eq!(r[n..], ["0.015", "1", "1881200"]);
     }
 }

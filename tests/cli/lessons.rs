@@ -301,6 +301,8 @@ fn a_two_case_comparison_reads_back_equal_to_the_single_runs() {
             "trail-c",
             "--case",
             &format!("moved:{gyro},no-slosh"),
+            "--wind-mode",
+            "magnitude",
             "--out",
             &d("cmp"),
         ]),
@@ -309,7 +311,15 @@ fn a_two_case_comparison_reads_back_equal_to_the_single_runs() {
     // the same two flights alone: the first by `lvwind run`, the second through a vehicle
     // file with that key changed
     ok(
-        lvwind(["run", "--no-record", "--no-compare", "--out", &d("one")]),
+        lvwind([
+            "run",
+            "--no-record",
+            "--no-compare",
+            "--wind-mode",
+            "magnitude",
+            "--out",
+            &d("one"),
+        ]),
         "run trail C",
     );
     let text = std::fs::read_to_string(

@@ -30,13 +30,21 @@ where
     out
 }
 
-/// The default flight (`lvwind run`, 100 Hz, with the rigid comparison), flown once for
-/// all the tests of this file, into its own directory.
+/// The default profile's flight in the pitch plane (`lvwind run --wind-mode magnitude`, 100
+/// Hz, with the rigid comparison), flown once for all the tests of this file, into its own
+/// directory: the recording's pitch-plane structure (the flight in both planes, the default,
+/// is [`vector_run`]'s and the ARM sounding's below).
 fn default_run() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = temp_dir("default");
-        let out = lvwind([OsStr::new("run"), OsStr::new("--out"), dir.as_os_str()]);
+        let out = lvwind([
+            OsStr::new("run"),
+            OsStr::new("--wind-mode"),
+            OsStr::new("magnitude"),
+            OsStr::new("--out"),
+            dir.as_os_str(),
+        ]);
         assert!(
             out.status.success(),
             "lvwind run failed:\n{}",
@@ -227,33 +235,70 @@ fn the_recording_reads_back_with_rerun_s_decoder() {
     );
 }
 
+/// The default flight, `lvwind run` (both planes through trail C), flown once.
+fn vector_run() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = temp_dir("default-vector");
+        let out = lvwind([OsStr::new("run"), OsStr::new("--out"), dir.as_os_str()]);
+        assert!(
+            out.status.success(),
+            "lvwind run failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    })
+}
+
 #[test]
 fn the_file_is_within_its_budget() {
-    // issue 26: the default recording at most 10 MB (it was 29.3 MB with the geometry at
-    // 100 Hz, every grid edge and one entity a line)
-    let size = std::fs::metadata(default_run().join("flight.rrd"))
-        .unwrap()
-        .len();
-    assert!(size <= 10_000_000, "flight.rrd is {size} bytes");
+    // issue 26: a pitch-plane recording at most 10 MB (it was 29.3 MB with the geometry at
+    // 100 Hz, every grid edge and one entity a line); the default, in both planes, at most
+    // 20 MB as the ARM sounding's (15.8 MB measured through trail C)
+    let size = |d: &Path| std::fs::metadata(d.join("flight.rrd")).unwrap().len();
+    let (pitch, both) = (size(default_run()), size(vector_run()));
+    eprintln!("trail C's recording: {pitch} bytes in the pitch plane, {both} in both planes");
+    assert!(pitch <= 10_000_000, "flight.rrd is {pitch} bytes");
+    assert!(both <= 20_000_000, "the default flight.rrd is {both} bytes");
+    let d = decode(&vector_run().join("flight.rrd"));
+    assert!(
+        d.entities().iter().any(|e| e.contains("yaw")),
+        "flown in both planes"
+    );
 }
 
 /// The recording opens on its event: the time panel selects the strongest shear-layer
 /// response's window of the summary, the plots' time axes span it with 10 s each side, and a
-/// vehicle view is pinned at a drawn instant inside it.
+/// vehicle view is pinned at a drawn instant inside it. In a flight in both planes the
+/// strongest response is either plane's: through trail C the yaw plane's.
 #[test]
 fn the_recording_opens_on_the_strongest_layer_response() {
-    let dir = default_run();
+    assert_eq!(
+        opens_on_the_strongest_layer_response(default_run()),
+        "pitch"
+    );
+    assert_eq!(opens_on_the_strongest_layer_response(vector_run()), "yaw");
+}
+
+/// Checks that the recording in `dir` opens on the strongest layer response of its summary,
+/// and returns the plane whose response that is.
+fn opens_on_the_strongest_layer_response(dir: &Path) -> &'static str {
     let d = decode(&dir.join("flight.rrd"));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    // the oracle: the layer with the largest |increment| in summary.json
-    let layers = summary["layers"]["layers"].as_array().expect("layers");
-    let strongest = layers
+    // the oracle: the layer with the largest |increment| in summary.json, of either plane
+    let planes = [
+        ("pitch", &summary["layers"]["layers"]),
+        ("yaw", &summary["two_plane"]["yaw_layers"]["layers"]),
+    ];
+    let (plane, strongest) = planes
         .iter()
-        .filter(|l| l["peak_increment_n_m"].is_number())
+        .filter_map(|(p, l)| Some((*p, l.as_array()?)))
+        .flat_map(|(p, l)| l.iter().map(move |r| (p, r)))
+        .filter(|(_, l)| l["peak_increment_n_m"].is_number())
         .max_by(|a, b| {
             let m = |x: &serde_json::Value| x["peak_increment_n_m"].as_f64().unwrap().abs();
-            m(a).total_cmp(&m(b))
+            m(a.1).total_cmp(&m(b.1))
         })
         .expect("a layer with a response");
     let w = &strongest["window_s"];
@@ -268,6 +313,7 @@ fn the_recording_opens_on_the_strongest_layer_response() {
     let (title, t0, t1) = &bt.pinned[0];
     assert_eq!(t0, t1, "one instant");
     assert!(title.starts_with("vehicle at"), "{title}");
+    assert_eq!(title.contains("yaw plane"), plane == "yaw", "{title}");
     let peak = strongest["peak_increment_time_s"].as_f64().unwrap();
     assert!(
         (*t0 as f64 * 1e-9 - peak).abs() <= 0.01 + 1e-9,
@@ -275,6 +321,7 @@ fn the_recording_opens_on_the_strongest_layer_response() {
     );
     // the pinned instant is a drawn one: the vehicle is there to show
     assert!(d.times(paths::CENTRELINE).contains(t0));
+    plane
 }
 
 #[test]
@@ -944,6 +991,22 @@ fn the_two_plane_series_read_back_equal_to_the_csv() {
         &si,
     );
     same(&d.line(paths::CROSSWIND), "crosswind_m_s", &si);
+    // the yaw plane's dynamic increment, line 5 of the increment's plot beside the pitch
+    // plane's, at the samples the three flights share (the CSV's other rows are empty)
+    for (line, column) in [
+        (paths::YAW_DYNAMIC_INCREMENT, "yaw_dynamic_increment_n_m"),
+        (paths::DYNAMIC_INCREMENT_VALUE, "dynamic_increment_n_m"),
+    ] {
+        let got = d.line(line);
+        let rows: Vec<(f64, f64)> = (table["time_s"].iter().zip(&table[column]))
+            .filter_map(|(t, v)| Some(((*t)?, (*v)?)))
+            .collect();
+        assert!(rows.len() + 10 >= n, "{column}: {} of {n} rows", rows.len());
+        assert_eq!(got.len(), rows.len(), "{column}: one row a shared sample");
+        for (t, v) in rows {
+            assert_eq!(got.get(&nanos(t)), Some(&v), "{column} at t = {t} s");
+        }
+    }
     same(&d.scalars(paths::YAW_ATTITUDE), "yaw_rad", &deg);
     for (line, column) in [
         (paths::SIDESLIP, "sideslip_rad"),

@@ -253,6 +253,7 @@ fn a_vector_batch_row_carries_the_run_summarys_two_plane_peaks() {
     let mut args = vec!["batch"];
     args.extend(profiles);
     args.extend(["--ramp-below", "100", "--shard", "1/2", "--jobs", "1"]);
+    args.extend(["--wind-mode", "azimuth"]);
     let pitch = dir("pitch-1");
     args.extend(["--out", pitch.as_str()]);
     ok(lvwind(&args), "pitch shard");
@@ -283,7 +284,7 @@ fn a_vector_case_shows_its_yaw_and_resultant_peaks_beside_the_pitch_peak() {
             [
                 "compare",
                 "--case",
-                &format!("pitch:{profile}"),
+                &format!("pitch:{profile},wind-mode=azimuth"),
                 "--case",
                 &format!("both:{profile},wind-mode=vector"),
                 "--out",
@@ -388,6 +389,8 @@ fn a_vector_case_shows_its_yaw_and_resultant_peaks_beside_the_pitch_peak() {
         "a:azimuth=30",
         "--case",
         "b:calm",
+        "--wind-mode",
+        "magnitude",
         "--out",
         bad.to_str().unwrap(),
     ]);

@@ -554,11 +554,9 @@ fn in_vertical_flight_the_yaw_planes_decomposition_under_a_crosswind_is_the_pitc
     o.absolute_tolerance = TIGHT;
     o.min_step_s = 1e-10;
     let decomposed = |angle: f64| {
-        lvwind::study::fly_decomposed(&v, Some(&turned_trail_e(angle)), &o)
-            .expect("flies")
-            .1
+        lvwind::study::fly_decomposed(&v, Some(&turned_trail_e(angle)), &o).expect("flies")
     };
-    let (tail, cross) = (decomposed(0.0), decomposed(90.0));
+    let ((tail_flight, tail), (cross_flight, cross)) = (decomposed(0.0), decomposed(90.0));
     let pitch = &tail.decomposition;
     let yaw = cross
         .yaw_decomposition
@@ -590,6 +588,77 @@ fn in_vertical_flight_the_yaw_planes_decomposition_under_a_crosswind_is_the_pitc
             worst / peak
         );
     }
+    // timeseries.csv carries them: the crosswind flight's yaw_* columns are the tailwind
+    // flight's pitch-plane columns of the same names
+    let columns = |t: &Trajectory, d: (_, _)| {
+        let text = lvwind::analysis::timeseries_csv(t, None, d, None);
+        let mut lines = text.lines();
+        let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        move |name: &str| {
+            let i = head.iter().position(|h| h == name).unwrap_or_else(|| {
+                panic!("no column {name} in {head:?}");
+            });
+            rows.iter().map(|r| r[i]).collect::<Vec<f64>>()
+        }
+    };
+    let tail_csv = columns(&tail_flight, (Some(pitch), None));
+    let cross_csv = columns(&cross_flight, (Some(&cross.decomposition), Some(yaw)));
+    for (pitch_column, yaw_column) in [
+        (
+            "bending_moment_static_elastic_n_m",
+            "yaw_bending_moment_static_elastic_n_m",
+        ),
+        (
+            "static_aeroelastic_increment_n_m",
+            "yaw_static_aeroelastic_increment_n_m",
+        ),
+        (
+            "dynamic_modal_increment_n_m",
+            "yaw_dynamic_modal_increment_n_m",
+        ),
+        ("slosh_moment_n_m", "yaw_slosh_moment_n_m"),
+        ("dynamic_increment_n_m", "yaw_dynamic_increment_n_m"),
+    ] {
+        let (a, b) = (tail_csv(pitch_column), cross_csv(yaw_column));
+        assert_eq!(a.len(), b.len(), "{yaw_column}");
+        let compared = a
+            .iter()
+            .zip(&b)
+            .filter(|(x, y)| x.is_finite() && y.is_finite());
+        assert!(
+            compared.count() >= a.len() * 9 / 10,
+            "{yaw_column}: its rows"
+        );
+        let worst = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(
+            worst <= 1e-6 * peak,
+            "{yaw_column} against {pitch_column}: {:e} of the peak",
+            worst / peak
+        );
+    }
+    // the rigid one beside the rigid flight's pitch-plane moment, which the tailwind flight's
+    // decomposition holds
+    let rigid: Vec<f64> = pitch.series.iter().map(|p| p.rigid_n_m).collect();
+    let b = cross_csv("yaw_bending_moment_rigid_n_m");
+    let worst = rigid
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(
+        worst <= 1e-6 * peak,
+        "rigid: {:e} of the peak",
+        worst / peak
+    );
 }
 
 /// The margins of safety judge the resultant: in vertical flight a crosswind, and a wind
