@@ -226,6 +226,21 @@ pub fn compare_args(json: bool) -> Vec<std::ffi::OsString> {
     a
 }
 
+/// A CSV file's text (timeseries.csv) as its header's column names and its rows of numbers
+/// (an empty or non-numeric field NaN).
+pub fn csv_numbers(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header.split(',').map(String::from).collect(), rows)
+}
+
 /// The largest |f| over the samples of `t`.
 pub fn peak(t: &lvwind::flight::Trajectory, f: impl Fn(&lvwind::flight::Sample) -> f64) -> f64 {
     t.samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)

@@ -10,9 +10,9 @@ use lvwind::vehicle::Vehicle;
 use std::f64::consts::PI;
 
 /// Column `name` of a CSV header.
-fn column(header: &str, name: &str) -> usize {
+fn column(header: &[String], name: &str) -> usize {
     header
-        .split(',')
+        .iter()
         .position(|c| c == name)
         .unwrap_or_else(|| panic!("timeseries.csv has no column {name}"))
 }
@@ -37,21 +37,17 @@ fn the_margin_at_the_load_station_is_the_hand_computation() {
     );
     common::ok(run, "run");
     let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap();
+    let (header, rows) = common::csv_numbers(&text);
+    let header = &header[..];
     let (ct, cm, cp, cms) = (
         column(header, "time_s"),
         column(header, "bending_moment_n_m"),
         column(header, "axial_load_n"),
         column(header, "load_station_margin_of_safety"),
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| {
-            l.split(',')
-                .map(|x| x.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
+    // flown in both planes (the default), the moment judged is the resultant of the two
+    // planes' |(M_p, M_y)|
+    let cmy = column(header, "yaw_bending_moment_n_m");
     // typed from assets/booster.toml: D = 3.3235 m, the LOX tank (10.2 to 20.0 m) allows
     // 437,591 N/m in compression and in tension, FS 1.4; the load station 11.73 m
     let (r, allow, fs) = (3.3235 / 2.0, 437_591.0, 1.4);
@@ -60,7 +56,7 @@ fn the_margin_at_the_load_station_is_the_hand_computation() {
             .iter()
             .min_by(|a, b| (a[ct] - want).abs().total_cmp(&(b[ct] - want).abs()))
             .unwrap();
-        let (m, p) = (row[cm], row[cp]);
+        let (m, p) = (row[cm].hypot(row[cmy]), row[cp]);
         let axial = p / (2.0 * PI * r);
         let bending = m.abs() / (PI * r * r);
         let (nc, nt) = (axial + bending, bending - axial);

@@ -534,6 +534,8 @@ fn stability_in_both_planes_exports_the_yaw_loop_that_python_control_finds_the_m
             "stability",
             "--at",
             "60",
+            "--wind-mode",
+            "magnitude",
             "--json",
             "--no-record",
             "--out",
