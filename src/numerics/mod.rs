@@ -1,6 +1,8 @@
 //! Numerical tools with no physics in them: the adaptive Runge-Kutta integrator, event
-//! location, interpolation, the signal helpers and zero-phase band filtering.
+//! location, interpolation, the signal helpers, zero-phase band filtering and the sine and
+//! cosine of degrees.
 
+mod angle;
 mod events;
 mod filter;
 mod integrate;
@@ -8,6 +10,7 @@ mod interpolation;
 mod norm;
 mod signal;
 
+pub use angle::sin_cos_deg;
 pub use events::crossing;
 pub use filter::{band_split, butterworth_lowpass, filtfilt, Biquad, BUTTERWORTH_ORDER};
 pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, Tolerances};

@@ -1,6 +1,7 @@
 //! The wind profile: horizontal wind against altitude (SI), interpolated, and its
 //! resolution onto the flight's plane.
 
+use crate::numerics::sin_cos_deg;
 use serde::Serialize;
 
 /// The descriptive metadata of a profile file (its `# key: value` comment lines).
@@ -77,8 +78,8 @@ impl WindMode {
         match self {
             WindMode::Magnitude => w.speed_m_s,
             WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
-                let a = azimuth_deg.to_radians();
-                w.east_m_s * a.sin() + w.north_m_s * a.cos()
+                let (sa, ca) = sin_cos_deg(azimuth_deg);
+                w.east_m_s * sa + w.north_m_s * ca
             }
         }
     }
@@ -97,7 +98,7 @@ impl WindMode {
     /// None in the pitch-plane modes.
     fn crosswind_axis(self) -> Option<(f64, f64)> {
         match self {
-            WindMode::Vector { azimuth_deg } => Some((azimuth_deg - 90.0).to_radians().sin_cos()),
+            WindMode::Vector { azimuth_deg } => Some(sin_cos_deg(azimuth_deg - 90.0)),
             _ => None,
         }
     }
@@ -109,10 +110,13 @@ impl WindMode {
 }
 
 /// East and north components (m/s, toward) of a wind of `speed` blowing *from* `direction_deg`
-/// (meteorological convention: 270 is a west wind, blowing toward the east).
+/// (meteorological convention: 270 is a west wind, blowing toward the east), exact at the
+/// compass points ([`sin_cos_deg`]: a west wind has no north component at all).
 pub fn components_from_direction(speed: f64, direction_deg: f64) -> (f64, f64) {
-    let d = direction_deg.to_radians();
-    (-speed * d.sin(), -speed * d.cos())
+    let (s, c) = sin_cos_deg(direction_deg);
+    // a zero component is +0 (-speed * 0 would be -0)
+    let toward = |v: f64| if v == 0.0 { 0.0 } else { -speed * v };
+    (toward(s), toward(c))
 }
 
 /// Meteorological "from" direction (degrees in [0, 360)) of a wind with components (east, north).
@@ -303,7 +307,7 @@ impl WindProfile {
         let axis = match mode {
             WindMode::Magnitude => None,
             WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
-                Some(azimuth_deg.to_radians().sin_cos())
+                Some(sin_cos_deg(azimuth_deg))
             }
         };
         InPlaneCursor {
@@ -318,7 +322,7 @@ impl WindProfile {
     pub fn vector_cursor(&self, mode: WindMode) -> Option<VectorCursor<'_>> {
         let cross = mode.crosswind_axis()?;
         let tail = match mode {
-            WindMode::Vector { azimuth_deg } => Some(azimuth_deg.to_radians().sin_cos()),
+            WindMode::Vector { azimuth_deg } => Some(sin_cos_deg(azimuth_deg)),
             _ => None,
         };
         Some(VectorCursor {

@@ -37,6 +37,38 @@ fn turned_trail_e(angle_deg: f64) -> WindProfile {
     .unwrap()
 }
 
+/// A profile file whose wind blows from due west (the design wind, direction 270 deg at
+/// every level) has no crosswind at all for an east launch: the compass point is resolved
+/// exactly (`sin_cos_deg`; cos(270 deg) in radians is -1.8e-16, a crosswind that took the
+/// flight through the two-plane expressions), so that the flight in both planes is the
+/// pitch plane's to the bit, its yaw states exactly zero.
+#[test]
+fn a_west_wind_read_from_a_file_is_no_crosswind_for_an_east_launch() {
+    let v = Vehicle::default_booster();
+    let p = trail("design-1pct.csv");
+    assert!(p.altitudes_m().iter().all(|&h| p.crosswind(h, EAST) == 0.0));
+    let one = flight(&v, &p, WindMode::Azimuth { azimuth_deg: 90.0 });
+    let two = flight(&v, &p, EAST);
+    type Field = fn(&lvwind::flight::Sample) -> f64;
+    let fields: [Field; 3] = [
+        |s| s.bending_moment_n_m,
+        |s| s.alpha_total_rad,
+        |s| s.gimbal_rad,
+    ];
+    for f in fields {
+        assert_eq!(series(&one, f), series(&two, f));
+    }
+    for s in &two.samples {
+        let y = s.yaw.as_ref().expect("flown in both planes");
+        assert_eq!(
+            (y.yaw_rad, y.crossrange_m, y.bending_moment_n_m),
+            (0.0, 0.0, 0.0),
+            "t = {} s",
+            s.time_s
+        );
+    }
+}
+
 /// The booster with its pitch program held vertical (no kick).
 fn vertical_booster() -> Vehicle {
     let mut v = Vehicle::default_booster();
@@ -589,76 +621,57 @@ fn in_vertical_flight_the_yaw_planes_decomposition_under_a_crosswind_is_the_pitc
         );
     }
     // timeseries.csv carries them: the crosswind flight's yaw_* columns are the tailwind
-    // flight's pitch-plane columns of the same names
+    // flight's pitch-plane parts of the same names
     let columns = |t: &Trajectory, d: (_, _)| {
         let text = lvwind::analysis::timeseries_csv(t, None, d, None);
-        let mut lines = text.lines();
-        let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-        let rows: Vec<Vec<f64>> = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|x| x.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
+        let (head, rows) = crate::common::csv_numbers(&text);
         move |name: &str| {
-            let i = head.iter().position(|h| h == name).unwrap_or_else(|| {
-                panic!("no column {name} in {head:?}");
-            });
+            let i = (head.iter().position(|h| h == name))
+                .unwrap_or_else(|| panic!("no column {name} in {head:?}"));
             rows.iter().map(|r| r[i]).collect::<Vec<f64>>()
         }
     };
     let tail_csv = columns(&tail_flight, (Some(pitch), None));
     let cross_csv = columns(&cross_flight, (Some(&cross.decomposition), Some(yaw)));
-    for (pitch_column, yaw_column) in [
+    // the rigid flight's pitch-plane moment is the tailwind decomposition's (the CSV's
+    // bending_moment_rigid_n_m needs the rigid trajectory)
+    let rigid: Vec<f64> = pitch.series.iter().map(|p| p.rigid_n_m).collect();
+    for (yaw_column, tailwind) in [
+        ("yaw_bending_moment_rigid_n_m", rigid),
         (
-            "bending_moment_static_elastic_n_m",
             "yaw_bending_moment_static_elastic_n_m",
+            tail_csv("bending_moment_static_elastic_n_m"),
         ),
         (
-            "static_aeroelastic_increment_n_m",
             "yaw_static_aeroelastic_increment_n_m",
+            tail_csv("static_aeroelastic_increment_n_m"),
         ),
         (
-            "dynamic_modal_increment_n_m",
             "yaw_dynamic_modal_increment_n_m",
+            tail_csv("dynamic_modal_increment_n_m"),
         ),
-        ("slosh_moment_n_m", "yaw_slosh_moment_n_m"),
-        ("dynamic_increment_n_m", "yaw_dynamic_increment_n_m"),
+        ("yaw_slosh_moment_n_m", tail_csv("slosh_moment_n_m")),
+        (
+            "yaw_dynamic_increment_n_m",
+            tail_csv("dynamic_increment_n_m"),
+        ),
     ] {
-        let (a, b) = (tail_csv(pitch_column), cross_csv(yaw_column));
-        assert_eq!(a.len(), b.len(), "{yaw_column}");
-        let compared = a
-            .iter()
-            .zip(&b)
-            .filter(|(x, y)| x.is_finite() && y.is_finite());
+        let crosswind = cross_csv(yaw_column);
+        let pairs = || tailwind.iter().zip(&crosswind);
+        let compared = pairs()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .count();
         assert!(
-            compared.count() >= a.len() * 9 / 10,
-            "{yaw_column}: its rows"
+            compared >= crosswind.len() * 9 / 10,
+            "{yaw_column}: {compared} rows"
         );
-        let worst = a
-            .iter()
-            .zip(&b)
-            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        let worst = pairs().fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
         assert!(
             worst <= 1e-6 * peak,
-            "{yaw_column} against {pitch_column}: {:e} of the peak",
+            "{yaw_column}: {:e} of the peak",
             worst / peak
         );
     }
-    // the rigid one beside the rigid flight's pitch-plane moment, which the tailwind flight's
-    // decomposition holds
-    let rigid: Vec<f64> = pitch.series.iter().map(|p| p.rigid_n_m).collect();
-    let b = cross_csv("yaw_bending_moment_rigid_n_m");
-    let worst = rigid
-        .iter()
-        .zip(&b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    assert!(
-        worst <= 1e-6 * peak,
-        "rigid: {:e} of the peak",
-        worst / peak
-    );
 }
 
 /// The margins of safety judge the resultant: in vertical flight a crosswind, and a wind
