@@ -4,8 +4,8 @@
 /// or -1, never -0), so that a wind from due west resolved about an east azimuth has no
 /// crosswind at all, where `d.to_radians().sin_cos()` leaves cos(270 deg) = -1.8e-16.
 /// Between them the angle is reduced to within 45 degrees of a compass point in degrees,
-/// exactly, before the conversion to radians, which keeps the result within an ulp or two of
-/// the true value.
+/// exactly, before the conversion to radians, so that the conversion rounds an angle of at
+/// most 0.79 rad.
 pub fn sin_cos_deg(d: f64) -> (f64, f64) {
     let r = d.rem_euclid(360.0);
     let q = (r / 90.0).round();
@@ -45,9 +45,18 @@ mod tests {
             assert!(got.0.is_sign_positive() || got.0 < 0.0, "{d}: no -0");
             assert!(got.1.is_sign_positive() || got.1 < 0.0, "{d}: no -0");
         }
-        // against the radian functions everywhere else (within 4 ulp of 1)
+        // against the radian functions everywhere else: to_radians of an angle up to 721 deg
+        // (12.6 rad) rounds by up to 1.4e-15 rad, which the radians' sine and cosine carry
         let mut d = -721.3;
         while d < 721.0 {
+            let (s, c) = sin_cos_deg(d);
+            let (s0, c0) = d.to_radians().sin_cos();
+            assert!((s - s0).abs() < 3e-15 && (c - c0).abs() < 3e-15, "{d}");
+            d += 0.37;
+        }
+        // and closer on one turn, where the radians round least (by up to 7e-16 at 6.3 rad)
+        let mut d = 0.0;
+        while d < 360.0 {
             let (s, c) = sin_cos_deg(d);
             let (s0, c0) = d.to_radians().sin_cos();
             assert!((s - s0).abs() < 1e-15 && (c - c0).abs() < 1e-15, "{d}");
