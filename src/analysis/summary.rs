@@ -526,16 +526,8 @@ fn timeseries_row(
     if let Some(d) = dec {
         match d.series.get(j) {
             Some(p) => {
-                let _ = write!(
-                    o,
-                    ",{},{},{},{},{},{}",
-                    p.static_elastic_n_m,
-                    p.static_aeroelastic_increment_n_m,
-                    p.dynamic_modal_increment_n_m,
-                    p.slosh_n_m,
-                    p.dynamic_increment_n_m,
-                    d.dynamic_increment_envelope_n_m[j]
-                );
+                write_station_parts(o, p);
+                let _ = write!(o, ",{}", d.dynamic_increment_envelope_n_m[j]);
                 let _ = write!(
                     o,
                     ",{},{}",
@@ -554,16 +546,8 @@ fn timeseries_row(
     if let Some(d) = yaw_dec {
         match d.series.get(j) {
             Some(p) => {
-                let _ = write!(
-                    o,
-                    ",{},{},{},{},{},{}",
-                    p.rigid_n_m,
-                    p.static_elastic_n_m,
-                    p.static_aeroelastic_increment_n_m,
-                    p.dynamic_modal_increment_n_m,
-                    p.slosh_n_m,
-                    p.dynamic_increment_n_m
-                );
+                let _ = write!(o, ",{}", p.rigid_n_m);
+                write_station_parts(o, p);
             }
             None => o.push_str(",,,,,,"),
         }
@@ -579,6 +563,21 @@ fn timeseries_row(
         }
     }
     o.push('\n');
+}
+
+/// Appends the parts of the station moment a plane's decomposition gives each sample, in
+/// the CSV's order: the static-aeroelastic reference's moment, the static-aeroelastic and
+/// modal increments, the slosh part and the dynamic increment.
+fn write_station_parts(o: &mut String, p: &crate::analysis::Parts) {
+    let _ = write!(
+        o,
+        ",{},{},{},{},{}",
+        p.static_elastic_n_m,
+        p.static_aeroelastic_increment_n_m,
+        p.dynamic_modal_increment_n_m,
+        p.slosh_n_m,
+        p.dynamic_increment_n_m
+    );
 }
 
 /// Writes `timeseries.csv` and `summary.json` into `dir` (created if missing), atomically;

@@ -500,10 +500,22 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 
 /// The loads a flight sample keeps ([`SampleLoads`]) at the load station `station_m` (m).
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
+    sample_loads_of_plane(ev, station_m, true)
+}
+
+/// [`sample_loads`], with the axial load distribution only `with_axial` (the
+/// yaw plane's is the pitch plane's: the planes share the axial forces; without it
+/// [`SampleLoads::axial_load_n`] is empty).
+pub(super) fn sample_loads_of_plane(
+    ev: &Evaluation,
+    station_m: f64,
+    with_axial: bool,
+) -> SampleLoads {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
     let mut fs = vec![0.0; edges.len()];
-    let mut axial = vec![0.0; edges.len()];
-    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None, Some(&mut axial));
+    let mut axial = vec![0.0; if with_axial { edges.len() } else { 0 }];
+    let wanted = with_axial.then_some(&mut axial[..]);
+    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None, wanted);
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;

@@ -599,7 +599,8 @@ fn yaw_sample(
     pitch: &loads::SampleLoads,
 ) -> YawSample {
     let (lay, v) = (model.layout, model.vehicle);
-    let bm = loads::sample_loads(yv, v.load_station_m);
+    // the axial load is the pitch plane's (the sample keeps it once)
+    let bm = loads::sample_loads_of_plane(yv, v.load_station_m, false);
     let mut modal = [0.0; MAX_MODES];
     for (i, m) in modal.iter_mut().enumerate().take(lay.modes) {
         *m = x[lay.r(i)];
