@@ -15,7 +15,7 @@
 use super::parts::{MAX_MODES, MAX_TANKS};
 use super::prepared::Vehicle;
 pub use super::snapshot::SegmentAt;
-use super::snapshot::{AeroCoefficients, IntervalTerms, Snapshot};
+use super::snapshot::{AeroCoefficients, IntervalTerms, SegmentPhis, Snapshot};
 
 pub use crate::numerics::lerp;
 
@@ -179,6 +179,13 @@ impl<'v> VehicleAt<'v> {
     #[inline(always)]
     pub fn segment_phi(&self, j: usize) -> [f64; MAX_MODES] {
         self.interval().segment_phi(j, self.weight, self.modes)
+    }
+
+    /// The mode shapes phi_i at every segment's midpoint ([`VehicleAt::segment_phi`]'s),
+    /// for a sweep along the body: the interval's terms are looked up once.
+    #[inline(always)]
+    pub fn segment_phis(&self) -> SegmentPhis<'v> {
+        self.interval().segment_phis(self.weight, self.modes)
     }
 
     /// The mode shapes phi_i at point mass `p` of the vehicle's list.

@@ -35,7 +35,8 @@ pub use parts::{
 pub use prepared::{load_or_default, Vehicle, DEFAULT_BOOSTER_TOML};
 pub use slosh::{cylinder_analog, SloshAnalog, XI1};
 pub use snapshot::{
-    AeroCoefficients, IntervalTerms, SegmentAt, SegmentColumns, SloshSnapshot, Snapshot,
+    AeroCoefficients, IntervalTerms, SegmentAt, SegmentColumns, SegmentPhis, SloshSnapshot,
+    Snapshot,
 };
 pub use structure::{free_free_modes, Beam, FreeFreeModes, PointMass, StructureError};
 

@@ -268,6 +268,31 @@ pub struct IntervalTerms {
     pub segments: SegmentColumns,
 }
 
+/// The mode shapes phi_i(s_j) at the segment midpoints at one time
+/// ([`IntervalTerms::segment_phis`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SegmentPhis<'a> {
+    /// Each mode's columns (phi_a, phi_b - phi_a) over the segments.
+    columns: [[&'a [f64]; 2]; MAX_MODES],
+    /// The weight f of the snapshot after the time.
+    weight: f64,
+    /// Number of modes read.
+    modes: usize,
+}
+
+impl SegmentPhis<'_> {
+    /// phi_i(s_j) of segment `j`, phi_a + f (phi_b - phi_a) ([`IntervalTerms::segment`]'s to
+    /// the bit).
+    #[inline(always)]
+    pub fn at(&self, j: usize) -> [f64; MAX_MODES] {
+        let mut phi = [0.0; MAX_MODES];
+        for (p, [a, b]) in phi.iter_mut().zip(&self.columns).take(self.modes) {
+            *p = a[j] + self.weight * b[j];
+        }
+        phi
+    }
+}
+
 /// The segments' values at snapshot a and their change to b, quantity by quantity: each
 /// `[v_a, v_b - v_a]` pair holds one value per segment, so that a sweep over the segments
 /// reads contiguous memory.
@@ -362,12 +387,24 @@ impl IntervalTerms {
     /// [`IntervalTerms::segment`] gives them (to the bit).
     #[inline(always)]
     pub fn segment_phi(&self, j: usize, f: f64, modes: usize) -> [f64; MAX_MODES] {
+        self.segment_phis(f, modes).at(j)
+    }
+
+    /// The mode shapes at the segment midpoints at weight `f` with the first `modes` modes,
+    /// read segment by segment ([`SegmentPhis::at`]): for a sweep along the body, which
+    /// then looks the columns up once.
+    #[inline(always)]
+    pub fn segment_phis(&self, f: f64, modes: usize) -> SegmentPhis<'_> {
         let c = &self.segments;
-        let mut phi = [0.0; MAX_MODES];
-        for i in 0..modes {
-            phi[i] = c.phi[i][0][j] + f * c.phi[i][1][j];
+        let mut columns: [[&[f64]; 2]; MAX_MODES] = [[&[]; 2]; MAX_MODES];
+        for (i, col) in columns.iter_mut().enumerate().take(modes) {
+            *col = [&c.phi[i][0], &c.phi[i][1]];
         }
-        phi
+        SegmentPhis {
+            columns,
+            weight: f,
+            modes,
+        }
     }
 
     /// Segment `j` at weight `f` with the first `modes` modes: v_a + f (v_b - v_a), the

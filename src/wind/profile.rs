@@ -416,6 +416,8 @@ struct Piece {
     origin: f64,
     value: f64,
     slope: f64,
+    /// Its place among the levels ([`piece_index`]); `usize::MAX` for none.
+    index: usize,
 }
 
 impl Piece {
@@ -426,6 +428,7 @@ impl Piece {
         origin: 0.0,
         value: 0.0,
         slope: 0.0,
+        index: usize::MAX,
     };
 }
 
@@ -450,7 +453,7 @@ impl InPlaneCursor<'_> {
             self.piece = Piece::EMPTY;
             return f64::NAN;
         }
-        let j = piece_index(self.profile, h);
+        let j = piece_index_near(self.profile, h, self.piece.index);
         self.piece = piece(self.profile, self.axis, j, h);
         let p = self.piece;
         p.value + (h - p.origin) * p.slope
@@ -471,6 +474,23 @@ fn piece_index(pr: &WindProfile, h: f64) -> usize {
     }
 }
 
+/// [`piece_index`] of `h`, tried first at the places next to `hint` (the last piece's: the
+/// stations along the body cross from one piece to the next) and by the search where those
+/// miss: the same place (the interval that holds `h` is one).
+#[inline]
+fn piece_index_near(pr: &WindProfile, h: f64, hint: usize) -> usize {
+    let hs = &pr.altitude_m;
+    let n = hs.len();
+    if h > hs[0] && h < hs[n - 1] {
+        for j in [hint.wrapping_add(1), hint.wrapping_sub(1)] {
+            if (1..n).contains(&j) && hs[j - 1] <= h && h < hs[j] {
+                return j;
+            }
+        }
+    }
+    piece_index(pr, h)
+}
+
 /// The piece of the component along `axis` ((sin a, cos a) of its azimuth; None the speed)
 /// of `pr` at the place `j` ([`piece_index`]) of altitude `h`.
 fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece {
@@ -486,6 +506,7 @@ fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece 
         origin: 0.0,
         value,
         slope: 0.0,
+        index: j,
     };
     if j == n {
         constant(hs[n - 1], f64::INFINITY, level(n - 1))
@@ -501,6 +522,7 @@ fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece 
             } else {
                 (b - a) / (hs[j] - hs[j - 1])
             },
+            index: j,
         }
     } else if hs[0] > 0.0 && h > 0.0 {
         // linear to zero at the surface below the lowest level
@@ -510,6 +532,7 @@ fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece 
             origin: 0.0,
             value: 0.0,
             slope: level(0) / hs[0],
+            index: j,
         }
     } else if hs[0] > 0.0 {
         constant(f64::NEG_INFINITY, 0.0, 0.0)
@@ -534,25 +557,32 @@ pub struct VectorCursor<'p> {
 
 impl VectorCursor<'_> {
     /// (W, W_c) (m/s) at altitude `h` (m): each [`InPlaneCursor::at`]'s value to the bit.
-    #[inline]
+    #[inline(always)]
     pub fn at(&mut self, h: f64) -> (f64, f64) {
         let (a, b) = self.pieces;
         if !(a.low <= h && h < a.high) {
-            if h.is_nan() {
-                self.pieces = (Piece::EMPTY, Piece::EMPTY);
-                return (f64::NAN, f64::NAN);
-            }
-            let j = piece_index(self.profile, h);
-            self.pieces = (
-                piece(self.profile, self.axes.0, j, h),
-                piece(self.profile, self.axes.1, j, h),
-            );
-            let (a, b) = self.pieces;
-            return (
-                a.value + (h - a.origin) * a.slope,
-                b.value + (h - b.origin) * b.slope,
-            );
+            return self.locate(h);
         }
+        (
+            a.value + (h - a.origin) * a.slope,
+            b.value + (h - b.origin) * b.slope,
+        )
+    }
+
+    /// [`VectorCursor::at`] off the kept pieces: the pieces of `h` found and kept (none for
+    /// a NaN altitude, which reads NaN).
+    #[cold]
+    fn locate(&mut self, h: f64) -> (f64, f64) {
+        if h.is_nan() {
+            self.pieces = (Piece::EMPTY, Piece::EMPTY);
+            return (f64::NAN, f64::NAN);
+        }
+        let j = piece_index_near(self.profile, h, self.pieces.0.index);
+        self.pieces = (
+            piece(self.profile, self.axes.0, j, h),
+            piece(self.profile, self.axes.1, j, h),
+        );
+        let (a, b) = self.pieces;
         (
             a.value + (h - a.origin) * a.slope,
             b.value + (h - b.origin) * b.slope,
@@ -627,6 +657,36 @@ mod tests {
             for k in 0..60 {
                 let h = 700.0 + 0.65 * k as f64;
                 assert_eq!(c.at(h).to_bits(), flat.in_plane(h, mode).to_bits(), "{h} m");
+            }
+        }
+    }
+
+    #[test]
+    fn the_search_from_the_last_piece_finds_the_place_of_the_search_from_scratch() {
+        // uneven levels (a shipped profile), every hint (none, each level, past the top) and
+        // altitudes below, on, between and above the levels: the place is the interval
+        // xs[j - 1] <= h < xs[j] (partition_point's), whatever the hint
+        let p = shipped_profile("trail-e.csv")
+            .expect("shipped")
+            .expect("parses");
+        let hs = &p.altitude_m;
+        let n = hs.len();
+        let mut alts = vec![-10.0, 0.0, 0.5 * hs[0], hs[n - 1], hs[n - 1] + 1.0];
+        for w in hs.windows(2) {
+            alts.extend([w[0], 0.5 * (w[0] + w[1]), w[1] - 1e-9 * w[1]]);
+        }
+        let mut hints: Vec<usize> = (0..=n + 1).collect();
+        hints.push(usize::MAX);
+        for &h in &alts {
+            let want = if h >= hs[n - 1] {
+                n
+            } else if h > hs[0] {
+                hs.partition_point(|&v| v <= h)
+            } else {
+                0
+            };
+            for &hint in &hints {
+                assert_eq!(piece_index_near(&p, h, hint), want, "{h} m, hint {hint}");
             }
         }
     }

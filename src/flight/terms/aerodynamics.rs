@@ -84,11 +84,11 @@ pub fn penetration_sums(
     let g = &at.vehicle.grid;
     let mut sums = LaneSums::<1>::default();
     let mut any = false;
+    // phi_i(s_j) at the time, as the loads take it
+    let phis = at.segment_phis();
     pen.for_each(&g.mids, at.cg_m, |j, d| {
         any = true;
-        // phi_i(s_j) at the time, as the loads take it
-        let phi = at.segment(j).phi;
-        sums.add(at, modes, j, [d], &phi);
+        sums.add(at, modes, j, [d], &phis.at(j));
     });
     any.then(|| sums.lane(0))
 }
@@ -165,10 +165,11 @@ pub fn penetration_sums_in_planes(
     let g = &at.vehicle.grid;
     let mut sums = LaneSums::<2>::default();
     let (mut any_p, mut any_y) = (false, false);
+    let phis = at.segment_phis();
     super::penetration::for_each_in_planes(pitch, &g.mids, at.cg_m, |j, dp, dy| {
         any_p |= dp != 0.0;
         any_y |= dy != 0.0;
-        sums.add(at, modes, j, [dp, dy], &at.segment_phi(j));
+        sums.add(at, modes, j, [dp, dy], &phis.at(j));
     });
     (any_p.then(|| sums.lane(0)), any_y.then(|| sums.lane(1)))
 }

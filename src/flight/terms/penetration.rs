@@ -101,6 +101,20 @@ struct PlaneGeometry {
     in_pitch_plane: bool,
 }
 
+/// The coefficients of atan(r) / r = 1 - t/3 + t^2/5 - ... + t^8/17 (t = r^2), each term's
+/// divisor: [`plane_angles`]'s series, by Horner's rule.
+const PLANE_SERIES: [f64; 9] = [
+    1.0,
+    1.0 / 3.0,
+    1.0 / 5.0,
+    1.0 / 7.0,
+    1.0 / 9.0,
+    1.0 / 11.0,
+    1.0 / 13.0,
+    1.0 / 15.0,
+    1.0 / 17.0,
+];
+
 /// The two plane components (alpha, beta) (rad) of the total angle of attack of the body-axis
 /// air velocity (u, v, w): alpha_T = atan2(|(v, w)|, u), alpha = -alpha_T v / |(v, w)|,
 /// beta = -alpha_T w / |(v, w)|. Where |(v, w)| < 0.1 u, as -(v, w) / u times
@@ -113,17 +127,7 @@ pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
         let inv = 1.0 / u;
         let t = across2 * inv * inv;
         // 1 - t/3 + t^2/5 - ... + t^8/17, by Horner's rule
-        const C: [f64; 9] = [
-            1.0,
-            1.0 / 3.0,
-            1.0 / 5.0,
-            1.0 / 7.0,
-            1.0 / 9.0,
-            1.0 / 11.0,
-            1.0 / 13.0,
-            1.0 / 15.0,
-            1.0 / 17.0,
-        ];
+        const C: [f64; 9] = PLANE_SERIES;
         let mut g = C[8];
         for k in (0..8).rev() {
             g = C[k] - t * g;
@@ -311,26 +315,134 @@ impl<'a> Penetration<'a> {
             self.profile.in_plane_cursor(self.mode)
         };
         // in chunks: the look-ups first (one after the other, each from the last), then the
-        // angles (independent of one another, so that their divisions overlap)
+        // angles (independent of one another: a vector loop, [`series_angles`])
         const CHUNK: usize = 64;
-        let mut dw = [0.0; CHUNK];
+        let (mut dw, mut angle) = ([0.0; CHUNK], [0.0; CHUNK]);
         for (c, chunk) in stations.chunks(CHUNK).enumerate() {
-            let dw = &mut dw[..chunk.len()];
+            let (dw, angle) = (&mut dw[..chunk.len()], &mut angle[..chunk.len()]);
             for (d, &s) in dw.iter_mut().zip(chunk) {
                 let h = self.altitude_m + (s - x_cg) * sth;
                 // the reference wind's arithmetic (`Model::wind_at` plus the offset)
                 *d = scale * cursor.at(h) + offset - self.wind_m_s;
             }
-            for (k, &d) in dw.iter().enumerate() {
+            series_angles(dw, self.air_velocity_m_s, self.airspeed_squared, angle);
+            for (k, (&d, &a)) in dw.iter().zip(angle.iter()).enumerate() {
                 // zero where the wind is the reference's (w - W = 0 exactly when w == W)
                 if d != 0.0 {
-                    each(
-                        c * CHUNK + k,
-                        extra_angle(d, self.air_velocity_m_s, self.airspeed_squared),
-                    );
+                    let a = if a.is_nan() {
+                        extra_angle(d, self.air_velocity_m_s, self.airspeed_squared)
+                    } else {
+                        a
+                    };
+                    each(c * CHUNK + k, a);
                 }
             }
         }
+    }
+}
+
+/// [`extra_angle`] of each wind difference `dw[k]` into `out[k]` where it takes the series
+/// (to the bit), NaN where it takes the atan2: a loop without branches, which the compiler
+/// makes a vector loop (AVX2's four lanes where the processor has it; the same operations
+/// in the same order, so the same values as one at a time).
+fn series_angles(dw: &[f64], air: (f64, f64), airspeed_squared: f64, out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        unsafe { series_angles_avx2(dw, air, airspeed_squared, out) };
+        return;
+    }
+    series_angles_any(dw, air, airspeed_squared, out);
+}
+
+/// [`series_angles`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn series_angles_avx2(dw: &[f64], air: (f64, f64), airspeed_squared: f64, out: &mut [f64]) {
+    series_angles_any(dw, air, airspeed_squared, out);
+}
+
+/// [`series_angles`] for any processor: [`extra_angle`]'s series branch, written out.
+#[inline(always)]
+fn series_angles_any(
+    dw: &[f64],
+    (horizontal, vertical): (f64, f64),
+    airspeed_squared: f64,
+    out: &mut [f64],
+) {
+    for (o, &dw) in out.iter_mut().zip(dw) {
+        let (y, x) = (-dw * vertical, airspeed_squared - dw * horizontal);
+        let z = y / x;
+        let z2 = z * z;
+        let tail = (-1.0 / 3.0 + z2 * (1.0 / 5.0)) + (z2 * z2) * (-1.0 / 7.0);
+        let a = z + z * (z2 * tail);
+        *o = if x > 0.0 && y.abs() < 0.01 * x {
+            a
+        } else {
+            f64::NAN
+        };
+    }
+}
+
+/// The small-angle branch of [`PlaneGeometry::extra_angles`] ([`plane_angles`]'s series at
+/// the station, less P's angles) for the wind differences `(dw[k], dwc[k])`, into
+/// `(alpha[k], beta[k])` where the station takes it (to the bit), NaN where it does not: a
+/// loop without branches, which the compiler makes a vector loop (AVX2's four lanes where
+/// the processor has it; the same operations in the same order).
+fn series_plane_angles(
+    g: &PlaneGeometry,
+    (dw, dwc): (&[f64], &[f64]),
+    out: (&mut [f64], &mut [f64]),
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        unsafe { series_plane_angles_avx2(g, (dw, dwc), out) };
+        return;
+    }
+    series_plane_angles_any(g, (dw, dwc), out);
+}
+
+/// [`series_plane_angles`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn series_plane_angles_avx2(
+    g: &PlaneGeometry,
+    winds: (&[f64], &[f64]),
+    out: (&mut [f64], &mut [f64]),
+) {
+    series_plane_angles_any(g, winds, out);
+}
+
+/// [`series_plane_angles`] for any processor.
+#[inline(always)]
+fn series_plane_angles_any(
+    g: &PlaneGeometry,
+    (dw, dwc): (&[f64], &[f64]),
+    (alpha, beta): (&mut [f64], &mut [f64]),
+) {
+    let [u0, v0, w0] = g.air_m_s;
+    let (a, b) = (g.per_tailwind, g.per_crosswind);
+    let (alpha_p, beta_p) = g.angles_rad;
+    let n = dw.len().min(dwc.len()).min(alpha.len()).min(beta.len());
+    let (dw, dwc, alpha, beta) = (&dw[..n], &dwc[..n], &mut alpha[..n], &mut beta[..n]);
+    for k in 0..n {
+        let (dw, dwc) = (dw[k], dwc[k]);
+        let (u, v, w) = (
+            u0 + dw * a[0] + dwc * b[0],
+            v0 + dw * a[1] + dwc * b[1],
+            w0 + dw * a[2] + dwc * b[2],
+        );
+        let across2 = v * v + w * w;
+        let small = u > 0.0 && across2 < 0.01 * u * u;
+        let inv = 1.0 / u;
+        let t = across2 * inv * inv;
+        let mut gt = PLANE_SERIES[8];
+        for c in PLANE_SERIES[..8].iter().rev() {
+            gt = c - t * gt;
+        }
+        let (x, y) = (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p);
+        (alpha[k], beta[k]) = if small { (x, y) } else { (f64::NAN, f64::NAN) };
     }
 }
 
@@ -450,20 +562,33 @@ impl Penetration<'_> {
         let (offset, cross_offset) = g.offsets_m_s;
         let (w_p, wc_p) = g.winds_m_s;
         let sth = self.sin_elevation;
+        // in chunks, as `for_each`: the look-ups, then the angles' series in a vector loop
+        // (the body in the pitch plane, and the stations off the series, one at a time)
         const CHUNK: usize = 64;
-        let mut dw = [(0.0, 0.0); CHUNK];
+        let (mut dw, mut dwc) = ([0.0; CHUNK], [0.0; CHUNK]);
+        let (mut alpha, mut beta) = ([f64::NAN; CHUNK], [f64::NAN; CHUNK]);
         for (c, chunk) in stations.chunks(CHUNK).enumerate() {
-            let dw = &mut dw[..chunk.len()];
-            for (d, &s) in dw.iter_mut().zip(chunk) {
+            let n = chunk.len();
+            let (dw, dwc) = (&mut dw[..n], &mut dwc[..n]);
+            for ((d, dc), &s) in dw.iter_mut().zip(dwc.iter_mut()).zip(chunk) {
                 let h = self.altitude_m + (s - x_cg) * sth;
                 let (w, wc) = cursor.at(h);
                 // each reference wind's arithmetic (`Model::wind_at` and
                 // `Model::crosswind_at`, each plus its offset)
-                *d = (scale * w + offset - w_p, scale * wc + cross_offset - wc_p);
+                (*d, *dc) = (scale * w + offset - w_p, scale * wc + cross_offset - wc_p);
             }
-            for (k, &(dp, dy)) in dw.iter().enumerate() {
+            let (alpha, beta) = (&mut alpha[..n], &mut beta[..n]);
+            if !g.in_pitch_plane {
+                series_plane_angles(g, (dw, dwc), (alpha, beta));
+            }
+            for k in 0..n {
+                let (dp, dy) = (dw[k], dwc[k]);
                 if dp != 0.0 || dy != 0.0 {
-                    let (a, b) = g.extra_angles(dp, dy, self);
+                    let (a, b) = if alpha[k].is_nan() {
+                        g.extra_angles(dp, dy, self)
+                    } else {
+                        (alpha[k], beta[k])
+                    };
                     each(c * CHUNK + k, a, b);
                 }
             }
@@ -569,6 +694,87 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_vector_loops_give_the_angles_of_one_station_at_a_time_to_the_bit() {
+        // wind differences from round-off to 60 m/s (series and atan2 branches both), at
+        // air velocities from the pad to burnout: where the loop takes the series it gives
+        // the scalar functions' bits, and NaN where they take the atan2
+        let dws: Vec<f64> = [1e-9, -0.3, 2.0, 9.0, -9.0, 60.0, -60.0, 0.0, 0.01, 25.0]
+            .into_iter()
+            .cycle()
+            .take(67)
+            .enumerate()
+            .map(|(k, d)| d * (1.0 + 0.01 * k as f64))
+            .collect();
+        let dwcs: Vec<f64> = dws.iter().rev().map(|d| 0.7 * d).collect();
+        let (mut out, mut beta) = (vec![0.0; dws.len()], vec![0.0; dws.len()]);
+        let (mut series, mut atan2) = (0, 0);
+        for &(th, u, v, w) in &[
+            (1.55, 15.0, 0.1, 3.0),
+            (1.2, 300.0, -2.0, 25.0),
+            (0.7, 1500.0, 5.0, -40.0),
+            (1.0, 40.0, 1.0, 10.0),
+        ] {
+            let (s, c) = f64::sin_cos(th);
+            let earth = (u * c - v * s, u * s + v * c);
+            series_angles(&dws, earth, u * u + v * v, &mut out);
+            for (&d, &a) in dws.iter().zip(&out) {
+                let want = extra_angle(d, earth, u * u + v * v);
+                if a.is_nan() {
+                    atan2 += 1;
+                    let (y, x) = (-d * earth.1, u * u + v * v - d * earth.0);
+                    assert!(
+                        !(x > 0.0 && y.abs() < 0.01 * x),
+                        "dW {d}: NaN on the series"
+                    );
+                } else {
+                    series += 1;
+                    assert_eq!(a.to_bits(), want.to_bits(), "dW {d}");
+                }
+            }
+            // the two planes: P's air velocity (u, v, w) in body axes, turned body
+            let (sps, cps) = 0.3f64.sin_cos();
+            let g = PlaneGeometry {
+                air_m_s: [u, v, w],
+                angles_rad: plane_angles(u, v, w),
+                total_rad: {
+                    let across = crate::numerics::norm2(v, w);
+                    (across.atan2(u), across / u)
+                },
+                winds_m_s: (0.0, 0.0),
+                offsets_m_s: (0.0, 0.0),
+                per_tailwind: [-(cps * c), s, sps * c],
+                per_crosswind: [sps, 0.0, cps],
+                in_pitch_plane: false,
+            };
+            let o = ModelOptions::default();
+            let p = profile(vec![0.0, 1000.0], vec![0.0, 1.0]);
+            let a = air(1000.0, (u, v), (s, c), 0.0);
+            let pen = Penetration::new(&o, Some(&p), 0.0, &a, (s, c)).unwrap();
+            series_plane_angles(&g, (&dws, &dwcs), (&mut out, &mut beta));
+            for k in 0..dws.len() {
+                let (want_a, want_b) = g.extra_angles(dws[k], dwcs[k], &pen);
+                if out[k].is_nan() {
+                    atan2 += 1;
+                    assert!(beta[k].is_nan());
+                } else {
+                    series += 1;
+                    assert_eq!(
+                        (out[k].to_bits(), beta[k].to_bits()),
+                        (want_a.to_bits(), want_b.to_bits()),
+                        "dW {}, dWc {}",
+                        dws[k],
+                        dwcs[k]
+                    );
+                }
+            }
+        }
+        assert!(
+            series > 100 && atan2 > 10,
+            "{series} on the series, {atan2} off it"
+        );
     }
 
     #[test]
