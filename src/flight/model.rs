@@ -33,7 +33,7 @@
 
 use super::state::{ElasticState, Plane, RigidState, StateLayout, MAX_DOF};
 use super::terms::aerodynamics::{
-    aero_loads, aero_loads_with, penetration_sums_in_planes, AeroLoads,
+    aero_loads, aero_loads_in_planes, penetration_sums_in_planes, AeroLoads,
 };
 use super::terms::air::{air_data, air_data_in_planes, AirData};
 use super::terms::cross_plane;
@@ -391,10 +391,15 @@ impl<'a> Model<'a> {
         } else {
             (None, None)
         };
-        let on = o.aerodynamics;
-        let aero = aero_loads_with(&at, &air, rigid.theta_dot, &el, on, sums.0.as_ref());
         let yaw_air = air.yaw_view();
-        let aero_y = aero_loads_with(&at, &yaw_air, yaw.theta_dot, &el_y, on, sums.1.as_ref());
+        let (aero, aero_y) = aero_loads_in_planes(
+            &at,
+            (&air, &yaw_air),
+            (rigid.theta_dot, yaw.theta_dot),
+            (&el, &el_y),
+            o.aerodynamics,
+            (sums.0.as_ref(), sums.1.as_ref()),
+        );
         // gravity's (axial, normal) direction cosines in each plane's terms: the Euler
         // frame's normal cosines (cos(theta), -sin(psi) sin(theta)) rolled to the body's
         let (gp, gy) = cross_plane::body_rolled((cth, -(sps * sth)), sc_phi);

@@ -291,6 +291,18 @@ impl SegmentPhis<'_> {
         }
         phi
     }
+
+    /// phi_i(s_j) of mode `i` at the segments `first..first + out.len()`, into `out` (each
+    /// [`SegmentPhis::at`]'s to the bit; a loop the compiler makes a vector loop).
+    #[inline(always)]
+    pub fn write_mode(&self, i: usize, first: usize, out: &mut [f64]) {
+        let [a, b] = self.columns[i];
+        let n = out.len();
+        let (a, b) = (&a[first..first + n], &b[first..first + n]);
+        for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
+            *o = a + self.weight * b;
+        }
+    }
 }
 
 /// The segments' values at snapshot a and their change to b, quantity by quantity: each

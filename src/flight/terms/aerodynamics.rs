@@ -19,10 +19,10 @@
 //! sum it segment by segment. The drag D = q S C_A acts along the axis, on the nose cone.
 
 use super::air::AirData;
-use super::penetration::Penetration;
+use super::penetration::{Penetration, CHUNK};
 use crate::flight::ElasticState;
 use crate::vehicle::VehicleAt;
-use crate::vehicle::MAX_MODES;
+use crate::vehicle::{SegmentPhis, MAX_MODES};
 
 /// The aerodynamic forces at one evaluation.
 #[derive(Debug, Clone, Copy, Default)]
@@ -86,10 +86,18 @@ pub fn penetration_sums(
     let mut any = false;
     // phi_i(s_j) at the time, as the loads take it
     let phis = at.segment_phis();
-    pen.for_each(&g.mids, at.cg_m, |j, d| {
-        any = true;
-        sums.add(at, modes, j, [d], &phis.at(j));
-    });
+    if pen.has_planes() {
+        // flown in both planes: this plane's angles of the joint pass
+        pen.for_each(&g.mids, at.cg_m, |j, d| {
+            any = true;
+            sums.add(at, modes, j, [d], &phis.at(j));
+        });
+    } else {
+        pen.chunks(&g.mids, at.cg_m, |first, dw, angle| {
+            any |= dw.iter().any(|&d| d != 0.0);
+            sums.add_chunk(at, modes, first, [angle], &phis);
+        });
+    }
     any.then(|| sums.lane(0))
 }
 
@@ -139,6 +147,73 @@ impl<const N: usize> LaneSums<N> {
         }
     }
 
+    /// Adds the extra angles `angles[k][m]` (rad, plane k) of the segments `first + m` of
+    /// one chunk (at most [`CHUNK`] segments), zero where there is none, with the mode shapes `phis`: [`LaneSums::add`]
+    /// of each segment in order, the zero angles added (x + 0 = x exactly), each component's
+    /// sums carried in registers along the chunk.
+    #[inline(always)]
+    fn add_chunk(
+        &mut self,
+        at: &VehicleAt,
+        modes: usize,
+        first: usize,
+        angles: [&[f64]; N],
+        phis: &SegmentPhis,
+    ) {
+        match modes {
+            0 => self.add_chunk_n::<0>(at, first, angles, phis),
+            1 => self.add_chunk_n::<1>(at, first, angles, phis),
+            2 => self.add_chunk_n::<2>(at, first, angles, phis),
+            3 => self.add_chunk_n::<3>(at, first, angles, phis),
+            4 => self.add_chunk_n::<4>(at, first, angles, phis),
+            _ => self.add_chunk_n::<MAX_MODES>(at, first, angles, phis),
+        }
+    }
+
+    /// [`LaneSums::add_chunk`] with `M` modes.
+    #[inline(always)]
+    fn add_chunk_n<const M: usize>(
+        &mut self,
+        at: &VehicleAt,
+        first: usize,
+        angles: [&[f64]; N],
+        phis: &SegmentPhis,
+    ) {
+        let g = &at.vehicle.grid;
+        let n = angles.iter().map(|a| a.len()).min().unwrap_or(0);
+        let mids = &g.mids[first..first + n];
+        // the chunk's mode shapes, mode by mode
+        let mut phi = [[0.0; CHUNK]; M];
+        for (i, p) in phi.iter_mut().enumerate() {
+            phis.write_mode(i, first, &mut p[..n]);
+        }
+        for (c, weights) in [&g.cone_weight, &g.cylinder_weight].into_iter().enumerate() {
+            let weights = &weights[first..first + n];
+            let (mut normal, mut moment) = (self.normal[c], self.moment[c]);
+            let mut generalized = [[0.0; N]; M];
+            generalized.copy_from_slice(&self.generalized[c][..M]);
+            for m in 0..n {
+                let w = weights[m];
+                if w == 0.0 {
+                    continue;
+                }
+                let lever = mids[m] - at.cg_m;
+                let wd: [f64; N] = std::array::from_fn(|k| w * angles[k][m]);
+                for k in 0..N {
+                    normal[k] += wd[k];
+                    moment[k] += wd[k] * lever;
+                }
+                for i in 0..M {
+                    for k in 0..N {
+                        generalized[i][k] += wd[k] * phi[i][m];
+                    }
+                }
+            }
+            (self.normal[c], self.moment[c]) = (normal, moment);
+            self.generalized[c][..M].copy_from_slice(&generalized);
+        }
+    }
+
     /// The sums of plane `k`.
     fn lane(&self, k: usize) -> PenetrationSums {
         PenetrationSums {
@@ -153,7 +228,7 @@ impl<const N: usize> LaneSums<N> {
 
 /// [`penetration_sums`] of the pitch plane (`pitch`) and of the yaw plane (`yaw`) of a
 /// flight in both planes, in one pass along the body
-/// ([`super::penetration::for_each_in_planes`]); each plane's the same to the bit.
+/// ([`super::penetration::chunks_in_planes`]); each plane's the same to the bit.
 pub fn penetration_sums_in_planes(
     at: &VehicleAt,
     modes: usize,
@@ -166,11 +241,16 @@ pub fn penetration_sums_in_planes(
     let mut sums = LaneSums::<2>::default();
     let (mut any_p, mut any_y) = (false, false);
     let phis = at.segment_phis();
-    super::penetration::for_each_in_planes(pitch, &g.mids, at.cg_m, |j, dp, dy| {
-        any_p |= dp != 0.0;
-        any_y |= dy != 0.0;
-        sums.add(at, modes, j, [dp, dy], &phis.at(j));
-    });
+    super::penetration::chunks_in_planes(
+        pitch,
+        &g.mids,
+        at.cg_m,
+        |first, (dw, dwc), (alpha, beta)| {
+            any_p |= dw.iter().any(|&d| d != 0.0);
+            any_y |= dwc.iter().any(|&d| d != 0.0);
+            sums.add_chunk(at, modes, first, [alpha, beta], &phis);
+        },
+    );
     (any_p.then(|| sums.lane(0)), any_y.then(|| sums.lane(1)))
 }
 
@@ -203,14 +283,50 @@ pub fn aero_loads_with(
     aerodynamics_on: bool,
     pen: Option<&PenetrationSums>,
 ) -> AeroLoads {
-    let mut out = AeroLoads::default();
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
-        return out;
+        return AeroLoads::default();
     }
+    let coefficients = at.vehicle.aero.coefficients(air.mach);
+    aero_loads_at(at, air, theta_dot, el, coefficients, pen)
+}
+
+/// The aerodynamic forces of both planes of a flight in both planes: [`aero_loads_with`] of
+/// the pitch plane in `air` and of the yaw plane in `yaw_air` (the same Mach number), each
+/// plane's to the bit, with the force coefficients taken once.
+#[allow(clippy::too_many_arguments)]
+pub fn aero_loads_in_planes(
+    at: &VehicleAt,
+    (air, yaw_air): (&AirData, &AirData),
+    (theta_dot, yaw_rate): (f64, f64),
+    (el, el_y): (&ElasticState, &ElasticState),
+    aerodynamics_on: bool,
+    (pen, pen_y): (Option<&PenetrationSums>, Option<&PenetrationSums>),
+) -> (AeroLoads, AeroLoads) {
+    if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
+        return (AeroLoads::default(), AeroLoads::default());
+    }
+    let coefficients = at.vehicle.aero.coefficients(air.mach);
+    (
+        aero_loads_at(at, air, theta_dot, el, coefficients, pen),
+        aero_loads_at(at, yaw_air, yaw_rate, el_y, coefficients, pen_y),
+    )
+}
+
+/// [`aero_loads_with`] with the force coefficients (C_N_alpha of the cone and of the
+/// cylinder, C_A) at the air's Mach number.
+#[inline(always)]
+fn aero_loads_at(
+    at: &VehicleAt,
+    air: &AirData,
+    theta_dot: f64,
+    el: &ElasticState,
+    (c_cone, c_cyl, c_a): (f64, f64, f64),
+    pen: Option<&PenetrationSums>,
+) -> AeroLoads {
+    let mut out = AeroLoads::default();
     let v = at.vehicle;
     let (n, xcg, thd, alpha_t) = (el.modes, at.cg_m, theta_dot, air.alpha_total_rad);
     let (q, qd) = (&el.q, &el.q_dot);
-    let (c_cone, c_cyl, c_a) = v.aero.coefficients(air.mach);
     out.normal_force_slopes = [c_cone, c_cyl];
     let qbar = air.dynamic_pressure_pa;
     out.drag_n = qbar * v.reference_area_m2() * c_a;

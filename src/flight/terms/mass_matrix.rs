@@ -219,6 +219,18 @@ pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
 /// back-substitution. The same solution as the full factorization to round-off (a test
 /// compares them on the booster's matrices).
 pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
+    solve_structured_with(p, (p.axial, 0.0), rhs)
+}
+
+/// [`solve_structured`] of `p` with its axial row replaced by `axial` and `less` taken from
+/// its (theta, theta) entry (the same solution as of a copy of `p` so changed, to the bit;
+/// [`solve_two_plane`] solves such systems).
+#[inline]
+fn solve_structured_with(
+    p: &MassMatrixParts,
+    (axial, less): ((f64, f64), f64),
+    rhs: &DofVector,
+) -> [f64; MAX_DOF] {
     let ds = 3 + p.modes;
     let nb = ds - 1;
     let block = &p.rest;
@@ -235,9 +247,9 @@ pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] 
         }
     }
     // the axial row: u' = (b_u - a_u,theta theta'') / m
-    let (m, s) = p.axial;
+    let (m, s) = axial;
     let inv_m = 1.0 / m;
-    let theta_theta = block[1][1] - s * s * inv_m;
+    let theta_theta = (block[1][1] - less) - s * s * inv_m;
     c[1] -= s * rhs[0] * inv_m;
     let mut out = [0.0; MAX_DOF];
     if p.modes_coupled {
@@ -308,27 +320,24 @@ pub fn solve_two_plane(
     rhs_yaw: &DofVector,
     cross_inertia: f64,
 ) -> ([f64; MAX_DOF], [f64; MAX_DOF]) {
-    let lateral = MassMatrixParts {
-        axial: (1.0, 0.0),
-        ..*p_yaw
-    };
+    // the yaw plane's lateral rows alone: its axial row (1, 0), u' out of them
+    let lateral = ((1.0, 0.0), 0.0);
     let mut r = *rhs_yaw;
     r[0] = 0.0;
-    let free = solve_structured(&lateral, &r);
+    let free = solve_structured_with(p_yaw, lateral, &r);
     let mut unit = DofVector::zeros();
     unit[2] = 1.0;
-    let h = solve_structured(&lateral, &unit);
+    let h = solve_structured_with(p_yaw, lateral, &unit);
     // the coupling column c: on u' and on Omega_p'
     let (c0, c2) = (p_yaw.axial.1, cross_inertia);
-    let mut pitch = MassMatrixParts {
-        axial: (p.axial.0 - c0 * c0 * h[2], p.axial.1 - c0 * c2 * h[2]),
-        ..*p
-    };
-    pitch.rest[1][1] -= c2 * c2 * h[2];
+    let pitch = (
+        (p.axial.0 - c0 * c0 * h[2], p.axial.1 - c0 * c2 * h[2]),
+        c2 * c2 * h[2],
+    );
     let mut rp = *rhs;
     rp[0] -= c0 * free[2];
     rp[2] -= c2 * free[2];
-    let acc = solve_structured(&pitch, &rp);
+    let acc = solve_structured_with(p, pitch, &rp);
     let coupled = c0 * acc[0] + c2 * acc[2];
     let mut acc_yaw = [0.0; MAX_DOF];
     acc_yaw[0] = acc[0];

@@ -259,7 +259,14 @@ impl<'a> Penetration<'a> {
             total_rad: {
                 let across = crate::numerics::norm2(va, wa);
                 let x = if ua > 0.0 { across / ua } else { f64::NAN };
-                (across.atan2(ua), x)
+                // the air data's alpha_T where it has one (the same atan2 of the same
+                // values): one arctangent less
+                let total = if across > 0.0 {
+                    air.total_angle_of_attack_rad
+                } else {
+                    across.atan2(ua)
+                };
+                (total, x)
             },
             winds_m_s: (air.wind_m_s, air.crosswind_m_s),
             offsets_m_s: (wind_offset_m_s, crosswind_offset_m_s),
@@ -291,6 +298,12 @@ impl<'a> Penetration<'a> {
         (Some(pitch), Some(yaw))
     }
 
+    /// Whether this is a plane of a flight in both planes (its angles come from the joint
+    /// pass).
+    pub(crate) fn has_planes(&self) -> bool {
+        self.planes.is_some()
+    }
+
     /// Calls `each(j, Delta alpha_j)` (rad) for every station `stations[j]` (m from the
     /// gimbal) whose extra local angle is not zero, the reference point at station `x_cg`
     /// (m); the stations in order along the body (each wind look-up starts from the last).
@@ -304,6 +317,27 @@ impl<'a> Penetration<'a> {
             });
             return;
         }
+        self.chunks(stations, x_cg, |offset, dw, angle| {
+            for (k, (&d, &a)) in dw.iter().zip(angle).enumerate() {
+                // zero where the wind is the reference's (w - W = 0 exactly when w == W)
+                if d != 0.0 {
+                    each(offset + k, a);
+                }
+            }
+        });
+    }
+
+    /// [`Penetration::for_each`] of the pitch plane alone (no [`PlaneGeometry`]) chunk by
+    /// chunk: `each(first, dw, angle)` with the wind differences W(s) - W(h) (m/s) of the
+    /// stations `first..first + dw.len()` and their extra angles (rad; zero where the
+    /// difference is).
+    #[inline(always)]
+    pub(crate) fn chunks(
+        &self,
+        stations: &[f64],
+        x_cg: f64,
+        mut each: impl FnMut(usize, &[f64], &[f64]),
+    ) {
         let (scale, offset) = self.scale_offset;
         let sth = self.sin_elevation;
         let mut cursor = if self.crosswind {
@@ -316,7 +350,6 @@ impl<'a> Penetration<'a> {
         };
         // in chunks: the look-ups first (one after the other, each from the last), then the
         // angles (independent of one another: a vector loop, [`series_angles`])
-        const CHUNK: usize = 64;
         let (mut dw, mut angle) = ([0.0; CHUNK], [0.0; CHUNK]);
         for (c, chunk) in stations.chunks(CHUNK).enumerate() {
             let (dw, angle) = (&mut dw[..chunk.len()], &mut angle[..chunk.len()]);
@@ -326,20 +359,22 @@ impl<'a> Penetration<'a> {
                 *d = scale * cursor.at(h) + offset - self.wind_m_s;
             }
             series_angles(dw, self.air_velocity_m_s, self.airspeed_squared, angle);
-            for (k, (&d, &a)) in dw.iter().zip(angle.iter()).enumerate() {
-                // zero where the wind is the reference's (w - W = 0 exactly when w == W)
-                if d != 0.0 {
-                    let a = if a.is_nan() {
-                        extra_angle(d, self.air_velocity_m_s, self.airspeed_squared)
-                    } else {
-                        a
-                    };
-                    each(c * CHUNK + k, a);
-                }
+            for (&d, a) in dw.iter().zip(angle.iter_mut()) {
+                *a = if d == 0.0 {
+                    0.0
+                } else if a.is_nan() {
+                    extra_angle(d, self.air_velocity_m_s, self.airspeed_squared)
+                } else {
+                    *a
+                };
             }
+            each(c * CHUNK, dw, angle);
         }
     }
 }
+
+/// The stations of one chunk of the passes along the body.
+pub(crate) const CHUNK: usize = 64;
 
 /// [`extra_angle`] of each wind difference `dw[k]` into `out[k]` where it takes the series
 /// (to the bit), NaN where it takes the atan2: a loop without branches, which the compiler
@@ -527,26 +562,13 @@ impl Penetration<'_> {
     }
 }
 
-/// Calls `each(j, Delta alpha_j, Delta beta_j)` (rad) for every station `stations[j]` (m
-/// from the gimbal) where the wind differs from P's, the reference point at station `x_cg`
-/// (m): the two planes' extra angles of a flight in both planes ([`Penetration::in_planes`],
-/// either plane's Penetration `pen`: they share the geometry of both) in one pass along the
-/// body (one altitude and one look-up of the profile's levels per station for both winds),
-/// each angle to the bit the one its own plane's [`Penetration::for_each`] gives.
-#[inline]
-pub fn for_each_in_planes(
-    pen: &Penetration,
-    stations: &[f64],
-    x_cg: f64,
-    each: impl FnMut(usize, f64, f64),
-) {
-    if let Some(g) = &pen.planes {
-        pen.both_planes(g, stations, x_cg, each);
-    }
-}
-
 impl Penetration<'_> {
-    /// The joint pass of [`for_each_in_planes`] with the geometry `g`.
+    /// Calls `each(j, Delta alpha_j, Delta beta_j)` (rad) for every station `stations[j]` (m
+    /// from the gimbal) where the wind differs from P's, the reference point at station
+    /// `x_cg` (m): the two planes' extra angles of a flight in both planes
+    /// ([`Penetration::in_planes`], the geometry `g` of both) in one pass along the body (one
+    /// altitude and one look-up of the profile's levels per station for both winds), each
+    /// angle to the bit the one its own plane's [`Penetration::for_each`] gives.
     #[inline(always)]
     fn both_planes(
         &self,
@@ -554,6 +576,27 @@ impl Penetration<'_> {
         stations: &[f64],
         x_cg: f64,
         mut each: impl FnMut(usize, f64, f64),
+    ) {
+        self.chunks_in_planes(g, stations, x_cg, |first, (dw, dwc), (alpha, beta)| {
+            for k in 0..dw.len() {
+                if dw[k] != 0.0 || dwc[k] != 0.0 {
+                    each(first + k, alpha[k], beta[k]);
+                }
+            }
+        });
+    }
+
+    /// The joint pass chunk by chunk: `each(first, (dw, dwc), (alpha, beta))` with the
+    /// tailwind's and the crosswind's differences from P's (m/s) at the stations
+    /// `first..first + dw.len()` and their two planes' extra angles (rad; zero where both
+    /// differences are).
+    #[inline(always)]
+    fn chunks_in_planes(
+        &self,
+        g: &PlaneGeometry,
+        stations: &[f64],
+        x_cg: f64,
+        mut each: impl FnMut(usize, (&[f64], &[f64]), (&[f64], &[f64])),
     ) {
         let Some(mut cursor) = self.profile.vector_cursor(self.mode) else {
             return;
@@ -564,7 +607,6 @@ impl Penetration<'_> {
         let sth = self.sin_elevation;
         // in chunks, as `for_each`: the look-ups, then the angles' series in a vector loop
         // (the body in the pitch plane, and the stations off the series, one at a time)
-        const CHUNK: usize = 64;
         let (mut dw, mut dwc) = ([0.0; CHUNK], [0.0; CHUNK]);
         let (mut alpha, mut beta) = ([f64::NAN; CHUNK], [f64::NAN; CHUNK]);
         for (c, chunk) in stations.chunks(CHUNK).enumerate() {
@@ -578,21 +620,39 @@ impl Penetration<'_> {
                 (*d, *dc) = (scale * w + offset - w_p, scale * wc + cross_offset - wc_p);
             }
             let (alpha, beta) = (&mut alpha[..n], &mut beta[..n]);
-            if !g.in_pitch_plane {
+            if g.in_pitch_plane {
+                alpha.fill(f64::NAN);
+            } else {
                 series_plane_angles(g, (dw, dwc), (alpha, beta));
             }
             for k in 0..n {
                 let (dp, dy) = (dw[k], dwc[k]);
-                if dp != 0.0 || dy != 0.0 {
-                    let (a, b) = if alpha[k].is_nan() {
-                        g.extra_angles(dp, dy, self)
-                    } else {
-                        (alpha[k], beta[k])
-                    };
-                    each(c * CHUNK + k, a, b);
-                }
+                (alpha[k], beta[k]) = if dp == 0.0 && dy == 0.0 {
+                    (0.0, 0.0)
+                } else if alpha[k].is_nan() {
+                    g.extra_angles(dp, dy, self)
+                } else {
+                    (alpha[k], beta[k])
+                };
             }
+            each(c * CHUNK, (dw, dwc), (alpha, beta));
         }
+    }
+}
+
+/// The two planes' extra angles of a flight in both planes ([`Penetration::in_planes`],
+/// either plane's Penetration `pen`: they share the geometry of both) in one pass along the
+/// body, chunk by chunk ([`Penetration::chunks_in_planes`]): `each(first, (dw, dwc), (alpha,
+/// beta))`, the angles zero where both differences are; nothing flown in one plane.
+#[inline]
+pub(crate) fn chunks_in_planes(
+    pen: &Penetration,
+    stations: &[f64],
+    x_cg: f64,
+    each: impl FnMut(usize, (&[f64], &[f64]), (&[f64], &[f64])),
+) {
+    if let Some(g) = &pen.planes {
+        pen.chunks_in_planes(g, stations, x_cg, each);
     }
 }
 
