@@ -190,8 +190,7 @@ impl<const N: usize> LaneSums<N> {
         for (c, weights) in [&g.cone_weight, &g.cylinder_weight].into_iter().enumerate() {
             let weights = &weights[first..first + n];
             let (mut normal, mut moment) = (self.normal[c], self.moment[c]);
-            let mut generalized = [[0.0; N]; M];
-            generalized.copy_from_slice(&self.generalized[c][..M]);
+            let mut generalized: [[f64; N]; M] = std::array::from_fn(|i| self.generalized[c][i]);
             for m in 0..n {
                 let w = weights[m];
                 if w == 0.0 {
@@ -210,7 +209,9 @@ impl<const N: usize> LaneSums<N> {
                 }
             }
             (self.normal[c], self.moment[c]) = (normal, moment);
-            self.generalized[c][..M].copy_from_slice(&generalized);
+            for (g, s) in generalized.into_iter().zip(self.generalized[c].iter_mut()) {
+                *s = g;
+            }
         }
     }
 
