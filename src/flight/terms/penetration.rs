@@ -683,6 +683,15 @@ mod tests {
         }
     }
 
+    /// Attitudes theta (rad), body velocities (u, v) (m/s) and winds W (m/s) of P from the
+    /// pad to burnout.
+    const AIR_STATES: [(f64, f64, f64, f64); 4] = [
+        (1.55, 15.0, 0.1, 3.0),
+        (1.2, 300.0, -2.0, 25.0),
+        (0.7, 1500.0, 5.0, -40.0),
+        (1.0, 40.0, 1.0, 10.0),
+    ];
+
     fn profile(alt: Vec<f64>, east: Vec<f64>) -> WindProfile {
         let north = vec![0.0; alt.len()];
         WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap()
@@ -735,12 +744,7 @@ mod tests {
     fn the_extra_angle_is_the_difference_of_the_atan2_of_the_two_air_velocities() {
         // air velocities of P at attitudes and speeds from the pad to burnout, and wind
         // differences from round-off to a 60 m/s jump (series and atan2 branches both)
-        for &(th, u, v, w) in &[
-            (1.55, 15.0, 0.1, 3.0),
-            (1.2, 300.0, -2.0, 25.0),
-            (0.7, 1500.0, 5.0, -40.0),
-            (1.0, 40.0, 1.0, 10.0),
-        ] {
+        for &(th, u, v, w) in &AIR_STATES {
             let (s, c) = f64::sin_cos(th);
             let alpha = |w: f64| (-(v + w * s)).atan2(u - w * c);
             let (ua, va) = (u - w * c, v + w * s);
@@ -771,12 +775,7 @@ mod tests {
         let dwcs: Vec<f64> = dws.iter().rev().map(|d| 0.7 * d).collect();
         let (mut out, mut beta) = (vec![0.0; dws.len()], vec![0.0; dws.len()]);
         let (mut series, mut atan2) = (0, 0);
-        for &(th, u, v, w) in &[
-            (1.55, 15.0, 0.1, 3.0),
-            (1.2, 300.0, -2.0, 25.0),
-            (0.7, 1500.0, 5.0, -40.0),
-            (1.0, 40.0, 1.0, 10.0),
-        ] {
+        for &(th, u, v, w) in &AIR_STATES {
             let (s, c) = f64::sin_cos(th);
             let earth = (u * c - v * s, u * s + v * c);
             series_angles(&dws, earth, u * u + v * v, &mut out);
