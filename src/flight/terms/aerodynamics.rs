@@ -148,9 +148,9 @@ impl<const N: usize> LaneSums<N> {
     }
 
     /// Adds the extra angles `angles[k][m]` (rad, plane k) of the segments `first + m` of
-    /// one chunk (at most [`CHUNK`] segments), zero where there is none, with the mode shapes `phis`: [`LaneSums::add`]
-    /// of each segment in order, the zero angles added (x + 0 = x exactly), each component's
-    /// sums carried in registers along the chunk.
+    /// one chunk (at most [`CHUNK`] segments; zero where there is none) with the mode shapes
+    /// `phis`: [`LaneSums::add`] of each segment in order, the zero angles added (x + 0 = x
+    /// exactly), each component's sums carried in registers along the chunk.
     #[inline(always)]
     fn add_chunk(
         &mut self,
@@ -294,7 +294,6 @@ pub fn aero_loads_with(
 /// The aerodynamic forces of both planes of a flight in both planes: [`aero_loads_with`] of
 /// the pitch plane in `air` and of the yaw plane in `yaw_air` (the same Mach number), each
 /// plane's to the bit, with the force coefficients taken once.
-#[allow(clippy::too_many_arguments)]
 pub fn aero_loads_in_planes(
     at: &VehicleAt,
     (air, yaw_air): (&AirData, &AirData),

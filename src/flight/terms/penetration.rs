@@ -330,7 +330,7 @@ impl<'a> Penetration<'a> {
     /// [`Penetration::for_each`] of the pitch plane alone (no [`PlaneGeometry`]) chunk by
     /// chunk: `each(first, dw, angle)` with the wind differences W(s) - W(h) (m/s) of the
     /// stations `first..first + dw.len()` and their extra angles (rad; zero where the
-    /// difference is).
+    /// difference is zero).
     #[inline(always)]
     pub(crate) fn chunks(
         &self,
@@ -589,7 +589,7 @@ impl Penetration<'_> {
     /// The joint pass chunk by chunk: `each(first, (dw, dwc), (alpha, beta))` with the
     /// tailwind's and the crosswind's differences from P's (m/s) at the stations
     /// `first..first + dw.len()` and their two planes' extra angles (rad; zero where both
-    /// differences are).
+    /// differences are zero).
     #[inline(always)]
     fn chunks_in_planes(
         &self,
@@ -643,7 +643,7 @@ impl Penetration<'_> {
 /// The two planes' extra angles of a flight in both planes ([`Penetration::in_planes`],
 /// either plane's Penetration `pen`: they share the geometry of both) in one pass along the
 /// body, chunk by chunk ([`Penetration::chunks_in_planes`]): `each(first, (dw, dwc), (alpha,
-/// beta))`, the angles zero where both differences are; nothing flown in one plane.
+/// beta))`, the angles zero where both differences are zero; nothing flown in one plane.
 #[inline]
 pub(crate) fn chunks_in_planes(
     pen: &Penetration,
