@@ -16,14 +16,33 @@ pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
 /// neighbours miss, a binary search finds it.
 #[inline]
 pub fn interval_index(xs: &[f64], x: f64, mean_step: f64) -> usize {
-    let n = xs.len();
     let guess = ((x - xs[0]) / mean_step) as usize + 1;
     for j in [guess, guess + 1, guess - 1] {
-        if (1..n).contains(&j) && xs[j - 1] <= x && x < xs[j] {
+        if holds(xs, x, j) {
             return j;
         }
     }
     xs.partition_point(|&v| v <= x)
+}
+
+/// [`interval_index`], tried first at the intervals next to `hint` (the last one found: a
+/// run of nearby values, such as the stations along the body, crosses from one interval to
+/// the next); the same index (one interval holds `x`), whatever the hint (`usize::MAX` for
+/// none).
+#[inline]
+pub fn interval_index_near(xs: &[f64], x: f64, mean_step: f64, hint: usize) -> usize {
+    for j in [hint.wrapping_add(1), hint.wrapping_sub(1)] {
+        if holds(xs, x, j) {
+            return j;
+        }
+    }
+    interval_index(xs, x, mean_step)
+}
+
+/// Whether the interval j of `xs`, `xs[j - 1] <= x < xs[j]`, holds `x`.
+#[inline(always)]
+fn holds(xs: &[f64], x: f64, j: usize) -> bool {
+    (1..xs.len()).contains(&j) && xs[j - 1] <= x && x < xs[j]
 }
 
 /// How many of the strictly increasing `xs` lie below `x` (what

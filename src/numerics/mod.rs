@@ -15,7 +15,8 @@ pub use events::crossing;
 pub use filter::{band_split, butterworth_lowpass, filtfilt, Biquad, BUTTERWORTH_ORDER};
 pub use integrate::{IntegrationError, IntegrationStats, Integrator, OdeSystem, Tolerances};
 pub use interpolation::{
-    count_below, interval_index, lerp, linear_moments, mean_step, Located, Table,
+    count_below, interval_index, interval_index_near, lerp, linear_moments, mean_step, Located,
+    Table,
 };
 pub use norm::norm2;
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};

@@ -175,14 +175,8 @@ impl<'v> VehicleAt<'v> {
         self.interval().segment(j, self.weight, self.modes)
     }
 
-    /// Grid segment `j`'s mode shapes phi_i at the midpoint ([`VehicleAt::segment`]'s).
-    #[inline(always)]
-    pub fn segment_phi(&self, j: usize) -> [f64; MAX_MODES] {
-        self.interval().segment_phi(j, self.weight, self.modes)
-    }
-
-    /// The mode shapes phi_i at every segment's midpoint ([`VehicleAt::segment_phi`]'s),
-    /// for a sweep along the body: the interval's terms are looked up once.
+    /// The mode shapes phi_i at every segment's midpoint ([`VehicleAt::segment`]'s), for a
+    /// sweep along the body: the interval's terms are looked up once.
     #[inline(always)]
     pub fn segment_phis(&self) -> SegmentPhis<'v> {
         self.interval().segment_phis(self.weight, self.modes)

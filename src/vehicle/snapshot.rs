@@ -395,13 +395,6 @@ impl IntervalTerms {
         t
     }
 
-    /// The mode shapes phi_i of segment `j` at weight `f` with the first `modes` modes, as
-    /// [`IntervalTerms::segment`] gives them (to the bit).
-    #[inline(always)]
-    pub fn segment_phi(&self, j: usize, f: f64, modes: usize) -> [f64; MAX_MODES] {
-        self.segment_phis(f, modes).at(j)
-    }
-
     /// The mode shapes at the segment midpoints at weight `f` with the first `modes` modes,
     /// read segment by segment ([`SegmentPhis::at`]): for a sweep along the body, which
     /// then looks the columns up once.

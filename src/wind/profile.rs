@@ -453,7 +453,7 @@ impl InPlaneCursor<'_> {
             self.piece = Piece::EMPTY;
             return f64::NAN;
         }
-        let j = piece_index_near(self.profile, h, self.piece.index);
+        let j = piece_index(self.profile, h, self.piece.index);
         self.piece = piece(self.profile, self.axis, j, h);
         let p = self.piece;
         p.value + (h - p.origin) * p.slope
@@ -461,34 +461,19 @@ impl InPlaneCursor<'_> {
 }
 
 /// Where altitude `h` (not NaN) falls among the levels of `pr`: `n` at or above the top,
-/// the level index j of the interval [j - 1, j] inside, 0 below the lowest level.
-fn piece_index(pr: &WindProfile, h: f64) -> usize {
+/// the level index j of the interval [j - 1, j] inside, 0 below the lowest level; inside,
+/// tried first next to `hint`, the last piece's place (the stations along the body cross
+/// from one piece to the next; [`crate::numerics::interval_index_near`]).
+fn piece_index(pr: &WindProfile, h: f64, hint: usize) -> usize {
     let hs = &pr.altitude_m;
     let n = hs.len();
     if h >= hs[n - 1] {
         n
     } else if h > hs[0] {
-        crate::numerics::interval_index(hs, h, pr.altitude_step_m)
+        crate::numerics::interval_index_near(hs, h, pr.altitude_step_m, hint)
     } else {
         0
     }
-}
-
-/// [`piece_index`] of `h`, tried first at the places next to `hint` (the last piece's: the
-/// stations along the body cross from one piece to the next) and by the search where those
-/// miss: the same place (the interval that holds `h` is one).
-#[inline]
-fn piece_index_near(pr: &WindProfile, h: f64, hint: usize) -> usize {
-    let hs = &pr.altitude_m;
-    let n = hs.len();
-    if h > hs[0] && h < hs[n - 1] {
-        for j in [hint.wrapping_add(1), hint.wrapping_sub(1)] {
-            if (1..n).contains(&j) && hs[j - 1] <= h && h < hs[j] {
-                return j;
-            }
-        }
-    }
-    piece_index(pr, h)
 }
 
 /// The piece of the component along `axis` ((sin a, cos a) of its azimuth; None the speed)
@@ -577,7 +562,7 @@ impl VectorCursor<'_> {
             self.pieces = (Piece::EMPTY, Piece::EMPTY);
             return (f64::NAN, f64::NAN);
         }
-        let j = piece_index_near(self.profile, h, self.pieces.0.index);
+        let j = piece_index(self.profile, h, self.pieces.0.index);
         self.pieces = (
             piece(self.profile, self.axes.0, j, h),
             piece(self.profile, self.axes.1, j, h),
@@ -686,7 +671,7 @@ mod tests {
                 0
             };
             for &hint in &hints {
-                assert_eq!(piece_index_near(&p, h, hint), want, "{h} m, hint {hint}");
+                assert_eq!(piece_index(&p, h, hint), want, "{h} m, hint {hint}");
             }
         }
     }
