@@ -8,6 +8,7 @@ mod filter;
 mod integrate;
 mod interpolation;
 mod norm;
+mod pair;
 mod signal;
 
 pub use angle::sin_cos_deg;
@@ -19,4 +20,5 @@ pub use interpolation::{
     Table,
 };
 pub use norm::norm2;
+pub use pair::Pair;
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};

@@ -21,6 +21,7 @@
 use super::air::AirData;
 use super::penetration::{Penetration, CHUNK};
 use crate::flight::ElasticState;
+use crate::numerics::Pair;
 use crate::vehicle::VehicleAt;
 use crate::vehicle::{SegmentPhis, MAX_MODES};
 
@@ -227,6 +228,72 @@ impl<const N: usize> LaneSums<N> {
     }
 }
 
+impl LaneSums<2> {
+    /// [`LaneSums::add_chunk`] of the two planes' angles `(alpha, beta)`, the planes' sums
+    /// side by side in the two lanes of a [`Pair`] (each lane's sums to the bit the scalar
+    /// ones: the same products and sums in the same order).
+    #[inline(always)]
+    fn add_chunk_pair(
+        &mut self,
+        at: &VehicleAt,
+        modes: usize,
+        first: usize,
+        angles: (&[f64], &[f64]),
+        phis: &SegmentPhis,
+    ) {
+        match modes {
+            0 => self.add_chunk_pair_n::<0>(at, first, angles, phis),
+            1 => self.add_chunk_pair_n::<1>(at, first, angles, phis),
+            2 => self.add_chunk_pair_n::<2>(at, first, angles, phis),
+            3 => self.add_chunk_pair_n::<3>(at, first, angles, phis),
+            4 => self.add_chunk_pair_n::<4>(at, first, angles, phis),
+            _ => self.add_chunk_pair_n::<MAX_MODES>(at, first, angles, phis),
+        }
+    }
+
+    /// [`LaneSums::add_chunk_pair`] with `M` modes.
+    #[inline(always)]
+    fn add_chunk_pair_n<const M: usize>(
+        &mut self,
+        at: &VehicleAt,
+        first: usize,
+        (alpha, beta): (&[f64], &[f64]),
+        phis: &SegmentPhis,
+    ) {
+        let g = &at.vehicle.grid;
+        let n = alpha.len().min(beta.len());
+        let (alpha, beta, mids) = (&alpha[..n], &beta[..n], &g.mids[first..first + n]);
+        // the chunk's mode shapes, mode by mode
+        let mut phi = [[0.0; CHUNK]; M];
+        for (i, p) in phi.iter_mut().enumerate() {
+            phis.write_mode(i, first, &mut p[..n]);
+        }
+        let pair = |[a, b]: [f64; 2]| Pair::new(a, b);
+        for (c, weights) in [&g.cone_weight, &g.cylinder_weight].into_iter().enumerate() {
+            let weights = &weights[first..first + n];
+            let (mut normal, mut moment) = (pair(self.normal[c]), pair(self.moment[c]));
+            let mut generalized: [Pair; M] = std::array::from_fn(|i| pair(self.generalized[c][i]));
+            for m in 0..n {
+                let w = weights[m];
+                if w == 0.0 {
+                    continue;
+                }
+                let lever = Pair::splat(mids[m] - at.cg_m);
+                let wd = Pair::splat(w) * Pair::new(alpha[m], beta[m]);
+                normal += wd;
+                moment += wd * lever;
+                for (s, p) in generalized.iter_mut().zip(&phi) {
+                    *s += wd * Pair::splat(p[m]);
+                }
+            }
+            (self.normal[c], self.moment[c]) = (normal.lanes(), moment.lanes());
+            for (g, s) in generalized.into_iter().zip(self.generalized[c].iter_mut()) {
+                *s = g.lanes();
+            }
+        }
+    }
+}
+
 /// [`penetration_sums`] of the pitch plane (`pitch`) and of the yaw plane (`yaw`) of a
 /// flight in both planes, in one pass along the body
 /// ([`super::penetration::chunks_in_planes`]); each plane's the same to the bit.
@@ -249,7 +316,7 @@ pub fn penetration_sums_in_planes(
         |first, (dw, dwc), (alpha, beta)| {
             any_p |= dw.iter().any(|&d| d != 0.0);
             any_y |= dwc.iter().any(|&d| d != 0.0);
-            sums.add_chunk(at, modes, first, [alpha, beta], &phis);
+            sums.add_chunk_pair(at, modes, first, (alpha, beta), &phis);
         },
     );
     (any_p.then(|| sums.lane(0)), any_y.then(|| sums.lane(1)))
