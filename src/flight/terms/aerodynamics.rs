@@ -373,10 +373,88 @@ pub fn aero_loads_in_planes(
         return (AeroLoads::default(), AeroLoads::default());
     }
     let coefficients = at.vehicle.aero.coefficients(air.mach);
-    (
-        aero_loads_at(at, air, theta_dot, el, coefficients, pen),
-        aero_loads_at(at, yaw_air, yaw_rate, el_y, coefficients, pen_y),
-    )
+    let alphas = (air.alpha_total_rad, yaw_air.alpha_total_rad);
+    let rates = (theta_dot, yaw_rate);
+    aero_loads_pair_at(at, air, (alphas, rates), (el, el_y), coefficients, (pen, pen_y))
+}
+
+/// [`aero_loads_at`] of both planes at once, each operation on the two planes' values in
+/// the two lanes of a [`Pair`] and the influence coefficients interpolated once: each
+/// plane's [`aero_loads_at`] to the bit (the same operations in the same order). `air` is
+/// the pitch plane's air (the dynamic pressure and the airspeed the planes share), with the
+/// angles `(alpha_T, beta)` and the rates `(theta', psi')` of the two planes.
+#[inline(always)]
+fn aero_loads_pair_at(
+    at: &VehicleAt,
+    air: &AirData,
+    ((alpha_t, alpha_t_y), (thd, thd_y)): ((f64, f64), (f64, f64)),
+    (el, el_y): (&ElasticState, &ElasticState),
+    (c_cone, c_cyl, c_a): (f64, f64, f64),
+    pens: (Option<&PenetrationSums>, Option<&PenetrationSums>),
+) -> (AeroLoads, AeroLoads) {
+    let mut out = [AeroLoads::default(); 2];
+    let v = at.vehicle;
+    debug_assert_eq!(el.modes, el_y.modes, "the planes have the same modes");
+    let (n, xcg) = (el.modes, at.cg_m);
+    let (alpha_t, thd) = (Pair::new(alpha_t, alpha_t_y), Pair::new(thd, thd_y));
+    let q: [Pair; MAX_MODES] = std::array::from_fn(|l| Pair::new(el.q[l], el_y.q[l]));
+    let qd: [Pair; MAX_MODES] = std::array::from_fn(|l| Pair::new(el.q_dot[l], el_y.q_dot[l]));
+    let pens = [pens.0, pens.1];
+    let qbar = air.dynamic_pressure_pa;
+    for o in &mut out {
+        o.normal_force_slopes = [c_cone, c_cyl];
+        o.drag_n = qbar * v.reference_area_m2() * c_a;
+    }
+    let qs = qbar * v.reference_area_m2();
+    let inv_v = inverse_airspeed_of(air.airspeed_m_s);
+    let inv = Pair::splat(inv_v);
+    let s = Pair::splat;
+    for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
+        if coef == 0.0 {
+            continue;
+        }
+        let k = at.aero(c);
+        let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
+        // moments about the CG: sum w (s - x)^k
+        let b1 = a1 - xcg * a0;
+        let b2 = a2 - 2.0 * xcg * a1 + xcg * xcg * a0;
+        let mut nn = alpha_t * s(a0) - thd * s(b1) * inv;
+        let mut mm = alpha_t * s(b1) - thd * s(b2) * inv;
+        let mut fk = [[0.0; 2]; MAX_MODES];
+        for l in 0..n {
+            fk[l] = [k.f(l, 0), k.f(l, 1)];
+            let (gl, gsl, [fl, fsl]) = (k.g(l, 0), k.g(l, 1), fk[l]);
+            nn += q[l] * s(gl) - qd[l] * s(fl) * inv;
+            mm += q[l] * s(gsl - xcg * gl) - qd[l] * s(fsl - xcg * fl) * inv;
+        }
+        let (nn, mm) = (nn.lanes(), mm.lanes());
+        let mut qi = [[0.0; 2]; MAX_MODES];
+        for (i, qi) in qi.iter_mut().enumerate().take(n) {
+            let [fi, fsi] = fk[i];
+            let mut sum = alpha_t * s(fi) - thd * s(fsi - xcg * fi) * inv;
+            for l in 0..n {
+                sum += q[l] * s(k.fg(i, l)) - qd[l] * s(k.ff(i, l)) * inv;
+            }
+            *qi = sum.lanes();
+        }
+        for (p, (o, pen)) in out.iter_mut().zip(pens).enumerate() {
+            let (mut nn, mut mm) = (nn[p], mm[p]);
+            if let Some(pen) = pen {
+                nn += pen.normal[c];
+                mm += pen.moment[c];
+            }
+            o.normal_n += qs * coef * nn;
+            o.moment_n_m += qs * coef * mm;
+            for (i, qi) in qi.iter().enumerate().take(n) {
+                let mut qi = qi[p];
+                if let Some(pen) = pen {
+                    qi += pen.generalized[c][i];
+                }
+                o.generalized_n[i] += qs * coef * qi;
+            }
+        }
+    }
+    (out[0], out[1])
 }
 
 /// [`aero_loads_with`] with the force coefficients (C_N_alpha of the cone and of the
