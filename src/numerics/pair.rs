@@ -115,7 +115,16 @@ mod tests {
     #[test]
     fn each_lane_is_the_scalar_operation_to_the_bit() {
         // values whose products and sums round (and a subnormal, and a negative zero)
-        let xs = [0.1, -0.3, 1.0 / 3.0, 7.25e-310, -0.0, 1e300, 2.0f64.sqrt(), -1e-8];
+        let xs = [
+            0.1,
+            -0.3,
+            1.0 / 3.0,
+            7.25e-310,
+            -0.0,
+            1e300,
+            2.0f64.sqrt(),
+            -1e-8,
+        ];
         for &a in &xs {
             for &b in &xs {
                 for &c in &xs {

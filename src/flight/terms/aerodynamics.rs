@@ -375,7 +375,14 @@ pub fn aero_loads_in_planes(
     let coefficients = at.vehicle.aero.coefficients(air.mach);
     let alphas = (air.alpha_total_rad, yaw_air.alpha_total_rad);
     let rates = (theta_dot, yaw_rate);
-    aero_loads_pair_at(at, air, (alphas, rates), (el, el_y), coefficients, (pen, pen_y))
+    aero_loads_pair_at(
+        at,
+        air,
+        (alphas, rates),
+        (el, el_y),
+        coefficients,
+        (pen, pen_y),
+    )
 }
 
 /// [`aero_loads_at`] of both planes at once, each operation on the two planes' values in

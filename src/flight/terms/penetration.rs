@@ -419,11 +419,13 @@ fn series_angles_any(
     }
 }
 
-/// The small-angle branch of [`PlaneGeometry::extra_angles`] ([`plane_angles`]'s series at
-/// the station, less P's angles) for the wind differences `(dw[k], dwc[k])`, into
-/// `(alpha[k], beta[k])` where the station takes it (to the bit), NaN where it does not: a
-/// loop without branches, which the compiler makes a vector loop (AVX2's four lanes where
-/// the processor has it; the same operations in the same order).
+/// [`PlaneGeometry::extra_angles`] of the wind differences `(dw[k], dwc[k])` into
+/// `(alpha[k], beta[k])` where the station takes one of its series (to the bit): zero where
+/// both differences are zero, [`plane_angles`]'s series at the station (a small angle) or
+/// the series of the difference from P's angle (a large angle close to P's), less P's
+/// angles; NaN where the station takes an atan2. A loop without branches, which the
+/// compiler makes a vector loop (AVX2's four lanes where the processor has it; the same
+/// operations in the same order, each branch's computed and the station's kept).
 fn series_plane_angles(
     g: &PlaneGeometry,
     (dw, dwc): (&[f64], &[f64]),
@@ -459,6 +461,7 @@ fn series_plane_angles_any(
     let [u0, v0, w0] = g.air_m_s;
     let (a, b) = (g.per_tailwind, g.per_crosswind);
     let (alpha_p, beta_p) = g.angles_rad;
+    let (total_p, x_p) = g.total_rad;
     let n = dw.len().min(dwc.len()).min(alpha.len()).min(beta.len());
     let (dw, dwc, alpha, beta) = (&dw[..n], &dwc[..n], &mut alpha[..n], &mut beta[..n]);
     for k in 0..n {
@@ -470,6 +473,7 @@ fn series_plane_angles_any(
         );
         let across2 = v * v + w * w;
         let small = u > 0.0 && across2 < 0.01 * u * u;
+        // the small angle: plane_angles' series
         let inv = 1.0 / u;
         let t = across2 * inv * inv;
         let mut gt = PLANE_SERIES[8];
@@ -477,7 +481,26 @@ fn series_plane_angles_any(
             gt = c - t * gt;
         }
         let (x, y) = (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p);
-        (alpha[k], beta[k]) = if small { (x, y) } else { (f64::NAN, f64::NAN) };
+        // a large angle close to P's: the difference of the two angles' series
+        let across = across2.sqrt();
+        let tangent = across / u;
+        let d = (tangent - x_p) / (1.0 + tangent * x_p);
+        let d2 = d * d;
+        let tail = (-1.0 / 3.0 + d2 * (1.0 / 5.0)) + (d2 * d2) * (-1.0 / 7.0);
+        let total = total_p + (d + d * (d2 * tail));
+        let kt = -total / across;
+        let near = u > 0.0 && !small && d.abs() < 0.01;
+        let (xl, yl) = (kt * v - alpha_p, kt * w - beta_p);
+        let none = dw == 0.0 && dwc == 0.0;
+        (alpha[k], beta[k]) = if none {
+            (0.0, 0.0)
+        } else if small {
+            (x, y)
+        } else if near {
+            (xl, yl)
+        } else {
+            (f64::NAN, f64::NAN)
+        };
     }
 }
 
@@ -608,7 +631,7 @@ impl Penetration<'_> {
         // in chunks, as `for_each`: the look-ups, then the angles' series in a vector loop
         // (the body in the pitch plane, and the stations off the series, one at a time)
         let (mut dw, mut dwc) = ([0.0; CHUNK], [0.0; CHUNK]);
-        let (mut alpha, mut beta) = ([f64::NAN; CHUNK], [f64::NAN; CHUNK]);
+        let (mut alpha, mut beta) = ([0.0; CHUNK], [0.0; CHUNK]);
         for (c, chunk) in stations.chunks(CHUNK).enumerate() {
             let n = chunk.len();
             let (dw, dwc) = (&mut dw[..n], &mut dwc[..n]);
@@ -621,19 +644,23 @@ impl Penetration<'_> {
             }
             let (alpha, beta) = (&mut alpha[..n], &mut beta[..n]);
             if g.in_pitch_plane {
-                alpha.fill(f64::NAN);
+                // the body in the pitch plane: one station at a time
+                for k in 0..n {
+                    let (dp, dy) = (dw[k], dwc[k]);
+                    (alpha[k], beta[k]) = if dp == 0.0 && dy == 0.0 {
+                        (0.0, 0.0)
+                    } else {
+                        g.extra_angles(dp, dy, self)
+                    };
+                }
             } else {
                 series_plane_angles(g, (dw, dwc), (alpha, beta));
-            }
-            for k in 0..n {
-                let (dp, dy) = (dw[k], dwc[k]);
-                (alpha[k], beta[k]) = if dp == 0.0 && dy == 0.0 {
-                    (0.0, 0.0)
-                } else if alpha[k].is_nan() {
-                    g.extra_angles(dp, dy, self)
-                } else {
-                    (alpha[k], beta[k])
-                };
+                // the stations off the series
+                for k in 0..n {
+                    if alpha[k].is_nan() {
+                        (alpha[k], beta[k]) = g.extra_angles(dw[k], dwc[k], self);
+                    }
+                }
             }
             each(c * CHUNK, (dw, dwc), (alpha, beta));
         }
@@ -763,8 +790,9 @@ mod tests {
     #[test]
     fn the_vector_loops_give_the_angles_of_one_station_at_a_time_to_the_bit() {
         // wind differences from round-off to 60 m/s (series and atan2 branches both), at
-        // air velocities from the pad to burnout: where the loop takes the series it gives
-        // the scalar functions' bits, and NaN where they take the atan2
+        // air velocities from the pad to burnout (small and large angles of attack): where
+        // the loop takes a series it gives the scalar functions' bits, and NaN where they
+        // take the atan2
         let dws: Vec<f64> = [1e-9, -0.3, 2.0, 9.0, -9.0, 60.0, -60.0, 0.0, 0.01, 25.0]
             .into_iter()
             .cycle()
@@ -772,9 +800,14 @@ mod tests {
             .enumerate()
             .map(|(k, d)| d * (1.0 + 0.01 * k as f64))
             .collect();
-        let dwcs: Vec<f64> = dws.iter().rev().map(|d| 0.7 * d).collect();
+        let mut dwcs: Vec<f64> = dws.iter().rev().map(|d| 0.7 * d).collect();
+        // and stations where neither wind differs from P's
+        let mut dws = dws;
+        for k in [0, 33] {
+            (dws[k], dwcs[k]) = (0.0, 0.0);
+        }
         let (mut out, mut beta) = (vec![0.0; dws.len()], vec![0.0; dws.len()]);
-        let (mut series, mut atan2) = (0, 0);
+        let (mut series, mut atan2, mut large, mut none) = (0, 0, 0, 0);
         for &(th, u, v, w) in &AIR_STATES {
             let (s, c) = f64::sin_cos(th);
             let earth = (u * c - v * s, u * s + v * c);
@@ -814,12 +847,25 @@ mod tests {
             let pen = Penetration::new(&o, Some(&p), 0.0, &a, (s, c)).unwrap();
             series_plane_angles(&g, (&dws, &dwcs), (&mut out, &mut beta));
             for k in 0..dws.len() {
-                let (want_a, want_b) = g.extra_angles(dws[k], dwcs[k], &pen);
+                let (want_a, want_b) = if dws[k] == 0.0 && dwcs[k] == 0.0 {
+                    // chunks_in_planes' zero where neither wind differs
+                    none += 1;
+                    (0.0, 0.0)
+                } else {
+                    g.extra_angles(dws[k], dwcs[k], &pen)
+                };
                 if out[k].is_nan() {
                     atan2 += 1;
                     assert!(beta[k].is_nan());
                 } else {
                     series += 1;
+                    // a large angle at the station: the series of the difference from P's
+                    let d = (dws[k], dwcs[k]);
+                    let at = |i: usize| {
+                        g.air_m_s[i] + d.0 * g.per_tailwind[i] + d.1 * g.per_crosswind[i]
+                    };
+                    let (u, v, w) = (at(0), at(1), at(2));
+                    large += usize::from(d != (0.0, 0.0) && v * v + w * w >= 0.01 * u * u);
                     assert_eq!(
                         (out[k].to_bits(), beta[k].to_bits()),
                         (want_a.to_bits(), want_b.to_bits()),
@@ -831,8 +877,9 @@ mod tests {
             }
         }
         assert!(
-            series > 100 && atan2 > 10,
-            "{series} on the series, {atan2} off it"
+            series > 100 && atan2 > 10 && large > 10 && none == 8,
+            "{series} on the series ({large} of them at a large angle), {atan2} off it, \
+             {none} with no difference"
         );
     }
 
