@@ -352,7 +352,7 @@ impl Integrator {
     /// tolerances) and the component with the largest scaled error; an error at `t` when
     /// the error or the new state is not finite.
     #[inline]
-    fn error_norm(&self, t: f64, x: &[f64], h: f64) -> Result<(f64, usize), IntegrationError> {
+    fn error_norm(&mut self, t: f64, x: &[f64], h: f64) -> Result<(f64, usize), IntegrationError> {
         if !self.pairs.is_empty() {
             return self.paired_error_norm(t, x, h);
         }
@@ -383,19 +383,24 @@ impl Integrator {
 
     /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`].
     fn paired_error_norm(
-        &self,
+        &mut self,
         t: f64,
         x: &[f64],
         h: f64,
     ) -> Result<(f64, usize), IntegrationError> {
         let n = x.len();
-        let error = |i: usize| {
+        // every component's error first, into the stages' work state (free until the next
+        // step's stages): a vector loop, each error summed in the same order as one at a time
+        let k: [&[f64]; 7] = std::array::from_fn(|j| &self.k[j][..n]);
+        for (i, out) in self.tmp[..n].iter_mut().enumerate() {
             let mut e = 0.0;
             for j in 0..7 {
-                e += E[j] * self.k[j][i];
+                e += E[j] * k[j][i];
             }
-            e * h
-        };
+            *out = e * h;
+        }
+        let errors = &self.tmp[..n];
+        let error = |i: usize| errors[i];
         let (mut sum, mut counted) = (0.0, 0usize);
         let mut worst = (0.0, 0usize);
         for i in 0..n {
