@@ -307,19 +307,19 @@ pub fn penetration_sums_in_planes(
     };
     let g = &at.vehicle.grid;
     let mut sums = LaneSums::<2>::default();
-    let (mut any_p, mut any_y) = (false, false);
+    let mut any = false;
     let phis = at.segment_phis();
     super::penetration::chunks_in_planes(
         pitch,
         &g.mids,
         at.cg_m,
         |first, (dw, dwc), (alpha, beta)| {
-            any_p |= dw.iter().any(|&d| d != 0.0);
-            any_y |= dwc.iter().any(|&d| d != 0.0);
+            // either wind's difference gives both planes an extra angle (the body yawed)
+            any |= dw.iter().zip(dwc).any(|(&d, &dc)| d != 0.0 || dc != 0.0);
             sums.add_chunk_pair(at, modes, first, (alpha, beta), &phis);
         },
     );
-    (any_p.then(|| sums.lane(0)), any_y.then(|| sums.lane(1)))
+    (any.then(|| sums.lane(0)), any.then(|| sums.lane(1)))
 }
 
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate
@@ -521,4 +521,105 @@ fn aero_loads_at(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flight::terms::penetration::Penetration;
+    use crate::flight::ModelOptions;
+    use crate::vehicle::Vehicle;
+    use crate::wind::{ProfileMetadata, WindMode, WindProfile};
+
+    #[test]
+    fn a_tailwind_shear_loads_the_yawed_bodys_yaw_plane_under_a_uniform_crosswind() {
+        // a tailwind that grows with height under a crosswind the same at every altitude:
+        // no crosswind difference anywhere along the body, but the body is yawed, so the
+        // tailwind's difference turns the air at each station out of the pitch plane too
+        let alt = vec![0.0, 3000.0, 6000.0];
+        let (east, north) = (vec![0.0, 20.0, 50.0], vec![12.0; 3]);
+        let profile =
+            WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap();
+        let mode = WindMode::Vector { azimuth_deg: 90.0 };
+        let options = ModelOptions {
+            wind_mode: mode,
+            ..ModelOptions::default()
+        };
+        let v = Vehicle::default_booster();
+        let at = v.at(40.0);
+        let modes = 3;
+        // P at 4 km, pitched over and yawed, with its winds from the profile
+        let h = 4000.0;
+        let (w, wc) = profile.vector_cursor(mode).unwrap().at(h);
+        let ((sth, cth), (sps, cps)) = (1.2f64.sin_cos(), 0.03f64.sin_cos());
+        let (ua, va, wa) = (300.0, 2.0, -1.5);
+        let across = f64::hypot(va, wa);
+        let air = AirData {
+            altitude_m: h,
+            gravity_m_s2: 9.8,
+            pressure_pa: 6e4,
+            density_kg_m3: 0.8,
+            wind_m_s: w,
+            air_velocity_m_s: [ua, va],
+            airspeed_m_s: f64::hypot(ua, across),
+            mach: 0.9,
+            dynamic_pressure_pa: 3.6e4,
+            alpha_total_rad: (-va).atan2(ua),
+            crosswind_m_s: wc,
+            air_velocity_yaw_m_s: wa,
+            sideslip_rad: (-wa).atan2(ua),
+            total_angle_of_attack_rad: across.atan2(ua),
+        };
+        let (pen, pen_y) = Penetration::in_planes(
+            &options,
+            Some(&profile),
+            (0.0, 0.0),
+            &air,
+            (sth, cth),
+            (sps, cps),
+            (0.0, 1.0),
+        );
+        let (pen, pen_y) = (pen.unwrap(), pen_y.unwrap());
+        // the oracle: the yaw plane's extra angles station by station, summed here
+        let g = &v.grid;
+        let phis = at.segment_phis();
+        let (mut normal, mut moment, mut generalized) = ([0.0; 2], [0.0; 2], [[0.0; MAX_MODES]; 2]);
+        let mut stations = 0;
+        pen_y.for_each(&g.mids, at.cg_m, |j, beta| {
+            stations += usize::from(beta != 0.0);
+            let phi = phis.at(j);
+            for (c, w) in [g.cone_weight[j], g.cylinder_weight[j]]
+                .into_iter()
+                .enumerate()
+            {
+                normal[c] += w * beta;
+                moment[c] += w * beta * (g.mids[j] - at.cg_m);
+                for i in 0..modes {
+                    generalized[c][i] += w * beta * phi[i];
+                }
+            }
+        });
+        assert!(stations > 10, "{stations} stations with a yaw-plane angle");
+        let (_, yaw) = penetration_sums_in_planes(&at, modes, (Some(&pen), Some(&pen_y)));
+        let yaw = yaw.expect("the yaw plane's sums, though no crosswind differs");
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        for c in 0..2 {
+            assert!(
+                close(yaw.normal[c], normal[c]),
+                "{} {}",
+                yaw.normal[c],
+                normal[c]
+            );
+            assert!(
+                close(yaw.moment[c], moment[c]),
+                "{} {}",
+                yaw.moment[c],
+                moment[c]
+            );
+            for i in 0..modes {
+                assert!(close(yaw.generalized[c][i], generalized[c][i]));
+            }
+        }
+        assert!(normal[1] != 0.0);
+    }
 }
