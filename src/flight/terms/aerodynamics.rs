@@ -76,7 +76,10 @@ pub struct PenetrationSums {
 }
 
 /// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
-/// segments where `pen` gives an extra angle; None where it gives none.
+/// segments where `pen` gives an extra angle; None where it gives none. Out of line: inlined
+/// into [`aero_loads`] its loop kept fewer sums in registers (the pitch-plane flight took 1.7 %
+/// more instructions).
+#[inline(never)]
 pub fn penetration_sums(
     at: &VehicleAt,
     modes: usize,
