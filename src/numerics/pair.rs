@@ -65,41 +65,27 @@ impl Pair {
     }
 }
 
-impl std::ops::Add for Pair {
-    type Output = Pair;
-    #[inline(always)]
-    fn add(self, o: Pair) -> Pair {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-        // SAFETY: the target has SSE2 (the cfg above).
-        return Pair(unsafe { _mm_add_pd(self.0, o.0) });
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-        return Pair([self.0[0] + o.0[0], self.0[1] + o.0[1]]);
-    }
+/// `impl std::ops::$op for Pair`: `$intrinsic` of the two registers (SSE2), or `$symbol` of
+/// each lane.
+macro_rules! lane_by_lane {
+    ($op:ident, $method:ident, $intrinsic:ident, $symbol:tt) => {
+        impl std::ops::$op for Pair {
+            type Output = Pair;
+            #[inline(always)]
+            fn $method(self, o: Pair) -> Pair {
+                #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+                // SAFETY: the target has SSE2 (the cfg above).
+                return Pair(unsafe { $intrinsic(self.0, o.0) });
+                #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+                return Pair([self.0[0] $symbol o.0[0], self.0[1] $symbol o.0[1]]);
+            }
+        }
+    };
 }
 
-impl std::ops::Sub for Pair {
-    type Output = Pair;
-    #[inline(always)]
-    fn sub(self, o: Pair) -> Pair {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-        // SAFETY: the target has SSE2 (the cfg above).
-        return Pair(unsafe { _mm_sub_pd(self.0, o.0) });
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-        return Pair([self.0[0] - o.0[0], self.0[1] - o.0[1]]);
-    }
-}
-
-impl std::ops::Mul for Pair {
-    type Output = Pair;
-    #[inline(always)]
-    fn mul(self, o: Pair) -> Pair {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-        // SAFETY: the target has SSE2 (the cfg above).
-        return Pair(unsafe { _mm_mul_pd(self.0, o.0) });
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-        return Pair([self.0[0] * o.0[0], self.0[1] * o.0[1]]);
-    }
-}
+lane_by_lane!(Add, add, _mm_add_pd, +);
+lane_by_lane!(Sub, sub, _mm_sub_pd, -);
+lane_by_lane!(Mul, mul, _mm_mul_pd, *);
 
 impl std::ops::AddAssign for Pair {
     #[inline(always)]

@@ -75,6 +75,26 @@ pub struct PenetrationSums {
     generalized: [[f64; MAX_MODES]; 2],
 }
 
+/// `$call` with the constant `$m` the number of modes `$modes` (0 to 4, else
+/// [`MAX_MODES`]), so that the sums' loops over the modes are unrolled for the vehicle's.
+macro_rules! with_modes {
+    ($modes:expr, $m:ident => $call:expr) => {
+        with_modes!(@arms $modes, $m, $call, 0 1 2 3 4)
+    };
+    (@arms $modes:expr, $m:ident, $call:expr, $($n:literal)*) => {
+        match $modes {
+            $($n => {
+                const $m: usize = $n;
+                $call
+            })*
+            _ => {
+                const $m: usize = MAX_MODES;
+                $call
+            }
+        }
+    };
+}
+
 /// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
 /// segments where `pen` gives an extra angle; None where it gives none. Out of line: inlined
 /// into [`aero_loads`] its loop kept fewer sums in registers (the pitch-plane flight took 1.7 %
@@ -99,7 +119,7 @@ pub fn penetration_sums(
     } else {
         pen.chunks(&g.mids, at.cg_m, |first, dw, angle| {
             any |= dw.iter().any(|&d| d != 0.0);
-            sums.add_chunk(at, modes, first, [angle], &phis);
+            with_modes!(modes, M => sums.add_chunk::<M>(at, first, [angle], &phis));
         });
     }
     any.then(|| sums.lane(0))
@@ -152,31 +172,11 @@ impl<const N: usize> LaneSums<N> {
     }
 
     /// Adds the extra angles `angles[k][m]` (rad, plane k) of the segments `first + m` of
-    /// one chunk (at most [`CHUNK`] segments; zero where there is none) with the mode shapes
-    /// `phis`: [`LaneSums::add`] of each segment in order, the zero angles added (x + 0 = x
-    /// exactly), each component's sums carried in registers along the chunk.
+    /// one chunk (at most [`CHUNK`] segments; zero where there is none) with the first `M`
+    /// mode shapes `phis`: [`LaneSums::add`] of each segment in order, the zero angles added
+    /// (x + 0 = x exactly), each component's sums carried in registers along the chunk.
     #[inline(always)]
-    fn add_chunk(
-        &mut self,
-        at: &VehicleAt,
-        modes: usize,
-        first: usize,
-        angles: [&[f64]; N],
-        phis: &SegmentPhis,
-    ) {
-        match modes {
-            0 => self.add_chunk_n::<0>(at, first, angles, phis),
-            1 => self.add_chunk_n::<1>(at, first, angles, phis),
-            2 => self.add_chunk_n::<2>(at, first, angles, phis),
-            3 => self.add_chunk_n::<3>(at, first, angles, phis),
-            4 => self.add_chunk_n::<4>(at, first, angles, phis),
-            _ => self.add_chunk_n::<MAX_MODES>(at, first, angles, phis),
-        }
-    }
-
-    /// [`LaneSums::add_chunk`] with `M` modes.
-    #[inline(always)]
-    fn add_chunk_n<const M: usize>(
+    fn add_chunk<const M: usize>(
         &mut self,
         at: &VehicleAt,
         first: usize,
@@ -236,27 +236,7 @@ impl LaneSums<2> {
     /// side by side in the two lanes of a [`Pair`] (each lane's sums to the bit the scalar
     /// ones: the same products and sums in the same order).
     #[inline(always)]
-    fn add_chunk_pair(
-        &mut self,
-        at: &VehicleAt,
-        modes: usize,
-        first: usize,
-        angles: (&[f64], &[f64]),
-        phis: &SegmentPhis,
-    ) {
-        match modes {
-            0 => self.add_chunk_pair_n::<0>(at, first, angles, phis),
-            1 => self.add_chunk_pair_n::<1>(at, first, angles, phis),
-            2 => self.add_chunk_pair_n::<2>(at, first, angles, phis),
-            3 => self.add_chunk_pair_n::<3>(at, first, angles, phis),
-            4 => self.add_chunk_pair_n::<4>(at, first, angles, phis),
-            _ => self.add_chunk_pair_n::<MAX_MODES>(at, first, angles, phis),
-        }
-    }
-
-    /// [`LaneSums::add_chunk_pair`] with `M` modes.
-    #[inline(always)]
-    fn add_chunk_pair_n<const M: usize>(
+    fn add_chunk_pair<const M: usize>(
         &mut self,
         at: &VehicleAt,
         first: usize,
@@ -319,10 +299,18 @@ pub fn penetration_sums_in_planes(
         |first, (dw, dwc), (alpha, beta)| {
             // either wind's difference gives both planes an extra angle (the body yawed)
             any |= dw.iter().zip(dwc).any(|(&d, &dc)| d != 0.0 || dc != 0.0);
-            sums.add_chunk_pair(at, modes, first, (alpha, beta), &phis);
+            with_modes!(modes, M => sums.add_chunk_pair::<M>(at, first, (alpha, beta), &phis));
         },
     );
     (any.then(|| sums.lane(0)), any.then(|| sums.lane(1)))
+}
+
+/// The moments sum w (s - x)^k (k = 0, 1, 2) of a component's weights (its influence
+/// coefficients `k`) about the station `x` (m): the CG's lever arms.
+#[inline(always)]
+fn moments_about(k: &crate::vehicle::AeroAt, x: f64) -> (f64, f64, f64) {
+    let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
+    (a0, a1 - x * a0, a2 - 2.0 * x * a1 + x * x * a0)
 }
 
 /// The aerodynamic forces on the vehicle at `at` in the air `air` at pitch rate
@@ -424,10 +412,7 @@ fn aero_loads_pair_at(
             continue;
         }
         let k = at.aero(c);
-        let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
-        // moments about the CG: sum w (s - x)^k
-        let b1 = a1 - xcg * a0;
-        let b2 = a2 - 2.0 * xcg * a1 + xcg * xcg * a0;
+        let (a0, b1, b2) = moments_about(&k, xcg);
         let mut nn = alpha_t * s(a0) - thd * s(b1) * inv;
         let mut mm = alpha_t * s(b1) - thd * s(b2) * inv;
         let mut fk = [[0.0; 2]; MAX_MODES];
@@ -492,10 +477,7 @@ fn aero_loads_at(
             continue;
         }
         let k = at.aero(c);
-        let (a0, a1, a2) = (k.a(0), k.a(1), k.a(2));
-        // moments about the CG: sum w (s - x)^k
-        let b1 = a1 - xcg * a0;
-        let b2 = a2 - 2.0 * xcg * a1 + xcg * xcg * a0;
+        let (a0, b1, b2) = moments_about(&k, xcg);
         let mut nn = alpha_t * a0 - thd * b1 * inv_v;
         let mut mm = alpha_t * b1 - thd * b2 * inv_v;
         let mut fk = [[0.0; 2]; MAX_MODES];
