@@ -37,13 +37,19 @@ use crate::wind::WindProfile;
 pub fn extra_angle(dw: f64, (horizontal, vertical): (f64, f64), airspeed_squared: f64) -> f64 {
     let (y, x) = (-dw * vertical, airspeed_squared - dw * horizontal);
     if x > 0.0 && y.abs() < 0.01 * x {
-        let z = y / x;
-        let z2 = z * z;
-        let tail = (-1.0 / 3.0 + z2 * (1.0 / 5.0)) + (z2 * z2) * (-1.0 / 7.0);
-        z + z * (z2 * tail)
+        small_atan(y / x)
     } else {
         y.atan2(x)
     }
+}
+
+/// atan(z) by its series z - z^3/3 + z^5/5 - z^7/7, for |z| < 0.01 (the first term left
+/// out, z^9 / 9, within 1.2e-17 of z): the extra angles' arctangent of a small argument.
+#[inline(always)]
+fn small_atan(z: f64) -> f64 {
+    let z2 = z * z;
+    let tail = (-1.0 / 3.0 + z2 * (1.0 / 5.0)) + (z2 * z2) * (-1.0 / 7.0);
+    z + z * (z2 * tail)
 }
 
 /// What the extra local angles of one evaluation need: the profile and the air at P.
@@ -102,7 +108,7 @@ struct PlaneGeometry {
 }
 
 /// The coefficients of atan(r) / r = 1 - t/3 + t^2/5 - ... + t^8/17 (t = r^2), each term's
-/// divisor: [`plane_angles`]'s series, by Horner's rule.
+/// divisor: [`atan_over`]'s series, by Horner's rule.
 const PLANE_SERIES: [f64; 9] = [
     1.0,
     1.0 / 3.0,
@@ -125,13 +131,7 @@ pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
     let across2 = v * v + w * w;
     if u > 0.0 && across2 < 0.01 * u * u {
         let inv = 1.0 / u;
-        let t = across2 * inv * inv;
-        // 1 - t/3 + t^2/5 - ... + t^8/17, by Horner's rule
-        const C: [f64; 9] = PLANE_SERIES;
-        let mut g = C[8];
-        for k in (0..8).rev() {
-            g = C[k] - t * g;
-        }
+        let g = atan_over(across2 * inv * inv);
         (-(v * inv) * g, -(w * inv) * g)
     } else {
         let across = across2.sqrt();
@@ -143,7 +143,40 @@ pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
     }
 }
 
+/// atan(r) / r = 1 - t/3 + t^2/5 - ... + t^8/17 of t = r^2 < 0.01, by Horner's rule
+/// ([`PLANE_SERIES`]).
+#[inline(always)]
+fn atan_over(t: f64) -> f64 {
+    let mut g = PLANE_SERIES[8];
+    for c in PLANE_SERIES[..8].iter().rev() {
+        g = c - t * g;
+    }
+    g
+}
+
 impl PlaneGeometry {
+    /// The body-axis air velocity (u, v, w) (m/s) of a station whose winds are `dw` and
+    /// `dwc` (m/s) more than P's.
+    #[inline(always)]
+    fn station_air(&self, dw: f64, dwc: f64) -> (f64, f64, f64) {
+        let [u, v, w] = self.air_m_s;
+        let (a, b) = (self.per_tailwind, self.per_crosswind);
+        (
+            u + dw * a[0] + dwc * b[0],
+            v + dw * a[1] + dwc * b[1],
+            w + dw * a[2] + dwc * b[2],
+        )
+    }
+
+    /// A large angle's step from P's: d = (x - x_P) / (1 + x x_P) of the station's tangent
+    /// x = `across` / `u` and P's, so that its alpha_T is P's plus atan(d).
+    #[inline(always)]
+    fn step_from_p(&self, across: f64, u: f64) -> f64 {
+        let x_p = self.total_rad.1;
+        let x = across / u;
+        (x - x_p) / (1.0 + x * x_p)
+    }
+
     /// The extra angles (Delta alpha, Delta beta) (rad) of a station whose winds are `dw`
     /// and `dwc` (m/s) more than P's.
     #[inline(always)]
@@ -152,26 +185,15 @@ impl PlaneGeometry {
             let a = extra_angle(dw, pitch.air_velocity_m_s, pitch.airspeed_squared);
             return (a, 0.0);
         }
-        let [u, v, w] = self.air_m_s;
-        let (a, b) = (self.per_tailwind, self.per_crosswind);
-        let (u, v, w) = (
-            u + dw * a[0] + dwc * b[0],
-            v + dw * a[1] + dwc * b[1],
-            w + dw * a[2] + dwc * b[2],
-        );
+        let (u, v, w) = self.station_air(dw, dwc);
         let across2 = v * v + w * w;
         let (alpha, beta) = if u > 0.0 && across2 >= 0.01 * u * u {
             // a large angle: the station's alpha_T from P's by the difference of the two
-            // angles, atan(x) - atan(x_P) = atan((x - x_P) / (1 + x x_P)) (x the tangent),
-            // by the series where that is small
+            // angles, by the series where that is small
             let across = across2.sqrt();
-            let (total_p, x_p) = self.total_rad;
-            let x = across / u;
-            let d = (x - x_p) / (1.0 + x * x_p);
+            let d = self.step_from_p(across, u);
             let total = if d.abs() < 0.01 {
-                let d2 = d * d;
-                let tail = (-1.0 / 3.0 + d2 * (1.0 / 5.0)) + (d2 * d2) * (-1.0 / 7.0);
-                total_p + (d + d * (d2 * tail))
+                self.total_rad.0 + small_atan(d)
             } else {
                 across.atan2(u)
             };
@@ -407,10 +429,7 @@ fn series_angles_any(
 ) {
     for (o, &dw) in out.iter_mut().zip(dw) {
         let (y, x) = (-dw * vertical, airspeed_squared - dw * horizontal);
-        let z = y / x;
-        let z2 = z * z;
-        let tail = (-1.0 / 3.0 + z2 * (1.0 / 5.0)) + (z2 * z2) * (-1.0 / 7.0);
-        let a = z + z * (z2 * tail);
+        let a = small_atan(y / x);
         *o = if x > 0.0 && y.abs() < 0.01 * x {
             a
         } else {
@@ -458,37 +477,23 @@ fn series_plane_angles_any(
     (dw, dwc): (&[f64], &[f64]),
     (alpha, beta): (&mut [f64], &mut [f64]),
 ) {
-    let [u0, v0, w0] = g.air_m_s;
-    let (a, b) = (g.per_tailwind, g.per_crosswind);
     let (alpha_p, beta_p) = g.angles_rad;
-    let (total_p, x_p) = g.total_rad;
+    let total_p = g.total_rad.0;
     let n = dw.len().min(dwc.len()).min(alpha.len()).min(beta.len());
     let (dw, dwc, alpha, beta) = (&dw[..n], &dwc[..n], &mut alpha[..n], &mut beta[..n]);
     for k in 0..n {
         let (dw, dwc) = (dw[k], dwc[k]);
-        let (u, v, w) = (
-            u0 + dw * a[0] + dwc * b[0],
-            v0 + dw * a[1] + dwc * b[1],
-            w0 + dw * a[2] + dwc * b[2],
-        );
+        let (u, v, w) = g.station_air(dw, dwc);
         let across2 = v * v + w * w;
         let small = u > 0.0 && across2 < 0.01 * u * u;
         // the small angle: plane_angles' series
         let inv = 1.0 / u;
-        let t = across2 * inv * inv;
-        let mut gt = PLANE_SERIES[8];
-        for c in PLANE_SERIES[..8].iter().rev() {
-            gt = c - t * gt;
-        }
+        let gt = atan_over(across2 * inv * inv);
         let (x, y) = (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p);
         // a large angle close to P's: the difference of the two angles' series
         let across = across2.sqrt();
-        let tangent = across / u;
-        let d = (tangent - x_p) / (1.0 + tangent * x_p);
-        let d2 = d * d;
-        let tail = (-1.0 / 3.0 + d2 * (1.0 / 5.0)) + (d2 * d2) * (-1.0 / 7.0);
-        let total = total_p + (d + d * (d2 * tail));
-        let kt = -total / across;
+        let d = g.step_from_p(across, u);
+        let kt = -(total_p + small_atan(d)) / across;
         let near = u > 0.0 && !small && d.abs() < 0.01;
         let (xl, yl) = (kt * v - alpha_p, kt * w - beta_p);
         let none = dw == 0.0 && dwc == 0.0;
