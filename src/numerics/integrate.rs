@@ -353,18 +353,24 @@ impl Integrator {
     /// the error or the new state is not finite.
     #[inline]
     fn error_norm(&mut self, t: f64, x: &[f64], h: f64) -> Result<(f64, usize), IntegrationError> {
-        if !self.pairs.is_empty() {
-            return self.paired_error_norm(t, x, h);
-        }
         let n = x.len();
-        let mut sum = 0.0;
-        let mut worst = (0.0, 0usize);
-        for i in 0..n {
+        // every component's error first, into the stages' work state (free until the next
+        // step's stages): a vector loop, each error summed in the same order as one at a time
+        let k: [&[f64]; 7] = std::array::from_fn(|j| &self.k[j][..n]);
+        for (i, out) in self.tmp[..n].iter_mut().enumerate() {
             let mut e = 0.0;
             for j in 0..7 {
-                e += E[j] * self.k[j][i];
+                e += E[j] * k[j][i];
             }
-            e *= h;
+            *out = e * h;
+        }
+        let errors = &self.tmp[..n];
+        if !self.pairs.is_empty() {
+            return self.paired_error_norm(t, x, errors);
+        }
+        let mut sum = 0.0;
+        let mut worst = (0.0, 0usize);
+        for (i, &e) in errors.iter().enumerate() {
             let sc = self.tol.absolute[i] + self.tol.relative * x[i].abs().max(self.next[i].abs());
             let r = e / sc;
             if !r.is_finite() || !self.next[i].is_finite() {
@@ -381,25 +387,15 @@ impl Integrator {
         Ok(((sum / n as f64).sqrt(), worst.1))
     }
 
-    /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`].
+    /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`], of the
+    /// components' `errors`.
     fn paired_error_norm(
-        &mut self,
+        &self,
         t: f64,
         x: &[f64],
-        h: f64,
+        errors: &[f64],
     ) -> Result<(f64, usize), IntegrationError> {
         let n = x.len();
-        // every component's error first, into the stages' work state (free until the next
-        // step's stages): a vector loop, each error summed in the same order as one at a time
-        let k: [&[f64]; 7] = std::array::from_fn(|j| &self.k[j][..n]);
-        for (i, out) in self.tmp[..n].iter_mut().enumerate() {
-            let mut e = 0.0;
-            for j in 0..7 {
-                e += E[j] * k[j][i];
-            }
-            *out = e * h;
-        }
-        let errors = &self.tmp[..n];
         let error = |i: usize| errors[i];
         let (mut sum, mut counted) = (0.0, 0usize);
         let mut worst = (0.0, 0usize);
