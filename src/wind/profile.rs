@@ -430,6 +430,12 @@ impl Piece {
         slope: 0.0,
         index: usize::MAX,
     };
+
+    /// Its wind at altitude `h` (m), on it: value + (h - origin) slope.
+    #[inline(always)]
+    fn wind_at(&self, h: f64) -> f64 {
+        self.value + (h - self.origin) * self.slope
+    }
 }
 
 impl InPlaneCursor<'_> {
@@ -440,7 +446,7 @@ impl InPlaneCursor<'_> {
     pub fn at(&mut self, h: f64) -> f64 {
         let p = self.piece;
         if p.low <= h && h < p.high {
-            return p.value + (h - p.origin) * p.slope;
+            return p.wind_at(h);
         }
         self.locate(h)
     }
@@ -455,8 +461,7 @@ impl InPlaneCursor<'_> {
         }
         let j = piece_index(self.profile, h, self.piece.index);
         self.piece = piece(self.profile, self.axis, j, h);
-        let p = self.piece;
-        p.value + (h - p.origin) * p.slope
+        self.piece.wind_at(h)
     }
 }
 
@@ -548,10 +553,7 @@ impl VectorCursor<'_> {
         if !(a.low <= h && h < a.high) {
             return self.locate(h);
         }
-        (
-            a.value + (h - a.origin) * a.slope,
-            b.value + (h - b.origin) * b.slope,
-        )
+        (a.wind_at(h), b.wind_at(h))
     }
 
     /// [`VectorCursor::at`] off the kept pieces: the pieces of `h` found and kept (none for
@@ -568,10 +570,7 @@ impl VectorCursor<'_> {
             piece(self.profile, self.axes.1, j, h),
         );
         let (a, b) = self.pieces;
-        (
-            a.value + (h - a.origin) * a.slope,
-            b.value + (h - b.origin) * b.slope,
-        )
+        (a.wind_at(h), b.wind_at(h))
     }
 }
 
