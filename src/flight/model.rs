@@ -412,7 +412,7 @@ impl<'a> Model<'a> {
             mass_matrix::inertia_sums(&at, &el_y),
         );
         let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
-        let a_y = mass_matrix::mass_matrix_parts(&at, &el_y, &sums_y);
+        let a_y = a.of_other_plane(&at, &sums_y);
         let n = lay.modes;
         let (cross, cross_y, cross_inertia) =
             cross_plane::cross_terms(&at, (&rigid, &yaw), (&el, &el_y));

@@ -137,7 +137,32 @@ pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) 
     p
 }
 
+/// The (theta, theta) entry of the rest of the vehicle's block: I + J2 less m_k d_k^2 of
+/// each of the `free` free slosh masses, in their order ([`mass_matrix_parts`]' entry to the
+/// bit, which it builds in its loop over the masses).
+#[inline(always)]
+fn theta_theta(at: &VehicleAt, free: usize, j2: f64) -> f64 {
+    let mut v = at.inertia_kg_m2 + j2;
+    for k in 0..free {
+        let dk = at.slosh_station[k] - at.cg_m;
+        v -= at.slosh_mass[k] * dk * dk;
+    }
+    v
+}
+
 impl MassMatrixParts {
+    /// The parts of the other plane of a flight in both planes, whose sums are `sums` on
+    /// the vehicle at `at` (the one these parts are of): the planes share every entry but
+    /// the axial row's -S1 and the (theta, theta) entry's J2 ([`mass_matrix_parts`] of the
+    /// other plane's elastic state, to the bit).
+    #[inline(always)]
+    pub fn of_other_plane(&self, at: &VehicleAt, sums: &InertiaSums) -> MassMatrixParts {
+        let mut p = *self;
+        p.axial.1 = -sums.s1;
+        p.rest[1][1] = theta_theta(at, self.slosh, sums.j2);
+        p
+    }
+
     #[cfg(test)] // the dense reference of the tests below
     /// The whole symmetric matrix over (u', v', theta'', q_i'', xi_k''); the rows beyond
     /// the unknowns hold the identity.
@@ -486,6 +511,49 @@ mod tests {
         let mut a = MassMatrix::identity();
         a[(1, 1)] = -1.0;
         assert!(solve(&a, &DofVector::zeros(), 3)[1].is_nan());
+    }
+
+    #[test]
+    fn the_other_planes_parts_are_its_own_to_the_bit() {
+        use crate::flight::{ElasticState, Plane, StateLayout};
+        use crate::vehicle::Vehicle;
+        let v = Vehicle::default_booster();
+        let bits = |p: &MassMatrixParts| {
+            let mut b = vec![p.modes as u64, p.slosh as u64, u64::from(p.modes_coupled)];
+            b.extend(p.rest.iter().flatten().map(|x| x.to_bits()));
+            b.extend([p.axial.0.to_bits(), p.axial.1.to_bits()]);
+            for (row, diag) in &p.slosh_rows {
+                b.extend(row.iter().map(|x| x.to_bits()));
+                b.push(diag.to_bits());
+            }
+            b
+        };
+        for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1)] {
+            let lay = StateLayout {
+                yaw: true,
+                modes: n,
+                slosh: ns,
+            };
+            for t in [0.0, 33.3, 71.0, 120.0] {
+                let at = v.at(t);
+                let mut x = vec![0.0; lay.len()];
+                let mut seed = 11u64;
+                for xi in x.iter_mut() {
+                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                    *xi = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2;
+                }
+                let el = ElasticState::new(&lay, &at, &x);
+                let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, &x);
+                let (sums, sums_y) = (inertia_sums(&at, &el), inertia_sums(&at, &el_y));
+                if n + ns > 0 {
+                    assert_ne!(sums.j2, sums_y.j2, "n {n}, slosh {ns}: the planes differ");
+                }
+                let pitch = mass_matrix_parts(&at, &el, &sums);
+                let yaw = mass_matrix_parts(&at, &el_y, &sums_y);
+                let other = pitch.of_other_plane(&at, &sums_y);
+                assert_eq!(bits(&other), bits(&yaw), "n {n}, slosh {ns}, t {t}");
+            }
+        }
     }
 
     #[test]
