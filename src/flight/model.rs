@@ -421,17 +421,19 @@ impl<'a> Model<'a> {
             .copy_from_slice(&rigid_body::right_hand_side(&at, &rigid, &sums, &forces));
         // the yaw plane's share of the axial equation: m Omega_y w + 2 Omega_y S1_y'
         rhs[0] += at.mass_kg * yaw.theta_dot * yaw.v + 2.0 * yaw.theta_dot * sums_y.s1_dot;
-        bending::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3..3 + n]);
         slosh::right_hand_side(&at, &rigid, &el, &forces, &mut rhs.as_mut_slice()[3 + n..]);
         let mut rhs_y = mass_matrix::DofVector::zeros();
         let yaw_rows = rigid_body::right_hand_side(&at, &yaw, &sums_y, &forces_y);
         rhs_y.as_mut_slice()[1..3].copy_from_slice(&yaw_rows[1..3]);
-        bending::right_hand_side(
+        bending::right_hand_side_in_planes(
             &at,
-            &yaw,
-            &el_y,
-            &forces_y,
-            &mut rhs_y.as_mut_slice()[3..3 + n],
+            (&rigid, &yaw),
+            (&el, &el_y),
+            (&forces, &forces_y),
+            (
+                &mut rhs.as_mut_slice()[3..3 + n],
+                &mut rhs_y.as_mut_slice()[3..3 + n],
+            ),
         );
         slosh::right_hand_side(
             &at,

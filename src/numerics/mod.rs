@@ -20,5 +20,5 @@ pub use interpolation::{
     Table,
 };
 pub use norm::norm2;
-pub use pair::Pair;
+pub use pair::{Lane, Pair};
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};

@@ -94,6 +94,33 @@ impl std::ops::AddAssign for Pair {
     }
 }
 
+/// A value of one plane (f64) or of two side by side ([`Pair`]): what the equations of
+/// both planes are written once over, each lane's result the scalar one's to the bit.
+pub trait Lane:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::AddAssign
+{
+    /// The value `x` in every lane.
+    fn splat(x: f64) -> Self;
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+}
+
+impl Lane for Pair {
+    #[inline(always)]
+    fn splat(x: f64) -> Pair {
+        Pair::splat(x)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
