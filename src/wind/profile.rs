@@ -1,7 +1,7 @@
 //! The wind profile: horizontal wind against altitude (SI), interpolated, and its
 //! resolution onto the flight's plane.
 
-use crate::numerics::sin_cos_deg;
+use crate::numerics::{sin_cos_deg, Pair};
 use serde::Serialize;
 
 /// The descriptive metadata of a profile file (its `# key: value` comment lines).
@@ -328,7 +328,9 @@ impl WindProfile {
         Some(VectorCursor {
             profile: self,
             axes: (tail, Some(cross)),
-            pieces: (Piece::EMPTY, Piece::EMPTY),
+            piece: Piece::EMPTY,
+            values: Pair::splat(0.0),
+            slopes: Pair::splat(0.0),
         })
     }
 
@@ -536,41 +538,57 @@ type Axis = Option<(f64, f64)>;
 
 /// The tailwind and the crosswind of one profile in [`WindMode::Vector`] read together at a
 /// run of altitudes ([`WindProfile::vector_cursor`]): [`InPlaneCursor`]'s arithmetic for
-/// each, one look-up of the levels for both.
+/// each, one look-up of the levels for both, the two components in the two lanes of a
+/// [`Pair`].
 #[derive(Debug, Clone)]
 pub struct VectorCursor<'p> {
     profile: &'p WindProfile,
     /// The tailwind's and the crosswind's axes ((sin a, cos a) of their azimuths).
     axes: (Axis, Axis),
-    pieces: (Piece, Piece),
+    /// The two components' pieces at the last altitude: the same altitudes (one look-up of
+    /// the levels), the tailwind's value and slope in lane 0, the crosswind's in lane 1.
+    piece: Piece,
+    values: Pair,
+    slopes: Pair,
 }
 
 impl VectorCursor<'_> {
     /// (W, W_c) (m/s) at altitude `h` (m): each [`InPlaneCursor::at`]'s value to the bit.
     #[inline(always)]
     pub fn at(&mut self, h: f64) -> (f64, f64) {
-        let (a, b) = self.pieces;
-        if !(a.low <= h && h < a.high) {
-            return self.locate(h);
-        }
-        (a.wind_at(h), b.wind_at(h))
+        let [w, wc] = self.at_pair(h).lanes();
+        (w, wc)
     }
 
-    /// [`VectorCursor::at`] off the kept pieces: the pieces of `h` found and kept (none for
-    /// a NaN altitude, which reads NaN).
-    #[cold]
-    fn locate(&mut self, h: f64) -> (f64, f64) {
-        if h.is_nan() {
-            self.pieces = (Piece::EMPTY, Piece::EMPTY);
-            return (f64::NAN, f64::NAN);
+    /// [`VectorCursor::at`] in the lanes of a [`Pair`] (W in lane 0): value + (h - origin)
+    /// slope of both pieces, which share their origin.
+    #[inline(always)]
+    pub fn at_pair(&mut self, h: f64) -> Pair {
+        let p = self.piece;
+        if !(p.low <= h && h < p.high) {
+            return self.locate(h);
         }
-        let j = piece_index(self.profile, h, self.pieces.0.index);
-        self.pieces = (
+        self.values + Pair::splat(h - p.origin) * self.slopes
+    }
+
+    /// [`VectorCursor::at_pair`] off the kept pieces: the pieces of `h` found and kept (none
+    /// for a NaN altitude, which reads NaN).
+    #[cold]
+    fn locate(&mut self, h: f64) -> Pair {
+        if h.is_nan() {
+            self.piece = Piece::EMPTY;
+            return Pair::splat(f64::NAN);
+        }
+        let j = piece_index(self.profile, h, self.piece.index);
+        let (a, b) = (
             piece(self.profile, self.axes.0, j, h),
             piece(self.profile, self.axes.1, j, h),
         );
-        let (a, b) = self.pieces;
-        (a.wind_at(h), b.wind_at(h))
+        // one look-up: the same altitudes and origin for both components
+        debug_assert!(a.low == b.low && a.high == b.high && a.origin == b.origin);
+        self.piece = a;
+        (self.values, self.slopes) = (Pair::new(a.value, b.value), Pair::new(a.slope, b.slope));
+        self.values + Pair::splat(h - a.origin) * self.slopes
     }
 }
 

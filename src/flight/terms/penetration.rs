@@ -25,6 +25,7 @@
 
 use super::air::AirData;
 use crate::flight::ModelOptions;
+use crate::numerics::Pair;
 use crate::wind::WindProfile;
 
 /// The extra local angle (rad) of a wind `dw` = W(s) - W(h) (m/s) more at a station than at
@@ -629,9 +630,9 @@ impl Penetration<'_> {
         let Some(mut cursor) = self.profile.vector_cursor(self.mode) else {
             return;
         };
-        let scale = self.scale_offset.0;
-        let (offset, cross_offset) = g.offsets_m_s;
-        let (w_p, wc_p) = g.winds_m_s;
+        let scale = Pair::splat(self.scale_offset.0);
+        let offsets = Pair::new(g.offsets_m_s.0, g.offsets_m_s.1);
+        let winds_p = Pair::new(g.winds_m_s.0, g.winds_m_s.1);
         let sth = self.sin_elevation;
         // in chunks, as `for_each`: the look-ups, then the angles' series in a vector loop
         // (the body in the pitch plane, and the stations off the series, one at a time)
@@ -642,10 +643,9 @@ impl Penetration<'_> {
             let (dw, dwc) = (&mut dw[..n], &mut dwc[..n]);
             for ((d, dc), &s) in dw.iter_mut().zip(dwc.iter_mut()).zip(chunk) {
                 let h = self.altitude_m + (s - x_cg) * sth;
-                let (w, wc) = cursor.at(h);
                 // each reference wind's arithmetic (`Model::wind_at` and
-                // `Model::crosswind_at`, each plus its offset)
-                (*d, *dc) = (scale * w + offset - w_p, scale * wc + cross_offset - wc_p);
+                // `Model::crosswind_at`, each plus its offset), in the two lanes
+                [*d, *dc] = (scale * cursor.at_pair(h) + offsets - winds_p).lanes();
             }
             let (alpha, beta) = (&mut alpha[..n], &mut beta[..n]);
             if g.in_pitch_plane {
