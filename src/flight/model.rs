@@ -412,7 +412,7 @@ impl<'a> Model<'a> {
             mass_matrix::inertia_sums(&at, &el_y),
         );
         let a = mass_matrix::mass_matrix_parts(&at, &el, &sums);
-        let a_y = a.of_other_plane(&at, &sums_y);
+        let yaw_rows_m = a.other_plane_rows(&at, &sums_y);
         let n = lay.modes;
         let (cross, cross_y, cross_inertia) =
             cross_plane::cross_terms(&at, (&rigid, &yaw), (&el, &el_y));
@@ -452,7 +452,8 @@ impl<'a> Model<'a> {
                 r[3 + n + k] += c.slosh_n[k];
             }
         }
-        let (accel, accel_y) = mass_matrix::solve_two_plane(&a, &rhs, &a_y, &rhs_y, cross_inertia);
+        let (accel, accel_y) =
+            mass_matrix::solve_two_plane(&a, rhs, yaw_rows_m, rhs_y, cross_inertia);
         let accels = (&accel, &accel_y);
         kinematics::state_derivative_two_plane(
             &lay,

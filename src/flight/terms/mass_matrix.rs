@@ -151,16 +151,13 @@ fn theta_theta(at: &VehicleAt, free: usize, j2: f64) -> f64 {
 }
 
 impl MassMatrixParts {
-    /// The parts of the other plane of a flight in both planes, whose sums are `sums` on
-    /// the vehicle at `at` (the one these parts are of): the planes share every entry but
-    /// the axial row's -S1 and the (theta, theta) entry's J2 ([`mass_matrix_parts`] of the
-    /// other plane's elastic state, to the bit).
+    /// The rows of the other plane of a flight in both planes whose sums are `sums`, on the
+    /// vehicle at `at` (the one these parts are of): its axial row's -S1 and its
+    /// (theta, theta) entry with its J2, the only entries in which the planes' parts differ
+    /// ([`mass_matrix_parts`] of the other plane's elastic state, to the bit).
     #[inline(always)]
-    pub fn of_other_plane(&self, at: &VehicleAt, sums: &InertiaSums) -> MassMatrixParts {
-        let mut p = *self;
-        p.axial.1 = -sums.s1;
-        p.rest[1][1] = theta_theta(at, self.slosh, sums.j2);
-        p
+    pub fn other_plane_rows(&self, at: &VehicleAt, sums: &InertiaSums) -> (f64, f64) {
+        (-sums.s1, theta_theta(at, self.slosh, sums.j2))
     }
 
     #[cfg(test)] // the dense reference of the tests below
@@ -244,16 +241,16 @@ pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
 /// back-substitution. The same solution as the full factorization to round-off (a test
 /// compares them on the booster's matrices).
 pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
-    solve_structured_with(p, (p.axial, 0.0), rhs)
+    solve_structured_with(p, (p.axial, p.rest[1][1], 0.0), rhs)
 }
 
-/// [`solve_structured`] of `p` with its axial row replaced by `axial` and `less` taken from
-/// its (theta, theta) entry (the same solution as of a copy of `p` so changed, to the bit;
-/// [`solve_two_plane`] solves such systems).
+/// [`solve_structured`] of `p` with its axial row replaced by `axial`, its (theta, theta)
+/// entry by `entry` and `less` taken from that (the same solution as of a copy of `p` so
+/// changed, to the bit; [`solve_two_plane`] solves such systems).
 #[inline]
 fn solve_structured_with(
     p: &MassMatrixParts,
-    (axial, less): ((f64, f64), f64),
+    (axial, entry, less): ((f64, f64), f64, f64),
     rhs: &DofVector,
 ) -> [f64; MAX_DOF] {
     let ds = 3 + p.modes;
@@ -274,7 +271,7 @@ fn solve_structured_with(
     // the axial row: u' = (b_u - a_u,theta theta'') / m
     let (m, s) = axial;
     let inv_m = 1.0 / m;
-    let theta_theta = (block[1][1] - less) - s * s * inv_m;
+    let theta_theta = (entry - less) - s * s * inv_m;
     c[1] -= s * rhs[0] * inv_m;
     let mut out = [0.0; MAX_DOF];
     if p.modes_coupled {
@@ -323,7 +320,9 @@ fn solve_structured_with(
 
 /// Solves the mass-matrix systems of a flight in both planes: the pitch plane's `p x = rhs`
 /// (its axial row included) and the yaw plane's `p_yaw y = rhs_yaw` (the same structure,
-/// its axial row unused: the axial acceleration u' is the one of both planes), coupled
+/// its axial row unused: the axial acceleration u' is the one of both planes; `p_yaw` is
+/// `p` but for the two entries `yaw_rows` = [`MassMatrixParts::other_plane_rows`], its
+/// -S1_y and its (theta, theta) entry), coupled
 /// through the two entries a 3-D derivation gives the yaw plane's rotation row
 /// (docs/equations.md, "The yaw plane"): -S1_y u' (the yaw plane's first moment S1_y; the
 /// axial row reads m u' - S1 Omega_p' - S1_y Omega_y' = b_u) and J2_py Omega_p' (the product
@@ -340,29 +339,29 @@ fn solve_structured_with(
 /// laid out as the pitch plane's with u' in its first entry.
 pub fn solve_two_plane(
     p: &MassMatrixParts,
-    rhs: &DofVector,
-    p_yaw: &MassMatrixParts,
-    rhs_yaw: &DofVector,
+    mut rhs: DofVector,
+    yaw_rows: (f64, f64),
+    mut rhs_yaw: DofVector,
     cross_inertia: f64,
 ) -> ([f64; MAX_DOF], [f64; MAX_DOF]) {
     // the yaw plane's lateral rows alone: its axial row (1, 0), u' out of them
-    let lateral = ((1.0, 0.0), 0.0);
-    let mut r = *rhs_yaw;
-    r[0] = 0.0;
-    let free = solve_structured_with(p_yaw, lateral, &r);
+    let (c0, entry_yaw) = yaw_rows;
+    let lateral = ((1.0, 0.0), entry_yaw, 0.0);
+    rhs_yaw[0] = 0.0;
+    let free = solve_structured_with(p, lateral, &rhs_yaw);
     let mut unit = DofVector::zeros();
     unit[2] = 1.0;
-    let h = solve_structured_with(p_yaw, lateral, &unit);
-    // the coupling column c: on u' and on Omega_p'
-    let (c0, c2) = (p_yaw.axial.1, cross_inertia);
+    let h = solve_structured_with(p, lateral, &unit);
+    // the coupling column c: on u' (-S1_y) and on Omega_p'
+    let c2 = cross_inertia;
     let pitch = (
         (p.axial.0 - c0 * c0 * h[2], p.axial.1 - c0 * c2 * h[2]),
+        p.rest[1][1],
         c2 * c2 * h[2],
     );
-    let mut rp = *rhs;
-    rp[0] -= c0 * free[2];
-    rp[2] -= c2 * free[2];
-    let acc = solve_structured_with(p, pitch, &rp);
+    rhs[0] -= c0 * free[2];
+    rhs[2] -= c2 * free[2];
+    let acc = solve_structured_with(p, pitch, &rhs);
     let coupled = c0 * acc[0] + c2 * acc[2];
     let mut acc_yaw = [0.0; MAX_DOF];
     acc_yaw[0] = acc[0];
@@ -550,7 +549,9 @@ mod tests {
                 }
                 let pitch = mass_matrix_parts(&at, &el, &sums);
                 let yaw = mass_matrix_parts(&at, &el_y, &sums_y);
-                let other = pitch.of_other_plane(&at, &sums_y);
+                // the planes' parts differ only in the two entries other_plane_rows gives
+                let mut other = pitch;
+                (other.axial.1, other.rest[1][1]) = pitch.other_plane_rows(&at, &sums_y);
                 assert_eq!(bits(&other), bits(&yaw), "n {n}, slosh {ns}, t {t}");
             }
         }
