@@ -250,32 +250,50 @@ pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] 
 #[inline]
 fn solve_structured_with(
     p: &MassMatrixParts,
-    (axial, entry, less): ((f64, f64), f64, f64),
+    changes: ((f64, f64), f64, f64),
     rhs: &DofVector,
 ) -> [f64; MAX_DOF] {
+    let [out] = solve_structured_many(p, changes, [rhs]);
+    out
+}
+
+/// [`solve_structured_with`] of each of the `R` right-hand sides `rhs`, what depends on the
+/// matrix alone (the reciprocals of the slosh diagonals and of the mass, the (v, theta)
+/// determinant) taken once: each solution to the bit the one of its own call.
+#[inline]
+fn solve_structured_many<const R: usize>(
+    p: &MassMatrixParts,
+    (axial, entry, less): ((f64, f64), f64, f64),
+    rhs: [&DofVector; R],
+) -> [[f64; MAX_DOF]; R] {
     let ds = 3 + p.modes;
     let nb = ds - 1;
     let block = &p.rest;
-    let mut c = [0.0; MAX_BLOCK];
-    c[..nb].copy_from_slice(&rhs.as_slice()[1..ds]);
+    let mut c = [[0.0; MAX_BLOCK]; R];
+    for (c, rhs) in c.iter_mut().zip(rhs) {
+        c[..nb].copy_from_slice(&rhs.as_slice()[1..ds]);
+    }
     // each slosh diagonal's reciprocal, taken once
     let mut inv_diag = [0.0; MAX_TANKS];
     for k in 0..p.slosh {
         let (col, diag) = &p.slosh_rows[k];
         inv_diag[k] = 1.0 / diag;
-        let w = rhs[ds + k] * inv_diag[k];
-        for i in 0..nb {
-            c[i] -= col[i] * w;
+        for (c, rhs) in c.iter_mut().zip(rhs) {
+            let w = rhs[ds + k] * inv_diag[k];
+            for i in 0..nb {
+                c[i] -= col[i] * w;
+            }
         }
     }
     // the axial row: u' = (b_u - a_u,theta theta'') / m
     let (m, s) = axial;
     let inv_m = 1.0 / m;
     let theta_theta = (entry - less) - s * s * inv_m;
-    c[1] -= s * rhs[0] * inv_m;
-    let mut out = [0.0; MAX_DOF];
+    for (c, rhs) in c.iter_mut().zip(rhs) {
+        c[1] -= s * rhs[0] * inv_m;
+    }
+    let mut out = [[0.0; MAX_DOF]; R];
     if p.modes_coupled {
-        let y = &mut out[1..ds];
         let a = |r: usize, col: usize| {
             if (r, col) == (1, 1) {
                 theta_theta
@@ -283,37 +301,46 @@ fn solve_structured_with(
                 block[r][col]
             }
         };
-        match nb {
-            2 => cholesky_solve::<2>(a, &c, y),
-            3 => cholesky_solve::<3>(a, &c, y),
-            4 => cholesky_solve::<4>(a, &c, y),
-            5 => cholesky_solve::<5>(a, &c, y),
-            6 => cholesky_solve::<6>(a, &c, y),
-            _ => cholesky_solve::<MAX_BLOCK>(a, &c, y),
+        for (out, c) in out.iter_mut().zip(&c) {
+            let y = &mut out[1..ds];
+            match nb {
+                2 => cholesky_solve::<2>(a, c, y),
+                3 => cholesky_solve::<3>(a, c, y),
+                4 => cholesky_solve::<4>(a, c, y),
+                5 => cholesky_solve::<5>(a, c, y),
+                6 => cholesky_solve::<6>(a, c, y),
+                _ => cholesky_solve::<MAX_BLOCK>(a, c, y),
+            }
         }
     } else {
         let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
         let det = a00 * a11 - a10 * a10;
         let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
         if !(a00 > 0.0 && det > 0.0 && modal_positive) {
-            out[..ds].fill(f64::NAN);
+            for out in &mut out {
+                out[..ds].fill(f64::NAN);
+            }
             return out;
         }
         let inv_det = 1.0 / det;
-        out[1] = (c[0] * a11 - a10 * c[1]) * inv_det;
-        out[2] = (a00 * c[1] - a10 * c[0]) * inv_det;
-        for i in 0..p.modes {
-            out[3 + i] = c[2 + i] / block[2 + i][2 + i];
+        for (out, c) in out.iter_mut().zip(&c) {
+            out[1] = (c[0] * a11 - a10 * c[1]) * inv_det;
+            out[2] = (a00 * c[1] - a10 * c[0]) * inv_det;
+            for i in 0..p.modes {
+                out[3 + i] = c[2 + i] / block[2 + i][2 + i];
+            }
         }
     }
-    out[0] = (rhs[0] - s * out[2]) * inv_m;
-    for k in 0..p.slosh {
-        let (col, _) = &p.slosh_rows[k];
-        let mut coupled = 0.0;
-        for i in 0..nb {
-            coupled += col[i] * out[1 + i];
+    for (out, rhs) in out.iter_mut().zip(rhs) {
+        out[0] = (rhs[0] - s * out[2]) * inv_m;
+        for k in 0..p.slosh {
+            let (col, _) = &p.slosh_rows[k];
+            let mut coupled = 0.0;
+            for i in 0..nb {
+                coupled += col[i] * out[1 + i];
+            }
+            out[ds + k] = (rhs[ds + k] - coupled) * inv_diag[k];
         }
-        out[ds + k] = (rhs[ds + k] - coupled) * inv_diag[k];
     }
     out
 }
@@ -348,10 +375,9 @@ pub fn solve_two_plane(
     let (c0, entry_yaw) = yaw_rows;
     let lateral = ((1.0, 0.0), entry_yaw, 0.0);
     rhs_yaw[0] = 0.0;
-    let free = solve_structured_with(p, lateral, &rhs_yaw);
     let mut unit = DofVector::zeros();
     unit[2] = 1.0;
-    let h = solve_structured_with(p, lateral, &unit);
+    let [free, h] = solve_structured_many(p, lateral, [&rhs_yaw, &unit]);
     // the coupling column c: on u' (-S1_y) and on Omega_p'
     let c2 = cross_inertia;
     let pitch = (
