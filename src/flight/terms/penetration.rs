@@ -169,6 +169,17 @@ impl PlaneGeometry {
         )
     }
 
+    /// The extra angles (alpha - alpha_P, beta - beta_P) (rad) of a station of the air
+    /// velocity (u, v, w) (m/s) and |(v, w)|^2 = `across2` that takes [`plane_angles`]'
+    /// series (a small angle; the joint pass's vector loop).
+    #[inline(always)]
+    fn small_step(&self, (u, v, w): (f64, f64, f64), across2: f64) -> (f64, f64) {
+        let inv = 1.0 / u;
+        let gt = atan_over(across2 * inv * inv);
+        let (alpha_p, beta_p) = self.angles_rad;
+        (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p)
+    }
+
     /// A large angle's step from P's: d = (x - x_P) / (1 + x x_P) of the station's tangent
     /// x = `across` / `u` and P's, so that its alpha_T is P's plus atan(d).
     #[inline(always)]
@@ -443,9 +454,10 @@ fn series_angles_any(
 /// `(alpha[k], beta[k])` where the station takes one of its series (to the bit): zero where
 /// both differences are zero, [`plane_angles`]'s series at the station (a small angle) or
 /// the series of the difference from P's angle (a large angle close to P's), less P's
-/// angles; NaN where the station takes an atan2. A loop without branches, which the
-/// compiler makes a vector loop (AVX2's four lanes where the processor has it; the same
-/// operations in the same order, each branch's computed and the station's kept).
+/// angles; NaN where the station takes an atan2. Loops without branches, which the
+/// compiler makes vector loops (AVX2's four lanes where the processor has it; the same
+/// operations in the same order, each branch's computed and the station's kept): the small
+/// angles' first, and only where a station of the chunk has a large angle, all of them.
 fn series_plane_angles(
     g: &PlaneGeometry,
     (dw, dwc): (&[f64], &[f64]),
@@ -482,15 +494,29 @@ fn series_plane_angles_any(
     let total_p = g.total_rad.0;
     let n = dw.len().min(dwc.len()).min(alpha.len()).min(beta.len());
     let (dw, dwc, alpha, beta) = (&dw[..n], &dwc[..n], &mut alpha[..n], &mut beta[..n]);
+    // the small angles first: where every station of the chunk takes plane_angles' series
+    // or has no difference (along a measured profile, three chunks in four), that is all,
+    // and the large angles' square roots and divisions are not taken
+    let mut all_small = true;
     for k in 0..n {
         let (dw, dwc) = (dw[k], dwc[k]);
         let (u, v, w) = g.station_air(dw, dwc);
         let across2 = v * v + w * w;
         let small = u > 0.0 && across2 < 0.01 * u * u;
-        // the small angle: plane_angles' series
-        let inv = 1.0 / u;
-        let gt = atan_over(across2 * inv * inv);
-        let (x, y) = (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p);
+        let (x, y) = g.small_step((u, v, w), across2);
+        let none = dw == 0.0 && dwc == 0.0;
+        all_small &= small || none;
+        (alpha[k], beta[k]) = if none { (0.0, 0.0) } else { (x, y) };
+    }
+    if all_small {
+        return;
+    }
+    for k in 0..n {
+        let (dw, dwc) = (dw[k], dwc[k]);
+        let (u, v, w) = g.station_air(dw, dwc);
+        let across2 = v * v + w * w;
+        let small = u > 0.0 && across2 < 0.01 * u * u;
+        let (x, y) = g.small_step((u, v, w), across2);
         // a large angle close to P's: the difference of the two angles' series
         let across = across2.sqrt();
         let d = g.step_from_p(across, u);
@@ -813,6 +839,7 @@ mod tests {
         }
         let (mut out, mut beta) = (vec![0.0; dws.len()], vec![0.0; dws.len()]);
         let (mut series, mut atan2, mut large, mut none) = (0, 0, 0, 0);
+        let mut small_chunks = 0;
         for &(th, u, v, w) in &AIR_STATES {
             let (s, c) = f64::sin_cos(th);
             let earth = (u * c - v * s, u * s + v * c);
@@ -880,11 +907,34 @@ mod tests {
                     );
                 }
             }
+            // a chunk of small angles alone (and no difference) takes the loop's first
+            // pass only: the same bits
+            let small: Vec<usize> = (0..dws.len())
+                .filter(|&k| {
+                    let d = (dws[k], dwcs[k]);
+                    let at = |i: usize| {
+                        g.air_m_s[i] + d.0 * g.per_tailwind[i] + d.1 * g.per_crosswind[i]
+                    };
+                    let (u, v, w) = (at(0), at(1), at(2));
+                    d == (0.0, 0.0) || (u > 0.0 && v * v + w * w < 0.01 * u * u)
+                })
+                .collect();
+            if small.len() < dws.len() && !small.is_empty() {
+                small_chunks += 1;
+                let pick = |x: &[f64]| small.iter().map(|&k| x[k]).collect::<Vec<f64>>();
+                let (mut a, mut b) = (vec![0.0; small.len()], vec![0.0; small.len()]);
+                series_plane_angles(&g, (&pick(&dws), &pick(&dwcs)), (&mut a, &mut b));
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+                assert_eq!(
+                    (bits(&a), bits(&b)),
+                    (bits(&pick(&out)), bits(&pick(&beta)))
+                );
+            }
         }
         assert!(
-            series > 100 && atan2 > 10 && large > 10 && none == 8,
+            series > 100 && atan2 > 10 && large > 10 && none == 8 && small_chunks > 2,
             "{series} on the series ({large} of them at a large angle), {atan2} off it, \
-             {none} with no difference"
+             {none} with no difference, {small_chunks} chunks of small angles alone"
         );
     }
 
