@@ -511,6 +511,8 @@ fn series_plane_angles_any(
     if all_small {
         return;
     }
+    // every branch (the first lines are the first pass's: through one helper that returns
+    // the small-angle flag too, the compiler makes neither loop a vector loop)
     for k in 0..n {
         let (dw, dwc) = (dw[k], dwc[k]);
         let (u, v, w) = g.station_air(dw, dwc);
