@@ -52,6 +52,12 @@ impl Pair {
         return Pair([x, x]);
     }
 
+    /// Each entry of `a` and `b` side by side: `(a[i], b[i])` in entry `i`.
+    #[inline(always)]
+    pub fn zip<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [Pair; N] {
+        std::array::from_fn(|i| Pair::new(a[i], b[i]))
+    }
+
     /// [lane 0, lane 1].
     #[inline(always)]
     pub fn lanes(self) -> [f64; 2] {
@@ -105,6 +111,8 @@ pub trait Lane:
 {
     /// The value `x` in every lane.
     fn splat(x: f64) -> Self;
+    /// Lane `i`'s value (f64: its one lane, 0).
+    fn lane(self, i: usize) -> f64;
 }
 
 impl Lane for f64 {
@@ -112,12 +120,20 @@ impl Lane for f64 {
     fn splat(x: f64) -> f64 {
         x
     }
+    #[inline(always)]
+    fn lane(self, _: usize) -> f64 {
+        self
+    }
 }
 
 impl Lane for Pair {
     #[inline(always)]
     fn splat(x: f64) -> Pair {
         Pair::splat(x)
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.lanes()[i]
     }
 }
 

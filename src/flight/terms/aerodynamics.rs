@@ -21,7 +21,7 @@
 use super::air::AirData;
 use super::penetration::{Penetration, CHUNK};
 use crate::flight::ElasticState;
-use crate::numerics::Pair;
+use crate::numerics::{Lane, Pair};
 use crate::vehicle::VehicleAt;
 use crate::vehicle::{SegmentPhis, MAX_MODES};
 
@@ -345,8 +345,15 @@ pub fn aero_loads_with(
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
         return AeroLoads::default();
     }
-    let coefficients = at.vehicle.aero.coefficients(air.mach);
-    aero_loads_at(at, air, theta_dot, el, coefficients, pen)
+    let [out] = aero_loads_in_lanes(
+        at,
+        air,
+        (air.alpha_total_rad, theta_dot),
+        (&el.q, &el.q_dot, el.modes),
+        at.vehicle.aero.coefficients(air.mach),
+        [pen],
+    );
+    out
 }
 
 /// The aerodynamic forces of both planes of a flight in both planes: [`aero_loads_with`] of
@@ -363,50 +370,52 @@ pub fn aero_loads_in_planes(
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
         return (AeroLoads::default(), AeroLoads::default());
     }
-    let coefficients = at.vehicle.aero.coefficients(air.mach);
-    let alphas = (air.alpha_total_rad, yaw_air.alpha_total_rad);
-    let rates = (theta_dot, yaw_rate);
-    aero_loads_pair_at(
+    debug_assert_eq!(el.modes, el_y.modes, "the planes have the same modes");
+    let [pitch, yaw] = aero_loads_in_lanes(
         at,
         air,
-        (alphas, rates),
-        (el, el_y),
-        coefficients,
-        (pen, pen_y),
-    )
+        (
+            Pair::new(air.alpha_total_rad, yaw_air.alpha_total_rad),
+            Pair::new(theta_dot, yaw_rate),
+        ),
+        (
+            &Pair::zip(&el.q, &el_y.q),
+            &Pair::zip(&el.q_dot, &el_y.q_dot),
+            el.modes,
+        ),
+        at.vehicle.aero.coefficients(air.mach),
+        [pen, pen_y],
+    );
+    (pitch, yaw)
 }
 
-/// [`aero_loads_at`] of both planes at once, each operation on the two planes' values in
-/// the two lanes of a [`Pair`] and the influence coefficients interpolated once: each
-/// plane's [`aero_loads_at`] to the bit (the same operations in the same order). `air` is
-/// the pitch plane's air (the dynamic pressure and the airspeed the planes share), with the
-/// angles `(alpha_T, beta)` and the rates `(theta', psi')` of the two planes.
+/// The aerodynamic forces of `L` planes (T = f64 and L = 1, or T = [`Pair`] and L = 2, plane
+/// p in lane p) at the angles alpha_T and rates `(alpha_t, thd)`, with the first `n` modal
+/// coordinates and rates `(q, qd)` and each plane's penetration sums `pens`, in the air `air`
+/// the planes share (its dynamic pressure and airspeed) with the force coefficients
+/// (C_N_alpha of the cone and of the cylinder, C_A) at its Mach number. Two planes side by
+/// side, each plane's forces are its own to the bit (the same operations in the same order),
+/// the influence coefficients interpolated once.
 #[inline(always)]
-fn aero_loads_pair_at(
+fn aero_loads_in_lanes<T: Lane, const L: usize>(
     at: &VehicleAt,
     air: &AirData,
-    ((alpha_t, alpha_t_y), (thd, thd_y)): ((f64, f64), (f64, f64)),
-    (el, el_y): (&ElasticState, &ElasticState),
+    (alpha_t, thd): (T, T),
+    (q, qd, n): (&[T; MAX_MODES], &[T; MAX_MODES], usize),
     (c_cone, c_cyl, c_a): (f64, f64, f64),
-    pens: (Option<&PenetrationSums>, Option<&PenetrationSums>),
-) -> (AeroLoads, AeroLoads) {
-    let mut out = [AeroLoads::default(); 2];
+    pens: [Option<&PenetrationSums>; L],
+) -> [AeroLoads; L] {
+    let mut out = [AeroLoads::default(); L];
     let v = at.vehicle;
-    debug_assert_eq!(el.modes, el_y.modes, "the planes have the same modes");
-    let (n, xcg) = (el.modes, at.cg_m);
-    let (alpha_t, thd) = (Pair::new(alpha_t, alpha_t_y), Pair::new(thd, thd_y));
-    let q: [Pair; MAX_MODES] = std::array::from_fn(|l| Pair::new(el.q[l], el_y.q[l]));
-    let qd: [Pair; MAX_MODES] = std::array::from_fn(|l| Pair::new(el.q_dot[l], el_y.q_dot[l]));
-    let pens = [pens.0, pens.1];
+    let xcg = at.cg_m;
     let qbar = air.dynamic_pressure_pa;
     for o in &mut out {
         o.normal_force_slopes = [c_cone, c_cyl];
         o.drag_n = qbar * v.reference_area_m2() * c_a;
     }
     let qs = qbar * v.reference_area_m2();
-    let inv_v = inverse_airspeed_of(air.airspeed_m_s);
-    let inv = Pair::splat(inv_v);
-    let s = Pair::splat;
+    let inv = T::splat(inverse_airspeed_of(air.airspeed_m_s));
+    let s = T::splat;
     for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
         if coef == 0.0 {
             continue;
@@ -422,18 +431,17 @@ fn aero_loads_pair_at(
             nn += q[l] * s(gl) - qd[l] * s(fl) * inv;
             mm += q[l] * s(gsl - xcg * gl) - qd[l] * s(fsl - xcg * fl) * inv;
         }
-        let (nn, mm) = (nn.lanes(), mm.lanes());
-        let mut qi = [[0.0; 2]; MAX_MODES];
+        let mut qi = [s(0.0); MAX_MODES];
         for (i, qi) in qi.iter_mut().enumerate().take(n) {
             let [fi, fsi] = fk[i];
             let mut sum = alpha_t * s(fi) - thd * s(fsi - xcg * fi) * inv;
             for l in 0..n {
                 sum += q[l] * s(k.fg(i, l)) - qd[l] * s(k.ff(i, l)) * inv;
             }
-            *qi = sum.lanes();
+            *qi = sum;
         }
         for (p, (o, pen)) in out.iter_mut().zip(pens).enumerate() {
-            let (mut nn, mut mm) = (nn[p], mm[p]);
+            let (mut nn, mut mm) = (nn.lane(p), mm.lane(p));
             if let Some(pen) = pen {
                 nn += pen.normal[c];
                 mm += pen.moment[c];
@@ -441,68 +449,12 @@ fn aero_loads_pair_at(
             o.normal_n += qs * coef * nn;
             o.moment_n_m += qs * coef * mm;
             for (i, qi) in qi.iter().enumerate().take(n) {
-                let mut qi = qi[p];
+                let mut qi = qi.lane(p);
                 if let Some(pen) = pen {
                     qi += pen.generalized[c][i];
                 }
                 o.generalized_n[i] += qs * coef * qi;
             }
-        }
-    }
-    (out[0], out[1])
-}
-
-/// [`aero_loads_with`] with the force coefficients (C_N_alpha of the cone and of the
-/// cylinder, C_A) at the air's Mach number.
-#[inline(always)]
-fn aero_loads_at(
-    at: &VehicleAt,
-    air: &AirData,
-    theta_dot: f64,
-    el: &ElasticState,
-    (c_cone, c_cyl, c_a): (f64, f64, f64),
-    pen: Option<&PenetrationSums>,
-) -> AeroLoads {
-    let mut out = AeroLoads::default();
-    let v = at.vehicle;
-    let (n, xcg, thd, alpha_t) = (el.modes, at.cg_m, theta_dot, air.alpha_total_rad);
-    let (q, qd) = (&el.q, &el.q_dot);
-    out.normal_force_slopes = [c_cone, c_cyl];
-    let qbar = air.dynamic_pressure_pa;
-    out.drag_n = qbar * v.reference_area_m2() * c_a;
-    let qs = qbar * v.reference_area_m2();
-    let inv_v = inverse_airspeed_of(air.airspeed_m_s);
-    for (c, coef) in [c_cone, c_cyl].into_iter().enumerate() {
-        if coef == 0.0 {
-            continue;
-        }
-        let k = at.aero(c);
-        let (a0, b1, b2) = moments_about(&k, xcg);
-        let mut nn = alpha_t * a0 - thd * b1 * inv_v;
-        let mut mm = alpha_t * b1 - thd * b2 * inv_v;
-        let mut fk = [[0.0; 2]; MAX_MODES];
-        for l in 0..n {
-            fk[l] = [k.f(l, 0), k.f(l, 1)];
-            let (gl, gsl, [fl, fsl]) = (k.g(l, 0), k.g(l, 1), fk[l]);
-            nn += q[l] * gl - qd[l] * fl * inv_v;
-            mm += q[l] * (gsl - xcg * gl) - qd[l] * (fsl - xcg * fl) * inv_v;
-        }
-        if let Some(p) = pen {
-            nn += p.normal[c];
-            mm += p.moment[c];
-        }
-        out.normal_n += qs * coef * nn;
-        out.moment_n_m += qs * coef * mm;
-        for i in 0..n {
-            let [fi, fsi] = fk[i];
-            let mut qi = alpha_t * fi - thd * (fsi - xcg * fi) * inv_v;
-            for l in 0..n {
-                qi += q[l] * k.fg(i, l) - qd[l] * k.ff(i, l) * inv_v;
-            }
-            if let Some(p) = pen {
-                qi += p.generalized[c][i];
-            }
-            out.generalized_n[i] += qs * coef * qi;
         }
     }
     out

@@ -57,18 +57,15 @@ impl PlaneTerms<f64> {
     /// Two planes' terms side by side, `self` in lane 0.
     #[inline(always)]
     fn with(&self, b: &PlaneTerms<f64>) -> PlaneTerms<Pair> {
-        fn each<const N: usize>(x: &[f64; N], y: &[f64; N]) -> [Pair; N] {
-            std::array::from_fn(|i| Pair::new(x[i], y[i]))
-        }
         let a = self;
         PlaneTerms {
-            q: each(&a.q, &b.q),
-            q_dot: each(&a.q_dot, &b.q_dot),
-            y: each(&a.y, &b.y),
+            q: Pair::zip(&a.q, &b.q),
+            q_dot: Pair::zip(&a.q_dot, &b.q_dot),
+            y: Pair::zip(&a.y, &b.y),
             theta_dot: Pair::new(a.theta_dot, b.theta_dot),
             cos_theta: Pair::new(a.cos_theta, b.cos_theta),
             axial: Pair::new(a.axial, b.axial),
-            generalized: each(&a.generalized, &b.generalized),
+            generalized: Pair::zip(&a.generalized, &b.generalized),
             lateral_thrust: Pair::new(a.lateral_thrust, b.lateral_thrust),
         }
     }
