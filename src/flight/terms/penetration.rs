@@ -131,9 +131,7 @@ const PLANE_SERIES: [f64; 9] = [
 pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
     let across2 = v * v + w * w;
     if u > 0.0 && across2 < 0.01 * u * u {
-        let inv = 1.0 / u;
-        let g = atan_over(across2 * inv * inv);
-        (-(v * inv) * g, -(w * inv) * g)
+        small_plane_angles((u, v, w), across2)
     } else {
         let across = across2.sqrt();
         if across == 0.0 {
@@ -142,6 +140,15 @@ pub fn plane_angles(u: f64, v: f64, w: f64) -> (f64, f64) {
         let total = across.atan2(u);
         (total * (-v / across), total * (-w / across))
     }
+}
+
+/// [`plane_angles`] of a small angle, |(v, w)|^2 = `across2` < 0.01 u^2: -(v, w) / u times
+/// atan(r) / r.
+#[inline(always)]
+fn small_plane_angles((u, v, w): (f64, f64, f64), across2: f64) -> (f64, f64) {
+    let inv = 1.0 / u;
+    let g = atan_over(across2 * inv * inv);
+    (-(v * inv) * g, -(w * inv) * g)
 }
 
 /// atan(r) / r = 1 - t/3 + t^2/5 - ... + t^8/17 of t = r^2 < 0.01, by Horner's rule
@@ -173,11 +180,9 @@ impl PlaneGeometry {
     /// velocity (u, v, w) (m/s) and |(v, w)|^2 = `across2` that takes [`plane_angles`]'
     /// series (a small angle; the joint pass's vector loop).
     #[inline(always)]
-    fn small_step(&self, (u, v, w): (f64, f64, f64), across2: f64) -> (f64, f64) {
-        let inv = 1.0 / u;
-        let gt = atan_over(across2 * inv * inv);
-        let (alpha_p, beta_p) = self.angles_rad;
-        (-(v * inv) * gt - alpha_p, -(w * inv) * gt - beta_p)
+    fn small_step(&self, air: (f64, f64, f64), across2: f64) -> (f64, f64) {
+        let (alpha, beta) = small_plane_angles(air, across2);
+        (alpha - self.angles_rad.0, beta - self.angles_rad.1)
     }
 
     /// A large angle's step from P's: d = (x - x_P) / (1 + x x_P) of the station's tangent
@@ -895,10 +900,7 @@ mod tests {
                     series += 1;
                     // a large angle at the station: the series of the difference from P's
                     let d = (dws[k], dwcs[k]);
-                    let at = |i: usize| {
-                        g.air_m_s[i] + d.0 * g.per_tailwind[i] + d.1 * g.per_crosswind[i]
-                    };
-                    let (u, v, w) = (at(0), at(1), at(2));
+                    let (u, v, w) = g.station_air(d.0, d.1);
                     large += usize::from(d != (0.0, 0.0) && v * v + w * w >= 0.01 * u * u);
                     assert_eq!(
                         (out[k].to_bits(), beta[k].to_bits()),
@@ -914,10 +916,7 @@ mod tests {
             let small: Vec<usize> = (0..dws.len())
                 .filter(|&k| {
                     let d = (dws[k], dwcs[k]);
-                    let at = |i: usize| {
-                        g.air_m_s[i] + d.0 * g.per_tailwind[i] + d.1 * g.per_crosswind[i]
-                    };
-                    let (u, v, w) = (at(0), at(1), at(2));
+                    let (u, v, w) = g.station_air(d.0, d.1);
                     d == (0.0, 0.0) || (u > 0.0 && v * v + w * w < 0.01 * u * u)
                 })
                 .collect();
