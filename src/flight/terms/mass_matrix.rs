@@ -104,7 +104,7 @@ pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) 
     };
     let b = &mut p.rest;
     b[0][0] = at.mass_kg;
-    b[1][1] = at.inertia_kg_m2 + sums.j2;
+    b[1][1] = theta_theta(at, ns, sums.j2);
     for k in 0..nt {
         let mk = at.slosh_mass[k];
         let dk = at.slosh_station[k] - at.cg_m;
@@ -119,7 +119,6 @@ pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) 
             row.1 = mk.max(1e-9);
             b[0][0] -= mk;
             b[1][0] -= mk * dk;
-            b[1][1] -= mk * dk * dk;
             continue;
         }
         for i in 0..n {
@@ -138,8 +137,7 @@ pub fn mass_matrix_parts(at: &VehicleAt, el: &ElasticState, sums: &InertiaSums) 
 }
 
 /// The (theta, theta) entry of the rest of the vehicle's block: I + J2 less m_k d_k^2 of
-/// each of the `free` free slosh masses, in their order ([`mass_matrix_parts`]' entry to the
-/// bit, which it builds in its loop over the masses).
+/// each of the `free` free slosh masses, in their order.
 #[inline(always)]
 fn theta_theta(at: &VehicleAt, free: usize, j2: f64) -> f64 {
     let mut v = at.inertia_kg_m2 + j2;
