@@ -536,6 +536,17 @@ mod tests {
         assert!(solve(&a, &DofVector::zeros(), 3)[1].is_nan());
     }
 
+    /// A state of `n` components, each uniform in [-0.1, 0.1) from the linear congruential
+    /// sequence of `seed`.
+    fn random_state(n: usize, mut seed: u64) -> Vec<f64> {
+        (0..n)
+            .map(|_| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2
+            })
+            .collect()
+    }
+
     #[test]
     fn the_other_planes_parts_are_its_own_to_the_bit() {
         use crate::flight::{ElasticState, Plane, StateLayout};
@@ -559,12 +570,7 @@ mod tests {
             };
             for t in [0.0, 33.3, 71.0, 120.0] {
                 let at = v.at(t);
-                let mut x = vec![0.0; lay.len()];
-                let mut seed = 11u64;
-                for xi in x.iter_mut() {
-                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-                    *xi = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2;
-                }
+                let x = random_state(lay.len(), 11);
                 let el = ElasticState::new(&lay, &at, &x);
                 let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, &x);
                 let (sums, sums_y) = (inertia_sums(&at, &el), inertia_sums(&at, &el_y));
@@ -594,12 +600,7 @@ mod tests {
             };
             for t in [0.0, 33.3, 71.0, 120.0, 1e3] {
                 let at = v.at(t);
-                let mut x = vec![0.0; lay.len()];
-                let mut seed = 7u64;
-                for xi in x.iter_mut() {
-                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-                    *xi = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.2;
-                }
+                let x = random_state(lay.len(), 7);
                 let el = ElasticState::new(&lay, &at, &x);
                 let sums = inertia_sums(&at, &el);
                 let parts = mass_matrix_parts(&at, &el, &sums);
