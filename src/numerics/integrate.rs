@@ -139,6 +139,9 @@ pub struct Integrator {
     /// A third component measured with a pair ([`Integrator::with_third`]): the pair's first
     /// component and the third's index.
     third: Option<(usize, usize)>,
+    /// The groups the error norm measures together, in the components' order, with their
+    /// work buffers; None without pairs.
+    groups: Option<Box<Groups>>,
     /// Work counters.
     pub stats: IntegrationStats,
 }
@@ -165,6 +168,7 @@ impl Integrator {
             err_old: 1e-4,
             pairs: Vec::new(),
             third: None,
+            groups: None,
             stats: IntegrationStats::default(),
         }
     }
@@ -184,6 +188,7 @@ impl Integrator {
             self.pairs[i] = (Some(j), false);
             self.pairs[j] = (Some(i), true);
         }
+        self.groups = Groups::new(&self.pairs, self.third, &self.tol.absolute);
         self
     }
 
@@ -200,6 +205,7 @@ impl Integrator {
         );
         self.pairs[k] = (None, true);
         self.third = Some((first, k));
+        self.groups = Groups::new(&self.pairs, self.third, &self.tol.absolute);
         self
     }
 
@@ -330,13 +336,14 @@ impl Integrator {
             for (j, a) in A[s].iter().enumerate().take(s) {
                 ha[j] = h * a;
             }
-            let k = &self.k;
-            for (i, out) in self.tmp[..n].iter_mut().enumerate() {
-                let mut acc = x[i];
-                for j in 0..s {
-                    acc += ha[j] * k[j][i];
-                }
-                *out = acc;
+            let (k, out) = (&self.k, &mut self.tmp[..n]);
+            match s {
+                1 => stage_state::<1>(x, k, &ha, out),
+                2 => stage_state::<2>(x, k, &ha, out),
+                3 => stage_state::<3>(x, k, &ha, out),
+                4 => stage_state::<4>(x, k, &ha, out),
+                5 => stage_state::<5>(x, k, &ha, out),
+                _ => stage_state::<6>(x, k, &ha, out),
             }
             if s == 6 {
                 self.next.copy_from_slice(&self.tmp);
@@ -364,10 +371,12 @@ impl Integrator {
             }
             *out = e * h;
         }
-        let errors = &self.tmp[..n];
-        if !self.pairs.is_empty() {
-            return self.paired_error_norm(t, x, errors);
+        if let Some(mut groups) = self.groups.take() {
+            let norm = self.paired_error_norm(t, x, &mut groups);
+            self.groups = Some(groups);
+            return norm;
         }
+        let errors = &self.tmp[..n];
         let mut sum = 0.0;
         let mut worst = (0.0, 0usize);
         for (i, &e) in errors.iter().enumerate() {
@@ -387,78 +396,198 @@ impl Integrator {
         Ok(((sum / n as f64).sqrt(), worst.1))
     }
 
-    /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`], of the
-    /// components' `errors`.
+    /// [`Integrator::error_norm`] with the pairs of [`Integrator::with_pairs`] (their groups
+    /// `g`, taken out of `self` while their work buffers are written), of the components'
+    /// errors in the stages' work state.
     fn paired_error_norm(
         &self,
         t: f64,
         x: &[f64],
-        errors: &[f64],
+        g: &mut Groups,
     ) -> Result<(f64, usize), IntegrationError> {
         let n = x.len();
-        let error = |i: usize| errors[i];
-        let (mut sum, mut counted) = (0.0, 0usize);
-        let mut worst = (0.0, 0usize);
-        for i in 0..n {
-            let (partner, second) = self.pairs[i];
-            if !self.next[i].is_finite() {
-                return Err(IntegrationError::NonFinite {
-                    time_s: t,
-                    component: i,
-                });
-            }
-            if second {
-                continue;
-            }
-            let (mut e, mut size, mut size_next) = match partner {
-                None => (error(i), x[i].abs(), self.next[i].abs()),
-                Some(j) => (
-                    super::norm::norm2(error(i), error(j)),
-                    super::norm::norm2(x[i], x[j]),
-                    super::norm::norm2(self.next[i], self.next[j]),
-                ),
-            };
-            if let Some((first, k)) = self.third {
-                if first == i {
-                    e = super::norm::norm2(e, error(k));
-                    size = super::norm::norm2(size, x[k]);
-                    size_next = super::norm::norm2(size_next, self.next[k]);
+        let (errors, next, tol) = (&self.tmp[..n], &self.next[..n], &self.tol);
+        // every group's scaled error, run by run of components (and partners) next to one
+        // another: slices of the state read in place, in loops without branches that the
+        // compiler makes vector loops; then the third's group; then the sum in the
+        // components' order
+        let m = g.members.len();
+        let (scale, r) = (&g.absolute[..m], &mut g.r[..m]);
+        let relative = tol.relative;
+        let norm = super::norm::norm2_both_branches;
+        for run in &g.runs {
+            let (i, len, at) = (run.first, run.len, run.at);
+            let (ea, xa, na) = (&errors[i..i + len], &x[i..i + len], &next[i..i + len]);
+            let (scale, r) = (&scale[at..at + len], &mut r[at..at + len]);
+            match run.partner {
+                Some(j) => {
+                    let (eb, xb, nb) = (&errors[j..j + len], &x[j..j + len], &next[j..j + len]);
+                    for k in 0..len {
+                        let e = norm(ea[k], eb[k]);
+                        let size = norm(xa[k], xb[k]);
+                        let size_next = norm(na[k], nb[k]);
+                        r[k] = e / (scale[k] + relative * size.max(size_next));
+                    }
+                }
+                None => {
+                    for k in 0..len {
+                        let size = xa[k].abs().max(na[k].abs());
+                        r[k] = ea[k].abs() / (scale[k] + relative * size);
+                    }
                 }
             }
-            let sc = self.tol.absolute[i] + self.tol.relative * size.max(size_next);
-            let r = e / sc;
-            if !r.is_finite() {
-                return Err(IntegrationError::NonFinite {
-                    time_s: t,
-                    component: i,
-                });
-            }
-            if r.abs() > worst.0 {
-                worst = (r.abs(), i);
-            }
-            sum += r * r;
-            counted += 1;
         }
-        Ok(((sum / counted as f64).sqrt(), worst.1))
+        if let Some((at, (first, j), k3)) = g.third {
+            let e = super::norm::norm2(super::norm::norm2(errors[first], errors[j]), errors[k3]);
+            let size = super::norm::norm2(super::norm::norm2(x[first], x[j]), x[k3]);
+            let size_next = super::norm::norm2(super::norm::norm2(next[first], next[j]), next[k3]);
+            r[at] = e / (scale[at] + relative * size.max(size_next));
+        }
+        let (mut sum, mut worst) = (0.0_f64, (0.0, 0usize));
+        for (k, &rk) in r.iter().enumerate() {
+            if rk > worst.0 {
+                worst = (rk, g.members[k].0);
+            }
+            sum += rk * rk;
+        }
+        let finite = |v: &[f64]| v.iter().fold(true, |ok, v| ok & v.is_finite());
+        if !(finite(next) && finite(r)) {
+            // the first component in order with a non-finite new state or scaled error
+            let mut k = 0;
+            let component = (0..n)
+                .find(|&i| {
+                    let bad_error = k < m && g.members[k].0 == i && {
+                        k += 1;
+                        !r[k - 1].is_finite()
+                    };
+                    !next[i].is_finite() || bad_error
+                })
+                .unwrap_or(0);
+            return Err(IntegrationError::NonFinite {
+                time_s: t,
+                component,
+            });
+        }
+        Ok(((sum / m as f64).sqrt(), worst.1))
     }
 
     /// Stores the coefficients of the continuous extension of the accepted step of size
     /// `h` from `x` (to `next`) in `rcont`.
     #[inline]
     fn store_dense_output(&mut self, x: &[f64], h: f64) {
-        for i in 0..x.len() {
-            let ydiff = self.next[i] - x[i];
-            let bspl = h * self.k[0][i] - ydiff;
-            self.rcont[0][i] = x[i];
-            self.rcont[1][i] = ydiff;
-            self.rcont[2][i] = bspl;
-            self.rcont[3][i] = ydiff - h * self.k[6][i] - bspl;
+        let n = x.len();
+        // every slice cut to n: a vector loop without bounds checks
+        let (next, k): (&[f64], [&[f64]; 7]) =
+            (&self.next[..n], std::array::from_fn(|j| &self.k[j][..n]));
+        let [r0, r1, r2, r3, r4] = &mut self.rcont;
+        let (r0, r1, r2, r3, r4) = (
+            &mut r0[..n],
+            &mut r1[..n],
+            &mut r2[..n],
+            &mut r3[..n],
+            &mut r4[..n],
+        );
+        for i in 0..n {
+            let ydiff = next[i] - x[i];
+            let bspl = h * k[0][i] - ydiff;
+            r0[i] = x[i];
+            r1[i] = ydiff;
+            r2[i] = bspl;
+            r3[i] = ydiff - h * k[6][i] - bspl;
             let mut d = 0.0;
             for j in 0..7 {
-                d += D[j] * self.k[j][i];
+                d += D[j] * k[j][i];
             }
-            self.rcont[4][i] = h * d;
+            r4[i] = h * d;
         }
+    }
+}
+
+/// The components the paired error norm measures together ([`Integrator::with_pairs`]):
+/// each counted component with its partner, in the components' order, and the vector
+/// loop's work buffers.
+#[derive(Debug, Clone)]
+struct Groups {
+    /// The first component of each group and its partner (None: a component alone).
+    members: Vec<(usize, Option<usize>)>,
+    /// The group with the third component ([`Integrator::with_third`]): its place among
+    /// the groups, its pair and the third.
+    third: Option<(usize, (usize, usize), usize)>,
+    /// The members in runs of components next to one another.
+    runs: Vec<Run>,
+    /// The first components' absolute tolerances.
+    absolute: Vec<f64>,
+    /// The groups' scaled errors.
+    r: Vec<f64>,
+}
+
+impl Groups {
+    /// The groups of `pairs` ([`Integrator::pairs`]) with the third component `third`;
+    /// None without pairs.
+    fn new(
+        pairs: &[(Option<usize>, bool)],
+        third: Option<(usize, usize)>,
+        absolute: &[f64],
+    ) -> Option<Box<Groups>> {
+        if pairs.is_empty() {
+            return None;
+        }
+        let members: Vec<(usize, Option<usize>)> = (pairs.iter().enumerate())
+            .filter(|(_, p)| !p.1)
+            .map(|(i, p)| (i, p.0))
+            .collect();
+        let mut runs: Vec<Run> = Vec::new();
+        for (at, &(i, j)) in members.iter().enumerate() {
+            match runs.last_mut() {
+                // the next component, and the next partner (or none again)
+                Some(run) if run.first + run.len == i && run.partner.map(|p| p + run.len) == j => {
+                    run.len += 1
+                }
+                _ => runs.push(Run {
+                    first: i,
+                    partner: j,
+                    len: 1,
+                    at,
+                }),
+            }
+        }
+        Some(Box::new(Groups {
+            third: third.and_then(|(first, k)| {
+                let at = members.iter().position(|g| g.0 == first)?;
+                Some((at, (first, members[at].1?), k))
+            }),
+            absolute: members.iter().map(|g| absolute[g.0]).collect(),
+            r: vec![0.0; members.len()],
+            members,
+            runs,
+        }))
+    }
+}
+
+/// A run of [`Groups`]' members: `len` components from `first` on, with the partners from
+/// `partner` on (None: components alone), the groups `at` on.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    first: usize,
+    partner: Option<usize>,
+    len: usize,
+    at: usize,
+}
+
+/// The state of a stage with `S` earlier stages: `out[i] = x[i] + sum_j ha[j] k[j][i]`, the
+/// sum over j in order for every component (the slices cut to one length, so that the
+/// compiler makes it a vector loop over the components).
+#[inline(always)]
+fn stage_state<const S: usize>(x: &[f64], k: &[Vec<f64>; 7], ha: &[f64; 6], out: &mut [f64]) {
+    let n = out.len();
+    let x = &x[..n];
+    let k: [&[f64]; S] = std::array::from_fn(|j| &k[j][..n]);
+    for i in 0..n {
+        let mut acc = x[i];
+        for j in 0..S {
+            acc += ha[j] * k[j][i];
+        }
+        out[i] = acc;
     }
 }
 
@@ -499,6 +628,94 @@ mod tests {
             }
             let err = (x[0] - (w * t).cos()).abs();
             assert!(err < 100.0 * rel, "rel {rel}: error {err}");
+        }
+    }
+
+    /// An integrator of dimension 12 with the pairs (0, 7), (3, 8), (4, 9) .. (6, 11) and
+    /// the third component 2 with the pair of 3 (components 1 alone; the runs of a flight
+    /// in both planes: the first two pairs apart, then a run), its stages' errors `e`, its
+    /// state before and after the step `x` and `next`.
+    fn paired(e: &[f64], next: &[f64]) -> Integrator {
+        let n = 12;
+        let t = Tolerances {
+            relative: 1e-6,
+            absolute: (0..n).map(|i| 1e-3 * (1.0 + i as f64)).collect(),
+            min_step_s: 1e-10,
+            max_step_s: 1.0,
+        };
+        let mut it = Integrator::new(n, t, 1e-3)
+            .with_pairs(&[(0, 7), (3, 8), (4, 9), (5, 10), (6, 11)])
+            .with_third(3, 2);
+        it.tmp.copy_from_slice(e);
+        it.next.copy_from_slice(next);
+        it
+    }
+
+    #[test]
+    fn the_paired_norm_is_the_rms_of_each_groups_scaled_error() {
+        // the oracle from the definition, with f64::hypot: each group's error
+        // |(e_i, e_j[, e_k])| against atol_i + rtol max(|x_group|, |next_group|), the RMS
+        // over the groups (1 alone, (0, 7), (3, 8, 2), (4, 9), (5, 10), (6, 11))
+        let mut seed = 7u64;
+        let mut random = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for trial in 0..50 {
+            let e: Vec<f64> = (0..12).map(|_| 1e-4 * random()).collect();
+            let x: Vec<f64> = (0..12).map(|_| random()).collect();
+            let mut next: Vec<f64> = (0..12).map(|_| random()).collect();
+            if trial % 5 == 0 {
+                // a flight with no crosswind: every second component and the third zero
+                next[2] = 0.0;
+                for j in 7..12 {
+                    next[j] = 0.0;
+                }
+            }
+            let it = paired(&e, &next);
+            let mut groups = it.groups.clone().unwrap();
+            let (norm, worst) = it.paired_error_norm(0.0, &x, &mut groups).unwrap();
+            let groups: [&[usize]; 6] = [&[0, 7], &[1], &[3, 8, 2], &[4, 9], &[5, 10], &[6, 11]];
+            let size = |v: &[f64], g: &[usize]| g.iter().fold(0.0, |a: f64, &i| a.hypot(v[i]));
+            let scaled: Vec<f64> = (groups.iter())
+                .map(|g| {
+                    let sc = it.tol.absolute[g[0]] + 1e-6 * size(&x, g).max(size(&next, g));
+                    size(&e, g) / sc
+                })
+                .collect();
+            let rms = (scaled.iter().map(|r| r * r).sum::<f64>() / 6.0).sqrt();
+            assert!(
+                (norm - rms).abs() <= 1e-14 * rms,
+                "{trial}: {norm} against {rms}"
+            );
+            let k = (0..6)
+                .max_by(|&a, &b| scaled[a].total_cmp(&scaled[b]))
+                .unwrap();
+            assert_eq!(worst, groups[k][0], "{trial}: the worst group");
+        }
+    }
+
+    #[test]
+    fn the_paired_norm_names_the_first_non_finite_component() {
+        let (e, x) = (vec![1e-6; 12], vec![1.0; 12]);
+        // a new state's NaN (in a second component, 8, or the third, 2) and an infinite
+        // error: the earlier in the state vector is named, an error by its group's first
+        // component (11's by 6), as when the components are checked one at a time
+        for (bad_next, bad_error, named) in [(8, 5, 5), (8, 11, 6), (2, 6, 2), (11, 1, 1)] {
+            let mut next = vec![1.0; 12];
+            next[bad_next] = f64::NAN;
+            let mut e = e.clone();
+            e[bad_error] = f64::INFINITY;
+            let it = paired(&e, &next);
+            let mut groups = it.groups.clone().unwrap();
+            match it.paired_error_norm(3.0, &x, &mut groups) {
+                Err(IntegrationError::NonFinite { time_s, component }) => {
+                    assert_eq!((time_s, component), (3.0, named), "{bad_next}, {bad_error}")
+                }
+                other => panic!("{bad_next}, {bad_error}: {other:?}"),
+            }
         }
     }
 
