@@ -45,7 +45,7 @@ use super::terms::{
 use crate::control::{ControlOutput, CONTROL_STATES};
 use crate::vehicle::VehicleAt;
 use crate::vehicle::{Vehicle, MAX_MODES, MAX_TANKS};
-use crate::wind::WindProfile;
+use crate::wind::{WindAxes, WindMode, WindProfile};
 
 pub use crate::flight::ModelOptions;
 
@@ -197,6 +197,8 @@ pub struct Model<'a> {
     /// computed and returned in [`YawPlane::control`] ([`crate::linear`]), the counterpart
     /// of [`Model::actuator_input_rad`]. `None` in flight; used only flown in both planes.
     pub yaw_actuator_input_rad: Option<f64>,
+    /// The axes of the wind mode the model was made with ([`Model::wind_axes`]).
+    axes: (WindMode, WindAxes),
 }
 
 impl<'a> Model<'a> {
@@ -229,6 +231,17 @@ impl<'a> Model<'a> {
             actuator_input_rad: None,
             crosswind_offset_m_s: 0.0,
             yaw_actuator_input_rad: None,
+            axes: (options.wind_mode, options.wind_mode.axes()),
+        }
+    }
+
+    /// The axes of the options' wind mode ([`WindMode::axes`]): taken once when the model
+    /// is made (again if the options' mode has changed since).
+    #[inline]
+    pub fn wind_axes(&self) -> WindAxes {
+        match self.axes {
+            (mode, axes) if mode == self.options.wind_mode => axes,
+            _ => self.options.wind_mode.axes(),
         }
     }
 
@@ -247,7 +260,7 @@ impl<'a> Model<'a> {
     /// The in-plane wind (m/s) at altitude `h`.
     pub fn wind_at(&self, h: f64) -> f64 {
         match self.wind {
-            Some(w) => self.options.wind_scale * w.in_plane(h, self.options.wind_mode),
+            Some(w) => self.options.wind_scale * self.wind_axes().in_plane(w.sample(h)),
             None => 0.0,
         }
     }
@@ -257,9 +270,9 @@ impl<'a> Model<'a> {
     pub fn winds_at(&self, h: f64) -> (f64, f64) {
         match self.wind {
             Some(p) => {
-                let (s, mode) = (p.sample(h), self.options.wind_mode);
+                let (s, axes) = (p.sample(h), self.wind_axes());
                 let scale = self.options.wind_scale;
-                (scale * mode.in_plane(s), scale * mode.crosswind(s))
+                (scale * axes.in_plane(s), scale * axes.crosswind(s))
             }
             None => (0.0, 0.0),
         }
@@ -269,7 +282,7 @@ impl<'a> Model<'a> {
     /// both planes.
     pub fn crosswind_at(&self, h: f64) -> f64 {
         match self.wind {
-            Some(w) => self.options.wind_scale * w.crosswind(h, self.options.wind_mode),
+            Some(w) => self.options.wind_scale * self.wind_axes().crosswind(w.sample(h)),
             None => 0.0,
         }
     }
@@ -303,7 +316,7 @@ impl<'a> Model<'a> {
         let wind = |h: f64| self.wind_at(h) + self.wind_offset_m_s;
         let air = air_data(&self.options, self.wind, wind, x, sc);
         let offset = self.wind_offset_m_s;
-        let pen = Penetration::new(o, self.wind, offset, &air, sc);
+        let pen = Penetration::new(o, (self.wind, self.wind_axes()), offset, &air, sc);
         let control = (o.control, self.actuator_input_rad);
         let theta_c = self.vehicle.pitch_program.eval(t);
         let ap = autopilot::autopilot(&at, theta_c, &rigid, &el, lay.control(), x, dx, control);
@@ -367,8 +380,9 @@ impl<'a> Model<'a> {
             Some((yaw.v, (sps, cps), sc_phi)),
         );
         let offsets = (self.wind_offset_m_s, self.crosswind_offset_m_s);
+        let profile = (self.wind, self.wind_axes());
         let (pen, pen_y) =
-            Penetration::in_planes(o, self.wind, offsets, &air, (sth, cth), (sps, cps), sc_phi);
+            Penetration::in_planes(o, profile, offsets, &air, (sth, cth), (sps, cps), sc_phi);
         // the autopilots see the body's attitude errors and rates (cross_plane.rs)
         let theta_c = self.vehicle.pitch_program.eval(t);
         let attitudes = (rigid.theta, yaw.theta);

@@ -22,7 +22,7 @@ pub use gust::{check_gust, check_gust_amplitude, superpose, GustError, OneMinusC
 pub use io::{load_profile_or_default, shipped_profile};
 pub use profile::{
     components_from_direction, direction_from_components, measured, InPlaneCursor, PointsError,
-    ProfileMetadata, VectorCursor, WindMode, WindProfile, WindSample,
+    ProfileMetadata, VectorCursor, WindAxes, WindMode, WindProfile, WindSample,
 };
 pub use shipped::{DEFAULT_PROFILE, SHIPPED_PROFILES};
 

@@ -75,13 +75,7 @@ pub enum WindMode {
 impl WindMode {
     /// The in-plane (tailwind-positive) wind W (m/s) of a wind sample.
     pub fn in_plane(self, w: WindSample) -> f64 {
-        match self {
-            WindMode::Magnitude => w.speed_m_s,
-            WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
-                let (sa, ca) = sin_cos_deg(azimuth_deg);
-                w.east_m_s * sa + w.north_m_s * ca
-            }
-        }
+        component(self.tailwind_axis(), w)
     }
 
     /// The crosswind W_c (m/s) of a wind sample: in [`WindMode::Vector`] the component
@@ -89,8 +83,27 @@ impl WindMode {
     /// frame X downrange, Y to the left, Z up); zero in the pitch-plane modes.
     pub fn crosswind(self, w: WindSample) -> f64 {
         match self.crosswind_axis() {
-            Some((sa, ca)) => w.east_m_s * sa + w.north_m_s * ca,
+            Some(axis) => component(Some(axis), w),
             None => 0.0,
+        }
+    }
+
+    /// The mode's two axes, their sines and cosines taken once ([`WindAxes`]).
+    pub fn axes(self) -> WindAxes {
+        WindAxes {
+            tailwind: self.tailwind_axis(),
+            crosswind: self.crosswind_axis(),
+        }
+    }
+
+    /// (sin a, cos a) of the flight azimuth a in the azimuth and vector modes; None in
+    /// magnitude mode (the speed is the in-plane wind).
+    fn tailwind_axis(self) -> Axis {
+        match self {
+            WindMode::Magnitude => None,
+            WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
+                Some(sin_cos_deg(azimuth_deg))
+            }
         }
     }
 
@@ -106,6 +119,44 @@ impl WindMode {
     /// Whether the flight flies both planes (the vector wind).
     pub fn is_two_plane(self) -> bool {
         matches!(self, WindMode::Vector { .. })
+    }
+}
+
+/// A wind mode's axes ([`WindMode::axes`]): what reading a wind component of the mode
+/// needs, the sines and cosines of its azimuths taken once (a flight's model keeps them,
+/// and its evaluations read the profile without a trigonometric function).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindAxes {
+    /// The in-plane wind's: (sin a, cos a) of the flight azimuth a; None in magnitude mode.
+    tailwind: Axis,
+    /// The crosswind's: (sin c, cos c) of c = a - 90 deg; None in the pitch-plane modes.
+    crosswind: Axis,
+}
+
+impl WindAxes {
+    /// [`WindMode::in_plane`] of the mode of these axes, to the bit.
+    #[inline]
+    pub fn in_plane(self, w: WindSample) -> f64 {
+        component(self.tailwind, w)
+    }
+
+    /// [`WindMode::crosswind`] of the mode of these axes, to the bit.
+    #[inline]
+    pub fn crosswind(self, w: WindSample) -> f64 {
+        match self.crosswind {
+            Some(axis) => component(Some(axis), w),
+            None => 0.0,
+        }
+    }
+}
+
+/// The component of the wind sample `w` along `axis` ((sin, cos) of its azimuth; None:
+/// the speed).
+#[inline(always)]
+fn component(axis: Axis, w: WindSample) -> f64 {
+    match axis {
+        None => w.speed_m_s,
+        Some((sa, ca)) => w.east_m_s * sa + w.north_m_s * ca,
     }
 }
 
@@ -304,15 +355,14 @@ impl WindProfile {
     /// multiply-add (the altitudes of the segments along the body fall on one or a few
     /// pieces).
     pub fn in_plane_cursor(&self, mode: WindMode) -> InPlaneCursor<'_> {
-        let axis = match mode {
-            WindMode::Magnitude => None,
-            WindMode::Azimuth { azimuth_deg } | WindMode::Vector { azimuth_deg } => {
-                Some(sin_cos_deg(azimuth_deg))
-            }
-        };
+        self.in_plane_cursor_on(mode.axes())
+    }
+
+    /// [`WindProfile::in_plane_cursor`] of the mode whose axes are `axes`.
+    pub fn in_plane_cursor_on(&self, axes: WindAxes) -> InPlaneCursor<'_> {
         InPlaneCursor {
             profile: self,
-            axis,
+            axis: axes.tailwind,
             piece: Piece::EMPTY,
         }
     }
@@ -320,14 +370,15 @@ impl WindProfile {
     /// A cursor reading the tailwind and the crosswind of `mode` together
     /// ([`VectorCursor`]); None in the pitch-plane modes.
     pub fn vector_cursor(&self, mode: WindMode) -> Option<VectorCursor<'_>> {
-        let cross = mode.crosswind_axis()?;
-        let tail = match mode {
-            WindMode::Vector { azimuth_deg } => Some(sin_cos_deg(azimuth_deg)),
-            _ => None,
-        };
+        self.vector_cursor_on(mode.axes())
+    }
+
+    /// [`WindProfile::vector_cursor`] of the mode whose axes are `axes`.
+    pub fn vector_cursor_on(&self, axes: WindAxes) -> Option<VectorCursor<'_>> {
+        let cross = axes.crosswind?;
         Some(VectorCursor {
             profile: self,
-            axes: (tail, Some(cross)),
+            axes: (axes.tailwind, Some(cross)),
             piece: Piece::EMPTY,
             values: Pair::splat(0.0),
             slopes: Pair::splat(0.0),
@@ -343,7 +394,12 @@ impl WindProfile {
     /// [`WindProfile::in_plane_cursor`] reads the in-plane wind; None in the pitch-plane
     /// modes (no crosswind).
     pub fn crosswind_cursor(&self, mode: WindMode) -> Option<InPlaneCursor<'_>> {
-        mode.crosswind_axis().map(|axis| InPlaneCursor {
+        self.crosswind_cursor_on(mode.axes())
+    }
+
+    /// [`WindProfile::crosswind_cursor`] of the mode whose axes are `axes`.
+    pub fn crosswind_cursor_on(&self, axes: WindAxes) -> Option<InPlaneCursor<'_>> {
+        axes.crosswind.map(|axis| InPlaneCursor {
             profile: self,
             axis: Some(axis),
             piece: Piece::EMPTY,

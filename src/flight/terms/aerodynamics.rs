@@ -509,7 +509,7 @@ mod tests {
         };
         let (pen, pen_y) = Penetration::in_planes(
             &options,
-            Some(&profile),
+            (Some(&profile), options.wind_mode.axes()),
             (0.0, 0.0),
             &air,
             (sth, cth),

@@ -60,6 +60,8 @@ pub struct Penetration<'a> {
     profile: &'a WindProfile,
     /// The options' wind mode.
     mode: crate::wind::WindMode,
+    /// Its axes ([`crate::wind::WindMode::axes`]).
+    axes: crate::wind::WindAxes,
     /// Whether this is the yaw plane's: the crosswind's extra angles.
     crosswind: bool,
     /// The factor on the profile's in-plane wind and the wind added at every altitude
@@ -230,7 +232,7 @@ impl<'a> Penetration<'a> {
     /// zero), with the aerodynamics off or without airspeed: then every extra angle is zero.
     pub fn new(
         options: &ModelOptions,
-        profile: Option<&'a WindProfile>,
+        (profile, axes): (Option<&'a WindProfile>, crate::wind::WindAxes),
         wind_offset_m_s: f64,
         air: &AirData,
         sin_cos_theta: (f64, f64),
@@ -245,6 +247,7 @@ impl<'a> Penetration<'a> {
         on.then_some(Penetration {
             profile,
             mode: options.wind_mode,
+            axes,
             crosswind: false,
             scale_offset: (options.wind_scale, wind_offset_m_s),
             altitude_m: air.altitude_m,
@@ -271,7 +274,7 @@ impl<'a> Penetration<'a> {
     /// the vertical turns them with it.
     pub fn in_planes(
         options: &ModelOptions,
-        profile: Option<&'a WindProfile>,
+        (profile, axes): (Option<&'a WindProfile>, crate::wind::WindAxes),
         (wind_offset_m_s, crosswind_offset_m_s): (f64, f64),
         air: &AirData,
         (sth, cth): (f64, f64),
@@ -319,6 +322,7 @@ impl<'a> Penetration<'a> {
         let pitch = Penetration {
             profile,
             mode: options.wind_mode,
+            axes,
             crosswind: false,
             scale_offset: (options.wind_scale, wind_offset_m_s),
             altitude_m: air.altitude_m,
@@ -380,12 +384,12 @@ impl<'a> Penetration<'a> {
         let (scale, offset) = self.scale_offset;
         let sth = self.sin_elevation;
         let mut cursor = if self.crosswind {
-            match self.profile.crosswind_cursor(self.mode) {
+            match self.profile.crosswind_cursor_on(self.axes) {
                 Some(c) => c,
                 None => return,
             }
         } else {
-            self.profile.in_plane_cursor(self.mode)
+            self.profile.in_plane_cursor_on(self.axes)
         };
         // in chunks: the look-ups first (one after the other, each from the last), then the
         // angles (independent of one another: a vector loop, [`series_angles`])
@@ -660,7 +664,7 @@ impl Penetration<'_> {
         x_cg: f64,
         mut each: impl FnMut(usize, (&[f64], &[f64]), (&[f64], &[f64])),
     ) {
-        let Some(mut cursor) = self.profile.vector_cursor(self.mode) else {
+        let Some(mut cursor) = self.profile.vector_cursor_on(self.axes) else {
             return;
         };
         let scale = Pair::splat(self.scale_offset.0);
@@ -780,7 +784,7 @@ mod tests {
         let w = |z: f64| 0.01 * z;
         let a = air(h, (u, v), sc, w(h));
         let o = ModelOptions::default();
-        let pen = Penetration::new(&o, Some(&p), 0.0, &a, sc).unwrap();
+        let pen = Penetration::new(&o, (Some(&p), o.wind_mode.axes()), 0.0, &a, sc).unwrap();
         let (xcg, stations) = (15.0, [5.0, 15.0, 25.0]);
         let got = extra_angles(&pen, &stations, xcg);
         for (j, &s) in stations.iter().enumerate() {
@@ -883,7 +887,8 @@ mod tests {
             let o = ModelOptions::default();
             let p = profile(vec![0.0, 1000.0], vec![0.0, 1.0]);
             let a = air(1000.0, (u, v), (s, c), 0.0);
-            let pen = Penetration::new(&o, Some(&p), 0.0, &a, (s, c)).unwrap();
+            let pen =
+                Penetration::new(&o, (Some(&p), o.wind_mode.axes()), 0.0, &a, (s, c)).unwrap();
             series_plane_angles(&g, (&dws, &dwcs), (&mut out, &mut beta));
             for k in 0..dws.len() {
                 let (want_a, want_b) = if dws[k] == 0.0 && dwcs[k] == 0.0 {
@@ -947,25 +952,29 @@ mod tests {
         let a = air(3000.0, (u, v), sc, 25.0);
         let o = ModelOptions::default();
         let stations: Vec<f64> = (0..60).map(|j| 0.325 + 0.65 * j as f64).collect();
-        let pen = Penetration::new(&o, Some(&uniform), 0.0, &a, sc).unwrap();
+        let pen = Penetration::new(&o, (Some(&uniform), o.wind_mode.axes()), 0.0, &a, sc).unwrap();
         let mut calls = 0;
         pen.for_each(&stations, 14.0, |_, _| calls += 1);
         assert_eq!(calls, 0, "a uniform wind must give no extra angle");
         // a wind offset (the linear analysis's input) is uniform too
         let a5 = air(3000.0, (u, v), sc, 30.0);
-        let pen = Penetration::new(&o, Some(&uniform), 5.0, &a5, sc).unwrap();
+        let pen = Penetration::new(&o, (Some(&uniform), o.wind_mode.axes()), 5.0, &a5, sc).unwrap();
         pen.for_each(&stations, 14.0, |_, _| calls += 1);
         assert_eq!(calls, 0);
         let off = ModelOptions {
             gust_penetration: false,
             ..o
         };
-        assert!(Penetration::new(&off, Some(&uniform), 0.0, &a, sc).is_none());
-        assert!(Penetration::new(&o, None, 0.0, &a, sc).is_none());
+        assert!(
+            Penetration::new(&off, (Some(&uniform), off.wind_mode.axes()), 0.0, &a, sc).is_none()
+        );
+        assert!(Penetration::new(&o, (None, o.wind_mode.axes()), 0.0, &a, sc).is_none());
         let calm = ModelOptions {
             wind_scale: 0.0,
             ..o
         };
-        assert!(Penetration::new(&calm, Some(&uniform), 0.0, &a, sc).is_none());
+        assert!(
+            Penetration::new(&calm, (Some(&uniform), calm.wind_mode.axes()), 0.0, &a, sc).is_none()
+        );
     }
 }
