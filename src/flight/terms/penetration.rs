@@ -401,15 +401,13 @@ impl<'a> Penetration<'a> {
                 // the reference wind's arithmetic (`Model::wind_at` plus the offset)
                 *d = scale * cursor.at(h) + offset - self.wind_m_s;
             }
-            series_angles(dw, self.air_velocity_m_s, self.airspeed_squared, angle);
-            for (&d, a) in dw.iter().zip(angle.iter_mut()) {
-                *a = if d == 0.0 {
-                    0.0
-                } else if a.is_nan() {
-                    extra_angle(d, self.air_velocity_m_s, self.airspeed_squared)
-                } else {
-                    *a
-                };
+            // the stations off the series (none where every station took it)
+            if !series_angles(dw, self.air_velocity_m_s, self.airspeed_squared, angle) {
+                for (&d, a) in dw.iter().zip(angle.iter_mut()) {
+                    if a.is_nan() {
+                        *a = extra_angle(d, self.air_velocity_m_s, self.airspeed_squared);
+                    }
+                }
             }
             each(c * CHUNK, dw, angle);
         }
@@ -420,24 +418,29 @@ impl<'a> Penetration<'a> {
 pub(crate) const CHUNK: usize = 64;
 
 /// [`extra_angle`] of each wind difference `dw[k]` into `out[k]` where it takes the series
-/// (to the bit), NaN where it takes the atan2: a loop without branches, which the compiler
-/// makes a vector loop (AVX2's four lanes where the processor has it; the same operations
-/// in the same order, so the same values as one at a time).
-fn series_angles(dw: &[f64], air: (f64, f64), airspeed_squared: f64, out: &mut [f64]) {
+/// (to the bit), zero where the difference is zero, NaN where it takes the atan2: a loop
+/// without branches, which the compiler makes a vector loop (AVX2's four lanes where the
+/// processor has it; the same operations in the same order, so the same values as one at a
+/// time). True when no station takes the atan2 (then no angle is NaN).
+fn series_angles(dw: &[f64], air: (f64, f64), airspeed_squared: f64, out: &mut [f64]) -> bool {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
-        unsafe { series_angles_avx2(dw, air, airspeed_squared, out) };
-        return;
+        return unsafe { series_angles_avx2(dw, air, airspeed_squared, out) };
     }
-    series_angles_any(dw, air, airspeed_squared, out);
+    series_angles_any(dw, air, airspeed_squared, out)
 }
 
 /// [`series_angles`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn series_angles_avx2(dw: &[f64], air: (f64, f64), airspeed_squared: f64, out: &mut [f64]) {
-    series_angles_any(dw, air, airspeed_squared, out);
+unsafe fn series_angles_avx2(
+    dw: &[f64],
+    air: (f64, f64),
+    airspeed_squared: f64,
+    out: &mut [f64],
+) -> bool {
+    series_angles_any(dw, air, airspeed_squared, out)
 }
 
 /// [`series_angles`] for any processor: [`extra_angle`]'s series branch, written out.
@@ -447,16 +450,20 @@ fn series_angles_any(
     (horizontal, vertical): (f64, f64),
     airspeed_squared: f64,
     out: &mut [f64],
-) {
+) -> bool {
     for (o, &dw) in out.iter_mut().zip(dw) {
         let (y, x) = (-dw * vertical, airspeed_squared - dw * horizontal);
         let a = small_atan(y / x);
-        *o = if x > 0.0 && y.abs() < 0.01 * x {
+        *o = if dw == 0.0 {
+            0.0
+        } else if x > 0.0 && y.abs() < 0.01 * x {
             a
         } else {
             f64::NAN
         };
     }
+    // a second vector loop (a flag kept in the first makes it a loop one station at a time)
+    !out.iter().fold(false, |nan, a| nan | a.is_nan())
 }
 
 /// [`PlaneGeometry::extra_angles`] of the wind differences `(dw[k], dwc[k])` into
@@ -467,18 +474,19 @@ fn series_angles_any(
 /// compiler makes vector loops (AVX2's four lanes where the processor has it; the same
 /// operations in the same order, each branch's computed and the station's kept): the small
 /// angles' first, and only where a station of the chunk has a large angle, all of them.
+/// True when every station took the small angles' series or had no difference (then no
+/// angle is NaN).
 fn series_plane_angles(
     g: &PlaneGeometry,
     (dw, dwc): (&[f64], &[f64]),
     out: (&mut [f64], &mut [f64]),
-) {
+) -> bool {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
-        unsafe { series_plane_angles_avx2(g, (dw, dwc), out) };
-        return;
+        return unsafe { series_plane_angles_avx2(g, (dw, dwc), out) };
     }
-    series_plane_angles_any(g, (dw, dwc), out);
+    series_plane_angles_any(g, (dw, dwc), out)
 }
 
 /// [`series_plane_angles`] compiled for AVX2.
@@ -488,8 +496,8 @@ unsafe fn series_plane_angles_avx2(
     g: &PlaneGeometry,
     winds: (&[f64], &[f64]),
     out: (&mut [f64], &mut [f64]),
-) {
-    series_plane_angles_any(g, winds, out);
+) -> bool {
+    series_plane_angles_any(g, winds, out)
 }
 
 /// [`series_plane_angles`] for any processor.
@@ -498,7 +506,7 @@ fn series_plane_angles_any(
     g: &PlaneGeometry,
     (dw, dwc): (&[f64], &[f64]),
     (alpha, beta): (&mut [f64], &mut [f64]),
-) {
+) -> bool {
     let (alpha_p, beta_p) = g.angles_rad;
     let total_p = g.total_rad.0;
     let n = dw.len().min(dwc.len()).min(alpha.len()).min(beta.len());
@@ -518,7 +526,7 @@ fn series_plane_angles_any(
         (alpha[k], beta[k]) = if none { (0.0, 0.0) } else { (x, y) };
     }
     if all_small {
-        return;
+        return true;
     }
     // every branch (the first lines are the first pass's: through one helper that returns
     // the small-angle flag too, the compiler makes neither loop a vector loop)
@@ -545,6 +553,7 @@ fn series_plane_angles_any(
             (f64::NAN, f64::NAN)
         };
     }
+    false
 }
 
 /// The key (bits) and the angles (Delta alpha_j, Delta beta_j) of one joint pass.
@@ -696,11 +705,12 @@ impl Penetration<'_> {
                     };
                 }
             } else {
-                series_plane_angles(g, (dw, dwc), (alpha, beta));
-                // the stations off the series
-                for k in 0..n {
-                    if alpha[k].is_nan() {
-                        (alpha[k], beta[k]) = g.extra_angles(dw[k], dwc[k], self);
+                // the stations off the series (none where every station took one)
+                if !series_plane_angles(g, (dw, dwc), (alpha, beta)) {
+                    for k in 0..n {
+                        if alpha[k].is_nan() {
+                            (alpha[k], beta[k]) = g.extra_angles(dw[k], dwc[k], self);
+                        }
                     }
                 }
             }
@@ -854,7 +864,8 @@ mod tests {
         for &(th, u, v, w) in &AIR_STATES {
             let (s, c) = f64::sin_cos(th);
             let earth = (u * c - v * s, u * s + v * c);
-            series_angles(&dws, earth, u * u + v * v, &mut out);
+            let all = series_angles(&dws, earth, u * u + v * v, &mut out);
+            assert_eq!(all, out.iter().all(|a| !a.is_nan()));
             for (&d, &a) in dws.iter().zip(&out) {
                 let want = extra_angle(d, earth, u * u + v * v);
                 if a.is_nan() {
@@ -889,7 +900,8 @@ mod tests {
             let a = air(1000.0, (u, v), (s, c), 0.0);
             let pen =
                 Penetration::new(&o, (Some(&p), o.wind_mode.axes()), 0.0, &a, (s, c)).unwrap();
-            series_plane_angles(&g, (&dws, &dwcs), (&mut out, &mut beta));
+            let all_small = series_plane_angles(&g, (&dws, &dwcs), (&mut out, &mut beta));
+            assert!(!all_small || out.iter().all(|a| !a.is_nan()));
             for k in 0..dws.len() {
                 let (want_a, want_b) = if dws[k] == 0.0 && dwcs[k] == 0.0 {
                     // chunks_in_planes' zero where neither wind differs
@@ -929,7 +941,11 @@ mod tests {
                 small_chunks += 1;
                 let pick = |x: &[f64]| small.iter().map(|&k| x[k]).collect::<Vec<f64>>();
                 let (mut a, mut b) = (vec![0.0; small.len()], vec![0.0; small.len()]);
-                series_plane_angles(&g, (&pick(&dws), &pick(&dwcs)), (&mut a, &mut b));
+                assert!(series_plane_angles(
+                    &g,
+                    (&pick(&dws), &pick(&dwcs)),
+                    (&mut a, &mut b)
+                ));
                 let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
                 assert_eq!(
                     (bits(&a), bits(&b)),
