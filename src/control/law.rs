@@ -62,6 +62,7 @@ pub struct ControlOutput {
 
 /// The controller's state derivatives. `c` are the states [b, b', e, delta, delta'];
 /// `beta_c` is the autopilot command (rad). Returns the derivatives and the effective gimbal.
+#[inline(always)]
 pub fn actuator_derivatives(p: &ControlParams, c: &[f64], beta_c: f64, dc: &mut [f64]) -> f64 {
     let (wf, zf) = (p.filter_frequency_rad_s, p.filter_damping_ratio);
     let (b, bd, e, d, dd) = (c[0], c[1], c[2], c[3], c[4]);

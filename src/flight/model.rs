@@ -299,6 +299,21 @@ impl<'a> Model<'a> {
     /// flight; what only the record needs is then not computed).
     #[inline]
     pub fn rates(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            unsafe { self.rates_avx2(t, x, dx) };
+            return;
+        }
+        self.evaluate_inline(t, x, dx);
+    }
+
+    /// [`Model::rates`] compiled for AVX2: the same operations in the same order (no fused
+    /// multiply-add), in AVX2's encodings (its broadcasts and three-operand forms, fewer
+    /// instructions).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rates_avx2(&self, t: f64, x: &[f64], dx: &mut [f64]) {
         self.evaluate_inline(t, x, dx);
     }
 

@@ -309,6 +309,7 @@ impl ElasticState {
     /// yaw plane's modes r_i and slosh eta_k in the fields of the pitch plane's (the yaw
     /// plane takes the same mode shapes, frequencies and slosh analogs; all zero when `lay`
     /// has no yaw).
+    #[inline(always)]
     pub fn of_plane(plane: Plane, lay: &StateLayout, at: &VehicleAt, x: &[f64]) -> ElasticState {
         let (n, ns) = (lay.modes, lay.slosh);
         let yaw = plane == Plane::Yaw;

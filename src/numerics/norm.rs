@@ -34,7 +34,17 @@ mod tests {
 
     #[test]
     fn both_branches_give_norm2_to_the_bit() {
-        let values = [0.0, -0.0, 1.0, -3.5, 1e-300, -2.5e-310, 7e150, f64::NAN, f64::INFINITY];
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5,
+            1e-300,
+            -2.5e-310,
+            7e150,
+            f64::NAN,
+            f64::INFINITY,
+        ];
         for &a in &values {
             for &b in &values {
                 let (x, y) = (norm2(a, b), norm2_both_branches(a, b));

@@ -105,6 +105,33 @@ pub fn penetration_sums(
     modes: usize,
     pen: &Penetration,
 ) -> Option<PenetrationSums> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { penetration_sums_avx2(at, modes, pen) };
+    }
+    penetration_sums_any(at, modes, pen)
+}
+
+/// [`penetration_sums`] compiled for AVX2 (the same operations in the same order: AVX2's
+/// encodings, its broadcasts and three-operand forms, fewer instructions).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn penetration_sums_avx2(
+    at: &VehicleAt,
+    modes: usize,
+    pen: &Penetration,
+) -> Option<PenetrationSums> {
+    penetration_sums_any(at, modes, pen)
+}
+
+/// [`penetration_sums`] for any processor.
+#[inline(always)]
+fn penetration_sums_any(
+    at: &VehicleAt,
+    modes: usize,
+    pen: &Penetration,
+) -> Option<PenetrationSums> {
     let g = &at.vehicle.grid;
     let mut sums = LaneSums::<1>::default();
     let mut any = false;
@@ -283,6 +310,32 @@ impl LaneSums<2> {
 pub fn penetration_sums_in_planes(
     at: &VehicleAt,
     modes: usize,
+    planes: (Option<&Penetration>, Option<&Penetration>),
+) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { penetration_sums_in_planes_avx2(at, modes, planes) };
+    }
+    penetration_sums_in_planes_any(at, modes, planes)
+}
+
+/// [`penetration_sums_in_planes`] compiled for AVX2, as [`penetration_sums_avx2`].
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn penetration_sums_in_planes_avx2(
+    at: &VehicleAt,
+    modes: usize,
+    planes: (Option<&Penetration>, Option<&Penetration>),
+) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
+    penetration_sums_in_planes_any(at, modes, planes)
+}
+
+/// [`penetration_sums_in_planes`] for any processor.
+#[inline(always)]
+fn penetration_sums_in_planes_any(
+    at: &VehicleAt,
+    modes: usize,
     (pitch, yaw): (Option<&Penetration>, Option<&Penetration>),
 ) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
     let (Some(pitch), Some(_)) = (pitch, yaw) else {
@@ -359,6 +412,7 @@ pub fn aero_loads_with(
 /// The aerodynamic forces of both planes of a flight in both planes: [`aero_loads_with`] of
 /// the pitch plane in `air` and of the yaw plane in `yaw_air` (the same Mach number), each
 /// plane's to the bit, with the force coefficients taken once.
+#[inline(always)]
 pub fn aero_loads_in_planes(
     at: &VehicleAt,
     (air, yaw_air): (&AirData, &AirData),

@@ -113,6 +113,7 @@ pub type YawAttitude = (f64, (f64, f64), (f64, f64));
 /// [`air_data`] flown in both planes when `yaw` gives the yaw plane's w, (sin, cos) of psi
 /// and of the body's roll phi from the Euler frame: `winds` gives the in-plane wind W and
 /// (with yaw) the crosswind W_c at an altitude.
+#[inline(always)]
 pub fn air_data_in_planes(
     options: &ModelOptions,
     profile: Option<&crate::wind::WindProfile>,

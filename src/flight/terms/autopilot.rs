@@ -22,6 +22,7 @@ use crate::vehicle::VehicleAt;
 /// set, drives the network instead of the command (the loop opened for the linear
 /// analysis); `control_on` false makes the command zero.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn autopilot(
     at: &VehicleAt,
     attitude_command_rad: f64,

@@ -72,6 +72,7 @@ impl PlaneTerms<f64> {
 }
 
 /// Writes the right-hand side of each free mode's equation into `rhs[i]`.
+#[inline(always)]
 pub fn right_hand_side(
     at: &VehicleAt,
     rigid: &RigidState,
@@ -87,6 +88,7 @@ pub fn right_hand_side(
 /// plane (`yaw`, `el_yaw`, `f_yaw`, in the pitch plane's terms) into `rhs_yaw`, side by
 /// side: each to the bit its own call's. The planes share the vehicle, the axial velocity,
 /// gravity and the geometric stiffness (the pitch plane's are read).
+#[inline(always)]
 pub fn right_hand_side_in_planes(
     at: &VehicleAt,
     (rigid, yaw): (&RigidState, &RigidState),

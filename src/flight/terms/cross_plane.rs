@@ -188,6 +188,7 @@ fn plane_terms(
 /// The coupling terms of both planes (pitch, yaw) and J2_py, of the rigid states `pitch`
 /// (u, v, theta, Omega_p) and `yaw` (u, w, psi, Omega_y) with the elastic states `el` and
 /// `el_yaw`, on the vehicle at `at`.
+#[inline(always)]
 pub fn cross_terms(
     at: &VehicleAt,
     (pitch, yaw): (&RigidState, &RigidState),

@@ -8,6 +8,7 @@ use crate::flight::{AccelerationLayout, RigidState, StateLayout, MAX_DOF};
 
 /// Writes the kinematic and acceleration parts of the state derivative `dx` of state `x`
 /// (the controller's part is the autopilot's).
+#[inline(always)]
 pub fn state_derivative(
     lay: &StateLayout,
     rigid: &RigidState,
@@ -47,6 +48,7 @@ pub fn state_derivative(
 /// cos(psi) and psi' the body rates rolled back, phi' = -theta' sin(psi)), and the yaw
 /// plane's coordinates' rates from `accel_yaw` (laid out as `accel`).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn state_derivative_two_plane(
     lay: &StateLayout,
     rigid: &RigidState,

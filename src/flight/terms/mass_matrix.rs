@@ -42,6 +42,7 @@ pub struct InertiaSums {
 }
 
 /// The sums S1, J2 and their rates of the elastic state `el` on the vehicle at `at`.
+#[inline(always)]
 pub fn inertia_sums(at: &VehicleAt, el: &ElasticState) -> InertiaSums {
     let (nt, y, yd) = (el.riding, &el.y, &el.y_dot);
     let m = &at.slosh_mass;
@@ -238,6 +239,7 @@ pub fn solve(a: &MassMatrix, rhs: &DofVector, dim: usize) -> [f64; MAX_DOF] {
 /// (v, theta) system and n modal equations M_i q_i'' = c_i; u' and xi_k'' follow by
 /// back-substitution. The same solution as the full factorization to round-off (a test
 /// compares them on the booster's matrices).
+#[inline(always)]
 pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] {
     solve_structured_with(p, (p.axial, p.rest[1][1], 0.0), rhs)
 }
@@ -245,7 +247,7 @@ pub fn solve_structured(p: &MassMatrixParts, rhs: &DofVector) -> [f64; MAX_DOF] 
 /// [`solve_structured`] of `p` with its axial row replaced by `axial`, its (theta, theta)
 /// entry by `entry` and `less` taken from that (the same solution as of a copy of `p` so
 /// changed, to the bit; [`solve_two_plane`] solves such systems).
-#[inline]
+#[inline(always)]
 fn solve_structured_with(
     p: &MassMatrixParts,
     changes: ((f64, f64), f64, f64),
@@ -258,7 +260,7 @@ fn solve_structured_with(
 /// [`solve_structured_with`] of each of the `R` right-hand sides `rhs`, what depends on the
 /// matrix alone (the reciprocals of the slosh diagonals and of the mass, the (v, theta)
 /// determinant) taken once: each solution to the bit the one of its own call.
-#[inline]
+#[inline(always)]
 fn solve_structured_many<const R: usize>(
     p: &MassMatrixParts,
     (axial, entry, less): ((f64, f64), f64, f64),
@@ -362,6 +364,7 @@ fn solve_structured_many<const R: usize>(
 /// y. Exact (no term dropped), and with S1_y = J2_py = 0 the pitch plane's solution is the
 /// one-plane solution to the bit. Returns the pitch and yaw accelerations, the yaw plane's
 /// laid out as the pitch plane's with u' in its first entry.
+#[inline(always)]
 pub fn solve_two_plane(
     p: &MassMatrixParts,
     mut rhs: DofVector,

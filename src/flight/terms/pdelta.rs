@@ -26,6 +26,7 @@ use crate::vehicle::MAX_MODES;
 /// `(a_x, D)`; the slosh masses of every tank count in the compression below their stations.
 /// Midpoint rule over the vehicle's grid, evaluated from the interval's polynomial terms
 /// ([`crate::vehicle::IntervalTerms`]).
+#[inline(always)]
 pub fn geometric_stiffness(
     at: &VehicleAt,
     modes: usize,

@@ -272,6 +272,7 @@ impl<'a> Penetration<'a> {
     /// attack's components less P's ([`plane_angles`]): the same function of the wind
     /// vector's difference on the body in every direction, so that a profile turned about
     /// the vertical turns them with it.
+    #[inline(always)]
     pub fn in_planes(
         options: &ModelOptions,
         (profile, axes): (Option<&'a WindProfile>, crate::wind::WindAxes),

@@ -14,6 +14,7 @@ use crate::flight::{ElasticState, RigidState};
 use crate::vehicle::VehicleAt;
 
 /// Writes the right-hand side of each free slosh mass's equation into `rhs[k]`.
+#[inline(always)]
 pub fn right_hand_side(
     at: &VehicleAt,
     rigid: &RigidState,
