@@ -635,16 +635,42 @@ impl VectorCursor<'_> {
             self.piece = Piece::EMPTY;
             return Pair::splat(f64::NAN);
         }
-        let j = piece_index(self.profile, h, self.piece.index);
-        let (a, b) = (
-            piece(self.profile, self.axes.0, j, h),
-            piece(self.profile, self.axes.1, j, h),
-        );
-        // one look-up: the same altitudes and origin for both components
-        debug_assert!(a.low == b.low && a.high == b.high && a.origin == b.origin);
-        self.piece = a;
-        (self.values, self.slopes) = (Pair::new(a.value, b.value), Pair::new(a.slope, b.slope));
-        self.values + Pair::splat(h - a.origin) * self.slopes
+        let pr = self.profile;
+        let j = piece_index(pr, h, self.piece.index);
+        let (hs, n) = (&pr.altitude_m, pr.altitude_m.len());
+        match self.axes {
+            (Some((st, ct)), Some((sc, cc))) if j > 0 && j < n => {
+                // between two levels (the common case): both components' levels in the
+                // two lanes, each [`piece`]'s value and slope to the bit
+                let (sines, cosines) = (Pair::new(st, sc), Pair::new(ct, cc));
+                let level = |i: usize| {
+                    Pair::splat(pr.east_m_s[i]) * sines + Pair::splat(pr.north_m_s[i]) * cosines
+                };
+                let (a, b) = (level(j - 1), level(j));
+                let (low, high) = (hs[j - 1], hs[j]);
+                let slope = |a: f64, b: f64| if a == b { 0.0 } else { (b - a) / (high - low) };
+                let ([a0, a1], [b0, b1]) = (a.lanes(), b.lanes());
+                let slopes = [slope(a0, b0), slope(a1, b1)];
+                self.piece = Piece {
+                    low,
+                    high,
+                    origin: low,
+                    value: a0,
+                    slope: slopes[0],
+                    index: j,
+                };
+                (self.values, self.slopes) = (a, Pair::new(slopes[0], slopes[1]));
+            }
+            _ => {
+                let (a, b) = (piece(pr, self.axes.0, j, h), piece(pr, self.axes.1, j, h));
+                // one look-up: the same altitudes and origin for both components
+                debug_assert!(a.low == b.low && a.high == b.high && a.origin == b.origin);
+                self.piece = a;
+                (self.values, self.slopes) =
+                    (Pair::new(a.value, b.value), Pair::new(a.slope, b.slope));
+            }
+        }
+        self.values + Pair::splat(h - self.piece.origin) * self.slopes
     }
 }
 

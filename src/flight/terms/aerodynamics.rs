@@ -370,6 +370,7 @@ fn moments_about(k: &crate::vehicle::AeroAt, x: f64) -> (f64, f64, f64) {
 /// `theta_dot`, with the extra local angles of gust penetration `penetration` (None: the
 /// wind at the reference point's altitude along the whole body); zero with
 /// `aerodynamics_on` false or no airspeed.
+#[inline(always)]
 pub fn aero_loads(
     at: &VehicleAt,
     air: &AirData,
@@ -387,6 +388,7 @@ pub fn aero_loads(
 
 /// [`aero_loads`] with the penetration's sums over the segments already taken (None: no
 /// extra angle anywhere).
+#[inline(always)]
 pub fn aero_loads_with(
     at: &VehicleAt,
     air: &AirData,
