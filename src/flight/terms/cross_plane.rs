@@ -55,7 +55,7 @@ pub fn euler_rates(
 /// pitch error is theta_c - theta (to round-off) and the yaw error zero (exactly). A
 /// rotation of the flight about the vertical turns the errors with it, as it turns the
 /// body rates the gyros see.
-#[inline]
+#[inline(always)]
 pub fn attitude_errors(
     theta_c: f64,
     theta: f64,
@@ -78,7 +78,7 @@ pub fn attitude_errors(
 /// [`attitude_errors`]: with psi = phi = 0 exactly (no yaw motion yet) theta itself and psi,
 /// the same angles without the round-off of the general expression (so that a flight in
 /// both planes with no crosswind is the pitch plane's flight to the bit).
-#[inline]
+#[inline(always)]
 pub fn sensed_attitudes(
     theta_c: f64,
     (theta, psi): (f64, f64),

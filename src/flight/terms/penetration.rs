@@ -557,8 +557,12 @@ fn series_plane_angles_any(
     false
 }
 
-/// The key (bits) and the angles (Delta alpha_j, Delta beta_j) of one joint pass.
-type JointPass = (Vec<u64>, Vec<(f64, f64)>);
+/// The length of a joint pass's key ([`Penetration::write_extra_angles`]).
+const KEY_LEN: usize = 29;
+
+/// The key (bits; None once read) and the angles (Delta alpha_j, Delta beta_j) of one joint
+/// pass.
+type JointPass = (Option<[u64; KEY_LEN]>, Vec<(f64, f64)>);
 
 thread_local! {
     /// The last joint pass [`Penetration::write_extra_angles`] made, by the bits of what it
@@ -566,7 +570,7 @@ thread_local! {
     /// plane's of the same evaluation, and the second reads the first's pass (once: then
     /// the key is cleared).
     static LAST_PASS: std::cell::RefCell<JointPass> =
-        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        const { std::cell::RefCell::new((None, Vec::new())) };
 }
 
 impl Penetration<'_> {
@@ -581,58 +585,63 @@ impl Penetration<'_> {
             self.for_each(stations, x_cg, |j, d| out[j] = d);
             return;
         };
-        // everything the joint pass reads, as bits (the profile and the stations by address)
-        let mut key: Vec<u64> = vec![
+        // everything the joint pass reads, as bits (the profile and the stations by address),
+        // in an array (no allocation: two calls a flight sample)
+        let mode = match self.mode {
+            crate::wind::WindMode::Vector { azimuth_deg } => azimuth_deg.to_bits(),
+            _ => u64::MAX,
+        };
+        let bits = f64::to_bits;
+        let ([ua, va, wa], [t0, t1, t2], [c0, c1, c2]) =
+            (g.air_m_s, g.per_tailwind, g.per_crosswind);
+        let key: [u64; KEY_LEN] = [
             self.profile as *const WindProfile as u64,
             stations.as_ptr() as u64,
             stations.len() as u64,
+            bits(x_cg),
+            bits(self.altitude_m),
+            bits(self.sin_elevation),
+            bits(self.scale_offset.0),
+            bits(self.air_velocity_m_s.0),
+            bits(self.air_velocity_m_s.1),
+            bits(self.airspeed_squared),
+            bits(g.angles_rad.0),
+            bits(g.angles_rad.1),
+            bits(g.total_rad.0),
+            bits(g.total_rad.1),
+            bits(g.winds_m_s.0),
+            bits(g.winds_m_s.1),
+            bits(g.offsets_m_s.0),
+            bits(g.offsets_m_s.1),
+            u64::from(g.in_pitch_plane),
+            bits(ua),
+            bits(va),
+            bits(wa),
+            bits(t0),
+            bits(t1),
+            bits(t2),
+            bits(c0),
+            bits(c1),
+            bits(c2),
+            mode,
         ];
-        key.extend(
-            [
-                x_cg,
-                self.altitude_m,
-                self.sin_elevation,
-                self.scale_offset.0,
-                self.air_velocity_m_s.0,
-                self.air_velocity_m_s.1,
-                self.airspeed_squared,
-                g.angles_rad.0,
-                g.angles_rad.1,
-                g.total_rad.0,
-                g.total_rad.1,
-                g.winds_m_s.0,
-                g.winds_m_s.1,
-                g.offsets_m_s.0,
-                g.offsets_m_s.1,
-                f64::from(u8::from(g.in_pitch_plane)),
-            ]
-            .into_iter()
-            .chain(g.air_m_s)
-            .chain(g.per_tailwind)
-            .chain(g.per_crosswind)
-            .map(f64::to_bits),
-        );
-        key.push(match self.mode {
-            crate::wind::WindMode::Vector { azimuth_deg } => azimuth_deg.to_bits(),
-            _ => u64::MAX,
-        });
         let yaw = self.crosswind;
         LAST_PASS.with(|last| {
             let mut last = last.borrow_mut();
-            let hit = last.0 == key;
+            let hit = last.0 == Some(key);
             if !hit {
                 let mut angles = std::mem::take(&mut last.1);
                 angles.clear();
                 angles.resize(stations.len(), (0.0, 0.0));
                 self.both_planes(g, stations, x_cg, |j, a, b| angles[j] = (a, b));
-                *last = (key, angles);
+                *last = (Some(key), angles);
             }
             for (o, &(a, b)) in out.iter_mut().zip(&last.1) {
                 *o = if yaw { b } else { a };
             }
             if hit {
                 // read once: the next call is another evaluation's
-                last.0.clear();
+                last.0 = None;
             }
         });
     }

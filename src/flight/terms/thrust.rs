@@ -74,6 +74,7 @@ fn in_plane(
 /// The thrust of a flight in both planes: [`thrust_and_gimbal`] with the gimbal at
 /// `(delta_p, delta_y)` (rad) in pitch and yaw and the planes' elastic states `(el, el_y)`;
 /// the pitch plane's and the yaw plane's [`ThrustAt`].
+#[inline(always)]
 pub fn thrust_on_two_axes(
     at: &VehicleAt,
     t: f64,
