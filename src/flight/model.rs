@@ -291,6 +291,18 @@ impl<'a> Model<'a> {
     /// every derived quantity. Pure: no state is kept between calls.
     #[inline]
     pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            return unsafe { self.evaluate_avx2(t, x, dx) };
+        }
+        self.evaluate_inline(t, x, dx)
+    }
+
+    /// [`Model::evaluate`] compiled for AVX2, as [`Model::rates_avx2`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn evaluate_avx2(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
         self.evaluate_inline(t, x, dx)
     }
 
