@@ -657,12 +657,7 @@ mod tests {
         // |(e_i, e_j[, e_k])| against atol_i + rtol max(|x_group|, |next_group|), the RMS
         // over the groups (1 alone, (0, 7), (3, 8, 2), (4, 9), (5, 10), (6, 11))
         let mut seed = 7u64;
-        let mut random = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut random = || crate::numerics::test_uniform(&mut seed);
         for trial in 0..50 {
             let e: Vec<f64> = (0..12).map(|_| 1e-4 * random()).collect();
             let x: Vec<f64> = (0..12).map(|_| random()).collect();

@@ -22,3 +22,13 @@ pub use interpolation::{
 pub use norm::norm2;
 pub use pair::{Lane, Pair};
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};
+
+/// A uniform number in [-0.5, 0.5) from a 64-bit linear congruential generator (Knuth's
+/// MMIX constants) advanced in `seed`: the unit tests' reproducible random inputs.
+#[cfg(test)]
+pub(crate) fn test_uniform(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+}

@@ -489,12 +489,7 @@ mod tests {
     fn the_written_out_solve_agrees_with_nalgebra_to_round_off() {
         // symmetric positive definite matrices of every size, with a spread of magnitudes
         let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = || crate::numerics::test_uniform(&mut seed);
         for trial in 0..200 {
             let mut g = MassMatrix::zeros();
             let scale = 10f64.powi(trial % 7 - 3);
