@@ -539,6 +539,17 @@ fn piece_index(pr: &WindProfile, h: f64, hint: usize) -> usize {
     }
 }
 
+/// The slope (m/s per m) of a component between two levels at altitudes `(low, high)` with
+/// the values `(a, b)` there: exactly zero where the two are equal.
+#[inline(always)]
+fn slope_between((a, b): (f64, f64), (low, high): (f64, f64)) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (b - a) / (high - low)
+    }
+}
+
 /// The piece of the component along `axis` ((sin a, cos a) of its azimuth; None the speed)
 /// of `pr` at the place `j` ([`piece_index`]) of altitude `h`.
 fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece {
@@ -565,11 +576,7 @@ fn piece(pr: &WindProfile, axis: Option<(f64, f64)>, j: usize, h: f64) -> Piece 
             high: hs[j],
             origin: hs[j - 1],
             value: a,
-            slope: if a == b {
-                0.0
-            } else {
-                (b - a) / (hs[j] - hs[j - 1])
-            },
+            slope: slope_between((a, b), (hs[j - 1], hs[j])),
             index: j,
         }
     } else if hs[0] > 0.0 && h > 0.0 {
@@ -648,9 +655,11 @@ impl VectorCursor<'_> {
                 };
                 let (a, b) = (level(j - 1), level(j));
                 let (low, high) = (hs[j - 1], hs[j]);
-                let slope = |a: f64, b: f64| if a == b { 0.0 } else { (b - a) / (high - low) };
                 let ([a0, a1], [b0, b1]) = (a.lanes(), b.lanes());
-                let slopes = [slope(a0, b0), slope(a1, b1)];
+                let slopes = [
+                    slope_between((a0, b0), (low, high)),
+                    slope_between((a1, b1), (low, high)),
+                ];
                 self.piece = Piece {
                     low,
                     high,
