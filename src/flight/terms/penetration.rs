@@ -58,9 +58,7 @@ fn small_atan(z: f64) -> f64 {
 pub struct Penetration<'a> {
     /// The wind profile.
     profile: &'a WindProfile,
-    /// The options' wind mode.
-    mode: crate::wind::WindMode,
-    /// Its axes ([`crate::wind::WindMode::axes`]).
+    /// The axes of the options' wind mode ([`crate::wind::WindMode::axes`]).
     axes: crate::wind::WindAxes,
     /// Whether this is the yaw plane's: the crosswind's extra angles.
     crosswind: bool,
@@ -246,7 +244,6 @@ impl<'a> Penetration<'a> {
         let [ua, va] = air.air_velocity_m_s;
         on.then_some(Penetration {
             profile,
-            mode: options.wind_mode,
             axes,
             crosswind: false,
             scale_offset: (options.wind_scale, wind_offset_m_s),
@@ -322,7 +319,6 @@ impl<'a> Penetration<'a> {
         let vertical = ua_c * sth + va * cth - wa_s * sth;
         let pitch = Penetration {
             profile,
-            mode: options.wind_mode,
             axes,
             crosswind: false,
             scale_offset: (options.wind_scale, wind_offset_m_s),
@@ -557,12 +553,15 @@ fn series_plane_angles_any(
     false
 }
 
-/// The length of a joint pass's key ([`Penetration::write_extra_angles`]).
-const KEY_LEN: usize = 29;
+/// The length of a joint pass's key of bits ([`Penetration::write_extra_angles`]).
+const KEY_LEN: usize = 28;
 
-/// The key (bits; None once read) and the angles (Delta alpha_j, Delta beta_j) of one joint
-/// pass.
-type JointPass = (Option<[u64; KEY_LEN]>, Vec<(f64, f64)>);
+/// The key (its bits and the wind mode's axes; None once read) and the angles
+/// (Delta alpha_j, Delta beta_j) of one joint pass.
+type JointPass = (
+    Option<([u64; KEY_LEN], crate::wind::WindAxes)>,
+    Vec<(f64, f64)>,
+);
 
 thread_local! {
     /// The last joint pass [`Penetration::write_extra_angles`] made, by the bits of what it
@@ -587,10 +586,6 @@ impl Penetration<'_> {
         };
         // everything the joint pass reads, as bits (the profile and the stations by address),
         // in an array (no allocation: two calls a flight sample)
-        let mode = match self.mode {
-            crate::wind::WindMode::Vector { azimuth_deg } => azimuth_deg.to_bits(),
-            _ => u64::MAX,
-        };
         let bits = f64::to_bits;
         let ([ua, va, wa], [t0, t1, t2], [c0, c1, c2]) =
             (g.air_m_s, g.per_tailwind, g.per_crosswind);
@@ -623,8 +618,8 @@ impl Penetration<'_> {
             bits(c0),
             bits(c1),
             bits(c2),
-            mode,
         ];
+        let key = (key, self.axes);
         let yaw = self.crosswind;
         LAST_PASS.with(|last| {
             let mut last = last.borrow_mut();
