@@ -25,7 +25,7 @@
 
 use super::model::Evaluation;
 use super::state::AccelerationLayout;
-use super::terms::aerodynamics::{inverse_airspeed_of, local_angle_of_attack};
+use super::terms::aerodynamics::{inverse_airspeed_of, local_angle_of_attack, with_modes};
 use crate::vehicle::MAX_MODES;
 
 /// The bending moment at every segment edge, two ways, and the shear force.
@@ -211,14 +211,7 @@ unsafe fn segment_loads_avx2(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoad
 #[inline(always)]
 fn segment_loads_any(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
     // the mode count as a constant, so that the per-segment loops unroll
-    match ev.elastic.modes {
-        0 => segment_loads_n::<0>(ev, fld, seg),
-        1 => segment_loads_n::<1>(ev, fld, seg),
-        2 => segment_loads_n::<2>(ev, fld, seg),
-        3 => segment_loads_n::<3>(ev, fld, seg),
-        4 => segment_loads_n::<4>(ev, fld, seg),
-        _ => segment_loads_n::<MAX_MODES>(ev, fld, seg),
-    }
+    with_modes!(ev.elastic.modes, N => segment_loads_n::<N>(ev, fld, seg))
 }
 
 /// [`segment_loads`] with `N` free modes: segment by segment over the interval's columns

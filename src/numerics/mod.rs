@@ -23,6 +23,26 @@ pub use norm::norm2;
 pub use pair::{Lane, Pair};
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};
 
+/// `$call` with the constant `$c` equal to `$value` where that is one of the literals in
+/// the brackets, else to `$max`: a count known at run time made a constant, so that the
+/// loops over it unroll (the mode counts of the sums and the loads, the mass matrix's block
+/// sizes).
+macro_rules! with_const {
+    ($value:expr, $c:ident in [$($n:literal)*] else $max:expr => $call:expr) => {
+        match $value {
+            $($n => {
+                const $c: usize = $n;
+                $call
+            })*
+            _ => {
+                const $c: usize = $max;
+                $call
+            }
+        }
+    };
+}
+pub(crate) use with_const;
+
 /// A uniform number in [-0.5, 0.5) from a 64-bit linear congruential generator (Knuth's
 /// MMIX constants) advanced in `seed`: the unit tests' reproducible random inputs.
 #[cfg(test)]

@@ -76,24 +76,14 @@ pub struct PenetrationSums {
 }
 
 /// `$call` with the constant `$m` the number of modes `$modes` (0 to 4, else
-/// [`MAX_MODES`]), so that the sums' loops over the modes are unrolled for the vehicle's.
+/// [`MAX_MODES`]), so that the loops over the modes are unrolled for the vehicle's
+/// ([`crate::numerics::with_const`]; the sums here and the loads' segments).
 macro_rules! with_modes {
     ($modes:expr, $m:ident => $call:expr) => {
-        with_modes!(@arms $modes, $m, $call, 0 1 2 3 4)
-    };
-    (@arms $modes:expr, $m:ident, $call:expr, $($n:literal)*) => {
-        match $modes {
-            $($n => {
-                const $m: usize = $n;
-                $call
-            })*
-            _ => {
-                const $m: usize = MAX_MODES;
-                $call
-            }
-        }
+        $crate::numerics::with_const!($modes, $m in [0 1 2 3 4] else MAX_MODES => $call)
     };
 }
+pub(crate) use with_modes;
 
 /// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
 /// segments where `pen` gives an extra angle; None where it gives none. Out of line: inlined

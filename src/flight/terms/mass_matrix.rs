@@ -17,6 +17,7 @@
 //! the rest).
 
 use crate::flight::{ElasticState, MAX_DOF};
+use crate::numerics::with_const;
 use crate::vehicle::VehicleAt;
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use nalgebra::SVector;
@@ -303,14 +304,7 @@ fn solve_structured_many<const R: usize>(
         };
         for (out, c) in out.iter_mut().zip(&c) {
             let y = &mut out[1..ds];
-            match nb {
-                2 => cholesky_solve::<2>(a, c, y),
-                3 => cholesky_solve::<3>(a, c, y),
-                4 => cholesky_solve::<4>(a, c, y),
-                5 => cholesky_solve::<5>(a, c, y),
-                6 => cholesky_solve::<6>(a, c, y),
-                _ => cholesky_solve::<MAX_BLOCK>(a, c, y),
-            }
+            with_const!(nb, N in [2 3 4 5 6] else MAX_BLOCK => cholesky_solve::<N>(a, c, y))
         }
     } else {
         let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
