@@ -26,6 +26,7 @@
 use super::model::Evaluation;
 use super::state::AccelerationLayout;
 use super::terms::aerodynamics::{inverse_airspeed_of, local_angle_of_attack, with_modes};
+use crate::numerics::{Lane, Pair};
 use crate::vehicle::MAX_MODES;
 
 /// The bending moment at every segment edge, two ways, and the shear force.
@@ -279,6 +280,7 @@ fn segment_loads_n<const N: usize>(ev: &Evaluation, fld: &Field, seg: &mut Segme
 /// The concentrated loads: the point masses (their own pitch inertia as a couple) and the
 /// slosh masses (free ones through their springs; frozen ones riding with the structure at
 /// their tank's deflection, xi_k = 0), appended to `items`.
+#[inline(always)]
 fn concentrated_loads(ev: &Evaluation, fld: &Field, items: &mut Vec<Item>) {
     let at = &ev.vehicle_at;
     let v = at.vehicle;
@@ -319,6 +321,7 @@ fn concentrated_loads(ev: &Evaluation, fld: &Field, items: &mut Vec<Item>) {
 /// The elastic deflection at the grid edges, written into `seg.edge_deflection`: at the
 /// gimbal from the modes' values there, elsewhere the mean of the Taylor estimates from the
 /// two neighbouring midpoints (at the nose, from the one below).
+#[inline(always)]
 fn edge_deflections(ev: &Evaluation, seg: &mut SegmentLoads) {
     let g = &ev.vehicle_at.vehicle.grid;
     let n = g.len();
@@ -336,85 +339,146 @@ fn edge_deflections(ev: &Evaluation, seg: &mut SegmentLoads) {
 }
 
 /// The per-sample working arrays of [`force_summation`] (one set per thread, so that the
-/// 15,000 samples of a flight do not allocate them 15,000 times).
+/// 15,000 samples of a flight do not allocate them 15,000 times), for up to two planes.
 #[derive(Default)]
 struct Scratch {
-    /// The per-segment loads.
-    segments: SegmentLoads,
-    /// The concentrated loads.
-    items: Vec<Item>,
+    /// The per-segment loads, plane by plane.
+    segments: [SegmentLoads; 2],
+    /// The concentrated loads, plane by plane.
+    items: [Vec<Item>; 2],
 }
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
-/// The force-summation bending moment and the shear at every grid edge, written into
-/// `moment` and `shear`, swept from the nose: segment j lies between edges j and j+1, its
-/// force at its midpoint. Returns the largest elastic slope |u'| at the midpoints (rad).
-fn force_summation(
-    ev: &Evaluation,
-    moment: &mut [f64],
+/// The force-summation bending moment at every grid edge of `L` planes (T = f64 and L = 1,
+/// or T = [`Pair`] and L = 2: one evaluation each, `evs`, plane p's written into
+/// `moments[p]`), swept from the nose: segment j lies between edges j and j+1, its force at
+/// its midpoint. The first plane's shear and axial compressive load are written where asked
+/// for. Returns the first plane's largest elastic slope |u'| at the midpoints (rad).
+fn force_summation<T: Lane, const L: usize>(
+    evs: [&Evaluation; L],
+    moments: [&mut [f64]; L],
     shear: Option<&mut [f64]>,
     axial: Option<&mut [f64]>,
 ) -> f64 {
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
         let Scratch { segments, items } = &mut *scratch;
-        segments.resize(ev.vehicle_at.vehicle.grid.len());
-        items.clear();
-        sweep(ev, moment, (shear, axial), segments, items)
+        let n = evs[0].vehicle_at.vehicle.grid.len();
+        for (seg, it) in segments.iter_mut().zip(items.iter_mut()).take(L) {
+            seg.resize(n);
+            it.clear();
+        }
+        sweep::<T, L>(
+            evs,
+            moments,
+            (shear, axial),
+            &mut segments[..L],
+            &mut items[..L],
+        )
     })
 }
 
-/// [`force_summation`] with its working arrays (`seg` sized to the grid, `items` empty); the
-/// shear and the axial compressive load written where asked for.
-fn sweep(
-    ev: &Evaluation,
-    moment: &mut [f64],
+/// [`force_summation`] with its working arrays (`segs` sized to the grid, `items` empty),
+/// a plane's in each entry. The planes' sums are swept side by side in the lanes of `T`,
+/// each plane's to the bit what it would be alone (the same operations in the same order).
+fn sweep<T: Lane, const L: usize>(
+    evs: [&Evaluation; L],
+    moments: [&mut [f64]; L],
     (mut shear, mut axial_out): (Option<&mut [f64]>, Option<&mut [f64]>),
-    seg: &mut SegmentLoads,
-    items: &mut Vec<Item>,
+    segs: &mut [SegmentLoads],
+    items: &mut [Vec<Item>],
 ) -> f64 {
-    let at = &ev.vehicle_at;
-    let g = &at.vehicle.grid;
-    let fld = Field::of(ev);
-    segment_loads(ev, &fld, seg);
-    edge_deflections(ev, seg);
-    concentrated_loads(ev, &fld, items);
-    // from the nose down: each concentrated load joins the sums once the sweep passes it
-    items.sort_by(|a, b| b.station.total_cmp(&a.station));
+    let g = &evs[0].vehicle_at.vehicle.grid;
+    for p in 0..L {
+        let fld = Field::of(evs[p]);
+        segment_loads(evs[p], &fld, &mut segs[p]);
+        edge_deflections(evs[p], &mut segs[p]);
+        concentrated_loads(evs[p], &fld, &mut items[p]);
+        // from the nose down: each concentrated load joins the sums once the sweep passes
+        // it (the planes' loads sit at the same stations, so that they sort alike)
+        items[p].sort_by(|a, b| b.station.total_cmp(&a.station));
+    }
+    debug_assert!(items[1..L].iter().all(|it| it
+        .iter()
+        .map(|i| i.station)
+        .eq(items[0].iter().map(|i| i.station))));
     let n = g.len();
     let ne = n + 1;
-    let (edges, mids, ub) = (&g.edges[..ne], &g.mids[..n], &seg.edge_deflection[..ne]);
-    let (force_j, axial_j, u_j) = (&seg.force[..n], &seg.axial[..n], &seg.deflection[..n]);
-    let moment = &mut moment[..ne];
-    let (mut force, mut first, mut axial, mut axial_u) = (0.0, 0.0, 0.0, 0.0);
-    let mut ahead = ItemSums::default();
-    let mut next_item = 0;
-    for e in (0..ne).rev() {
+    let (edges, mids) = (&g.edges[..ne], &g.mids[..n]);
+    let column = |c: fn(&SegmentLoads) -> &[f64], len: usize| -> [&[f64]; L] {
+        std::array::from_fn(|p| &c(&segs[p])[..len])
+    };
+    let force_j = column(|s| &s.force, n);
+    let axial_j = column(|s| &s.axial, n);
+    let u_j = column(|s| &s.deflection, n);
+    let ub_e = column(|s| &s.edge_deflection, ne);
+    let lanes = |c: &[&[f64]; L], k: usize| T::gather(|p| c[p][k]);
+    let mut moments = moments.map(|m| &mut m[..ne]);
+    let zero = T::splat(0.0);
+    let (mut force, mut first, mut axial, mut axial_u) = (zero, zero, zero, zero);
+    let mut ahead = ItemSums {
+        lateral: zero,
+        station_lateral: zero,
+        couple: zero,
+        axial: zero,
+        axial_offset: zero,
+    };
+    let mut edge = |e: usize, ahead: &ItemSums<T>| {
         // segment e lies above edge e (the nose edge n has none)
         if e < n {
-            let (f, a) = (force_j[e], axial_j[e]);
+            let (f, a) = (lanes(&force_j, e), lanes(&axial_j, e));
             force += f;
-            first += mids[e] * f;
+            first += T::splat(mids[e]) * f;
             axial += a;
-            axial_u += a * u_j[e];
+            axial_u += a * lanes(&u_j, e);
         }
-        let (sb, ub) = (edges[e], ub[e]);
-        while next_item < items.len() && items[next_item].station > sb {
-            ahead.add(&items[next_item]);
-            next_item += 1;
+        let (sb, ub) = (edges[e], lanes(&ub_e, e));
+        let m = first - T::splat(sb) * force + axial_u - ub * axial + ahead.moment(sb, ub);
+        for (p, moment) in moments.iter_mut().enumerate() {
+            moment[e] = m.lane(p);
         }
-        moment[e] = first - sb * force + axial_u - ub * axial + ahead.moment(sb, ub);
         if let Some(s) = shear.as_deref_mut() {
-            s[e] = force + ahead.lateral;
+            s[e] = (force + ahead.lateral).lane(0);
         }
         if let Some(p) = axial_out.as_deref_mut() {
-            p[e] = axial + ahead.axial;
+            p[e] = (axial + ahead.axial).lane(0);
+        }
+    };
+    // edge by edge from the nose down, a concentrated load joining the sums ahead before the
+    // first edge below its station: the edges between two loads' stations are swept without
+    // looking at the loads
+    let mut e = ne;
+    for k in 0..=items[0].len() {
+        let join = items[0]
+            .get(k)
+            .map_or(0, |it| edges.partition_point(|&s| s < it.station));
+        while e > join {
+            e -= 1;
+            edge(e, &ahead);
+        }
+        if k < items[0].len() {
+            ahead.add(items_side_by_side(items, k));
         }
     }
-    largest_of(n, |j| seg.slope[j].abs())
+    largest_of(n, |j| segs[0].slope[j].abs())
+}
+
+/// The concentrated load `k` of every plane (`items[p][k]`, at one station), side by side.
+#[inline(always)]
+fn items_side_by_side<T: Lane>(items: &[Vec<Item>], k: usize) -> (f64, [T; 4]) {
+    let of = |f: fn(&Item) -> f64| T::gather(|p| f(&items[p][k]));
+    (
+        items[0][k].station,
+        [
+            of(|i| i.lateral),
+            of(|i| i.couple),
+            of(|i| i.axial),
+            of(|i| i.offset),
+        ],
+    )
 }
 
 /// The largest of `value(0..n)` (zero when none is above zero; NaN values are passed
@@ -443,27 +507,32 @@ fn largest_of(n: usize, value: impl Fn(usize) -> f64) -> f64 {
 
 /// The running sums of the concentrated loads ahead of a station: their moment about the
 /// deflected station (s_b, u_b) is sum s_k F_k - s_b sum F_k + sum C_k
-/// + sum P_k y_k - u_b sum P_k.
-#[derive(Debug, Default)]
-struct ItemSums {
-    lateral: f64,
-    station_lateral: f64,
-    couple: f64,
-    axial: f64,
-    axial_offset: f64,
+/// + sum P_k y_k - u_b sum P_k (in each lane of `T`, a plane's).
+#[derive(Debug)]
+struct ItemSums<T> {
+    lateral: T,
+    station_lateral: T,
+    couple: T,
+    axial: T,
+    axial_offset: T,
 }
 
-impl ItemSums {
-    fn add(&mut self, it: &Item) {
-        self.lateral += it.lateral;
-        self.station_lateral += it.station * it.lateral;
-        self.couple += it.couple;
-        self.axial += it.axial;
-        self.axial_offset += it.axial * it.offset;
+impl<T: Lane> ItemSums<T> {
+    /// Adds the load at `station` of lateral force, couple, axial load and offset
+    /// `[lateral, couple, axial, offset]`.
+    #[inline(always)]
+    fn add(&mut self, (station, [lateral, couple, axial, offset]): (f64, [T; 4])) {
+        self.lateral += lateral;
+        self.station_lateral += T::splat(station) * lateral;
+        self.couple += couple;
+        self.axial += axial;
+        self.axial_offset += axial * offset;
     }
 
-    fn moment(&self, sb: f64, ub: f64) -> f64 {
-        self.station_lateral - sb * self.lateral + self.couple + self.axial_offset - ub * self.axial
+    #[inline(always)]
+    fn moment(&self, sb: f64, ub: T) -> T {
+        self.station_lateral - T::splat(sb) * self.lateral + self.couple + self.axial_offset
+            - ub * self.axial
     }
 }
 
@@ -483,7 +552,7 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
     let ne = ev.vehicle_at.vehicle.grid.edges.len();
     let mut fs = vec![0.0; ne];
     let mut shear = vec![0.0; ne];
-    force_summation(ev, &mut fs, Some(&mut shear), None);
+    force_summation::<f64, 1>([ev], [&mut fs], Some(&mut shear), None);
     BendingMoments {
         force_summation_n_m: fs,
         mode_displacement_n_m: (0..ne).map(|e| mode_displacement(ev, e)).collect(),
@@ -493,22 +562,80 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 
 /// The loads a flight sample keeps ([`SampleLoads`]) at the load station `station_m` (m).
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
-    sample_loads_of_plane(ev, station_m, true)
+    let ne = ev.vehicle_at.vehicle.grid.edges.len();
+    let (mut fs, mut axial) = (vec![0.0; ne], vec![0.0; ne]);
+    let slope = force_summation::<f64, 1>([ev], [&mut fs], None, Some(&mut axial));
+    plane_loads(ev, station_m, (fs, axial), slope)
 }
 
-/// [`sample_loads`], with the axial load distribution only `with_axial` (the
-/// yaw plane's is the pitch plane's: the planes share the axial forces; without it
-/// [`SampleLoads::axial_load_n`] is empty).
-pub(super) fn sample_loads_of_plane(
+/// The yaw plane's loads of a flight sample in both planes, and the resultant's peaks along
+/// the body.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct YawLoads {
+    /// The yaw plane's bending moment by force summation (N m), at the grid edges.
+    pub distribution_n_m: Vec<f64>,
+    /// The yaw plane's moment by force summation at the load station (N m).
+    pub at_station_n_m: f64,
+    /// The yaw plane's moment by the mode-displacement sum at the load station (N m).
+    pub modal_at_station_n_m: f64,
+    /// The largest resultant moment along the body, |(M_pitch, M_yaw)| (N m)...
+    pub peak_resultant_n_m: f64,
+    /// ... and the station where it is (m; the gimbal's when there is none).
+    pub peak_resultant_station_m: f64,
+    /// The largest extreme-fibre strain of the resultant moment, r |M| / EI (edges without a
+    /// positive EI left out).
+    pub peak_resultant_strain: f64,
+}
+
+/// The loads a flight sample in both planes keeps: the pitch plane's of the evaluation `ev`
+/// (its [`sample_loads`]) and the yaw plane's of its yaw view `yaw`
+/// ([`Evaluation::yaw_view`]), the two swept side by side, with the resultant's peaks.
+pub(super) fn sample_loads_in_planes(
+    ev: &Evaluation,
+    yaw: &Evaluation,
+    station_m: f64,
+) -> (SampleLoads, YawLoads) {
+    let edges = &ev.vehicle_at.vehicle.grid.edges;
+    let ne = edges.len();
+    let (mut fs, mut fs_yaw, mut axial) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
+    let moments = [&mut fs[..], &mut fs_yaw[..]];
+    let slope = force_summation::<Pair, 2>([ev, yaw], moments, None, Some(&mut axial));
+    let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
+    let (mut peak, mut station, mut strain) = (0.0f64, edges[0], 0.0f64);
+    for (e, (mp, my)) in fs.iter().zip(&fs_yaw).enumerate() {
+        let m = crate::numerics::norm2(*mp, *my);
+        if m > peak {
+            (peak, station) = (m, edges[e]);
+        }
+        let s = per_moment[e] * m;
+        if s > strain {
+            strain = s;
+        }
+    }
+    let (j, w) = station_weight(edges, station_m);
+    let (m0, m1) = (mode_displacement(yaw, j - 1), mode_displacement(yaw, j));
+    let yaw_loads = YawLoads {
+        at_station_n_m: crate::numerics::lerp(fs_yaw[j - 1], fs_yaw[j], w),
+        modal_at_station_n_m: crate::numerics::lerp(m0, m1, w),
+        distribution_n_m: fs_yaw,
+        peak_resultant_n_m: peak,
+        peak_resultant_station_m: station,
+        peak_resultant_strain: strain,
+    };
+    (plane_loads(ev, station_m, (fs, axial), slope), yaw_loads)
+}
+
+/// A plane's [`SampleLoads`] at station `station_m` of its evaluation `ev`, from its
+/// force-summation distribution `fs`, the axial load distribution `axial` and the largest
+/// elastic slope `peak_elastic_slope_rad`.
+#[inline(always)]
+fn plane_loads(
     ev: &Evaluation,
     station_m: f64,
-    with_axial: bool,
+    (fs, axial): (Vec<f64>, Vec<f64>),
+    peak_elastic_slope_rad: f64,
 ) -> SampleLoads {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
-    let mut fs = vec![0.0; edges.len()];
-    let mut axial = vec![0.0; if with_axial { edges.len() } else { 0 }];
-    let wanted = with_axial.then_some(&mut axial[..]);
-    let peak_elastic_slope_rad = force_summation(ev, &mut fs, None, wanted);
     let (j, w) = station_weight(edges, station_m);
     let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
@@ -555,4 +682,125 @@ pub fn slosh_relative_moment(ev: &Evaluation, station_m: f64) -> f64 {
         }
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flight::{Model, ModelOptions, StateLayout};
+    use crate::vehicle::Vehicle;
+    use crate::wind::{ProfileMetadata, WindMode, WindProfile};
+
+    /// The moment at every edge by the definition (the module's sum, term by term over every
+    /// segment and concentrated load forward of the edge) from the evaluation's segment and
+    /// concentrated loads.
+    fn moment_by_definition(ev: &Evaluation) -> Vec<f64> {
+        let g = &ev.vehicle_at.vehicle.grid;
+        let n = g.len();
+        let fld = Field::of(ev);
+        let mut seg = SegmentLoads::default();
+        seg.resize(n);
+        segment_loads(ev, &fld, &mut seg);
+        edge_deflections(ev, &mut seg);
+        let mut items = Vec::new();
+        concentrated_loads(ev, &fld, &mut items);
+        (0..=n)
+            .map(|e| {
+                let (sb, ub) = (g.edges[e], seg.edge_deflection[e]);
+                let segments: f64 = (e..n)
+                    .map(|j| {
+                        (g.mids[j] - sb) * seg.force[j] + seg.axial[j] * (seg.deflection[j] - ub)
+                    })
+                    .sum();
+                let concentrated: f64 = (items.iter().filter(|it| it.station > sb))
+                    .map(|it| {
+                        (it.station - sb) * it.lateral + it.couple + it.axial * (it.offset - ub)
+                    })
+                    .sum();
+                segments + concentrated
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_sweep_of_one_plane_and_of_both_side_by_side_is_the_moments_definition() {
+        // a state in flight, loaded in both planes: pitched over, yawed, every mode and slosh
+        // mass displaced and moving, under a wind that turns with altitude
+        let v = Vehicle::default_booster();
+        let alt = vec![0.0, 6000.0, 12000.0];
+        let (east, north) = (vec![0.0, 30.0, 45.0], vec![0.0, 20.0, -15.0]);
+        let profile =
+            WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap();
+        let options = ModelOptions {
+            wind_mode: WindMode::Vector { azimuth_deg: 90.0 },
+            ..ModelOptions::default()
+        };
+        let model = Model::new(&v, Some(&profile), options);
+        let lay = model.layout;
+        let mut x = model.initial_state();
+        for (i, value) in [
+            (StateLayout::Z, 8000.0),
+            (StateLayout::U, 300.0),
+            (StateLayout::V, 4.0),
+            (StateLayout::THETA, 1.2),
+            (StateLayout::THETA_DOT, 0.01),
+            (lay.w(), -3.0),
+            (lay.psi(), 0.02),
+            (lay.psi_dot(), -0.004),
+        ] {
+            x[i] = value;
+        }
+        for i in 0..lay.modes {
+            let s = 1.0 + i as f64;
+            (x[lay.q(i)], x[lay.q_dot(i)]) = (0.01 / s, 0.05 / s);
+            (x[lay.r(i)], x[lay.r_dot(i)]) = (-0.008 / s, 0.03 / s);
+        }
+        for k in 0..lay.slosh {
+            (x[lay.xi(k)], x[lay.eta(k)]) = (0.02, -0.015);
+        }
+        let mut dx = vec![0.0; x.len()];
+        let ev = model.evaluate(60.0, &x, &mut dx);
+        let yaw = ev.yaw_view().expect("flown in both planes");
+        assert!(!v.point_masses.is_empty() && !v.tanks.is_empty());
+        let station = v.load_station_m;
+        let (pitch, yaw_loads) = sample_loads_in_planes(&ev, &yaw, station);
+        let apart = [sample_loads(&ev, station), sample_loads(&yaw, station)];
+        for (plane, (e, swept)) in [
+            (&ev, &pitch.distribution_n_m),
+            (&yaw, &yaw_loads.distribution_n_m),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let defined = moment_by_definition(e);
+            let one = &bending_moments(e).force_summation_n_m;
+            let peak = defined.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+            assert!(peak > 1e5, "plane {plane}: loaded ({peak:.3e} N m)");
+            for (k, d) in defined.iter().enumerate() {
+                for (how, m) in [("alone", one[k]), ("side by side", swept[k])] {
+                    assert!(
+                        (m - d).abs() <= 1e-12 * peak,
+                        "plane {plane}, edge {k}, swept {how}: {m} against {d} by the definition"
+                    );
+                }
+            }
+            // side by side, each plane's sweep is its own alone, to the bit
+            assert_eq!(swept, &apart[plane].distribution_n_m, "plane {plane}");
+        }
+        assert_eq!(pitch, apart[0]);
+        let y = &apart[1];
+        assert_eq!(yaw_loads.at_station_n_m, y.at_station_n_m);
+        assert_eq!(yaw_loads.modal_at_station_n_m, y.modal_at_station_n_m);
+        // the resultant's largest along the body and where it is, against hypot's
+        let resultant: Vec<f64> = (pitch.distribution_n_m.iter().zip(&y.distribution_n_m))
+            .map(|(a, b)| a.hypot(*b))
+            .collect();
+        let (at, largest) =
+            (resultant.iter().enumerate()).fold(
+                (0, 0.0f64),
+                |(k, m), (e, r)| if *r > m { (e, *r) } else { (k, m) },
+            );
+        assert!((yaw_loads.peak_resultant_n_m - largest).abs() <= 1e-15 * largest);
+        assert_eq!(yaw_loads.peak_resultant_station_m, v.grid.edges[at]);
+    }
 }

@@ -531,7 +531,14 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
     let ev = model.evaluate(t, x, &mut dx[..x.len()]);
     let lay = model.layout;
     let v = model.vehicle;
-    let bm = loads::sample_loads(&ev, v.load_station_m);
+    let yaw_view = ev.yaw_view();
+    let (bm, bm_yaw) = match &yaw_view {
+        Some(yv) => {
+            let (pitch, yaw) = loads::sample_loads_in_planes(&ev, yv, v.load_station_m);
+            (pitch, Some(yaw))
+        }
+        None => (loads::sample_loads(&ev, v.load_station_m), None),
+    };
     let mut modal = [0.0; MAX_MODES];
     let mut modal_rate = [0.0; MAX_MODES];
     let mut freq = [0.0; MAX_MODES];
@@ -547,7 +554,9 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
         slosh[k] = x[lay.xi(k)];
     }
     let (u, vv) = (x[StateLayout::U], x[StateLayout::V]);
-    let yaw = ev.yaw_view().map(|yv| yaw_sample(model, x, &ev, &yv, &bm));
+    let yaw = yaw_view
+        .zip(bm_yaw)
+        .map(|(yv, yaw_loads)| yaw_sample(model, x, (&ev, &yv), (&bm, yaw_loads)));
     let w = if lay.yaw { x[lay.w()] } else { 0.0 };
     let s = Sample {
         time_s: t,
@@ -590,17 +599,15 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
 }
 
 /// The yaw plane's part of the sample at state `x` of `model` flown in both planes, of the
-/// evaluation `ev`, its yaw view `yv` and the pitch plane's loads `pitch`.
+/// evaluation `ev` and its yaw view `yv`, with the pitch plane's loads `pitch` and the yaw
+/// plane's `bm` (with the resultant's peaks).
 fn yaw_sample(
     model: &Model,
     x: &[f64],
-    ev: &Evaluation,
-    yv: &Evaluation,
-    pitch: &loads::SampleLoads,
+    (ev, yv): (&Evaluation, &Evaluation),
+    (pitch, bm): (&loads::SampleLoads, loads::YawLoads),
 ) -> YawSample {
     let (lay, v) = (model.layout, model.vehicle);
-    // the axial load is the pitch plane's (the sample keeps it once)
-    let bm = loads::sample_loads_of_plane(yv, v.load_station_m, false);
     let mut modal = [0.0; MAX_MODES];
     for (i, m) in modal.iter_mut().enumerate().take(lay.modes) {
         *m = x[lay.r(i)];
@@ -608,24 +615,6 @@ fn yaw_sample(
     let mut slosh = [0.0; MAX_TANKS];
     for (k, e) in slosh.iter_mut().enumerate().take(lay.slosh) {
         *e = x[lay.eta(k)];
-    }
-    let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
-    let edges = &v.grid.edges;
-    let (mut peak, mut station, mut strain) = (0.0f64, edges[0], 0.0f64);
-    for (e, (mp, my)) in pitch
-        .distribution_n_m
-        .iter()
-        .zip(&bm.distribution_n_m)
-        .enumerate()
-    {
-        let m = crate::numerics::norm2(*mp, *my);
-        if m > peak {
-            (peak, station) = (m, edges[e]);
-        }
-        let s = per_moment[e] * m;
-        if s > strain {
-            strain = s;
-        }
     }
     let (mp, my) = (pitch.at_station_n_m, bm.at_station_n_m);
     let y = ev.yaw.as_ref().expect("a yaw view has a yaw plane");
@@ -647,8 +636,8 @@ fn yaw_sample(
         bending_moment_distribution_n_m: bm.distribution_n_m,
         resultant_moment_n_m: mp.hypot(my),
         resultant_direction_deg: my.atan2(mp).to_degrees(),
-        peak_resultant_along_body_n_m: peak,
-        peak_resultant_station_m: station,
-        peak_resultant_strain: strain,
+        peak_resultant_along_body_n_m: bm.peak_resultant_n_m,
+        peak_resultant_station_m: bm.peak_resultant_station_m,
+        peak_resultant_strain: bm.peak_resultant_strain,
     }
 }

@@ -113,6 +113,8 @@ pub trait Lane:
     fn splat(x: f64) -> Self;
     /// Lane `i`'s value (f64: its one lane, 0).
     fn lane(self, i: usize) -> f64;
+    /// The value whose lane `i` is `f(i)`.
+    fn gather(f: impl Fn(usize) -> f64) -> Self;
 }
 
 impl Lane for f64 {
@@ -124,6 +126,10 @@ impl Lane for f64 {
     fn lane(self, _: usize) -> f64 {
         self
     }
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> f64) -> f64 {
+        f(0)
+    }
 }
 
 impl Lane for Pair {
@@ -134,6 +140,10 @@ impl Lane for Pair {
     #[inline(always)]
     fn lane(self, i: usize) -> f64 {
         self.lanes()[i]
+    }
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> f64) -> Pair {
+        Pair::new(f(0), f(1))
     }
 }
 
