@@ -187,9 +187,8 @@ pub fn local_angles_of_attack(ev: &Evaluation) -> Vec<f64> {
 }
 
 /// The per-segment loads: lateral force, axial compressive load, deflection and slope at the
-/// midpoint, written into `seg` (its extra angles of gust penetration filled in first).
+/// midpoint, written into `seg` (its extra angles of gust penetration filled in already).
 fn segment_loads(ev: &Evaluation, fld: &Field, seg: &mut SegmentLoads) {
-    extra_angles(ev, &mut seg.extra_alpha);
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
@@ -356,12 +355,16 @@ thread_local! {
 /// or T = [`Pair`] and L = 2: one evaluation each, `evs`, plane p's written into
 /// `moments[p]`), swept from the nose: segment j lies between edges j and j+1, its force at
 /// its midpoint. The first plane's shear and axial compressive load are written where asked
-/// for. Returns the first plane's largest elastic slope |u'| at the midpoints (rad).
+/// for. The extra angles of gust penetration are the evaluations' own
+/// ([`Penetration::write_extra_angles`](super::terms::penetration::Penetration::write_extra_angles)),
+/// or plane p's lane p of `kept` where given (the angles the evaluation's pass took,
+/// [`Model::evaluate_keeping_angles`](super::Model::evaluate_keeping_angles), one per
+/// segment). Returns the first plane's largest elastic slope |u'| at the midpoints (rad).
 fn force_summation<T: Lane, const L: usize>(
     evs: [&Evaluation; L],
     moments: [&mut [f64]; L],
-    shear: Option<&mut [f64]>,
-    axial: Option<&mut [f64]>,
+    (shear, axial): (Option<&mut [f64]>, Option<&mut [f64]>),
+    kept: Option<&[(f64, f64)]>,
 ) -> f64 {
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
@@ -371,17 +374,23 @@ fn force_summation<T: Lane, const L: usize>(
             seg.resize(n);
             it.clear();
         }
-        sweep::<T, L>(
-            evs,
-            moments,
-            (shear, axial),
-            &mut segments[..L],
-            &mut items[..L],
-        )
+        let (segs, items) = (&mut segments[..L], &mut items[..L]);
+        for (p, seg) in segs.iter_mut().enumerate() {
+            match kept {
+                Some(kept) => {
+                    for (a, k) in seg.extra_alpha.iter_mut().zip(kept) {
+                        *a = if p == 0 { k.0 } else { k.1 };
+                    }
+                }
+                None => extra_angles(evs[p], &mut seg.extra_alpha),
+            }
+        }
+        sweep::<T, L>(evs, moments, (shear, axial), segs, items)
     })
 }
 
-/// [`force_summation`] with its working arrays (`segs` sized to the grid, `items` empty),
+/// [`force_summation`] with its working arrays (`segs` sized to the grid and holding the
+/// extra angles, `items` empty),
 /// a plane's in each entry. The planes' sums are swept side by side in the lanes of `T`,
 /// each plane's to the bit what it would be alone (the same operations in the same order).
 fn sweep<T: Lane, const L: usize>(
@@ -552,7 +561,7 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
     let ne = ev.vehicle_at.vehicle.grid.edges.len();
     let mut fs = vec![0.0; ne];
     let mut shear = vec![0.0; ne];
-    force_summation::<f64, 1>([ev], [&mut fs], Some(&mut shear), None);
+    force_summation::<f64, 1>([ev], [&mut fs], (Some(&mut shear), None), None);
     BendingMoments {
         force_summation_n_m: fs,
         mode_displacement_n_m: (0..ne).map(|e| mode_displacement(ev, e)).collect(),
@@ -562,9 +571,19 @@ pub fn bending_moments(ev: &Evaluation) -> BendingMoments {
 
 /// The loads a flight sample keeps ([`SampleLoads`]) at the load station `station_m` (m).
 pub fn sample_loads(ev: &Evaluation, station_m: f64) -> SampleLoads {
+    sample_loads_kept(ev, station_m, None)
+}
+
+/// [`sample_loads`] with the extra angles of gust penetration `kept` the evaluation's pass
+/// took where given (one per segment, [`Model::evaluate_keeping_angles`](super::Model::evaluate_keeping_angles)).
+pub(super) fn sample_loads_kept(
+    ev: &Evaluation,
+    station_m: f64,
+    kept: Option<&[(f64, f64)]>,
+) -> SampleLoads {
     let ne = ev.vehicle_at.vehicle.grid.edges.len();
     let (mut fs, mut axial) = (vec![0.0; ne], vec![0.0; ne]);
-    let slope = force_summation::<f64, 1>([ev], [&mut fs], None, Some(&mut axial));
+    let slope = force_summation::<f64, 1>([ev], [&mut fs], (None, Some(&mut axial)), kept);
     plane_loads(ev, station_m, (fs, axial), slope)
 }
 
@@ -589,17 +608,19 @@ pub(super) struct YawLoads {
 
 /// The loads a flight sample in both planes keeps: the pitch plane's of the evaluation `ev`
 /// (its [`sample_loads`]) and the yaw plane's of its yaw view `yaw`
-/// ([`Evaluation::yaw_view`]), the two swept side by side, with the resultant's peaks.
+/// ([`Evaluation::yaw_view`]), the two swept side by side, with the resultant's peaks; the
+/// extra angles of gust penetration `kept` the evaluation's pass took where given, as
+/// [`sample_loads_kept`].
 pub(super) fn sample_loads_in_planes(
-    ev: &Evaluation,
-    yaw: &Evaluation,
+    (ev, yaw): (&Evaluation, &Evaluation),
     station_m: f64,
+    kept: Option<&[(f64, f64)]>,
 ) -> (SampleLoads, YawLoads) {
     let edges = &ev.vehicle_at.vehicle.grid.edges;
     let ne = edges.len();
     let (mut fs, mut fs_yaw, mut axial) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
     let moments = [&mut fs[..], &mut fs_yaw[..]];
-    let slope = force_summation::<Pair, 2>([ev, yaw], moments, None, Some(&mut axial));
+    let slope = force_summation::<Pair, 2>([ev, yaw], moments, (None, Some(&mut axial)), kept);
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
     let (mut peak, mut station, mut strain) = (0.0f64, edges[0], 0.0f64);
     for (e, (mp, my)) in fs.iter().zip(&fs_yaw).enumerate() {
@@ -700,6 +721,7 @@ mod tests {
         let fld = Field::of(ev);
         let mut seg = SegmentLoads::default();
         seg.resize(n);
+        extra_angles(ev, &mut seg.extra_alpha);
         segment_loads(ev, &fld, &mut seg);
         edge_deflections(ev, &mut seg);
         let mut items = Vec::new();
@@ -722,20 +744,16 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn the_sweep_of_one_plane_and_of_both_side_by_side_is_the_moments_definition() {
-        // a state in flight, loaded in both planes: pitched over, yawed, every mode and slosh
-        // mass displaced and moving, under a wind that turns with altitude
-        let v = Vehicle::default_booster();
+    /// A wind that turns with altitude (east and north components, m/s).
+    fn turning_wind() -> WindProfile {
         let alt = vec![0.0, 6000.0, 12000.0];
         let (east, north) = (vec![0.0, 30.0, 45.0], vec![0.0, 20.0, -15.0]);
-        let profile =
-            WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap();
-        let options = ModelOptions {
-            wind_mode: WindMode::Vector { azimuth_deg: 90.0 },
-            ..ModelOptions::default()
-        };
-        let model = Model::new(&v, Some(&profile), options);
+        WindProfile::from_components(ProfileMetadata::default(), alt, east, north).unwrap()
+    }
+
+    /// A state of `model` in flight, loaded in both planes where it has two: pitched over,
+    /// yawed, every mode and slosh mass displaced and moving.
+    fn loaded_state(model: &Model) -> Vec<f64> {
         let lay = model.layout;
         let mut x = model.initial_state();
         for (i, value) in [
@@ -744,26 +762,103 @@ mod tests {
             (StateLayout::V, 4.0),
             (StateLayout::THETA, 1.2),
             (StateLayout::THETA_DOT, 0.01),
-            (lay.w(), -3.0),
-            (lay.psi(), 0.02),
-            (lay.psi_dot(), -0.004),
         ] {
             x[i] = value;
         }
         for i in 0..lay.modes {
             let s = 1.0 + i as f64;
             (x[lay.q(i)], x[lay.q_dot(i)]) = (0.01 / s, 0.05 / s);
-            (x[lay.r(i)], x[lay.r_dot(i)]) = (-0.008 / s, 0.03 / s);
         }
         for k in 0..lay.slosh {
-            (x[lay.xi(k)], x[lay.eta(k)]) = (0.02, -0.015);
+            x[lay.xi(k)] = 0.02;
         }
+        if lay.yaw {
+            for (i, value) in [(lay.w(), -3.0), (lay.psi(), 0.02), (lay.psi_dot(), -0.004)] {
+                x[i] = value;
+            }
+            for i in 0..lay.modes {
+                let s = 1.0 + i as f64;
+                (x[lay.r(i)], x[lay.r_dot(i)]) = (-0.008 / s, 0.03 / s);
+            }
+            for k in 0..lay.slosh {
+                x[lay.eta(k)] = -0.015;
+            }
+        }
+        x
+    }
+
+    #[test]
+    fn the_angles_an_evaluation_keeps_are_the_ones_its_loads_take() {
+        // the samples' loads read the extra angles of penetration the evaluation's own pass
+        // took: they must be the angles the loads would take themselves, to the bit, in the
+        // pitch plane alone and in both planes, and so must the loads
+        let v = Vehicle::default_booster();
+        let profile = turning_wind();
+        for mode in [
+            WindMode::Azimuth { azimuth_deg: 90.0 },
+            WindMode::Vector { azimuth_deg: 90.0 },
+        ] {
+            let options = ModelOptions {
+                wind_mode: mode,
+                ..ModelOptions::default()
+            };
+            let model = Model::new(&v, Some(&profile), options);
+            let x = loaded_state(&model);
+            let mut dx = vec![0.0; x.len()];
+            let mut kept = Vec::new();
+            let ev = model.evaluate_keeping_angles(60.0, &x, &mut dx, &mut kept);
+            let n = v.grid.len();
+            assert_eq!(kept.len(), n, "{mode:?}: an angle per segment");
+            let mut own = vec![0.0; n];
+            extra_angles(&ev, &mut own);
+            // the wind differs along the body at most stations (the extra angles of the
+            // order of 1e-4 rad here)
+            let differs = |a: &[f64]| {
+                a.iter().filter(|a| **a != 0.0).count() > n / 2 && a.iter().any(|a| a.abs() > 1e-5)
+            };
+            assert!(differs(&own), "{mode:?}");
+            let bits = |a: &[f64]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let lane = |p: usize| kept.iter().map(|k| [k.0, k.1][p]).collect::<Vec<_>>();
+            assert_eq!(bits(&lane(0)), bits(&own), "{mode:?}: the pitch plane's");
+            let station = v.load_station_m;
+            match ev.yaw_view() {
+                None => {
+                    assert!(lane(1).iter().all(|a| *a == 0.0));
+                    assert_eq!(
+                        sample_loads_kept(&ev, station, Some(&kept)),
+                        sample_loads(&ev, station)
+                    );
+                }
+                Some(yaw) => {
+                    extra_angles(&yaw, &mut own);
+                    assert!(differs(&own), "the yaw plane");
+                    assert_eq!(bits(&lane(1)), bits(&own), "the yaw plane's");
+                    assert_eq!(
+                        sample_loads_in_planes((&ev, &yaw), station, Some(&kept)),
+                        sample_loads_in_planes((&ev, &yaw), station, None)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_sweep_of_one_plane_and_of_both_side_by_side_is_the_moments_definition() {
+        // a state in flight, loaded in both planes, under a wind that turns with altitude
+        let v = Vehicle::default_booster();
+        let profile = turning_wind();
+        let options = ModelOptions {
+            wind_mode: WindMode::Vector { azimuth_deg: 90.0 },
+            ..ModelOptions::default()
+        };
+        let model = Model::new(&v, Some(&profile), options);
+        let x = loaded_state(&model);
         let mut dx = vec![0.0; x.len()];
         let ev = model.evaluate(60.0, &x, &mut dx);
         let yaw = ev.yaw_view().expect("flown in both planes");
         assert!(!v.point_masses.is_empty() && !v.tanks.is_empty());
         let station = v.load_station_m;
-        let (pitch, yaw_loads) = sample_loads_in_planes(&ev, &yaw, station);
+        let (pitch, yaw_loads) = sample_loads_in_planes((&ev, &yaw), station, None);
         let apart = [sample_loads(&ev, station), sample_loads(&yaw, station)];
         for (plane, (e, swept)) in [
             (&ev, &pitch.distribution_n_m),

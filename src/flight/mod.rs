@@ -23,6 +23,7 @@ pub use state::{
     AccelerationLayout, ElasticState, Plane, RigidState, StateLayout, MAX_DOF, MAX_STATE,
 };
 pub use system::{FlightSolver, FlightSystem, JACOBIAN_AGE_S, RELATIVE_TOLERANCE};
+pub use terms::aerodynamics::KeptAngles;
 pub use trajectory::{
     sample, AboveProfileTop, FlightError, FlightOptions, Sample, StaticOnTrajectory, StopReason,
     Trajectory, YawSample, AERODYNAMIC_FLIGHT_PA, STATIC_ON_TRAJECTORY_TOLERANCE,

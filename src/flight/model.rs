@@ -33,7 +33,7 @@
 
 use super::state::{ElasticState, Plane, RigidState, StateLayout, MAX_DOF};
 use super::terms::aerodynamics::{
-    aero_loads, aero_loads_in_planes, penetration_sums_in_planes, AeroLoads,
+    aero_loads, aero_loads_in_planes, penetration_sums_in_planes, AeroLoads, KeptAngles,
 };
 use super::terms::air::{air_data, air_data_in_planes, AirData};
 use super::terms::cross_plane;
@@ -291,19 +291,51 @@ impl<'a> Model<'a> {
     /// every derived quantity. Pure: no state is kept between calls.
     #[inline]
     pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+        self.evaluate_keeping(t, x, dx, None)
+    }
+
+    /// [`Model::evaluate`], the extra local angles of gust penetration its pass along the
+    /// body took appended to `angles` ([`KeptAngles`]: one per segment midpoint where the pass
+    /// was made, none where there was no pass), so that the loads of the same evaluation need
+    /// not take them again ([`super::loads::sample_loads`] would find the same, to the bit).
+    pub fn evaluate_keeping_angles(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        angles: &mut KeptAngles,
+    ) -> Evaluation<'a> {
+        self.evaluate_keeping(t, x, dx, Some(angles))
+    }
+
+    /// [`Model::evaluate`] keeping its angles where asked for.
+    #[inline]
+    fn evaluate_keeping(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        keep: Option<&mut KeptAngles>,
+    ) -> Evaluation<'a> {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2, checked just above.
-            return unsafe { self.evaluate_avx2(t, x, dx) };
+            return unsafe { self.evaluate_avx2(t, x, dx, keep) };
         }
-        self.evaluate_inline(t, x, dx)
+        self.evaluate_inline(t, x, dx, keep)
     }
 
     /// [`Model::evaluate`] compiled for AVX2, as [`Model::rates_avx2`].
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn evaluate_avx2(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
-        self.evaluate_inline(t, x, dx)
+    unsafe fn evaluate_avx2(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        keep: Option<&mut KeptAngles>,
+    ) -> Evaluation<'a> {
+        self.evaluate_inline(t, x, dx, keep)
     }
 
     /// The state derivative at (t, x) alone, into `dx`: [`Model::evaluate`] without the
@@ -317,7 +349,7 @@ impl<'a> Model<'a> {
             unsafe { self.rates_avx2(t, x, dx) };
             return;
         }
-        self.evaluate_inline(t, x, dx);
+        self.evaluate_inline(t, x, dx, None);
     }
 
     /// [`Model::rates`] compiled for AVX2: the same operations in the same order (no fused
@@ -326,14 +358,21 @@ impl<'a> Model<'a> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn rates_avx2(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.evaluate_inline(t, x, dx);
+        self.evaluate_inline(t, x, dx, None);
     }
 
-    /// [`Model::evaluate`], inlined where it is called.
+    /// [`Model::evaluate`], inlined where it is called, its angles of penetration kept in
+    /// `keep` where given ([`Model::evaluate_keeping_angles`]).
     #[inline(always)]
-    fn evaluate_inline(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+    fn evaluate_inline(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        keep: Option<&mut KeptAngles>,
+    ) -> Evaluation<'a> {
         if self.layout.yaw {
-            return self.evaluate_two_plane(t, x, dx);
+            return self.evaluate_two_plane(t, x, dx, keep);
         }
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
@@ -354,7 +393,7 @@ impl<'a> Model<'a> {
             rigid.theta_dot,
             &el,
             o.aerodynamics,
-            pen.as_ref(),
+            (pen.as_ref(), keep),
         );
         let forces = self.forces(&at, &el, &air, th, aero, sc);
         let sums = mass_matrix::inertia_sums(&at, &el);
@@ -379,7 +418,13 @@ impl<'a> Model<'a> {
     /// (`cross_plane.rs`: the axial equation, the lateral products of the two rates, the
     /// deflections' product of inertia), the attitude errors and the engine's two axes.
     #[inline(always)]
-    fn evaluate_two_plane(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
+    fn evaluate_two_plane(
+        &self,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        keep: Option<&mut KeptAngles>,
+    ) -> Evaluation<'a> {
         let (o, lay) = (&self.options, self.layout);
         let at = self.vehicle.at(self.property_time(t));
         let rigid = RigidState::pitch(x);
@@ -428,7 +473,7 @@ impl<'a> Model<'a> {
         let p = air.pressure_pa;
         let (th, th_y) = thrust::thrust_on_two_axes(&at, t, p, gimbal, (&el, &el_y), o.thrust);
         let sums = if o.aerodynamics && air.airspeed_m_s > 1e-6 {
-            penetration_sums_in_planes(&at, lay.modes, (pen.as_ref(), pen_y.as_ref()))
+            penetration_sums_in_planes(&at, lay.modes, (pen.as_ref(), pen_y.as_ref()), keep)
         } else {
             (None, None)
         };

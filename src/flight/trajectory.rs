@@ -528,16 +528,20 @@ pub(super) fn state_name(lay: &StateLayout, i: usize) -> String {
 /// Builds the sample at (t, x).
 pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'a>) {
     let mut dx = [0.0; MAX_STATE];
-    let ev = model.evaluate(t, x, &mut dx[..x.len()]);
-    let lay = model.layout;
     let v = model.vehicle;
+    // the loads take the extra angles of penetration the evaluation's pass took
+    let mut angles = Vec::with_capacity(v.grid.len());
+    let ev = model.evaluate_keeping_angles(t, x, &mut dx[..x.len()], &mut angles);
+    let kept = (angles.len() == v.grid.len()).then_some(&angles[..]);
+    let lay = model.layout;
     let yaw_view = ev.yaw_view();
+    let station = v.load_station_m;
     let (bm, bm_yaw) = match &yaw_view {
         Some(yv) => {
-            let (pitch, yaw) = loads::sample_loads_in_planes(&ev, yv, v.load_station_m);
+            let (pitch, yaw) = loads::sample_loads_in_planes((&ev, yv), station, kept);
             (pitch, Some(yaw))
         }
-        None => (loads::sample_loads(&ev, v.load_station_m), None),
+        None => (loads::sample_loads_kept(&ev, station, kept), None),
     };
     let mut modal = [0.0; MAX_MODES];
     let mut modal_rate = [0.0; MAX_MODES];

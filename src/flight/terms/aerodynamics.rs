@@ -75,6 +75,12 @@ pub struct PenetrationSums {
     generalized: [[f64; MAX_MODES]; 2],
 }
 
+/// The extra local angles of gust penetration a pass along the body took at every segment
+/// midpoint, kept for the loads of the same evaluation: (Delta alpha_j, Delta beta_j) (rad;
+/// the pitch plane's and the yaw plane's, the second zero in a flight in the pitch plane
+/// alone), appended chunk by chunk (so that the list is whole only when the pass was made).
+pub type KeptAngles = Vec<(f64, f64)>;
+
 /// `$call` with the constant `$m` the number of modes `$modes` (0 to 4, else
 /// [`MAX_MODES`]), so that the loops over the modes are unrolled for the vehicle's
 /// ([`crate::numerics::with_const`]; the sums here and the loads' segments).
@@ -86,7 +92,8 @@ macro_rules! with_modes {
 pub(crate) use with_modes;
 
 /// [`PenetrationSums`] of the vehicle at `at` with the first `modes` modes, over the
-/// segments where `pen` gives an extra angle; None where it gives none. Out of line: inlined
+/// segments where `pen` gives an extra angle; None where it gives none. With `keep`, the
+/// angles of a pitch plane flown alone are appended to it ([`KeptAngles`]). Out of line: inlined
 /// into [`aero_loads`] its loop kept fewer sums in registers (the pitch-plane flight took 1.7 %
 /// more instructions).
 #[inline(never)]
@@ -94,13 +101,14 @@ pub fn penetration_sums(
     at: &VehicleAt,
     modes: usize,
     pen: &Penetration,
+    keep: Option<&mut KeptAngles>,
 ) -> Option<PenetrationSums> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { penetration_sums_avx2(at, modes, pen) };
+        return unsafe { penetration_sums_avx2(at, modes, pen, keep) };
     }
-    penetration_sums_any(at, modes, pen)
+    penetration_sums_any(at, modes, pen, keep)
 }
 
 /// [`penetration_sums`] compiled for AVX2 (the same operations in the same order: AVX2's
@@ -111,8 +119,9 @@ unsafe fn penetration_sums_avx2(
     at: &VehicleAt,
     modes: usize,
     pen: &Penetration,
+    keep: Option<&mut KeptAngles>,
 ) -> Option<PenetrationSums> {
-    penetration_sums_any(at, modes, pen)
+    penetration_sums_any(at, modes, pen, keep)
 }
 
 /// [`penetration_sums`] for any processor.
@@ -121,6 +130,7 @@ fn penetration_sums_any(
     at: &VehicleAt,
     modes: usize,
     pen: &Penetration,
+    mut keep: Option<&mut KeptAngles>,
 ) -> Option<PenetrationSums> {
     let g = &at.vehicle.grid;
     let mut sums = LaneSums::<1>::default();
@@ -136,6 +146,9 @@ fn penetration_sums_any(
     } else {
         pen.chunks(&g.mids, at.cg_m, |first, dw, angle| {
             any |= dw.iter().any(|&d| d != 0.0);
+            if let Some(k) = keep.as_deref_mut() {
+                k.extend(angle.iter().map(|&a| (a, 0.0)));
+            }
             with_modes!(modes, M => sums.add_chunk::<M>(at, first, [angle], &phis));
         });
     }
@@ -296,18 +309,20 @@ impl LaneSums<2> {
 
 /// [`penetration_sums`] of the pitch plane (`pitch`) and of the yaw plane (`yaw`) of a
 /// flight in both planes, in one pass along the body
-/// ([`super::penetration::chunks_in_planes`]); each plane's the same to the bit.
+/// ([`super::penetration::chunks_in_planes`]); each plane's the same to the bit. With
+/// `keep`, the pass's angles are appended to it ([`KeptAngles`]).
 pub fn penetration_sums_in_planes(
     at: &VehicleAt,
     modes: usize,
     planes: (Option<&Penetration>, Option<&Penetration>),
+    keep: Option<&mut KeptAngles>,
 ) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { penetration_sums_in_planes_avx2(at, modes, planes) };
+        return unsafe { penetration_sums_in_planes_avx2(at, modes, planes, keep) };
     }
-    penetration_sums_in_planes_any(at, modes, planes)
+    penetration_sums_in_planes_any(at, modes, planes, keep)
 }
 
 /// [`penetration_sums_in_planes`] compiled for AVX2, as [`penetration_sums_avx2`].
@@ -317,8 +332,9 @@ unsafe fn penetration_sums_in_planes_avx2(
     at: &VehicleAt,
     modes: usize,
     planes: (Option<&Penetration>, Option<&Penetration>),
+    keep: Option<&mut KeptAngles>,
 ) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
-    penetration_sums_in_planes_any(at, modes, planes)
+    penetration_sums_in_planes_any(at, modes, planes, keep)
 }
 
 /// [`penetration_sums_in_planes`] for any processor.
@@ -327,6 +343,7 @@ fn penetration_sums_in_planes_any(
     at: &VehicleAt,
     modes: usize,
     (pitch, yaw): (Option<&Penetration>, Option<&Penetration>),
+    mut keep: Option<&mut KeptAngles>,
 ) -> (Option<PenetrationSums>, Option<PenetrationSums>) {
     let (Some(pitch), Some(_)) = (pitch, yaw) else {
         return (None, None);
@@ -342,6 +359,9 @@ fn penetration_sums_in_planes_any(
         |first, (dw, dwc), (alpha, beta)| {
             // either wind's difference gives both planes an extra angle (the body yawed)
             any |= dw.iter().zip(dwc).any(|(&d, &dc)| d != 0.0 || dc != 0.0);
+            if let Some(k) = keep.as_deref_mut() {
+                k.extend(alpha.iter().copied().zip(beta.iter().copied()));
+            }
             with_modes!(modes, M => sums.add_chunk_pair::<M>(at, first, (alpha, beta), &phis));
         },
     );
@@ -367,12 +387,12 @@ pub fn aero_loads(
     theta_dot: f64,
     el: &ElasticState,
     aerodynamics_on: bool,
-    penetration: Option<&Penetration>,
+    (penetration, keep): (Option<&Penetration>, Option<&mut KeptAngles>),
 ) -> AeroLoads {
     if !(aerodynamics_on && air.airspeed_m_s > 1e-6) {
         return AeroLoads::default();
     }
-    let pen = penetration.and_then(|p| penetration_sums(at, el.modes, p));
+    let pen = penetration.and_then(|p| penetration_sums(at, el.modes, p, keep));
     aero_loads_with(at, air, theta_dot, el, aerodynamics_on, pen.as_ref())
 }
 
@@ -583,7 +603,7 @@ mod tests {
             }
         });
         assert!(stations > 10, "{stations} stations with a yaw-plane angle");
-        let (_, yaw) = penetration_sums_in_planes(&at, modes, (Some(&pen), Some(&pen_y)));
+        let (_, yaw) = penetration_sums_in_planes(&at, modes, (Some(&pen), Some(&pen_y)), None);
         let yaw = yaw.expect("the yaw plane's sums, though no crosswind differs");
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
         for c in 0..2 {

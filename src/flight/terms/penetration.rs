@@ -728,7 +728,7 @@ impl Penetration<'_> {
 /// either plane's Penetration `pen`: they share the geometry of both) in one pass along the
 /// body, chunk by chunk ([`Penetration::chunks_in_planes`]): `each(first, (dw, dwc), (alpha,
 /// beta))`, the angles zero where both differences are zero; nothing flown in one plane.
-#[inline]
+#[inline(always)]
 pub(crate) fn chunks_in_planes(
     pen: &Penetration,
     stations: &[f64],
