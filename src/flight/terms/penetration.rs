@@ -553,92 +553,15 @@ fn series_plane_angles_any(
     false
 }
 
-/// The length of a joint pass's key of bits ([`Penetration::write_extra_angles`]).
-const KEY_LEN: usize = 28;
-
-/// The key (its bits and the wind mode's axes; None once read) and the angles
-/// (Delta alpha_j, Delta beta_j) of one joint pass.
-type JointPass = (
-    Option<([u64; KEY_LEN], crate::wind::WindAxes)>,
-    Vec<(f64, f64)>,
-);
-
-thread_local! {
-    /// The last joint pass [`Penetration::write_extra_angles`] made, by the bits of what it
-    /// depends on: a flight sample's loads take the pitch plane's angles and then the yaw
-    /// plane's of the same evaluation, and the second reads the first's pass (once: then
-    /// the key is cleared).
-    static LAST_PASS: std::cell::RefCell<JointPass> =
-        const { std::cell::RefCell::new((None, Vec::new())) };
-}
-
 impl Penetration<'_> {
     /// Writes the extra angle of every station `stations[j]` (m from the gimbal) into
     /// `out[j]` (rad; zero where there is none), the reference point at station `x_cg`: the
-    /// angles of [`Penetration::for_each`], each to the bit. Flown in both planes the joint
-    /// pass of the two planes is kept (per thread) and read again by the other plane's
-    /// call on the same evaluation.
+    /// angles of [`Penetration::for_each`], each to the bit (flown in both planes, this
+    /// plane's of the joint pass). A flight sample's loads read the angles its evaluation's
+    /// pass took instead ([`crate::flight::Model::evaluate_keeping_angles`]).
     pub fn write_extra_angles(&self, stations: &[f64], x_cg: f64, out: &mut [f64]) {
         out.fill(0.0);
-        let Some(g) = &self.planes else {
-            self.for_each(stations, x_cg, |j, d| out[j] = d);
-            return;
-        };
-        // everything the joint pass reads, as bits (the profile and the stations by address),
-        // in an array (no allocation: two calls a flight sample)
-        let bits = f64::to_bits;
-        let ([ua, va, wa], [t0, t1, t2], [c0, c1, c2]) =
-            (g.air_m_s, g.per_tailwind, g.per_crosswind);
-        let key: [u64; KEY_LEN] = [
-            self.profile as *const WindProfile as u64,
-            stations.as_ptr() as u64,
-            stations.len() as u64,
-            bits(x_cg),
-            bits(self.altitude_m),
-            bits(self.sin_elevation),
-            bits(self.scale_offset.0),
-            bits(self.air_velocity_m_s.0),
-            bits(self.air_velocity_m_s.1),
-            bits(self.airspeed_squared),
-            bits(g.angles_rad.0),
-            bits(g.angles_rad.1),
-            bits(g.total_rad.0),
-            bits(g.total_rad.1),
-            bits(g.winds_m_s.0),
-            bits(g.winds_m_s.1),
-            bits(g.offsets_m_s.0),
-            bits(g.offsets_m_s.1),
-            u64::from(g.in_pitch_plane),
-            bits(ua),
-            bits(va),
-            bits(wa),
-            bits(t0),
-            bits(t1),
-            bits(t2),
-            bits(c0),
-            bits(c1),
-            bits(c2),
-        ];
-        let key = (key, self.axes);
-        let yaw = self.crosswind;
-        LAST_PASS.with(|last| {
-            let mut last = last.borrow_mut();
-            let hit = last.0 == Some(key);
-            if !hit {
-                let mut angles = std::mem::take(&mut last.1);
-                angles.clear();
-                angles.resize(stations.len(), (0.0, 0.0));
-                self.both_planes(g, stations, x_cg, |j, a, b| angles[j] = (a, b));
-                *last = (Some(key), angles);
-            }
-            for (o, &(a, b)) in out.iter_mut().zip(&last.1) {
-                *o = if yaw { b } else { a };
-            }
-            if hit {
-                // read once: the next call is another evaluation's
-                last.0 = None;
-            }
-        });
+        self.for_each(stations, x_cg, |j, d| out[j] = d);
     }
 }
 
