@@ -633,11 +633,10 @@ pub(super) fn sample_loads_in_planes(
             strain = s;
         }
     }
-    let (j, w) = station_weight(edges, station_m);
-    let (m0, m1) = (mode_displacement(yaw, j - 1), mode_displacement(yaw, j));
+    let (at_station_n_m, modal_at_station_n_m) = moments_at_station(yaw, &fs_yaw, station_m);
     let yaw_loads = YawLoads {
-        at_station_n_m: crate::numerics::lerp(fs_yaw[j - 1], fs_yaw[j], w),
-        modal_at_station_n_m: crate::numerics::lerp(m0, m1, w),
+        at_station_n_m,
+        modal_at_station_n_m,
         distribution_n_m: fs_yaw,
         peak_resultant_n_m: peak,
         peak_resultant_station_m: station,
@@ -656,20 +655,30 @@ fn plane_loads(
     (fs, axial): (Vec<f64>, Vec<f64>),
     peak_elastic_slope_rad: f64,
 ) -> SampleLoads {
-    let edges = &ev.vehicle_at.vehicle.grid.edges;
-    let (j, w) = station_weight(edges, station_m);
-    let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
+    let (at_station_n_m, modal_at_station_n_m) = moments_at_station(ev, &fs, station_m);
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
     SampleLoads {
         peak_moment_n_m: largest_of(fs.len(), |e| fs[e].abs()),
         // edges without a positive EI (NaN r / EI) are passed over
         peak_strain: largest_of(fs.len(), |e| per_moment[e] * fs[e].abs()),
         peak_elastic_slope_rad,
-        at_station_n_m: crate::numerics::lerp(fs[j - 1], fs[j], w),
-        modal_at_station_n_m: crate::numerics::lerp(m0, m1, w),
+        at_station_n_m,
+        modal_at_station_n_m,
         distribution_n_m: fs,
         axial_load_n: axial,
     }
+}
+
+/// The bending moment at station `station_m` of the evaluation `ev` whose force-summation
+/// distribution is `fs` (N m): by force summation and by the mode-displacement sum, each
+/// interpolated between the edges either side.
+fn moments_at_station(ev: &Evaluation, fs: &[f64], station_m: f64) -> (f64, f64) {
+    let (j, w) = station_weight(&ev.vehicle_at.vehicle.grid.edges, station_m);
+    let (m0, m1) = (mode_displacement(ev, j - 1), mode_displacement(ev, j));
+    (
+        crate::numerics::lerp(fs[j - 1], fs[j], w),
+        crate::numerics::lerp(m0, m1, w),
+    )
 }
 
 /// The edge interval [j - 1, j] holding station `s` and the weight of edge j.
