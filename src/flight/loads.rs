@@ -815,7 +815,7 @@ mod tests {
             let x = loaded_state(&model);
             let mut dx = vec![0.0; x.len()];
             let mut kept = Vec::new();
-            let ev = model.evaluate_keeping_angles(60.0, &x, &mut dx, &mut kept);
+            let ev = model.evaluate_keeping_angles(60.0, &x, &mut dx, Some(&mut kept));
             let n = v.grid.len();
             assert_eq!(kept.len(), n, "{mode:?}: an angle per segment");
             let mut own = vec![0.0; n];

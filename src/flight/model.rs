@@ -291,26 +291,16 @@ impl<'a> Model<'a> {
     /// every derived quantity. Pure: no state is kept between calls.
     #[inline]
     pub fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Evaluation<'a> {
-        self.evaluate_keeping(t, x, dx, None)
+        self.evaluate_keeping_angles(t, x, dx, None)
     }
 
     /// [`Model::evaluate`], the extra local angles of gust penetration its pass along the
-    /// body took appended to `angles` ([`KeptAngles`]: one per segment midpoint where the pass
-    /// was made, none where there was no pass), so that the loads of the same evaluation need
-    /// not take them again ([`super::loads::sample_loads`] would find the same, to the bit).
-    pub fn evaluate_keeping_angles(
-        &self,
-        t: f64,
-        x: &[f64],
-        dx: &mut [f64],
-        angles: &mut KeptAngles,
-    ) -> Evaluation<'a> {
-        self.evaluate_keeping(t, x, dx, Some(angles))
-    }
-
-    /// [`Model::evaluate`] keeping its angles where asked for.
+    /// body took appended to `keep` where given ([`KeptAngles`]: one per segment midpoint
+    /// where the pass was made, none where there was no pass), so that the loads of the same
+    /// evaluation need not take them again ([`super::loads::sample_loads`] would find the
+    /// same, to the bit).
     #[inline]
-    fn evaluate_keeping(
+    pub fn evaluate_keeping_angles(
         &self,
         t: f64,
         x: &[f64],

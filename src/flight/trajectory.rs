@@ -531,7 +531,7 @@ pub fn sample<'a>(model: &Model<'a>, t: f64, x: &[f64]) -> (Sample, Evaluation<'
     let v = model.vehicle;
     // the loads take the extra angles of penetration the evaluation's pass took
     let mut angles = Vec::with_capacity(v.grid.len());
-    let ev = model.evaluate_keeping_angles(t, x, &mut dx[..x.len()], &mut angles);
+    let ev = model.evaluate_keeping_angles(t, x, &mut dx[..x.len()], Some(&mut angles));
     let kept = (angles.len() == v.grid.len()).then_some(&angles[..]);
     let lay = model.layout;
     let yaw_view = ev.yaw_view();
