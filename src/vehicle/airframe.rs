@@ -75,6 +75,9 @@ pub struct Grid {
     pub cone_weight: Vec<f64>,
     /// Share of the cylinder's C_N_alpha on each segment.
     pub cylinder_weight: Vec<f64>,
+    /// Both shares of each segment side by side, (cone, cylinder): the aerodynamics' sums of
+    /// both components read them in one load.
+    pub weights: Vec<[f64; 2]>,
     /// The spacing of the midpoints (m), the first guess of a look-up among them
     /// ([`crate::numerics::count_below`]).
     pub mid_step_m: f64,
@@ -85,13 +88,18 @@ impl Grid {
     pub fn new(length: f64, n: usize, aero: &Aerodynamics) -> Grid {
         let edges: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
         let mids: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-        let cone_weight = edges
+        let cone_weight: Vec<f64> = edges
             .windows(2)
             .map(|w| aero.cone_share(w[0], w[1]))
             .collect();
-        let cylinder_weight = edges
+        let cylinder_weight: Vec<f64> = edges
             .windows(2)
             .map(|w| aero.cylinder_share(w[0], w[1]))
+            .collect();
+        let weights = cone_weight
+            .iter()
+            .zip(&cylinder_weight)
+            .map(|(&c, &y)| [c, y])
             .collect();
         Grid {
             edges,
@@ -99,6 +107,7 @@ impl Grid {
             mids,
             cone_weight,
             cylinder_weight,
+            weights,
         }
     }
 

@@ -262,49 +262,136 @@ impl<const N: usize> LaneSums<N> {
 }
 
 impl LaneSums<2> {
-    /// [`LaneSums::add_chunk`] of the two planes' angles `(alpha, beta)`, the planes' sums
-    /// side by side in the two lanes of a [`Pair`] (each lane's sums to the bit the scalar
-    /// ones: the same products and sums in the same order).
+    /// [`LaneSums::add_chunk`] of the two planes' angles `(alpha, beta)`, in one pass along
+    /// the chunk that carries both components' sums of both planes side by side in four
+    /// lanes, (cone, cylinder) x (pitch, yaw): each lane's sums to the bit the scalar ones
+    /// (the same products and sums in the same order; a segment without a component's
+    /// weight adds w Delta alpha = 0 to its lanes, which leaves them as they are). In AVX2's
+    /// four lanes where the processor has it (written out: the closure that calls this is
+    /// not compiled for AVX2 with the function that holds it, and the compiler, left to
+    /// itself, vectorizes the loop across the modes instead, at twice the instructions).
     #[inline(always)]
     fn add_chunk_pair<const M: usize>(
+        &mut self,
+        at: &VehicleAt,
+        first: usize,
+        angles: (&[f64], &[f64]),
+        phis: &SegmentPhis,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            return unsafe { self.add_chunk_pair_avx2::<M>(at, first, angles, phis) };
+        }
+        self.add_chunk_pair_any::<M>(at, first, angles, phis)
+    }
+
+    /// [`LaneSums::add_chunk_pair`] for any processor: the lanes one after the other.
+    #[inline(always)]
+    fn add_chunk_pair_any<const M: usize>(
         &mut self,
         at: &VehicleAt,
         first: usize,
         (alpha, beta): (&[f64], &[f64]),
         phis: &SegmentPhis,
     ) {
-        let g = &at.vehicle.grid;
-        let n = alpha.len().min(beta.len());
-        let (alpha, beta, mids) = (&alpha[..n], &beta[..n], &g.mids[first..first + n]);
-        // the chunk's mode shapes, mode by mode
-        let mut phi = [[0.0; CHUNK]; M];
-        for (i, p) in phi.iter_mut().enumerate() {
-            phis.write_mode(i, first, &mut p[..n]);
+        let n = alpha.len().min(beta.len()).min(CHUNK);
+        let (mut lever, mut phi) = ([0.0; CHUNK], [[0.0; CHUNK]; M]);
+        let weights = chunk_terms(at, (first, n), phis, &mut lever, &mut phi);
+        // [component][plane], as the sums are laid out
+        let (mut normal, mut moment) = (self.normal, self.moment);
+        let mut generalized: [[[f64; 2]; 2]; M] =
+            std::array::from_fn(|i| [self.generalized[0][i], self.generalized[1][i]]);
+        for m in 0..n {
+            let [wc, wy] = weights[m];
+            let w = [wc, wy];
+            let a = [alpha[m], beta[m]];
+            for c in 0..2 {
+                for p in 0..2 {
+                    let wd = w[c] * a[p];
+                    normal[c][p] += wd;
+                    moment[c][p] += wd * lever[m];
+                    for (s, f) in generalized.iter_mut().zip(&phi) {
+                        s[c][p] += wd * f[m];
+                    }
+                }
+            }
         }
-        let pair = |[a, b]: [f64; 2]| Pair::new(a, b);
-        for (c, weights) in [&g.cone_weight, &g.cylinder_weight].into_iter().enumerate() {
-            let weights = &weights[first..first + n];
-            let (mut normal, mut moment) = (pair(self.normal[c]), pair(self.moment[c]));
-            let mut generalized: [Pair; M] = std::array::from_fn(|i| pair(self.generalized[c][i]));
-            for m in 0..n {
-                let w = weights[m];
-                if w == 0.0 {
-                    continue;
-                }
-                let lever = Pair::splat(mids[m] - at.cg_m);
-                let wd = Pair::splat(w) * Pair::new(alpha[m], beta[m]);
-                normal += wd;
-                moment += wd * lever;
-                for (s, p) in generalized.iter_mut().zip(&phi) {
-                    *s += wd * Pair::splat(p[m]);
-                }
-            }
-            (self.normal[c], self.moment[c]) = (normal.lanes(), moment.lanes());
-            for (g, s) in generalized.into_iter().zip(self.generalized[c].iter_mut()) {
-                *s = g.lanes();
-            }
+        (self.normal, self.moment) = (normal, moment);
+        for (i, [cone, cylinder]) in generalized.into_iter().enumerate() {
+            (self.generalized[0][i], self.generalized[1][i]) = (cone, cylinder);
         }
     }
+
+    /// [`LaneSums::add_chunk_pair`] in AVX2's four lanes, [cone pitch, cylinder pitch, cone
+    /// yaw, cylinder yaw]: each a multiplication and an addition (no fused multiply-add), in
+    /// the order of [`LaneSums::add_chunk_pair_any`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn add_chunk_pair_avx2<const M: usize>(
+        &mut self,
+        at: &VehicleAt,
+        first: usize,
+        (alpha, beta): (&[f64], &[f64]),
+        phis: &SegmentPhis,
+    ) {
+        use std::arch::x86_64::{
+            __m256d, _mm256_add_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setr_pd,
+        };
+        let n = alpha.len().min(beta.len()).min(CHUNK);
+        let (mut lever, mut phi) = ([0.0; CHUNK], [[0.0; CHUNK]; M]);
+        let weights = chunk_terms(at, (first, n), phis, &mut lever, &mut phi);
+        let quad = |[[a, b], [c, d]]: [[f64; 2]; 2]| _mm256_setr_pd(a, c, b, d);
+        let split = |v: __m256d| {
+            // SAFETY: __m256d and [f64; 4] are both 32 bytes of four f64, lane 0 first.
+            let [a, c, b, d] = unsafe { std::mem::transmute::<__m256d, [f64; 4]>(v) };
+            [[a, b], [c, d]]
+        };
+        let (add, mul) = (_mm256_add_pd, _mm256_mul_pd);
+        let mut normal = quad(self.normal);
+        let mut moment = quad(self.moment);
+        let mut generalized: [__m256d; M] =
+            std::array::from_fn(|i| quad([self.generalized[0][i], self.generalized[1][i]]));
+        let (alpha, beta) = (&alpha[..n], &beta[..n]);
+        for m in 0..n {
+            let [wc, wy] = weights[m];
+            let wd = mul(
+                _mm256_setr_pd(wc, wy, wc, wy),
+                _mm256_setr_pd(alpha[m], alpha[m], beta[m], beta[m]),
+            );
+            normal = add(normal, wd);
+            moment = add(moment, mul(wd, _mm256_set1_pd(lever[m])));
+            for (s, f) in generalized.iter_mut().zip(&phi) {
+                *s = add(*s, mul(wd, _mm256_set1_pd(f[m])));
+            }
+        }
+        (self.normal, self.moment) = (split(normal), split(moment));
+        for (i, s) in generalized.into_iter().enumerate() {
+            [self.generalized[0][i], self.generalized[1][i]] = split(s);
+        }
+    }
+}
+
+/// The lever arms s_j - x_cg (m) and the mode shapes phi_i(s_j) (`[i][j]`) of the segments
+/// `first..first + n` of the vehicle at `at` (n at most [`CHUNK`]), as [`LaneSums::add`]
+/// takes them, into `lever` and `phi`, with the mode shapes `phis`; and the segments'
+/// (cone, cylinder) weights. Written in place (returned, the arrays would be copied).
+#[inline(always)]
+fn chunk_terms<'a, const M: usize>(
+    at: &'a VehicleAt,
+    (first, n): (usize, usize),
+    phis: &SegmentPhis,
+    lever: &mut [f64; CHUNK],
+    phi: &mut [[f64; CHUNK]; M],
+) -> &'a [[f64; 2]] {
+    let g = &at.vehicle.grid;
+    for (i, p) in phi.iter_mut().enumerate() {
+        phis.write_mode(i, first, &mut p[..n]);
+    }
+    for (l, &s) in lever[..n].iter_mut().zip(&g.mids[first..first + n]) {
+        *l = s - at.cg_m;
+    }
+    &g.weights[first..first + n]
 }
 
 /// [`penetration_sums`] of the pitch plane (`pitch`) and of the yaw plane (`yaw`) of a
@@ -533,6 +620,64 @@ mod tests {
     use crate::flight::ModelOptions;
     use crate::vehicle::Vehicle;
     use crate::wind::{ProfileMetadata, WindMode, WindProfile};
+
+    #[test]
+    fn the_four_lane_sums_of_both_planes_are_each_planes_segment_by_segment_to_the_bit() {
+        // angles that round in their products and sums, zero at some segments and in one
+        // plane at others, over the booster's 60 segments (both components' weights)
+        let v = Vehicle::default_booster();
+        let at = v.at(40.0);
+        let g = &v.grid;
+        let n = g.len();
+        assert!(n <= CHUNK);
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut alpha: Vec<f64> = (0..n).map(|_| 0.03 * next()).collect();
+        let mut beta: Vec<f64> = (0..n).map(|_| 0.03 * next()).collect();
+        for j in (0..n).step_by(7) {
+            alpha[j] = 0.0;
+        }
+        for j in (3..n).step_by(11) {
+            (alpha[j], beta[j]) = (0.0, 0.0);
+        }
+        let phis = at.segment_phis();
+        // the definition: each plane alone, segment by segment, a component only where it
+        // has a weight
+        let mut planes = [LaneSums::<1>::default(); 2];
+        for j in 0..n {
+            for (p, d) in [alpha[j], beta[j]].into_iter().enumerate() {
+                planes[p].add(&at, 3, j, [d], &phis.at(j));
+            }
+        }
+        let start = LaneSums::<2>::default();
+        let mut paths = vec![start];
+        paths[0].add_chunk_pair::<3>(&at, 0, (&alpha, &beta), &phis);
+        let mut any = start;
+        any.add_chunk_pair_any::<3>(&at, 0, (&alpha, &beta), &phis);
+        paths.push(any);
+        let bits = |s: PenetrationSums| {
+            let mut b: Vec<u64> = s
+                .normal
+                .iter()
+                .chain(&s.moment)
+                .map(|x| x.to_bits())
+                .collect();
+            b.extend(s.generalized.iter().flatten().map(|x| x.to_bits()));
+            b
+        };
+        for sums in paths {
+            for (p, plane) in planes.iter().enumerate() {
+                assert_eq!(bits(sums.lane(p)), bits(plane.lane(0)), "plane {p}");
+            }
+        }
+        let cone = planes[0].lane(0).normal[0];
+        assert!(cone != 0.0 && planes[1].lane(0).normal[1] != 0.0);
+    }
 
     #[test]
     fn a_tailwind_shear_loads_the_yawed_bodys_yaw_plane_under_a_uniform_crosswind() {
