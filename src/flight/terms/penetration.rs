@@ -525,14 +525,14 @@ fn series_plane_angles_any(
     if all_small {
         return true;
     }
-    // every branch (the first lines are the first pass's: through one helper that returns
-    // the small-angle flag too, the compiler makes neither loop a vector loop)
+    // the large angles, the small ones and the stations without a difference kept as the
+    // first pass wrote them (the first lines are the first pass's: through one helper that
+    // returns the small-angle flag too, the compiler makes neither loop a vector loop)
     for k in 0..n {
         let (dw, dwc) = (dw[k], dwc[k]);
         let (u, v, w) = g.station_air(dw, dwc);
         let across2 = v * v + w * w;
         let small = u > 0.0 && across2 < 0.01 * u * u;
-        let (x, y) = g.small_step((u, v, w), across2);
         // a large angle close to P's: the difference of the two angles' series
         let across = across2.sqrt();
         let d = g.step_from_p(across, u);
@@ -540,10 +540,8 @@ fn series_plane_angles_any(
         let near = u > 0.0 && !small && d.abs() < 0.01;
         let (xl, yl) = (kt * v - alpha_p, kt * w - beta_p);
         let none = dw == 0.0 && dwc == 0.0;
-        (alpha[k], beta[k]) = if none {
-            (0.0, 0.0)
-        } else if small {
-            (x, y)
+        (alpha[k], beta[k]) = if none || small {
+            (alpha[k], beta[k])
         } else if near {
             (xl, yl)
         } else {
