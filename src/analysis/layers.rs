@@ -287,13 +287,30 @@ pub fn at_time(samples: &[Sample], t: f64, f: impl Fn(&Sample) -> f64) -> Option
 /// the peak of the periodogram of x with its straight-line fit removed and a Hann window
 /// applied, searched between two cycles per record and the lower of the Nyquist frequency and
 /// [`HIGHEST_FREQUENCY_HZ`](crate::linear::HIGHEST_FREQUENCY_HZ) (50 Hz, the top of every
-/// frequency the tool analyses, the Nyquist frequency of the default 100 Hz samples) on a grid of a tenth of
-/// the record's resolution (the DFT is evaluated directly at each frequency, the phasor
-/// advanced by rotation through the uniform step). The bound keeps the cost linear in the
-/// sample count: up to the Nyquist frequency the grid would grow with the sample rate, and
-/// the cost with its square.
+/// frequency the tool analyses, the Nyquist frequency of the default 100 Hz samples) on a grid
+/// of a tenth of the record's resolution, df = 0.1 / span: the bins of the DFT of the windowed
+/// signal zero-padded to m = 10 (n - 1) samples, which are j df, by the FFT (`rustfft`) in
+/// O(m log m). Where a step is not uniform (as at a flight's last sample), the DFT is summed
+/// directly at each frequency of the same grid instead (`periodogram_peak_direct`), in
+/// O(n^2). The lowest frequency of the largest power, where two are equal.
 /// None for fewer than 8 samples or a signal that is a straight line.
 pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
+    let (y, band, dt) = windowed(t, x)?;
+    let t = &t[..y.len()];
+    let uniform = t
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - dt).abs() <= 1e-9 * dt);
+    Some(if uniform {
+        periodogram_peak_fft(&y, band.1, dt)
+    } else {
+        periodogram_peak_direct(t, &y, band, dt)
+    })
+}
+
+/// What [`dominant_frequency_hz`] searches: the signal `x` at the times `t` less its
+/// straight-line fit, times a Hann window; the band (f_lo, f_hi) (Hz) and the mean step dt
+/// (s). None where it finds no frequency.
+fn windowed(t: &[f64], x: &[f64]) -> Option<(Vec<f64>, (f64, f64), f64)> {
     let n = t.len().min(x.len());
     if n < 8 {
         return None;
@@ -321,9 +338,43 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
         2.0 / span,
         (0.5 / dt).min(crate::linear::HIGHEST_FREQUENCY_HZ),
     );
-    if !(f_hi > f_lo) {
-        return None;
+    (f_hi > f_lo).then_some((y, (f_lo, f_hi), dt))
+}
+
+/// The frequency (Hz) of the largest power of the windowed signal `y` (uniform steps of `dt`
+/// s) on the grid j df, df = 0.1 / span, from two cycles a record (j = 20) to `f_hi`: the
+/// bins of the FFT of `y` zero-padded to m = 10 (n - 1) samples (bin j at j / (m dt) = j df).
+fn periodogram_peak_fft(y: &[f64], f_hi: f64, dt: f64) -> f64 {
+    use rustfft::num_complex::Complex;
+    let n = y.len();
+    let m = 10 * (n - 1);
+    let df = 1.0 / (m as f64 * dt);
+    let mut buf: Vec<Complex<f64>> = (0..m)
+        .map(|i| Complex::new(y.get(i).copied().unwrap_or(0.0), 0.0))
+        .collect();
+    rustfft::FftPlanner::new()
+        .plan_fft_forward(m)
+        .process(&mut buf);
+    // the last bin at or below f_hi (the Nyquist bin m / 2 at most)
+    let last = ((f_hi / df * (1.0 + 1e-12)).floor() as usize).min(m / 2);
+    let mut best = (0usize, f64::NEG_INFINITY);
+    for (j, z) in buf.iter().enumerate().take(last + 1).skip(20) {
+        let power = z.norm_sqr();
+        if power > best.1 {
+            best = (j, power);
+        }
     }
+    best.0 as f64 * df
+}
+
+/// The frequency (Hz) of the largest power of the Hann-windowed, detrended signal `y` at the
+/// times `t` (steps of `dt` s but for some) on the grid f_lo, f_lo + df, ... <= f_hi (df = 0.1
+/// / span), the DFT summed directly at each frequency: the phasor advanced by rotation through
+/// the uniform step, with exact angles where a step is not uniform. O(n^2).
+fn periodogram_peak_direct(t: &[f64], y: &[f64], (f_lo, f_hi): (f64, f64), dt: f64) -> f64 {
+    let n = t.len().min(y.len());
+    let span = t[n - 1] - t[0];
+    let pi = std::f64::consts::PI;
     let df = 0.1 / span;
     let mut best = (0.0, f64::NEG_INFINITY);
     let mut f = f_lo;
@@ -351,7 +402,7 @@ pub fn dominant_frequency_hz(t: &[f64], x: &[f64]) -> Option<f64> {
         }
         f += df;
     }
-    Some(best.0)
+    best.0
 }
 
 /// Inspects the flight `flight` through `profile`: its significant layers ([`significant_layers`])
@@ -639,6 +690,38 @@ mod tests {
             let t = 10.0 + 0.01 * k as f64;
             let expect = usize::from(t <= 35.0 || (40.0..=45.0).contains(&t));
             assert_eq!(inside(t), expect, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn the_fft_finds_the_peak_the_direct_sums_find_on_the_same_grid() {
+        // two sines (the larger off the grid) and a ramp, records whose m = 10 (n - 1) is of
+        // every kind of length (powers of two, a prime n - 1), at 100 and at 40 Hz
+        for (n, rate, f1, f2) in [
+            (601, 100.0, 2.137, 7.4),
+            (1025, 100.0, 0.413, 3.3),
+            (1238, 100.0, 11.71, 0.9),
+            (2401, 100.0, 0.2871, 1.6),
+            (500, 40.0, 5.05, 19.2),
+        ] {
+            let t: Vec<f64> = (0..n).map(|i| 30.0 + i as f64 / rate).collect();
+            let x: Vec<f64> = t
+                .iter()
+                .map(|&t| {
+                    let w = 2.0 * std::f64::consts::PI;
+                    0.02 * t + 0.003 * (w * f1 * t).sin() + 0.001 * (w * f2 * t + 0.4).cos()
+                })
+                .collect();
+            let (y, band, dt) = windowed(&t, &x).unwrap();
+            let fft = periodogram_peak_fft(&y, band.1, dt);
+            let direct = periodogram_peak_direct(&t, &y, band, dt);
+            let df = 0.1 / (t[n - 1] - t[0]);
+            assert!(
+                (fft - direct).abs() < 1e-6 * df,
+                "n {n}: {fft} against {direct}"
+            );
+            assert!((fft - f1).abs() < df, "n {n}: {fft} Hz for {f1}");
+            assert_eq!(dominant_frequency_hz(&t, &x), Some(fft));
         }
     }
 
