@@ -364,14 +364,42 @@ impl Trajectory {
                     peak_bending_strain: y.peak_resultant_strain,
                     slosh_relative_moment_n_m: y.slosh_relative_moment_n_m,
                     yaw: None,
-                    ..s.clone()
+                    axial_load_distribution_n: s.axial_load_distribution_n.clone(),
+                    // the rest of the sample's fields, all plain values: copied (cloning the
+                    // whole sample, its two planes' distributions, to drop them, had made
+                    // a view a tenth of a batch's time in both planes)
+                    ..*s
                 }
             })
             .collect();
+        // every field written out (`..self.clone()` would copy all the samples to drop them)
+        let Trajectory {
+            vehicle,
+            profile,
+            profile_top_m,
+            options,
+            modes,
+            slosh,
+            samples: _,
+            stop,
+            stats,
+            load_stations_m,
+            load_station_m,
+            static_on_trajectory,
+        } = self;
         Some(Trajectory {
+            vehicle: vehicle.clone(),
+            profile: profile.clone(),
+            profile_top_m: *profile_top_m,
+            options: options.clone(),
+            modes: *modes,
+            slosh: *slosh,
             samples,
-            static_on_trajectory: self
-                .static_on_trajectory
+            stop: *stop,
+            stats: *stats,
+            load_stations_m: load_stations_m.clone(),
+            load_station_m: *load_station_m,
+            static_on_trajectory: static_on_trajectory
                 .iter()
                 .map(|o| StaticOnTrajectory {
                     bending_moment_n_m: o.yaw_bending_moment_n_m,
@@ -380,7 +408,6 @@ impl Trajectory {
                     yaw_slosh_relative_moment_n_m: 0.0,
                 })
                 .collect(),
-            ..self.clone()
         })
     }
 }
