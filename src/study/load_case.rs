@@ -158,6 +158,28 @@ pub fn fly_with_references(
     options: &FlightOptions,
     references: bool,
 ) -> Result<(Trajectory, Option<References>), StudyError> {
+    let (flight, references, _) =
+        fly_with_references_and_views(vehicle, profile, options, references)?;
+    Ok((flight, references))
+}
+
+/// The yaw-plane views ([`Trajectory::yaw_view`]) of a flight in both planes and of its
+/// references, each taken once (a view copies every sample).
+#[derive(Default)]
+struct YawViews {
+    flight: Option<Trajectory>,
+    static_elastic: Option<Trajectory>,
+    rigid: Option<Trajectory>,
+}
+
+/// [`fly_with_references`], with the yaw-plane views its decomposition took (none without
+/// references or in the pitch plane alone).
+fn fly_with_references_and_views(
+    vehicle: &Vehicle,
+    profile: Option<&WindProfile>,
+    options: &FlightOptions,
+    references: bool,
+) -> Result<(Trajectory, Option<References>, YawViews), StudyError> {
     let fly_reference =
         |o: FlightOptions, role| references.then(|| fly_as(vehicle, profile, &o, role));
     // with the references, the flexible flight solves the static equilibrium on its own
@@ -176,19 +198,21 @@ pub fn fly_with_references(
         || fly_reference(static_elastic_options(options), Role::StaticElastic),
     );
     let flight = flight?;
+    let mut views = YawViews::default();
     let references = match (rigid, static_elastic) {
         (Some(rigid), Some(static_elastic)) => {
             let (rigid, static_elastic) = (rigid?, static_elastic?);
             let decomposition = crate::analysis::decompose(&flight, &static_elastic, &rigid)
                 .map_err(StudyError::Decomposition)?;
-            let yaw_decomposition = match (
-                flight.yaw_view(),
-                static_elastic.yaw_view(),
-                rigid.yaw_view(),
-            ) {
-                (Some(f), Some(s), Some(r)) => Some(
-                    crate::analysis::decompose(&f, &s, &r).map_err(StudyError::Decomposition)?,
-                ),
+            views = YawViews {
+                flight: flight.yaw_view(),
+                static_elastic: static_elastic.yaw_view(),
+                rigid: rigid.yaw_view(),
+            };
+            let yaw_decomposition = match (&views.flight, &views.static_elastic, &views.rigid) {
+                (Some(f), Some(s), Some(r)) => {
+                    Some(crate::analysis::decompose(f, s, r).map_err(StudyError::Decomposition)?)
+                }
                 _ => None,
             };
             Some(References {
@@ -200,7 +224,7 @@ pub fn fly_with_references(
         }
         _ => None,
     };
-    Ok((flight, references))
+    Ok((flight, references, views))
 }
 
 fn fly_as(
@@ -229,20 +253,23 @@ pub fn study(
             })
     };
     let (flown, control_margins) = rayon::join(
-        || fly_with_references(vehicle, profile, &o.flight, o.references),
+        || fly_with_references_and_views(vehicle, profile, &o.flight, o.references),
         || o.control_margins.as_ref().map(margins),
     );
-    let (flight, references) = flown?;
+    let (flight, references, mut views) = flown?;
+    if views.flight.is_none() {
+        views.flight = flight.yaw_view();
+    }
     let rigid = references.as_ref().map(|r| &r.rigid);
     let decomposition = references.as_ref().map(|r| &r.decomposition);
     let mut summary = crate::analysis::summarize(&flight, rigid, decomposition);
     summary.warnings = crate::analysis::assess(vehicle, &flight, &o.trust);
-    if let Some(yaw) = flight.yaw_view() {
+    if let Some(yaw) = &views.flight {
         // the yaw plane judged as the pitch plane is, its warnings named for it (those
         // of a quantity the view shares with the pitch plane, equal to a pitch plane's
         // warning, are that warning)
         let pitch = summary.warnings.clone();
-        for mut w in crate::analysis::assess(vehicle, &yaw, &o.trust) {
+        for mut w in crate::analysis::assess(vehicle, yaw, &o.trust) {
             if pitch.iter().any(|p| p.kind == w.kind && p.value == w.value) {
                 continue;
             }
@@ -274,16 +301,13 @@ pub fn study(
         summary.two_plane.as_mut(),
         profile,
         &layer_options,
-        flight.yaw_view(),
+        &views.flight,
     ) {
-        let (static_yaw, rigid_yaw) = references.as_ref().map_or((None, None), |r| {
-            (r.static_elastic.yaw_view(), r.rigid.yaw_view())
-        });
         tp.yaw_layers = Some(crate::analysis::inspect(
             p,
-            &yaw,
-            static_yaw.as_ref(),
-            rigid_yaw.as_ref(),
+            yaw,
+            views.static_elastic.as_ref(),
+            views.rigid.as_ref(),
             references
                 .as_ref()
                 .and_then(|r| r.yaw_decomposition.as_ref()),
