@@ -365,9 +365,8 @@ impl Trajectory {
                     slosh_relative_moment_n_m: y.slosh_relative_moment_n_m,
                     yaw: None,
                     axial_load_distribution_n: s.axial_load_distribution_n.clone(),
-                    // the rest of the sample's fields, all plain values: copied (cloning the
-                    // whole sample, its two planes' distributions, to drop them, had made
-                    // a view a tenth of a batch's time in both planes)
+                    // the rest of the sample's fields, all plain values, copied (cloning the
+                    // whole sample would copy both planes' distributions only to drop them)
                     ..*s
                 }
             })

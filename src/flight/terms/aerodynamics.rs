@@ -303,9 +303,7 @@ impl LaneSums<2> {
         let mut generalized: [[[f64; 2]; 2]; M] =
             std::array::from_fn(|i| [self.generalized[0][i], self.generalized[1][i]]);
         for m in 0..n {
-            let [wc, wy] = weights[m];
-            let w = [wc, wy];
-            let a = [alpha[m], beta[m]];
+            let (w, a) = (weights[m], [alpha[m], beta[m]]);
             for c in 0..2 {
                 for p in 0..2 {
                     let wd = w[c] * a[p];
