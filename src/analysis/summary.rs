@@ -198,7 +198,7 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
             .zip(&ys.bending_moment_distribution_n_m)
             .enumerate()
         {
-            let m = mp.hypot(*my);
+            let m = crate::numerics::norm2(*mp, *my);
             envelope[e] = envelope[e].max(m);
             if m > top.moment_n_m {
                 top = ResultantPeak {

@@ -264,12 +264,14 @@ impl Sample {
     }
 
     /// The bending moment's magnitude at grid edge `e` (N m): |M| in the pitch plane alone,
-    /// the resultant |(M_pitch, M_yaw)| flown in both planes.
+    /// the resultant |(M_pitch, M_yaw)| flown in both planes, taken as the sample's own
+    /// loads take it ([`crate::numerics::norm2`]), so that the peaks they keep and every
+    /// envelope and margin of the resultant agree to the bit.
     #[inline]
     pub fn moment_magnitude_at(&self, e: usize) -> f64 {
         let m = self.bending_moment_distribution_n_m[e];
         match &self.yaw {
-            Some(y) => m.hypot(y.bending_moment_distribution_n_m[e]),
+            Some(y) => crate::numerics::norm2(m, y.bending_moment_distribution_n_m[e]),
             None => m.abs(),
         }
     }
