@@ -448,8 +448,8 @@ impl Deformation {
                 let st = first_station_above(vehicle, flight, x, c.max_elastic_slope_rad);
                 d.slope_first = Some((x.time_s, st));
             }
-            let eps = x.peak_bending_strain;
-            if eps > strain_top.map_or(0.0, |s| s.peak_bending_strain) {
+            let eps = peak_strain(x);
+            if eps > strain_top.map_or(0.0, peak_strain) {
                 strain_top = Some(x);
             }
             if d.strain_first.is_none() && eps > c.max_strain {
@@ -457,7 +457,7 @@ impl Deformation {
             }
         }
         if let Some(x) = strain_top {
-            let top = x.peak_bending_strain;
+            let top = peak_strain(x);
             d.strain_max =
                 first_strain_edge(vehicle, flight, x, |e| e == top).unwrap_or((x.time_s, top, 0.0));
         }
@@ -484,9 +484,19 @@ fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit
         .map_or(vehicle.grid.mids[0], |j| vehicle.grid.mids[j])
 }
 
+/// The largest extreme-fibre strain r |M| / EI along the body at sample `x`: of the
+/// resultant moment flown in both planes (the material sees the resultant; either plane's
+/// alone can be under a limit the resultant is over), else of the pitch plane's.
+fn peak_strain(x: &Sample) -> f64 {
+    x.yaw
+        .as_ref()
+        .map_or(x.peak_bending_strain, |y| y.peak_resultant_strain)
+}
+
 /// The first grid edge from the gimbal where the extreme-fibre strain e = r |M| / EI of
-/// sample `x` of `flight` satisfies `holds(e)` (edges without a positive EI, whose r / EI
-/// is NaN, never do): (time, strain, station).
+/// sample `x` of `flight` satisfies `holds(e)` (|M| the resultant flown in both planes,
+/// [`Sample::moment_magnitude_at`]; edges without a positive EI, whose r / EI is NaN,
+/// never do): (time, strain, station).
 fn first_strain_edge(
     vehicle: &Vehicle,
     flight: &Trajectory,
@@ -495,11 +505,11 @@ fn first_strain_edge(
 ) -> Option<(f64, f64, f64)> {
     // r / EI at each edge (EI is the structure's: the same in every snapshot)
     let per_moment = &vehicle.snapshots[0].strain_per_moment_edge;
-    x.bending_moment_distribution_n_m
+    per_moment
         .iter()
-        .zip(per_moment)
-        .map(|(m, k)| k * m.abs())
+        .take(x.bending_moment_distribution_n_m.len())
         .enumerate()
+        .map(|(i, k)| (i, k * x.moment_magnitude_at(i)))
         .find(|(_, e)| holds(*e))
         .map(|(i, e)| {
             let st = flight.load_stations_m.get(i).copied().unwrap_or(0.0);

@@ -472,3 +472,76 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     // without the reference, q1 itself: the quasi-static motion dominates
     assert!(l.dominant_frequency_hz.unwrap() < 1.0);
 }
+
+#[test]
+fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
+    // trail C blowing toward the north-east of an east launch, flown in both planes: the
+    // tailwind and the crosswind are each 1/sqrt(2) of the speed, so that each plane's
+    // strain is well under the resultant's, and a bound between them must fire on the
+    // resultant alone. Oracle: r |(M_pitch, M_yaw)| / EI at every edge of every sample,
+    // computed here with libm's hypot and the snapshots' EI
+    let v = Vehicle::default_booster();
+    let p = shipped_profile("trail-c.csv").unwrap().unwrap();
+    let (s, c) = 45f64.to_radians().sin_cos();
+    let turned = lvwind::wind::WindProfile::from_components(
+        lvwind::wind::ProfileMetadata::default(),
+        p.altitudes_m().to_vec(),
+        p.speeds_m_s().iter().map(|w| w * c).collect(),
+        p.speeds_m_s().iter().map(|w| w * s).collect(),
+    )
+    .unwrap();
+    let mut o = FlightOptions::default();
+    o.model.wind_mode = lvwind::wind::WindMode::Vector { azimuth_deg: 90.0 };
+    let t = fly(&v, Some(&turned), &o).unwrap();
+    let r = 0.5 * v.diameter_m;
+    let strain = |m: &dyn Fn(&lvwind::flight::Sample, usize) -> f64| -> (f64, f64) {
+        let mut top = (0.0f64, 0.0);
+        for x in &t.samples {
+            let (sa, sb, f) = v.snapshot_pair(x.time_s);
+            for (e, st) in t.load_stations_m.iter().enumerate() {
+                let eps = r * m(x, e) / ((1.0 - f) * sa.ei_edge[e] + f * sb.ei_edge[e]);
+                if eps > top.0 {
+                    top = (eps, *st);
+                }
+            }
+        }
+        top
+    };
+    fn yaw(x: &lvwind::flight::Sample) -> &lvwind::flight::YawSample {
+        x.yaw.as_ref().unwrap()
+    }
+    let (eps_pitch, _) = strain(&|x, e| x.bending_moment_distribution_n_m[e].abs());
+    let (eps_yaw, _) = strain(&|x, e| yaw(x).bending_moment_distribution_n_m[e].abs());
+    let (eps, station) = strain(&|x, e| {
+        x.bending_moment_distribution_n_m[e].hypot(yaw(x).bending_moment_distribution_n_m[e])
+    });
+    assert!(
+        eps_pitch.max(eps_yaw) < 0.9 * eps,
+        "pitch {eps_pitch}, yaw {eps_yaw}, resultant {eps}"
+    );
+    let c = |eps: f64| TrustCriteria {
+        max_strain: eps,
+        ..TrustCriteria::default()
+    };
+    let strain_warnings = |limit: f64| -> Vec<lvwind::analysis::FlightWarning> {
+        assess(&v, &t, &c(limit))
+            .into_iter()
+            .filter(|w| w.kind == WarningKind::LargeElasticDeformation && w.untrusted)
+            .collect()
+    };
+    let fired = strain_warnings(0.99 * eps);
+    assert_eq!(fired.len(), 1, "{fired:#?}");
+    // its largest strain is the oracle's, at the oracle's station
+    assert!(
+        (fired[0].value - 100.0 * eps).abs() < 1e-9 * 100.0 * eps,
+        "{fired:#?}"
+    );
+    let at = format!("station {station:.1} m):");
+    assert!(
+        fired[0]
+            .message
+            .ends_with(&format!("{at} beyond the linear-elastic structure")),
+        "{fired:#?}, {at}"
+    );
+    assert!(strain_warnings(1.01 * eps).is_empty());
+}
