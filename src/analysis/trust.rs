@@ -440,7 +440,7 @@ impl Deformation {
         let mut strain_top: Option<&Sample> = None;
         for x in &flight.samples {
             // the largest slope and strain of the sample, found by its loads' sweep
-            let u1 = x.peak_elastic_slope_rad;
+            let u1 = peak_slope(x);
             if u1 > d.slope_max.1 {
                 d.slope_max = (x.time_s, u1);
             }
@@ -465,9 +465,19 @@ impl Deformation {
     }
 }
 
+/// The largest elastic slope along the body at sample `x`: flown in both planes the
+/// resultant |(u'_pitch, u'_yaw)| (the centreline's angle to the undeformed axis, which the
+/// small-deflection model takes as small), else the pitch plane's |u'|.
+fn peak_slope(x: &Sample) -> f64 {
+    x.yaw.as_ref().map_or(x.peak_elastic_slope_rad, |y| {
+        y.peak_resultant_elastic_slope_rad
+    })
+}
+
 /// The first segment midpoint from the gimbal (m) where the elastic slope
-/// |u'| = |sum phi_i'(s_j) q_i| of sample `x` of `flight` exceeds `limit` (rad), from the
-/// mode slopes of the vehicle at the sample's time as the flight took them.
+/// |u'| = |sum phi_i'(s_j) q_i| of sample `x` of `flight` exceeds `limit` (rad; flown in
+/// both planes the resultant of the two planes' slopes, each of its own modal coordinates),
+/// from the mode slopes of the vehicle at the sample's time as the flight took them.
 fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit: f64) -> f64 {
     let at = vehicle.at(crate::flight::property_time(
         vehicle,
@@ -478,8 +488,13 @@ fn first_station_above(vehicle: &Vehicle, flight: &Trajectory, x: &Sample, limit
     (0..vehicle.grid.len())
         .find(|&j| {
             let seg = terms.segment(j, at.weight, flight.modes);
-            let u1: f64 = (0..flight.modes).map(|i| seg.slope[i] * x.modal_m[i]).sum();
-            u1.abs() > limit
+            let slope = |q: &[f64]| -> f64 { (0..flight.modes).map(|i| seg.slope[i] * q[i]).sum() };
+            let u1 = slope(&x.modal_m);
+            let u = x
+                .yaw
+                .as_ref()
+                .map_or(u1.abs(), |y| crate::numerics::norm2(u1, slope(&y.modal_m)));
+            u > limit
         })
         .map_or(vehicle.grid.mids[0], |j| vehicle.grid.mids[j])
 }

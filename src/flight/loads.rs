@@ -359,13 +359,15 @@ thread_local! {
 /// ([`Penetration::write_extra_angles`](super::terms::penetration::Penetration::write_extra_angles)),
 /// or plane p's lane p of `kept` where given (the angles the evaluation's pass took,
 /// [`Model::evaluate_keeping_angles`](super::Model::evaluate_keeping_angles), one per
-/// segment). Returns the first plane's largest elastic slope |u'| at the midpoints (rad).
+/// segment). Returns the first plane's largest elastic slope |u'| at the midpoints (rad),
+/// and with two planes the largest resultant slope |(u'_pitch, u'_yaw)| (with one, the
+/// first's again).
 fn force_summation<T: Lane, const L: usize>(
     evs: [&Evaluation; L],
     moments: [&mut [f64]; L],
     (shear, axial): (Option<&mut [f64]>, Option<&mut [f64]>),
     kept: Option<&[(f64, f64)]>,
-) -> f64 {
+) -> (f64, f64) {
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
         let Scratch { segments, items } = &mut *scratch;
@@ -393,13 +395,14 @@ fn force_summation<T: Lane, const L: usize>(
 /// extra angles, `items` empty),
 /// a plane's in each entry. The planes' sums are swept side by side in the lanes of `T`,
 /// each plane's to the bit what it would be alone (the same operations in the same order).
+/// Returns the slopes [`force_summation`] returns.
 fn sweep<T: Lane, const L: usize>(
     evs: [&Evaluation; L],
     moments: [&mut [f64]; L],
     (mut shear, mut axial_out): (Option<&mut [f64]>, Option<&mut [f64]>),
     segs: &mut [SegmentLoads],
     items: &mut [Vec<Item>],
-) -> f64 {
+) -> (f64, f64) {
     let g = &evs[0].vehicle_at.vehicle.grid;
     for p in 0..L {
         let fld = Field::of(evs[p]);
@@ -472,7 +475,12 @@ fn sweep<T: Lane, const L: usize>(
             ahead.add(items_side_by_side(items, k));
         }
     }
-    largest_of(n, |j| segs[0].slope[j].abs())
+    let first = largest_of(n, |j| segs[0].slope[j].abs());
+    let resultant = match &*segs {
+        [p, y] => largest_of(n, |j| crate::numerics::norm2(p.slope[j], y.slope[j])),
+        _ => first,
+    };
+    (first, resultant)
 }
 
 /// The concentrated load `k` of every plane (`items[p][k]`, at one station), side by side.
@@ -583,7 +591,7 @@ pub(super) fn sample_loads_kept(
 ) -> SampleLoads {
     let ne = ev.vehicle_at.vehicle.grid.edges.len();
     let (mut fs, mut axial) = (vec![0.0; ne], vec![0.0; ne]);
-    let slope = force_summation::<f64, 1>([ev], [&mut fs], (None, Some(&mut axial)), kept);
+    let (slope, _) = force_summation::<f64, 1>([ev], [&mut fs], (None, Some(&mut axial)), kept);
     plane_loads(ev, station_m, (fs, axial), slope)
 }
 
@@ -604,6 +612,9 @@ pub(super) struct YawLoads {
     /// The largest extreme-fibre strain of the resultant moment, r |M| / EI (edges without a
     /// positive EI left out).
     pub peak_resultant_strain: f64,
+    /// The largest resultant elastic slope along the body, |(u'_pitch, u'_yaw)| at the
+    /// segment midpoints (rad).
+    pub peak_resultant_elastic_slope_rad: f64,
 }
 
 /// The loads a flight sample in both planes keeps: the pitch plane's of the evaluation `ev`
@@ -620,7 +631,8 @@ pub(super) fn sample_loads_in_planes(
     let ne = edges.len();
     let (mut fs, mut fs_yaw, mut axial) = (vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]);
     let moments = [&mut fs[..], &mut fs_yaw[..]];
-    let slope = force_summation::<Pair, 2>([ev, yaw], moments, (None, Some(&mut axial)), kept);
+    let (slope, resultant_slope) =
+        force_summation::<Pair, 2>([ev, yaw], moments, (None, Some(&mut axial)), kept);
     let per_moment = &ev.vehicle_at.before.strain_per_moment_edge;
     let (mut peak, mut station, mut strain) = (0.0f64, edges[0], 0.0f64);
     for (e, (mp, my)) in fs.iter().zip(&fs_yaw).enumerate() {
@@ -641,6 +653,7 @@ pub(super) fn sample_loads_in_planes(
         peak_resultant_n_m: peak,
         peak_resultant_station_m: station,
         peak_resultant_strain: strain,
+        peak_resultant_elastic_slope_rad: resultant_slope,
     };
     (plane_loads(ev, station_m, (fs, axial), slope), yaw_loads)
 }

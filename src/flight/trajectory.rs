@@ -228,6 +228,9 @@ pub struct YawSample {
     pub peak_resultant_station_m: f64,
     /// The largest extreme-fibre strain of the resultant moment along the body, r |M| / EI.
     pub peak_resultant_strain: f64,
+    /// The largest resultant elastic slope along the body, |(u'_pitch, u'_yaw)| at the
+    /// segment midpoints (rad; the small-deflection bound of [`crate::analysis::assess`]).
+    pub peak_resultant_elastic_slope_rad: f64,
 }
 
 /// The dynamic pressure of the vehicle's own motion, q_V = rho V^2 / 2 with V its speed over
@@ -361,9 +364,10 @@ impl Trajectory {
                     bending_moment_modal_n_m: y.bending_moment_modal_n_m,
                     bending_moment_distribution_n_m: d.clone(),
                     peak_moment_along_body_n_m: d.iter().fold(0.0, |m, x| m.max(x.abs())),
-                    // the strain of both planes' moments together: the material sees the
-                    // resultant
+                    // the strain and the slope of both planes together: the material sees
+                    // the resultant moment, the small-deflection model the resultant slope
                     peak_bending_strain: y.peak_resultant_strain,
+                    peak_elastic_slope_rad: y.peak_resultant_elastic_slope_rad,
                     slosh_relative_moment_n_m: y.slosh_relative_moment_n_m,
                     yaw: None,
                     axial_load_distribution_n: s.axial_load_distribution_n.clone(),
@@ -671,5 +675,6 @@ fn yaw_sample(
         peak_resultant_along_body_n_m: bm.peak_resultant_n_m,
         peak_resultant_station_m: bm.peak_resultant_station_m,
         peak_resultant_strain: bm.peak_resultant_strain,
+        peak_resultant_elastic_slope_rad: bm.peak_resultant_elastic_slope_rad,
     }
 }

@@ -473,14 +473,9 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     assert!(l.dominant_frequency_hz.unwrap() < 1.0);
 }
 
-#[test]
-fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
-    // trail C blowing toward the north-east of an east launch, flown in both planes: the
-    // tailwind and the crosswind are each 1/sqrt(2) of the speed, so that each plane's
-    // strain is well under the resultant's, and a bound between them must fire on the
-    // resultant alone. Oracle: r |(M_pitch, M_yaw)| / EI at every edge of every sample,
-    // computed here with libm's hypot and the snapshots' EI
-    let v = Vehicle::default_booster();
+/// The booster through trail C blowing toward the north-east of an east launch, flown in
+/// both planes: its tailwind and crosswind are each 1/sqrt(2) of the speed.
+fn trail_c_toward_the_north_east(v: &Vehicle) -> Trajectory {
     let p = shipped_profile("trail-c.csv").unwrap().unwrap();
     let (s, c) = 45f64.to_radians().sin_cos();
     let turned = lvwind::wind::WindProfile::from_components(
@@ -492,7 +487,18 @@ fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
     .unwrap();
     let mut o = FlightOptions::default();
     o.model.wind_mode = lvwind::wind::WindMode::Vector { azimuth_deg: 90.0 };
-    let t = fly(&v, Some(&turned), &o).unwrap();
+    fly(v, Some(&turned), &o).unwrap()
+}
+
+#[test]
+fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
+    // trail C blowing toward the north-east of an east launch, flown in both planes: the
+    // tailwind and the crosswind are each 1/sqrt(2) of the speed, so that each plane's
+    // strain is well under the resultant's, and a bound between them must fire on the
+    // resultant alone. Oracle: r |(M_pitch, M_yaw)| / EI at every edge of every sample,
+    // computed here with libm's hypot and the snapshots' EI
+    let v = Vehicle::default_booster();
+    let t = trail_c_toward_the_north_east(&v);
     let r = 0.5 * v.diameter_m;
     let strain = |m: &dyn Fn(&lvwind::flight::Sample, usize) -> f64| -> (f64, f64) {
         let mut top = (0.0f64, 0.0);
@@ -544,4 +550,51 @@ fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
         "{fired:#?}, {at}"
     );
     assert!(strain_warnings(1.01 * eps).is_empty());
+}
+
+#[test]
+fn elastic_slope_bound_of_a_flight_in_both_planes_judges_the_resultant() {
+    // as the strain above: the centreline's slope |(u'_pitch, u'_yaw)|, each plane's
+    // sum phi_i'(s_j) q_i of its own modal coordinates, from the beam solutions' slopes
+    // interpolated to the sample's time (not from the flight's loads)
+    let v = Vehicle::default_booster();
+    let t = trail_c_toward_the_north_east(&v);
+    let peak = |u: &dyn Fn(f64, f64) -> f64| -> f64 {
+        let mut top = 0.0f64;
+        for x in &t.samples {
+            let at = v.at(x.time_s);
+            let y = x.yaw.as_ref().unwrap();
+            for &s in &v.grid.mids {
+                let slope =
+                    |q: &[f64]| -> f64 { (0..t.modes).map(|i| at.slope(i, s) * q[i]).sum() };
+                top = top.max(u(slope(&x.modal_m), slope(&y.modal_m)));
+            }
+        }
+        top
+    };
+    let (pitch, yaw) = (peak(&|p, _| p.abs()), peak(&|_, y| y.abs()));
+    let resultant = peak(&|p, y| p.hypot(y));
+    assert!(
+        pitch.max(yaw) < 0.9 * resultant && resultant < 0.1,
+        "pitch {pitch}, yaw {yaw}, resultant {resultant} rad"
+    );
+    let c = |limit: f64| TrustCriteria {
+        max_elastic_slope_rad: limit,
+        ..TrustCriteria::default()
+    };
+    let slope_warnings = |limit: f64| -> Vec<lvwind::analysis::FlightWarning> {
+        assess(&v, &t, &c(limit))
+            .into_iter()
+            .filter(|w| {
+                w.kind == WarningKind::LargeElasticDeformation && w.quantity.contains("slope")
+            })
+            .collect()
+    };
+    let fired = slope_warnings(0.99 * resultant);
+    assert_eq!(fired.len(), 1, "{fired:#?}");
+    assert!(
+        (fired[0].value - resultant).abs() <= 1e-9 * resultant,
+        "{fired:#?}"
+    );
+    assert!(slope_warnings(1.01 * resultant).is_empty());
 }
