@@ -477,7 +477,8 @@ fn sweep<T: Lane, const L: usize>(
     }
     let first = largest_of(n, |j| segs[0].slope[j].abs());
     let resultant = match &*segs {
-        [p, y] => largest_of(n, |j| crate::numerics::norm2(p.slope[j], y.slope[j])),
+        // the largest square, then its root: a loop without a branch
+        [p, y] => largest_of(n, |j| p.slope[j] * p.slope[j] + y.slope[j] * y.slope[j]).sqrt(),
         _ => first,
     };
     (first, resultant)

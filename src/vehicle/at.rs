@@ -183,6 +183,7 @@ impl<'v> VehicleAt<'v> {
     }
 
     /// The mode shapes phi_i at point mass `p` of the vehicle's list.
+    #[inline]
     pub fn point_phi(&self, p: usize) -> [f64; MAX_MODES] {
         let mut out = [0.0; MAX_MODES];
         for (i, o) in out.iter_mut().enumerate().take(self.modes) {
