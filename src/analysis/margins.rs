@@ -450,9 +450,7 @@ pub fn structural_margins(
     let mut mom = vec![0.0; ne];
     for (j, s) in t.samples.iter().enumerate() {
         let ax = &s.axial_load_distribution_n[..ne];
-        for (e, m) in mom.iter_mut().enumerate() {
-            *m = s.moment_magnitude_at(e);
-        }
+        s.moment_magnitudes_into(&mut mom);
         let mut most = 0.0f64;
         for k in 0..3 {
             let (al, pl) = (&allow[k][..ne], plus[k]);

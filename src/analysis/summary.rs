@@ -184,6 +184,7 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         .and_then(|s| s.yaw.as_ref())
         .map_or(0.0, |y| y.resultant_direction_deg);
     let mut envelope = vec![0.0f64; first.bending_moment_distribution_n_m.len()];
+    let mut along = vec![0.0f64; envelope.len()];
     let mut top = ResultantPeak {
         moment_n_m: 0.0,
         station_m: 0.0,
@@ -191,23 +192,25 @@ pub fn summarize_two_plane(t: &Trajectory) -> Option<TwoPlaneSummary> {
         direction_deg: 0.0,
     };
     for s in &t.samples {
-        let ys = s.yaw.as_ref().expect("two planes");
-        for (e, (mp, my)) in s
-            .bending_moment_distribution_n_m
-            .iter()
-            .zip(&ys.bending_moment_distribution_n_m)
-            .enumerate()
-        {
-            let m = crate::numerics::norm2(*mp, *my);
-            envelope[e] = envelope[e].max(m);
-            if m > top.moment_n_m {
-                top = ResultantPeak {
-                    moment_n_m: m,
-                    station_m: t.load_stations_m[e],
-                    time_s: s.time_s,
-                    direction_deg: my.atan2(*mp).to_degrees(),
-                };
-            }
+        s.moment_magnitudes_into(&mut along);
+        for (v, m) in envelope.iter_mut().zip(&along) {
+            *v = v.max(*m);
+        }
+        // the first edge of the first sample with the largest resultant
+        let here = along.iter().fold(0.0f64, |a, m| a.max(*m));
+        if here > top.moment_n_m {
+            let e = along.iter().position(|m| *m == here).expect("the largest");
+            let ys = s.yaw.as_ref().expect("two planes");
+            let (mp, my) = (
+                s.bending_moment_distribution_n_m[e],
+                ys.bending_moment_distribution_n_m[e],
+            );
+            top = ResultantPeak {
+                moment_n_m: here,
+                station_m: t.load_stations_m[e],
+                time_s: s.time_s,
+                direction_deg: my.atan2(mp).to_degrees(),
+            };
         }
     }
     let peaks = |n: usize, f: fn(&crate::flight::YawSample, usize) -> f64| -> Vec<f64> {

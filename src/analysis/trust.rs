@@ -43,6 +43,11 @@
 //!    destabilizes, or a limit cycle building up) keeps growing. The warning gives the
 //!    onset, the growth rate sigma = ln(A_end / A_start) / (t_end - t_start) and the
 //!    amplitude reached. Exit code 1: the flight's loads are those of an unstable vehicle.
+//!
+//! Flown in both planes, checks 1 and 3 also read the yaw plane's gimbal axis and its own
+//! modal and slosh coordinates, their warnings named "yaw plane: ..."; check 2 reads the
+//! resultant slope and moment of both planes together (what the small-deflection model and
+//! the material see), and the load case is the planes' shared dynamic pressure.
 
 use crate::flight::{Sample, Trajectory};
 use crate::vehicle::Vehicle;
@@ -136,14 +141,46 @@ pub struct FlightWarning {
 /// The gimbal rate (rad/s) at each sample, the backward difference of the sampled angle
 /// (zero at the first sample).
 pub fn gimbal_rate_rad_s(samples: &[Sample]) -> Vec<f64> {
+    plane_gimbal_rate_rad_s(samples, Plane::Pitch)
+}
+
+/// [`gimbal_rate_rad_s`] of the gimbal axis of `plane`.
+fn plane_gimbal_rate_rad_s(samples: &[Sample], plane: Plane) -> Vec<f64> {
     let mut r = vec![0.0; samples.len()];
     for j in 1..samples.len() {
         let dt = samples[j].time_s - samples[j - 1].time_s;
         if dt > 0.0 {
-            r[j] = (samples[j].gimbal_rad - samples[j - 1].gimbal_rad) / dt;
+            r[j] = (plane.gimbal_rad(&samples[j]) - plane.gimbal_rad(&samples[j - 1])) / dt;
         }
     }
     r
+}
+
+/// The plane whose gimbal axis and elastic coordinates a check reads: the pitch plane, or
+/// the yaw plane of a flight in both planes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Plane {
+    Pitch,
+    Yaw,
+}
+
+impl Plane {
+    /// This plane's gimbal angle at sample `x` (rad).
+    fn gimbal_rad(self, x: &Sample) -> f64 {
+        match (self, &x.yaw) {
+            (Plane::Yaw, Some(y)) => y.gimbal_rad,
+            _ => x.gimbal_rad,
+        }
+    }
+
+    /// This plane's modal coordinates (q_i in pitch, r_i in yaw, m) and slosh displacements
+    /// (m) at sample `x`.
+    fn coordinates(self, x: &Sample) -> (&[f64], &[f64]) {
+        match (self, &x.yaw) {
+            (Plane::Yaw, Some(y)) => (&y.modal_m, &y.slosh_m),
+            _ => (&x.modal_m, &x.slosh_m),
+        }
+    }
 }
 
 /// The first window of `window_s` in which `flag` holds for at least `fraction` of the
@@ -247,9 +284,19 @@ pub fn assess(vehicle: &Vehicle, flight: &Trajectory, c: &TrustCriteria) -> Vec<
         return out;
     }
     out.extend(load_case_warning(s, c).or_else(|| short_profile_warning(flight)));
-    out.extend(saturation_warnings(vehicle, s, c));
+    out.extend(saturation_warnings(vehicle, s, c, Plane::Pitch));
     out.extend(deformation_warnings(vehicle, flight, c));
-    out.extend(oscillation_warnings(vehicle, flight, c));
+    out.extend(oscillation_warnings(vehicle, flight, c, Plane::Pitch));
+    if s[0].yaw.is_some() {
+        let yaw = saturation_warnings(vehicle, s, c, Plane::Yaw)
+            .into_iter()
+            .chain(oscillation_warnings(vehicle, flight, c, Plane::Yaw));
+        out.extend(yaw.map(|mut w| {
+            w.quantity = format!("yaw plane: {}", w.quantity);
+            w.message = format!("yaw plane: {}", w.message);
+            w
+        }));
+    }
     out.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     out
 }
@@ -376,11 +423,17 @@ fn short_profile_warning(flight: &Trajectory) -> Option<FlightWarning> {
     })
 }
 
-/// Check 1, actuator saturation: the gimbal rate, then the gimbal angle, held at its limit.
-fn saturation_warnings(vehicle: &Vehicle, s: &[Sample], c: &TrustCriteria) -> Vec<FlightWarning> {
+/// Check 1, actuator saturation: the gimbal rate, then the gimbal angle, held at its limit
+/// (of the gimbal axis of `plane`; each axis has its own limits).
+fn saturation_warnings(
+    vehicle: &Vehicle,
+    s: &[Sample],
+    c: &TrustCriteria,
+    plane: Plane,
+) -> Vec<FlightWarning> {
     let ctl = &vehicle.control;
     let mut out = Vec::new();
-    let rate = gimbal_rate_rad_s(s);
+    let rate = plane_gimbal_rate_rad_s(s, plane);
     let rlim = ctl.max_gimbal_rate_rad_s;
     let rflag: Vec<bool> = rate.iter().map(|r| r.abs() >= 0.98 * rlim).collect();
     if let Some((t, total)) = sustained(s, &rflag, c.saturation_window_s, c.saturation_fraction) {
@@ -401,14 +454,17 @@ fn saturation_warnings(vehicle: &Vehicle, s: &[Sample], c: &TrustCriteria) -> Ve
     let dlim = ctl.max_gimbal_rad;
     let dflag: Vec<bool> = s
         .iter()
-        .map(|x| x.gimbal_rad.abs() >= 0.999 * dlim)
+        .map(|x| plane.gimbal_rad(x).abs() >= 0.999 * dlim)
         .collect();
     if let Some((t, total)) = sustained(s, &dflag, c.saturation_window_s, c.saturation_fraction) {
         out.push(FlightWarning {
             kind: WarningKind::GimbalDeflectionSaturation,
             time_s: t,
             quantity: "gimbal angle (deg)".into(),
-            value: s.iter().fold(0.0f64, |m, x| m.max(x.gimbal_rad.abs())).to_degrees(),
+            value: s
+                .iter()
+                .fold(0.0f64, |m, x| m.max(plane.gimbal_rad(x).abs()))
+                .to_degrees(),
             limit: dlim.to_degrees(),
             untrusted: false,
             message: format!(
@@ -575,18 +631,18 @@ fn deformation_warnings(
     out
 }
 
-/// The coordinates watched for growing oscillations: each bending mode and each slosh
-/// mass, as (name, oscillatory part at the samples, amplitude floor).
+/// The coordinates of `plane` watched for growing oscillations: each bending mode and each
+/// slosh mass, as (name, oscillatory part at the samples, amplitude floor).
 fn oscillating_coordinates(
     vehicle: &Vehicle,
-    flight: &Trajectory,
+    (flight, plane): (&Trajectory, Plane),
     c: &TrustCriteria,
     t: &[f64],
 ) -> Vec<(String, Vec<f64>, f64)> {
     let s = &flight.samples;
     let mut coords: Vec<(String, Vec<f64>, f64)> = Vec::new();
     for i in 0..flight.modes {
-        let q: Vec<f64> = s.iter().map(|x| x.modal_m[i]).collect();
+        let q: Vec<f64> = s.iter().map(|x| plane.coordinates(x).0[i]).collect();
         let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
             format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
@@ -596,7 +652,7 @@ fn oscillating_coordinates(
     }
     for k in 0..flight.slosh {
         let name = vehicle.tanks.get(k).map_or("tank", |t| t.name.as_str());
-        let xi: Vec<f64> = s.iter().map(|x| x.slosh_m[k]).collect();
+        let xi: Vec<f64> = s.iter().map(|x| plane.coordinates(x).1[k]).collect();
         let f: Vec<f64> = s
             .iter()
             .map(|x| slosh_frequency_hz(vehicle, x, k))
@@ -623,15 +679,16 @@ fn slosh_frequency_hz(vehicle: &Vehicle, x: &Sample, k: usize) -> f64 {
     (per * ax).max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
 }
 
-/// Check 3, growing oscillations: the first growth of each watched coordinate.
+/// Check 3, growing oscillations: the first growth of each watched coordinate of `plane`.
 fn oscillation_warnings(
     vehicle: &Vehicle,
     flight: &Trajectory,
     c: &TrustCriteria,
+    plane: Plane,
 ) -> Vec<FlightWarning> {
     let t: Vec<f64> = flight.samples.iter().map(|x| x.time_s).collect();
     let mut out = Vec::new();
-    for (name, x, floor) in oscillating_coordinates(vehicle, flight, c, &t) {
+    for (name, x, floor) in oscillating_coordinates(vehicle, (flight, plane), c, &t) {
         let a = window_amplitudes(&t, &x, c.oscillation_window_s);
         if let Some((t0, t1, a0, a1)) = growth(&a, c, floor) {
             let sigma = if a0 > 0.0 && t1 > t0 {

@@ -279,6 +279,25 @@ impl Sample {
         }
     }
 
+    /// [`Sample::moment_magnitude_at`] at every grid edge, into `out` (one value per edge;
+    /// a loop without a branch, each value to the bit).
+    pub fn moment_magnitudes_into(&self, out: &mut [f64]) {
+        let m = &self.bending_moment_distribution_n_m[..out.len()];
+        match &self.yaw {
+            Some(y) => {
+                let my = &y.bending_moment_distribution_n_m[..out.len()];
+                for ((o, p), y) in out.iter_mut().zip(m).zip(my) {
+                    *o = crate::numerics::norm2_both_branches(*p, *y);
+                }
+            }
+            None => {
+                for (o, p) in out.iter_mut().zip(m) {
+                    *o = p.abs();
+                }
+            }
+        }
+    }
+
     /// The bending moment's magnitude at station `station_m` of the grid edges `edges`
     /// (N m), each plane's distribution interpolated there ([`crate::flight::at_station`]).
     pub fn moment_magnitude_at_station(&self, edges: &[f64], station_m: f64) -> f64 {
@@ -337,7 +356,7 @@ impl Trajectory {
     /// pitch-plane fields hold the yaw plane's values (the yaw moment at the station and
     /// along the body, the yaw modes and slosh, the sideslip as the angle of attack, the
     /// yaw gimbal, the crosswind as the wind, psi as the attitude with a zero command), so
-    /// that what reads a pitch-plane flight (the decomposition, the trust warnings) reads
+    /// that what reads a pitch-plane flight (the decomposition, the layer inspection) reads
     /// the yaw plane. None flown in the pitch plane alone.
     pub fn yaw_view(&self) -> Option<Trajectory> {
         self.samples.first()?.yaw.as_ref()?;

@@ -20,6 +20,7 @@ pub use interpolation::{
     Table,
 };
 pub use norm::norm2;
+pub(crate) use norm::norm2_both_branches;
 pub use pair::{Lane, Pair};
 pub use signal::{first_time_reaching, next_after, oscillatory_part, Line};
 

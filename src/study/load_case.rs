@@ -257,27 +257,14 @@ pub fn study(
         || o.control_margins.as_ref().map(margins),
     );
     let (flight, references, mut views) = flown?;
-    if views.flight.is_none() {
+    // the yaw plane's layers read its view (the warnings read both planes themselves)
+    if views.flight.is_none() && o.layers.is_some() && profile.is_some() {
         views.flight = flight.yaw_view();
     }
     let rigid = references.as_ref().map(|r| &r.rigid);
     let decomposition = references.as_ref().map(|r| &r.decomposition);
     let mut summary = crate::analysis::summarize(&flight, rigid, decomposition);
     summary.warnings = crate::analysis::assess(vehicle, &flight, &o.trust);
-    if let Some(yaw) = &views.flight {
-        // the yaw plane judged as the pitch plane is, its warnings named for it (those
-        // of a quantity the view shares with the pitch plane, equal to a pitch plane's
-        // warning, are that warning)
-        let pitch = summary.warnings.clone();
-        for mut w in crate::analysis::assess(vehicle, yaw, &o.trust) {
-            if pitch.iter().any(|p| p.kind == w.kind && p.value == w.value) {
-                continue;
-            }
-            w.quantity = format!("yaw plane: {}", w.quantity);
-            w.message = format!("yaw plane: {}", w.message);
-            summary.warnings.push(w);
-        }
-    }
     if let (Some(tp), Some(r)) = (summary.two_plane.as_mut(), references.as_ref()) {
         tp.yaw_decomposition = r.yaw_decomposition.clone();
     }

@@ -598,3 +598,74 @@ fn elastic_slope_bound_of_a_flight_in_both_planes_judges_the_resultant() {
     );
     assert!(slope_warnings(1.01 * resultant).is_empty());
 }
+
+#[test]
+fn crosswind_warnings_in_vertical_flight_are_the_tailwinds_named_for_the_yaw_plane() {
+    // the 16 m gyro vehicle (its mode-1 limit cycle, the gimbal at its rate limit) held
+    // vertical, through trail E as a tailwind and then as a crosswind, both in both
+    // planes: the yaw plane is the pitch plane turned about the vertical, so the crosswind's
+    // yaw-plane warnings must be the tailwind's pitch-plane warnings, named for the yaw
+    // plane, with the same times and values (the slope and strain bounds read the
+    // resultant, the same in both flights)
+    let mut v = Vehicle::from_toml(&crate::common::gyro16_text(), "gyro16.toml").unwrap();
+    let (_, duration) = v.control.kick.expect("a generated pitch program");
+    v.control.kick = Some((0.0, duration));
+    v.prepare("vertical gyro16").unwrap();
+    let p = shipped_profile("trail-e.csv").unwrap().unwrap();
+    let blowing = |east: f64, north: f64| {
+        lvwind::wind::WindProfile::from_components(
+            lvwind::wind::ProfileMetadata::default(),
+            p.altitudes_m().to_vec(),
+            p.speeds_m_s().iter().map(|w| w * east).collect(),
+            p.speeds_m_s().iter().map(|w| w * north).collect(),
+        )
+        .unwrap()
+    };
+    let mut o = FlightOptions::default();
+    o.model.wind_mode = lvwind::wind::WindMode::Vector { azimuth_deg: 90.0 };
+    // to burnout, where the limit cycle is (the last wind held above the profile's top)
+    o.above_profile_top = lvwind::flight::AboveProfileTop::Hold;
+    o.relative_tolerance = 1e-10;
+    o.absolute_tolerance = 1e-10;
+    o.min_step_s = 1e-10;
+    let c = TrustCriteria::default();
+    let tail = assess(&v, &fly(&v, Some(&blowing(1.0, 0.0)), &o).unwrap(), &c);
+    let cross = assess(&v, &fly(&v, Some(&blowing(0.0, 1.0)), &o).unwrap(), &c);
+    let kinds = |w: &[lvwind::analysis::FlightWarning]| -> Vec<WarningKind> {
+        w.iter().map(|x| x.kind).collect()
+    };
+    assert!(
+        kinds(&tail).contains(&WarningKind::GrowingOscillation)
+            && kinds(&tail).contains(&WarningKind::GimbalRateSaturation),
+        "{tail:#?}"
+    );
+    assert!(
+        !tail.iter().any(|w| w.quantity.starts_with("yaw plane")),
+        "{tail:#?}"
+    );
+    let per_plane = |k: WarningKind| {
+        matches!(
+            k,
+            WarningKind::GrowingOscillation
+                | WarningKind::GimbalRateSaturation
+                | WarningKind::GimbalDeflectionSaturation
+        )
+    };
+    for w in &tail {
+        let want = if per_plane(w.kind) {
+            format!("yaw plane: {}", w.quantity)
+        } else {
+            w.quantity.clone()
+        };
+        let twin = cross
+            .iter()
+            .find(|x| x.kind == w.kind && x.quantity == want)
+            .unwrap_or_else(|| panic!("no {want} in {cross:#?}"));
+        assert!(
+            (twin.time_s - w.time_s).abs() < 1e-9
+                && (twin.value - w.value).abs() <= 1e-6 * w.value.abs(),
+            "{w:#?} against {twin:#?}"
+        );
+        assert_eq!(twin.untrusted, w.untrusted);
+    }
+}
