@@ -478,7 +478,10 @@ fn sweep<T: Lane, const L: usize>(
     let first = largest_of(n, |j| segs[0].slope[j].abs());
     let resultant = match &*segs {
         // the largest square, then its root: a loop without a branch
-        [p, y] => largest_of(n, |j| p.slope[j] * p.slope[j] + y.slope[j] * y.slope[j]).sqrt(),
+        [p, y] => {
+            let (p, y) = (&p.slope[..n], &y.slope[..n]);
+            largest_of(n, |j| p[j] * p[j] + y[j] * y[j]).sqrt()
+        }
         _ => first,
     };
     (first, resultant)
