@@ -473,6 +473,24 @@ fn with_a_static_elastic_reference_the_increment_and_frequency_are_the_dynamic_p
     assert!(l.dominant_frequency_hz.unwrap() < 1.0);
 }
 
+/// The untrusting elastic-deformation warnings of flight `t` of `v` under `c` whose quantity
+/// names `what` (the slope or the strain).
+fn deformation_warnings(
+    v: &Vehicle,
+    t: &Trajectory,
+    c: &TrustCriteria,
+    what: &str,
+) -> Vec<lvwind::analysis::FlightWarning> {
+    assess(v, t, c)
+        .into_iter()
+        .filter(|w| {
+            w.kind == WarningKind::LargeElasticDeformation
+                && w.untrusted
+                && w.quantity.contains(what)
+        })
+        .collect()
+}
+
 /// The booster through trail C blowing toward the north-east of an east launch, flown in
 /// both planes: its tailwind and crosswind are each 1/sqrt(2) of the speed.
 fn trail_c_toward_the_north_east(v: &Vehicle) -> Trajectory {
@@ -525,15 +543,12 @@ fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
         eps_pitch.max(eps_yaw) < 0.9 * eps,
         "pitch {eps_pitch}, yaw {eps_yaw}, resultant {eps}"
     );
-    let c = |eps: f64| TrustCriteria {
-        max_strain: eps,
-        ..TrustCriteria::default()
-    };
-    let strain_warnings = |limit: f64| -> Vec<lvwind::analysis::FlightWarning> {
-        assess(&v, &t, &c(limit))
-            .into_iter()
-            .filter(|w| w.kind == WarningKind::LargeElasticDeformation && w.untrusted)
-            .collect()
+    let strain_warnings = |limit: f64| {
+        let c = TrustCriteria {
+            max_strain: limit,
+            ..TrustCriteria::default()
+        };
+        deformation_warnings(&v, &t, &c, "strain")
     };
     let fired = strain_warnings(0.99 * eps);
     assert_eq!(fired.len(), 1, "{fired:#?}");
@@ -578,17 +593,12 @@ fn elastic_slope_bound_of_a_flight_in_both_planes_judges_the_resultant() {
         pitch.max(yaw) < 0.9 * resultant && resultant < 0.1,
         "pitch {pitch}, yaw {yaw}, resultant {resultant} rad"
     );
-    let c = |limit: f64| TrustCriteria {
-        max_elastic_slope_rad: limit,
-        ..TrustCriteria::default()
-    };
-    let slope_warnings = |limit: f64| -> Vec<lvwind::analysis::FlightWarning> {
-        assess(&v, &t, &c(limit))
-            .into_iter()
-            .filter(|w| {
-                w.kind == WarningKind::LargeElasticDeformation && w.quantity.contains("slope")
-            })
-            .collect()
+    let slope_warnings = |limit: f64| {
+        let c = TrustCriteria {
+            max_elastic_slope_rad: limit,
+            ..TrustCriteria::default()
+        };
+        deformation_warnings(&v, &t, &c, "slope")
     };
     let fired = slope_warnings(0.99 * resultant);
     assert_eq!(fired.len(), 1, "{fired:#?}");
