@@ -173,6 +173,23 @@ impl Plane {
         }
     }
 
+    /// The symbol of this plane's modal coordinates (q_i in pitch, r_i in yaw, as the time
+    /// series name them).
+    fn modal_symbol(self) -> &'static str {
+        match self {
+            Plane::Pitch => "q",
+            Plane::Yaw => "r",
+        }
+    }
+
+    /// The symbol of this plane's slosh displacements (xi_k in pitch, eta_k in yaw).
+    fn slosh_symbol(self) -> &'static str {
+        match self {
+            Plane::Pitch => "xi",
+            Plane::Yaw => "eta",
+        }
+    }
+
     /// This plane's modal coordinates (q_i in pitch, r_i in yaw, m) and slosh displacements
     /// (m) at sample `x`.
     fn coordinates(self, x: &Sample) -> (&[f64], &[f64]) {
@@ -645,7 +662,12 @@ fn oscillating_coordinates(
         let q: Vec<f64> = s.iter().map(|x| plane.coordinates(x).0[i]).collect();
         let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
-            format!("bending mode {} (q{}, m at the nose)", i + 1, i + 1),
+            format!(
+                "bending mode {} ({}{}, m at the nose)",
+                i + 1,
+                plane.modal_symbol(),
+                i + 1
+            ),
             crate::numerics::oscillatory_part(t, &q, &f),
             c.modal_floor_m,
         ));
@@ -658,7 +680,12 @@ fn oscillating_coordinates(
             .map(|x| slosh_frequency_hz(vehicle, x, k))
             .collect();
         coords.push((
-            format!("slosh mass {} (xi{}, m), {name}", k + 1, k + 1),
+            format!(
+                "slosh mass {} ({}{}, m), {name}",
+                k + 1,
+                plane.slosh_symbol(),
+                k + 1
+            ),
             crate::numerics::oscillatory_part(t, &xi, &f),
             c.slosh_floor_m,
         ));

@@ -662,8 +662,10 @@ fn crosswind_warnings_in_vertical_flight_are_the_tailwinds_named_for_the_yaw_pla
         )
     };
     for w in &tail {
+        // the yaw plane's coordinates are r_i and eta_k, as the time series name them
         let want = if per_plane(w.kind) {
-            format!("yaw plane: {}", w.quantity)
+            let q = w.quantity.replace("(q", "(r").replace("(xi", "(eta");
+            format!("yaw plane: {q}")
         } else {
             w.quantity.clone()
         };
