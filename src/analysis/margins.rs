@@ -190,9 +190,10 @@ pub fn load_envelopes(airframe: &Airframe, t: &Trajectory) -> LoadEnvelopes {
         bending_moment_n_m: vec![0.0; n],
         q_alpha_pa_rad: 0.0,
     };
+    let mut mom = vec![0.0; n];
     for s in &t.samples {
-        for e in 0..n {
-            let m = s.moment_magnitude_at(e);
+        s.moment_magnitudes_into(&mut mom);
+        for (e, &m) in mom.iter().enumerate() {
             env.bending_moment_n_m[e] = env.bending_moment_n_m[e].max(m);
             if let Some(r) = radii[e] {
                 let (c, tn) = line_loads(s.axial_load_distribution_n[e], m, r);

@@ -997,29 +997,26 @@ fn moment_envelope(flight: &Trajectory) -> (Vec<f64>, Vec<f64>) {
 /// over a flight in both planes: the highest (zero where no sample reaches the station).
 fn resultant_envelope(flight: &Trajectory) -> Vec<f64> {
     let mut hi = vec![0.0f64; flight.load_stations_m.len()];
-    for s in &flight.samples {
-        let Some(y) = &s.yaw else { continue };
-        for ((h, mp), my) in hi
-            .iter_mut()
-            .zip(&s.bending_moment_distribution_n_m)
-            .zip(&y.bending_moment_distribution_n_m)
-        {
-            *h = h.max(mp.hypot(*my));
+    let mut along = hi.clone();
+    for s in flight.samples.iter().filter(|s| s.yaw.is_some()) {
+        s.moment_magnitudes_into(&mut along);
+        for (h, m) in hi.iter_mut().zip(&along) {
+            *h = h.max(*m);
         }
     }
     hi
 }
 
 /// The resultant |(M_pitch, M_yaw)| at every load station of a sample flown in both planes
-/// (N m; empty for a sample without its yaw plane).
+/// (N m, as the summary and the margins take it: [`crate::flight::Sample::moment_magnitudes_into`];
+/// empty for a sample without its yaw plane).
 fn resultant_along_body(s: &crate::flight::Sample) -> Vec<f64> {
-    s.yaw.as_ref().map_or_else(Vec::new, |y| {
-        s.bending_moment_distribution_n_m
-            .iter()
-            .zip(&y.bending_moment_distribution_n_m)
-            .map(|(p, y)| p.hypot(*y))
-            .collect()
-    })
+    if s.yaw.is_none() {
+        return Vec::new();
+    }
+    let mut along = vec![0.0; s.bending_moment_distribution_n_m.len()];
+    s.moment_magnitudes_into(&mut along);
+    along
 }
 
 /// Logs the bending moment along the body: the flight's envelope and the axes (static),
