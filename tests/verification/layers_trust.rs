@@ -491,6 +491,31 @@ fn deformation_warnings(
         .collect()
 }
 
+/// The one warning `warnings_under(limit)` gives at a bound just under the resultant's peak
+/// of a flight in both planes whose planes' peaks are (`pitch`, `yaw`), the `resultant` the
+/// oracle's: each plane's peak under 0.9 of it (so that the bound fires on the resultant
+/// alone), one warning at 0.99 of it with its value (`unit` times it, to 1e-9), none at
+/// 1.01.
+fn fires_on_the_resultant_alone(
+    (pitch, yaw, resultant): (f64, f64, f64),
+    unit: f64,
+    warnings_under: impl Fn(f64) -> Vec<lvwind::analysis::FlightWarning>,
+) -> lvwind::analysis::FlightWarning {
+    assert!(
+        pitch.max(yaw) < 0.9 * resultant,
+        "pitch {pitch}, yaw {yaw}, resultant {resultant}"
+    );
+    let mut fired = warnings_under(0.99 * resultant);
+    assert_eq!(fired.len(), 1, "{fired:#?}");
+    let value = unit * resultant;
+    assert!(
+        (fired[0].value - value).abs() < 1e-9 * value,
+        "{fired:#?} against {value}"
+    );
+    assert!(warnings_under(1.01 * resultant).is_empty());
+    fired.remove(0)
+}
+
 /// The booster through trail C blowing toward the north-east of an east launch, flown in
 /// both planes: its tailwind and crosswind are each 1/sqrt(2) of the speed.
 fn trail_c_toward_the_north_east(v: &Vehicle) -> Trajectory {
@@ -539,32 +564,22 @@ fn strain_bound_of_a_flight_in_both_planes_judges_the_resultant() {
     let (eps, station) = strain(&|x, e| {
         x.bending_moment_distribution_n_m[e].hypot(yaw(x).bending_moment_distribution_n_m[e])
     });
-    assert!(
-        eps_pitch.max(eps_yaw) < 0.9 * eps,
-        "pitch {eps_pitch}, yaw {eps_yaw}, resultant {eps}"
-    );
-    let strain_warnings = |limit: f64| {
+    // the warning's value is in percent
+    let fired = fires_on_the_resultant_alone((eps_pitch, eps_yaw, eps), 100.0, |limit| {
         let c = TrustCriteria {
             max_strain: limit,
             ..TrustCriteria::default()
         };
         deformation_warnings(&v, &t, &c, "strain")
-    };
-    let fired = strain_warnings(0.99 * eps);
-    assert_eq!(fired.len(), 1, "{fired:#?}");
-    // its largest strain is the oracle's, at the oracle's station
-    assert!(
-        (fired[0].value - 100.0 * eps).abs() < 1e-9 * 100.0 * eps,
-        "{fired:#?}"
-    );
+    });
+    // its largest strain is at the oracle's station
     let at = format!("station {station:.1} m):");
     assert!(
-        fired[0]
+        fired
             .message
             .ends_with(&format!("{at} beyond the linear-elastic structure")),
         "{fired:#?}, {at}"
     );
-    assert!(strain_warnings(1.01 * eps).is_empty());
 }
 
 #[test]
@@ -589,24 +604,14 @@ fn elastic_slope_bound_of_a_flight_in_both_planes_judges_the_resultant() {
     };
     let (pitch, yaw) = (peak(&|p, _| p.abs()), peak(&|_, y| y.abs()));
     let resultant = peak(&|p, y| p.hypot(y));
-    assert!(
-        pitch.max(yaw) < 0.9 * resultant && resultant < 0.1,
-        "pitch {pitch}, yaw {yaw}, resultant {resultant} rad"
-    );
-    let slope_warnings = |limit: f64| {
+    assert!(resultant < 0.1, "resultant {resultant} rad");
+    fires_on_the_resultant_alone((pitch, yaw, resultant), 1.0, |limit| {
         let c = TrustCriteria {
             max_elastic_slope_rad: limit,
             ..TrustCriteria::default()
         };
         deformation_warnings(&v, &t, &c, "slope")
-    };
-    let fired = slope_warnings(0.99 * resultant);
-    assert_eq!(fired.len(), 1, "{fired:#?}");
-    assert!(
-        (fired[0].value - resultant).abs() <= 1e-9 * resultant,
-        "{fired:#?}"
-    );
-    assert!(slope_warnings(1.01 * resultant).is_empty());
+    });
 }
 
 #[test]
