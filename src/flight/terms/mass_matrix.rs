@@ -370,9 +370,15 @@ pub fn solve_two_plane(
     let (c0, entry_yaw) = yaw_rows;
     let lateral = ((1.0, 0.0), entry_yaw, 0.0);
     rhs_yaw[0] = 0.0;
-    let mut unit = DofVector::zeros();
-    unit[2] = 1.0;
-    let [free, h] = solve_structured_many(p, lateral, [&rhs_yaw, &unit]);
+    let (free, h) = if p.modes_coupled {
+        let mut unit = DofVector::zeros();
+        unit[2] = 1.0;
+        let [free, h] = solve_structured_many(p, lateral, [&rhs_yaw, &unit]);
+        (free, h)
+    } else {
+        let [free] = solve_structured_many(p, lateral, [&rhs_yaw]);
+        (free, unit_rotation_response(p, entry_yaw))
+    };
     // the coupling column c: on u' (-S1_y) and on Omega_p'
     let c2 = cross_inertia;
     let pitch = (
@@ -390,6 +396,43 @@ pub fn solve_two_plane(
         acc_yaw[i] = free[i] - coupled * h[i];
     }
     (acc, acc_yaw)
+}
+
+/// The yaw plane's lateral rows' response to a unit load on its rotation row, where no
+/// frozen slosh mass couples the modes: [`solve_structured_many`] of the right-hand side e_2
+/// with the changes ((1, 0), `entry`, 0) of [`solve_two_plane`], written out on the values
+/// that solve finds there (the load's zeros and one, the unit axial row's), so that only the
+/// (v, theta) system and the slosh rows' back-substitution are left: the same operations on
+/// the same values, to the bit (a test compares the two).
+#[inline(always)]
+fn unit_rotation_response(p: &MassMatrixParts, entry: f64) -> [f64; MAX_DOF] {
+    let ds = 3 + p.modes;
+    let nb = ds - 1;
+    let block = &p.rest;
+    let mut out = [0.0; MAX_DOF];
+    // the load after the slosh rows' and the axial row's elimination: (0, 1, 0, ..)
+    let (c0, c1) = (0.0, 1.0);
+    let theta_theta = entry;
+    let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
+    let det = a00 * a11 - a10 * a10;
+    let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
+    if !(a00 > 0.0 && det > 0.0 && modal_positive) {
+        out[..ds].fill(f64::NAN);
+        return out;
+    }
+    let inv_det = 1.0 / det;
+    out[1] = (c0 * a11 - a10 * c1) * inv_det;
+    out[2] = (a00 * c1 - a10 * c0) * inv_det;
+    // the modal rows' loads are zero, their accelerations zero (out's), and so is u'
+    for k in 0..p.slosh {
+        let (col, diag) = &p.slosh_rows[k];
+        let mut coupled = 0.0;
+        for i in 0..nb {
+            coupled += col[i] * out[1 + i];
+        }
+        out[ds + k] = (0.0 - coupled) * (1.0 / diag);
+    }
+    out
 }
 
 /// The dot product of `x` and `y` summed as nalgebra sums it: eight interleaved partial
@@ -577,6 +620,49 @@ mod tests {
                 assert_eq!(bits(&other), bits(&yaw), "n {n}, slosh {ns}, t {t}");
             }
         }
+    }
+
+    #[test]
+    fn the_unit_rotation_response_is_the_general_solves_to_the_bit() {
+        use crate::flight::{ElasticState, Plane, StateLayout};
+        use crate::vehicle::Vehicle;
+        let v = Vehicle::default_booster();
+        let mut unit = DofVector::zeros();
+        unit[2] = 1.0;
+        let mut checked = 0;
+        for (n, ns) in [(3, 2), (0, 0), (3, 0), (0, 2), (1, 1), (2, 2)] {
+            let lay = StateLayout {
+                yaw: true,
+                modes: n,
+                slosh: ns,
+            };
+            for t in [0.0, 33.3, 71.0, 120.0, 1e3] {
+                let at = v.at(t);
+                let x = random_state(lay.len(), 5);
+                let el = ElasticState::new(&lay, &at, &x);
+                let el_y = ElasticState::of_plane(Plane::Yaw, &lay, &at, &x);
+                let parts = mass_matrix_parts(&at, &el, &inertia_sums(&at, &el));
+                if parts.modes_coupled {
+                    continue;
+                }
+                let (_, yaw_entry) = parts.other_plane_rows(&at, &inertia_sums(&at, &el_y));
+                // the yaw plane's entry, the pitch plane's, a negative zero's neighbour and
+                // one whose (v, theta) determinant is not positive (NaN)
+                for entry in [yaw_entry, parts.rest[1][1], 1e-300, 0.0] {
+                    let [general] =
+                        solve_structured_many(&parts, ((1.0, 0.0), entry, 0.0), [&unit]);
+                    let ours = unit_rotation_response(&parts, entry);
+                    let bits = |x: &[f64; MAX_DOF]| x.map(f64::to_bits);
+                    assert_eq!(
+                        bits(&ours),
+                        bits(&general),
+                        "n {n}, slosh {ns}, t {t}, entry {entry}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 80, "{checked} systems checked");
     }
 
     #[test]
