@@ -646,9 +646,11 @@ mod tests {
                     continue;
                 }
                 let (_, yaw_entry) = parts.other_plane_rows(&at, &inertia_sums(&at, &el_y));
-                // the yaw plane's entry, the pitch plane's, a negative zero's neighbour and
-                // one whose (v, theta) determinant is not positive (NaN)
-                for entry in [yaw_entry, parts.rest[1][1], 1e-300, 0.0] {
+                // the yaw plane's entry and the pitch plane's (a solution), a tiny one (whose
+                // (v, theta) determinant is not positive where v and theta couple) and zero
+                // (never positive: NaN)
+                let entries = [yaw_entry, parts.rest[1][1], 1e-300, 0.0];
+                for (e, entry) in entries.into_iter().enumerate() {
                     let [general] =
                         solve_structured_many(&parts, ((1.0, 0.0), entry, 0.0), [&unit]);
                     let ours = unit_rotation_response(&parts, entry);
@@ -658,6 +660,10 @@ mod tests {
                         bits(&general),
                         "n {n}, slosh {ns}, t {t}, entry {entry}"
                     );
+                    if e != 2 {
+                        let solved = ours[2] > 0.0;
+                        assert_eq!(solved, e < 2, "n {n}, slosh {ns}, t {t}, entry {entry}");
+                    }
                     checked += 1;
                 }
             }
