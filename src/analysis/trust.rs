@@ -49,7 +49,7 @@
 //! resultant slope and moment of both planes together (what the small-deflection model and
 //! the material see), and the load case is the planes' shared dynamic pressure.
 
-use crate::flight::{Sample, Trajectory};
+use crate::flight::{Plane, Sample, Trajectory};
 use crate::vehicle::Vehicle;
 use serde::Serialize;
 
@@ -144,60 +144,28 @@ pub fn gimbal_rate_rad_s(samples: &[Sample]) -> Vec<f64> {
     plane_gimbal_rate_rad_s(samples, Plane::Pitch)
 }
 
+/// The gimbal angle of `plane`'s axis at sample `x` (rad; NaN for the yaw plane of a
+/// sample without it, which no check flags).
+fn gimbal_in(x: &Sample, plane: Plane) -> f64 {
+    x.gimbal_rad_in(plane).unwrap_or(f64::NAN)
+}
+
+/// `f` of `plane`'s (modal coordinates, slosh displacements) at sample `x` (NaN for the
+/// yaw plane of a sample without it).
+fn coordinate(x: &Sample, plane: Plane, f: impl Fn((&[f64], &[f64])) -> f64) -> f64 {
+    x.elastic_coordinates_in(plane).map_or(f64::NAN, f)
+}
+
 /// [`gimbal_rate_rad_s`] of the gimbal axis of `plane`.
 fn plane_gimbal_rate_rad_s(samples: &[Sample], plane: Plane) -> Vec<f64> {
     let mut r = vec![0.0; samples.len()];
     for j in 1..samples.len() {
         let dt = samples[j].time_s - samples[j - 1].time_s;
         if dt > 0.0 {
-            r[j] = (plane.gimbal_rad(&samples[j]) - plane.gimbal_rad(&samples[j - 1])) / dt;
+            r[j] = (gimbal_in(&samples[j], plane) - gimbal_in(&samples[j - 1], plane)) / dt;
         }
     }
     r
-}
-
-/// The plane whose gimbal axis and elastic coordinates a check reads: the pitch plane, or
-/// the yaw plane of a flight in both planes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Plane {
-    Pitch,
-    Yaw,
-}
-
-impl Plane {
-    /// This plane's gimbal angle at sample `x` (rad).
-    fn gimbal_rad(self, x: &Sample) -> f64 {
-        match (self, &x.yaw) {
-            (Plane::Yaw, Some(y)) => y.gimbal_rad,
-            _ => x.gimbal_rad,
-        }
-    }
-
-    /// The symbol of this plane's modal coordinates (q_i in pitch, r_i in yaw, as the time
-    /// series name them).
-    fn modal_symbol(self) -> &'static str {
-        match self {
-            Plane::Pitch => "q",
-            Plane::Yaw => "r",
-        }
-    }
-
-    /// The symbol of this plane's slosh displacements (xi_k in pitch, eta_k in yaw).
-    fn slosh_symbol(self) -> &'static str {
-        match self {
-            Plane::Pitch => "xi",
-            Plane::Yaw => "eta",
-        }
-    }
-
-    /// This plane's modal coordinates (q_i in pitch, r_i in yaw, m) and slosh displacements
-    /// (m) at sample `x`.
-    fn coordinates(self, x: &Sample) -> (&[f64], &[f64]) {
-        match (self, &x.yaw) {
-            (Plane::Yaw, Some(y)) => (&y.modal_m, &y.slosh_m),
-            _ => (&x.modal_m, &x.slosh_m),
-        }
-    }
 }
 
 /// The first window of `window_s` in which `flag` holds for at least `fraction` of the
@@ -471,7 +439,7 @@ fn saturation_warnings(
     let dlim = ctl.max_gimbal_rad;
     let dflag: Vec<bool> = s
         .iter()
-        .map(|x| plane.gimbal_rad(x).abs() >= 0.999 * dlim)
+        .map(|x| gimbal_in(x, plane).abs() >= 0.999 * dlim)
         .collect();
     if let Some((t, total)) = sustained(s, &dflag, c.saturation_window_s, c.saturation_fraction) {
         out.push(FlightWarning {
@@ -480,7 +448,7 @@ fn saturation_warnings(
             quantity: "gimbal angle (deg)".into(),
             value: s
                 .iter()
-                .fold(0.0f64, |m, x| m.max(plane.gimbal_rad(x).abs()))
+                .fold(0.0f64, |m, x| m.max(gimbal_in(x, plane).abs()))
                 .to_degrees(),
             limit: dlim.to_degrees(),
             untrusted: false,
@@ -659,7 +627,10 @@ fn oscillating_coordinates(
     let s = &flight.samples;
     let mut coords: Vec<(String, Vec<f64>, f64)> = Vec::new();
     for i in 0..flight.modes {
-        let q: Vec<f64> = s.iter().map(|x| plane.coordinates(x).0[i]).collect();
+        let q: Vec<f64> = s
+            .iter()
+            .map(|x| coordinate(x, plane, |(q, _)| q[i]))
+            .collect();
         let f: Vec<f64> = s.iter().map(|x| x.bending_frequency_hz[i]).collect();
         coords.push((
             format!(
@@ -674,7 +645,10 @@ fn oscillating_coordinates(
     }
     for k in 0..flight.slosh {
         let name = vehicle.tanks.get(k).map_or("tank", |t| t.name.as_str());
-        let xi: Vec<f64> = s.iter().map(|x| plane.coordinates(x).1[k]).collect();
+        let xi: Vec<f64> = s
+            .iter()
+            .map(|x| coordinate(x, plane, |(_, xi)| xi[k]))
+            .collect();
         let f: Vec<f64> = s
             .iter()
             .map(|x| slosh_frequency_hz(vehicle, x, k))

@@ -209,6 +209,25 @@ pub enum Plane {
     Yaw,
 }
 
+impl Plane {
+    /// The symbol of this plane's modal coordinates, as its time series and warnings name
+    /// them: q (q_i) in pitch, r (r_i) in yaw.
+    pub fn modal_symbol(self) -> &'static str {
+        match self {
+            Plane::Pitch => "q",
+            Plane::Yaw => "r",
+        }
+    }
+
+    /// The symbol of this plane's slosh displacements: xi (xi_k) in pitch, eta (eta_k) in yaw.
+    pub fn slosh_symbol(self) -> &'static str {
+        match self {
+            Plane::Pitch => "xi",
+            Plane::Yaw => "eta",
+        }
+    }
+}
+
 /// Where each acceleration lives in [`crate::flight::Evaluation::accel`]:
 /// [u', v', theta'', q_1''..q_n'', xi_1''..xi_m''].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 
 use crate::flight::loads;
 use crate::flight::{Evaluation, Model, ModelOptions};
-use crate::flight::{StateLayout, MAX_STATE};
+use crate::flight::{Plane, StateLayout, MAX_STATE};
 use crate::numerics::{IntegrationError, IntegrationStats, Tolerances};
 use crate::vehicle::{MAX_MODES, MAX_TANKS};
 use serde::Serialize;
@@ -256,6 +256,25 @@ fn own_dynamic_pressure_pa(dynamic_pressure_pa: f64, airspeed_m_s: f64, velocity
 }
 
 impl Sample {
+    /// The gimbal angle of `plane`'s axis (rad): the pitch axis's, or the yaw axis's of a
+    /// sample flown in both planes (None for a sample without its yaw plane).
+    pub fn gimbal_rad_in(&self, plane: Plane) -> Option<f64> {
+        match plane {
+            Plane::Pitch => Some(self.gimbal_rad),
+            Plane::Yaw => self.yaw.as_ref().map(|y| y.gimbal_rad),
+        }
+    }
+
+    /// The modal coordinates (m at the nose: q_i in pitch, r_i in yaw) and the slosh
+    /// displacements (m: xi_k, eta_k) of `plane` (None for the yaw plane of a sample
+    /// without it).
+    pub fn elastic_coordinates_in(&self, plane: Plane) -> Option<(&[f64], &[f64])> {
+        match plane {
+            Plane::Pitch => Some((&self.modal_m, &self.slosh_m)),
+            Plane::Yaw => self.yaw.as_ref().map(|y| (&y.modal_m[..], &y.slosh_m[..])),
+        }
+    }
+
     /// Whether the vehicle is in aerodynamic flight at this sample: its own dynamic pressure
     /// q_V = rho V^2 / 2 at least [`AERODYNAMIC_FLIGHT_PA`].
     pub fn in_aerodynamic_flight(&self) -> bool {
