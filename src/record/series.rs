@@ -2,7 +2,7 @@
 
 use super::{paths, RecordError, TIMELINE};
 use crate::analysis::Decomposition;
-use crate::flight::{Sample, Trajectory, YawSample};
+use crate::flight::{Plane, Sample, Trajectory, YawSample};
 use crate::vehicle::Vehicle;
 use rerun::{Color, RecordingStream, Scalars, SeriesLines, TimeColumn};
 
@@ -260,9 +260,9 @@ fn time_series<'a>(
     v.extend(decomposition_series(flight, decomposition));
     v.extend(Series::of_table(&ATTITUDE_SERIES, f));
     v.extend(yaw_table(&YAW_CONTROL_SERIES).map(|r| Series::of_row(r, f)));
-    v.extend(elastic_series(vehicle, flight));
+    v.extend(elastic_series(vehicle, flight, Plane::Pitch));
     if two_plane {
-        v.extend(yaw_elastic_series(vehicle, flight));
+        v.extend(elastic_series(vehicle, flight, Plane::Yaw));
     }
     v.push(Series::new(
         paths::WIND_AT_VEHICLE,
@@ -372,38 +372,6 @@ fn yaw_moment_series(flight: &Trajectory) -> Vec<Series<'_>> {
     ]
 }
 
-/// Flown in both planes: the yaw plane's bending modes r_i (mm at the nose) and slosh
-/// modes eta_k (mm), named as the pitch plane's.
-fn yaw_elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'a>> {
-    let f = &flight.samples;
-    let mut v = Vec::new();
-    for i in 0..flight.modes {
-        let hz = vehicle.snapshots[0].frequency_hz(i);
-        v.push(Series::new(
-            paths::yaw_mode(i).entity,
-            format!("r{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
-            PALETTE[i % PALETTE.len()],
-            f,
-            Box::new(move |s| yaw_value(s, |y| 1e3 * y.modal_m[i])),
-        ));
-    }
-    for k in 0..flight.slosh {
-        let name = vehicle
-            .tanks
-            .get(k)
-            .map(|t| t.name.as_str())
-            .unwrap_or("tank");
-        v.push(Series::new(
-            paths::yaw_slosh(k).entity,
-            format!("eta{} (mm), {name}", k + 1),
-            PALETTE[(k + 1) % PALETTE.len()],
-            f,
-            Box::new(move |s| yaw_value(s, |y| 1e3 * y.slosh_m[k])),
-        ));
-    }
-    v
-}
-
 /// The bending moment at the load station: the flexible vehicle's, its mode-displacement
 /// check and (with a comparison) the rigid vehicle's.
 fn moment_series<'a>(flight: &'a Trajectory, rigid: Option<&'a Trajectory>) -> Vec<Series<'a>> {
@@ -501,19 +469,31 @@ fn decomposition_series<'a>(
     v
 }
 
-/// The bending modes (mm at the nose, named with their lift-off frequency) and the slosh
-/// modes (mm, named with their tank).
-fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'a>> {
+/// The bending modes of `plane` (mm at the nose: q_i in pitch, r_i in yaw, named with
+/// their lift-off frequency) and its slosh modes (mm: xi_k, eta_k, named with their tank);
+/// the yaw plane's NaN at a sample without it.
+fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory, plane: Plane) -> Vec<Series<'a>> {
     let f = &flight.samples;
+    let lines = match plane {
+        Plane::Pitch => [paths::mode, paths::slosh],
+        Plane::Yaw => [paths::yaw_mode, paths::yaw_slosh],
+    };
     let mut v = Vec::new();
     for i in 0..flight.modes {
         let hz = vehicle.snapshots[0].frequency_hz(i);
         v.push(Series::new(
-            paths::mode(i).entity,
-            format!("q{} (mm at the nose; {hz:.2} Hz at lift-off)", i + 1),
+            lines[0](i).entity,
+            format!(
+                "{}{} (mm at the nose; {hz:.2} Hz at lift-off)",
+                plane.modal_symbol(),
+                i + 1
+            ),
             PALETTE[i % PALETTE.len()],
             f,
-            Box::new(move |s| 1e3 * s.modal_m[i]),
+            Box::new(move |s| {
+                s.elastic_coordinates_in(plane)
+                    .map_or(f64::NAN, |(q, _)| 1e3 * q[i])
+            }),
         ));
     }
     for k in 0..flight.slosh {
@@ -523,11 +503,14 @@ fn elastic_series<'a>(vehicle: &Vehicle, flight: &'a Trajectory) -> Vec<Series<'
             .map(|t| t.name.as_str())
             .unwrap_or("tank");
         v.push(Series::new(
-            paths::slosh(k).entity,
-            format!("xi{} (mm), {name}", k + 1),
+            lines[1](k).entity,
+            format!("{}{} (mm), {name}", plane.slosh_symbol(), k + 1),
             PALETTE[(k + 1) % PALETTE.len()],
             f,
-            Box::new(move |s| 1e3 * s.slosh_m[k]),
+            Box::new(move |s| {
+                s.elastic_coordinates_in(plane)
+                    .map_or(f64::NAN, |(_, xi)| 1e3 * xi[k])
+            }),
         ));
     }
     v
