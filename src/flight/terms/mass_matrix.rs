@@ -307,16 +307,12 @@ fn solve_structured_many<const R: usize>(
             with_const!(nb, N in [2 3 4 5 6] else MAX_BLOCK => cholesky_solve::<N>(a, c, y))
         }
     } else {
-        let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
-        let det = a00 * a11 - a10 * a10;
-        let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
-        if !(a00 > 0.0 && det > 0.0 && modal_positive) {
+        let Some(((a00, a10, a11), inv_det)) = lateral_system(p, theta_theta) else {
             for out in &mut out {
                 out[..ds].fill(f64::NAN);
             }
             return out;
-        }
-        let inv_det = 1.0 / det;
+        };
         for (out, c) in out.iter_mut().zip(&c) {
             out[1] = (c[0] * a11 - a10 * c[1]) * inv_det;
             out[2] = (a00 * c[1] - a10 * c[0]) * inv_det;
@@ -327,16 +323,30 @@ fn solve_structured_many<const R: usize>(
     }
     for (out, rhs) in out.iter_mut().zip(rhs) {
         out[0] = (rhs[0] - s * out[2]) * inv_m;
-        for k in 0..p.slosh {
-            let (col, _) = &p.slosh_rows[k];
-            let mut coupled = 0.0;
-            for i in 0..nb {
-                coupled += col[i] * out[1 + i];
-            }
-            out[ds + k] = (rhs[ds + k] - coupled) * inv_diag[k];
-        }
+        slosh_accelerations(p, &rhs.as_slice()[ds..], &inv_diag, out);
     }
     out
+}
+
+/// The free slosh masses' accelerations xi_k'' = (b_k - m_k g_k . y) / m_k of `p`'s
+/// solution `out` once its (v, theta, q) accelerations y are in, with the slosh rows'
+/// right-hand sides `rhs` (b_k) and the reciprocals `inv_diag` of their diagonals.
+#[inline(always)]
+fn slosh_accelerations(
+    p: &MassMatrixParts,
+    rhs: &[f64],
+    inv_diag: &[f64; MAX_TANKS],
+    out: &mut [f64; MAX_DOF],
+) {
+    let ds = 3 + p.modes;
+    for k in 0..p.slosh {
+        let (col, _) = &p.slosh_rows[k];
+        let mut coupled = 0.0;
+        for i in 0..ds - 1 {
+            coupled += col[i] * out[1 + i];
+        }
+        out[ds + k] = (rhs[k] - coupled) * inv_diag[k];
+    }
 }
 
 /// Solves the mass-matrix systems of a flight in both planes: the pitch plane's `p x = rhs`
@@ -398,6 +408,18 @@ pub fn solve_two_plane(
     (acc, acc_yaw)
 }
 
+/// The (v, theta) system of `p`'s uncoupled structure with the (theta, theta) entry
+/// `theta_theta`: its entries (a00, a10, a11) and the reciprocal of its determinant, or None
+/// where the system or a generalized mass is not positive (then the solution is NaN).
+#[inline(always)]
+fn lateral_system(p: &MassMatrixParts, theta_theta: f64) -> Option<((f64, f64, f64), f64)> {
+    let block = &p.rest;
+    let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
+    let det = a00 * a11 - a10 * a10;
+    let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
+    (a00 > 0.0 && det > 0.0 && modal_positive).then(|| ((a00, a10, a11), 1.0 / det))
+}
+
 /// The yaw plane's lateral rows' response to a unit load on its rotation row, where no
 /// frozen slosh mass couples the modes: [`solve_structured_many`] of the right-hand side e_2
 /// with the changes ((1, 0), `entry`, 0) of [`solve_two_plane`], written out on the values
@@ -407,31 +429,22 @@ pub fn solve_two_plane(
 #[inline(always)]
 fn unit_rotation_response(p: &MassMatrixParts, entry: f64) -> [f64; MAX_DOF] {
     let ds = 3 + p.modes;
-    let nb = ds - 1;
-    let block = &p.rest;
     let mut out = [0.0; MAX_DOF];
     // the load after the slosh rows' and the axial row's elimination: (0, 1, 0, ..)
     let (c0, c1) = (0.0, 1.0);
-    let theta_theta = entry;
-    let (a00, a10, a11) = (block[0][0], block[1][0], theta_theta);
-    let det = a00 * a11 - a10 * a10;
-    let modal_positive = (0..p.modes).all(|i| block[2 + i][2 + i] > 0.0);
-    if !(a00 > 0.0 && det > 0.0 && modal_positive) {
+    let Some(((a00, a10, a11), inv_det)) = lateral_system(p, entry) else {
         out[..ds].fill(f64::NAN);
         return out;
-    }
-    let inv_det = 1.0 / det;
+    };
     out[1] = (c0 * a11 - a10 * c1) * inv_det;
     out[2] = (a00 * c1 - a10 * c0) * inv_det;
-    // the modal rows' loads are zero, their accelerations zero (out's), and so is u'
-    for k in 0..p.slosh {
-        let (col, diag) = &p.slosh_rows[k];
-        let mut coupled = 0.0;
-        for i in 0..nb {
-            coupled += col[i] * out[1 + i];
-        }
-        out[ds + k] = (0.0 - coupled) * (1.0 / diag);
+    // the modal rows' loads are zero, their accelerations zero (out's), and so is u'; the
+    // slosh rows' loads are zero
+    let mut inv_diag = [0.0; MAX_TANKS];
+    for (inv, (_, diag)) in inv_diag.iter_mut().zip(&p.slosh_rows).take(p.slosh) {
+        *inv = 1.0 / diag;
     }
+    slosh_accelerations(p, &[0.0; MAX_TANKS], &inv_diag, &mut out);
     out
 }
 
